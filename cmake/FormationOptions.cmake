@@ -1,0 +1,24 @@
+# Project-wide build options. Every option is prefixed FORMATION_.
+option(FORMATION_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# One helper sets the warnings of every project target, so no target can drift.
+function(formation_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion -Wnon-virtual-dtor
+                                           -Wold-style-cast -Woverloaded-virtual)
+  if(FORMATION_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(FORMATION_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Results must not depend on how the compiler chooses to fuse multiply-adds: same scene, same
+# numbers, on every x86-64 machine.
+add_compile_options(-ffp-contract=off)

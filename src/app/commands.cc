@@ -1,0 +1,224 @@
+#include "app/commands.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "common/error.h"
+#include "common/number_format.h"
+#include "formation/sliding_mode.h"
+#include "formation_version.h"
+#include "plant/ideal_plant.h"
+#include "scene/scene_loader.h"
+#include "sim/simulator.h"
+#include "sim/trajectory_csv.h"
+
+namespace formation {
+namespace fs = std::filesystem;
+namespace {
+
+// Runs shorter than this (wall time) finish before a progress bar would help.
+constexpr double kProgressDelay = 0.5;  // [s]
+
+std::unique_ptr<Plant> MakePlant(const std::string& backend, const Scene& scene) {
+  if (backend == "ideal") return std::make_unique<IdealPlant>(scene);
+  throw InputError("--backend " + backend + ": unknown backend; available: ideal");
+}
+
+// Writes `text` to `path` through a temporary file and a rename, so a reader never sees half
+// a file.
+void WriteFileAtomically(const fs::path& path, const std::string& text) {
+  const fs::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.flush();
+    if (!file) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+      throw InputError(path.string() + ": cannot write the file");
+    }
+  }
+  fs::rename(temporary, path);
+}
+
+// A one-line progress bar on stderr, shown only on a terminal and once the run is slow
+// enough to need one.
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, double duration)
+      : enabled_(enabled && isatty(STDERR_FILENO)), duration_(duration),
+        start_(std::chrono::steady_clock::now()) {}
+  ~ProgressBar() { Finish(); }
+
+  void Update(double fraction) {
+    if (!enabled_) return;
+    const double elapsed = Elapsed();
+    if (elapsed < kProgressDelay) return;
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width);
+    const double remaining = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  t = %.1f / %.1f s  eta %.1f s ", filled,
+                 "##############################", width - filled, "",
+                 static_cast<int>(fraction * 100.0), fraction * duration_, duration_, remaining);
+    shown_ = true;
+  }
+
+  void Finish() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+
+ private:
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  bool enabled_;
+  bool shown_ = false;
+  double duration_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+void PrintWarnings(const Scene& scene) {
+  for (const std::string& warning : scene.warnings) {
+    std::fprintf(stderr, "warning: %s: %s\n", scene.source_path.c_str(), warning.c_str());
+  }
+}
+
+std::string DefaultRunDirectory(const std::string& scene_path) {
+  return (fs::path("runs") / fs::path(scene_path).stem()).string();
+}
+
+int ExitCodeOf(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk: return kExitOk;
+    case RunStatus::kUnstable: return kExitUnstable;
+    case RunStatus::kInterrupted: return kExitInterrupted;
+    case RunStatus::kWriteFailed: return kExitWriteFailed;
+  }
+  return kExitUnstable;
+}
+
+}  // namespace
+
+int RunCommand(const RunCommandOptions& options) {
+  // Everything that can be wrong with the input is checked before anything is written.
+  Scene scene = LoadSceneFile(options.scene_path);
+  if (options.duration || options.dt || options.log_every) {
+    TimeConfig time = scene.time;
+    if (options.duration) time.duration = *options.duration;
+    if (options.dt) time.dt = *options.dt;
+    if (options.log_every) time.log_every = *options.log_every;
+    if (options.dt && !options.log_every && time.log_every < time.dt) time.log_every = time.dt;
+    OverrideTime(time, "command line (--duration/--dt/--log-every)", &scene);
+  }
+  const FormationController controller(scene);
+  std::unique_ptr<Plant> plant = MakePlant(options.backend, scene);
+
+  const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene_path)
+                                               : options.out_dir;
+  if (fs::exists(out / "summary.json") && !options.force) {
+    throw InputError(out.string() + ": already holds a run (summary.json); pass --force to "
+                     "overwrite it or --out to choose another directory");
+  }
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) throw InputError(out.string() + ": cannot create the run directory: " +
+                              error.message());
+  fs::remove(out / "summary.json", error);
+  WriteFileAtomically(out / "scene.yaml", ResolvedSceneYaml(scene));
+  if (!options.quiet) PrintWarnings(scene);
+
+  TrajectoryCsvWriter log(scene, (out / "trajectory.csv").string());
+  ProgressBar progress(!options.quiet, scene.time.duration);
+  RunOptions run_options;
+  run_options.sink = &log;
+  run_options.progress = [&progress](double fraction) { progress.Update(fraction); };
+  run_options.stop_requested = options.stop_requested;
+  RunSummary summary = Simulate(scene, controller, *plant, run_options);
+  progress.Finish();
+  if (!log.Close() && summary.status == RunStatus::kOk) {
+    summary.status = RunStatus::kWriteFailed;
+    summary.message = log.error();
+  }
+  WriteFileAtomically(out / "summary.json", SummaryJson(summary));
+
+  if (!options.quiet || summary.status != RunStatus::kOk) {
+    std::string errors;
+    for (const RobotMetrics& robot : summary.robots) {
+      char text[96];
+      std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ",
+                    robot.name.c_str(), robot.final_error);
+      errors += text;
+    }
+    std::fprintf(stderr, "%s [%s]: %s at t = %g s; final |e|: %s; wall %.3f s (%.0fx real time)"
+                 "; wrote %s\n",
+                 scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
+                 summary.simulated_time, errors.c_str(), summary.wall_time,
+                 summary.real_time_factor, out.c_str());
+    if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
+  }
+  return ExitCodeOf(summary.status);
+}
+
+int ValidateCommand(const std::string& scene_path) {
+  const Scene scene = LoadSceneFile(scene_path);
+  // Build what a run would build, so expression and graph errors surface here too.
+  const FormationController controller(scene);
+  const IdealPlant plant(scene);
+  std::printf("%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
+              "logged every %g s\n",
+              scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
+              scene.time.dt, StepCount(scene.time), scene.time.log_every);
+  for (size_t level = 0; level < controller.levels().size(); ++level) {
+    std::printf("  level %zu:", level);
+    for (int i : controller.levels()[level]) {
+      const RobotSpec& robot = scene.robots[i];
+      if (robot.follows.empty()) {
+        std::printf(" %s (leader)", robot.name.c_str());
+      } else {
+        std::printf(" %s (follows %s, d = %g m, angle = %g rad)", robot.name.c_str(),
+                    robot.follows.c_str(), robot.distance, robot.angle);
+      }
+    }
+    std::printf("\n");
+  }
+  PrintWarnings(scene);
+  return kExitOk;
+}
+
+int PlotCommand(const std::string& run_dir) {
+  if (!fs::exists(fs::path(run_dir) / "trajectory.csv")) {
+    throw InputError(run_dir + ": not a run directory (no trajectory.csv); make one with "
+                     "`formation run SCENE --out " + run_dir + "`");
+  }
+  const fs::path python = "/usr/bin/python3";
+  if (!fs::exists(python)) {
+    throw InputError("formation plot needs /usr/bin/python3 with matplotlib: "
+                     "apt-get install python3-matplotlib");
+  }
+  // The script sits next to the executable (copied there by the build), else in the sources.
+  std::error_code ignored;
+  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / "plot_run.py";
+  if (!fs::exists(script)) script = kFormationPlotScript;
+  if (!fs::exists(script)) throw InputError(script.string() + ": plot script not found");
+  const std::string python_text = python.string(), script_text = script.string();
+  char* argv[] = {const_cast<char*>(python_text.c_str()), const_cast<char*>(script_text.c_str()),
+                  const_cast<char*>(run_dir.c_str()), nullptr};
+  pid_t child = 0;
+  if (posix_spawn(&child, argv[0], nullptr, nullptr, argv, environ) != 0) {
+    throw InputError("cannot start " + python_text);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? kExitOk : kExitBadInput;
+}
+
+}  // namespace formation

@@ -1,0 +1,81 @@
+// formation: the command line of the formation testbed.
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "formation_version.h"
+
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+void RequestStop(int /*signal*/) { g_stop_requested.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using formation::RunCommandOptions;
+  CLI::App app{"formation: leader-follower formation control testbed (sliding-mode law of "
+               "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
+               "Mobile Robots\"), ideal-model backend."};
+  app.set_version_flag("--version", formation::kFormationVersion);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
+             "130 interrupted.\nExample: formation run scenes/paper_square.yaml && "
+             "formation plot runs/paper_square");
+
+  RunCommandOptions run;
+  CLI::App* run_app = app.add_subcommand(
+      "run", "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
+             "into the run directory.");
+  run_app->add_option("scene", run.scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run_app->add_option("--backend", run.backend, "Plant backend")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ideal"}));
+  run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
+  run_app->add_option("--duration", run.duration, "Override time.duration [s]");
+  run_app->add_option("--dt", run.dt, "Override time.dt, the control period [s]");
+  run_app->add_option("--log-every", run.log_every, "Override time.log_every [s]");
+  run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
+  run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
+
+  std::string validate_scene;
+  CLI::App* validate_app =
+      app.add_subcommand("validate", "Check a scene file and print the formation it describes.");
+  validate_app->add_option("scene", validate_scene, "Scene file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  std::string plot_dir;
+  CLI::App* plot_app = app.add_subcommand(
+      "plot", "Draw a run's figures (trajectories, formation distances and angles, speed and "
+              "heading commands, errors) as PNG files in the run directory.");
+  plot_app->add_option("run_dir", plot_dir, "Run directory written by `formation run`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, RequestStop);
+  std::signal(SIGTERM, RequestStop);
+  run.stop_requested = &g_stop_requested;
+  try {
+    if (*run_app) return formation::RunCommand(run);
+    if (*validate_app) return formation::ValidateCommand(validate_scene);
+    if (*plot_app) return formation::PlotCommand(plot_dir);
+  } catch (const formation::InputError& error) {
+    std::fprintf(stderr, "formation: error: %s\n", error.what());
+    return formation::kExitBadInput;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "formation: error: %s\n", error.what());
+    return formation::kExitBadInput;
+  }
+  return formation::kExitBadInput;
+}

@@ -1,0 +1,30 @@
+#pragma once
+// The project's two error tools (see ../shared/STYLE.md "Errors"):
+//  - InputError: bad user input (a scene, a model file, a command-line value). Thrown once,
+//    caught only by main(), which prints it and exits non-zero.
+//  - FORMATION_DEMAND: a broken invariant of our own code. Aborts in every build.
+// Numerical trouble during a run is neither: it ends the run with a status (sim/run_status.h).
+
+#include <stdexcept>
+#include <string>
+
+namespace formation {
+
+/// Bad user input. what() names the file, line, key path, value and the broken constraint,
+/// e.g. "scenes/a.yaml:12:5: followers[1].distance = -1. Violated constraint: distance > 0".
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Prints the failed condition with its file and line, then aborts.
+[[noreturn]] void AbortOnFailedDemand(const char* condition, const char* file, int line,
+                                      const std::string& detail);
+
+}  // namespace formation
+
+/// Aborts with condition, file and line when `condition` is false, in every build type.
+#define FORMATION_DEMAND(condition)                                                 \
+  do {                                                                              \
+    if (!(condition)) ::formation::AbortOnFailedDemand(#condition, __FILE__, __LINE__, ""); \
+  } while (false)

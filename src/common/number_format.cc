@@ -1,0 +1,21 @@
+#include "common/number_format.h"
+
+#include <charconv>
+
+namespace formation {
+
+void AppendNumber(double value, std::string* out) {
+  // Adding zero turns −0 into +0, which reads better and compares equal.
+  value += 0.0;
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr);
+}
+
+std::string FormatNumber(double value) {
+  std::string text;
+  AppendNumber(value, &text);
+  return text;
+}
+
+}  // namespace formation

@@ -1,0 +1,114 @@
+#pragma once
+// The formation layer: the sliding-mode tracking law of NOTES.md, applied to the leader (which
+// tracks its path) and to every follower (which tracks its slot in the frame of the robot it
+// follows). It speaks only the paper's variables: states (x, y, V, θ) in, (Vc, θc) out. It
+// never knows which plant backend realises its commands.
+//
+// Tracking law (NOTES.md "Sliding-mode tracking law"; errata 1 and 2 applied):
+//   e = p − p_d,  s = ė + λ e,  σ = tanh(β ·) or sign
+//   a* = p̈_d − λ ė − k σ(s)                       (componentwise)
+//   [a_t; a_n] = R(θ)ᵀ a*
+//   Vc = V + a_t / λv,   θc = θ + a_n / (λθ V̄),   V̄ = V if |V| ≥ ε else ε·sgn(V), sgn(0) = +1
+//   optional limits: Vc ∈ [−v_max, v_max], θc − θ ∈ [−ω_max/λθ, ω_max/λθ]
+//
+// Follower targets (NOTES.md "Desired positions"), q = −d (cos φ, sin φ) in the followed robot ℓ's
+// frame, with ℓ's state, its command at the same instant and its measured heading rate θ̇_ℓ:
+//   p_d = p_ℓ + R(θ_ℓ) q
+//   ṗ_d = V_ℓ (cos θ_ℓ, sin θ_ℓ) + θ̇_ℓ J R(θ_ℓ) q
+//   p̈_d = R(θ_ℓ) (V̇_ℓ, V_ℓ θ̇_ℓ) − θ̇_ℓ² R(θ_ℓ) q,   V̇_ℓ = λv_ℓ (Vc_ℓ − V_ℓ),  θ̈_ℓ taken as 0
+
+#include <vector>
+
+#include "plant/robot_state.h"
+#include "scene/expression.h"
+#include "scene/scene.h"
+
+namespace formation {
+
+/// A desired position and its first two time derivatives (world frame).
+struct TrackingTarget {
+  double x = 0.0;   ///< [m]
+  double y = 0.0;   ///< [m]
+  double vx = 0.0;  ///< [m/s]
+  double vy = 0.0;  ///< [m/s]
+  double ax = 0.0;  ///< [m/s²]
+  double ay = 0.0;  ///< [m/s²]
+};
+
+/// One robot's command.
+struct RobotCommand {
+  double v_cmd = 0.0;      ///< Vc [m/s]
+  double theta_cmd = 0.0;  ///< θc [rad], absolute
+};
+
+/// The sliding-mode command for a robot at (x, y, V, θ) tracking `target` (NOTES.md).
+RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
+                                const TrackingTarget& target, const ControllerParams& gains,
+                                const LagParams& lag);
+
+/// What a follower knows of the robot it follows at one control instant (NOTES.md).
+struct FollowedRobot {
+  double x = 0.0;             ///< [m]
+  double y = 0.0;             ///< [m]
+  double v = 0.0;             ///< [m/s]
+  double theta = 0.0;         ///< [rad]
+  double v_dot = 0.0;         ///< nominal V̇ = λv (Vc − V) [m/s²]
+  double heading_rate = 0.0;  ///< measured θ̇ [rad/s]
+};
+
+/// The target of a follower whose slot is q = (slot_x, slot_y) in `followed`'s frame.
+TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y);
+
+/// The leader's desired path p_d(t) with derivatives by central differences.
+class LeaderPath {
+ public:
+  /// Compiles the path expressions of `scene`. Throws InputError on a bad expression.
+  explicit LeaderPath(const Scene& scene);
+  /// p_d, ṗ_d, p̈_d at t [s].
+  TrackingTarget At(double t) const;
+
+ private:
+  Expression x_;
+  Expression y_;
+};
+
+/// Commands and desired positions for all robots at one instant.
+struct ControlOutput {
+  Commands commands;
+  std::vector<double> x_ref;  ///< desired x [m]
+  std::vector<double> y_ref;  ///< desired y [m]
+
+  void Resize(int count) {
+    commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
+  }
+};
+
+/// The law for a whole scene. Robots are computed level by level: level 0 is the leader, level
+/// n the robots that follow one of level n−1, so each follower uses the command its followed
+/// robot computed at the same instant.
+class FormationController {
+ public:
+  explicit FormationController(const Scene& scene);
+
+  /// Robot indices of each dependency level.
+  const std::vector<std::vector<int>>& levels() const { return levels_; }
+  /// Index of the robot that `robot` follows; −1 for the leader.
+  int follows(int robot) const { return follows_[robot]; }
+
+  /// Computes the commands and desired positions of the robots in `levels()[level]` at time t
+  /// [s]. For level > 0 it reads the commands already in *out and the measured heading rates
+  /// (`heading_rates`, indexed by robot) of the robots they follow.
+  void ComputeLevel(int level, double t, const RobotStates& states,
+                    const std::vector<double>& heading_rates, ControlOutput* out) const;
+
+ private:
+  LeaderPath path_;
+  std::vector<std::vector<int>> levels_;
+  std::vector<int> follows_;
+  std::vector<double> slot_x_;  // q in the followed robot's frame [m]
+  std::vector<double> slot_y_;
+  std::vector<ControllerParams> gains_;
+  std::vector<LagParams> lag_;
+};
+
+}  // namespace formation

@@ -1,0 +1,40 @@
+#pragma once
+// The disturbances w_v(t), w_θ(t) of every robot, compiled once. Robots that share the same
+// expressions (the usual case: the scene-wide default) share one entry, so a step evaluates
+// each distinct expression once, not once per robot.
+
+#include <vector>
+
+#include "scene/expression.h"
+#include "scene/scene.h"
+
+namespace formation {
+
+/// w_v and w_θ of one group of robots at one instant.
+struct DisturbanceValue {
+  double v = 0.0;      ///< w_v, added to V̇ [m/s²]
+  double theta = 0.0;  ///< w_θ, added to θ̇ [rad/s]
+};
+
+/// Compiled disturbance expressions and, per robot, which one applies.
+class DisturbanceTable {
+ public:
+  explicit DisturbanceTable(const Scene& scene);
+
+  /// Number of distinct (w_v, w_θ) pairs.
+  int group_count() const { return static_cast<int>(groups_.size()); }
+  /// Group of robot `robot`.
+  int group_of(int robot) const { return group_of_[robot]; }
+  /// Values of every group at t, written to (*values)[group].
+  void Evaluate(double t, std::vector<DisturbanceValue>* values) const;
+
+ private:
+  struct Group {
+    Expression v;
+    Expression theta;
+  };
+  std::vector<Group> groups_;
+  std::vector<int> group_of_;
+};
+
+}  // namespace formation

@@ -1,0 +1,36 @@
+#pragma once
+// The one interface between the formation layer and a plant backend. The simulator drives
+// every backend through it the same way; the formation layer never sees which one it is.
+
+#include <string>
+#include <vector>
+
+#include "plant/robot_state.h"
+
+namespace formation {
+
+/// A plant: robots that take (Vc, θc) commands, held for one control period at a time.
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  /// Short backend name written into logs and summaries ("ideal", "bullet").
+  virtual std::string backend() const = 0;
+
+  /// Puts every robot back at its start state (the simulator's t = 0).
+  virtual void Reset() = 0;
+
+  /// Measured states of all robots at the current instant t (the simulator owns t).
+  virtual const RobotStates& states() const = 0;
+
+  /// Heading rates θ̇ [rad/s] of `robots` at the current instant t, as their gyros report
+  /// them, given the commands just computed for them (NOTES.md: a follower uses the measured
+  /// rate of the robot it follows). Writes (*rates)[i] for each i in `robots`.
+  virtual void MeasureHeadingRates(const std::vector<int>& robots, const Commands& commands,
+                                   double t, std::vector<double>* rates) const = 0;
+
+  /// Holds `commands` over [t, t + dt] and advances every robot to t + dt.
+  virtual void Advance(const Commands& commands, double t, double dt) = 0;
+};
+
+}  // namespace formation

@@ -1,0 +1,52 @@
+#include "scene/expression.h"
+
+#include <muParser.h>
+
+#include <cmath>
+
+#include "common/error.h"
+
+namespace formation {
+
+// muParser keeps a pointer to the variable, so the parser and its variable live together on
+// the heap and the Expression stays movable.
+struct Expression::Impl {
+  double t = 0.0;  // [s]
+  mu::Parser parser;
+};
+
+Expression::Expression(const std::string& text, const std::string& context)
+    : impl_(std::make_unique<Impl>()), text_(text) {
+  try {
+    impl_->parser.DefineConst("pi", M_PI);
+    impl_->parser.DefineConst("e", M_E);
+    impl_->parser.DefineVar("t", &impl_->t);
+    impl_->parser.SetExpr(text);
+    // Parses now, so a bad expression fails at load time rather than mid-run.
+    is_constant_ = impl_->parser.GetUsedVar().empty();
+    impl_->parser.Eval();
+  } catch (const mu::Parser::exception_type& error) {
+    throw InputError(context + " = \"" + text + "\" is not a valid expression in t: " +
+                     error.GetMsg());
+  }
+}
+
+Expression::~Expression() = default;
+Expression::Expression(Expression&&) noexcept = default;
+Expression& Expression::operator=(Expression&&) noexcept = default;
+
+double Expression::Evaluate(double t) const {
+  impl_->t = t;
+  try {
+    return impl_->parser.Eval();
+  } catch (const mu::Parser::exception_type&) {
+    // A runtime failure is reported like any other non-finite value: by the caller's check.
+    return std::nan("");
+  }
+}
+
+void CheckExpression(const std::string& text, const std::string& context) {
+  Expression(text, context);
+}
+
+}  // namespace formation

@@ -1,0 +1,90 @@
+#pragma once
+// The scene: everything a run needs, parsed once from YAML and then only read (like MuJoCo's
+// mjModel). Defaults live here, in the member initialisers, and nowhere else; a robot's own
+// entry starts as a copy of the scene-wide defaults and overrides the keys it gives.
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace formation {
+
+/// Timing of a run. The control law runs every `dt` and holds its commands in between.
+struct TimeConfig {
+  double duration = 60.0;  ///< simulated time [s], > 0
+  double dt = 0.001;       ///< control period [s]; a whole number of dt makes up `duration`
+  double log_every = 0.01; ///< logging period [s]; a whole multiple of dt
+};
+
+/// The plant of eq. (1): first-order lags on speed and heading ("robot:" in a scene).
+struct LagParams {
+  double lambda_v = 10.0;      ///< speed lag rate λv [1/s], > 0
+  double lambda_theta = 10.0;  ///< heading lag rate λθ [1/s], > 0
+};
+
+/// σ of the sliding-mode law: sign(s) or tanh(β s) (paper Remark 2).
+enum class SwitchFunction { kTanh, kSign };
+
+/// Gains of the sliding-mode law of NOTES.md ("controller:" in a scene).
+struct ControllerParams {
+  double lambda = 5.0;                     ///< sliding-surface slope λ = λx = λy [1/s], > 0
+  double k = 4.0;                          ///< switching gain k = kx = ky [m/s²], >= 0
+  SwitchFunction switch_function = SwitchFunction::kTanh;  ///< σ
+  double switch_slope = 5.0;               ///< β in tanh(β s) [s/m], > 0
+  double v_min = 0.05;                     ///< ε, the |V| floor of Remark 1 [m/s], > 0
+  double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
+  double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
+};
+
+/// Disturbances added to V̇ and θ̇ (paper Section III-B), as expressions in t [s].
+struct DisturbanceSpec {
+  std::string v = "0";      ///< w_v(t) [m/s²]
+  std::string theta = "0";  ///< w_θ(t) [rad/s]
+};
+
+/// A robot's state at t = 0 (world frame).
+struct StartState {
+  double x = 0.0;      ///< [m]
+  double y = 0.0;      ///< [m]
+  double v = 0.0;      ///< forward speed [m/s]
+  double theta = 0.0;  ///< heading [rad], counter-clockwise from +x
+};
+
+/// The leader's desired path p_d(t) = (x(t), y(t)), as expressions in t [s] giving metres.
+struct PathSpec {
+  std::string x;
+  std::string y;
+};
+
+/// One robot, defaults resolved. The leader is robots[0] and has no `follows`.
+struct RobotSpec {
+  std::string name;
+  int line = 0;                ///< line of its entry in the scene file (1-based), for messages
+  std::string key_path;        ///< "leader" or "followers[2]", for messages
+  StartState start;
+  LagParams lag;
+  ControllerParams controller;
+  DisturbanceSpec disturbance;
+  // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
+  // the robot followed.
+  std::string follows;         ///< name of the robot whose frame it keeps; empty for the leader
+  double distance = 0.0;       ///< d [m], > 0
+  double angle = 0.0;          ///< φ [rad]
+};
+
+/// A parsed, validated scene. Robots are in file order: leader first, then followers.
+struct Scene {
+  std::string name;
+  std::string source_path;  ///< file it was read from ("" when parsed from a string)
+  std::string source_hash;  ///< "fnv1a64:<16 hex digits>" of the file's bytes
+  TimeConfig time;
+  PathSpec path;
+  std::vector<RobotSpec> robots;
+  std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run
+};
+
+/// Index of the robot named `name` in scene.robots, or nullopt.
+std::optional<int> FindRobot(const Scene& scene, const std::string& name);
+
+}  // namespace formation

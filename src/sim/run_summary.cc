@@ -1,0 +1,86 @@
+#include "sim/run_summary.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "common/number_format.h"
+
+namespace formation {
+namespace {
+
+std::string Quote(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof(escaped), "\\u%04x", c);
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string Number(double value) { return std::isfinite(value) ? FormatNumber(value) : "null"; }
+
+}  // namespace
+
+const char* RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk: return "ok";
+    case RunStatus::kUnstable: return "unstable";
+    case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kWriteFailed: return "write_failed";
+  }
+  return "unknown";
+}
+
+std::string SummaryJson(const RunSummary& summary) {
+  std::string out = "{\n";
+  const auto field = [&](const char* key, const std::string& value, bool last = false) {
+    out += std::string("  ") + Quote(key) + ": " + value + (last ? "\n" : ",\n");
+  };
+  field("backend", Quote(summary.backend));
+  field("scene", Quote(summary.scene_name));
+  field("scene_file", Quote(summary.scene_source));
+  field("scene_hash", Quote(summary.scene_hash));
+  field("version", Quote(summary.version));
+  field("dt", Number(summary.dt));
+  field("duration", Number(summary.duration));
+  field("steps", std::to_string(summary.steps));
+  field("simulated_time", Number(summary.simulated_time));
+  field("wall_time", Number(summary.wall_time));
+  field("real_time_factor", Number(summary.real_time_factor));
+  field("status", Quote(RunStatusName(summary.status)));
+  field("message", Quote(summary.message));
+  std::string warnings = "[";
+  for (size_t i = 0; i < summary.warnings.size(); ++i) {
+    warnings += (i ? ", " : "") + Quote(summary.warnings[i]);
+  }
+  field("warnings", warnings + "]");
+  std::string robots = "[";
+  for (size_t i = 0; i < summary.robots.size(); ++i) {
+    const RobotMetrics& m = summary.robots[i];
+    robots += std::string(i ? ",\n" : "\n") + "    {\"name\": " + Quote(m.name) +
+              ", \"follows\": " + (m.follows.empty() ? "null" : Quote(m.follows)) +
+              ", \"distance\": " + (m.follows.empty() ? "null" : Number(m.distance)) +
+              ", \"angle\": " + (m.follows.empty() ? "null" : Number(m.angle)) +
+              ",\n     \"final_error\": " + Number(m.final_error) +
+              ", \"rms_error_last_quarter\": " + Number(m.rms_error_last_quarter) +
+              ", \"settling_time\": " + (m.settling_time < 0 ? "null" : Number(m.settling_time)) +
+              ",\n     \"max_abs_v_cmd\": " + Number(m.max_abs_v_cmd) +
+              ", \"backwards_fraction\": " + Number(m.backwards_fraction) + "}";
+  }
+  field("robots", robots + "\n  ]", true);
+  return out + "}\n";
+}
+
+}  // namespace formation

@@ -1,0 +1,56 @@
+#pragma once
+// What a run reports: how it ended and, per robot, how well it kept its slot. Numerical
+// trouble ends a run with a status here (like Ceres' Solver::Summary), never an exception.
+
+#include <string>
+#include <vector>
+
+namespace formation {
+
+/// How a run ended.
+enum class RunStatus {
+  kOk,           ///< reached the scene's duration
+  kUnstable,     ///< a state or command went non-finite or diverged
+  kInterrupted,  ///< stopped by SIGINT/SIGTERM
+  kWriteFailed,  ///< an output file could not be written (disk full, ...)
+};
+
+/// "ok", "unstable", "interrupted", "write_failed".
+const char* RunStatusName(RunStatus status);
+
+/// Per-robot formation metrics, over every control step of the run.
+struct RobotMetrics {
+  std::string name;
+  std::string follows;               ///< "" for the leader
+  double distance = 0.0;             ///< desired d [m] (followers)
+  double angle = 0.0;                ///< desired φ [rad] (followers)
+  double final_error = 0.0;          ///< |e| = |p − p_ref| at the last step [m]
+  double rms_error_last_quarter = 0.0;  ///< RMS of |e| over t ≥ 0.75·duration [m]
+  double settling_time = -1.0;       ///< first t after which |e| < 0.05 m stays; −1 = never [s]
+  double max_abs_v_cmd = 0.0;        ///< max |Vc| [m/s]
+  double backwards_fraction = 0.0;   ///< fraction of steps with V < 0
+};
+
+/// The whole record of a run, written as summary.json.
+struct RunSummary {
+  std::string backend;
+  std::string scene_name;
+  std::string scene_source;
+  std::string scene_hash;
+  std::string version;
+  double dt = 0.0;                ///< control period [s]
+  double duration = 0.0;          ///< requested simulated time [s]
+  long steps = 0;                 ///< control steps completed
+  double simulated_time = 0.0;    ///< simulated time reached [s]
+  double wall_time = 0.0;         ///< [s]
+  double real_time_factor = 0.0;  ///< simulated_time / wall_time
+  RunStatus status = RunStatus::kOk;
+  std::string message;            ///< why it stopped, when status != ok
+  std::vector<std::string> warnings;
+  std::vector<RobotMetrics> robots;
+};
+
+/// The summary as JSON text (non-finite numbers as null).
+std::string SummaryJson(const RunSummary& summary);
+
+}  // namespace formation

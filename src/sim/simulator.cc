@@ -1,0 +1,173 @@
+#include "sim/simulator.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "common/number_format.h"
+#include "formation_version.h"
+
+namespace formation {
+namespace {
+
+// A state beyond this has left any experiment; treat it as divergence, not a result.
+constexpr double kDivergenceBound = 1e6;  // [m], [m/s] and [rad]
+
+// Settling threshold of the summary's settling time.
+constexpr double kSettledError = 0.05;  // [m]
+
+// Per-robot running sums behind RobotMetrics.
+struct MetricsAccumulator {
+  std::vector<double> error_squared_sum;  // Σ|e|² over the last quarter [m²]
+  std::vector<long> last_unsettled_step;  // last k with |e| ≥ kSettledError; −1 = none
+  std::vector<double> max_abs_v_cmd;      // [m/s]
+  std::vector<long> backwards_steps;
+  std::vector<double> final_error;        // [m]
+  long quarter_steps = 0;
+
+  explicit MetricsAccumulator(int count)
+      : error_squared_sum(count, 0.0), last_unsettled_step(count, -1), max_abs_v_cmd(count, 0.0),
+        backwards_steps(count, 0), final_error(count, 0.0) {}
+
+  void Add(long k, bool in_last_quarter, const RobotStates& states, const ControlOutput& control) {
+    const int count = states.size();
+    quarter_steps += in_last_quarter;
+    for (int i = 0; i < count; ++i) {
+      const double ex = states.x[i] - control.x_ref[i];
+      const double ey = states.y[i] - control.y_ref[i];
+      const double e2 = ex * ex + ey * ey;
+      if (in_last_quarter) error_squared_sum[i] += e2;
+      if (e2 >= kSettledError * kSettledError) last_unsettled_step[i] = k;
+      max_abs_v_cmd[i] = std::max(max_abs_v_cmd[i], std::abs(control.commands.v_cmd[i]));
+      backwards_steps[i] += states.v[i] < 0.0;
+      final_error[i] = e2;
+    }
+  }
+};
+
+// Finds the first robot and variable that is non-finite or beyond kDivergenceBound; returns
+// "" when all are fine.
+std::string FindBadValue(const Scene& scene, const RobotStates& states,
+                         const ControlOutput& control) {
+  const int count = states.size();
+  // Fast path: one pass with no branches per robot.
+  double worst = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double m = std::max({std::abs(states.x[i]), std::abs(states.y[i]),
+                               std::abs(states.v[i]), std::abs(states.theta[i]),
+                               std::abs(control.commands.v_cmd[i]),
+                               std::abs(control.commands.theta_cmd[i])});
+    worst = std::max(worst, m);
+    // std::max drops NaN depending on argument order; catch it explicitly.
+    if (m != m) worst = m;
+  }
+  if (worst <= kDivergenceBound) return "";
+  for (int i = 0; i < count; ++i) {
+    const std::pair<const char*, double> values[] = {
+        {"x", states.x[i]}, {"y", states.y[i]}, {"v", states.v[i]}, {"theta", states.theta[i]},
+        {"v_cmd", control.commands.v_cmd[i]}, {"theta_cmd", control.commands.theta_cmd[i]}};
+    for (const auto& [variable, value] : values) {
+      if (!std::isfinite(value) || std::abs(value) > kDivergenceBound) {
+        return "robot " + scene.robots[i].name + ": " + variable + " = " + FormatNumber(value) +
+               (std::isfinite(value) ? " (diverged beyond 1e6)" : " (non-finite)");
+      }
+    }
+  }
+  return "a value went non-finite";
+}
+
+}  // namespace
+
+long StepCount(const TimeConfig& time) { return std::lround(time.duration / time.dt); }
+long LogStride(const TimeConfig& time) { return std::lround(time.log_every / time.dt); }
+
+RunSummary Simulate(const Scene& scene, const FormationController& controller, Plant& plant,
+                    const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const int count = static_cast<int>(scene.robots.size());
+  const double dt = scene.time.dt;
+  const long steps = StepCount(scene.time);
+  const long log_stride = LogStride(scene.time);
+  const long progress_stride = std::max(1L, steps / 200);
+  const long last_quarter_start = std::lround(0.75 * static_cast<double>(steps));
+
+  RunSummary summary;
+  summary.backend = plant.backend();
+  summary.scene_name = scene.name;
+  summary.scene_source = scene.source_path;
+  summary.scene_hash = scene.source_hash;
+  summary.version = kFormationVersion;
+  summary.dt = dt;
+  summary.duration = scene.time.duration;
+  summary.warnings = scene.warnings;
+
+  ControlOutput control;
+  control.Resize(count);
+  std::vector<double> heading_rates(count, 0.0);
+  MetricsAccumulator metrics(count);
+
+  plant.Reset();
+  long k = 0;
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    // Sample, then compute commands in dependency order.
+    const RobotStates& states = plant.states();
+    for (size_t level = 0; level < controller.levels().size(); ++level) {
+      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &control);
+      if (level + 1 < controller.levels().size()) {
+        plant.MeasureHeadingRates(controller.levels()[level], control.commands, t,
+                                  &heading_rates);
+      }
+    }
+    // Stop on numerical trouble, keeping what was logged.
+    if (const std::string bad = FindBadValue(scene, states, control); !bad.empty()) {
+      summary.status = RunStatus::kUnstable;
+      summary.message = "unstable at t = " + FormatNumber(t) + " s: " + bad;
+      break;
+    }
+    metrics.Add(k, k >= last_quarter_start, states, control);
+    summary.steps = k;
+    summary.simulated_time = t;
+    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, states, control)) {
+      summary.status = RunStatus::kWriteFailed;
+      summary.message = options.sink->error();
+      break;
+    }
+    if (k == steps) break;
+    if (options.stop_requested && options.stop_requested->load(std::memory_order_relaxed)) {
+      summary.status = RunStatus::kInterrupted;
+      summary.message = "interrupted at t = " + FormatNumber(t) + " s";
+      break;
+    }
+    if (options.progress && k % progress_stride == 0) {
+      options.progress(static_cast<double>(k) / static_cast<double>(steps));
+    }
+    plant.Advance(control.commands, t, dt);
+  }
+
+  // Metrics over the steps completed.
+  for (int i = 0; i < count; ++i) {
+    const RobotSpec& robot = scene.robots[i];
+    RobotMetrics m;
+    m.name = robot.name;
+    m.follows = robot.follows;
+    m.distance = robot.distance;
+    m.angle = robot.angle;
+    m.final_error = std::sqrt(metrics.final_error[i]);
+    m.rms_error_last_quarter =
+        metrics.quarter_steps > 0
+            ? std::sqrt(metrics.error_squared_sum[i] / static_cast<double>(metrics.quarter_steps))
+            : std::nan("");
+    const long unsettled = metrics.last_unsettled_step[i];
+    m.settling_time = unsettled >= summary.steps ? -1.0 : static_cast<double>(unsettled + 1) * dt;
+    m.max_abs_v_cmd = metrics.max_abs_v_cmd[i];
+    m.backwards_fraction =
+        static_cast<double>(metrics.backwards_steps[i]) / static_cast<double>(summary.steps + 1);
+    summary.robots.push_back(m);
+  }
+  summary.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.real_time_factor = summary.simulated_time / std::max(summary.wall_time, 1e-9);
+  return summary;
+}
+
+}  // namespace formation

@@ -1,0 +1,57 @@
+#pragma once
+// The step loop, written once for every backend.
+//
+//   plant.Reset()
+//   for k = 0, 1, …, steps:                    t_k = k·dt, steps = duration/dt
+//     states = plant.states()                  sample the states at t_k
+//     for each dependency level (leader first, then followers of followers):
+//       controller.ComputeLevel(...)           commands at t_k (zero-order hold)
+//       plant.MeasureHeadingRates(...)         what the next level's followers see
+//     check the states and commands            non-finite or diverged -> status unstable
+//     update the metrics
+//     if k is a multiple of the log stride: sink.Record(t_k, ...)
+//     if k == steps: stop
+//     plant.Advance(commands, t_k, dt)         hold the commands over [t_k, t_k + dt]
+//
+// So a logged row at t_k holds the state at t_k and the command computed from it.
+
+#include <atomic>
+#include <functional>
+
+#include "formation/sliding_mode.h"
+#include "plant/plant.h"
+#include "scene/scene.h"
+#include "sim/run_summary.h"
+
+namespace formation {
+
+/// Receives the logged samples of a run.
+class TrajectorySink {
+ public:
+  virtual ~TrajectorySink() = default;
+  /// One logged instant t [s]; returns false when the sample could not be stored (a full disk),
+  /// which ends the run with status write_failed and `error()` as its message.
+  virtual bool Record(double t, const RobotStates& states, const ControlOutput& control) = 0;
+  virtual std::string error() const = 0;
+};
+
+/// Options of one run.
+struct RunOptions {
+  TrajectorySink* sink = nullptr;  ///< where logged samples go; null = no log
+  /// Called now and then with the fraction of the run done, from the simulating thread.
+  std::function<void(double fraction)> progress;
+  /// Set from a signal handler to end the run early with status interrupted.
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// Runs `scene` on `plant` with `controller` and returns the summary (status, metrics, timing).
+/// `plant` and `controller` must have been built from `scene`.
+RunSummary Simulate(const Scene& scene, const FormationController& controller, Plant& plant,
+                    const RunOptions& options);
+
+/// Number of control steps of a scene: duration / dt, rounded.
+long StepCount(const TimeConfig& time);
+/// Control steps between logged samples: log_every / dt, rounded.
+long LogStride(const TimeConfig& time);
+
+}  // namespace formation
