@@ -1,0 +1,159 @@
+// The `formation` command end to end, as a user runs it.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliResult RunCli(const std::string& arguments) {
+  const std::string command = std::string(FORMATION_BINARY) + " " + arguments + " 2>&1";
+  CliResult result;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+const std::string kPaperScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square.yaml";
+
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("cli_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(Cli, RunWritesTheRunDirectory) {
+  const fs::path out = FreshDirectory("run");
+  const CliResult result =
+      RunCli("run " + kPaperScene + " --duration 2 --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("paper-square [ideal]: ok"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("real time"), std::string::npos);
+
+  const std::string csv = ReadFile(out / "trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle");
+  const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_EQ(rows, 4 * 201);  // t = 0, 0.01, ..., 2
+  EXPECT_NE(csv.find("\n2,f3,"), std::string::npos);
+
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(summary.find("\"steps\": 2000"), std::string::npos);
+  EXPECT_NE(summary.find("\"backend\": \"ideal\""), std::string::npos);
+  EXPECT_NE(ReadFile(out / "scene.yaml").find("duration: 2"), std::string::npos);
+}
+
+TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
+  const fs::path first = FreshDirectory("first"), second = FreshDirectory("second");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + first.string()).exit_code,
+            0);
+  const CliResult again =
+      RunCli("run " + (first / "scene.yaml").string() + " -q --out " + second.string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(first / "trajectory.csv"), ReadFile(second / "trajectory.csv"));
+}
+
+TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
+  const fs::path out = FreshDirectory("force");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code,
+            0);
+  const CliResult refused = RunCli("run " + kPaperScene + " --duration 0.5 --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("--force"), std::string::npos);
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --force --out " + out.string())
+                .exit_code,
+            0);
+}
+
+TEST(Cli, BadSceneFailsWithFileLineAndKeyAndWritesNothing) {
+  const fs::path dir = FreshDirectory("bad");
+  fs::create_directories(dir);
+  std::string scene = ReadFile(kPaperScene);
+  scene.replace(scene.find("distance: 2.0"), 13, "distance: -2.0");
+  std::ofstream(dir / "bad.yaml") << scene;
+  const CliResult result =
+      RunCli("run " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("bad.yaml:29:15:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("followers[2].distance"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const CliResult validate = RunCli("validate " + (dir / "bad.yaml").string());
+  EXPECT_EQ(validate.exit_code, 1);
+  EXPECT_NE(validate.output.find("Violated constraint: distance > 0"), std::string::npos);
+}
+
+TEST(Cli, BadOptionValueIsRefused) {
+  const CliResult result = RunCli("run " + kPaperScene + " --dt -1 --out /tmp/never");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("dt > 0"), std::string::npos) << result.output;
+  EXPECT_NE(RunCli("run " + kPaperScene + " --backend warp").exit_code, 0);
+}
+
+TEST(Cli, ValidateDescribesTheFormation) {
+  const CliResult result = RunCli("validate " + kPaperScene);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("is valid: 4 robots"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("f3 (follows leader, d = 2 m"), std::string::npos);
+}
+
+TEST(Cli, UnstableRunExitsNonZeroAndKeepsItsLog) {
+  const fs::path dir = FreshDirectory("unstable");
+  fs::create_directories(dir);
+  std::string scene = ReadFile(kPaperScene);
+  scene.replace(scene.find("\"t/5\""), 5, "\"1/(t-0.5)\"");
+  std::ofstream(dir / "pole.yaml") << scene;
+  const CliResult result =
+      RunCli("run " + (dir / "pole.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(result.exit_code, 3) << result.output;
+  const std::string summary = ReadFile(dir / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"unstable\""), std::string::npos) << summary;
+  EXPECT_NE(ReadFile(dir / "out" / "trajectory.csv").find("\n0.49,f3,"), std::string::npos);
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const CliResult result = RunCli("--help");
+  EXPECT_EQ(result.exit_code, 0);
+  for (const char* word : {"run", "validate", "plot", "Exit codes"}) {
+    EXPECT_NE(result.output.find(word), std::string::npos) << word;
+  }
+  EXPECT_NE(RunCli("run --help").output.find("--duration"), std::string::npos);
+}
+
+TEST(Cli, PlotWritesTheFigures) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path out = FreshDirectory("plot");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 3 -q --out " + out.string()).exit_code, 0);
+  const CliResult result = RunCli("plot " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  for (const char* name : {"trajectories.png", "formation_distances.png", "formation_angles.png",
+                           "speed_commands.png", "heading_commands.png", "tracking_errors.png"}) {
+    EXPECT_GT(fs::file_size(out / name), 10000u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace formation

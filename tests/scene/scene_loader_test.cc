@@ -1,0 +1,198 @@
+#include "scene/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "test_scenes.h"
+
+namespace formation {
+namespace {
+
+using testing::kPaperSquareYaml;
+
+// Parses `yaml` expecting an InputError whose message contains every fragment.
+void ExpectError(const std::string& yaml, const std::vector<std::string>& fragments) {
+  try {
+    ParseScene(yaml, "bad.yaml");
+    FAIL() << "no error for:\n" << yaml;
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    for (const std::string& fragment : fragments) {
+      EXPECT_NE(message.find(fragment), std::string::npos)
+          << "message \"" << message << "\" lacks \"" << fragment << "\"";
+    }
+  }
+}
+
+// The paper scene with one text replaced, for targeted breakage.
+std::string PaperWith(const std::string& from, const std::string& to) {
+  std::string yaml = kPaperSquareYaml;
+  const size_t at = yaml.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return yaml.replace(at, from.size(), to);
+}
+
+TEST(SceneLoader, ReadsThePaperScene) {
+  const Scene scene = ParseScene(kPaperSquareYaml, "paper.yaml");
+  EXPECT_EQ(scene.name, "paper-square");
+  ASSERT_EQ(scene.robots.size(), 4u);
+  EXPECT_EQ(scene.robots[0].name, "leader");
+  EXPECT_EQ(scene.robots[0].follows, "");
+  EXPECT_EQ(scene.robots[3].follows, "leader");
+  EXPECT_DOUBLE_EQ(scene.robots[2].angle, -0.7853981634);
+  EXPECT_DOUBLE_EQ(scene.robots[3].start.theta, -0.3);
+  EXPECT_EQ(scene.path.x, "-5*sin(t/5)");
+  EXPECT_EQ(scene.robots[1].disturbance.theta, "sin(t)");
+  EXPECT_EQ(scene.robots[1].controller.switch_function, SwitchFunction::kTanh);
+  EXPECT_TRUE(std::isinf(scene.robots[1].controller.v_max));
+  EXPECT_TRUE(scene.warnings.empty());
+}
+
+TEST(SceneLoader, RobotOverridesOnlyTheKeysItGives) {
+  const Scene scene = ParseScene(
+      PaperWith("start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3}}",
+                "start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3},\n"
+                "     controller: {k: 6.0, v_max: 2.0}, robot: {lambda_v: 3.0}}"),
+      "override.yaml");
+  const RobotSpec& f3 = scene.robots[3];
+  EXPECT_DOUBLE_EQ(f3.controller.k, 6.0);
+  EXPECT_DOUBLE_EQ(f3.controller.v_max, 2.0);
+  EXPECT_DOUBLE_EQ(f3.controller.lambda, 5.0);  // inherited
+  EXPECT_DOUBLE_EQ(f3.lag.lambda_v, 3.0);
+  EXPECT_DOUBLE_EQ(f3.lag.lambda_theta, 10.0);  // inherited
+  EXPECT_DOUBLE_EQ(scene.robots[2].controller.k, 4.0);  // others untouched
+}
+
+TEST(SceneLoader, DefaultsApplyWhenSectionsAreAbsent) {
+  const Scene scene = ParseScene(testing::kStraightLineYaml, "straight.yaml");
+  const RobotSpec& f1 = scene.robots[1];
+  const ControllerParams defaults;
+  EXPECT_DOUBLE_EQ(f1.controller.lambda, defaults.lambda);
+  EXPECT_DOUBLE_EQ(f1.lag.lambda_v, LagParams{}.lambda_v);
+  EXPECT_EQ(f1.disturbance.v, "0");
+}
+
+TEST(SceneLoader, AcceptsConstantExpressionsForNumbers) {
+  const Scene scene = ParseScene(PaperWith("angle: 0.0,", "angle: pi/4,"), "pi.yaml");
+  EXPECT_DOUBLE_EQ(scene.robots[3].angle, M_PI / 4);
+}
+
+TEST(SceneLoader, ResolvedSceneReadsBackIdentically) {
+  const Scene scene = ParseScene(
+      PaperWith("controller: {lambda: 5.0,", "controller: {v_max: 3.0, omega_max: 20, lambda: 5.0,"),
+      "paper.yaml");
+  const std::string resolved = ResolvedSceneYaml(scene);
+  const Scene again = ParseScene(resolved, "resolved.yaml");
+  EXPECT_EQ(ResolvedSceneYaml(again).substr(resolved.find('\n')),
+            resolved.substr(resolved.find('\n')));
+  EXPECT_DOUBLE_EQ(again.robots[2].controller.v_max, 3.0);
+  EXPECT_DOUBLE_EQ(again.robots[2].start.theta, -0.2);
+  EXPECT_EQ(again.path.y, "t/5");
+}
+
+TEST(SceneLoader, MissingKeyNamesFileLineAndKey) {
+  ExpectError(PaperWith("distance: 2.0, ", ""),
+              {"bad.yaml:", "followers[2]", "missing required key 'distance'"});
+  ExpectError(PaperWith("name: paper-square\n", ""), {"missing required key 'name'"});
+}
+
+TEST(SceneLoader, UnknownKeySuggestsTheNearestOne) {
+  ExpectError(PaperWith("distance: 2.0,", "distanse: 2.0, distance: 2.0,"),
+              {"bad.yaml:16:16:", "followers[2].distanse", "unknown key", "did you mean 'distance'"});
+}
+
+TEST(SceneLoader, WrongTypeIsReported) {
+  ExpectError(PaperWith("distance: 2.0,", "distance: two,"),
+              {"followers[2].distance", "\"two\"", "expected a number"});
+  ExpectError(PaperWith("time: {duration: 60.0, dt: 0.001, log_every: 0.01}", "time: 60"),
+              {"time", "expected a mapping"});
+  ExpectError(PaperWith("switch: tanh", "switch: smooth"), {"controller.switch", "tanh or sign"});
+}
+
+TEST(SceneLoader, NonFiniteNumbersAreRejected) {
+  ExpectError(PaperWith("x: 5.0, y: -2.0", "x: .nan, y: -2.0"),
+              {"followers[2].start.x", "finite"});
+  ExpectError(PaperWith("k: 4.0", "k: .inf"), {"controller.k", "finite"});
+}
+
+TEST(SceneLoader, NonPositiveTimesAreRejected) {
+  ExpectError(PaperWith("dt: 0.001", "dt: -0.001"), {"time.dt", "-0.001", "dt > 0"});
+  ExpectError(PaperWith("duration: 60.0", "duration: 0"), {"time.duration", "duration > 0"});
+  ExpectError(PaperWith("duration: 60.0, dt: 0.001", "duration: 0.1, dt: 0.5"),
+              {"dt <= duration"});
+  ExpectError(PaperWith("log_every: 0.01", "log_every: 0.0015"), {"log_every", "whole multiple"});
+  ExpectError(PaperWith("duration: 60.0", "duration: 60.0005"), {"whole number of dt"});
+}
+
+TEST(SceneLoader, GainsMustBePositive) {
+  ExpectError(PaperWith("lambda_v: 10.0", "lambda_v: 0"),
+              {"robot.lambda_v", "Violated constraint: lambda_v > 0"});
+  ExpectError(PaperWith("distance: 2.0", "distance: -2.0"), {"followers[2].distance", "> 0"});
+}
+
+TEST(SceneLoader, BadExpressionIsReportedWithItsText) {
+  ExpectError(PaperWith("x: \"-5*sin(t/5)\"", "x: \"-5*sin(t/5\""),
+              {"leader.path.x", "-5*sin(t/5", "not a valid expression"});
+  ExpectError(PaperWith("v: \"sin(t)\"", "v: \"sin(s)\""),
+              {"disturbance.v", "sin(s)", "not a valid expression"});
+}
+
+TEST(SceneLoader, DuplicateNamesAreRejected) {
+  ExpectError(PaperWith("name: f2", "name: f1"), {"followers[1].name", "duplicate robot name"});
+}
+
+TEST(SceneLoader, UnknownFollowsIsRejected) {
+  ExpectError(PaperWith("name: f3,", "name: f3, follows: f9,"),
+              {"followers[2].follows", "\"f9\"", "no robot has this name"});
+}
+
+TEST(SceneLoader, CycleInFollowsIsRejected) {
+  std::string yaml = PaperWith("name: f2,", "name: f2, follows: f3,");
+  yaml = yaml.replace(yaml.find("name: f3,"), 9, "name: f3, follows: f2,");
+  ExpectError(yaml, {"cycle in 'follows'", "f2 -> f3 -> f2"});
+}
+
+TEST(SceneLoader, EmptyFollowersIsRejected) {
+  const std::string yaml = kPaperSquareYaml.substr(0, kPaperSquareYaml.find("followers:")) +
+                           "followers: []\n";
+  ExpectError(yaml, {"followers", "at least one follower"});
+}
+
+TEST(SceneLoader, InvalidYamlIsReportedWithLine) {
+  ExpectError("name: x\ntime: {duration: 1\n", {"bad.yaml:", "not valid YAML"});
+}
+
+TEST(SceneLoader, SignSwitchingOnAFollowedRobotWarns) {
+  const Scene scene = ParseScene(
+      PaperWith("path: {x: \"-5*sin(t/5)\", y: \"t/5\"}",
+                "path: {x: \"-5*sin(t/5)\", y: \"t/5\"}\n  controller: {switch: sign}"),
+      "sign.yaml");
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("switch: sign"), std::string::npos);
+}
+
+TEST(SceneLoader, MissingFileIsReported) {
+  try {
+    LoadSceneFile("/nonexistent/scene.yaml");
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/scene.yaml: cannot open"),
+              std::string::npos);
+  }
+}
+
+TEST(SceneLoader, OverrideTimeChecksTheNewValues) {
+  Scene scene = ParseScene(kPaperSquareYaml, "paper.yaml");
+  TimeConfig time = scene.time;
+  time.dt = 0.0;
+  EXPECT_THROW(OverrideTime(time, "command line", &scene), InputError);
+  time.dt = 0.002;
+  time.duration = 2.0;
+  OverrideTime(time, "command line", &scene);
+  EXPECT_DOUBLE_EQ(scene.time.duration, 2.0);
+}
+
+}  // namespace
+}  // namespace formation

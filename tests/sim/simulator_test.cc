@@ -1,0 +1,178 @@
+#include "sim/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "plant/ideal_plant.h"
+#include "scene/scene_loader.h"
+#include "sim/trajectory_csv.h"
+#include "test_scenes.h"
+
+namespace formation {
+namespace {
+
+// Keeps the last logged sample and counts samples.
+class LastSampleSink final : public TrajectorySink {
+ public:
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override {
+    last_t = t, last_states = states, last_control = control, ++samples;
+    return true;
+  }
+  std::string error() const override { return ""; }
+  double last_t = -1.0;
+  RobotStates last_states;
+  ControlOutput last_control;
+  int samples = 0;
+};
+
+RunSummary RunIdeal(const Scene& scene, TrajectorySink* sink) {
+  const FormationController controller(scene);
+  IdealPlant plant(scene);
+  RunOptions options;
+  options.sink = sink;
+  return Simulate(scene, controller, plant, options);
+}
+
+// Formation distance and angle of robot i in the frame of robot l (NOTES.md).
+void MeasuredSlot(const RobotStates& s, int i, int l, double* distance, double* angle) {
+  const double c = std::cos(s.theta[l]), sn = std::sin(s.theta[l]);
+  const double dx = s.x[l] - s.x[i], dy = s.y[l] - s.y[i];
+  const double rx = c * dx + sn * dy, ry = -sn * dx + c * dy;
+  *distance = std::hypot(rx, ry);
+  *angle = std::atan2(ry, rx);
+}
+
+std::string ShippedScene(const std::string& name) {
+  return std::string(FORMATION_SOURCE_DIR) + "/scenes/" + name;
+}
+
+TEST(Simulator, PaperSceneConvergesToTheSquare) {
+  const Scene scene = LoadSceneFile(ShippedScene("paper_square.yaml"));
+  LastSampleSink sink;
+  const RunSummary summary = RunIdeal(scene, &sink);
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
+  EXPECT_DOUBLE_EQ(sink.last_t, 60.0);
+  EXPECT_EQ(sink.samples, 6001);
+  constexpr double kDistanceTolerance = 0.01;  // [m], the acceptance bound
+  constexpr double kAngleTolerance = 0.01;     // [rad]
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(summary.robots[i].final_error, 0.01) << scene.robots[i].name;
+    if (i == 0) continue;
+    double distance = 0, angle = 0;
+    MeasuredSlot(sink.last_states, i, 0, &distance, &angle);
+    EXPECT_NEAR(distance, scene.robots[i].distance, kDistanceTolerance) << scene.robots[i].name;
+    EXPECT_NEAR(angle, scene.robots[i].angle, kAngleTolerance) << scene.robots[i].name;
+  }
+}
+
+TEST(Simulator, EveryShippedSceneConverges) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(ShippedScene(""))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    const Scene scene = LoadSceneFile(entry.path().string());
+    const RunSummary summary = RunIdeal(scene, nullptr);
+    ASSERT_EQ(summary.status, RunStatus::kOk) << entry.path() << ": " << summary.message;
+    for (const RobotMetrics& robot : summary.robots) {
+      EXPECT_LT(robot.final_error, 0.05) << entry.path() << " " << robot.name;
+      EXPECT_GE(robot.settling_time, 0.0) << entry.path() << " " << robot.name;
+    }
+  }
+  EXPECT_GE(scenes, 6);
+}
+
+TEST(Simulator, StraightLineInItsSlotStaysThere) {
+  // e = ė = 0 at t = 0 and a path with no curvature: nothing should move off the line.
+  const Scene scene = ParseScene(testing::kStraightLineYaml, "straight.yaml");
+  LastSampleSink sink;
+  const RunSummary summary = RunIdeal(scene, &sink);
+  ASSERT_EQ(summary.status, RunStatus::kOk);
+  constexpr double kStraightTolerance = 1e-7;  // path derivatives by central differences
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(summary.robots[i].final_error, kStraightTolerance);
+    EXPECT_NEAR(sink.last_states.v[i], 1.0, kStraightTolerance);
+    EXPECT_NEAR(sink.last_states.theta[i], 0.0, kStraightTolerance);
+  }
+  EXPECT_NEAR(sink.last_states.x[0], 5.0, kStraightTolerance);
+}
+
+TEST(Simulator, ChainFollowersAreComputedAfterTheRobotTheyFollow) {
+  std::string yaml = testing::kPaperSquareYaml;
+  yaml.replace(yaml.find("name: f3,"), 9, "name: f3, follows: f2,");
+  yaml.replace(yaml.find("distance: 2.0, angle: 0.0"), 25, "distance: 1.4142135624, angle: 0.7853981634");
+  const Scene scene = ParseScene(yaml, "chain.yaml");
+  const FormationController controller(scene);
+  ASSERT_EQ(controller.levels().size(), 3u);
+  EXPECT_EQ(controller.levels()[2], std::vector<int>{3});
+  LastSampleSink sink;
+  const RunSummary summary = RunIdeal(scene, &sink);
+  ASSERT_EQ(summary.status, RunStatus::kOk);
+  double distance = 0, angle = 0;
+  MeasuredSlot(sink.last_states, 3, 2, &distance, &angle);
+  EXPECT_NEAR(distance, 1.4142135624, 0.01);
+}
+
+TEST(Simulator, NonFiniteRunStopsWithStatusAndKeepsTheLog) {
+  std::string yaml = testing::kStraightLineYaml;
+  yaml.replace(yaml.find("x: \"t\""), 6, "x: \"1/(t-1)\"");
+  const Scene scene = ParseScene(yaml, "pole.yaml");
+  LastSampleSink sink;
+  const RunSummary summary = RunIdeal(scene, &sink);
+  EXPECT_EQ(summary.status, RunStatus::kUnstable);
+  EXPECT_NE(summary.message.find("robot leader"), std::string::npos) << summary.message;
+  EXPECT_LT(summary.simulated_time, 1.0 + 1e-9);
+  EXPECT_GT(sink.samples, 10);
+}
+
+TEST(Simulator, DivergingGainsStopAsUnstable) {
+  std::string yaml = testing::kPaperSquareYaml;
+  yaml.replace(yaml.find("dt: 0.001, log_every: 0.01"), 26, "dt: 0.5, log_every: 0.5");
+  yaml.replace(yaml.find("k: 4.0"), 6, "k: 1e6");
+  const Scene scene = ParseScene(yaml, "huge.yaml");
+  const RunSummary summary = RunIdeal(scene, nullptr);
+  EXPECT_EQ(summary.status, RunStatus::kUnstable);
+  EXPECT_NE(summary.message.find("unstable at t ="), std::string::npos);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+TEST(Simulator, SameSceneTwiceGivesByteIdenticalCsv) {
+  const Scene scene = LoadSceneFile(ShippedScene("paper_square.yaml"));
+  const std::string dir = ::testing::TempDir();
+  for (const char* name : {"first.csv", "second.csv"}) {
+    TrajectoryCsvWriter writer(scene, dir + name);
+    ASSERT_EQ(RunIdeal(scene, &writer).status, RunStatus::kOk);
+    ASSERT_TRUE(writer.Close());
+  }
+  const std::string first = ReadFile(dir + "first.csv");
+  EXPECT_GT(first.size(), 1000000u);
+  EXPECT_EQ(first, ReadFile(dir + "second.csv"));
+}
+
+TEST(Simulator, MetricsReportBackwardsDrivingAndPeakCommands) {
+  // NOTES.md: unlimited, the rear follower of Section IV ends up reversing, and follower
+  // speed commands peak in the hundreds of m/s.
+  const Scene scene = LoadSceneFile(ShippedScene("paper_square.yaml"));
+  const RunSummary summary = RunIdeal(scene, nullptr);
+  EXPECT_GT(summary.robots[3].backwards_fraction, 0.2);
+  EXPECT_GT(summary.robots[1].max_abs_v_cmd, 100.0);
+  const Scene limited = LoadSceneFile(ShippedScene("paper_square_limited.yaml"));
+  const RunSummary tame = RunIdeal(limited, nullptr);
+  for (const RobotMetrics& robot : tame.robots) {
+    EXPECT_LE(robot.max_abs_v_cmd, 3.0);
+    EXPECT_EQ(robot.backwards_fraction, 0.0) << robot.name;
+    EXPECT_LT(robot.settling_time, 10.0) << robot.name;
+  }
+}
+
+}  // namespace
+}  // namespace formation
