@@ -22,3 +22,7 @@ endif()
 # Results must not depend on how the compiler chooses to fuse multiply-adds: same scene, same
 # numbers, on every x86-64 machine.
 add_compile_options(-ffp-contract=off)
+# We never trap on floating-point exceptions; saying so lets GCC if-convert (and so vectorise)
+# loops with divisions in conditional expressions. Results are unchanged: no reassociation,
+# NaN and infinities keep their IEEE meaning.
+add_compile_options(-fno-trapping-math)

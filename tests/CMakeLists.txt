@@ -13,6 +13,7 @@ function(formation_add_test name source)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+formation_add_test(fast_math_test common/fast_math_test.cc)
 formation_add_test(scene_loader_test scene/scene_loader_test.cc)
 formation_add_test(expression_test scene/expression_test.cc)
 formation_add_test(sliding_mode_test formation/sliding_mode_test.cc)

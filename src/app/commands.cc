@@ -179,7 +179,7 @@ int ValidateCommand(const std::string& scene_path) {
               scene.time.dt, StepCount(scene.time), scene.time.log_every);
   for (size_t level = 0; level < controller.levels().size(); ++level) {
     std::printf("  level %zu:", level);
-    for (int i : controller.levels()[level]) {
+    for (int i = controller.levels()[level].begin; i < controller.levels()[level].end; ++i) {
       const RobotSpec& robot = scene.robots[i];
       if (robot.follows.empty()) {
         std::printf(" %s (leader)", robot.name.c_str());

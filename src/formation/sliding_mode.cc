@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/fast_math.h"
 
 namespace formation {
 namespace {
@@ -13,18 +14,13 @@ namespace {
 // paths of metres over seconds.
 constexpr double kPathDifferenceStep = 5e-4;  // [s]
 
-double Switch(double s, const ControllerParams& gains) {
-  if (gains.switch_function == SwitchFunction::kSign) return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
-  return std::tanh(gains.switch_slope * s);
-}
-
-}  // namespace
-
-RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
-                                const TrackingTarget& target, const ControllerParams& gains,
-                                const LagParams& lag) {
-  const double c = std::cos(theta);
-  const double s = std::sin(theta);
+// The law and the slot target, inlined into the loops of ComputeLevel so that they vectorise
+// (branch-free, fast_math instead of libm calls). The exported functions below wrap them.
+[[gnu::always_inline]] inline RobotCommand Command(double x, double y, double v, double theta,
+                            const TrackingTarget& target, const ControllerParams& gains,
+                            const LagParams& lag) {
+  double s, c;
+  SinCos(theta, &s, &c);
   // Errors and sliding surface.
   const double ex = x - target.x;
   const double ey = y - target.y;
@@ -32,24 +28,36 @@ RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
   const double ey_dot = v * s - target.vy;
   const double sx = ex_dot + gains.lambda * ex;
   const double sy = ey_dot + gains.lambda * ey;
+  // σ(s): both forms computed and one selected, which keeps the loop free of branches.
+  const bool use_sign = gains.switch_function == SwitchFunction::kSign;
+  const double tanh_x = Tanh(gains.switch_slope * sx);
+  const double tanh_y = Tanh(gains.switch_slope * sy);
+  const double sign_x = sx > 0.0 ? 1.0 : (sx < 0.0 ? -1.0 : 0.0);
+  const double sign_y = sy > 0.0 ? 1.0 : (sy < 0.0 ? -1.0 : 0.0);
+  const double sigma_x = use_sign ? sign_x : tanh_x;
+  const double sigma_y = use_sign ? sign_y : tanh_y;
   // Commanded acceleration a*, then in the body frame.
-  const double ax = target.ax - gains.lambda * ex_dot - gains.k * Switch(sx, gains);
-  const double ay = target.ay - gains.lambda * ey_dot - gains.k * Switch(sy, gains);
+  const double ax = target.ax - gains.lambda * ex_dot - gains.k * sigma_x;
+  const double ay = target.ay - gains.lambda * ey_dot - gains.k * sigma_y;
   const double a_t = c * ax + s * ay;
   const double a_n = -s * ax + c * ay;
   // Map onto the lags, with the |V| floor of Remark 1 and the optional limits.
-  const double v_floor = std::abs(v) >= gains.v_min ? v : (v < 0.0 ? -gains.v_min : gains.v_min);
+  const double abs_v = v < 0.0 ? -v : v;
+  const double v_floor = abs_v >= gains.v_min ? v : (v < 0.0 ? -gains.v_min : gains.v_min);
   const double max_increment = gains.omega_max / lag.lambda_theta;
+  const double v_cmd = v + a_t / lag.lambda_v;
+  const double increment = a_n / (lag.lambda_theta * v_floor);
   RobotCommand command;
-  command.v_cmd = std::clamp(v + a_t / lag.lambda_v, -gains.v_max, gains.v_max);
+  command.v_cmd = v_cmd > gains.v_max ? gains.v_max : (v_cmd < -gains.v_max ? -gains.v_max : v_cmd);
   command.theta_cmd =
-      theta + std::clamp(a_n / (lag.lambda_theta * v_floor), -max_increment, max_increment);
+      theta + (increment > max_increment ? max_increment
+                                         : (increment < -max_increment ? -max_increment : increment));
   return command;
 }
 
-TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y) {
-  const double c = std::cos(followed.theta);
-  const double s = std::sin(followed.theta);
+[[gnu::always_inline]] inline TrackingTarget Slot(const FollowedRobot& followed, double slot_x, double slot_y) {
+  double s, c;
+  SinCos(followed.theta, &s, &c);
   // R(θ_ℓ) q and J R(θ_ℓ) q.
   const double rq_x = c * slot_x - s * slot_y;
   const double rq_y = s * slot_x + c * slot_y;
@@ -63,6 +71,18 @@ TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double s
   target.ax = c * followed.v_dot - s * v_w - w * w * rq_x;
   target.ay = s * followed.v_dot + c * v_w - w * w * rq_y;
   return target;
+}
+
+}  // namespace
+
+RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
+                                const TrackingTarget& target, const ControllerParams& gains,
+                                const LagParams& lag) {
+  return Command(x, y, v, theta, target, gains, lag);
+}
+
+TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y) {
+  return Slot(followed, slot_x, slot_y);
 }
 
 LeaderPath::LeaderPath(const Scene& scene)
@@ -89,55 +109,91 @@ TrackingTarget LeaderPath::At(double t) const {
 
 FormationController::FormationController(const Scene& scene) : path_(scene) {
   const int count = static_cast<int>(scene.robots.size());
-  follows_.assign(count, -1);
+  follows_.assign(count, 0);
   slot_x_.assign(count, 0.0);
   slot_y_.assign(count, 0.0);
-  std::vector<int> depth(count, 0);
   for (int i = 0; i < count; ++i) {
     const RobotSpec& robot = scene.robots[i];
-    gains_.push_back(robot.controller);
-    lag_.push_back(robot.lag);
+    const ControllerParams& gains = robot.controller;
+    lambda_.push_back(gains.lambda);
+    k_.push_back(gains.k);
+    switch_slope_.push_back(gains.switch_slope);
+    v_min_.push_back(gains.v_min);
+    v_max_.push_back(gains.v_max);
+    omega_max_.push_back(gains.omega_max);
+    use_sign_.push_back(gains.switch_function == SwitchFunction::kSign ? 1.0 : 0.0);
+    lambda_v_.push_back(robot.lag.lambda_v);
+    lambda_theta_.push_back(robot.lag.lambda_theta);
+    // Scene keeps robots in dependency order, so a level starts where the level number grows.
+    if (i == 0 || robot.level != scene.robots[i - 1].level) levels_.push_back({i, i});
+    ++levels_.back().end;
+    FORMATION_DEMAND(robot.level == static_cast<int>(levels_.size()) - 1);
     if (i == 0) continue;
     follows_[i] = *FindRobot(scene, robot.follows);
+    FORMATION_DEMAND(follows_[i] < levels_.back().begin);
     slot_x_[i] = -robot.distance * std::cos(robot.angle);
     slot_y_[i] = -robot.distance * std::sin(robot.angle);
   }
-  // Depth = number of hops to the leader; the loader has rejected cycles.
-  for (int i = 1; i < count; ++i) {
-    int hops = 0;
-    for (int current = i; current != 0; current = follows_[current]) ++hops;
-    depth[i] = hops;
-  }
-  const int deepest = *std::max_element(depth.begin(), depth.end());
-  levels_.resize(deepest + 1);
-  for (int i = 0; i < count; ++i) levels_[depth[i]].push_back(i);
-  FORMATION_DEMAND(levels_[0].size() == 1 && levels_[0][0] == 0);
+  FORMATION_DEMAND(levels_[0].begin == 0 && levels_[0].end == 1);
+}
+
+ControllerParams FormationController::Gains(int i) const {
+  ControllerParams gains;
+  gains.lambda = lambda_[i];
+  gains.k = k_[i];
+  gains.switch_function = use_sign_[i] != 0.0 ? SwitchFunction::kSign : SwitchFunction::kTanh;
+  gains.switch_slope = switch_slope_[i];
+  gains.v_min = v_min_[i];
+  gains.v_max = v_max_[i];
+  gains.omega_max = omega_max_[i];
+  return gains;
 }
 
 void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
                                        const std::vector<double>& heading_rates,
                                        ControlOutput* out) const {
-  for (int i : levels_[level]) {
-    TrackingTarget target;
-    if (level == 0) {
-      target = path_.At(t);
-    } else {
-      const int l = follows_[i];
-      FollowedRobot followed;
-      followed.x = states.x[l];
-      followed.y = states.y[l];
-      followed.v = states.v[l];
-      followed.theta = states.theta[l];
-      followed.v_dot = lag_[l].lambda_v * (out->commands.v_cmd[l] - states.v[l]);
-      followed.heading_rate = heading_rates[l];
-      target = SlotTarget(followed, slot_x_[i], slot_y_[i]);
-    }
-    const RobotCommand command = SlidingModeCommand(states.x[i], states.y[i], states.v[i],
-                                                    states.theta[i], target, gains_[i], lag_[i]);
-    out->commands.v_cmd[i] = command.v_cmd;
-    out->commands.theta_cmd[i] = command.theta_cmd;
-    out->x_ref[i] = target.x;
-    out->y_ref[i] = target.y;
+  const LevelRange range = levels_[level];
+  double* v_cmd = out->commands.v_cmd.data();
+  double* theta_cmd = out->commands.theta_cmd.data();
+  double* x_ref = out->x_ref.data();
+  double* y_ref = out->y_ref.data();
+  if (level == 0) {
+    const TrackingTarget target = path_.At(t);
+    const RobotCommand command = Command(states.x[0], states.y[0], states.v[0], states.theta[0],
+                                         target, Gains(0), Lag(0));
+    v_cmd[0] = command.v_cmd, theta_cmd[0] = command.theta_cmd;
+    x_ref[0] = target.x, y_ref[0] = target.y;
+    return;
+  }
+  // What each follower knows of the robot it follows (NOTES.md), gathered first so that the
+  // loop below reads only contiguous arrays and vectorises.
+  FollowedStates& f = out->followed;
+  for (int i = range.begin; i < range.end; ++i) {
+    const int l = follows_[i];
+    f.x[i] = states.x[l];
+    f.y[i] = states.y[l];
+    f.v[i] = states.v[l];
+    f.theta[i] = states.theta[l];
+    f.v_dot[i] = lambda_v_[l] * (v_cmd[l] - states.v[l]);
+    f.heading_rate[i] = heading_rates[l];
+  }
+  // Each follower writes only its own elements of these distinct arrays.
+#pragma GCC ivdep
+  for (int i = range.begin; i < range.end; ++i) {
+    FollowedRobot followed;
+    followed.x = f.x[i];
+    followed.y = f.y[i];
+    followed.v = f.v[i];
+    followed.theta = f.theta[i];
+    followed.v_dot = f.v_dot[i];
+    followed.heading_rate = f.heading_rate[i];
+    const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
+    const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
+                                         target, Gains(i), Lag(i));
+    v_cmd[i] = command.v_cmd;
+    theta_cmd[i] = command.theta_cmd;
+    x_ref[i] = target.x;
+    y_ref[i] = target.y;
   }
 }
 

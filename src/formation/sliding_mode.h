@@ -72,15 +72,37 @@ class LeaderPath {
   Expression y_;
 };
 
-/// Commands and desired positions for all robots at one instant.
+/// What each follower knew of the robot it follows at one instant (FollowedRobot, one array
+/// per field, indexed by the follower). Unused for the leader.
+struct FollowedStates {
+  std::vector<double> x, y, v, theta;  ///< [m], [m], [m/s], [rad]
+  std::vector<double> v_dot;           ///< [m/s²]
+  std::vector<double> heading_rate;    ///< [rad/s]
+
+  void Resize(int count) {
+    for (std::vector<double>* field : {&x, &y, &v, &theta, &v_dot, &heading_rate}) {
+      field->assign(count, 0.0);
+    }
+  }
+};
+
+/// Commands and desired positions for all robots at one instant, and the inputs they came from.
 struct ControlOutput {
   Commands commands;
   std::vector<double> x_ref;  ///< desired x [m]
   std::vector<double> y_ref;  ///< desired y [m]
+  FollowedStates followed;
 
   void Resize(int count) {
     commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
+    followed.Resize(count);
   }
+};
+
+/// The robots [begin, end) of one dependency level (Scene keeps robots in dependency order).
+struct LevelRange {
+  int begin = 0;
+  int end = 0;
 };
 
 /// The law for a whole scene. Robots are computed level by level: level 0 is the leader, level
@@ -90,12 +112,12 @@ class FormationController {
  public:
   explicit FormationController(const Scene& scene);
 
-  /// Robot indices of each dependency level.
-  const std::vector<std::vector<int>>& levels() const { return levels_; }
+  /// The robots of each dependency level.
+  const std::vector<LevelRange>& levels() const { return levels_; }
   /// Index of the robot that `robot` follows; −1 for the leader.
   int follows(int robot) const { return follows_[robot]; }
 
-  /// Computes the commands and desired positions of the robots in `levels()[level]` at time t
+  /// Computes the commands and desired positions of the robots of `levels()[level]` at time t
   /// [s]. For level > 0 it reads the commands already in *out and the measured heading rates
   /// (`heading_rates`, indexed by robot) of the robots they follow.
   void ComputeLevel(int level, double t, const RobotStates& states,
@@ -103,12 +125,17 @@ class FormationController {
 
  private:
   LeaderPath path_;
-  std::vector<std::vector<int>> levels_;
+  std::vector<LevelRange> levels_;
   std::vector<int> follows_;
   std::vector<double> slot_x_;  // q in the followed robot's frame [m]
   std::vector<double> slot_y_;
-  std::vector<ControllerParams> gains_;
-  std::vector<LagParams> lag_;
+  // Per-robot gains, one array per field so the follower loop vectorises (ControllerParams
+  // and LagParams of robot i, field by field).
+  std::vector<double> lambda_, k_, switch_slope_, v_min_, v_max_, omega_max_;
+  std::vector<double> use_sign_;  // 1 for switch: sign, 0 for tanh
+  std::vector<double> lambda_v_, lambda_theta_;
+  ControllerParams Gains(int i) const;
+  LagParams Lag(int i) const { return {lambda_v_[i], lambda_theta_[i]}; }
 };
 
 }  // namespace formation

@@ -1,6 +1,6 @@
 #include "plant/ideal_plant.h"
 
-#include <cmath>
+#include "common/fast_math.h"
 
 namespace formation {
 
@@ -17,52 +17,72 @@ IdealPlant::IdealPlant(const Scene& scene) : disturbances_(scene) {
     lambda_theta_.push_back(robot.lag.lambda_theta);
     group_.push_back(disturbances_.group_of(i));
   }
+  for (std::vector<double>* w : {&wv_start_, &wv_mid_, &wv_end_, &wt_start_, &wt_mid_, &wt_end_}) {
+    w->assign(count, 0.0);
+  }
   Reset();
 }
 
 void IdealPlant::Reset() { states_ = start_; }
 
-void IdealPlant::MeasureHeadingRates(const std::vector<int>& robots, const Commands& commands,
-                                     double t, std::vector<double>* rates) const {
-  std::vector<DisturbanceValue> w;
-  disturbances_.Evaluate(t, &w);
-  for (int i : robots) {
-    (*rates)[i] = lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;
+void IdealPlant::MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
+                                     std::vector<double>* rates) {
+  disturbances_.Evaluate(t, &w_start_);
+  for (int i = begin; i < end; ++i) {
+    (*rates)[i] = lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) +
+                  w_start_[group_[i]].theta;
   }
 }
 
 void IdealPlant::Advance(const Commands& commands, double t, double dt) {
+  // Disturbances at the stage times, spread to one value per robot so that the RK4 loop below
+  // reads only contiguous arrays and vectorises.
   disturbances_.Evaluate(t, &w_start_);
   disturbances_.Evaluate(t + 0.5 * dt, &w_mid_);
   disturbances_.Evaluate(t + dt, &w_end_);
   const int count = states_.size();
+#pragma GCC ivdep
+  for (int i = 0; i < count; ++i) {
+    const int g = group_[i];
+    wv_start_[i] = w_start_[g].v, wt_start_[i] = w_start_[g].theta;
+    wv_mid_[i] = w_mid_[g].v, wt_mid_[i] = w_mid_[g].theta;
+    wv_end_[i] = w_end_[g].v, wt_end_[i] = w_end_[g].theta;
+  }
+  double* x_out = states_.x.data();
+  double* y_out = states_.y.data();
+  double* v_out = states_.v.data();
+  double* theta_out = states_.theta.data();
+  const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
+  // Each robot reads and writes only its own elements of these distinct arrays.
+#pragma GCC ivdep
   for (int i = 0; i < count; ++i) {
     const double lv = lambda_v_[i], lt = lambda_theta_[i];
     const double vc = commands.v_cmd[i], tc = commands.theta_cmd[i];
-    const DisturbanceValue& w0 = w_start_[group_[i]];
-    const DisturbanceValue& w1 = w_mid_[group_[i]];
-    const DisturbanceValue& w2 = w_end_[group_[i]];
-    const double x = states_.x[i], y = states_.y[i], v = states_.v[i], th = states_.theta[i];
+    const double x = x_out[i], y = y_out[i], v = v_out[i], th = theta_out[i];
+    double s, c;
     // Stage 1 at t.
-    const double k1x = v * std::cos(th), k1y = v * std::sin(th);
-    const double k1v = lv * (vc - v) + w0.v, k1t = lt * (tc - th) + w0.theta;
+    SinCos(th, &s, &c);
+    const double k1x = v * c, k1y = v * s;
+    const double k1v = lv * (vc - v) + wv_start_[i], k1t = lt * (tc - th) + wt_start_[i];
     // Stage 2 at t + dt/2.
-    const double v2 = v + 0.5 * dt * k1v, th2 = th + 0.5 * dt * k1t;
-    const double k2x = v2 * std::cos(th2), k2y = v2 * std::sin(th2);
-    const double k2v = lv * (vc - v2) + w1.v, k2t = lt * (tc - th2) + w1.theta;
+    const double v2 = v + half_dt * k1v, th2 = th + half_dt * k1t;
+    SinCos(th2, &s, &c);
+    const double k2x = v2 * c, k2y = v2 * s;
+    const double k2v = lv * (vc - v2) + wv_mid_[i], k2t = lt * (tc - th2) + wt_mid_[i];
     // Stage 3 at t + dt/2.
-    const double v3 = v + 0.5 * dt * k2v, th3 = th + 0.5 * dt * k2t;
-    const double k3x = v3 * std::cos(th3), k3y = v3 * std::sin(th3);
-    const double k3v = lv * (vc - v3) + w1.v, k3t = lt * (tc - th3) + w1.theta;
+    const double v3 = v + half_dt * k2v, th3 = th + half_dt * k2t;
+    SinCos(th3, &s, &c);
+    const double k3x = v3 * c, k3y = v3 * s;
+    const double k3v = lv * (vc - v3) + wv_mid_[i], k3t = lt * (tc - th3) + wt_mid_[i];
     // Stage 4 at t + dt.
     const double v4 = v + dt * k3v, th4 = th + dt * k3t;
-    const double k4x = v4 * std::cos(th4), k4y = v4 * std::sin(th4);
-    const double k4v = lv * (vc - v4) + w2.v, k4t = lt * (tc - th4) + w2.theta;
-    const double sixth = dt / 6.0;
-    states_.x[i] = x + sixth * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-    states_.y[i] = y + sixth * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
-    states_.v[i] = v + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-    states_.theta[i] = th + sixth * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
+    SinCos(th4, &s, &c);
+    const double k4x = v4 * c, k4y = v4 * s;
+    const double k4v = lv * (vc - v4) + wv_end_[i], k4t = lt * (tc - th4) + wt_end_[i];
+    x_out[i] = x + sixth_dt * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    y_out[i] = y + sixth_dt * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+    v_out[i] = v + sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    theta_out[i] = th + sixth_dt * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
   }
 }
 

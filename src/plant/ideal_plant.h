@@ -25,8 +25,8 @@ class IdealPlant final : public Plant {
   void Reset() override;
   const RobotStates& states() const override { return states_; }
   /// The true rate of model (1) at t under the command just computed: λθ(θc − θ) + w_θ(t).
-  void MeasureHeadingRates(const std::vector<int>& robots, const Commands& commands, double t,
-                           std::vector<double>* rates) const override;
+  void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
+                           std::vector<double>* rates) override;
   void Advance(const Commands& commands, double t, double dt) override;
 
  private:
@@ -36,8 +36,10 @@ class IdealPlant final : public Plant {
   std::vector<double> lambda_theta_;  // [1/s]
   DisturbanceTable disturbances_;
   std::vector<int> group_;            // disturbance group of each robot
-  // Disturbance values at the three RK4 stage times, reused every step to avoid allocation.
+  // Scratch reused every step to avoid allocation: disturbance values per group at the three
+  // RK4 stage times, then per robot.
   std::vector<DisturbanceValue> w_start_, w_mid_, w_end_;
+  std::vector<double> wv_start_, wv_mid_, wv_end_, wt_start_, wt_mid_, wt_end_;
 };
 
 }  // namespace formation

@@ -23,11 +23,11 @@ class Plant {
   /// Measured states of all robots at the current instant t (the simulator owns t).
   virtual const RobotStates& states() const = 0;
 
-  /// Heading rates θ̇ [rad/s] of `robots` at the current instant t, as their gyros report
-  /// them, given the commands just computed for them (NOTES.md: a follower uses the measured
-  /// rate of the robot it follows). Writes (*rates)[i] for each i in `robots`.
-  virtual void MeasureHeadingRates(const std::vector<int>& robots, const Commands& commands,
-                                   double t, std::vector<double>* rates) const = 0;
+  /// Heading rates θ̇ [rad/s] of robots [begin, end) at the current instant t, as their gyros
+  /// report them, given the commands just computed for them (NOTES.md: a follower uses the
+  /// measured rate of the robot it follows). Writes (*rates)[i] for i in [begin, end).
+  virtual void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
+                                   std::vector<double>* rates) = 0;
 
   /// Holds `commands` over [t, t + dt] and advances every robot to t + dt.
   virtual void Advance(const Commands& commands, double t, double dt) = 0;

@@ -69,11 +69,14 @@ struct RobotSpec {
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
   std::string follows;         ///< name of the robot whose frame it keeps; empty for the leader
+  int level = 0;               ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
   double distance = 0.0;       ///< d [m], > 0
   double angle = 0.0;          ///< φ [rad]
 };
 
-/// A parsed, validated scene. Robots are in file order: leader first, then followers.
+/// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of
+/// level 1, level 2, ..., each level in file order (the same as file order unless a follower
+/// is listed before the robot it follows). Robot indices everywhere refer to this order.
 struct Scene {
   std::string name;
   std::string source_path;  ///< file it was read from ("" when parsed from a string)

@@ -313,26 +313,39 @@ void CheckFormationGraph(const SceneReader& reader, const Scene& scene,
                   "= \"" + robot.follows + "\": a robot cannot follow itself");
     }
   }
+  // Walk each chain until it reaches a robot known to reach the leader; meeting a robot of
+  // the walk in progress again is a cycle. Linear in the number of robots.
+  enum Mark { kUnvisited, kOnWalk, kReachesLeader };
+  std::vector<Mark> mark(scene.robots.size(), kUnvisited);
+  mark[0] = kReachesLeader;
   for (size_t i = 1; i < scene.robots.size(); ++i) {
-    std::string chain = scene.robots[i].name;
+    std::vector<int> walk;
     int current = static_cast<int>(i);
-    for (size_t hops = 0; current != 0; ++hops) {
-      if (hops > scene.robots.size()) {
-        reader.Fail(follows_nodes[i], scene.robots[i].key_path + ".follows",
-                    "cycle in 'follows' (" + chain + " ...): every chain must end at the leader");
-      }
+    while (mark[current] == kUnvisited) {
+      mark[current] = kOnWalk;
+      walk.push_back(current);
       current = index.at(scene.robots[current].follows);
-      chain += " -> " + scene.robots[current].name;
     }
+    if (mark[current] == kOnWalk) {
+      std::string chain = scene.robots[current].name;
+      int member = current;
+      do {
+        member = index.at(scene.robots[member].follows);
+        chain += " -> " + scene.robots[member].name;
+      } while (member != current);
+      reader.Fail(follows_nodes[current], scene.robots[current].key_path + ".follows",
+                  "cycle in 'follows' (" + chain + "): every chain must end at the leader");
+    }
+    for (int member : walk) mark[member] = kReachesLeader;
   }
 }
 
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
+  std::set<std::string> followed;
+  for (const RobotSpec& robot : scene->robots) followed.insert(robot.follows);
   for (const RobotSpec& robot : scene->robots) {
-    bool followed = false;
-    for (const RobotSpec& other : scene->robots) followed |= other.follows == robot.name;
-    if (followed && robot.controller.switch_function == SwitchFunction::kSign) {
+    if (followed.count(robot.name) && robot.controller.switch_function == SwitchFunction::kSign) {
       scene->warnings.push_back(robot.key_path + " (" + robot.name +
                                 ") uses switch: sign but others follow it; its heading rate "
                                 "chatters and its followers will likely diverge (NOTES.md). "
@@ -408,6 +421,19 @@ Scene ReadScene(const SceneReader& reader, const YAML::Node& root) {
     scene.robots.push_back(follower);
   }
   CheckFormationGraph(reader, scene, follows_nodes);
+  // Dependency order, so that each level of the formation is one contiguous range. Robots
+  // are visited so that the robot followed always has its level already.
+  std::map<std::string, int> level_of{{scene.robots[0].name, 0}};
+  for (size_t settled = 1; settled < scene.robots.size();) {
+    for (RobotSpec& robot : scene.robots) {
+      if (level_of.count(robot.name) || !level_of.count(robot.follows)) continue;
+      robot.level = level_of[robot.follows] + 1;
+      level_of[robot.name] = robot.level;
+      ++settled;
+    }
+  }
+  std::stable_sort(scene.robots.begin(), scene.robots.end(),
+                   [](const RobotSpec& a, const RobotSpec& b) { return a.level < b.level; });
   AddWarnings(&scene);
   return scene;
 }

@@ -114,8 +114,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &control);
       if (level + 1 < controller.levels().size()) {
-        plant.MeasureHeadingRates(controller.levels()[level], control.commands, t,
-                                  &heading_rates);
+        const LevelRange range = controller.levels()[level];
+        plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &heading_rates);
       }
     }
     // Stop on numerical trouble, keeping what was logged.

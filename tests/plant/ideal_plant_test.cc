@@ -82,7 +82,7 @@ TEST(IdealPlant, DisturbanceEntersSpeedAndHeadingDynamics) {
 TEST(IdealPlant, MeasuredHeadingRateIsTheTrueRateUnderTheCommand) {
   IdealPlant plant(OneRobotScene("0", "sin(t)"));
   std::vector<double> rates(2, 0.0);
-  plant.MeasureHeadingRates({0}, Hold(0.0, 0.4), 0.7, &rates);
+  plant.MeasureHeadingRates(0, 1, Hold(0.0, 0.4), 0.7, &rates);
   EXPECT_NEAR(rates[0], 10.0 * 0.4 + std::sin(0.7), kRk4StepResponseTolerance);
   EXPECT_EQ(rates[1], 0.0);  // not asked for
 }

@@ -107,7 +107,8 @@ TEST(Simulator, ChainFollowersAreComputedAfterTheRobotTheyFollow) {
   const Scene scene = ParseScene(yaml, "chain.yaml");
   const FormationController controller(scene);
   ASSERT_EQ(controller.levels().size(), 3u);
-  EXPECT_EQ(controller.levels()[2], std::vector<int>{3});
+  EXPECT_EQ(controller.levels()[2].begin, 3);
+  EXPECT_EQ(controller.levels()[2].end, 4);
   LastSampleSink sink;
   const RunSummary summary = RunIdeal(scene, &sink);
   ASSERT_EQ(summary.status, RunStatus::kOk);

@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
 
+add_executable(ideal_bench ideal_bench.cc)
+target_link_libraries(ideal_bench PRIVATE formation_app benchmark::benchmark)
+target_compile_definitions(ideal_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+formation_set_warnings(ideal_bench)
+set_target_properties(ideal_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

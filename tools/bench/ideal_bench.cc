@@ -1,0 +1,88 @@
+// Throughput of the ideal backend: robot-steps per second (one robot advanced by one control
+// step, law and RK4 plant included) for formations of N followers, with logging off and on.
+// Run through tools/bench.sh, which prints the table recorded in tools/BENCHMARKS.md.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "formation/sliding_mode.h"
+#include "plant/ideal_plant.h"
+#include "scene/scene_loader.h"
+#include "sim/simulator.h"
+#include "sim/trajectory_csv.h"
+
+namespace formation {
+namespace {
+
+// The paper's leader, path, gains and disturbance, with N followers on rings of slots behind it.
+std::string WideFormationYaml(int followers, double duration) {
+  std::string yaml = "name: wide\ntime: {duration: " + std::to_string(duration) +
+                     ", dt: 0.001, log_every: 0.01}\n"
+                     "controller: {v_max: 3.0, omega_max: 20.0}\n"
+                     "disturbance: {v: \"sin(t)\", theta: \"sin(t)\"}\n"
+                     "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0.7853981634},"
+                     " path: {x: \"-5*sin(t/5)\", y: \"t/5\"}}\nfollowers:\n";
+  for (int i = 0; i < followers; ++i) {
+    const double distance = 1.0 + 0.5 * (i / 16);
+    const double angle = -1.2 + 2.4 * (i % 16) / 15.0;
+    yaml += "  - {name: f" + std::to_string(i) + ", distance: " + std::to_string(distance) +
+            ", angle: " + std::to_string(angle) + ", start: {x: " +
+            std::to_string(-distance * std::cos(angle) + 0.1) + ", y: " +
+            std::to_string(-distance * std::sin(angle) - 0.1) + ", v: 0.3, theta: 0.5}}\n";
+  }
+  return yaml;
+}
+
+void BM_IdealRobotSteps(benchmark::State& state) {
+  const int followers = static_cast<int>(state.range(0));
+  const bool logging = state.range(1) != 0;
+  // About 2e7 robot-steps per run, at least 100 steps.
+  const double duration = std::max(0.1, std::round(2e7 / (followers + 1) / 1000.0) / 1000.0);
+  const Scene scene = ParseScene(WideFormationYaml(followers, duration), "bench.yaml");
+  const FormationController controller(scene);
+  IdealPlant plant(scene);
+  long robot_steps = 0;
+  for (auto _ : state) {
+    RunOptions options;
+    std::unique_ptr<TrajectoryCsvWriter> log;
+    if (logging) {
+      log = std::make_unique<TrajectoryCsvWriter>(scene, "/tmp/formation_bench_trajectory.csv");
+      options.sink = log.get();
+    }
+    const RunSummary summary = Simulate(scene, controller, plant, options);
+    if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
+    robot_steps += (summary.steps) * static_cast<long>(scene.robots.size());
+  }
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
+  state.counters["robots"] = static_cast<double>(scene.robots.size());
+}
+BENCHMARK(BM_IdealRobotSteps)
+    ->ArgsProduct({{3, 99, 999, 9999}, {0, 1}})
+    ->ArgNames({"followers", "log"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The paper scene as `formation run` does it: load, simulate 60 s, write the CSV.
+void BM_PaperScene(benchmark::State& state) {
+  for (auto _ : state) {
+    const Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square.yaml");
+    const FormationController controller(scene);
+    IdealPlant plant(scene);
+    TrajectoryCsvWriter log(scene, "/tmp/formation_bench_paper.csv");
+    RunOptions options;
+    options.sink = &log;
+    const RunSummary summary = Simulate(scene, controller, plant, options);
+    log.Close();
+    benchmark::DoNotOptimize(summary.steps);
+  }
+}
+BENCHMARK(BM_PaperScene)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace formation
+
+BENCHMARK_MAIN();
