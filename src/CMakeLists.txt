@@ -23,7 +23,8 @@ target_link_libraries(formation_plant PUBLIC formation_scene)
 formation_set_warnings(formation_plant)
 
 add_library(formation_sim sim/simulator.cc sim/run_summary.cc sim/trajectory_csv.cc)
-target_link_libraries(formation_sim PUBLIC formation_control formation_plant)
+find_package(Threads REQUIRED)
+target_link_libraries(formation_sim PUBLIC formation_control formation_plant PRIVATE Threads::Threads)
 formation_set_warnings(formation_sim)
 
 add_library(formation_app app/commands.cc)

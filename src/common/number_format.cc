@@ -9,7 +9,7 @@ void AppendNumber(double value, std::string* out) {
   value += 0.0;
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  out->append(buffer, result.ptr);
+  out->append(buffer, static_cast<size_t>(result.ptr - buffer));
 }
 
 std::string FormatNumber(double value) {

@@ -22,11 +22,19 @@ DisturbanceTable::DisturbanceTable(const Scene& scene) {
   }
 }
 
-void DisturbanceTable::Evaluate(double t, std::vector<DisturbanceValue>* values) const {
-  values->resize(groups_.size());
-  for (size_t g = 0; g < groups_.size(); ++g) {
-    (*values)[g] = {groups_[g].v.Evaluate(t), groups_[g].theta.Evaluate(t)};
+const std::vector<DisturbanceValue>& DisturbanceTable::At(double t) {
+  for (const Remembered& entry : remembered_) {
+    if (entry.valid && entry.t == t) return entry.values;
   }
+  Remembered& entry = remembered_[next_slot_];
+  next_slot_ = (next_slot_ + 1) % kRemembered;
+  entry.t = t;
+  entry.valid = true;
+  entry.values.resize(groups_.size());
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    entry.values[g] = {groups_[g].v.Evaluate(t), groups_[g].theta.Evaluate(t)};
+  }
+  return entry.values;
 }
 
 }  // namespace formation

@@ -25,16 +25,28 @@ class DisturbanceTable {
   int group_count() const { return static_cast<int>(groups_.size()); }
   /// Group of robot `robot`.
   int group_of(int robot) const { return group_of_[robot]; }
-  /// Values of every group at t, written to (*values)[group].
-  void Evaluate(double t, std::vector<DisturbanceValue>* values) const;
+  /// Values of every group at t, indexed by group. The step loop asks for the same instant
+  /// several times (a heading-rate measurement and RK4's first stage at t_k; the last stage of
+  /// one step and the first of the next), so the last few instants are remembered; the
+  /// reference stays valid until the next call.
+  const std::vector<DisturbanceValue>& At(double t);
 
  private:
   struct Group {
     Expression v;
     Expression theta;
   };
+  struct Remembered {
+    double t = 0.0;  // [s]; compared bit for bit
+    bool valid = false;
+    std::vector<DisturbanceValue> values;
+  };
+  static constexpr int kRemembered = 4;
+
   std::vector<Group> groups_;
   std::vector<int> group_of_;
+  Remembered remembered_[kRemembered];
+  int next_slot_ = 0;
 };
 
 }  // namespace formation

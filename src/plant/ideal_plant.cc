@@ -27,26 +27,22 @@ void IdealPlant::Reset() { states_ = start_; }
 
 void IdealPlant::MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                                      std::vector<double>* rates) {
-  disturbances_.Evaluate(t, &w_start_);
+  const std::vector<DisturbanceValue>& w = disturbances_.At(t);
   for (int i = begin; i < end; ++i) {
-    (*rates)[i] = lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) +
-                  w_start_[group_[i]].theta;
+    (*rates)[i] = lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;
   }
 }
 
 void IdealPlant::Advance(const Commands& commands, double t, double dt) {
   // Disturbances at the stage times, spread to one value per robot so that the RK4 loop below
   // reads only contiguous arrays and vectorises.
-  disturbances_.Evaluate(t, &w_start_);
-  disturbances_.Evaluate(t + 0.5 * dt, &w_mid_);
-  disturbances_.Evaluate(t + dt, &w_end_);
   const int count = states_.size();
-#pragma GCC ivdep
-  for (int i = 0; i < count; ++i) {
-    const int g = group_[i];
-    wv_start_[i] = w_start_[g].v, wt_start_[i] = w_start_[g].theta;
-    wv_mid_[i] = w_mid_[g].v, wt_mid_[i] = w_mid_[g].theta;
-    wv_end_[i] = w_end_[g].v, wt_end_[i] = w_end_[g].theta;
+  const double stage_time[3] = {t, t + 0.5 * dt, t + dt};
+  double* const wv[3] = {wv_start_.data(), wv_mid_.data(), wv_end_.data()};
+  double* const wt[3] = {wt_start_.data(), wt_mid_.data(), wt_end_.data()};
+  for (int stage = 0; stage < 3; ++stage) {
+    const std::vector<DisturbanceValue>& w = disturbances_.At(stage_time[stage]);
+    for (int i = 0; i < count; ++i) wv[stage][i] = w[group_[i]].v, wt[stage][i] = w[group_[i]].theta;
   }
   double* x_out = states_.x.data();
   double* y_out = states_.y.data();

@@ -36,9 +36,7 @@ class IdealPlant final : public Plant {
   std::vector<double> lambda_theta_;  // [1/s]
   DisturbanceTable disturbances_;
   std::vector<int> group_;            // disturbance group of each robot
-  // Scratch reused every step to avoid allocation: disturbance values per group at the three
-  // RK4 stage times, then per robot.
-  std::vector<DisturbanceValue> w_start_, w_mid_, w_end_;
+  // Disturbances at the three RK4 stage times, one value per robot, reused every step.
   std::vector<double> wv_start_, wv_mid_, wv_end_, wt_start_, wt_mid_, wt_end_;
 };
 

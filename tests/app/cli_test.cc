@@ -157,3 +157,32 @@ TEST(Cli, PlotWritesTheFigures) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+// tests/reference/ideal_reference.py re-implements NOTES.md and the discrete scheme in plain
+// Python (libm's sin, cos, tanh); every shipped scene must agree with it at every sample.
+TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const std::string reference =
+      std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
+  // wedge_6 uses muParser's ?: which the Python reference does not parse.
+  for (const char* scene : {"paper_square", "paper_square_limited", "chain", "circle",
+                            "line_abreast"}) {
+    const fs::path out = FreshDirectory(std::string("reference_") + scene);
+    ASSERT_EQ(RunCli("run " + std::string(FORMATION_SOURCE_DIR) + "/scenes/" + scene +
+                     ".yaml -q --out " + out.string())
+                  .exit_code,
+              0);
+    const std::string command = "/usr/bin/python3 " + reference + " " + out.string() + " 1e-9";
+    std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    std::string output;
+    char buffer[1024];
+    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+    EXPECT_EQ(pclose(pipe), 0) << scene << ":\n" << output;
+  }
+}
+
+}  // namespace
+}  // namespace formation

@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""An independent implementation of NOTES.md and the ideal backend's discrete scheme, in plain
+Python with the standard library's math, used to cross-check the C++ testbed.
+
+Usage: ideal_reference.py RUN_DIR [TOLERANCE_M]
+
+Reads RUN_DIR/scene.yaml (the resolved scene the run wrote; only the subset of YAML that
+file uses is parsed here) and RUN_DIR/trajectory.csv, simulates the same scene, and compares
+positions at every logged sample. Exits non-zero when any robot is further than TOLERANCE_M
+(default 1e-6 m) from the reference at any sample.
+"""
+import csv
+import math
+import re
+import sys
+
+
+def parse_resolved_scene(text):
+    """The resolved scene is written by ResolvedSceneYaml in a fixed flow style."""
+    def number(key, where):
+        return float(re.search(r'\b' + key + r': ([^,}\s]+)', where).group(1))
+
+    def text_value(key, where):
+        return re.search(r'\b' + key + r': "((?:[^"\\]|\\.)*)"', where).group(1)
+
+    time_line = re.search(r'^time: \{.*\}$', text, re.M).group(0)
+    scene = {"duration": number("duration", time_line), "dt": number("dt", time_line),
+             "log_every": number("log_every", time_line)}
+    blocks = re.split(r'\n(?=leader:|  - name:)', text)
+    robots = []
+    for block in blocks[1:]:
+        robot = {"name": text_value("name", block)}
+        start = re.search(r'start: \{[^}]*\}', block).group(0)
+        robot["start"] = [number(k, start) for k in ("x", "y", "v", "theta")]
+        lag = re.search(r'robot: \{[^}]*\}', block).group(0)
+        robot["lambda_v"], robot["lambda_theta"] = number("lambda_v", lag), number("lambda_theta", lag)
+        ctrl = re.search(r'controller: \{[^}]*\}', block).group(0)
+        for key in ("lambda", "k", "switch_slope", "v_min"):
+            robot[key] = number(key, ctrl)
+        robot["v_max"] = number("v_max", ctrl) if "v_max" in ctrl else math.inf
+        robot["omega_max"] = number("omega_max", ctrl) if "omega_max" in ctrl else math.inf
+        robot["sign"] = "switch: sign" in ctrl
+        dist = re.search(r'disturbance: \{.*\}', block).group(0)
+        robot["w_v"], robot["w_theta"] = text_value("v", dist), text_value("theta", dist)
+        if block.startswith("leader:"):
+            path = re.search(r'path: \{.*?\}', block).group(0)
+            scene["path"] = (text_value("x", path), text_value("y", path))
+            robot["follows"] = None
+        else:
+            robot["follows"] = text_value("follows", block)
+            robot["d"], robot["phi"] = number("distance", block), number("angle", block)
+        robots.append(robot)
+    scene["robots"] = robots
+    return scene
+
+
+def expression(text):
+    python = text.replace("^", "**")
+    env = {name: getattr(math, name) for name in ("sin", "cos", "tan", "exp", "log", "sqrt")}
+    env.update(pi=math.pi, e=math.e, abs=abs, min=min, max=max)
+    code = compile(python, text, "eval")
+    return lambda t: eval(code, env, {"t": t})
+
+
+def sigma(s, robot):
+    if robot["sign"]:
+        return (s > 0) - (s < 0)
+    return math.tanh(robot["switch_slope"] * s)
+
+
+def command(state, target, robot):
+    x, y, v, th = state
+    px, py, vx, vy, ax, ay = target
+    c, s = math.cos(th), math.sin(th)
+    ex, ey = x - px, y - py
+    exd, eyd = v * c - vx, v * s - vy
+    sx, sy = exd + robot["lambda"] * ex, eyd + robot["lambda"] * ey
+    axs = ax - robot["lambda"] * exd - robot["k"] * sigma(sx, robot)
+    ays = ay - robot["lambda"] * eyd - robot["k"] * sigma(sy, robot)
+    a_t, a_n = c * axs + s * ays, -s * axs + c * ays
+    eps = robot["v_min"]
+    vbar = v if abs(v) >= eps else (-eps if v < 0 else eps)
+    vc = min(max(v + a_t / robot["lambda_v"], -robot["v_max"]), robot["v_max"])
+    inc_max = robot["omega_max"] / robot["lambda_theta"]
+    tc = th + min(max(a_n / (robot["lambda_theta"] * vbar), -inc_max), inc_max)
+    return vc, tc
+
+
+def simulate(scene):
+    robots = scene["robots"]
+    index = {r["name"]: i for i, r in enumerate(robots)}
+    order = [0]
+    while len(order) < len(robots):
+        for i, r in enumerate(robots):
+            if i not in order and r["follows"] is not None and index[r["follows"]] in order:
+                order.append(i)
+    px, py = (expression(e) for e in scene["path"])
+    wv = [expression(r["w_v"]) for r in robots]
+    wt = [expression(r["w_theta"]) for r in robots]
+    states = [list(r["start"]) for r in robots]
+    dt, steps = scene["dt"], round(scene["duration"] / scene["dt"])
+    stride = round(scene["log_every"] / dt)
+    h = 5e-4
+    log = {}
+    for k in range(steps + 1):
+        t = k * dt
+        cmds, rates = [None] * len(robots), [0.0] * len(robots)
+        for i in order:
+            r = robots[i]
+            if r["follows"] is None:
+                x0, xm, xp = px(t), px(t - h), px(t + h)
+                y0, ym, yp = py(t), py(t - h), py(t + h)
+                target = (x0, y0, (xp - xm) / (2 * h), (yp - ym) / (2 * h),
+                          (xp - 2 * x0 + xm) / h ** 2, (yp - 2 * y0 + ym) / h ** 2)
+            else:
+                l = index[r["follows"]]
+                lx, ly, lv, lth = states[l]
+                c, s = math.cos(lth), math.sin(lth)
+                qx, qy = -r["d"] * math.cos(r["phi"]), -r["d"] * math.sin(r["phi"])
+                rqx, rqy = c * qx - s * qy, s * qx + c * qy
+                w = rates[l]
+                vdot = robots[l]["lambda_v"] * (cmds[l][0] - lv)
+                target = (lx + rqx, ly + rqy, lv * c - w * rqy, lv * s + w * rqx,
+                          c * vdot - s * lv * w - w * w * rqx, s * vdot + c * lv * w - w * w * rqy)
+            cmds[i] = command(states[i], target, r)
+            rates[i] = r["lambda_theta"] * (cmds[i][1] - states[i][3]) + wt[i](t)
+        if k % stride == 0:
+            log[k] = [(s[0], s[1]) for s in states]
+        if k == steps:
+            break
+        for i, r in enumerate(robots):
+            x, y, v, th = states[i]
+            vc, tc = cmds[i]
+
+            def f(vv, tt, time):
+                return (vv * math.cos(tt), vv * math.sin(tt),
+                        r["lambda_v"] * (vc - vv) + wv[i](time),
+                        r["lambda_theta"] * (tc - tt) + wt[i](time))
+            k1 = f(v, th, t)
+            k2 = f(v + dt / 2 * k1[2], th + dt / 2 * k1[3], t + dt / 2)
+            k3 = f(v + dt / 2 * k2[2], th + dt / 2 * k2[3], t + dt / 2)
+            k4 = f(v + dt * k3[2], th + dt * k3[3], t + dt)
+            states[i] = [a + dt / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
+                         for a, b1, b2, b3, b4 in zip((x, y, v, th), k1, k2, k3, k4)]
+    return log, stride
+
+
+def main():
+    run_dir = sys.argv[1]
+    tolerance = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-6
+    scene = parse_resolved_scene(open(run_dir + "/scene.yaml").read())
+    log, stride = simulate(scene)
+    names = [r["name"] for r in scene["robots"]]
+    worst = {name: 0.0 for name in names}
+    rows = 0
+    with open(run_dir + "/trajectory.csv", newline="") as handle:
+        for row in csv.DictReader(handle):
+            k = round(float(row["t"]) / scene["dt"])
+            i = names.index(row["robot"])
+            rx, ry = log[k][i]
+            worst[row["robot"]] = max(worst[row["robot"]],
+                                      math.hypot(float(row["x"]) - rx, float(row["y"]) - ry))
+            rows += 1
+    print(f"{rows} rows compared; max position deviation per robot [m]:")
+    for name in names:
+        print(f"  {name}: {worst[name]:.3e}")
+    if rows != len(names) * len(log):
+        sys.exit(f"expected {len(names) * len(log)} rows, found {rows}")
+    if max(worst.values()) > tolerance:
+        sys.exit(f"deviation above {tolerance} m")
+
+
+if __name__ == "__main__":
+    main()
