@@ -12,9 +12,10 @@ namespace {
 
 // Values stored per robot per sample: x, y, v, theta, v_cmd, theta_cmd, x_ref, y_ref.
 constexpr size_t kSampleFields = 8;
-// A block holds about this many doubles (~1 MiB); at most kMaxQueuedBlocks wait for the
+// A block holds about this many doubles (32 KiB: small blocks keep the writer close behind
+// the simulation, so little is left to format when it ends); at most kMaxQueuedBlocks wait for the
 // writer, after which Record() waits too, so memory stays bounded on a slow disk.
-constexpr size_t kBlockDoubles = 1 << 17;
+constexpr size_t kBlockDoubles = 1 << 12;
 constexpr size_t kMaxQueuedBlocks = 8;
 
 }  // namespace
