@@ -61,7 +61,7 @@ void BM_IdealRobotSteps(benchmark::State& state) {
   state.counters["robots"] = static_cast<double>(scene.robots.size());
 }
 BENCHMARK(BM_IdealRobotSteps)
-    ->ArgsProduct({{3, 99, 999, 9999}, {0, 1}})
+    ->ArgsProduct({{4, 100, 1000, 10000}, {0, 1}})
     ->ArgNames({"followers", "log"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Runs every benchmark and prints one table (markdown), as recorded in tools/BENCHMARKS.md.
+#   tools/bench.sh            # builds first if needed (tools/setup.sh)
+# The numbers are for one core: the simulation is single-threaded; the CSV writer thread
+# runs beside it only when logging is on.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh >/dev/null
+json=$(mktemp)
+build/ideal_bench --benchmark_format=json --benchmark_min_time=1 >"$json" 2>/dev/null
+/usr/bin/python3 - "$json" <<'PY'
+import json, os, platform, statistics, subprocess, sys, tempfile, time
+data = json.load(open(sys.argv[1]))
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+print(f"Machine: {cpu}, {os.cpu_count()} cores; {platform.platform()}")
+print()
+print("| benchmark | robots (leader + followers) | logging | robot-steps/s | wall per run |")
+print("|---|---:|---|---:|---:|")
+for b in data["benchmarks"]:
+    if b["name"].startswith("BM_IdealRobotSteps"):
+        log = "on" if "log:1" in b["name"] else "off"
+        print(f"| ideal backend | 1 + {int(b['robots']) - 1} | {log} | {b['robot_steps_per_s'] / 1e6:.1f} M | {b['real_time']:.1f} ms |")
+for b in data["benchmarks"]:
+    if b["name"].startswith("BM_PaperScene"):
+        print(f"| paper scene, in process (load, 60 s, CSV) | 4 | on | {60000 * 4 / b['real_time'] * 1e3 / 1e6:.1f} M | {b['real_time']:.1f} ms |")
+# The whole user command, process start to exit, median of 15.
+out = tempfile.mkdtemp()
+times = []
+for _ in range(15):
+    start = time.perf_counter()
+    subprocess.run(["build/formation", "run", "scenes/paper_square.yaml", "--out", out, "--force", "-q"], check=True)
+    times.append(time.perf_counter() - start)
+summary = json.load(open(os.path.join(out, "summary.json")))
+print(f"| `formation run scenes/paper_square.yaml` (whole process, median of 15) | 4 | on | | {statistics.median(times) * 1e3:.1f} ms |")
+print()
+print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
+PY
+rm -f "$json"
