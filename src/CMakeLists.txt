@@ -1,6 +1,7 @@
 # One small library per folder; dependencies point one way:
 #   common <- scene <- formation (control law)
-#                   <- plant (backends)  <- sim (step loop, logs) <- app (CLI)
+#                   <- plant (ideal backend) <- sim (step loop, logs) <- app (CLI)
+#                   <- model (robot files, meshes) <- physics (Bullet backend) <- app
 # The YAML parser is private to scene, muParser to scene's Expression.
 
 configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/formation_version.h)
@@ -14,6 +15,11 @@ add_library(formation_scene scene/scene_loader.cc scene/expression.cc)
 target_link_libraries(formation_scene PUBLIC formation_common PRIVATE yaml-cpp muparser::muparser)
 formation_set_warnings(formation_scene)
 
+find_package(tinyobjloader REQUIRED)
+add_library(formation_model model/mesh.cc model/robot_model.cc)
+target_link_libraries(formation_model PUBLIC formation_scene PRIVATE yaml-cpp tinyobjloader::tinyobjloader)
+formation_set_warnings(formation_model)
+
 add_library(formation_control formation/sliding_mode.cc)
 target_link_libraries(formation_control PUBLIC formation_scene)
 formation_set_warnings(formation_control)
@@ -22,13 +28,21 @@ add_library(formation_plant plant/disturbance.cc plant/ideal_plant.cc)
 target_link_libraries(formation_plant PUBLIC formation_scene)
 formation_set_warnings(formation_plant)
 
-add_library(formation_sim sim/simulator.cc sim/run_summary.cc sim/trajectory_csv.cc)
+add_library(formation_sim sim/simulator.cc sim/run_summary.cc sim/trajectory_csv.cc
+                          sim/comparison.cc)
 find_package(Threads REQUIRED)
 target_link_libraries(formation_sim PUBLIC formation_control formation_plant PRIVATE Threads::Threads)
 formation_set_warnings(formation_sim)
 
+# Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/tracker_csv.cc)
+target_link_libraries(formation_physics PUBLIC formation_model formation_sim PRIVATE PkgConfig::BULLET)
+formation_set_warnings(formation_physics)
+
 add_library(formation_app app/commands.cc)
-target_link_libraries(formation_app PUBLIC formation_sim)
+target_link_libraries(formation_app PUBLIC formation_sim formation_physics)
 formation_set_warnings(formation_app)
 
 add_executable(formation app/main.cc)

@@ -15,8 +15,11 @@
 #include "common/number_format.h"
 #include "formation/sliding_mode.h"
 #include "formation_version.h"
+#include "physics/bullet_plant.h"
+#include "physics/tracker_csv.h"
 #include "plant/ideal_plant.h"
 #include "scene/scene_loader.h"
+#include "sim/comparison.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_csv.h"
 
@@ -29,7 +32,8 @@ constexpr double kProgressDelay = 0.5;  // [s]
 
 std::unique_ptr<Plant> MakePlant(const std::string& backend, const Scene& scene) {
   if (backend == "ideal") return std::make_unique<IdealPlant>(scene);
-  throw InputError("--backend " + backend + ": unknown backend; available: ideal");
+  if (backend == "bullet") return std::make_unique<BulletPlant>(scene);
+  throw InputError("--backend " + backend + ": unknown backend; available: ideal, bullet");
 }
 
 // Writes `text` to `path` through a temporary file and a rename, so a reader never sees half
@@ -106,10 +110,8 @@ int ExitCodeOf(RunStatus status) {
   return kExitUnstable;
 }
 
-}  // namespace
 
-int RunCommand(const RunCommandOptions& options) {
-  // Everything that can be wrong with the input is checked before anything is written.
+Scene LoadSceneWithOverrides(const SceneOptions& options) {
   Scene scene = LoadSceneFile(options.scene_path);
   if (options.duration || options.dt || options.log_every) {
     TimeConfig time = scene.time;
@@ -119,53 +121,142 @@ int RunCommand(const RunCommandOptions& options) {
     if (options.dt && !options.log_every && time.log_every < time.dt) time.log_every = time.dt;
     OverrideTime(time, "command line (--duration/--dt/--log-every)", &scene);
   }
-  const FormationController controller(scene);
-  std::unique_ptr<Plant> plant = MakePlant(options.backend, scene);
+  return scene;
+}
 
-  const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene_path)
-                                               : options.out_dir;
-  if (fs::exists(out / "summary.json") && !options.force) {
+// Refuses to overwrite a run unless forced, then makes the directory.
+void PrepareDirectory(const fs::path& out, bool force) {
+  if (fs::exists(out / "summary.json") && !force) {
     throw InputError(out.string() + ": already holds a run (summary.json); pass --force to "
                      "overwrite it or --out to choose another directory");
   }
   std::error_code error;
   fs::create_directories(out, error);
-  if (error) throw InputError(out.string() + ": cannot create the run directory: " +
-                              error.message());
+  if (error) {
+    throw InputError(out.string() + ": cannot create the run directory: " + error.message());
+  }
   fs::remove(out / "summary.json", error);
+}
+
+void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& out) {
+  std::string errors;
+  for (const RobotMetrics& robot : summary.robots) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ",
+                  robot.name.c_str(), robot.final_error);
+    errors += text;
+  }
+  std::fprintf(stderr,
+               "%s [%s]: %s at t = %g s; final |e|: %s; wall %.3f s (%.0fx real time); "
+               "wrote %s\n",
+               scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
+               summary.simulated_time, errors.c_str(), summary.wall_time,
+               summary.real_time_factor, out.c_str());
+  if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
+}
+
+// Simulates `scene` on `backend`, writing scene.yaml, trajectory.csv (and tracker.csv for
+// bullet) and summary.json into `out`, which must exist. `extra` also receives the samples.
+RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::path& out,
+                   bool show_progress, const std::atomic<bool>* stop_requested,
+                   TrajectorySink* extra) {
+  const FormationController controller(scene);
+  std::unique_ptr<Plant> plant = MakePlant(backend, scene);
   WriteFileAtomically(out / "scene.yaml", ResolvedSceneYaml(scene));
-  if (!options.quiet) PrintWarnings(scene);
 
   TrajectoryCsvWriter log(scene, (out / "trajectory.csv").string());
-  ProgressBar progress(!options.quiet, scene.time.duration);
+  std::unique_ptr<TrackerCsvWriter> tracker_log;
+  std::vector<TrajectorySink*> sinks = {&log};
+  if (auto* bullet = dynamic_cast<BulletPlant*>(plant.get())) {
+    tracker_log = std::make_unique<TrackerCsvWriter>(scene, *bullet,
+                                                     (out / "tracker.csv").string());
+    sinks.push_back(tracker_log.get());
+  } else {
+    std::error_code ignored;
+    fs::remove(out / "tracker.csv", ignored);
+  }
+  if (extra) sinks.push_back(extra);
+  TeeSink sink(sinks);
+  ProgressBar progress(show_progress, scene.time.duration);
   RunOptions run_options;
-  run_options.sink = &log;
+  run_options.sink = &sink;
   run_options.progress = [&progress](double fraction) { progress.Update(fraction); };
-  run_options.stop_requested = options.stop_requested;
+  run_options.stop_requested = stop_requested;
   RunSummary summary = Simulate(scene, controller, *plant, run_options);
   progress.Finish();
-  if (!log.Close() && summary.status == RunStatus::kOk) {
+  const bool written = log.Close() && (!tracker_log || tracker_log->Close());
+  if (!written && summary.status == RunStatus::kOk) {
     summary.status = RunStatus::kWriteFailed;
-    summary.message = log.error();
+    summary.message = log.error().empty() ? tracker_log->error() : log.error();
   }
   WriteFileAtomically(out / "summary.json", SummaryJson(summary));
+  return summary;
+}
 
-  if (!options.quiet || summary.status != RunStatus::kOk) {
-    std::string errors;
-    for (const RobotMetrics& robot : summary.robots) {
-      char text[96];
-      std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ",
-                    robot.name.c_str(), robot.final_error);
-      errors += text;
-    }
-    std::fprintf(stderr, "%s [%s]: %s at t = %g s; final |e|: %s; wall %.3f s (%.0fx real time)"
-                 "; wrote %s\n",
-                 scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
-                 summary.simulated_time, errors.c_str(), summary.wall_time,
-                 summary.real_time_factor, out.c_str());
-    if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
+}  // namespace
+
+int RunCommand(const RunCommandOptions& options) {
+  // Everything that can be wrong with the input is checked before anything is written.
+  const Scene scene = LoadSceneWithOverrides(options.scene);
+  MakePlant(options.backend, scene);  // a bad model or overlapping starts fail here
+  const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path)
+                                               : options.out_dir;
+  PrepareDirectory(out, options.force);
+  if (!options.quiet) PrintWarnings(scene);
+  const RunSummary summary = RunInto(scene, options.backend, out, !options.quiet,
+                                     options.stop_requested, nullptr);
+  if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
+  for (size_t i = scene.warnings.size(); i < summary.warnings.size(); ++i) {
+    if (!options.quiet) std::fprintf(stderr, "warning: %s\n", summary.warnings[i].c_str());
   }
   return ExitCodeOf(summary.status);
+}
+
+int CompareCommand(const CompareCommandOptions& options) {
+  const Scene scene = LoadSceneWithOverrides(options.scene);
+  MakePlant("bullet", scene);  // a bad model or overlapping starts fail before anything runs
+  const fs::path out = options.out_dir.empty()
+                           ? fs::path(DefaultRunDirectory(options.scene.scene_path) + "_compare")
+                           : fs::path(options.out_dir);
+  if (fs::exists(out / "comparison.json") && !options.force) {
+    throw InputError(out.string() + ": already holds a comparison; pass --force to overwrite "
+                     "it or --out to choose another directory");
+  }
+  if (!options.quiet) PrintWarnings(scene);
+  RecordingSink ideal_record, bullet_record;
+  RunSummary summaries[2];
+  const char* backends[2] = {"ideal", "bullet"};
+  RecordingSink* records[2] = {&ideal_record, &bullet_record};
+  for (int b = 0; b < 2; ++b) {
+    const fs::path dir = out / backends[b];
+    PrepareDirectory(dir, true);
+    summaries[b] = RunInto(scene, backends[b], dir, !options.quiet, options.stop_requested,
+                           records[b]);
+    if (!options.quiet || summaries[b].status != RunStatus::kOk) {
+      PrintResult(scene, summaries[b], dir);
+    }
+  }
+  const Comparison comparison = CompareRuns(scene, ideal_record, bullet_record);
+  WriteFileAtomically(out / "comparison.csv", comparison.csv);
+  WriteFileAtomically(out / "comparison.json",
+                      ComparisonJson(comparison, summaries[0], summaries[1]));
+  if (!options.quiet) {
+    std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(),
+                comparison.samples);
+    std::printf("  %-12s %12s %12s %12s %14s %14s\n", "robot", "max dpos [m]", "rms dpos [m]",
+                "final dpos", "ideal |e| end", "bullet |e| end");
+    for (size_t i = 0; i < comparison.robots.size(); ++i) {
+      const RobotDeviation& d = comparison.robots[i];
+      std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(),
+                  d.max_position, d.rms_position, d.final_position,
+                  summaries[0].robots[i].final_error, summaries[1].robots[i].final_error);
+    }
+    std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
+  }
+  for (const RunSummary& summary : summaries) {
+    if (summary.status != RunStatus::kOk) return ExitCodeOf(summary.status);
+  }
+  return kExitOk;
 }
 
 int ValidateCommand(const std::string& scene_path) {

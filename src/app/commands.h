@@ -17,14 +17,19 @@ enum ExitCode : int {
   kExitInterrupted = 130,
 };
 
-/// Options of `formation run`.
-struct RunCommandOptions {
+/// Which scene, and the time settings the command line overrides.
+struct SceneOptions {
   std::string scene_path;
-  std::string backend = "ideal";
-  std::string out_dir;                 ///< "" = runs/<scene file stem>
   std::optional<double> duration;      ///< overrides time.duration [s]
   std::optional<double> dt;            ///< overrides time.dt [s]
   std::optional<double> log_every;     ///< overrides time.log_every [s]
+};
+
+/// Options of `formation run`.
+struct RunCommandOptions {
+  SceneOptions scene;
+  std::string backend = "ideal";       ///< ideal | bullet
+  std::string out_dir;                 ///< "" = runs/<scene file stem>
   bool force = false;                  ///< overwrite a directory that holds a run
   bool quiet = false;                  ///< no progress bar, no result line
   const std::atomic<bool>* stop_requested = nullptr;
@@ -32,6 +37,19 @@ struct RunCommandOptions {
 
 /// `formation run`: simulates a scene and writes trajectory.csv, summary.json and scene.yaml.
 int RunCommand(const RunCommandOptions& options);
+
+/// Options of `formation compare`.
+struct CompareCommandOptions {
+  SceneOptions scene;
+  std::string out_dir;                 ///< "" = runs/<scene file stem>_compare
+  bool force = false;
+  bool quiet = false;
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// `formation compare`: runs the scene on both backends into DIR/ideal and DIR/bullet and
+/// writes comparison.csv and comparison.json, and prints a table.
+int CompareCommand(const CompareCommandOptions& options);
 
 /// `formation validate`: loads and checks a scene, prints what it holds and any warnings.
 int ValidateCommand(const std::string& scene_path);

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   using formation::RunCommandOptions;
   CLI::App app{"formation: leader-follower formation control testbed (sliding-mode law of "
                "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
-               "Mobile Robots\"), ideal-model backend."};
+               "Mobile Robots\") on the paper's ideal model and on Bullet rigid-body physics."};
   app.set_version_flag("--version", formation::kFormationVersion);
   app.require_subcommand(1);
   app.footer("Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
@@ -33,18 +33,33 @@ int main(int argc, char** argv) {
   CLI::App* run_app = app.add_subcommand(
       "run", "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
              "into the run directory.");
-  run_app->add_option("scene", run.scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
-      ->required()
-      ->check(CLI::ExistingFile);
-  run_app->add_option("--backend", run.backend, "Plant backend")
+  const auto add_scene_options = [](CLI::App* command, formation::SceneOptions* scene) {
+    command->add_option("scene", scene->scene_path,
+                        "Scene file (YAML), e.g. scenes/paper_square.yaml")
+        ->required()
+        ->check(CLI::ExistingFile);
+    command->add_option("--duration", scene->duration, "Override time.duration [s]");
+    command->add_option("--dt", scene->dt, "Override time.dt, the control period [s]");
+    command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
+  };
+  add_scene_options(run_app, &run.scene);
+  run_app->add_option("--backend", run.backend,
+                      "Plant backend: ideal (the paper's model) or bullet (rigid-body physics)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"ideal"}));
+      ->check(CLI::IsMember({"ideal", "bullet"}));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
-  run_app->add_option("--duration", run.duration, "Override time.duration [s]");
-  run_app->add_option("--dt", run.dt, "Override time.dt, the control period [s]");
-  run_app->add_option("--log-every", run.log_every, "Override time.log_every [s]");
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
   run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
+
+  formation::CompareCommandOptions compare;
+  CLI::App* compare_app = app.add_subcommand(
+      "compare", "Run a scene on both backends (ideal and bullet) and compare them: writes "
+                 "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table.");
+  add_scene_options(compare_app, &compare.scene);
+  compare_app->add_option("--out", compare.out_dir,
+                          "Comparison directory (default: runs/<scene file stem>_compare)");
+  compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
+  compare_app->add_flag("-q,--quiet", compare.quiet, "No progress bars or table");
 
   std::string validate_scene;
   CLI::App* validate_app =
@@ -66,8 +81,10 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, RequestStop);
   std::signal(SIGTERM, RequestStop);
   run.stop_requested = &g_stop_requested;
+  compare.stop_requested = &g_stop_requested;
   try {
     if (*run_app) return formation::RunCommand(run);
+    if (*compare_app) return formation::CompareCommand(compare);
     if (*validate_app) return formation::ValidateCommand(validate_scene);
     if (*plot_app) return formation::PlotCommand(plot_dir);
   } catch (const formation::InputError& error) {

@@ -31,6 +31,13 @@ class Plant {
 
   /// Holds `commands` over [t, t + dt] and advances every robot to t + dt.
   virtual void Advance(const Commands& commands, double t, double dt) = 0;
+
+  /// Why the plant cannot go on, or "" while it is healthy (a body that flipped, left the
+  /// ground or went non-finite). The simulator checks it after every Advance.
+  virtual std::string fault() const { return ""; }
+
+  /// Backend facts for summary.json as a JSON object (saturation, collisions, rates, ...).
+  virtual std::string ReportJson() const { return "{}"; }
 };
 
 }  // namespace formation

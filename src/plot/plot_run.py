@@ -123,7 +123,13 @@ def plot_formation(run_dir, robots, summary, key, unit, filename, label):
     figure, axes = plt.subplots(figsize=(8, 4.5))
     for i, name in enumerate(list(robots)[1:], start=1):
         columns = robots[name]
-        axes.plot(columns["t"], columns[key], color=f"C{i % 10}", lw=1.2, label=name)
+        values = list(columns[key])
+        if key == "angle":
+            # The measured angle lives in (-pi, pi]: break the line where it wraps.
+            for j in range(1, len(values)):
+                if abs(values[j] - values[j - 1]) > math.pi:
+                    values[j - 1] = math.nan
+        axes.plot(columns["t"], values, color=f"C{i % 10}", lw=1.2, label=name)
         target = desired(summary, name, key)
         if target is not None:
             axes.axhline(target, color=f"C{i % 10}", ls="--", lw=1)

@@ -43,6 +43,19 @@ struct DisturbanceSpec {
   std::string theta = "0";  ///< w_θ(t) [rad/s]
 };
 
+/// Settings of the physics backend ("physics:" in a scene); the ideal backend ignores them.
+struct PhysicsConfig {
+  /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 240 Hz that
+  /// puts a whole number of physics steps in the control period dt.
+  double rate = 0.0;
+  int solver_iterations = 10;   ///< constraint solver iterations per physics step, >= 1
+  double ground_friction = 1.0; ///< Coulomb coefficient of the floor (Bullet multiplies it by
+                                ///< the wheel's), > 0
+};
+
+/// Physics steps per control period for `time` and `physics`, >= 1.
+long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics);
+
 /// A robot's state at t = 0 (world frame).
 struct StartState {
   double x = 0.0;      ///< [m]
@@ -66,6 +79,7 @@ struct RobotSpec {
   LagParams lag;
   ControllerParams controller;
   DisturbanceSpec disturbance;
+  std::string model;           ///< robot model file for the physics backend (absolute path)
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
   std::string follows;         ///< name of the robot whose frame it keeps; empty for the leader
@@ -82,6 +96,7 @@ struct Scene {
   std::string source_path;  ///< file it was read from ("" when parsed from a string)
   std::string source_hash;  ///< "fnv1a64:<16 hex digits>" of the file's bytes
   TimeConfig time;
+  PhysicsConfig physics;
   PathSpec path;
   std::vector<RobotSpec> robots;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run

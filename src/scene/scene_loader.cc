@@ -11,10 +11,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <filesystem>
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "formation_version.h"
 #include "scene/expression.h"
+#include "scene/yaml_reader.h"
 
 namespace formation {
 namespace {
@@ -38,173 +41,45 @@ std::string HashBytes(const std::string& bytes) {
   return std::string("fnv1a64:") + text;
 }
 
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// Reads one YAML document, carrying the file name so every message can say where it is.
-class SceneReader {
- public:
-  explicit SceneReader(std::string source) : source_(std::move(source)) {}
-
-  // "file:line:col: key_path" for messages about `node`.
-  std::string Where(const YAML::Node& node, const std::string& key_path) const {
-    const YAML::Mark mark = node.Mark();
-    std::string where = source_;
-    if (mark.line >= 0) {
-      where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-    }
-    return where + ": " + key_path;
-  }
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key_path,
-                         const std::string& problem) const {
-    throw InputError(Where(node, key_path) + ": " + problem);
-  }
-
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  void RequireMap(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsMap()) Fail(node, path, "expected a mapping of keys, got " + Describe(node));
-  }
-
-  // Every key of `node` must be one of `allowed`; unknown keys usually are typos.
-  void CheckKeys(const YAML::Node& node, const std::string& path,
-                 const std::vector<std::string>& allowed) const {
-    RequireMap(node, path);
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) Fail(entry.first, path, "keys must be plain names");
-      const std::string key = entry.first.Scalar();
-      if (!seen.insert(key).second) Fail(entry.first, Join(path, key), "duplicate key");
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string best;
-      int best_distance = 3;
-      for (const std::string& candidate : allowed) {
-        const int distance = EditDistance(key, candidate);
-        if (distance < best_distance) best = candidate, best_distance = distance;
-      }
-      std::string known;
-      for (const std::string& candidate : allowed) known += (known.empty() ? "" : ", ") + candidate;
-      Fail(entry.first, Join(path, key),
-           "unknown key" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
-               "; allowed here: " + known);
-    }
-  }
-
-  YAML::Node Require(const YAML::Node& map, const std::string& path, const std::string& key) const {
-    const YAML::Node child = map[key];
-    if (!child) Fail(map, path, "missing required key '" + key + "'");
-    return child;
-  }
-
-  double Number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) Fail(node, path, "expected a number, got " + Describe(node));
-    const std::string& text = node.Scalar();
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(node, value)) {
-      // A constant expression such as "pi/4" reads better than 0.7853981634.
-      std::optional<double> constant = ConstantExpression(text);
-      if (!constant) Fail(node, path, "= \"" + text + "\": expected a number");
-      value = *constant;
-    }
-    if (!std::isfinite(value)) Fail(node, path, "= " + text + ": must be a finite number");
-    return value;
-  }
-
-  // Reads `key` of `map` into *value when present, checking `constraint` (text shown when the
-  // check fails, e.g. "> 0").
-  void OptionalNumber(const YAML::Node& map, const std::string& path, const std::string& key,
-                      double* value, const std::function<bool(double)>& check = nullptr,
-                      const std::string& constraint = "") const {
-    const YAML::Node child = map[key];
-    if (!child) return;
-    const std::string child_path = Join(path, key);
-    const double read = Number(child, child_path);
-    if (check && !check(read)) {
-      Fail(child, child_path, "= " + child.Scalar() + ". Violated constraint: " + key + " " +
-                                  constraint);
-    }
-    *value = read;
-  }
-
-  std::string String(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) Fail(node, path, "expected a text value, got " + Describe(node));
-    return node.Scalar();
-  }
-
-  // An expression in t, given as text or as a plain number.
-  void OptionalExpression(const YAML::Node& map, const std::string& path, const std::string& key,
-                          std::string* text) const {
-    const YAML::Node child = map[key];
-    if (!child) return;
-    const std::string child_path = Join(path, key);
-    *text = String(child, child_path);
-    CheckExpression(*text, Where(child, child_path));
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  static std::string Describe(const YAML::Node& node) {
-    if (node.IsMap()) return "a mapping";
-    if (node.IsSequence()) return "a list";
-    if (node.IsNull()) return "nothing (null)";
-    return "\"" + node.Scalar() + "\"";
-  }
-
-  static std::optional<double> ConstantExpression(const std::string& text) {
-    try {
-      Expression expression(text, "");
-      if (!expression.is_constant()) return std::nullopt;
-      return expression.Evaluate(0.0);
-    } catch (const InputError&) {
-      return std::nullopt;
-    }
-  }
-
-  std::string source_;
-};
-
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxAbsoluteCoordinate; };
 
-void ReadTime(const SceneReader& reader, const YAML::Node& node, TimeConfig* time) {
+void ReadTime(const YamlReader& reader, const YAML::Node& node, TimeConfig* time) {
   reader.CheckKeys(node, "time", {"duration", "dt", "log_every"});
   reader.OptionalNumber(node, "time", "duration", &time->duration, kPositive, "> 0");
   reader.OptionalNumber(node, "time", "dt", &time->dt, kPositive, "> 0");
   reader.OptionalNumber(node, "time", "log_every", &time->log_every, kPositive, "> 0");
 }
 
-void ReadLag(const SceneReader& reader, const YAML::Node& node, const std::string& path,
+void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig* physics) {
+  reader.CheckKeys(node, "physics", {"rate", "solver_iterations", "ground_friction"});
+  reader.OptionalNumber(node, "physics", "rate", &physics->rate,
+                        [](double v) { return v >= 0.0 && v <= 1e6; }, "in [0, 1e6] Hz (0 = automatic)");
+  double iterations = physics->solver_iterations;
+  reader.OptionalNumber(node, "physics", "solver_iterations", &iterations,
+                        [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
+                        "a whole number in [1, 1000]");
+  physics->solver_iterations = static_cast<int>(iterations);
+  reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
+                        "> 0");
+}
+
+void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string& path,
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
   reader.OptionalNumber(node, path, "lambda_v", &lag->lambda_v, kPositive, "> 0");
   reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kPositive, "> 0");
 }
 
-void ReadController(const SceneReader& reader, const YAML::Node& node, const std::string& path,
+void ReadController(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.CheckKeys(node, path,
                    {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max"});
   reader.OptionalNumber(node, path, "lambda", &controller->lambda, kPositive, "> 0");
   reader.OptionalNumber(node, path, "k", &controller->k, kNonNegative, ">= 0");
   if (const YAML::Node child = node["switch"]) {
-    const std::string child_path = SceneReader::Join(path, "switch");
+    const std::string child_path = YamlReader::Join(path, "switch");
     const std::string value = reader.String(child, child_path);
     if (value == "tanh") {
       controller->switch_function = SwitchFunction::kTanh;
@@ -220,14 +95,14 @@ void ReadController(const SceneReader& reader, const YAML::Node& node, const std
   reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kPositive, "> 0");
 }
 
-void ReadDisturbance(const SceneReader& reader, const YAML::Node& node, const std::string& path,
+void ReadDisturbance(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                      DisturbanceSpec* disturbance) {
   reader.CheckKeys(node, path, {"v", "theta"});
   reader.OptionalExpression(node, path, "v", &disturbance->v);
   reader.OptionalExpression(node, path, "theta", &disturbance->theta);
 }
 
-void ReadStart(const SceneReader& reader, const YAML::Node& node, const std::string& path,
+void ReadStart(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                StartState* start) {
   reader.CheckKeys(node, path, {"x", "y", "v", "theta"});
   reader.Require(node, path, "x");
@@ -238,8 +113,24 @@ void ReadStart(const SceneReader& reader, const YAML::Node& node, const std::str
   reader.OptionalNumber(node, path, "theta", &start->theta, kCoordinate, "within ±1e7");
 }
 
+// A robot model file, relative to the scene file; kept absolute so that a resolved scene
+// written elsewhere still finds it.
+void ReadModelPath(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+                   RobotSpec* robot) {
+  const YAML::Node model = node["model"];
+  if (!model) return;
+  const std::string text = reader.String(model, YamlReader::Join(path, "model"));
+  std::filesystem::path file(text);
+  if (file.is_relative()) {
+    file = std::filesystem::path(reader.source()).parent_path() / file;
+  }
+  std::error_code error;
+  const std::filesystem::path absolute = std::filesystem::absolute(file, error);
+  robot->model = (error ? file : absolute).lexically_normal().string();
+}
+
 // The keys a robot entry shares between leader and followers: its name, start and overrides.
-void ReadRobotCommon(const SceneReader& reader, const YAML::Node& node, const std::string& path,
+void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                      RobotSpec* robot) {
   robot->key_path = path;
   robot->line = node.Mark().line + 1;
@@ -257,9 +148,10 @@ void ReadRobotCommon(const SceneReader& reader, const YAML::Node& node, const st
   if (const YAML::Node disturbance = node["disturbance"]) {
     ReadDisturbance(reader, disturbance, path + ".disturbance", &robot->disturbance);
   }
+  ReadModelPath(reader, node, path, robot);
 }
 
-void CheckTime(const TimeConfig& time, const std::string& where) {
+void CheckTime(const TimeConfig& time, const PhysicsConfig& physics, const std::string& where) {
   auto fail = [&](const std::string& problem) { throw InputError(where + ": " + problem); };
   if (!(time.dt > 0.0) || !std::isfinite(time.dt)) {
     fail("dt = " + FormatNumber(time.dt) + ". Violated constraint: dt > 0");
@@ -285,11 +177,18 @@ void CheckTime(const TimeConfig& time, const std::string& where) {
     fail("log_every = " + FormatNumber(time.log_every) + " is not a whole multiple of dt = " +
          FormatNumber(time.dt));
   }
+  if (physics.rate > 0.0 && (time.dt * physics.rate < 1.0 - kWholeRatioTolerance ||
+                             !is_whole(time.dt * physics.rate))) {
+    fail("dt = " + FormatNumber(time.dt) + " is not a whole number of physics steps at "
+         "physics.rate = " + FormatNumber(physics.rate) + " Hz (dt·rate = " +
+         FormatNumber(time.dt * physics.rate) + "); choose a rate that is a multiple of 1/dt = " +
+         FormatNumber(1.0 / time.dt) + " Hz, or 0 for automatic");
+  }
 }
 
 // Names unique, `follows` naming an existing robot, and no cycles: every chain must end at
 // the leader.
-void CheckFormationGraph(const SceneReader& reader, const Scene& scene,
+void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
                          const std::vector<YAML::Node>& follows_nodes) {
   std::map<std::string, int> index;
   for (size_t i = 0; i < scene.robots.size(); ++i) {
@@ -363,17 +262,21 @@ void AddWarnings(Scene* scene) {
   }
 }
 
-Scene ReadScene(const SceneReader& reader, const YAML::Node& root) {
+Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
-  reader.CheckKeys(root, "", {"name", "time", "robot", "controller", "disturbance", "leader",
-                              "followers"});
+  reader.CheckKeys(root, "", {"name", "time", "physics", "model", "robot", "controller",
+                              "disturbance", "leader", "followers"});
   Scene scene;
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
-  CheckTime(scene.time, reader.Where(root["time"] ? root["time"] : root, "time"));
+  if (const YAML::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
+  CheckTime(scene.time, scene.physics,
+            reader.Where(root["time"] ? root["time"] : root, "time"));
 
   // Scene-wide defaults, which each robot entry then copies and overrides.
   RobotSpec defaults;
+  defaults.model = kFormationDefaultModel;
+  ReadModelPath(reader, root, "", &defaults);
   if (const YAML::Node lag = root["robot"]) ReadLag(reader, lag, "robot", &defaults.lag);
   if (const YAML::Node controller = root["controller"]) {
     ReadController(reader, controller, "controller", &defaults.controller);
@@ -384,7 +287,7 @@ Scene ReadScene(const SceneReader& reader, const YAML::Node& root) {
 
   const YAML::Node leader = reader.Require(root, "", "leader");
   reader.CheckKeys(leader, "leader",
-                   {"name", "start", "path", "robot", "controller", "disturbance"});
+                   {"name", "start", "path", "model", "robot", "controller", "disturbance"});
   RobotSpec leader_spec = defaults;
   ReadRobotCommon(reader, leader, "leader", &leader_spec);
   const YAML::Node path = reader.Require(leader, "leader", "path");
@@ -404,8 +307,8 @@ Scene ReadScene(const SceneReader& reader, const YAML::Node& root) {
   for (size_t i = 0; i < followers.size(); ++i) {
     const YAML::Node entry = followers[i];
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
-    reader.CheckKeys(entry, entry_path, {"name", "distance", "angle", "follows", "start", "robot",
-                                         "controller", "disturbance"});
+    reader.CheckKeys(entry, entry_path, {"name", "distance", "angle", "follows", "start", "model",
+                                         "robot", "controller", "disturbance"});
     RobotSpec follower = defaults;
     ReadRobotCommon(reader, entry, entry_path, &follower);
     reader.Require(entry, entry_path, "distance");
@@ -448,7 +351,7 @@ std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
-  const SceneReader reader(source_name);
+  const YamlReader reader(source_name);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -472,8 +375,15 @@ Scene LoadSceneFile(const std::string& path) {
   return scene;
 }
 
+long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics) {
+  // The automatic rate: the fewest steps per control period with a step of at most 1/240 s.
+  constexpr double kMinimumAutomaticRate = 240.0;  // [Hz]
+  if (physics.rate > 0.0) return std::max(1L, std::lround(time.dt * physics.rate));
+  return std::max(1L, static_cast<long>(std::ceil(time.dt * kMinimumAutomaticRate - 1e-9)));
+}
+
 void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scene) {
-  CheckTime(time, origin);
+  CheckTime(time, scene->physics, origin);
   scene->time = time;
   scene->warnings.clear();
   AddWarnings(scene);
@@ -491,6 +401,11 @@ std::string ResolvedSceneYaml(const Scene& scene) {
   out << YAML::Key << "duration" << YAML::Value << number(scene.time.duration);
   out << YAML::Key << "dt" << YAML::Value << number(scene.time.dt);
   out << YAML::Key << "log_every" << YAML::Value << number(scene.time.log_every);
+  out << YAML::EndMap;
+  out << YAML::Key << "physics" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "rate" << YAML::Value << number(scene.physics.rate);
+  out << YAML::Key << "solver_iterations" << YAML::Value << scene.physics.solver_iterations;
+  out << YAML::Key << "ground_friction" << YAML::Value << number(scene.physics.ground_friction);
   out << YAML::EndMap;
 
   const auto robot = [&](const RobotSpec& spec, bool is_leader) {
@@ -513,6 +428,7 @@ std::string ResolvedSceneYaml(const Scene& scene) {
       out << YAML::Key << "y" << YAML::Value << YAML::DoubleQuoted << scene.path.y;
       out << YAML::EndMap;
     }
+    out << YAML::Key << "model" << YAML::Value << YAML::DoubleQuoted << spec.model;
     out << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "lambda_v" << YAML::Value << number(spec.lag.lambda_v);
     out << YAML::Key << "lambda_theta" << YAML::Value << number(spec.lag.lambda_theta);

@@ -79,7 +79,8 @@ std::string SummaryJson(const RunSummary& summary) {
               ",\n     \"max_abs_v_cmd\": " + Number(m.max_abs_v_cmd) +
               ", \"backwards_fraction\": " + Number(m.backwards_fraction) + "}";
   }
-  field("robots", robots + "\n  ]", true);
+  field("robots", robots + "\n  ]");
+  field("plant", summary.plant_report, true);
   return out + "}\n";
 }
 

@@ -48,6 +48,7 @@ struct RunSummary {
   std::string message;            ///< why it stopped, when status != ok
   std::vector<std::string> warnings;
   std::vector<RobotMetrics> robots;
+  std::string plant_report = "{}";  ///< the backend's own facts, a JSON object (Plant::ReportJson)
 };
 
 /// The summary as JSON text (non-finite numbers as null).

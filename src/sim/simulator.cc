@@ -142,7 +142,13 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       options.progress(static_cast<double>(k) / static_cast<double>(steps));
     }
     plant.Advance(control.commands, t, dt);
+    if (const std::string fault = plant.fault(); !fault.empty()) {
+      summary.status = RunStatus::kUnstable;
+      summary.message = "unstable after t = " + FormatNumber(t) + " s: " + fault;
+      break;
+    }
   }
+  summary.plant_report = plant.ReportJson();
 
   // Metrics over the steps completed.
   for (int i = 0; i < count; ++i) {

@@ -12,6 +12,7 @@
 //     if k is a multiple of the log stride: sink.Record(t_k, ...)
 //     if k == steps: stop
 //     plant.Advance(commands, t_k, dt)         hold the commands over [t_k, t_k + dt]
+//     if plant.fault(): status unstable        a body flipped, left the ground, ...
 //
 // So a logged row at t_k holds the state at t_k and the command computed from it.
 

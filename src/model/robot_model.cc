@@ -1,0 +1,144 @@
+#include "model/robot_model.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+#include "scene/yaml_reader.h"
+
+namespace formation {
+namespace {
+
+const auto kPositive = [](double v) { return v > 0.0; };
+const auto kNonNegative = [](double v) { return v >= 0.0; };
+// A robot part beyond this is a unit error, not a robot.
+constexpr double kMaxSize = 10.0;  // [m] and [kg·m²]
+const auto kSize = [](double v) { return v > 0.0 && v <= kMaxSize; };
+
+double RequiredNumber(const YamlReader& reader, const YAML::Node& map, const std::string& path,
+                      const std::string& key, const std::function<bool(double)>& check,
+                      const std::string& constraint) {
+  reader.Require(map, path, key);
+  double value = 0.0;
+  reader.OptionalNumber(map, path, key, &value, check, constraint);
+  return value;
+}
+
+std::array<double, 3> Vector3(const YamlReader& reader, const YAML::Node& map,
+                              const std::string& path, const std::string& key) {
+  const YAML::Node node = reader.Require(map, path, key);
+  const std::string key_path = path + "." + key;
+  if (!node.IsSequence() || node.size() != 3) {
+    reader.Fail(node, key_path, "expected a list of three numbers [x, y, z]");
+  }
+  std::array<double, 3> value{};
+  for (size_t i = 0; i < 3; ++i) {
+    value[i] = reader.Number(node[i], key_path + "[" + std::to_string(i) + "]");
+  }
+  return value;
+}
+
+Mesh MeshNextTo(const std::string& model_path, const YamlReader& reader, const YAML::Node& map,
+                const std::string& path) {
+  const YAML::Node node = reader.Require(map, path, "mesh");
+  const std::string file = reader.String(node, path + ".mesh");
+  const std::filesystem::path mesh_path =
+      std::filesystem::path(model_path).parent_path() / file;
+  try {
+    return LoadObjMesh(mesh_path.string());
+  } catch (const InputError& error) {
+    throw InputError(reader.Where(node, path + ".mesh") + ": " + error.what());
+  }
+}
+
+}  // namespace
+
+double RobotModel::footprint_radius() const {
+  double radius = 0.0;
+  for (size_t i = 0; i + 2 < chassis_mesh.positions.size(); i += 3) {
+    radius = std::max(radius, std::hypot(double{chassis_mesh.positions[i]},
+                                         double{chassis_mesh.positions[i + 1]}));
+  }
+  const double wheel_reach = std::hypot(wheel_radius, 0.5 * track + 0.5 * wheel_radius);
+  return std::max(radius, wheel_reach);
+}
+
+RobotModel LoadRobotModel(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot open the robot model file");
+  std::stringstream text;
+  text << file.rdbuf();
+  const YamlReader reader(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& error) {
+    throw InputError(path + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " +
+                     error.msg);
+  }
+  if (!root || root.IsNull()) throw InputError(path + ": the model file is empty");
+  reader.CheckKeys(root, "", {"name", "resembles", "chassis", "wheels", "casters", "tracker"});
+  RobotModel model;
+  model.source_path = path;
+  model.name = reader.String(reader.Require(root, "", "name"), "name");
+  if (root["resembles"]) model.resembles = reader.String(root["resembles"], "resembles");
+
+  const YAML::Node chassis = reader.Require(root, "", "chassis");
+  reader.CheckKeys(chassis, "chassis", {"mesh", "mass", "com", "inertia"});
+  model.chassis_mass = RequiredNumber(reader, chassis, "chassis", "mass", kPositive, "> 0");
+  model.chassis_com = Vector3(reader, chassis, "chassis", "com");
+  model.chassis_inertia = Vector3(reader, chassis, "chassis", "inertia");
+  for (size_t i = 0; i < 3; ++i) {
+    if (!kSize(model.chassis_inertia[i])) {
+      reader.Fail(chassis["inertia"][i], "chassis.inertia[" + std::to_string(i) + "]",
+                  "= " + chassis["inertia"][i].Scalar() +
+                      ". Violated constraint: 0 < inertia <= 10 kg m²");
+    }
+  }
+  model.chassis_mesh = MeshNextTo(path, reader, chassis, "chassis");
+
+  const YAML::Node wheels = reader.Require(root, "", "wheels");
+  reader.CheckKeys(wheels, "wheels", {"mesh", "radius", "mass", "track", "friction",
+                                       "max_torque", "max_speed"});
+  model.wheel_radius = RequiredNumber(reader, wheels, "wheels", "radius", kSize, "in (0, 10] m");
+  model.wheel_mass = RequiredNumber(reader, wheels, "wheels", "mass", kPositive, "> 0");
+  model.track = RequiredNumber(reader, wheels, "wheels", "track", kSize, "in (0, 10] m");
+  model.wheel_friction = RequiredNumber(reader, wheels, "wheels", "friction", kPositive, "> 0");
+  model.max_torque = RequiredNumber(reader, wheels, "wheels", "max_torque", kPositive, "> 0");
+  model.max_speed = RequiredNumber(reader, wheels, "wheels", "max_speed", kPositive, "> 0");
+  model.wheel_mesh = MeshNextTo(path, reader, wheels, "wheels");
+
+  const YAML::Node casters = reader.Require(root, "", "casters");
+  if (!casters.IsSequence() || casters.size() == 0) {
+    reader.Fail(casters, "casters", "expected a list of at least one caster");
+  }
+  for (size_t i = 0; i < casters.size(); ++i) {
+    const std::string caster_path = "casters[" + std::to_string(i) + "]";
+    reader.CheckKeys(casters[i], caster_path, {"x", "y", "radius", "clearance"});
+    CasterSpec caster;
+    caster.x = RequiredNumber(reader, casters[i], caster_path, "x", nullptr, "");
+    caster.y = RequiredNumber(reader, casters[i], caster_path, "y", nullptr, "");
+    caster.radius = RequiredNumber(reader, casters[i], caster_path, "radius", kSize,
+                                   "in (0, 10] m");
+    reader.OptionalNumber(casters[i], caster_path, "clearance", &caster.clearance, kNonNegative,
+                          ">= 0");
+    if (caster.radius + caster.clearance >= model.wheel_radius) {
+      reader.Fail(casters[i], caster_path,
+                  "radius + clearance must be below the wheel radius (the caster hangs under "
+                  "the chassis, whose origin is at wheel-centre height)");
+    }
+    model.casters.push_back(caster);
+  }
+  if (const YAML::Node tracker = root["tracker"]) {
+    reader.CheckKeys(tracker, "tracker", {"heading_gain", "speed_gain"});
+    reader.OptionalNumber(tracker, "tracker", "heading_gain", &model.heading_gain, kNonNegative,
+                          ">= 0");
+    reader.OptionalNumber(tracker, "tracker", "speed_gain", &model.speed_gain, kNonNegative,
+                          ">= 0");
+  }
+  return model;
+}
+
+}  // namespace formation

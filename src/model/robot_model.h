@@ -1,0 +1,53 @@
+#pragma once
+// A differential-drive robot described as data (a model file in models/, see
+// models/README.md): chassis and wheel meshes, masses, geometry, motor limits, casters and the
+// gains of the low-level tracker. Read once, then only read.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/mesh.h"
+
+namespace formation {
+
+/// A passive ball caster fixed under the chassis.
+struct CasterSpec {
+  double x = 0.0;          ///< position in the chassis frame [m]
+  double y = 0.0;          ///< [m]
+  double radius = 0.03;    ///< [m], > 0
+  double clearance = 0.0;  ///< gap between the ball and a flat floor at rest [m], >= 0
+};
+
+/// A robot model. Chassis frame: origin at the axle midpoint at wheel-centre height, x
+/// forward, y left, z up.
+struct RobotModel {
+  std::string name;
+  std::string source_path;  ///< the model file
+  std::string resembles;    ///< what real robot it is sized after
+  Mesh chassis_mesh;        ///< chassis frame
+  Mesh wheel_mesh;          ///< wheel frame: origin at the wheel centre, axle along y
+  double chassis_mass = 0.0;                   ///< [kg], > 0
+  std::array<double, 3> chassis_com{};         ///< centre of mass, chassis frame [m]
+  std::array<double, 3> chassis_inertia{};     ///< principal moments about the COM [kg m²]
+  double wheel_radius = 0.0;   ///< [m], > 0
+  double wheel_mass = 0.0;     ///< [kg], > 0, each
+  double track = 0.0;          ///< distance between the wheel contact points [m], > 0
+  double wheel_friction = 0.0; ///< Coulomb coefficient, > 0
+  double max_torque = 0.0;     ///< per wheel motor [N m], > 0
+  double max_speed = 0.0;      ///< per wheel [rad/s], > 0
+  std::vector<CasterSpec> casters;  ///< at least one
+  double heading_gain = 0.0;   ///< tracker's pull of body heading onto the model's [1/s], >= 0
+  double speed_gain = 0.0;     ///< tracker's pull of body speed onto the model's [1/s], >= 0
+
+  /// Top forward speed, wheels at max_speed [m/s].
+  double top_speed() const { return max_speed * wheel_radius; }
+  /// Radius of a circle around the axle midpoint that holds the whole robot in plan [m].
+  double footprint_radius() const;
+};
+
+/// Reads and checks a model file and its meshes (paths relative to the model file). Throws
+/// InputError naming the file, key, value and violated constraint.
+RobotModel LoadRobotModel(const std::string& path);
+
+}  // namespace formation

@@ -1,0 +1,479 @@
+#include "physics/bullet_plant.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "common/error.h"
+#include "common/number_format.h"
+#include "physics/tracker.h"
+#include "plant/disturbance.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace {
+
+constexpr double kGravity = 9.81;  // [m/s²]
+// Collision margin of the chassis hull; Bullet's default 0.04 m would fatten it visibly.
+constexpr double kHullMargin = 0.005;  // [m]
+// Caster balls are point masses of this much, enough to keep the solver well conditioned.
+constexpr double kCasterMass = 0.05;  // [kg]
+// Friction of chassis hulls against each other and the floor (robot-robot contact).
+constexpr double kChassisFriction = 0.5;
+// Faults: a chassis tilted beyond 60° has flipped; a chassis this far above its resting
+// height has left the ground.
+constexpr double kFlippedUpZ = 0.5;
+constexpr double kAirborneHeight = 0.15;  // [m]
+// A motor is torque-saturated when its impulse reaches this fraction of the limit.
+constexpr double kTorqueSaturation = 0.999;
+// summary.json lists at most this many collision events (all are counted).
+constexpr size_t kMaxListedCollisions = 50;
+
+// Link indices of a robot's multibody.
+constexpr int kLeftWheel = 0;
+constexpr int kRightWheel = 1;
+constexpr int kFirstCaster = 2;
+
+double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
+
+btVector3 ToBt(const std::array<double, 3>& v) { return btVector3(v[0], v[1], v[2]); }
+
+// One robot's Bullet objects and bookkeeping.
+struct RobotBody {
+  const RobotModel* model = nullptr;
+  btMultiBody* body = nullptr;  // owned by Impl::bodies
+  btMultiBodyJointMotor* motors[2] = {nullptr, nullptr};
+  double resting_com_height = 0.0;  // [m]
+  double yaw_previous = 0.0;        // wrapped [rad]
+  double theta = 0.0;               // unwrapped chassis heading [rad]
+  LagModelState lag_model;
+  WheelTargets targets;
+  long speed_saturated_steps = 0;
+  long torque_saturated_steps = 0;
+  double first_saturation_time = -1.0;  // [s]
+};
+
+}  // namespace
+
+struct BulletPlant::Impl {
+  const Scene& scene;
+  std::map<std::string, RobotModel> models;  // by file path
+  std::vector<const RobotModel*> model_of;   // per robot
+  DisturbanceTable disturbances;
+  double physics_step = 0.0;  // [s]
+  long steps_per_control = 1;
+
+  // The world and what lives in it; rebuilt by Build().
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBody>> bodies;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
+  std::unique_ptr<btRigidBody> ground;
+
+  std::vector<RobotBody> robots;
+  RobotStates states;
+  std::vector<double> yaw_rates;
+  std::vector<TrackerSample> tracker;
+  std::string fault;
+  double time = 0.0;  // [s] of the last physics step's end
+  long collision_count = 0;
+  std::vector<std::pair<double, std::pair<int, int>>> collision_events;
+  std::set<std::pair<int, int>> touching;  // robot pairs in contact after the last step
+
+  explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
+
+  void Clear() {
+    if (world) {
+      for (auto& motor : motors) world->removeMultiBodyConstraint(motor.get());
+      for (auto& collider : colliders) world->removeCollisionObject(collider.get());
+      for (auto& body : bodies) world->removeMultiBody(body.get());
+      if (ground) world->removeRigidBody(ground.get());
+    }
+    motors.clear();
+    colliders.clear();
+    bodies.clear();
+    ground.reset();
+    shapes.clear();
+    world.reset();
+    solver.reset();
+    broadphase.reset();
+    dispatcher.reset();
+    collision_configuration.reset();
+  }
+
+  btCollisionShape* Keep(btCollisionShape* shape) {
+    shapes.emplace_back(shape);
+    return shape;
+  }
+
+  void AddCollider(btMultiBody* body, int link, btCollisionShape* shape, double friction,
+                   int robot, const btTransform& pose) {
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
+    collider->setCollisionShape(shape);
+    collider->setWorldTransform(pose);
+    collider->setFriction(friction);
+    collider->setRestitution(0.0);
+    collider->setUserIndex(robot);
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
+                              btBroadphaseProxy::AllFilter);
+    if (link < 0) {
+      body->setBaseCollider(collider.get());
+    } else {
+      body->getLink(link).m_collider = collider.get();
+    }
+    colliders.push_back(std::move(collider));
+  }
+
+  // One robot at its start pose and speed, wheels already turning.
+  void BuildRobot(int index) {
+    const RobotSpec& spec = scene.robots[index];
+    const RobotModel& model = *model_of[index];
+    const int links = kFirstCaster + static_cast<int>(model.casters.size());
+    const btVector3 com = ToBt(model.chassis_com);
+    auto owned = std::make_unique<btMultiBody>(links, model.chassis_mass,
+                                               ToBt(model.chassis_inertia), false, false);
+    btMultiBody* body = owned.get();
+    const double r = model.wheel_radius;
+    // Wheels: discs on revolute joints about the chassis y axis (forward rolling = +y spin).
+    const double wheel_axial = 0.5 * model.wheel_mass * r * r;
+    const double wheel_radial = model.wheel_mass * r * r / 4.0;
+    for (const int link : {kLeftWheel, kRightWheel}) {
+      const double side = link == kLeftWheel ? 1.0 : -1.0;
+      body->setupRevolute(link, model.wheel_mass,
+                          btVector3(wheel_radial, wheel_axial, wheel_radial), -1,
+                          btQuaternion::getIdentity(), btVector3(0, 1, 0),
+                          btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0),
+                          true);
+    }
+    // Casters: balls on fixed joints, separate links so that they can be frictionless while
+    // the chassis is not (one compound collider would be slower to collide, too).
+    for (size_t c = 0; c < model.casters.size(); ++c) {
+      const CasterSpec& caster = model.casters[c];
+      const double inertia = 0.4 * kCasterMass * caster.radius * caster.radius;
+      const btVector3 centre(caster.x, caster.y, -r + caster.radius + caster.clearance);
+      body->setupFixed(kFirstCaster + static_cast<int>(c), kCasterMass,
+                       btVector3(inertia, inertia, inertia), -1, btQuaternion::getIdentity(),
+                       centre - com, btVector3(0, 0, 0));
+    }
+    body->finalizeMultiDof();
+    body->setLinearDamping(0.0);
+    body->setAngularDamping(0.0);
+    body->setCanSleep(false);
+    body->setHasSelfCollision(false);
+
+    // Pose: the axle midpoint at the scene's (x, y) at wheel-centre height.
+    const double theta = spec.start.theta;
+    const btQuaternion orientation(btVector3(0, 0, 1), theta);
+    const btVector3 axle(spec.start.x, spec.start.y, r);
+    const btMatrix3x3 rotation(orientation);
+    body->setBasePos(axle + rotation * com);
+    body->setWorldToBaseRot(orientation.inverse());
+    body->setBaseVel(btVector3(std::cos(theta), std::sin(theta), 0) * spec.start.v);
+    body->setBaseOmega(btVector3(0, 0, 0));
+    body->setJointVel(kLeftWheel, spec.start.v / r);
+    body->setJointVel(kRightWheel, spec.start.v / r);
+    world->addMultiBody(body);
+
+    // Collision shapes: the chassis hull, exact spheres to roll on, caster balls.
+    auto* hull = new btConvexHullShape();
+    const Mesh& mesh = model.chassis_mesh;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+      hull->addPoint(btVector3(mesh.positions[3 * v], mesh.positions[3 * v + 1],
+                               mesh.positions[3 * v + 2]) - com,
+                     false);
+    }
+    hull->recalcLocalAabb();
+    hull->setMargin(kHullMargin);
+    Keep(hull);
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    body->forwardKinematics(world_to_local, local_origin);
+    btTransform base_pose;
+    base_pose.setOrigin(body->getBasePos());
+    base_pose.setRotation(orientation);
+    AddCollider(body, -1, hull, kChassisFriction, index, base_pose);
+    btCollisionShape* wheel_shape = Keep(new btSphereShape(r));
+    for (int link = 0; link < links; ++link) {
+      btCollisionShape* shape = wheel_shape;
+      double friction = model.wheel_friction;
+      if (link >= kFirstCaster) {
+        shape = Keep(new btSphereShape(model.casters[link - kFirstCaster].radius));
+        friction = 0.0;
+      }
+      btTransform pose;
+      pose.setOrigin(local_origin[link + 1]);
+      pose.setRotation(world_to_local[link + 1].inverse());
+      AddCollider(body, link, shape, friction, index, pose);
+    }
+    body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+
+    // Wheel motors: velocity servos whose per-step impulse is the torque limit times the step.
+    RobotBody& robot = robots[index];
+    robot = RobotBody{};
+    robot.model = &model;
+    robot.body = body;
+    for (const int link : {kLeftWheel, kRightWheel}) {
+      auto motor = std::make_unique<btMultiBodyJointMotor>(body, link, 0, spec.start.v / r,
+                                                           model.max_torque * physics_step);
+      world->addMultiBodyConstraint(motor.get());
+      robot.motors[link] = motor.get();
+      motors.push_back(std::move(motor));
+    }
+    robot.resting_com_height = r + model.chassis_com[2];
+    robot.yaw_previous = WrapToPi(theta);
+    robot.theta = theta;
+    robot.lag_model = {spec.start.v, theta};
+    robot.targets = {spec.start.v / r, spec.start.v / r, false};
+    bodies.push_back(std::move(owned));
+  }
+
+  void Build() {
+    Clear();
+    collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(collision_configuration.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btMultiBodyConstraintSolver>();
+    world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                       solver.get(),
+                                                       collision_configuration.get());
+    world->setGravity(btVector3(0, 0, -kGravity));
+    world->getSolverInfo().m_numIterations = scene.physics.solver_iterations;
+
+    btCollisionShape* floor = Keep(new btStaticPlaneShape(btVector3(0, 0, 1), 0));
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, floor);
+    ground = std::make_unique<btRigidBody>(info);
+    ground->setFriction(scene.physics.ground_friction);
+    ground->setUserIndex(-1);
+    world->addRigidBody(ground.get());
+
+    robots.assign(scene.robots.size(), RobotBody{});
+    for (size_t i = 0; i < scene.robots.size(); ++i) BuildRobot(static_cast<int>(i));
+    time = 0.0;
+    fault.clear();
+    collision_count = 0;
+    collision_events.clear();
+    touching.clear();
+    Measure();
+  }
+
+  // Reads every robot's axle-midpoint state from the bodies.
+  void Measure() {
+    for (size_t i = 0; i < robots.size(); ++i) {
+      RobotBody& robot = robots[i];
+      const RobotModel& model = *robot.model;
+      btMultiBody* body = robot.body;
+      const btQuaternion orientation = body->getWorldToBaseRot().inverse();
+      const btMatrix3x3 rotation(orientation);
+      const btVector3 to_axle = rotation * (-ToBt(model.chassis_com));
+      const btVector3 axle = body->getBasePos() + to_axle;
+      const btVector3 omega = body->getBaseOmega();
+      const btVector3 axle_velocity = body->getBaseVel() + omega.cross(to_axle);
+      const btVector3 forward = rotation * btVector3(1, 0, 0);
+      const double yaw = std::atan2(forward.y(), forward.x());
+      robot.theta += WrapToPi(yaw - robot.yaw_previous);
+      robot.yaw_previous = yaw;
+      states.x[i] = axle.x();
+      states.y[i] = axle.y();
+      states.v[i] = axle_velocity.x() * std::cos(yaw) + axle_velocity.y() * std::sin(yaw);
+      states.theta[i] = robot.theta;
+      yaw_rates[i] = omega.z();
+      TrackerSample& sample = tracker[i];
+      sample.v_model = robot.lag_model.v;
+      sample.theta_model = robot.lag_model.theta;
+      sample.wheel_left_target = robot.targets.left;
+      sample.wheel_right_target = robot.targets.right;
+      sample.wheel_left = body->getJointVel(kLeftWheel);
+      sample.wheel_right = body->getJointVel(kRightWheel);
+      // Faults: non-finite, flipped, airborne.
+      if (fault.empty()) {
+        const std::string who = "robot " + scene.robots[i].name + " (bullet): ";
+        const btVector3 up = rotation * btVector3(0, 0, 1);
+        const double height = body->getBasePos().z();
+        if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length())) {
+          fault = who + "the body state went non-finite";
+        } else if (up.z() < kFlippedUpZ) {
+          fault = who + "the chassis flipped (tilt " +
+                  FormatNumber(std::round(std::acos(std::min(1.0, up.z())) * 180 / M_PI)) +
+                  "°)";
+        } else if (height > robot.resting_com_height + kAirborneHeight) {
+          fault = who + "the chassis left the ground (" + FormatNumber(height) + " m up)";
+        }
+      }
+    }
+  }
+
+  // Robot pairs touching after a step; new pairs count as collisions.
+  void RecordCollisions() {
+    std::set<std::pair<int, int>> now;
+    const int manifolds = dispatcher->getNumManifolds();
+    for (int m = 0; m < manifolds; ++m) {
+      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      if (manifold->getNumContacts() == 0) continue;
+      const int a = manifold->getBody0()->getUserIndex();
+      const int b = manifold->getBody1()->getUserIndex();
+      if (a < 0 || b < 0 || a == b) continue;
+      bool penetrating = false;
+      for (int c = 0; c < manifold->getNumContacts(); ++c) {
+        penetrating |= manifold->getContactPoint(c).getDistance() <= 0.0;
+      }
+      if (penetrating) now.insert({std::min(a, b), std::max(a, b)});
+    }
+    for (const auto& pair : now) {
+      if (touching.count(pair)) continue;
+      ++collision_count;
+      if (collision_events.size() < kMaxListedCollisions) collision_events.push_back({time, pair});
+    }
+    touching = std::move(now);
+  }
+
+  void Step(const Commands& commands, double t) {
+    const double h = physics_step;
+    const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * h);
+    for (size_t i = 0; i < robots.size(); ++i) {
+      RobotBody& robot = robots[i];
+      const LagParams& lag = scene.robots[i].lag;
+      const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
+      const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
+      robot.lag_model =
+          AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
+      const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + wi.theta;
+      robot.targets = TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i],
+                                 *robot.model);
+      robot.motors[0]->setVelocityTarget(robot.targets.left);
+      robot.motors[1]->setVelocityTarget(robot.targets.right);
+    }
+    world->stepSimulation(h, 0);
+    time = t + h;
+    // Measure, keep the models within reach of their bodies, and count saturation.
+    Measure();
+    for (size_t i = 0; i < robots.size(); ++i) {
+      RobotBody& robot = robots[i];
+      robot.lag_model = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
+      const double limit = robot.model->max_torque * h;
+      const bool torque = std::abs(robot.motors[0]->getAppliedImpulse(0)) >=
+                              kTorqueSaturation * limit ||
+                          std::abs(robot.motors[1]->getAppliedImpulse(0)) >=
+                              kTorqueSaturation * limit;
+      robot.speed_saturated_steps += robot.targets.saturated;
+      robot.torque_saturated_steps += torque;
+      if ((torque || robot.targets.saturated) && robot.first_saturation_time < 0) {
+        robot.first_saturation_time = time;
+      }
+    }
+    RecordCollisions();
+  }
+};
+
+BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
+  Impl& impl = *impl_;
+  for (const RobotSpec& robot : scene.robots) {
+    auto it = impl.models.find(robot.model);
+    if (it == impl.models.end()) {
+      try {
+        it = impl.models.emplace(robot.model, LoadRobotModel(robot.model)).first;
+      } catch (const InputError& error) {
+        throw InputError(scene.source_path + ": " + robot.key_path + ".model: " + error.what());
+      }
+    }
+    impl.model_of.push_back(&it->second);
+  }
+  // Starts that overlap would be resolved by Bullet as an explosion: refuse them.
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    for (size_t j = i + 1; j < scene.robots.size(); ++j) {
+      const RobotSpec& a = scene.robots[i];
+      const RobotSpec& b = scene.robots[j];
+      const double gap = std::hypot(a.start.x - b.start.x, a.start.y - b.start.y);
+      const double needed =
+          impl.model_of[i]->footprint_radius() + impl.model_of[j]->footprint_radius();
+      if (gap < needed) {
+        throw InputError(scene.source_path + ": " + a.key_path + " (" + a.name + ") and " +
+                         b.key_path + " (" + b.name + ") start " + FormatNumber(gap) +
+                         " m apart; their bodies need " + FormatNumber(needed) +
+                         " m (footprint radii) and would overlap under --backend bullet");
+      }
+    }
+  }
+  impl.steps_per_control = PhysicsStepsPerControl(scene.time, scene.physics);
+  impl.physics_step = scene.time.dt / static_cast<double>(impl.steps_per_control);
+  const int count = static_cast<int>(scene.robots.size());
+  impl.states.Resize(count);
+  impl.yaw_rates.assign(count, 0.0);
+  impl.tracker.assign(count, TrackerSample{});
+  impl.Build();
+}
+
+BulletPlant::~BulletPlant() { impl_->Clear(); }
+
+void BulletPlant::Reset() { impl_->Build(); }
+
+const RobotStates& BulletPlant::states() const { return impl_->states; }
+
+void BulletPlant::MeasureHeadingRates(int begin, int end, const Commands& /*commands*/,
+                                      double /*t*/, std::vector<double>* rates) {
+  for (int i = begin; i < end; ++i) (*rates)[i] = impl_->yaw_rates[i];
+}
+
+void BulletPlant::Advance(const Commands& commands, double t, double dt) {
+  Impl& impl = *impl_;
+  FORMATION_DEMAND(std::abs(dt - impl.physics_step * static_cast<double>(impl.steps_per_control)) <=
+                   1e-12 * dt);
+  for (long s = 0; s < impl.steps_per_control && impl.fault.empty(); ++s) {
+    impl.Step(commands, t + static_cast<double>(s) * impl.physics_step);
+  }
+}
+
+std::string BulletPlant::fault() const { return impl_->fault; }
+
+const std::vector<TrackerSample>& BulletPlant::tracker() const { return impl_->tracker; }
+
+double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
+
+std::string BulletPlant::ReportJson() const {
+  const Impl& impl = *impl_;
+  const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
+  std::string json = "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
+                     ", \"physics_steps_per_control\": " +
+                     std::to_string(impl.steps_per_control) +
+                     ", \"solver_iterations\": " +
+                     std::to_string(impl.scene.physics.solver_iterations) +
+                     ",\n    \"robots\": [";
+  const double steps = std::max(1.0, impl.time / impl.physics_step);
+  for (size_t i = 0; i < impl.robots.size(); ++i) {
+    const RobotBody& robot = impl.robots[i];
+    json += std::string(i ? ",\n      " : "\n      ") + "{\"name\": " +
+            quote(impl.scene.robots[i].name) + ", \"model\": " + quote(robot.model->name) +
+            ", \"top_speed\": " + FormatNumber(robot.model->top_speed()) +
+            ", \"speed_saturated_fraction\": " +
+            FormatNumber(static_cast<double>(robot.speed_saturated_steps) / steps) +
+            ", \"torque_saturated_fraction\": " +
+            FormatNumber(static_cast<double>(robot.torque_saturated_steps) / steps) +
+            ", \"first_saturation_time\": " +
+            (robot.first_saturation_time < 0 ? "null"
+                                             : FormatNumber(robot.first_saturation_time)) +
+            "}";
+  }
+  json += "],\n    \"collisions\": {\"count\": " + std::to_string(impl.collision_count) +
+          ", \"events\": [";
+  for (size_t e = 0; e < impl.collision_events.size(); ++e) {
+    const auto& [t, pair] = impl.collision_events[e];
+    json += std::string(e ? ", " : "") + "{\"t\": " + FormatNumber(t) + ", \"robots\": [" +
+            quote(impl.scene.robots[pair.first].name) + ", " +
+            quote(impl.scene.robots[pair.second].name) + "]}";
+  }
+  return json + "]}}";
+}
+
+}  // namespace formation

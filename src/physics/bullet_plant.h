@@ -1,0 +1,62 @@
+#pragma once
+// The physics backend: every robot a differential-drive rigid-body system in Bullet (a
+// btMultiBody: chassis with its convex-hull collision shape, two wheels on revolute joints
+// driven by velocity motors with a torque limit, passive ball casters) on a static floor,
+// gravity on, robots colliding with each other.
+//
+// The formation layer's commands reach the wheels through the low-level tracker
+// (physics/tracker.h), run at every physics step. What the formation layer measures is the
+// axle midpoint (the unicycle's point): its position, its forward speed, the chassis heading
+// (unwrapped) and, for followers, the chassis yaw rate.
+//
+// Rates: a control period dt holds PhysicsStepsPerControl() physics steps (scene.physics).
+// Reset() rebuilds the Bullet world from scratch, so runs repeat bit for bit.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.h"
+#include "plant/plant.h"
+#include "scene/scene.h"
+
+namespace formation {
+
+/// What the tracker of one robot is doing at the current instant (tracker.csv).
+struct TrackerSample {
+  double v_model = 0.0;            ///< lag model speed V_m [m/s]
+  double theta_model = 0.0;        ///< lag model heading θ_m [rad]
+  double wheel_left_target = 0.0;  ///< [rad/s]
+  double wheel_right_target = 0.0; ///< [rad/s]
+  double wheel_left = 0.0;         ///< measured [rad/s]
+  double wheel_right = 0.0;        ///< measured [rad/s]
+};
+
+class BulletPlant final : public Plant {
+ public:
+  /// Loads the robots' models and builds the world. Throws InputError for a bad model file or
+  /// mesh, or robots whose start footprints overlap.
+  explicit BulletPlant(const Scene& scene);
+  ~BulletPlant() override;
+
+  std::string backend() const override { return "bullet"; }
+  void Reset() override;
+  const RobotStates& states() const override;
+  /// The chassis yaw rates (the gyros); the commands just computed play no part.
+  void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
+                           std::vector<double>* rates) override;
+  void Advance(const Commands& commands, double t, double dt) override;
+  std::string fault() const override;
+  std::string ReportJson() const override;
+
+  /// The tracker of every robot at the current instant.
+  const std::vector<TrackerSample>& tracker() const;
+  /// Physics steps per second [Hz].
+  double physics_rate() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace formation

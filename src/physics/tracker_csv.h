@@ -1,0 +1,63 @@
+#pragma once
+// tracker.csv of a Bullet run: at the same samples as trajectory.csv, per robot
+//   t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,
+//   wheel_left_target,wheel_right_target,wheel_left,wheel_right
+// the commands, the lag model's state they drive, the body's speed and heading, and the wheel
+// speed targets and measured wheel speeds [rad/s].
+
+#include <cstdio>
+#include <string>
+
+#include "physics/bullet_plant.h"
+#include "sim/simulator.h"
+
+namespace formation {
+
+/// The exact header line of tracker.csv (without newline).
+extern const char kTrackerCsvHeader[];
+
+/// Writes tracker.csv from a BulletPlant at each logged sample.
+class TrackerCsvWriter final : public TrajectorySink {
+ public:
+  /// Opens `path`. Throws InputError when it cannot.
+  TrackerCsvWriter(const Scene& scene, const BulletPlant& plant, const std::string& path);
+  ~TrackerCsvWriter() override;
+  TrackerCsvWriter(const TrackerCsvWriter&) = delete;
+  TrackerCsvWriter& operator=(const TrackerCsvWriter&) = delete;
+
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
+  std::string error() const override { return error_; }
+  /// Flushes and closes; false (and error()) on failure.
+  bool Close();
+
+ private:
+  const BulletPlant& plant_;
+  std::vector<std::string> names_;
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+  std::string error_;
+};
+
+/// Forwards every sample to several sinks; fails when any of them fails.
+class TeeSink final : public TrajectorySink {
+ public:
+  explicit TeeSink(std::vector<TrajectorySink*> sinks) : sinks_(std::move(sinks)) {}
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override {
+    for (TrajectorySink* sink : sinks_) {
+      if (!sink->Record(t, states, control)) return false;
+    }
+    return true;
+  }
+  std::string error() const override {
+    for (TrajectorySink* sink : sinks_) {
+      if (!sink->error().empty()) return sink->error();
+    }
+    return "";
+  }
+
+ private:
+  std::vector<TrajectorySink*> sinks_;
+};
+
+}  // namespace formation

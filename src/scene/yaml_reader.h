@@ -1,0 +1,164 @@
+#pragma once
+// Reading YAML input files (scenes, robot models) with messages that name the file, line,
+// column, key path, value and the violated constraint. Internal to the libraries that parse
+// YAML; nothing outside them sees yaml-cpp.
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "scene/expression.h"
+
+namespace formation {
+
+/// Levenshtein distance, for "did you mean" suggestions.
+inline int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Reads one YAML document, carrying the file name so every message can say where it is.
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+
+  // "file:line:col: key_path" for messages about `node`.
+  std::string Where(const YAML::Node& node, const std::string& key_path) const {
+    const YAML::Mark mark = node.Mark();
+    std::string where = source_;
+    if (mark.line >= 0) {
+      where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    }
+    return where + ": " + key_path;
+  }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key_path,
+                         const std::string& problem) const {
+    throw InputError(Where(node, key_path) + ": " + problem);
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  void RequireMap(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsMap()) Fail(node, path, "expected a mapping of keys, got " + Describe(node));
+  }
+
+  // Every key of `node` must be one of `allowed`; unknown keys usually are typos.
+  void CheckKeys(const YAML::Node& node, const std::string& path,
+                 const std::vector<std::string>& allowed) const {
+    RequireMap(node, path);
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) Fail(entry.first, path, "keys must be plain names");
+      const std::string key = entry.first.Scalar();
+      if (!seen.insert(key).second) Fail(entry.first, Join(path, key), "duplicate key");
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string best;
+      int best_distance = 3;
+      for (const std::string& candidate : allowed) {
+        const int distance = EditDistance(key, candidate);
+        if (distance < best_distance) best = candidate, best_distance = distance;
+      }
+      std::string known;
+      for (const std::string& candidate : allowed) known += (known.empty() ? "" : ", ") + candidate;
+      Fail(entry.first, Join(path, key),
+           "unknown key" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
+               "; allowed here: " + known);
+    }
+  }
+
+  YAML::Node Require(const YAML::Node& map, const std::string& path, const std::string& key) const {
+    const YAML::Node child = map[key];
+    if (!child) Fail(map, path, "missing required key '" + key + "'");
+    return child;
+  }
+
+  double Number(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) Fail(node, path, "expected a number, got " + Describe(node));
+    const std::string& text = node.Scalar();
+    double value = 0.0;
+    if (!YAML::convert<double>::decode(node, value)) {
+      // A constant expression such as "pi/4" reads better than 0.7853981634.
+      std::optional<double> constant = ConstantExpression(text);
+      if (!constant) Fail(node, path, "= \"" + text + "\": expected a number");
+      value = *constant;
+    }
+    if (!std::isfinite(value)) Fail(node, path, "= " + text + ": must be a finite number");
+    return value;
+  }
+
+  // Reads `key` of `map` into *value when present, checking `constraint` (text shown when the
+  // check fails, e.g. "> 0").
+  void OptionalNumber(const YAML::Node& map, const std::string& path, const std::string& key,
+                      double* value, const std::function<bool(double)>& check = nullptr,
+                      const std::string& constraint = "") const {
+    const YAML::Node child = map[key];
+    if (!child) return;
+    const std::string child_path = Join(path, key);
+    const double read = Number(child, child_path);
+    if (check && !check(read)) {
+      Fail(child, child_path, "= " + child.Scalar() + ". Violated constraint: " + key + " " +
+                                  constraint);
+    }
+    *value = read;
+  }
+
+  std::string String(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) Fail(node, path, "expected a text value, got " + Describe(node));
+    return node.Scalar();
+  }
+
+  // An expression in t, given as text or as a plain number.
+  void OptionalExpression(const YAML::Node& map, const std::string& path, const std::string& key,
+                          std::string* text) const {
+    const YAML::Node child = map[key];
+    if (!child) return;
+    const std::string child_path = Join(path, key);
+    *text = String(child, child_path);
+    CheckExpression(*text, Where(child, child_path));
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  static std::string Describe(const YAML::Node& node) {
+    if (node.IsMap()) return "a mapping";
+    if (node.IsSequence()) return "a list";
+    if (node.IsNull()) return "nothing (null)";
+    return "\"" + node.Scalar() + "\"";
+  }
+
+  static std::optional<double> ConstantExpression(const std::string& text) {
+    try {
+      Expression expression(text, "");
+      if (!expression.is_constant()) return std::nullopt;
+      return expression.Evaluate(0.0);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  }
+
+  std::string source_;
+};
+
+
+}  // namespace formation
