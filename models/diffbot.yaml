@@ -13,7 +13,8 @@ chassis:
   mesh: diffbot_chassis.obj      # drawn, and its convex hull is the collision shape
   mass: 8.0                      # kg
   com: [-0.02, 0.0, 0.03]        # m, centre of mass in the chassis frame
-  inertia: [0.06, 0.16, 0.18]    # kg m², principal moments about the COM (x, y, z)
+  inertia: [0.04, 0.08, 0.08]    # kg m² about the COM (x, y, z): radius of gyration 0.1 m,
+                                 # batteries and motors sit low and central
 wheels:
   mesh: diffbot_wheel.obj        # drawn; the physics rolls on an exact sphere of `radius`
   radius: 0.1                    # m

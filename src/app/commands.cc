@@ -286,9 +286,11 @@ int ValidateCommand(const std::string& scene_path) {
 }
 
 int PlotCommand(const std::string& run_dir) {
-  if (!fs::exists(fs::path(run_dir) / "trajectory.csv")) {
-    throw InputError(run_dir + ": not a run directory (no trajectory.csv); make one with "
-                     "`formation run SCENE --out " + run_dir + "`");
+  const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
+                             fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");
+  if (!is_comparison && !fs::exists(fs::path(run_dir) / "trajectory.csv")) {
+    throw InputError(run_dir + ": not a run or comparison directory (no trajectory.csv); make "
+                     "one with `formation run SCENE --out " + run_dir + "`");
   }
   const fs::path python = "/usr/bin/python3";
   if (!fs::exists(python)) {

@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 
 #include "common/error.h"
 #include "common/number_format.h"
@@ -33,6 +32,8 @@ constexpr double kFlippedUpZ = 0.5;
 constexpr double kAirborneHeight = 0.15;  // [m]
 // A motor is torque-saturated when its impulse reaches this fraction of the limit.
 constexpr double kTorqueSaturation = 0.999;
+// Contacts of one pair closer together in time than this are one collision.
+constexpr double kCollisionGap = 0.5;  // [s]
 // summary.json lists at most this many collision events (all are counted).
 constexpr size_t kMaxListedCollisions = 50;
 
@@ -63,7 +64,7 @@ struct RobotBody {
 }  // namespace
 
 struct BulletPlant::Impl {
-  const Scene& scene;
+  const Scene scene;  // a copy: the plant may outlive the scene it was built from
   std::map<std::string, RobotModel> models;  // by file path
   std::vector<const RobotModel*> model_of;   // per robot
   DisturbanceTable disturbances;
@@ -90,7 +91,7 @@ struct BulletPlant::Impl {
   double time = 0.0;  // [s] of the last physics step's end
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
-  std::set<std::pair<int, int>> touching;  // robot pairs in contact after the last step
+  std::map<std::pair<int, int>, double> last_touch;  // robot pair -> last time in contact [s]
 
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
@@ -265,7 +266,7 @@ struct BulletPlant::Impl {
     fault.clear();
     collision_count = 0;
     collision_events.clear();
-    touching.clear();
+    last_touch.clear();
     Measure();
   }
 
@@ -315,28 +316,30 @@ struct BulletPlant::Impl {
     }
   }
 
-  // Robot pairs touching after a step; new pairs count as collisions.
+  // Robot pairs touching after a step. A pair that touches again within kCollisionGap of its
+  // last contact is the same collision (bodies bounce and slide along each other).
   void RecordCollisions() {
-    std::set<std::pair<int, int>> now;
     const int manifolds = dispatcher->getNumManifolds();
     for (int m = 0; m < manifolds; ++m) {
       const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
-      if (manifold->getNumContacts() == 0) continue;
       const int a = manifold->getBody0()->getUserIndex();
       const int b = manifold->getBody1()->getUserIndex();
       if (a < 0 || b < 0 || a == b) continue;
-      bool penetrating = false;
+      bool touching = false;
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
-        penetrating |= manifold->getContactPoint(c).getDistance() <= 0.0;
+        touching |= manifold->getContactPoint(c).getDistance() <= 0.0;
       }
-      if (penetrating) now.insert({std::min(a, b), std::max(a, b)});
+      if (!touching) continue;
+      const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
+      const auto last = last_touch.find(pair);
+      if (last == last_touch.end() || time - last->second > kCollisionGap) {
+        ++collision_count;
+        if (collision_events.size() < kMaxListedCollisions) {
+          collision_events.push_back({time, pair});
+        }
+      }
+      last_touch[pair] = time;
     }
-    for (const auto& pair : now) {
-      if (touching.count(pair)) continue;
-      ++collision_count;
-      if (collision_events.size() < kMaxListedCollisions) collision_events.push_back({time, pair});
-    }
-    touching = std::move(now);
   }
 
   void Step(const Commands& commands, double t) {

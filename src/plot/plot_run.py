@@ -1,15 +1,20 @@
 #!/usr/bin/python3
-"""Figures of one run directory, like the paper's Figs. 3-7, drawn from trajectory.csv.
+"""Figures of a run directory, like the paper's Figs. 3-7, drawn from trajectory.csv.
 
-Usage: plot_run.py RUN_DIR   (normally through `formation plot RUN_DIR`)
+Usage: plot_run.py DIR   (normally through `formation plot DIR`)
 
-Writes into RUN_DIR:
+DIR is a run directory (from `formation run`) or a comparison directory (from
+`formation compare`, holding ideal/ and bullet/): a comparison draws both runs overlaid,
+physics solid and ideal model dashed, and adds the deviation between them.
+
+Writes into DIR:
   trajectories.png         paths, the leader's desired path, the formation at a few instants (Fig. 3)
   formation_distances.png  measured distance to the followed robot, desired value dashed (Fig. 4)
   formation_angles.png     measured angle in the followed robot's frame, desired dashed (Fig. 5)
   speed_commands.png       Vc of every robot (Fig. 6)
   heading_commands.png     θc of every robot (Fig. 7)
   tracking_errors.png      |e| = |p - p_ref| on a log scale, with the 0.05 m settling band
+  deviation.png            (comparison only) |p_bullet - p_ideal| per robot
 """
 import csv
 import json
@@ -25,22 +30,26 @@ import matplotlib.pyplot as plt  # noqa: E402
 SNAPSHOTS = 6  # instants at which the formation is drawn on the trajectory figure
 
 
-def read_run(run_dir):
-    """Columns per robot, in file order, plus the summary (desired distances and angles)."""
+def read_csv_by_robot(path):
     robots = {}
-    with open(os.path.join(run_dir, "trajectory.csv"), newline="") as handle:
+    with open(path, newline="") as handle:
         for row in csv.DictReader(handle):
             columns = robots.setdefault(row["robot"], {})
             for key, text in row.items():
-                if key == "robot":
-                    continue
-                columns.setdefault(key, []).append(float(text) if text != "" else math.nan)
-    summary_path = os.path.join(run_dir, "summary.json")
+                if key != "robot":
+                    columns.setdefault(key, []).append(float(text) if text != "" else math.nan)
+    return robots
+
+
+def read_run(run_dir, label, style):
+    """One run: columns per robot in file order, its summary, and how to draw it."""
+    robots = read_csv_by_robot(os.path.join(run_dir, "trajectory.csv"))
     summary = {}
+    summary_path = os.path.join(run_dir, "summary.json")
     if os.path.exists(summary_path):
         with open(summary_path) as handle:
             summary = json.load(handle)
-    return robots, summary
+    return {"label": label, "robots": robots, "summary": summary, "style": style}
 
 
 def hull(points):
@@ -65,14 +74,15 @@ def hull(points):
     return ring + ring[:1]
 
 
-def title(summary, text):
+def title(runs, text):
+    summary = runs[0]["summary"]
     scene = summary.get("scene", "")
-    backend = summary.get("backend", "")
-    return f"{text}\n{scene} [{backend}]" if scene else text
+    backends = " vs ".join(r["summary"].get("backend", r["label"]) for r in runs)
+    return f"{text}\n{scene} [{backends}]" if scene else text
 
 
-def save(figure, run_dir, name):
-    path = os.path.join(run_dir, name)
+def save(figure, out_dir, name):
+    path = os.path.join(out_dir, name)
     figure.tight_layout()
     figure.savefig(path + ".tmp.png", dpi=120)
     os.replace(path + ".tmp.png", path)
@@ -80,36 +90,47 @@ def save(figure, run_dir, name):
     print(path)
 
 
-def plot_trajectories(run_dir, robots, summary):
+def label(run, name, runs):
+    return name if len(runs) == 1 else f"{name} ({run['label']})"
+
+
+def plot_trajectories(out_dir, runs):
     figure, axes = plt.subplots(figsize=(7.5, 7.5))
-    names = list(robots)
+    names = list(runs[0]["robots"])
     leader = names[0]
     colours = {name: f"C{i % 10}" for i, name in enumerate(names)}
-    axes.plot(robots[leader]["x_ref"], robots[leader]["y_ref"], "k--", lw=1, label="leader path")
-    for name in names:
-        columns = robots[name]
-        axes.plot(columns["x"], columns["y"], color=colours[name], lw=1.2, label=name)
-        axes.plot(columns["x"][0], columns["y"][0], "o", color=colours[name], ms=5, mfc="none")
-    samples = len(robots[leader]["t"])
-    for j in range(SNAPSHOTS):
-        k = round(j * (samples - 1) / (SNAPSHOTS - 1))
-        ring = hull([(robots[n]["x"][k], robots[n]["y"][k]) for n in names])
-        axes.plot([p[0] for p in ring], [p[1] for p in ring], color="0.4", lw=0.8)
+    first = runs[0]["robots"]
+    axes.plot(first[leader]["x_ref"], first[leader]["y_ref"], "k--", lw=1, label="leader path")
+    for run in runs:
+        style = run["style"]
+        robots = run["robots"]
         for name in names:
             columns = robots[name]
-            heading = columns["theta"][k]
-            axes.plot(columns["x"][k], columns["y"][k], marker=(3, 0, math.degrees(heading) - 90),
-                      color=colours[name], ms=9 if name == leader else 7)
-        t = robots[leader]["t"][k]
-        axes.annotate(f"t={t:g}s", (robots[leader]["x"][k], robots[leader]["y"][k]),
-                      textcoords="offset points", xytext=(6, 6), fontsize=8, color="0.3")
+            axes.plot(columns["x"], columns["y"], color=colours[name], lw=1.2,
+                      ls=style["ls"], alpha=style["alpha"], label=label(run, name, runs))
+            axes.plot(columns["x"][0], columns["y"][0], "o", color=colours[name], ms=5, mfc="none")
+        samples = len(robots[leader]["t"])
+        for j in range(SNAPSHOTS):
+            k = round(j * (samples - 1) / (SNAPSHOTS - 1))
+            ring = hull([(robots[n]["x"][k], robots[n]["y"][k]) for n in names])
+            axes.plot([p[0] for p in ring], [p[1] for p in ring], color="0.4", lw=0.8,
+                      ls=style["ls"], alpha=style["alpha"])
+            for name in names:
+                columns = robots[name]
+                axes.plot(columns["x"][k], columns["y"][k],
+                          marker=(3, 0, math.degrees(columns["theta"][k]) - 90),
+                          color=colours[name], ms=9 if name == leader else 7, alpha=style["alpha"])
+            if run is runs[-1]:
+                axes.annotate(f"t={robots[leader]['t'][k]:g}s",
+                              (robots[leader]["x"][k], robots[leader]["y"][k]),
+                              textcoords="offset points", xytext=(6, 6), fontsize=8, color="0.3")
     axes.set_aspect("equal", adjustable="datalim")
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=8)
-    axes.set_title(title(summary, "Trajectories; formation (grey) at evenly spaced instants"))
-    save(figure, run_dir, "trajectories.png")
+    axes.legend(loc="best", fontsize=7)
+    axes.set_title(title(runs, "Trajectories; formation (grey) at evenly spaced instants"))
+    save(figure, out_dir, "trajectories.png")
 
 
 def desired(summary, name, key):
@@ -119,26 +140,30 @@ def desired(summary, name, key):
     return None
 
 
-def plot_formation(run_dir, robots, summary, key, unit, filename, label):
+def plot_formation(out_dir, runs, key, unit, filename, text):
     figure, axes = plt.subplots(figsize=(8, 4.5))
-    for i, name in enumerate(list(robots)[1:], start=1):
-        columns = robots[name]
-        values = list(columns[key])
-        if key == "angle":
-            # The measured angle lives in (-pi, pi]: break the line where it wraps.
-            for j in range(1, len(values)):
-                if abs(values[j] - values[j - 1]) > math.pi:
-                    values[j - 1] = math.nan
-        axes.plot(columns["t"], values, color=f"C{i % 10}", lw=1.2, label=name)
-        target = desired(summary, name, key)
+    names = list(runs[0]["robots"])[1:]
+    for run in runs:
+        for i, name in enumerate(names, start=1):
+            columns = run["robots"][name]
+            values = list(columns[key])
+            if key == "angle":
+                # The measured angle lives in (-pi, pi]: break the line where it wraps.
+                for j in range(1, len(values)):
+                    if abs(values[j] - values[j - 1]) > math.pi:
+                        values[j - 1] = math.nan
+            axes.plot(columns["t"], values, color=f"C{i % 10}", lw=1.2, ls=run["style"]["ls"],
+                      alpha=run["style"]["alpha"], label=label(run, name, runs))
+    for i, name in enumerate(names, start=1):
+        target = desired(runs[0]["summary"], name, key)
         if target is not None:
-            axes.axhline(target, color=f"C{i % 10}", ls="--", lw=1)
+            axes.axhline(target, color=f"C{i % 10}", ls=":", lw=1)
     axes.set_xlabel("t [s]")
-    axes.set_ylabel(f"{label} [{unit}]")
+    axes.set_ylabel(f"{text} [{unit}]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=8)
-    axes.set_title(title(summary, f"Formation {label} to the followed robot (desired dashed)"))
-    save(figure, run_dir, filename)
+    axes.legend(loc="best", fontsize=7)
+    axes.set_title(title(runs, f"Formation {text} to the followed robot (desired dotted)"))
+    save(figure, out_dir, filename)
 
 
 def robust_limits(series):
@@ -154,54 +179,80 @@ def robust_limits(series):
     return low, high, values[0], values[-1]
 
 
-def plot_commands(run_dir, robots, summary, key, unit, filename, label):
+def plot_commands(out_dir, runs, key, unit, filename, text):
     figure, axes = plt.subplots(figsize=(8, 4.5))
-    for i, name in enumerate(robots):
-        columns = robots[name]
-        axes.plot(columns["t"], columns[key], color=f"C{i % 10}", lw=1, label=name)
-    text = f"{label} commands"
-    limits = robust_limits([robots[name][key] for name in robots])
+    series = []
+    for run in runs:
+        for i, name in enumerate(run["robots"]):
+            columns = run["robots"][name]
+            series.append(columns[key])
+            axes.plot(columns["t"], columns[key], color=f"C{i % 10}", lw=1, ls=run["style"]["ls"],
+                      alpha=run["style"]["alpha"], label=label(run, name, runs))
+    heading = f"{text} commands"
+    limits = robust_limits(series)
     if limits:
         axes.set_ylim(limits[0], limits[1])
-        text += f" (axis clipped; full range {limits[2]:.3g} to {limits[3]:.3g} {unit})"
+        heading += f" (axis clipped; full range {limits[2]:.3g} to {limits[3]:.3g} {unit})"
     axes.set_xlabel("t [s]")
-    axes.set_ylabel(f"{label} [{unit}]")
+    axes.set_ylabel(f"{text} [{unit}]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=8)
-    axes.set_title(title(summary, text))
-    save(figure, run_dir, filename)
+    axes.legend(loc="best", fontsize=7)
+    axes.set_title(title(runs, heading))
+    save(figure, out_dir, filename)
 
 
-def plot_errors(run_dir, robots, summary):
+def plot_errors(out_dir, runs):
     figure, axes = plt.subplots(figsize=(8, 4.5))
-    for i, name in enumerate(robots):
-        columns = robots[name]
-        error = [max(math.hypot(ex, ey), 1e-12) for ex, ey in zip(columns["e_x"], columns["e_y"])]
-        axes.semilogy(columns["t"], error, color=f"C{i % 10}", lw=1, label=name)
+    for run in runs:
+        for i, name in enumerate(run["robots"]):
+            columns = run["robots"][name]
+            error = [max(math.hypot(ex, ey), 1e-12) for ex, ey in zip(columns["e_x"], columns["e_y"])]
+            axes.semilogy(columns["t"], error, color=f"C{i % 10}", lw=1, ls=run["style"]["ls"],
+                          alpha=run["style"]["alpha"], label=label(run, name, runs))
     axes.axhline(0.05, color="k", ls=":", lw=1, label="0.05 m")
     axes.set_xlabel("t [s]")
     axes.set_ylabel("|e| [m]")
     axes.grid(True, which="both", lw=0.3)
+    axes.legend(loc="best", fontsize=7)
+    axes.set_title(title(runs, "Tracking error |p - p_ref|"))
+    save(figure, out_dir, "tracking_errors.png")
+
+
+def plot_deviation(out_dir, runs):
+    deviation = read_csv_by_robot(os.path.join(out_dir, "comparison.csv"))
+    figure, axes = plt.subplots(figsize=(8, 4.5))
+    for i, name in enumerate(deviation):
+        axes.plot(deviation[name]["t"], deviation[name]["dpos"], color=f"C{i % 10}", lw=1,
+                  label=name)
+    axes.set_xlabel("t [s]")
+    axes.set_ylabel("|p_bullet - p_ideal| [m]")
+    axes.grid(True, lw=0.3)
     axes.legend(loc="best", fontsize=8)
-    axes.set_title(title(summary, "Tracking error |p - p_ref|"))
-    save(figure, run_dir, "tracking_errors.png")
+    axes.set_title(title(runs, "Position deviation, physics against ideal model"))
+    save(figure, out_dir, "deviation.png")
 
 
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
-    run_dir = sys.argv[1]
-    robots, summary = read_run(run_dir)
-    if not robots:
-        sys.exit(f"{run_dir}/trajectory.csv holds no samples")
-    plot_trajectories(run_dir, robots, summary)
-    plot_formation(run_dir, robots, summary, "distance", "m", "formation_distances.png",
-                   "distance")
-    plot_formation(run_dir, robots, summary, "angle", "rad", "formation_angles.png", "angle")
-    plot_commands(run_dir, robots, summary, "v_cmd", "m/s", "speed_commands.png", "Speed")
-    plot_commands(run_dir, robots, summary, "theta_cmd", "rad", "heading_commands.png",
-                  "Heading")
-    plot_errors(run_dir, robots, summary)
+    out_dir = sys.argv[1]
+    comparison = all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
+                     for b in ("ideal", "bullet"))
+    if comparison:
+        runs = [read_run(os.path.join(out_dir, "bullet"), "bullet", {"ls": "-", "alpha": 1.0}),
+                read_run(os.path.join(out_dir, "ideal"), "ideal", {"ls": "--", "alpha": 0.6})]
+    else:
+        runs = [read_run(out_dir, "run", {"ls": "-", "alpha": 1.0})]
+    if not runs[0]["robots"]:
+        sys.exit(f"{out_dir}: trajectory.csv holds no samples")
+    plot_trajectories(out_dir, runs)
+    plot_formation(out_dir, runs, "distance", "m", "formation_distances.png", "distance")
+    plot_formation(out_dir, runs, "angle", "rad", "formation_angles.png", "angle")
+    plot_commands(out_dir, runs, "v_cmd", "m/s", "speed_commands.png", "Speed")
+    plot_commands(out_dir, runs, "theta_cmd", "rad", "heading_commands.png", "Heading")
+    plot_errors(out_dir, runs)
+    if comparison and os.path.exists(os.path.join(out_dir, "comparison.csv")):
+        plot_deviation(out_dir, runs)
 
 
 if __name__ == "__main__":

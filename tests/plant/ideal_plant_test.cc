@@ -1,5 +1,7 @@
 #include "plant/ideal_plant.h"
 
+#include "physics/bullet_plant.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -23,7 +25,7 @@ time: {duration: 1.0, dt: 0.001, log_every: 0.001}
 disturbance: {v: ")" + disturbance_v + R"(", theta: ")" + disturbance_theta + R"("}
 leader: {name: a, start: {x: 0, y: 0, v: 0, theta: 0}, path: {x: "t", y: "0"}}
 followers:
-  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0, v: 0, theta: 0}}
+  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 3, v: 0, theta: 0}}
 )",
                     "one.yaml");
 }
@@ -96,7 +98,7 @@ TEST_P(PlantContract, HeldCommandsDriveForward) {
   const std::unique_ptr<Plant> plant = GetParam()(OneRobotScene());
   Drive(*plant, Hold(1.0, 0.0), 1.0, 0.001);
   EXPECT_GT(plant->states().x[0], 0.5);
-  EXPECT_NEAR(plant->states().y[0], 0.0, 1e-6);
+  EXPECT_NEAR(plant->states().y[0], 0.0, 1e-3);
   EXPECT_NEAR(plant->states().v[0], 1.0, 0.01);
 }
 
@@ -125,10 +127,13 @@ TEST_P(PlantContract, ResetIsReproducible) {
   EXPECT_EQ(plant->states().theta, first.theta);
 }
 
-INSTANTIATE_TEST_SUITE_P(Ideal, PlantContract,
+INSTANTIATE_TEST_SUITE_P(Backends, PlantContract,
                          ::testing::Values(PlantFactory([](const Scene& scene) {
-                           return std::unique_ptr<Plant>(new IdealPlant(scene));
-                         })));
+                                             return std::unique_ptr<Plant>(new IdealPlant(scene));
+                                           }),
+                                           PlantFactory([](const Scene& scene) {
+                                             return std::unique_ptr<Plant>(new BulletPlant(scene));
+                                           })));
 
 }  // namespace
 }  // namespace formation
