@@ -282,6 +282,15 @@ int ValidateCommand(const std::string& scene_path) {
     std::printf("\n");
   }
   PrintWarnings(scene);
+  // The physics backend needs more than the ideal one: robot models and room for the bodies.
+  try {
+    const BulletPlant bullet(scene);
+    std::printf("  bullet backend: ready, physics at %g Hz (%ld steps per control period)\n",
+                bullet.physics_rate(), PhysicsStepsPerControl(scene.time, scene.physics));
+  } catch (const InputError& error) {
+    std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n",
+                 error.what());
+  }
   return kExitOk;
 }
 

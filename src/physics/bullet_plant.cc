@@ -403,8 +403,10 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
           impl.model_of[i]->footprint_radius() + impl.model_of[j]->footprint_radius();
       if (gap < needed) {
         throw InputError(scene.source_path + ": " + a.key_path + " (" + a.name + ") and " +
-                         b.key_path + " (" + b.name + ") start " + FormatNumber(gap) +
-                         " m apart; their bodies need " + FormatNumber(needed) +
+                         b.key_path + " (" + b.name + ") start " +
+                         FormatNumber(std::round(gap * 1000) / 1000) +
+                         " m apart; their bodies need " +
+                         FormatNumber(std::round(needed * 1000) / 1000) +
                          " m (footprint radii) and would overlap under --backend bullet");
       }
     }

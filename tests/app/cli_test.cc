@@ -186,3 +186,58 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+TEST(Cli, BulletRunWritesTheTrackerLog) {
+  const fs::path out = FreshDirectory("bullet");
+  const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/scenes/paper_square_limited.yaml --backend bullet "
+                                  "--duration 1 --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string tracker = ReadFile(out / "tracker.csv");
+  EXPECT_EQ(tracker.substr(0, tracker.find('\n')),
+            "t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,wheel_left_target,"
+            "wheel_right_target,wheel_left,wheel_right");
+  EXPECT_EQ(std::count(tracker.begin(), tracker.end(), '\n') - 1, 4 * 101);
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"backend\": \"bullet\""), std::string::npos);
+  EXPECT_NE(summary.find("\"physics_rate\": 1000"), std::string::npos);
+  EXPECT_NE(summary.find("\"collisions\""), std::string::npos);
+}
+
+TEST(Cli, CompareWritesBothRunsAndTheirDeviation) {
+  const fs::path out = FreshDirectory("compare");
+  const CliResult result = RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/scenes/paper_square_limited.yaml --duration 1 --out " +
+                                  out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("max dpos"), std::string::npos) << result.output;
+  for (const char* file : {"ideal/trajectory.csv", "bullet/trajectory.csv",
+                           "bullet/tracker.csv", "comparison.csv", "comparison.json"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const std::string csv = ReadFile(out / "comparison.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,robot,dx,dy,dpos,dtheta");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n') - 1, 4 * 101);
+  EXPECT_NE(ReadFile(out / "comparison.json").find("\"max_position_deviation\""),
+            std::string::npos);
+}
+
+TEST(Cli, BadRobotModelIsReportedBeforeAnythingRuns) {
+  const fs::path dir = FreshDirectory("bad_model");
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.yaml") << "name: broken\nchassis: {mass: 0}\n";
+  std::string scene = ReadFile(kPaperScene);
+  scene.replace(scene.find("name: paper-square"), 18, "name: paper-square\nmodel: model.yaml");
+  std::ofstream(dir / "scene.yaml") << scene;
+  const CliResult result = RunCli("run " + (dir / "scene.yaml").string() +
+                                  " --backend bullet --out " + (dir / "out").string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("model.yaml"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace formation
