@@ -5,8 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(g++ make cmake pkg-config libeigen3-dev libyaml-cpp-dev libmuparser-dev libcli11-dev
-          libgtest-dev libbenchmark-dev python3-matplotlib)
+packages=(g++ make cmake pkg-config libyaml-cpp-dev libmuparser-dev libcli11-dev
+          libgtest-dev libbenchmark-dev libbullet-dev libtinyobjloader-dev python3-matplotlib)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \

@@ -7,6 +7,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -89,6 +90,8 @@ struct BulletPlant::Impl {
   std::vector<TrackerSample> tracker;
   std::string fault;
   double time = 0.0;  // [s] of the last physics step's end
+  double wall_physics = 0.0;  // wall time spent in Bullet's stepSimulation [s]
+  double wall_tracker = 0.0;  // wall time spent measuring and in the tracker [s]
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
   std::map<std::pair<int, int>, double> last_touch;  // robot pair -> last time in contact [s]
@@ -263,6 +266,7 @@ struct BulletPlant::Impl {
     robots.assign(scene.robots.size(), RobotBody{});
     for (size_t i = 0; i < scene.robots.size(); ++i) BuildRobot(static_cast<int>(i));
     time = 0.0;
+    wall_physics = wall_tracker = 0.0;
     fault.clear();
     collision_count = 0;
     collision_events.clear();
@@ -343,6 +347,8 @@ struct BulletPlant::Impl {
   }
 
   void Step(const Commands& commands, double t) {
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point start = Clock::now();
     const double h = physics_step;
     const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * h);
     for (size_t i = 0; i < robots.size(); ++i) {
@@ -358,7 +364,10 @@ struct BulletPlant::Impl {
       robot.motors[0]->setVelocityTarget(robot.targets.left);
       robot.motors[1]->setVelocityTarget(robot.targets.right);
     }
+    const Clock::time_point physics_start = Clock::now();
     world->stepSimulation(h, 0);
+    const Clock::time_point physics_end = Clock::now();
+    wall_physics += std::chrono::duration<double>(physics_end - physics_start).count();
     time = t + h;
     // Measure, keep the models within reach of their bodies, and count saturation.
     Measure();
@@ -377,6 +386,8 @@ struct BulletPlant::Impl {
       }
     }
     RecordCollisions();
+    wall_tracker += std::chrono::duration<double>(Clock::now() - start).count() -
+                    std::chrono::duration<double>(physics_end - physics_start).count();
   }
 };
 
@@ -454,6 +465,8 @@ std::string BulletPlant::ReportJson() const {
                      std::to_string(impl.steps_per_control) +
                      ", \"solver_iterations\": " +
                      std::to_string(impl.scene.physics.solver_iterations) +
+                     ",\n    \"wall_time_physics\": " + FormatNumber(impl.wall_physics) +
+                     ", \"wall_time_tracker\": " + FormatNumber(impl.wall_tracker) +
                      ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {
