@@ -1,0 +1,72 @@
+// Real-time factor of the Bullet backend (simulated seconds per wall second, the whole step
+// loop: formation layer, tracker, physics) for the limited paper scene and for formations of
+// 100 and 1000 robots. Run through tools/bench.sh.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include "formation/sliding_mode.h"
+#include "physics/bullet_plant.h"
+#include "scene/scene_loader.h"
+#include "sim/simulator.h"
+
+namespace formation {
+namespace {
+
+// A leader on a straight line and `followers` robots on a lattice behind it, 1.2 m apart,
+// each starting in its slot: the cost of physics, not of a transient.
+std::string LatticeYaml(int followers, double duration, double dt) {
+  std::string yaml = "name: lattice\ntime: {duration: " + std::to_string(duration) +
+                     ", dt: " + std::to_string(dt) + ", log_every: " + std::to_string(dt) +
+                     "}\ncontroller: {v_max: 3.0, omega_max: 20.0}\n"
+                     "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0},"
+                     " path: {x: \"0.5*t\", y: \"0\"}}\nfollowers:\n";
+  const int columns = 32;
+  for (int i = 0; i < followers; ++i) {
+    const double back = 1.2 * (1 + i / columns), side = 1.2 * (i % columns - columns / 2);
+    const double distance = std::hypot(back, side), angle = std::atan2(-side, back);
+    yaml += "  - {name: f" + std::to_string(i) + ", distance: " + std::to_string(distance) +
+            ", angle: " + std::to_string(angle) + ", start: {x: " + std::to_string(-back) +
+            ", y: " + std::to_string(side) + ", v: 0.5, theta: 0}}\n";
+  }
+  return yaml;
+}
+
+void Run(benchmark::State& state, const Scene& scene) {
+  const FormationController controller(scene);
+  BulletPlant plant(scene);
+  double simulated = 0.0, wall = 0.0;
+  for (auto _ : state) {
+    const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
+    if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
+    simulated += summary.simulated_time;
+    wall += summary.wall_time;
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+  state.counters["robots"] = static_cast<double>(scene.robots.size());
+  state.counters["physics_hz"] = plant.physics_rate();
+}
+
+void BM_BulletPaperSceneLimited(benchmark::State& state) {
+  Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square_limited.yaml");
+  TimeConfig time = scene.time;
+  time.duration = 10.0;
+  OverrideTime(time, "benchmark", &scene);
+  Run(state, scene);
+}
+BENCHMARK(BM_BulletPaperSceneLimited)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_BulletLattice(benchmark::State& state) {
+  const int followers = static_cast<int>(state.range(0));
+  const double duration = followers >= 999 ? 0.5 : 2.0;
+  Run(state, ParseScene(LatticeYaml(followers, duration, 0.01), "lattice.yaml"));
+}
+BENCHMARK(BM_BulletLattice)->Arg(3)->Arg(99)->Arg(999)->ArgName("followers")
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace formation
+
+BENCHMARK_MAIN();
