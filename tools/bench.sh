@@ -7,10 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh >/dev/null
 json=$(mktemp)
+bullet_json=$(mktemp)
 build/ideal_bench --benchmark_format=json --benchmark_min_time=1 >"$json" 2>/dev/null
-/usr/bin/python3 - "$json" <<'PY'
+build/bullet_bench --benchmark_format=json >"$bullet_json" 2>/dev/null
+/usr/bin/python3 - "$json" "$bullet_json" <<'PY'
 import json, os, platform, statistics, subprocess, sys, tempfile, time
 data = json.load(open(sys.argv[1]))
+bullet = json.load(open(sys.argv[2]))
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
 print(f"Machine: {cpu}, {os.cpu_count()} cores; {platform.platform()}")
 print()
@@ -34,5 +37,21 @@ summary = json.load(open(os.path.join(out, "summary.json")))
 print(f"| `formation run scenes/paper_square.yaml` (whole process, median of 15) | 4 | on | | {statistics.median(times) * 1e3:.1f} ms |")
 print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
+print()
+print("| Bullet backend | robots | physics steps per simulated second | real-time factor |")
+print("|---|---:|---:|---:|")
+for b in bullet["benchmarks"]:
+    what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
+    print(f"| {what} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['real_time_factor']:.2f}x |")
+# Where a Bullet run's time goes, from the summary of the whole limited paper scene.
+subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
+                "--out", out, "--force", "-q"], check=True)
+s = json.load(open(os.path.join(out, "summary.json")))
+physics, tracker = s["plant"]["wall_time_physics"], s["plant"]["wall_time_tracker"]
+rest = s["wall_time"] - physics - tracker
+print()
+print(f"paper_square_limited under Bullet, 60 s: wall {s['wall_time']:.2f} s ({s['real_time_factor']:.1f}x real time): "
+      f"physics {100 * physics / s['wall_time']:.1f} %, tracker and measurement {100 * tracker / s['wall_time']:.1f} %, "
+      f"formation layer, logging and the rest {100 * rest / s['wall_time']:.1f} %.")
 PY
-rm -f "$json"
+rm -f "$json" "$bullet_json"

@@ -59,6 +59,7 @@ TEST(BulletPlant, SpeedStepFollowsTheLagModel) {
   const double rms = StepResponseRms(plant, Hold(1.0, 0.0), false, 1.0,
                                      [](double t) { return 1.0 - std::exp(-10.0 * t); });
   EXPECT_LT(rms, kStepResponseRms * 1.0) << "rms " << rms;
+  RecordProperty("rms_fraction_of_step", std::to_string(rms));
   EXPECT_NEAR(plant.states().y[0], 0.0, 1e-3);
 }
 
