@@ -1,9 +1,6 @@
 #include "physics/tracker_csv.h"
 
-#include <cerrno>
-#include <cstring>
 
-#include "common/error.h"
 #include "common/number_format.h"
 
 namespace formation {
@@ -14,10 +11,8 @@ const char kTrackerCsvHeader[] =
 
 TrackerCsvWriter::TrackerCsvWriter(const Scene& scene, const BulletPlant& plant,
                                    const std::string& path)
-    : plant_(plant), path_(path) {
+    : plant_(plant), file_(path) {
   for (const RobotSpec& robot : scene.robots) names_.push_back(robot.name);
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw InputError(path + ": cannot create the file: " + std::strerror(errno));
   buffer_ = std::string(kTrackerCsvHeader) + "\n";
 }
 
@@ -39,25 +34,16 @@ bool TrackerCsvWriter::Record(double t, const RobotStates& states, const Control
     }
     buffer_ += '\n';
   }
-  if (buffer_.size() < (1u << 16)) return error_.empty();
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-    error_ = path_ + ": write failed: " + std::strerror(errno);
-  }
+  if (buffer_.size() < (1u << 16)) return file_.error().empty();
+  const bool written = file_.Write(buffer_);
   buffer_.clear();
-  return error_.empty();
+  return written;
 }
 
 bool TrackerCsvWriter::Close() {
-  if (!file_) return error_.empty();
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() &&
-      error_.empty()) {
-    error_ = path_ + ": write failed: " + std::strerror(errno);
-  }
-  if (std::fclose(file_) != 0 && error_.empty()) {
-    error_ = path_ + ": close failed: " + std::strerror(errno);
-  }
-  file_ = nullptr;
-  return error_.empty();
+  if (!buffer_.empty()) file_.Write(buffer_);
+  buffer_.clear();
+  return file_.Close();
 }
 
 }  // namespace formation

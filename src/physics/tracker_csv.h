@@ -5,9 +5,9 @@
 // the commands, the lag model's state they drive, the body's speed and heading, and the wheel
 // speed targets and measured wheel speeds [rad/s].
 
-#include <cstdio>
 #include <string>
 
+#include "common/output_file.h"
 #include "physics/bullet_plant.h"
 #include "sim/simulator.h"
 
@@ -26,17 +26,15 @@ class TrackerCsvWriter final : public TrajectorySink {
   TrackerCsvWriter& operator=(const TrackerCsvWriter&) = delete;
 
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
-  std::string error() const override { return error_; }
+  std::string error() const override { return file_.error(); }
   /// Flushes and closes; false (and error()) on failure.
   bool Close();
 
  private:
   const BulletPlant& plant_;
   std::vector<std::string> names_;
-  std::string path_;
-  std::FILE* file_ = nullptr;
+  OutputFile file_;
   std::string buffer_;
-  std::string error_;
 };
 
 /// Forwards every sample to several sinks; fails when any of them fails.

@@ -1,8 +1,6 @@
 #include "sim/trajectory_csv.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 
 #include "common/error.h"
 #include "common/number_format.h"
@@ -24,19 +22,14 @@ const char kTrajectoryCsvHeader[] =
     "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle";
 
 TrajectoryCsvWriter::TrajectoryCsvWriter(const Scene& scene, const std::string& path)
-    : path_(path) {
+    : file_(path) {
   for (const RobotSpec& robot : scene.robots) {
     names_.push_back(robot.name);
     follows_.push_back(robot.follows.empty() ? -1 : *FindRobot(scene, robot.follows));
   }
   sample_size_ = 1 + kSampleFields * names_.size();
   samples_per_block_ = std::max<size_t>(1, kBlockDoubles / sample_size_);
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw InputError(path + ": cannot create the file: " + std::strerror(errno));
-  std::string header = std::string(kTrajectoryCsvHeader) + "\n";
-  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size()) {
-    error_ = path_ + ": write failed: " + std::strerror(errno);
-  }
+  if (!file_.Write(std::string(kTrajectoryCsvHeader) + "\n")) error_ = file_.error();
   current_.reserve(samples_per_block_ * sample_size_);
   writer_ = std::thread([this] { WriterLoop(); });
 }
@@ -90,12 +83,9 @@ void TrajectoryCsvWriter::WriterLoop() {
     changed_.notify_all();
     text.clear();
     FormatBlock(block, &text);
-    const bool written = std::fwrite(text.data(), 1, text.size(), file_) == text.size();
-    const int write_errno = errno;
+    const bool written = file_.Write(text);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!written && error_.empty()) {
-      error_ = path_ + ": write failed: " + std::strerror(write_errno);
-    }
+    if (!written && error_.empty()) error_ = file_.error();
     free_blocks_.push_back(std::move(block));
   }
 }
@@ -145,13 +135,7 @@ bool TrajectoryCsvWriter::Close() {
   changed_.notify_all();
   writer_.join();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (std::fflush(file_) != 0 && error_.empty()) {
-    error_ = path_ + ": write failed: " + std::strerror(errno);
-  }
-  if (std::fclose(file_) != 0 && error_.empty()) {
-    error_ = path_ + ": close failed: " + std::strerror(errno);
-  }
-  file_ = nullptr;
+  if (!file_.Close() && error_.empty()) error_ = file_.error();
   return error_.empty();
 }
 

@@ -10,13 +10,13 @@
 // blocks. The text does not depend on the thread's timing.
 
 #include <condition_variable>
-#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "common/output_file.h"
 #include "scene/scene.h"
 #include "sim/simulator.h"
 
@@ -50,8 +50,7 @@ class TrajectoryCsvWriter final : public TrajectorySink {
   void WriterLoop();
   void FormatBlock(const Block& block, std::string* text) const;
 
-  std::string path_;
-  std::FILE* file_ = nullptr;
+  OutputFile file_;  // written by the writer thread only, once it has started
   std::vector<std::string> names_;
   std::vector<int> follows_;  // −1 for the leader
   size_t sample_size_ = 0;    // doubles per sample
@@ -63,7 +62,7 @@ class TrajectoryCsvWriter final : public TrajectorySink {
   std::deque<Block> queue_;
   std::vector<Block> free_blocks_;
   bool closing_ = false;
-  std::string error_;
+  std::string error_;  // the writer's first failure, as error() reports it
   std::thread writer_;
   bool closed_ = false;
 };
