@@ -16,6 +16,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(render)
+add_subdirectory(src/app)
 
 if(FORMATION_BUILD_TESTS)
   enable_testing()

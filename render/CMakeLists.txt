@@ -1,1 +1,15 @@
-# The off-screen renderer (OSMesa) arrives with the rendering issue; see render/README.md.
+# The off-screen renderer: stage 1 (frame_scene: what to draw, no GL), stage 2
+# (gl_rasterizer: OSMesa), PNG writing on worker threads, and frame sequences.
+# GL and libpng are private to this library.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(formation_render frame_scene.cc gl_rasterizer.cc png_writer.cc frame_recorder.cc)
+target_include_directories(formation_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(formation_render
+  PUBLIC formation_sim formation_model Eigen3::Eigen
+  PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
+formation_set_warnings(formation_render)

@@ -29,7 +29,7 @@ target_link_libraries(formation_plant PUBLIC formation_scene)
 formation_set_warnings(formation_plant)
 
 add_library(formation_sim sim/simulator.cc sim/run_summary.cc sim/trajectory_csv.cc
-                          sim/comparison.cc)
+                          sim/comparison.cc sim/trajectory_reader.cc)
 find_package(Threads REQUIRED)
 target_link_libraries(formation_sim PUBLIC formation_control formation_plant PRIVATE Threads::Threads)
 formation_set_warnings(formation_sim)
@@ -40,16 +40,6 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/tracker_csv.cc)
 target_link_libraries(formation_physics PUBLIC formation_model formation_sim PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
-
-add_library(formation_app app/commands.cc)
-target_link_libraries(formation_app PUBLIC formation_sim formation_physics)
-formation_set_warnings(formation_app)
-
-add_executable(formation app/main.cc)
-target_link_libraries(formation PRIVATE formation_app CLI11::CLI11)
-formation_set_warnings(formation)
-# build/formation, the path the README uses.
-set_target_properties(formation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # `formation plot` looks for its script next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)

@@ -19,7 +19,9 @@
 #include "physics/tracker_csv.h"
 #include "plant/ideal_plant.h"
 #include "scene/scene_loader.h"
+#include "render/frame_recorder.h"
 #include "sim/comparison.h"
+#include "sim/trajectory_reader.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_csv.h"
 
@@ -111,6 +113,84 @@ int ExitCodeOf(RunStatus status) {
 }
 
 
+// Frame options as the recorder takes them; throws InputError for a bad size or camera.
+FrameSequenceOptions SequenceOptions(const FramesOptions& frames, bool progress) {
+  FrameSequenceOptions sequence;
+  sequence.directory = frames.directory;
+  sequence.fps = frames.fps;
+  sequence.fast_png = !frames.small_png;
+  sequence.progress = progress;
+  sequence.render.camera = ParseCameraKind(frames.camera, "--camera");
+  int width = 0, height = 0;
+  char extra = 0;
+  if (std::sscanf(frames.size.c_str(), "%dx%d%c", &width, &height, &extra) != 2) {
+    throw InputError("--size " + frames.size + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+  }
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    throw InputError("--size " + frames.size + ": width and height must be in [16, 8192]");
+  }
+  sequence.render.width = width;
+  sequence.render.height = height;
+  return sequence;
+}
+
+// Finds `program` on PATH.
+std::string FindProgram(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::string paths = path ? path : "/usr/bin:/bin";
+  for (size_t start = 0; start <= paths.size();) {
+    const size_t end = std::min(paths.find(':', start), paths.size());
+    const fs::path candidate = fs::path(paths.substr(start, end - start)) / program;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    start = end + 1;
+  }
+  return "";
+}
+
+// Runs argv[0] with argv; returns its exit status (or -1).
+int Spawn(std::vector<std::string> arguments) {
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  pid_t child = 0;
+  if (posix_spawn(&child, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Assembles the frames of `frames` into frames.video with ffmpeg, when asked.
+int MakeVideo(const FramesOptions& frames) {
+  if (frames.video.empty()) return kExitOk;
+  const std::string ffmpeg = FindProgram("ffmpeg");
+  if (ffmpeg.empty()) {
+    std::fprintf(stderr, "formation: --video %s: ffmpeg is not installed (apt-get install "
+                 "ffmpeg); the frames are in %s\n", frames.video.c_str(),
+                 frames.directory.c_str());
+    return kExitWriteFailed;
+  }
+  char rate[32];
+  std::snprintf(rate, sizeof(rate), "%g", frames.fps);
+  const int status = Spawn({ffmpeg, "-y", "-loglevel", "error", "-framerate", rate, "-i",
+                            (fs::path(frames.directory) / "frame_%05d.png").string(), "-c:v",
+                            "libx264", "-pix_fmt", "yuv420p", frames.video});
+  if (status != 0) {
+    std::fprintf(stderr, "formation: ffmpeg failed (status %d) making %s\n", status,
+                 frames.video.c_str());
+    return kExitWriteFailed;
+  }
+  std::fprintf(stderr, "wrote %s\n", frames.video.c_str());
+  return kExitOk;
+}
+
+void PrintFrames(const FrameRecorder& recorder, const std::string& directory, double wall) {
+  std::fprintf(stderr, "wrote %d frames to %s in %.2f s (%.1f frames/s; render %.1f ms/frame, "
+               "encode %.1f ms/frame on the encoder threads)\n",
+               recorder.frames(), directory.c_str(), wall, recorder.frames() / std::max(wall, 1e-9),
+               1e3 * recorder.render_seconds() / std::max(1, recorder.frames()),
+               1e3 * recorder.encode_seconds() / std::max(1, recorder.frames()));
+}
+
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
   Scene scene = LoadSceneFile(options.scene_path);
   if (options.duration || options.dt || options.log_every) {
@@ -159,7 +239,7 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
 // bullet) and summary.json into `out`, which must exist. `extra` also receives the samples.
 RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::path& out,
                    bool show_progress, const std::atomic<bool>* stop_requested,
-                   TrajectorySink* extra) {
+                   TrajectorySink* extra, FrameRecorder* frames = nullptr) {
   const FormationController controller(scene);
   std::unique_ptr<Plant> plant = MakePlant(backend, scene);
   WriteFileAtomically(out / "scene.yaml", ResolvedSceneYaml(scene));
@@ -176,6 +256,7 @@ RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::pat
     fs::remove(out / "tracker.csv", ignored);
   }
   if (extra) sinks.push_back(extra);
+  if (frames) sinks.push_back(frames);
   TeeSink sink(sinks);
   ProgressBar progress(show_progress, scene.time.duration);
   RunOptions run_options;
@@ -184,10 +265,15 @@ RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::pat
   run_options.stop_requested = stop_requested;
   RunSummary summary = Simulate(scene, controller, *plant, run_options);
   progress.Finish();
-  const bool written = log.Close() && (!tracker_log || tracker_log->Close());
-  if (!written && summary.status == RunStatus::kOk) {
+  const bool logs_written = log.Close() && (!tracker_log || tracker_log->Close());
+  const bool frames_written = !frames || frames->Finish();
+  if (!logs_written && summary.status == RunStatus::kOk) {
     summary.status = RunStatus::kWriteFailed;
     summary.message = log.error().empty() ? tracker_log->error() : log.error();
+  }
+  if (!frames_written && summary.status == RunStatus::kOk) {
+    summary.status = RunStatus::kWriteFailed;
+    summary.message = frames->error();
   }
   WriteFileAtomically(out / "summary.json", SummaryJson(summary));
   return summary;
@@ -201,15 +287,26 @@ int RunCommand(const RunCommandOptions& options) {
   MakePlant(options.backend, scene);  // a bad model or overlapping starts fail here
   const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path)
                                                : options.out_dir;
+  std::unique_ptr<FrameRecorder> frames;
+  if (!options.frames.directory.empty()) {
+    frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
+                                             options.backend);
+  }
   PrepareDirectory(out, options.force);
   if (!options.quiet) PrintWarnings(scene);
+  const auto start = std::chrono::steady_clock::now();
   const RunSummary summary = RunInto(scene, options.backend, out, !options.quiet,
-                                     options.stop_requested, nullptr);
+                                     options.stop_requested, nullptr, frames.get());
   if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
   for (size_t i = scene.warnings.size(); i < summary.warnings.size(); ++i) {
     if (!options.quiet) std::fprintf(stderr, "warning: %s\n", summary.warnings[i].c_str());
   }
-  return ExitCodeOf(summary.status);
+  if (frames && !options.quiet) {
+    PrintFrames(*frames, options.frames.directory,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  if (summary.status != RunStatus::kOk) return ExitCodeOf(summary.status);
+  return frames ? MakeVideo(options.frames) : kExitOk;
 }
 
 int CompareCommand(const CompareCommandOptions& options) {
@@ -257,6 +354,58 @@ int CompareCommand(const CompareCommandOptions& options) {
     if (summary.status != RunStatus::kOk) return ExitCodeOf(summary.status);
   }
   return kExitOk;
+}
+
+int RenderCommand(const RenderCommandOptions& options) {
+  const fs::path dir = options.run_dir;
+  const bool comparison = fs::exists(dir / "ideal" / "trajectory.csv") &&
+                          fs::exists(dir / "bullet" / "trajectory.csv");
+  const fs::path main_dir = comparison ? dir / "bullet" : dir;
+  if (!fs::exists(main_dir / "trajectory.csv") || !fs::exists(main_dir / "scene.yaml")) {
+    throw InputError(dir.string() + ": not a run or comparison directory (needs scene.yaml and "
+                     "trajectory.csv, as `formation run` writes them)");
+  }
+  const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
+  const std::vector<LoggedSample> samples =
+      ReadTrajectoryCsv((main_dir / "trajectory.csv").string(), scene);
+  std::vector<LoggedSample> ghosts;
+  if (comparison) ghosts = ReadTrajectoryCsv((dir / "ideal" / "trajectory.csv").string(), scene);
+  FramesOptions frames = options.frames;
+  if (frames.directory.empty()) frames.directory = (dir / "frames").string();
+  FrameRecorder recorder(scene, SequenceOptions(frames, !options.quiet),
+                         comparison ? std::string("bullet")
+                         : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
+                                                                : std::string("ideal"));
+  const auto to_state = [](const LoggedSample& sample) {
+    FrameState state;
+    state.t = sample.t;
+    for (int i = 0; i < sample.states.size(); ++i) {
+      state.robots.push_back({sample.states.x[i], sample.states.y[i], sample.states.theta[i],
+                              sample.x_ref[i], sample.y_ref[i]});
+    }
+    return state;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  bool ok = true;
+  for (size_t k = 0; k < samples.size() && ok; ++k) {
+    const FrameState state = to_state(samples[k]);
+    if (comparison && k < ghosts.size()) {
+      const FrameState ghost = to_state(ghosts[k]);
+      ok = recorder.RecordState(state, &ghost);
+    } else {
+      ok = recorder.RecordState(state, nullptr);
+    }
+  }
+  ok = recorder.Finish() && ok;
+  if (!ok) {
+    std::fprintf(stderr, "formation: %s\n", recorder.error().c_str());
+    return kExitWriteFailed;
+  }
+  if (!options.quiet) {
+    PrintFrames(recorder, frames.directory,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return MakeVideo(frames);
 }
 
 int ValidateCommand(const std::string& scene_path) {

@@ -25,8 +25,19 @@ struct SceneOptions {
   std::optional<double> log_every;     ///< overrides time.log_every [s]
 };
 
+/// Frame image sequences (`--frames` of run, and `render`).
+struct FramesOptions {
+  std::string directory;         ///< "" = no frames (run) / RUN_DIR/frames (render)
+  double fps = 30.0;             ///< frames per simulated second
+  std::string size = "1280x720"; ///< WIDTHxHEIGHT [px]
+  std::string camera = "top";    ///< top | chase | fixed
+  bool small_png = false;        ///< default libpng compression instead of the fast one
+  std::string video;             ///< "" or an .mp4 to assemble with ffmpeg
+};
+
 /// Options of `formation run`.
 struct RunCommandOptions {
+  FramesOptions frames;
   SceneOptions scene;
   std::string backend = "ideal";       ///< ideal | bullet
   std::string out_dir;                 ///< "" = runs/<scene file stem>
@@ -50,6 +61,17 @@ struct CompareCommandOptions {
 /// `formation compare`: runs the scene on both backends into DIR/ideal and DIR/bullet and
 /// writes comparison.csv and comparison.json, and prints a table.
 int CompareCommand(const CompareCommandOptions& options);
+
+/// Options of `formation render`.
+struct RenderCommandOptions {
+  std::string run_dir;           ///< a run or a comparison directory
+  FramesOptions frames;
+  bool quiet = false;
+};
+
+/// `formation render`: frames of a run (or comparison: physics solid, ideal translucent) from
+/// its directory, without running it again.
+int RenderCommand(const RenderCommandOptions& options);
 
 /// `formation validate`: loads and checks a scene, prints what it holds and any warnings.
 int ValidateCommand(const std::string& scene_path);

@@ -26,8 +26,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", formation::kFormationVersion);
   app.require_subcommand(1);
   app.footer("Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
-             "130 interrupted.\nExample: formation run scenes/paper_square.yaml && "
-             "formation plot runs/paper_square");
+             "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
+             "formation plot runs/paper_square\n  formation compare "
+             "scenes/paper_square_limited.yaml\n  formation render runs/paper_square --camera chase");
 
   RunCommandOptions run;
   CLI::App* run_app = app.add_subcommand(
@@ -50,7 +51,22 @@ int main(int argc, char** argv) {
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
   run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
-
+  const auto add_frame_options = [](CLI::App* command, formation::FramesOptions* frames) {
+    command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
+    command->add_option("--size", frames->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+    command->add_option("--camera", frames->camera,
+                        "top (orthographic, whole formation), chase (behind the leader) or "
+                        "fixed (the scene's render.camera)")
+        ->capture_default_str();
+    command->add_flag("--small-png", frames->small_png,
+                      "Default PNG compression (smaller files, ~5x slower to write)");
+    command->add_option("--video", frames->video,
+                        "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
+  };
+  run_app->add_option("--frames", run.frames.directory,
+                      "Render frame images (frame_00000.png, ...) into this directory while "
+                      "the run goes");
+  add_frame_options(run_app, &run.frames);
   formation::CompareCommandOptions compare;
   CLI::App* compare_app = app.add_subcommand(
       "compare", "Run a scene on both backends (ideal and bullet) and compare them: writes "
@@ -60,6 +76,18 @@ int main(int argc, char** argv) {
                           "Comparison directory (default: runs/<scene file stem>_compare)");
   compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
   compare_app->add_flag("-q,--quiet", compare.quiet, "No progress bars or table");
+
+  formation::RenderCommandOptions render;
+  CLI::App* render_app = app.add_subcommand(
+      "render", "Render the frames of a run (or of a comparison: physics solid, ideal model "
+                "translucent) from its directory, without running it again.");
+  render_app->add_option("run_dir", render.run_dir, "Run or comparison directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  render_app->add_option("--out", render.frames.directory,
+                         "Frames directory (default: RUN_DIR/frames)");
+  add_frame_options(render_app, &render.frames);
+  render_app->add_flag("-q,--quiet", render.quiet, "No progress or result line");
 
   std::string validate_scene;
   CLI::App* validate_app =
@@ -85,6 +113,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_app) return formation::RunCommand(run);
     if (*compare_app) return formation::CompareCommand(compare);
+    if (*render_app) return formation::RenderCommand(render);
     if (*validate_app) return formation::ValidateCommand(validate_scene);
     if (*plot_app) return formation::PlotCommand(plot_dir);
   } catch (const formation::InputError& error) {

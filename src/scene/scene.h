@@ -3,6 +3,7 @@
 // mjModel). Defaults live here, in the member initialisers, and nowhere else; a robot's own
 // entry starts as a copy of the scene-wide defaults and overrides the keys it gives.
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -53,6 +54,14 @@ struct PhysicsConfig {
                                 ///< the wheel's), > 0
 };
 
+/// The fixed camera of rendered frames ("render: {camera: ...}" in a scene).
+struct RenderCameraConfig {
+  bool given = false;                       ///< false: the renderer picks a view of the path
+  std::array<double, 3> eye{-8, -12, 10};   ///< [m], world frame
+  std::array<double, 3> target{0, 0, 0};    ///< [m]
+  double fov = 45.0;                        ///< vertical field of view [deg], in (1, 170)
+};
+
 /// Physics steps per control period for `time` and `physics`, >= 1.
 long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics);
 
@@ -97,6 +106,7 @@ struct Scene {
   std::string source_hash;  ///< "fnv1a64:<16 hex digits>" of the file's bytes
   TimeConfig time;
   PhysicsConfig physics;
+  RenderCameraConfig render_camera;
   PathSpec path;
   std::vector<RobotSpec> robots;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run

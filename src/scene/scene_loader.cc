@@ -65,6 +65,29 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
                         "> 0");
 }
 
+void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraConfig* camera) {
+  reader.CheckKeys(node, "render", {"camera"});
+  const YAML::Node fixed = reader.Require(node, "render", "camera");
+  reader.CheckKeys(fixed, "render.camera", {"eye", "target", "fov"});
+  for (const char* key : {"eye", "target"}) {
+    const YAML::Node point = reader.Require(fixed, "render.camera", key);
+    const std::string path = std::string("render.camera.") + key;
+    if (!point.IsSequence() || point.size() != 3) {
+      reader.Fail(point, path, "expected a list of three numbers [x, y, z]");
+    }
+    std::array<double, 3>& target = std::string(key) == "eye" ? camera->eye : camera->target;
+    for (size_t i = 0; i < 3; ++i) {
+      target[i] = reader.Number(point[i], path + "[" + std::to_string(i) + "]");
+    }
+  }
+  reader.OptionalNumber(fixed, "render.camera", "fov", &camera->fov,
+                        [](double v) { return v > 1.0 && v < 170.0; }, "in (1, 170) degrees");
+  if (camera->eye == camera->target) {
+    reader.Fail(fixed, "render.camera", "eye and target are the same point");
+  }
+  camera->given = true;
+}
+
 void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string& path,
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
@@ -264,12 +287,13 @@ void AddWarnings(Scene* scene) {
 
 Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
-  reader.CheckKeys(root, "", {"name", "time", "physics", "model", "robot", "controller",
-                              "disturbance", "leader", "followers"});
+  reader.CheckKeys(root, "", {"name", "time", "physics", "render", "model", "robot",
+                              "controller", "disturbance", "leader", "followers"});
   Scene scene;
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
   if (const YAML::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
+  if (const YAML::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
   CheckTime(scene.time, scene.physics,
             reader.Where(root["time"] ? root["time"] : root, "time"));
 
@@ -407,6 +431,19 @@ std::string ResolvedSceneYaml(const Scene& scene) {
   out << YAML::Key << "solver_iterations" << YAML::Value << scene.physics.solver_iterations;
   out << YAML::Key << "ground_friction" << YAML::Value << number(scene.physics.ground_friction);
   out << YAML::EndMap;
+  if (scene.render_camera.given) {
+    const RenderCameraConfig& camera = scene.render_camera;
+    const auto point = [&](const char* key, const std::array<double, 3>& p) {
+      out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << number(p[0])
+          << number(p[1]) << number(p[2]) << YAML::EndSeq;
+    };
+    out << YAML::Key << "render" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    point("eye", camera.eye);
+    point("target", camera.target);
+    out << YAML::Key << "fov" << YAML::Value << number(camera.fov);
+    out << YAML::EndMap << YAML::EndMap;
+  }
 
   const auto robot = [&](const RobotSpec& spec, bool is_leader) {
     out << YAML::BeginMap;

@@ -1,0 +1,109 @@
+#include "render/frame_recorder.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "common/error.h"
+#include "model/robot_model.h"
+
+namespace formation {
+namespace fs = std::filesystem;
+
+// Frame times are compared with logged sample times written as k·dt.
+constexpr double kFrameTimeSlack = 1e-9;  // [s]
+
+std::string FrameFileName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%05d.png", index);
+  return name;
+}
+
+int EncoderThreads(int requested) {
+  if (requested > 0) return requested;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, cores - 1);
+}
+
+FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& options,
+                             std::string label)
+    : options_(options), label_(std::move(label)), duration_(scene.time.duration),
+      encoder_(EncoderThreads(options.encoder_threads), options.fast_png) {
+  if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
+    throw InputError("--fps " + std::to_string(options.fps) + ": must be in (0, 1000]");
+  }
+  std::error_code error;
+  fs::create_directories(options.directory, error);
+  if (error || !fs::is_directory(options.directory)) {
+    throw InputError(options.directory + ": cannot create the frames directory" +
+                     (error ? ": " + error.message() : ""));
+  }
+  const fs::path probe = fs::path(options.directory) / ".write_test";
+  if (std::FILE* file = std::fopen(probe.c_str(), "wb")) {
+    std::fclose(file);
+    fs::remove(probe, error);
+  } else {
+    throw InputError(options.directory + ": the frames directory is not writable");
+  }
+  model_ = std::make_unique<RobotModel>(LoadRobotModel(scene.robots[0].model));
+  frame_scene_ = std::make_unique<FrameScene>(scene, *model_, options.render);
+  rasterizer_ = std::make_unique<GlRasterizer>(options.render.width, options.render.height,
+                                               frame_scene_->meshes());
+  total_frames_ = static_cast<int>(std::floor(duration_ * options.fps + kFrameTimeSlack)) + 1;
+  start_ = last_progress_ = std::chrono::steady_clock::now();
+}
+
+FrameRecorder::~FrameRecorder() { encoder_.Finish(); }
+
+bool FrameRecorder::Record(double t, const RobotStates& states, const ControlOutput& control) {
+  FrameState state;
+  state.t = t;
+  state.robots.resize(states.size());
+  for (int i = 0; i < states.size(); ++i) {
+    state.robots[i] = {states.x[i], states.y[i], states.theta[i], control.x_ref[i],
+                       control.y_ref[i]};
+  }
+  return RecordState(state, nullptr);
+}
+
+bool FrameRecorder::RecordState(const FrameState& state, const FrameState* ghost) {
+  frame_scene_->Observe(state, ghost);
+  while (next_frame_ < total_frames_ &&
+         static_cast<double>(next_frame_) / options_.fps <= state.t + kFrameTimeSlack) {
+    const auto start = std::chrono::steady_clock::now();
+    Image image;
+    rasterizer_->Render(frame_scene_->Build(label_), &image);
+    render_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string path = (fs::path(options_.directory) / FrameFileName(next_frame_)).string();
+    if (!encoder_.Write(std::move(image), path)) {
+      error_ = encoder_.error();
+      return false;
+    }
+    ++next_frame_;
+    if (options_.progress && isatty(STDERR_FILENO)) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_progress_).count() > 0.25) {
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        std::fprintf(stderr, "\rframes %d / %d  (%.1f frames/s) ", next_frame_, total_frames_,
+                     next_frame_ / std::max(elapsed, 1e-9));
+        last_progress_ = now;
+        progress_shown_ = true;
+      }
+    }
+  }
+  return true;
+}
+
+bool FrameRecorder::Finish() {
+  const bool ok = encoder_.Finish();
+  if (progress_shown_) std::fprintf(stderr, "\r\033[K");
+  progress_shown_ = false;
+  if (!ok && error_.empty()) error_ = encoder_.error();
+  return ok && error_.empty();
+}
+
+}  // namespace formation

@@ -1,0 +1,131 @@
+#pragma once
+// Stage 1 of rendering (like MuJoCo's mjv): from a scene and the robots' states, the list of
+// what a frame shows — robot meshes with poses and colours, their shadows, the ground grid
+// and axes, the leader's desired path, trails, desired positions, formation edges and text —
+// plus the camera. Plain data, testable without GL; stage 2 (gl_rasterizer.h) turns it into
+// pixels.
+
+#include <Eigen/Dense>
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.h"
+#include "scene/scene.h"
+
+namespace formation {
+
+/// Straight RGBA in [0, 1].
+struct Rgba {
+  float r = 0, g = 0, b = 0, a = 1;
+};
+
+/// A vertex of unlit geometry: position (world frame [m], or pixels for the overlay) and colour.
+struct ColorVertex {
+  float x = 0, y = 0, z = 0;
+  Rgba color;
+};
+
+/// One mesh drawn with a pose: `mesh` 0 is the chassis, 1 a wheel (FrameScene::meshes()).
+struct MeshDraw {
+  int mesh = 0;
+  Eigen::Matrix4f model = Eigen::Matrix4f::Identity();  ///< mesh frame to world
+  Rgba color;
+  bool lit = true;  ///< false for shadows: flat colour
+};
+
+/// Everything one frame shows. Drawn in this order: meshes, shadows, triangles, lines, overlay.
+struct DrawList {
+  int width = 0;   ///< [px]
+  int height = 0;  ///< [px]
+  Eigen::Matrix4f view_projection = Eigen::Matrix4f::Identity();  ///< world to clip space
+  Eigen::Vector3f light_direction{0, 0, 1};  ///< towards the light, world frame, unit
+  Rgba background;
+  std::vector<MeshDraw> meshes;
+  std::vector<ColorVertex> triangles;  ///< world space, may be translucent
+  std::vector<ColorVertex> lines;      ///< world space, pairs
+  std::vector<ColorVertex> overlay;    ///< triangles in pixels from the top-left corner (text)
+};
+
+/// The three cameras.
+enum class CameraKind { kTop, kChase, kFixed };
+
+/// Parses "top", "chase" or "fixed"; throws InputError naming `option` otherwise.
+CameraKind ParseCameraKind(const std::string& text, const std::string& option);
+const char* CameraKindName(CameraKind kind);
+
+/// How frames look.
+struct RenderOptions {
+  int width = 1280;           ///< [px]
+  int height = 720;           ///< [px]
+  CameraKind camera = CameraKind::kTop;
+  double trail_seconds = 5.0;  ///< length of the trails [s]
+};
+
+/// What a frame needs of one robot at one instant.
+struct RobotPose {
+  double x = 0, y = 0, theta = 0;  ///< axle midpoint [m], heading [rad]
+  double x_ref = 0, y_ref = 0;     ///< desired position [m]
+};
+
+/// One instant of one run.
+struct FrameState {
+  double t = 0.0;  ///< [s]
+  std::vector<RobotPose> robots;
+};
+
+/// Builds DrawLists for a sequence of instants of one scene. It remembers what a sequence
+/// needs across frames (trails, wheel angles, the smoothed camera), so it must see every
+/// logged sample in order (Observe) and is asked for frames at some of them (Build).
+class FrameScene {
+ public:
+  /// `model` gives the meshes and dimensions drawn for every robot.
+  FrameScene(const Scene& scene, const RobotModel& model, const RenderOptions& options);
+
+  /// Takes one logged sample of the main run (and of a ghost run drawn translucent, e.g. the
+  /// ideal model beside physics); updates trails and wheel angles.
+  void Observe(const FrameState& state, const FrameState* ghost);
+  /// The frame for the last observed sample; `label` names the run (the backend).
+  DrawList Build(const std::string& label);
+
+  /// The meshes MeshDraw::mesh refers to: 0 chassis, 1 wheel.
+  const std::vector<const Mesh*>& meshes() const { return meshes_; }
+  /// The camera of the last Build (view_projection), for tests.
+  const Eigen::Matrix4f& last_view_projection() const { return last_view_projection_; }
+
+ private:
+  struct Track {
+    std::deque<std::pair<double, Eigen::Vector2f>> trail;  // (t [s], position [m])
+    double wheel_left = 0.0, wheel_right = 0.0;  // rolled angle [rad]
+    bool seen = false;
+    RobotPose last;
+  };
+  void Advance(const FrameState& state, std::vector<Track>* tracks);
+  void AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
+                 DrawList* list) const;
+  Eigen::Matrix4f CameraFor(const FrameState& state);
+
+  const RobotModel& model_;
+  RenderOptions options_;
+  std::vector<const Mesh*> meshes_;
+  std::vector<int> follows_;          // −1 for the leader
+  std::vector<Eigen::Vector2f> path_; // the leader's desired path, sampled
+  Eigen::Vector3f fixed_eye_, fixed_target_;
+  float fixed_fov_ = 45.0f;           // [deg]
+  std::string scene_name_;
+  FrameState current_, ghost_;
+  bool has_ghost_ = false;
+  std::vector<Track> tracks_, ghost_tracks_;
+  // Camera smoothing state.
+  bool camera_started_ = false;
+  Eigen::Vector2f view_centre_{0, 0};
+  float view_half_height_ = 5.0f;   // [m], top camera
+  float chase_heading_ = 0.0f;      // [rad]
+  Eigen::Matrix4f last_view_projection_ = Eigen::Matrix4f::Identity();
+};
+
+/// The colour of robot `index` (the leader is 0).
+Rgba RobotColor(int index);
+
+}  // namespace formation
