@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake pkg-config libyaml-cpp-dev libmuparser-dev libcli11-dev
-          libgtest-dev libbenchmark-dev libbullet-dev libtinyobjloader-dev python3-matplotlib)
+          libgtest-dev libbenchmark-dev libbullet-dev libtinyobjloader-dev libeigen3-dev
+          libosmesa6-dev libstb-dev libpng-dev python3-matplotlib)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \

@@ -241,3 +241,69 @@ TEST(Cli, BadRobotModelIsReportedBeforeAnythingRuns) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> PngSize(const fs::path& path) {
+  const std::string bytes = ReadFile(path);
+  const auto word = [&](size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+  };
+  return {static_cast<int>(word(16)), static_cast<int>(word(20))};
+}
+
+TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
+  const fs::path out = FreshDirectory("frames");
+  const CliResult result = RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
+                                  " --frames " + (out / "frames").string() +
+                                  " --fps 10 --size 200x120 --camera chase");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("wrote 11 frames"), std::string::npos) << result.output;
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(out / "frames")) {
+    ++count;
+    EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
+  }
+  EXPECT_EQ(count, 11);  // t = 0, 0.1, ..., 1
+  ASSERT_TRUE(fs::exists(out / "frames" / "frame_00000.png"));
+  ASSERT_TRUE(fs::exists(out / "frames" / "frame_00010.png"));
+  EXPECT_EQ(PngSize(out / "frames" / "frame_00010.png"), std::make_pair(200, 120));
+}
+
+TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
+  const fs::path out = FreshDirectory("render_again");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string() +
+                   " --frames " + (out / "live").string() + " --fps 5 --size 160x96")
+                .exit_code,
+            0);
+  const CliResult again = RunCli("render " + out.string() + " -q --out " +
+                                 (out / "after").string() + " --fps 5 --size 160x96");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  for (int frame = 0; frame <= 5; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+    EXPECT_EQ(ReadFile(out / "live" / name), ReadFile(out / "after" / name)) << name;
+  }
+}
+
+TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
+  const fs::path out = FreshDirectory("bad_frames");
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
+                   " --frames " + (out / "f").string() + " --size huge")
+                .exit_code,
+            1);
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
+                   " --frames " + (out / "f").string() + " --camera sideways")
+                .exit_code,
+            1);
+  EXPECT_FALSE(fs::exists(out / "f" / "frame_00000.png"));
+  const CliResult missing = RunCli("render /nonexistent");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace formation

@@ -1,0 +1,197 @@
+// The renderer: stage 1 without GL, then pixels from OSMesa, then frame sequences.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+#include "model/robot_model.h"
+#include "render/frame_recorder.h"
+#include "render/frame_scene.h"
+#include "render/gl_rasterizer.h"
+#include "render/png_writer.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scene TwoRobotScene() {
+  return ParseScene(R"yaml(
+name: render-test
+time: {duration: 1.0, dt: 0.01, log_every: 0.01}
+leader: {name: a, start: {x: 0, y: 0, v: 0, theta: 0}, path: {x: "0", y: "0"}}
+followers:
+  - {name: b, distance: 3, angle: 0, start: {x: -3, y: 0, v: 0, theta: 0}}
+)yaml",
+                    "render.yaml");
+}
+
+// Robot a at (2, 1), robot b at (-3, -1), both facing +x, both in their slots.
+FrameState KnownState() {
+  FrameState state;
+  state.t = 0.0;
+  state.robots = {{2.0, 1.0, 0.0, 2.0, 1.0}, {-3.0, -1.0, 0.0, -3.0, -1.0}};
+  return state;
+}
+
+RenderOptions SmallTop() {
+  RenderOptions options;
+  options.width = 320;
+  options.height = 240;
+  options.camera = CameraKind::kTop;
+  return options;
+}
+
+// Pixel (column, row from the top) of world point (x, y, z) under view_projection.
+Eigen::Vector2f Project(const Eigen::Matrix4f& view_projection, float x, float y, float z,
+                        int width, int height) {
+  const Eigen::Vector4f clip = view_projection * Eigen::Vector4f(x, y, z, 1.0f);
+  const float ndc_x = clip.x() / clip.w(), ndc_y = clip.y() / clip.w();
+  return {(ndc_x + 1.0f) * 0.5f * static_cast<float>(width),
+          (1.0f - ndc_y) * 0.5f * static_cast<float>(height)};
+}
+
+double ColorDistance(const std::uint8_t* pixel, const Rgba& color) {
+  return std::abs(pixel[0] / 255.0 - color.r) + std::abs(pixel[1] / 255.0 - color.g) +
+         std::abs(pixel[2] / 255.0 - color.b);
+}
+
+TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
+  const Scene scene = TwoRobotScene();
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  FrameScene frames(scene, model, SmallTop());
+  frames.Observe(KnownState(), nullptr);
+  const DrawList list = frames.Build("ideal");
+  EXPECT_EQ(list.width, 320);
+  for (const RobotPose& pose : KnownState().robots) {
+    const Eigen::Vector2f pixel = Project(list.view_projection, static_cast<float>(pose.x),
+                                          static_cast<float>(pose.y), 0.2f, 320, 240);
+    EXPECT_GT(pixel.x(), 10);
+    EXPECT_LT(pixel.x(), 310);
+    EXPECT_GT(pixel.y(), 10);
+    EXPECT_LT(pixel.y(), 230);
+  }
+  // Robot meshes: a chassis and two wheels each, one chassis shadow each.
+  EXPECT_EQ(list.meshes.size(), 2u * 4u);
+  EXPECT_FALSE(list.overlay.empty());  // the time label
+}
+
+TEST(FrameScene, UnknownCameraNameIsRefused) {
+  EXPECT_THROW(ParseCameraKind("sideways", "--camera"), InputError);
+  EXPECT_EQ(ParseCameraKind("chase", "--camera"), CameraKind::kChase);
+}
+
+class Rendered : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = TwoRobotScene();
+    model_ = std::make_unique<RobotModel>(LoadRobotModel(scene_.robots[0].model));
+    frames_ = std::make_unique<FrameScene>(scene_, *model_, SmallTop());
+    frames_->Observe(KnownState(), nullptr);
+    list_ = frames_->Build("ideal");
+    rasterizer_ = std::make_unique<GlRasterizer>(320, 240, frames_->meshes());
+    rasterizer_->Render(list_, &image_);
+  }
+  Scene scene_;
+  std::unique_ptr<RobotModel> model_;
+  std::unique_ptr<FrameScene> frames_;
+  DrawList list_;
+  std::unique_ptr<GlRasterizer> rasterizer_;
+  Image image_;
+};
+
+TEST_F(Rendered, AContextRendersHeadless) {
+  EXPECT_EQ(image_.width, 320);
+  EXPECT_EQ(image_.height, 240);
+  EXPECT_EQ(image_.rgba.size(), 320u * 240u * 4u);
+  EXPECT_NE(rasterizer_->description().find("OpenGL"), std::string::npos);
+}
+
+TEST_F(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
+  constexpr double kColourMatch = 0.35;  // shading darkens, antialiasing blends edges
+  constexpr float kNear = 30.0f;         // [px] a robot is ~0.46 m, ~20 px here
+  for (int i = 0; i < 2; ++i) {
+    const RobotPose pose = KnownState().robots[i];
+    // The chassis middle is 6 cm behind the axle.
+    const Eigen::Vector2f centre = Project(list_.view_projection, static_cast<float>(pose.x) - 0.06f,
+                                           static_cast<float>(pose.y), 0.2f, 320, 240);
+    // Shading scales the colour: compare hue by normalising.
+    Rgba colour = RobotColor(i);
+    // The world axes are drawn red, green and blue from the origin; the red one shares the
+    // leader's hue, so pixels on it do not count.
+    const Eigen::Vector2f origin = Project(list_.view_projection, 0, 0, 0, 320, 240);
+    const Eigen::Vector2f x_end = Project(list_.view_projection, 2, 0, 0, 320, 240);
+    const auto on_axis = [&](int x, int y) {
+      return std::abs(static_cast<float>(y) - origin.y()) < 4.0f &&
+             static_cast<float>(x) > origin.x() - 4.0f && static_cast<float>(x) < x_end.x() + 4.0f;
+    };
+    int near = 0, far = 0;
+    for (int y = 0; y < image_.height; ++y) {
+      for (int x = 0; x < image_.width; ++x) {
+        const std::uint8_t* p = image_.at(x, y);
+        const double sum = p[0] + p[1] + p[2];
+        const double expected_sum = 255.0 * (colour.r + colour.g + colour.b);
+        if (sum < 30) continue;
+        const double scale = expected_sum / sum;
+        const std::uint8_t shaded[3] = {
+            static_cast<std::uint8_t>(std::min(255.0, p[0] * scale)),
+            static_cast<std::uint8_t>(std::min(255.0, p[1] * scale)),
+            static_cast<std::uint8_t>(std::min(255.0, p[2] * scale))};
+        if (ColorDistance(shaded, colour) > kColourMatch || on_axis(x, y)) continue;
+        const float distance = std::hypot(static_cast<float>(x) - centre.x(),
+                                          static_cast<float>(y) - centre.y());
+        (distance < kNear ? near : far)++;
+      }
+    }
+    EXPECT_GT(near, 50) << "robot " << i;
+    EXPECT_EQ(far, 0) << "robot " << i;
+  }
+}
+
+TEST_F(Rendered, GroundGridLinesAreWhereTheyShouldBe) {
+  // The grid line x = 0 crosses the frame; halfway between two lines there is background.
+  const Eigen::Vector2f on_line = Project(list_.view_projection, 0.0f, -2.5f, 0.0f, 320, 240);
+  const Eigen::Vector2f between = Project(list_.view_projection, 0.5f, -2.5f, 0.0f, 320, 240);
+  const auto darkness = [&](const Eigen::Vector2f& pixel) {
+    const std::uint8_t* p = image_.at(static_cast<int>(std::lround(pixel.x())),
+                                      static_cast<int>(std::lround(pixel.y())));
+    return 3 * 255 - (p[0] + p[1] + p[2]);
+  };
+  EXPECT_GT(darkness(on_line), darkness(between) + 20);
+}
+
+TEST_F(Rendered, TheSameStateTwiceGivesIdenticalPixels) {
+  Image again;
+  rasterizer_->Render(list_, &again);
+  EXPECT_EQ(again.rgba, image_.rgba);
+}
+
+TEST(PngWriter, FramesAreWrittenWholeOrReported) {
+  Image image;
+  image.width = image.height = 16;
+  image.rgba.assign(16 * 16 * 4, 200);
+  const std::vector<unsigned char> png = EncodePng(image, true);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png[1], 'P');
+  EXPECT_NE(WriteFileWhole("/dev/full/frame.png", png), "");
+  PngWriterPool pool(1, true);
+  EXPECT_TRUE(pool.Write(image, (fs::path(::testing::TempDir()) / "one.png").string()));
+  EXPECT_TRUE(pool.Finish());
+  EXPECT_TRUE(fs::exists(fs::path(::testing::TempDir()) / "one.png"));
+  EXPECT_FALSE(fs::exists(fs::path(::testing::TempDir()) / "one.png.tmp"));
+}
+
+TEST(FrameRecorder, UnwritableDirectoryIsRefusedBeforeAnyFrame) {
+  FrameSequenceOptions options;
+  options.render = SmallTop();
+  options.directory = "/proc/formation_frames";
+  EXPECT_THROW(FrameRecorder(TwoRobotScene(), options, "ideal"), InputError);
+}
+
+}  // namespace
+}  // namespace formation
