@@ -5,11 +5,13 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OSMesa's headers only: the library is opened with dlopen when frames are rendered.
+pkg_check_modules(OSMESA REQUIRED osmesa)
 
 add_library(formation_render frame_scene.cc gl_rasterizer.cc png_writer.cc frame_recorder.cc)
 target_include_directories(formation_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(formation_render
   PUBLIC formation_sim formation_model Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
+  PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(formation_render PRIVATE ${OSMESA_INCLUDE_DIRS})
 formation_set_warnings(formation_render)

@@ -229,7 +229,9 @@ Eigen::Matrix4f FrameScene::CameraFor(const FrameState& state) {
   switch (options_.camera) {
     case CameraKind::kTop: {
       Eigen::Vector2f low(1e9f, 1e9f), high(-1e9f, -1e9f);
-      for (const RobotPose& pose : state.robots) {
+      std::vector<RobotPose> shown = state.robots;
+      if (has_ghost_) shown.insert(shown.end(), ghost_.robots.begin(), ghost_.robots.end());
+      for (const RobotPose& pose : shown) {
         for (const Eigen::Vector2f& p : {Eigen::Vector2f(static_cast<float>(pose.x), static_cast<float>(pose.y)),
                                         Eigen::Vector2f(static_cast<float>(pose.x_ref), static_cast<float>(pose.y_ref))}) {
           if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;

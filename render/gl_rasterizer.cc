@@ -1,9 +1,10 @@
 #include "render/gl_rasterizer.h"
 
+// Prototypes only, for decltype: nothing here links against libOSMesa.
 #define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
-#include <GL/gl.h>
 #include <GL/glext.h>
+#include <dlfcn.h>
 
 #include <cstring>
 
@@ -11,6 +12,84 @@
 
 namespace formation {
 namespace {
+
+// OSMesa is opened with dlopen when the first frame is rendered, not linked: it pulls in
+// LLVM, whose loading would add ~70 ms to every `formation` command, rendering or not.
+#define FORMATION_GL_FUNCTIONS(X)                                                          \
+  X(AttachShader) X(BindBuffer)                \
+  X(BindFramebuffer) X(BindRenderbuffer) \
+  X(BindVertexArray) X(BlendFunc)            \
+  X(BlitFramebuffer) X(BufferData)          \
+  X(CheckFramebufferStatus) X(Clear)      \
+  X(ClearColor) X(CompileShader)              \
+  X(CreateProgram) X(CreateShader)          \
+  X(DeleteShader) X(DepthFunc)                  \
+  X(DepthMask) X(Disable)                            \
+  X(DrawArrays) X(Enable)                            \
+  X(EnableVertexAttribArray)                             \
+  X(FramebufferRenderbuffer)                             \
+  X(GenBuffers) X(GenFramebuffers)          \
+  X(GenRenderbuffers) X(GenVertexArrays) \
+  X(GetProgramiv) X(GetShaderInfoLog)    \
+  X(GetShaderiv) X(GetString)                    \
+  X(GetUniformLocation) X(LineWidth)      \
+  X(LinkProgram) X(PixelStorei)                \
+  X(ReadPixels) X(RenderbufferStorage)  \
+  X(RenderbufferStorageMultisample)               \
+  X(ShaderSource) X(Uniform1i)                  \
+  X(Uniform3f) X(Uniform4f)                        \
+  X(UniformMatrix4fv) X(UseProgram)        \
+  X(VertexAttribPointer) X(Viewport)
+
+// The OSMesa and GL entry points, loaded once.
+struct GlApi {
+  decltype(&OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
+  decltype(&OSMesaMakeCurrent) MakeCurrent = nullptr;
+  decltype(&OSMesaDestroyContext) DestroyContext = nullptr;
+  decltype(&OSMesaGetProcAddress) GetProcAddress = nullptr;
+#define FORMATION_DECLARE(name) decltype(&::gl##name) name = nullptr;
+  FORMATION_GL_FUNCTIONS(FORMATION_DECLARE)
+#undef FORMATION_DECLARE
+  std::string error;  // why loading failed, "" when it worked
+};
+
+GlApi LoadGlApi() {
+  GlApi api;
+  void* library = nullptr;
+  for (const char* name : {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"}) {
+    if ((library = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
+  }
+  if (!library) {
+    api.error = "renderer: OSMesa is not available (apt-get install libosmesa6): " +
+                std::string(dlerror());
+    return api;
+  }
+  const auto symbol = [&](const char* name) { return dlsym(library, name); };
+  api.CreateContextAttribs = reinterpret_cast<decltype(api.CreateContextAttribs)>(
+      symbol("OSMesaCreateContextAttribs"));
+  api.MakeCurrent = reinterpret_cast<decltype(api.MakeCurrent)>(symbol("OSMesaMakeCurrent"));
+  api.DestroyContext =
+      reinterpret_cast<decltype(api.DestroyContext)>(symbol("OSMesaDestroyContext"));
+  api.GetProcAddress =
+      reinterpret_cast<decltype(api.GetProcAddress)>(symbol("OSMesaGetProcAddress"));
+  if (!api.CreateContextAttribs || !api.MakeCurrent || !api.DestroyContext ||
+      !api.GetProcAddress) {
+    api.error = "renderer: this OSMesa lacks OSMesaCreateContextAttribs (Mesa 11 or later needed)";
+    return api;
+  }
+#define FORMATION_LOAD(name)                                                             \
+  api.name = reinterpret_cast<decltype(&::gl##name)>(api.GetProcAddress("gl" #name));    \
+  if (!api.name) api.error = "renderer: OSMesa does not provide gl" #name;
+  FORMATION_GL_FUNCTIONS(FORMATION_LOAD)
+#undef FORMATION_LOAD
+  return api;
+}
+
+// Every rasteriser of the process shares the one table (dlopen'ed once, never closed).
+const GlApi& Gl() {
+  static const GlApi api = LoadGlApi();
+  return api;
+}
 
 constexpr int kSamples = 4;  // multisampling
 
@@ -58,29 +137,31 @@ void main() { fragment = vertex_color; }
 )glsl";
 
 GLuint Compile(GLenum type, const char* source) {
-  const GLuint shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
+  const GlApi& gl = Gl();
+  const GLuint shader = gl.CreateShader(type);
+  gl.ShaderSource(shader, 1, &source, nullptr);
+  gl.CompileShader(shader);
   GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[1024];
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    gl.GetShaderInfoLog(shader, sizeof(log), nullptr, log);
     throw InputError(std::string("renderer: shader does not compile: ") + log);
   }
   return shader;
 }
 
 GLuint Link(const char* vertex, const char* fragment) {
-  const GLuint program = glCreateProgram();
+  const GlApi& gl = Gl();
+  const GLuint program = gl.CreateProgram();
   const GLuint vs = Compile(GL_VERTEX_SHADER, vertex), fs = Compile(GL_FRAGMENT_SHADER, fragment);
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  gl.AttachShader(program, vs);
+  gl.AttachShader(program, fs);
+  gl.LinkProgram(program);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
   GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) throw InputError("renderer: shader program does not link");
   return program;
 }
@@ -103,6 +184,7 @@ struct GlRasterizer::Impl {
   std::vector<std::uint8_t> bottom_up;
 
   void Upload(const Mesh& mesh) {
+    const GlApi& gl = Gl();
     // Flat shading: three vertices per triangle, each with the triangle's normal.
     std::vector<float> data;
     data.reserve(static_cast<size_t>(mesh.triangle_count()) * 18);
@@ -116,16 +198,16 @@ struct GlRasterizer::Impl {
       for (int c = 0; c < 3; ++c) data.insert(data.end(), {p[c][0], p[c][1], p[c][2], n[0], n[1], n[2]});
     }
     UploadedMesh uploaded;
-    glGenVertexArrays(1, &uploaded.vao);
-    glGenBuffers(1, &uploaded.vbo);
-    glBindVertexArray(uploaded.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, uploaded.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+    gl.GenVertexArrays(1, &uploaded.vao);
+    gl.GenBuffers(1, &uploaded.vbo);
+    gl.BindVertexArray(uploaded.vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, uploaded.vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
                  GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                           reinterpret_cast<void*>(3 * sizeof(float)));
     uploaded.vertices = static_cast<GLsizei>(data.size() / 6);
     meshes.push_back(uploaded);
@@ -134,34 +216,36 @@ struct GlRasterizer::Impl {
   void DrawColored(const std::vector<ColorVertex>& vertices, GLenum mode,
                    const Eigen::Matrix4f& transform) {
     if (vertices.empty()) return;
-    glUseProgram(color_program);
-    glUniformMatrix4fv(glGetUniformLocation(color_program, "transform"), 1, GL_FALSE,
+    const GlApi& gl = Gl();
+    gl.UseProgram(color_program);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(color_program, "transform"), 1, GL_FALSE,
                        transform.data());
-    glBindVertexArray(stream_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, stream_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(ColorVertex)),
+    gl.BindVertexArray(stream_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, stream_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(ColorVertex)),
                  vertices.data(), GL_STREAM_DRAW);
-    glDrawArrays(mode, 0, static_cast<GLsizei>(vertices.size()));
+    gl.DrawArrays(mode, 0, static_cast<GLsizei>(vertices.size()));
   }
 
   void DrawMeshes(const DrawList& list, bool translucent_pass) {
-    glUseProgram(mesh_program);
-    glUniformMatrix4fv(glGetUniformLocation(mesh_program, "view_projection"), 1, GL_FALSE,
+    const GlApi& gl = Gl();
+    gl.UseProgram(mesh_program);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(mesh_program, "view_projection"), 1, GL_FALSE,
                        list.view_projection.data());
-    glUniform3f(glGetUniformLocation(mesh_program, "light"), list.light_direction.x(),
+    gl.Uniform3f(gl.GetUniformLocation(mesh_program, "light"), list.light_direction.x(),
                 list.light_direction.y(), list.light_direction.z());
-    const GLint model = glGetUniformLocation(mesh_program, "model");
-    const GLint color = glGetUniformLocation(mesh_program, "color");
-    const GLint lit = glGetUniformLocation(mesh_program, "lit");
+    const GLint model = gl.GetUniformLocation(mesh_program, "model");
+    const GLint color = gl.GetUniformLocation(mesh_program, "color");
+    const GLint lit = gl.GetUniformLocation(mesh_program, "lit");
     for (const MeshDraw& draw : list.meshes) {
       const bool translucent = draw.color.a < 1.0f;
       if (translucent != translucent_pass) continue;
       const UploadedMesh& mesh = meshes[draw.mesh];
-      glUniformMatrix4fv(model, 1, GL_FALSE, draw.model.data());
-      glUniform4f(color, draw.color.r, draw.color.g, draw.color.b, draw.color.a);
-      glUniform1i(lit, draw.lit ? 1 : 0);
-      glBindVertexArray(mesh.vao);
-      glDrawArrays(GL_TRIANGLES, 0, mesh.vertices);
+      gl.UniformMatrix4fv(model, 1, GL_FALSE, draw.model.data());
+      gl.Uniform4f(color, draw.color.r, draw.color.g, draw.color.b, draw.color.a);
+      gl.Uniform1i(lit, draw.lit ? 1 : 0);
+      gl.BindVertexArray(mesh.vao);
+      gl.DrawArrays(GL_TRIANGLES, 0, mesh.vertices);
     }
   }
 };
@@ -174,62 +258,64 @@ GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>
   }
   Impl& impl = *impl_;
   impl.width = width, impl.height = height;
+  const GlApi& gl = Gl();
+  if (!gl.error.empty()) throw InputError(gl.error);
   const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
                             OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
                             OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                             OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  impl.context = OSMesaCreateContextAttribs(attributes, nullptr);
+  impl.context = gl.CreateContextAttribs(attributes, nullptr);
   if (!impl.context) {
     throw InputError("renderer: OSMesa cannot create an OpenGL 3.3 core context (is Mesa's "
                      "libosmesa6 installed?)");
   }
   impl.osmesa_buffer.resize(static_cast<size_t>(width) * height * 4);
-  if (!OSMesaMakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, width,
-                         height)) {
+  if (!gl.MakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
     throw InputError("renderer: OSMesaMakeCurrent failed");
   }
   // Multisampled target, and a plain one to resolve into and read from.
-  glGenFramebuffers(1, &impl.msaa_fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
-  glGenRenderbuffers(1, &impl.msaa_color);
-  glBindRenderbuffer(GL_RENDERBUFFER, impl.msaa_color);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, impl.msaa_color);
-  glGenRenderbuffers(1, &impl.msaa_depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, impl.msaa_depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, impl.msaa_depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+  gl.GenFramebuffers(1, &impl.msaa_fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
+  gl.GenRenderbuffers(1, &impl.msaa_color);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, impl.msaa_color);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, impl.msaa_color);
+  gl.GenRenderbuffers(1, &impl.msaa_depth);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, impl.msaa_depth);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width, height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, impl.msaa_depth);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw InputError("renderer: the multisampled framebuffer is incomplete");
   }
-  glGenFramebuffers(1, &impl.resolve_fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl.resolve_fbo);
-  glGenRenderbuffers(1, &impl.resolve_color);
-  glBindRenderbuffer(GL_RENDERBUFFER, impl.resolve_color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+  gl.GenFramebuffers(1, &impl.resolve_fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, impl.resolve_fbo);
+  gl.GenRenderbuffers(1, &impl.resolve_color);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, impl.resolve_color);
+  gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                             impl.resolve_color);
   impl.mesh_program = Link(kMeshVertexShader, kMeshFragmentShader);
   impl.color_program = Link(kColorVertexShader, kColorFragmentShader);
-  glGenVertexArrays(1, &impl.stream_vao);
-  glGenBuffers(1, &impl.stream_vbo);
-  glBindVertexArray(impl.stream_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, impl.stream_vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColorVertex), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(ColorVertex),
+  gl.GenVertexArrays(1, &impl.stream_vao);
+  gl.GenBuffers(1, &impl.stream_vbo);
+  gl.BindVertexArray(impl.stream_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, impl.stream_vbo);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColorVertex), nullptr);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(ColorVertex),
                         reinterpret_cast<void*>(offsetof(ColorVertex, color)));
   for (const Mesh* mesh : meshes) impl.Upload(*mesh);
 }
 
 GlRasterizer::~GlRasterizer() {
-  if (impl_->context) OSMesaDestroyContext(impl_->context);
+  if (impl_->context) Gl().DestroyContext(impl_->context);
 }
 
 std::string GlRasterizer::description() const {
-  const auto text = [](GLenum name) {
-    const GLubyte* value = glGetString(name);
+  const GlApi& gl = Gl();
+  const auto text = [&gl](GLenum name) {
+    const GLubyte* value = gl.GetString(name);
     return value ? std::string(reinterpret_cast<const char*>(value)) : std::string("?");
   };
   return "OpenGL " + text(GL_VERSION) + ", " + text(GL_RENDERER);
@@ -238,43 +324,44 @@ std::string GlRasterizer::description() const {
 void GlRasterizer::Render(const DrawList& list, Image* image) {
   Impl& impl = *impl_;
   FORMATION_DEMAND(list.width == impl.width && list.height == impl.height);
-  OSMesaMakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, impl.width,
+  const GlApi& gl = Gl();
+  gl.MakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, impl.width,
                     impl.height);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
-  glViewport(0, 0, impl.width, impl.height);
-  glClearColor(list.background.r, list.background.g, list.background.b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_MULTISAMPLE);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
+  gl.Viewport(0, 0, impl.width, impl.height);
+  gl.ClearColor(list.background.r, list.background.g, list.background.b, 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LEQUAL);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl.Enable(GL_MULTISAMPLE);
   // Opaque meshes, then everything translucent without writing depth, then text on top.
-  glDepthMask(GL_TRUE);
+  gl.DepthMask(GL_TRUE);
   impl.DrawMeshes(list, false);
-  glDepthMask(GL_FALSE);
+  gl.DepthMask(GL_FALSE);
   impl.DrawColored(list.triangles, GL_TRIANGLES, list.view_projection);
-  glLineWidth(1.5f);
+  gl.LineWidth(1.5f);
   impl.DrawColored(list.lines, GL_LINES, list.view_projection);
   impl.DrawMeshes(list, true);
-  glDisable(GL_DEPTH_TEST);
+  gl.Disable(GL_DEPTH_TEST);
   Eigen::Matrix4f pixels = Eigen::Matrix4f::Identity();
   pixels(0, 0) = 2.0f / static_cast<float>(impl.width);
   pixels(0, 3) = -1.0f;
   pixels(1, 1) = -2.0f / static_cast<float>(impl.height);
   pixels(1, 3) = 1.0f;
   impl.DrawColored(list.overlay, GL_TRIANGLES, pixels);
-  glDepthMask(GL_TRUE);
+  gl.DepthMask(GL_TRUE);
   // Resolve the samples, read, and flip: GL rows come bottom-up.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, impl.msaa_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, impl.resolve_fbo);
-  glBlitFramebuffer(0, 0, impl.width, impl.height, 0, 0, impl.width, impl.height,
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, impl.msaa_fbo);
+  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, impl.resolve_fbo);
+  gl.BlitFramebuffer(0, 0, impl.width, impl.height, 0, 0, impl.width, impl.height,
                     GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, impl.resolve_fbo);
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, impl.resolve_fbo);
   const size_t row = static_cast<size_t>(impl.width) * 4;
   impl.bottom_up.resize(row * impl.height);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, impl.width, impl.height, GL_RGBA, GL_UNSIGNED_BYTE, impl.bottom_up.data());
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, impl.width, impl.height, GL_RGBA, GL_UNSIGNED_BYTE, impl.bottom_up.data());
   image->width = impl.width;
   image->height = impl.height;
   image->rgba.resize(row * impl.height);

@@ -53,5 +53,15 @@ print()
 print(f"paper_square_limited under Bullet, 60 s: wall {s['wall_time']:.2f} s ({s['real_time_factor']:.1f}x real time): "
       f"physics {100 * physics / s['wall_time']:.1f} %, tracker and measurement {100 * tracker / s['wall_time']:.1f} %, "
       f"formation layer, logging and the rest {100 * rest / s['wall_time']:.1f} %.")
+# Frames: the paper scene's 60 s at 30 fps, 1280x720, 4x MSAA, from its run directory.
+subprocess.run(["build/formation", "run", "scenes/paper_square.yaml", "--out", out, "--force", "-q"], check=True)
+frames = tempfile.mkdtemp()
+start = time.perf_counter()
+result = subprocess.run(["build/formation", "render", out, "--out", frames], capture_output=True, text=True, check=True)
+wall = time.perf_counter() - start
+line = [l for l in result.stderr.splitlines() if l.startswith("wrote")][-1]
+print()
+print(f"Frames, paper scene 60 s at 30 fps, 1280x720, 4x MSAA, `formation render` end to end: {wall:.1f} s wall")
+print(f"  {line}")
 PY
 rm -f "$json" "$bullet_json"

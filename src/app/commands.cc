@@ -387,7 +387,12 @@ int RenderCommand(const RenderCommandOptions& options) {
   };
   const auto start = std::chrono::steady_clock::now();
   bool ok = true;
+  bool interrupted = false;
   for (size_t k = 0; k < samples.size() && ok; ++k) {
+    if (options.stop_requested && options.stop_requested->load()) {
+      interrupted = true;
+      break;
+    }
     const FrameState state = to_state(samples[k]);
     if (comparison && k < ghosts.size()) {
       const FrameState ghost = to_state(ghosts[k]);
@@ -404,6 +409,11 @@ int RenderCommand(const RenderCommandOptions& options) {
   if (!options.quiet) {
     PrintFrames(recorder, frames.directory,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  if (interrupted) {
+    std::fprintf(stderr, "formation: interrupted; the %d frames written are whole\n",
+                 recorder.frames());
+    return kExitInterrupted;
   }
   return MakeVideo(frames);
 }

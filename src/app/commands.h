@@ -67,6 +67,7 @@ struct RenderCommandOptions {
   std::string run_dir;           ///< a run or a comparison directory
   FramesOptions frames;
   bool quiet = false;
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
 /// `formation render`: frames of a run (or comparison: physics solid, ideal translucent) from

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, RequestStop);
   run.stop_requested = &g_stop_requested;
   compare.stop_requested = &g_stop_requested;
+  render.stop_requested = &g_stop_requested;
   try {
     if (*run_app) return formation::RunCommand(run);
     if (*compare_app) return formation::CompareCommand(compare);
