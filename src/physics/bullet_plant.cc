@@ -57,6 +57,7 @@ struct RobotBody {
   double theta = 0.0;               // unwrapped chassis heading [rad]
   LagModelState lag_model;
   WheelTargets targets;
+  double max_abs_v_cmd = 0.0;  // [m/s]
   long speed_saturated_steps = 0;
   long torque_saturated_steps = 0;
   double first_saturation_time = -1.0;  // [s]
@@ -356,6 +357,7 @@ struct BulletPlant::Impl {
       const LagParams& lag = scene.robots[i].lag;
       const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
       const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
+      robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
       robot.lag_model =
           AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
       const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + wi.theta;
@@ -456,6 +458,35 @@ std::string BulletPlant::fault() const { return impl_->fault; }
 const std::vector<TrackerSample>& BulletPlant::tracker() const { return impl_->tracker; }
 
 double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
+
+std::vector<std::string> BulletPlant::RunWarnings() const {
+  // Saturation beyond this share of the run means the robot, not the law, shaped the result.
+  constexpr double kSaturationWarning = 0.05;
+  const Impl& impl = *impl_;
+  std::vector<std::string> warnings;
+  const double steps = std::max(1.0, impl.time / impl.physics_step);
+  for (size_t i = 0; i < impl.robots.size(); ++i) {
+    const RobotBody& robot = impl.robots[i];
+    const std::string who = "robot " + impl.scene.robots[i].name + " (model " +
+                            robot.model->name + "): ";
+    if (robot.max_abs_v_cmd > robot.model->top_speed()) {
+      warnings.push_back(who + "commanded speeds up to " +
+                         FormatNumber(std::round(robot.max_abs_v_cmd * 100) / 100) +
+                         " m/s exceed its top speed of " + FormatNumber(robot.model->top_speed()) +
+                         " m/s; the motors cannot follow (set controller.v_max, or use a faster "
+                         "model)");
+    }
+    const double saturated =
+        static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
+        steps;
+    if (saturated > kSaturationWarning) {
+      warnings.push_back(who + "its wheel motors were at their speed or torque limit " +
+                         FormatNumber(std::round(saturated * 1000) / 10) +
+                         " % of the time; it could not follow the lag model then");
+    }
+  }
+  return warnings;
+}
 
 std::string BulletPlant::ReportJson() const {
   const Impl& impl = *impl_;

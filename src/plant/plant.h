@@ -38,6 +38,10 @@ class Plant {
 
   /// Backend facts for summary.json as a JSON object (saturation, collisions, rates, ...).
   virtual std::string ReportJson() const { return "{}"; }
+
+  /// What a user should know about the run so far (e.g. robots too weak for their
+  /// commands); the simulator adds these to the summary's warnings at the end.
+  virtual std::vector<std::string> RunWarnings() const { return {}; }
 };
 
 }  // namespace formation
