@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the testbed needs (only those missing), then configures and
-# builds it (Release) in build/. Safe to run again: it only does what is left to do.
+# builds it (Release) in build/ (or $FORMATION_BUILD_DIR). Safe to run again: it only does
+# what is left to do.
 #   tools/setup.sh [extra cmake -D options...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,5 +24,6 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build build -j "$jobs"
+build_dir=${FORMATION_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build_dir" -j "$jobs"

@@ -91,13 +91,14 @@ inline double RoundToInteger(double x) { return (x + kRoundMagic) - kRoundMagic;
   const double p = (p01 + r2 * p23) + r4 * (p45 + r2 * p67) +
                    r8 * ((p89 + r2 * p1011) + r4 * p1213);
   // 2^n from its bits: n + kRoundMagic holds n in its low mantissa bits.
-  std::int64_t n_bits;
+  // Unsigned: the arithmetic wraps instead of overflowing when n is garbage (a NaN input).
+  std::uint64_t n_bits;
   const double shifted = n + kRoundMagic;
   std::memcpy(&n_bits, &shifted, sizeof(n_bits));
-  std::int64_t magic_bits;
+  std::uint64_t magic_bits;
   const double magic = kRoundMagic;
   std::memcpy(&magic_bits, &magic, sizeof(magic_bits));
-  const std::int64_t scale_bits = (n_bits - magic_bits + 1023) << 52;
+  const std::uint64_t scale_bits = (n_bits - magic_bits + 1023) << 52;
   double scale;
   std::memcpy(&scale, &scale_bits, sizeof(scale));
   const double e = p * scale;
