@@ -26,6 +26,9 @@ namespace {
 // text; this much relative slack still means "a whole number".
 constexpr double kWholeRatioTolerance = 1e-9;
 
+// More followers than this is a mistake in a generated scene, not an experiment.
+constexpr size_t kMaxFollowers = 100000;
+
 // Beyond this, a heading or position is not a typo we could act on but a unit error.
 constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
 
@@ -262,6 +265,32 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
   }
 }
 
+// Paths and disturbances must be finite at every control instant: a pole (1/(t-1)) or a
+// domain error (sqrt(t-5)) would otherwise end the run as unstable at that instant.
+void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> expressions = {
+      {"leader.path.x", scene.path.x}, {"leader.path.y", scene.path.y}};
+  for (const RobotSpec& robot : scene.robots) {
+    expressions.push_back({robot.key_path + ".disturbance.v", robot.disturbance.v});
+    expressions.push_back({robot.key_path + ".disturbance.theta", robot.disturbance.theta});
+  }
+  std::set<std::string> checked;
+  const long steps = std::lround(scene.time.duration / scene.time.dt);
+  for (const auto& [key_path, text] : expressions) {
+    if (!checked.insert(text).second) continue;
+    const Expression expression(text, source + ": " + key_path);
+    for (long k = 0; k <= (expression.is_constant() ? 0 : steps); ++k) {
+      const double t = static_cast<double>(k) * scene.time.dt;
+      const double value = expression.Evaluate(t);
+      if (!std::isfinite(value)) {
+        throw InputError(source + ": " + key_path + " = \"" + text + "\" is " +
+                         FormatNumber(value) + " at t = " + FormatNumber(t) +
+                         " s. Violated constraint: finite at every control instant");
+      }
+    }
+  }
+}
+
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
   std::set<std::string> followed;
@@ -327,6 +356,12 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (followers.size() == 0) {
     reader.Fail(followers, "followers", "is empty: a formation needs at least one follower");
   }
+  if (followers.size() > kMaxFollowers) {
+    reader.Fail(followers, "followers",
+                "lists " + std::to_string(followers.size()) + " robots; at most " +
+                    std::to_string(kMaxFollowers) + " are supported (the ideal backend steps "
+                    "~1e7 robot-steps/s, so 1e5 robots already take 10 ms per control step)");
+  }
   std::vector<YAML::Node> follows_nodes(1);
   for (size_t i = 0; i < followers.size(); ++i) {
     const YAML::Node entry = followers[i];
@@ -361,6 +396,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   }
   std::stable_sort(scene.robots.begin(), scene.robots.end(),
                    [](const RobotSpec& a, const RobotSpec& b) { return a.level < b.level; });
+  CheckExpressionsOverTheRun(reader.source(), scene);
   AddWarnings(&scene);
   return scene;
 }
@@ -409,6 +445,7 @@ long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics
 void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scene) {
   CheckTime(time, scene->physics, origin);
   scene->time = time;
+  CheckExpressionsOverTheRun(scene->source_path.empty() ? origin : scene->source_path, *scene);
   scene->warnings.clear();
   AddWarnings(scene);
 }

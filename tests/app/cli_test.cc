@@ -124,14 +124,15 @@ TEST(Cli, UnstableRunExitsNonZeroAndKeepsItsLog) {
   const fs::path dir = FreshDirectory("unstable");
   fs::create_directories(dir);
   std::string scene = ReadFile(kPaperScene);
-  scene.replace(scene.find("\"t/5\""), 5, "\"1/(t-0.5)\"");
-  std::ofstream(dir / "pole.yaml") << scene;
-  const CliResult result =
-      RunCli("run " + (dir / "pole.yaml").string() + " --out " + (dir / "out").string());
+  scene.replace(scene.find("k: 4.0"), 6, "k: 1e6");
+  std::ofstream(dir / "huge_gain.yaml") << scene;
+  const CliResult result = RunCli("run " + (dir / "huge_gain.yaml").string() +
+                                  " --dt 0.05 --log-every 0.05 --out " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 3) << result.output;
   const std::string summary = ReadFile(dir / "out" / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"unstable\""), std::string::npos) << summary;
-  EXPECT_NE(ReadFile(dir / "out" / "trajectory.csv").find("\n0.49,f3,"), std::string::npos);
+  EXPECT_NE(summary.find("robot "), std::string::npos) << summary;
+  EXPECT_NE(ReadFile(dir / "out" / "trajectory.csv").find("\n0,f3,"), std::string::npos);
 }
 
 TEST(Cli, HelpListsTheSubcommands) {

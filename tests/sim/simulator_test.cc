@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/error.h"
 #include "plant/ideal_plant.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
@@ -117,16 +118,17 @@ TEST(Simulator, ChainFollowersAreComputedAfterTheRobotTheyFollow) {
   EXPECT_NEAR(distance, 1.4142135624, 0.01);
 }
 
-TEST(Simulator, NonFiniteRunStopsWithStatusAndKeepsTheLog) {
+TEST(Simulator, PoleInThePathIsRefusedBeforeTheRun) {
   std::string yaml = testing::kStraightLineYaml;
   yaml.replace(yaml.find("x: \"t\""), 6, "x: \"1/(t-1)\"");
-  const Scene scene = ParseScene(yaml, "pole.yaml");
-  LastSampleSink sink;
-  const RunSummary summary = RunIdeal(scene, &sink);
-  EXPECT_EQ(summary.status, RunStatus::kUnstable);
-  EXPECT_NE(summary.message.find("robot leader"), std::string::npos) << summary.message;
-  EXPECT_LT(summary.simulated_time, 1.0 + 1e-9);
-  EXPECT_GT(sink.samples, 10);
+  try {
+    ParseScene(yaml, "pole.yaml");
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("leader.path.x = \"1/(t-1)\" is inf at t = 1 s"), std::string::npos)
+        << message;
+  }
 }
 
 TEST(Simulator, DivergingGainsStopAsUnstable) {
@@ -134,9 +136,13 @@ TEST(Simulator, DivergingGainsStopAsUnstable) {
   yaml.replace(yaml.find("dt: 0.001, log_every: 0.01"), 26, "dt: 0.5, log_every: 0.5");
   yaml.replace(yaml.find("k: 4.0"), 6, "k: 1e6");
   const Scene scene = ParseScene(yaml, "huge.yaml");
-  const RunSummary summary = RunIdeal(scene, nullptr);
+  LastSampleSink sink;
+  const RunSummary summary = RunIdeal(scene, &sink);
   EXPECT_EQ(summary.status, RunStatus::kUnstable);
   EXPECT_NE(summary.message.find("unstable at t ="), std::string::npos);
+  EXPECT_NE(summary.message.find("robot "), std::string::npos) << summary.message;
+  EXPECT_GT(sink.samples, 0);  // the log up to the trouble is kept
+  EXPECT_LT(summary.simulated_time, 60.0);
 }
 
 std::string ReadFile(const std::string& path) {
