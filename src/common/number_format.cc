@@ -5,8 +5,13 @@
 namespace formation {
 
 void AppendNumber(double value, std::string* out) {
-  // Adding zero turns −0 into +0, which reads better and compares equal.
+  // Adding zero turns −0 into +0, which reads better and compares equal; a NaN's sign means
+  // nothing.
   value += 0.0;
+  if (value != value) {
+    out->append("nan");
+    return;
+  }
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   out->append(buffer, static_cast<size_t>(result.ptr - buffer));

@@ -1,0 +1,1 @@
+# expect: the scene file is empty

@@ -1,0 +1,3 @@
+# expect: not valid YAML
+name: bad
+time: {duration: 2.0
