@@ -119,6 +119,7 @@ FrameSequenceOptions SequenceOptions(const FramesOptions& frames, bool progress)
   sequence.directory = frames.directory;
   sequence.fps = frames.fps;
   sequence.fast_png = !frames.small_png;
+  sequence.encoder_threads = frames.encoder_threads;
   sequence.progress = progress;
   sequence.render.camera = ParseCameraKind(frames.camera, "--camera");
   int width = 0, height = 0;

@@ -32,6 +32,7 @@ struct FramesOptions {
   std::string size = "1280x720"; ///< WIDTHxHEIGHT [px]
   std::string camera = "top";    ///< top | chase | fixed
   bool small_png = false;        ///< default libpng compression instead of the fast one
+  int encoder_threads = 0;       ///< PNG encoder threads; 0 = one less than the cores
   std::string video;             ///< "" or an .mp4 to assemble with ffmpeg
 };
 

@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     command->add_flag("--small-png", frames->small_png,
                       "Default PNG compression (smaller files, ~5x slower to write)");
+    command->add_option("--encoder-threads", frames->encoder_threads,
+                        "PNG encoder threads (0 = one less than the cores); frames do not "
+                        "depend on it")
+        ->check(CLI::Range(0, 64));
     command->add_option("--video", frames->video,
                         "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
   };

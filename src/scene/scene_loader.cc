@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/hash.h"
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "scene/expression.h"
@@ -32,17 +33,6 @@ constexpr size_t kMaxFollowers = 100000;
 // Beyond this, a heading or position is not a typo we could act on but a unit error.
 constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
 
-std::string HashBytes(const std::string& bytes) {
-  // FNV-1a, 64 bit: enough to tell two scene files apart, and dependency-free.
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
-  return std::string("fnv1a64:") + text;
-}
 
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
@@ -420,7 +410,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
                      std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.msg);
   }
   Scene scene = ReadScene(reader, root);
-  scene.source_hash = HashBytes(yaml_text);
+  scene.source_hash = Fnv1a64(yaml_text);
   return scene;
 }
 

@@ -1,0 +1,135 @@
+// Determinism goldens: hashes of what the paper scene produces on each backend, and of
+// rendered frames. They change only when results change; when that is on purpose, update
+// them with tools/update_goldens.sh and say why in the commit.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "common/hash.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kGoldens = fs::path(FORMATION_SOURCE_DIR) / "tests" / "golden" / "hashes.txt";
+const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+int Formation(const std::string& arguments, const std::string& environment = "") {
+  const int status =
+      std::system((environment + " " + std::string(FORMATION_BINARY) + " " + arguments).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Cpu() {
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+// name -> (hash, rest of the line)
+std::map<std::string, std::pair<std::string, std::string>> ReadGoldens() {
+  std::map<std::string, std::pair<std::string, std::string>> goldens;
+  std::ifstream file(kGoldens);
+  for (std::string line; std::getline(file, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string name, hash, rest;
+    fields >> name >> hash;
+    std::getline(fields, rest);
+    goldens[name] = {hash, rest.empty() ? "" : rest.substr(1)};
+  }
+  return goldens;
+}
+
+void Check(const std::string& name, const std::string& hash, const std::string& note = "") {
+  if (std::getenv("FORMATION_UPDATE_GOLDENS")) {
+    auto goldens = ReadGoldens();
+    goldens[name] = {hash, note};
+    std::ofstream file(kGoldens);
+    file << "# Determinism goldens (tests/golden/golden_test.cc). Update on purpose with\n"
+            "# tools/update_goldens.sh; the commit says why the numbers changed.\n";
+    for (const auto& [key, value] : goldens) {
+      file << key << " " << value.first << (value.second.empty() ? "" : " " + value.second) << "\n";
+    }
+    return;
+  }
+  const auto goldens = ReadGoldens();
+  const auto it = goldens.find(name);
+  ASSERT_NE(it, goldens.end()) << name << " has no golden; run tools/update_goldens.sh";
+  EXPECT_EQ(hash, it->second.first)
+      << name << " changed. If that is intended, run tools/update_goldens.sh and commit "
+      << "tests/golden/hashes.txt with the reason.";
+}
+
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("golden_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(Golden, IdealPaperSceneTrajectory) {
+  const fs::path out = Fresh("ideal");
+  ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml -q --out " + out.string()), 0);
+  Check("ideal_paper_square_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
+}
+
+TEST(Golden, BulletPaperSceneTrajectory) {
+  const fs::path out = Fresh("bullet");
+  ASSERT_EQ(Formation("run " + kScenes + "paper_square_limited.yaml --backend bullet "
+                      "--duration 10 -q --out " + out.string()),
+            0);
+  Check("bullet_paper_square_limited_10s_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
+  Check("bullet_paper_square_limited_10s_tracker", Fnv1a64(ReadFile(out / "tracker.csv")));
+}
+
+TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
+  const fs::path out = Fresh("frame");
+  ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " +
+                      out.string() + " --frames " + (out / "a").string() +
+                      " --fps 2 --size 320x180 --encoder-threads 1"),
+            0);
+  // Other encoder and rasteriser thread counts give the same bytes.
+  ASSERT_EQ(Formation("render " + out.string() + " -q --out " + (out / "b").string() +
+                      " --fps 2 --size 320x180 --encoder-threads 3"),
+            0);
+  ASSERT_EQ(Formation("render " + out.string() + " -q --out " + (out / "c").string() +
+                          " --fps 2 --size 320x180 --encoder-threads 2",
+                      "LP_NUM_THREADS=1"),
+            0);
+  for (const char* other : {"b", "c"}) {
+    for (int frame = 0; frame <= 4; ++frame) {
+      const std::string name = "frame_0000" + std::to_string(frame) + ".png";
+      EXPECT_EQ(ReadFile(out / "a" / name), ReadFile(out / other / name)) << other << name;
+    }
+  }
+  // llvmpipe compiles its shaders for the host CPU, so pixels are only promised on the CPU the
+  // golden was recorded on.
+  const std::string cpu = Cpu();
+  const auto goldens = ReadGoldens();
+  const auto it = goldens.find("frame_paper_square_t2_top_320x180");
+  const std::string hash = Fnv1a64(ReadFile(out / "a" / "frame_00004.png"));
+  if (!std::getenv("FORMATION_UPDATE_GOLDENS") && it != goldens.end() &&
+      it->second.second != "cpu=" + cpu) {
+    GTEST_SKIP() << "frame golden recorded on " << it->second.second << ", this is " << cpu;
+  }
+  Check("frame_paper_square_t2_top_320x180", hash, "cpu=" + cpu);
+}
+
+}  // namespace
+}  // namespace formation
