@@ -308,3 +308,45 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
 
 }  // namespace
 }  // namespace formation
+
+#include <signal.h>
+#include <spawn.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace formation {
+namespace {
+
+TEST(Cli, InterruptEndsTheRunCleanlyWithItsLogAndSummary) {
+  const fs::path out = FreshDirectory("interrupt");
+  std::string binary = FORMATION_BINARY, command = "run",
+              scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml",
+              backend = "--backend", bullet = "bullet", quiet = "-q", out_flag = "--out",
+              out_dir = out.string();
+  char* argv[] = {binary.data(), command.data(), scene.data(), backend.data(), bullet.data(),
+                  quiet.data(), out_flag.data(), out_dir.data(), nullptr};
+  pid_t child = 0;
+  ASSERT_EQ(posix_spawn(&child, argv[0], nullptr, nullptr, argv, environ), 0);
+  usleep(800000);  // well into the 60 s scene, which takes seconds under Bullet
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  const std::string csv = ReadFile(out / "trajectory.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');  // flushed whole rows only
+  std::stringstream rows(csv);
+  long count = 0;
+  for (std::string row; std::getline(rows, row); ++count) {
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), 13) << row;
+  }
+  EXPECT_GT(count, 4);
+  EXPECT_LT(count, 4 * 6001 + 1);  // stopped before the end
+}
+
+}  // namespace
+}  // namespace formation
