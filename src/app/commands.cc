@@ -205,6 +205,29 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
   return scene;
 }
 
+// Refuses a run whose logs would not fit on the disk of `out`, with the estimate.
+void CheckRoomForLogs(const Scene& scene, const std::string& backend, const fs::path& out) {
+  // Bytes per logged row: measured on the shipped scenes (trajectory.csv ~190, tracker.csv
+  // ~210), rounded up.
+  const double row_bytes = backend == "bullet" ? 450.0 : 220.0;
+  const double rows = static_cast<double>(StepCount(scene.time) / LogStride(scene.time) + 1) *
+                      static_cast<double>(scene.robots.size());
+  const double needed = rows * row_bytes;
+  fs::path existing = fs::absolute(out);
+  while (!existing.empty() && !fs::exists(existing)) existing = existing.parent_path();
+  std::error_code error;
+  const fs::space_info space = fs::space(existing.empty() ? fs::path(".") : existing, error);
+  if (!error && needed > static_cast<double>(space.available)) {
+    char text[256];
+    std::snprintf(text, sizeof(text),
+                  "the run would log about %.3g GB (%.3g rows) but only %.3g GB are free on %s; "
+                  "log less often (time.log_every or --log-every) or shorten the run",
+                  needed / 1e9, rows, static_cast<double>(space.available) / 1e9,
+                  existing.c_str());
+    throw InputError(scene.source_path + ": " + text);
+  }
+}
+
 // Refuses to overwrite a run unless forced, then makes the directory.
 void PrepareDirectory(const fs::path& out, bool force) {
   if (fs::exists(out / "summary.json") && !force) {
@@ -288,6 +311,7 @@ int RunCommand(const RunCommandOptions& options) {
   MakePlant(options.backend, scene);  // a bad model or overlapping starts fail here
   const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path)
                                                : options.out_dir;
+  CheckRoomForLogs(scene, options.backend, out);
   std::unique_ptr<FrameRecorder> frames;
   if (!options.frames.directory.empty()) {
     frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
@@ -316,6 +340,7 @@ int CompareCommand(const CompareCommandOptions& options) {
   const fs::path out = options.out_dir.empty()
                            ? fs::path(DefaultRunDirectory(options.scene.scene_path) + "_compare")
                            : fs::path(options.out_dir);
+  CheckRoomForLogs(scene, "bullet", out);
   if (fs::exists(out / "comparison.json") && !options.force) {
     throw InputError(out.string() + ": already holds a comparison; pass --force to overwrite "
                      "it or --out to choose another directory");

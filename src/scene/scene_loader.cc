@@ -27,6 +27,11 @@ namespace {
 // text; this much relative slack still means "a whole number".
 constexpr double kWholeRatioTolerance = 1e-9;
 
+// Expressions are checked at no more instants than this (about 0.1 s of work per expression).
+constexpr long kMaxScannedInstants = 2000000;
+// A run longer than this many control steps is a units mistake (1e9 steps ≈ a day of wall time).
+constexpr double kMaxSteps = 1e9;
+
 // More followers than this is a mistake in a generated scene, not an experiment.
 constexpr size_t kMaxFollowers = 100000;
 
@@ -185,6 +190,10 @@ void CheckTime(const TimeConfig& time, const PhysicsConfig& physics, const std::
   const auto is_whole = [](double ratio) {
     return std::abs(ratio - std::round(ratio)) <= kWholeRatioTolerance * std::max(1.0, ratio);
   };
+  if (time.duration / time.dt > kMaxSteps) {
+    fail("duration / dt = " + FormatNumber(time.duration / time.dt) + " control steps. Violated "
+         "constraint: at most 1e9 steps (about a day of wall time for a small formation)");
+  }
   if (!is_whole(time.duration / time.dt)) {
     fail("duration = " + FormatNumber(time.duration) + " is not a whole number of dt = " +
          FormatNumber(time.dt) + " steps");
@@ -256,7 +265,9 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
 }
 
 // Paths and disturbances must be finite at every control instant: a pole (1/(t-1)) or a
-// domain error (sqrt(t-5)) would otherwise end the run as unstable at that instant.
+// domain error (sqrt(t-5)) would otherwise end the run as unstable at that instant. Runs of
+// more than kMaxScannedInstants steps are checked at that many evenly spaced instants, so a
+// long scene still loads in well under a second.
 void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   std::vector<std::pair<std::string, std::string>> expressions = {
       {"leader.path.x", scene.path.x}, {"leader.path.y", scene.path.y}};
@@ -266,10 +277,11 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   }
   std::set<std::string> checked;
   const long steps = std::lround(scene.time.duration / scene.time.dt);
+  const long stride = std::max(1L, steps / kMaxScannedInstants);
   for (const auto& [key_path, text] : expressions) {
     if (!checked.insert(text).second) continue;
     const Expression expression(text, source + ": " + key_path);
-    for (long k = 0; k <= (expression.is_constant() ? 0 : steps); ++k) {
+    for (long k = 0; k <= (expression.is_constant() ? 0 : steps); k += stride) {
       const double t = static_cast<double>(k) * scene.time.dt;
       const double value = expression.Evaluate(t);
       if (!std::isfinite(value)) {
