@@ -3,6 +3,7 @@ option(FORMATION_WERROR "Treat compiler warnings as errors (CI turns this on)" O
 option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FORMATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(FORMATION_FUZZ "Build the libFuzzer targets (clang; instruments every library)" OFF)
 
 # One helper sets the warnings of every project target, so no target can drift.
 function(formation_set_warnings target)
@@ -13,6 +14,11 @@ function(formation_set_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
+
+if(FORMATION_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(FORMATION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

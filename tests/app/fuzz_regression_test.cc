@@ -1,0 +1,85 @@
+// Replays tests/fuzz_regressions/: every input the fuzzers ever choked on, and hand-made nasty
+// ones, must end in InputError (or load), never crash or throw anything else.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+#include "model/mesh.h"
+#include "model/robot_model.h"
+#include "scene/expression.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRegressions = fs::path(FORMATION_SOURCE_DIR) / "tests" / "fuzz_regressions";
+
+std::vector<fs::path> Inputs(const std::string& target) {
+  std::vector<fs::path> inputs;
+  for (const auto& entry : fs::directory_iterator(kRegressions / target)) inputs.push_back(entry.path());
+  std::sort(inputs.begin(), inputs.end());
+  return inputs;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+TEST(FuzzRegressions, SceneInputsEndInInputErrorOrLoad) {
+  const auto inputs = Inputs("scene_fuzz");
+  EXPECT_FALSE(inputs.empty());
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    try {
+      ParseScene(ReadFile(input), input.filename().string());
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(input.filename().string()), std::string::npos);
+    }
+  }
+}
+
+TEST(FuzzRegressions, ExpressionInputsEndInInputErrorOrEvaluate) {
+  const auto inputs = Inputs("expression_fuzz");
+  EXPECT_FALSE(inputs.empty());
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    try {
+      const Expression expression(ReadFile(input), "fuzz");
+      expression.Evaluate(0.5);
+    } catch (const InputError&) {
+    }
+  }
+}
+
+TEST(FuzzRegressions, MeshAndModelInputsEndInInputErrorOrLoad) {
+  const auto inputs = Inputs("model_fuzz");
+  EXPECT_FALSE(inputs.empty());
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    const std::string bytes = ReadFile(input);
+    if (bytes.empty()) continue;
+    const bool model = bytes[0] & 1;  // as tools/fuzz/model_fuzz.cc reads it
+    const fs::path file = fs::path(::testing::TempDir()) / (model ? "replay.yaml" : "replay.obj");
+    std::ofstream(file, std::ios::binary) << bytes.substr(1);
+    try {
+      if (model) {
+        LoadRobotModel(file.string());
+      } else {
+        LoadObjMesh(file.string());
+      }
+    } catch (const InputError&) {
+    }
+  }
+}
+
+}  // namespace
+}  // namespace formation

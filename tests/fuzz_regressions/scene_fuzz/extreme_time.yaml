@@ -1,0 +1,2 @@
+name: x
+time: {duration: 1e308, dt: 1e-308}
