@@ -63,5 +63,16 @@ line = [l for l in result.stderr.splitlines() if l.startswith("wrote")][-1]
 print()
 print(f"Frames, paper scene 60 s at 30 fps, 1280x720, 4x MSAA, `formation render` end to end: {wall:.1f} s wall")
 print(f"  {line}")
+# The paper scene's end-to-end commands, wall time of one run each.
+print()
+print("| paper scene, whole command | wall |")
+print("|---|---:|")
+for label, args in [
+        ("`formation run scenes/paper_square.yaml`", ["run", "scenes/paper_square.yaml", "--out", out, "--force", "-q"]),
+        ("`formation compare scenes/paper_square.yaml` (ideal + bullet)", ["compare", "scenes/paper_square.yaml", "--out", out + "_compare", "--force", "-q"]),
+        ("`formation run scenes/paper_square.yaml --frames DIR` (1801 frames)", ["run", "scenes/paper_square.yaml", "--out", out, "--force", "-q", "--frames", frames + "_run"])]:
+    start = time.perf_counter()
+    subprocess.run(["build/formation"] + args, check=True)
+    print(f"| {label} | {time.perf_counter() - start:.2f} s |")
 PY
 rm -f "$json" "$bullet_json"
