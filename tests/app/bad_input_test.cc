@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "test_util.h"
+
 namespace formation {
 namespace {
 
@@ -37,15 +39,6 @@ std::vector<Case> Cases() {
   return cases;
 }
 
-std::pair<int, std::string> RunFormation(const std::string& arguments) {
-  std::FILE* pipe = popen((std::string(FORMATION_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
 TEST(BadInput, EveryBrokenInputIsRefusedWithItsMessage) {
   const std::vector<Case> cases = Cases();
   EXPECT_GE(cases.size(), 30u);
@@ -54,8 +47,8 @@ TEST(BadInput, EveryBrokenInputIsRefusedWithItsMessage) {
     ASSERT_FALSE(c.expected.empty()) << "a case needs at least one '# expect:' line";
     const fs::path out = fs::path(::testing::TempDir()) / ("bad_" + c.file.stem().string());
     fs::remove_all(out);
-    const auto [status, output] =
-        RunFormation("run " + c.file.string() + " --backend " + c.backend + " --out " + out.string());
+    const auto [status, output] = testing::RunFormation(
+        "run " + c.file.string() + " --backend " + c.backend + " --out " + out.string());
     EXPECT_EQ(status, 1) << output;
     EXPECT_NE(output.find(c.file.filename().string()), std::string::npos)
         << "the message must name the file:\n" << output;

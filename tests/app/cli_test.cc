@@ -9,33 +9,17 @@
 #include <sstream>
 #include <string>
 
+#include "test_util.h"
+
 namespace formation {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using CliResult = testing::CommandResult;
+using testing::ReadFile;
 
-CliResult RunCli(const std::string& arguments) {
-  const std::string command = std::string(FORMATION_BINARY) + " " + arguments + " 2>&1";
-  CliResult result;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+CliResult RunCli(const std::string& arguments) { return testing::RunFormation(arguments); }
 
 const std::string kPaperScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square.yaml";
 

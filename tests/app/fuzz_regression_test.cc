@@ -12,6 +12,7 @@
 #include "model/robot_model.h"
 #include "scene/expression.h"
 #include "scene/scene_loader.h"
+#include "test_util.h"
 
 namespace formation {
 namespace {
@@ -27,12 +28,7 @@ std::vector<fs::path> Inputs(const std::string& target) {
   return inputs;
 }
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 TEST(FuzzRegressions, SceneInputsEndInInputErrorOrLoad) {
   const auto inputs = Inputs("scene_fuzz");

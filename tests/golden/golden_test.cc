@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/hash.h"
+#include "test_util.h"
 
 namespace formation {
 namespace {
@@ -21,17 +22,10 @@ namespace fs = std::filesystem;
 const fs::path kGoldens = fs::path(FORMATION_SOURCE_DIR) / "tests" / "golden" / "hashes.txt";
 const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 int Formation(const std::string& arguments, const std::string& environment = "") {
-  const int status =
-      std::system((environment + " " + std::string(FORMATION_BINARY) + " " + arguments).c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunFormation(arguments, environment).exit_code;
 }
 
 std::string Cpu() {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "test_util.h"
 
 namespace formation {
 namespace {
@@ -14,10 +15,7 @@ namespace fs = std::filesystem;
 
 const std::string kModels = std::string(FORMATION_SOURCE_DIR) + "/models/";
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path);
-  return std::string(std::istreambuf_iterator<char>(file), {});
-}
+using testing::ReadFile;
 
 // A copy of the shipped model (and its meshes) with one text replaced, in a temp folder.
 std::string BrokenModel(const std::string& name, const std::string& from, const std::string& to) {

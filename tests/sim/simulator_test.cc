@@ -12,6 +12,7 @@
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
 #include "test_scenes.h"
+#include "test_util.h"
 
 namespace formation {
 namespace {
@@ -145,12 +146,7 @@ TEST(Simulator, DivergingGainsStopAsUnstable) {
   EXPECT_LT(summary.simulated_time, 60.0);
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 TEST(Simulator, SameSceneTwiceGivesByteIdenticalCsv) {
   const Scene scene = LoadSceneFile(ShippedScene("paper_square.yaml"));
