@@ -413,6 +413,18 @@ std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
+  // Absurd sizes are refused before yaml-cpp builds a node tree for them (a million followers
+  // take gigabytes and minutes to parse): every robot has a `name:` key, so count those.
+  size_t names = 0;
+  for (size_t at = yaml_text.find("name:"); at != std::string::npos;
+       at = yaml_text.find("name:", at + 5)) {
+    ++names;
+  }
+  if (names > kMaxFollowers + 2) {
+    throw InputError(source_name + ": followers: about " + std::to_string(names - 2) +
+                     " robots (counted by their name: keys); at most " +
+                     std::to_string(kMaxFollowers) + " are supported");
+  }
   const YamlReader reader(source_name);
   YAML::Node root;
   try {

@@ -196,3 +196,18 @@ TEST(SceneLoader, OverrideTimeChecksTheNewValues) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedBeforeParsing) {
+  std::string yaml = "name: huge\nleader: {name: leader, start: {x: 0, y: 0}, path: {x: t, y: 0}}\n"
+                     "followers:\n";
+  for (int i = 0; i < 150000; ++i) {
+    yaml += "  - {name: f" + std::to_string(i) + ", distance: 1, angle: 0, start: {x: 0, y: 0}}\n";
+  }
+  ExpectError(yaml, {"bad.yaml", "about 150000 robots", "at most 100000"});
+}
+
+}  // namespace
+}  // namespace formation
