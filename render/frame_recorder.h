@@ -46,7 +46,6 @@ class FrameRecorder final : public TrajectorySink {
   /// Wall time rendering (GL) and, summed over encoder threads, encoding and writing [s].
   double render_seconds() const { return render_seconds_; }
   double encode_seconds() const { return encoder_.busy_seconds(); }
-  std::string renderer_description() const { return rasterizer_->description(); }
 
  private:
   FrameSequenceOptions options_;

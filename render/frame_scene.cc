@@ -335,7 +335,6 @@ DrawList FrameScene::Build(const std::string& label) {
   list.background = {0.82f, 0.87f, 0.92f, 1};
   list.light_direction = Eigen::Vector3f(-0.35f, -0.5f, 1.0f).normalized();
   list.view_projection = CameraFor(current_);
-  last_view_projection_ = list.view_projection;
 
   // Floor: a square of grid lines around the formation, 1 m apart, and the axes.
   const float cx = std::round(static_cast<float>(current_.robots[0].x));

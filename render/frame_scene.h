@@ -91,8 +91,6 @@ class FrameScene {
 
   /// The meshes MeshDraw::mesh refers to: 0 chassis, 1 wheel.
   const std::vector<const Mesh*>& meshes() const { return meshes_; }
-  /// The camera of the last Build (view_projection), for tests.
-  const Eigen::Matrix4f& last_view_projection() const { return last_view_projection_; }
 
  private:
   struct Track {
@@ -122,7 +120,6 @@ class FrameScene {
   Eigen::Vector2f view_centre_{0, 0};
   float view_half_height_ = 5.0f;   // [m], top camera
   float chase_heading_ = 0.0f;      // [rad]
-  Eigen::Matrix4f last_view_projection_ = Eigen::Matrix4f::Identity();
 };
 
 /// The colour of robot `index` (the leader is 0).

@@ -259,19 +259,19 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
   if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
 }
 
-// Simulates `scene` on `backend`, writing scene.yaml, trajectory.csv (and tracker.csv for
-// bullet) and summary.json into `out`, which must exist. `extra` also receives the samples.
-RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::path& out,
-                   bool show_progress, const std::atomic<bool>* stop_requested,
-                   TrajectorySink* extra, FrameRecorder* frames = nullptr) {
+// Simulates `scene` on `plant` (built from it, so bad models fail before anything is
+// written), writing scene.yaml, trajectory.csv (and tracker.csv for bullet) and summary.json
+// into `out`, which must exist. `extra` also receives the samples.
+RunSummary RunInto(const Scene& scene, Plant* plant, const fs::path& out, bool show_progress,
+                   const std::atomic<bool>* stop_requested, TrajectorySink* extra,
+                   FrameRecorder* frames = nullptr) {
   const FormationController controller(scene);
-  std::unique_ptr<Plant> plant = MakePlant(backend, scene);
   WriteFileAtomically(out / "scene.yaml", ResolvedSceneYaml(scene));
 
   TrajectoryCsvWriter log(scene, (out / "trajectory.csv").string());
   std::unique_ptr<TrackerCsvWriter> tracker_log;
   std::vector<TrajectorySink*> sinks = {&log};
-  if (auto* bullet = dynamic_cast<BulletPlant*>(plant.get())) {
+  if (auto* bullet = dynamic_cast<BulletPlant*>(plant)) {
     tracker_log = std::make_unique<TrackerCsvWriter>(scene, *bullet,
                                                      (out / "tracker.csv").string());
     sinks.push_back(tracker_log.get());
@@ -308,7 +308,8 @@ RunSummary RunInto(const Scene& scene, const std::string& backend, const fs::pat
 int RunCommand(const RunCommandOptions& options) {
   // Everything that can be wrong with the input is checked before anything is written.
   const Scene scene = LoadSceneWithOverrides(options.scene);
-  MakePlant(options.backend, scene);  // a bad model or overlapping starts fail here
+  // A bad model or overlapping starts fail here.
+  const std::unique_ptr<Plant> plant = MakePlant(options.backend, scene);
   const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path)
                                                : options.out_dir;
   CheckRoomForLogs(scene, options.backend, out);
@@ -320,7 +321,7 @@ int RunCommand(const RunCommandOptions& options) {
   PrepareDirectory(out, options.force);
   if (!options.quiet) PrintWarnings(scene);
   const auto start = std::chrono::steady_clock::now();
-  const RunSummary summary = RunInto(scene, options.backend, out, !options.quiet,
+  const RunSummary summary = RunInto(scene, plant.get(), out, !options.quiet,
                                      options.stop_requested, nullptr, frames.get());
   if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
   for (size_t i = scene.warnings.size(); i < summary.warnings.size(); ++i) {
@@ -336,7 +337,8 @@ int RunCommand(const RunCommandOptions& options) {
 
 int CompareCommand(const CompareCommandOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options.scene);
-  MakePlant("bullet", scene);  // a bad model or overlapping starts fail before anything runs
+  // Both plants first: a bad model or overlapping starts fail before anything runs.
+  const std::unique_ptr<Plant> plants[2] = {MakePlant("ideal", scene), MakePlant("bullet", scene)};
   const fs::path out = options.out_dir.empty()
                            ? fs::path(DefaultRunDirectory(options.scene.scene_path) + "_compare")
                            : fs::path(options.out_dir);
@@ -353,7 +355,7 @@ int CompareCommand(const CompareCommandOptions& options) {
   for (int b = 0; b < 2; ++b) {
     const fs::path dir = out / backends[b];
     PrepareDirectory(dir, true);
-    summaries[b] = RunInto(scene, backends[b], dir, !options.quiet, options.stop_requested,
+    summaries[b] = RunInto(scene, plants[b].get(), dir, !options.quiet, options.stop_requested,
                            records[b]);
     if (!options.quiet || summaries[b].status != RunStatus::kOk) {
       PrintResult(scene, summaries[b], dir);

@@ -21,8 +21,6 @@ class DisturbanceTable {
  public:
   explicit DisturbanceTable(const Scene& scene);
 
-  /// Number of distinct (w_v, w_θ) pairs.
-  int group_count() const { return static_cast<int>(groups_.size()); }
   /// Group of robot `robot`.
   int group_of(int robot) const { return group_of_[robot]; }
   /// Values of every group at t, indexed by group. The step loop asks for the same instant
