@@ -41,3 +41,70 @@ inline CommandResult RunFormation(const std::string& arguments,
 }
 
 }  // namespace formation::testing
+
+#include <signal.h>
+#include <spawn.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace formation::testing {
+
+/// `formation ARGUMENTS...` started in the background, for sending it signals.
+class BackgroundFormation {
+ public:
+  /// `shell_prefix` (e.g. "ulimit -f 64;") runs in /bin/sh before `exec formation`.
+  explicit BackgroundFormation(const std::vector<std::string>& arguments,
+                               const std::string& shell_prefix = "") {
+    std::string command = shell_prefix + " exec " + std::string(FORMATION_BINARY);
+    for (const std::string& argument : arguments) command += " '" + argument + "'";
+    std::string shell = "/bin/sh", dash_c = "-c";
+    char* argv[] = {shell.data(), dash_c.data(), command.data(), nullptr};
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv, environ) != 0) pid_ = -1;
+  }
+  ~BackgroundFormation() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      Wait();
+    }
+  }
+  BackgroundFormation(const BackgroundFormation&) = delete;
+  BackgroundFormation& operator=(const BackgroundFormation&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  void Signal(int signal) const { kill(pid_, signal); }
+  /// Waits for the process; its raw wait status.
+  int Wait() {
+    if (!reaped_) waitpid(pid_, &status_, 0);
+    reaped_ = true;
+    return status_;
+  }
+  /// True once `path` holds at least `bytes` bytes, false if the process ended first or
+  /// `timeout` passed (polls; no fixed sleeps, so slow sanitizer builds pass too).
+  bool WaitForFile(const std::filesystem::path& path, std::uintmax_t bytes,
+                   std::chrono::seconds timeout = std::chrono::seconds(120)) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::error_code error;
+      const std::uintmax_t size = std::filesystem::file_size(path, error);
+      if (!error && size >= bytes) return true;
+      if (waitpid(pid_, &status_, WNOHANG) == pid_) {
+        reaped_ = true;
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool reaped_ = false;
+};
+
+}  // namespace formation::testing

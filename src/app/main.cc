@@ -14,7 +14,15 @@ namespace {
 
 std::atomic<bool> g_stop_requested{false};
 
-void RequestStop(int /*signal*/) { g_stop_requested.store(true); }
+// The first SIGINT/SIGTERM asks the step or frame loop to stop at its next check, so the run
+// ends cleanly (summary written, logs flushed); a second one, for a user who does not want to
+// wait for that, ends the process at once like the default action would.
+void RequestStop(int signal) {
+  if (g_stop_requested.exchange(true)) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+  }
+}
 
 }  // namespace
 
@@ -108,10 +116,18 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingDirectory);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // CLI11 prints the message (or --help); its own exit codes (105, ...) are not ours.
+    return app.exit(error) == 0 ? formation::kExitOk : formation::kExitBadInput;
+  }
 
   std::signal(SIGINT, RequestStop);
   std::signal(SIGTERM, RequestStop);
+  // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
+  // disk, instead of the process being killed with a core dump.
+  std::signal(SIGXFSZ, SIG_IGN);
   run.stop_requested = &g_stop_requested;
   compare.stop_requested = &g_stop_requested;
   render.stop_requested = &g_stop_requested;

@@ -1,5 +1,8 @@
 #include "common/output_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -8,27 +11,40 @@
 namespace formation {
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw InputError(path + ": cannot create the file: " + std::strerror(errno));
+  descriptor_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (descriptor_ < 0) {
+    throw InputError(path + ": cannot create the file: " + std::strerror(errno));
+  }
 }
 
 OutputFile::~OutputFile() { Close(); }
 
-void OutputFile::Fail(const char* what) {
-  if (error_.empty()) error_ = path_ + ": " + what + " failed: " + std::strerror(errno);
+void OutputFile::Fail(const char* what, int error_number) {
+  if (error_.empty()) error_ = path_ + ": " + what + " failed: " + std::strerror(error_number);
 }
 
 bool OutputFile::Write(const std::string& text) {
-  if (!file_ || !error_.empty()) return false;
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) Fail("write");
-  return error_.empty();
+  if (descriptor_ < 0 || !error_.empty()) return false;
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t written = ::write(descriptor_, text.data() + done, text.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) {
+      Fail("write", written < 0 ? errno : ENOSPC);
+      // Cutting the partial piece off frees what it took, so this works on a full disk too.
+      if (::ftruncate(descriptor_, static_cast<off_t>(whole_bytes_)) != 0) Fail("truncate", errno);
+      return false;
+    }
+    done += static_cast<size_t>(written);
+  }
+  whole_bytes_ += text.size();
+  return true;
 }
 
 bool OutputFile::Close() {
-  if (!file_) return error_.empty();
-  if (std::fflush(file_) != 0) Fail("write");
-  if (std::fclose(file_) != 0) Fail("close");
-  file_ = nullptr;
+  if (descriptor_ < 0) return error_.empty();
+  if (::close(descriptor_) != 0) Fail("close", errno);
+  descriptor_ = -1;
   return error_.empty();
 }
 

@@ -1,8 +1,10 @@
 #pragma once
-// A file written by a run (trajectory.csv, tracker.csv): the first failure (a full disk, a
-// closed pipe) is kept with the file name and errno text, and every later call reports it.
+// A file written by a run (trajectory.csv, tracker.csv) in whole pieces (a header, blocks of
+// rows). The first failure (a full disk, a file size limit) is kept with the file name and
+// errno text, every later call reports it, and the file is cut back to the end of the last
+// piece written whole, so a log that failed still ends on a complete row.
 
-#include <cstdio>
+#include <cstdint>
 #include <string>
 
 namespace formation {
@@ -16,18 +18,19 @@ class OutputFile {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
-  /// Appends `text`; false once anything has failed.
+  /// Appends `text` whole; false (and nothing of `text` kept) once anything has failed.
   bool Write(const std::string& text);
-  /// Flushes and closes; false when anything failed. Calling it again returns the same.
+  /// Closes; false when anything failed. Calling it again returns the same.
   bool Close();
   /// "" or "PATH: write failed: REASON".
   const std::string& error() const { return error_; }
 
  private:
-  void Fail(const char* what);
+  void Fail(const char* what, int error_number);
 
   std::string path_;
-  std::FILE* file_ = nullptr;
+  int descriptor_ = -1;
+  std::uintmax_t whole_bytes_ = 0;  // the file's size after the last whole Write
   std::string error_;
 };
 

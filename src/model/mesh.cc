@@ -6,22 +6,25 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "common/input_file.h"
 
 namespace formation {
 namespace {
 
 // A robot part beyond this is a unit error (millimetres read as metres), not a robot.
 constexpr float kMaxCoordinate = 100.0f;  // [m]
+// A robot's meshes are kilobytes to a few megabytes; past this it is the wrong file.
+constexpr std::uintmax_t kMaxMeshBytes = 256u << 20;
 
 }  // namespace
 
 Mesh LoadObjMesh(const std::string& path) {
-  if (!std::ifstream(path)) throw InputError(path + ": cannot open the mesh file");
+  const std::string text = ReadInputFile(path, "mesh file", kMaxMeshBytes);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
+  if (!reader.ParseFromString(text, "", config)) {
     throw InputError(path + ": not a valid OBJ mesh: " + reader.Error());
   }
   const tinyobj::attrib_t& attrib = reader.GetAttrib();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/input_file.h"
 #include "scene/yaml_reader.h"
 
 namespace formation {
@@ -15,6 +16,8 @@ const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
 // A robot part beyond this is a unit error, not a robot.
 constexpr double kMaxSize = 10.0;  // [m] and [kg·m²]
+// A model file is a page of YAML; past this it is the wrong file.
+constexpr std::uintmax_t kMaxModelBytes = 1u << 20;
 const auto kSize = [](double v) { return v > 0.0 && v <= kMaxSize; };
 
 double RequiredNumber(const YamlReader& reader, const YAML::Node& map, const std::string& path,
@@ -66,14 +69,11 @@ double RobotModel::footprint_radius() const {
 }
 
 RobotModel LoadRobotModel(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open the robot model file");
-  std::stringstream text;
-  text << file.rdbuf();
+  const std::string text = ReadInputFile(path, "robot model file", kMaxModelBytes);
   const YamlReader reader(path);
   YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw InputError(path + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " +
                      error.msg);

@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "common/hash.h"
+#include "common/input_file.h"
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "scene/expression.h"
@@ -34,6 +35,8 @@ constexpr double kMaxSteps = 1e9;
 
 // More followers than this is a mistake in a generated scene, not an experiment.
 constexpr size_t kMaxFollowers = 100000;
+// kMaxFollowers one-line followers fit in ~20 MB; a scene beyond this is the wrong file.
+constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
 
 // Beyond this, a heading or position is not a typo we could act on but a unit error.
 constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
@@ -439,12 +442,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
 }
 
 Scene LoadSceneFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open the scene file");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError(path + ": cannot read the scene file");
-  Scene scene = ParseScene(text.str(), path);
+  Scene scene = ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path);
   scene.source_path = path;
   return scene;
 }

@@ -5,13 +5,15 @@
 #include <map>
 
 #include "common/error.h"
+#include "common/input_file.h"
 #include "sim/trajectory_csv.h"
 
 namespace formation {
 
 std::vector<LoggedSample> ReadTrajectoryCsv(const std::string& path, const Scene& scene) {
+  CheckInputFile(path, "trajectory log");
   std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open");
+  if (!file) throw InputError(path + ": cannot open the trajectory log");
   std::string line;
   if (!std::getline(file, line) || line != kTrajectoryCsvHeader) {
     throw InputError(path + ":1: not a trajectory.csv (header differs)");

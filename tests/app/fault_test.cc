@@ -1,0 +1,204 @@
+// Faults during a run, as a user meets them: Ctrl-C or a SIGTERM from a job scheduler in the
+// middle of a run, a comparison or a render, and a log that stops fitting on the disk. Each
+// must end with the output written so far, whole, and an exit code that says what happened.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::BackgroundFormation;
+using testing::ReadFile;
+
+const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
+// Two trajectory.csv blocks: the run is well under way, and far from its end.
+constexpr std::uintmax_t kUnderWay = 64 * 1024;
+// trajectory.csv of paper_square_limited: 4 robots every 10 ms for 60 s, and the header.
+constexpr long kFullLogRows = 4 * 6001 + 1;
+
+fs::path FreshDirectory(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("fault_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// Every row of a CSV log whole (as many fields as its header, ending in a newline); the row
+// count.
+long ExpectWholeRows(const fs::path& csv) {
+  const std::string text = ReadFile(csv);
+  EXPECT_FALSE(text.empty()) << csv;
+  if (text.empty()) return 0;
+  EXPECT_EQ(text.back(), '\n') << csv << " ends inside a row";
+  std::stringstream rows(text);
+  const auto commas = std::count(text.begin(), text.begin() + text.find('\n'), ',');
+  long count = 0;
+  for (std::string row; std::getline(rows, row); ++count) {
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), commas) << csv << " row " << count + 1;
+  }
+  return count;
+}
+
+// The frames in `dir` are frame_00000.png ... frame_{n-1}.png with nothing else (no temporary
+// files), each a whole PNG (signature first, IEND chunk last); returns n.
+int ExpectWholeFrames(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    names.insert(entry.path().filename().string());
+  }
+  const std::string signature = "\x89PNG\r\n\x1a\n";
+  const std::string iend = std::string("IEND\xae\x42\x60\x82", 8);
+  int n = 0;
+  for (;; ++n) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", n);
+    if (!names.count(name)) break;
+    const std::string png = ReadFile(dir / name);
+    EXPECT_EQ(png.compare(0, signature.size(), signature), 0) << name;
+    EXPECT_TRUE(png.size() > iend.size() &&
+                png.compare(png.size() - iend.size(), iend.size(), iend) == 0)
+        << name << " is not a whole PNG";
+  }
+  EXPECT_EQ(names.size(), static_cast<size_t>(n)) << "files besides frame_00000.png ... in "
+                                                  << dir << ", e.g. " << *names.rbegin();
+  return n;
+}
+
+int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+
+class StopSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(StopSignal, EndsABulletRunCleanlyWithItsLogAndSummary) {
+  const fs::path out = FreshDirectory("run_" + std::to_string(GetParam()));
+  BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
+                           "-q", "--out", out.string()});
+  ASSERT_TRUE(run.started());
+  ASSERT_TRUE(run.WaitForFile(out / "trajectory.csv", kUnderWay));
+  run.Signal(GetParam());
+  EXPECT_EQ(ExitCode(run.Wait()), 130);
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  const long rows = ExpectWholeRows(out / "trajectory.csv");
+  EXPECT_GT(rows, 4);
+  EXPECT_LT(rows, kFullLogRows);  // stopped before the end
+  ExpectWholeRows(out / "tracker.csv");
+}
+
+TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
+  const fs::path dir = FreshDirectory("render_" + std::to_string(GetParam()));
+  ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml -q --out " +
+                                  (dir / "run").string())
+                .exit_code,
+            0);
+  BackgroundFormation render({"render", (dir / "run").string(), "--size", "320x180", "-q",
+                              "--out", (dir / "frames").string()});
+  ASSERT_TRUE(render.started());
+  ASSERT_TRUE(render.WaitForFile(dir / "frames" / "frame_00020.png", 1));
+  render.Signal(GetParam());
+  EXPECT_EQ(ExitCode(render.Wait()), 130);
+  const int frames = ExpectWholeFrames(dir / "frames");
+  EXPECT_GT(frames, 20);
+  EXPECT_LT(frames, 1801);  // 60 s at 30 frames/s, had it finished
+}
+
+TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
+  const fs::path out = FreshDirectory("frames_" + std::to_string(GetParam()));
+  BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
+                           "-q", "--out", out.string(), "--frames", (out / "frames").string(),
+                           "--size", "160x90"});
+  ASSERT_TRUE(run.started());
+  ASSERT_TRUE(run.WaitForFile(out / "frames" / "frame_00010.png", 1));
+  run.Signal(GetParam());
+  EXPECT_EQ(ExitCode(run.Wait()), 130);
+  EXPECT_NE(ReadFile(out / "summary.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  EXPECT_GT(ExpectWholeFrames(out / "frames"), 10);
+  ExpectWholeRows(out / "trajectory.csv");
+}
+
+TEST_P(StopSignal, EndsACompareWithBothSummariesAndTheComparisonSoFar) {
+  const fs::path out = FreshDirectory("compare_" + std::to_string(GetParam()));
+  BackgroundFormation compare({"compare", kScenes + "paper_square_limited.yaml", "-q", "--out",
+                               out.string()});
+  ASSERT_TRUE(compare.started());
+  ASSERT_TRUE(compare.WaitForFile(out / "bullet" / "trajectory.csv", kUnderWay));
+  compare.Signal(GetParam());
+  EXPECT_EQ(ExitCode(compare.Wait()), 130);
+  EXPECT_NE(ReadFile(out / "ideal" / "summary.json").find("\"status\": \"ok\""),
+            std::string::npos);
+  EXPECT_NE(ReadFile(out / "bullet" / "summary.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  const std::string comparison = ReadFile(out / "comparison.json");
+  EXPECT_NE(comparison.find("\"bullet\": \"interrupted\""), std::string::npos) << comparison;
+  EXPECT_LT(ExpectWholeRows(out / "bullet" / "trajectory.csv"), kFullLogRows);
+}
+
+std::string SignalName(const ::testing::TestParamInfo<int>& signal) {
+  return signal.param == SIGINT ? "Sigint" : "Sigterm";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGINT, SIGTERM), SignalName);
+
+TEST(Fault, ASecondSignalEndsTheProcessAtOnce) {
+  const fs::path out = FreshDirectory("second_signal");
+  BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
+                           "-q", "--out", out.string()});
+  ASSERT_TRUE(run.started());
+  ASSERT_TRUE(run.WaitForFile(out / "trajectory.csv", kUnderWay));
+  // Stopped, the process holds both signals pending and takes them one after the other (in
+  // the kernel's order) before its step loop could see the first.
+  run.Signal(SIGSTOP);
+  run.Signal(SIGINT);
+  run.Signal(SIGTERM);
+  run.Signal(SIGCONT);
+  const int status = run.Wait();
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit code " << ExitCode(status);
+  EXPECT_TRUE(WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM) << WTERMSIG(status);
+}
+
+TEST(Fault, ALogThatStopsFittingEndsTheRunOnAWholeRow) {
+  // A file size limit makes the log fail part-way exactly as a filling disk does (EFBIG
+  // instead of ENOSPC), without needing a small file system.
+  const fs::path out = FreshDirectory("file_size_limit");
+  BackgroundFormation run({"run", kScenes + "paper_square.yaml", "-q", "--out", out.string()},
+                          "ulimit -f 400;");  // 400 blocks of 512 bytes: 200 KiB
+  ASSERT_TRUE(run.started());
+  EXPECT_EQ(ExitCode(run.Wait()), 4);
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"write_failed\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("trajectory.csv: write failed: File too large"), std::string::npos)
+      << summary;
+  EXPECT_LE(fs::file_size(out / "trajectory.csv"), 400u * 512u);
+  const long rows = ExpectWholeRows(out / "trajectory.csv");
+  EXPECT_GT(rows, 100);
+  EXPECT_LT(rows, kFullLogRows);
+}
+
+TEST(Fault, AFrameThatDoesNotFitIsReportedAndNotLeftHalfWritten) {
+  const fs::path dir = FreshDirectory("frame_size_limit");
+  ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml -q --duration 1 --out " +
+                                  (dir / "run").string())
+                .exit_code,
+            0);
+  BackgroundFormation render({"render", (dir / "run").string(), "--out",
+                              (dir / "frames").string()},
+                             "ulimit -f 8;");  // 4 KiB: no 1280x720 frame fits
+  ASSERT_TRUE(render.started());
+  EXPECT_EQ(ExitCode(render.Wait()), 4);
+  EXPECT_EQ(ExpectWholeFrames(dir / "frames"), 0);
+}
+
+}  // namespace
+}  // namespace formation
