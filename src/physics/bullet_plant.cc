@@ -401,7 +401,10 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
       try {
         it = impl.models.emplace(robot.model, LoadRobotModel(robot.model)).first;
       } catch (const InputError& error) {
-        throw InputError(scene.source_path + ": " + robot.key_path + ".model: " + error.what());
+        const std::string origin = robot.model_origin.empty()
+                                       ? scene.source_path + ": " + robot.key_path + ".model"
+                                       : robot.model_origin;
+        throw InputError(origin + ": " + error.what());
       }
     }
     impl.model_of.push_back(&it->second);

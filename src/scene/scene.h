@@ -5,6 +5,7 @@
 
 #include <array>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,6 +90,7 @@ struct RobotSpec {
   ControllerParams controller;
   DisturbanceSpec disturbance;
   std::string model;           ///< robot model file for the physics backend (absolute path)
+  std::string model_origin;    ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
   std::string follows;         ///< name of the robot whose frame it keeps; empty for the leader
@@ -110,6 +112,8 @@ struct Scene {
   PathSpec path;
   std::vector<RobotSpec> robots;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run
+  /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.
+  std::map<std::string, std::string> expression_origins;
 };
 
 /// Index of the robot named `name` in scene.robots, or nullopt.

@@ -151,6 +151,7 @@ void ReadModelPath(const YamlReader& reader, const YAML::Node& node, const std::
   std::error_code error;
   const std::filesystem::path absolute = std::filesystem::absolute(file, error);
   robot->model = (error ? file : absolute).lexically_normal().string();
+  robot->model_origin = reader.Where(model, YamlReader::Join(path, "model"));
 }
 
 // The keys a robot entry shares between leader and followers: its name, start and overrides.
@@ -283,12 +284,15 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   const long stride = std::max(1L, steps / kMaxScannedInstants);
   for (const auto& [key_path, text] : expressions) {
     if (!checked.insert(text).second) continue;
-    const Expression expression(text, source + ": " + key_path);
+    const auto origin = scene.expression_origins.find(text);
+    const std::string where =
+        origin != scene.expression_origins.end() ? origin->second : source + ": " + key_path;
+    const Expression expression(text, where);
     for (long k = 0; k <= (expression.is_constant() ? 0 : steps); k += stride) {
       const double t = static_cast<double>(k) * scene.time.dt;
       const double value = expression.Evaluate(t);
       if (!std::isfinite(value)) {
-        throw InputError(source + ": " + key_path + " = \"" + text + "\" is " +
+        throw InputError(where + " = \"" + text + "\" is " +
                          FormatNumber(value) + " at t = " + FormatNumber(t) +
                          " s. Violated constraint: finite at every control instant");
       }
@@ -401,6 +405,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   }
   std::stable_sort(scene.robots.begin(), scene.robots.end(),
                    [](const RobotSpec& a, const RobotSpec& b) { return a.level < b.level; });
+  scene.expression_origins = reader.expression_origins();
   CheckExpressionsOverTheRun(reader.source(), scene);
   AddWarnings(&scene);
   return scene;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -46,7 +47,7 @@ class YamlReader {
     if (mark.line >= 0) {
       where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
     }
-    return where + ": " + key_path;
+    return where + ": " + (key_path.empty() ? std::string("(top level)") : key_path);
   }
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key_path,
@@ -135,9 +136,15 @@ class YamlReader {
     const std::string child_path = Join(path, key);
     *text = String(child, child_path);
     CheckExpression(*text, Where(child, child_path));
+    expression_origins_.emplace(*text, Where(child, child_path));
   }
 
   const std::string& source() const { return source_; }
+  /// "FILE:LINE:COL: KEY" of each expression text's first occurrence, for errors found later
+  /// (an expression that is finite when parsed but not at some t of the run).
+  const std::map<std::string, std::string>& expression_origins() const {
+    return expression_origins_;
+  }
 
  private:
   static std::string Describe(const YAML::Node& node) {
@@ -158,6 +165,8 @@ class YamlReader {
   }
 
   std::string source_;
+  // Filled while reading; a record of where things were, not state the reading depends on.
+  mutable std::map<std::string, std::string> expression_origins_;
 };
 
 

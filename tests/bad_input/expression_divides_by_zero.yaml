@@ -1,3 +1,4 @@
+# expect: expression_divides_by_zero.yaml:11:21:
 # expect: leader.path.y
 # expect: 1/(t-1)
 # expect: at t = 1 s

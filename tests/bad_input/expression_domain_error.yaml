@@ -1,3 +1,4 @@
+# expect: expression_domain_error.yaml:8:22:
 # expect: disturbance.theta
 # expect: sqrt(1-t)
 # expect: nan at t =

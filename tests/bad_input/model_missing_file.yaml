@@ -1,5 +1,5 @@
 # backend: bullet
-# expect: leader.model
+# expect: model_missing_file.yaml:8:8: model:
 # expect: nowhere.yaml
 # expect: cannot open the robot model file
 name: bad

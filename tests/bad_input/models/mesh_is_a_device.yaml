@@ -1,0 +1,31 @@
+# The default robot: a differential-drive base the size of a Pioneer 3-DX (0.46 m x 0.32 m over
+# the wheels, 8 kg chassis, 0.2 m wheels on a 0.3 m track) with motors fast enough for the
+# paper's Section IV: 35 rad/s at the wheel (3.5 m/s at the rim, a real Pioneer does 1.2 m/s),
+# which turning in place on the 0.3 m track is 23 rad/s of yaw. Front and rear ball casters
+# as on a Kobuki/TurtleBot 2 base: the rear one carries the load, the front one (3 mm clear
+# of the floor) stops the chassis pitching onto its nose under hard braking.
+#
+# Frames: the chassis frame has its origin at the axle midpoint at wheel-centre height, x
+# forward, y left, z up. Units SI. Every key is required; see models/README.md.
+name: diffbot
+resembles: "Pioneer 3-DX sized body with faster motors (3.5 m/s, 23 rad/s in place)"
+chassis:
+  mesh: /dev/zero          # drawn, and its convex hull is the collision shape
+  mass: 8.0                      # kg
+  com: [-0.02, 0.0, 0.03]        # m, centre of mass in the chassis frame
+  inertia: [0.04, 0.08, 0.08]    # kg m² about the COM (x, y, z): radius of gyration 0.1 m,
+                                 # batteries and motors sit low and central
+wheels:
+  mesh: ../../../models/diffbot_wheel.obj        # drawn; the physics rolls on an exact sphere of `radius`
+  radius: 0.1                    # m
+  mass: 0.5                      # kg each
+  track: 0.3                     # m between the two wheel contact points
+  friction: 1.2                  # Coulomb coefficient (Bullet multiplies it by the ground's)
+  max_torque: 8.0                # N m per wheel motor
+  max_speed: 35.0                # rad/s per wheel
+casters:                         # passive ball casters, frictionless
+  - {x: -0.22, y: 0.0, radius: 0.03, clearance: 0.0}     # m; clearance: gap above the floor
+  - {x: 0.13, y: 0.0, radius: 0.03, clearance: 0.003}
+tracker:
+  heading_gain: 40.0             # 1/s, pulls the body heading onto the lag model's
+  speed_gain: 0.0                # 1/s, pulls the body speed onto the lag model's
