@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "model/robot_model.h"
 
 namespace formation {
@@ -33,7 +34,7 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
     : options_(options), label_(std::move(label)), duration_(scene.time.duration),
       encoder_(EncoderThreads(options.encoder_threads), options.fast_png) {
   if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
-    throw InputError("--fps " + std::to_string(options.fps) + ": must be in (0, 1000]");
+    throw InputError("--fps " + FormatNumber(options.fps) + ": must be in (0, 1000]");
   }
   std::error_code error;
   fs::create_directories(options.directory, error);

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -100,7 +101,14 @@ class YamlReader {
     if (!YAML::convert<double>::decode(node, value)) {
       // A constant expression such as "pi/4" reads better than 0.7853981634.
       std::optional<double> constant = ConstantExpression(text);
-      if (!constant) Fail(node, path, "= \"" + text + "\": expected a number");
+      if (!constant) {
+        double ignored = 0.0;
+        const auto parsed = std::from_chars(text.data(), text.data() + text.size(), ignored);
+        if (parsed.ec == std::errc::result_out_of_range) {
+          Fail(node, path, "= " + text + ": beyond the range of a double (about 1.8e308)");
+        }
+        Fail(node, path, "= \"" + text + "\": expected a number");
+      }
       value = *constant;
     }
     if (!std::isfinite(value)) Fail(node, path, "= " + text + ": must be a finite number");

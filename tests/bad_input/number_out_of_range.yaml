@@ -1,0 +1,30 @@
+# expect: followers[0].start.x
+# expect: 1e400
+# expect: beyond the range of a double
+name: paper-square
+time: {duration: 60.0, dt: 0.001, log_every: 0.01}
+robot: {lambda_v: 10.0, lambda_theta: 10.0}
+controller:
+  lambda: 5.0
+  k: 4.0
+  switch: tanh
+  switch_slope: 5.0
+  v_min: 0.05
+disturbance: {v: "sin(t)", theta: "sin(t)"}
+leader:
+  name: leader
+  start: {x: 4.0, y: 1.0, v: 0.5, theta: 0.7853981634}
+  path: {x: "-5*sin(t/5)", y: "t/5"}
+followers:
+  - name: f1
+    distance: 1.4142135624
+    angle: 0.7853981634
+    start: {x: 1e400, y: 0.0, v: 0.6, theta: 0.1}
+  - name: f2
+    distance: 1.4142135624
+    angle: -0.7853981634
+    start: {x: 4.0, y: -3.0, v: 0.1, theta: -0.2}
+  - name: f3
+    distance: 2.0
+    angle: 0.0
+    start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3}
