@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(PNG REQUIRED)
 include(GoogleTest)
 
 # One test executable per unit; tests/ mirrors src/.
@@ -31,5 +32,6 @@ formation_add_test(fuzz_regression_test app/fuzz_regression_test.cc)
 formation_add_test(fault_test app/fault_test.cc)
 add_dependencies(fault_test formation)
 add_dependencies(golden_test formation)
+target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)
 add_dependencies(cli_test formation)

@@ -4,5 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh >/dev/null
-FORMATION_UPDATE_GOLDENS=1 build/tests/golden_test
-git --no-pager diff --stat tests/golden/hashes.txt || true
+FORMATION_UPDATE_GOLDENS=1 build/tests/golden_test  # also rewrites tests/golden/*.png
+git --no-pager diff --stat tests/golden/ || true

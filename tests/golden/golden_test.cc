@@ -3,13 +3,18 @@
 // them with tools/update_goldens.sh and say why in the commit.
 
 #include <gtest/gtest.h>
+#include <png.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "common/hash.h"
 #include "test_util.h"
@@ -22,7 +27,51 @@ namespace fs = std::filesystem;
 const fs::path kGoldens = fs::path(FORMATION_SOURCE_DIR) / "tests" / "golden" / "hashes.txt";
 const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
 
+const fs::path kGoldenFrame =
+    fs::path(FORMATION_SOURCE_DIR) / "tests" / "golden" / "frame_paper_square_t2_top_320x180.png";
+
 using testing::ReadFile;
+
+struct PixelDifference {
+  double differing_fraction = 1.0;     // pixels with a channel more than 24 levels off
+  double mean_level_difference = 255;  // over every channel of every pixel
+};
+
+std::vector<unsigned char> DecodeRgba(const fs::path& path, png_uint_32* width,
+                                      png_uint_32* height) {
+  png_image image;
+  std::memset(&image, 0, sizeof(image));
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) return {};
+  image.format = PNG_FORMAT_RGBA;
+  std::vector<unsigned char> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) return {};
+  *width = image.width;
+  *height = image.height;
+  return pixels;
+}
+
+PixelDifference ComparePixels(const fs::path& a, const fs::path& b) {
+  png_uint_32 width_a = 0, height_a = 0, width_b = 0, height_b = 0;
+  const std::vector<unsigned char> first = DecodeRgba(a, &width_a, &height_a);
+  const std::vector<unsigned char> second = DecodeRgba(b, &width_b, &height_b);
+  PixelDifference difference;
+  if (first.empty() || width_a != width_b || height_a != height_b) return difference;
+  long differing = 0;
+  double total = 0.0;
+  for (size_t pixel = 0; pixel < first.size(); pixel += 4) {
+    int worst = 0;
+    for (size_t c = pixel; c < pixel + 4; ++c) {
+      const int delta = std::abs(int{first[c]} - int{second[c]});
+      worst = std::max(worst, delta);
+      total += delta;
+    }
+    if (worst > 24) ++differing;
+  }
+  difference.differing_fraction = static_cast<double>(differing) / (static_cast<double>(first.size()) / 4.0);
+  difference.mean_level_difference = total / static_cast<double>(first.size());
+  return difference;
+}
 
 int Formation(const std::string& arguments, const std::string& environment = "") {
   return testing::RunFormation(arguments, environment).exit_code;
@@ -112,17 +161,35 @@ TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
       EXPECT_EQ(ReadFile(out / "a" / name), ReadFile(out / other / name)) << other << name;
     }
   }
-  // llvmpipe compiles its shaders for the host CPU, so pixels are only promised on the CPU the
-  // golden was recorded on.
+  // llvmpipe compiles its shaders for the host CPU: the bytes are promised on the CPU the
+  // golden was recorded on; on another CPU the pixels must still match the recorded frame to
+  // within antialiasing noise.
+  const fs::path frame = out / "a" / "frame_00004.png";
   const std::string cpu = Cpu();
+  const std::string hash = Fnv1a64(ReadFile(frame));
+  if (std::getenv("FORMATION_UPDATE_GOLDENS")) fs::copy_file(frame, kGoldenFrame,
+                                                             fs::copy_options::overwrite_existing);
   const auto goldens = ReadGoldens();
   const auto it = goldens.find("frame_paper_square_t2_top_320x180");
-  const std::string hash = Fnv1a64(ReadFile(out / "a" / "frame_00004.png"));
   if (!std::getenv("FORMATION_UPDATE_GOLDENS") && it != goldens.end() &&
-      it->second.second != "cpu=" + cpu) {
-    GTEST_SKIP() << "frame golden recorded on " << it->second.second << ", this is " << cpu;
+      it->second.second != "cpu=" + cpu && hash != it->second.first) {
+    const PixelDifference difference = ComparePixels(frame, kGoldenFrame);
+    EXPECT_LE(difference.differing_fraction, 0.001)
+        << frame << " differs from " << kGoldenFrame << " (recorded on "
+        << it->second.second << ", this is " << cpu << ") in "
+        << difference.differing_fraction * 100 << " % of its pixels";
+    EXPECT_LE(difference.mean_level_difference, 0.25);
+    if (!HasFailure()) std::printf("frame golden: this CPU (%s) renders other bytes than the recording one; pixels "
+                "within tolerance (%.3f %% differ, mean %.3f levels)\n",
+                cpu.c_str(), difference.differing_fraction * 100,
+                difference.mean_level_difference);
+    return;
   }
   Check("frame_paper_square_t2_top_320x180", hash, "cpu=" + cpu);
+  if (!std::getenv("FORMATION_UPDATE_GOLDENS")) {
+    // The stored frame is the one whose hash is recorded (so the fallback above is sound).
+    EXPECT_EQ(Fnv1a64(ReadFile(kGoldenFrame)), it->second.first) << kGoldenFrame;
+  }
 }
 
 }  // namespace
