@@ -13,6 +13,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "physics/indexed_island_world.h"
 #include "physics/tracker.h"
 #include "plant/disturbance.h"
 #include "scene/scene_loader.h"
@@ -251,9 +252,8 @@ struct BulletPlant::Impl {
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_configuration.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btMultiBodyConstraintSolver>();
-    world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(),
-                                                       collision_configuration.get());
+    world = std::make_unique<IndexedIslandWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                                 collision_configuration.get());
     world->setGravity(btVector3(0, 0, -kGravity));
     world->getSolverInfo().m_numIterations = scene.physics.solver_iterations;
 
