@@ -250,11 +250,15 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
                   robot.name.c_str(), robot.final_error);
     errors += text;
   }
+  // An unstable run's last logged state is the last finite one, before the step that failed.
+  const bool unstable = summary.status == RunStatus::kUnstable;
   std::fprintf(stderr,
-               "%s [%s]: %s at t = %g s; final |e|: %s; wall %.3f s (%.0fx real time); "
+               "%s [%s]: %s%s at t = %g s; %s|e|%s: %s; wall %.3f s (%.0fx real time); "
                "wrote %s\n",
                scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
-               summary.simulated_time, errors.c_str(), summary.wall_time,
+               unstable ? "; last finite state" : "", summary.simulated_time,
+               unstable ? "" : "final ", unstable ? " there" : "", errors.c_str(),
+               summary.wall_time,
                summary.real_time_factor, out.c_str());
   if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
 }

@@ -168,6 +168,23 @@ TEST(Fault, ASecondSignalEndsTheProcessAtOnce) {
   EXPECT_TRUE(WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM) << WTERMSIG(status);
 }
 
+TEST(Fault, AControlPeriodTooLongForTheLagsEndsUnstableWithTheLogSoFar) {
+  // λv = λθ = 10 1/s sampled every 0.5 s: each RK4 step multiplies the lag error by ~-2.
+  const fs::path out = FreshDirectory("coarse_dt");
+  const testing::CommandResult result = testing::RunFormation(
+      "run " + kScenes + "paper_square.yaml --dt 0.5 --log-every 0.5 -q --out " + out.string());
+  EXPECT_EQ(result.exit_code, 3) << result.output;
+  EXPECT_NE(result.output.find("unstable; last finite state at t = "), std::string::npos)
+      << result.output;
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"unstable\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find(": robot "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("(diverged beyond 1e6)"), std::string::npos) << summary;
+  const long rows = ExpectWholeRows(out / "trajectory.csv");
+  EXPECT_GT(rows, 1 + 4);       // the finite states before it went
+  EXPECT_LT(rows, 1 + 4 * 121);  // and not the 60 s it was asked for
+}
+
 TEST(Fault, ALogThatStopsFittingEndsTheRunOnAWholeRow) {
   // A file size limit makes the log fail part-way exactly as a filling disk does (EFBIG
   // instead of ENOSPC), without needing a small file system.
