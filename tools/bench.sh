@@ -33,7 +33,7 @@ for _ in range(15):
     start = time.perf_counter()
     subprocess.run(["build/formation", "run", "scenes/paper_square.yaml", "--out", out, "--force", "-q"], check=True)
     times.append(time.perf_counter() - start)
-summary = json.load(open(os.path.join(out, "summary.json")))
+summary = json.load(open(os.path.join(out, "timing.json")))
 print(f"| `formation run scenes/paper_square.yaml` (whole process, median of 15) | 4 | on | | {statistics.median(times) * 1e3:.1f} ms |")
 print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
@@ -46,8 +46,8 @@ for b in bullet["benchmarks"]:
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
                 "--out", out, "--force", "-q"], check=True)
-s = json.load(open(os.path.join(out, "summary.json")))
-physics, tracker = s["plant"]["wall_time_physics"], s["plant"]["wall_time_tracker"]
+s = json.load(open(os.path.join(out, "timing.json")))
+physics, tracker = s["wall_time_physics"], s["wall_time_tracker"]
 rest = s["wall_time"] - physics - tracker
 print()
 print(f"paper_square_limited under Bullet, 60 s: wall {s['wall_time']:.2f} s ({s['real_time_factor']:.1f}x real time): "

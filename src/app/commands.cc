@@ -240,6 +240,7 @@ void PrepareDirectory(const fs::path& out, bool force) {
     throw InputError(out.string() + ": cannot create the run directory: " + error.message());
   }
   fs::remove(out / "summary.json", error);
+  fs::remove(out / "timing.json", error);
 }
 
 void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& out) {
@@ -304,6 +305,7 @@ RunSummary RunInto(const Scene& scene, Plant* plant, const fs::path& out, bool s
     summary.message = frames->error();
   }
   WriteFileAtomically(out / "summary.json", SummaryJson(summary));
+  WriteFileAtomically(out / "timing.json", TimingJson(summary));
   return summary;
 }
 

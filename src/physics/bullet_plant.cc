@@ -491,6 +491,10 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
   return warnings;
 }
 
+std::vector<std::pair<std::string, double>> BulletPlant::WallTimes() const {
+  return {{"physics", impl_->wall_physics}, {"tracker", impl_->wall_tracker}};
+}
+
 std::string BulletPlant::ReportJson() const {
   const Impl& impl = *impl_;
   const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
@@ -499,8 +503,6 @@ std::string BulletPlant::ReportJson() const {
                      std::to_string(impl.steps_per_control) +
                      ", \"solver_iterations\": " +
                      std::to_string(impl.scene.physics.solver_iterations) +
-                     ",\n    \"wall_time_physics\": " + FormatNumber(impl.wall_physics) +
-                     ", \"wall_time_tracker\": " + FormatNumber(impl.wall_tracker) +
                      ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {

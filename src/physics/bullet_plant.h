@@ -48,6 +48,7 @@ class BulletPlant final : public Plant {
   void Advance(const Commands& commands, double t, double dt) override;
   std::string fault() const override;
   std::string ReportJson() const override;
+  std::vector<std::pair<std::string, double>> WallTimes() const override;
   /// Robots whose commands their model cannot realise: speeds above its top speed, or wheel
   /// speed or torque limits hit for more than 5 % of the run.
   std::vector<std::string> RunWarnings() const override;

@@ -3,6 +3,7 @@
 // every backend through it the same way; the formation layer never sees which one it is.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plant/robot_state.h"
@@ -38,6 +39,10 @@ class Plant {
 
   /// Backend facts for summary.json as a JSON object (saturation, collisions, rates, ...).
   virtual std::string ReportJson() const { return "{}"; }
+
+  /// Wall time spent in parts of the backend so far [s], e.g. {"physics", 1.9}, for
+  /// timing.json (kept out of ReportJson so that summary.json repeats byte for byte).
+  virtual std::vector<std::pair<std::string, double>> WallTimes() const { return {}; }
 
   /// What a user should know about the run so far (e.g. robots too weak for their
   /// commands); the simulator adds these to the summary's warnings at the end.

@@ -57,8 +57,6 @@ std::string SummaryJson(const RunSummary& summary) {
   field("duration", Number(summary.duration));
   field("steps", std::to_string(summary.steps));
   field("simulated_time", Number(summary.simulated_time));
-  field("wall_time", Number(summary.wall_time));
-  field("real_time_factor", Number(summary.real_time_factor));
   field("status", Quote(RunStatusName(summary.status)));
   field("message", Quote(summary.message));
   std::string warnings = "[";
@@ -82,6 +80,17 @@ std::string SummaryJson(const RunSummary& summary) {
   field("robots", robots + "\n  ]");
   field("plant", summary.plant_report, true);
   return out + "}\n";
+}
+
+std::string TimingJson(const RunSummary& summary) {
+  std::string out = "{\n  \"backend\": " + Quote(summary.backend) +
+                    ",\n  \"simulated_time\": " + Number(summary.simulated_time) +
+                    ",\n  \"wall_time\": " + Number(summary.wall_time) +
+                    ",\n  \"real_time_factor\": " + Number(summary.real_time_factor);
+  for (const auto& [part, seconds] : summary.plant_wall_times) {
+    out += ",\n  " + Quote("wall_time_" + part) + ": " + Number(seconds);
+  }
+  return out + "\n}\n";
 }
 
 }  // namespace formation

@@ -3,6 +3,7 @@
 // trouble ends a run with a status here (like Ceres' Solver::Summary), never an exception.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace formation {
@@ -31,7 +32,8 @@ struct RobotMetrics {
   double backwards_fraction = 0.0;   ///< fraction of steps with V < 0
 };
 
-/// The whole record of a run, written as summary.json.
+/// The whole record of a run: its results go to summary.json, which repeats byte for byte
+/// when the run is repeated; the wall-clock measurements go to timing.json.
 struct RunSummary {
   std::string backend;
   std::string scene_name;
@@ -49,9 +51,13 @@ struct RunSummary {
   std::vector<std::string> warnings;
   std::vector<RobotMetrics> robots;
   std::string plant_report = "{}";  ///< the backend's own facts, a JSON object (Plant::ReportJson)
+  /// Wall time inside parts of the backend [s], e.g. {"physics", 1.9} (Plant::WallTimes).
+  std::vector<std::pair<std::string, double>> plant_wall_times;
 };
 
-/// The summary as JSON text (non-finite numbers as null).
+/// summary.json: the run's results (non-finite numbers as null), no wall-clock times.
 std::string SummaryJson(const RunSummary& summary);
+/// timing.json: wall time, real-time factor and the backend's wall time split.
+std::string TimingJson(const RunSummary& summary);
 
 }  // namespace formation

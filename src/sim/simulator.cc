@@ -149,6 +149,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     }
   }
   summary.plant_report = plant.ReportJson();
+  summary.plant_wall_times = plant.WallTimes();
   for (std::string& warning : plant.RunWarnings()) summary.warnings.push_back(std::move(warning));
 
   // Metrics over the steps completed.

@@ -141,6 +141,27 @@ TEST(Golden, BulletPaperSceneTrajectory) {
   Check("bullet_paper_square_limited_10s_tracker", Fnv1a64(ReadFile(out / "tracker.csv")));
 }
 
+TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
+  // A comparison runs both backends, so this covers every file a run writes.
+  const fs::path first = Fresh("repeat_1");
+  const fs::path second = Fresh("repeat_2");
+  for (const fs::path& out : {first, second}) {
+    ASSERT_EQ(Formation("compare " + kScenes + "paper_square_limited.yaml --duration 3 -q --out " +
+                        out.string()),
+              0);
+  }
+  int compared = 0;
+  for (const fs::directory_entry& entry : fs::recursive_directory_iterator(first)) {
+    if (!entry.is_regular_file() || entry.path().filename() == "timing.json") continue;
+    const fs::path other = second / fs::relative(entry.path(), first);
+    EXPECT_EQ(ReadFile(entry.path()), ReadFile(other)) << other;
+    ++compared;
+  }
+  // comparison.csv and .json; scene.yaml, trajectory.csv and summary.json of each backend;
+  // bullet's tracker.csv.
+  EXPECT_EQ(compared, 9);
+}
+
 TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
   const fs::path out = Fresh("frame");
   ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " +
