@@ -14,7 +14,7 @@ namespace {
 
 std::atomic<bool> g_stop_requested{false};
 
-// The first SIGINT/SIGTERM asks the step or frame loop to stop at its next check, so the run
+// The first SIGINT/SIGTERM/SIGHUP (Ctrl-C, a job scheduler, a dropped SSH session) asks the step or frame loop to stop at its next check, so the run
 // ends cleanly (summary written, logs flushed); a second one, for a user who does not want to
 // wait for that, ends the process at once like the default action would.
 void RequestStop(int signal) {
@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, RequestStop);
   std::signal(SIGTERM, RequestStop);
+  std::signal(SIGHUP, RequestStop);
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
   // disk, instead of the process being killed with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -12,7 +12,7 @@ namespace formation {
 enum class RunStatus {
   kOk,           ///< reached the scene's duration
   kUnstable,     ///< a state or command went non-finite or diverged
-  kInterrupted,  ///< stopped by SIGINT/SIGTERM
+  kInterrupted,  ///< stopped by SIGINT/SIGTERM/SIGHUP
   kWriteFailed,  ///< an output file could not be written (disk full, ...)
 };
 

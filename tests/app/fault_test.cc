@@ -146,10 +146,11 @@ TEST_P(StopSignal, EndsACompareWithBothSummariesAndTheComparisonSoFar) {
 }
 
 std::string SignalName(const ::testing::TestParamInfo<int>& signal) {
-  return signal.param == SIGINT ? "Sigint" : "Sigterm";
+  return signal.param == SIGINT ? "Sigint" : signal.param == SIGTERM ? "Sigterm" : "Sighup";
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGINT, SIGTERM), SignalName);
+INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                         SignalName);
 
 TEST(Fault, ASecondSignalEndsTheProcessAtOnce) {
   const fs::path out = FreshDirectory("second_signal");
