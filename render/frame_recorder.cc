@@ -36,6 +36,13 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
   if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
     throw InputError("--fps " + FormatNumber(options.fps) + ": must be in (0, 1000]");
   }
+  const double frames = std::floor(duration_ * options.fps + kFrameTimeSlack) + 1.0;
+  if (frames > 1e8) {  // frame numbers are 5+ digits and ints; no one watches 10^8 frames
+    throw InputError("--fps " + FormatNumber(options.fps) + ": " + FormatNumber(frames) +
+                     " frames for " + FormatNumber(duration_) + " s; at most 1e8 are supported");
+  }
+  total_frames_ = static_cast<int>(frames);
+  CheckRoomForFrames(options);
   std::error_code error;
   fs::create_directories(options.directory, error);
   if (error || !fs::is_directory(options.directory)) {
@@ -53,11 +60,31 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
   frame_scene_ = std::make_unique<FrameScene>(scene, *model_, options.render);
   rasterizer_ = std::make_unique<GlRasterizer>(options.render.width, options.render.height,
                                                frame_scene_->meshes());
-  total_frames_ = static_cast<int>(std::floor(duration_ * options.fps + kFrameTimeSlack)) + 1;
   start_ = last_progress_ = std::chrono::steady_clock::now();
 }
 
 FrameRecorder::~FrameRecorder() { encoder_.Finish(); }
+
+void FrameRecorder::CheckRoomForFrames(const FrameSequenceOptions& options) const {
+  // The sparsest frames measured (top camera, plain floor) compress to ~0.9 % of their RGBA
+  // bytes; 0.5 % is a floor, so a refusal means the sequence cannot fit.
+  constexpr double kLeastPngRatio = 0.005;
+  const double needed = static_cast<double>(total_frames_) * options.render.width *
+                        options.render.height * 4.0 * kLeastPngRatio;
+  fs::path existing = fs::absolute(options.directory);
+  while (!existing.empty() && !fs::exists(existing)) existing = existing.parent_path();
+  std::error_code error;
+  const fs::space_info space = fs::space(existing.empty() ? fs::path(".") : existing, error);
+  if (!error && needed > static_cast<double>(space.available)) {
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  ": %d frames of %dx%d need at least %.3g GB but only %.3g GB are free; lower "
+                  "--fps or --size, or shorten the run",
+                  total_frames_, options.render.width, options.render.height, needed / 1e9,
+                  static_cast<double>(space.available) / 1e9);
+    throw InputError(options.directory + text);
+  }
+}
 
 bool FrameRecorder::Record(double t, const RobotStates& states, const ControlOutput& control) {
   FrameState state;

@@ -48,6 +48,9 @@ class FrameRecorder final : public TrajectorySink {
   double encode_seconds() const { return encoder_.busy_seconds(); }
 
  private:
+  // Throws InputError when even the most compressible frames of the sequence would not fit.
+  void CheckRoomForFrames(const FrameSequenceOptions& options) const;
+
   FrameSequenceOptions options_;
   std::string label_;
   double duration_ = 0.0;

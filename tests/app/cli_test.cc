@@ -285,6 +285,14 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
                 .exit_code,
             1);
   EXPECT_FALSE(fs::exists(out / "f" / "frame_00000.png"));
+  // 2e7 frames of 8192x8192: even at the best compression measured, petabytes.
+  const CliResult no_room = RunCli("run " + kPaperScene + " --duration 20000 --dt 0.01 --log-every 100 --out " +
+                                   out.string() + " --frames " + (out / "g").string() +
+                                   " --fps 1000 --size 8192x8192");
+  EXPECT_EQ(no_room.exit_code, 1);
+  EXPECT_NE(no_room.output.find("20000001 frames of 8192x8192 need at least"), std::string::npos)
+      << no_room.output;
+  EXPECT_FALSE(fs::exists(out / "g"));
   const CliResult missing = RunCli("render /nonexistent");
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
