@@ -220,11 +220,14 @@ void CheckRoomForLogs(const Scene& scene, const std::string& backend, const fs::
   if (!error && needed > static_cast<double>(space.available)) {
     char text[256];
     std::snprintf(text, sizeof(text),
-                  "the run would log about %.3g GB (%.3g rows) but only %.3g GB are free on %s; "
-                  "log less often (time.log_every or --log-every) or shorten the run",
-                  needed / 1e9, rows, static_cast<double>(space.available) / 1e9,
-                  existing.c_str());
-    throw InputError(scene.source_path + ": " + text);
+                  ".log_every = %g: the run would log about %.3g GB (%.3g rows) but only %.3g GB "
+                  "are free on %s; log less often (time.log_every or --log-every) or shorten "
+                  "the run",
+                  scene.time.log_every, needed / 1e9, rows,
+                  static_cast<double>(space.available) / 1e9, existing.c_str());
+    const std::string origin =
+        scene.time_origin.empty() ? scene.source_path + ": time" : scene.time_origin;
+    throw InputError(origin + text);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -409,16 +410,32 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
     }
     impl.model_of.push_back(&it->second);
   }
-  // Starts that overlap would be resolved by Bullet as an explosion: refuse them.
-  for (size_t i = 0; i < scene.robots.size(); ++i) {
-    for (size_t j = i + 1; j < scene.robots.size(); ++j) {
+  // Starts that overlap would be resolved by Bullet as an explosion: refuse them. Swept along
+  // x, so that a large formation is checked in n log n, not n².
+  std::vector<size_t> by_x(scene.robots.size());
+  double widest = 0.0;
+  for (size_t i = 0; i < by_x.size(); ++i) {
+    by_x[i] = i;
+    widest = std::max(widest, impl.model_of[i]->footprint_radius());
+  }
+  std::sort(by_x.begin(), by_x.end(), [&scene](size_t a, size_t b) {
+    return std::make_pair(scene.robots[a].start.x, a) < std::make_pair(scene.robots[b].start.x, b);
+  });
+  for (size_t p = 0; p < by_x.size(); ++p) {
+    for (size_t q = p + 1; q < by_x.size(); ++q) {
+      const size_t i = std::min(by_x[p], by_x[q]), j = std::max(by_x[p], by_x[q]);
       const RobotSpec& a = scene.robots[i];
       const RobotSpec& b = scene.robots[j];
+      if (std::abs(scene.robots[by_x[q]].start.x - scene.robots[by_x[p]].start.x) >= 2 * widest) {
+        break;
+      }
       const double gap = std::hypot(a.start.x - b.start.x, a.start.y - b.start.y);
       const double needed =
           impl.model_of[i]->footprint_radius() + impl.model_of[j]->footprint_radius();
       if (gap < needed) {
-        throw InputError(scene.source_path + ": " + a.key_path + " (" + a.name + ") and " +
+        const int line = std::max(a.line, b.line);
+        throw InputError(scene.source_path + (line > 0 ? ":" + std::to_string(line) : "") +
+                         ": " + a.key_path + " (" + a.name + ") and " +
                          b.key_path + " (" + b.name + ") start " +
                          FormatNumber(std::round(gap * 1000) / 1000) +
                          " m apart; their bodies need " +

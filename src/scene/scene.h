@@ -112,6 +112,7 @@ struct Scene {
   PathSpec path;
   std::vector<RobotSpec> robots;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run
+  std::string time_origin;  ///< "FILE:LINE:COL: time" of the time section, for messages
   /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.
   std::map<std::string, std::string> expression_origins;
 };

@@ -332,8 +332,8 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
   if (const YAML::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
   if (const YAML::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
-  CheckTime(scene.time, scene.physics,
-            reader.Where(root["time"] ? root["time"] : root, "time"));
+  scene.time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
+  CheckTime(scene.time, scene.physics, scene.time_origin);
 
   // Scene-wide defaults, which each robot entry then copies and overrides.
   RobotSpec defaults;

@@ -1,4 +1,5 @@
 # backend: bullet
+# expect: bodies_overlap.yaml:13:
 # expect: leader (leader) and followers[0] (f1) start 0.2 m apart
 # expect: would overlap
 name: bad

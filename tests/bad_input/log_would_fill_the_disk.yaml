@@ -1,3 +1,4 @@
+# expect: log_would_fill_the_disk.yaml:5:7: time.log_every = 0.01:
 # expect: the run would log about
 # expect: GB are free on
 name: endless
