@@ -1,6 +1,7 @@
 #include "sim/trajectory_reader.h"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -38,8 +39,10 @@ std::vector<LoggedSample> ReadTrajectoryCsv(const std::string& path, const Scene
       double value = 0.0;
       const std::string_view cell = cells[column];
       const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-      if (result.ec != std::errc() || result.ptr != cell.data() + cell.size()) {
-        throw InputError(where + ": column " + std::to_string(column + 1) + " is not a number");
+      if (result.ec != std::errc() || result.ptr != cell.data() + cell.size() ||
+          !std::isfinite(value)) {
+        throw InputError(where + ": column " + std::to_string(column + 1) + " (" +
+                         std::string(cell) + ") is not a finite number");
       }
       return value;
     };
@@ -48,6 +51,10 @@ std::vector<LoggedSample> ReadTrajectoryCsv(const std::string& path, const Scene
       throw InputError(where + ": robot \"" + std::string(cells[1]) + "\" is not in the scene");
     }
     if (in_sample == 0) {
+      if (!samples.empty() && !(number_at(0) > samples.back().t)) {
+        throw InputError(where + ": t = " + std::string(cells[0]) +
+                         " does not follow the previous sample's t");
+      }
       samples.emplace_back();
       LoggedSample& sample = samples.back();
       sample.t = number_at(0);

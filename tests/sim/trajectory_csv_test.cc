@@ -6,7 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/error.h"
 #include "scene/scene_loader.h"
+#include "sim/trajectory_reader.h"
 #include "test_scenes.h"
 
 namespace formation {
@@ -77,6 +79,34 @@ TEST(TrajectoryCsv, FullDiskIsReportedNotIgnored) {
   TrajectoryCsvWriter writer(scene, "/dev/full");
   EXPECT_FALSE(writer.Close());
   EXPECT_NE(writer.error().find("/dev/full"), std::string::npos);
+}
+
+// A run directory edited or damaged by hand is refused with the line, not drawn wrongly.
+TEST(TrajectoryCsvReader, RefusesNonFiniteValuesAndTimeGoingBack) {
+  const Scene scene = ParseScene(testing::kStraightLineYaml, "straight.yaml");
+  const std::string header = "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle\n";
+  const auto sample = [](const std::string& t, const std::string& x) {
+    return t + ",leader," + x + ",0,1,0,0,0,0,0,0,0,,\n" + t + ",f1,-1,0,1,0,0,0,0,0,0,0,1,0\n";
+  };
+  const auto read = [&](const std::string& text) {
+    const std::string path = ::testing::TempDir() + "read.csv";
+    std::ofstream(path) << text;
+    try {
+      ReadTrajectoryCsv(path, scene);
+      return std::string("read");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+  };
+  EXPECT_EQ(read(header + sample("0", "0") + sample("0.1", "0.1")), "read");
+  EXPECT_NE(read(header + sample("0", "0") + sample("0.1", "nan")).find(
+                "read.csv:4: column 3 (nan) is not a finite number"),
+            std::string::npos);
+  EXPECT_NE(read(header + sample("0.1", "0") + sample("0", "0")).find(
+                "read.csv:4: t = 0 does not follow the previous sample's t"),
+            std::string::npos);
+  EXPECT_NE(read(header + sample("0", "0") + sample("0", "0")).find("does not follow"),
+            std::string::npos);
 }
 
 }  // namespace
