@@ -18,10 +18,10 @@ fi
 tools/setup.sh >/dev/null  # the other build dependencies
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFORMATION_FUZZ=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)" --target scene_fuzz expression_fuzz model_fuzz >/dev/null
+cmake --build build-fuzz -j "$(nproc)" --target scene_fuzz expression_fuzz model_fuzz trajectory_fuzz >/dev/null
 export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp
 status=0
-for target in scene_fuzz expression_fuzz model_fuzz; do
+for target in scene_fuzz expression_fuzz model_fuzz trajectory_fuzz; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus" "tests/fuzz_regressions/$target"
   case $target in
@@ -31,6 +31,7 @@ for target in scene_fuzz expression_fuzz model_fuzz; do
     model_fuzz) { printf '\x01'; cat models/diffbot.yaml; } > "$corpus/model"
                 { printf '\x00'; cat models/diffbot_chassis.obj; } > "$corpus/chassis"
                 { printf '\x00'; cat models/diffbot_wheel.obj; } > "$corpus/wheel" ;;
+    trajectory_fuzz) cp tools/fuzz/seeds/trajectory.csv "$corpus/" ;;
   esac
   log=build-fuzz/$target.log
   if ! build-fuzz/$target "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \

@@ -12,6 +12,7 @@
 #include "model/robot_model.h"
 #include "scene/expression.h"
 #include "scene/scene_loader.h"
+#include "sim/trajectory_reader.h"
 #include "test_util.h"
 
 namespace formation {
@@ -73,6 +74,22 @@ TEST(FuzzRegressions, MeshAndModelInputsEndInInputErrorOrLoad) {
         LoadObjMesh(file.string());
       }
     } catch (const InputError&) {
+    }
+  }
+}
+
+TEST(FuzzRegressions, TrajectoryInputsEndInInputErrorOrLoad) {
+  const Scene scene = ParseScene(ReadFile(fs::path(FORMATION_SOURCE_DIR) / "scenes" /
+                                          "paper_square.yaml"),
+                                 "paper_square.yaml");
+  const auto inputs = Inputs("trajectory_fuzz");
+  EXPECT_FALSE(inputs.empty());
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    try {
+      ReadTrajectoryCsv(input.string(), scene);
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(input.filename().string()), std::string::npos);
     }
   }
 }
