@@ -14,13 +14,13 @@
 
 namespace {
 
-const char kScene[] = R"(name: fuzz
+const char kScene[] = R"yaml(name: fuzz
 leader: {name: leader, start: {x: 4, y: 1, v: 0.5, theta: 0.78}, path: {x: "-5*sin(t/5)", y: "t/5"}}
 followers:
   - {name: f1, distance: 1.41, angle: 0.78, start: {x: 2, y: 0, v: 0.6, theta: 0.1}}
   - {name: f2, distance: 1.41, angle: -0.78, start: {x: 4, y: -3, v: 0.1, theta: -0.2}}
   - {name: f3, distance: 2, angle: 0, start: {x: 5, y: -2, v: 0.3, theta: -0.3}}
-)";
+)yaml";
 
 }  // namespace
 
