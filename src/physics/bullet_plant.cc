@@ -63,6 +63,10 @@ struct RobotBody {
   long speed_saturated_steps = 0;
   long torque_saturated_steps = 0;
   double first_saturation_time = -1.0;  // [s]
+  // For a disturbance applied as a force (physics.disturbance): the body's whole mass and
+  // its moment of inertia about the vertical (chassis and wheels; the casters are 1 % of it).
+  double mass = 0.0;         // [kg]
+  double yaw_inertia = 0.0;  // [kg m²]
 };
 
 }  // namespace
@@ -243,6 +247,10 @@ struct BulletPlant::Impl {
     robot.yaw_previous = WrapToPi(theta);
     robot.theta = theta;
     robot.lag_model = {spec.start.v, theta};
+    const double half_track = 0.5 * model.track;
+    robot.mass = model.chassis_mass + 2.0 * model.wheel_mass;
+    robot.yaw_inertia = model.chassis_inertia[2] +
+                        2.0 * (wheel_radial + model.wheel_mass * half_track * half_track);
     robot.targets = {spec.start.v / r, spec.start.v / r, false};
     bodies.push_back(std::move(owned));
   }
@@ -353,15 +361,27 @@ struct BulletPlant::Impl {
     const Clock::time_point start = Clock::now();
     const double h = physics_step;
     const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * h);
+    const PhysicsDisturbance where = scene.physics.disturbance;
+    const bool in_model = where != PhysicsDisturbance::kForce;
+    const bool as_force = where != PhysicsDisturbance::kModel;
     for (size_t i = 0; i < robots.size(); ++i) {
       RobotBody& robot = robots[i];
       const LagParams& lag = scene.robots[i].lag;
       const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
+      const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
       const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
       robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
-      robot.lag_model =
-          AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
-      const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + wi.theta;
+      robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
+      const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
+      if (as_force) {
+        // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate:
+        // on a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the
+        // same rate offset. The wheel servos then resist both, within their torque limit.
+        const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
+        robot.body->addBaseForce(rotation * btVector3(robot.mass * wi.v, 0, 0));
+        robot.body->addBaseTorque(
+            btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
+      }
       robot.targets = TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i],
                                  *robot.model);
       robot.motors[0]->setVelocityTarget(robot.targets.left);

@@ -46,6 +46,13 @@ struct DisturbanceSpec {
 };
 
 /// Settings of the physics backend ("physics:" in a scene); the ideal backend ignores them.
+/// Where the scene's disturbances w_v, w_θ act on a physics body.
+enum class PhysicsDisturbance {
+  kModel,  ///< in the tracker's lag model, as the paper defines them (the default)
+  kForce,  ///< as a force and yaw torque on the chassis, which the wheel servos then fight
+  kBoth,   ///< both
+};
+
 struct PhysicsConfig {
   /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 240 Hz that
   /// puts a whole number of physics steps in the control period dt.
@@ -53,7 +60,11 @@ struct PhysicsConfig {
   int solver_iterations = 10;   ///< constraint solver iterations per physics step, >= 1
   double ground_friction = 1.0; ///< Coulomb coefficient of the floor (Bullet multiplies it by
                                 ///< the wheel's), > 0
+  PhysicsDisturbance disturbance = PhysicsDisturbance::kModel;
 };
+
+/// "model", "force" or "both".
+const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance);
 
 /// The fixed camera of rendered frames ("render: {camera: ...}" in a scene).
 struct RenderCameraConfig {

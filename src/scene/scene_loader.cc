@@ -54,7 +54,7 @@ void ReadTime(const YamlReader& reader, const YAML::Node& node, TimeConfig* time
 }
 
 void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig* physics) {
-  reader.CheckKeys(node, "physics", {"rate", "solver_iterations", "ground_friction"});
+  reader.CheckKeys(node, "physics", {"rate", "solver_iterations", "ground_friction", "disturbance"});
   reader.OptionalNumber(node, "physics", "rate", &physics->rate,
                         [](double v) { return v >= 0.0 && v <= 1e6; }, "in [0, 1e6] Hz (0 = automatic)");
   double iterations = physics->solver_iterations;
@@ -64,6 +64,18 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
   physics->solver_iterations = static_cast<int>(iterations);
   reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
                         "> 0");
+  if (const YAML::Node child = node["disturbance"]) {
+    const std::string value = reader.String(child, "physics.disturbance");
+    if (value == "model") {
+      physics->disturbance = PhysicsDisturbance::kModel;
+    } else if (value == "force") {
+      physics->disturbance = PhysicsDisturbance::kForce;
+    } else if (value == "both") {
+      physics->disturbance = PhysicsDisturbance::kBoth;
+    } else {
+      reader.Fail(child, "physics.disturbance", "= \"" + value + "\": expected model, force or both");
+    }
+  }
 }
 
 void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraConfig* camera) {
@@ -413,6 +425,15 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
 
 }  // namespace
 
+const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
+  switch (disturbance) {
+    case PhysicsDisturbance::kModel: return "model";
+    case PhysicsDisturbance::kForce: return "force";
+    case PhysicsDisturbance::kBoth: return "both";
+  }
+  return "model";
+}
+
 std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     if (scene.robots[i].name == name) return static_cast<int>(i);
@@ -484,6 +505,8 @@ std::string ResolvedSceneYaml(const Scene& scene) {
   out << YAML::Key << "rate" << YAML::Value << number(scene.physics.rate);
   out << YAML::Key << "solver_iterations" << YAML::Value << scene.physics.solver_iterations;
   out << YAML::Key << "ground_friction" << YAML::Value << number(scene.physics.ground_friction);
+  out << YAML::Key << "disturbance" << YAML::Value
+      << PhysicsDisturbanceName(scene.physics.disturbance);
   out << YAML::EndMap;
   if (scene.render_camera.given) {
     const RenderCameraConfig& camera = scene.render_camera;

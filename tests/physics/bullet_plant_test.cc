@@ -189,5 +189,50 @@ TEST(BulletPlant, LimitedPaperSceneConverges) {
   }
 }
 
+// A robot held at Vc = 0, θc = 0 under constant disturbances w_v = `w` [m/s²], w_θ = 0.5 rad/s
+// applied where `where` says; its (V, θ) after 2 s.
+std::pair<double, double> HeldUnderDisturbance(const std::string& where, double w) {
+  const Scene scene = ParseScene(R"yaml(
+name: disturbed
+time: {duration: 5.0, dt: 0.001, log_every: 0.01}
+physics: {disturbance: )yaml" + where + R"yaml(}
+disturbance: {v: ")yaml" + std::to_string(w) + R"yaml(", theta: "0.5"}
+leader: {name: a, start: {x: 0, y: 0}, path: {x: "t", y: "0"}}
+followers:
+  - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10}}
+)yaml",
+                                 "disturbed.yaml");
+  BulletPlant plant(scene);
+  const double duration = w > 10 ? 0.2 : 2.0;
+  for (long k = 0; k < std::lround(duration / 0.001); ++k) {
+    plant.Advance(Hold(0.0, 0.0), static_cast<double>(k) * 0.001, 0.001);
+  }
+  return {plant.states().v[0], plant.states().theta[0]};
+}
+
+TEST(BulletPlant, DisturbanceInTheModelMovesTheBodyAsTheLagModelSays) {
+  // Steady state of V̇ = λv(0 − V) + w_v and θ̇ = λθ(0 − θ) + w_θ with λ = 10: w/10.
+  const auto [v, theta] = HeldUnderDisturbance("model", 0.5);
+  EXPECT_NEAR(v, 0.05, 0.005);
+  EXPECT_NEAR(theta, 0.05, 0.005);
+}
+
+TEST(BulletPlant, DisturbanceAsAForceIsRejectedByTheWheelServosWithinTheirTorque) {
+  const auto [v, theta] = HeldUnderDisturbance("force", 0.5);
+  EXPECT_LT(std::abs(v), 0.005);
+  EXPECT_LT(std::abs(theta), 0.005);
+  // Both: the model's share moves it as above, the force's share is rejected.
+  const auto [v_both, theta_both] = HeldUnderDisturbance("both", 0.5);
+  EXPECT_NEAR(v_both, 0.05, 0.005);
+  EXPECT_NEAR(theta_both, 0.05, 0.005);
+}
+
+TEST(BulletPlant, DisturbanceForceBeyondTractionPushesTheBody) {
+  // 200 m/s² on a ~10 kg robot: 2 kN against ~100 N of traction.
+  const auto [v, theta] = HeldUnderDisturbance("force", 200.0);
+  EXPECT_GT(v, 5.0);
+  (void)theta;
+}
+
 }  // namespace
 }  // namespace formation
