@@ -31,7 +31,9 @@ int EncoderThreads(int requested) {
 
 FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& options,
                              std::string label)
-    : options_(options), label_(std::move(label)), duration_(scene.time.duration),
+    : options_(options),
+      label_(std::move(label)),
+      duration_(scene.time.duration),
       encoder_(EncoderThreads(options.encoder_threads), options.fast_png) {
   if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
     throw InputError("--fps " + FormatNumber(options.fps) + ": must be in (0, 1000]");

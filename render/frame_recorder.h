@@ -18,11 +18,11 @@ namespace formation {
 /// How a sequence is written.
 struct FrameSequenceOptions {
   RenderOptions render;
-  std::string directory;   ///< where the frames go (created)
-  double fps = 30.0;       ///< frames per simulated second, in (0, 1000]
-  bool fast_png = true;    ///< libpng's fast compression (larger files, ~5x faster)
-  int encoder_threads = 0; ///< 0 = one less than the cores, at least one
-  bool progress = false;   ///< frames/s on stderr when it is a terminal
+  std::string directory;    ///< where the frames go (created)
+  double fps = 30.0;        ///< frames per simulated second, in (0, 1000]
+  bool fast_png = true;     ///< libpng's fast compression (larger files, ~5x faster)
+  int encoder_threads = 0;  ///< 0 = one less than the cores, at least one
+  bool progress = false;    ///< frames/s on stderr when it is a terminal
 };
 
 /// Renders and writes the frames of one sequence.

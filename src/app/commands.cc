@@ -18,12 +18,12 @@
 #include "physics/bullet_plant.h"
 #include "physics/tracker_csv.h"
 #include "plant/ideal_plant.h"
-#include "scene/scene_loader.h"
 #include "render/frame_recorder.h"
+#include "scene/scene_loader.h"
 #include "sim/comparison.h"
-#include "sim/trajectory_reader.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_csv.h"
+#include "sim/trajectory_reader.h"
 
 namespace formation {
 namespace fs = std::filesystem;
@@ -60,7 +60,8 @@ void WriteFileAtomically(const fs::path& path, const std::string& text) {
 class ProgressBar {
  public:
   ProgressBar(bool enabled, double duration)
-      : enabled_(enabled && isatty(STDERR_FILENO)), duration_(duration),
+      : enabled_(enabled && isatty(STDERR_FILENO)),
+        duration_(duration),
         start_(std::chrono::steady_clock::now()) {}
   ~ProgressBar() { Finish(); }
 
@@ -104,14 +105,17 @@ std::string DefaultRunDirectory(const std::string& scene_path) {
 
 int ExitCodeOf(RunStatus status) {
   switch (status) {
-    case RunStatus::kOk: return kExitOk;
-    case RunStatus::kUnstable: return kExitUnstable;
-    case RunStatus::kInterrupted: return kExitInterrupted;
-    case RunStatus::kWriteFailed: return kExitWriteFailed;
+    case RunStatus::kOk:
+      return kExitOk;
+    case RunStatus::kUnstable:
+      return kExitUnstable;
+    case RunStatus::kInterrupted:
+      return kExitInterrupted;
+    case RunStatus::kWriteFailed:
+      return kExitWriteFailed;
   }
   return kExitUnstable;
 }
-
 
 // Frame options as the recorder takes them; throws InputError for a bad size or camera.
 FrameSequenceOptions SequenceOptions(const FramesOptions& frames, bool progress) {
@@ -165,9 +169,10 @@ int MakeVideo(const FramesOptions& frames) {
   if (frames.video.empty()) return kExitOk;
   const std::string ffmpeg = FindProgram("ffmpeg");
   if (ffmpeg.empty()) {
-    std::fprintf(stderr, "formation: --video %s: ffmpeg is not installed (apt-get install "
-                 "ffmpeg); the frames are in %s\n", frames.video.c_str(),
-                 frames.directory.c_str());
+    std::fprintf(stderr,
+                 "formation: --video %s: ffmpeg is not installed (apt-get install "
+                 "ffmpeg); the frames are in %s\n",
+                 frames.video.c_str(), frames.directory.c_str());
     return kExitWriteFailed;
   }
   char rate[32];
@@ -185,7 +190,8 @@ int MakeVideo(const FramesOptions& frames) {
 }
 
 void PrintFrames(const FrameRecorder& recorder, const std::string& directory, double wall) {
-  std::fprintf(stderr, "wrote %d frames to %s in %.2f s (%.1f frames/s; render %.1f ms/frame, "
+  std::fprintf(stderr,
+               "wrote %d frames to %s in %.2f s (%.1f frames/s; render %.1f ms/frame, "
                "encode %.1f ms/frame on the encoder threads)\n",
                recorder.frames(), directory.c_str(), wall, recorder.frames() / std::max(wall, 1e-9),
                1e3 * recorder.render_seconds() / std::max(1, recorder.frames()),
@@ -234,7 +240,8 @@ void CheckRoomForLogs(const Scene& scene, const std::string& backend, const fs::
 // Refuses to overwrite a run unless forced, then makes the directory.
 void PrepareDirectory(const fs::path& out, bool force) {
   if (fs::exists(out / "summary.json") && !force) {
-    throw InputError(out.string() + ": already holds a run (summary.json); pass --force to "
+    throw InputError(out.string() +
+                     ": already holds a run (summary.json); pass --force to "
                      "overwrite it or --out to choose another directory");
   }
   std::error_code error;
@@ -250,8 +257,8 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
   std::string errors;
   for (const RobotMetrics& robot : summary.robots) {
     char text[96];
-    std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ",
-                  robot.name.c_str(), robot.final_error);
+    std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ", robot.name.c_str(),
+                  robot.final_error);
     errors += text;
   }
   // An unstable run's last logged state is the last finite one, before the step that failed.
@@ -262,8 +269,7 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
                scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
                unstable ? "; last finite state" : "", summary.simulated_time,
                unstable ? "" : "final ", unstable ? " there" : "", errors.c_str(),
-               summary.wall_time,
-               summary.real_time_factor, out.c_str());
+               summary.wall_time, summary.real_time_factor, out.c_str());
   if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
 }
 
@@ -280,8 +286,8 @@ RunSummary RunInto(const Scene& scene, Plant* plant, const fs::path& out, bool s
   std::unique_ptr<TrackerCsvWriter> tracker_log;
   std::vector<TrajectorySink*> sinks = {&log};
   if (auto* bullet = dynamic_cast<BulletPlant*>(plant)) {
-    tracker_log = std::make_unique<TrackerCsvWriter>(scene, *bullet,
-                                                     (out / "tracker.csv").string());
+    tracker_log =
+        std::make_unique<TrackerCsvWriter>(scene, *bullet, (out / "tracker.csv").string());
     sinks.push_back(tracker_log.get());
   } else {
     std::error_code ignored;
@@ -319,8 +325,8 @@ int RunCommand(const RunCommandOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options.scene);
   // A bad model or overlapping starts fail here.
   const std::unique_ptr<Plant> plant = MakePlant(options.backend, scene);
-  const fs::path out = options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path)
-                                               : options.out_dir;
+  const fs::path out =
+      options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path) : options.out_dir;
   CheckRoomForLogs(scene, options.backend, out);
   std::unique_ptr<FrameRecorder> frames;
   if (!options.frames.directory.empty()) {
@@ -353,7 +359,8 @@ int CompareCommand(const CompareCommandOptions& options) {
                            : fs::path(options.out_dir);
   CheckRoomForLogs(scene, "bullet", out);
   if (fs::exists(out / "comparison.json") && !options.force) {
-    throw InputError(out.string() + ": already holds a comparison; pass --force to overwrite "
+    throw InputError(out.string() +
+                     ": already holds a comparison; pass --force to overwrite "
                      "it or --out to choose another directory");
   }
   if (!options.quiet) PrintWarnings(scene);
@@ -364,8 +371,8 @@ int CompareCommand(const CompareCommandOptions& options) {
   for (int b = 0; b < 2; ++b) {
     const fs::path dir = out / backends[b];
     PrepareDirectory(dir, true);
-    summaries[b] = RunInto(scene, plants[b].get(), dir, !options.quiet, options.stop_requested,
-                           records[b]);
+    summaries[b] =
+        RunInto(scene, plants[b].get(), dir, !options.quiet, options.stop_requested, records[b]);
     if (!options.quiet || summaries[b].status != RunStatus::kOk) {
       PrintResult(scene, summaries[b], dir);
     }
@@ -375,15 +382,14 @@ int CompareCommand(const CompareCommandOptions& options) {
   WriteFileAtomically(out / "comparison.json",
                       ComparisonJson(comparison, summaries[0], summaries[1]));
   if (!options.quiet) {
-    std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(),
-                comparison.samples);
+    std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(), comparison.samples);
     std::printf("  %-12s %12s %12s %12s %14s %14s\n", "robot", "max dpos [m]", "rms dpos [m]",
                 "final dpos", "ideal |e| end", "bullet |e| end");
     for (size_t i = 0; i < comparison.robots.size(); ++i) {
       const RobotDeviation& d = comparison.robots[i];
-      std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(),
-                  d.max_position, d.rms_position, d.final_position,
-                  summaries[0].robots[i].final_error, summaries[1].robots[i].final_error);
+      std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(), d.max_position,
+                  d.rms_position, d.final_position, summaries[0].robots[i].final_error,
+                  summaries[1].robots[i].final_error);
     }
     std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
   }
@@ -395,11 +401,12 @@ int CompareCommand(const CompareCommandOptions& options) {
 
 int RenderCommand(const RenderCommandOptions& options) {
   const fs::path dir = options.run_dir;
-  const bool comparison = fs::exists(dir / "ideal" / "trajectory.csv") &&
-                          fs::exists(dir / "bullet" / "trajectory.csv");
+  const bool comparison =
+      fs::exists(dir / "ideal" / "trajectory.csv") && fs::exists(dir / "bullet" / "trajectory.csv");
   const fs::path main_dir = comparison ? dir / "bullet" : dir;
   if (!fs::exists(main_dir / "trajectory.csv") || !fs::exists(main_dir / "scene.yaml")) {
-    throw InputError(dir.string() + ": not a run or comparison directory (needs scene.yaml and "
+    throw InputError(dir.string() +
+                     ": not a run or comparison directory (needs scene.yaml and "
                      "trajectory.csv, as `formation run` writes them)");
   }
   const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
@@ -410,7 +417,7 @@ int RenderCommand(const RenderCommandOptions& options) {
   FramesOptions frames = options.frames;
   if (frames.directory.empty()) frames.directory = (dir / "frames").string();
   FrameRecorder recorder(scene, SequenceOptions(frames, !options.quiet),
-                         comparison ? std::string("bullet")
+                         comparison                             ? std::string("bullet")
                          : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
                                                                 : std::string("ideal"));
   const auto to_state = [](const LoggedSample& sample) {
@@ -460,10 +467,11 @@ int ValidateCommand(const std::string& scene_path) {
   // Build what a run would build, so expression and graph errors surface here too.
   const FormationController controller(scene);
   const IdealPlant plant(scene);
-  std::printf("%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
-              "logged every %g s\n",
-              scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
-              scene.time.dt, StepCount(scene.time), scene.time.log_every);
+  std::printf(
+      "%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
+      "logged every %g s\n",
+      scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
+      scene.time.dt, StepCount(scene.time), scene.time.log_every);
   for (size_t level = 0; level < controller.levels().size(); ++level) {
     std::printf("  level %zu:", level);
     for (int i = controller.levels()[level].begin; i < controller.levels()[level].end; ++i) {
@@ -484,8 +492,7 @@ int ValidateCommand(const std::string& scene_path) {
     std::printf("  bullet backend: ready, physics at %g Hz (%ld steps per control period)\n",
                 bullet.physics_rate(), PhysicsStepsPerControl(scene.time, scene.physics));
   } catch (const InputError& error) {
-    std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n",
-                 error.what());
+    std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n", error.what());
   }
   return kExitOk;
 }
@@ -494,13 +501,16 @@ int PlotCommand(const std::string& run_dir) {
   const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
                              fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");
   if (!is_comparison && !fs::exists(fs::path(run_dir) / "trajectory.csv")) {
-    throw InputError(run_dir + ": not a run or comparison directory (no trajectory.csv); make "
-                     "one with `formation run SCENE --out " + run_dir + "`");
+    throw InputError(run_dir +
+                     ": not a run or comparison directory (no trajectory.csv); make "
+                     "one with `formation run SCENE --out " +
+                     run_dir + "`");
   }
   const fs::path python = "/usr/bin/python3";
   if (!fs::exists(python)) {
-    throw InputError("formation plot needs /usr/bin/python3 with matplotlib: "
-                     "apt-get install python3-matplotlib");
+    throw InputError(
+        "formation plot needs /usr/bin/python3 with matplotlib: "
+        "apt-get install python3-matplotlib");
   }
   // The script sits next to the executable (copied there by the build), else in the sources.
   std::error_code ignored;

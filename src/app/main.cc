@@ -1,7 +1,6 @@
 // formation: the command line of the formation testbed.
 
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -14,9 +13,10 @@ namespace {
 
 std::atomic<bool> g_stop_requested{false};
 
-// The first SIGINT/SIGTERM/SIGHUP (Ctrl-C, a job scheduler, a dropped SSH session) asks the step or frame loop to stop at its next check, so the run
-// ends cleanly (summary written, logs flushed); a second one, for a user who does not want to
-// wait for that, ends the process at once like the default action would.
+// The first SIGINT/SIGTERM/SIGHUP (Ctrl-C, a job scheduler, a dropped SSH session) asks the
+// step or frame loop to stop at its next check, so the run ends cleanly (summary written, logs
+// flushed); a second one, for a user who does not want to wait for that, ends the process at
+// once like the default action would.
 void RequestStop(int signal) {
   if (g_stop_requested.exchange(true)) {
     std::signal(signal, SIG_DFL);
@@ -28,23 +28,26 @@ void RequestStop(int signal) {
 
 int main(int argc, char** argv) {
   using formation::RunCommandOptions;
-  CLI::App app{"formation: leader-follower formation control testbed (sliding-mode law of "
-               "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
-               "Mobile Robots\") on the paper's ideal model and on Bullet rigid-body physics."};
+  CLI::App app{
+      "formation: leader-follower formation control testbed (sliding-mode law of "
+      "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
+      "Mobile Robots\") on the paper's ideal model and on Bullet rigid-body physics."};
   app.set_version_flag("--version", formation::kFormationVersion);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
-             "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
-             "formation plot runs/paper_square\n  formation compare "
-             "scenes/paper_square_limited.yaml\n  formation render runs/paper_square --camera chase");
+  app.footer(
+      "Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
+      "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
+      "formation plot runs/paper_square\n  formation compare "
+      "scenes/paper_square_limited.yaml\n  formation render runs/paper_square --camera chase");
 
   RunCommandOptions run;
   CLI::App* run_app = app.add_subcommand(
-      "run", "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
-             "into the run directory.");
+      "run",
+      "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
+      "into the run directory.");
   const auto add_scene_options = [](CLI::App* command, formation::SceneOptions* scene) {
-    command->add_option("scene", scene->scene_path,
-                        "Scene file (YAML), e.g. scenes/paper_square.yaml")
+    command
+        ->add_option("scene", scene->scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
         ->required()
         ->check(CLI::ExistingFile);
     command->add_option("--duration", scene->duration, "Override time.duration [s]");
@@ -52,8 +55,9 @@ int main(int argc, char** argv) {
     command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
   };
   add_scene_options(run_app, &run.scene);
-  run_app->add_option("--backend", run.backend,
-                      "Plant backend: ideal (the paper's model) or bullet (rigid-body physics)")
+  run_app
+      ->add_option("--backend", run.backend,
+                   "Plant backend: ideal (the paper's model) or bullet (rigid-body physics)")
       ->capture_default_str()
       ->check(CLI::IsMember({"ideal", "bullet"}));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
@@ -62,15 +66,17 @@ int main(int argc, char** argv) {
   const auto add_frame_options = [](CLI::App* command, formation::FramesOptions* frames) {
     command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
     command->add_option("--size", frames->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
-    command->add_option("--camera", frames->camera,
-                        "top (orthographic, whole formation), chase (behind the leader) or "
-                        "fixed (the scene's render.camera)")
+    command
+        ->add_option("--camera", frames->camera,
+                     "top (orthographic, whole formation), chase (behind the leader) or "
+                     "fixed (the scene's render.camera)")
         ->capture_default_str();
     command->add_flag("--small-png", frames->small_png,
                       "Default PNG compression (smaller files, ~5x slower to write)");
-    command->add_option("--encoder-threads", frames->encoder_threads,
-                        "PNG encoder threads (0 = one less than the cores); frames do not "
-                        "depend on it")
+    command
+        ->add_option("--encoder-threads", frames->encoder_threads,
+                     "PNG encoder threads (0 = one less than the cores); frames do not "
+                     "depend on it")
         ->check(CLI::Range(0, 64));
     command->add_option("--video", frames->video,
                         "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
@@ -81,8 +87,9 @@ int main(int argc, char** argv) {
   add_frame_options(run_app, &run.frames);
   formation::CompareCommandOptions compare;
   CLI::App* compare_app = app.add_subcommand(
-      "compare", "Run a scene on both backends (ideal and bullet) and compare them: writes "
-                 "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table.");
+      "compare",
+      "Run a scene on both backends (ideal and bullet) and compare them: writes "
+      "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table.");
   add_scene_options(compare_app, &compare.scene);
   compare_app->add_option("--out", compare.out_dir,
                           "Comparison directory (default: runs/<scene file stem>_compare)");
@@ -91,8 +98,9 @@ int main(int argc, char** argv) {
 
   formation::RenderCommandOptions render;
   CLI::App* render_app = app.add_subcommand(
-      "render", "Render the frames of a run (or of a comparison: physics solid, ideal model "
-                "translucent) from its directory, without running it again.");
+      "render",
+      "Render the frames of a run (or of a comparison: physics solid, ideal model "
+      "translucent) from its directory, without running it again.");
   render_app->add_option("run_dir", render.run_dir, "Run or comparison directory")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -110,8 +118,9 @@ int main(int argc, char** argv) {
 
   std::string plot_dir;
   CLI::App* plot_app = app.add_subcommand(
-      "plot", "Draw a run's figures (trajectories, formation distances and angles, speed and "
-              "heading commands, errors) as PNG files in the run directory.");
+      "plot",
+      "Draw a run's figures (trajectories, formation distances and angles, speed and "
+      "heading commands, errors) as PNG files in the run directory.");
   plot_app->add_option("run_dir", plot_dir, "Run directory written by `formation run`")
       ->required()
       ->check(CLI::ExistingDirectory);

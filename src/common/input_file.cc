@@ -17,7 +17,8 @@ void CheckInputFile(const std::string& path, const char* what) {
     throw InputError(path + ": cannot open the " + what + ": no such file");
   }
   if (!std::filesystem::is_regular_file(status)) {
-    throw InputError(path + ": the " + what + " is not a regular file (a directory, device or "
+    throw InputError(path + ": the " + what +
+                     " is not a regular file (a directory, device or "
                      "pipe)");
   }
 }
@@ -27,8 +28,8 @@ std::string ReadInputFile(const std::string& path, const char* what, std::uintma
   std::error_code error;
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (!error && size > max_bytes) {
-    throw InputError(path + ": the " + what + " is " + std::to_string(size) +
-                     " bytes; at most " + std::to_string(max_bytes) + " are accepted");
+    throw InputError(path + ": the " + what + " is " + std::to_string(size) + " bytes; at most " +
+                     std::to_string(max_bytes) + " are accepted");
   }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": cannot open the " + what + ": " + std::strerror(errno));

@@ -47,8 +47,7 @@ Mesh MeshNextTo(const std::string& model_path, const YamlReader& reader, const Y
                 const std::string& path) {
   const YAML::Node node = reader.Require(map, path, "mesh");
   const std::string file = reader.String(node, path + ".mesh");
-  const std::filesystem::path mesh_path =
-      std::filesystem::path(model_path).parent_path() / file;
+  const std::filesystem::path mesh_path = std::filesystem::path(model_path).parent_path() / file;
   try {
     return LoadObjMesh(mesh_path.string());
   } catch (const InputError& error) {
@@ -75,8 +74,8 @@ RobotModel LoadRobotModel(const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
-    throw InputError(path + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " +
-                     error.msg);
+    throw InputError(path + ":" + std::to_string(error.mark.line + 1) +
+                     ": not valid YAML: " + error.msg);
   }
   if (!root || root.IsNull()) throw InputError(path + ": the model file is empty");
   reader.CheckKeys(root, "", {"name", "resembles", "chassis", "wheels", "casters", "tracker"});
@@ -92,16 +91,16 @@ RobotModel LoadRobotModel(const std::string& path) {
   model.chassis_inertia = Vector3(reader, chassis, "chassis", "inertia");
   for (size_t i = 0; i < 3; ++i) {
     if (!kSize(model.chassis_inertia[i])) {
-      reader.Fail(chassis["inertia"][i], "chassis.inertia[" + std::to_string(i) + "]",
-                  "= " + chassis["inertia"][i].Scalar() +
-                      ". Violated constraint: 0 < inertia <= 10 kg m²");
+      reader.Fail(
+          chassis["inertia"][i], "chassis.inertia[" + std::to_string(i) + "]",
+          "= " + chassis["inertia"][i].Scalar() + ". Violated constraint: 0 < inertia <= 10 kg m²");
     }
   }
   model.chassis_mesh = MeshNextTo(path, reader, chassis, "chassis");
 
   const YAML::Node wheels = reader.Require(root, "", "wheels");
-  reader.CheckKeys(wheels, "wheels", {"mesh", "radius", "mass", "track", "friction",
-                                       "max_torque", "max_speed"});
+  reader.CheckKeys(wheels, "wheels",
+                   {"mesh", "radius", "mass", "track", "friction", "max_torque", "max_speed"});
   model.wheel_radius = RequiredNumber(reader, wheels, "wheels", "radius", kSize, "in (0, 10] m");
   model.wheel_mass = RequiredNumber(reader, wheels, "wheels", "mass", kPositive, "> 0");
   model.track = RequiredNumber(reader, wheels, "wheels", "track", kSize, "in (0, 10] m");
@@ -120,8 +119,8 @@ RobotModel LoadRobotModel(const std::string& path) {
     CasterSpec caster;
     caster.x = RequiredNumber(reader, casters[i], caster_path, "x", nullptr, "");
     caster.y = RequiredNumber(reader, casters[i], caster_path, "y", nullptr, "");
-    caster.radius = RequiredNumber(reader, casters[i], caster_path, "radius", kSize,
-                                   "in (0, 10] m");
+    caster.radius =
+        RequiredNumber(reader, casters[i], caster_path, "radius", kSize, "in (0, 10] m");
     reader.OptionalNumber(casters[i], caster_path, "clearance", &caster.clearance, kNonNegative,
                           ">= 0");
     if (caster.radius + caster.clearance >= model.wheel_radius) {

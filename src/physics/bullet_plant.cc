@@ -1,11 +1,11 @@
 #include "physics/bullet_plant.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <chrono>
@@ -96,7 +96,7 @@ struct BulletPlant::Impl {
   std::vector<double> yaw_rates;
   std::vector<TrackerSample> tracker;
   std::string fault;
-  double time = 0.0;  // [s] of the last physics step's end
+  double time = 0.0;          // [s] of the last physics step's end
   double wall_physics = 0.0;  // wall time spent in Bullet's stepSimulation [s]
   double wall_tracker = 0.0;  // wall time spent measuring and in the tracker [s]
   long collision_count = 0;
@@ -129,8 +129,8 @@ struct BulletPlant::Impl {
     return shape;
   }
 
-  void AddCollider(btMultiBody* body, int link, btCollisionShape* shape, double friction,
-                   int robot, const btTransform& pose) {
+  void AddCollider(btMultiBody* body, int link, btCollisionShape* shape, double friction, int robot,
+                   const btTransform& pose) {
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
     collider->setCollisionShape(shape);
     collider->setWorldTransform(pose);
@@ -163,11 +163,10 @@ struct BulletPlant::Impl {
     const double wheel_radial = model.wheel_mass * r * r / 4.0;
     for (const int link : {kLeftWheel, kRightWheel}) {
       const double side = link == kLeftWheel ? 1.0 : -1.0;
-      body->setupRevolute(link, model.wheel_mass,
-                          btVector3(wheel_radial, wheel_axial, wheel_radial), -1,
-                          btQuaternion::getIdentity(), btVector3(0, 1, 0),
-                          btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0),
-                          true);
+      body->setupRevolute(
+          link, model.wheel_mass, btVector3(wheel_radial, wheel_axial, wheel_radial), -1,
+          btQuaternion::getIdentity(), btVector3(0, 1, 0),
+          btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0), true);
     }
     // Casters: balls on fixed joints, separate links so that they can be frictionless while
     // the chassis is not (one compound collider would be slower to collide, too).
@@ -202,9 +201,10 @@ struct BulletPlant::Impl {
     auto* hull = new btConvexHullShape();
     const Mesh& mesh = model.chassis_mesh;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
-      hull->addPoint(btVector3(mesh.positions[3 * v], mesh.positions[3 * v + 1],
-                               mesh.positions[3 * v + 2]) - com,
-                     false);
+      hull->addPoint(
+          btVector3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]) -
+              com,
+          false);
     }
     hull->recalcLocalAabb();
     hull->setMargin(kHullMargin);
@@ -321,8 +321,7 @@ struct BulletPlant::Impl {
           fault = who + "the body state went non-finite";
         } else if (up.z() < kFlippedUpZ) {
           fault = who + "the chassis flipped (tilt " +
-                  FormatNumber(std::round(std::acos(std::min(1.0, up.z())) * 180 / M_PI)) +
-                  "°)";
+                  FormatNumber(std::round(std::acos(std::min(1.0, up.z())) * 180 / M_PI)) + "°)";
         } else if (height > robot.resting_com_height + kAirborneHeight) {
           fault = who + "the chassis left the ground (" + FormatNumber(height) + " m up)";
         }
@@ -379,11 +378,10 @@ struct BulletPlant::Impl {
         // same rate offset. The wheel servos then resist both, within their torque limit.
         const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
         robot.body->addBaseForce(rotation * btVector3(robot.mass * wi.v, 0, 0));
-        robot.body->addBaseTorque(
-            btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
+        robot.body->addBaseTorque(btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
       }
-      robot.targets = TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i],
-                                 *robot.model);
+      robot.targets =
+          TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i], *robot.model);
       robot.motors[0]->setVelocityTarget(robot.targets.left);
       robot.motors[1]->setVelocityTarget(robot.targets.right);
     }
@@ -398,10 +396,9 @@ struct BulletPlant::Impl {
       RobotBody& robot = robots[i];
       robot.lag_model = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
       const double limit = robot.model->max_torque * h;
-      const bool torque = std::abs(robot.motors[0]->getAppliedImpulse(0)) >=
-                              kTorqueSaturation * limit ||
-                          std::abs(robot.motors[1]->getAppliedImpulse(0)) >=
-                              kTorqueSaturation * limit;
+      const bool torque =
+          std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
+          std::abs(robot.motors[1]->getAppliedImpulse(0)) >= kTorqueSaturation * limit;
       robot.speed_saturated_steps += robot.targets.saturated;
       robot.torque_saturated_steps += torque;
       if ((torque || robot.targets.saturated) && robot.first_saturation_time < 0) {
@@ -454,10 +451,9 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
           impl.model_of[i]->footprint_radius() + impl.model_of[j]->footprint_radius();
       if (gap < needed) {
         const int line = std::max(a.line, b.line);
-        throw InputError(scene.source_path + (line > 0 ? ":" + std::to_string(line) : "") +
-                         ": " + a.key_path + " (" + a.name + ") and " +
-                         b.key_path + " (" + b.name + ") start " +
-                         FormatNumber(std::round(gap * 1000) / 1000) +
+        throw InputError(scene.source_path + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
+                         a.key_path + " (" + a.name + ") and " + b.key_path + " (" + b.name +
+                         ") start " + FormatNumber(std::round(gap * 1000) / 1000) +
                          " m apart; their bodies need " +
                          FormatNumber(std::round(needed * 1000) / 1000) +
                          " m (footprint radii) and would overlap under --backend bullet");
@@ -507,8 +503,8 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];
-    const std::string who = "robot " + impl.scene.robots[i].name + " (model " +
-                            robot.model->name + "): ";
+    const std::string who =
+        "robot " + impl.scene.robots[i].name + " (model " + robot.model->name + "): ";
     if (robot.max_abs_v_cmd > robot.model->top_speed()) {
       warnings.push_back(who + "commanded speeds up to " +
                          FormatNumber(std::round(robot.max_abs_v_cmd * 100) / 100) +
@@ -535,25 +531,24 @@ std::vector<std::pair<std::string, double>> BulletPlant::WallTimes() const {
 std::string BulletPlant::ReportJson() const {
   const Impl& impl = *impl_;
   const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
-  std::string json = "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
-                     ", \"physics_steps_per_control\": " +
-                     std::to_string(impl.steps_per_control) +
-                     ", \"solver_iterations\": " +
-                     std::to_string(impl.scene.physics.solver_iterations) +
-                     ",\n    \"robots\": [";
+  std::string json =
+      "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
+      ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
+      ", \"solver_iterations\": " + std::to_string(impl.scene.physics.solver_iterations) +
+      ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];
-    json += std::string(i ? ",\n      " : "\n      ") + "{\"name\": " +
-            quote(impl.scene.robots[i].name) + ", \"model\": " + quote(robot.model->name) +
+    json += std::string(i ? ",\n      " : "\n      ") +
+            "{\"name\": " + quote(impl.scene.robots[i].name) +
+            ", \"model\": " + quote(robot.model->name) +
             ", \"top_speed\": " + FormatNumber(robot.model->top_speed()) +
             ", \"speed_saturated_fraction\": " +
             FormatNumber(static_cast<double>(robot.speed_saturated_steps) / steps) +
             ", \"torque_saturated_fraction\": " +
             FormatNumber(static_cast<double>(robot.torque_saturated_steps) / steps) +
             ", \"first_saturation_time\": " +
-            (robot.first_saturation_time < 0 ? "null"
-                                             : FormatNumber(robot.first_saturation_time)) +
+            (robot.first_saturation_time < 0 ? "null" : FormatNumber(robot.first_saturation_time)) +
             "}";
   }
   json += "],\n    \"collisions\": {\"count\": " + std::to_string(impl.collision_count) +

@@ -24,12 +24,12 @@ namespace formation {
 
 /// What the tracker of one robot is doing at the current instant (tracker.csv).
 struct TrackerSample {
-  double v_model = 0.0;            ///< lag model speed V_m [m/s]
-  double theta_model = 0.0;        ///< lag model heading θ_m [rad]
-  double wheel_left_target = 0.0;  ///< [rad/s]
-  double wheel_right_target = 0.0; ///< [rad/s]
-  double wheel_left = 0.0;         ///< measured [rad/s]
-  double wheel_right = 0.0;        ///< measured [rad/s]
+  double v_model = 0.0;             ///< lag model speed V_m [m/s]
+  double theta_model = 0.0;         ///< lag model heading θ_m [rad]
+  double wheel_left_target = 0.0;   ///< [rad/s]
+  double wheel_right_target = 0.0;  ///< [rad/s]
+  double wheel_left = 0.0;          ///< measured [rad/s]
+  double wheel_right = 0.0;         ///< measured [rad/s]
 };
 
 class BulletPlant final : public Plant {

@@ -52,14 +52,19 @@ class IndexedIslandCallback final : public MultiBodyInplaceSolverIslandCallback 
   static std::pair<Constraint**, Constraint**> IslandRange(Constraint** sorted, int count,
                                                            int island, IslandOf island_of) {
     if (count == 0) return {sorted, sorted};
-    return std::equal_range(
-        sorted, sorted + count, island,
-        [island_of](const auto& a, const auto& b) { return Key(a, island_of) < Key(b, island_of); });
+    return std::equal_range(sorted, sorted + count, island,
+                            [island_of](const auto& a, const auto& b) {
+                              return Key(a, island_of) < Key(b, island_of);
+                            });
   }
   template <typename Constraint, typename IslandOf>
-  static int Key(Constraint* constraint, IslandOf island_of) { return island_of(constraint); }
+  static int Key(Constraint* constraint, IslandOf island_of) {
+    return island_of(constraint);
+  }
   template <typename IslandOf>
-  static int Key(int island, IslandOf) { return island; }
+  static int Key(int island, IslandOf) {
+    return island;
+  }
 };
 
 class IndexedIslandWorld final : public btMultiBodyDynamicsWorld {

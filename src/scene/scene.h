@@ -14,9 +14,9 @@ namespace formation {
 
 /// Timing of a run. The control law runs every `dt` and holds its commands in between.
 struct TimeConfig {
-  double duration = 60.0;  ///< simulated time [s], > 0
-  double dt = 0.001;       ///< control period [s]; a whole number of dt makes up `duration`
-  double log_every = 0.01; ///< logging period [s]; a whole multiple of dt
+  double duration = 60.0;   ///< simulated time [s], > 0
+  double dt = 0.001;        ///< control period [s]; a whole number of dt makes up `duration`
+  double log_every = 0.01;  ///< logging period [s]; a whole multiple of dt
 };
 
 /// The plant of eq. (1): first-order lags on speed and heading ("robot:" in a scene).
@@ -30,11 +30,11 @@ enum class SwitchFunction { kTanh, kSign };
 
 /// Gains of the sliding-mode law of NOTES.md ("controller:" in a scene).
 struct ControllerParams {
-  double lambda = 5.0;                     ///< sliding-surface slope λ = λx = λy [1/s], > 0
-  double k = 4.0;                          ///< switching gain k = kx = ky [m/s²], >= 0
+  double lambda = 5.0;  ///< sliding-surface slope λ = λx = λy [1/s], > 0
+  double k = 4.0;       ///< switching gain k = kx = ky [m/s²], >= 0
   SwitchFunction switch_function = SwitchFunction::kTanh;  ///< σ
-  double switch_slope = 5.0;               ///< β in tanh(β s) [s/m], > 0
-  double v_min = 0.05;                     ///< ε, the |V| floor of Remark 1 [m/s], > 0
+  double switch_slope = 5.0;                               ///< β in tanh(β s) [s/m], > 0
+  double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
 };
@@ -57,9 +57,9 @@ struct PhysicsConfig {
   /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 240 Hz that
   /// puts a whole number of physics steps in the control period dt.
   double rate = 0.0;
-  int solver_iterations = 10;   ///< constraint solver iterations per physics step, >= 1
-  double ground_friction = 1.0; ///< Coulomb coefficient of the floor (Bullet multiplies it by
-                                ///< the wheel's), > 0
+  int solver_iterations = 10;    ///< constraint solver iterations per physics step, >= 1
+  double ground_friction = 1.0;  ///< Coulomb coefficient of the floor (Bullet multiplies it by
+                                 ///< the wheel's), > 0
   PhysicsDisturbance disturbance = PhysicsDisturbance::kModel;
 };
 
@@ -68,10 +68,10 @@ const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance);
 
 /// The fixed camera of rendered frames ("render: {camera: ...}" in a scene).
 struct RenderCameraConfig {
-  bool given = false;                       ///< false: the renderer picks a view of the path
-  std::array<double, 3> eye{-8, -12, 10};   ///< [m], world frame
-  std::array<double, 3> target{0, 0, 0};    ///< [m]
-  double fov = 45.0;                        ///< vertical field of view [deg], in (1, 170)
+  bool given = false;                      ///< false: the renderer picks a view of the path
+  std::array<double, 3> eye{-8, -12, 10};  ///< [m], world frame
+  std::array<double, 3> target{0, 0, 0};   ///< [m]
+  double fov = 45.0;                       ///< vertical field of view [deg], in (1, 170)
 };
 
 /// Physics steps per control period for `time` and `physics`, >= 1.
@@ -94,20 +94,20 @@ struct PathSpec {
 /// One robot, defaults resolved. The leader is robots[0] and has no `follows`.
 struct RobotSpec {
   std::string name;
-  int line = 0;                ///< line of its entry in the scene file (1-based), for messages
-  std::string key_path;        ///< "leader" or "followers[2]", for messages
+  int line = 0;          ///< line of its entry in the scene file (1-based), for messages
+  std::string key_path;  ///< "leader" or "followers[2]", for messages
   StartState start;
   LagParams lag;
   ControllerParams controller;
   DisturbanceSpec disturbance;
-  std::string model;           ///< robot model file for the physics backend (absolute path)
-  std::string model_origin;    ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
+  std::string model;         ///< robot model file for the physics backend (absolute path)
+  std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
-  std::string follows;         ///< name of the robot whose frame it keeps; empty for the leader
-  int level = 0;               ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
-  double distance = 0.0;       ///< d [m], > 0
-  double angle = 0.0;          ///< φ [rad]
+  std::string follows;    ///< name of the robot whose frame it keeps; empty for the leader
+  int level = 0;          ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
+  double distance = 0.0;  ///< d [m], > 0
+  double angle = 0.0;     ///< φ [rad]
 };
 
 /// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of
@@ -123,7 +123,7 @@ struct Scene {
   PathSpec path;
   std::vector<RobotSpec> robots;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run
-  std::string time_origin;  ///< "FILE:LINE:COL: time" of the time section, for messages
+  std::string time_origin;            ///< "FILE:LINE:COL: time" of the time section, for messages
   /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.
   std::map<std::string, std::string> expression_origins;
 };

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 #include <sstream>
-#include <filesystem>
 
 #include "common/error.h"
 #include "common/hash.h"
@@ -41,7 +41,6 @@ constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
 // Beyond this, a heading or position is not a typo we could act on but a unit error.
 constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
 
-
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxAbsoluteCoordinate; };
@@ -54,13 +53,16 @@ void ReadTime(const YamlReader& reader, const YAML::Node& node, TimeConfig* time
 }
 
 void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig* physics) {
-  reader.CheckKeys(node, "physics", {"rate", "solver_iterations", "ground_friction", "disturbance"});
-  reader.OptionalNumber(node, "physics", "rate", &physics->rate,
-                        [](double v) { return v >= 0.0 && v <= 1e6; }, "in [0, 1e6] Hz (0 = automatic)");
+  reader.CheckKeys(node, "physics",
+                   {"rate", "solver_iterations", "ground_friction", "disturbance"});
+  reader.OptionalNumber(
+      node, "physics", "rate", &physics->rate, [](double v) { return v >= 0.0 && v <= 1e6; },
+      "in [0, 1e6] Hz (0 = automatic)");
   double iterations = physics->solver_iterations;
-  reader.OptionalNumber(node, "physics", "solver_iterations", &iterations,
-                        [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
-                        "a whole number in [1, 1000]");
+  reader.OptionalNumber(
+      node, "physics", "solver_iterations", &iterations,
+      [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
+      "a whole number in [1, 1000]");
   physics->solver_iterations = static_cast<int>(iterations);
   reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
                         "> 0");
@@ -73,7 +75,8 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
     } else if (value == "both") {
       physics->disturbance = PhysicsDisturbance::kBoth;
     } else {
-      reader.Fail(child, "physics.disturbance", "= \"" + value + "\": expected model, force or both");
+      reader.Fail(child, "physics.disturbance",
+                  "= \"" + value + "\": expected model, force or both");
     }
   }
 }
@@ -93,8 +96,9 @@ void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraCo
       target[i] = reader.Number(point[i], path + "[" + std::to_string(i) + "]");
     }
   }
-  reader.OptionalNumber(fixed, "render.camera", "fov", &camera->fov,
-                        [](double v) { return v > 1.0 && v < 170.0; }, "in (1, 170) degrees");
+  reader.OptionalNumber(
+      fixed, "render.camera", "fov", &camera->fov, [](double v) { return v > 1.0 && v < 170.0; },
+      "in (1, 170) degrees");
   if (camera->eye == camera->target) {
     reader.Fail(fixed, "render.camera", "eye and target are the same point");
   }
@@ -207,23 +211,26 @@ void CheckTime(const TimeConfig& time, const PhysicsConfig& physics, const std::
     return std::abs(ratio - std::round(ratio)) <= kWholeRatioTolerance * std::max(1.0, ratio);
   };
   if (time.duration / time.dt > kMaxSteps) {
-    fail("duration / dt = " + FormatNumber(time.duration / time.dt) + " control steps. Violated "
+    fail("duration / dt = " + FormatNumber(time.duration / time.dt) +
+         " control steps. Violated "
          "constraint: at most 1e9 steps (about a day of wall time for a small formation)");
   }
   if (!is_whole(time.duration / time.dt)) {
-    fail("duration = " + FormatNumber(time.duration) + " is not a whole number of dt = " +
-         FormatNumber(time.dt) + " steps");
+    fail("duration = " + FormatNumber(time.duration) +
+         " is not a whole number of dt = " + FormatNumber(time.dt) + " steps");
   }
   if (time.log_every < time.dt || !is_whole(time.log_every / time.dt)) {
-    fail("log_every = " + FormatNumber(time.log_every) + " is not a whole multiple of dt = " +
-         FormatNumber(time.dt));
+    fail("log_every = " + FormatNumber(time.log_every) +
+         " is not a whole multiple of dt = " + FormatNumber(time.dt));
   }
-  if (physics.rate > 0.0 && (time.dt * physics.rate < 1.0 - kWholeRatioTolerance ||
-                             !is_whole(time.dt * physics.rate))) {
-    fail("dt = " + FormatNumber(time.dt) + " is not a whole number of physics steps at "
-         "physics.rate = " + FormatNumber(physics.rate) + " Hz (dt·rate = " +
-         FormatNumber(time.dt * physics.rate) + "); choose a rate that is a multiple of 1/dt = " +
-         FormatNumber(1.0 / time.dt) + " Hz, or 0 for automatic");
+  if (physics.rate > 0.0 &&
+      (time.dt * physics.rate < 1.0 - kWholeRatioTolerance || !is_whole(time.dt * physics.rate))) {
+    fail("dt = " + FormatNumber(time.dt) +
+         " is not a whole number of physics steps at "
+         "physics.rate = " +
+         FormatNumber(physics.rate) + " Hz (dt·rate = " + FormatNumber(time.dt * physics.rate) +
+         "); choose a rate that is a multiple of 1/dt = " + FormatNumber(1.0 / time.dt) +
+         " Hz, or 0 for automatic");
   }
 }
 
@@ -236,10 +243,9 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
     const RobotSpec& robot = scene.robots[i];
     const auto [it, inserted] = index.emplace(robot.name, static_cast<int>(i));
     if (!inserted) {
-      throw InputError(reader.source() + ":" + std::to_string(robot.line) + ": " +
-                       robot.key_path + ".name = \"" + robot.name +
-                       "\": duplicate robot name (also " + scene.robots[it->second].key_path +
-                       ")");
+      throw InputError(reader.source() + ":" + std::to_string(robot.line) + ": " + robot.key_path +
+                       ".name = \"" + robot.name + "\": duplicate robot name (also " +
+                       scene.robots[it->second].key_path + ")");
     }
   }
   for (size_t i = 1; i < scene.robots.size(); ++i) {
@@ -285,8 +291,8 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
 // more than kMaxScannedInstants steps are checked at that many evenly spaced instants, so a
 // long scene still loads in well under a second.
 void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
-  std::vector<std::pair<std::string, std::string>> expressions = {
-      {"leader.path.x", scene.path.x}, {"leader.path.y", scene.path.y}};
+  std::vector<std::pair<std::string, std::string>> expressions = {{"leader.path.x", scene.path.x},
+                                                                  {"leader.path.y", scene.path.y}};
   for (const RobotSpec& robot : scene.robots) {
     expressions.push_back({robot.key_path + ".disturbance.v", robot.disturbance.v});
     expressions.push_back({robot.key_path + ".disturbance.theta", robot.disturbance.theta});
@@ -304,8 +310,8 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
       const double t = static_cast<double>(k) * scene.time.dt;
       const double value = expression.Evaluate(t);
       if (!std::isfinite(value)) {
-        throw InputError(where + " = \"" + text + "\" is " +
-                         FormatNumber(value) + " at t = " + FormatNumber(t) +
+        throw InputError(where + " = \"" + text + "\" is " + FormatNumber(value) +
+                         " at t = " + FormatNumber(t) +
                          " s. Violated constraint: finite at every control instant");
       }
     }
@@ -323,22 +329,23 @@ void AddWarnings(Scene* scene) {
                                 "chatters and its followers will likely diverge (NOTES.md). "
                                 "Use switch: tanh on followed robots.");
     }
-    const double fastest = std::max({robot.lag.lambda_v, robot.lag.lambda_theta,
-                                     robot.controller.lambda});
+    const double fastest =
+        std::max({robot.lag.lambda_v, robot.lag.lambda_theta, robot.controller.lambda});
     if (fastest * time.dt > 0.2) {
-      scene->warnings.push_back(robot.key_path + " (" + robot.name + "): dt = " +
-                                FormatNumber(time.dt) + " is coarse for its rates (max rate " +
-                                FormatNumber(fastest) +
-                                " 1/s); the sampled loop may go unstable. Try dt <= " +
-                                FormatNumber(0.05 / fastest) + ".");
+      scene->warnings.push_back(
+          robot.key_path + " (" + robot.name + "): dt = " + FormatNumber(time.dt) +
+          " is coarse for its rates (max rate " + FormatNumber(fastest) +
+          " 1/s); the sampled loop may go unstable. Try dt <= " + FormatNumber(0.05 / fastest) +
+          ".");
     }
   }
 }
 
 Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
-  reader.CheckKeys(root, "", {"name", "time", "physics", "render", "model", "robot",
-                              "controller", "disturbance", "leader", "followers"});
+  reader.CheckKeys(root, "",
+                   {"name", "time", "physics", "render", "model", "robot", "controller",
+                    "disturbance", "leader", "followers"});
   Scene scene;
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
@@ -380,22 +387,23 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (followers.size() > kMaxFollowers) {
     reader.Fail(followers, "followers",
                 "lists " + std::to_string(followers.size()) + " robots; at most " +
-                    std::to_string(kMaxFollowers) + " are supported (the ideal backend steps "
+                    std::to_string(kMaxFollowers) +
+                    " are supported (the ideal backend steps "
                     "~1e7 robot-steps/s, so 1e5 robots already take 10 ms per control step)");
   }
   std::vector<YAML::Node> follows_nodes(1);
   for (size_t i = 0; i < followers.size(); ++i) {
     const YAML::Node entry = followers[i];
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
-    reader.CheckKeys(entry, entry_path, {"name", "distance", "angle", "follows", "start", "model",
-                                         "robot", "controller", "disturbance"});
+    reader.CheckKeys(entry, entry_path,
+                     {"name", "distance", "angle", "follows", "start", "model", "robot",
+                      "controller", "disturbance"});
     RobotSpec follower = defaults;
     ReadRobotCommon(reader, entry, entry_path, &follower);
     reader.Require(entry, entry_path, "distance");
     reader.Require(entry, entry_path, "angle");
     reader.OptionalNumber(entry, entry_path, "distance", &follower.distance, kPositive, "> 0");
-    reader.OptionalNumber(entry, entry_path, "angle", &follower.angle, kCoordinate,
-                          "within ±1e7");
+    reader.OptionalNumber(entry, entry_path, "angle", &follower.angle, kCoordinate, "within ±1e7");
     follower.follows = leader_spec.name;
     follows_nodes.push_back(entry["follows"] ? entry["follows"] : entry);
     if (const YAML::Node follows = entry["follows"]) {
@@ -427,9 +435,12 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
 
 const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
   switch (disturbance) {
-    case PhysicsDisturbance::kModel: return "model";
-    case PhysicsDisturbance::kForce: return "force";
-    case PhysicsDisturbance::kBoth: return "both";
+    case PhysicsDisturbance::kModel:
+      return "model";
+    case PhysicsDisturbance::kForce:
+      return "force";
+    case PhysicsDisturbance::kBoth:
+      return "both";
   }
   return "model";
 }

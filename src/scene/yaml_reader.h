@@ -125,8 +125,8 @@ class YamlReader {
     const std::string child_path = Join(path, key);
     const double read = Number(child, child_path);
     if (check && !check(read)) {
-      Fail(child, child_path, "= " + child.Scalar() + ". Violated constraint: " + key + " " +
-                                  constraint);
+      Fail(child, child_path,
+           "= " + child.Scalar() + ". Violated constraint: " + key + " " + constraint);
     }
     *value = read;
   }
@@ -176,6 +176,5 @@ class YamlReader {
   // Filled while reading; a record of where things were, not state the reading depends on.
   mutable std::map<std::string, std::string> expression_origins_;
 };
-
 
 }  // namespace formation

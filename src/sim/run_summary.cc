@@ -12,10 +12,18 @@ std::string Quote(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char escaped[8];
@@ -35,10 +43,14 @@ std::string Number(double value) { return std::isfinite(value) ? FormatNumber(va
 
 const char* RunStatusName(RunStatus status) {
   switch (status) {
-    case RunStatus::kOk: return "ok";
-    case RunStatus::kUnstable: return "unstable";
-    case RunStatus::kInterrupted: return "interrupted";
-    case RunStatus::kWriteFailed: return "write_failed";
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kUnstable:
+      return "unstable";
+    case RunStatus::kInterrupted:
+      return "interrupted";
+    case RunStatus::kWriteFailed:
+      return "write_failed";
   }
   return "unknown";
 }

@@ -22,14 +22,14 @@ const char* RunStatusName(RunStatus status);
 /// Per-robot formation metrics, over every control step of the run.
 struct RobotMetrics {
   std::string name;
-  std::string follows;               ///< "" for the leader
-  double distance = 0.0;             ///< desired d [m] (followers)
-  double angle = 0.0;                ///< desired φ [rad] (followers)
-  double final_error = 0.0;          ///< |e| = |p − p_ref| at the last step [m]
+  std::string follows;                  ///< "" for the leader
+  double distance = 0.0;                ///< desired d [m] (followers)
+  double angle = 0.0;                   ///< desired φ [rad] (followers)
+  double final_error = 0.0;             ///< |e| = |p − p_ref| at the last step [m]
   double rms_error_last_quarter = 0.0;  ///< RMS of |e| over t ≥ 0.75·duration [m]
-  double settling_time = -1.0;       ///< first t after which |e| < 0.05 m stays; −1 = never [s]
-  double max_abs_v_cmd = 0.0;        ///< max |Vc| [m/s]
-  double backwards_fraction = 0.0;   ///< fraction of steps with V < 0
+  double settling_time = -1.0;      ///< first t after which |e| < 0.05 m stays; −1 = never [s]
+  double max_abs_v_cmd = 0.0;       ///< max |Vc| [m/s]
+  double backwards_fraction = 0.0;  ///< fraction of steps with V < 0
 };
 
 /// The whole record of a run: its results go to summary.json, which repeats byte for byte
@@ -47,7 +47,7 @@ struct RunSummary {
   double wall_time = 0.0;         ///< [s]
   double real_time_factor = 0.0;  ///< simulated_time / wall_time
   RunStatus status = RunStatus::kOk;
-  std::string message;            ///< why it stopped, when status != ok
+  std::string message;  ///< why it stopped, when status != ok
   std::vector<std::string> warnings;
   std::vector<RobotMetrics> robots;
   std::string plant_report = "{}";  ///< the backend's own facts, a JSON object (Plant::ReportJson)

@@ -21,12 +21,15 @@ struct MetricsAccumulator {
   std::vector<long> last_unsettled_step;  // last k with |e| ≥ kSettledError; −1 = none
   std::vector<double> max_abs_v_cmd;      // [m/s]
   std::vector<long> backwards_steps;
-  std::vector<double> final_error;        // [m]
+  std::vector<double> final_error;  // [m]
   long quarter_steps = 0;
 
   explicit MetricsAccumulator(int count)
-      : error_squared_sum(count, 0.0), last_unsettled_step(count, -1), max_abs_v_cmd(count, 0.0),
-        backwards_steps(count, 0), final_error(count, 0.0) {}
+      : error_squared_sum(count, 0.0),
+        last_unsettled_step(count, -1),
+        max_abs_v_cmd(count, 0.0),
+        backwards_steps(count, 0),
+        final_error(count, 0.0) {}
 
   void Add(long k, bool in_last_quarter, const RobotStates& states, const ControlOutput& control) {
     const int count = states.size();
@@ -52,9 +55,8 @@ std::string FindBadValue(const Scene& scene, const RobotStates& states,
   // Fast path: one pass with no branches per robot.
   double worst = 0.0;
   for (int i = 0; i < count; ++i) {
-    const double m = std::max({std::abs(states.x[i]), std::abs(states.y[i]),
-                               std::abs(states.v[i]), std::abs(states.theta[i]),
-                               std::abs(control.commands.v_cmd[i]),
+    const double m = std::max({std::abs(states.x[i]), std::abs(states.y[i]), std::abs(states.v[i]),
+                               std::abs(states.theta[i]), std::abs(control.commands.v_cmd[i]),
                                std::abs(control.commands.theta_cmd[i])});
     worst = std::max(worst, m);
     // std::max drops NaN depending on argument order; catch it explicitly.
@@ -62,9 +64,12 @@ std::string FindBadValue(const Scene& scene, const RobotStates& states,
   }
   if (worst <= kDivergenceBound) return "";
   for (int i = 0; i < count; ++i) {
-    const std::pair<const char*, double> values[] = {
-        {"x", states.x[i]}, {"y", states.y[i]}, {"v", states.v[i]}, {"theta", states.theta[i]},
-        {"v_cmd", control.commands.v_cmd[i]}, {"theta_cmd", control.commands.theta_cmd[i]}};
+    const std::pair<const char*, double> values[] = {{"x", states.x[i]},
+                                                     {"y", states.y[i]},
+                                                     {"v", states.v[i]},
+                                                     {"theta", states.theta[i]},
+                                                     {"v_cmd", control.commands.v_cmd[i]},
+                                                     {"theta_cmd", control.commands.theta_cmd[i]}};
     for (const auto& [variable, value] : values) {
       if (!std::isfinite(value) || std::abs(value) > kDivergenceBound) {
         return "robot " + scene.robots[i].name + ": " + variable + " = " + FormatNumber(value) +

@@ -20,7 +20,8 @@ std::vector<LoggedSample> ReadTrajectoryCsv(const std::string& path, const Scene
     throw InputError(path + ":1: not a trajectory.csv (header differs)");
   }
   std::map<std::string, int> index;
-  for (size_t i = 0; i < scene.robots.size(); ++i) index[scene.robots[i].name] = static_cast<int>(i);
+  for (size_t i = 0; i < scene.robots.size(); ++i)
+    index[scene.robots[i].name] = static_cast<int>(i);
   const int robots = static_cast<int>(scene.robots.size());
   std::vector<LoggedSample> samples;
   long number = 1;

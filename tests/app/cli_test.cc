@@ -31,8 +31,7 @@ fs::path FreshDirectory(const std::string& name) {
 
 TEST(Cli, RunWritesTheRunDirectory) {
   const fs::path out = FreshDirectory("run");
-  const CliResult result =
-      RunCli("run " + kPaperScene + " --duration 2 --out " + out.string());
+  const CliResult result = RunCli("run " + kPaperScene + " --duration 2 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("paper-square [ideal]: ok"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("real time"), std::string::npos);
@@ -53,8 +52,7 @@ TEST(Cli, RunWritesTheRunDirectory) {
 
 TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
   const fs::path first = FreshDirectory("first"), second = FreshDirectory("second");
-  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + first.string()).exit_code,
-            0);
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + first.string()).exit_code, 0);
   const CliResult again =
       RunCli("run " + (first / "scene.yaml").string() + " -q --out " + second.string());
   ASSERT_EQ(again.exit_code, 0) << again.output;
@@ -63,14 +61,13 @@ TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
 
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
   const fs::path out = FreshDirectory("force");
-  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code,
-            0);
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code, 0);
   const CliResult refused = RunCli("run " + kPaperScene + " --duration 0.5 --out " + out.string());
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_NE(refused.output.find("--force"), std::string::npos);
-  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --force --out " + out.string())
-                .exit_code,
-            0);
+  EXPECT_EQ(
+      RunCli("run " + kPaperScene + " --duration 0.5 -q --force --out " + out.string()).exit_code,
+      0);
 }
 
 TEST(Cli, BadSceneFailsWithFileLineAndKeyAndWritesNothing) {
@@ -153,8 +150,8 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
   const std::string reference =
       std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
   // wedge_6 uses muParser's ?: which the Python reference does not parse.
-  for (const char* scene : {"paper_square", "paper_square_limited", "chain", "circle",
-                            "line_abreast"}) {
+  for (const char* scene :
+       {"paper_square", "paper_square_limited", "chain", "circle", "line_abreast"}) {
     const fs::path out = FreshDirectory(std::string("reference_") + scene);
     ASSERT_EQ(RunCli("run " + std::string(FORMATION_SOURCE_DIR) + "/scenes/" + scene +
                      ".yaml -q --out " + out.string())
@@ -179,7 +176,8 @@ TEST(Cli, BulletRunWritesTheTrackerLog) {
   const fs::path out = FreshDirectory("bullet");
   const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
                                   "/scenes/paper_square_limited.yaml --backend bullet "
-                                  "--duration 1 --out " + out.string());
+                                  "--duration 1 --out " +
+                                  out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const std::string tracker = ReadFile(out / "tracker.csv");
   EXPECT_EQ(tracker.substr(0, tracker.find('\n')),
@@ -194,13 +192,13 @@ TEST(Cli, BulletRunWritesTheTrackerLog) {
 
 TEST(Cli, CompareWritesBothRunsAndTheirDeviation) {
   const fs::path out = FreshDirectory("compare");
-  const CliResult result = RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
-                                  "/scenes/paper_square_limited.yaml --duration 1 --out " +
-                                  out.string());
+  const CliResult result =
+      RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+             "/scenes/paper_square_limited.yaml --duration 1 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("max dpos"), std::string::npos) << result.output;
-  for (const char* file : {"ideal/trajectory.csv", "bullet/trajectory.csv",
-                           "bullet/tracker.csv", "comparison.csv", "comparison.json"}) {
+  for (const char* file : {"ideal/trajectory.csv", "bullet/trajectory.csv", "bullet/tracker.csv",
+                           "comparison.csv", "comparison.json"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   const std::string csv = ReadFile(out / "comparison.csv");
@@ -234,17 +232,19 @@ namespace {
 std::pair<int, int> PngSize(const fs::path& path) {
   const std::string bytes = ReadFile(path);
   const auto word = [&](size_t at) {
-    return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
   };
   return {static_cast<int>(word(16)), static_cast<int>(word(20))};
 }
 
 TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
   const fs::path out = FreshDirectory("frames");
-  const CliResult result = RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
-                                  " --frames " + (out / "frames").string() +
-                                  " --fps 10 --size 200x120 --camera chase");
+  const CliResult result =
+      RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() + " --frames " +
+             (out / "frames").string() + " --fps 10 --size 200x120 --camera chase");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("wrote 11 frames"), std::string::npos) << result.output;
   int count = 0;
@@ -260,8 +260,8 @@ TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
 
 TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
   const fs::path out = FreshDirectory("render_again");
-  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string() +
-                   " --frames " + (out / "live").string() + " --fps 5 --size 160x96")
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string() + " --frames " +
+                   (out / "live").string() + " --fps 5 --size 160x96")
                 .exit_code,
             0);
   const CliResult again = RunCli("render " + out.string() + " -q --out " +
@@ -276,19 +276,19 @@ TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
 
 TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
   const fs::path out = FreshDirectory("bad_frames");
-  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
-                   " --frames " + (out / "f").string() + " --size huge")
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() + " --frames " +
+                   (out / "f").string() + " --size huge")
                 .exit_code,
             1);
-  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
-                   " --frames " + (out / "f").string() + " --camera sideways")
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() + " --frames " +
+                   (out / "f").string() + " --camera sideways")
                 .exit_code,
             1);
   EXPECT_FALSE(fs::exists(out / "f" / "frame_00000.png"));
   // 2e7 frames of 8192x8192: even at the best compression measured, petabytes.
-  const CliResult no_room = RunCli("run " + kPaperScene + " --duration 20000 --dt 0.01 --log-every 100 --out " +
-                                   out.string() + " --frames " + (out / "g").string() +
-                                   " --fps 1000 --size 8192x8192");
+  const CliResult no_room =
+      RunCli("run " + kPaperScene + " --duration 20000 --dt 0.01 --log-every 100 --out " +
+             out.string() + " --frames " + (out / "g").string() + " --fps 1000 --size 8192x8192");
   EXPECT_EQ(no_room.exit_code, 1);
   EXPECT_NE(no_room.output.find("20000001 frames of 8192x8192 need at least"), std::string::npos)
       << no_room.output;

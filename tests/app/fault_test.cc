@@ -71,8 +71,8 @@ int ExpectWholeFrames(const fs::path& dir) {
                 png.compare(png.size() - iend.size(), iend.size(), iend) == 0)
         << name << " is not a whole PNG";
   }
-  EXPECT_EQ(names.size(), static_cast<size_t>(n)) << "files besides frame_00000.png ... in "
-                                                  << dir << ", e.g. " << *names.rbegin();
+  EXPECT_EQ(names.size(), static_cast<size_t>(n))
+      << "files besides frame_00000.png ... in " << dir << ", e.g. " << *names.rbegin();
   return n;
 }
 
@@ -102,8 +102,8 @@ TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
                                   (dir / "run").string())
                 .exit_code,
             0);
-  BackgroundFormation render({"render", (dir / "run").string(), "--size", "320x180", "-q",
-                              "--out", (dir / "frames").string()});
+  BackgroundFormation render({"render", (dir / "run").string(), "--size", "320x180", "-q", "--out",
+                              (dir / "frames").string()});
   ASSERT_TRUE(render.started());
   ASSERT_TRUE(render.WaitForFile(dir / "frames" / "frame_00020.png", 1));
   render.Signal(GetParam());
@@ -122,22 +122,20 @@ TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
   ASSERT_TRUE(run.WaitForFile(out / "frames" / "frame_00010.png", 1));
   run.Signal(GetParam());
   EXPECT_EQ(ExitCode(run.Wait()), 130);
-  EXPECT_NE(ReadFile(out / "summary.json").find("\"status\": \"interrupted\""),
-            std::string::npos);
+  EXPECT_NE(ReadFile(out / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
   EXPECT_GT(ExpectWholeFrames(out / "frames"), 10);
   ExpectWholeRows(out / "trajectory.csv");
 }
 
 TEST_P(StopSignal, EndsACompareWithBothSummariesAndTheComparisonSoFar) {
   const fs::path out = FreshDirectory("compare_" + std::to_string(GetParam()));
-  BackgroundFormation compare({"compare", kScenes + "paper_square_limited.yaml", "-q", "--out",
-                               out.string()});
+  BackgroundFormation compare(
+      {"compare", kScenes + "paper_square_limited.yaml", "-q", "--out", out.string()});
   ASSERT_TRUE(compare.started());
   ASSERT_TRUE(compare.WaitForFile(out / "bullet" / "trajectory.csv", kUnderWay));
   compare.Signal(GetParam());
   EXPECT_EQ(ExitCode(compare.Wait()), 130);
-  EXPECT_NE(ReadFile(out / "ideal" / "summary.json").find("\"status\": \"ok\""),
-            std::string::npos);
+  EXPECT_NE(ReadFile(out / "ideal" / "summary.json").find("\"status\": \"ok\""), std::string::npos);
   EXPECT_NE(ReadFile(out / "bullet" / "summary.json").find("\"status\": \"interrupted\""),
             std::string::npos);
   const std::string comparison = ReadFile(out / "comparison.json");
@@ -182,7 +180,7 @@ TEST(Fault, AControlPeriodTooLongForTheLagsEndsUnstableWithTheLogSoFar) {
   EXPECT_NE(summary.find(": robot "), std::string::npos) << summary;
   EXPECT_NE(summary.find("(diverged beyond 1e6)"), std::string::npos) << summary;
   const long rows = ExpectWholeRows(out / "trajectory.csv");
-  EXPECT_GT(rows, 1 + 4);       // the finite states before it went
+  EXPECT_GT(rows, 1 + 4);        // the finite states before it went
   EXPECT_LT(rows, 1 + 4 * 121);  // and not the 60 s it was asked for
 }
 
@@ -210,8 +208,7 @@ TEST(Fault, AFrameThatDoesNotFitIsReportedAndNotLeftHalfWritten) {
                                   (dir / "run").string())
                 .exit_code,
             0);
-  BackgroundFormation render({"render", (dir / "run").string(), "--out",
-                              (dir / "frames").string()},
+  BackgroundFormation render({"render", (dir / "run").string(), "--out", (dir / "frames").string()},
                              "ulimit -f 8;");  // 4 KiB: no 1280x720 frame fits
   ASSERT_TRUE(render.started());
   EXPECT_EQ(ExitCode(render.Wait()), 4);

@@ -24,7 +24,8 @@ const fs::path kRegressions = fs::path(FORMATION_SOURCE_DIR) / "tests" / "fuzz_r
 
 std::vector<fs::path> Inputs(const std::string& target) {
   std::vector<fs::path> inputs;
-  for (const auto& entry : fs::directory_iterator(kRegressions / target)) inputs.push_back(entry.path());
+  for (const auto& entry : fs::directory_iterator(kRegressions / target))
+    inputs.push_back(entry.path());
   std::sort(inputs.begin(), inputs.end());
   return inputs;
 }
@@ -79,9 +80,9 @@ TEST(FuzzRegressions, MeshAndModelInputsEndInInputErrorOrLoad) {
 }
 
 TEST(FuzzRegressions, TrajectoryInputsEndInInputErrorOrLoad) {
-  const Scene scene = ParseScene(ReadFile(fs::path(FORMATION_SOURCE_DIR) / "scenes" /
-                                          "paper_square.yaml"),
-                                 "paper_square.yaml");
+  const Scene scene =
+      ParseScene(ReadFile(fs::path(FORMATION_SOURCE_DIR) / "scenes" / "paper_square.yaml"),
+                 "paper_square.yaml");
   const auto inputs = Inputs("trajectory_fuzz");
   EXPECT_FALSE(inputs.empty());
   for (const fs::path& input : inputs) {

@@ -68,7 +68,8 @@ PixelDifference ComparePixels(const fs::path& a, const fs::path& b) {
     }
     if (worst > 24) ++differing;
   }
-  difference.differing_fraction = static_cast<double>(differing) / (static_cast<double>(first.size()) / 4.0);
+  difference.differing_fraction =
+      static_cast<double>(differing) / (static_cast<double>(first.size()) / 4.0);
   difference.mean_level_difference = total / static_cast<double>(first.size());
   return difference;
 }
@@ -134,8 +135,10 @@ TEST(Golden, IdealPaperSceneTrajectory) {
 
 TEST(Golden, BulletPaperSceneTrajectory) {
   const fs::path out = Fresh("bullet");
-  ASSERT_EQ(Formation("run " + kScenes + "paper_square_limited.yaml --backend bullet "
-                      "--duration 10 -q --out " + out.string()),
+  ASSERT_EQ(Formation("run " + kScenes +
+                      "paper_square_limited.yaml --backend bullet "
+                      "--duration 10 -q --out " +
+                      out.string()),
             0);
   Check("bullet_paper_square_limited_10s_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
   Check("bullet_paper_square_limited_10s_tracker", Fnv1a64(ReadFile(out / "tracker.csv")));
@@ -164,8 +167,8 @@ TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
 
 TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
   const fs::path out = Fresh("frame");
-  ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " +
-                      out.string() + " --frames " + (out / "a").string() +
+  ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " + out.string() +
+                      " --frames " + (out / "a").string() +
                       " --fps 2 --size 320x180 --encoder-threads 1"),
             0);
   // Other encoder and rasteriser thread counts give the same bytes.
@@ -188,22 +191,23 @@ TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
   const fs::path frame = out / "a" / "frame_00004.png";
   const std::string cpu = Cpu();
   const std::string hash = Fnv1a64(ReadFile(frame));
-  if (std::getenv("FORMATION_UPDATE_GOLDENS")) fs::copy_file(frame, kGoldenFrame,
-                                                             fs::copy_options::overwrite_existing);
+  if (std::getenv("FORMATION_UPDATE_GOLDENS"))
+    fs::copy_file(frame, kGoldenFrame, fs::copy_options::overwrite_existing);
   const auto goldens = ReadGoldens();
   const auto it = goldens.find("frame_paper_square_t2_top_320x180");
   if (!std::getenv("FORMATION_UPDATE_GOLDENS") && it != goldens.end() &&
       it->second.second != "cpu=" + cpu && hash != it->second.first) {
     const PixelDifference difference = ComparePixels(frame, kGoldenFrame);
     EXPECT_LE(difference.differing_fraction, 0.001)
-        << frame << " differs from " << kGoldenFrame << " (recorded on "
-        << it->second.second << ", this is " << cpu << ") in "
-        << difference.differing_fraction * 100 << " % of its pixels";
+        << frame << " differs from " << kGoldenFrame << " (recorded on " << it->second.second
+        << ", this is " << cpu << ") in " << difference.differing_fraction * 100
+        << " % of its pixels";
     EXPECT_LE(difference.mean_level_difference, 0.25);
-    if (!HasFailure()) std::printf("frame golden: this CPU (%s) renders other bytes than the recording one; pixels "
-                "within tolerance (%.3f %% differ, mean %.3f levels)\n",
-                cpu.c_str(), difference.differing_fraction * 100,
-                difference.mean_level_difference);
+    if (!HasFailure())
+      std::printf(
+          "frame golden: this CPU (%s) renders other bytes than the recording one; pixels "
+          "within tolerance (%.3f %% differ, mean %.3f levels)\n",
+          cpu.c_str(), difference.differing_fraction * 100, difference.mean_level_difference);
     return;
   }
   Check("frame_paper_square_t2_top_320x180", hash, "cpu=" + cpu);

@@ -17,7 +17,7 @@ namespace formation {
 namespace {
 
 // Acceptance bounds of the physics issue.
-constexpr double kStepResponseRms = 0.03;   // of the step size
+constexpr double kStepResponseRms = 0.03;     // of the step size
 constexpr double kKinematicsRelative = 0.01;  // of the distance travelled
 
 // Robot a at the origin and robot b far away (or where asked), both at rest unless told.
@@ -26,9 +26,11 @@ Scene TwoRobots(const std::string& b_start = "{x: -10, y: 10, v: 0, theta: 0}",
   return ParseScene(R"yaml(
 name: two
 time: {duration: 5.0, dt: 0.001, log_every: 0.01}
-leader: {name: a, start: )yaml" + a_start + R"yaml(, path: {x: "t", y: "0"}}
+leader: {name: a, start: )yaml" +
+                        a_start + R"yaml(, path: {x: "t", y: "0"}}
 followers:
-  - {name: b, distance: 1, angle: 0, start: )yaml" + b_start + R"yaml(}
+  - {name: b, distance: 1, angle: 0, start: )yaml" +
+                        b_start + R"yaml(}
 )yaml",
                     "two.yaml");
 }
@@ -41,8 +43,8 @@ Commands Hold(double v_cmd, double theta_cmd) {
 }
 
 // RMS over [0, duration] of the difference between robot 0's V (or θ) and `expected(t)`.
-double StepResponseRms(BulletPlant& plant, const Commands& commands, bool heading,
-                       double duration, double (*expected)(double)) {
+double StepResponseRms(BulletPlant& plant, const Commands& commands, bool heading, double duration,
+                       double (*expected)(double)) {
   double sum = 0.0;
   const long steps = std::lround(duration / 0.001);
   for (long k = 1; k <= steps; ++k) {
@@ -100,22 +102,22 @@ void DriveBoth(const Scene& scene, double turn_rate, double* gap, double* travel
 
 TEST(BulletPlant, StraightDriveMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0,
-            &gap, &travelled);
+  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0, &gap,
+            &travelled);
   EXPECT_GT(travelled, 4.9);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
 
 TEST(BulletPlant, ConstantCurvatureTurnMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5,
-            &gap, &travelled);
+  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
+            &travelled);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
 
 TEST(BulletPlant, RobotsDrivenAtEachOtherDoNotPassThrough) {
-  BulletPlant plant(TwoRobots("{x: 2, y: 0, v: 1, theta: 3.141592653589793}",
-                              "{x: 0, y: 0, v: 1, theta: 0}"));
+  BulletPlant plant(
+      TwoRobots("{x: 2, y: 0, v: 1, theta: 3.141592653589793}", "{x: 0, y: 0, v: 1, theta: 0}"));
   Commands commands;
   commands.v_cmd = {1.0, 1.0};
   commands.theta_cmd = {0.0, M_PI};
@@ -168,7 +170,8 @@ std::string RunToCsv(const Scene& scene, const std::string& path) {
 }
 
 TEST(BulletPlant, SameSceneTwiceGivesByteIdenticalCsv) {
-  Scene scene = LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
+  Scene scene =
+      LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
   TimeConfig time = scene.time;
   time.duration = 3.0;
   OverrideTime(time, "test", &scene);
@@ -195,8 +198,10 @@ std::pair<double, double> HeldUnderDisturbance(const std::string& where, double 
   const Scene scene = ParseScene(R"yaml(
 name: disturbed
 time: {duration: 5.0, dt: 0.001, log_every: 0.01}
-physics: {disturbance: )yaml" + where + R"yaml(}
-disturbance: {v: ")yaml" + std::to_string(w) + R"yaml(", theta: "0.5"}
+physics: {disturbance: )yaml" + where +
+                                     R"yaml(}
+disturbance: {v: ")yaml" + std::to_string(w) +
+                                     R"yaml(", theta: "0.5"}
 leader: {name: a, start: {x: 0, y: 0}, path: {x: "t", y: "0"}}
 followers:
   - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10}}

@@ -84,7 +84,8 @@ TEST(TrajectoryCsv, FullDiskIsReportedNotIgnored) {
 // A run directory edited or damaged by hand is refused with the line, not drawn wrongly.
 TEST(TrajectoryCsvReader, RefusesNonFiniteValuesAndTimeGoingBack) {
   const Scene scene = ParseScene(testing::kStraightLineYaml, "straight.yaml");
-  const std::string header = "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle\n";
+  const std::string header =
+      "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle\n";
   const auto sample = [](const std::string& t, const std::string& x) {
     return t + ",leader," + x + ",0,1,0,0,0,0,0,0,0,,\n" + t + ",f1,-1,0,1,0,0,0,0,0,0,0,1,0\n";
   };
@@ -99,11 +100,11 @@ TEST(TrajectoryCsvReader, RefusesNonFiniteValuesAndTimeGoingBack) {
     }
   };
   EXPECT_EQ(read(header + sample("0", "0") + sample("0.1", "0.1")), "read");
-  EXPECT_NE(read(header + sample("0", "0") + sample("0.1", "nan")).find(
-                "read.csv:4: column 3 (nan) is not a finite number"),
+  EXPECT_NE(read(header + sample("0", "0") + sample("0.1", "nan"))
+                .find("read.csv:4: column 3 (nan) is not a finite number"),
             std::string::npos);
-  EXPECT_NE(read(header + sample("0.1", "0") + sample("0", "0")).find(
-                "read.csv:4: t = 0 does not follow the previous sample's t"),
+  EXPECT_NE(read(header + sample("0.1", "0") + sample("0", "0"))
+                .find("read.csv:4: t = 0 does not follow the previous sample's t"),
             std::string::npos);
   EXPECT_NE(read(header + sample("0", "0") + sample("0", "0")).find("does not follow"),
             std::string::npos);
