@@ -189,14 +189,14 @@ TEST(Fault, ALogThatStopsFittingEndsTheRunOnAWholeRow) {
   // instead of ENOSPC), without needing a small file system.
   const fs::path out = FreshDirectory("file_size_limit");
   BackgroundFormation run({"run", kScenes + "paper_square.yaml", "-q", "--out", out.string()},
-                          "ulimit -f 400;");  // 400 blocks of 512 bytes: 200 KiB
+                          "ulimit -f 400;");  // blocks of 512 (dash) or 1024 bytes (bash)
   ASSERT_TRUE(run.started());
   EXPECT_EQ(ExitCode(run.Wait()), 4);
   const std::string summary = ReadFile(out / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"write_failed\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("trajectory.csv: write failed: File too large"), std::string::npos)
       << summary;
-  EXPECT_LE(fs::file_size(out / "trajectory.csv"), 400u * 512u);
+  EXPECT_LE(fs::file_size(out / "trajectory.csv"), 400u * 1024u);
   const long rows = ExpectWholeRows(out / "trajectory.csv");
   EXPECT_GT(rows, 100);
   EXPECT_LT(rows, kFullLogRows);
