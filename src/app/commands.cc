@@ -489,8 +489,14 @@ int ValidateCommand(const std::string& scene_path) {
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
   try {
     const BulletPlant bullet(scene);
-    std::printf("  bullet backend: ready, physics at %g Hz (%ld steps per control period)\n",
-                bullet.physics_rate(), PhysicsStepsPerControl(scene.time, scene.physics));
+    std::printf(
+        "  bullet backend: ready, physics at %g Hz (%ld steps per control period), "
+        "disturbances %s\n",
+        bullet.physics_rate(), PhysicsStepsPerControl(scene.time, scene.physics),
+        scene.physics.disturbance == PhysicsDisturbance::kModel ? "in the lag model"
+        : scene.physics.disturbance == PhysicsDisturbance::kForce
+            ? "as a force and torque on the chassis"
+            : "in the lag model and as a force and torque on the chassis");
   } catch (const InputError& error) {
     std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n", error.what());
   }
