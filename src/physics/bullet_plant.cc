@@ -498,29 +498,59 @@ double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
 std::vector<std::string> BulletPlant::RunWarnings() const {
   // Saturation beyond this share of the run means the robot, not the law, shaped the result.
   constexpr double kSaturationWarning = 0.05;
+  // Beyond this many robots a warning is one line naming the worst; the plant section of
+  // summary.json has every robot's numbers.
+  constexpr size_t kListedRobots = 4;
   const Impl& impl = *impl_;
-  std::vector<std::string> warnings;
   const double steps = std::max(1.0, impl.time / impl.physics_step);
+  std::vector<std::pair<double, size_t>> too_fast, saturated;  // (how much, robot)
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];
-    const std::string who =
-        "robot " + impl.scene.robots[i].name + " (model " + robot.model->name + "): ";
-    if (robot.max_abs_v_cmd > robot.model->top_speed()) {
-      warnings.push_back(who + "commanded speeds up to " +
-                         FormatNumber(std::round(robot.max_abs_v_cmd * 100) / 100) +
-                         " m/s exceed its top speed of " + FormatNumber(robot.model->top_speed()) +
-                         " m/s; the motors cannot follow (set controller.v_max, or use a faster "
-                         "model)");
-    }
-    const double saturated =
+    if (robot.max_abs_v_cmd > robot.model->top_speed())
+      too_fast.push_back({robot.max_abs_v_cmd, i});
+    const double share =
         static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
         steps;
-    if (saturated > kSaturationWarning) {
-      warnings.push_back(who + "its wheel motors were at their speed or torque limit " +
-                         FormatNumber(std::round(saturated * 1000) / 10) +
-                         " % of the time; it could not follow the lag model then");
-    }
+    if (share > kSaturationWarning) saturated.push_back({share, i});
   }
+  const auto who = [&impl](size_t i) {
+    return "robot " + impl.scene.robots[i].name + " (model " + impl.robots[i].model->name + ")";
+  };
+  const auto speed = [](double v) { return FormatNumber(std::round(v * 100) / 100) + " m/s"; };
+  const auto percent = [](double share) {
+    return FormatNumber(std::round(share * 1000) / 10) + " %";
+  };
+  std::vector<std::string> warnings;
+  const auto report = [&](std::vector<std::pair<double, size_t>> found, const auto& amount,
+                          const auto& one, const std::string& many) {
+    if (found.size() <= kListedRobots) {
+      for (const auto& [value, i] : found) warnings.push_back(who(i) + ": " + one(value, i));
+      return;
+    }
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a > b; });
+    std::string worst;
+    for (size_t k = 0; k < 3; ++k) {
+      worst +=
+          (k ? ", " : "") + impl.scene.robots[found[k].second].name + " " + amount(found[k].first);
+    }
+    warnings.push_back(std::to_string(found.size()) + " robots " + many + " (worst: " + worst +
+                       "; every robot's numbers are in summary.json)");
+  };
+  report(
+      too_fast, speed,
+      [&](double v, size_t i) {
+        return "commanded speeds up to " + speed(v) + " exceed its top speed of " +
+               speed(impl.robots[i].model->top_speed()) +
+               "; the motors cannot follow (set controller.v_max, or use a faster model)";
+      },
+      "were commanded faster than their top speed");
+  report(
+      saturated, percent,
+      [&](double share, size_t) {
+        return "its wheel motors were at their speed or torque limit " + percent(share) +
+               " of the time; it could not follow the lag model then";
+      },
+      "had their wheel motors at their speed or torque limit more than 5 % of the time");
   return warnings;
 }
 

@@ -318,26 +318,41 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   }
 }
 
+// "leader, f1, f2 and 7 more": a warning that holds for many robots is one line.
+std::string RobotList(const std::vector<std::string>& names) {
+  constexpr size_t kListed = 4;
+  std::string list;
+  for (size_t i = 0; i < std::min(names.size(), kListed); ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > kListed) list += " and " + std::to_string(names.size() - kListed) + " more";
+  return list;
+}
+
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
   std::set<std::string> followed;
   for (const RobotSpec& robot : scene->robots) followed.insert(robot.follows);
+  std::vector<std::string> chattering;
+  std::map<double, std::vector<std::string>> coarse;  // robots by their fastest rate
   for (const RobotSpec& robot : scene->robots) {
     if (followed.count(robot.name) && robot.controller.switch_function == SwitchFunction::kSign) {
-      scene->warnings.push_back(robot.key_path + " (" + robot.name +
-                                ") uses switch: sign but others follow it; its heading rate "
-                                "chatters and its followers will likely diverge (NOTES.md). "
-                                "Use switch: tanh on followed robots.");
+      chattering.push_back(robot.key_path + " (" + robot.name + ")");
     }
     const double fastest =
         std::max({robot.lag.lambda_v, robot.lag.lambda_theta, robot.controller.lambda});
-    if (fastest * time.dt > 0.2) {
-      scene->warnings.push_back(
-          robot.key_path + " (" + robot.name + "): dt = " + FormatNumber(time.dt) +
-          " is coarse for its rates (max rate " + FormatNumber(fastest) +
-          " 1/s); the sampled loop may go unstable. Try dt <= " + FormatNumber(0.05 / fastest) +
-          ".");
-    }
+    if (fastest * time.dt > 0.2)
+      coarse[fastest].push_back(robot.key_path + " (" + robot.name + ")");
+  }
+  if (!chattering.empty()) {
+    scene->warnings.push_back(RobotList(chattering) +
+                              ": switch: sign on a robot that others follow; its heading rate "
+                              "chatters and its followers will likely diverge (NOTES.md). "
+                              "Use switch: tanh on followed robots.");
+  }
+  for (auto rate = coarse.rbegin(); rate != coarse.rend(); ++rate) {
+    scene->warnings.push_back(RobotList(rate->second) + ": dt = " + FormatNumber(time.dt) +
+                              " is coarse for a max rate of " + FormatNumber(rate->first) +
+                              " 1/s; the sampled loop may go unstable. Try dt <= " +
+                              FormatNumber(0.05 / rate->first) + ".");
   }
 }
 

@@ -180,6 +180,33 @@ TEST(BulletPlant, SameSceneTwiceGivesByteIdenticalCsv) {
   EXPECT_EQ(first, RunToCsv(scene, ::testing::TempDir() + "bullet_second.csv"));
 }
 
+TEST(BulletPlant, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
+  // Six followers 6-11 m from their slots, turning and speeding up at once: all six hold their
+  // wheel motors at a limit most of the first 2 s.
+  std::string yaml =
+      "name: far\ntime: {duration: 2.0, dt: 0.001, log_every: 0.01}\n"
+      "leader: {name: leader, start: {x: 0, y: 0}, path: {x: \"t\", y: \"0\"}}\nfollowers:\n";
+  for (int i = 1; i <= 6; ++i) {
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", distance: 1, angle: 0, start: {x: " + std::to_string(-5 - i) +
+            ", y: " + std::to_string(i % 2 ? 2 * i : -2 * i) + "}}\n";
+  }
+  const Scene scene = ParseScene(yaml, "far.yaml");
+  const FormationController controller(scene);
+  BulletPlant plant(scene);
+  const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
+  int grouped = 0;
+  for (const std::string& warning : summary.warnings) {
+    EXPECT_EQ(warning.find("robot f"), std::string::npos) << "listed one by one: " << warning;
+    if (warning.rfind("6 robots had their wheel motors at their speed or torque limit more than "
+                      "5 % of the time (worst: f",
+                      0) == 0) {
+      ++grouped;
+    }
+  }
+  EXPECT_EQ(grouped, 1) << ::testing::PrintToString(summary.warnings);
+}
+
 TEST(BulletPlant, LimitedPaperSceneConverges) {
   const Scene scene =
       LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");

@@ -51,17 +51,17 @@ TEST(SceneLoader, ReadsThePaperScene) {
 }
 
 TEST(SceneLoader, RobotOverridesOnlyTheKeysItGives) {
-  const Scene scene = ParseScene(
-      PaperWith("start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3}}",
-                "start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3},\n"
-                "     controller: {k: 6.0, v_max: 2.0}, robot: {lambda_v: 3.0}}"),
-      "override.yaml");
+  const Scene scene =
+      ParseScene(PaperWith("start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3}}",
+                           "start: {x: 5.0, y: -2.0, v: 0.3, theta: -0.3},\n"
+                           "     controller: {k: 6.0, v_max: 2.0}, robot: {lambda_v: 3.0}}"),
+                 "override.yaml");
   const RobotSpec& f3 = scene.robots[3];
   EXPECT_DOUBLE_EQ(f3.controller.k, 6.0);
   EXPECT_DOUBLE_EQ(f3.controller.v_max, 2.0);
   EXPECT_DOUBLE_EQ(f3.controller.lambda, 5.0);  // inherited
   EXPECT_DOUBLE_EQ(f3.lag.lambda_v, 3.0);
-  EXPECT_DOUBLE_EQ(f3.lag.lambda_theta, 10.0);  // inherited
+  EXPECT_DOUBLE_EQ(f3.lag.lambda_theta, 10.0);          // inherited
   EXPECT_DOUBLE_EQ(scene.robots[2].controller.k, 4.0);  // others untouched
 }
 
@@ -80,9 +80,9 @@ TEST(SceneLoader, AcceptsConstantExpressionsForNumbers) {
 }
 
 TEST(SceneLoader, ResolvedSceneReadsBackIdentically) {
-  const Scene scene = ParseScene(
-      PaperWith("controller: {lambda: 5.0,", "controller: {v_max: 3.0, omega_max: 20, lambda: 5.0,"),
-      "paper.yaml");
+  const Scene scene = ParseScene(PaperWith("controller: {lambda: 5.0,",
+                                           "controller: {v_max: 3.0, omega_max: 20, lambda: 5.0,"),
+                                 "paper.yaml");
   const std::string resolved = ResolvedSceneYaml(scene);
   const Scene again = ParseScene(resolved, "resolved.yaml");
   EXPECT_EQ(ResolvedSceneYaml(again).substr(resolved.find('\n')),
@@ -99,8 +99,9 @@ TEST(SceneLoader, MissingKeyNamesFileLineAndKey) {
 }
 
 TEST(SceneLoader, UnknownKeySuggestsTheNearestOne) {
-  ExpectError(PaperWith("distance: 2.0,", "distanse: 2.0, distance: 2.0,"),
-              {"bad.yaml:16:16:", "followers[2].distanse", "unknown key", "did you mean 'distance'"});
+  ExpectError(
+      PaperWith("distance: 2.0,", "distanse: 2.0, distance: 2.0,"),
+      {"bad.yaml:16:16:", "followers[2].distanse", "unknown key", "did you mean 'distance'"});
 }
 
 TEST(SceneLoader, WrongTypeIsReported) {
@@ -112,16 +113,14 @@ TEST(SceneLoader, WrongTypeIsReported) {
 }
 
 TEST(SceneLoader, NonFiniteNumbersAreRejected) {
-  ExpectError(PaperWith("x: 5.0, y: -2.0", "x: .nan, y: -2.0"),
-              {"followers[2].start.x", "finite"});
+  ExpectError(PaperWith("x: 5.0, y: -2.0", "x: .nan, y: -2.0"), {"followers[2].start.x", "finite"});
   ExpectError(PaperWith("k: 4.0", "k: .inf"), {"controller.k", "finite"});
 }
 
 TEST(SceneLoader, NonPositiveTimesAreRejected) {
   ExpectError(PaperWith("dt: 0.001", "dt: -0.001"), {"time.dt", "-0.001", "dt > 0"});
   ExpectError(PaperWith("duration: 60.0", "duration: 0"), {"time.duration", "duration > 0"});
-  ExpectError(PaperWith("duration: 60.0, dt: 0.001", "duration: 0.1, dt: 0.5"),
-              {"dt <= duration"});
+  ExpectError(PaperWith("duration: 60.0, dt: 0.001", "duration: 0.1, dt: 0.5"), {"dt <= duration"});
   ExpectError(PaperWith("log_every: 0.01", "log_every: 0.0015"), {"log_every", "whole multiple"});
   ExpectError(PaperWith("duration: 60.0", "duration: 60.0005"), {"whole number of dt"});
 }
@@ -155,8 +154,8 @@ TEST(SceneLoader, CycleInFollowsIsRejected) {
 }
 
 TEST(SceneLoader, EmptyFollowersIsRejected) {
-  const std::string yaml = kPaperSquareYaml.substr(0, kPaperSquareYaml.find("followers:")) +
-                           "followers: []\n";
+  const std::string yaml =
+      kPaperSquareYaml.substr(0, kPaperSquareYaml.find("followers:")) + "followers: []\n";
   ExpectError(yaml, {"followers", "at least one follower"});
 }
 
@@ -165,12 +164,29 @@ TEST(SceneLoader, InvalidYamlIsReportedWithLine) {
 }
 
 TEST(SceneLoader, SignSwitchingOnAFollowedRobotWarns) {
-  const Scene scene = ParseScene(
-      PaperWith("path: {x: \"-5*sin(t/5)\", y: \"t/5\"}",
-                "path: {x: \"-5*sin(t/5)\", y: \"t/5\"}\n  controller: {switch: sign}"),
-      "sign.yaml");
+  const Scene scene =
+      ParseScene(PaperWith("path: {x: \"-5*sin(t/5)\", y: \"t/5\"}",
+                           "path: {x: \"-5*sin(t/5)\", y: \"t/5\"}\n  controller: {switch: sign}"),
+                 "sign.yaml");
   ASSERT_EQ(scene.warnings.size(), 1u);
   EXPECT_NE(scene.warnings[0].find("switch: sign"), std::string::npos);
+}
+
+TEST(SceneLoader, AWarningThatHoldsForManyRobotsIsOneLine) {
+  std::string yaml =
+      "name: many\ntime: {duration: 1.0, dt: 0.05, log_every: 0.05}\n"
+      "leader: {name: leader, start: {x: 0, y: 0}, path: {x: \"t\", y: \"0\"}}\n"
+      "followers:\n";
+  for (int i = 1; i <= 50; ++i) {
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", distance: 1, angle: 0, start: {x: " + std::to_string(-2 * i) + ", y: 0}}\n";
+  }
+  const Scene scene = ParseScene(yaml, "many.yaml");
+  ASSERT_EQ(scene.warnings.size(), 1u);  // λ dt = 0.5 for all 51 robots
+  EXPECT_NE(scene.warnings[0].find("leader (leader), followers[0] (f1), followers[1] (f2), "
+                                   "followers[2] (f3) and 47 more: dt = 0.05 is coarse"),
+            std::string::npos)
+      << scene.warnings[0];
 }
 
 TEST(SceneLoader, MissingFileIsReported) {
@@ -201,8 +217,9 @@ namespace formation {
 namespace {
 
 TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedBeforeParsing) {
-  std::string yaml = "name: huge\nleader: {name: leader, start: {x: 0, y: 0}, path: {x: t, y: 0}}\n"
-                     "followers:\n";
+  std::string yaml =
+      "name: huge\nleader: {name: leader, start: {x: 0, y: 0}, path: {x: t, y: 0}}\n"
+      "followers:\n";
   for (int i = 0; i < 150000; ++i) {
     yaml += "  - {name: f" + std::to_string(i) + ", distance: 1, angle: 0, start: {x: 0, y: 0}}\n";
   }
