@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "common/output_file.h"
 #include "model/robot_model.h"
 
 namespace formation {
@@ -73,17 +74,14 @@ void FrameRecorder::CheckRoomForFrames(const FrameSequenceOptions& options) cons
   constexpr double kLeastPngRatio = 0.005;
   const double needed = static_cast<double>(total_frames_) * options.render.width *
                         options.render.height * 4.0 * kLeastPngRatio;
-  fs::path existing = fs::absolute(options.directory);
-  while (!existing.empty() && !fs::exists(existing)) existing = existing.parent_path();
-  std::error_code error;
-  const fs::space_info space = fs::space(existing.empty() ? fs::path(".") : existing, error);
-  if (!error && needed > static_cast<double>(space.available)) {
+  const double available = AvailableBytesFor(options.directory);
+  if (available >= 0 && needed > available) {
     char text[320];
     std::snprintf(text, sizeof(text),
                   ": %d frames of %dx%d need at least %.3g GB but only %.3g GB are free; lower "
                   "--fps or --size, or shorten the run",
                   total_frames_, options.render.width, options.render.height, needed / 1e9,
-                  static_cast<double>(space.available) / 1e9);
+                  available / 1e9);
     throw InputError(options.directory + text);
   }
 }

@@ -13,6 +13,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "common/output_file.h"
 #include "formation/sliding_mode.h"
 #include "formation_version.h"
 #include "physics/bullet_plant.h"
@@ -219,18 +220,14 @@ void CheckRoomForLogs(const Scene& scene, const std::string& backend, const fs::
   const double rows = static_cast<double>(StepCount(scene.time) / LogStride(scene.time) + 1) *
                       static_cast<double>(scene.robots.size());
   const double needed = rows * row_bytes;
-  fs::path existing = fs::absolute(out);
-  while (!existing.empty() && !fs::exists(existing)) existing = existing.parent_path();
-  std::error_code error;
-  const fs::space_info space = fs::space(existing.empty() ? fs::path(".") : existing, error);
-  if (!error && needed > static_cast<double>(space.available)) {
+  const double available = AvailableBytesFor(out.string());
+  if (available >= 0 && needed > available) {
     char text[256];
     std::snprintf(text, sizeof(text),
                   ".log_every = %g: the run would log about %.3g GB (%.3g rows) but only %.3g GB "
-                  "are free on %s; log less often (time.log_every or --log-every) or shorten "
+                  "are free for %s; log less often (time.log_every or --log-every) or shorten "
                   "the run",
-                  scene.time.log_every, needed / 1e9, rows,
-                  static_cast<double>(space.available) / 1e9, existing.c_str());
+                  scene.time.log_every, needed / 1e9, rows, available / 1e9, out.c_str());
     const std::string origin =
         scene.time_origin.empty() ? scene.source_path + ": time" : scene.time_origin;
     throw InputError(origin + text);

@@ -5,10 +5,22 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "common/error.h"
 
 namespace formation {
+
+double AvailableBytesFor(const std::string& path) {
+  std::error_code error;
+  std::filesystem::path existing = std::filesystem::absolute(path, error);
+  while (!existing.empty() && !std::filesystem::exists(existing)) {
+    existing = existing.parent_path();
+  }
+  const std::filesystem::space_info space =
+      std::filesystem::space(existing.empty() ? std::filesystem::path(".") : existing, error);
+  return error ? -1.0 : static_cast<double>(space.available);
+}
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
   descriptor_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -9,6 +9,11 @@
 
 namespace formation {
 
+/// Bytes free for writing under `path`, which need not exist yet (its nearest existing parent
+/// is asked); -1 when that cannot be told. For refusing outputs that cannot fit before they
+/// start.
+double AvailableBytesFor(const std::string& path);
+
 class OutputFile {
  public:
   /// Creates or truncates `path`. Throws InputError when it cannot.

@@ -1,6 +1,6 @@
 # expect: log_would_fill_the_disk.yaml:5:7: time.log_every = 0.01:
 # expect: the run would log about
-# expect: GB are free on
+# expect: GB are free for
 name: endless
 time: {duration: 1e7, dt: 0.01, log_every: 0.01}
 leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: "t", y: "0"}}
