@@ -17,6 +17,10 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// `value` in double quotes for a message, cut to its first 60 characters (and its length)
+/// when longer than 80: a 2 MB name or expression must not become a 2 MB error line.
+std::string Quoted(const std::string& value);
+
 /// Prints the failed condition with its file and line, then aborts.
 [[noreturn]] void AbortOnFailedDemand(const char* condition, const char* file, int line,
                                       const std::string& detail);
@@ -24,7 +28,7 @@ class InputError : public std::runtime_error {
 }  // namespace formation
 
 /// Aborts with condition, file and line when `condition` is false, in every build type.
-#define FORMATION_DEMAND(condition)                                                 \
-  do {                                                                              \
+#define FORMATION_DEMAND(condition)                                                         \
+  do {                                                                                      \
     if (!(condition)) ::formation::AbortOnFailedDemand(#condition, __FILE__, __LINE__, ""); \
   } while (false)

@@ -26,8 +26,8 @@ Expression::Expression(const std::string& text, const std::string& context)
     is_constant_ = impl_->parser.GetUsedVar().empty();
     impl_->parser.Eval();
   } catch (const mu::Parser::exception_type& error) {
-    throw InputError(context + " = \"" + text + "\" is not a valid expression in t: " +
-                     error.GetMsg());
+    throw InputError(context + " = " + Quoted(text) +
+                     " is not a valid expression in t: " + error.GetMsg());
   }
 }
 

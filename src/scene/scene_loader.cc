@@ -76,7 +76,7 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
       physics->disturbance = PhysicsDisturbance::kBoth;
     } else {
       reader.Fail(child, "physics.disturbance",
-                  "= \"" + value + "\": expected model, force or both");
+                  "= " + Quoted(value) + ": expected model, force or both");
     }
   }
 }
@@ -126,7 +126,7 @@ void ReadController(const YamlReader& reader, const YAML::Node& node, const std:
     } else if (value == "sign") {
       controller->switch_function = SwitchFunction::kSign;
     } else {
-      reader.Fail(child, child_path, "= \"" + value + "\": expected tanh or sign");
+      reader.Fail(child, child_path, "= " + Quoted(value) + ": expected tanh or sign");
     }
   }
   reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kPositive, "> 0");
@@ -178,8 +178,9 @@ void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std
   const YAML::Node name = reader.Require(node, path, "name");
   robot->name = reader.String(name, path + ".name");
   if (robot->name.empty() || robot->name.find_first_of(",\"\n\r") != std::string::npos) {
-    reader.Fail(name, path + ".name",
-                "= \"" + robot->name + "\": a name must be non-empty, without commas or quotes");
+    reader.Fail(
+        name, path + ".name",
+        "= " + Quoted(robot->name) + ": a name must be non-empty, without commas or quotes");
   }
   ReadStart(reader, reader.Require(node, path, "start"), path + ".start", &robot->start);
   if (const YAML::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
@@ -244,7 +245,7 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
     const auto [it, inserted] = index.emplace(robot.name, static_cast<int>(i));
     if (!inserted) {
       throw InputError(reader.source() + ":" + std::to_string(robot.line) + ": " + robot.key_path +
-                       ".name = \"" + robot.name + "\": duplicate robot name (also " +
+                       ".name = " + Quoted(robot.name) + ": duplicate robot name (also " +
                        scene.robots[it->second].key_path + ")");
     }
   }
@@ -252,11 +253,11 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
     const RobotSpec& robot = scene.robots[i];
     if (!index.count(robot.follows)) {
       reader.Fail(follows_nodes[i], robot.key_path + ".follows",
-                  "= \"" + robot.follows + "\": no robot has this name");
+                  "= " + Quoted(robot.follows) + ": no robot has this name");
     }
     if (robot.follows == robot.name) {
       reader.Fail(follows_nodes[i], robot.key_path + ".follows",
-                  "= \"" + robot.follows + "\": a robot cannot follow itself");
+                  "= " + Quoted(robot.follows) + ": a robot cannot follow itself");
     }
   }
   // Walk each chain until it reaches a robot known to reach the leader; meeting a robot of
@@ -310,7 +311,7 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
       const double t = static_cast<double>(k) * scene.time.dt;
       const double value = expression.Evaluate(t);
       if (!std::isfinite(value)) {
-        throw InputError(where + " = \"" + text + "\" is " + FormatNumber(value) +
+        throw InputError(where + " = " + Quoted(text) + " is " + FormatNumber(value) +
                          " at t = " + FormatNumber(t) +
                          " s. Violated constraint: finite at every control instant");
       }

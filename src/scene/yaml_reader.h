@@ -107,7 +107,7 @@ class YamlReader {
         if (parsed.ec == std::errc::result_out_of_range) {
           Fail(node, path, "= " + text + ": beyond the range of a double (about 1.8e308)");
         }
-        Fail(node, path, "= \"" + text + "\": expected a number");
+        Fail(node, path, "= " + Quoted(text) + ": expected a number");
       }
       value = *constant;
     }
@@ -159,7 +159,7 @@ class YamlReader {
     if (node.IsMap()) return "a mapping";
     if (node.IsSequence()) return "a list";
     if (node.IsNull()) return "nothing (null)";
-    return "\"" + node.Scalar() + "\"";
+    return Quoted(node.Scalar());
   }
 
   static std::optional<double> ConstantExpression(const std::string& text) {

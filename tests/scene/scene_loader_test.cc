@@ -189,6 +189,20 @@ TEST(SceneLoader, AWarningThatHoldsForManyRobotsIsOneLine) {
       << scene.warnings[0];
 }
 
+TEST(SceneLoader, AHugeValueIsShownCutShortInItsMessage) {
+  const std::string name = "f," + std::string(5000, 'x');
+  try {
+    ParseScene(PaperWith("name: f1", "name: \"" + name + "\""), "bad.yaml");
+    FAIL();
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("followers[0].name: = \"f,xxx"), std::string::npos) << message;
+    EXPECT_NE(message.find("...\" (5002 characters): a name must be"), std::string::npos)
+        << message;
+    EXPECT_LT(message.size(), 300u);
+  }
+}
+
 TEST(SceneLoader, MissingFileIsReported) {
   try {
     LoadSceneFile("/nonexistent/scene.yaml");
