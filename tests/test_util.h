@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the test suites: reading files and running the `formation` command.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -10,6 +11,14 @@
 #include <string>
 
 namespace formation::testing {
+
+/// An empty path under the test temporary directory (whatever an earlier run left there is
+/// removed), for a test's run or frames directory.
+inline std::filesystem::path FreshTempDirectory(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
 
 /// The whole file, bytes as they are ("" when it cannot be read).
 inline std::string ReadFile(const std::filesystem::path& path) {

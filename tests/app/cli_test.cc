@@ -23,14 +23,8 @@ CliResult RunCli(const std::string& arguments) { return testing::RunFormation(ar
 
 const std::string kPaperScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square.yaml";
 
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("cli_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(Cli, RunWritesTheRunDirectory) {
-  const fs::path out = FreshDirectory("run");
+  const fs::path out = testing::FreshTempDirectory("cli_run");
   const CliResult result = RunCli("run " + kPaperScene + " --duration 2 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("paper-square [ideal]: ok"), std::string::npos) << result.output;
@@ -51,7 +45,8 @@ TEST(Cli, RunWritesTheRunDirectory) {
 }
 
 TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
-  const fs::path first = FreshDirectory("first"), second = FreshDirectory("second");
+  const fs::path first = testing::FreshTempDirectory("cli_first"),
+                 second = testing::FreshTempDirectory("cli_second");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + first.string()).exit_code, 0);
   const CliResult again =
       RunCli("run " + (first / "scene.yaml").string() + " -q --out " + second.string());
@@ -60,7 +55,7 @@ TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
 }
 
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
-  const fs::path out = FreshDirectory("force");
+  const fs::path out = testing::FreshTempDirectory("cli_force");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code, 0);
   const CliResult refused = RunCli("run " + kPaperScene + " --duration 0.5 --out " + out.string());
   EXPECT_EQ(refused.exit_code, 1);
@@ -71,7 +66,7 @@ TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
 }
 
 TEST(Cli, BadSceneFailsWithFileLineAndKeyAndWritesNothing) {
-  const fs::path dir = FreshDirectory("bad");
+  const fs::path dir = testing::FreshTempDirectory("cli_bad");
   fs::create_directories(dir);
   std::string scene = ReadFile(kPaperScene);
   scene.replace(scene.find("distance: 2.0"), 13, "distance: -2.0");
@@ -102,7 +97,7 @@ TEST(Cli, ValidateDescribesTheFormation) {
 }
 
 TEST(Cli, UnstableRunExitsNonZeroAndKeepsItsLog) {
-  const fs::path dir = FreshDirectory("unstable");
+  const fs::path dir = testing::FreshTempDirectory("cli_unstable");
   fs::create_directories(dir);
   std::string scene = ReadFile(kPaperScene);
   scene.replace(scene.find("k: 4.0"), 6, "k: 1e6");
@@ -127,7 +122,7 @@ TEST(Cli, HelpListsTheSubcommands) {
 
 TEST(Cli, PlotWritesTheFigures) {
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
-  const fs::path out = FreshDirectory("plot");
+  const fs::path out = testing::FreshTempDirectory("cli_plot");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 3 -q --out " + out.string()).exit_code, 0);
   const CliResult result = RunCli("plot " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -152,7 +147,7 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
   // wedge_6 uses muParser's ?: which the Python reference does not parse.
   for (const char* scene :
        {"paper_square", "paper_square_limited", "chain", "circle", "line_abreast"}) {
-    const fs::path out = FreshDirectory(std::string("reference_") + scene);
+    const fs::path out = testing::FreshTempDirectory(std::string("cli_reference_") + scene);
     ASSERT_EQ(RunCli("run " + std::string(FORMATION_SOURCE_DIR) + "/scenes/" + scene +
                      ".yaml -q --out " + out.string())
                   .exit_code,
@@ -173,7 +168,7 @@ namespace formation {
 namespace {
 
 TEST(Cli, BulletRunWritesTheTrackerLog) {
-  const fs::path out = FreshDirectory("bullet");
+  const fs::path out = testing::FreshTempDirectory("cli_bullet");
   const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
                                   "/scenes/paper_square_limited.yaml --backend bullet "
                                   "--duration 1 --out " +
@@ -191,7 +186,7 @@ TEST(Cli, BulletRunWritesTheTrackerLog) {
 }
 
 TEST(Cli, CompareWritesBothRunsAndTheirDeviation) {
-  const fs::path out = FreshDirectory("compare");
+  const fs::path out = testing::FreshTempDirectory("cli_compare");
   const CliResult result =
       RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
              "/scenes/paper_square_limited.yaml --duration 1 --out " + out.string());
@@ -209,7 +204,7 @@ TEST(Cli, CompareWritesBothRunsAndTheirDeviation) {
 }
 
 TEST(Cli, BadRobotModelIsReportedBeforeAnythingRuns) {
-  const fs::path dir = FreshDirectory("bad_model");
+  const fs::path dir = testing::FreshTempDirectory("cli_bad_model");
   fs::create_directories(dir);
   std::ofstream(dir / "model.yaml") << "name: broken\nchassis: {mass: 0}\n";
   std::string scene = ReadFile(kPaperScene);
@@ -241,7 +236,7 @@ std::pair<int, int> PngSize(const fs::path& path) {
 }
 
 TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
-  const fs::path out = FreshDirectory("frames");
+  const fs::path out = testing::FreshTempDirectory("cli_frames");
   const CliResult result =
       RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() + " --frames " +
              (out / "frames").string() + " --fps 10 --size 200x120 --camera chase");
@@ -259,7 +254,7 @@ TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
 }
 
 TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
-  const fs::path out = FreshDirectory("render_again");
+  const fs::path out = testing::FreshTempDirectory("cli_render_again");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string() + " --frames " +
                    (out / "live").string() + " --fps 5 --size 160x96")
                 .exit_code,
@@ -275,7 +270,7 @@ TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
 }
 
 TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
-  const fs::path out = FreshDirectory("bad_frames");
+  const fs::path out = testing::FreshTempDirectory("cli_bad_frames");
   EXPECT_EQ(RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() + " --frames " +
                    (out / "f").string() + " --size huge")
                 .exit_code,

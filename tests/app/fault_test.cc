@@ -29,12 +29,6 @@ constexpr std::uintmax_t kUnderWay = 64 * 1024;
 // trajectory.csv of paper_square_limited: 4 robots every 10 ms for 60 s, and the header.
 constexpr long kFullLogRows = 4 * 6001 + 1;
 
-fs::path FreshDirectory(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("fault_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 // Every row of a CSV log whole (as many fields as its header, ending in a newline); the row
 // count.
 long ExpectWholeRows(const fs::path& csv) {
@@ -81,7 +75,7 @@ int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; 
 class StopSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(StopSignal, EndsABulletRunCleanlyWithItsLogAndSummary) {
-  const fs::path out = FreshDirectory("run_" + std::to_string(GetParam()));
+  const fs::path out = testing::FreshTempDirectory("fault_run_" + std::to_string(GetParam()));
   BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
                            "-q", "--out", out.string()});
   ASSERT_TRUE(run.started());
@@ -97,7 +91,7 @@ TEST_P(StopSignal, EndsABulletRunCleanlyWithItsLogAndSummary) {
 }
 
 TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
-  const fs::path dir = FreshDirectory("render_" + std::to_string(GetParam()));
+  const fs::path dir = testing::FreshTempDirectory("fault_render_" + std::to_string(GetParam()));
   ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml -q --out " +
                                   (dir / "run").string())
                 .exit_code,
@@ -114,7 +108,7 @@ TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
 }
 
 TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
-  const fs::path out = FreshDirectory("frames_" + std::to_string(GetParam()));
+  const fs::path out = testing::FreshTempDirectory("fault_frames_" + std::to_string(GetParam()));
   BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
                            "-q", "--out", out.string(), "--frames", (out / "frames").string(),
                            "--size", "160x90"});
@@ -128,7 +122,7 @@ TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
 }
 
 TEST_P(StopSignal, EndsACompareWithBothSummariesAndTheComparisonSoFar) {
-  const fs::path out = FreshDirectory("compare_" + std::to_string(GetParam()));
+  const fs::path out = testing::FreshTempDirectory("fault_compare_" + std::to_string(GetParam()));
   BackgroundFormation compare(
       {"compare", kScenes + "paper_square_limited.yaml", "-q", "--out", out.string()});
   ASSERT_TRUE(compare.started());
@@ -151,7 +145,7 @@ INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGINT, SIGTERM,
                          SignalName);
 
 TEST(Fault, ASecondSignalEndsTheProcessAtOnce) {
-  const fs::path out = FreshDirectory("second_signal");
+  const fs::path out = testing::FreshTempDirectory("fault_second_signal");
   BackgroundFormation run({"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet",
                            "-q", "--out", out.string()});
   ASSERT_TRUE(run.started());
@@ -169,7 +163,7 @@ TEST(Fault, ASecondSignalEndsTheProcessAtOnce) {
 
 TEST(Fault, AControlPeriodTooLongForTheLagsEndsUnstableWithTheLogSoFar) {
   // λv = λθ = 10 1/s sampled every 0.5 s: each RK4 step multiplies the lag error by ~-2.
-  const fs::path out = FreshDirectory("coarse_dt");
+  const fs::path out = testing::FreshTempDirectory("fault_coarse_dt");
   const testing::CommandResult result = testing::RunFormation(
       "run " + kScenes + "paper_square.yaml --dt 0.5 --log-every 0.5 -q --out " + out.string());
   EXPECT_EQ(result.exit_code, 3) << result.output;
@@ -187,7 +181,7 @@ TEST(Fault, AControlPeriodTooLongForTheLagsEndsUnstableWithTheLogSoFar) {
 TEST(Fault, ALogThatStopsFittingEndsTheRunOnAWholeRow) {
   // A file size limit makes the log fail part-way exactly as a filling disk does (EFBIG
   // instead of ENOSPC), without needing a small file system.
-  const fs::path out = FreshDirectory("file_size_limit");
+  const fs::path out = testing::FreshTempDirectory("fault_file_size_limit");
   BackgroundFormation run({"run", kScenes + "paper_square.yaml", "-q", "--out", out.string()},
                           "ulimit -f 400;");  // blocks of 512 (dash) or 1024 bytes (bash)
   ASSERT_TRUE(run.started());
@@ -203,7 +197,7 @@ TEST(Fault, ALogThatStopsFittingEndsTheRunOnAWholeRow) {
 }
 
 TEST(Fault, AFrameThatDoesNotFitIsReportedAndNotLeftHalfWritten) {
-  const fs::path dir = FreshDirectory("frame_size_limit");
+  const fs::path dir = testing::FreshTempDirectory("fault_frame_size_limit");
   ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml -q --duration 1 --out " +
                                   (dir / "run").string())
                 .exit_code,

@@ -121,20 +121,14 @@ void Check(const std::string& name, const std::string& hash, const std::string& 
       << "tests/golden/hashes.txt with the reason.";
 }
 
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("golden_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(Golden, IdealPaperSceneTrajectory) {
-  const fs::path out = Fresh("ideal");
+  const fs::path out = testing::FreshTempDirectory("golden_ideal");
   ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml -q --out " + out.string()), 0);
   Check("ideal_paper_square_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
 }
 
 TEST(Golden, BulletPaperSceneTrajectory) {
-  const fs::path out = Fresh("bullet");
+  const fs::path out = testing::FreshTempDirectory("golden_bullet");
   ASSERT_EQ(Formation("run " + kScenes +
                       "paper_square_limited.yaml --backend bullet "
                       "--duration 10 -q --out " +
@@ -146,8 +140,8 @@ TEST(Golden, BulletPaperSceneTrajectory) {
 
 TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
   // A comparison runs both backends, so this covers every file a run writes.
-  const fs::path first = Fresh("repeat_1");
-  const fs::path second = Fresh("repeat_2");
+  const fs::path first = testing::FreshTempDirectory("golden_repeat_1");
+  const fs::path second = testing::FreshTempDirectory("golden_repeat_2");
   for (const fs::path& out : {first, second}) {
     ASSERT_EQ(Formation("compare " + kScenes + "paper_square_limited.yaml --duration 3 -q --out " +
                         out.string()),
@@ -166,7 +160,7 @@ TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
 }
 
 TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
-  const fs::path out = Fresh("frame");
+  const fs::path out = testing::FreshTempDirectory("golden_frame");
   ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " + out.string() +
                       " --frames " + (out / "a").string() +
                       " --fps 2 --size 320x180 --encoder-threads 1"),
