@@ -1,5 +1,6 @@
 #include "common/number_format.h"
 
+#include <algorithm>
 #include <charconv>
 
 namespace formation {
@@ -21,6 +22,13 @@ std::string FormatNumber(double value) {
   std::string text;
   AppendNumber(value, &text);
   return text;
+}
+
+std::string NameList(const std::vector<std::string>& names, size_t listed) {
+  std::string list;
+  for (size_t i = 0; i < std::min(names.size(), listed); ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > listed) list += " and " + std::to_string(names.size() - listed) + " more";
+  return list;
 }
 
 }  // namespace formation

@@ -1,8 +1,10 @@
 #pragma once
-// Shortest text that reads back as exactly the same double (std::to_chars), used by every
-// writer so that CSV, JSON and resolved scenes round-trip.
+// Text for files and messages: the shortest text that reads back as exactly the same double
+// (std::to_chars), used by every writer so that CSV, JSON and resolved scenes round-trip; and
+// short lists of names.
 
 #include <string>
+#include <vector>
 
 namespace formation {
 
@@ -12,5 +14,9 @@ void AppendNumber(double value, std::string* out);
 
 /// The shortest round-trip representation of `value`.
 std::string FormatNumber(double value);
+
+/// "a, b, c, d and 7 more": the first `listed` names, then a count, so that a message about
+/// many robots stays one line.
+std::string NameList(const std::vector<std::string>& names, size_t listed = 4);
 
 }  // namespace formation

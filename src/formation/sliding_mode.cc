@@ -17,8 +17,9 @@ constexpr double kPathDifferenceStep = 5e-4;  // [s]
 // The law and the slot target, inlined into the loops of ComputeLevel so that they vectorise
 // (branch-free, fast_math instead of libm calls). The exported functions below wrap them.
 [[gnu::always_inline]] inline RobotCommand Command(double x, double y, double v, double theta,
-                            const TrackingTarget& target, const ControllerParams& gains,
-                            const LagParams& lag) {
+                                                  const TrackingTarget& target,
+                                                  const ControllerParams& gains,
+                                                  const LagParams& lag, double direction) {
   double s, c;
   SinCos(theta, &s, &c);
   // Errors and sliding surface.
@@ -41,14 +42,26 @@ constexpr double kPathDifferenceStep = 5e-4;  // [s]
   const double ay = target.ay - gains.lambda * ey_dot - gains.k * sigma_y;
   const double a_t = c * ax + s * ay;
   const double a_n = -s * ax + c * ay;
+  // The direction V̄ steers for while |V| < ε: sgn(V) (paper), the kept s (hysteresis), or
+  // always forward.
+  const double eps = gains.v_min;
+  const bool forward = gains.direction == Direction::kForward;
+  const bool hysteresis = gains.low_speed == LowSpeed::kHysteresis;
+  const double paper_sign = v < 0.0 ? -1.0 : 1.0;
+  const double kept_sign = v >= eps ? 1.0 : (v <= -eps ? -1.0 : direction);
+  const double vbar_sign = forward ? 1.0 : (hysteresis ? kept_sign : paper_sign);
   // Map onto the lags, with the |V| floor of Remark 1 and the optional limits.
   const double abs_v = v < 0.0 ? -v : v;
-  const double v_floor = abs_v >= gains.v_min ? v : (v < 0.0 ? -gains.v_min : gains.v_min);
+  const bool above_floor = forward ? v >= eps : abs_v >= eps;
+  const double v_floor = above_floor ? v : eps * vbar_sign;
   const double max_increment = gains.omega_max / lag.lambda_theta;
   const double v_cmd = v + a_t / lag.lambda_v;
   const double increment = a_n / (lag.lambda_theta * v_floor);
   RobotCommand command;
-  command.v_cmd = v_cmd > gains.v_max ? gains.v_max : (v_cmd < -gains.v_max ? -gains.v_max : v_cmd);
+  const double v_clamped =
+      v_cmd > gains.v_max ? gains.v_max : (v_cmd < -gains.v_max ? -gains.v_max : v_cmd);
+  command.v_cmd = forward && v_clamped < 0.0 ? 0.0 : v_clamped;
+  command.vbar_sign = vbar_sign;
   command.theta_cmd =
       theta + (increment > max_increment ? max_increment
                                          : (increment < -max_increment ? -max_increment : increment));
@@ -77,8 +90,8 @@ constexpr double kPathDifferenceStep = 5e-4;  // [s]
 
 RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
                                 const TrackingTarget& target, const ControllerParams& gains,
-                                const LagParams& lag) {
-  return Command(x, y, v, theta, target, gains, lag);
+                                const LagParams& lag, double direction) {
+  return Command(x, y, v, theta, target, gains, lag, direction);
 }
 
 TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y) {
@@ -122,6 +135,9 @@ FormationController::FormationController(const Scene& scene) : path_(scene) {
     v_max_.push_back(gains.v_max);
     omega_max_.push_back(gains.omega_max);
     use_sign_.push_back(gains.switch_function == SwitchFunction::kSign ? 1.0 : 0.0);
+    hysteresis_.push_back(gains.low_speed == LowSpeed::kHysteresis ? 1.0 : 0.0);
+    forward_.push_back(gains.direction == Direction::kForward ? 1.0 : 0.0);
+    start_v_.push_back(robot.start.v);
     lambda_v_.push_back(robot.lag.lambda_v);
     lambda_theta_.push_back(robot.lag.lambda_theta);
     // Scene keeps robots in dependency order, so a level starts where the level number grows.
@@ -146,13 +162,23 @@ ControllerParams FormationController::Gains(int i) const {
   gains.v_min = v_min_[i];
   gains.v_max = v_max_[i];
   gains.omega_max = omega_max_[i];
+  gains.low_speed = hysteresis_[i] != 0.0 ? LowSpeed::kHysteresis : LowSpeed::kPaper;
+  gains.direction = forward_[i] != 0.0 ? Direction::kForward : Direction::kBoth;
   return gains;
+}
+
+ControllerMemory FormationController::InitialMemory() const {
+  ControllerMemory memory;
+  for (const double v : start_v_) memory.direction.push_back(v < 0.0 ? -1.0 : 1.0);
+  return memory;
 }
 
 void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
                                        const std::vector<double>& heading_rates,
-                                       ControlOutput* out) const {
+                                       ControllerMemory* memory, ControlOutput* out) const {
   const LevelRange range = levels_[level];
+  double* direction = memory->direction.data();
+  double* vbar_sign = out->vbar_sign.data();
   double* v_cmd = out->commands.v_cmd.data();
   double* theta_cmd = out->commands.theta_cmd.data();
   double* x_ref = out->x_ref.data();
@@ -160,8 +186,9 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
   if (level == 0) {
     const TrackingTarget target = path_.At(t);
     const RobotCommand command = Command(states.x[0], states.y[0], states.v[0], states.theta[0],
-                                         target, Gains(0), Lag(0));
+                                         target, Gains(0), Lag(0), direction[0]);
     v_cmd[0] = command.v_cmd, theta_cmd[0] = command.theta_cmd;
+    vbar_sign[0] = direction[0] = command.vbar_sign;
     x_ref[0] = target.x, y_ref[0] = target.y;
     return;
   }
@@ -189,9 +216,11 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
     followed.heading_rate = f.heading_rate[i];
     const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
     const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
-                                         target, Gains(i), Lag(i));
+                                         target, Gains(i), Lag(i), direction[i]);
     v_cmd[i] = command.v_cmd;
     theta_cmd[i] = command.theta_cmd;
+    vbar_sign[i] = command.vbar_sign;
+    direction[i] = command.vbar_sign;
     x_ref[i] = target.x;
     y_ref[i] = target.y;
   }

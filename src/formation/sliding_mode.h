@@ -8,8 +8,17 @@
 //   e = p − p_d,  s = ė + λ e,  σ = tanh(β ·) or sign
 //   a* = p̈_d − λ ė − k σ(s)                       (componentwise)
 //   [a_t; a_n] = R(θ)ᵀ a*
-//   Vc = V + a_t / λv,   θc = θ + a_n / (λθ V̄),   V̄ = V if |V| ≥ ε else ε·sgn(V), sgn(0) = +1
+//   Vc = V + a_t / λv,   θc = θ + a_n / (λθ V̄)
 //   optional limits: Vc ∈ [−v_max, v_max], θc − θ ∈ [−ω_max/λθ, ω_max/λθ]
+//
+// V̄, the speed the heading command divides by (Remark 1; docs/controller.md says why there
+// are three forms):
+//   low_speed: paper       V̄ = V if |V| ≥ ε else ε·sgn(V), sgn(0) = +1
+//   low_speed: hysteresis  V̄ = V if |V| ≥ ε else ε·s, where the robot's direction s is
+//                          +1 once V ≥ ε, −1 once V ≤ −ε, and kept in between (s starts as
+//                          the sign of the start speed, +1 for 0)
+//   direction: forward     Vc = max(Vc, 0) after the v_max clamp, V̄ = V if V ≥ ε else ε
+// The sign of V̄ is the direction the robot steers for; ControlOutput::vbar_sign reports it.
 //
 // Follower targets (NOTES.md "Desired positions"), q = −d (cos φ, sin φ) in the followed robot ℓ's
 // frame, with ℓ's state, its command at the same instant and its measured heading rate θ̇_ℓ:
@@ -39,12 +48,14 @@ struct TrackingTarget {
 struct RobotCommand {
   double v_cmd = 0.0;      ///< Vc [m/s]
   double theta_cmd = 0.0;  ///< θc [rad], absolute
+  double vbar_sign = 1.0;  ///< sign of the V̄ used (±1); under hysteresis, the robot's new s
 };
 
-/// The sliding-mode command for a robot at (x, y, V, θ) tracking `target` (NOTES.md).
+/// The sliding-mode command for a robot at (x, y, V, θ) tracking `target` (NOTES.md), with
+/// `direction` the robot's kept direction s (±1; used by low_speed: hysteresis only).
 RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
                                 const TrackingTarget& target, const ControllerParams& gains,
-                                const LagParams& lag);
+                                const LagParams& lag, double direction = 1.0);
 
 /// What a follower knows of the robot it follows at one control instant (NOTES.md).
 struct FollowedRobot {
@@ -89,14 +100,22 @@ struct FollowedStates {
 /// Commands and desired positions for all robots at one instant, and the inputs they came from.
 struct ControlOutput {
   Commands commands;
-  std::vector<double> x_ref;  ///< desired x [m]
-  std::vector<double> y_ref;  ///< desired y [m]
+  std::vector<double> x_ref;      ///< desired x [m]
+  std::vector<double> y_ref;      ///< desired y [m]
+  std::vector<double> vbar_sign;  ///< sign of the V̄ each robot used (±1)
   FollowedStates followed;
 
   void Resize(int count) {
     commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
+    vbar_sign.assign(count, 1.0);
     followed.Resize(count);
   }
+};
+
+/// What the law remembers between control instants: each robot's direction s of
+/// low_speed: hysteresis (±1). The controller itself stays a const function of its inputs.
+struct ControllerMemory {
+  std::vector<double> direction;  ///< s per robot (±1)
 };
 
 /// The robots [begin, end) of one dependency level (Scene keeps robots in dependency order).
@@ -117,11 +136,16 @@ class FormationController {
   /// Index of the robot that `robot` follows; −1 for the leader.
   int follows(int robot) const { return follows_[robot]; }
 
+  /// The memory at t = 0: each robot's s is the sign of its start speed (+1 for 0).
+  ControllerMemory InitialMemory() const;
+
   /// Computes the commands and desired positions of the robots of `levels()[level]` at time t
-  /// [s]. For level > 0 it reads the commands already in *out and the measured heading rates
-  /// (`heading_rates`, indexed by robot) of the robots they follow.
+  /// [s], and updates their directions in *memory. For level > 0 it reads the commands
+  /// already in *out and the measured heading rates (`heading_rates`, indexed by robot) of
+  /// the robots they follow.
   void ComputeLevel(int level, double t, const RobotStates& states,
-                    const std::vector<double>& heading_rates, ControlOutput* out) const;
+                    const std::vector<double>& heading_rates, ControllerMemory* memory,
+                    ControlOutput* out) const;
 
  private:
   LeaderPath path_;
@@ -132,7 +156,10 @@ class FormationController {
   // Per-robot gains, one array per field so the follower loop vectorises (ControllerParams
   // and LagParams of robot i, field by field).
   std::vector<double> lambda_, k_, switch_slope_, v_min_, v_max_, omega_max_;
-  std::vector<double> use_sign_;  // 1 for switch: sign, 0 for tanh
+  std::vector<double> use_sign_;    // 1 for switch: sign, 0 for tanh
+  std::vector<double> hysteresis_;  // 1 for low_speed: hysteresis, 0 for paper
+  std::vector<double> forward_;     // 1 for direction: forward, 0 for both
+  std::vector<double> start_v_;     // start speed [m/s], for the initial direction
   std::vector<double> lambda_v_, lambda_theta_;
   ControllerParams Gains(int i) const;
   LagParams Lag(int i) const { return {lambda_v_[i], lambda_theta_[i]}; }

@@ -495,6 +495,21 @@ const std::vector<TrackerSample>& BulletPlant::tracker() const { return impl_->t
 
 double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
 
+std::vector<std::string> BulletPlant::StartWarnings() const {
+  std::vector<std::string> at_rest;
+  for (const RobotSpec& robot : impl_->scene.robots) {
+    if (robot.controller.low_speed == LowSpeed::kPaper &&
+        robot.controller.direction == Direction::kBoth &&
+        std::abs(robot.start.v) < robot.controller.v_min) {
+      at_rest.push_back(robot.key_path + " (" + robot.name + ")");
+    }
+  }
+  if (at_rest.empty()) return {};
+  return {NameList(at_rest) + ": starts with |V| below controller.v_min under low_speed: paper; a body at "
+                 "rest measures V of about ±1e-4 m/s, so the sign of V̄ and the heading command "
+                 "can flip every control step (set controller.low_speed: hysteresis)"};
+}
+
 std::vector<std::string> BulletPlant::RunWarnings() const {
   // Saturation beyond this share of the run means the robot, not the law, shaped the result.
   constexpr double kSaturationWarning = 0.05;

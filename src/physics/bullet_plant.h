@@ -49,6 +49,9 @@ class BulletPlant final : public Plant {
   std::string fault() const override;
   std::string ReportJson() const override;
   std::vector<std::pair<std::string, double>> WallTimes() const override;
+  /// Robots that start with |V| < ε under low_speed: paper: a body at rest measures V of
+  /// ±1e-4 m/s, so their V̄ would flip sign every control step.
+  std::vector<std::string> StartWarnings() const override;
   /// Robots whose commands their model cannot realise: speeds above its top speed, or wheel
   /// speed or torque limits hit for more than 5 % of the run.
   std::vector<std::string> RunWarnings() const override;

@@ -44,6 +44,11 @@ class Plant {
   /// timing.json (kept out of ReportJson so that summary.json repeats byte for byte).
   virtual std::vector<std::pair<std::string, double>> WallTimes() const { return {}; }
 
+  /// What a user should know before the run starts, about this backend with this scene (e.g.
+  /// starts the backend will handle worse than the ideal model); the simulator adds these to
+  /// the summary's warnings first.
+  virtual std::vector<std::string> StartWarnings() const { return {}; }
+
   /// What a user should know about the run so far (e.g. robots too weak for their
   /// commands); the simulator adds these to the summary's warnings at the end.
   virtual std::vector<std::string> RunWarnings() const { return {}; }

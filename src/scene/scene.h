@@ -28,6 +28,18 @@ struct LagParams {
 /// σ of the sliding-mode law: sign(s) or tanh(β s) (paper Remark 2).
 enum class SwitchFunction { kTanh, kSign };
 
+/// How V̄ picks a direction while |V| < ε (controller.low_speed; docs/controller.md).
+enum class LowSpeed {
+  kPaper,       ///< V̄ = ε·sgn(V), sgn(0) = +1: Remark 1 as published
+  kHysteresis,  ///< V̄ = ε·s, s kept until V reaches ±ε: no chatter at rest
+};
+
+/// Which way a robot may drive (controller.direction; docs/controller.md).
+enum class Direction {
+  kBoth,     ///< the law as published: Vc of either sign
+  kForward,  ///< Vc ≥ 0 and V̄ = max(V, ε): a robot that must not reverse
+};
+
 /// Gains of the sliding-mode law of NOTES.md ("controller:" in a scene).
 struct ControllerParams {
   double lambda = 5.0;  ///< sliding-surface slope λ = λx = λy [1/s], > 0
@@ -37,7 +49,14 @@ struct ControllerParams {
   double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
+  LowSpeed low_speed = LowSpeed::kPaper;  ///< direction of V̄ while |V| < ε
+  Direction direction = Direction::kBoth; ///< may the robot reverse
 };
+
+/// "paper" or "hysteresis".
+const char* LowSpeedName(LowSpeed low_speed);
+/// "both" or "forward".
+const char* DirectionName(Direction direction);
 
 /// Disturbances added to V̇ and θ̇ (paper Section III-B), as expressions in t [s].
 struct DisturbanceSpec {

@@ -66,19 +66,11 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
   physics->solver_iterations = static_cast<int>(iterations);
   reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
                         "> 0");
-  if (const YAML::Node child = node["disturbance"]) {
-    const std::string value = reader.String(child, "physics.disturbance");
-    if (value == "model") {
-      physics->disturbance = PhysicsDisturbance::kModel;
-    } else if (value == "force") {
-      physics->disturbance = PhysicsDisturbance::kForce;
-    } else if (value == "both") {
-      physics->disturbance = PhysicsDisturbance::kBoth;
-    } else {
-      reader.Fail(child, "physics.disturbance",
-                  "= " + Quoted(value) + ": expected model, force or both");
-    }
-  }
+  reader.OptionalChoice(node, "physics", "disturbance",
+                        {{"model", PhysicsDisturbance::kModel},
+                         {"force", PhysicsDisturbance::kForce},
+                         {"both", PhysicsDisturbance::kBoth}},
+                        &physics->disturbance);
 }
 
 void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraConfig* camera) {
@@ -115,24 +107,23 @@ void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string
 void ReadController(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.CheckKeys(node, path,
-                   {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max"});
+                   {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max",
+                    "low_speed", "direction"});
   reader.OptionalNumber(node, path, "lambda", &controller->lambda, kPositive, "> 0");
   reader.OptionalNumber(node, path, "k", &controller->k, kNonNegative, ">= 0");
-  if (const YAML::Node child = node["switch"]) {
-    const std::string child_path = YamlReader::Join(path, "switch");
-    const std::string value = reader.String(child, child_path);
-    if (value == "tanh") {
-      controller->switch_function = SwitchFunction::kTanh;
-    } else if (value == "sign") {
-      controller->switch_function = SwitchFunction::kSign;
-    } else {
-      reader.Fail(child, child_path, "= " + Quoted(value) + ": expected tanh or sign");
-    }
-  }
+  reader.OptionalChoice(node, path, "switch",
+                        {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
+                        &controller->switch_function);
   reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kPositive, "> 0");
   reader.OptionalNumber(node, path, "v_min", &controller->v_min, kPositive, "> 0");
   reader.OptionalNumber(node, path, "v_max", &controller->v_max, kPositive, "> 0");
   reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kPositive, "> 0");
+  reader.OptionalChoice(node, path, "low_speed",
+                        {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
+                        &controller->low_speed);
+  reader.OptionalChoice(node, path, "direction",
+                        {{"both", Direction::kBoth}, {"forward", Direction::kForward}},
+                        &controller->direction);
 }
 
 void ReadDisturbance(const YamlReader& reader, const YAML::Node& node, const std::string& path,
@@ -319,15 +310,6 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   }
 }
 
-// "leader, f1, f2 and 7 more": a warning that holds for many robots is one line.
-std::string RobotList(const std::vector<std::string>& names) {
-  constexpr size_t kListed = 4;
-  std::string list;
-  for (size_t i = 0; i < std::min(names.size(), kListed); ++i) list += (i ? ", " : "") + names[i];
-  if (names.size() > kListed) list += " and " + std::to_string(names.size() - kListed) + " more";
-  return list;
-}
-
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
   std::set<std::string> followed;
@@ -344,13 +326,13 @@ void AddWarnings(Scene* scene) {
       coarse[fastest].push_back(robot.key_path + " (" + robot.name + ")");
   }
   if (!chattering.empty()) {
-    scene->warnings.push_back(RobotList(chattering) +
+    scene->warnings.push_back(NameList(chattering) +
                               ": switch: sign on a robot that others follow; its heading rate "
                               "chatters and its followers will likely diverge (NOTES.md). "
                               "Use switch: tanh on followed robots.");
   }
   for (auto rate = coarse.rbegin(); rate != coarse.rend(); ++rate) {
-    scene->warnings.push_back(RobotList(rate->second) + ": dt = " + FormatNumber(time.dt) +
+    scene->warnings.push_back(NameList(rate->second) + ": dt = " + FormatNumber(time.dt) +
                               " is coarse for a max rate of " + FormatNumber(rate->first) +
                               " 1/s; the sampled loop may go unstable. Try dt <= " +
                               FormatNumber(0.05 / rate->first) + ".");
@@ -459,6 +441,14 @@ const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
       return "both";
   }
   return "model";
+}
+
+const char* LowSpeedName(LowSpeed low_speed) {
+  return low_speed == LowSpeed::kPaper ? "paper" : "hysteresis";
+}
+
+const char* DirectionName(Direction direction) {
+  return direction == Direction::kBoth ? "both" : "forward";
 }
 
 std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
@@ -586,6 +576,8 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     if (std::isfinite(c.omega_max)) {
       out << YAML::Key << "omega_max" << YAML::Value << number(c.omega_max);
     }
+    out << YAML::Key << "low_speed" << YAML::Value << LowSpeedName(c.low_speed);
+    out << YAML::Key << "direction" << YAML::Value << DirectionName(c.direction);
     out << YAML::EndMap;
     out << YAML::Key << "disturbance" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "v" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.v;

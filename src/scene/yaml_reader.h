@@ -136,6 +136,26 @@ class YamlReader {
     return node.Scalar();
   }
 
+  // Reads `key` of `map` into *value when present: one of the named `choices`.
+  template <typename Enum>
+  void OptionalChoice(const YAML::Node& map, const std::string& path, const std::string& key,
+                      const std::vector<std::pair<std::string, Enum>>& choices,
+                      Enum* value) const {
+    const YAML::Node child = map[key];
+    if (!child) return;
+    const std::string child_path = Join(path, key);
+    const std::string text = String(child, child_path);
+    std::string names;
+    for (size_t i = 0; i < choices.size(); ++i) {
+      if (choices[i].first == text) {
+        *value = choices[i].second;
+        return;
+      }
+      names += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i].first;
+    }
+    Fail(child, child_path, "= " + Quoted(text) + ": expected " + names);
+  }
+
   // An expression in t, given as text or as a plain number.
   void OptionalExpression(const YAML::Node& map, const std::string& path, const std::string& key,
                           std::string* text) const {

@@ -87,7 +87,10 @@ std::string SummaryJson(const RunSummary& summary) {
               ", \"rms_error_last_quarter\": " + Number(m.rms_error_last_quarter) +
               ", \"settling_time\": " + (m.settling_time < 0 ? "null" : Number(m.settling_time)) +
               ",\n     \"max_abs_v_cmd\": " + Number(m.max_abs_v_cmd) +
-              ", \"backwards_fraction\": " + Number(m.backwards_fraction) + "}";
+              ", \"backwards_fraction\": " + Number(m.backwards_fraction) +
+              ", \"vbar_sign_flips\": " + std::to_string(m.vbar_sign_flips) +
+              ", \"last_vbar_sign_flip_time\": " +
+              (m.last_vbar_sign_flip_time < 0 ? "null" : Number(m.last_vbar_sign_flip_time)) + "}";
   }
   field("robots", robots + "\n  ]");
   field("plant", summary.plant_report, true);

@@ -30,6 +30,8 @@ struct RobotMetrics {
   double settling_time = -1.0;      ///< first t after which |e| < 0.05 m stays; −1 = never [s]
   double max_abs_v_cmd = 0.0;       ///< max |Vc| [m/s]
   double backwards_fraction = 0.0;  ///< fraction of steps with V < 0
+  long vbar_sign_flips = 0;  ///< control instants whose sign of V̄ differs from the previous one's
+  double last_vbar_sign_flip_time = -1.0;  ///< t of the last such instant; −1 = none [s]
 };
 
 /// The whole record of a run: its results go to summary.json, which repeats byte for byte

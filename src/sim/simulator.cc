@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "common/number_format.h"
 #include "formation_version.h"
@@ -15,6 +16,10 @@ constexpr double kDivergenceBound = 1e6;  // [m], [m/s] and [rad]
 // Settling threshold of the summary's settling time.
 constexpr double kSettledError = 0.05;  // [m]
 
+// More sign flips of V̄ than this within one second is chatter, not a manoeuvre: a robot
+// reversing on purpose flips a few times per second at most.
+constexpr int kChatterFlipsPerSecond = 20;
+
 // Per-robot running sums behind RobotMetrics.
 struct MetricsAccumulator {
   std::vector<double> error_squared_sum;  // Σ|e|² over the last quarter [m²]
@@ -22,6 +27,13 @@ struct MetricsAccumulator {
   std::vector<double> max_abs_v_cmd;      // [m/s]
   std::vector<long> backwards_steps;
   std::vector<double> final_error;  // [m]
+  std::vector<double> vbar_sign;    // at the previous step
+  std::vector<long> vbar_sign_flips;
+  std::vector<long> last_flip_step;  // −1 = none
+  // Steps of each chattering candidate's last kChatterFlipsPerSecond flips (a ring), kept
+  // only for robots that flip at all; and the first time each exceeded the rate [s].
+  std::map<int, std::vector<long>> recent_flips;
+  std::map<int, double> chatter_time;
   long quarter_steps = 0;
 
   explicit MetricsAccumulator(int count)
@@ -29,11 +41,19 @@ struct MetricsAccumulator {
         last_unsettled_step(count, -1),
         max_abs_v_cmd(count, 0.0),
         backwards_steps(count, 0),
-        final_error(count, 0.0) {}
+        final_error(count, 0.0),
+        vbar_sign(count, 0.0),
+        vbar_sign_flips(count, 0),
+        last_flip_step(count, -1) {}
 
-  void Add(long k, bool in_last_quarter, const RobotStates& states, const ControlOutput& control) {
+  void Add(long k, double dt, bool in_last_quarter, const RobotStates& states,
+           const ControlOutput& control) {
     const int count = states.size();
     quarter_steps += in_last_quarter;
+    for (int i = 0; i < count; ++i) {
+      if (k > 0 && control.vbar_sign[i] != vbar_sign[i]) AddFlip(i, k, dt);
+      vbar_sign[i] = control.vbar_sign[i];
+    }
     for (int i = 0; i < count; ++i) {
       const double ex = states.x[i] - control.x_ref[i];
       const double ey = states.y[i] - control.y_ref[i];
@@ -44,6 +64,23 @@ struct MetricsAccumulator {
       backwards_steps[i] += states.v[i] < 0.0;
       final_error[i] = e2;
     }
+  }
+
+  void AddFlip(int i, long k, double dt) {
+    ++vbar_sign_flips[i];
+    last_flip_step[i] = k;
+    std::vector<long>& ring = recent_flips[i];
+    const size_t slot = static_cast<size_t>(vbar_sign_flips[i] - 1) % kChatterFlipsPerSecond;
+    if (ring.size() < static_cast<size_t>(kChatterFlipsPerSecond)) {
+      ring.push_back(k);
+      return;
+    }
+    // ring[slot] is the flip kChatterFlipsPerSecond flips ago: this one is one more within
+    // a second when that one is less than a second back.
+    if (static_cast<double>(k - ring[slot]) * dt < 1.0 && !chatter_time.count(i)) {
+      chatter_time[i] = static_cast<double>(k) * dt;
+    }
+    ring[slot] = k;
   }
 };
 
@@ -104,9 +141,11 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.dt = dt;
   summary.duration = scene.time.duration;
   summary.warnings = scene.warnings;
+  for (std::string& warning : plant.StartWarnings()) summary.warnings.push_back(std::move(warning));
 
   ControlOutput control;
   control.Resize(count);
+  ControllerMemory memory = controller.InitialMemory();
   std::vector<double> heading_rates(count, 0.0);
   MetricsAccumulator metrics(count);
 
@@ -117,7 +156,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Sample, then compute commands in dependency order.
     const RobotStates& states = plant.states();
     for (size_t level = 0; level < controller.levels().size(); ++level) {
-      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &control);
+      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &memory,
+                              &control);
       if (level + 1 < controller.levels().size()) {
         const LevelRange range = controller.levels()[level];
         plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &heading_rates);
@@ -129,7 +169,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       summary.message = "unstable at t = " + FormatNumber(t) + " s: " + bad;
       break;
     }
-    metrics.Add(k, k >= last_quarter_start, states, control);
+    metrics.Add(k, dt, k >= last_quarter_start, states, control);
     summary.steps = k;
     summary.simulated_time = t;
     if (options.sink && k % log_stride == 0 && !options.sink->Record(t, states, control)) {
@@ -156,6 +196,16 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.plant_report = plant.ReportJson();
   summary.plant_wall_times = plant.WallTimes();
   for (std::string& warning : plant.RunWarnings()) summary.warnings.push_back(std::move(warning));
+  for (const auto& [i, time] : metrics.chatter_time) {
+    summary.warnings.push_back(
+        "robot " + scene.robots[i].name + ": the sign of V̄ flipped more than " +
+        std::to_string(kChatterFlipsPerSecond) + " times within a second (first at t = " +
+        FormatNumber(time) + " s; " + std::to_string(metrics.vbar_sign_flips[i]) +
+        " flips in all): its heading command chatters near V = 0" +
+        (scene.robots[i].controller.low_speed == LowSpeed::kPaper
+             ? " (controller.low_speed: hysteresis keeps a direction instead)"
+             : ""));
+  }
 
   // Metrics over the steps completed.
   for (int i = 0; i < count; ++i) {
@@ -175,6 +225,9 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     m.max_abs_v_cmd = metrics.max_abs_v_cmd[i];
     m.backwards_fraction =
         static_cast<double>(metrics.backwards_steps[i]) / static_cast<double>(summary.steps + 1);
+    m.vbar_sign_flips = metrics.vbar_sign_flips[i];
+    m.last_vbar_sign_flip_time =
+        metrics.last_flip_step[i] < 0 ? -1.0 : static_cast<double>(metrics.last_flip_step[i]) * dt;
     summary.robots.push_back(m);
   }
   summary.wall_time =
