@@ -63,7 +63,8 @@ double RobotModel::footprint_radius() const {
     radius = std::max(radius, std::hypot(double{chassis_mesh.positions[i]},
                                          double{chassis_mesh.positions[i + 1]}));
   }
-  const double wheel_reach = std::hypot(wheel_radius, 0.5 * track + 0.5 * wheel_radius);
+  // The physics rolls each wheel on a sphere of the wheel radius at the wheel's contact line.
+  const double wheel_reach = 0.5 * track + wheel_radius;
   return std::max(radius, wheel_reach);
 }
 
@@ -130,13 +131,13 @@ RobotModel LoadRobotModel(const std::string& path) {
     }
     model.casters.push_back(caster);
   }
-  if (const YAML::Node tracker = root["tracker"]) {
-    reader.CheckKeys(tracker, "tracker", {"heading_gain", "speed_gain"});
-    reader.OptionalNumber(tracker, "tracker", "heading_gain", &model.heading_gain, kNonNegative,
-                          ">= 0");
-    reader.OptionalNumber(tracker, "tracker", "speed_gain", &model.speed_gain, kNonNegative,
-                          ">= 0");
-  }
+  // Required: with zero gains nothing pulls the body onto the lag model and it drifts off
+  // (a 0.5 rad heading step settles at 0.43 rad), so no silent default.
+  const YAML::Node tracker = reader.Require(root, "", "tracker");
+  reader.CheckKeys(tracker, "tracker", {"heading_gain", "speed_gain"});
+  model.heading_gain =
+      RequiredNumber(reader, tracker, "tracker", "heading_gain", kNonNegative, ">= 0");
+  model.speed_gain = RequiredNumber(reader, tracker, "tracker", "speed_gain", kNonNegative, ">= 0");
   return model;
 }
 

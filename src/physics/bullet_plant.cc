@@ -31,8 +31,10 @@ constexpr double kCasterMass = 0.05;  // [kg]
 constexpr double kChassisFriction = 0.5;
 // Faults: a chassis tilted beyond 60° has flipped; a chassis this far above its resting
 // height has left the ground.
-constexpr double kFlippedUpZ = 0.5;
+constexpr double kFlippedTilt = 60.0;     // [deg]
 constexpr double kAirborneHeight = 0.15;  // [m]
+// A tilt past this is worth a warning: the robot was on its way to rolling over.
+constexpr double kTiltWarning = 20.0;  // [deg]
 // A motor is torque-saturated when its impulse reaches this fraction of the limit.
 constexpr double kTorqueSaturation = 0.999;
 // Contacts of one pair closer together in time than this are one collision.
@@ -57,7 +59,10 @@ struct RobotBody {
   double resting_com_height = 0.0;  // [m]
   double yaw_previous = 0.0;        // wrapped [rad]
   double theta = 0.0;               // unwrapped chassis heading [rad]
-  LagModelState lag_model;
+  LagModelState lag_model;  // the tracker's, kept within reach of the body
+  LagModelState lag_free;   // the same lag model never clamped (tracker.csv v_lag, theta_lag)
+  bool clamped = false;     // lag_model was clamped at the last step
+  double max_tilt = 0.0;    // [deg]
   WheelTargets targets;
   double max_abs_v_cmd = 0.0;  // [m/s]
   long speed_saturated_steps = 0;
@@ -247,6 +252,7 @@ struct BulletPlant::Impl {
     robot.yaw_previous = WrapToPi(theta);
     robot.theta = theta;
     robot.lag_model = {spec.start.v, theta};
+    robot.lag_free = robot.lag_model;
     const double half_track = 0.5 * model.track;
     robot.mass = model.chassis_mass + 2.0 * model.wheel_mass;
     robot.yaw_inertia = model.chassis_inertia[2] +
@@ -312,16 +318,20 @@ struct BulletPlant::Impl {
       sample.wheel_right_target = robot.targets.right;
       sample.wheel_left = body->getJointVel(kLeftWheel);
       sample.wheel_right = body->getJointVel(kRightWheel);
+      sample.v_lag = robot.lag_free.v;
+      sample.theta_lag = robot.lag_free.theta;
+      sample.clamped = robot.clamped;
       // Faults: non-finite, flipped, airborne.
+      const btVector3 up = rotation * btVector3(0, 0, 1);
+      const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / M_PI;
+      robot.max_tilt = std::max(robot.max_tilt, tilt);
       if (fault.empty()) {
         const std::string who = "robot " + scene.robots[i].name + " (bullet): ";
-        const btVector3 up = rotation * btVector3(0, 0, 1);
         const double height = body->getBasePos().z();
-        if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length())) {
+        if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length() + up.z())) {
           fault = who + "the body state went non-finite";
-        } else if (up.z() < kFlippedUpZ) {
-          fault = who + "the chassis flipped (tilt " +
-                  FormatNumber(std::round(std::acos(std::min(1.0, up.z())) * 180 / M_PI)) + "°)";
+        } else if (tilt > kFlippedTilt) {
+          fault = who + "the chassis flipped (tilt " + FormatNumber(std::round(tilt)) + "°)";
         } else if (height > robot.resting_com_height + kAirborneHeight) {
           fault = who + "the chassis left the ground (" + FormatNumber(height) + " m up)";
         }
@@ -371,6 +381,7 @@ struct BulletPlant::Impl {
       const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
       robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
       robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
+      robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
       const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
       if (as_force) {
         // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate:
@@ -394,7 +405,12 @@ struct BulletPlant::Impl {
     Measure();
     for (size_t i = 0; i < robots.size(); ++i) {
       RobotBody& robot = robots[i];
-      robot.lag_model = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
+      const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
+      robot.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
+      robot.lag_model = held;
+      tracker[i].clamped = robot.clamped;
+      tracker[i].v_model = held.v;
+      tracker[i].theta_model = held.theta;
       const double limit = robot.model->max_torque * h;
       const bool torque =
           std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
@@ -551,6 +567,18 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
     warnings.push_back(std::to_string(found.size()) + " robots " + many + " (worst: " + worst +
                        "; every robot's numbers are in summary.json)");
   };
+  std::vector<std::pair<double, size_t>> tilted;
+  for (size_t i = 0; i < impl.robots.size(); ++i) {
+    if (impl.robots[i].max_tilt > kTiltWarning) tilted.push_back({impl.robots[i].max_tilt, i});
+  }
+  const auto degrees = [](double tilt) { return FormatNumber(std::round(tilt * 10) / 10) + "°"; };
+  report(
+      tilted, degrees,
+      [&](double tilt, size_t) {
+        return "its chassis tilted up to " + degrees(tilt) +
+               " (a flip is declared at 60°): it was close to rolling over";
+      },
+      "tilted past 20°");
   report(
       too_fast, speed,
       [&](double v, size_t i) {
@@ -594,7 +622,7 @@ std::string BulletPlant::ReportJson() const {
             FormatNumber(static_cast<double>(robot.torque_saturated_steps) / steps) +
             ", \"first_saturation_time\": " +
             (robot.first_saturation_time < 0 ? "null" : FormatNumber(robot.first_saturation_time)) +
-            "}";
+            ", \"max_tilt_deg\": " + FormatNumber(robot.max_tilt) + "}";
   }
   json += "],\n    \"collisions\": {\"count\": " + std::to_string(impl.collision_count) +
           ", \"events\": [";

@@ -9,6 +9,10 @@
 // axle midpoint (the unicycle's point): its position, its forward speed, the chassis heading
 // (unwrapped) and, for followers, the chassis yaw rate.
 //
+// Faults end a run (Plant::fault): a chassis tilted past 60° has flipped, one more than 0.15 m
+// above its resting height has left the ground, a non-finite body state. Each robot's largest
+// tilt is reported, and a run warns when it passed 20°.
+//
 // Rates: a control period dt holds PhysicsStepsPerControl() physics steps (scene.physics).
 // Reset() rebuilds the Bullet world from scratch, so runs repeat bit for bit.
 
@@ -24,12 +28,17 @@ namespace formation {
 
 /// What the tracker of one robot is doing at the current instant (tracker.csv).
 struct TrackerSample {
-  double v_model = 0.0;             ///< lag model speed V_m [m/s]
-  double theta_model = 0.0;         ///< lag model heading θ_m [rad]
+  double v_model = 0.0;             ///< tracker's lag model speed V_m [m/s], after anti-windup
+  double theta_model = 0.0;         ///< tracker's lag model heading θ_m [rad], after anti-windup
   double wheel_left_target = 0.0;   ///< [rad/s]
   double wheel_right_target = 0.0;  ///< [rad/s]
   double wheel_left = 0.0;          ///< measured [rad/s]
   double wheel_right = 0.0;         ///< measured [rad/s]
+  /// The unclamped lag model of eq. (1) from the robot's start under the same held commands
+  /// and disturbances: what the ideal robot would have done with these commands.
+  double v_lag = 0.0;      ///< [m/s]
+  double theta_lag = 0.0;  ///< [rad]
+  bool clamped = false;    ///< the tracker's model was held to the body at the last step
 };
 
 class BulletPlant final : public Plant {

@@ -1,13 +1,12 @@
 #include "physics/tracker_csv.h"
 
-
 #include "common/number_format.h"
 
 namespace formation {
 
 const char kTrackerCsvHeader[] =
     "t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,wheel_left_target,"
-    "wheel_right_target,wheel_left,wheel_right";
+    "wheel_right_target,wheel_left,wheel_right,v_lag,theta_lag,clamped";
 
 TrackerCsvWriter::TrackerCsvWriter(const Scene& scene, const BulletPlant& plant,
                                    const std::string& path)
@@ -28,7 +27,8 @@ bool TrackerCsvWriter::Record(double t, const RobotStates& states, const Control
     for (const double value :
          {control.commands.v_cmd[i], control.commands.theta_cmd[i], sample.v_model,
           sample.theta_model, states.v[i], states.theta[i], sample.wheel_left_target,
-          sample.wheel_right_target, sample.wheel_left, sample.wheel_right}) {
+          sample.wheel_right_target, sample.wheel_left, sample.wheel_right, sample.v_lag,
+          sample.theta_lag, sample.clamped ? 1.0 : 0.0}) {
       buffer_ += ',';
       AppendNumber(value, &buffer_);
     }

@@ -1,9 +1,11 @@
 #pragma once
 // tracker.csv of a Bullet run: at the same samples as trajectory.csv, per robot
 //   t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,
-//   wheel_left_target,wheel_right_target,wheel_left,wheel_right
-// the commands, the lag model's state they drive, the body's speed and heading, and the wheel
-// speed targets and measured wheel speeds [rad/s].
+//   wheel_left_target,wheel_right_target,wheel_left,wheel_right,v_lag,theta_lag,clamped
+// the commands, the tracker's lag model (after anti-windup), the body's speed and heading, the
+// wheel speed targets and measured wheel speeds [rad/s], the unclamped lag model of eq. (1)
+// under the same commands and disturbances (what the ideal robot would have done), and 1 when
+// the tracker's model was held to the body at that step (the body could not follow).
 
 #include <string>
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -177,12 +178,57 @@ TEST(Cli, BulletRunWritesTheTrackerLog) {
   const std::string tracker = ReadFile(out / "tracker.csv");
   EXPECT_EQ(tracker.substr(0, tracker.find('\n')),
             "t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,wheel_left_target,"
-            "wheel_right_target,wheel_left,wheel_right");
+            "wheel_right_target,wheel_left,wheel_right,v_lag,theta_lag,clamped");
   EXPECT_EQ(std::count(tracker.begin(), tracker.end(), '\n') - 1, 4 * 101);
   const std::string summary = ReadFile(out / "summary.json");
   EXPECT_NE(summary.find("\"backend\": \"bullet\""), std::string::npos);
   EXPECT_NE(summary.find("\"physics_rate\": 1000"), std::string::npos);
   EXPECT_NE(summary.find("\"collisions\""), std::string::npos);
+}
+
+TEST(Cli, TrackerLogsTheUnclampedLagModelOfTheLoggedCommands) {
+  // Logged every control step at 1000 Hz physics (one physics step per control step), the
+  // lag columns must be eq. (1) integrated exactly from the start under the logged commands
+  // and the scene's disturbance sin(t), taken at the middle of each step as the plant does.
+  const fs::path out = testing::FreshTempDirectory("cli_tracker_lag");
+  const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/scenes/paper_square_limited.yaml --backend bullet "
+                                  "--duration 2 --log-every 0.001 --out " +
+                                  out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::istringstream rows(ReadFile(out / "tracker.csv"));
+  std::string row;
+  std::getline(rows, row);
+  double v = 0.5, theta = 0.7853981634;  // the leader's start
+  double v_cmd = 0.0, theta_cmd = 0.0, t_previous = 0.0;
+  long checked = 0, clamped = 0;
+  double worst = 0.0;
+  while (std::getline(rows, row)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(row);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 15u) << row;
+    if (cells[1] != "leader") continue;
+    const double t = std::stod(cells[0]);
+    if (t > 0.0) {
+      const double h = t - t_previous, w = std::sin(t_previous + 0.5 * h);
+      const double decay = std::exp(-10.0 * h);
+      v = v_cmd + w / 10.0 + (v - v_cmd - w / 10.0) * decay;
+      theta = theta_cmd + w / 10.0 + (theta - theta_cmd - w / 10.0) * decay;
+    }
+    const double lag_error =
+        std::max(std::abs(std::stod(cells[12]) - v), std::abs(std::stod(cells[13]) - theta));
+    ASSERT_FALSE(std::isnan(lag_error)) << row;
+    worst = std::max(worst, lag_error);
+    clamped += cells[14] == "1";
+    ASSERT_TRUE(cells[14] == "0" || cells[14] == "1") << row;
+    v_cmd = std::stod(cells[2]), theta_cmd = std::stod(cells[3]), t_previous = t;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2001);
+  EXPECT_LT(worst, 1e-9);
+  // The violent start of this scene is out of the body's reach for a while.
+  EXPECT_GT(clamped, 0);
 }
 
 TEST(Cli, CompareWritesBothRunsAndTheirDeviation) {

@@ -11,3 +11,10 @@ target_link_libraries(bullet_bench PRIVATE formation_app benchmark::benchmark)
 target_compile_definitions(bullet_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(bullet_bench)
 set_target_properties(bullet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Accuracy tables, not timings: step responses against the lag model, solver iterations.
+add_executable(physics_envelope physics_envelope.cc)
+target_link_libraries(physics_envelope PRIVATE formation_app)
+target_compile_definitions(physics_envelope PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+formation_set_warnings(physics_envelope)
+set_target_properties(physics_envelope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,192 @@
+// How closely a Bullet robot follows the paper's lag model, and what it costs: the tables of
+// the physics notes (README "What the physics shows", tools/BENCHMARKS.md), measured.
+//
+//   physics_envelope [--model FILE] [--iterations N]   step responses of one robot
+//   physics_envelope --solver-table [--model FILE]     solver iterations -> wheel error, cost
+//
+// Each step response holds one command from a steady start for 2 s and compares the body with
+// the unclamped lag model of eq. (1) driven by the same command (tracker.csv's v_lag,
+// theta_lag): the RMS departure as a share of the step, the largest tilt, and the share of
+// physics steps at which the tracker's own model had to be held to the body (anti-windup).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "formation/sliding_mode.h"
+#include "physics/bullet_plant.h"
+#include "scene/scene_loader.h"
+#include "sim/simulator.h"
+
+namespace formation {
+namespace {
+
+constexpr double kDt = 0.001;  // [s]
+
+// One robot under test at the origin (the leader) and one parked far away (a scene needs a
+// follower); both on `model`.
+Scene OneRobot(const std::string& model, int iterations, double v0, double duration = 5.0) {
+  const std::string yaml = "name: envelope\ntime: {duration: " + std::to_string(duration) +
+                           ", dt: 0.001, log_every: 0.01}\nphysics: {solver_iterations: " +
+                           std::to_string(iterations) + "}\nmodel: \"" + model +
+                           "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
+                           ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
+                           "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
+                           "50}}\n";
+  return ParseScene(yaml, "envelope.yaml");
+}
+
+struct StepResult {
+  double rms_share = 0.0;      // RMS departure from the lag model / step size
+  double max_tilt = 0.0;       // [deg]
+  double clamped_share = 0.0;  // of the physics steps
+  double speed_extreme = 0.0;  // most negative V seen (speed drift of heading steps) [m/s]
+  std::string fault;
+};
+
+// Holds (v_cmd, θc) on robot a starting at speed v0 for `duration`; compares V (or θ) with the
+// unclamped lag model.
+StepResult Step(const std::string& model, int iterations, double v0, double v_cmd,
+                double theta_cmd, bool heading, double duration = 2.0) {
+  BulletPlant plant(OneRobot(model, iterations, v0));
+  Commands commands;
+  commands.v_cmd = {v_cmd, 0.0};
+  commands.theta_cmd = {theta_cmd, 0.0};
+  StepResult result;
+  result.speed_extreme = v0;
+  const long steps = std::lround(duration / kDt);
+  double sum = 0.0;
+  long clamped = 0;
+  for (long k = 0; k < steps && plant.fault().empty(); ++k) {
+    plant.Advance(commands, static_cast<double>(k) * kDt, kDt);
+    const TrackerSample& sample = plant.tracker()[0];
+    const double error = heading ? plant.states().theta[0] - sample.theta_lag
+                                 : plant.states().v[0] - sample.v_lag;
+    sum += error * error;
+    clamped += sample.clamped;
+    result.speed_extreme = std::min(result.speed_extreme, plant.states().v[0]);
+  }
+  const double size = heading ? std::abs(theta_cmd) : std::abs(v_cmd - v0);
+  result.rms_share = std::sqrt(sum / static_cast<double>(steps)) / size;
+  result.clamped_share = static_cast<double>(clamped) / static_cast<double>(steps);
+  result.fault = plant.fault();
+  const std::string report = plant.ReportJson();
+  const size_t at = report.find("\"max_tilt_deg\": ");
+  if (at != std::string::npos) result.max_tilt = std::atof(report.c_str() + at + 16);
+  return result;
+}
+
+void StepTable(const std::string& model, int iterations) {
+  std::printf("Model %s, %d solver iterations, 1000 Hz physics, lag rates 10/s\n\n", model.c_str(),
+              iterations);
+  std::printf(
+      "| step | RMS departure from the lag model (share of the step) | tracker model held to "
+      "the body | most negative V | max tilt | fault |\n|---|---:|---:|---:|---:|---|\n");
+  struct Case {
+    const char* name;
+    double v0, v_cmd, theta_cmd;
+    bool heading;
+  };
+  const Case cases[] = {
+      {"speed 0 -> 0.5 m/s", 0.0, 0.5, 0.0, false},  {"speed 0 -> 1 m/s", 0.0, 1.0, 0.0, false},
+      {"speed 0 -> 3 m/s", 0.0, 3.0, 0.0, false},    {"speed 1 -> -1 m/s", 1.0, -1.0, 0.0, false},
+      {"heading 0.5 rad at rest", 0.0, 0.0, 0.5, true},
+      {"heading 1 rad at rest", 0.0, 0.0, 1.0, true},
+      {"heading 2 rad at rest", 0.0, 0.0, 2.0, true},
+      {"heading 0.5 rad at 1 m/s", 1.0, 1.0, 0.5, true},
+      {"heading 1 rad at 1 m/s", 1.0, 1.0, 1.0, true},
+      {"heading 2 rad at 1 m/s", 1.0, 1.0, 2.0, true},
+      {"heading -2 rad at 3 m/s", 3.0, 3.0, -2.0, true},
+  };
+  for (const Case& c : cases) {
+    const StepResult r = Step(model, iterations, c.v0, c.v_cmd, c.theta_cmd, c.heading);
+    std::printf("| %s | %.1f %% | %.1f %% | %.3f m/s | %.1f° | %s |\n", c.name, 100 * r.rms_share,
+                100 * r.clamped_share, r.speed_extreme, r.max_tilt,
+                r.fault.empty() ? "none" : r.fault.c_str());
+  }
+  // Creep: held at Vc = 0, θc = 0 for 5 s from rest.
+  BulletPlant plant(OneRobot(model, iterations, 0.0));
+  Commands hold;
+  hold.v_cmd = {0.0, 0.0};
+  hold.theta_cmd = {0.0, 0.0};
+  for (long k = 0; k < 5000; ++k) plant.Advance(hold, static_cast<double>(k) * kDt, kDt);
+  std::printf("\nHeld at Vc = 0, θc = 0 from rest for 5 s: V = %.2g m/s, drifted %.2g m.\n",
+              plant.states().v[0], std::hypot(plant.states().x[0], plant.states().y[0]));
+}
+
+// Wheel speed error against the logged targets in a steady turning drive (1 m/s, 0.5 rad/s,
+// the last second of 3 s), and the real-time factor of paper_square_limited's first 10 s.
+void SolverTable(const std::string& model) {
+  std::printf("Model %s, 1000 Hz physics\n\n", model.c_str());
+  std::printf(
+      "| solver iterations | wheel speed off its target, steady drive (mean share) | "
+      "paper_square_limited 10 s, real-time factor |\n|---:|---:|---:|\n");
+  for (const int iterations : {5, 10, 20, 30, 50, 100, 200}) {
+    BulletPlant plant(OneRobot(model, iterations, 1.0));
+    Commands commands;
+    commands.v_cmd = {1.0, 0.0};
+    commands.theta_cmd = {0.0, 0.0};
+    double error = 0.0;
+    long samples = 0;
+    for (long k = 0; k < 3000; ++k) {
+      const double t = static_cast<double>(k) * kDt;
+      commands.theta_cmd[0] = 0.5 * t + 0.05;  // the lag model turns at 0.5 rad/s
+      plant.Advance(commands, t, kDt);
+      if (k < 2000) continue;
+      const TrackerSample& s = plant.tracker()[0];
+      error += std::abs(s.wheel_left - s.wheel_left_target) / std::abs(s.wheel_left_target) +
+               std::abs(s.wheel_right - s.wheel_right_target) / std::abs(s.wheel_right_target);
+      samples += 2;
+    }
+    Scene scene =
+        LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
+    for (RobotSpec& robot : scene.robots) robot.model = model;
+    scene.physics.solver_iterations = iterations;
+    TimeConfig time = scene.time;
+    time.duration = 10.0;
+    OverrideTime(time, "physics_envelope", &scene);
+    const FormationController controller(scene);
+    BulletPlant paper(scene);
+    const RunSummary summary = Simulate(scene, controller, paper, RunOptions{});
+    std::printf("| %d | %.2g | %.1fx%s |\n", iterations, error / static_cast<double>(samples),
+                summary.real_time_factor,
+                summary.status == RunStatus::kOk ? "" : (" (" + summary.message + ")").c_str());
+  }
+}
+
+}  // namespace
+}  // namespace formation
+
+int main(int argc, char** argv) {
+  std::string model = std::string(FORMATION_SOURCE_DIR) + "/models/diffbot.yaml";
+  int iterations = formation::PhysicsConfig{}.solver_iterations;
+  bool solver_table = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--model" && i + 1 < argc) {
+      model = argv[++i];
+    } else if (arg == "--iterations" && i + 1 < argc) {
+      iterations = std::atoi(argv[++i]);
+    } else if (arg == "--solver-table") {
+      solver_table = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: physics_envelope [--model FILE] [--iterations N] [--solver-table]\n");
+      return arg == "--help" || arg == "-h" ? 0 : 1;
+    }
+  }
+  try {
+    if (solver_table) {
+      formation::SolverTable(model);
+    } else {
+      formation::StepTable(model, iterations);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "physics_envelope: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Monte Carlo of random starts, ideal model against physics (issue 9's check).
+
+Draws N random starts of a scene (every robot's heading uniform in ±π, half of the draws with
+every robot at rest, the other half keeping the scene's start speeds), runs `formation compare`
+on each and prints how many converge under each backend, how many end unstable, and how many
+end in the ideal run's formation (every final position within 0.1 m of the ideal run's).
+
+  tools/random_starts.py [--scene FILE] [--runs 30] [--duration 30] [--seed 1]
+                         [--set controller.KEY=VALUE ...] [--model FILE] [--jobs 2] [--keep DIR]
+
+A run converges when its status is ok and every robot ends within 5 cm of its slot.
+"""
+import argparse, concurrent.futures, json, math, os, random, re, subprocess, sys, tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONVERGED = 0.05   # m, every robot's final |e|
+SAME_FORMATION = 0.1  # m, every robot's final position against the ideal run's
+
+
+def variant(text, rng, at_rest, settings, model, duration):
+    """The scene text with random headings, optionally at rest, and the overrides applied."""
+    def start(match):
+        fields = dict(re.findall(r"(\w+):\s*([-\d.e]+)", match.group(1)))
+        fields["theta"] = repr(rng.uniform(-math.pi, math.pi))
+        if at_rest:
+            fields["v"] = "0.0"
+        return "start: {" + ", ".join(f"{k}: {v}" for k, v in fields.items()) + "}"
+    text = re.sub(r"start:\s*\{([^}]*)\}", start, text)
+    text = re.sub(r"time:\s*\{[^}]*\}", f"time: {{duration: {duration}, dt: 0.001, log_every: 0.01}}", text)
+    for key in settings:  # the scene's own value of an overridden key goes
+        text = re.sub(rf"^  {key}:.*\n", "", text, flags=re.M)
+    extra = "".join(f"  {k}: {v}\n" for k, v in settings.items())
+    if extra:
+        text = re.sub(r"^controller:\s*\n", "controller:\n" + extra, text, count=1, flags=re.M)
+    if model:
+        text = f"model: {model}\n" + text
+    return text
+
+
+def run_one(index, text, keep):
+    directory = os.path.join(keep, f"run_{index:03d}")
+    os.makedirs(directory, exist_ok=True)
+    scene = os.path.join(directory, "scene_in.yaml")
+    open(scene, "w").write(text)
+    out = os.path.join(directory, "compare")
+    proc = subprocess.run([os.path.join(ROOT, "build", "formation"), "compare", scene, "--out", out,
+                           "--force", "-q"], capture_output=True, text=True)
+    if proc.returncode not in (0, 3):
+        raise SystemExit(f"run {index}: formation compare exited {proc.returncode}: {proc.stderr}")
+    result = {}
+    comparison = json.load(open(os.path.join(out, "comparison.json")))
+    for backend in ("ideal", "bullet"):
+        summary = json.load(open(os.path.join(out, backend, "summary.json")))
+        errors = [r["final_error"] for r in summary["robots"]]
+        result[backend] = {
+            "status": summary["status"],
+            "converged": summary["status"] == "ok" and all(e is not None and e < CONVERGED for e in errors),
+            "message": summary["message"],
+        }
+    deviations = [r["final_position_deviation"] for r in comparison["robots"]]
+    result["same_formation"] = all(d is not None and d < SAME_FORMATION for d in deviations)
+    result["differences"] = comparison.get("differences", [])
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scene", default=os.path.join(ROOT, "scenes", "paper_square_limited.yaml"))
+    parser.add_argument("--runs", type=int, default=30)
+    parser.add_argument("--duration", type=float, default=30.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--set", action="append", default=[], help="controller.KEY=VALUE")
+    parser.add_argument("--model", default="")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    parser.add_argument("--keep", default="")
+    args = parser.parse_args()
+    settings = {}
+    for item in args.set:
+        key, _, value = item.partition("=")
+        if not key.startswith("controller.") or not value:
+            parser.error(f"--set {item}: expected controller.KEY=VALUE")
+        settings[key[len("controller."):]] = value
+    rng = random.Random(args.seed)
+    text = open(args.scene).read()
+    texts = [variant(text, rng, i % 2 == 0, settings, args.model, args.duration) for i in range(args.runs)]
+    keep = args.keep or tempfile.mkdtemp(prefix="random_starts_")
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        results = list(pool.map(lambda item: run_one(item[0], item[1], keep), enumerate(texts)))
+    n = len(results)
+    count = lambda f: sum(1 for r in results if f(r))
+    ideal = count(lambda r: r["ideal"]["converged"])
+    bullet = count(lambda r: r["bullet"]["converged"])
+    unstable = count(lambda r: r["bullet"]["status"] == "unstable")
+    flipped = count(lambda r: "flipped" in r["bullet"]["message"])
+    same = count(lambda r: r["same_formation"])
+    both = count(lambda r: r["same_formation"] and r["bullet"]["converged"])
+    settings_text = ", ".join(f"{k}: {v}" for k, v in settings.items()) or "as in the scene"
+    print(f"{os.path.basename(args.scene)}, {n} random starts ({args.duration:g} s, seed {args.seed}), controller {settings_text}"
+          + (f", model {args.model}" if args.model else ""))
+    print(f"  ideal converged {ideal}/{n}; bullet converged {bullet}/{n}, unstable {unstable}/{n} "
+          f"(chassis flipped {flipped}); same formation as the ideal run {same}/{n}; "
+          f"bullet converged in the ideal run's formation {both}/{n}")
+    print(f"  runs kept in {keep}")
+
+
+if __name__ == "__main__":
+    main()
