@@ -374,7 +374,8 @@ int CompareCommand(const CompareCommandOptions& options) {
       PrintResult(scene, summaries[b], dir);
     }
   }
-  const Comparison comparison = CompareRuns(scene, ideal_record, bullet_record);
+  const Comparison comparison =
+      CompareRuns(scene, ideal_record, bullet_record, summaries[0], summaries[1]);
   WriteFileAtomically(out / "comparison.csv", comparison.csv);
   WriteFileAtomically(out / "comparison.json",
                       ComparisonJson(comparison, summaries[0], summaries[1]));
@@ -387,6 +388,14 @@ int CompareCommand(const CompareCommandOptions& options) {
       std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(), d.max_position,
                   d.rms_position, d.final_position, summaries[0].robots[i].final_error,
                   summaries[1].robots[i].final_error);
+    }
+    if (comparison.differences.empty()) {
+      std::printf("No qualitative difference: the same outcome on both backends.\n");
+    } else {
+      std::printf("Where physics departs from the ideal model:\n");
+      for (const std::string& sentence : comparison.differences) {
+        std::printf("  - %s\n", sentence.c_str());
+      }
     }
     std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
   }

@@ -15,6 +15,9 @@ void AppendNumber(double value, std::string* out);
 /// The shortest round-trip representation of `value`.
 std::string FormatNumber(double value);
 
+/// `text` as a JSON string literal, quotes and escapes included.
+std::string JsonString(const std::string& text);
+
 /// "a, b, c, d and 7 more": the first `listed` names, then a count, so that a message about
 /// many robots stays one line.
 std::string NameList(const std::vector<std::string>& names, size_t listed = 4);

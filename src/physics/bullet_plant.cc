@@ -107,6 +107,7 @@ struct BulletPlant::Impl {
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
   std::map<std::pair<int, int>, double> last_touch;  // robot pair -> last time in contact [s]
+  std::map<std::pair<int, int>, long> collisions_per_pair;
 
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
@@ -357,6 +358,7 @@ struct BulletPlant::Impl {
       const auto last = last_touch.find(pair);
       if (last == last_touch.end() || time - last->second > kCollisionGap) {
         ++collision_count;
+        ++collisions_per_pair[pair];
         if (collision_events.size() < kMaxListedCollisions) {
           collision_events.push_back({time, pair});
         }
@@ -599,6 +601,29 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
 
 std::vector<std::pair<std::string, double>> BulletPlant::WallTimes() const {
   return {{"physics", impl_->wall_physics}, {"tracker", impl_->wall_tracker}};
+}
+
+std::vector<PlantRobotFacts> BulletPlant::RobotFacts() const {
+  const Impl& impl = *impl_;
+  const double steps = std::max(1.0, impl.time / impl.physics_step);
+  std::vector<PlantRobotFacts> facts(impl.robots.size());
+  for (size_t i = 0; i < impl.robots.size(); ++i) {
+    const RobotBody& robot = impl.robots[i];
+    facts[i].saturated_fraction =
+        static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
+        steps;
+    facts[i].max_tilt_deg = robot.max_tilt;
+  }
+  for (const auto& [t, pair] : impl.collision_events) {
+    for (const int i : {pair.first, pair.second}) {
+      if (facts[i].first_collision_time < 0) facts[i].first_collision_time = t;
+    }
+  }
+  for (const auto& [pair, count] : impl.collisions_per_pair) {
+    facts[pair.first].collisions += count;
+    facts[pair.second].collisions += count;
+  }
+  return facts;
 }
 
 std::string BulletPlant::ReportJson() const {

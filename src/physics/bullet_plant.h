@@ -57,6 +57,7 @@ class BulletPlant final : public Plant {
   void Advance(const Commands& commands, double t, double dt) override;
   std::string fault() const override;
   std::string ReportJson() const override;
+  std::vector<PlantRobotFacts> RobotFacts() const override;
   std::vector<std::pair<std::string, double>> WallTimes() const override;
   /// Robots that start with |V| < ε under low_speed: paper: a body at rest measures V of
   /// ±1e-4 m/s, so their V̄ would flip sign every control step.

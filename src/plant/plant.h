@@ -2,6 +2,7 @@
 // The one interface between the formation layer and a plant backend. The simulator drives
 // every backend through it the same way; the formation layer never sees which one it is.
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,6 +10,14 @@
 #include "plant/robot_state.h"
 
 namespace formation {
+
+/// What a backend knows of one robot's run beyond its states (NaN where it has no such thing).
+struct PlantRobotFacts {
+  double saturated_fraction = std::numeric_limits<double>::quiet_NaN();  ///< at a motor limit
+  double max_tilt_deg = std::numeric_limits<double>::quiet_NaN();        ///< [deg]
+  long collisions = 0;  ///< robot-robot collisions it took part in
+  double first_collision_time = -1.0;  ///< [s]; −1 = none
+};
 
 /// A plant: robots that take (Vc, θc) commands, held for one control period at a time.
 class Plant {
@@ -36,6 +45,10 @@ class Plant {
   /// Why the plant cannot go on, or "" while it is healthy (a body that flipped, left the
   /// ground or went non-finite). The simulator checks it after every Advance.
   virtual std::string fault() const { return ""; }
+
+  /// Per-robot facts of the run so far, indexed like the scene's robots; empty when the
+  /// backend has none (the ideal model: no motors, no tilt, no contact).
+  virtual std::vector<PlantRobotFacts> RobotFacts() const { return {}; }
 
   /// Backend facts for summary.json as a JSON object (saturation, collisions, rates, ...).
   virtual std::string ReportJson() const { return "{}"; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/number_format.h"
 
@@ -13,7 +14,135 @@ bool RecordingSink::Record(double time, const RobotStates& states, const Control
   return true;
 }
 
-Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b) {
+namespace {
+
+// A robot drives backwards "most of the run" beyond this share of it.
+constexpr double kMostly = 0.5;
+// Wheel motors at a limit for more than this share of the run shaped the result.
+constexpr double kSustainedSaturation = 0.2;
+
+std::string Percent(double share) {
+  return FormatNumber(std::round(share * 100.0)) + " %";
+}
+
+std::string Seconds(double t) { return FormatNumber(std::round(t * 100.0) / 100.0) + " s"; }
+
+// Where a follower is relative to the robot it follows, in that robot's direction of travel
+// (its heading, turned round while it drives backwards).
+struct Side {
+  bool ahead = false;
+  bool left = false;
+};
+
+Side SideOf(const RobotStates& states, int follower, int followed) {
+  const double travel = states.theta[followed] + (states.v[followed] < 0.0 ? M_PI : 0.0);
+  const double dx = states.x[follower] - states.x[followed];
+  const double dy = states.y[follower] - states.y[followed];
+  return {std::cos(travel) * dx + std::sin(travel) * dy > 0.0,
+          std::cos(travel) * dy - std::sin(travel) * dx > 0.0};
+}
+
+std::string Describe(Side side) {
+  return std::string(side.ahead ? "ahead of it" : "behind it") + " and " +
+         (side.left ? "to its left" : "to its right");
+}
+
+std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
+                                     const RecordingSink& b, const RunSummary& sa,
+                                     const RunSummary& sb) {
+  std::vector<std::string> sentences;
+  const std::string& na = sa.backend;
+  const std::string& nb = sb.backend;
+  // A fault first: it explains everything after it.
+  for (const RunSummary* s : {&sa, &sb}) {
+    if (s->status != RunStatus::kOk) {
+      sentences.push_back("The " + s->backend + " run ended " + RunStatusName(s->status) +
+                          " at t = " + Seconds(s->simulated_time) + ": " + s->message);
+    }
+  }
+  const size_t robots = std::min(sa.robots.size(), sb.robots.size());
+  for (size_t i = 0; i < robots; ++i) {
+    const RobotMetrics& ra = sa.robots[i];
+    const RobotMetrics& rb = sb.robots[i];
+    if ((ra.backwards_fraction > kMostly) != (rb.backwards_fraction > kMostly)) {
+      sentences.push_back(ra.name + " drives backwards " + Percent(rb.backwards_fraction) +
+                          " of the run under " + nb + ", " + Percent(ra.backwards_fraction) +
+                          " under " + na + ".");
+    }
+  }
+  // Mirrored slots: at the last sample both runs reached.
+  const size_t last = std::min(a.samples.size(), b.samples.size());
+  if (last > 0) {
+    const RobotStates& end_a = a.samples[last - 1];
+    const RobotStates& end_b = b.samples[last - 1];
+    for (size_t i = 1; i < scene.robots.size(); ++i) {
+      const int l = *FindRobot(scene, scene.robots[i].follows);
+      const Side side_a = SideOf(end_a, static_cast<int>(i), l);
+      const Side side_b = SideOf(end_b, static_cast<int>(i), l);
+      if (side_a.ahead == side_b.ahead && side_a.left == side_b.left) continue;
+      sentences.push_back(scene.robots[i].name + " ends on the mirrored side of " +
+                          scene.robots[l].name + " (" + Describe(side_b) +
+                          " in its direction of travel under " + nb + ", " + Describe(side_a) +
+                          " under " + na + ").");
+    }
+  }
+  for (size_t i = 0; i < robots; ++i) {
+    const RobotMetrics& ra = sa.robots[i];
+    const RobotMetrics& rb = sb.robots[i];
+    if ((ra.settling_time < 0) != (rb.settling_time < 0)) {
+      const RobotMetrics& settled = ra.settling_time < 0 ? rb : ra;
+      const std::string& yes = ra.settling_time < 0 ? nb : na;
+      const std::string& no = ra.settling_time < 0 ? na : nb;
+      const RobotMetrics& unsettled = ra.settling_time < 0 ? ra : rb;
+      char error[32];
+      std::snprintf(error, sizeof(error), "%.3g", unsettled.final_error);
+      sentences.push_back(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
+                          Seconds(settled.settling_time) + ") but not under " + no +
+                          " (" + error + " m from it at the end).");
+    }
+    for (const RobotMetrics* r : {&ra, &rb}) {
+      const std::string& name = r == &ra ? na : nb;
+      if (r->plant.saturated_fraction > kSustainedSaturation) {
+        sentences.push_back(r->name + "'s wheel motors are at their speed or torque limit " +
+                            Percent(r->plant.saturated_fraction) + " of the run under " + name +
+                            ": the robot, not the law, shapes its motion then.");
+      }
+    }
+    if (ra.vbar_chatter != rb.vbar_chatter) {
+      const RobotMetrics& chattering = ra.vbar_chatter ? ra : rb;
+      const RobotMetrics& calm = ra.vbar_chatter ? rb : ra;
+      sentences.push_back(ra.name + "'s direction chatters under " +
+                          (ra.vbar_chatter ? na : nb) + ": the sign of V̄ flips " +
+                          std::to_string(chattering.vbar_sign_flips) +
+                          " times, more than 20 within a second (" +
+                          std::to_string(calm.vbar_sign_flips) + " flips under " +
+                          (ra.vbar_chatter ? nb : na) + ").");
+    }
+  }
+  // Collisions: the ideal model has no contact at all.
+  for (const RunSummary* s : {&sa, &sb}) {
+    std::vector<std::string> involved;
+    long count = 0;
+    double first = -1.0;
+    for (const RobotMetrics& r : s->robots) {
+      if (r.plant.collisions == 0) continue;
+      involved.push_back(r.name);
+      count += r.plant.collisions;
+      if (first < 0 || r.plant.first_collision_time < first) first = r.plant.first_collision_time;
+    }
+    if (involved.empty()) continue;
+    // Each collision involves two robots.
+    sentences.push_back("Robots collide " + std::to_string(count / 2) + " times under " +
+                        s->backend + " (first at t = " + Seconds(first) +
+                        "; robots involved: " + NameList(involved, 6) + ").");
+  }
+  return sentences;
+}
+
+}  // namespace
+
+Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b,
+                       const RunSummary& summary_a, const RunSummary& summary_b) {
   Comparison comparison;
   const size_t robots = scene.robots.size();
   const size_t samples = std::min(a.t.size(), b.t.size());
@@ -47,6 +176,7 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
     comparison.robots[i].rms_position =
         samples ? std::sqrt(squared[i] / static_cast<double>(samples)) : 0.0;
   }
+  comparison.differences = Differences(scene, a, b, summary_a, summary_b);
   return comparison;
 }
 
@@ -60,7 +190,11 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,
            ", \"rms_error_last_quarter\": " + number(m.rms_error_last_quarter) +
            ", \"settling_time\": " + (m.settling_time < 0 ? "null" : number(m.settling_time)) +
            ", \"max_abs_v_cmd\": " + number(m.max_abs_v_cmd) +
-           ", \"backwards_fraction\": " + number(m.backwards_fraction) + "}";
+           ", \"backwards_fraction\": " + number(m.backwards_fraction) +
+           ", \"vbar_sign_flips\": " + std::to_string(m.vbar_sign_flips) +
+           ", \"saturated_fraction\": " + number(m.plant.saturated_fraction) +
+           ", \"max_tilt_deg\": " + number(m.plant.max_tilt_deg) +
+           ", \"collisions\": " + std::to_string(m.plant.collisions) + "}";
   };
   std::string json = "{\n  \"first\": \"" + a.backend + "\", \"second\": \"" + b.backend +
                      "\",\n  \"samples_compared\": " + std::to_string(comparison.samples) +
@@ -80,7 +214,11 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,
     }
     json += "}";
   }
-  return json + "\n  ]\n}\n";
+  json += "\n  ],\n  \"differences\": [";
+  for (size_t i = 0; i < comparison.differences.size(); ++i) {
+    json += std::string(i ? "," : "") + "\n    " + JsonString(comparison.differences[i]);
+  }
+  return json + (comparison.differences.empty() ? "]\n}\n" : "\n  ]\n}\n");
 }
 
 }  // namespace formation

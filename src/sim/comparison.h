@@ -1,6 +1,7 @@
 #pragma once
 // Comparing two runs of one scene (ideal model against physics): the position and heading
-// deviation of every robot at every logged sample, and per-robot maximum and RMS.
+// deviation of every robot at every logged sample, per-robot maximum and RMS, and plain
+// sentences for each way the second run's outcome differs in kind from the first's.
 
 #include <string>
 #include <vector>
@@ -31,15 +32,22 @@ struct RobotDeviation {
 };
 
 /// `comparison.csv` text (t,robot,dx,dy,dpos,dtheta; second minus first) and the per-robot
-/// deviations, over the samples both runs reached.
+/// deviations, over the samples both runs reached, and the qualitative differences.
 struct Comparison {
   std::string csv;
   std::vector<RobotDeviation> robots;
   long samples = 0;
+  /// One sentence per qualitative departure of run b from run a: a robot driving backwards
+  /// most of the run on one backend only, a follower ending on the mirrored side of the robot
+  /// it follows, a robot settling on one backend only, collisions, a fault, sustained
+  /// saturation, direction chatter. Empty when there is none.
+  std::vector<std::string> differences;
 };
 
-/// Compares run `b` against run `a` of `scene`.
-Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b);
+/// Compares run `b` against run `a` of `scene`; `summary_a` and `summary_b` are their
+/// summaries.
+Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b,
+                       const RunSummary& summary_a, const RunSummary& summary_b);
 
 /// comparison.json: the deviations and both runs' summaries side by side.
 std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,

@@ -8,35 +8,6 @@
 namespace formation {
 namespace {
 
-std::string Quote(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char escaped[8];
-          std::snprintf(escaped, sizeof(escaped), "\\u%04x", c);
-          out += escaped;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 std::string Number(double value) { return std::isfinite(value) ? FormatNumber(value) : "null"; }
 
 }  // namespace
@@ -58,29 +29,29 @@ const char* RunStatusName(RunStatus status) {
 std::string SummaryJson(const RunSummary& summary) {
   std::string out = "{\n";
   const auto field = [&](const char* key, const std::string& value, bool last = false) {
-    out += std::string("  ") + Quote(key) + ": " + value + (last ? "\n" : ",\n");
+    out += std::string("  ") + JsonString(key) + ": " + value + (last ? "\n" : ",\n");
   };
-  field("backend", Quote(summary.backend));
-  field("scene", Quote(summary.scene_name));
-  field("scene_file", Quote(summary.scene_source));
-  field("scene_hash", Quote(summary.scene_hash));
-  field("version", Quote(summary.version));
+  field("backend", JsonString(summary.backend));
+  field("scene", JsonString(summary.scene_name));
+  field("scene_file", JsonString(summary.scene_source));
+  field("scene_hash", JsonString(summary.scene_hash));
+  field("version", JsonString(summary.version));
   field("dt", Number(summary.dt));
   field("duration", Number(summary.duration));
   field("steps", std::to_string(summary.steps));
   field("simulated_time", Number(summary.simulated_time));
-  field("status", Quote(RunStatusName(summary.status)));
-  field("message", Quote(summary.message));
+  field("status", JsonString(RunStatusName(summary.status)));
+  field("message", JsonString(summary.message));
   std::string warnings = "[";
   for (size_t i = 0; i < summary.warnings.size(); ++i) {
-    warnings += (i ? ", " : "") + Quote(summary.warnings[i]);
+    warnings += (i ? ", " : "") + JsonString(summary.warnings[i]);
   }
   field("warnings", warnings + "]");
   std::string robots = "[";
   for (size_t i = 0; i < summary.robots.size(); ++i) {
     const RobotMetrics& m = summary.robots[i];
-    robots += std::string(i ? ",\n" : "\n") + "    {\"name\": " + Quote(m.name) +
-              ", \"follows\": " + (m.follows.empty() ? "null" : Quote(m.follows)) +
+    robots += std::string(i ? ",\n" : "\n") + "    {\"name\": " + JsonString(m.name) +
+              ", \"follows\": " + (m.follows.empty() ? "null" : JsonString(m.follows)) +
               ", \"distance\": " + (m.follows.empty() ? "null" : Number(m.distance)) +
               ", \"angle\": " + (m.follows.empty() ? "null" : Number(m.angle)) +
               ",\n     \"final_error\": " + Number(m.final_error) +
@@ -98,12 +69,12 @@ std::string SummaryJson(const RunSummary& summary) {
 }
 
 std::string TimingJson(const RunSummary& summary) {
-  std::string out = "{\n  \"backend\": " + Quote(summary.backend) +
+  std::string out = "{\n  \"backend\": " + JsonString(summary.backend) +
                     ",\n  \"simulated_time\": " + Number(summary.simulated_time) +
                     ",\n  \"wall_time\": " + Number(summary.wall_time) +
                     ",\n  \"real_time_factor\": " + Number(summary.real_time_factor);
   for (const auto& [part, seconds] : summary.plant_wall_times) {
-    out += ",\n  " + Quote("wall_time_" + part) + ": " + Number(seconds);
+    out += ",\n  " + JsonString("wall_time_" + part) + ": " + Number(seconds);
   }
   return out + "\n}\n";
 }

@@ -208,6 +208,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   }
 
   // Metrics over the steps completed.
+  const std::vector<PlantRobotFacts> facts = plant.RobotFacts();
   for (int i = 0; i < count; ++i) {
     const RobotSpec& robot = scene.robots[i];
     RobotMetrics m;
@@ -226,6 +227,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     m.backwards_fraction =
         static_cast<double>(metrics.backwards_steps[i]) / static_cast<double>(summary.steps + 1);
     m.vbar_sign_flips = metrics.vbar_sign_flips[i];
+    m.vbar_chatter = metrics.chatter_time.count(i) > 0;
+    if (static_cast<size_t>(i) < facts.size()) m.plant = facts[i];
     m.last_vbar_sign_flip_time =
         metrics.last_flip_step[i] < 0 ? -1.0 : static_cast<double>(metrics.last_flip_step[i]) * dt;
     summary.robots.push_back(m);

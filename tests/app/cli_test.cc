@@ -341,3 +341,45 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+TEST(Cli, CompareOfTheLimitedPaperSceneNamesTheReversingLeaderAndTheMirroredFollowers) {
+  // The whole 60 s: the mirrored square has formed behind the reversing leader by then.
+  const fs::path out = testing::FreshTempDirectory("cli_compare_differences");
+  const CliResult result = RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/scenes/paper_square_limited.yaml --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  ASSERT_TRUE(fs::exists(out / "comparison.json"));
+  const std::string json = ReadFile(out / "comparison.json");
+  EXPECT_NE(json.find("\"differences\": [\n    \"leader drives backwards"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("of the run under bullet, 0 % under ideal."), std::string::npos) << json;
+  EXPECT_NE(json.find("f3 ends on the mirrored side of leader (ahead of it"), std::string::npos)
+      << json;
+  for (const char* key : {"\"vbar_sign_flips\"", "\"saturated_fraction\"", "\"max_tilt_deg\"",
+                          "\"settling_time\"", "\"backwards_fraction\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  // The printed table ends with the same sentences.
+  EXPECT_NE(result.output.find("Where physics departs from the ideal model:\n  - leader drives "
+                               "backwards"),
+            std::string::npos)
+      << result.output;
+}
+
+TEST(Cli, CompareOfASceneBothBackendsAgreeOnListsNoDifference) {
+  // from_rest: hysteresis and ε = 0.5 keep physics in the ideal run's outcome.
+  const fs::path out = testing::FreshTempDirectory("cli_compare_same");
+  const CliResult result = RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/scenes/from_rest.yaml --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  ASSERT_TRUE(fs::exists(out / "comparison.json"));
+  EXPECT_NE(ReadFile(out / "comparison.json").find("\"differences\": []"), std::string::npos)
+      << ReadFile(out / "comparison.json");
+  EXPECT_NE(result.output.find("No qualitative difference"), std::string::npos) << result.output;
+}
+
+}  // namespace
+}  // namespace formation
