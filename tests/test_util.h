@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,12 +21,28 @@ inline std::filesystem::path FreshTempDirectory(const std::string& name) {
   return dir;
 }
 
-/// The whole file, bytes as they are ("" when it cannot be read).
+/// The whole file, bytes as they are. A file that cannot be read fails the test (and reads as
+/// ""), so that two missing files never compare equal.
 inline std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    ADD_FAILURE() << "cannot read " << path;
+    return "";
+  }
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
+}
+
+/// True when /usr/bin/python3 is missing, so the calling test should skip; under CI (CI=true)
+/// a missing interpreter fails the test instead, since a skip would count as a pass.
+inline bool SkipWithoutPython() {
+  if (std::filesystem::exists("/usr/bin/python3")) return false;
+  const char* ci = std::getenv("CI");
+  if (ci != nullptr && std::string(ci) == "true") {
+    ADD_FAILURE() << "CI=true but /usr/bin/python3 is missing: the cross-checks cannot run";
+  }
+  return true;
 }
 
 /// What a `formation` command printed (stdout and stderr) and its exit status.

@@ -87,7 +87,7 @@ TEST(Cli, BadOptionValueIsRefused) {
   const CliResult result = RunCli("run " + kPaperScene + " --dt -1 --out /tmp/never");
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.output.find("dt > 0"), std::string::npos) << result.output;
-  EXPECT_NE(RunCli("run " + kPaperScene + " --backend warp").exit_code, 0);
+  EXPECT_EQ(RunCli("run " + kPaperScene + " --backend warp").exit_code, 1);
 }
 
 TEST(Cli, ValidateDescribesTheFormation) {
@@ -122,7 +122,7 @@ TEST(Cli, HelpListsTheSubcommands) {
 }
 
 TEST(Cli, PlotWritesTheFigures) {
-  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
   const fs::path out = testing::FreshTempDirectory("cli_plot");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 3 -q --out " + out.string()).exit_code, 0);
   const CliResult result = RunCli("plot " + out.string());
@@ -142,7 +142,7 @@ namespace {
 // tests/reference/ideal_reference.py re-implements NOTES.md and the discrete scheme in plain
 // Python (libm's sin, cos, tanh); every shipped scene must agree with it at every sample.
 TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
-  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
   const std::string reference =
       std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
   // wedge_6 uses muParser's ?: which the Python reference does not parse.
@@ -159,6 +159,39 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
     char buffer[1024];
     while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
     EXPECT_EQ(pclose(pipe), 0) << scene << ":\n" << output;
+  }
+}
+
+// The same for the low-speed variants, on scenes written for them: robots from rest, and
+// followers whose slots start behind them.
+TEST(Cli, LowSpeedVariantsMatchAnIndependentImplementation) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
+  const std::string reference =
+      std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
+  for (const std::string controller :
+       {"low_speed: hysteresis", "direction: forward", "low_speed: hysteresis, v_min: 0.5",
+        "low_speed: paper, direction: forward, v_min: 0.3"}) {
+    const fs::path dir = testing::FreshTempDirectory("cli_reference_low_speed");
+    fs::create_directories(dir);
+    const fs::path scene = dir / "scene_in.yaml", out = dir / "run";
+    std::ofstream(scene) << "name: low-speed\ntime: {duration: 20, dt: 0.001, log_every: 0.01}\n"
+                            "controller: {v_max: 3, omega_max: 20, " +
+                                controller +
+                                "}\ndisturbance: {v: \"0.3*sin(t)\", theta: \"0.3*cos(t)\"}\n"
+                                "leader: {name: l, start: {x: 1, y: 1, v: 0, theta: 2.5},"
+                                " path: {x: \"t/2\", y: \"sin(t/4)\"}}\nfollowers:\n"
+                                "  - {name: a, distance: 1, angle: 0.5, start: {x: 2, y: 0, v: "
+                                "0, theta: -1}}\n"
+                                "  - {name: b, follows: a, distance: 1.2, angle: -0.4, start: "
+                                "{x: -1, y: 1, v: -0.2, theta: 3}}\n";
+    ASSERT_EQ(RunCli("run " + scene.string() + " -q --out " + out.string()).exit_code, 0)
+        << controller;
+    const std::string command = "/usr/bin/python3 " + reference + " " + out.string() + " 1e-9";
+    std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    std::string output;
+    char buffer[1024];
+    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+    EXPECT_EQ(pclose(pipe), 0) << controller << ":\n" << output;
   }
 }
 
@@ -335,7 +368,7 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
       << no_room.output;
   EXPECT_FALSE(fs::exists(out / "g"));
   const CliResult missing = RunCli("render /nonexistent");
-  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
 }
 

@@ -40,6 +40,8 @@ def parse_resolved_scene(text):
         robot["v_max"] = number("v_max", ctrl) if "v_max" in ctrl else math.inf
         robot["omega_max"] = number("omega_max", ctrl) if "omega_max" in ctrl else math.inf
         robot["sign"] = "switch: sign" in ctrl
+        robot["hysteresis"] = "low_speed: hysteresis" in ctrl
+        robot["forward"] = "direction: forward" in ctrl
         dist = re.search(r'disturbance: \{.*\}', block).group(0)
         robot["w_v"], robot["w_theta"] = text_value("v", dist), text_value("theta", dist)
         if block.startswith("leader:"):
@@ -68,7 +70,8 @@ def sigma(s, robot):
     return math.tanh(robot["switch_slope"] * s)
 
 
-def command(state, target, robot):
+def command(state, target, robot, direction):
+    """(Vc, θc, s): the law, and the robot's direction s for the next instant."""
     x, y, v, th = state
     px, py, vx, vy, ax, ay = target
     c, s = math.cos(th), math.sin(th)
@@ -79,11 +82,22 @@ def command(state, target, robot):
     ays = ay - robot["lambda"] * eyd - robot["k"] * sigma(sy, robot)
     a_t, a_n = c * axs + s * ays, -s * axs + c * ays
     eps = robot["v_min"]
-    vbar = v if abs(v) >= eps else (-eps if v < 0 else eps)
+    if robot["forward"]:  # never reverse: V̄ = V when V ≥ ε, else ε
+        vbar = v if v >= eps else eps
+    elif robot["hysteresis"]:  # keep s while |V| < ε
+        if v >= eps:
+            direction = 1.0
+        elif v <= -eps:
+            direction = -1.0
+        vbar = v if abs(v) >= eps else eps * direction
+    else:  # Remark 1 as published, sgn(0) = +1
+        vbar = v if abs(v) >= eps else (-eps if v < 0 else eps)
     vc = min(max(v + a_t / robot["lambda_v"], -robot["v_max"]), robot["v_max"])
+    if robot["forward"]:
+        vc = max(vc, 0.0)
     inc_max = robot["omega_max"] / robot["lambda_theta"]
     tc = th + min(max(a_n / (robot["lambda_theta"] * vbar), -inc_max), inc_max)
-    return vc, tc
+    return vc, tc, direction
 
 
 def simulate(scene):
@@ -98,6 +112,7 @@ def simulate(scene):
     wv = [expression(r["w_v"]) for r in robots]
     wt = [expression(r["w_theta"]) for r in robots]
     states = [list(r["start"]) for r in robots]
+    directions = [1.0 if r["start"][2] >= 0 else -1.0 for r in robots]
     dt, steps = scene["dt"], round(scene["duration"] / scene["dt"])
     stride = round(scene["log_every"] / dt)
     h = 5e-4
@@ -122,7 +137,8 @@ def simulate(scene):
                 vdot = robots[l]["lambda_v"] * (cmds[l][0] - lv)
                 target = (lx + rqx, ly + rqy, lv * c - w * rqy, lv * s + w * rqx,
                           c * vdot - s * lv * w - w * w * rqx, s * vdot + c * lv * w - w * w * rqy)
-            cmds[i] = command(states[i], target, r)
+            vc, tc, directions[i] = command(states[i], target, r, directions[i])
+            cmds[i] = (vc, tc)
             rates[i] = r["lambda_theta"] * (cmds[i][1] - states[i][3]) + wt[i](t)
         if k % stride == 0:
             log[k] = [(s[0], s[1]) for s in states]
@@ -158,8 +174,11 @@ def main():
             k = round(float(row["t"]) / scene["dt"])
             i = names.index(row["robot"])
             rx, ry = log[k][i]
-            worst[row["robot"]] = max(worst[row["robot"]],
-                                      math.hypot(float(row["x"]) - rx, float(row["y"]) - ry))
+            deviation = math.hypot(float(row["x"]) - rx, float(row["y"]) - ry)
+            # max() keeps its first argument when the second is NaN: a NaN must fail.
+            if not math.isfinite(deviation):
+                sys.exit(f"t = {row['t']}, {row['robot']}: non-finite position or deviation")
+            worst[row["robot"]] = max(worst[row["robot"]], deviation)
             rows += 1
     print(f"{rows} rows compared; max position deviation per robot [m]:")
     for name in names:
