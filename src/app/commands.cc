@@ -331,12 +331,18 @@ int RunCommand(const RunCommandOptions& options) {
                                              options.backend);
   }
   PrepareDirectory(out, options.force);
-  if (!options.quiet) PrintWarnings(scene);
+  if (!options.quiet) {
+    PrintWarnings(scene);
+    for (const std::string& warning : plant->StartWarnings()) {
+      std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   const RunSummary summary = RunInto(scene, plant.get(), out, !options.quiet,
                                      options.stop_requested, nullptr, frames.get());
   if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
-  for (size_t i = scene.warnings.size(); i < summary.warnings.size(); ++i) {
+  for (size_t i = scene.warnings.size() + plant->StartWarnings().size();
+       i < summary.warnings.size(); ++i) {
     if (!options.quiet) std::fprintf(stderr, "warning: %s\n", summary.warnings[i].c_str());
   }
   if (frames && !options.quiet) {
@@ -494,15 +500,20 @@ int ValidateCommand(const std::string& scene_path) {
   PrintWarnings(scene);
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
   try {
-    const BulletPlant bullet(scene);
+    BulletPlant::CheckScene(scene);
+    const long steps = PhysicsStepsPerControl(scene.time, scene.physics);
     std::printf(
         "  bullet backend: ready, physics at %g Hz (%ld steps per control period), "
         "disturbances %s\n",
-        bullet.physics_rate(), PhysicsStepsPerControl(scene.time, scene.physics),
+        static_cast<double>(steps) / scene.time.dt, steps,
         scene.physics.disturbance == PhysicsDisturbance::kModel ? "in the lag model"
         : scene.physics.disturbance == PhysicsDisturbance::kForce
             ? "as a force and torque on the chassis"
             : "in the lag model and as a force and torque on the chassis");
+    for (const std::string& warning : BulletStartWarnings(scene)) {
+      std::fprintf(stderr, "warning: %s: under --backend bullet: %s\n", scene.source_path.c_str(),
+                   warning.c_str());
+    }
   } catch (const InputError& error) {
     std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n", error.what());
   }

@@ -132,9 +132,13 @@ int main(int argc, char** argv) {
     return app.exit(error) == 0 ? formation::kExitOk : formation::kExitBadInput;
   }
 
-  std::signal(SIGINT, RequestStop);
-  std::signal(SIGTERM, RequestStop);
-  std::signal(SIGHUP, RequestStop);
+  // Commands that write results stop cleanly at their next check; validate and plot write
+  // nothing of their own, so a signal ends them at once (the default action).
+  if (*run_app || *compare_app || *render_app) {
+    std::signal(SIGINT, RequestStop);
+    std::signal(SIGTERM, RequestStop);
+    std::signal(SIGHUP, RequestStop);
+  }
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
   // disk, instead of the process being killed with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);

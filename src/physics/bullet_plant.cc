@@ -112,18 +112,22 @@ struct BulletPlant::Impl {
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
   void Clear() {
+    // The world first, without removing its objects one by one: each removal searches
+    // Bullet's arrays, which made tearing down n robots O(n²) (5.8 s at 10 000 robots). The
+    // world's destructor releases each broadphase proxy, searching the overlapping pairs for
+    // it: those are dropped first, in one pass. The objects are freed after the world.
     if (world) {
-      for (auto& motor : motors) world->removeMultiBodyConstraint(motor.get());
-      for (auto& collider : colliders) world->removeCollisionObject(collider.get());
-      for (auto& body : bodies) world->removeMultiBody(body.get());
-      if (ground) world->removeRigidBody(ground.get());
+      struct DropEveryPair : btOverlapCallback {
+        bool processOverlap(btBroadphasePair&) override { return true; }
+      } drop;
+      broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&drop, dispatcher.get());
     }
+    world.reset();
     motors.clear();
     colliders.clear();
     bodies.clear();
     ground.reset();
     shapes.clear();
-    world.reset();
     solver.reset();
     broadphase.reset();
     dispatcher.reset();
@@ -430,7 +434,17 @@ struct BulletPlant::Impl {
 };
 
 BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
-  Impl& impl = *impl_;
+  LoadAndCheck(*impl_);
+  impl_->Build();
+}
+
+void BulletPlant::CheckScene(const Scene& scene) {
+  Impl impl(scene);
+  LoadAndCheck(impl);
+}
+
+void BulletPlant::LoadAndCheck(Impl& impl) {
+  const Scene& scene = impl.scene;
   for (const RobotSpec& robot : scene.robots) {
     auto it = impl.models.find(robot.model);
     if (it == impl.models.end()) {
@@ -448,10 +462,14 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
   // Starts that overlap would be resolved by Bullet as an explosion: refuse them. Swept along
   // x, so that a large formation is checked in n log n, not n².
   std::vector<size_t> by_x(scene.robots.size());
+  std::map<const RobotModel*, double> radius_of;  // footprint_radius() walks the whole mesh
+  for (const RobotModel* model : impl.model_of) radius_of.emplace(model, model->footprint_radius());
+  std::vector<double> radius(scene.robots.size());
   double widest = 0.0;
   for (size_t i = 0; i < by_x.size(); ++i) {
     by_x[i] = i;
-    widest = std::max(widest, impl.model_of[i]->footprint_radius());
+    radius[i] = radius_of.at(impl.model_of[i]);
+    widest = std::max(widest, radius[i]);
   }
   std::sort(by_x.begin(), by_x.end(), [&scene](size_t a, size_t b) {
     return std::make_pair(scene.robots[a].start.x, a) < std::make_pair(scene.robots[b].start.x, b);
@@ -465,8 +483,7 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
         break;
       }
       const double gap = std::hypot(a.start.x - b.start.x, a.start.y - b.start.y);
-      const double needed =
-          impl.model_of[i]->footprint_radius() + impl.model_of[j]->footprint_radius();
+      const double needed = radius[i] + radius[j];
       if (gap < needed) {
         const int line = std::max(a.line, b.line);
         throw InputError(scene.source_path + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
@@ -484,7 +501,6 @@ BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scen
   impl.states.Resize(count);
   impl.yaw_rates.assign(count, 0.0);
   impl.tracker.assign(count, TrackerSample{});
-  impl.Build();
 }
 
 BulletPlant::~BulletPlant() { impl_->Clear(); }
@@ -514,8 +530,12 @@ const std::vector<TrackerSample>& BulletPlant::tracker() const { return impl_->t
 double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
 
 std::vector<std::string> BulletPlant::StartWarnings() const {
+  return BulletStartWarnings(impl_->scene);
+}
+
+std::vector<std::string> BulletStartWarnings(const Scene& scene) {
   std::vector<std::string> at_rest;
-  for (const RobotSpec& robot : impl_->scene.robots) {
+  for (const RobotSpec& robot : scene.robots) {
     if (robot.controller.low_speed == LowSpeed::kPaper &&
         robot.controller.direction == Direction::kBoth &&
         std::abs(robot.start.v) < robot.controller.v_min) {

@@ -41,12 +41,19 @@ struct TrackerSample {
   bool clamped = false;    ///< the tracker's model was held to the body at the last step
 };
 
+/// BulletPlant::StartWarnings of `scene`, without building a plant (for `validate`).
+std::vector<std::string> BulletStartWarnings(const Scene& scene);
+
 class BulletPlant final : public Plant {
  public:
   /// Loads the robots' models and builds the world. Throws InputError for a bad model file or
   /// mesh, or robots whose start footprints overlap.
   explicit BulletPlant(const Scene& scene);
   ~BulletPlant() override;
+  /// What the constructor checks (models, meshes, overlapping starts), without building the
+  /// world: for `validate`, so that a 50 000-robot scene is checked in seconds. Throws
+  /// InputError like the constructor.
+  static void CheckScene(const Scene& scene);
 
   std::string backend() const override { return "bullet"; }
   void Reset() override;
@@ -73,6 +80,7 @@ class BulletPlant final : public Plant {
 
  private:
   struct Impl;
+  static void LoadAndCheck(Impl& impl);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -35,15 +35,22 @@ constexpr double kMaxSteps = 1e9;
 
 // More followers than this is a mistake in a generated scene, not an experiment.
 constexpr size_t kMaxFollowers = 100000;
-// kMaxFollowers one-line followers fit in ~20 MB; a scene beyond this is the wrong file.
+// kMaxFollowers one-line followers fit in ~20 MB; a scene beyond this is the wrong file (and
+// this cap bounds the parse, ~1 s; the robots are counted after it).
 constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
 
 // Beyond this, a heading or position is not a typo we could act on but a unit error.
 constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
+// Gains, rates, slopes and speeds beyond this are unit errors too (1e6/s is a microsecond
+// time constant; a run with them would need dt below 1e-7 s).
+constexpr double kMaxRate = 1e6;
 
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxAbsoluteCoordinate; };
+const auto kRate = [](double v) { return v > 0.0 && v <= kMaxRate; };
+const auto kGain = [](double v) { return v >= 0.0 && v <= kMaxRate; };
+const auto kDistance = [](double v) { return v > 0.0 && v <= kMaxAbsoluteCoordinate; };
 
 void ReadTime(const YamlReader& reader, const YAML::Node& node, TimeConfig* time) {
   reader.CheckKeys(node, "time", {"duration", "dt", "log_every"});
@@ -100,8 +107,9 @@ void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraCo
 void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string& path,
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
-  reader.OptionalNumber(node, path, "lambda_v", &lag->lambda_v, kPositive, "> 0");
-  reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kPositive, "> 0");
+  reader.OptionalNumber(node, path, "lambda_v", &lag->lambda_v, kRate, "in (0, 1e6] 1/s");
+  reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate,
+                        "in (0, 1e6] 1/s");
 }
 
 void ReadController(const YamlReader& reader, const YAML::Node& node, const std::string& path,
@@ -109,15 +117,17 @@ void ReadController(const YamlReader& reader, const YAML::Node& node, const std:
   reader.CheckKeys(node, path,
                    {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max",
                     "low_speed", "direction"});
-  reader.OptionalNumber(node, path, "lambda", &controller->lambda, kPositive, "> 0");
-  reader.OptionalNumber(node, path, "k", &controller->k, kNonNegative, ">= 0");
+  reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
+  reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
   reader.OptionalChoice(node, path, "switch",
                         {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
                         &controller->switch_function);
-  reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kPositive, "> 0");
-  reader.OptionalNumber(node, path, "v_min", &controller->v_min, kPositive, "> 0");
-  reader.OptionalNumber(node, path, "v_max", &controller->v_max, kPositive, "> 0");
-  reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kPositive, "> 0");
+  reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
+                        "in (0, 1e6] s/m");
+  reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
+  reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
+  reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kRate,
+                        "in (0, 1e6] rad/s");
   reader.OptionalChoice(node, path, "low_speed",
                         {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
                         &controller->low_speed);
@@ -400,7 +410,8 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
     ReadRobotCommon(reader, entry, entry_path, &follower);
     reader.Require(entry, entry_path, "distance");
     reader.Require(entry, entry_path, "angle");
-    reader.OptionalNumber(entry, entry_path, "distance", &follower.distance, kPositive, "> 0");
+    reader.OptionalNumber(entry, entry_path, "distance", &follower.distance, kDistance,
+                          "in (0, 1e7] m");
     reader.OptionalNumber(entry, entry_path, "angle", &follower.angle, kCoordinate, "within ±1e7");
     follower.follows = leader_spec.name;
     follows_nodes.push_back(entry["follows"] ? entry["follows"] : entry);
@@ -459,18 +470,6 @@ std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
-  // Absurd sizes are refused before yaml-cpp builds a node tree for them (a million followers
-  // take gigabytes and minutes to parse): every robot has a `name:` key, so count those.
-  size_t names = 0;
-  for (size_t at = yaml_text.find("name:"); at != std::string::npos;
-       at = yaml_text.find("name:", at + 5)) {
-    ++names;
-  }
-  if (names > kMaxFollowers + 2) {
-    throw InputError(source_name + ": followers: about " + std::to_string(names - 2) +
-                     " robots (counted by their name: keys); at most " +
-                     std::to_string(kMaxFollowers) + " are supported");
-  }
   const YamlReader reader(source_name);
   YAML::Node root;
   try {

@@ -80,7 +80,7 @@ TEST(Cli, BadSceneFailsWithFileLineAndKeyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
   const CliResult validate = RunCli("validate " + (dir / "bad.yaml").string());
   EXPECT_EQ(validate.exit_code, 1);
-  EXPECT_NE(validate.output.find("Violated constraint: distance > 0"), std::string::npos);
+  EXPECT_NE(validate.output.find("Violated constraint: distance in (0, 1e7] m"), std::string::npos);
 }
 
 TEST(Cli, BadOptionValueIsRefused) {

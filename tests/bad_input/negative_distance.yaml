@@ -1,6 +1,6 @@
 # expect: followers[0].distance
 # expect: -1.0
-# expect: distance > 0
+# expect: distance in (0, 1e7] m
 name: bad
 time: {duration: 2.0, dt: 0.01, log_every: 0.01}
 controller: {k: 4.0}

@@ -1,6 +1,6 @@
 # expect: robot.lambda_v
 # expect: -10
-# expect: lambda_v > 0
+# expect: lambda_v in (0, 1e6] 1/s
 name: bad
 time: {duration: 2.0, dt: 0.01, log_every: 0.01}
 controller: {k: 4.0}

@@ -1,5 +1,5 @@
 # expect: controller.v_min
-# expect: v_min > 0
+# expect: v_min in (0, 1e6] m/s
 name: bad
 time: {duration: 2.0, dt: 0.01, log_every: 0.01}
 controller: {k: 4.0, v_min: 0}

@@ -127,8 +127,8 @@ TEST(SceneLoader, NonPositiveTimesAreRejected) {
 
 TEST(SceneLoader, GainsMustBePositive) {
   ExpectError(PaperWith("lambda_v: 10.0", "lambda_v: 0"),
-              {"robot.lambda_v", "Violated constraint: lambda_v > 0"});
-  ExpectError(PaperWith("distance: 2.0", "distance: -2.0"), {"followers[2].distance", "> 0"});
+              {"robot.lambda_v", "Violated constraint: lambda_v in (0, 1e6] 1/s"});
+  ExpectError(PaperWith("distance: 2.0", "distance: -2.0"), {"followers[2].distance", "distance in (0, 1e7] m"});
 }
 
 TEST(SceneLoader, BadExpressionIsReportedWithItsText) {
@@ -230,14 +230,16 @@ TEST(SceneLoader, OverrideTimeChecksTheNewValues) {
 namespace formation {
 namespace {
 
-TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedBeforeParsing) {
+TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedCountedAfterParsing) {
+  // Quoted keys: a count of the text `name:` would miss every one of them.
   std::string yaml =
       "name: huge\nleader: {name: leader, start: {x: 0, y: 0}, path: {x: t, y: 0}}\n"
       "followers:\n";
-  for (int i = 0; i < 150000; ++i) {
-    yaml += "  - {name: f" + std::to_string(i) + ", distance: 1, angle: 0, start: {x: 0, y: 0}}\n";
+  for (int i = 0; i < 100001; ++i) {
+    yaml += "  - {\"name\": f" + std::to_string(i) +
+            ", \"distance\": 1, \"angle\": 0, \"start\": {x: 0, y: 0}}\n";
   }
-  ExpectError(yaml, {"bad.yaml", "about 150000 robots", "at most 100000"});
+  ExpectError(yaml, {"bad.yaml:4:3: followers", "lists 100001 robots", "at most 100000"});
 }
 
 }  // namespace

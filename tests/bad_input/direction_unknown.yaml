@@ -1,0 +1,9 @@
+# expect: controller.direction
+# expect: "backward"
+# expect: expected both or forward
+name: bad
+time: {duration: 2.0, dt: 0.01, log_every: 0.01}
+controller: {direction: backward}
+leader: {name: l, start: {x: 0, y: 0}, path: {x: "t", y: "0"}}
+followers:
+  - {name: f, distance: 1, angle: 0, start: {x: -1, y: 0}}

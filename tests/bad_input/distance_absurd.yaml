@@ -1,0 +1,8 @@
+# expect: followers[0].distance
+# expect: = 1e308
+# expect: distance in (0, 1e7] m
+name: bad
+time: {duration: 2.0, dt: 0.01, log_every: 0.01}
+leader: {name: l, start: {x: 0, y: 0}, path: {x: "t", y: "0"}}
+followers:
+  - {name: f, distance: 1e308, angle: 0, start: {x: -1, y: 0}}
