@@ -33,5 +33,6 @@ casters:                         # passive ball casters, frictionless
   - {x: -0.22, y: 0.0, radius: 0.03, clearance: 0.0}     # m; clearance: gap above the floor
   - {x: 0.13, y: 0.0, radius: 0.03, clearance: 0.003}
 tracker:
-  heading_gain: 40.0             # 1/s, pulls the body heading onto the lag model's
-  speed_gain: 0.0                # 1/s, pulls the body speed onto the lag model's
+  heading_gain: 20.0             # 1/s, pulls the body heading onto the lag model's
+  speed_gain: 3.0                # 1/s, pulls the body speed onto the lag model's
+                                 # (chosen by tools/random_starts.py: tools/BENCHMARKS.md)

@@ -122,24 +122,29 @@ void StepTable(const std::string& model, int iterations) {
 void SolverTable(const std::string& model) {
   std::printf("Model %s, 1000 Hz physics\n\n", model.c_str());
   std::printf(
-      "| solver iterations | wheel speed off its target, steady drive (mean share) | "
-      "paper_square_limited 10 s, real-time factor |\n|---:|---:|---:|\n");
+      "| solver iterations | wheel off its target, straight 1 m/s [rad/s] | turning 0.5 rad/s "
+      "[rad/s] | paper_square_limited 10 s, real-time factor |\n|---:|---:|---:|---:|\n");
   for (const int iterations : {5, 10, 20, 30, 50, 100, 200}) {
-    BulletPlant plant(OneRobot(model, iterations, 1.0));
-    Commands commands;
-    commands.v_cmd = {1.0, 0.0};
-    commands.theta_cmd = {0.0, 0.0};
-    double error = 0.0;
-    long samples = 0;
-    for (long k = 0; k < 3000; ++k) {
-      const double t = static_cast<double>(k) * kDt;
-      commands.theta_cmd[0] = 0.5 * t + 0.05;  // the lag model turns at 0.5 rad/s
-      plant.Advance(commands, t, kDt);
-      if (k < 2000) continue;
-      const TrackerSample& s = plant.tracker()[0];
-      error += std::abs(s.wheel_left - s.wheel_left_target) / std::abs(s.wheel_left_target) +
-               std::abs(s.wheel_right - s.wheel_right_target) / std::abs(s.wheel_right_target);
-      samples += 2;
+    // Mean |wheel − target| [rad/s] over the last second of 3 s, driving straight at 1 m/s
+    // (turn_rate 0) and turning at 0.5 rad/s.
+    double errors[2] = {0.0, 0.0};
+    for (const int turning : {0, 1}) {
+      BulletPlant plant(OneRobot(model, iterations, 1.0));
+      Commands commands;
+      commands.v_cmd = {1.0, 0.0};
+      commands.theta_cmd = {0.0, 0.0};
+      long samples = 0;
+      for (long k = 0; k < 3000; ++k) {
+        const double t = static_cast<double>(k) * kDt;
+        if (turning) commands.theta_cmd[0] = 0.5 * t + 0.05;  // the lag model turns at 0.5 rad/s
+        plant.Advance(commands, t, kDt);
+        if (k < 2000) continue;
+        const TrackerSample& s = plant.tracker()[0];
+        errors[turning] += std::abs(s.wheel_left - s.wheel_left_target) +
+                           std::abs(s.wheel_right - s.wheel_right_target);
+        samples += 2;
+      }
+      errors[turning] /= static_cast<double>(samples);
     }
     Scene scene =
         LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
@@ -151,7 +156,7 @@ void SolverTable(const std::string& model) {
     const FormationController controller(scene);
     BulletPlant paper(scene);
     const RunSummary summary = Simulate(scene, controller, paper, RunOptions{});
-    std::printf("| %d | %.2g | %.1fx%s |\n", iterations, error / static_cast<double>(samples),
+    std::printf("| %d | %.2g | %.2g | %.1fx%s |\n", iterations, errors[0], errors[1],
                 summary.real_time_factor,
                 summary.status == RunStatus::kOk ? "" : (" (" + summary.message + ")").c_str());
   }
