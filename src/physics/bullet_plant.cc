@@ -42,6 +42,13 @@ constexpr double kCollisionGap = 0.5;  // [s]
 // summary.json lists at most this many collision events (all are counted).
 constexpr size_t kMaxListedCollisions = 50;
 
+// Collision groups. The wheels roll on spheres of the wheel radius, which bulge 10 cm sideways
+// and up to twice the axle height: against another robot they would be ramps that a chassis
+// rides up and rolls over on. So wheel spheres touch only the floor; robots meet through
+// their chassis hulls and casters.
+constexpr int kWheelGroup = 64;  // a bit Bullet's predefined filters leave free
+constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
+
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
 constexpr int kRightWheel = 1;
@@ -140,7 +147,7 @@ struct BulletPlant::Impl {
   }
 
   void AddCollider(btMultiBody* body, int link, btCollisionShape* shape, double friction, int robot,
-                   const btTransform& pose) {
+                   const btTransform& pose, int group, int mask) {
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
     collider->setCollisionShape(shape);
     collider->setWorldTransform(pose);
@@ -148,8 +155,7 @@ struct BulletPlant::Impl {
     collider->setRestitution(0.0);
     collider->setUserIndex(robot);
     collider->setActivationState(DISABLE_DEACTIVATION);
-    world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
-                              btBroadphaseProxy::AllFilter);
+    world->addCollisionObject(collider.get(), group, mask);
     if (link < 0) {
       body->setBaseCollider(collider.get());
     } else {
@@ -225,19 +231,22 @@ struct BulletPlant::Impl {
     btTransform base_pose;
     base_pose.setOrigin(body->getBasePos());
     base_pose.setRotation(orientation);
-    AddCollider(body, -1, hull, kChassisFriction, index, base_pose);
+    AddCollider(body, -1, hull, kChassisFriction, index, base_pose,
+                btBroadphaseProxy::DefaultFilter, kBodyMask);
     btCollisionShape* wheel_shape = Keep(new btSphereShape(r));
     for (int link = 0; link < links; ++link) {
       btCollisionShape* shape = wheel_shape;
       double friction = model.wheel_friction;
+      int group = kWheelGroup, mask = btBroadphaseProxy::StaticFilter;
       if (link >= kFirstCaster) {
         shape = Keep(new btSphereShape(model.casters[link - kFirstCaster].radius));
         friction = 0.0;
+        group = btBroadphaseProxy::DefaultFilter, mask = kBodyMask;
       }
       btTransform pose;
       pose.setOrigin(local_origin[link + 1]);
       pose.setRotation(world_to_local[link + 1].inverse());
-      AddCollider(body, link, shape, friction, index, pose);
+      AddCollider(body, link, shape, friction, index, pose, group, mask);
     }
     body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 

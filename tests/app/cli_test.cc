@@ -378,19 +378,23 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
 namespace formation {
 namespace {
 
-TEST(Cli, CompareOfTheLimitedPaperSceneNamesTheReversingLeaderAndTheMirroredFollowers) {
-  // The whole 60 s: the mirrored square has formed behind the reversing leader by then.
+TEST(Cli, CompareNamesAReversingLeaderAndTheMirroredFollowers) {
+  // A start of paper_square_limited after which physics reverses and the square forms mirrored.
   const fs::path out = testing::FreshTempDirectory("cli_compare_differences");
   const CliResult result = RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
-                                  "/scenes/paper_square_limited.yaml --out " + out.string());
+                                  "/tests/app/scenes/mirrored_start.yaml --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   ASSERT_TRUE(fs::exists(out / "comparison.json"));
   const std::string json = ReadFile(out / "comparison.json");
   EXPECT_NE(json.find("\"differences\": [\n    \"leader drives backwards"), std::string::npos)
       << json;
   EXPECT_NE(json.find("of the run under bullet, 0 % under ideal."), std::string::npos) << json;
-  EXPECT_NE(json.find("f3 ends on the mirrored side of leader (ahead of it"), std::string::npos)
-      << json;
+  for (const char* follower : {"f1", "f2", "f3"}) {
+    EXPECT_NE(json.find(std::string(follower) + " ends on the mirrored side of leader (ahead of it"),
+              std::string::npos)
+        << follower << "\n"
+        << json;
+  }
   for (const char* key : {"\"vbar_sign_flips\"", "\"saturated_fraction\"", "\"max_tilt_deg\"",
                           "\"settling_time\"", "\"backwards_fraction\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
