@@ -96,6 +96,7 @@ def label(run, name, runs):
 
 def plot_trajectories(out_dir, runs):
     figure, axes = plt.subplots(figsize=(7.5, 7.5))
+    reversing_drawn = False
     names = list(runs[0]["robots"])
     leader = names[0]
     colours = {name: f"C{i % 10}" for i, name in enumerate(names)}
@@ -109,6 +110,14 @@ def plot_trajectories(out_dir, runs):
             axes.plot(columns["x"], columns["y"], color=colours[name], lw=1.2,
                       ls=style["ls"], alpha=style["alpha"], label=label(run, name, runs))
             axes.plot(columns["x"][0], columns["y"][0], "o", color=colours[name], ms=5, mfc="none")
+            # Where the robot drove backwards (V < 0): a wide pale band under its trace.
+            backwards = [v < 0 for v in columns["v"]]
+            if any(backwards):
+                axes.plot([x if b else math.nan for x, b in zip(columns["x"], backwards)],
+                          [y if b else math.nan for y, b in zip(columns["y"], backwards)],
+                          color=colours[name], lw=6, alpha=0.18 * style["alpha"],
+                          solid_capstyle="butt")
+                reversing_drawn = True
         samples = len(robots[leader]["t"])
         for j in range(SNAPSHOTS):
             k = round(j * (samples - 1) / (SNAPSHOTS - 1))
@@ -124,6 +133,8 @@ def plot_trajectories(out_dir, runs):
                 axes.annotate(f"t={robots[leader]['t'][k]:g}s",
                               (robots[leader]["x"][k], robots[leader]["y"][k]),
                               textcoords="offset points", xytext=(6, 6), fontsize=8, color="0.3")
+    if reversing_drawn:
+        axes.plot([], [], color="0.5", lw=6, alpha=0.3, label="driving backwards (V < 0)")
     axes.set_aspect("equal", adjustable="datalim")
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
@@ -221,9 +232,17 @@ def plot_errors(out_dir, runs):
 def plot_deviation(out_dir, runs):
     deviation = read_csv_by_robot(os.path.join(out_dir, "comparison.csv"))
     figure, axes = plt.subplots(figsize=(8, 4.5))
+    reversing = {run["label"]: run["robots"] for run in runs}
     for i, name in enumerate(deviation):
-        axes.plot(deviation[name]["t"], deviation[name]["dpos"], color=f"C{i % 10}", lw=1,
-                  label=name)
+        t, dpos = deviation[name]["t"], deviation[name]["dpos"]
+        axes.plot(t, dpos, color=f"C{i % 10}", lw=1, label=name)
+        # Thick where the robot drove backwards under physics, dotted-thick under the ideal model.
+        for backend, ls in (("bullet", "-"), ("ideal", ":")):
+            v = reversing.get(backend, {}).get(name, {}).get("v", [])
+            marked = [d if k < len(v) and v[k] < 0 else math.nan for k, d in enumerate(dpos)]
+            if any(not math.isnan(m) for m in marked):
+                axes.plot(t, marked, color=f"C{i % 10}", lw=4, ls=ls, alpha=0.35,
+                          label=f"{name} driving backwards ({backend})")
     axes.set_xlabel("t [s]")
     axes.set_ylabel("|p_bullet - p_ideal| [m]")
     axes.grid(True, lw=0.3)
