@@ -416,6 +416,47 @@ TEST(Cli, CompareOfASceneBothBackendsAgreeOnListsNoDifference) {
   EXPECT_NE(ReadFile(out / "comparison.json").find("\"differences\": []"), std::string::npos)
       << ReadFile(out / "comparison.json");
   EXPECT_NE(result.output.find("No qualitative difference"), std::string::npos) << result.output;
+  // No robot's V̄ changes sign after the first second, on either backend.
+  for (const char* backend : {"ideal", "bullet"}) {
+    const std::string summary = ReadFile(out / backend / "summary.json");
+    for (size_t at = summary.find("\"last_vbar_sign_flip_time\": "); at != std::string::npos;
+         at = summary.find("\"last_vbar_sign_flip_time\": ", at + 1)) {
+      const std::string value = summary.substr(at + 28, 4);
+      if (value != "null") {
+        EXPECT_LE(std::stod(value), 1.0) << backend << ": " << summary;
+      }
+    }
+  }
+}
+
+TEST(Cli, StartsFromRestUnderThePaperLowSpeedRuleAreWarnedAboutAndTheirFlipsCounted) {
+  const fs::path dir = testing::FreshTempDirectory("cli_from_rest_paper");
+  fs::create_directories(dir);
+  std::string scene = ReadFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/from_rest.yaml");
+  const size_t rule = scene.find("low_speed: hysteresis}");
+  ASSERT_NE(rule, std::string::npos);
+  scene.replace(rule, 21, "low_speed: paper, v_min: 0.05");
+  const size_t eps = scene.find("v_min: 0.5,");
+  ASSERT_NE(eps, std::string::npos);
+  scene.erase(eps, 11);
+  std::ofstream(dir / "scene_in.yaml") << scene;
+  const CliResult validate = RunCli("validate " + (dir / "scene_in.yaml").string());
+  ASSERT_EQ(validate.exit_code, 0) << validate.output;
+  EXPECT_NE(validate.output.find("starts with |V| below controller.v_min under low_speed: paper"),
+            std::string::npos)
+      << validate.output;
+  const CliResult run = RunCli("run " + (dir / "scene_in.yaml").string() +
+                               " --backend bullet --duration 5 --out " + (dir / "run").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = ReadFile(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find("starts with |V| below controller.v_min"), std::string::npos) << summary;
+  // Someone's sign flipped: a count other than 0 in some robot's entry.
+  long flips = 0;
+  for (size_t at = summary.find("\"vbar_sign_flips\": "); at != std::string::npos;
+       at = summary.find("\"vbar_sign_flips\": ", at + 1)) {
+    flips += std::stol(summary.substr(at + 19));
+  }
+  EXPECT_GT(flips, 0) << summary;
 }
 
 }  // namespace
