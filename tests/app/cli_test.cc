@@ -139,12 +139,23 @@ TEST(Cli, PlotWritesTheFigures) {
 namespace formation {
 namespace {
 
+// Runs tests/reference/ideal_reference.py on a run directory at 1e-9 m: its exit status and
+// what it printed.
+std::pair<int, std::string> RunReference(const fs::path& run_dir) {
+  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
+                              "/tests/reference/ideal_reference.py " + run_dir.string() +
+                              " 1e-9 2>&1";
+  std::FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[1024];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+  return {pclose(pipe), output};
+}
+
 // tests/reference/ideal_reference.py re-implements NOTES.md and the discrete scheme in plain
 // Python (libm's sin, cos, tanh); every shipped scene must agree with it at every sample.
 TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
   if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
-  const std::string reference =
-      std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
   // wedge_6 uses muParser's ?: which the Python reference does not parse.
   for (const char* scene :
        {"paper_square", "paper_square_limited", "chain", "circle", "line_abreast"}) {
@@ -153,12 +164,8 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
                      ".yaml -q --out " + out.string())
                   .exit_code,
               0);
-    const std::string command = "/usr/bin/python3 " + reference + " " + out.string() + " 1e-9";
-    std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-    std::string output;
-    char buffer[1024];
-    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
-    EXPECT_EQ(pclose(pipe), 0) << scene << ":\n" << output;
+    const auto [status, output] = RunReference(out);
+    EXPECT_EQ(status, 0) << scene << ":\n" << output;
   }
 }
 
@@ -166,8 +173,6 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
 // followers whose slots start behind them.
 TEST(Cli, LowSpeedVariantsMatchAnIndependentImplementation) {
   if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
-  const std::string reference =
-      std::string(FORMATION_SOURCE_DIR) + "/tests/reference/ideal_reference.py";
   for (const std::string controller :
        {"low_speed: hysteresis", "direction: forward", "low_speed: hysteresis, v_min: 0.5",
         "low_speed: paper, direction: forward, v_min: 0.3"}) {
@@ -186,12 +191,8 @@ TEST(Cli, LowSpeedVariantsMatchAnIndependentImplementation) {
                                 "{x: -1, y: 1, v: -0.2, theta: 3}}\n";
     ASSERT_EQ(RunCli("run " + scene.string() + " -q --out " + out.string()).exit_code, 0)
         << controller;
-    const std::string command = "/usr/bin/python3 " + reference + " " + out.string() + " 1e-9";
-    std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-    std::string output;
-    char buffer[1024];
-    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
-    EXPECT_EQ(pclose(pipe), 0) << controller << ":\n" << output;
+    const auto [status, output] = RunReference(out);
+    EXPECT_EQ(status, 0) << controller << ":\n" << output;
   }
 }
 
