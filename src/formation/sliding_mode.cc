@@ -17,9 +17,9 @@ constexpr double kPathDifferenceStep = 5e-4;  // [s]
 // The law and the slot target, inlined into the loops of ComputeLevel so that they vectorise
 // (branch-free, fast_math instead of libm calls). The exported functions below wrap them.
 [[gnu::always_inline]] inline RobotCommand Command(double x, double y, double v, double theta,
-                                                  const TrackingTarget& target,
-                                                  const ControllerParams& gains,
-                                                  const LagParams& lag, double direction) {
+                                                   const TrackingTarget& target,
+                                                   const ControllerParams& gains,
+                                                   const LagParams& lag, double direction) {
   double s, c;
   SinCos(theta, &s, &c);
   // Errors and sliding surface.
@@ -62,13 +62,14 @@ constexpr double kPathDifferenceStep = 5e-4;  // [s]
       v_cmd > gains.v_max ? gains.v_max : (v_cmd < -gains.v_max ? -gains.v_max : v_cmd);
   command.v_cmd = forward && v_clamped < 0.0 ? 0.0 : v_clamped;
   command.vbar_sign = vbar_sign;
-  command.theta_cmd =
-      theta + (increment > max_increment ? max_increment
-                                         : (increment < -max_increment ? -max_increment : increment));
+  command.theta_cmd = theta + (increment > max_increment
+                                   ? max_increment
+                                   : (increment < -max_increment ? -max_increment : increment));
   return command;
 }
 
-[[gnu::always_inline]] inline TrackingTarget Slot(const FollowedRobot& followed, double slot_x, double slot_y) {
+[[gnu::always_inline]] inline TrackingTarget Slot(const FollowedRobot& followed, double slot_x,
+                                                  double slot_y) {
   double s, c;
   SinCos(followed.theta, &s, &c);
   // R(θ_ℓ) q and J R(θ_ℓ) q.

@@ -66,10 +66,10 @@ struct RobotBody {
   double resting_com_height = 0.0;  // [m]
   double yaw_previous = 0.0;        // wrapped [rad]
   double theta = 0.0;               // unwrapped chassis heading [rad]
-  LagModelState lag_model;  // the tracker's, kept within reach of the body
-  LagModelState lag_free;   // the same lag model never clamped (tracker.csv v_lag, theta_lag)
-  bool clamped = false;     // lag_model was clamped at the last step
-  double max_tilt = 0.0;    // [deg]
+  LagModelState lag_model;          // the tracker's, kept within reach of the body
+  LagModelState lag_free;  // the same lag model never clamped (tracker.csv v_lag, theta_lag)
+  bool clamped = false;    // lag_model was clamped at the last step
+  double max_tilt = 0.0;   // [deg]
   WheelTargets targets;
   double max_abs_v_cmd = 0.0;  // [m/s]
   long speed_saturated_steps = 0;
@@ -552,9 +552,10 @@ std::vector<std::string> BulletStartWarnings(const Scene& scene) {
     }
   }
   if (at_rest.empty()) return {};
-  return {NameList(at_rest) + ": starts with |V| below controller.v_min under low_speed: paper; a body at "
-                 "rest measures V of about ±1e-4 m/s, so the sign of V̄ and the heading command "
-                 "can flip every control step (set controller.low_speed: hysteresis)"};
+  return {NameList(at_rest) +
+          ": starts with |V| below controller.v_min under low_speed: paper; a body at "
+          "rest measures V of about ±1e-4 m/s, so the sign of V̄ and the heading command "
+          "can flip every control step (set controller.low_speed: hysteresis)"};
 }
 
 std::vector<std::string> BulletPlant::RunWarnings() const {

@@ -15,7 +15,7 @@ namespace formation {
 struct PlantRobotFacts {
   double saturated_fraction = std::numeric_limits<double>::quiet_NaN();  ///< at a motor limit
   double max_tilt_deg = std::numeric_limits<double>::quiet_NaN();        ///< [deg]
-  long collisions = 0;  ///< robot-robot collisions it took part in
+  long collisions = 0;                 ///< robot-robot collisions it took part in
   double first_collision_time = -1.0;  ///< [s]; −1 = none
 };
 

@@ -49,8 +49,8 @@ struct ControllerParams {
   double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
-  LowSpeed low_speed = LowSpeed::kPaper;  ///< direction of V̄ while |V| < ε
-  Direction direction = Direction::kBoth; ///< may the robot reverse
+  LowSpeed low_speed = LowSpeed::kPaper;                       ///< direction of V̄ while |V| < ε
+  Direction direction = Direction::kBoth;                      ///< may the robot reverse
 };
 
 /// "paper" or "hysteresis".

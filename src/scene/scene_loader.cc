@@ -108,8 +108,7 @@ void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
   reader.OptionalNumber(node, path, "lambda_v", &lag->lambda_v, kRate, "in (0, 1e6] 1/s");
-  reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate,
-                        "in (0, 1e6] 1/s");
+  reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate, "in (0, 1e6] 1/s");
 }
 
 void ReadController(const YamlReader& reader, const YAML::Node& node, const std::string& path,

@@ -139,8 +139,7 @@ class YamlReader {
   // Reads `key` of `map` into *value when present: one of the named `choices`.
   template <typename Enum>
   void OptionalChoice(const YAML::Node& map, const std::string& path, const std::string& key,
-                      const std::vector<std::pair<std::string, Enum>>& choices,
-                      Enum* value) const {
+                      const std::vector<std::pair<std::string, Enum>>& choices, Enum* value) const {
     const YAML::Node child = map[key];
     if (!child) return;
     const std::string child_path = Join(path, key);

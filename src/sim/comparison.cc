@@ -21,9 +21,7 @@ constexpr double kMostly = 0.5;
 // Wheel motors at a limit for more than this share of the run shaped the result.
 constexpr double kSustainedSaturation = 0.2;
 
-std::string Percent(double share) {
-  return FormatNumber(std::round(share * 100.0)) + " %";
-}
+std::string Percent(double share) { return FormatNumber(std::round(share * 100.0)) + " %"; }
 
 std::string Seconds(double t) { return FormatNumber(std::round(t * 100.0) / 100.0) + " s"; }
 
@@ -97,8 +95,8 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       char error[32];
       std::snprintf(error, sizeof(error), "%.3g", unsettled.final_error);
       sentences.push_back(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
-                          Seconds(settled.settling_time) + ") but not under " + no +
-                          " (" + error + " m from it at the end).");
+                          Seconds(settled.settling_time) + ") but not under " + no + " (" + error +
+                          " m from it at the end).");
     }
     for (const RobotMetrics* r : {&ra, &rb}) {
       const std::string& name = r == &ra ? na : nb;
@@ -111,9 +109,8 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     if (ra.vbar_chatter != rb.vbar_chatter) {
       const RobotMetrics& chattering = ra.vbar_chatter ? ra : rb;
       const RobotMetrics& calm = ra.vbar_chatter ? rb : ra;
-      sentences.push_back(ra.name + "'s direction chatters under " +
-                          (ra.vbar_chatter ? na : nb) + ": the sign of V̄ flips " +
-                          std::to_string(chattering.vbar_sign_flips) +
+      sentences.push_back(ra.name + "'s direction chatters under " + (ra.vbar_chatter ? na : nb) +
+                          ": the sign of V̄ flips " + std::to_string(chattering.vbar_sign_flips) +
                           " times, more than 20 within a second (" +
                           std::to_string(calm.vbar_sign_flips) + " flips under " +
                           (ra.vbar_chatter ? nb : na) + ").");
@@ -159,8 +156,13 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
       const double dpos = std::hypot(dx, dy);
       const double dtheta = second.theta[i] - first.theta[i];
       RobotDeviation& deviation = comparison.robots[i];
-      deviation.max_position = std::max(deviation.max_position, dpos);
-      deviation.max_heading = std::max(deviation.max_heading, std::abs(dtheta));
+      // std::max(x, NaN) is x: a non-finite sample must make the maximum NaN (null in the
+      // JSON), never read as "no difference".
+      const auto worst = [](double so_far, double value) {
+        return so_far != so_far || value != value ? std::nan("") : std::max(so_far, value);
+      };
+      deviation.max_position = worst(deviation.max_position, dpos);
+      deviation.max_heading = worst(deviation.max_heading, std::abs(dtheta));
       deviation.final_position = dpos;
       squared[i] += dpos * dpos;
       AppendNumber(a.t[k], &comparison.csv);
@@ -180,8 +182,7 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
   return comparison;
 }
 
-std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,
-                           const RunSummary& b) {
+std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, const RunSummary& b) {
   const auto number = [](double value) {
     return std::isfinite(value) ? FormatNumber(value) : std::string("null");
   };
@@ -209,8 +210,8 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,
             ", \"final_position_deviation\": " + number(d.final_position) +
             ", \"max_heading_deviation\": " + number(d.max_heading);
     if (i < a.robots.size() && i < b.robots.size()) {
-      json += ",\n     \"" + a.backend + "\": " + metrics(a.robots[i]) + ",\n     \"" +
-              b.backend + "\": " + metrics(b.robots[i]);
+      json += ",\n     \"" + a.backend + "\": " + metrics(a.robots[i]) + ",\n     \"" + b.backend +
+              "\": " + metrics(b.robots[i]);
     }
     json += "}";
   }

@@ -18,16 +18,16 @@ class RecordingSink final : public TrajectorySink {
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
   std::string error() const override { return ""; }
 
-  std::vector<double> t;                   ///< sample times [s]
-  std::vector<RobotStates> samples;        ///< states at each sample
+  std::vector<double> t;             ///< sample times [s]
+  std::vector<RobotStates> samples;  ///< states at each sample
 };
 
 /// Deviation of one robot between the two runs (second minus first).
 struct RobotDeviation {
   std::string name;
-  double max_position = 0.0;  ///< max |p_b − p_a| over the common samples [m]
-  double rms_position = 0.0;  ///< RMS of |p_b − p_a| [m]
-  double max_heading = 0.0;   ///< max |θ_b − θ_a| [rad]
+  double max_position = 0.0;    ///< max |p_b − p_a| over the common samples [m]
+  double rms_position = 0.0;    ///< RMS of |p_b − p_a| [m]
+  double max_heading = 0.0;     ///< max |θ_b − θ_a| [rad]
   double final_position = 0.0;  ///< at the last common sample [m]
 };
 
@@ -50,7 +50,6 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
                        const RunSummary& summary_a, const RunSummary& summary_b);
 
 /// comparison.json: the deviations and both runs' summaries side by side.
-std::string ComparisonJson(const Comparison& comparison, const RunSummary& a,
-                           const RunSummary& b);
+std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, const RunSummary& b);
 
 }  // namespace formation

@@ -34,8 +34,8 @@ struct RobotMetrics {
   double backwards_fraction = 0.0;  ///< fraction of steps with V < 0
   long vbar_sign_flips = 0;  ///< control instants whose sign of V̄ differs from the previous one's
   double last_vbar_sign_flip_time = -1.0;  ///< t of the last such instant; −1 = none [s]
-  bool vbar_chatter = false;  ///< more than 20 such flips within some second
-  PlantRobotFacts plant;      ///< the backend's own facts (saturation, tilt, collisions)
+  bool vbar_chatter = false;               ///< more than 20 such flips within some second
+  PlantRobotFacts plant;  ///< the backend's own facts (saturation, tilt, collisions)
 };
 
 /// The whole record of a run: its results go to summary.json, which repeats byte for byte

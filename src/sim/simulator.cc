@@ -156,8 +156,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Sample, then compute commands in dependency order.
     const RobotStates& states = plant.states();
     for (size_t level = 0; level < controller.levels().size(); ++level) {
-      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &memory,
-                              &control);
+      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &memory, &control);
       if (level + 1 < controller.levels().size()) {
         const LevelRange range = controller.levels()[level];
         plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &heading_rates);

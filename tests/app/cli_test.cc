@@ -391,8 +391,9 @@ TEST(Cli, CompareNamesAReversingLeaderAndTheMirroredFollowers) {
       << json;
   EXPECT_NE(json.find("of the run under bullet, 0 % under ideal."), std::string::npos) << json;
   for (const char* follower : {"f1", "f2", "f3"}) {
-    EXPECT_NE(json.find(std::string(follower) + " ends on the mirrored side of leader (ahead of it"),
-              std::string::npos)
+    EXPECT_NE(
+        json.find(std::string(follower) + " ends on the mirrored side of leader (ahead of it"),
+        std::string::npos)
         << follower << "\n"
         << json;
   }

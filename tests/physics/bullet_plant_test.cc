@@ -23,7 +23,7 @@ constexpr double kSpeedStepHalf = 0.005;     // 0 -> 0.5 m/s, measured 0.1 %
 constexpr double kSpeedStepOne = 0.02;       // 0 -> 1 m/s, measured 1.0 %
 constexpr double kHeadingStepSmall = 0.035;  // 0.5 rad at rest or at 1 m/s, measured 2.4 %
 // Turning in place must not push the robot along (the centre of mass sits on the axle line).
-constexpr double kTurnInPlaceCreep = 0.01;  // [m/s]
+constexpr double kTurnInPlaceCreep = 0.01;    // [m/s]
 constexpr double kKinematicsRelative = 0.01;  // of the distance travelled
 
 // Robot a at the origin and robot b far away (or where asked), both at rest unless told.
@@ -373,6 +373,11 @@ followers:
       << summary.message;
   EXPECT_NE(summary.plant_report.find("\"max_tilt_deg\": 6"), std::string::npos)
       << summary.plant_report;
+  bool warned = false;
+  for (const std::string& warning : summary.warnings) {
+    warned |= warning.rfind("robot a (model tippy): its chassis tilted up to 6", 0) == 0;
+  }
+  EXPECT_TRUE(warned) << ::testing::PrintToString(summary.warnings);
   EXPECT_LT(summary.simulated_time, 5.0);
   EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }

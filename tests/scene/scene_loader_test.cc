@@ -128,7 +128,8 @@ TEST(SceneLoader, NonPositiveTimesAreRejected) {
 TEST(SceneLoader, GainsMustBePositive) {
   ExpectError(PaperWith("lambda_v: 10.0", "lambda_v: 0"),
               {"robot.lambda_v", "Violated constraint: lambda_v in (0, 1e6] 1/s"});
-  ExpectError(PaperWith("distance: 2.0", "distance: -2.0"), {"followers[2].distance", "distance in (0, 1e7] m"});
+  ExpectError(PaperWith("distance: 2.0", "distance: -2.0"),
+              {"followers[2].distance", "distance in (0, 1e7] m"});
 }
 
 TEST(SceneLoader, BadExpressionIsReportedWithItsText) {

@@ -29,13 +29,14 @@ constexpr double kDt = 0.001;  // [s]
 // One robot under test at the origin (the leader) and one parked far away (a scene needs a
 // follower); both on `model`.
 Scene OneRobot(const std::string& model, int iterations, double v0, double duration = 5.0) {
-  const std::string yaml = "name: envelope\ntime: {duration: " + std::to_string(duration) +
-                           ", dt: 0.001, log_every: 0.01}\nphysics: {solver_iterations: " +
-                           std::to_string(iterations) + "}\nmodel: \"" + model +
-                           "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
-                           ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
-                           "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
-                           "50}}\n";
+  const std::string yaml =
+      "name: envelope\ntime: {duration: " + std::to_string(duration) +
+      ", dt: 0.001, log_every: 0.01}\nphysics: {solver_iterations: " + std::to_string(iterations) +
+      "}\nmodel: \"" + model +
+      "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
+      ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
+      "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
+      "50}}\n";
   return ParseScene(yaml, "envelope.yaml");
 }
 
@@ -49,8 +50,8 @@ struct StepResult {
 
 // Holds (v_cmd, θc) on robot a starting at speed v0 for `duration`; compares V (or θ) with the
 // unclamped lag model.
-StepResult Step(const std::string& model, int iterations, double v0, double v_cmd,
-                double theta_cmd, bool heading, double duration = 2.0) {
+StepResult Step(const std::string& model, int iterations, double v0, double v_cmd, double theta_cmd,
+                bool heading, double duration = 2.0) {
   BulletPlant plant(OneRobot(model, iterations, v0));
   Commands commands;
   commands.v_cmd = {v_cmd, 0.0};
@@ -63,8 +64,8 @@ StepResult Step(const std::string& model, int iterations, double v0, double v_cm
   for (long k = 0; k < steps && plant.fault().empty(); ++k) {
     plant.Advance(commands, static_cast<double>(k) * kDt, kDt);
     const TrackerSample& sample = plant.tracker()[0];
-    const double error = heading ? plant.states().theta[0] - sample.theta_lag
-                                 : plant.states().v[0] - sample.v_lag;
+    const double error =
+        heading ? plant.states().theta[0] - sample.theta_lag : plant.states().v[0] - sample.v_lag;
     sum += error * error;
     clamped += sample.clamped;
     result.speed_extreme = std::min(result.speed_extreme, plant.states().v[0]);
@@ -91,8 +92,10 @@ void StepTable(const std::string& model, int iterations) {
     bool heading;
   };
   const Case cases[] = {
-      {"speed 0 -> 0.5 m/s", 0.0, 0.5, 0.0, false},  {"speed 0 -> 1 m/s", 0.0, 1.0, 0.0, false},
-      {"speed 0 -> 3 m/s", 0.0, 3.0, 0.0, false},    {"speed 1 -> -1 m/s", 1.0, -1.0, 0.0, false},
+      {"speed 0 -> 0.5 m/s", 0.0, 0.5, 0.0, false},
+      {"speed 0 -> 1 m/s", 0.0, 1.0, 0.0, false},
+      {"speed 0 -> 3 m/s", 0.0, 3.0, 0.0, false},
+      {"speed 1 -> -1 m/s", 1.0, -1.0, 0.0, false},
       {"heading 0.5 rad at rest", 0.0, 0.0, 0.5, true},
       {"heading 1 rad at rest", 0.0, 0.0, 1.0, true},
       {"heading 2 rad at rest", 0.0, 0.0, 2.0, true},
