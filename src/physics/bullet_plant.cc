@@ -608,7 +608,8 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
       tilted, degrees,
       [&](double tilt, size_t) {
         return "its chassis tilted up to " + degrees(tilt) +
-               " (a flip is declared at 60°): it was close to rolling over";
+               (tilt > kFlippedTilt ? ": it rolled over"
+                                    : " (a flip is declared at 60°): it was close to rolling over");
       },
       "tilted past 20°");
   report(

@@ -375,7 +375,8 @@ followers:
       << summary.plant_report;
   bool warned = false;
   for (const std::string& warning : summary.warnings) {
-    warned |= warning.rfind("robot a (model tippy): its chassis tilted up to 6", 0) == 0;
+    warned |= warning.find("(model tippy): its chassis tilted up to 6") != std::string::npos &&
+              warning.find(": it rolled over") != std::string::npos;
   }
   EXPECT_TRUE(warned) << ::testing::PrintToString(summary.warnings);
   EXPECT_LT(summary.simulated_time, 5.0);
