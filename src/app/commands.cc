@@ -485,8 +485,15 @@ int ValidateCommand(const std::string& scene_path) {
       scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
       scene.time.dt, StepCount(scene.time), scene.time.log_every);
   for (size_t level = 0; level < controller.levels().size(); ++level) {
+    // A level of thousands of robots is summarised: its first few, then a count.
+    constexpr int kListedPerLevel = 12;
+    const LevelRange range = controller.levels()[level];
     std::printf("  level %zu:", level);
-    for (int i = controller.levels()[level].begin; i < controller.levels()[level].end; ++i) {
+    for (int i = range.begin; i < range.end; ++i) {
+      if (i - range.begin == kListedPerLevel) {
+        std::printf(" ... and %d more", range.end - i);
+        break;
+      }
       const RobotSpec& robot = scene.robots[i];
       if (robot.follows.empty()) {
         std::printf(" %s (leader)", robot.name.c_str());

@@ -76,8 +76,9 @@ struct PhysicsConfig {
   /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 240 Hz that
   /// puts a whole number of physics steps in the control period dt.
   double rate = 0.0;
-  /// Constraint solver iterations per physics step, >= 1. 20: wheel speeds within 1e-4 of
-  /// their targets at 75 % of the cost of 10 (tools/BENCHMARKS.md, solver table).
+  /// Constraint solver iterations per physics step, >= 1. 20: wheel speeds within ~0.15 % of
+  /// their targets, the Monte Carlo of random starts tuned at it, ~80 % of the speed of 10
+  /// (tools/BENCHMARKS.md, solver table).
   int solver_iterations = 20;
   double ground_friction = 1.0;  ///< Coulomb coefficient of the floor (Bullet multiplies it by
                                  ///< the wheel's), > 0
