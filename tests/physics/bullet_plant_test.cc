@@ -383,6 +383,23 @@ followers:
   EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }
 
+TEST(BulletPlant, ARobotThrownOffTheGroundEndsTheRunAsUnstableAndKeepsTheLog) {
+  // Launched at 30 m/s (far beyond its top speed) into a parked robot 1 m ahead.
+  const auto [summary, csv] = FaultyRun(R"yaml(
+name: crash
+time: {duration: 2.0, dt: 0.001, log_every: 0.01}
+leader: {name: a, start: {x: 0, y: 0, v: 0, theta: 0}, path: {x: "0", y: "0"}}
+followers:
+  - {name: b, distance: 1, angle: 0, start: {x: -1.0, y: 0.05, v: 30, theta: 0}}
+)yaml",
+                                        "crash");
+  ASSERT_EQ(summary.status, RunStatus::kUnstable) << summary.message;
+  EXPECT_NE(summary.message.find("(bullet): the chassis left the ground ("), std::string::npos)
+      << summary.message;
+  EXPECT_LT(summary.simulated_time, 0.2);
+  EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
+}
+
 TEST(BulletPlant, ABodyStateThatGoesNonFiniteEndsTheRunAsUnstableAndKeepsTheLog) {
   // 1e308 m/s² as a force on a 9 kg chassis overflows to infinity at t = 0.5 s.
   const auto [summary, csv] = FaultyRun(R"yaml(
