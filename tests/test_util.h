@@ -102,6 +102,7 @@ class BackgroundFormation {
   BackgroundFormation& operator=(const BackgroundFormation&) = delete;
 
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   void Signal(int signal) const { kill(pid_, signal); }
   /// Waits for the process; its raw wait status.
   int Wait() {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -207,6 +208,40 @@ TEST(Fault, AFrameThatDoesNotFitIsReportedAndNotLeftHalfWritten) {
   ASSERT_TRUE(render.started());
   EXPECT_EQ(ExitCode(render.Wait()), 4);
   EXPECT_EQ(ExpectWholeFrames(dir / "frames"), 0);
+}
+
+TEST(Fault, ValidateEndsAtOnceOnSigterm) {
+  // validate writes nothing, so a signal ends it at once instead of being noted for later: a
+  // 50 000-follower scene takes it ~2 s, long enough to be signalled while it works.
+  const fs::path dir = testing::FreshTempDirectory("fault_validate_sigterm");
+  fs::create_directories(dir);
+  {
+    std::ofstream scene(dir / "big.yaml");
+    scene << "name: big\ntime: {duration: 1.0, dt: 0.01, log_every: 0.01}\n"
+             "leader: {name: l, start: {x: 0, y: 0}, path: {x: \"t\", y: \"0\"}}\nfollowers:\n";
+    for (int i = 0; i < 50000; ++i) {
+      scene << "  - {name: f" << i << ", distance: " << 1 + i % 200
+            << ", angle: 0, start: {x: " << -1 - i % 200 << ", y: " << i / 200 << "}}\n";
+    }
+  }
+  testing::BackgroundFormation validate({"validate", (dir / "big.yaml").string()});
+  ASSERT_TRUE(validate.started());
+  // Signal once the shell has become formation (the exec is done), never the shell itself.
+  bool running = false;
+  for (int k = 0; k < 2000 && !running; ++k) {
+    std::error_code error;
+    const fs::path exe =
+        fs::read_symlink("/proc/" + std::to_string(validate.pid()) + "/exe", error);
+    running = !error && exe.filename() == "formation";
+    if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(running);
+  // Well into the parse (> 1 s in all), past where run/compare/render install their handlers.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  validate.Signal(SIGTERM);
+  const int status = validate.Wait();
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
 }
 
 }  // namespace
