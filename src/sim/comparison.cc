@@ -18,6 +18,8 @@ namespace {
 
 // A robot drives backwards "most of the run" beyond this share of it.
 constexpr double kMostly = 0.5;
+// A follower within this of its slot at the end is in its slot (the summary's settling bound).
+constexpr double kSettled = 0.05;  // [m]
 // Wheel motors at a limit for more than this share of the run shaped the result.
 constexpr double kSustainedSaturation = 0.2;
 
@@ -78,10 +80,23 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       const Side side_a = SideOf(end_a, static_cast<int>(i), l);
       const Side side_b = SideOf(end_b, static_cast<int>(i), l);
       if (side_a.ahead == side_b.ahead && side_a.left == side_b.left) continue;
-      sentences.push_back(scene.robots[i].name + " ends on the mirrored side of " +
-                          scene.robots[l].name + " (" + Describe(side_b) +
-                          " in its direction of travel under " + nb + ", " + Describe(side_a) +
-                          " under " + na + ").");
+      // In its slot on both backends, the follower is in the mirrored slot; otherwise it is
+      // merely elsewhere, and the sentence says how far from its slot.
+      const bool settled =
+          i < robots && sa.robots[i].final_error < kSettled && sb.robots[i].final_error < kSettled;
+      std::string unsettled;
+      if (!settled && i < robots) {
+        char text[160];
+        std::snprintf(text, sizeof(text),
+                      "; it ends %.3g m from its slot under %s, %.3g m under %s",
+                      sb.robots[i].final_error, nb.c_str(), sa.robots[i].final_error, na.c_str());
+        unsettled = text;
+      }
+      sentences.push_back(
+          scene.robots[i].name +
+          (settled ? " ends on the mirrored side of " : " ends on another side of ") +
+          scene.robots[l].name + " (" + Describe(side_b) + " in its direction of travel under " +
+          nb + ", " + Describe(side_a) + " under " + na + unsettled + ").");
     }
   }
   for (size_t i = 0; i < robots; ++i) {

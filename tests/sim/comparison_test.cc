@@ -30,7 +30,8 @@ void Add(RecordingSink* sink, double t, double v_a, double x_b) {
   sink->Record(t, states, ControlOutput{});
 }
 
-RunSummary Summary(const std::string& backend, double backwards, double settling) {
+RunSummary Summary(const std::string& backend, double backwards, double settling,
+                   double final_error = 0.001) {
   RunSummary summary;
   summary.backend = backend;
   for (const char* name : {"a", "b"}) {
@@ -38,6 +39,7 @@ RunSummary Summary(const std::string& backend, double backwards, double settling
     m.name = name;
     m.backwards_fraction = backwards;
     m.settling_time = settling;
+    m.final_error = final_error;
     summary.robots.push_back(m);
   }
   return summary;
@@ -67,6 +69,21 @@ TEST(Comparison, AReversingLeaderAndAMirroredFollowerAreNamed) {
   EXPECT_NE(comparison.differences.back().find("settles within 5 cm of its slot under ideal"),
             std::string::npos)
       << comparison.differences.back();
+}
+
+TEST(Comparison, AFollowerOnAnotherSideButNotInItsSlotIsNotCalledMirrored) {
+  RecordingSink a, b;
+  Add(&a, 0.0, 1.0, -1.0);
+  Add(&b, 0.0, -1.0, -1.0);
+  const Comparison comparison =
+      CompareRuns(TwoRobots(), a, b, Summary("ideal", 0.0, 0.5), Summary("bullet", 0.9, -1.0, 0.7));
+  bool found = false;
+  for (const std::string& sentence : comparison.differences) {
+    EXPECT_EQ(sentence.find("mirrored"), std::string::npos) << sentence;
+    found |= sentence.rfind("b ends on another side of a (ahead of it", 0) == 0 &&
+             sentence.find("it ends 0.7 m from its slot under bullet") != std::string::npos;
+  }
+  EXPECT_TRUE(found) << ::testing::PrintToString(comparison.differences);
 }
 
 TEST(Comparison, ANonFiniteSampleIsNeverNoDifference) {
