@@ -89,7 +89,9 @@ int main(int argc, char** argv) {
   CLI::App* compare_app = app.add_subcommand(
       "compare",
       "Run a scene on both backends (ideal and bullet) and compare them: writes "
-      "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table.");
+      "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table and, in plain "
+      "sentences, each way physics departs in kind from the ideal run (reversing, mirrored "
+      "slots, settling, collisions, faults, saturation, direction chatter).");
   add_scene_options(compare_app, &compare.scene);
   compare_app->add_option("--out", compare.out_dir,
                           "Comparison directory (default: runs/<scene file stem>_compare)");
