@@ -1,14 +1,15 @@
 #pragma once
 // The step loop, written once for every backend.
 //
-//   plant.Reset()
+//   plant.Reset(); memory = controller.InitialMemory()
 //   for k = 0, 1, …, steps:                    t_k = k·dt, steps = duration/dt
 //     states = plant.states()                  sample the states at t_k
 //     for each dependency level (leader first, then followers of followers):
-//       controller.ComputeLevel(...)           commands at t_k (zero-order hold)
+//       controller.ComputeLevel(..., &memory)  commands at t_k (zero-order hold); each
+//                                              robot's direction s of low_speed: hysteresis
 //       plant.MeasureHeadingRates(...)         what the next level's followers see
 //     check the states and commands            non-finite or diverged -> status unstable
-//     update the metrics
+//     update the metrics                       errors, reversing, sign flips of V̄
 //     if k is a multiple of the log stride: sink.Record(t_k, ...)
 //     if k == steps: stop
 //     plant.Advance(commands, t_k, dt)         hold the commands over [t_k, t_k + dt]
