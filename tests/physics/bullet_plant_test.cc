@@ -357,6 +357,15 @@ double LastLoggedTime(const std::string& csv) {
   return std::stod(csv.substr(last_row + 1));
 }
 
+// A run that ended in a fault: status unstable, `fragment` in its message, and its log kept up
+// to the last finite state.
+void ExpectFaultWithLogKept(const RunSummary& summary, const std::string& csv,
+                            const std::string& fragment) {
+  ASSERT_EQ(summary.status, RunStatus::kUnstable) << summary.message;
+  EXPECT_NE(summary.message.find(fragment), std::string::npos) << summary.message;
+  EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
+}
+
 TEST(BulletPlant, ARobotThatRollsOverEndsTheRunAsUnstableAndKeepsTheLog) {
   const std::string model = std::string(FORMATION_SOURCE_DIR) + "/tests/physics/models/tippy.yaml";
   const auto [summary, csv] = FaultyRun(R"yaml(
@@ -368,9 +377,7 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -3, y: 0, v: 3, theta: 0}}
 )yaml",
                                         "tipping");
-  ASSERT_EQ(summary.status, RunStatus::kUnstable) << summary.message;
-  EXPECT_NE(summary.message.find("the chassis flipped (tilt"), std::string::npos)
-      << summary.message;
+  ExpectFaultWithLogKept(summary, csv, "the chassis flipped (tilt");
   EXPECT_NE(summary.plant_report.find("\"max_tilt_deg\": 6"), std::string::npos)
       << summary.plant_report;
   bool warned = false;
@@ -380,7 +387,6 @@ followers:
   }
   EXPECT_TRUE(warned) << ::testing::PrintToString(summary.warnings);
   EXPECT_LT(summary.simulated_time, 5.0);
-  EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }
 
 TEST(BulletPlant, ARobotThrownOffTheGroundEndsTheRunAsUnstableAndKeepsTheLog) {
@@ -393,11 +399,8 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -1.0, y: 0.05, v: 30, theta: 0}}
 )yaml",
                                         "crash");
-  ASSERT_EQ(summary.status, RunStatus::kUnstable) << summary.message;
-  EXPECT_NE(summary.message.find("(bullet): the chassis left the ground ("), std::string::npos)
-      << summary.message;
+  ExpectFaultWithLogKept(summary, csv, "(bullet): the chassis left the ground (");
   EXPECT_LT(summary.simulated_time, 0.2);
-  EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }
 
 TEST(BulletPlant, ABodyStateThatGoesNonFiniteEndsTheRunAsUnstableAndKeepsTheLog) {
@@ -412,12 +415,8 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0}}
 )yaml",
                                         "overflow");
-  ASSERT_EQ(summary.status, RunStatus::kUnstable) << summary.message;
-  EXPECT_NE(summary.message.find("robot a (bullet): the body state went non-finite"),
-            std::string::npos)
-      << summary.message;
+  ExpectFaultWithLogKept(summary, csv, "robot a (bullet): the body state went non-finite");
   EXPECT_NEAR(summary.simulated_time, 0.5, 0.002);
-  EXPECT_NEAR(LastLoggedTime(csv), 0.5, 0.011);
 }
 
 }  // namespace
