@@ -27,8 +27,8 @@ TEST(SlidingModeController, ZeroErrorGivesFeedforwardOnly) {
   // On target, moving with it, target not accelerating: hold speed and heading.
   TrackingTarget target;
   target.vx = 1.0;
-  const RobotCommand command = SlidingModeCommand(0.0, 0.0, 1.0, 0.0, target, PaperGains(),
-                                                  PaperLag());
+  const RobotCommand command =
+      SlidingModeCommand(0.0, 0.0, 1.0, 0.0, target, PaperGains(), PaperLag());
   EXPECT_NEAR(command.v_cmd, 1.0, kAlgebraTolerance);
   EXPECT_NEAR(command.theta_cmd, 0.0, kAlgebraTolerance);
 }
@@ -126,6 +126,63 @@ TEST(SlotTarget, MatchesDerivativesOfTheSlotOfATurningRobot) {
   EXPECT_NEAR(target.vy, (yp - ym) / (2 * h), kDifferenceTolerance);
   EXPECT_NEAR(target.ax, (xp - 2 * x0 + xm) / (h * h), 1e3 * kDifferenceTolerance);
   EXPECT_NEAR(target.ay, (yp - 2 * y0 + ym) / (h * h), 1e3 * kDifferenceTolerance);
+}
+
+// A target straight to the robot's left: a* points along +y, so a_n = k·σ > 0 at heading 0.
+TrackingTarget TargetToTheLeft() {
+  TrackingTarget target;
+  target.y = 1.0;
+  return target;
+}
+
+TEST(SlidingModeController, PaperLowSpeedRuleTurnsWithTheSignOfV) {
+  // V = −0.01, inside ±ε: V̄ = −ε, so the heading increment has the sign opposite to a_n.
+  const RobotCommand command =
+      SlidingModeCommand(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
+  EXPECT_LT(command.theta_cmd, 0.0);
+  EXPECT_EQ(command.vbar_sign, -1.0);
+  // sgn(0) = +1.
+  EXPECT_EQ(
+      SlidingModeCommand(0.0, 0.0, 0.0, 0.0, TargetToTheLeft(), PaperGains(), PaperLag()).vbar_sign,
+      1.0);
+}
+
+TEST(SlidingModeController, HysteresisKeepsItsDirectionInsideTheFloor) {
+  ControllerParams gains = PaperGains();
+  gains.low_speed = LowSpeed::kHysteresis;
+  // Kept +1 at V = −0.01 (inside ±ε): V̄ = +ε, the turn follows a_n.
+  const RobotCommand kept =
+      SlidingModeCommand(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
+  EXPECT_GT(kept.theta_cmd, 0.0);
+  EXPECT_EQ(kept.vbar_sign, 1.0);
+  // Kept −1 at V = +0.01: V̄ = −ε.
+  EXPECT_EQ(
+      SlidingModeCommand(0.0, 0.0, 0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0).vbar_sign,
+      -1.0);
+  // Beyond the floor the direction follows V whatever was kept, and V̄ = V.
+  const RobotCommand reversing =
+      SlidingModeCommand(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
+  EXPECT_EQ(reversing.vbar_sign, -1.0);
+  const RobotCommand paper =
+      SlidingModeCommand(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
+  EXPECT_NEAR(reversing.theta_cmd, paper.theta_cmd, kAlgebraTolerance);
+  EXPECT_NEAR(reversing.v_cmd, paper.v_cmd, kAlgebraTolerance);
+}
+
+TEST(SlidingModeController, ForwardNeverCommandsReverseAndSteersForward) {
+  ControllerParams gains = PaperGains();
+  gains.direction = Direction::kForward;
+  // Target straight behind: the law as published commands Vc < 0; forward holds Vc at 0.
+  TrackingTarget behind;
+  behind.x = -2.0;
+  EXPECT_LT(SlidingModeCommand(0.0, 0.0, 0.0, 0.0, behind, PaperGains(), PaperLag()).v_cmd, 0.0);
+  EXPECT_EQ(SlidingModeCommand(0.0, 0.0, 0.0, 0.0, behind, gains, PaperLag()).v_cmd, 0.0);
+  // Driving backwards at −0.5 m/s (beyond ε), V̄ is still +ε: it steers as if going forwards.
+  const RobotCommand command =
+      SlidingModeCommand(0.0, 0.0, -0.5, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0);
+  EXPECT_EQ(command.vbar_sign, 1.0);
+  EXPECT_GT(command.theta_cmd, 0.0);
+  EXPECT_GE(command.v_cmd, 0.0);
 }
 
 }  // namespace
