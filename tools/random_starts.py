@@ -75,6 +75,8 @@ def main():
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--keep", default="")
     args = parser.parse_args()
+    if not os.access(os.path.join(ROOT, "build", "formation"), os.X_OK):
+        parser.error("build/formation is missing: run tools/setup.sh first")
     settings = {}
     for item in args.set:
         key, _, value = item.partition("=")
