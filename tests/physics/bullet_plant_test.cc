@@ -259,8 +259,10 @@ std::vector<std::pair<bool, bool>> Sides(const Scene& scene, const RobotStates& 
 }
 
 TEST(BulletPlant, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSides) {
-  // The shipped scene with low_speed: hysteresis and ε = 0.5 m/s (docs/controller.md: the law's
-  // heading gain at low speed is 1/(λθ ε), too fast for a body with inertia at ε = 0.05).
+  // The shipped scene with low_speed: hysteresis and ε = 0.5 m/s. (At ε = 0.05 this start
+  // turns the leader's braking into reversing under physics and the square forms mirrored:
+  // the law's low-speed heading gain 1/(λθ ε) is beyond what the body can follow;
+  // docs/controller.md.)
   std::ifstream file(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
   std::stringstream text;
   text << file.rdbuf();
