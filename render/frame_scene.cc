@@ -161,7 +161,7 @@ FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const Render
     : model_(model), options_(options), scene_name_(scene.name) {
   meshes_ = {&model.chassis_mesh, &model.wheel_mesh};
   for (const RobotSpec& robot : scene.robots) {
-    follows_.push_back(robot.follows.empty() ? -1 : *FindRobot(scene, robot.follows));
+    follows_.push_back(robot.follows_index);
   }
   // The leader's desired path over the whole run, from the scene's expressions.
   const LeaderPath path(scene);

@@ -331,9 +331,10 @@ int RunCommand(const RunCommandOptions& options) {
                                              options.backend);
   }
   PrepareDirectory(out, options.force);
+  const std::vector<std::string> start_warnings = plant->StartWarnings();
   if (!options.quiet) {
     PrintWarnings(scene);
-    for (const std::string& warning : plant->StartWarnings()) {
+    for (const std::string& warning : start_warnings) {
       std::fprintf(stderr, "warning: %s\n", warning.c_str());
     }
   }
@@ -341,8 +342,8 @@ int RunCommand(const RunCommandOptions& options) {
   const RunSummary summary = RunInto(scene, plant.get(), out, !options.quiet,
                                      options.stop_requested, nullptr, frames.get());
   if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
-  for (size_t i = scene.warnings.size() + plant->StartWarnings().size();
-       i < summary.warnings.size(); ++i) {
+  // The summary's warnings: the scene's, the plant's start warnings, then those of the run.
+  for (size_t i = scene.warnings.size() + start_warnings.size(); i < summary.warnings.size(); ++i) {
     if (!options.quiet) std::fprintf(stderr, "warning: %s\n", summary.warnings[i].c_str());
   }
   if (frames && !options.quiet) {

@@ -146,7 +146,7 @@ FormationController::FormationController(const Scene& scene) : path_(scene) {
     ++levels_.back().end;
     FORMATION_DEMAND(robot.level == static_cast<int>(levels_.size()) - 1);
     if (i == 0) continue;
-    follows_[i] = *FindRobot(scene, robot.follows);
+    follows_[i] = robot.follows_index;
     FORMATION_DEMAND(follows_[i] < levels_.back().begin);
     slot_x_[i] = -robot.distance * std::cos(robot.angle);
     slot_y_[i] = -robot.distance * std::sin(robot.angle);

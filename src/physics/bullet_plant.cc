@@ -68,8 +68,9 @@ struct RobotBody {
   double theta = 0.0;               // unwrapped chassis heading [rad]
   LagModelState lag_model;          // the tracker's, kept within reach of the body
   LagModelState lag_free;  // the same lag model never clamped (tracker.csv v_lag, theta_lag)
-  bool clamped = false;    // lag_model was clamped at the last step
   double max_tilt = 0.0;   // [deg]
+  long collisions = 0;     // robot-robot collisions it took part in
+  double first_collision_time = -1.0;  // [s]
   WheelTargets targets;
   double max_abs_v_cmd = 0.0;  // [m/s]
   long speed_saturated_steps = 0;
@@ -80,6 +81,12 @@ struct RobotBody {
   double mass = 0.0;         // [kg]
   double yaw_inertia = 0.0;  // [kg m²]
 };
+
+// Share of the physics steps so far at which a wheel motor was at its speed or torque limit.
+double SaturatedShare(const RobotBody& robot, double steps) {
+  return static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
+         steps;
+}
 
 }  // namespace
 
@@ -114,7 +121,6 @@ struct BulletPlant::Impl {
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
   std::map<std::pair<int, int>, double> last_touch;  // robot pair -> last time in contact [s]
-  std::map<std::pair<int, int>, long> collisions_per_pair;
 
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
@@ -304,7 +310,8 @@ struct BulletPlant::Impl {
     Measure();
   }
 
-  // Reads every robot's axle-midpoint state from the bodies.
+  // Reads every robot's axle-midpoint state from the bodies, and keeps each tracker's lag model
+  // within reach of its body (anti-windup).
   void Measure() {
     for (size_t i = 0; i < robots.size(); ++i) {
       RobotBody& robot = robots[i];
@@ -325,16 +332,18 @@ struct BulletPlant::Impl {
       states.v[i] = axle_velocity.x() * std::cos(yaw) + axle_velocity.y() * std::sin(yaw);
       states.theta[i] = robot.theta;
       yaw_rates[i] = omega.z();
+      const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
       TrackerSample& sample = tracker[i];
-      sample.v_model = robot.lag_model.v;
-      sample.theta_model = robot.lag_model.theta;
+      sample.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
+      robot.lag_model = held;
+      sample.v_model = held.v;
+      sample.theta_model = held.theta;
       sample.wheel_left_target = robot.targets.left;
       sample.wheel_right_target = robot.targets.right;
       sample.wheel_left = body->getJointVel(kLeftWheel);
       sample.wheel_right = body->getJointVel(kRightWheel);
       sample.v_lag = robot.lag_free.v;
       sample.theta_lag = robot.lag_free.theta;
-      sample.clamped = robot.clamped;
       // Faults: non-finite, flipped, airborne.
       const btVector3 up = rotation * btVector3(0, 0, 1);
       const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / M_PI;
@@ -371,7 +380,9 @@ struct BulletPlant::Impl {
       const auto last = last_touch.find(pair);
       if (last == last_touch.end() || time - last->second > kCollisionGap) {
         ++collision_count;
-        ++collisions_per_pair[pair];
+        for (const int robot : {a, b}) {
+          if (robots[robot].collisions++ == 0) robots[robot].first_collision_time = time;
+        }
         if (collision_events.size() < kMaxListedCollisions) {
           collision_events.push_back({time, pair});
         }
@@ -416,16 +427,10 @@ struct BulletPlant::Impl {
     const Clock::time_point physics_end = Clock::now();
     wall_physics += std::chrono::duration<double>(physics_end - physics_start).count();
     time = t + h;
-    // Measure, keep the models within reach of their bodies, and count saturation.
+    // Measure (which keeps the models within reach of their bodies), and count saturation.
     Measure();
     for (size_t i = 0; i < robots.size(); ++i) {
       RobotBody& robot = robots[i];
-      const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
-      robot.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
-      robot.lag_model = held;
-      tracker[i].clamped = robot.clamped;
-      tracker[i].v_model = held.v;
-      tracker[i].theta_model = held.theta;
       const double limit = robot.model->max_torque * h;
       const bool torque =
           std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
@@ -571,9 +576,7 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
     const RobotBody& robot = impl.robots[i];
     if (robot.max_abs_v_cmd > robot.model->top_speed())
       too_fast.push_back({robot.max_abs_v_cmd, i});
-    const double share =
-        static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
-        steps;
+    const double share = SaturatedShare(robot, steps);
     if (share > kSaturationWarning) saturated.push_back({share, i});
   }
   const auto who = [&impl](size_t i) {
@@ -609,9 +612,10 @@ std::vector<std::string> BulletPlant::RunWarnings() const {
       [&](double tilt, size_t) {
         return "its chassis tilted up to " + degrees(tilt) +
                (tilt > kFlippedTilt ? ": it rolled over"
-                                    : " (a flip is declared at 60°): it was close to rolling over");
+                                    : " (a flip is declared at " + degrees(kFlippedTilt) +
+                                          "): it was close to rolling over");
       },
-      "tilted past 20°");
+      "tilted past " + degrees(kTiltWarning));
   report(
       too_fast, speed,
       [&](double v, size_t i) {
@@ -640,19 +644,10 @@ std::vector<PlantRobotFacts> BulletPlant::RobotFacts() const {
   std::vector<PlantRobotFacts> facts(impl.robots.size());
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];
-    facts[i].saturated_fraction =
-        static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
-        steps;
+    facts[i].saturated_fraction = SaturatedShare(robot, steps);
     facts[i].max_tilt_deg = robot.max_tilt;
-  }
-  for (const auto& [t, pair] : impl.collision_events) {
-    for (const int i : {pair.first, pair.second}) {
-      if (facts[i].first_collision_time < 0) facts[i].first_collision_time = t;
-    }
-  }
-  for (const auto& [pair, count] : impl.collisions_per_pair) {
-    facts[pair.first].collisions += count;
-    facts[pair.second].collisions += count;
+    facts[i].collisions = robot.collisions;
+    facts[i].first_collision_time = robot.first_collision_time;
   }
   return facts;
 }

@@ -6,7 +6,6 @@
 #include <array>
 #include <limits>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,10 +125,11 @@ struct RobotSpec {
   std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
-  std::string follows;    ///< name of the robot whose frame it keeps; empty for the leader
-  int level = 0;          ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
-  double distance = 0.0;  ///< d [m], > 0
-  double angle = 0.0;     ///< φ [rad]
+  std::string follows;     ///< name of the robot whose frame it keeps; empty for the leader
+  int follows_index = -1;  ///< its index in Scene::robots (dependency order); −1 for the leader
+  int level = 0;           ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
+  double distance = 0.0;   ///< d [m], > 0
+  double angle = 0.0;      ///< φ [rad]
 };
 
 /// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of
@@ -149,8 +149,5 @@ struct Scene {
   /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.
   std::map<std::string, std::string> expression_origins;
 };
-
-/// Index of the robot named `name` in scene.robots, or nullopt.
-std::optional<int> FindRobot(const Scene& scene, const std::string& name);
 
 }  // namespace formation

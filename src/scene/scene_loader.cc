@@ -433,6 +433,13 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   }
   std::stable_sort(scene.robots.begin(), scene.robots.end(),
                    [](const RobotSpec& a, const RobotSpec& b) { return a.level < b.level; });
+  std::map<std::string, int> index_of;
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    index_of[scene.robots[i].name] = static_cast<int>(i);
+  }
+  for (RobotSpec& robot : scene.robots) {
+    if (!robot.follows.empty()) robot.follows_index = index_of.at(robot.follows);
+  }
   scene.expression_origins = reader.expression_origins();
   CheckExpressionsOverTheRun(reader.source(), scene);
   AddWarnings(&scene);
@@ -459,13 +466,6 @@ const char* LowSpeedName(LowSpeed low_speed) {
 
 const char* DirectionName(Direction direction) {
   return direction == Direction::kBoth ? "both" : "forward";
-}
-
-std::optional<int> FindRobot(const Scene& scene, const std::string& name) {
-  for (size_t i = 0; i < scene.robots.size(); ++i) {
-    if (scene.robots[i].name == name) return static_cast<int>(i);
-  }
-  return std::nullopt;
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {

@@ -18,8 +18,6 @@ namespace {
 
 // A robot drives backwards "most of the run" beyond this share of it.
 constexpr double kMostly = 0.5;
-// A follower within this of its slot at the end is in its slot (the summary's settling bound).
-constexpr double kSettled = 0.05;  // [m]
 // Wheel motors at a limit for more than this share of the run shaped the result.
 constexpr double kSustainedSaturation = 0.2;
 
@@ -76,14 +74,14 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     const RobotStates& end_a = a.samples[last - 1];
     const RobotStates& end_b = b.samples[last - 1];
     for (size_t i = 1; i < scene.robots.size(); ++i) {
-      const int l = *FindRobot(scene, scene.robots[i].follows);
+      const int l = scene.robots[i].follows_index;
       const Side side_a = SideOf(end_a, static_cast<int>(i), l);
       const Side side_b = SideOf(end_b, static_cast<int>(i), l);
       if (side_a.ahead == side_b.ahead && side_a.left == side_b.left) continue;
       // In its slot on both backends, the follower is in the mirrored slot; otherwise it is
       // merely elsewhere, and the sentence says how far from its slot.
-      const bool settled =
-          i < robots && sa.robots[i].final_error < kSettled && sb.robots[i].final_error < kSettled;
+      const bool settled = i < robots && sa.robots[i].final_error < kSettledError &&
+                           sb.robots[i].final_error < kSettledError;
       std::string unsettled;
       if (!settled && i < robots) {
         char text[160];
@@ -126,9 +124,9 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       const RobotMetrics& calm = ra.vbar_chatter ? rb : ra;
       sentences.push_back(ra.name + "'s direction chatters under " + (ra.vbar_chatter ? na : nb) +
                           ": the sign of V̄ flips " + std::to_string(chattering.vbar_sign_flips) +
-                          " times, more than 20 within a second (" +
-                          std::to_string(calm.vbar_sign_flips) + " flips under " +
-                          (ra.vbar_chatter ? nb : na) + ").");
+                          " times, more than " + std::to_string(kChatterFlipsPerSecond) +
+                          " within a second (" + std::to_string(calm.vbar_sign_flips) +
+                          " flips under " + (ra.vbar_chatter ? nb : na) + ").");
     }
   }
   // Collisions: the ideal model has no contact at all.
@@ -161,6 +159,11 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
   comparison.samples = static_cast<long>(samples);
   comparison.csv = "t,robot,dx,dy,dpos,dtheta\n";
   std::vector<double> squared(robots, 0.0);
+  // std::max(x, NaN) is x: a non-finite sample must make the maximum NaN (null in the JSON),
+  // never read as "no difference".
+  const auto worst = [](double so_far, double value) {
+    return so_far != so_far || value != value ? std::nan("") : std::max(so_far, value);
+  };
   comparison.robots.resize(robots);
   for (size_t i = 0; i < robots; ++i) comparison.robots[i].name = scene.robots[i].name;
   for (size_t k = 0; k < samples; ++k) {
@@ -171,11 +174,6 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
       const double dpos = std::hypot(dx, dy);
       const double dtheta = second.theta[i] - first.theta[i];
       RobotDeviation& deviation = comparison.robots[i];
-      // std::max(x, NaN) is x: a non-finite sample must make the maximum NaN (null in the
-      // JSON), never read as "no difference".
-      const auto worst = [](double so_far, double value) {
-        return so_far != so_far || value != value ? std::nan("") : std::max(so_far, value);
-      };
       deviation.max_position = worst(deviation.max_position, dpos);
       deviation.max_heading = worst(deviation.max_heading, std::abs(dtheta));
       deviation.final_position = dpos;

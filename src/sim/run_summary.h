@@ -21,6 +21,13 @@ enum class RunStatus {
 /// "ok", "unstable", "interrupted", "write_failed".
 const char* RunStatusName(RunStatus status);
 
+/// A robot within this of its slot (|e|) is in it: the settling time and the comparison's
+/// "settles" and "mirrored" use it.
+constexpr double kSettledError = 0.05;  // [m]
+/// More sign flips of V̄ than this within one second is chatter, not a manoeuvre: a robot
+/// reversing on purpose flips a few times per second at most.
+constexpr int kChatterFlipsPerSecond = 20;
+
 /// Per-robot formation metrics, over every control step of the run.
 struct RobotMetrics {
   std::string name;
@@ -29,13 +36,13 @@ struct RobotMetrics {
   double angle = 0.0;                   ///< desired φ [rad] (followers)
   double final_error = 0.0;             ///< |e| = |p − p_ref| at the last step [m]
   double rms_error_last_quarter = 0.0;  ///< RMS of |e| over t ≥ 0.75·duration [m]
-  double settling_time = -1.0;      ///< first t after which |e| < 0.05 m stays; −1 = never [s]
-  double max_abs_v_cmd = 0.0;       ///< max |Vc| [m/s]
+  double settling_time = -1.0;  ///< first t after which |e| < kSettledError stays; −1 = never [s]
+  double max_abs_v_cmd = 0.0;   ///< max |Vc| [m/s]
   double backwards_fraction = 0.0;  ///< fraction of steps with V < 0
   long vbar_sign_flips = 0;  ///< control instants whose sign of V̄ differs from the previous one's
   double last_vbar_sign_flip_time = -1.0;  ///< t of the last such instant; −1 = none [s]
-  bool vbar_chatter = false;               ///< more than 20 such flips within some second
-  PlantRobotFacts plant;  ///< the backend's own facts (saturation, tilt, collisions)
+  bool vbar_chatter = false;  ///< more than kChatterFlipsPerSecond such flips within some second
+  PlantRobotFacts plant;      ///< the backend's own facts (saturation, tilt, collisions)
 };
 
 /// The whole record of a run: its results go to summary.json, which repeats byte for byte

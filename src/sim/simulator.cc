@@ -13,13 +13,6 @@ namespace {
 // A state beyond this has left any experiment; treat it as divergence, not a result.
 constexpr double kDivergenceBound = 1e6;  // [m], [m/s] and [rad]
 
-// Settling threshold of the summary's settling time.
-constexpr double kSettledError = 0.05;  // [m]
-
-// More sign flips of V̄ than this within one second is chatter, not a manoeuvre: a robot
-// reversing on purpose flips a few times per second at most.
-constexpr int kChatterFlipsPerSecond = 20;
-
 // Per-robot running sums behind RobotMetrics.
 struct MetricsAccumulator {
   std::vector<double> error_squared_sum;  // Σ|e|² over the last quarter [m²]

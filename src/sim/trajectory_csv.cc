@@ -25,7 +25,7 @@ TrajectoryCsvWriter::TrajectoryCsvWriter(const Scene& scene, const std::string& 
     : file_(path) {
   for (const RobotSpec& robot : scene.robots) {
     names_.push_back(robot.name);
-    follows_.push_back(robot.follows.empty() ? -1 : *FindRobot(scene, robot.follows));
+    follows_.push_back(robot.follows_index);
   }
   sample_size_ = 1 + kSampleFields * names_.size();
   samples_per_block_ = std::max<size_t>(1, kBlockDoubles / sample_size_);

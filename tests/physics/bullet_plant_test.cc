@@ -112,10 +112,7 @@ TEST(BulletPlant, HardTurnAtTopSpeedDoesNotTip) {
     plant.Advance(Hold(3.0, -2.0), static_cast<double>(k) * 0.001, 0.001);
     ASSERT_EQ(plant.fault(), "") << "at step " << k;
   }
-  const std::string report = plant.ReportJson();
-  const size_t at = report.find("\"max_tilt_deg\": ");
-  ASSERT_NE(at, std::string::npos) << report;
-  EXPECT_LT(std::stod(report.substr(at + 16)), 5.0) << report;
+  EXPECT_LT(plant.RobotFacts()[0].max_tilt_deg, 5.0) << plant.ReportJson();
 }
 
 // Drives both backends with the same commands; returns the final position gap and distance.
@@ -249,7 +246,7 @@ TEST(BulletPlant, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
 std::vector<std::pair<bool, bool>> Sides(const Scene& scene, const RobotStates& states) {
   std::vector<std::pair<bool, bool>> sides;
   for (size_t i = 1; i < scene.robots.size(); ++i) {
-    const int l = *FindRobot(scene, scene.robots[i].follows);
+    const int l = scene.robots[i].follows_index;
     const double travel = states.theta[l] + (states.v[l] < 0.0 ? M_PI : 0.0);
     const double dx = states.x[i] - states.x[l], dy = states.y[i] - states.y[l];
     sides.push_back({std::cos(travel) * dx + std::sin(travel) * dy > 0.0,

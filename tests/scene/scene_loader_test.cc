@@ -92,6 +92,24 @@ TEST(SceneLoader, ResolvedSceneReadsBackIdentically) {
   EXPECT_EQ(again.path.y, "t/5");
 }
 
+TEST(SceneLoader, RobotsAreInDependencyOrderWithTheIndexOfTheRobotTheyFollow) {
+  // c is listed before b, which it follows: the loader puts b first.
+  const Scene scene = ParseScene(R"yaml(
+name: order
+leader: {name: a, start: {x: 0, y: 0}, path: {x: "t", y: "0"}}
+followers:
+  - {name: c, follows: b, distance: 1, angle: 0, start: {x: -2, y: 0}}
+  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0}}
+)yaml",
+                                 "order.yaml");
+  ASSERT_EQ(scene.robots.size(), 3u);
+  EXPECT_EQ(scene.robots[1].name, "b");
+  EXPECT_EQ(scene.robots[2].name, "c");
+  EXPECT_EQ(scene.robots[0].follows_index, -1);
+  EXPECT_EQ(scene.robots[1].follows_index, 0);
+  EXPECT_EQ(scene.robots[2].follows_index, 1);
+}
+
 TEST(SceneLoader, MissingKeyNamesFileLineAndKey) {
   ExpectError(PaperWith("distance: 2.0, ", ""),
               {"bad.yaml:", "followers[2]", "missing required key 'distance'"});

@@ -74,9 +74,7 @@ StepResult Step(const std::string& model, int iterations, double v0, double v_cm
   result.rms_share = std::sqrt(sum / static_cast<double>(steps)) / size;
   result.clamped_share = static_cast<double>(clamped) / static_cast<double>(steps);
   result.fault = plant.fault();
-  const std::string report = plant.ReportJson();
-  const size_t at = report.find("\"max_tilt_deg\": ");
-  if (at != std::string::npos) result.max_tilt = std::atof(report.c_str() + at + 16);
+  result.max_tilt = plant.RobotFacts()[0].max_tilt_deg;
   return result;
 }
 
