@@ -139,9 +139,12 @@ TEST(Cli, PlotWritesTheFigures) {
 namespace formation {
 namespace {
 
-// Runs tests/reference/ideal_reference.py on a run directory at 1e-9 m: its exit status and
-// what it printed.
-std::pair<int, std::string> RunReference(const fs::path& run_dir) {
+// Runs `scene` on the ideal backend into `run_dir`, then tests/reference/ideal_reference.py on
+// it at 1e-9 m: the reference's exit status (−1 when the run itself failed) and what was
+// printed.
+std::pair<int, std::string> RunAgainstReference(const std::string& scene, const fs::path& run_dir) {
+  const CliResult run = RunCli("run " + scene + " -q --out " + run_dir.string());
+  if (run.exit_code != 0) return {-1, run.output};
   const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
                               "/tests/reference/ideal_reference.py " + run_dir.string() +
                               " 1e-9 2>&1";
@@ -159,12 +162,9 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
   // wedge_6 uses muParser's ?: which the Python reference does not parse.
   for (const char* scene :
        {"paper_square", "paper_square_limited", "chain", "circle", "line_abreast"}) {
-    const fs::path out = testing::FreshTempDirectory(std::string("cli_reference_") + scene);
-    ASSERT_EQ(RunCli("run " + std::string(FORMATION_SOURCE_DIR) + "/scenes/" + scene +
-                     ".yaml -q --out " + out.string())
-                  .exit_code,
-              0);
-    const auto [status, output] = RunReference(out);
+    const auto [status, output] =
+        RunAgainstReference(std::string(FORMATION_SOURCE_DIR) + "/scenes/" + scene + ".yaml",
+                            testing::FreshTempDirectory(std::string("cli_reference_") + scene));
     EXPECT_EQ(status, 0) << scene << ":\n" << output;
   }
 }
@@ -189,9 +189,7 @@ TEST(Cli, LowSpeedVariantsMatchAnIndependentImplementation) {
                                 "0, theta: -1}}\n"
                                 "  - {name: b, follows: a, distance: 1.2, angle: -0.4, start: "
                                 "{x: -1, y: 1, v: -0.2, theta: 3}}\n";
-    ASSERT_EQ(RunCli("run " + scene.string() + " -q --out " + out.string()).exit_code, 0)
-        << controller;
-    const auto [status, output] = RunReference(out);
+    const auto [status, output] = RunAgainstReference(scene.string(), out);
     EXPECT_EQ(status, 0) << controller << ":\n" << output;
   }
 }
