@@ -42,6 +42,7 @@ class FrameRecorder final : public TrajectorySink {
 
   /// Waits for the encoders; false (and error()) when a frame could not be written.
   bool Finish();
+  bool Close() override { return Finish(); }
   int frames() const { return next_frame_; }
   /// Wall time rendering (GL) and, summed over encoder threads, encoding and writing [s].
   double render_seconds() const { return render_seconds_; }

@@ -1,7 +1,9 @@
 # One small library per folder; dependencies point one way:
 #   common <- scene <- formation (control law)
 #                   <- plant (ideal backend) <- sim (step loop, logs) <- app (CLI)
-#                   <- model (robot files, meshes) <- physics (Bullet backend) <- app
+#                   <- model (robot files, meshes) <- physics (Bullet backend) <- run
+#   run (the run API: backends by name, run and compare a scene, write the run directory)
+#     <- sweep (studies of many runs) <- app (CLI)
 # The YAML parser is private to scene, muParser to scene's Expression.
 
 configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/formation_version.h)
@@ -44,3 +46,7 @@ formation_set_warnings(formation_physics)
 
 # `formation plot` looks for its script next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
+
+add_library(formation_run run/backends.cc run/run_scene.cc)
+target_link_libraries(formation_run PUBLIC formation_sim formation_physics)
+formation_set_warnings(formation_run)

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "common/error.h"
@@ -16,10 +15,9 @@
 #include "common/output_file.h"
 #include "formation/sliding_mode.h"
 #include "formation_version.h"
-#include "physics/bullet_plant.h"
-#include "physics/tracker_csv.h"
-#include "plant/ideal_plant.h"
 #include "render/frame_recorder.h"
+#include "run/backends.h"
+#include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/comparison.h"
 #include "sim/simulator.h"
@@ -32,29 +30,6 @@ namespace {
 
 // Runs shorter than this (wall time) finish before a progress bar would help.
 constexpr double kProgressDelay = 0.5;  // [s]
-
-std::unique_ptr<Plant> MakePlant(const std::string& backend, const Scene& scene) {
-  if (backend == "ideal") return std::make_unique<IdealPlant>(scene);
-  if (backend == "bullet") return std::make_unique<BulletPlant>(scene);
-  throw InputError("--backend " + backend + ": unknown backend; available: ideal, bullet");
-}
-
-// Writes `text` to `path` through a temporary file and a rename, so a reader never sees half
-// a file.
-void WriteFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    file << text;
-    file.flush();
-    if (!file) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw InputError(path.string() + ": cannot write the file");
-    }
-  }
-  fs::rename(temporary, path);
-}
 
 // A one-line progress bar on stderr, shown only on a terminal and once the run is slow
 // enough to need one.
@@ -212,44 +187,6 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
   return scene;
 }
 
-// Refuses a run whose logs would not fit on the disk of `out`, with the estimate.
-void CheckRoomForLogs(const Scene& scene, const std::string& backend, const fs::path& out) {
-  // Bytes per logged row: measured on the shipped scenes (trajectory.csv ~190, tracker.csv
-  // ~210), rounded up.
-  const double row_bytes = backend == "bullet" ? 450.0 : 220.0;
-  const double rows = static_cast<double>(StepCount(scene.time) / LogStride(scene.time) + 1) *
-                      static_cast<double>(scene.robots.size());
-  const double needed = rows * row_bytes;
-  const double available = AvailableBytesFor(out.string());
-  if (available >= 0 && needed > available) {
-    char text[256];
-    std::snprintf(text, sizeof(text),
-                  ".log_every = %g: the run would log about %.3g GB (%.3g rows) but only %.3g GB "
-                  "are free for %s; log less often (time.log_every or --log-every) or shorten "
-                  "the run",
-                  scene.time.log_every, needed / 1e9, rows, available / 1e9, out.c_str());
-    const std::string origin =
-        scene.time_origin.empty() ? scene.source_path + ": time" : scene.time_origin;
-    throw InputError(origin + text);
-  }
-}
-
-// Refuses to overwrite a run unless forced, then makes the directory.
-void PrepareDirectory(const fs::path& out, bool force) {
-  if (fs::exists(out / "summary.json") && !force) {
-    throw InputError(out.string() +
-                     ": already holds a run (summary.json); pass --force to "
-                     "overwrite it or --out to choose another directory");
-  }
-  std::error_code error;
-  fs::create_directories(out, error);
-  if (error) {
-    throw InputError(out.string() + ": cannot create the run directory: " + error.message());
-  }
-  fs::remove(out / "summary.json", error);
-  fs::remove(out / "timing.json", error);
-}
-
 void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& out) {
   std::string errors;
   for (const RobotMetrics& robot : summary.robots) {
@@ -270,80 +207,44 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
   if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
 }
 
-// Simulates `scene` on `plant` (built from it, so bad models fail before anything is
-// written), writing scene.yaml, trajectory.csv (and tracker.csv for bullet) and summary.json
-// into `out`, which must exist. `extra` also receives the samples.
-RunSummary RunInto(const Scene& scene, Plant* plant, const fs::path& out, bool show_progress,
-                   const std::atomic<bool>* stop_requested, TrajectorySink* extra,
-                   FrameRecorder* frames = nullptr) {
-  const FormationController controller(scene);
-  WriteFileAtomically(out / "scene.yaml", ResolvedSceneYaml(scene));
-
-  TrajectoryCsvWriter log(scene, (out / "trajectory.csv").string());
-  std::unique_ptr<TrackerCsvWriter> tracker_log;
-  std::vector<TrajectorySink*> sinks = {&log};
-  if (auto* bullet = dynamic_cast<BulletPlant*>(plant)) {
-    tracker_log =
-        std::make_unique<TrackerCsvWriter>(scene, *bullet, (out / "tracker.csv").string());
-    sinks.push_back(tracker_log.get());
-  } else {
-    std::error_code ignored;
-    fs::remove(out / "tracker.csv", ignored);
-  }
-  if (extra) sinks.push_back(extra);
-  if (frames) sinks.push_back(frames);
-  TeeSink sink(sinks);
-  ProgressBar progress(show_progress, scene.time.duration);
-  RunOptions run_options;
-  run_options.sink = &sink;
-  run_options.progress = [&progress](double fraction) { progress.Update(fraction); };
-  run_options.stop_requested = stop_requested;
-  RunSummary summary = Simulate(scene, controller, *plant, run_options);
-  progress.Finish();
-  const bool logs_written = log.Close() && (!tracker_log || tracker_log->Close());
-  const bool frames_written = !frames || frames->Finish();
-  if (!logs_written && summary.status == RunStatus::kOk) {
-    summary.status = RunStatus::kWriteFailed;
-    summary.message = log.error().empty() ? tracker_log->error() : log.error();
-  }
-  if (!frames_written && summary.status == RunStatus::kOk) {
-    summary.status = RunStatus::kWriteFailed;
-    summary.message = frames->error();
-  }
-  WriteFileAtomically(out / "summary.json", SummaryJson(summary));
-  WriteFileAtomically(out / "timing.json", TimingJson(summary));
-  return summary;
-}
-
 }  // namespace
 
 int RunCommand(const RunCommandOptions& options) {
   // Everything that can be wrong with the input is checked before anything is written.
   const Scene scene = LoadSceneWithOverrides(options.scene);
-  // A bad model or overlapping starts fail here.
-  const std::unique_ptr<Plant> plant = MakePlant(options.backend, scene);
   const fs::path out =
       options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path) : options.out_dir;
-  CheckRoomForLogs(scene, options.backend, out);
   std::unique_ptr<FrameRecorder> frames;
   if (!options.frames.directory.empty()) {
+    // The recorder makes its directory: the scene must pass the backend's checks first.
+    FindBackend(options.backend, "--backend").check(scene);
     frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
                                              options.backend);
   }
-  PrepareDirectory(out, options.force);
-  const std::vector<std::string> start_warnings = plant->StartWarnings();
-  if (!options.quiet) {
+  ProgressBar progress(!options.quiet, scene.time.duration);
+  RunRequest request;
+  request.scene = &scene;
+  request.backend = options.backend;
+  request.out_dir = out.string();
+  request.overwrite = options.force;
+  if (frames) request.sinks.push_back(frames.get());
+  request.started = [&](const std::vector<std::string>& start_warnings) {
+    if (options.quiet) return;
     PrintWarnings(scene);
     for (const std::string& warning : start_warnings) {
       std::fprintf(stderr, "warning: %s\n", warning.c_str());
     }
-  }
+  };
+  request.progress = [&progress](double fraction) { progress.Update(fraction); };
+  request.stop_requested = options.stop_requested;
   const auto start = std::chrono::steady_clock::now();
-  const RunSummary summary = RunInto(scene, plant.get(), out, !options.quiet,
-                                     options.stop_requested, nullptr, frames.get());
+  const RunResult result = RunScene(request);
+  progress.Finish();
+  const RunSummary& summary = result.summary;
   if (!options.quiet || summary.status != RunStatus::kOk) PrintResult(scene, summary, out);
   // The summary's warnings: the scene's, the plant's start warnings, then those of the run.
-  for (size_t i = scene.warnings.size() + start_warnings.size(); i < summary.warnings.size(); ++i) {
+  for (size_t i = scene.warnings.size() + result.start_warning_count; i < summary.warnings.size();
+       ++i) {
     if (!options.quiet) std::fprintf(stderr, "warning: %s\n", summary.warnings[i].c_str());
   }
   if (frames && !options.quiet) {
@@ -356,36 +257,29 @@ int RunCommand(const RunCommandOptions& options) {
 
 int CompareCommand(const CompareCommandOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options.scene);
-  // Both plants first: a bad model or overlapping starts fail before anything runs.
-  const std::unique_ptr<Plant> plants[2] = {MakePlant("ideal", scene), MakePlant("bullet", scene)};
   const fs::path out = options.out_dir.empty()
                            ? fs::path(DefaultRunDirectory(options.scene.scene_path) + "_compare")
                            : fs::path(options.out_dir);
-  CheckRoomForLogs(scene, "bullet", out);
-  if (fs::exists(out / "comparison.json") && !options.force) {
-    throw InputError(out.string() +
-                     ": already holds a comparison; pass --force to overwrite "
-                     "it or --out to choose another directory");
-  }
-  if (!options.quiet) PrintWarnings(scene);
-  RecordingSink ideal_record, bullet_record;
-  RunSummary summaries[2];
-  const char* backends[2] = {"ideal", "bullet"};
-  RecordingSink* records[2] = {&ideal_record, &bullet_record};
-  for (int b = 0; b < 2; ++b) {
-    const fs::path dir = out / backends[b];
-    PrepareDirectory(dir, true);
-    summaries[b] =
-        RunInto(scene, plants[b].get(), dir, !options.quiet, options.stop_requested, records[b]);
-    if (!options.quiet || summaries[b].status != RunStatus::kOk) {
-      PrintResult(scene, summaries[b], dir);
+  std::unique_ptr<ProgressBar> progress;
+  CompareRequest request;
+  request.scene = &scene;
+  request.out_dir = out.string();
+  request.overwrite = options.force;
+  request.started = [&](const std::string& backend, const std::vector<std::string>&) {
+    if (!options.quiet && backend == "ideal") PrintWarnings(scene);
+    progress = std::make_unique<ProgressBar>(!options.quiet, scene.time.duration);
+  };
+  request.progress = [&](const std::string&, double fraction) { progress->Update(fraction); };
+  request.finished = [&](const std::string& backend, const RunResult& run) {
+    if (progress) progress->Finish();
+    if (!options.quiet || run.summary.status != RunStatus::kOk) {
+      PrintResult(scene, run.summary, out / backend);
     }
-  }
-  const Comparison comparison =
-      CompareRuns(scene, ideal_record, bullet_record, summaries[0], summaries[1]);
-  WriteFileAtomically(out / "comparison.csv", comparison.csv);
-  WriteFileAtomically(out / "comparison.json",
-                      ComparisonJson(comparison, summaries[0], summaries[1]));
+  };
+  request.stop_requested = options.stop_requested;
+  const CompareResult result = CompareScene(request);
+  const RunSummary* summaries[2] = {&result.ideal.summary, &result.bullet.summary};
+  const Comparison& comparison = result.comparison;
   if (!options.quiet) {
     std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(), comparison.samples);
     std::printf("  %-12s %12s %12s %12s %14s %14s\n", "robot", "max dpos [m]", "rms dpos [m]",
@@ -393,8 +287,8 @@ int CompareCommand(const CompareCommandOptions& options) {
     for (size_t i = 0; i < comparison.robots.size(); ++i) {
       const RobotDeviation& d = comparison.robots[i];
       std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(), d.max_position,
-                  d.rms_position, d.final_position, summaries[0].robots[i].final_error,
-                  summaries[1].robots[i].final_error);
+                  d.rms_position, d.final_position, summaries[0]->robots[i].final_error,
+                  summaries[1]->robots[i].final_error);
     }
     if (comparison.differences.empty()) {
       std::printf("No qualitative difference: the same outcome on both backends.\n");
@@ -406,8 +300,11 @@ int CompareCommand(const CompareCommandOptions& options) {
     }
     std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
   }
-  for (const RunSummary& summary : summaries) {
-    if (summary.status != RunStatus::kOk) return ExitCodeOf(summary.status);
+  if (result.status != RunStatus::kOk) {
+    if (result.status == RunStatus::kWriteFailed) {
+      std::fprintf(stderr, "formation: %s\n", result.message.c_str());
+    }
+    return ExitCodeOf(result.status);
   }
   return kExitOk;
 }
@@ -479,7 +376,6 @@ int ValidateCommand(const std::string& scene_path) {
   const Scene scene = LoadSceneFile(scene_path);
   // Build what a run would build, so expression and graph errors surface here too.
   const FormationController controller(scene);
-  const IdealPlant plant(scene);
   std::printf(
       "%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
       "logged every %g s\n",
@@ -507,23 +403,19 @@ int ValidateCommand(const std::string& scene_path) {
   }
   PrintWarnings(scene);
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
-  try {
-    BulletPlant::CheckScene(scene);
-    const long steps = PhysicsStepsPerControl(scene.time, scene.physics);
-    std::printf(
-        "  bullet backend: ready, physics at %g Hz (%ld steps per control period), "
-        "disturbances %s\n",
-        static_cast<double>(steps) / scene.time.dt, steps,
-        scene.physics.disturbance == PhysicsDisturbance::kModel ? "in the lag model"
-        : scene.physics.disturbance == PhysicsDisturbance::kForce
-            ? "as a force and torque on the chassis"
-            : "in the lag model and as a force and torque on the chassis");
-    for (const std::string& warning : BulletStartWarnings(scene)) {
-      std::fprintf(stderr, "warning: %s: under --backend bullet: %s\n", scene.source_path.c_str(),
-                   warning.c_str());
+  for (const Backend& backend : Backends()) {
+    try {
+      backend.check(scene);
+      std::printf("  %s backend: ready, %s\n", backend.name.c_str(),
+                  backend.describe(scene).c_str());
+      for (const std::string& warning : backend.start_warnings(scene)) {
+        std::fprintf(stderr, "warning: %s: under --backend %s: %s\n", scene.source_path.c_str(),
+                     backend.name.c_str(), warning.c_str());
+      }
+    } catch (const InputError& error) {
+      std::fprintf(stderr, "warning: --backend %s would refuse this scene: %s\n",
+                   backend.name.c_str(), error.what());
     }
-  } catch (const InputError& error) {
-    std::fprintf(stderr, "warning: --backend bullet would refuse this scene: %s\n", error.what());
   }
   return kExitOk;
 }

@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "common/error.h"
 #include "formation_version.h"
+#include "run/backends.h"
 
 namespace {
 
@@ -22,6 +23,20 @@ void RequestStop(int signal) {
     std::signal(signal, SIG_DFL);
     std::raise(signal);
   }
+}
+
+std::string BackendHelp() {
+  std::string help = "Plant backend:";
+  for (const formation::Backend& backend : formation::Backends()) {
+    help += " " + backend.name + " (" + backend.description + ")";
+  }
+  return help;
+}
+
+std::vector<std::string> BackendNameList() {
+  std::vector<std::string> names;
+  for (const formation::Backend& backend : formation::Backends()) names.push_back(backend.name);
+  return names;
 }
 
 }  // namespace
@@ -55,11 +70,9 @@ int main(int argc, char** argv) {
     command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
   };
   add_scene_options(run_app, &run.scene);
-  run_app
-      ->add_option("--backend", run.backend,
-                   "Plant backend: ideal (the paper's model) or bullet (rigid-body physics)")
+  run_app->add_option("--backend", run.backend, BackendHelp())
       ->capture_default_str()
-      ->check(CLI::IsMember({"ideal", "bullet"}));
+      ->check(CLI::IsMember(BackendNameList()));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
   run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +21,34 @@ double AvailableBytesFor(const std::string& path) {
   const std::filesystem::space_info space =
       std::filesystem::space(existing.empty() ? std::filesystem::path(".") : existing, error);
   return error ? -1.0 : static_cast<double>(space.available);
+}
+
+std::string WriteFileAtomically(const std::string& path, const std::string& text) {
+  // The process id and a counter keep concurrent writers (threads, shards of a sweep on other
+  // nodes of a shared file system) off each other's temporary files.
+  static std::atomic<unsigned long> counter{0};
+  const std::string temporary =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  const int descriptor = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (descriptor < 0) return path + ": cannot write the file: " + std::strerror(errno);
+  size_t done = 0;
+  int failure = 0;
+  while (done < text.size()) {
+    const ssize_t written = ::write(descriptor, text.data() + done, text.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) {
+      failure = written < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<size_t>(written);
+  }
+  if (::close(descriptor) != 0 && failure == 0) failure = errno;
+  if (failure == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) failure = errno;
+  if (failure != 0) {
+    ::unlink(temporary.c_str());
+    return path + ": cannot write the file: " + std::strerror(failure);
+  }
+  return "";
 }
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {

@@ -14,6 +14,11 @@ namespace formation {
 /// start.
 double AvailableBytesFor(const std::string& path);
 
+/// Writes `text` to `path` through a temporary file beside it and a rename, so a reader never
+/// sees half a file, even with other processes writing the same path. Returns "" or the
+/// error ("PATH: cannot write the file: REASON").
+std::string WriteFileAtomically(const std::string& path, const std::string& text);
+
 class OutputFile {
  public:
   /// Creates or truncates `path`. Throws InputError when it cannot.

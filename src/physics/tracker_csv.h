@@ -30,34 +30,13 @@ class TrackerCsvWriter final : public TrajectorySink {
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
   std::string error() const override { return file_.error(); }
   /// Flushes and closes; false (and error()) on failure.
-  bool Close();
+  bool Close() override;
 
  private:
   const BulletPlant& plant_;
   std::vector<std::string> names_;
   OutputFile file_;
   std::string buffer_;
-};
-
-/// Forwards every sample to several sinks; fails when any of them fails.
-class TeeSink final : public TrajectorySink {
- public:
-  explicit TeeSink(std::vector<TrajectorySink*> sinks) : sinks_(std::move(sinks)) {}
-  bool Record(double t, const RobotStates& states, const ControlOutput& control) override {
-    for (TrajectorySink* sink : sinks_) {
-      if (!sink->Record(t, states, control)) return false;
-    }
-    return true;
-  }
-  std::string error() const override {
-    for (TrajectorySink* sink : sinks_) {
-      if (!sink->error().empty()) return sink->error();
-    }
-    return "";
-  }
-
- private:
-  std::vector<TrajectorySink*> sinks_;
 };
 
 }  // namespace formation

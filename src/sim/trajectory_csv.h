@@ -40,7 +40,7 @@ class TrajectoryCsvWriter final : public TrajectorySink {
   std::string error() const override;
 
   /// Writes everything queued and closes the file; false (and error()) on failure.
-  bool Close();
+  bool Close() override;
 
  private:
   // One block of samples: per sample t, then per robot the 8 values of kSampleFields.

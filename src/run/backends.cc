@@ -1,0 +1,86 @@
+#include "run/backends.h"
+
+#include "common/error.h"
+#include "common/number_format.h"
+#include "physics/bullet_plant.h"
+#include "physics/tracker_csv.h"
+#include "plant/ideal_plant.h"
+
+namespace formation {
+namespace {
+
+Backend IdealBackend() {
+  Backend backend;
+  backend.name = "ideal";
+  backend.description = "the paper's model (1): unicycle with first-order lags";
+  backend.log_bytes_per_row = 220.0;  // trajectory.csv ~190
+  backend.build = [](const Scene& scene) {
+    BuiltPlant built;
+    built.plant = std::make_unique<IdealPlant>(scene);
+    built.open_logs = [](const std::string&) {
+      return std::vector<std::unique_ptr<TrajectorySink>>();
+    };
+    return built;
+  };
+  backend.check = [](const Scene& scene) { IdealPlant plant(scene); };
+  backend.describe = [](const Scene&) { return std::string("exact lag model, no contact"); };
+  backend.start_warnings = [](const Scene&) { return std::vector<std::string>(); };
+  return backend;
+}
+
+Backend BulletBackend() {
+  Backend backend;
+  backend.name = "bullet";
+  backend.description = "Bullet rigid-body robots driven by the lag-model tracker";
+  backend.log_bytes_per_row = 450.0;  // trajectory.csv ~190 + tracker.csv ~210
+  backend.log_files = {"tracker.csv"};
+  backend.build = [](const Scene& scene) {
+    auto plant = std::make_unique<BulletPlant>(scene);
+    const BulletPlant* bullet = plant.get();
+    BuiltPlant built;
+    built.open_logs = [&scene, bullet](const std::string& directory) {
+      std::vector<std::unique_ptr<TrajectorySink>> logs;
+      logs.push_back(
+          std::make_unique<TrackerCsvWriter>(scene, *bullet, directory + "/tracker.csv"));
+      return logs;
+    };
+    built.plant = std::move(plant);
+    return built;
+  };
+  backend.check = [](const Scene& scene) { BulletPlant::CheckScene(scene); };
+  backend.describe = [](const Scene& scene) {
+    const long steps = PhysicsStepsPerControl(scene.time, scene.physics);
+    const PhysicsDisturbance disturbance = scene.physics.disturbance;
+    return "physics at " + FormatNumber(static_cast<double>(steps) / scene.time.dt) + " Hz (" +
+           std::to_string(steps) + " steps per control period), disturbances " +
+           (disturbance == PhysicsDisturbance::kModel   ? "in the lag model"
+            : disturbance == PhysicsDisturbance::kForce ? "as a force and torque on the chassis"
+                                                        : "in the lag model and as a force and "
+                                                          "torque on the chassis");
+  };
+  backend.start_warnings = [](const Scene& scene) { return BulletStartWarnings(scene); };
+  return backend;
+}
+
+}  // namespace
+
+const std::vector<Backend>& Backends() {
+  static const std::vector<Backend> backends = {IdealBackend(), BulletBackend()};
+  return backends;
+}
+
+std::string BackendNames() {
+  std::string names;
+  for (const Backend& backend : Backends()) names += (names.empty() ? "" : ", ") + backend.name;
+  return names;
+}
+
+const Backend& FindBackend(const std::string& name, const std::string& origin) {
+  for (const Backend& backend : Backends()) {
+    if (backend.name == name) return backend;
+  }
+  throw InputError(origin + " = " + Quoted(name) +
+                   ": unknown backend; available: " + BackendNames());
+}
+
+}  // namespace formation

@@ -1,0 +1,217 @@
+#include "run/run_scene.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "common/error.h"
+#include "common/output_file.h"
+#include "formation/sliding_mode.h"
+#include "run/backends.h"
+#include "scene/scene_loader.h"
+#include "sim/trajectory_csv.h"
+
+namespace formation {
+namespace fs = std::filesystem;
+namespace {
+
+// Refuses a run whose logs would not fit on the disk of `out`, with the estimate.
+void CheckRoomForLogs(const Scene& scene, const Backend& backend, const fs::path& out) {
+  const double rows = static_cast<double>(StepCount(scene.time) / LogStride(scene.time) + 1) *
+                      static_cast<double>(scene.robots.size());
+  const double needed = rows * backend.log_bytes_per_row;
+  const double available = AvailableBytesFor(out.string());
+  if (available >= 0 && needed > available) {
+    char text[256];
+    std::snprintf(text, sizeof(text),
+                  ".log_every = %g: the run would log about %.3g GB (%.3g rows) but only %.3g GB "
+                  "are free for %s; log less often (time.log_every or --log-every) or shorten "
+                  "the run",
+                  scene.time.log_every, needed / 1e9, rows, available / 1e9, out.c_str());
+    const std::string origin =
+        scene.time_origin.empty() ? scene.source_path + ": time" : scene.time_origin;
+    throw InputError(origin + text);
+  }
+}
+
+// Refuses a directory that already holds `marker` (a run's summary.json, a comparison's
+// comparison.json) unless `overwrite`.
+void RefuseToOverwrite(const fs::path& out, const char* marker, const char* what, bool overwrite) {
+  if (overwrite || !fs::exists(out / marker)) return;
+  throw InputError(out.string() + ": already holds " + what + " (" + marker +
+                   "); pass --force to overwrite it or --out to choose another directory");
+}
+
+// Makes `out` and removes what an earlier run left there, so that no file of another run
+// (tracker.csv of a bullet run under an ideal one) stays beside the new ones. Returns "" or
+// why the directory cannot be used.
+std::string PrepareDirectory(const fs::path& out) {
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error) return out.string() + ": cannot create the run directory: " + error.message();
+  std::vector<std::string> stale = {"summary.json", "timing.json", "trajectory.csv"};
+  for (const Backend& backend : Backends()) {
+    stale.insert(stale.end(), backend.log_files.begin(), backend.log_files.end());
+  }
+  for (const std::string& name : stale) fs::remove(out / name, error);
+  return "";
+}
+
+// A run that could not start writing: what there is to say about it.
+RunSummary FailedBeforeRunning(const Scene& scene, const std::string& backend,
+                               const std::string& message) {
+  RunSummary summary;
+  summary.backend = backend;
+  summary.scene_name = scene.name;
+  summary.scene_source = scene.source_path;
+  summary.scene_hash = scene.source_hash;
+  summary.dt = scene.time.dt;
+  summary.duration = scene.time.duration;
+  summary.status = RunStatus::kWriteFailed;
+  summary.message = message;
+  summary.warnings = scene.warnings;
+  return summary;
+}
+
+void MarkWriteFailed(const std::string& error, RunSummary* summary) {
+  if (error.empty() || summary->status != RunStatus::kOk) return;
+  summary->status = RunStatus::kWriteFailed;
+  summary->message = error;
+}
+
+struct Prepared {
+  const Backend* backend = nullptr;
+  BuiltPlant built;
+};
+
+Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::path& out,
+                 RunOutputs outputs) {
+  Prepared prepared;
+  prepared.backend = &FindBackend(backend_name, "--backend");
+  prepared.built = prepared.backend->build(scene);
+  if (!out.empty() && outputs == RunOutputs::kLogs) {
+    CheckRoomForLogs(scene, *prepared.backend, out);
+  }
+  return prepared;
+}
+
+// Simulates a prepared run into `out` ("" = nowhere) and `sinks`.
+RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, RunOutputs outputs,
+                  const std::vector<TrajectorySink*>& extra_sinks,
+                  const std::function<void(const std::vector<std::string>&)>& started,
+                  const std::function<void(double)>& progress,
+                  const std::atomic<bool>* stop_requested) {
+  const std::string& backend = prepared.backend->name;
+  Plant& plant = *prepared.built.plant;
+  RunResult result;
+  std::vector<std::unique_ptr<TrajectorySink>> logs;
+  if (!out.empty()) {
+    std::string error = PrepareDirectory(out);
+    if (error.empty()) {
+      error = WriteFileAtomically((out / "scene.yaml").string(), ResolvedSceneYaml(scene));
+    }
+    if (error.empty() && outputs == RunOutputs::kLogs) {
+      try {
+        logs.push_back(
+            std::make_unique<TrajectoryCsvWriter>(scene, (out / "trajectory.csv").string()));
+        for (auto& log : prepared.built.open_logs(out.string())) logs.push_back(std::move(log));
+      } catch (const InputError& failure) {
+        error = failure.what();
+      }
+    }
+    if (!error.empty()) {
+      result.summary = FailedBeforeRunning(scene, backend, error);
+      return result;
+    }
+  }
+  std::vector<TrajectorySink*> sinks;
+  for (const auto& log : logs) sinks.push_back(log.get());
+  sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
+  TeeSink sink(sinks);
+
+  const FormationController controller(scene);
+  const std::vector<std::string> start_warnings = plant.StartWarnings();
+  result.start_warning_count = start_warnings.size();
+  if (started) started(start_warnings);
+  RunOptions options;
+  options.sink = &sink;
+  options.progress = progress;
+  options.stop_requested = stop_requested;
+  result.summary = Simulate(scene, controller, plant, options);
+  for (TrajectorySink* each : sinks) {
+    if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
+  }
+  if (!out.empty()) {
+    MarkWriteFailed(
+        WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary)),
+        &result.summary);
+    MarkWriteFailed(WriteFileAtomically((out / "timing.json").string(), TimingJson(result.summary)),
+                    &result.summary);
+  }
+  return result;
+}
+
+}  // namespace
+
+RunResult RunScene(const RunRequest& request) {
+  FORMATION_DEMAND(request.scene != nullptr);
+  const Scene& scene = *request.scene;
+  const fs::path out = request.out_dir;
+  Prepared prepared = Prepare(scene, request.backend, out, request.outputs);
+  if (!out.empty()) RefuseToOverwrite(out, "summary.json", "a run", request.overwrite);
+  return Execute(scene, prepared, out, request.outputs, request.sinks, request.started,
+                 request.progress, request.stop_requested);
+}
+
+CompareResult CompareScene(const CompareRequest& request) {
+  FORMATION_DEMAND(request.scene != nullptr);
+  const Scene& scene = *request.scene;
+  const fs::path out = request.out_dir;
+  const char* names[2] = {"ideal", "bullet"};
+  // Both plants first: a bad model or overlapping starts fail before anything runs.
+  Prepared prepared[2];
+  for (int b = 0; b < 2; ++b) {
+    prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs);
+  }
+  if (!out.empty()) RefuseToOverwrite(out, "comparison.json", "a comparison", request.overwrite);
+
+  CompareResult result;
+  RecordingSink records[2];
+  RunResult* runs[2] = {&result.ideal, &result.bullet};
+  for (int b = 0; b < 2; ++b) {
+    const std::string backend = names[b];
+    *runs[b] = Execute(
+        scene, prepared[b], out.empty() ? out : out / backend, request.outputs, {&records[b]},
+        [&](const std::vector<std::string>& warnings) {
+          if (request.started) request.started(backend, warnings);
+        },
+        [&](double fraction) {
+          if (request.progress) request.progress(backend, fraction);
+        },
+        request.stop_requested);
+    if (request.finished) request.finished(backend, *runs[b]);
+  }
+  result.comparison =
+      CompareRuns(scene, records[0], records[1], result.ideal.summary, result.bullet.summary);
+  for (const RunResult* run : runs) {
+    if (result.status == RunStatus::kOk && run->summary.status != RunStatus::kOk) {
+      result.status = run->summary.status;
+      result.message = run->summary.message;
+    }
+  }
+  if (!out.empty()) {
+    for (const auto& [name, text] :
+         {std::pair<const char*, std::string>{"comparison.csv", result.comparison.csv},
+          {"comparison.json",
+           ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary)}}) {
+      const std::string error = WriteFileAtomically((out / name).string(), text);
+      if (!error.empty() && result.status == RunStatus::kOk) {
+        result.status = RunStatus::kWriteFailed;
+        result.message = error;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace formation

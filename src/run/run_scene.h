@@ -1,0 +1,88 @@
+#pragma once
+// The run API: one call that builds a backend for a scene, simulates it and writes the run
+// directory, used by the command line, the sweep runner and the Python bindings alike.
+//
+//   RunScene:      build the plant (bad input throws InputError; nothing written yet)
+//                  -> prepare out_dir -> scene.yaml -> simulate into the logs and sinks
+//                  -> summary.json, timing.json
+//   CompareScene:  both plants first, then each run as above into out_dir/{ideal,bullet},
+//                  then comparison.csv and comparison.json.
+//
+// Trouble during a run (numerical, an interrupt, a file that could not be written) comes back
+// as the summary's status, never as an exception.
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "sim/comparison.h"
+#include "sim/run_summary.h"
+#include "sim/simulator.h"
+
+namespace formation {
+
+/// What RunScene writes into the run directory.
+enum class RunOutputs {
+  kLogs,     ///< scene.yaml, summary.json, timing.json, trajectory.csv and the backend's logs
+  kSummary,  ///< scene.yaml, summary.json and timing.json only
+};
+
+/// One run of a scene on a backend.
+struct RunRequest {
+  const Scene* scene = nullptr;  ///< must outlive the call
+  std::string backend = "ideal";
+  std::string out_dir;  ///< "" = nothing is written (results in memory only)
+  RunOutputs outputs = RunOutputs::kLogs;
+  /// Replace a run already in out_dir; without it such a directory is refused (InputError).
+  bool overwrite = false;
+  /// Also receive every logged sample; closed at the end (a failure is status write_failed).
+  std::vector<TrajectorySink*> sinks;
+  /// Called once everything is checked and the directory prepared, just before simulating,
+  /// with the backend's start warnings.
+  std::function<void(const std::vector<std::string>& start_warnings)> started;
+  /// Called now and then with the fraction of the run done.
+  std::function<void(double fraction)> progress;
+  const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
+};
+
+/// How a run went.
+struct RunResult {
+  RunSummary summary;              ///< status, metrics, warnings (scene's, start, run), wall times
+  size_t start_warning_count = 0;  ///< how many of summary.warnings, after the scene's, came
+                                   ///< before the run (start warnings)
+};
+
+/// Runs request.scene on request.backend. Throws InputError, before anything is written, for
+/// an unknown backend, a scene the backend cannot run, logs that would not fit on the disk or
+/// an out_dir that already holds a run (without overwrite).
+RunResult RunScene(const RunRequest& request);
+
+/// Both backends on one scene, and how they differ.
+struct CompareRequest {
+  const Scene* scene = nullptr;  ///< must outlive the call
+  std::string out_dir;           ///< "" = nothing is written
+  RunOutputs outputs = RunOutputs::kLogs;
+  bool overwrite = false;  ///< replace a comparison already in out_dir
+  std::function<void(const std::string& backend, const std::vector<std::string>&)> started;
+  std::function<void(const std::string& backend, double fraction)> progress;
+  /// Called when each backend's run is over.
+  std::function<void(const std::string& backend, const RunResult& result)> finished;
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+struct CompareResult {
+  RunResult ideal;
+  RunResult bullet;
+  Comparison comparison;
+  RunStatus status = RunStatus::kOk;  ///< the first run's status that is not ok, or the
+                                      ///< writing of the comparison's files
+  std::string message;                ///< why, when status is not ok
+};
+
+/// Runs request.scene on the ideal and the bullet backend and compares them. Throws
+/// InputError like RunScene, before either run starts.
+CompareResult CompareScene(const CompareRequest& request);
+
+}  // namespace formation

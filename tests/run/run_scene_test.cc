@@ -1,0 +1,145 @@
+// The run API: what RunScene and CompareScene write, return and refuse.
+
+#include "run/run_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.h"
+#include "run/backends.h"
+#include "scene/scene_loader.h"
+#include "test_scenes.h"
+#include "test_util.h"
+
+namespace formation {
+namespace {
+namespace fs = std::filesystem;
+using testing::FreshTempDirectory;
+using testing::ReadFile;
+
+Scene ShortPaperScene(double duration = 2.0) {
+  Scene scene = ParseScene(testing::kPaperSquareYaml, "paper.yaml");
+  TimeConfig time = scene.time;
+  time.duration = duration;
+  OverrideTime(time, "test", &scene);
+  return scene;
+}
+
+TEST(RunScene, InMemoryGivesTheSameSummaryAsARunOnDisk) {
+  const Scene scene = ShortPaperScene();
+  RecordingSink record;
+  RunRequest in_memory;
+  in_memory.scene = &scene;
+  in_memory.sinks = {&record};
+  const RunResult memory = RunScene(in_memory);
+  ASSERT_EQ(memory.summary.status, RunStatus::kOk) << memory.summary.message;
+  EXPECT_EQ(record.t.size(), 201u);  // 2 s logged every 0.01 s, both ends
+
+  const fs::path dir = FreshTempDirectory("run_api_disk");
+  RunRequest on_disk;
+  on_disk.scene = &scene;
+  on_disk.out_dir = dir.string();
+  const RunResult disk = RunScene(on_disk);
+  ASSERT_EQ(disk.summary.status, RunStatus::kOk) << disk.summary.message;
+  EXPECT_EQ(ReadFile(dir / "summary.json"), SummaryJson(memory.summary));
+  EXPECT_TRUE(fs::exists(dir / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(dir / "scene.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "tracker.csv"));
+}
+
+TEST(RunScene, SummaryOutputsWriteNoLogs) {
+  const Scene scene = ShortPaperScene();
+  const fs::path dir = FreshTempDirectory("run_api_summary_only");
+  RunRequest request;
+  request.scene = &scene;
+  request.out_dir = dir.string();
+  request.outputs = RunOutputs::kSummary;
+  ASSERT_EQ(RunScene(request).summary.status, RunStatus::kOk);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "scene.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "trajectory.csv"));
+}
+
+TEST(RunScene, EachBackendWritesItsOwnLogsAndNoStaleOnesStay) {
+  const Scene scene = ShortPaperScene(0.5);
+  const fs::path dir = FreshTempDirectory("run_api_backend_logs");
+  RunRequest request;
+  request.scene = &scene;
+  request.out_dir = dir.string();
+  request.backend = "bullet";
+  ASSERT_EQ(RunScene(request).summary.status, RunStatus::kOk);
+  EXPECT_TRUE(fs::exists(dir / "tracker.csv"));
+  request.backend = "ideal";
+  request.overwrite = true;
+  ASSERT_EQ(RunScene(request).summary.status, RunStatus::kOk);
+  EXPECT_FALSE(fs::exists(dir / "tracker.csv"));
+  EXPECT_NE(ReadFile(dir / "summary.json").find("\"backend\": \"ideal\""), std::string::npos);
+}
+
+TEST(RunScene, RefusesAnExistingRunWithoutOverwrite) {
+  const Scene scene = ShortPaperScene(0.5);
+  const fs::path dir = FreshTempDirectory("run_api_refuse");
+  RunRequest request;
+  request.scene = &scene;
+  request.out_dir = dir.string();
+  ASSERT_EQ(RunScene(request).summary.status, RunStatus::kOk);
+  const std::string before = ReadFile(dir / "trajectory.csv");
+  try {
+    RunScene(request);
+    ADD_FAILURE() << "a second run into the same directory was not refused";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--force"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(ReadFile(dir / "trajectory.csv"), before);
+}
+
+TEST(RunScene, AnUnknownBackendIsBadInputNamingTheOnesThereAre) {
+  const Scene scene = ShortPaperScene(0.5);
+  RunRequest request;
+  request.scene = &scene;
+  request.backend = "mujoco";
+  try {
+    RunScene(request);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("ideal, bullet"), std::string::npos) << error.what();
+  }
+}
+
+TEST(RunScene, ADirectoryThatCannotBeMadeIsAWriteFailureNotBadInput) {
+  const Scene scene = ShortPaperScene(0.5);
+  const fs::path dir = FreshTempDirectory("run_api_blocked");
+  fs::create_directories(dir);
+  std::ofstream(dir / "file") << "a file where a directory should go";
+  RunRequest request;
+  request.scene = &scene;
+  request.out_dir = (dir / "file" / "run").string();
+  const RunResult result = RunScene(request);
+  EXPECT_EQ(result.summary.status, RunStatus::kWriteFailed);
+  EXPECT_NE(result.summary.message.find("cannot create"), std::string::npos)
+      << result.summary.message;
+}
+
+TEST(CompareScene, InMemoryComparesBothBackends) {
+  const Scene scene = ShortPaperScene(1.0);
+  CompareRequest request;
+  request.scene = &scene;
+  const CompareResult result = CompareScene(request);
+  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
+  EXPECT_EQ(result.ideal.summary.backend, "ideal");
+  EXPECT_EQ(result.bullet.summary.backend, "bullet");
+  EXPECT_EQ(result.comparison.robots.size(), 4u);
+  EXPECT_EQ(result.comparison.samples, 101);
+  // Physics starts where the ideal model starts and then departs from it.
+  EXPECT_GT(result.comparison.robots[0].max_position, 0.0);
+}
+
+TEST(Backends, TheTableNamesEachBackendOnce) {
+  EXPECT_EQ(BackendNames(), "ideal, bullet");
+  EXPECT_EQ(FindBackend("bullet", "test").log_files, std::vector<std::string>{"tracker.csv"});
+}
+
+}  // namespace
+}  // namespace formation
