@@ -14,7 +14,7 @@ target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 formation_set_warnings(formation_common)
 
-add_library(formation_scene scene/scene_loader.cc scene/expression.cc)
+add_library(formation_scene scene/scene_loader.cc scene/expression.cc scene/overrides.cc)
 target_link_libraries(formation_scene PUBLIC formation_common PRIVATE yaml-cpp muparser::muparser)
 formation_set_warnings(formation_scene)
 

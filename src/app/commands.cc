@@ -175,7 +175,9 @@ void PrintFrames(const FrameRecorder& recorder, const std::string& directory, do
 }
 
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
-  Scene scene = LoadSceneFile(options.scene_path);
+  std::vector<SceneOverride> overrides;
+  for (const std::string& text : options.set) overrides.push_back(ParseSetOption(text));
+  Scene scene = LoadSceneFile(options.scene_path, overrides);
   if (options.duration || options.dt || options.log_every) {
     TimeConfig time = scene.time;
     if (options.duration) time.duration = *options.duration;
@@ -372,8 +374,9 @@ int RenderCommand(const RenderCommandOptions& options) {
   return MakeVideo(frames);
 }
 
-int ValidateCommand(const std::string& scene_path) {
-  const Scene scene = LoadSceneFile(scene_path);
+int ValidateCommand(const SceneOptions& options) {
+  const Scene scene = LoadSceneWithOverrides(options);
+  const std::string& scene_path = options.scene_path;
   // Build what a run would build, so expression and graph errors surface here too.
   const FormationController controller(scene);
   std::printf(

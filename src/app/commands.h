@@ -5,6 +5,7 @@
 #include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace formation {
 
@@ -20,30 +21,31 @@ enum ExitCode : int {
 /// Which scene, and the time settings the command line overrides.
 struct SceneOptions {
   std::string scene_path;
-  std::optional<double> duration;      ///< overrides time.duration [s]
-  std::optional<double> dt;            ///< overrides time.dt [s]
-  std::optional<double> log_every;     ///< overrides time.log_every [s]
+  std::optional<double> duration;   ///< overrides time.duration [s]
+  std::optional<double> dt;         ///< overrides time.dt [s]
+  std::optional<double> log_every;  ///< overrides time.log_every [s]
+  std::vector<std::string> set;     ///< --set KEY=VALUE, applied in order
 };
 
 /// Frame image sequences (`--frames` of run, and `render`).
 struct FramesOptions {
-  std::string directory;         ///< "" = no frames (run) / RUN_DIR/frames (render)
-  double fps = 30.0;             ///< frames per simulated second
-  std::string size = "1280x720"; ///< WIDTHxHEIGHT [px]
-  std::string camera = "top";    ///< top | chase | fixed
-  bool small_png = false;        ///< default libpng compression instead of the fast one
-  int encoder_threads = 0;       ///< PNG encoder threads; 0 = one less than the cores
-  std::string video;             ///< "" or an .mp4 to assemble with ffmpeg
+  std::string directory;          ///< "" = no frames (run) / RUN_DIR/frames (render)
+  double fps = 30.0;              ///< frames per simulated second
+  std::string size = "1280x720";  ///< WIDTHxHEIGHT [px]
+  std::string camera = "top";     ///< top | chase | fixed
+  bool small_png = false;         ///< default libpng compression instead of the fast one
+  int encoder_threads = 0;        ///< PNG encoder threads; 0 = one less than the cores
+  std::string video;              ///< "" or an .mp4 to assemble with ffmpeg
 };
 
 /// Options of `formation run`.
 struct RunCommandOptions {
   FramesOptions frames;
   SceneOptions scene;
-  std::string backend = "ideal";       ///< ideal | bullet
-  std::string out_dir;                 ///< "" = runs/<scene file stem>
-  bool force = false;                  ///< overwrite a directory that holds a run
-  bool quiet = false;                  ///< no progress bar, no result line
+  std::string backend = "ideal";  ///< ideal | bullet
+  std::string out_dir;            ///< "" = runs/<scene file stem>
+  bool force = false;             ///< overwrite a directory that holds a run
+  bool quiet = false;             ///< no progress bar, no result line
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -53,7 +55,7 @@ int RunCommand(const RunCommandOptions& options);
 /// Options of `formation compare`.
 struct CompareCommandOptions {
   SceneOptions scene;
-  std::string out_dir;                 ///< "" = runs/<scene file stem>_compare
+  std::string out_dir;  ///< "" = runs/<scene file stem>_compare
   bool force = false;
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;
@@ -65,7 +67,7 @@ int CompareCommand(const CompareCommandOptions& options);
 
 /// Options of `formation render`.
 struct RenderCommandOptions {
-  std::string run_dir;           ///< a run or a comparison directory
+  std::string run_dir;  ///< a run or a comparison directory
   FramesOptions frames;
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;
@@ -76,7 +78,7 @@ struct RenderCommandOptions {
 int RenderCommand(const RenderCommandOptions& options);
 
 /// `formation validate`: loads and checks a scene, prints what it holds and any warnings.
-int ValidateCommand(const std::string& scene_path);
+int ValidateCommand(const SceneOptions& options);
 
 /// `formation plot`: draws the figures of a run directory (PNG) with matplotlib.
 int PlotCommand(const std::string& run_dir);

@@ -68,6 +68,14 @@ int main(int argc, char** argv) {
     command->add_option("--duration", scene->duration, "Override time.duration [s]");
     command->add_option("--dt", scene->dt, "Override time.dt, the control period [s]");
     command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
+    command
+        ->add_option("--set", scene->set,
+                     "Override a scene key, KEY=VALUE (repeatable, applied in order): a dotted "
+                     "key path with list indices or [*] for every entry, the value as YAML, "
+                     "e.g. --set controller.k=6 --set 'followers[*].start.v=0' --set "
+                     "'disturbance.v=2*sin(t)'")
+        ->allow_extra_args(false)
+        ->take_all();
   };
   add_scene_options(run_app, &run.scene);
   run_app->add_option("--backend", run.backend, BackendHelp())
@@ -124,12 +132,10 @@ int main(int argc, char** argv) {
   add_frame_options(render_app, &render.frames);
   render_app->add_flag("-q,--quiet", render.quiet, "No progress or result line");
 
-  std::string validate_scene;
+  formation::SceneOptions validate_scene;
   CLI::App* validate_app =
       app.add_subcommand("validate", "Check a scene file and print the formation it describes.");
-  validate_app->add_option("scene", validate_scene, "Scene file (YAML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_scene_options(validate_app, &validate_scene);
 
   std::string plot_dir;
   CLI::App* plot_app = app.add_subcommand(

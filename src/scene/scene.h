@@ -144,6 +144,8 @@ struct Scene {
   RenderCameraConfig render_camera;
   PathSpec path;
   std::vector<RobotSpec> robots;
+  /// The changes made to the file's keys (`--set`, a sweep's keys), by origin, in order.
+  std::vector<std::string> overrides;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run
   std::string time_origin;            ///< "FILE:LINE:COL: time" of the time section, for messages
   /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.

@@ -19,6 +19,7 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "scene/expression.h"
+#include "scene/yaml_overrides.h"
 #include "scene/yaml_reader.h"
 
 namespace formation {
@@ -468,24 +469,50 @@ const char* DirectionName(Direction direction) {
   return direction == Direction::kBoth ? "both" : "forward";
 }
 
-Scene ParseScene(const std::string& yaml_text, const std::string& source_name) {
-  const YamlReader reader(source_name);
-  YAML::Node root;
+namespace {
+
+YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_name) {
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     throw InputError(source_name + ":" + std::to_string(error.mark.line + 1) + ":" +
                      std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.msg);
   }
+}
+
+}  // namespace
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
+                 const std::vector<SceneOverride>& overrides) {
+  YAML::Node root = LoadDocument(yaml_text, source_name);
+  std::map<std::string, std::string> origins;
+  ApplyOverrides(overrides, &root, &origins);
+  const YamlReader reader(source_name, std::move(origins));
   Scene scene = ReadScene(reader, root);
-  scene.source_hash = Fnv1a64(yaml_text);
+  // The hash stands for what was run: the file's bytes and every change made to them.
+  std::string hashed = yaml_text;
+  for (const SceneOverride& change : overrides) {
+    hashed += "\n# " + change.key_path + "=" + change.value;
+    scene.overrides.push_back(change.origin);
+  }
+  scene.source_hash = Fnv1a64(hashed);
   return scene;
 }
 
-Scene LoadSceneFile(const std::string& path) {
-  Scene scene = ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path);
+Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
+  Scene scene = ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides);
   scene.source_path = path;
   return scene;
+}
+
+std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
+                                            const std::string& source_name,
+                                            const std::vector<SceneOverride>& overrides,
+                                            const std::string& pattern, const std::string& origin) {
+  YAML::Node root = LoadDocument(yaml_text, source_name);
+  std::map<std::string, std::string> origins;
+  ApplyOverrides(overrides, &root, &origins);
+  return ExpandKeyPath(root, pattern, origin);
 }
 
 long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics) {
@@ -506,9 +533,13 @@ void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scen
 std::string ResolvedSceneYaml(const Scene& scene) {
   YAML::Emitter out;
   const auto number = [](double value) { return FormatNumber(value); };
-  out << YAML::Comment("Resolved scene: every default written out. Source: " +
-                       (scene.source_path.empty() ? std::string("(text)") : scene.source_path) +
-                       " (" + scene.source_hash + ")");
+  std::string overrides;
+  for (const std::string& origin : scene.overrides) overrides += "\n  " + origin;
+  out << YAML::Comment(
+      "Resolved scene: every default written out. Source: " +
+      (scene.source_path.empty() ? std::string("(text)") : scene.source_path) + " (" +
+      scene.source_hash + ")" +
+      (overrides.empty() ? "" : "\nOverrides, applied in this order:" + overrides));
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << scene.name;
   out << YAML::Key << "time" << YAML::Value << YAML::Flow << YAML::BeginMap;

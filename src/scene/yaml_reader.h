@@ -40,9 +40,15 @@ inline int EditDistance(const std::string& a, const std::string& b) {
 class YamlReader {
  public:
   explicit YamlReader(std::string source) : source_(std::move(source)) {}
+  /// `override_origins`: for each key path that a SceneOverride wrote or made, its origin;
+  /// messages about it or anything below it name that origin instead of a line of the file.
+  YamlReader(std::string source, std::map<std::string, std::string> override_origins)
+      : source_(std::move(source)), override_origins_(std::move(override_origins)) {}
 
-  // "file:line:col: key_path" for messages about `node`.
+  // "file:line:col: key_path" for messages about `node`, or "origin: key_path" when an
+  // override put it there.
   std::string Where(const YAML::Node& node, const std::string& key_path) const {
+    if (const std::string* origin = OverrideOrigin(key_path)) return *origin + ": " + key_path;
     const YAML::Mark mark = node.Mark();
     std::string where = source_;
     if (mark.line >= 0) {
@@ -174,6 +180,18 @@ class YamlReader {
   }
 
  private:
+  // The origin of the override that wrote `key_path` or the nearest path above it.
+  const std::string* OverrideOrigin(std::string key_path) const {
+    if (override_origins_.empty()) return nullptr;
+    while (!key_path.empty()) {
+      const auto found = override_origins_.find(key_path);
+      if (found != override_origins_.end()) return &found->second;
+      const size_t cut = key_path.find_last_of(".[");
+      key_path.resize(cut == std::string::npos ? 0 : cut);
+    }
+    return nullptr;
+  }
+
   static std::string Describe(const YAML::Node& node) {
     if (node.IsMap()) return "a mapping";
     if (node.IsSequence()) return "a list";
@@ -192,6 +210,7 @@ class YamlReader {
   }
 
   std::string source_;
+  std::map<std::string, std::string> override_origins_;
   // Filled while reading; a record of where things were, not state the reading depends on.
   mutable std::map<std::string, std::string> expression_origins_;
 };

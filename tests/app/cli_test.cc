@@ -55,6 +55,35 @@ TEST(Cli, ResolvedSceneRepeatsTheRunExactly) {
   EXPECT_EQ(ReadFile(first / "trajectory.csv"), ReadFile(second / "trajectory.csv"));
 }
 
+TEST(Cli, SetOverridesRecordThemselvesAndTheResolvedSceneRepeatsTheRun) {
+  const fs::path out = testing::FreshTempDirectory("cli_set");
+  const CliResult first = RunCli(
+      "run " + kPaperScene +
+      " --duration 1 --set controller.k=6 --set 'followers[*].start.v=0' -q --out " + out.string());
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string scene = ReadFile(out / "scene.yaml");
+  EXPECT_NE(scene.find("#   --set controller.k=6\n#   --set followers[*].start.v=0\n"),
+            std::string::npos)
+      << scene;
+  EXPECT_NE(scene.find("k: 6,"), std::string::npos) << scene;
+  const fs::path again = testing::FreshTempDirectory("cli_set_again");
+  ASSERT_EQ(
+      RunCli("run " + (out / "scene.yaml").string() + " -q --out " + again.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / "trajectory.csv"), ReadFile(again / "trajectory.csv"));
+}
+
+TEST(Cli, ABadSetIsBadInputNamingItAndWritesNothing) {
+  const fs::path out = testing::FreshTempDirectory("cli_bad_set");
+  const CliResult result =
+      RunCli("run " + kPaperScene + " --set followers[1].distance=-2 --out " + out.string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("--set followers[1].distance=-2: followers[1].distance: = -2. "
+                               "Violated constraint: distance in (0, 1e7] m"),
+            std::string::npos)
+      << result.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
   const fs::path out = testing::FreshTempDirectory("cli_force");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code, 0);
