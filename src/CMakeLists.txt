@@ -50,3 +50,7 @@ configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
 add_library(formation_run run/backends.cc run/run_scene.cc)
 target_link_libraries(formation_run PUBLIC formation_sim formation_physics)
 formation_set_warnings(formation_run)
+
+add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)
+target_link_libraries(formation_sweep PUBLIC formation_run PRIVATE yaml-cpp Threads::Threads)
+formation_set_warnings(formation_sweep)

@@ -1,6 +1,6 @@
 # The `formation` command line: every library below it, wired together.
-add_library(formation_app commands.cc)
-target_link_libraries(formation_app PUBLIC formation_run formation_render)
+add_library(formation_app commands.cc sweep_commands.cc)
+target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render)
 formation_set_warnings(formation_app)
 
 add_executable(formation main.cc)

@@ -80,6 +80,33 @@ int RenderCommand(const RenderCommandOptions& options);
 /// `formation validate`: loads and checks a scene, prints what it holds and any warnings.
 int ValidateCommand(const SceneOptions& options);
 
+/// Options of `formation sweep`.
+struct SweepCommandOptions {
+  std::string sweep_path;
+  std::string out_dir;  ///< "" = runs/<sweep file stem>
+  int jobs = 0;         ///< 0 = one per core
+  std::string shard;    ///< "I/N" or ""
+  bool dry_run = false;
+  bool force = false;
+  bool quiet = false;
+  std::vector<std::string> set;
+  // --slurm: write and submit a job array instead of running here.
+  bool slurm = false;
+  int shards = 0;  ///< array tasks; 0 = min(cases, 16)
+  std::string partition;
+  std::string time_limit;     ///< Slurm --time, e.g. 01:00:00
+  int array_parallelism = 0;  ///< at most this many tasks at once; 0 = no limit
+  int cpus_per_task = 0;      ///< 0 = the --jobs value, else 1
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// `formation sweep`: runs (or, with --slurm, submits) every case of a sweep file and writes
+/// results.csv and points.csv.
+int SweepCommand(const SweepCommandOptions& options);
+
+/// `formation collect`: rebuilds a sweep's tables from the cases done so far.
+int CollectCommand(const std::string& sweep_dir);
+
 /// `formation plot`: draws the figures of a run directory (PNG) with matplotlib.
 int PlotCommand(const std::string& run_dir);
 

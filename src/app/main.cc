@@ -137,6 +137,60 @@ int main(int argc, char** argv) {
       app.add_subcommand("validate", "Check a scene file and print the formation it describes.");
   add_scene_options(validate_app, &validate_scene);
 
+  formation::SweepCommandOptions sweep;
+  CLI::App* sweep_app = app.add_subcommand(
+      "sweep",
+      "Run every case of a sweep file (a grid of scene keys and variables, random draws per "
+      "grid point, on one or both backends) on all cores, or submit it to Slurm; writes "
+      "DIR/cases/, results.csv (one row per case and backend) and points.csv (per grid "
+      "point: success fraction and statistics). Stopped sweeps resume where they stopped.");
+  sweep_app
+      ->add_option("sweep", sweep.sweep_path,
+                   "Sweep file (YAML), e.g. sweeps/disturbance_robustness.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep_app->add_option("--out", sweep.out_dir,
+                        "Sweep directory (default: runs/<sweep file stem>)");
+  sweep_app->add_option("--jobs,-j", sweep.jobs, "Cases at once (default: one per core)")
+      ->check(CLI::Range(1, 4096));
+  sweep_app->add_option("--shard", sweep.shard,
+                        "Run only shard I of N (cases c with c % N == I - 1), e.g. 2/8");
+  sweep_app->add_flag("--dry-run", sweep.dry_run,
+                      "Print the number of cases and the first resolved ones (with --slurm: "
+                      "write the batch scripts without submitting)");
+  sweep_app->add_flag("--force", sweep.force, "Replace a different sweep already in the directory");
+  sweep_app->add_flag("-q,--quiet", sweep.quiet, "No progress line or result line");
+  sweep_app
+      ->add_option("--set", sweep.set,
+                   "Override a scene key for every case, KEY=VALUE (repeatable; after the "
+                   "sweep file's set)")
+      ->allow_extra_args(false)
+      ->take_all();
+  sweep_app->add_flag("--slurm", sweep.slurm,
+                      "Write DIR/slurm/sweep.sbatch (a job array, one shard per task) and "
+                      "collect.sbatch (after the array) and submit both with sbatch");
+  sweep_app->add_option("--shards", sweep.shards, "--slurm: array tasks (default: min(cases, 16))")
+      ->check(CLI::Range(1, 100000));
+  sweep_app->add_option("--partition", sweep.partition, "--slurm: the partition to submit to");
+  sweep_app->add_option("--time", sweep.time_limit, "--slurm: time limit per task, e.g. 01:00:00");
+  sweep_app
+      ->add_option("--array-parallelism", sweep.array_parallelism,
+                   "--slurm: at most this many tasks at once")
+      ->check(CLI::Range(1, 100000));
+  sweep_app
+      ->add_option("--cpus-per-task", sweep.cpus_per_task,
+                   "--slurm: CPUs (and jobs) per task (default: --jobs, else 1)")
+      ->check(CLI::Range(1, 4096));
+
+  std::string collect_dir;
+  CLI::App* collect_app = app.add_subcommand(
+      "collect",
+      "Rebuild a sweep's results.csv, points.csv and timings.csv from the cases done so far "
+      "(says how many are missing).");
+  collect_app->add_option("sweep_dir", collect_dir, "Sweep directory written by `formation sweep`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
   std::string plot_dir;
   CLI::App* plot_app = app.add_subcommand(
       "plot",
@@ -155,7 +209,7 @@ int main(int argc, char** argv) {
 
   // Commands that write results stop cleanly at their next check; validate and plot write
   // nothing of their own, so a signal ends them at once (the default action).
-  if (*run_app || *compare_app || *render_app) {
+  if (*run_app || *compare_app || *render_app || *sweep_app) {
     std::signal(SIGINT, RequestStop);
     std::signal(SIGTERM, RequestStop);
     std::signal(SIGHUP, RequestStop);
@@ -166,11 +220,14 @@ int main(int argc, char** argv) {
   run.stop_requested = &g_stop_requested;
   compare.stop_requested = &g_stop_requested;
   render.stop_requested = &g_stop_requested;
+  sweep.stop_requested = &g_stop_requested;
   try {
     if (*run_app) return formation::RunCommand(run);
     if (*compare_app) return formation::CompareCommand(compare);
     if (*render_app) return formation::RenderCommand(render);
     if (*validate_app) return formation::ValidateCommand(validate_scene);
+    if (*sweep_app) return formation::SweepCommand(sweep);
+    if (*collect_app) return formation::CollectCommand(collect_dir);
     if (*plot_app) return formation::PlotCommand(plot_dir);
   } catch (const formation::InputError& error) {
     std::fprintf(stderr, "formation: error: %s\n", error.what());

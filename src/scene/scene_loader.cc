@@ -351,9 +351,7 @@ void AddWarnings(Scene* scene) {
 
 Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
-  reader.CheckKeys(root, "",
-                   {"name", "time", "physics", "render", "model", "robot", "controller",
-                    "disturbance", "leader", "followers"});
+  reader.CheckKeys(root, "", SceneTopLevelKeys());
   Scene scene;
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
@@ -467,6 +465,14 @@ const char* LowSpeedName(LowSpeed low_speed) {
 
 const char* DirectionName(Direction direction) {
   return direction == Direction::kBoth ? "both" : "forward";
+}
+
+const std::vector<std::string>& SceneTopLevelKeys() {
+  static const std::vector<std::string> keys = {"name",       "time",        "physics",
+                                                "render",     "model",       "robot",
+                                                "controller", "disturbance", "leader",
+                                                "followers"};
+  return keys;
 }
 
 namespace {

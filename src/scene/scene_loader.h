@@ -2,6 +2,7 @@
 // Reading and writing scene files (YAML). The format is documented in scenes/README.md.
 
 #include <string>
+#include <vector>
 
 #include "scene/overrides.h"
 #include "scene/scene.h"
@@ -29,6 +30,9 @@ std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
 /// Replaces the time settings (e.g. from --duration/--dt) and checks them again. `origin`
 /// names where the new values came from in messages. Throws InputError.
 void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scene);
+
+/// The keys a scene file may have at its top level.
+const std::vector<std::string>& SceneTopLevelKeys();
 
 /// The scene with every default written out, in the same format; ParseScene reads it back to
 /// an identical scene, so a run can be repeated from its directory.
