@@ -1,0 +1,3 @@
+# expect: grid: is empty
+scene: ../../scenes/paper_square_limited.yaml
+grid: {}

@@ -1,0 +1,3 @@
+# expect: random.samples: = 2.5
+scene: ../../scenes/paper_square_limited.yaml
+random: {samples: 2.5}

@@ -1,0 +1,4 @@
+# expect: backends[1]: = "mujoco": expected ideal or bullet
+scene: ../../scenes/paper_square_limited.yaml
+backends: [ideal, mujoco]
+grid: {controller.k: [1, 2]}

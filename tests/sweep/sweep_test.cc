@@ -1,0 +1,366 @@
+// `formation sweep` and `formation collect` end to end: case numbering and seeding, tables
+// that are the same bytes however the cases were run, resuming, refusals, broken sweep files,
+// and the Slurm round trip.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "sweep/sweep_file.h"
+#include "test_util.h"
+
+namespace formation {
+namespace {
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::RunFormation;
+
+const std::string kScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml";
+
+// A sweep file in a fresh directory; returns its path.
+fs::path WriteSweep(const std::string& name, const std::string& body) {
+  const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
+  fs::create_directories(dir);
+  const fs::path path = dir / (name + ".yaml");
+  std::ofstream(path) << "name: " << name << "\nscene: " << kScene << "\n" << body;
+  return path;
+}
+
+// 2 x 2 grid points x 5 samples of a 3 s ideal run: 20 cases, a few ms each.
+const char kSmallSweep[] = R"yaml(
+set: {time.duration: 3}
+grid:
+  controller.k: [1, 4]
+  controller.low_speed: [paper, hysteresis]
+random:
+  samples: 5
+  seed: 3
+  draw:
+    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
+    leader.start.x: {normal: [4.0, 0.5]}
+)yaml";
+
+long Lines(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
+
+TEST(SweepCases, NumberGridPointsLastKeyFastestThenSamples) {
+  const Sweep sweep = LoadSweepFile(WriteSweep("numbering", kSmallSweep).string());
+  EXPECT_EQ(sweep.cases, 20);
+  EXPECT_EQ(sweep.grid_points, 4);
+  EXPECT_EQ(sweep.value_columns(),
+            (std::vector<std::string>{"controller.k", "controller.low_speed",
+                                      "followers[0].start.theta", "followers[1].start.theta",
+                                      "followers[2].start.theta", "leader.start.x"}));
+  const SweepCase c = ResolveCase(sweep, 7);  // point 1 (k = 1, hysteresis), sample 2
+  EXPECT_EQ(c.grid_point, 1);
+  EXPECT_EQ(c.sample, 2);
+  EXPECT_EQ(c.values[0], "1");
+  EXPECT_EQ(c.values[1], "hysteresis");
+  EXPECT_EQ(ResolveCase(sweep, 10).values[0], "4");
+  EXPECT_EQ(ResolveCase(sweep, 10).values[1], "paper");
+}
+
+TEST(SweepCases, ACaseIsTheSameWhoeverResolvesItAndDrawsAreIndependent) {
+  const fs::path file = WriteSweep("seeding", kSmallSweep);
+  const Sweep a = LoadSweepFile(file.string());
+  const Sweep b = LoadSweepFile(file.string());
+  // Resolving case 13 alone, or after others, gives the same values (no shared generator).
+  const SweepCase alone = ResolveCase(b, 13);
+  for (long c = 0; c < a.cases; ++c) ResolveCase(a, c);
+  EXPECT_EQ(ResolveCase(a, 13).values, alone.values);
+  // Each follower gets its own draw, and so does each case.
+  std::set<std::string> thetas;
+  for (long c = 0; c < a.cases; ++c) {
+    const SweepCase resolved = ResolveCase(a, c);
+    thetas.insert(resolved.values.begin() + 2, resolved.values.begin() + 5);
+  }
+  EXPECT_EQ(thetas.size(), 60u);
+  for (const std::string& theta : thetas) EXPECT_LE(std::abs(std::stod(theta)), 3.14159);
+  // Another seed, other draws.
+  std::string other = kSmallSweep;
+  other.replace(other.find("seed: 3"), 7, "seed: 4");
+  EXPECT_NE(ResolveCase(LoadSweepFile(WriteSweep("seeding4", other).string()), 13).values,
+            alone.values);
+}
+
+TEST(SweepCases, TheResolvedSweepReadsBackToTheSameSweep) {
+  const Sweep sweep = LoadSweepFile(WriteSweep("resolved", kSmallSweep).string(),
+                                    {ParseSetOption("controller.lambda=4")});
+  const fs::path copy = testing::FreshTempDirectory("sweep_resolved_copy");
+  fs::create_directories(copy);
+  std::ofstream(copy / "sweep.yaml") << ResolvedSweepYaml(sweep);
+  const Sweep again = LoadSweepFile((copy / "sweep.yaml").string());
+  EXPECT_EQ(ResolvedSweepYaml(again), ResolvedSweepYaml(sweep));
+  for (long c : {0L, 9L, 19L})
+    EXPECT_EQ(ResolveCase(again, c).values, ResolveCase(sweep, c).values);
+}
+
+TEST(Sweep, TablesAreTheSameBytesWhateverTheJobsAndShards) {
+  const fs::path file = WriteSweep("identity", kSmallSweep);
+  const fs::path root = file.parent_path();
+  const auto run = [&](const std::string& dir, const std::string& options) {
+    const auto result = RunFormation("sweep " + file.string() + " -q --out " +
+                                     (root / dir).string() + " " + options);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+  };
+  run("one", "--jobs 1");
+  run("two", "--jobs 2");
+  run("shards", "--shard 2/2 --jobs 1");
+  EXPECT_FALSE(fs::exists(root / "shards" / "results.csv")) << "tables before every case was done";
+  run("shards", "--shard 1/2 --jobs 2");
+  const std::string results = ReadFile(root / "one" / "results.csv");
+  EXPECT_EQ(Lines(results), 1 + 20);
+  EXPECT_EQ(
+      results.rfind("case,backend,controller.k,controller.low_speed,followers[0].start.theta,", 0),
+      0u);
+  for (const char* dir : {"two", "shards"}) {
+    EXPECT_EQ(ReadFile(root / dir / "results.csv"), results) << dir;
+    EXPECT_EQ(ReadFile(root / dir / "points.csv"), ReadFile(root / "one" / "points.csv")) << dir;
+  }
+  EXPECT_EQ(Lines(ReadFile(root / "one" / "points.csv")), 1 + 4);
+  // collect rebuilds the same tables from the cases.
+  fs::remove(root / "two" / "results.csv");
+  const auto collect = RunFormation("collect " + (root / "two").string());
+  EXPECT_EQ(collect.exit_code, 0) << collect.output;
+  EXPECT_NE(collect.output.find("20 of 20 cases collected (0 missing"), std::string::npos)
+      << collect.output;
+  EXPECT_EQ(ReadFile(root / "two" / "results.csv"), results);
+}
+
+TEST(Sweep, AnInterruptedSweepResumesWithNoCaseLostOrRunTwice) {
+  // 60 cases of 20 s: long enough to interrupt in the middle.
+  const std::string body = R"yaml(
+set: {time.duration: 20}
+grid:
+  controller.k: [1, 4]
+  controller.low_speed: [paper, hysteresis]
+random:
+  samples: 15
+  seed: 3
+  draw:
+    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
+)yaml";
+  const fs::path file = WriteSweep("resume", body);
+  const fs::path out = file.parent_path() / "out";
+  const fs::path whole = file.parent_path() / "whole";
+  {
+    testing::BackgroundFormation sweep(
+        {"sweep", file.string(), "--jobs", "2", "-q", "--out", out.string()});
+    ASSERT_TRUE(sweep.started());
+    // Wait for some cases, then interrupt.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    auto done = [&] {
+      long count = 0;
+      std::error_code ignored;
+      for (const auto& entry : fs::directory_iterator(out / "cases", ignored)) {
+        count += fs::exists(entry.path() / "row.csv") && entry.path().filename().string()[0] != '.';
+      }
+      return count;
+    };
+    while (done() < 5 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    sweep.Signal(SIGINT);
+    const int status = sweep.Wait();
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 130) << "the sweep was not interrupted in the middle";
+    EXPECT_LT(done(), 60);
+    EXPECT_FALSE(fs::exists(out / "results.csv"));
+  }
+  const auto resumed = RunFormation("sweep " + file.string() + " --jobs 2 --out " + out.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("were done already"), std::string::npos) << resumed.output;
+  ASSERT_EQ(
+      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + whole.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(whole / "results.csv"));
+  EXPECT_EQ(ReadFile(out / "points.csv"), ReadFile(whole / "points.csv"));
+  // No temporary case directory is left behind.
+  for (const auto& entry : fs::directory_iterator(out / "cases")) {
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+  }
+}
+
+TEST(Sweep, AChangedSweepIsRefusedWithoutForce) {
+  const fs::path file = WriteSweep("changed", kSmallSweep);
+  const fs::path out = file.parent_path() / "out";
+  ASSERT_EQ(RunFormation("sweep " + file.string() + " -q --out " + out.string()).exit_code, 0);
+  const std::string before = ReadFile(out / "results.csv");
+  const auto refused = RunFormation("sweep " + file.string() +
+                                    " -q --set controller.lambda=3 --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("holds a different sweep"), std::string::npos) << refused.output;
+  EXPECT_EQ(ReadFile(out / "results.csv"), before);
+  const auto forced = RunFormation("sweep " + file.string() +
+                                   " -q --force --set controller.lambda=3 --out " + out.string());
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_NE(ReadFile(out / "results.csv"), before);
+}
+
+TEST(Sweep, AFailedCaseIsARowWithItsStatusNotAFailedSweep) {
+  const fs::path file = WriteSweep("failing", R"yaml(
+set: {time.duration: 3}
+grid:
+  disturbance.v: ["0", "1e300*t"]
+)yaml");
+  const fs::path out = file.parent_path() / "out";
+  const auto result = RunFormation("sweep " + file.string() + " -q --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string results = ReadFile(out / "results.csv");
+  EXPECT_NE(results.find("\n0,ideal,0,ok,3000,"), std::string::npos) << results;
+  EXPECT_NE(results.find("\n1,ideal,1e300*t,unstable,"), std::string::npos) << results;
+  EXPECT_NE(ReadFile(out / "points.csv").find("\n1,ideal,1e300*t,1,0,"), std::string::npos);
+}
+
+TEST(Sweep, BothBackendsAreComparedInAThirdRow) {
+  const fs::path file = WriteSweep("both", R"yaml(
+backends: [ideal, bullet]
+set: {time.duration: 1}
+grid:
+  controller.k: [2, 4]
+outputs: logs
+)yaml");
+  const fs::path out = file.parent_path() / "out";
+  const auto result = RunFormation("sweep " + file.string() + " -q --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string results = ReadFile(out / "results.csv");
+  for (const char* row : {"\n0,ideal,2,ok,1000,", "\n0,bullet,2,ok,1000,", "\n0,compare,2,ok,1000,",
+                          "\n1,compare,4,ok,1000,"}) {
+    EXPECT_NE(results.find(row), std::string::npos) << row << " in\n" << results;
+  }
+  for (const char* file_name : {"comparison.json", "ideal/summary.json", "bullet/trajectory.csv",
+                                "bullet/tracker.csv", "ideal/scene.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / "cases" / "1" / file_name)) << file_name;
+  }
+  EXPECT_NE(ReadFile(out / "cases" / "1" / "ideal" / "scene.yaml").find("k: 4,"),
+            std::string::npos);
+}
+
+TEST(Sweep, DryRunPrintsTheCasesAndWritesNothing) {
+  const fs::path file = WriteSweep("dry", kSmallSweep);
+  const fs::path out = file.parent_path() / "out";
+  const auto result = RunFormation("sweep " + file.string() + " --dry-run --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("20 cases (4 grid points x 5 samples)"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("case 0: controller.k=1 controller.low_speed=paper"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Runs `command` through the shell; its output, and its exit status in *status.
+std::string Shell(const std::string& command, int* status) {
+  std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+  const int raw = pclose(pipe);
+  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return output;
+}
+
+// A real single-node Slurm (tools/slurm_local.sh), started for the test and stopped after it.
+class LocalSlurm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0) {
+      const char* ci = std::getenv("CI");
+      if (ci != nullptr && std::string(ci) == "true") {
+        FAIL() << "CI=true but not root: the Slurm round trip cannot run";
+      }
+      GTEST_SKIP() << "slurmd needs root";
+    }
+    state_ = testing::FreshTempDirectory("slurm_state");
+    environment_ = "FORMATION_SLURM_DIR=" + state_.string();
+    int status = 0;
+    const std::string output = Shell(environment_ + " " + Tool() + " start", &status);
+    ASSERT_EQ(status, 0) << output;
+    const size_t at = output.find("export SLURM_CONF=");
+    ASSERT_NE(at, std::string::npos) << output;
+    const std::string conf = output.substr(at + 18, output.find('\n', at) - at - 18);
+    environment_ += " SLURM_CONF=" + conf;
+    started_ = true;
+  }
+  void TearDown() override {
+    if (!started_) return;
+    int status = 0;
+    const std::string output = Shell(environment_ + " " + Tool() + " stop", &status);
+    EXPECT_EQ(status, 0) << output;
+  }
+  static std::string Tool() { return std::string(FORMATION_SOURCE_DIR) + "/tools/slurm_local.sh"; }
+
+  fs::path state_;
+  std::string environment_;
+  bool started_ = false;
+};
+
+TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
+  const fs::path file = WriteSweep("slurm", kSmallSweep);
+  const fs::path local = file.parent_path() / "local";
+  const fs::path cluster = file.parent_path() / "cluster";
+  ASSERT_EQ(
+      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + local.string()).exit_code, 0);
+  const auto submitted = RunFormation(
+      "sweep " + file.string() + " --slurm --shards 3 --out " + cluster.string(), environment_);
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  EXPECT_NE(submitted.output.find("submitted job array"), std::string::npos) << submitted.output;
+  // The collect job's log says it is done; poll for it (no fixed sleeps).
+  const fs::path collect_log = cluster / "slurm" / "collect.out";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (
+      std::chrono::steady_clock::now() < deadline &&
+      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string log = fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+  ASSERT_NE(log.find("20 of 20 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
+  for (int shard = 0; shard < 3; ++shard) {
+    EXPECT_TRUE(fs::exists(cluster / "slurm" / ("shard-" + std::to_string(shard) + ".out")));
+  }
+  EXPECT_EQ(ReadFile(cluster / "results.csv"), ReadFile(local / "results.csv"));
+  EXPECT_EQ(ReadFile(cluster / "points.csv"), ReadFile(local / "points.csv"));
+  EXPECT_NE(ReadFile(cluster / "slurm" / "sweep.sbatch").find("#SBATCH --array=0-2\n"),
+            std::string::npos);
+}
+
+struct BadSweep {
+  fs::path file;
+  std::vector<std::string> expected;
+};
+
+TEST(Sweep, EveryBrokenSweepFileIsRefusedWithItsMessage) {
+  std::vector<BadSweep> cases;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(FORMATION_SOURCE_DIR) / "tests" / "bad_sweeps")) {
+    if (entry.path().extension() != ".yaml") continue;
+    BadSweep c{entry.path(), {}};
+    std::ifstream in(entry.path());
+    for (std::string line; std::getline(in, line) && line.rfind("# ", 0) == 0;) {
+      if (line.rfind("# expect: ", 0) == 0) c.expected.push_back(line.substr(10));
+    }
+    cases.push_back(c);
+  }
+  EXPECT_GE(cases.size(), 15u);
+  for (const BadSweep& c : cases) {
+    SCOPED_TRACE(c.file.filename().string());
+    ASSERT_FALSE(c.expected.empty());
+    const fs::path out = testing::FreshTempDirectory("bad_sweep_" + c.file.stem().string());
+    const auto result = RunFormation("sweep " + c.file.string() + " --out " + out.string());
+    EXPECT_EQ(result.exit_code, 1) << result.output;
+    EXPECT_NE(result.output.find(c.file.filename().string()), std::string::npos) << result.output;
+    for (const std::string& fragment : c.expected) {
+      EXPECT_NE(result.output.find(fragment), std::string::npos)
+          << "missing \"" << fragment << "\" in:\n"
+          << result.output;
+    }
+    EXPECT_FALSE(fs::exists(out)) << "nothing may be written for a broken sweep";
+  }
+}
+
+}  // namespace
+}  // namespace formation
