@@ -46,6 +46,7 @@ formation_set_warnings(formation_physics)
 
 # `formation plot` looks for its script next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
+configure_file(plot/plot_sweep.py ${CMAKE_BINARY_DIR}/plot_sweep.py COPYONLY)
 
 add_library(formation_run run/backends.cc run/run_scene.cc)
 target_link_libraries(formation_run PUBLIC formation_sim formation_physics)

@@ -424,12 +424,13 @@ int ValidateCommand(const SceneOptions& options) {
 }
 
 int PlotCommand(const std::string& run_dir) {
+  const bool is_sweep = fs::exists(fs::path(run_dir) / "sweep.yaml");
   const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
                              fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");
-  if (!is_comparison && !fs::exists(fs::path(run_dir) / "trajectory.csv")) {
+  if (!is_sweep && !is_comparison && !fs::exists(fs::path(run_dir) / "trajectory.csv")) {
     throw InputError(run_dir +
-                     ": not a run or comparison directory (no trajectory.csv); make "
-                     "one with `formation run SCENE --out " +
+                     ": not a run, comparison or sweep directory (no trajectory.csv or "
+                     "sweep.yaml); make one with `formation run SCENE --out " +
                      run_dir + "`");
   }
   const fs::path python = "/usr/bin/python3";
@@ -440,8 +441,9 @@ int PlotCommand(const std::string& run_dir) {
   }
   // The script sits next to the executable (copied there by the build), else in the sources.
   std::error_code ignored;
-  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / "plot_run.py";
-  if (!fs::exists(script)) script = kFormationPlotScript;
+  const char* script_name = is_sweep ? "plot_sweep.py" : "plot_run.py";
+  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / script_name;
+  if (!fs::exists(script)) script = is_sweep ? kFormationSweepPlotScript : kFormationPlotScript;
   if (!fs::exists(script)) throw InputError(script.string() + ": plot script not found");
   const std::string python_text = python.string(), script_text = script.string();
   char* argv[] = {const_cast<char*>(python_text.c_str()), const_cast<char*>(script_text.c_str()),

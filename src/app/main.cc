@@ -195,8 +195,9 @@ int main(int argc, char** argv) {
   CLI::App* plot_app = app.add_subcommand(
       "plot",
       "Draw a run's figures (trajectories, formation distances and angles, speed and "
-      "heading commands, errors) as PNG files in the run directory.");
-  plot_app->add_option("run_dir", plot_dir, "Run directory written by `formation run`")
+      "heading commands, errors) as PNG files in the run directory; of a sweep directory, each "
+      "metric against each grid key and the success heat map.");
+  plot_app->add_option("run_dir", plot_dir, "Run, comparison or sweep directory")
       ->required()
       ->check(CLI::ExistingDirectory);
 

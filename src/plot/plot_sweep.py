@@ -1,0 +1,152 @@
+#!/usr/bin/env python3
+"""Figures of a sweep directory (formation plot DIR): each metric of points.csv against each
+grid key (median and the 5-95 % band over the samples, one line per value of the other grid
+keys, ideal dashed and physics solid), and for a two-key grid a heat map of the success
+fraction per backend. Writes DIR/sweep_<metric>_vs_<key>.png and DIR/sweep_success.png."""
+
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+METRICS = [
+    ("success_fraction", "success fraction (ok, every robot within 0.05 m)"),
+    ("max_final_error", "max final |e| [m]"),
+    ("max_settling_time", "max settling time [s]"),
+    ("max_backwards_fraction", "max fraction of time reversing"),
+    ("differences", "differences physics vs ideal"),
+]
+STYLE = {"ideal": "--", "bullet": "-", "compare": ":"}
+
+
+def number(text):
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value
+
+
+def read_points(directory):
+    path = os.path.join(directory, "points.csv")
+    if not os.path.exists(path):
+        sys.exit(f"formation plot: {path} is missing; run `formation collect {directory}` once "
+                 "the cases are done")
+    with open(path, newline="") as file:
+        rows = list(csv.DictReader(file))
+    header = rows[0].keys() if rows else []
+    keys = list(header)[2:list(header).index("samples")]
+    return rows, keys
+
+
+def axis_values(rows, key):
+    values = []
+    for row in rows:
+        if row[key] not in values:
+            values.append(row[key])
+    numeric = all(number(v) is not None for v in values)
+    return values, numeric
+
+
+def column(row, metric, statistic):
+    name = metric if metric == "success_fraction" else f"{metric}.{statistic}"
+    value = number(row.get(name, "") or "nan")
+    return math.nan if value is None else value
+
+
+def plot_metric(directory, rows, keys, metric, label, key):
+    values, numeric = axis_values(rows, key)
+    others = [k for k in keys if k != key]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    drawn = False
+    groups = {}
+    for row in rows:
+        groups.setdefault((row["backend"],) + tuple(row[k] for k in others), []).append(row)
+    for (backend, *other_values), group in sorted(groups.items()):
+        if metric == "differences" and backend != "compare":
+            continue
+        if metric != "differences" and backend == "compare" and metric != "success_fraction":
+            continue
+        xs = [values.index(r[key]) if not numeric else float(r[key]) for r in group]
+        medians = [column(r, metric, "q50") for r in group]
+        if all(math.isnan(m) for m in medians):
+            continue
+        name = backend + "".join(f", {k}={v}" for k, v in zip(others, other_values))
+        line, = ax.plot(xs, medians, STYLE.get(backend, "-"), marker="o", ms=3, label=name)
+        if metric != "success_fraction":
+            low = [column(r, metric, "q05") for r in group]
+            high = [column(r, metric, "q95") for r in group]
+            ax.fill_between(xs, low, high, color=line.get_color(), alpha=0.12)
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    if not numeric:
+        ax.set_xticks(range(len(values)), values)
+    ax.set_xlabel(key)
+    ax.set_ylabel(label)
+    ax.set_title(f"{label} against {key} (median, 5-95 % band)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    path = os.path.join(directory, f"sweep_{metric}_vs_{key.replace('[', '_').replace(']', '').replace('*', 'all')}.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_heat_map(directory, rows, keys):
+    if len(keys) != 2:
+        return None
+    backends = [b for b in ("ideal", "bullet", "compare") if any(r["backend"] == b for r in rows)]
+    xs, _ = axis_values(rows, keys[1])
+    ys, _ = axis_values(rows, keys[0])
+    fig, axes = plt.subplots(1, len(backends), figsize=(4.6 * len(backends), 4), squeeze=False)
+    for ax, backend in zip(axes[0], backends):
+        grid = [[math.nan] * len(xs) for _ in ys]
+        for row in rows:
+            if row["backend"] == backend:
+                grid[ys.index(row[keys[0]])][xs.index(row[keys[1]])] = column(row, "success_fraction", "")
+        image = ax.imshow(grid, origin="lower", cmap="viridis", vmin=0, vmax=1, aspect="auto")
+        for i, line in enumerate(grid):
+            for j, value in enumerate(line):
+                if not math.isnan(value):
+                    ax.text(j, i, f"{value:.2g}", ha="center", va="center",
+                            color="white" if value < 0.6 else "black", fontsize=8)
+        ax.set_xticks(range(len(xs)), xs)
+        ax.set_yticks(range(len(ys)), ys)
+        ax.set_xlabel(keys[1])
+        ax.set_ylabel(keys[0])
+        ax.set_title({"compare": "same outcome (no difference)"}.get(backend, f"{backend}: success"))
+    fig.colorbar(image, ax=axes[0].tolist(), shrink=0.85, label="fraction of cases")
+    path = os.path.join(directory, "sweep_success.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_sweep.py SWEEP_DIR")
+    directory = sys.argv[1]
+    rows, keys = read_points(directory)
+    written = []
+    for key in keys:
+        for metric, label in METRICS:
+            path = plot_metric(directory, rows, keys, metric, label, key)
+            if path:
+                written.append(path)
+    heat = plot_heat_map(directory, rows, keys)
+    if heat:
+        written.append(heat)
+    for path in written:
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
