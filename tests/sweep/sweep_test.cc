@@ -328,6 +328,42 @@ TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
             std::string::npos);
 }
 
+TEST(Sweep, OnTheIdealModelTheLawHoldsTheFormationWhenTheGainExceedsTheDisturbance) {
+  // The shipped disturbance study on the ideal backend only (the README's claim): with
+  // d = amp·sin t on both channels, success exactly when k > amp, except where the limited
+  // scene's speed limit caps the law (k = 8, amp = 4).
+  const fs::path shipped =
+      fs::path(FORMATION_SOURCE_DIR) / "sweeps" / "disturbance_robustness.yaml";
+  std::ifstream in(shipped);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string body = text.str();
+  body.replace(body.find("backends: [ideal, bullet]"), 25, "backends: [ideal]");
+  body.replace(body.find("../scenes/"), 10, std::string(FORMATION_SOURCE_DIR) + "/scenes/");
+  const fs::path dir = testing::FreshTempDirectory("sweep_disturbance");
+  fs::create_directories(dir);
+  std::ofstream(dir / "d.yaml") << body;
+  const auto result =
+      RunFormation("sweep " + (dir / "d.yaml").string() + " -q --out " + (dir / "out").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::ifstream points(dir / "out" / "points.csv");
+  std::string line;
+  std::getline(points, line);
+  int rows = 0;
+  while (std::getline(points, line)) {
+    std::stringstream fields(line);
+    std::string point, backend, k, amp, samples, success;
+    std::getline(fields, point, ','), std::getline(fields, backend, ','),
+        std::getline(fields, k, ',');
+    std::getline(fields, amp, ','), std::getline(fields, samples, ','),
+        std::getline(fields, success, ',');
+    const bool expected = std::stod(amp) < std::stod(k) && !(k == "8" && amp == "4.0");
+    EXPECT_EQ(success, expected ? "1" : "0") << "k = " << k << ", amp = " << amp;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 20);
+}
+
 struct BadSweep {
   fs::path file;
   std::vector<std::string> expected;
