@@ -1,0 +1,121 @@
+// The Slurm path of `formation sweep` on a real single-node cluster (tools/slurm_local.sh):
+// built and run only with -DFORMATION_TEST_SLURM=ON (needs root and Debian's slurm-wlm).
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::RunFormation;
+
+const std::string kScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml";
+
+fs::path WriteSweep(const std::string& name, const std::string& body) {
+  const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
+  fs::create_directories(dir);
+  const fs::path path = dir / (name + ".yaml");
+  std::ofstream(path) << "name: " << name << "\nscene: " << kScene << "\n" << body;
+  return path;
+}
+
+const char kSmallSweep[] = R"yaml(
+set: {time.duration: 3}
+grid:
+  controller.k: [1, 4]
+  controller.low_speed: [paper, hysteresis]
+random:
+  samples: 5
+  seed: 3
+  draw:
+    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
+    leader.start.x: {normal: [4.0, 0.5]}
+)yaml";
+
+// Runs `command` through the shell; its output, and its exit status in *status.
+std::string Shell(const std::string& command, int* status) {
+  std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+  const int raw = pclose(pipe);
+  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return output;
+}
+
+// A real single-node Slurm (tools/slurm_local.sh), started for the test and stopped after it.
+class LocalSlurm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0) {
+      const char* ci = std::getenv("CI");
+      if (ci != nullptr && std::string(ci) == "true") {
+        FAIL() << "CI=true but not root: the Slurm round trip cannot run";
+      }
+      GTEST_SKIP() << "slurmd needs root";
+    }
+    state_ = testing::FreshTempDirectory("slurm_state");
+    environment_ = "FORMATION_SLURM_DIR=" + state_.string();
+    int status = 0;
+    const std::string output = Shell(environment_ + " " + Tool() + " start", &status);
+    ASSERT_EQ(status, 0) << output;
+    const size_t at = output.find("export SLURM_CONF=");
+    ASSERT_NE(at, std::string::npos) << output;
+    const std::string conf = output.substr(at + 18, output.find('\n', at) - at - 18);
+    environment_ += " SLURM_CONF=" + conf;
+    started_ = true;
+  }
+  void TearDown() override {
+    if (!started_) return;
+    int status = 0;
+    const std::string output = Shell(environment_ + " " + Tool() + " stop", &status);
+    EXPECT_EQ(status, 0) << output;
+  }
+  static std::string Tool() { return std::string(FORMATION_SOURCE_DIR) + "/tools/slurm_local.sh"; }
+
+  fs::path state_;
+  std::string environment_;
+  bool started_ = false;
+};
+
+TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
+  const fs::path file = WriteSweep("slurm", kSmallSweep);
+  const fs::path local = file.parent_path() / "local";
+  const fs::path cluster = file.parent_path() / "cluster";
+  ASSERT_EQ(
+      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + local.string()).exit_code, 0);
+  const auto submitted = RunFormation(
+      "sweep " + file.string() + " --slurm --shards 3 --out " + cluster.string(), environment_);
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  EXPECT_NE(submitted.output.find("submitted job array"), std::string::npos) << submitted.output;
+  // The collect job's log says it is done; poll for it (no fixed sleeps).
+  const fs::path collect_log = cluster / "slurm" / "collect.out";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (
+      std::chrono::steady_clock::now() < deadline &&
+      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string log = fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+  ASSERT_NE(log.find("20 of 20 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
+  for (int shard = 0; shard < 3; ++shard) {
+    EXPECT_TRUE(fs::exists(cluster / "slurm" / ("shard-" + std::to_string(shard) + ".out")));
+  }
+  EXPECT_EQ(ReadFile(cluster / "results.csv"), ReadFile(local / "results.csv"));
+  EXPECT_EQ(ReadFile(cluster / "points.csv"), ReadFile(local / "points.csv"));
+  EXPECT_NE(ReadFile(cluster / "slurm" / "sweep.sbatch").find("#SBATCH --array=0-2\n"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace formation
