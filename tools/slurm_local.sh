@@ -41,6 +41,14 @@ case "$command" in
     done
     if [ ${#missing[@]} -gt 0 ]; then
       echo "slurm_local: installing ${missing[*]}" >&2
+      # munge's post-install script makes its key as the munge user (su munge -c mungekey),
+      # which fails in containers and sandboxes that cannot switch users; with a key already
+      # there it only sets the key's owner. This cluster uses its own key, not this one.
+      if [ ! -e /etc/munge/munge.key ]; then
+        mkdir -p /etc/munge
+        dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 status=none
+        chmod 400 /etc/munge/munge.key
+      fi
       export DEBIAN_FRONTEND=noninteractive
       apt-get update -q >/dev/null
       apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
