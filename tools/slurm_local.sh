@@ -13,7 +13,13 @@ dir=${FORMATION_SLURM_DIR:-/tmp/formation-slurm}
 conf=$dir/slurm.conf
 command=${1:-}
 
-die() { echo "slurm_local: $*" >&2; exit 1; }
+die() {
+  echo "slurm_local: $*" >&2
+  for log in "$dir"/log/*.log; do
+    [ -s "$log" ] && { echo "--- last lines of $log:" >&2; tail -n 15 "$log" >&2; }
+  done
+  exit 1
+}
 
 stop_daemon() {  # pid file, name
   [ -f "$1" ] || return 0
