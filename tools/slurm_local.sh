@@ -104,6 +104,10 @@ SlurmdTimeout=30
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP OverSubscribe=NO
 CONF
+    # slurmd loads a cgroup plugin even when nothing uses cgroups; v1 over an empty directory
+    # keeps it from requiring a mounted /sys/fs/cgroup (absent in containers and sandboxes).
+    mkdir -p "$dir/cgroup"
+    printf 'CgroupPlugin=cgroup/v1\nCgroupMountpoint=%s\n' "$dir/cgroup" > "$dir/cgroup.conf"
     export SLURM_CONF=$conf
     slurmctld -f "$conf" || die "slurmctld did not start; see $dir/log/slurmctld.log"
     slurmd -f "$conf" || die "slurmd did not start; see $dir/log/slurmd.log"
