@@ -30,13 +30,10 @@ formation_add_test(render_test render/render_test.cc)
 formation_add_test(run_scene_test run/run_scene_test.cc)
 formation_add_test(sweep_test sweep/sweep_test.cc)
 add_dependencies(sweep_test formation)
-# The Slurm round trip needs root and slurm-wlm + munge (tools/slurm_local.sh installs them);
-# off by default until the package install is proven on a fresh Debian root.
-option(FORMATION_TEST_SLURM "Run the Slurm round trip on a local one-node cluster" OFF)
-if(FORMATION_TEST_SLURM)
-  formation_add_test(slurm_test sweep/slurm_test.cc)
-  add_dependencies(slurm_test formation)
-endif()
+# The Slurm round trip starts a real one-node cluster (tools/slurm_local.sh, which installs
+# slurm-wlm and munge when missing); it needs root.
+formation_add_test(slurm_test sweep/slurm_test.cc)
+add_dependencies(slurm_test formation)
 formation_add_test(cli_test app/cli_test.cc)
 formation_add_test(bad_input_test app/bad_input_test.cc)
 formation_add_test(golden_test golden/golden_test.cc)

@@ -1,5 +1,5 @@
 // The Slurm path of `formation sweep` on a real single-node cluster (tools/slurm_local.sh):
-// built and run only with -DFORMATION_TEST_SLURM=ON (needs root and Debian's slurm-wlm).
+// needs root (slurmd); without it the test is skipped, and fails under CI=true.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
