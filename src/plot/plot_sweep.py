@@ -67,7 +67,11 @@ def plot_metric(directory, rows, keys, metric, label, key):
     groups = {}
     for row in rows:
         groups.setdefault((row["backend"],) + tuple(row[k] for k in others), []).append(row)
+    # One colour per value of the other keys, the same on every backend; the backend is the
+    # line style (ideal dashed, physics solid).
+    colours = {}
     for (backend, *other_values), group in sorted(groups.items()):
+        colour = colours.setdefault(tuple(other_values), f"C{len(colours) % 10}")
         if metric == "differences" and backend != "compare":
             continue
         if metric != "differences" and backend == "compare" and metric != "success_fraction":
@@ -77,7 +81,8 @@ def plot_metric(directory, rows, keys, metric, label, key):
         if all(math.isnan(m) for m in medians):
             continue
         name = backend + "".join(f", {k}={v}" for k, v in zip(others, other_values))
-        line, = ax.plot(xs, medians, STYLE.get(backend, "-"), marker="o", ms=3, label=name)
+        line, = ax.plot(xs, medians, STYLE.get(backend, "-"), color=colour, marker="o", ms=3,
+                        label=name)
         if metric != "success_fraction":
             low = [column(r, metric, "q05") for r in group]
             high = [column(r, metric, "q95") for r in group]
@@ -90,7 +95,7 @@ def plot_metric(directory, rows, keys, metric, label, key):
         ax.set_xticks(range(len(values)), values)
     ax.set_xlabel(key)
     ax.set_ylabel(label)
-    ax.set_title(f"{label} against {key} (median, 5-95 % band)")
+    ax.set_title(f"{label} against {key}\n(median over the samples, 5-95 % band)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()

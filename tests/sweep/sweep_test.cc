@@ -124,6 +124,17 @@ TEST(Sweep, TablesAreTheSameBytesWhateverTheJobsAndShards) {
     EXPECT_EQ(ReadFile(root / dir / "points.csv"), ReadFile(root / "one" / "points.csv")) << dir;
   }
   EXPECT_EQ(Lines(ReadFile(root / "one" / "points.csv")), 1 + 4);
+  // The figures of a two-key grid: metrics against each key and the success heat map.
+  if (!testing::SkipWithoutPython()) {
+    const auto plot = RunFormation("plot " + (root / "one").string());
+    ASSERT_EQ(plot.exit_code, 0) << plot.output;
+    for (const char* figure : {"sweep_success.png", "sweep_max_final_error_vs_controller.k.png",
+                               "sweep_success_fraction_vs_controller.low_speed.png"}) {
+      const std::string png = ReadFile(root / "one" / figure);
+      EXPECT_GT(png.size(), 5000u) << figure;
+      EXPECT_EQ(png.substr(0, 4), "\x89PNG") << figure;
+    }
+  }
   // collect rebuilds the same tables from the cases.
   fs::remove(root / "two" / "results.csv");
   const auto collect = RunFormation("collect " + (root / "two").string());
