@@ -339,31 +339,32 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
   SweepOutcome outcome;
   outcome.out_dir = options.out_dir;
   const fs::path cases_dir = fs::path(options.out_dir) / "cases";
-  std::vector<long> pending;
-  for (long c = options.shard - 1; c < sweep.cases; c += options.shards) {
-    ++outcome.shard_cases;
-    if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, c))) {
-      ++outcome.already_done;
-    } else {
-      pending.push_back(c);
-    }
+  // Case k of this shard is case shard − 1 + k·shards; nothing per case is kept in memory.
+  const long first = options.shard - 1;
+  outcome.shard_cases = first < sweep.cases ? (sweep.cases - 1 - first) / options.shards + 1 : 0;
+  const auto shard_case = [&](long k) { return first + k * options.shards; };
+  for (long k = 0; k < outcome.shard_cases; ++k) {
+    if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, shard_case(k)))) ++outcome.already_done;
   }
-  const int jobs = std::max(
-      1, std::min(options.jobs > 0
-                      ? options.jobs
-                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
-                  static_cast<int>(std::max<size_t>(1, pending.size()))));
-  std::atomic<size_t> next{0};
+  const long to_run = outcome.shard_cases - outcome.already_done;
+  const int jobs = static_cast<int>(std::max(
+      1L, std::min<long>(options.jobs > 0
+                             ? options.jobs
+                             : static_cast<long>(std::max(1u, std::thread::hardware_concurrency())),
+                         to_run)));
+  std::atomic<long> next{0};
   std::atomic<long> ran{0}, failed{0};
+  std::atomic<int> running{jobs};
   std::atomic<bool> interrupted{false};
   std::mutex error_mutex;
   std::string write_error;
-  const auto worker = [&](int worker_index) {
+  const auto run_cases = [&](int worker_index) {
     for (;;) {
       if (options.stop_requested && options.stop_requested->load()) return;
-      const size_t k = next.fetch_add(1);
-      if (k >= pending.size()) return;
-      const long index = pending[k];
+      const long k = next.fetch_add(1);
+      if (k >= outcome.shard_cases) return;
+      const long index = shard_case(k);
+      if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, index))) continue;
       const std::string name = CaseDirectoryName(sweep, index);
       const fs::path temporary = cases_dir / ("." + name + ".tmp." + std::to_string(::getpid()) +
                                               "." + std::to_string(worker_index));
@@ -400,6 +401,10 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
     }
   };
 
+  const auto worker = [&](int worker_index) {
+    run_cases(worker_index);
+    --running;
+  };
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker, j);
@@ -408,21 +413,18 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const long done = ran.load();
-    const bool finished = next.load() >= pending.size() + static_cast<size_t>(jobs) ||
-                          done == static_cast<long>(pending.size()) || interrupted.load() ||
-                          (options.stop_requested && options.stop_requested->load());
+    const bool finished = running.load() == 0;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.progress && (terminal || elapsed - last_report >= 10.0)) {
       last_report = elapsed;
       const double fraction =
-          pending.empty() ? 1.0 : static_cast<double>(done) / static_cast<double>(pending.size());
+          to_run == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(to_run);
       const double remaining = done > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
       const int width = 30, filled = static_cast<int>(fraction * width);
-      std::fprintf(stderr, "%s[%.*s%*s] %ld/%zu cases, %ld failed, %.0f s, eta %.0f s %s",
+      std::fprintf(stderr, "%s[%.*s%*s] %ld/%ld cases, %ld failed, %.0f s, eta %.0f s %s",
                    terminal ? "\r" : "", filled, "##############################", width - filled,
-                   "", done, pending.size(), failed.load(), elapsed, remaining,
-                   terminal ? "" : "\n");
+                   "", done, to_run, failed.load(), elapsed, remaining, terminal ? "" : "\n");
     }
     if (finished) break;
   }
