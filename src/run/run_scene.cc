@@ -200,10 +200,13 @@ CompareResult CompareScene(const CompareRequest& request) {
     }
   }
   if (!out.empty()) {
-    for (const auto& [name, text] :
-         {std::pair<const char*, std::string>{"comparison.csv", result.comparison.csv},
-          {"comparison.json",
-           ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary)}}) {
+    std::vector<std::pair<const char*, std::string>> files = {
+        {"comparison.json",
+         ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary)}};
+    // comparison.csv is a log (a row per robot and sample), written with the other logs.
+    if (request.outputs == RunOutputs::kLogs)
+      files.emplace_back("comparison.csv", result.comparison.csv);
+    for (const auto& [name, text] : files) {
       const std::string error = WriteFileAtomically((out / name).string(), text);
       if (!error.empty() && result.status == RunStatus::kOk) {
         result.status = RunStatus::kWriteFailed;

@@ -26,7 +26,7 @@ namespace formation {
 /// What RunScene writes into the run directory.
 enum class RunOutputs {
   kLogs,     ///< scene.yaml, summary.json, timing.json, trajectory.csv and the backend's logs
-  kSummary,  ///< scene.yaml, summary.json and timing.json only
+  kSummary,  ///< scene.yaml, summary.json and timing.json only (and comparison.json, not .csv)
 };
 
 /// One run of a scene on a backend.
