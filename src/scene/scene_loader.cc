@@ -10,6 +10,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -292,6 +294,37 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
 // domain error (sqrt(t-5)) would otherwise end the run as unstable at that instant. Runs of
 // more than kMaxScannedInstants steps are checked at that many evenly spaced instants, so a
 // long scene still loads in well under a second.
+// The first instant at which `text` is not finite over a run of `steps` control steps of
+// `dt` (checking every `stride`-th), or nothing. Remembered per text and timing: a sweep
+// loads the same scene's expressions thousands of times, and scanning them costs ~1 ms per
+// 10 s of run.
+std::optional<std::pair<double, double>> FirstNonFinite(const Expression& expression, double dt,
+                                                        long steps, long stride) {
+  static std::mutex mutex;
+  static std::map<std::string, std::optional<std::pair<double, double>>> known;
+  constexpr size_t kRemembered = 4096;
+  const std::string key = expression.text() + "\n" + FormatNumber(dt) + " " +
+                          std::to_string(steps) + " " + std::to_string(stride);
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = known.find(key);
+    if (found != known.end()) return found->second;
+  }
+  std::optional<std::pair<double, double>> bad;
+  for (long k = 0; k <= (expression.is_constant() ? 0 : steps); k += stride) {
+    const double t = static_cast<double>(k) * dt;
+    const double value = expression.Evaluate(t);
+    if (!std::isfinite(value)) {
+      bad = std::make_pair(t, value);
+      break;
+    }
+  }
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (known.size() >= kRemembered) known.clear();
+  known.emplace(key, bad);
+  return bad;
+}
+
 void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
   std::vector<std::pair<std::string, std::string>> expressions = {{"leader.path.x", scene.path.x},
                                                                   {"leader.path.y", scene.path.y}};
@@ -308,14 +341,10 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
     const std::string where =
         origin != scene.expression_origins.end() ? origin->second : source + ": " + key_path;
     const Expression expression(text, where);
-    for (long k = 0; k <= (expression.is_constant() ? 0 : steps); k += stride) {
-      const double t = static_cast<double>(k) * scene.time.dt;
-      const double value = expression.Evaluate(t);
-      if (!std::isfinite(value)) {
-        throw InputError(where + " = " + Quoted(text) + " is " + FormatNumber(value) +
-                         " at t = " + FormatNumber(t) +
-                         " s. Violated constraint: finite at every control instant");
-      }
+    if (const auto bad = FirstNonFinite(expression, scene.time.dt, steps, stride)) {
+      throw InputError(where + " = " + Quoted(text) + " is " + FormatNumber(bad->second) +
+                       " at t = " + FormatNumber(bad->first) +
+                       " s. Violated constraint: finite at every control instant");
     }
   }
 }

@@ -285,6 +285,43 @@ std::string WriteOrThrow(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
+CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& cases_dir_text,
+                         int worker, const std::atomic<bool>* stop_requested) {
+  const fs::path cases_dir = cases_dir_text;
+  const std::string name = CaseDirectoryName(sweep, index);
+  const fs::path temporary = cases_dir / ("." + name + ".tmp." + std::to_string(::getpid()) + "." +
+                                          std::to_string(worker));
+  std::error_code ignored;
+  if (!fs::create_directory(temporary, ignored)) {
+    // What a process killed mid-case left under this worker's name.
+    fs::remove_all(temporary, ignored);
+    fs::create_directories(temporary, ignored);
+  }
+  const CaseOutput output = RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested);
+  CaseOutcome outcome;
+  outcome.failed = output.failed;
+  if (output.interrupted) {
+    fs::remove_all(temporary, ignored);
+    outcome.interrupted = true;
+    return outcome;
+  }
+  outcome.error = WriteFileAtomically((temporary / "timing.csv").string(), output.timings);
+  if (outcome.error.empty()) {
+    outcome.error = WriteFileAtomically((temporary / "row.csv").string(), output.rows);
+  }
+  std::error_code renamed;
+  if (outcome.error.empty()) fs::rename(temporary, cases_dir / name, renamed);
+  if (renamed) {
+    // Another process finished the same case first (two shards given the same number): its
+    // copy is the same case, whole.
+    if (!CaseIsDone(cases_dir, name)) {
+      outcome.error = (cases_dir / name).string() + ": " + renamed.message();
+    }
+  }
+  if (renamed || !outcome.error.empty()) fs::remove_all(temporary, ignored);
+  return outcome;
+}
+
 std::string DefaultSweepDirectory(const std::string& sweep_path) {
   return (fs::path("runs") / fs::path(sweep_path).stem()).string();
 }
@@ -365,34 +402,15 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
       if (k >= outcome.shard_cases) return;
       const long index = shard_case(k);
       if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, index))) continue;
-      const std::string name = CaseDirectoryName(sweep, index);
-      const fs::path temporary = cases_dir / ("." + name + ".tmp." + std::to_string(::getpid()) +
-                                              "." + std::to_string(worker_index));
-      std::error_code ignored;
-      fs::remove_all(temporary, ignored);
-      fs::create_directories(temporary, ignored);
-      const CaseOutput output =
-          RunCase(sweep, ResolveCase(sweep, index), temporary, options.stop_requested);
+      const CaseOutcome output =
+          RunSweepCase(sweep, index, cases_dir.string(), worker_index, options.stop_requested);
       if (output.interrupted) {
-        fs::remove_all(temporary, ignored);
         interrupted = true;
         return;
       }
-      std::string error = WriteFileAtomically((temporary / "timing.csv").string(), output.timings);
-      if (error.empty()) error = WriteFileAtomically((temporary / "row.csv").string(), output.rows);
-      std::error_code renamed;
-      if (error.empty()) fs::rename(temporary, cases_dir / name, renamed);
-      if (renamed) {
-        // Another process finished the same case first (two shards given the same number):
-        // its copy is the same case, whole.
-        fs::remove_all(temporary, ignored);
-        if (!CaseIsDone(cases_dir, name))
-          error = (cases_dir / name).string() + ": " + renamed.message();
-      }
-      if (!error.empty()) {
-        fs::remove_all(temporary, ignored);
+      if (!output.error.empty()) {
         const std::lock_guard<std::mutex> lock(error_mutex);
-        if (write_error.empty()) write_error = error;
+        if (write_error.empty()) write_error = output.error;
         interrupted = true;
         return;
       }

@@ -43,6 +43,18 @@ struct SweepOutcome {
   bool tables_written = false;
 };
 
+/// How one case went (RunSweepCase).
+struct CaseOutcome {
+  bool failed = false;       ///< a row's status is not ok
+  bool interrupted = false;  ///< stopped by stop_requested; nothing was kept
+  std::string error;         ///< the case could not be written (nothing was kept)
+};
+
+/// Runs case `index` of `sweep` into CASES_DIR/<case>: written under a temporary name (of
+/// this process and `worker`) and renamed when whole. The unit of work of RunSweep.
+CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& cases_dir, int worker,
+                         const std::atomic<bool>* stop_requested);
+
 /// Default directory of a sweep file: runs/<file stem>.
 std::string DefaultSweepDirectory(const std::string& sweep_path);
 
