@@ -7,9 +7,14 @@
 #   - 20 bullet cases of the same scene: `--jobs 2` against `--jobs 1`.
 # Each time is the fastest of 5 (this VM's wall times vary by up to 40 % from run to run:
 # other tenants' load), the two sides of each ratio measured one after the other.
-#   tools/bench_sweep.sh [BUILD_DIR]
+#   - with --large: a 10^5-case ideal sweep of 1 s scenes (outputs: summary): the runner's
+#     peak memory at 10^4 and 10^5 cases (flat: nothing kept per case), and `collect` of it.
+#     Takes a few minutes and ~3 GB of disk under $TMPDIR.
+#   tools/bench_sweep.sh [--large] [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+large=0
+if [ "${1:-}" = "--large" ]; then large=1; shift; fi
 build=${1:-build}
 formation=$build/formation
 [ -x "$formation" ] || { echo "bench_sweep: $formation is missing; run tools/setup.sh" >&2; exit 1; }
@@ -46,6 +51,31 @@ mean_wall() {  # timings.csv -> mean simulation wall time per case [s]
 }
 
 repeats=5
+if [ "$large" = 1 ]; then
+  for cases in 10000 100000; do
+    cat > "$work/large$cases.yaml" <<SWEEP
+name: large$cases
+scene: $scene
+set: {time.duration: 1}
+random:
+  samples: $cases
+  seed: 1
+  draw:
+    leader.start.x: {uniform: [3.5, 4.5]}
+SWEEP
+    start=$(seconds)
+    /usr/bin/time -f "%M" -o "$work/rss$cases" "$formation" sweep "$work/large$cases.yaml" --jobs 2 -q \
+      --out "$work/large$cases"
+    end=$(seconds)
+    rm -f "$work/large$cases/results.csv"
+    collect_start=$(seconds)
+    "$formation" collect "$work/large$cases" 2>/dev/null
+    collect_end=$(seconds)
+    python3 -c "print(f'| {$cases} ideal cases of 1 s, --jobs 2 | {$end - $start:.1f} s | peak RSS {int(open(\"$work/rss$cases\").read()) / 1024:.1f} MB | collect {$collect_end - $collect_start:.2f} s (< 10 s) |')"
+    rm -rf "$work/large$cases"
+  done
+  exit 0
+fi
 write_sweep ideal200 ideal 200
 write_sweep bullet20 bullet 20
 jobs1=$(timed "$work/i1" "$formation" sweep "$work/ideal200.yaml" --jobs 1 -q --out "$work/i1")

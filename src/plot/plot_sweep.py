@@ -20,6 +20,7 @@ METRICS = [
     ("max_settling_time", "max settling time [s]"),
     ("max_backwards_fraction", "max fraction of time reversing"),
     ("differences", "differences physics vs ideal"),
+    ("mode_differences", "formation-mode differences (reversing, sides, settling)"),
 ]
 STYLE = {"ideal": "--", "bullet": "-", "compare": ":"}
 
@@ -72,9 +73,10 @@ def plot_metric(directory, rows, keys, metric, label, key):
     colours = {}
     for (backend, *other_values), group in sorted(groups.items()):
         colour = colours.setdefault(tuple(other_values), f"C{len(colours) % 10}")
-        if metric == "differences" and backend != "compare":
+        compare_metric = metric in ("differences", "mode_differences")
+        if compare_metric and backend != "compare":
             continue
-        if metric != "differences" and backend == "compare" and metric != "success_fraction":
+        if not compare_metric and backend == "compare" and metric != "success_fraction":
             continue
         xs = [values.index(r[key]) if not numeric else float(r[key]) for r in group]
         medians = [column(r, metric, "q50") for r in group]
@@ -111,7 +113,8 @@ def plot_heat_map(directory, rows, keys):
     backends = [b for b in ("ideal", "bullet", "compare") if any(r["backend"] == b for r in rows)]
     xs, _ = axis_values(rows, keys[1])
     ys, _ = axis_values(rows, keys[0])
-    fig, axes = plt.subplots(1, len(backends), figsize=(4.6 * len(backends), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(backends), figsize=(4.2 * len(backends) + 1.5, 4), squeeze=False,
+                             constrained_layout=True)
     for ax, backend in zip(axes[0], backends):
         grid = [[math.nan] * len(xs) for _ in ys]
         for row in rows:
@@ -127,7 +130,11 @@ def plot_heat_map(directory, rows, keys):
         ax.set_yticks(range(len(ys)), ys)
         ax.set_xlabel(keys[1])
         ax.set_ylabel(keys[0])
-        ax.set_title({"compare": "same outcome (no difference)"}.get(backend, f"{backend}: success"))
+        ax.set_title({"compare": "same formation mode on both"}.get(backend, f"{backend}: success"),
+                     fontsize=10)
+        if ax is not axes[0][0]:
+            ax.set_ylabel("")
+            ax.set_yticklabels([])
     fig.colorbar(image, ax=axes[0].tolist(), shrink=0.85, label="fraction of cases")
     path = os.path.join(directory, "sweep_success.png")
     fig.savefig(path, dpi=110)

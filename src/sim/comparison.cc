@@ -45,9 +45,11 @@ std::string Describe(Side side) {
          (side.left ? "to its left" : "to its right");
 }
 
+// `*mode_differences` counts the sentences that say the formation ended in another mode
+// (reversing on one backend only, another side of the robot followed, settling on one only).
 std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
                                      const RecordingSink& b, const RunSummary& sa,
-                                     const RunSummary& sb) {
+                                     const RunSummary& sb, long* mode_differences) {
   std::vector<std::string> sentences;
   const std::string& na = sa.backend;
   const std::string& nb = sb.backend;
@@ -63,6 +65,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     const RobotMetrics& ra = sa.robots[i];
     const RobotMetrics& rb = sb.robots[i];
     if ((ra.backwards_fraction > kMostly) != (rb.backwards_fraction > kMostly)) {
+      ++*mode_differences;
       sentences.push_back(ra.name + " drives backwards " + Percent(rb.backwards_fraction) +
                           " of the run under " + nb + ", " + Percent(ra.backwards_fraction) +
                           " under " + na + ".");
@@ -90,6 +93,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
                       sb.robots[i].final_error, nb.c_str(), sa.robots[i].final_error, na.c_str());
         unsettled = text;
       }
+      ++*mode_differences;
       sentences.push_back(
           scene.robots[i].name +
           (settled ? " ends on the mirrored side of " : " ends on another side of ") +
@@ -107,6 +111,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       const RobotMetrics& unsettled = ra.settling_time < 0 ? ra : rb;
       char error[32];
       std::snprintf(error, sizeof(error), "%.3g", unsettled.final_error);
+      ++*mode_differences;
       sentences.push_back(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
                           Seconds(settled.settling_time) + ") but not under " + no + " (" + error +
                           " m from it at the end).");
@@ -191,7 +196,8 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
     comparison.robots[i].rms_position =
         samples ? std::sqrt(squared[i] / static_cast<double>(samples)) : 0.0;
   }
-  comparison.differences = Differences(scene, a, b, summary_a, summary_b);
+  comparison.differences =
+      Differences(scene, a, b, summary_a, summary_b, &comparison.mode_differences);
   return comparison;
 }
 
@@ -228,7 +234,8 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, co
     }
     json += "}";
   }
-  json += "\n  ],\n  \"differences\": [";
+  json += "\n  ],\n  \"mode_differences\": " + std::to_string(comparison.mode_differences);
+  json += ",\n  \"differences\": [";
   for (size_t i = 0; i < comparison.differences.size(); ++i) {
     json += std::string(i ? "," : "") + "\n    " + JsonString(comparison.differences[i]);
   }

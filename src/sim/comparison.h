@@ -42,6 +42,10 @@ struct Comparison {
   /// it follows, a robot settling on one backend only, collisions, a fault, sustained
   /// saturation, direction chatter. Empty when there is none.
   std::vector<std::string> differences;
+  /// How many of them say the formation ended in another mode than in run a: a robot reversing
+  /// on one backend only, a follower on another side of the robot it follows, a robot settling
+  /// on one backend only. The others (faults, saturation, chatter, collisions) are about how.
+  long mode_differences = 0;
 };
 
 /// Compares run `b` against run `a` of `scene`; `summary_a` and `summary_b` are their

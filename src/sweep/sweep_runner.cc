@@ -29,9 +29,12 @@ const std::vector<std::string>& MetricNames() {
   static const std::vector<std::string> names = {
       "max_final_error", "max_rms_error_last25",   "max_settling_time",   "max_backwards_fraction",
       "collisions",      "max_saturated_fraction", "max_final_deviation", "max_position_deviation",
-      "differences"};
+      "differences",     "mode_differences"};
   return names;
 }
+// Metrics 0-3 come before the per-robot columns, the rest after them.
+constexpr size_t kMetricsBeforeRobots = 4;
+constexpr size_t kMetricCount = 10;
 constexpr size_t kRobotColumns = 4;  // final_error, rms_error_last25, settling_time, backwards
 
 // A row's numbers, as collect reads them back.
@@ -84,7 +87,7 @@ struct RunRowValues {
   std::string status;
   long steps = 0;
   std::vector<double> robot;  // per robot kRobotColumns values
-  double metrics[9];
+  double metrics[kMetricCount];
   std::string message;
 };
 
@@ -93,11 +96,11 @@ std::string RowText(const Sweep& sweep, const SweepCase& c, const std::string& b
   std::string text = std::to_string(c.index) + "," + backend;
   for (const std::string& value : c.values) text += "," + CsvField(value);
   text += "," + row.status + "," + std::to_string(row.steps);
-  for (int m = 0; m < 4; ++m) text += "," + Number(row.metrics[m]);
+  for (size_t m = 0; m < kMetricsBeforeRobots; ++m) text += "," + Number(row.metrics[m]);
   for (size_t i = 0; i < sweep.robots.size() * kRobotColumns; ++i) {
     text += "," + (i < row.robot.size() ? Number(row.robot[i]) : std::string());
   }
-  for (int m = 4; m < 9; ++m) text += "," + Number(row.metrics[m]);
+  for (size_t m = kMetricsBeforeRobots; m < kMetricCount; ++m) text += "," + Number(row.metrics[m]);
   return text + "," + CsvField(row.message) + "\n";
 }
 
@@ -145,6 +148,7 @@ RunRowValues CompareRow(const CompareResult& result) {
   }
   row.metrics[6] = max_final, row.metrics[7] = max_position;
   row.metrics[8] = static_cast<double>(result.comparison.differences.size());
+  row.metrics[9] = static_cast<double>(result.comparison.mode_differences);
   return row;
 }
 
@@ -344,7 +348,7 @@ std::string ResultsHeader(const Sweep& sweep) {
       header += "," + CsvField(robot + "." + metric);
     }
   }
-  for (int m = 4; m < 9; ++m) header += "," + MetricNames()[m];
+  for (size_t m = kMetricsBeforeRobots; m < kMetricCount; ++m) header += "," + MetricNames()[m];
   return header + ",message\n";
 }
 
@@ -499,10 +503,11 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
     std::istringstream lines(rows);
     for (std::string line; std::getline(lines, line);) {
       const std::vector<std::string> fields = SplitCsvLine(line);
-      if (fields.size() != first_metric + 4 + robot_columns + 5 + 1) {
+      const size_t expected_fields = first_metric + kMetricCount + robot_columns + 1;
+      if (fields.size() != expected_fields) {
         throw InputError((case_dir / "row.csv").string() + ": a row with " +
                          std::to_string(fields.size()) + " fields; the sweep's rows have " +
-                         std::to_string(first_metric + 4 + robot_columns + 6) +
+                         std::to_string(expected_fields) +
                          " (was the case written by another version?)");
       }
       const std::string& backend = fields[1];
@@ -513,15 +518,16 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
       std::vector<double> numbers(metrics.size(), NAN);
       for (size_t m = 0; m < metrics.size(); ++m) {
         const std::string& text =
-            fields[m < 4 ? first_metric + m : first_metric + 4 + robot_columns + (m - 4)];
+            fields[m < kMetricsBeforeRobots ? first_metric + m : first_metric + robot_columns + m];
         if (!text.empty()) numbers[m] = std::strtod(text.c_str(), nullptr);
       }
       bool success = ok;
       if (backend == "compare") {
-        success = success && numbers[8] == 0.0;
+        // The same formation mode on both backends.
+        success = success && numbers[9] == 0.0;
       } else {
         for (size_t r = 0; r < sweep.robots.size(); ++r) {
-          const std::string& text = fields[first_metric + 4 + r * kRobotColumns];
+          const std::string& text = fields[first_metric + kMetricsBeforeRobots + r * kRobotColumns];
           success = success && !text.empty() && std::strtod(text.c_str(), nullptr) < kSettledError;
         }
       }

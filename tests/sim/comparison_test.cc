@@ -52,6 +52,7 @@ TEST(Comparison, TheSameOutcomeListsNoDifference) {
   const Comparison comparison =
       CompareRuns(TwoRobots(), a, b, Summary("ideal", 0.0, 0.5), Summary("bullet", 0.0, 0.6));
   EXPECT_TRUE(comparison.differences.empty()) << comparison.differences[0];
+  EXPECT_EQ(comparison.mode_differences, 0);
   EXPECT_NEAR(comparison.robots[1].max_position, 0.01, 1e-12);
 }
 
@@ -69,6 +70,8 @@ TEST(Comparison, AReversingLeaderAndAMirroredFollowerAreNamed) {
   EXPECT_NE(comparison.differences.back().find("settles within 5 cm of its slot under ideal"),
             std::string::npos)
       << comparison.differences.back();
+  // Reversing, the other side and settling are each a different formation mode.
+  EXPECT_EQ(comparison.mode_differences, static_cast<long>(comparison.differences.size()));
 }
 
 TEST(Comparison, AFollowerOnAnotherSideButNotInItsSlotIsNotCalledMirrored) {
@@ -113,6 +116,7 @@ TEST(Comparison, AFaultIsNamedFirst) {
   EXPECT_EQ(comparison.differences[0],
             "The bullet run ended unstable at t = 0.5 s: robot b (bullet): the chassis flipped "
             "(tilt 61°)");
+  EXPECT_EQ(comparison.mode_differences, 0) << "a fault is not a formation mode";
 }
 
 }  // namespace
