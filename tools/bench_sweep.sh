@@ -63,15 +63,17 @@ random:
   draw:
     leader.start.x: {uniform: [3.5, 4.5]}
 SWEEP
+    # Shard 1/2 runs half the cases and does not collect: the runner's own peak memory.
     start=$(seconds)
     /usr/bin/time -f "%M" -o "$work/rss$cases" "$formation" sweep "$work/large$cases.yaml" --jobs 2 -q \
-      --out "$work/large$cases"
+      --shard 1/2 --out "$work/large$cases"
+    "$formation" sweep "$work/large$cases.yaml" --jobs 2 -q --shard 2/2 --out "$work/large$cases"
     end=$(seconds)
     rm -f "$work/large$cases/results.csv"
     collect_start=$(seconds)
-    "$formation" collect "$work/large$cases" 2>/dev/null
+    /usr/bin/time -f "%M" -o "$work/collect_rss$cases" "$formation" collect "$work/large$cases" 2>/dev/null
     collect_end=$(seconds)
-    python3 -c "print(f'| {$cases} ideal cases of 1 s, --jobs 2 | {$end - $start:.1f} s | peak RSS {int(open(\"$work/rss$cases\").read()) / 1024:.1f} MB | collect {$collect_end - $collect_start:.2f} s (< 10 s) |')"
+    python3 -c "print(f'| {$cases} ideal cases of 1 s, --jobs 2, two shards | {$end - $start:.1f} s | runner peak RSS {int(open(\"$work/rss$cases\").read()) / 1024:.1f} MB | collect {$collect_end - $collect_start:.2f} s (< 10 s), peak RSS {int(open(\"$work/collect_rss$cases\").read()) / 1024:.1f} MB |')"
     rm -rf "$work/large$cases"
   done
   exit 0

@@ -264,6 +264,38 @@ void AppendStatistics(std::vector<double> values, std::string* text) {
   }
 }
 
+// A table written as it is built, under a temporary name renamed by Commit(), so that readers
+// see the old table or the whole new one. Throws InputError when the file cannot be written.
+class StreamedTable {
+ public:
+  explicit StreamedTable(const fs::path& path)
+      : path_(path),
+        temporary_(path.string() + ".tmp." + std::to_string(::getpid())),
+        file_(temporary_.string()) {}
+  ~StreamedTable() {
+    if (committed_) return;
+    file_.Close();
+    std::error_code ignored;
+    fs::remove(temporary_, ignored);
+  }
+  void Write(const std::string& text) {
+    if (!file_.Write(text)) throw InputError(file_.error());
+  }
+  void Commit() {
+    if (!file_.Close()) throw InputError(file_.error());
+    std::error_code error;
+    fs::rename(temporary_, path_, error);
+    if (error) throw InputError(path_.string() + ": cannot write the file: " + error.message());
+    committed_ = true;
+  }
+
+ private:
+  fs::path path_;
+  fs::path temporary_;
+  OutputFile file_;
+  bool committed_ = false;
+};
+
 Sweep LoadResolvedSweep(const fs::path& dir) {
   if (!fs::exists(dir / "sweep.yaml")) {
     throw InputError(dir.string() +
@@ -481,8 +513,12 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
   std::vector<std::string> row_backends = sweep.backends;
   if (sweep.compares()) row_backends.push_back("compare");
 
-  std::string results = ResultsHeader(sweep);
-  std::string timings = "case,backend,wall_time\n";
+  // The row tables are streamed to their files (10^5 cases make ~30 MB of rows); only each
+  // metric's values stay in memory, for the quantiles of points.csv.
+  StreamedTable results(dir / "results.csv");
+  StreamedTable timings(dir / "timings.csv");
+  results.Write(ResultsHeader(sweep));
+  timings.Write("case,backend,wall_time\n");
   // Per grid point and row backend: each metric's values, successes and count.
   struct PointStatistics {
     std::vector<std::vector<double>> metric_values;
@@ -497,8 +533,8 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
     if (!fs::exists(case_dir / "row.csv")) continue;
     ++outcome.present;
     const std::string rows = ReadText(case_dir / "row.csv");
-    timings += ReadText(case_dir / "timing.csv");
-    results += rows;
+    timings.Write(ReadText(case_dir / "timing.csv"));
+    results.Write(rows);
     bool failed = false;
     std::istringstream lines(rows);
     for (std::string line; std::getline(lines, line);) {
@@ -565,9 +601,9 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
       table += "\n";
     }
   }
-  WriteOrThrow(dir / "results.csv", results);
+  results.Commit();
   WriteOrThrow(dir / "points.csv", table);
-  WriteOrThrow(dir / "timings.csv", timings);
+  timings.Commit();
   return outcome;
 }
 
