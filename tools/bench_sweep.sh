@@ -52,7 +52,7 @@ mean_wall() {  # timings.csv -> mean simulation wall time per case [s]
 
 repeats=5
 if [ "$large" = 1 ]; then
-  for cases in 10000 100000; do
+  for cases in ${FORMATION_BENCH_LARGE_CASES:-10000 100000}; do
     cat > "$work/large$cases.yaml" <<SWEEP
 name: large$cases
 scene: $scene
