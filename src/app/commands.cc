@@ -185,6 +185,12 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
     if (options.log_every) time.log_every = *options.log_every;
     if (options.dt && !options.log_every && time.log_every < time.dt) time.log_every = time.dt;
     OverrideTime(time, "command line (--duration/--dt/--log-every)", &scene);
+    // Recorded with the --set overrides, so that the resolved scene.yaml says what changed.
+    if (options.duration)
+      scene.overrides.push_back("--duration " + FormatNumber(*options.duration));
+    if (options.dt) scene.overrides.push_back("--dt " + FormatNumber(*options.dt));
+    if (options.log_every)
+      scene.overrides.push_back("--log-every " + FormatNumber(*options.log_every));
   }
   return scene;
 }
