@@ -35,7 +35,9 @@ random:
     leader.start.x: {uniform: [3.5, 4.5]}
 SWEEP
 }
-seconds() { python3 -c 'import sys,time; print(time.monotonic())'; }
+# Bash's own clock: starting a process to read one (python3 takes ~0.3 s to start here) would
+# add its start-up to every measurement.
+seconds() { echo "$EPOCHREALTIME"; }
 timed() {  # out_dir command... -> the fastest wall time of $repeats [s], out_dir removed before each
   local out=$1 best="" start end
   shift
