@@ -1,10 +1,11 @@
 # One small library per folder; dependencies point one way:
-#   common <- scene <- formation (control law)
+#   common <- input (expressions, YAML reading) <- scene <- formation (control law)
 #                   <- plant (ideal backend) <- sim (step loop, logs) <- app (CLI)
 #                   <- model (robot files, meshes) <- physics (Bullet backend) <- run
 #   run (the run API: backends by name, run and compare a scene, write the run directory)
 #     <- sweep (studies of many runs) <- app (CLI)
-# The YAML parser is private to scene, muParser to scene's Expression.
+# The YAML parser is private to the libraries that read files (scene, model, sweep), muParser
+# to input's Expression.
 
 configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/formation_version.h)
 
@@ -14,13 +15,18 @@ target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 formation_set_warnings(formation_common)
 
-add_library(formation_scene scene/scene_loader.cc scene/expression.cc scene/overrides.cc)
-target_link_libraries(formation_scene PUBLIC formation_common PRIVATE yaml-cpp muparser::muparser)
+# Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
+add_library(formation_input input/expression.cc)
+target_link_libraries(formation_input PUBLIC formation_common PRIVATE muparser::muparser)
+formation_set_warnings(formation_input)
+
+add_library(formation_scene scene/scene_loader.cc scene/overrides.cc)
+target_link_libraries(formation_scene PUBLIC formation_input PRIVATE yaml-cpp)
 formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
 add_library(formation_model model/mesh.cc model/robot_model.cc)
-target_link_libraries(formation_model PUBLIC formation_scene PRIVATE yaml-cpp tinyobjloader::tinyobjloader)
+target_link_libraries(formation_model PUBLIC formation_input PRIVATE yaml-cpp tinyobjloader::tinyobjloader)
 formation_set_warnings(formation_model)
 
 add_library(formation_control formation/sliding_mode.cc)

@@ -16,7 +16,7 @@ endfunction()
 
 formation_add_test(fast_math_test common/fast_math_test.cc)
 formation_add_test(scene_loader_test scene/scene_loader_test.cc)
-formation_add_test(expression_test scene/expression_test.cc)
+formation_add_test(expression_test input/expression_test.cc)
 formation_add_test(overrides_test scene/overrides_test.cc)
 formation_add_test(sliding_mode_test formation/sliding_mode_test.cc)
 formation_add_test(ideal_plant_test plant/ideal_plant_test.cc)

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "plant/robot_state.h"
-#include "scene/expression.h"
+#include "input/expression.h"
 #include "scene/scene.h"
 
 namespace formation {

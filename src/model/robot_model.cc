@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "common/input_file.h"
-#include "scene/yaml_reader.h"
+#include "input/yaml_reader.h"
 
 namespace formation {
 namespace {

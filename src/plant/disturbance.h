@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "scene/expression.h"
+#include "input/expression.h"
 #include "scene/scene.h"
 
 namespace formation {

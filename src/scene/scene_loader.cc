@@ -20,9 +20,9 @@
 #include "common/input_file.h"
 #include "common/number_format.h"
 #include "formation_version.h"
-#include "scene/expression.h"
+#include "input/expression.h"
 #include "scene/yaml_overrides.h"
-#include "scene/yaml_reader.h"
+#include "input/yaml_reader.h"
 
 namespace formation {
 namespace {

@@ -13,7 +13,7 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "scene/scene_loader.h"
-#include "scene/yaml_reader.h"
+#include "input/yaml_reader.h"
 
 namespace formation {
 namespace fs = std::filesystem;

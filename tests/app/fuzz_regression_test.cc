@@ -10,7 +10,7 @@
 #include "common/error.h"
 #include "model/mesh.h"
 #include "model/robot_model.h"
-#include "scene/expression.h"
+#include "input/expression.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_reader.h"
 #include "test_util.h"

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "common/error.h"
-#include "scene/expression.h"
+#include "input/expression.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,4 +1,4 @@
-#include "scene/expression.h"
+#include "input/expression.h"
 
 #include <gtest/gtest.h>
 

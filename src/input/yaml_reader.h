@@ -1,5 +1,5 @@
 #pragma once
-// Reading YAML input files (scenes, robot models) with messages that name the file, line,
+// Reading YAML input files (scenes, robot models, sweeps) with messages that name the file, line,
 // column, key path, value and the violated constraint. Internal to the libraries that parse
 // YAML; nothing outside them sees yaml-cpp.
 
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "scene/expression.h"
+#include "input/expression.h"
 
 namespace formation {
 
