@@ -11,7 +11,7 @@ pkg_check_modules(OSMESA REQUIRED osmesa)
 add_library(formation_render frame_scene.cc gl_rasterizer.cc png_writer.cc frame_recorder.cc)
 target_include_directories(formation_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(formation_render
-  PUBLIC formation_sim formation_model Eigen3::Eigen
+  PUBLIC formation_core formation_model Eigen3::Eigen
   PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
 target_include_directories(formation_render PRIVATE ${OSMESA_INCLUDE_DIRS})
 formation_set_warnings(formation_render)

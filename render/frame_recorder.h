@@ -11,7 +11,7 @@
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
 #include "render/png_writer.h"
-#include "sim/simulator.h"
+#include "core/trajectory_sink.h"
 
 namespace formation {
 

@@ -17,7 +17,7 @@
 #include <cstdio>
 
 #include "common/error.h"
-#include "formation/sliding_mode.h"
+#include "core/reference_path.h"
 
 namespace formation {
 namespace {

@@ -1,7 +1,11 @@
 # One small library per folder; dependencies point one way:
-#   common <- input (expressions, YAML reading) <- scene <- formation (control law)
-#                   <- plant (ideal backend) <- sim (step loop, logs) <- app (CLI)
-#                   <- model (robot files, meshes) <- physics (Bullet backend) <- run
+#   common <- input (expressions, YAML reading) <- scene (the read-only Scene)
+#          <- core (states, commands, reference path, disturbances, log sinks)
+#          <- formation (control law), plant (Plant interface, ideal backend)
+#          <- sim (step loop, metrics, logs, comparison)
+#   input <- model (robot files, meshes);  model + plant <- physics (Bullet backend)
+#   model + core <- render (frames)
+#   sim + physics <- run
 #   run (the run API: backends by name, run and compare a scene, write the run directory)
 #     <- sweep (studies of many runs) <- app (CLI)
 # The YAML parser is private to the libraries that read files (scene, model, sweep), muParser
@@ -29,12 +33,18 @@ add_library(formation_model model/mesh.cc model/robot_model.cc)
 target_link_libraries(formation_model PUBLIC formation_input PRIVATE yaml-cpp tinyobjloader::tinyobjloader)
 formation_set_warnings(formation_model)
 
+# Types shared by the formation layer, the backends and the renderer: robot states and
+# commands, the reference path, disturbances, what the controllers computed, log sinks.
+add_library(formation_core core/reference_path.cc core/disturbance.cc)
+target_link_libraries(formation_core PUBLIC formation_scene)
+formation_set_warnings(formation_core)
+
 add_library(formation_control formation/sliding_mode.cc)
-target_link_libraries(formation_control PUBLIC formation_scene)
+target_link_libraries(formation_control PUBLIC formation_core)
 formation_set_warnings(formation_control)
 
-add_library(formation_plant plant/disturbance.cc plant/ideal_plant.cc)
-target_link_libraries(formation_plant PUBLIC formation_scene)
+add_library(formation_plant plant/ideal_plant.cc)
+target_link_libraries(formation_plant PUBLIC formation_core)
 formation_set_warnings(formation_plant)
 
 add_library(formation_sim sim/simulator.cc sim/run_summary.cc sim/trajectory_csv.cc
@@ -47,7 +57,7 @@ formation_set_warnings(formation_sim)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/tracker_csv.cc)
-target_link_libraries(formation_physics PUBLIC formation_model formation_sim PRIVATE PkgConfig::BULLET)
+target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
 
 # `formation plot` looks for its script next to the executable.

@@ -28,21 +28,12 @@
 
 #include <vector>
 
-#include "plant/robot_state.h"
-#include "input/expression.h"
+#include "core/control_output.h"
+#include "core/reference_path.h"
+#include "core/robot_state.h"
 #include "scene/scene.h"
 
 namespace formation {
-
-/// A desired position and its first two time derivatives (world frame).
-struct TrackingTarget {
-  double x = 0.0;   ///< [m]
-  double y = 0.0;   ///< [m]
-  double vx = 0.0;  ///< [m/s]
-  double vy = 0.0;  ///< [m/s]
-  double ax = 0.0;  ///< [m/s²]
-  double ay = 0.0;  ///< [m/s²]
-};
 
 /// One robot's command.
 struct RobotCommand {
@@ -69,48 +60,6 @@ struct FollowedRobot {
 
 /// The target of a follower whose slot is q = (slot_x, slot_y) in `followed`'s frame.
 TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y);
-
-/// The leader's desired path p_d(t) with derivatives by central differences.
-class LeaderPath {
- public:
-  /// Compiles the path expressions of `scene`. Throws InputError on a bad expression.
-  explicit LeaderPath(const Scene& scene);
-  /// p_d, ṗ_d, p̈_d at t [s].
-  TrackingTarget At(double t) const;
-
- private:
-  Expression x_;
-  Expression y_;
-};
-
-/// What each follower knew of the robot it follows at one instant (FollowedRobot, one array
-/// per field, indexed by the follower). Unused for the leader.
-struct FollowedStates {
-  std::vector<double> x, y, v, theta;  ///< [m], [m], [m/s], [rad]
-  std::vector<double> v_dot;           ///< [m/s²]
-  std::vector<double> heading_rate;    ///< [rad/s]
-
-  void Resize(int count) {
-    for (std::vector<double>* field : {&x, &y, &v, &theta, &v_dot, &heading_rate}) {
-      field->assign(count, 0.0);
-    }
-  }
-};
-
-/// Commands and desired positions for all robots at one instant, and the inputs they came from.
-struct ControlOutput {
-  Commands commands;
-  std::vector<double> x_ref;      ///< desired x [m]
-  std::vector<double> y_ref;      ///< desired y [m]
-  std::vector<double> vbar_sign;  ///< sign of the V̄ each robot used (±1)
-  FollowedStates followed;
-
-  void Resize(int count) {
-    commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
-    vbar_sign.assign(count, 1.0);
-    followed.Resize(count);
-  }
-};
 
 /// What the law remembers between control instants: each robot's direction s of
 /// low_speed: hysteresis (±1). The controller itself stays a const function of its inputs.

@@ -16,7 +16,7 @@
 #include "common/number_format.h"
 #include "physics/indexed_island_world.h"
 #include "physics/tracker.h"
-#include "plant/disturbance.h"
+#include "core/disturbance.h"
 #include "scene/scene_loader.h"
 
 namespace formation {

@@ -11,7 +11,7 @@
 
 #include "common/output_file.h"
 #include "physics/bullet_plant.h"
-#include "sim/simulator.h"
+#include "core/trajectory_sink.h"
 
 namespace formation {
 

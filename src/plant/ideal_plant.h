@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "plant/disturbance.h"
+#include "core/disturbance.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
 

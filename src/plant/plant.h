@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "plant/robot_state.h"
+#include "core/robot_state.h"
 
 namespace formation {
 

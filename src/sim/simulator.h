@@ -21,46 +21,13 @@
 #include <functional>
 #include <vector>
 
+#include "core/trajectory_sink.h"
 #include "formation/sliding_mode.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
 #include "sim/run_summary.h"
 
 namespace formation {
-
-/// Receives the logged samples of a run.
-class TrajectorySink {
- public:
-  virtual ~TrajectorySink() = default;
-  /// One logged instant t [s]; returns false when the sample could not be stored (a full disk),
-  /// which ends the run with status write_failed and `error()` as its message.
-  virtual bool Record(double t, const RobotStates& states, const ControlOutput& control) = 0;
-  virtual std::string error() const = 0;
-  /// Finishes what the sink writes (flushes a file, waits for encoders) once the run is over;
-  /// false (and error()) when something could not be stored. Sinks in memory have nothing to do.
-  virtual bool Close() { return error().empty(); }
-};
-
-/// Forwards every sample to several sinks; fails when any of them fails.
-class TeeSink final : public TrajectorySink {
- public:
-  explicit TeeSink(std::vector<TrajectorySink*> sinks) : sinks_(std::move(sinks)) {}
-  bool Record(double t, const RobotStates& states, const ControlOutput& control) override {
-    for (TrajectorySink* sink : sinks_) {
-      if (!sink->Record(t, states, control)) return false;
-    }
-    return true;
-  }
-  std::string error() const override {
-    for (TrajectorySink* sink : sinks_) {
-      if (!sink->error().empty()) return sink->error();
-    }
-    return "";
-  }
-
- private:
-  std::vector<TrajectorySink*> sinks_;
-};
 
 /// Options of one run.
 struct RunOptions {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/robot_state.h"
+#include "core/robot_state.h"
 #include "scene/scene.h"
 
 namespace formation {

@@ -1,4 +1,4 @@
-#include "plant/disturbance.h"
+#include "core/disturbance.h"
 
 namespace formation {
 
@@ -14,9 +14,9 @@ DisturbanceTable::DisturbanceTable(const Scene& scene) {
     if (group < 0) {
       group = static_cast<int>(specs.size());
       specs.push_back(&robot.disturbance);
-      groups_.push_back({Expression(robot.disturbance.v, robot.key_path + ".disturbance.v"),
-                         Expression(robot.disturbance.theta,
-                                    robot.key_path + ".disturbance.theta")});
+      groups_.push_back(
+          {Expression(robot.disturbance.v, robot.key_path + ".disturbance.v"),
+           Expression(robot.disturbance.theta, robot.key_path + ".disturbance.theta")});
     }
     group_of_.push_back(group);
   }
