@@ -148,7 +148,6 @@ ControllerMemory FormationController::InitialMemory() const {
 }
 
 void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
-                                       const std::vector<double>& heading_rates,
                                        ControllerMemory* memory, ControlOutput* out) const {
   const LevelRange range = levels_[level];
   double* direction = memory->direction.data();
@@ -166,18 +165,7 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
     x_ref[0] = target.x, y_ref[0] = target.y;
     return;
   }
-  // What each follower knows of the robot it follows (NOTES.md), gathered first so that the
-  // loop below reads only contiguous arrays and vectorises.
-  FollowedStates& f = out->followed;
-  for (int i = range.begin; i < range.end; ++i) {
-    const int l = follows_[i];
-    f.x[i] = states.x[l];
-    f.y[i] = states.y[l];
-    f.v[i] = states.v[l];
-    f.theta[i] = states.theta[l];
-    f.v_dot[i] = lambda_v_[l] * (v_cmd[l] - states.v[l]);
-    f.heading_rate[i] = heading_rates[l];
-  }
+  const FollowedStates& f = out->followed;
   // Each follower writes only its own elements of these distinct arrays.
 #pragma GCC ivdep
   for (int i = range.begin; i < range.end; ++i) {

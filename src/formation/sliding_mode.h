@@ -89,11 +89,10 @@ class FormationController {
   ControllerMemory InitialMemory() const;
 
   /// Computes the commands and desired positions of the robots of `levels()[level]` at time t
-  /// [s], and updates their directions in *memory. For level > 0 it reads the commands
-  /// already in *out and the measured heading rates (`heading_rates`, indexed by robot) of
-  /// the robots they follow.
-  void ComputeLevel(int level, double t, const RobotStates& states,
-                    const std::vector<double>& heading_rates, ControllerMemory* memory,
+  /// [s] from `states` (what each robot measured of itself) and, for followers, what they
+  /// received from the robot they follow (out->followed, filled by the communicate stage), and
+  /// updates their directions in *memory. It reads nothing of other robots.
+  void ComputeLevel(int level, double t, const RobotStates& states, ControllerMemory* memory,
                     ControlOutput* out) const;
 
  private:

@@ -6,6 +6,7 @@
 
 #include "common/number_format.h"
 #include "formation_version.h"
+#include "sim/links.h"
 
 namespace formation {
 namespace {
@@ -136,35 +137,44 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.warnings = scene.warnings;
   for (std::string& warning : plant.StartWarnings()) summary.warnings.push_back(std::move(warning));
 
-  ControlOutput control;
-  control.Resize(count);
-  ControllerMemory memory = controller.InitialMemory();
-  std::vector<double> heading_rates(count, 0.0);
+  RunState state;
+  state.control.Resize(count);
+  state.memory = controller.InitialMemory();
+  state.heading_rates.assign(count, 0.0);
+  ControlOutput& control = state.control;
+  const Links links(scene);
   MetricsAccumulator metrics(count);
 
   plant.Reset();
-  long k = 0;
-  for (;; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    // Sample, then compute commands in dependency order.
-    const RobotStates& states = plant.states();
+  for (state.step = 0;; ++state.step) {
+    const long k = state.step;
+    const double t = state.t = static_cast<double>(k) * dt;
+    // Sense: what each robot measures of itself at t_k.
+    const RobotStates& measured = plant.states();
+    // Communicate and compute, level by level: a follower receives what the robot it follows
+    // broadcast after computing its command at this instant, with its measured heading rate.
     for (size_t level = 0; level < controller.levels().size(); ++level) {
-      controller.ComputeLevel(static_cast<int>(level), t, states, heading_rates, &memory, &control);
+      const LevelRange range = controller.levels()[level];
+      if (level > 0) {
+        links.Deliver(range, measured, control.commands, state.heading_rates, &control.followed);
+      }
+      controller.ComputeLevel(static_cast<int>(level), t, measured, &state.memory, &control);
       if (level + 1 < controller.levels().size()) {
-        const LevelRange range = controller.levels()[level];
-        plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &heading_rates);
+        plant.MeasureHeadingRates(range.begin, range.end, control.commands, t,
+                                  &state.heading_rates);
       }
     }
     // Stop on numerical trouble, keeping what was logged.
-    if (const std::string bad = FindBadValue(scene, states, control); !bad.empty()) {
+    if (const std::string bad = FindBadValue(scene, measured, control); !bad.empty()) {
       summary.status = RunStatus::kUnstable;
       summary.message = "unstable at t = " + FormatNumber(t) + " s: " + bad;
       break;
     }
-    metrics.Add(k, dt, k >= last_quarter_start, states, control);
+    // Log: ground truth and what the controllers used.
+    metrics.Add(k, dt, k >= last_quarter_start, measured, control);
     summary.steps = k;
     summary.simulated_time = t;
-    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, states, control)) {
+    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, measured, control)) {
       summary.status = RunStatus::kWriteFailed;
       summary.message = options.sink->error();
       break;
@@ -178,6 +188,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     if (options.progress && k % progress_stride == 0) {
       options.progress(static_cast<double>(k) / static_cast<double>(steps));
     }
+    // Advance: the plant holds the commands over [t_k, t_k + dt].
     plant.Advance(control.commands, t, dt);
     if (const std::string fault = plant.fault(); !fault.empty()) {
       summary.status = RunStatus::kUnstable;

@@ -1,20 +1,24 @@
 #pragma once
-// The step loop, written once for every backend.
+// The step loop, written once for every backend, in explicit stages:
 //
 //   plant.Reset(); memory = controller.InitialMemory()
 //   for k = 0, 1, …, steps:                    t_k = k·dt, steps = duration/dt
-//     states = plant.states()                  sample the states at t_k
+//     sense:   measured = plant.states()       what each robot measures of itself at t_k
 //     for each dependency level (leader first, then followers of followers):
-//       controller.ComputeLevel(..., &memory)  commands at t_k (zero-order hold); each
-//                                              robot's direction s of low_speed: hysteresis
-//       plant.MeasureHeadingRates(...)         what the next level's followers see
+//       communicate: links.Deliver(...)        what each follower received from the robot it
+//                                              follows (its broadcast after computing at t_k)
+//       compute: controller.ComputeLevel(...)  commands at t_k from measurements and received
+//                                              messages only (zero-order hold); each robot's
+//                                              direction s of low_speed: hysteresis
+//       sense:   plant.MeasureHeadingRates(...) the heading rate the level broadcasts
 //     check the states and commands            non-finite or diverged -> status unstable
-//     update the metrics                       errors, reversing, sign flips of V̄
-//     if k is a multiple of the log stride: sink.Record(t_k, ...)
+//     log:     metrics; sink.Record(t_k, ...)  ground truth and what the controllers used,
+//                                              every log stride
 //     if k == steps: stop
-//     plant.Advance(commands, t_k, dt)         hold the commands over [t_k, t_k + dt]
+//     advance: plant.Advance(commands, t_k, dt) hold the commands over [t_k, t_k + dt]
 //     if plant.fault(): status unstable        a body flipped, left the ground, ...
 //
+// The run's changing state is one plain struct (RunState) beside the read-only Scene.
 // So a logged row at t_k holds the state at t_k and the command computed from it.
 
 #include <atomic>
@@ -28,6 +32,16 @@
 #include "sim/run_summary.h"
 
 namespace formation {
+
+/// What changes during a run (like MuJoCo's mjData beside the read-only mjModel): the step,
+/// the controllers' output and memory, and the heading rates the robots broadcast.
+struct RunState {
+  long step = 0;   ///< k
+  double t = 0.0;  ///< t_k [s]
+  ControlOutput control;
+  ControllerMemory memory;
+  std::vector<double> heading_rates;  ///< measured θ̇ per robot at t_k [rad/s]
+};
 
 /// Options of one run.
 struct RunOptions {

@@ -45,9 +45,14 @@ bool TrajectoryCsvWriter::Record(double t, const RobotStates& states,
                                  const ControlOutput& control) {
   current_.push_back(t);
   for (int i = 0; i < states.size(); ++i) {
-    const double values[kSampleFields] = {
-        states.x[i], states.y[i], states.v[i], states.theta[i], control.commands.v_cmd[i],
-        control.commands.theta_cmd[i], control.x_ref[i], control.y_ref[i]};
+    const double values[kSampleFields] = {states.x[i],
+                                          states.y[i],
+                                          states.v[i],
+                                          states.theta[i],
+                                          control.commands.v_cmd[i],
+                                          control.commands.theta_cmd[i],
+                                          control.x_ref[i],
+                                          control.y_ref[i]};
     current_.insert(current_.end(), values, values + kSampleFields);
   }
   if (current_.size() >= samples_per_block_ * sample_size_) QueueCurrentBlock();

@@ -12,9 +12,9 @@ namespace formation {
 
 /// One logged instant.
 struct LoggedSample {
-  double t = 0.0;                   ///< [s]
+  double t = 0.0;  ///< [s]
   RobotStates states;
-  std::vector<double> x_ref, y_ref; ///< desired positions [m]
+  std::vector<double> x_ref, y_ref;  ///< desired positions [m]
 };
 
 /// Reads `path` written for `scene`. Throws InputError naming the file and line when it is not
