@@ -11,6 +11,7 @@
 #include "common/hash.h"
 #include "common/input_file.h"
 #include "common/number_format.h"
+#include "common/random.h"
 #include "formation_version.h"
 #include "scene/scene_loader.h"
 #include "input/yaml_reader.h"
@@ -59,30 +60,6 @@ std::string ScalarText(const YamlReader& reader, const YAML::Node& node, const s
   return node.Scalar();
 }
 
-// SplitMix64: a small generator whose whole state is one number, so that a case's draws
-// depend on the seed and the case number only.
-class CaseRandom {
- public:
-  CaseRandom(std::uint64_t seed, long index)
-      : state_(Mix(seed ^ Mix(0x5157454550ull + static_cast<std::uint64_t>(index)))) {}
-  double Uniform() {  // in [0, 1)
-    return static_cast<double>(Next() >> 11) * 0x1.0p-53;
-  }
-  double Normal() {                     // Box–Muller
-    const double u1 = 1.0 - Uniform();  // (0, 1]
-    const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  static std::uint64_t Mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t Next() { return Mix(state_ += 0x9e3779b97f4a7c15ull); }
-  std::uint64_t state_;
-};
 
 // Overrides from a mapping of key paths to values (`set:`), in file order.
 void ReadSet(const YamlReader& reader, const YAML::Node& node, std::vector<SceneOverride>* set) {
@@ -285,7 +262,8 @@ SweepCase ResolveCase(const Sweep& sweep, long index) {
     result.overrides.push_back(
         {key.key_path, JsonString(text), key.origin + " = " + Quoted(text) + case_origin});
   }
-  CaseRandom random(sweep.seed, index);
+  // Each case's own stream: the same draws whichever shard or job runs it.
+  SeededRandom random(sweep.seed, static_cast<std::uint64_t>(index));
   for (const DrawKey& key : sweep.draws) {
     for (const std::string& path : key.paths) {
       const double value = key.kind == DrawKey::Kind::kUniform
