@@ -57,6 +57,17 @@ const char* LowSpeedName(LowSpeed low_speed);
 /// "both" or "forward".
 const char* DirectionName(Direction direction);
 
+/// The link from the robot a follower follows to the follower ("communication:"): how often
+/// messages are broadcast, how late they arrive and how many are lost. The defaults are the
+/// ideal link: every control instant, no delay, nothing lost.
+struct LinkParams {
+  double period = 0.0;  ///< between broadcasts [s], a whole number of dt; 0 = every dt
+  double delay = 0.0;   ///< a message is usable from the first control instant ≥ sent + delay [s]
+  double loss = 0.0;    ///< probability that a message is lost, in [0, 1]
+  double seed = 1.0;    ///< seeds the link's losses (a whole number)
+  bool ideal() const { return period == 0.0 && delay == 0.0 && loss == 0.0; }
+};
+
 /// Disturbances added to V̇ and θ̇ (paper Section III-B), as expressions in t [s].
 struct DisturbanceSpec {
   std::string v = "0";      ///< w_v(t) [m/s²]
@@ -125,11 +136,13 @@ struct RobotSpec {
   std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
-  std::string follows;     ///< name of the robot whose frame it keeps; empty for the leader
-  int follows_index = -1;  ///< its index in Scene::robots (dependency order); −1 for the leader
-  int level = 0;           ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
-  double distance = 0.0;   ///< d [m], > 0
-  double angle = 0.0;      ///< φ [rad]
+  std::string follows;      ///< name of the robot whose frame it keeps; empty for the leader
+  int follows_index = -1;   ///< its index in Scene::robots (dependency order); −1 for the leader
+  int level = 0;            ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
+  double distance = 0.0;    ///< d [m], > 0
+  double angle = 0.0;       ///< φ [rad]
+  LinkParams link;          ///< the link from the robot followed to it
+  std::string link_origin;  ///< "FILE:LINE:COL: KEY" of its communication entry, for messages
 };
 
 /// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of

@@ -21,8 +21,8 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "input/expression.h"
-#include "scene/yaml_overrides.h"
 #include "input/yaml_reader.h"
+#include "scene/yaml_overrides.h"
 
 namespace formation {
 namespace {
@@ -143,6 +143,36 @@ void ReadDisturbance(const YamlReader& reader, const YAML::Node& node, const std
   reader.CheckKeys(node, path, {"v", "theta"});
   reader.OptionalExpression(node, path, "v", &disturbance->v);
   reader.OptionalExpression(node, path, "theta", &disturbance->theta);
+}
+
+void ReadLink(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+              LinkParams* link) {
+  reader.CheckKeys(node, path, {"period", "delay", "loss", "seed"});
+  reader.OptionalNumber(node, path, "period", &link->period, kPositive,
+                        "> 0 (a whole number of control periods dt)");
+  reader.OptionalNumber(
+      node, path, "delay", &link->delay,
+      [](double v) { return v >= 0.0 && v <= kMaxAbsoluteCoordinate; }, "in [0, 1e7] s");
+  reader.OptionalNumber(
+      node, path, "loss", &link->loss, [](double v) { return v >= 0.0 && v <= 1.0; }, "in [0, 1]");
+  reader.OptionalNumber(
+      node, path, "seed", &link->seed,
+      [](double v) { return v >= 0.0 && v < 9.007199254740992e15 && v == std::floor(v); },
+      "a whole number in [0, 2^53)");
+}
+
+// A link's period must be a whole number of control periods (checked again when --dt changes).
+void CheckLinks(const Scene& scene) {
+  for (const RobotSpec& robot : scene.robots) {
+    if (robot.link.period == 0.0) continue;
+    const double ratio = robot.link.period / scene.time.dt;
+    if (std::abs(ratio - std::round(ratio)) > kWholeRatioTolerance * std::max(1.0, ratio) ||
+        std::round(ratio) < 1.0) {
+      throw InputError(robot.link_origin + ".period = " + FormatNumber(robot.link.period) +
+                       ". Violated constraint: a whole number of control periods (dt = " +
+                       FormatNumber(scene.time.dt) + " s)");
+    }
+  }
 }
 
 void ReadStart(const YamlReader& reader, const YAML::Node& node, const std::string& path,
@@ -400,6 +430,10 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (const YAML::Node disturbance = root["disturbance"]) {
     ReadDisturbance(reader, disturbance, "disturbance", &defaults.disturbance);
   }
+  if (const YAML::Node link = root["communication"]) {
+    ReadLink(reader, link, "communication", &defaults.link);
+    defaults.link_origin = reader.Where(link, "communication");
+  }
 
   const YAML::Node leader = reader.Require(root, "", "leader");
   reader.CheckKeys(leader, "leader",
@@ -432,9 +466,13 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
     reader.CheckKeys(entry, entry_path,
                      {"name", "distance", "angle", "follows", "start", "model", "robot",
-                      "controller", "disturbance"});
+                      "controller", "disturbance", "communication"});
     RobotSpec follower = defaults;
     ReadRobotCommon(reader, entry, entry_path, &follower);
+    if (const YAML::Node link = entry["communication"]) {
+      ReadLink(reader, link, entry_path + ".communication", &follower.link);
+      follower.link_origin = reader.Where(link, entry_path + ".communication");
+    }
     reader.Require(entry, entry_path, "distance");
     reader.Require(entry, entry_path, "angle");
     reader.OptionalNumber(entry, entry_path, "distance", &follower.distance, kDistance,
@@ -470,6 +508,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   }
   scene.expression_origins = reader.expression_origins();
   CheckExpressionsOverTheRun(reader.source(), scene);
+  CheckLinks(scene);
   AddWarnings(&scene);
   return scene;
 }
@@ -497,10 +536,9 @@ const char* DirectionName(Direction direction) {
 }
 
 const std::vector<std::string>& SceneTopLevelKeys() {
-  static const std::vector<std::string> keys = {"name",       "time",        "physics",
-                                                "render",     "model",       "robot",
-                                                "controller", "disturbance", "leader",
-                                                "followers"};
+  static const std::vector<std::string> keys = {
+      "name",       "time",        "physics",       "render", "model",    "robot",
+      "controller", "disturbance", "communication", "leader", "followers"};
   return keys;
 }
 
@@ -561,6 +599,7 @@ void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scen
   CheckTime(time, scene->physics, origin);
   scene->time = time;
   CheckExpressionsOverTheRun(scene->source_path.empty() ? origin : scene->source_path, *scene);
+  CheckLinks(*scene);
   scene->warnings.clear();
   AddWarnings(scene);
 }
@@ -647,6 +686,16 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out << YAML::Key << "v" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.v;
     out << YAML::Key << "theta" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.theta;
     out << YAML::EndMap;
+    // Written only for links that are not ideal, so that scenes without any stay as they were.
+    const LinkParams& link = spec.link;
+    if (!is_leader && (!link.ideal() || link.seed != LinkParams().seed)) {
+      out << YAML::Key << "communication" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      if (link.period > 0.0) out << YAML::Key << "period" << YAML::Value << number(link.period);
+      out << YAML::Key << "delay" << YAML::Value << number(link.delay);
+      out << YAML::Key << "loss" << YAML::Value << number(link.loss);
+      out << YAML::Key << "seed" << YAML::Value << number(link.seed);
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
   };
   out << YAML::Key << "leader" << YAML::Value;

@@ -64,6 +64,19 @@ std::string SummaryJson(const RunSummary& summary) {
               (m.last_vbar_sign_flip_time < 0 ? "null" : Number(m.last_vbar_sign_flip_time)) + "}";
   }
   field("robots", robots + "\n  ]");
+  // Only scenes with a link that is not ideal have this, so that other summaries stay as they were.
+  if (!summary.links.empty()) {
+    std::string links = "[";
+    for (size_t i = 0; i < summary.links.size(); ++i) {
+      const LinkReport& l = summary.links[i];
+      links += std::string(i ? ",\n" : "\n") + "    {\"from\": " + JsonString(l.from) +
+               ", \"to\": " + JsonString(l.to) + ", \"sent\": " + std::to_string(l.sent) +
+               ", \"delivered\": " + std::to_string(l.delivered) +
+               ", \"lost\": " + std::to_string(l.lost) + ", \"max_age\": " + Number(l.max_age) +
+               "}";
+    }
+    field("links", links + "\n  ]");
+  }
   field("plant", summary.plant_report, true);
   return out + "}\n";
 }

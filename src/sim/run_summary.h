@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "plant/plant.h"
+#include "sim/links.h"
 
 namespace formation {
 
@@ -63,6 +64,8 @@ struct RunSummary {
   std::string message;  ///< why it stopped, when status != ok
   std::vector<std::string> warnings;
   std::vector<RobotMetrics> robots;
+  /// Per link that is not ideal: messages sent, delivered and lost, the largest age used.
+  std::vector<LinkReport> links;
   std::string plant_report = "{}";  ///< the backend's own facts, a JSON object (Plant::ReportJson)
   /// Wall time inside parts of the backend [s], e.g. {"physics", 1.9} (Plant::WallTimes).
   std::vector<std::pair<std::string, double>> plant_wall_times;

@@ -143,6 +143,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   state.heading_rates.assign(count, 0.0);
   ControlOutput& control = state.control;
   const Links links(scene);
+  state.links = links.InitialState();
   MetricsAccumulator metrics(count);
 
   plant.Reset();
@@ -156,7 +157,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       const LevelRange range = controller.levels()[level];
       if (level > 0) {
-        links.Deliver(range, measured, control.commands, state.heading_rates, &control.followed);
+        links.Deliver(range, k, measured, control.commands, state.heading_rates, &state.links,
+                      &control.followed);
       }
       controller.ComputeLevel(static_cast<int>(level), t, measured, &state.memory, &control);
       if (level + 1 < controller.levels().size()) {
@@ -196,6 +198,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       break;
     }
   }
+  summary.links = links.Report(scene, state.links);
   summary.plant_report = plant.ReportJson();
   summary.plant_wall_times = plant.WallTimes();
   for (std::string& warning : plant.RunWarnings()) summary.warnings.push_back(std::move(warning));

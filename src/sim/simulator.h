@@ -29,6 +29,7 @@
 #include "formation/sliding_mode.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
+#include "sim/links.h"
 #include "sim/run_summary.h"
 
 namespace formation {
@@ -41,6 +42,7 @@ struct RunState {
   ControlOutput control;
   ControllerMemory memory;
   std::vector<double> heading_rates;  ///< measured θ̇ per robot at t_k [rad/s]
+  std::vector<LinkState> links;       ///< per follower: messages in flight and held
 };
 
 /// Options of one run.

@@ -84,6 +84,39 @@ TEST(Cli, ABadSetIsBadInputNamingItAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/delay.yaml";
+  const fs::path out = testing::FreshTempDirectory("cli_delay");
+  const fs::path again = testing::FreshTempDirectory("cli_delay_again");
+  const fs::path other = testing::FreshTempDirectory("cli_delay_other_seed");
+  ASSERT_EQ(RunCli("run " + scene + " -q --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(RunCli("run " + scene + " -q --out " + again.string()).exit_code, 0);
+  ASSERT_EQ(
+      RunCli("run " + scene + " -q --set communication.seed=2 --out " + other.string()).exit_code,
+      0);
+  const std::string summary = ReadFile(out / "summary.json");
+  // 3001 messages per link, 10 % lost after the first: 300 ± 4σ (σ ≈ 16).
+  for (const char* link : {"\"to\": \"f1\"", "\"to\": \"f2\"", "\"to\": \"f3\""}) {
+    const size_t at = summary.find(link);
+    ASSERT_NE(at, std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"sent\": 3001", at), std::string::npos);
+    const size_t lost_at = summary.find("\"lost\": ", at);
+    const long lost = std::stol(summary.substr(lost_at + 8));
+    EXPECT_NEAR(static_cast<double>(lost), 300.0, 4 * 16.4) << link;
+  }
+  for (const char* robot : {"\"f1\"", "\"f2\"", "\"f3\""}) {
+    const size_t at = summary.find("{\"name\": " + std::string(robot));
+    const size_t error_at = summary.find("\"final_error\": ", at);
+    EXPECT_LT(std::stod(summary.substr(error_at + 15)), 0.01) << robot;
+  }
+  EXPECT_EQ(ReadFile(out / "trajectory.csv"), ReadFile(again / "trajectory.csv"));
+  EXPECT_NE(ReadFile(out / "trajectory.csv"), ReadFile(other / "trajectory.csv"));
+  EXPECT_NE(ReadFile(out / "scene.yaml")
+                .find("communication: {period: 0.02, delay: 0.05, "
+                      "loss: 0.1, seed: 1}"),
+            std::string::npos);
+}
+
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
   const fs::path out = testing::FreshTempDirectory("cli_force");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code, 0);

@@ -1,0 +1,15 @@
+# expect: communication.loss
+# expect: 1.5
+# expect: loss in [0, 1]
+name: bad
+time: {duration: 2.0, dt: 0.01, log_every: 0.01}
+communication: {loss: 1.5}
+leader:
+  name: leader
+  start: {x: 0.0, y: 0.0, v: 0.5, theta: 0.0}
+  path: {x: "t", y: "0"}
+followers:
+  - name: f1
+    distance: 1.0
+    angle: 0.0
+    start: {x: -1.0, y: 0.0, v: 0.5, theta: 0.0}

@@ -1,0 +1,15 @@
+# expect: communication.delay
+# expect: -0.05
+# expect: delay in [0, 1e7] s
+name: bad
+time: {duration: 2.0, dt: 0.01, log_every: 0.01}
+communication: {delay: -0.05}
+leader:
+  name: leader
+  start: {x: 0.0, y: 0.0, v: 0.5, theta: 0.0}
+  path: {x: "t", y: "0"}
+followers:
+  - name: f1
+    distance: 1.0
+    angle: 0.0
+    start: {x: -1.0, y: 0.0, v: 0.5, theta: 0.0}
