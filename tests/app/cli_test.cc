@@ -204,8 +204,9 @@ namespace {
 // Runs `scene` on the ideal backend into `run_dir`, then tests/reference/ideal_reference.py on
 // it at 1e-9 m: the reference's exit status (−1 when the run itself failed) and what was
 // printed.
-std::pair<int, std::string> RunAgainstReference(const std::string& scene, const fs::path& run_dir) {
-  const CliResult run = RunCli("run " + scene + " -q --out " + run_dir.string());
+std::pair<int, std::string> RunAgainstReference(const std::string& scene, const fs::path& run_dir,
+                                                const std::string& options = "") {
+  const CliResult run = RunCli("run " + scene + " " + options + " -q --out " + run_dir.string());
   if (run.exit_code != 0) return {-1, run.output};
   const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
                               "/tests/reference/ideal_reference.py " + run_dir.string() +
@@ -229,6 +230,25 @@ TEST(Cli, ShippedScenesMatchAnIndependentImplementation) {
                             testing::FreshTempDirectory(std::string("cli_reference_") + scene));
     EXPECT_EQ(status, 0) << scene << ":\n" << output;
   }
+}
+
+// Delayed, periodic links (no losses: the reference draws none) against the reference's own
+// reading of the definition: the newest message sent at a multiple of the period at least
+// `delay` before, the one sent at t = 0 before that.
+TEST(Cli, DelayedPeriodicLinksMatchAnIndependentImplementation) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/delay.yaml";
+  for (const char* link : {"communication.loss=0", "communication={period: 0.005, delay: 0.0125}",
+                           "communication={delay: 0.3}"}) {
+    const auto [status, output] =
+        RunAgainstReference(scene, testing::FreshTempDirectory("cli_reference_delay"),
+                            std::string("--duration 20 --set '") + link + "'");
+    EXPECT_EQ(status, 0) << link << ":\n" << output;
+  }
+  // The reference refuses what it does not model, so that a pass means something.
+  const auto [lossy, output] = RunAgainstReference(
+      scene, testing::FreshTempDirectory("cli_reference_lossy"), "--duration 1");
+  EXPECT_NE(lossy, 0) << output;
 }
 
 // The same for the low-speed variants, on scenes written for them: robots from rest, and

@@ -51,6 +51,11 @@ def parse_resolved_scene(text):
         else:
             robot["follows"] = text_value("follows", block)
             robot["d"], robot["phi"] = number("distance", block), number("angle", block)
+            link = re.search(r'communication: \{[^}]*\}', block)
+            robot["period"] = number("period", link.group(0)) if link and "period" in link.group(0) else 0.0
+            robot["delay"] = number("delay", link.group(0)) if link else 0.0
+            if link and number("loss", link.group(0)) > 0:
+                sys.exit("the reference does not model lost messages (communication.loss > 0)")
         robots.append(robot)
     scene["robots"] = robots
     return scene
@@ -117,6 +122,8 @@ def simulate(scene):
     stride = round(scene["log_every"] / dt)
     h = 5e-4
     log = {}
+    # What each robot broadcast at each step: its state, command and heading rate.
+    sent = [[] for _ in robots]
     for k in range(steps + 1):
         t = k * dt
         cmds, rates = [None] * len(robots), [0.0] * len(robots)
@@ -129,17 +136,22 @@ def simulate(scene):
                           (xp - 2 * x0 + xm) / h ** 2, (yp - 2 * y0 + ym) / h ** 2)
             else:
                 l = index[r["follows"]]
-                lx, ly, lv, lth = states[l]
+                # The newest message usable at k: sent at a multiple j of the period with
+                # j + delay <= t_k; before any, the one sent at t = 0.
+                period = round(r["period"] / dt) if r["period"] > 0 else 1
+                delay = math.ceil(r["delay"] / dt - 1e-9)
+                j = period * ((k - delay) // period) if k >= delay else 0
+                (lx, ly, lv, lth), (lvc, _), w = sent[l][j]
                 c, s = math.cos(lth), math.sin(lth)
                 qx, qy = -r["d"] * math.cos(r["phi"]), -r["d"] * math.sin(r["phi"])
                 rqx, rqy = c * qx - s * qy, s * qx + c * qy
-                w = rates[l]
-                vdot = robots[l]["lambda_v"] * (cmds[l][0] - lv)
+                vdot = robots[l]["lambda_v"] * (lvc - lv)
                 target = (lx + rqx, ly + rqy, lv * c - w * rqy, lv * s + w * rqx,
                           c * vdot - s * lv * w - w * w * rqx, s * vdot + c * lv * w - w * w * rqy)
             vc, tc, directions[i] = command(states[i], target, r, directions[i])
             cmds[i] = (vc, tc)
             rates[i] = r["lambda_theta"] * (cmds[i][1] - states[i][3]) + wt[i](t)
+            sent[i].append((tuple(states[i]), cmds[i], rates[i]))
         if k % stride == 0:
             log[k] = [(s[0], s[1]) for s in states]
         if k == steps:
