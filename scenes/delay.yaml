@@ -1,7 +1,8 @@
 # The paper's square (Section IV, limited commands) over a radio link: each robot broadcasts
 # its state and command every 20 ms, they arrive 50 ms later, and 10 % are lost. The followers
-# steer for where the robot they follow was up to ~0.15 s ago; the formation holds, its
-# followers a few millimetres further from their slots at the end than over the ideal link.
+# steer for where the robot they follow was up to ~0.15 s ago: the formation holds its shape,
+# each follower ~5 cm behind its true slot (the leader's speed times the link's lag) where the
+# ideal link gets within 1 mm.
 name: delay
 time: {duration: 60.0, dt: 0.001, log_every: 0.01}
 robot: {lambda_v: 10.0, lambda_theta: 10.0}

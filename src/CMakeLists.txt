@@ -47,7 +47,7 @@ add_library(formation_plant plant/ideal_plant.cc)
 target_link_libraries(formation_plant PUBLIC formation_core)
 formation_set_warnings(formation_plant)
 
-add_library(formation_sim sim/simulator.cc sim/links.cc sim/run_summary.cc sim/trajectory_csv.cc
+add_library(formation_sim sim/simulator.cc sim/links.cc sim/sensors.cc sim/run_summary.cc sim/trajectory_csv.cc
                           sim/comparison.cc sim/trajectory_reader.cc)
 find_package(Threads REQUIRED)
 target_link_libraries(formation_sim PUBLIC formation_control formation_plant PRIVATE Threads::Threads)

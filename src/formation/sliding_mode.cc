@@ -147,6 +147,19 @@ ControllerMemory FormationController::InitialMemory() const {
   return memory;
 }
 
+void FormationController::TrueReferences(const RobotStates& truth, ControlOutput* out) const {
+  for (size_t i = 1; i < follows_.size(); ++i) {
+    const int l = follows_[i];
+    FollowedRobot followed;
+    followed.x = truth.x[l];
+    followed.y = truth.y[l];
+    followed.theta = truth.theta[l];
+    const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
+    out->x_ref[i] = target.x;
+    out->y_ref[i] = target.y;
+  }
+}
+
 void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
                                        ControllerMemory* memory, ControlOutput* out) const {
   const LevelRange range = levels_[level];

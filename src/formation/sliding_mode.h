@@ -95,6 +95,11 @@ class FormationController {
   void ComputeLevel(int level, double t, const RobotStates& states, ControllerMemory* memory,
                     ControlOutput* out) const;
 
+  /// Replaces the followers' desired positions in *out by their true slots: from the true
+  /// states of the robots they follow (what the logs and metrics compare against when sensors
+  /// are noisy or links late). The leader's stays its path.
+  void TrueReferences(const RobotStates& truth, ControlOutput* out) const;
+
  private:
   LeaderPath path_;
   std::vector<LevelRange> levels_;

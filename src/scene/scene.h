@@ -68,6 +68,20 @@ struct LinkParams {
   bool ideal() const { return period == 0.0 && delay == 0.0 && loss == 0.0; }
 };
 
+/// What a robot measures of itself ("sensing:"): standard deviations of independent Gaussian
+/// noise on each measurement at each control instant. Its own law uses the noisy values, and
+/// it broadcasts them. The defaults are exact sensors.
+struct SensingParams {
+  double position = 0.0;      ///< on x and on y [m]
+  double heading = 0.0;       ///< on θ [rad]
+  double speed = 0.0;         ///< on V [m/s]
+  double heading_rate = 0.0;  ///< on the measured θ̇ [rad/s]
+  double seed = 1.0;          ///< seeds the robot's noise (a whole number)
+  bool exact() const {
+    return position == 0.0 && heading == 0.0 && speed == 0.0 && heading_rate == 0.0;
+  }
+};
+
 /// Disturbances added to V̇ and θ̇ (paper Section III-B), as expressions in t [s].
 struct DisturbanceSpec {
   std::string v = "0";      ///< w_v(t) [m/s²]
@@ -132,6 +146,7 @@ struct RobotSpec {
   LagParams lag;
   ControllerParams controller;
   DisturbanceSpec disturbance;
+  SensingParams sensing;
   std::string model;         ///< robot model file for the physics backend (absolute path)
   std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of

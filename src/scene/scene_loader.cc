@@ -161,6 +161,21 @@ void ReadLink(const YamlReader& reader, const YAML::Node& node, const std::strin
       "a whole number in [0, 2^53)");
 }
 
+void ReadSensing(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+                 SensingParams* sensing) {
+  reader.CheckKeys(node, path, {"position", "heading", "speed", "heading_rate", "seed"});
+  const auto deviation = [](double v) { return v >= 0.0 && v <= kMaxAbsoluteCoordinate; };
+  reader.OptionalNumber(node, path, "position", &sensing->position, deviation, "in [0, 1e7] m");
+  reader.OptionalNumber(node, path, "heading", &sensing->heading, deviation, "in [0, 1e7] rad");
+  reader.OptionalNumber(node, path, "speed", &sensing->speed, deviation, "in [0, 1e7] m/s");
+  reader.OptionalNumber(node, path, "heading_rate", &sensing->heading_rate, deviation,
+                        "in [0, 1e7] rad/s");
+  reader.OptionalNumber(
+      node, path, "seed", &sensing->seed,
+      [](double v) { return v >= 0.0 && v < 9.007199254740992e15 && v == std::floor(v); },
+      "a whole number in [0, 2^53)");
+}
+
 // A link's period must be a whole number of control periods (checked again when --dt changes).
 void CheckLinks(const Scene& scene) {
   for (const RobotSpec& robot : scene.robots) {
@@ -222,6 +237,9 @@ void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std
   }
   if (const YAML::Node disturbance = node["disturbance"]) {
     ReadDisturbance(reader, disturbance, path + ".disturbance", &robot->disturbance);
+  }
+  if (const YAML::Node sensing = node["sensing"]) {
+    ReadSensing(reader, sensing, path + ".sensing", &robot->sensing);
   }
   ReadModelPath(reader, node, path, robot);
 }
@@ -430,14 +448,18 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (const YAML::Node disturbance = root["disturbance"]) {
     ReadDisturbance(reader, disturbance, "disturbance", &defaults.disturbance);
   }
+  if (const YAML::Node sensing = root["sensing"]) {
+    ReadSensing(reader, sensing, "sensing", &defaults.sensing);
+  }
   if (const YAML::Node link = root["communication"]) {
     ReadLink(reader, link, "communication", &defaults.link);
     defaults.link_origin = reader.Where(link, "communication");
   }
 
   const YAML::Node leader = reader.Require(root, "", "leader");
-  reader.CheckKeys(leader, "leader",
-                   {"name", "start", "path", "model", "robot", "controller", "disturbance"});
+  reader.CheckKeys(
+      leader, "leader",
+      {"name", "start", "path", "model", "robot", "controller", "disturbance", "sensing"});
   RobotSpec leader_spec = defaults;
   ReadRobotCommon(reader, leader, "leader", &leader_spec);
   const YAML::Node path = reader.Require(leader, "leader", "path");
@@ -466,7 +488,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
     reader.CheckKeys(entry, entry_path,
                      {"name", "distance", "angle", "follows", "start", "model", "robot",
-                      "controller", "disturbance", "communication"});
+                      "controller", "disturbance", "sensing", "communication"});
     RobotSpec follower = defaults;
     ReadRobotCommon(reader, entry, entry_path, &follower);
     if (const YAML::Node link = entry["communication"]) {
@@ -686,7 +708,18 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out << YAML::Key << "v" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.v;
     out << YAML::Key << "theta" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.theta;
     out << YAML::EndMap;
-    // Written only for links that are not ideal, so that scenes without any stay as they were.
+    // Written only for noisy sensors and links that are not ideal, so that scenes without any
+    // stay as they were.
+    const SensingParams& sensing = spec.sensing;
+    if (!sensing.exact() || sensing.seed != SensingParams().seed) {
+      out << YAML::Key << "sensing" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "position" << YAML::Value << number(sensing.position);
+      out << YAML::Key << "heading" << YAML::Value << number(sensing.heading);
+      out << YAML::Key << "speed" << YAML::Value << number(sensing.speed);
+      out << YAML::Key << "heading_rate" << YAML::Value << number(sensing.heading_rate);
+      out << YAML::Key << "seed" << YAML::Value << number(sensing.seed);
+      out << YAML::EndMap;
+    }
     const LinkParams& link = spec.link;
     if (!is_leader && (!link.ideal() || link.seed != LinkParams().seed)) {
       out << YAML::Key << "communication" << YAML::Value << YAML::Flow << YAML::BeginMap;

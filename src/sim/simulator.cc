@@ -144,14 +144,18 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   ControlOutput& control = state.control;
   const Links links(scene);
   state.links = links.InitialState();
+  const Sensors sensors(scene);
+  state.noise = sensors.InitialState();
   MetricsAccumulator metrics(count);
 
   plant.Reset();
   for (state.step = 0;; ++state.step) {
     const long k = state.step;
     const double t = state.t = static_cast<double>(k) * dt;
-    // Sense: what each robot measures of itself at t_k.
-    const RobotStates& measured = plant.states();
+    // Sense: what each robot measures of itself at t_k (the true state with exact sensors).
+    const RobotStates& truth = plant.states();
+    if (!sensors.exact()) sensors.Measure(truth, &state.noise, &state.measured);
+    const RobotStates& measured = sensors.exact() ? truth : state.measured;
     // Communicate and compute, level by level: a follower receives what the robot it follows
     // broadcast after computing its command at this instant, with its measured heading rate.
     for (size_t level = 0; level < controller.levels().size(); ++level) {
@@ -164,19 +168,29 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       if (level + 1 < controller.levels().size()) {
         plant.MeasureHeadingRates(range.begin, range.end, control.commands, t,
                                   &state.heading_rates);
+        if (!sensors.exact()) {
+          sensors.MeasureRates(range.begin, range.end, &state.noise, &state.heading_rates);
+        }
       }
     }
     // Stop on numerical trouble, keeping what was logged.
-    if (const std::string bad = FindBadValue(scene, measured, control); !bad.empty()) {
+    if (const std::string bad = FindBadValue(scene, truth, control); !bad.empty()) {
       summary.status = RunStatus::kUnstable;
       summary.message = "unstable at t = " + FormatNumber(t) + " s: " + bad;
       break;
     }
-    // Log: ground truth and what the controllers used.
-    metrics.Add(k, dt, k >= last_quarter_start, measured, control);
+    // Log: ground truth and what the controllers used. With noisy sensors or late links the
+    // slots a follower steered for are not its true slots; errors are measured from the true.
+    const ControlOutput* logged = &control;
+    if (!sensors.exact() || !links.ideal()) {
+      state.logged = control;
+      controller.TrueReferences(truth, &state.logged);
+      logged = &state.logged;
+    }
+    metrics.Add(k, dt, k >= last_quarter_start, truth, *logged);
     summary.steps = k;
     summary.simulated_time = t;
-    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, measured, control)) {
+    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, *logged)) {
       summary.status = RunStatus::kWriteFailed;
       summary.message = options.sink->error();
       break;

@@ -31,6 +31,7 @@
 #include "scene/scene.h"
 #include "sim/links.h"
 #include "sim/run_summary.h"
+#include "sim/sensors.h"
 
 namespace formation {
 
@@ -43,6 +44,9 @@ struct RunState {
   ControllerMemory memory;
   std::vector<double> heading_rates;  ///< measured θ̇ per robot at t_k [rad/s]
   std::vector<LinkState> links;       ///< per follower: messages in flight and held
+  RobotStates measured;               ///< what each robot measured of itself (noisy sensors)
+  ControlOutput logged;               ///< control with the true slots, when they differ
+  std::vector<SeededRandom> noise;    ///< per robot: its sensor noise stream
 };
 
 /// Options of one run.

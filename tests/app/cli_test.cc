@@ -104,10 +104,20 @@ TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
     const long lost = std::stol(summary.substr(lost_at + 8));
     EXPECT_NEAR(static_cast<double>(lost), 300.0, 4 * 16.4) << link;
   }
-  for (const char* robot : {"\"f1\"", "\"f2\"", "\"f3\""}) {
-    const size_t at = summary.find("{\"name\": " + std::string(robot));
-    const size_t error_at = summary.find("\"final_error\": ", at);
-    EXPECT_LT(std::stod(summary.substr(error_at + 15)), 0.01) << robot;
+  // Steering for where the leader was ~0.1 s ago at ~0.5 m/s, each follower ends some
+  // centimetres behind its true slot: more than over the ideal link, less than 10 cm.
+  const fs::path ideal = testing::FreshTempDirectory("cli_delay_ideal_link");
+  ASSERT_EQ(
+      RunCli("run " + scene + " -q --set 'communication={}' --out " + ideal.string()).exit_code, 0);
+  const std::string ideal_summary = ReadFile(ideal / "summary.json");
+  const auto final_error = [](const std::string& text, const std::string& robot) {
+    const size_t at = text.find("{\"name\": \"" + robot + "\"");
+    return std::stod(text.substr(text.find("\"final_error\": ", at) + 15));
+  };
+  for (const char* robot : {"f1", "f2", "f3"}) {
+    EXPECT_LT(final_error(summary, robot), 0.1) << robot;
+    EXPECT_GT(final_error(summary, robot), 4 * final_error(ideal_summary, robot)) << robot;
+    EXPECT_LT(final_error(ideal_summary, robot), 0.01) << robot;
   }
   EXPECT_EQ(ReadFile(out / "trajectory.csv"), ReadFile(again / "trajectory.csv"));
   EXPECT_NE(ReadFile(out / "trajectory.csv"), ReadFile(other / "trajectory.csv"));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,12 @@ TEST(Simulator, EveryShippedSceneConverges) {
     const Scene scene = LoadSceneFile(entry.path().string());
     const RunSummary summary = RunIdeal(scene, nullptr);
     ASSERT_EQ(summary.status, RunStatus::kOk) << entry.path() << ": " << summary.message;
+    // Late links and noisy sensors keep followers off their true slots by design; their
+    // scenes have tests of their own (cli_test) with the bounds they can meet.
+    const bool degraded =
+        std::any_of(scene.robots.begin(), scene.robots.end(),
+                    [](const RobotSpec& r) { return !r.link.ideal() || !r.sensing.exact(); });
+    if (degraded) continue;
     for (const RobotMetrics& robot : summary.robots) {
       EXPECT_LT(robot.final_error, 0.05) << entry.path() << " " << robot.name;
       EXPECT_GE(robot.settling_time, 0.0) << entry.path() << " " << robot.name;
@@ -105,7 +112,8 @@ TEST(Simulator, StraightLineInItsSlotStaysThere) {
 TEST(Simulator, ChainFollowersAreComputedAfterTheRobotTheyFollow) {
   std::string yaml = testing::kPaperSquareYaml;
   yaml.replace(yaml.find("name: f3,"), 9, "name: f3, follows: f2,");
-  yaml.replace(yaml.find("distance: 2.0, angle: 0.0"), 25, "distance: 1.4142135624, angle: 0.7853981634");
+  yaml.replace(yaml.find("distance: 2.0, angle: 0.0"), 25,
+               "distance: 1.4142135624, angle: 0.7853981634");
   const Scene scene = ParseScene(yaml, "chain.yaml");
   const FormationController controller(scene);
   ASSERT_EQ(controller.levels().size(), 3u);
