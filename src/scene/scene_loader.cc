@@ -559,8 +559,8 @@ const char* DirectionName(Direction direction) {
 
 const std::vector<std::string>& SceneTopLevelKeys() {
   static const std::vector<std::string> keys = {
-      "name",       "time",        "physics",       "render", "model",    "robot",
-      "controller", "disturbance", "communication", "leader", "followers"};
+      "name",       "time",        "physics", "render",        "model",  "robot",
+      "controller", "disturbance", "sensing", "communication", "leader", "followers"};
   return keys;
 }
 

@@ -127,6 +127,38 @@ TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
             std::string::npos);
 }
 
+TEST(Cli, TheNoisySceneRepeatsFromItsSeedAndShowsWhereNoiseHurts) {
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/noisy.yaml";
+  const auto run = [&](const std::string& name, const std::string& options) {
+    const fs::path out = testing::FreshTempDirectory("cli_noisy_" + name);
+    const CliResult result = RunCli("run " + scene + " -q " + options + " --out " + out.string());
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    return out;
+  };
+  const auto max_follower_error = [](const fs::path& out) {
+    const std::string summary = ReadFile(out / "summary.json");
+    double worst = 0.0;
+    for (const char* robot : {"f1", "f2", "f3"}) {
+      const size_t at = summary.find(std::string("{\"name\": \"") + robot + "\"");
+      worst =
+          std::max(worst, std::stod(summary.substr(summary.find("\"final_error\": ", at) + 15)));
+    }
+    return worst;
+  };
+  const fs::path first = run("first", ""), again = run("again", ""),
+                 other = run("other", "--set sensing.seed=2");
+  EXPECT_EQ(ReadFile(first / "trajectory.csv"), ReadFile(again / "trajectory.csv"));
+  EXPECT_NE(ReadFile(first / "trajectory.csv"), ReadFile(other / "trajectory.csv"));
+  EXPECT_GT(max_follower_error(first), 1.0) << "the ideal model's formation breaks up";
+  EXPECT_LT(max_follower_error(run("followers_only",
+                                   "--set 'sensing={}' --set "
+                                   "'followers[*].sensing={position: 0.01, "
+                                   "heading: 0.005, speed: 0.02, "
+                                   "heading_rate: 0.01}'")),
+            0.01);
+  EXPECT_LT(max_follower_error(run("bullet", "--backend bullet --duration 20")), 0.05);
+}
+
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
   const fs::path out = testing::FreshTempDirectory("cli_force");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 0.5 -q --out " + out.string()).exit_code, 0);
