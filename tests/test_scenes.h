@@ -37,4 +37,12 @@ followers:
   - {name: f1, distance: 1.0, angle: 0.0, start: {x: -1.0, y: 0.0, v: 1.0, theta: 0.0}}
 )yaml";
 
+/// A leader on a straight line and one follower in its slot, 20 s, with `extra` (scene-wide
+/// keys such as "communication: {delay: 0.1}") added at the top level.
+inline std::string TwoRobotsYaml(const std::string& extra) {
+  return "name: two\ntime: {duration: 20, dt: 0.001, log_every: 0.01}\n" + extra +
+         "\nleader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
+         "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0, v: 1, theta: 0}}\n";
+}
+
 }  // namespace formation::testing

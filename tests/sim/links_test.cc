@@ -9,21 +9,13 @@
 
 #include "common/error.h"
 #include "scene/scene_loader.h"
+#include "test_scenes.h"
 
 namespace formation {
 namespace {
 
 Scene TwoRobots(const std::string& communication) {
-  return ParseScene(R"yaml(
-name: link
-time: {duration: 20, dt: 0.001, log_every: 0.01}
-communication: )yaml" + communication +
-                        R"yaml(
-leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: "t", y: "0"}}
-followers:
-  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0, v: 1, theta: 0}}
-)yaml",
-                    "link.yaml");
+  return ParseScene(testing::TwoRobotsYaml("communication: " + communication), "link.yaml");
 }
 
 // Steps the link `steps` times with the leader's x equal to the step number, and returns the

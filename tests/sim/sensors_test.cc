@@ -8,21 +8,13 @@
 #include <string>
 
 #include "scene/scene_loader.h"
+#include "test_scenes.h"
 
 namespace formation {
 namespace {
 
 Scene Noisy(const std::string& sensing) {
-  return ParseScene(R"yaml(
-name: noisy
-time: {duration: 20, dt: 0.001, log_every: 0.01}
-sensing: )yaml" + sensing +
-                        R"yaml(
-leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: "t", y: "0"}}
-followers:
-  - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0, v: 1, theta: 0}}
-)yaml",
-                    "noisy.yaml");
+  return ParseScene(testing::TwoRobotsYaml("sensing: " + sensing), "noisy.yaml");
 }
 
 struct Moments {
