@@ -181,16 +181,15 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     }
     // Log: ground truth and what the controllers used. With noisy sensors or late links the
     // slots a follower steered for are not its true slots; errors are measured from the true.
-    const ControlOutput* logged = &control;
     if (!sensors.exact() || !links.ideal()) {
-      state.logged = control;
-      controller.TrueReferences(truth, &state.logged);
-      logged = &state.logged;
+      state.steered_x_ref = control.x_ref;
+      state.steered_y_ref = control.y_ref;
+      controller.TrueReferences(truth, &control);
     }
-    metrics.Add(k, dt, k >= last_quarter_start, truth, *logged);
+    metrics.Add(k, dt, k >= last_quarter_start, truth, control);
     summary.steps = k;
     summary.simulated_time = t;
-    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, *logged)) {
+    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, control)) {
       summary.status = RunStatus::kWriteFailed;
       summary.message = options.sink->error();
       break;

@@ -45,8 +45,10 @@ struct RunState {
   std::vector<double> heading_rates;  ///< measured θ̇ per robot at t_k [rad/s]
   std::vector<LinkState> links;       ///< per follower: messages in flight and held
   RobotStates measured;               ///< what each robot measured of itself (noisy sensors)
-  ControlOutput logged;               ///< control with the true slots, when they differ
-  std::vector<SeededRandom> noise;    ///< per robot: its sensor noise stream
+  /// The slots the followers steered for, when noise or late links make them differ from the
+  /// true slots that control.x_ref/y_ref then hold for the logs and metrics.
+  std::vector<double> steered_x_ref, steered_y_ref;
+  std::vector<SeededRandom> noise;  ///< per robot: its sensor noise stream
 };
 
 /// Options of one run.
