@@ -13,8 +13,8 @@
 #include "common/number_format.h"
 #include "common/random.h"
 #include "formation_version.h"
-#include "scene/scene_loader.h"
 #include "input/yaml_reader.h"
+#include "scene/scene_loader.h"
 
 namespace formation {
 namespace fs = std::filesystem;
@@ -60,25 +60,31 @@ std::string ScalarText(const YamlReader& reader, const YAML::Node& node, const s
   return node.Scalar();
 }
 
+// The scene key path written as `key_node` in `section` (set, template, random.draw), and in
+// *origin where it is for messages. Throws InputError for a bad path or one that is no scene key.
+std::string SceneKeyPath(const YamlReader& reader, const YAML::Node& key_node,
+                         const std::string& section, std::string* origin) {
+  const std::string key = reader.String(key_node, section);
+  const std::string path = section + "." + key;
+  *origin = reader.Where(key_node, path);
+  ParseKeyPath(key, *origin);
+  if (!IsSceneKeyPath(key)) {
+    reader.Fail(
+        key_node, path,
+        "is not a scene key (a scene has " + NameList(SceneTopLevelKeys(), 11) + " at its top)");
+  }
+  return key;
+}
 
 // Overrides from a mapping of key paths to values (`set:`), in file order.
 void ReadSet(const YamlReader& reader, const YAML::Node& node, std::vector<SceneOverride>* set) {
   reader.RequireMap(node, "set");
   for (const auto& entry : node) {
-    const std::string key = reader.String(entry.first, "set");
-    const std::string path = "set." + key;
     SceneOverride change;
-    change.key_path = key;
+    change.key_path = SceneKeyPath(reader, entry.first, "set", &change.origin);
     YAML::Emitter value;
     value << YAML::Flow << entry.second;
     change.value = value.c_str();
-    change.origin = reader.Where(entry.first, path);
-    ParseKeyPath(key, change.origin);
-    if (!IsSceneKeyPath(key)) {
-      reader.Fail(
-          entry.first, path,
-          "is not a scene key (a scene has " + NameList(SceneTopLevelKeys(), 10) + " at its top)");
-    }
     set->push_back(change);
   }
 }
@@ -119,11 +125,8 @@ void ReadTemplates(const YamlReader& reader, const YAML::Node& node,
   reader.RequireMap(node, "template");
   for (const auto& entry : node) {
     TemplateKey key;
-    key.key_path = reader.String(entry.first, "template");
+    key.key_path = SceneKeyPath(reader, entry.first, "template", &key.origin);
     const std::string path = "template." + key.key_path;
-    key.origin = reader.Where(entry.first, path);
-    ParseKeyPath(key.key_path, key.origin);
-    if (!IsSceneKeyPath(key.key_path)) reader.Fail(entry.first, path, "is not a scene key");
     key.text = ScalarText(reader, entry.second, path);
     for (size_t open = key.text.find('{'); open != std::string::npos;
          open = key.text.find('{', open + 1)) {
@@ -161,11 +164,8 @@ void ReadRandom(const YamlReader& reader, const YAML::Node& node, Sweep* sweep) 
   reader.RequireMap(draw, "random.draw");
   for (const auto& entry : draw) {
     DrawKey key;
-    key.pattern = reader.String(entry.first, "random.draw");
+    key.pattern = SceneKeyPath(reader, entry.first, "random.draw", &key.origin);
     const std::string path = "random.draw." + key.pattern;
-    key.origin = reader.Where(entry.first, path);
-    ParseKeyPath(key.pattern, key.origin);
-    if (!IsSceneKeyPath(key.pattern)) reader.Fail(entry.first, path, "is not a scene key");
     reader.RequireMap(entry.second, path);
     if (entry.second.size() != 1) {
       reader.Fail(entry.second, path,

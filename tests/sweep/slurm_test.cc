@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "sweep/sweep_fixtures.h"
 #include "test_util.h"
 
 namespace formation {
@@ -19,28 +20,11 @@ namespace fs = std::filesystem;
 using testing::ReadFile;
 using testing::RunFormation;
 
-const std::string kScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml";
+using testing::SmallSweep;
+using testing::WriteSweep;
 
-fs::path WriteSweep(const std::string& name, const std::string& body) {
-  const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".yaml");
-  std::ofstream(path) << "name: " << name << "\nscene: " << kScene << "\n" << body;
-  return path;
-}
-
-const char kSmallSweep[] = R"yaml(
-set: {time.duration: 3}
-grid:
-  controller.k: [1, 4]
-  controller.low_speed: [paper, hysteresis]
-random:
-  samples: 5
-  seed: 3
-  draw:
-    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
-    leader.start.x: {normal: [4.0, 0.5]}
-)yaml";
+// 2 x 2 grid points x 5 samples of a 3 s ideal run: 20 cases, a few ms each.
+const std::string kSmallSweep = SmallSweep(3, 5);
 
 // Runs `command` through the shell; its output, and its exit status in *status.
 std::string Shell(const std::string& command, int* status) {

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "sweep/sweep_file.h"
+#include "sweep/sweep_fixtures.h"
 #include "test_util.h"
 
 namespace formation {
@@ -22,30 +23,11 @@ namespace fs = std::filesystem;
 using testing::ReadFile;
 using testing::RunFormation;
 
-const std::string kScene = std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml";
-
-// A sweep file in a fresh directory; returns its path.
-fs::path WriteSweep(const std::string& name, const std::string& body) {
-  const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".yaml");
-  std::ofstream(path) << "name: " << name << "\nscene: " << kScene << "\n" << body;
-  return path;
-}
+using testing::SmallSweep;
+using testing::WriteSweep;
 
 // 2 x 2 grid points x 5 samples of a 3 s ideal run: 20 cases, a few ms each.
-const char kSmallSweep[] = R"yaml(
-set: {time.duration: 3}
-grid:
-  controller.k: [1, 4]
-  controller.low_speed: [paper, hysteresis]
-random:
-  samples: 5
-  seed: 3
-  draw:
-    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
-    leader.start.x: {normal: [4.0, 0.5]}
-)yaml";
+const std::string kSmallSweep = SmallSweep(3, 5);
 
 long Lines(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 
@@ -146,17 +128,7 @@ TEST(Sweep, TablesAreTheSameBytesWhateverTheJobsAndShards) {
 
 TEST(Sweep, AnInterruptedSweepResumesWithNoCaseLostOrRunTwice) {
   // 60 cases of 20 s: long enough to interrupt in the middle.
-  const std::string body = R"yaml(
-set: {time.duration: 20}
-grid:
-  controller.k: [1, 4]
-  controller.low_speed: [paper, hysteresis]
-random:
-  samples: 15
-  seed: 3
-  draw:
-    followers[*].start.theta: {uniform: [-3.14159, 3.14159]}
-)yaml";
+  const std::string body = SmallSweep(20, 15);
   const fs::path file = WriteSweep("resume", body);
   const fs::path out = file.parent_path() / "out";
   const fs::path whole = file.parent_path() / "whole";
