@@ -14,9 +14,12 @@
 configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/formation_version.h)
 
 add_library(formation_common common/error.cc common/hash.cc common/number_format.cc
-                             common/output_file.cc common/input_file.cc)
+                             common/output_file.cc common/input_file.cc
+                             common/background_csv.cc)
 target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
+find_package(Threads REQUIRED)
+target_link_libraries(formation_common PRIVATE Threads::Threads)
 formation_set_warnings(formation_common)
 
 # Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
@@ -49,8 +52,7 @@ formation_set_warnings(formation_plant)
 
 add_library(formation_sim sim/simulator.cc sim/links.cc sim/sensors.cc sim/run_summary.cc sim/trajectory_csv.cc
                           sim/comparison.cc sim/trajectory_reader.cc)
-find_package(Threads REQUIRED)
-target_link_libraries(formation_sim PUBLIC formation_control formation_plant PRIVATE Threads::Threads)
+target_link_libraries(formation_sim PUBLIC formation_control formation_plant)
 formation_set_warnings(formation_sim)
 
 # Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works).
