@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace formation::testing {
 
@@ -32,6 +33,44 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
+}
+
+/// A CSV file read as text cells: the header's names and each row's cells (an empty cell is "").
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  /// Index of the column `name`; fails the test (and returns 0) when there is none.
+  size_t Column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+inline CsvTable ReadCsv(const std::filesystem::path& path) {
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells(1);
+    for (const char c : line) {
+      if (c == ',') {
+        cells.emplace_back();
+      } else {
+        cells.back() += c;
+      }
+    }
+    return cells;
+  };
+  CsvTable table;
+  std::istringstream lines(ReadFile(path));
+  std::string line;
+  if (std::getline(lines, line)) table.header = split(line);
+  while (std::getline(lines, line)) {
+    table.rows.push_back(split(line));
+    EXPECT_EQ(table.rows.back().size(), table.header.size()) << path << ": " << line;
+  }
+  return table;
 }
 
 /// True when /usr/bin/python3 is missing, so the calling test should skip; under CI (CI=true)

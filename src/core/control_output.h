@@ -15,25 +15,36 @@ struct FollowedStates {
   std::vector<double> x, y, v, theta;  ///< [m], [m], [m/s], [rad]
   std::vector<double> v_dot;           ///< [m/s²]
   std::vector<double> heading_rate;    ///< [rad/s]
+  std::vector<double> age;             ///< how long ago the message used was sent [s]
 
   void Resize(int count) {
-    for (std::vector<double>* field : {&x, &y, &v, &theta, &v_dot, &heading_rate}) {
+    for (std::vector<double>* field : {&x, &y, &v, &theta, &v_dot, &heading_rate, &age}) {
       field->assign(count, 0.0);
     }
   }
 };
 
+/// What the controllers worked from when sensors are noisy or links late (perceived.csv):
+/// each robot's measurement of itself and the slot it steered for. Empty otherwise, when they
+/// are the true state and the true slots.
+struct Perception {
+  RobotStates measured;
+  std::vector<double> x_ref, y_ref;  ///< the desired position each robot steered for [m]
+};
+
 /// Commands and desired positions for all robots at one instant, and the inputs they came from.
 struct ControlOutput {
   Commands commands;
-  std::vector<double> x_ref;      ///< desired x [m]
-  std::vector<double> y_ref;      ///< desired y [m]
-  std::vector<double> vbar_sign;  ///< sign of the V̄ each robot used (±1)
+  std::vector<double> x_ref;         ///< desired x [m]
+  std::vector<double> y_ref;         ///< desired y [m]
+  std::vector<double> vbar_sign;     ///< sign of the V̄ each robot used (±1)
+  std::vector<double> heading_rate;  ///< the θ̇ each robot measured and broadcast [rad/s]
   FollowedStates followed;
+  Perception perceived;
 
   void Resize(int count) {
     commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
-    vbar_sign.assign(count, 1.0);
+    vbar_sign.assign(count, 1.0), heading_rate.assign(count, 0.0);
     followed.Resize(count);
   }
 };

@@ -49,7 +49,8 @@ std::string PrepareDirectory(const fs::path& out) {
   std::error_code error;
   fs::create_directories(out, error);
   if (error) return out.string() + ": cannot create the run directory: " + error.message();
-  std::vector<std::string> stale = {"summary.json", "timing.json", "trajectory.csv"};
+  std::vector<std::string> stale = {"summary.json", "timing.json", "trajectory.csv",
+                                    "perceived.csv"};
   for (const Backend& backend : Backends()) {
     stale.insert(stale.end(), backend.log_files.begin(), backend.log_files.end());
   }
@@ -114,6 +115,10 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
       try {
         logs.push_back(
             std::make_unique<TrajectoryCsvWriter>(scene, (out / "trajectory.csv").string()));
+        if (Perceives(scene)) {
+          logs.push_back(
+              std::make_unique<PerceivedCsvWriter>(scene, (out / "perceived.csv").string()));
+        }
         for (auto& log : prepared.built.open_logs(out.string())) logs.push_back(std::move(log));
       } catch (const InputError& failure) {
         error = failure.what();

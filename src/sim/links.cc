@@ -73,7 +73,9 @@ void Links::Deliver(LevelRange range, long k, const RobotStates& sent, const Com
       ++link.delivered;
     }
     const LinkMessage& m = link.held;
-    link.max_age_steps = std::max(link.max_age_steps, k - m.sent_step);
+    const long age_steps = k - m.sent_step;
+    link.max_age_steps = std::max(link.max_age_steps, age_steps);
+    received->age[i] = static_cast<double>(age_steps) * dt_;
     received->x[i] = m.x;
     received->y[i] = m.y;
     received->v[i] = m.v;

@@ -113,6 +113,8 @@ std::string FindBadValue(const Scene& scene, const RobotStates& states,
 
 }  // namespace
 
+bool Perceives(const Scene& scene) { return !Sensors(scene).exact() || !Links(scene).ideal(); }
+
 long StepCount(const TimeConfig& time) { return std::lround(time.duration / time.dt); }
 long LogStride(const TimeConfig& time) { return std::lround(time.log_every / time.dt); }
 
@@ -140,12 +142,12 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   RunState state;
   state.control.Resize(count);
   state.memory = controller.InitialMemory();
-  state.heading_rates.assign(count, 0.0);
   ControlOutput& control = state.control;
   const Links links(scene);
   state.links = links.InitialState();
   const Sensors sensors(scene);
   state.noise = sensors.InitialState();
+  const bool perceiving = !sensors.exact() || !links.ideal();
   MetricsAccumulator metrics(count);
 
   plant.Reset();
@@ -154,23 +156,21 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     const double t = state.t = static_cast<double>(k) * dt;
     // Sense: what each robot measures of itself at t_k (the true state with exact sensors).
     const RobotStates& truth = plant.states();
-    if (!sensors.exact()) sensors.Measure(truth, &state.noise, &state.measured);
-    const RobotStates& measured = sensors.exact() ? truth : state.measured;
+    RobotStates& measured_states = control.perceived.measured;
+    if (!sensors.exact()) sensors.Measure(truth, &state.noise, &measured_states);
+    const RobotStates& measured = sensors.exact() ? truth : measured_states;
     // Communicate and compute, level by level: a follower receives what the robot it follows
     // broadcast after computing its command at this instant, with its measured heading rate.
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       const LevelRange range = controller.levels()[level];
       if (level > 0) {
-        links.Deliver(range, k, measured, control.commands, state.heading_rates, &state.links,
+        links.Deliver(range, k, measured, control.commands, control.heading_rate, &state.links,
                       &control.followed);
       }
       controller.ComputeLevel(static_cast<int>(level), t, measured, &state.memory, &control);
-      if (level + 1 < controller.levels().size()) {
-        plant.MeasureHeadingRates(range.begin, range.end, control.commands, t,
-                                  &state.heading_rates);
-        if (!sensors.exact()) {
-          sensors.MeasureRates(range.begin, range.end, &state.noise, &state.heading_rates);
-        }
+      plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &control.heading_rate);
+      if (!sensors.exact()) {
+        sensors.MeasureRates(range.begin, range.end, &state.noise, &control.heading_rate);
       }
     }
     // Stop on numerical trouble, keeping what was logged.
@@ -181,9 +181,11 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     }
     // Log: ground truth and what the controllers used. With noisy sensors or late links the
     // slots a follower steered for are not its true slots; errors are measured from the true.
-    if (!sensors.exact() || !links.ideal()) {
-      state.steered_x_ref = control.x_ref;
-      state.steered_y_ref = control.y_ref;
+    if (perceiving) {
+      // The measurement is the truth itself; copied only for the logged instants.
+      if (sensors.exact() && k % log_stride == 0) measured_states = truth;
+      control.perceived.x_ref = control.x_ref;
+      control.perceived.y_ref = control.y_ref;
       controller.TrueReferences(truth, &control);
     }
     metrics.Add(k, dt, k >= last_quarter_start, truth, control);

@@ -12,7 +12,8 @@
 //                                              direction s of low_speed: hysteresis
 //       sense:   plant.MeasureHeadingRates(...) the heading rate the level broadcasts
 //     check the states and commands            non-finite or diverged -> status unstable
-//     log:     metrics; sink.Record(t_k, ...)  ground truth and what the controllers used,
+//     log:     metrics; sink.Record(t_k, ...)  ground truth and what the controllers used
+//                                              (control.perceived, when it is not the truth),
 //                                              every log stride
 //     if k == steps: stop
 //     advance: plant.Advance(commands, t_k, dt) hold the commands over [t_k, t_k + dt]
@@ -36,20 +37,19 @@
 namespace formation {
 
 /// What changes during a run (like MuJoCo's mjData beside the read-only mjModel): the step,
-/// the controllers' output and memory, and the heading rates the robots broadcast.
+/// the controllers' output (with what they measured and received) and memory, the links.
 struct RunState {
   long step = 0;   ///< k
   double t = 0.0;  ///< t_k [s]
   ControlOutput control;
   ControllerMemory memory;
-  std::vector<double> heading_rates;  ///< measured θ̇ per robot at t_k [rad/s]
-  std::vector<LinkState> links;       ///< per follower: messages in flight and held
-  RobotStates measured;               ///< what each robot measured of itself (noisy sensors)
-  /// The slots the followers steered for, when noise or late links make them differ from the
-  /// true slots that control.x_ref/y_ref then hold for the logs and metrics.
-  std::vector<double> steered_x_ref, steered_y_ref;
+  std::vector<LinkState> links;     ///< per follower: messages in flight and held
   std::vector<SeededRandom> noise;  ///< per robot: its sensor noise stream
 };
+
+/// True when the scene's sensors are noisy or a link is not ideal: what the controllers used
+/// then differs from the truth, and the run also logs it (perceived.csv).
+bool Perceives(const Scene& scene);
 
 /// Options of one run.
 struct RunOptions {

@@ -10,6 +10,8 @@ namespace {
 
 // Values stored per robot per sample: x, y, v, theta, v_cmd, theta_cmd, x_ref, y_ref.
 constexpr size_t kSampleFields = 8;
+// perceived.csv: x, y, v, theta, heading_rate, x_ref, y_ref, message_age.
+constexpr size_t kPerceivedFields = 8;
 
 std::vector<std::string> RobotNames(const Scene& scene) {
   std::vector<std::string> names;
@@ -80,6 +82,45 @@ void TrajectoryCsvWriter::FormatSample(const double* block, std::string* text) c
     add(std::hypot(rx, ry));
     add(std::atan2(ry, rx));
     *text += '\n';
+  }
+}
+
+const char kPerceivedCsvHeader[] = "t,robot,x,y,v,theta,heading_rate,x_ref,y_ref,message_age";
+
+PerceivedCsvWriter::PerceivedCsvWriter(const Scene& scene, const std::string& path)
+    : names_(RobotNames(scene)),
+      follows_(FollowedIndices(scene)),
+      file_(path, kPerceivedCsvHeader, 1 + kPerceivedFields * scene.robots.size(),
+            [this](const double* sample, std::string* text) { FormatSample(sample, text); }) {}
+
+bool PerceivedCsvWriter::Record(double t, const RobotStates& /*states*/,
+                                const ControlOutput& control) {
+  const RobotStates& measured = control.perceived.measured;
+  const Perception& perceived = control.perceived;
+  double* sample = file_.NextSample();
+  *sample++ = t;
+  for (int i = 0; i < measured.size(); ++i) {
+    const double values[kPerceivedFields] = {
+        measured.x[i],           measured.y[i],      measured.v[i],      measured.theta[i],
+        control.heading_rate[i], perceived.x_ref[i], perceived.y_ref[i], control.followed.age[i]};
+    sample = std::copy(values, values + kPerceivedFields, sample);
+  }
+  return file_.Commit();
+}
+
+void PerceivedCsvWriter::FormatSample(const double* block, std::string* text) const {
+  const double t = block[0];
+  for (size_t i = 0; i < names_.size(); ++i) {
+    const double* value = block + 1 + kPerceivedFields * i;
+    AppendNumber(t, text);
+    *text += ',';
+    *text += names_[i];
+    const size_t fields = follows_[i] < 0 ? kPerceivedFields - 1 : kPerceivedFields;
+    for (size_t field = 0; field < fields; ++field) {
+      *text += ',';
+      AppendNumber(value[field], text);
+    }
+    *text += follows_[i] < 0 ? ",\n" : "\n";
   }
 }
 

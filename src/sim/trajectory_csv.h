@@ -4,7 +4,7 @@
 // with e = p − p_ref and (distance, angle) measured in the frame of the followed robot ℓ,
 // r = R(θ_ℓ)ᵀ (p_ℓ − p): distance = |r|, angle = atan2(r_y, r_x); empty for the leader.
 // Numbers are the shortest text that reads back to the same double, formatted on a background
-// thread (BackgroundCsvFile).
+// thread (BackgroundCsvFile). perceived.csv, below, logs what the controllers used instead.
 
 #include <string>
 #include <vector>
@@ -28,6 +28,32 @@ class TrajectoryCsvWriter final : public TrajectorySink {
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
   std::string error() const override { return file_.error(); }
   /// Writes everything queued and closes the file; false (and error()) on failure.
+  bool Close() override { return file_.Close(); }
+
+ private:
+  void FormatSample(const double* sample, std::string* text) const;
+
+  std::vector<std::string> names_;
+  std::vector<int> follows_;  // −1 for the leader
+  BackgroundCsvFile file_;    // after what its formatter reads, so it is destroyed first
+};
+
+/// The exact header line of perceived.csv (without newline).
+extern const char kPerceivedCsvHeader[];
+
+/// Writes perceived.csv, what each controller worked from when Perceives(scene): at the same
+/// samples as trajectory.csv, per robot
+///   t,robot,x,y,v,theta,heading_rate,x_ref,y_ref,message_age
+/// its measurement of itself, the heading rate it measured and broadcast, the desired position
+/// it steered for, and the age of the message from the robot it follows [s] (empty for the
+/// leader).
+class PerceivedCsvWriter final : public TrajectorySink {
+ public:
+  /// Opens `path` for writing. Throws InputError when it cannot.
+  PerceivedCsvWriter(const Scene& scene, const std::string& path);
+
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
+  std::string error() const override { return file_.error(); }
   bool Close() override { return file_.Close(); }
 
  private:

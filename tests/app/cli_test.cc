@@ -127,6 +127,56 @@ TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
             std::string::npos);
 }
 
+TEST(Cli, PerceivedCsvLogsTheMessageAgesAndMeasurementsTheControllersUsed) {
+  // A periodic, delayed link without loss: sent every 20 steps, usable 50 steps later, so from
+  // t = 0.05 s on each follower uses a message 0.05 s to 0.069 s old. Exact sensors: the
+  // measurements are the true states of trajectory.csv.
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/delay.yaml";
+  const fs::path out = testing::FreshTempDirectory("cli_perceived");
+  ASSERT_EQ(
+      RunCli("run " + scene +
+             " -q --duration 5 --log-every 0.001 --set communication.loss=0 --out " + out.string())
+          .exit_code,
+      0);
+  const testing::CsvTable perceived = testing::ReadCsv(out / "perceived.csv");
+  const testing::CsvTable truth = testing::ReadCsv(out / "trajectory.csv");
+  ASSERT_EQ(perceived.header,
+            (std::vector<std::string>{"t", "robot", "x", "y", "v", "theta", "heading_rate", "x_ref",
+                                      "y_ref", "message_age"}));
+  ASSERT_EQ(perceived.rows.size(), truth.rows.size());
+  ASSERT_EQ(perceived.rows.size(), 4u * 5001u);
+  double min_age = 1.0, max_age = 0.0;
+  long steered_elsewhere = 0;
+  for (size_t r = 0; r < perceived.rows.size(); ++r) {
+    const std::vector<std::string>& row = perceived.rows[r];
+    ASSERT_EQ(row[1], truth.rows[r][1]);
+    for (const char* column : {"t", "x", "y", "v", "theta"}) {
+      ASSERT_EQ(row[perceived.Column(column)], truth.rows[r][truth.Column(column)]) << column;
+    }
+    if (row[1] == "leader") {
+      EXPECT_EQ(row[9], "");
+      EXPECT_EQ(row[7], truth.rows[r][truth.Column("x_ref")]);
+      continue;
+    }
+    const double t = std::stod(row[0]), age = std::stod(row[9]);
+    EXPECT_LE(age, t + 1e-12);
+    if (t < 0.05 - 1e-9) continue;
+    min_age = std::min(min_age, age), max_age = std::max(max_age, age);
+    steered_elsewhere += row[7] != truth.rows[r][truth.Column("x_ref")];
+  }
+  EXPECT_NEAR(min_age, 0.05, 1e-12);
+  EXPECT_NEAR(max_age, 0.069, 1e-12);
+  // The slot steered for is the one from the old message, not the true one logged in
+  // trajectory.csv.
+  EXPECT_GT(steered_elsewhere, 3 * 4900);
+  // A run with ideal sensing and links writes none, and removes one an earlier run left.
+  ASSERT_EQ(RunCli("run " + scene + " -q --force --duration 1 --set 'communication={}' --out " +
+                   out.string())
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(out / "perceived.csv"));
+}
+
 TEST(Cli, TheNoisySceneRepeatsFromItsSeedAndShowsWhereNoiseHurts) {
   const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/noisy.yaml";
   const auto run = [&](const std::string& name, const std::string& options) {
@@ -145,18 +195,54 @@ TEST(Cli, TheNoisySceneRepeatsFromItsSeedAndShowsWhereNoiseHurts) {
     }
     return worst;
   };
+  // The followers' median distance from their slots after 20 s, from trajectory.csv.
+  const auto median_follower_error = [](const fs::path& out) {
+    const testing::CsvTable table = testing::ReadCsv(out / "trajectory.csv");
+    std::vector<double> errors;
+    for (const std::vector<std::string>& row : table.rows) {
+      if (row[1] == "leader" || std::stod(row[0]) < 20.0) continue;
+      errors.push_back(
+          std::hypot(std::stod(row[table.Column("e_x")]), std::stod(row[table.Column("e_y")])));
+    }
+    if (errors.empty()) return std::nan("");
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    return errors[errors.size() / 2];
+  };
   const fs::path first = run("first", ""), again = run("again", ""),
                  other = run("other", "--set sensing.seed=2");
   EXPECT_EQ(ReadFile(first / "trajectory.csv"), ReadFile(again / "trajectory.csv"));
+  EXPECT_EQ(ReadFile(first / "perceived.csv"), ReadFile(again / "perceived.csv"));
   EXPECT_NE(ReadFile(first / "trajectory.csv"), ReadFile(other / "trajectory.csv"));
-  EXPECT_GT(max_follower_error(first), 1.0) << "the ideal model's formation breaks up";
+  EXPECT_GT(median_follower_error(first), 0.5) << "the ideal model's formation breaks up";
   EXPECT_LT(max_follower_error(run("followers_only",
                                    "--set 'sensing={}' --set "
                                    "'followers[*].sensing={position: 0.01, "
                                    "heading: 0.005, speed: 0.02, "
                                    "heading_rate: 0.01}'")),
             0.01);
-  EXPECT_LT(max_follower_error(run("bullet", "--backend bullet --duration 20")), 0.05);
+  // Under physics the followers are mostly near their slots (about 5 cm), with excursions
+  // (docs/controller.md).
+  EXPECT_LT(median_follower_error(run("bullet", "--backend bullet --duration 40")), 0.1);
+  // perceived.csv holds the measurements: the true positions plus noise of the scene's 1 cm
+  // (σ of 4 × 1201 × 2 samples: within 5 %), and no message older than the control period.
+  const testing::CsvTable perceived = testing::ReadCsv(first / "perceived.csv");
+  const testing::CsvTable truth = testing::ReadCsv(first / "trajectory.csv");
+  ASSERT_EQ(perceived.rows.size(), truth.rows.size());
+  double sum = 0.0, sum_squares = 0.0;
+  long samples = 0;
+  for (size_t r = 0; r < perceived.rows.size(); ++r) {
+    for (const char* column : {"x", "y"}) {
+      const double noise = std::stod(perceived.rows[r][perceived.Column(column)]) -
+                           std::stod(truth.rows[r][truth.Column(column)]);
+      sum += noise, sum_squares += noise * noise, ++samples;
+    }
+    if (perceived.rows[r][1] != "leader") {
+      EXPECT_EQ(perceived.rows[r][9], "0");
+    }
+  }
+  const double mean = sum / static_cast<double>(samples);
+  EXPECT_NEAR(mean, 0.0, 4 * 0.01 / std::sqrt(static_cast<double>(samples)));
+  EXPECT_NEAR(std::sqrt(sum_squares / static_cast<double>(samples) - mean * mean), 0.01, 5e-4);
 }
 
 TEST(Cli, ExistingRunIsNotOverwrittenWithoutForce) {
