@@ -404,8 +404,15 @@ int ValidateCommand(const SceneOptions& options) {
       if (robot.follows.empty()) {
         std::printf(" %s (leader)", robot.name.c_str());
       } else {
-        std::printf(" %s (follows %s, d = %g m, angle = %g rad)", robot.name.c_str(),
-                    robot.follows.c_str(), robot.distance, robot.angle);
+        const auto shape = [](double value, const std::string& expression) {
+          if (!expression.empty()) return Quoted(expression);
+          char text[32];
+          std::snprintf(text, sizeof(text), "%g", value);
+          return std::string(text);
+        };
+        std::printf(" %s (follows %s, d = %s m, angle = %s rad)", robot.name.c_str(),
+                    robot.follows.c_str(), shape(robot.distance, robot.distance_expression).c_str(),
+                    shape(robot.angle, robot.angle_expression).c_str());
       }
     }
     std::printf("\n");

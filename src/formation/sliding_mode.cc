@@ -82,7 +82,54 @@ namespace {
   return target;
 }
 
+// The slot of a follower whose shape changes: Slot() of q plus the terms of q̇ and q̈,
+// R(θ_ℓ) q̇ in ṗ_d and 2 θ̇_ℓ R(θ_ℓ) J q̇ + R(θ_ℓ) q̈ in p̈_d.
+TrackingTarget MovingSlot(const FollowedRobot& followed, const SlotMotion& slot) {
+  TrackingTarget target = Slot(followed, slot.x, slot.y);
+  double s, c;
+  SinCos(followed.theta, &s, &c);
+  const double rqd_x = c * slot.vx - s * slot.vy;
+  const double rqd_y = s * slot.vx + c * slot.vy;
+  const double rqdd_x = c * slot.ax - s * slot.ay;
+  const double rqdd_y = s * slot.ax + c * slot.ay;
+  const double w = followed.heading_rate;
+  target.vx += rqd_x;
+  target.vy += rqd_y;
+  target.ax += -2.0 * w * rqd_y + rqdd_x;
+  target.ay += 2.0 * w * rqd_x + rqdd_y;
+  return target;
+}
+
+// Central-difference step for q̇ and q̈, as for the leader's path (core/reference_path.cc).
+constexpr double kSlotDifferenceStep = 5e-4;  // [s]
+
 }  // namespace
+
+SlotShape::SlotShape(double d0, double phi0, const std::string& distance, const std::string& angle)
+    : d0_(d0), phi0_(phi0) {
+  if (!distance.empty()) distance_.emplace(distance, "distance");
+  if (!angle.empty()) angle_.emplace(angle, "angle");
+}
+
+void SlotShape::Position(double t, double* qx, double* qy) const {
+  const double d = distance_ ? distance_->Evaluate(t) : d0_;
+  const double phi = angle_ ? angle_->Evaluate(t) : phi0_;
+  *qx = -d * std::cos(phi);
+  *qy = -d * std::sin(phi);
+}
+
+SlotMotion SlotShape::At(double t) const {
+  const double h = kSlotDifferenceStep;
+  double x0, y0, xm, ym, xp, yp;
+  Position(t, &x0, &y0);
+  Position(t - h, &xm, &ym);
+  Position(t + h, &xp, &yp);
+  SlotMotion slot;
+  slot.x = x0, slot.y = y0;
+  slot.vx = (xp - xm) / (2.0 * h), slot.vy = (yp - ym) / (2.0 * h);
+  slot.ax = (xp - 2.0 * x0 + xm) / (h * h), slot.ay = (yp - 2.0 * y0 + ym) / (h * h);
+  return slot;
+}
 
 RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
                                 const TrackingTarget& target, const ControllerParams& gains,
@@ -90,8 +137,8 @@ RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
   return Command(x, y, v, theta, target, gains, lag, direction);
 }
 
-TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y) {
-  return Slot(followed, slot_x, slot_y);
+TrackingTarget SlotTarget(const FollowedRobot& followed, const SlotMotion& slot) {
+  return MovingSlot(followed, slot);
 }
 
 FormationController::FormationController(const Scene& scene) : path_(scene) {
@@ -123,8 +170,19 @@ FormationController::FormationController(const Scene& scene) : path_(scene) {
     FORMATION_DEMAND(follows_[i] < levels_.back().begin);
     slot_x_[i] = -robot.distance * std::cos(robot.angle);
     slot_y_[i] = -robot.distance * std::sin(robot.angle);
+    if (!robot.distance_expression.empty() || !robot.angle_expression.empty()) {
+      moving_.emplace_back(i, SlotShape(robot.distance, robot.angle, robot.distance_expression,
+                                        robot.angle_expression));
+    }
   }
   FORMATION_DEMAND(levels_[0].begin == 0 && levels_[0].end == 1);
+  for (const LevelRange& range : levels_) {
+    size_t begin = 0;
+    while (begin < moving_.size() && moving_[begin].first < range.begin) ++begin;
+    size_t end = begin;
+    while (end < moving_.size() && moving_[end].first < range.end) ++end;
+    moving_of_level_.emplace_back(begin, end);
+  }
 }
 
 ControllerParams FormationController::Gains(int i) const {
@@ -147,14 +205,20 @@ ControllerMemory FormationController::InitialMemory() const {
   return memory;
 }
 
-void FormationController::TrueReferences(const RobotStates& truth, ControlOutput* out) const {
+void FormationController::TrueReferences(double t, const RobotStates& truth,
+                                         ControlOutput* out) const {
+  size_t next_moving = 0;
   for (size_t i = 1; i < follows_.size(); ++i) {
     const int l = follows_[i];
     FollowedRobot followed;
     followed.x = truth.x[l];
     followed.y = truth.y[l];
     followed.theta = truth.theta[l];
-    const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
+    double qx = slot_x_[i], qy = slot_y_[i];
+    if (next_moving < moving_.size() && moving_[next_moving].first == static_cast<int>(i)) {
+      moving_[next_moving++].second.Position(t, &qx, &qy);
+    }
+    const TrackingTarget target = Slot(followed, qx, qy);
     out->x_ref[i] = target.x;
     out->y_ref[i] = target.y;
   }
@@ -196,6 +260,26 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
     theta_cmd[i] = command.theta_cmd;
     vbar_sign[i] = command.vbar_sign;
     direction[i] = command.vbar_sign;
+    x_ref[i] = target.x;
+    y_ref[i] = target.y;
+  }
+  // Followers whose shape changes: the same with q(t), q̇ and q̈. Their direction s was
+  // already updated above, which changes nothing: the new s depends only on V and the old s.
+  for (size_t m = moving_of_level_[level].first; m < moving_of_level_[level].second; ++m) {
+    const int i = moving_[m].first;
+    FollowedRobot followed;
+    followed.x = f.x[i];
+    followed.y = f.y[i];
+    followed.v = f.v[i];
+    followed.theta = f.theta[i];
+    followed.v_dot = f.v_dot[i];
+    followed.heading_rate = f.heading_rate[i];
+    const TrackingTarget target = MovingSlot(followed, moving_[m].second.At(t));
+    const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
+                                         target, Gains(i), Lag(i), memory->direction[i]);
+    v_cmd[i] = command.v_cmd;
+    theta_cmd[i] = command.theta_cmd;
+    vbar_sign[i] = command.vbar_sign;
     x_ref[i] = target.x;
     y_ref[i] = target.y;
   }

@@ -23,14 +23,21 @@
 // Follower targets (NOTES.md "Desired positions"), q = −d (cos φ, sin φ) in the followed robot ℓ's
 // frame, with ℓ's state, its command at the same instant and its measured heading rate θ̇_ℓ:
 //   p_d = p_ℓ + R(θ_ℓ) q
-//   ṗ_d = V_ℓ (cos θ_ℓ, sin θ_ℓ) + θ̇_ℓ J R(θ_ℓ) q
-//   p̈_d = R(θ_ℓ) (V̇_ℓ, V_ℓ θ̇_ℓ) − θ̇_ℓ² R(θ_ℓ) q,   V̇_ℓ = λv_ℓ (Vc_ℓ − V_ℓ),  θ̈_ℓ taken as 0
+//   ṗ_d = V_ℓ (cos θ_ℓ, sin θ_ℓ) + θ̇_ℓ R(θ_ℓ) J q + R(θ_ℓ) q̇
+//   p̈_d = R(θ_ℓ) (V̇_ℓ, V_ℓ θ̇_ℓ) − θ̇_ℓ² R(θ_ℓ) q + 2 θ̇_ℓ R(θ_ℓ) J q̇ + R(θ_ℓ) q̈,
+//   V̇_ℓ = λv_ℓ (Vc_ℓ − V_ℓ),  θ̈_ℓ taken as 0
+// where q̇ and q̈ are zero for a fixed shape and, when d(t) or φ(t) are expressions in t,
+// central differences of q(t) with h = 5e-4 s (as for the leader's path).
 
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/control_output.h"
 #include "core/reference_path.h"
 #include "core/robot_state.h"
+#include "input/expression.h"
 #include "scene/scene.h"
 
 namespace formation {
@@ -58,8 +65,34 @@ struct FollowedRobot {
   double heading_rate = 0.0;  ///< measured θ̇ [rad/s]
 };
 
-/// The target of a follower whose slot is q = (slot_x, slot_y) in `followed`'s frame.
-TrackingTarget SlotTarget(const FollowedRobot& followed, double slot_x, double slot_y);
+/// A follower's slot q in the followed robot's frame, and its derivatives q̇, q̈ (zero for a
+/// fixed shape).
+struct SlotMotion {
+  double x = 0.0, y = 0.0;    ///< q [m]
+  double vx = 0.0, vy = 0.0;  ///< q̇ [m/s]
+  double ax = 0.0, ay = 0.0;  ///< q̈ [m/s²]
+};
+
+/// The target of a follower whose slot moves as `slot` in `followed`'s frame.
+TrackingTarget SlotTarget(const FollowedRobot& followed, const SlotMotion& slot);
+
+/// q(t) = −d(t) (cos φ(t), sin φ(t)) and its derivatives for a follower whose distance and
+/// angle may be expressions in t.
+class SlotShape {
+ public:
+  /// `distance` and `angle` are expressions in t, or "" for the constants `d0` and `phi0`.
+  SlotShape(double d0, double phi0, const std::string& distance, const std::string& angle);
+  /// True when d and φ are constant: q̇ = q̈ = 0.
+  bool fixed() const { return !distance_ && !angle_; }
+  /// q only (the true slot the logs compare against).
+  void Position(double t, double* qx, double* qy) const;
+  /// q, q̇ and q̈ at t [s].
+  SlotMotion At(double t) const;
+
+ private:
+  double d0_, phi0_;
+  std::optional<Expression> distance_, angle_;
+};
 
 /// What the law remembers between control instants: each robot's direction s of
 /// low_speed: hysteresis (±1). The controller itself stays a const function of its inputs.
@@ -95,17 +128,21 @@ class FormationController {
   void ComputeLevel(int level, double t, const RobotStates& states, ControllerMemory* memory,
                     ControlOutput* out) const;
 
-  /// Replaces the followers' desired positions in *out by their true slots: from the true
-  /// states of the robots they follow (what the logs and metrics compare against when sensors
-  /// are noisy or links late). The leader's stays its path.
-  void TrueReferences(const RobotStates& truth, ControlOutput* out) const;
+  /// Replaces the followers' desired positions at t in *out by their true slots: from the
+  /// true states of the robots they follow (what the logs and metrics compare against when
+  /// sensors are noisy or links late). The leader's stays its path.
+  void TrueReferences(double t, const RobotStates& truth, ControlOutput* out) const;
 
  private:
   LeaderPath path_;
   std::vector<LevelRange> levels_;
   std::vector<int> follows_;
-  std::vector<double> slot_x_;  // q in the followed robot's frame [m]
+  std::vector<double> slot_x_;  // q in the followed robot's frame [m] (at t = 0 if it moves)
   std::vector<double> slot_y_;
+  // The followers whose shape changes over time, by robot index, and per level the range of
+  // them in `moving_`: the vectorised loop takes them as fixed, then they are redone.
+  std::vector<std::pair<int, SlotShape>> moving_;
+  std::vector<std::pair<size_t, size_t>> moving_of_level_;
   // Per-robot gains, one array per field so the follower loop vectorises (ControllerParams
   // and LagParams of robot i, field by field).
   std::vector<double> lambda_, k_, switch_slope_, v_min_, v_max_, omega_max_;

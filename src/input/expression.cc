@@ -15,16 +15,25 @@ struct Expression::Impl {
   mu::Parser parser;
 };
 
+namespace {
+
+// Sets up `parser` for `text` and parses it now, so that a bad expression fails at load time
+// rather than mid-run. Throws muParser's exception.
+void Compile(const std::string& text, double* t, mu::Parser* parser) {
+  parser->DefineConst("pi", M_PI);
+  parser->DefineConst("e", M_E);
+  parser->DefineVar("t", t);
+  parser->SetExpr(text);
+  parser->Eval();
+}
+
+}  // namespace
+
 Expression::Expression(const std::string& text, const std::string& context)
     : impl_(std::make_unique<Impl>()), text_(text) {
   try {
-    impl_->parser.DefineConst("pi", M_PI);
-    impl_->parser.DefineConst("e", M_E);
-    impl_->parser.DefineVar("t", &impl_->t);
-    impl_->parser.SetExpr(text);
-    // Parses now, so a bad expression fails at load time rather than mid-run.
+    Compile(text, &impl_->t, &impl_->parser);
     is_constant_ = impl_->parser.GetUsedVar().empty();
-    impl_->parser.Eval();
   } catch (const mu::Parser::exception_type& error) {
     throw InputError(context + " = " + Quoted(text) +
                      " is not a valid expression in t: " + error.GetMsg());
@@ -47,6 +56,17 @@ double Expression::Evaluate(double t) const {
 
 void CheckExpression(const std::string& text, const std::string& context) {
   Expression(text, context);
+}
+
+std::string ExpressionError(const std::string& text) {
+  double t = 0.0;
+  mu::Parser parser;
+  try {
+    Compile(text, &t, &parser);
+  } catch (const mu::Parser::exception_type& error) {
+    return error.GetMsg();
+  }
+  return "";
 }
 
 }  // namespace formation

@@ -34,4 +34,8 @@ class Expression {
 /// Checks `text` as Expression would, throwing the same InputError, without keeping it.
 void CheckExpression(const std::string& text, const std::string& context);
 
+/// "" when `text` compiles, else why not (muParser's message), for callers that accept a
+/// number or an expression and word the error themselves.
+std::string ExpressionError(const std::string& text);
+
 }  // namespace formation

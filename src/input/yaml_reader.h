@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "input/expression.h"
 
 namespace formation {
@@ -159,6 +160,40 @@ class YamlReader {
       names += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i].first;
     }
     Fail(child, child_path, "= " + Quoted(text) + ": expected " + names);
+  }
+
+  // Reads `key` of `map` when present: a number (or constant expression) into *value, checked
+  // like OptionalNumber, or an expression in t into *expression with its value at t = 0 into
+  // *value (checked the same; the caller checks the rest of the run).
+  void OptionalNumberOrExpression(const YAML::Node& map, const std::string& path,
+                                  const std::string& key, double* value, std::string* expression,
+                                  const std::function<bool(double)>& check,
+                                  const std::string& constraint) const {
+    const YAML::Node child = map[key];
+    if (!child) return;
+    const std::string child_path = Join(path, key);
+    double ignored = 0.0;
+    if (!child.IsScalar() || YAML::convert<double>::decode(child, ignored) ||
+        ConstantExpression(child.Scalar())) {
+      expression->clear();
+      OptionalNumber(map, path, key, value, check, constraint);
+      return;
+    }
+    const std::string text = child.Scalar();
+    if (const std::string error = ExpressionError(text); !error.empty()) {
+      Fail(child, child_path,
+           "= " + Quoted(text) + ": expected a number or an expression in t (" + error + ")");
+    }
+    const Expression compiled(text, Where(child, child_path));
+    const double at_start = compiled.Evaluate(0.0);
+    if (!std::isfinite(at_start) || (check && !check(at_start))) {
+      Fail(child, child_path,
+           "= " + Quoted(text) + " is " + FormatNumber(at_start) +
+               " at t = 0. Violated constraint: " + key + " " + constraint);
+    }
+    *value = at_start;
+    *expression = text;
+    expression_origins_.emplace(text, Where(child, child_path));
   }
 
   // An expression in t, given as text or as a plain number.

@@ -154,8 +154,11 @@ struct RobotSpec {
   std::string follows;      ///< name of the robot whose frame it keeps; empty for the leader
   int follows_index = -1;   ///< its index in Scene::robots (dependency order); −1 for the leader
   int level = 0;            ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
-  double distance = 0.0;    ///< d [m], > 0
-  double angle = 0.0;       ///< φ [rad]
+  double distance = 0.0;    ///< d [m], > 0 (at t = 0 when it changes over time)
+  double angle = 0.0;       ///< φ [rad] (at t = 0 when it changes over time)
+  /// d(t) [m] and φ(t) [rad] as expressions in t when the formation changes shape; "" when
+  /// they are the constants above.
+  std::string distance_expression, angle_expression;
   LinkParams link;          ///< the link from the robot followed to it
   std::string link_origin;  ///< "FILE:LINE:COL: KEY" of its communication entry, for messages
 };

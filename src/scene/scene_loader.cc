@@ -346,13 +346,41 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
 // `dt` (checking every `stride`-th), or nothing. Remembered per text and timing: a sweep
 // loads the same scene's expressions thousands of times, and scanning them costs ~1 ms per
 // 10 s of run.
-std::optional<std::pair<double, double>> FirstNonFinite(const Expression& expression, double dt,
-                                                        long steps, long stride) {
+// What an expression's values must be at every control instant.
+enum class Range { kFinite, kWithinCoordinates, kPositiveDistance };
+
+bool InRange(double value, Range range) {
+  switch (range) {
+    case Range::kFinite:
+      return std::isfinite(value);
+    case Range::kWithinCoordinates:
+      return kCoordinate(value);
+    case Range::kPositiveDistance:
+      return kDistance(value);
+  }
+  return false;
+}
+
+const char* RangeText(Range range) {
+  switch (range) {
+    case Range::kFinite:
+      return "finite";
+    case Range::kWithinCoordinates:
+      return "finite and within ±1e7";
+    case Range::kPositiveDistance:
+      return "in (0, 1e7]";
+  }
+  return "";
+}
+
+std::optional<std::pair<double, double>> FirstOutOfRange(const Expression& expression, double dt,
+                                                         long steps, long stride, Range range) {
   static std::mutex mutex;
   static std::map<std::string, std::optional<std::pair<double, double>>> known;
   constexpr size_t kRemembered = 4096;
   const std::string key = expression.text() + "\n" + FormatNumber(dt) + " " +
-                          std::to_string(steps) + " " + std::to_string(stride);
+                          std::to_string(steps) + " " + std::to_string(stride) + " " +
+                          RangeText(range);
   {
     const std::lock_guard<std::mutex> lock(mutex);
     const auto found = known.find(key);
@@ -362,7 +390,7 @@ std::optional<std::pair<double, double>> FirstNonFinite(const Expression& expres
   for (long k = 0; k <= (expression.is_constant() ? 0 : steps); k += stride) {
     const double t = static_cast<double>(k) * dt;
     const double value = expression.Evaluate(t);
-    if (!std::isfinite(value)) {
+    if (!InRange(value, range)) {
       bad = std::make_pair(t, value);
       break;
     }
@@ -374,25 +402,38 @@ std::optional<std::pair<double, double>> FirstNonFinite(const Expression& expres
 }
 
 void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
-  std::vector<std::pair<std::string, std::string>> expressions = {{"leader.path.x", scene.path.x},
-                                                                  {"leader.path.y", scene.path.y}};
+  struct Checked {
+    std::string key_path, text;
+    Range range;
+  };
+  std::vector<Checked> expressions = {{"leader.path.x", scene.path.x, Range::kFinite},
+                                      {"leader.path.y", scene.path.y, Range::kFinite}};
   for (const RobotSpec& robot : scene.robots) {
-    expressions.push_back({robot.key_path + ".disturbance.v", robot.disturbance.v});
-    expressions.push_back({robot.key_path + ".disturbance.theta", robot.disturbance.theta});
+    expressions.push_back({robot.key_path + ".disturbance.v", robot.disturbance.v, Range::kFinite});
+    expressions.push_back(
+        {robot.key_path + ".disturbance.theta", robot.disturbance.theta, Range::kFinite});
+    if (!robot.distance_expression.empty()) {
+      expressions.push_back(
+          {robot.key_path + ".distance", robot.distance_expression, Range::kPositiveDistance});
+    }
+    if (!robot.angle_expression.empty()) {
+      expressions.push_back(
+          {robot.key_path + ".angle", robot.angle_expression, Range::kWithinCoordinates});
+    }
   }
-  std::set<std::string> checked;
+  std::set<std::pair<std::string, Range>> checked;
   const long steps = std::lround(scene.time.duration / scene.time.dt);
   const long stride = std::max(1L, steps / kMaxScannedInstants);
-  for (const auto& [key_path, text] : expressions) {
-    if (!checked.insert(text).second) continue;
+  for (const auto& [key_path, text, range] : expressions) {
+    if (!checked.insert({text, range}).second) continue;
     const auto origin = scene.expression_origins.find(text);
     const std::string where =
         origin != scene.expression_origins.end() ? origin->second : source + ": " + key_path;
     const Expression expression(text, where);
-    if (const auto bad = FirstNonFinite(expression, scene.time.dt, steps, stride)) {
+    if (const auto bad = FirstOutOfRange(expression, scene.time.dt, steps, stride, range)) {
       throw InputError(where + " = " + Quoted(text) + " is " + FormatNumber(bad->second) +
-                       " at t = " + FormatNumber(bad->first) +
-                       " s. Violated constraint: finite at every control instant");
+                       " at t = " + FormatNumber(bad->first) + " s. Violated constraint: " +
+                       RangeText(range) + " at every control instant");
     }
   }
 }
@@ -411,6 +452,21 @@ void AddWarnings(Scene* scene) {
         std::max({robot.lag.lambda_v, robot.lag.lambda_theta, robot.controller.lambda});
     if (fastest * time.dt > 0.2)
       coarse[fastest].push_back(robot.key_path + " (" + robot.name + ")");
+  }
+  // A switch in d(t) or φ(t) moves the slot by a step; the finite differences of the slot's
+  // velocity and acceleration then spike for the control instants around it.
+  for (const RobotSpec& robot : scene->robots) {
+    for (const auto& [key, text] :
+         {std::pair<const char*, const std::string&>{"distance", robot.distance_expression},
+          {"angle", robot.angle_expression}}) {
+      if (text.find_first_of("?<>") == std::string::npos) continue;
+      scene->warnings.push_back(
+          robot.key_path + "." + key + " = " + Quoted(text) +
+          " switches between pieces: a step in " + (std::string(key) == "distance" ? "d" : "φ") +
+          " is a step in the slot, and the slot's velocity and acceleration spike where it "
+          "switches. A smooth transition (e.g. 0.5*(1 + tanh((t - t0)/w))) changes the same "
+          "shape without the jump.");
+    }
   }
   if (!chattering.empty()) {
     scene->warnings.push_back(NameList(chattering) +
@@ -497,9 +553,10 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
     }
     reader.Require(entry, entry_path, "distance");
     reader.Require(entry, entry_path, "angle");
-    reader.OptionalNumber(entry, entry_path, "distance", &follower.distance, kDistance,
-                          "in (0, 1e7] m");
-    reader.OptionalNumber(entry, entry_path, "angle", &follower.angle, kCoordinate, "within ±1e7");
+    reader.OptionalNumberOrExpression(entry, entry_path, "distance", &follower.distance,
+                                      &follower.distance_expression, kDistance, "in (0, 1e7] m");
+    reader.OptionalNumberOrExpression(entry, entry_path, "angle", &follower.angle,
+                                      &follower.angle_expression, kCoordinate, "within ±1e7");
     follower.follows = leader_spec.name;
     follows_nodes.push_back(entry["follows"] ? entry["follows"] : entry);
     if (const YAML::Node follows = entry["follows"]) {
@@ -669,8 +726,16 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << spec.name;
     if (!is_leader) {
       out << YAML::Key << "follows" << YAML::Value << YAML::DoubleQuoted << spec.follows;
-      out << YAML::Key << "distance" << YAML::Value << number(spec.distance);
-      out << YAML::Key << "angle" << YAML::Value << number(spec.angle);
+      const auto shape = [&](const char* key, double value, const std::string& expression) {
+        out << YAML::Key << key << YAML::Value;
+        if (expression.empty()) {
+          out << number(value);
+        } else {
+          out << YAML::DoubleQuoted << expression;
+        }
+      };
+      shape("distance", spec.distance, spec.distance_expression);
+      shape("angle", spec.angle, spec.angle_expression);
     }
     out << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "x" << YAML::Value << number(spec.start.x);

@@ -10,6 +10,12 @@ namespace {
 
 std::string Number(double value) { return std::isfinite(value) ? FormatNumber(value) : "null"; }
 
+// A follower's desired distance or angle: the number, or the expression in t it follows.
+std::string Shape(const RobotMetrics& m, double value, const std::string& expression) {
+  if (m.follows.empty()) return "null";
+  return expression.empty() ? Number(value) : JsonString(expression);
+}
+
 }  // namespace
 
 const char* RunStatusName(RunStatus status) {
@@ -52,8 +58,8 @@ std::string SummaryJson(const RunSummary& summary) {
     const RobotMetrics& m = summary.robots[i];
     robots += std::string(i ? ",\n" : "\n") + "    {\"name\": " + JsonString(m.name) +
               ", \"follows\": " + (m.follows.empty() ? "null" : JsonString(m.follows)) +
-              ", \"distance\": " + (m.follows.empty() ? "null" : Number(m.distance)) +
-              ", \"angle\": " + (m.follows.empty() ? "null" : Number(m.angle)) +
+              ", \"distance\": " + Shape(m, m.distance, m.distance_expression) +
+              ", \"angle\": " + Shape(m, m.angle, m.angle_expression) +
               ",\n     \"final_error\": " + Number(m.final_error) +
               ", \"rms_error_last_quarter\": " + Number(m.rms_error_last_quarter) +
               ", \"settling_time\": " + (m.settling_time < 0 ? "null" : Number(m.settling_time)) +

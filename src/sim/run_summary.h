@@ -32,9 +32,11 @@ constexpr int kChatterFlipsPerSecond = 20;
 /// Per-robot formation metrics, over every control step of the run.
 struct RobotMetrics {
   std::string name;
-  std::string follows;                  ///< "" for the leader
-  double distance = 0.0;                ///< desired d [m] (followers)
-  double angle = 0.0;                   ///< desired φ [rad] (followers)
+  std::string follows;    ///< "" for the leader
+  double distance = 0.0;  ///< desired d [m] (followers)
+  double angle = 0.0;     ///< desired φ [rad] (followers)
+  /// d(t) and φ(t) as written when the formation changes shape; "" when constant.
+  std::string distance_expression, angle_expression;
   double final_error = 0.0;             ///< |e| = |p − p_ref| at the last step [m]
   double rms_error_last_quarter = 0.0;  ///< RMS of |e| over t ≥ 0.75·duration [m]
   double settling_time = -1.0;  ///< first t after which |e| < kSettledError stays; −1 = never [s]

@@ -186,7 +186,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       if (sensors.exact() && k % log_stride == 0) measured_states = truth;
       control.perceived.x_ref = control.x_ref;
       control.perceived.y_ref = control.y_ref;
-      controller.TrueReferences(truth, &control);
+      controller.TrueReferences(t, truth, &control);
     }
     metrics.Add(k, dt, k >= last_quarter_start, truth, control);
     summary.steps = k;
@@ -237,6 +237,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     m.follows = robot.follows;
     m.distance = robot.distance;
     m.angle = robot.angle;
+    m.distance_expression = robot.distance_expression;
+    m.angle_expression = robot.angle_expression;
     m.final_error = std::sqrt(metrics.final_error[i]);
     m.rms_error_last_quarter =
         metrics.quarter_steps > 0

@@ -118,7 +118,7 @@ TEST(SlotTarget, MatchesDerivativesOfTheSlotOfATurningRobot) {
   followed.y = -v / w * (std::cos(followed.theta) - std::cos(0.3));
   followed.v = v;
   followed.heading_rate = w;
-  const TrackingTarget target = SlotTarget(followed, qx, qy);
+  const TrackingTarget target = SlotTarget(followed, {qx, qy});
   constexpr double kDifferenceTolerance = 1e-6;  // h² terms and rounding of the quotients
   EXPECT_NEAR(target.x, x0, kAlgebraTolerance);
   EXPECT_NEAR(target.y, y0, kAlgebraTolerance);
