@@ -151,6 +151,20 @@ def desired(summary, name, key):
     return None
 
 
+def desired_series(run, name, key):
+    """The desired distance or angle of follower `name` at every sample of `run`."""
+    follows = desired(run["summary"], name, "follows")
+    me, ahead = run["robots"][name], run["robots"][follows]
+    values = []
+    for x_ref, y_ref, x, y, theta in zip(me["x_ref"], me["y_ref"], ahead["x"], ahead["y"],
+                                         ahead["theta"]):
+        c, s = math.cos(theta), math.sin(theta)
+        dx, dy = x - x_ref, y - y_ref
+        rx, ry = c * dx + s * dy, -s * dx + c * dy
+        values.append(math.hypot(rx, ry) if key == "distance" else math.atan2(ry, rx))
+    return values
+
+
 def plot_formation(out_dir, runs, key, unit, filename, text):
     figure, axes = plt.subplots(figsize=(8, 4.5))
     names = list(runs[0]["robots"])[1:]
@@ -167,7 +181,12 @@ def plot_formation(out_dir, runs, key, unit, filename, text):
                       alpha=run["style"]["alpha"], label=label(run, name, runs))
     for i, name in enumerate(names, start=1):
         target = desired(runs[0]["summary"], name, key)
-        if target is not None:
+        if isinstance(target, str):
+            # d(t) or φ(t) is an expression: the desired value at each sample is where the true
+            # slot (x_ref, y_ref) sits in the followed robot's frame.
+            axes.plot(runs[0]["robots"][name]["t"], desired_series(runs[0], name, key),
+                      color=f"C{i % 10}", ls=":", lw=1)
+        elif target is not None:
             axes.axhline(target, color=f"C{i % 10}", ls=":", lw=1)
     axes.set_xlabel("t [s]")
     axes.set_ylabel(f"{text} [{unit}]")

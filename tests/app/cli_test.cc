@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -125,6 +126,46 @@ TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
                 .find("communication: {period: 0.02, delay: 0.05, "
                       "loss: 0.1, seed: 1}"),
             std::string::npos);
+}
+
+TEST(Cli, TheReshapeSceneOpensItsSquareIntoAWedgeOnBothBackends) {
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/reshape.yaml";
+  const fs::path out = testing::FreshTempDirectory("cli_reshape");
+  const CliResult result = RunCli("compare " + scene + " -q --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // The wedge at the end: (d, φ) = (√2, π/3), (√2, −π/3), (2√2, π/3).
+  const std::map<std::string, std::pair<double, double>> wedge = {
+      {"f1", {std::sqrt(2.0), M_PI / 3}},
+      {"f2", {std::sqrt(2.0), -M_PI / 3}},
+      {"f3", {2 * std::sqrt(2.0), M_PI / 3}}};
+  for (const char* backend : {"ideal", "bullet"}) {
+    const testing::CsvTable table = testing::ReadCsv(out / backend / "trajectory.csv");
+    // While the slots move (t from 16 s to 35 s) every follower stays within the tanh boundary
+    // layer of the fixed square's disturbances, as in paper_square_limited (2.5 cm).
+    double worst = 0.0;
+    std::map<std::string, std::vector<std::string>> last;
+    for (const std::vector<std::string>& row : table.rows) {
+      if (row[1] == "leader") continue;
+      const double t = std::stod(row[0]);
+      if (t >= 16.0 && t <= 35.0) {
+        worst = std::max(worst, std::hypot(std::stod(row[table.Column("e_x")]),
+                                           std::stod(row[table.Column("e_y")])));
+      }
+      last[row[1]] = row;
+    }
+    EXPECT_LT(worst, 0.03) << backend;
+    for (const auto& [name, slot] : wedge) {
+      EXPECT_NEAR(std::stod(last[name][table.Column("distance")]), slot.first, 0.01)
+          << backend << " " << name;
+      EXPECT_NEAR(std::stod(last[name][table.Column("angle")]), slot.second, 0.01)
+          << backend << " " << name;
+    }
+    // summary.json gives the desired shape as the expressions.
+    EXPECT_NE(ReadFile(out / backend / "summary.json")
+                  .find("\"distance\": \"2 + 0.8284271247*0.5*(1 + tanh(0.5*(t - 25)))\""),
+              std::string::npos);
+  }
+  EXPECT_EQ(ReadFile(out / "comparison.json").find("mirrored"), std::string::npos);
 }
 
 TEST(Cli, PerceivedCsvLogsTheMessageAgesAndMeasurementsTheControllersUsed) {
@@ -377,6 +418,21 @@ TEST(Cli, DelayedPeriodicLinksMatchAnIndependentImplementation) {
   const auto [lossy, output] = RunAgainstReference(
       scene, testing::FreshTempDirectory("cli_reference_lossy"), "--duration 1");
   EXPECT_NE(lossy, 0) << output;
+}
+
+// Formations that change shape, alone and over a delayed, periodic link, and a chain whose
+// second-level follower's slot moves while the robot it follows changes its own slot.
+TEST(Cli, ChangingShapesMatchAnIndependentImplementation) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/reshape.yaml";
+  for (const char* options :
+       {"", "--set 'communication={period: 0.02, delay: 0.05}'",
+        "--set 'followers[2].follows=f1' --set 'followers[2].angle=\"0.3*sin(t/2)\"'"}) {
+    const auto [status, output] =
+        RunAgainstReference(scene, testing::FreshTempDirectory("cli_reference_reshape"),
+                            std::string("--duration 40 ") + options);
+    EXPECT_EQ(status, 0) << options << ":\n" << output;
+  }
 }
 
 // The same for the low-speed variants, on scenes written for them: robots from rest, and

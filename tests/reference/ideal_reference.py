@@ -23,6 +23,11 @@ def parse_resolved_scene(text):
     def text_value(key, where):
         return re.search(r'\b' + key + r': "((?:[^"\\]|\\.)*)"', where).group(1)
 
+    def shape(key, where):
+        """A follower's distance or angle: a number, or an expression in t (quoted)."""
+        value = re.search(r'\b' + key + r': ("(?:[^"\\]|\\.)*"|[^,}\s]+)', where).group(1)
+        return value[1:-1] if value.startswith('"') else float(value)
+
     time_line = re.search(r'^time: \{.*\}$', text, re.M).group(0)
     scene = {"duration": number("duration", time_line), "dt": number("dt", time_line),
              "log_every": number("log_every", time_line)}
@@ -50,7 +55,7 @@ def parse_resolved_scene(text):
             robot["follows"] = None
         else:
             robot["follows"] = text_value("follows", block)
-            robot["d"], robot["phi"] = number("distance", block), number("angle", block)
+            robot["d"], robot["phi"] = shape("distance", block), shape("angle", block)
             link = re.search(r'communication: \{[^}]*\}', block)
             robot["period"] = number("period", link.group(0)) if link and "period" in link.group(0) else 0.0
             robot["delay"] = number("delay", link.group(0)) if link else 0.0
@@ -63,7 +68,10 @@ def parse_resolved_scene(text):
 
 def expression(text):
     python = text.replace("^", "**")
-    env = {name: getattr(math, name) for name in ("sin", "cos", "tan", "exp", "log", "sqrt")}
+    env = {name: getattr(math, name)
+           for name in ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+                        "exp", "log", "log10", "log2", "sqrt")}
+    env["ln"] = math.log
     env.update(pi=math.pi, e=math.e, abs=abs, min=min, max=max)
     code = compile(python, text, "eval")
     return lambda t: eval(code, env, {"t": t})
@@ -116,6 +124,15 @@ def simulate(scene):
     px, py = (expression(e) for e in scene["path"])
     wv = [expression(r["w_v"]) for r in robots]
     wt = [expression(r["w_theta"]) for r in robots]
+    def shape_of(value):
+        if isinstance(value, str):
+            return expression(value)
+        return lambda t: value
+
+    def slot_of(robot):
+        d, phi = shape_of(robot["d"]), shape_of(robot["phi"])
+        return lambda t: (-d(t) * math.cos(phi(t)), -d(t) * math.sin(phi(t)))
+    slot = [slot_of(r) if r["follows"] is not None else None for r in robots]
     states = [list(r["start"]) for r in robots]
     directions = [1.0 if r["start"][2] >= 0 else -1.0 for r in robots]
     dt, steps = scene["dt"], round(scene["duration"] / scene["dt"])
@@ -143,11 +160,22 @@ def simulate(scene):
                 j = period * ((k - delay) // period) if k >= delay else 0
                 (lx, ly, lv, lth), (lvc, _), w = sent[l][j]
                 c, s = math.cos(lth), math.sin(lth)
-                qx, qy = -r["d"] * math.cos(r["phi"]), -r["d"] * math.sin(r["phi"])
+                # q(t) = -d(t) (cos phi(t), sin phi(t)), its derivatives by central differences.
+                (qx, qy), (qxm, qym), (qxp, qyp) = (slot[i](t), slot[i](t - h), slot[i](t + h))
+                qdx, qdy = (qxp - qxm) / (2 * h), (qyp - qym) / (2 * h)
+                qddx, qddy = (qxp - 2 * qx + qxm) / h ** 2, (qyp - 2 * qy + qym) / h ** 2
                 rqx, rqy = c * qx - s * qy, s * qx + c * qy
+                rqdx, rqdy = c * qdx - s * qdy, s * qdx + c * qdy
+                rqddx, rqddy = c * qddx - s * qddy, s * qddx + c * qddy
                 vdot = robots[l]["lambda_v"] * (lvc - lv)
-                target = (lx + rqx, ly + rqy, lv * c - w * rqy, lv * s + w * rqx,
-                          c * vdot - s * lv * w - w * w * rqx, s * vdot + c * lv * w - w * w * rqy)
+                # p_d = p + R q; its velocity and acceleration with the leader's heading rate w
+                # (J = rotation by +90 degrees):
+                #   V (c, s) + w R J q + R q'
+                #   R (V', V w) - w^2 R q + 2 w R J q' + R q''
+                target = (lx + rqx, ly + rqy,
+                          lv * c - w * rqy + rqdx, lv * s + w * rqx + rqdy,
+                          c * vdot - s * lv * w - w * w * rqx - 2 * w * rqdy + rqddx,
+                          s * vdot + c * lv * w - w * w * rqy + 2 * w * rqdx + rqddy)
             vc, tc, directions[i] = command(states[i], target, r, directions[i])
             cmds[i] = (vc, tc)
             rates[i] = r["lambda_theta"] * (cmds[i][1] - states[i][3]) + wt[i](t)

@@ -79,6 +79,34 @@ TEST(SceneLoader, AcceptsConstantExpressionsForNumbers) {
   EXPECT_DOUBLE_EQ(scene.robots[3].angle, M_PI / 4);
 }
 
+TEST(SceneLoader, DistanceAndAngleMayBeExpressionsInTime) {
+  const Scene scene = ParseScene(
+      PaperWith("distance: 2.0, angle: 0.0,",
+                "distance: \"2 + 0.5*tanh(t - 20)\", angle: \"0.1*sin(t)\","),
+      "shape.yaml");
+  const RobotSpec& f3 = scene.robots[3];
+  EXPECT_EQ(f3.distance_expression, "2 + 0.5*tanh(t - 20)");
+  EXPECT_EQ(f3.angle_expression, "0.1*sin(t)");
+  EXPECT_DOUBLE_EQ(f3.distance, 2 + 0.5 * std::tanh(-20.0));  // the values at t = 0
+  EXPECT_DOUBLE_EQ(f3.angle, 0.0);
+  EXPECT_TRUE(scene.robots[1].distance_expression.empty());  // plain numbers stay numbers
+  EXPECT_TRUE(scene.warnings.empty());
+  // The resolved scene keeps the expressions and reads back to the same.
+  const std::string resolved = ResolvedSceneYaml(scene);
+  EXPECT_NE(resolved.find("distance: \"2 + 0.5*tanh(t - 20)\""), std::string::npos) << resolved;
+  EXPECT_EQ(ParseScene(resolved, "resolved.yaml").robots[3].angle_expression, "0.1*sin(t)");
+}
+
+TEST(SceneLoader, APiecewiseShapeIsAcceptedWithAWarning) {
+  const Scene scene =
+      ParseScene(PaperWith("distance: 2.0,", "distance: \"t < 30 ? 2 : 2.5\","), "step.yaml");
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("followers[2].distance = \"t < 30 ? 2 : 2.5\" switches"),
+            std::string::npos)
+      << scene.warnings[0];
+  EXPECT_NE(scene.warnings[0].find("a step in d is a step in the slot"), std::string::npos);
+}
+
 TEST(SceneLoader, ResolvedSceneReadsBackIdentically) {
   const Scene scene = ParseScene(PaperWith("controller: {lambda: 5.0,",
                                            "controller: {v_max: 3.0, omega_max: 20, lambda: 5.0,"),
