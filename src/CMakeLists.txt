@@ -38,7 +38,7 @@ formation_set_warnings(formation_model)
 
 # Types shared by the formation layer, the backends and the renderer: robot states and
 # commands, the reference path, disturbances, what the controllers computed, log sinks.
-add_library(formation_core core/reference_path.cc core/disturbance.cc)
+add_library(formation_core core/reference_path.cc core/disturbance.cc core/obstacles.cc)
 target_link_libraries(formation_core PUBLIC formation_scene)
 formation_set_warnings(formation_core)
 

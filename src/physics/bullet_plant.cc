@@ -14,9 +14,10 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "core/disturbance.h"
+#include "core/obstacles.h"
 #include "physics/indexed_island_world.h"
 #include "physics/tracker.h"
-#include "core/disturbance.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -71,6 +72,8 @@ struct RobotBody {
   double max_tilt = 0.0;   // [deg]
   long collisions = 0;     // robot-robot collisions it took part in
   double first_collision_time = -1.0;  // [s]
+  long obstacle_collisions = 0;
+  double first_obstacle_time = -1.0;  // [s]
   WheelTargets targets;
   double max_abs_v_cmd = 0.0;  // [m/s]
   long speed_saturated_steps = 0;
@@ -109,6 +112,7 @@ struct BulletPlant::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
   std::unique_ptr<btRigidBody> ground;
+  std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
 
   std::vector<RobotBody> robots;
   RobotStates states;
@@ -120,7 +124,10 @@ struct BulletPlant::Impl {
   double wall_tracker = 0.0;  // wall time spent measuring and in the tracker [s]
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
-  std::map<std::pair<int, int>, double> last_touch;  // robot pair -> last time in contact [s]
+  // Robot pair (or robot and −2 − obstacle index) -> last time in contact [s].
+  std::map<std::pair<int, int>, double> last_touch;
+  long obstacle_collision_count = 0;
+  std::vector<std::pair<double, std::pair<int, int>>> obstacle_events;  // (t, (robot, obstacle))
 
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
@@ -140,6 +147,7 @@ struct BulletPlant::Impl {
     colliders.clear();
     bodies.clear();
     ground.reset();
+    obstacles.clear();
     shapes.clear();
     solver.reset();
     broadphase.reset();
@@ -298,6 +306,8 @@ struct BulletPlant::Impl {
     ground->setFriction(scene.physics.ground_friction);
     ground->setUserIndex(-1);
     world->addRigidBody(ground.get());
+    obstacles.clear();
+    for (size_t k = 0; k < scene.obstacles.size(); ++k) AddObstacle(static_cast<int>(k));
 
     robots.assign(scene.robots.size(), RobotBody{});
     for (size_t i = 0; i < scene.robots.size(); ++i) BuildRobot(static_cast<int>(i));
@@ -307,6 +317,8 @@ struct BulletPlant::Impl {
     collision_count = 0;
     collision_events.clear();
     last_touch.clear();
+    obstacle_collision_count = 0;
+    obstacle_events.clear();
     Measure();
   }
 
@@ -362,6 +374,25 @@ struct BulletPlant::Impl {
     }
   }
 
+  // A static collider resting on the floor, with the ground's friction.
+  void AddObstacle(int k) {
+    const Obstacle& spec = scene.obstacles[static_cast<size_t>(k)];
+    btCollisionShape* shape =
+        spec.shape == Obstacle::Shape::kBox
+            ? Keep(new btBoxShape(
+                  btVector3(0.5 * spec.size_x, 0.5 * spec.size_y, 0.5 * spec.height)))
+            : Keep(new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height)));
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape);
+    info.m_startWorldTransform.setIdentity();
+    info.m_startWorldTransform.setOrigin(btVector3(spec.x, spec.y, 0.5 * spec.height));
+    info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), spec.yaw));
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setFriction(scene.physics.ground_friction);
+    body->setUserIndex(-2 - k);
+    world->addRigidBody(body.get());
+    obstacles.push_back(std::move(body));
+  }
+
   // Robot pairs touching after a step. A pair that touches again within kCollisionGap of its
   // last contact is the same collision (bodies bounce and slide along each other).
   void RecordCollisions() {
@@ -370,7 +401,9 @@ struct BulletPlant::Impl {
       const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
       const int a = manifold->getBody0()->getUserIndex();
       const int b = manifold->getBody1()->getUserIndex();
-      if (a < 0 || b < 0 || a == b) continue;
+      // Robots are 0, 1, ...; the ground −1; obstacle k is −2 − k.
+      const bool with_obstacle = std::min(a, b) <= -2 && std::max(a, b) >= 0;
+      if (!with_obstacle && (a < 0 || b < 0 || a == b)) continue;
       bool touching = false;
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
         touching |= manifold->getContactPoint(c).getDistance() <= 0.0;
@@ -378,7 +411,19 @@ struct BulletPlant::Impl {
       if (!touching) continue;
       const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
       const auto last = last_touch.find(pair);
-      if (last == last_touch.end() || time - last->second > kCollisionGap) {
+      const bool new_contact = last == last_touch.end() || time - last->second > kCollisionGap;
+      if (with_obstacle) {
+        last_touch[pair] = time;
+        if (!new_contact) continue;
+        RobotBody& robot = robots[static_cast<size_t>(pair.second)];
+        ++obstacle_collision_count;
+        if (robot.obstacle_collisions++ == 0) robot.first_obstacle_time = time;
+        if (obstacle_events.size() < kMaxListedCollisions) {
+          obstacle_events.push_back({time, {pair.second, -2 - pair.first}});
+        }
+        continue;
+      }
+      if (new_contact) {
         ++collision_count;
         for (const int robot : {a, b}) {
           if (robots[robot].collisions++ == 0) robots[robot].first_collision_time = time;
@@ -465,10 +510,7 @@ void BulletPlant::LoadAndCheck(Impl& impl) {
       try {
         it = impl.models.emplace(robot.model, LoadRobotModel(robot.model)).first;
       } catch (const InputError& error) {
-        const std::string origin = robot.model_origin.empty()
-                                       ? scene.source_path + ": " + robot.key_path + ".model"
-                                       : robot.model_origin;
-        throw InputError(origin + ": " + error.what());
+        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
       }
     }
     impl.model_of.push_back(&it->second);
@@ -509,6 +551,7 @@ void BulletPlant::LoadAndCheck(Impl& impl) {
       }
     }
   }
+  CheckStartsClearOfObstacles(scene, radius);
   impl.steps_per_control = PhysicsStepsPerControl(scene.time, scene.physics);
   impl.physics_step = scene.time.dt / static_cast<double>(impl.steps_per_control);
   const int count = static_cast<int>(scene.robots.size());
@@ -648,6 +691,8 @@ std::vector<PlantRobotFacts> BulletPlant::RobotFacts() const {
     facts[i].max_tilt_deg = robot.max_tilt;
     facts[i].collisions = robot.collisions;
     facts[i].first_collision_time = robot.first_collision_time;
+    facts[i].obstacle_collisions = robot.obstacle_collisions;
+    facts[i].first_obstacle_time = robot.first_obstacle_time;
   }
   return facts;
 }
@@ -683,7 +728,19 @@ std::string BulletPlant::ReportJson() const {
             quote(impl.scene.robots[pair.first].name) + ", " +
             quote(impl.scene.robots[pair.second].name) + "]}";
   }
-  return json + "]}}";
+  json += "]}";
+  if (!impl.scene.obstacles.empty()) {
+    json += ",\n    \"obstacle_collisions\": {\"count\": " +
+            std::to_string(impl.obstacle_collision_count) + ", \"events\": [";
+    for (size_t e = 0; e < impl.obstacle_events.size(); ++e) {
+      const auto& [t, pair] = impl.obstacle_events[e];
+      json += std::string(e ? ", " : "") + "{\"t\": " + FormatNumber(t) +
+              ", \"robot\": " + quote(impl.scene.robots[pair.first].name) +
+              ", \"obstacle\": " + quote(impl.scene.obstacles[pair.second].key_path) + "}";
+    }
+    json += "]}";
+  }
+  return json + "}";
 }
 
 }  // namespace formation

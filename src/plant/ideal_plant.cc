@@ -1,10 +1,17 @@
 #include "plant/ideal_plant.h"
 
+#include "common/error.h"
 #include "common/fast_math.h"
+#include "common/number_format.h"
+#include "core/obstacles.h"
 
 namespace formation {
 
-IdealPlant::IdealPlant(const Scene& scene) : disturbances_(scene) {
+IdealPlant::IdealPlant(const Scene& scene, std::vector<double> footprint_radius)
+    : disturbances_(scene),
+      obstacles_(scene.obstacles),
+      footprint_radius_(std::move(footprint_radius)),
+      dt_(scene.time.dt) {
   const int count = static_cast<int>(scene.robots.size());
   start_.Resize(count);
   for (int i = 0; i < count; ++i) {
@@ -16,6 +23,11 @@ IdealPlant::IdealPlant(const Scene& scene) : disturbances_(scene) {
     lambda_v_.push_back(robot.lag.lambda_v);
     lambda_theta_.push_back(robot.lag.lambda_theta);
     group_.push_back(disturbances_.group_of(i));
+    names_.push_back(robot.name);
+  }
+  if (!obstacles_.empty()) {
+    FORMATION_DEMAND(footprint_radius_.size() == scene.robots.size());
+    CheckStartsClearOfObstacles(scene, footprint_radius_);
   }
   for (std::vector<double>* w : {&wv_start_, &wv_mid_, &wv_end_, &wt_start_, &wt_mid_, &wt_end_}) {
     w->assign(count, 0.0);
@@ -23,13 +35,63 @@ IdealPlant::IdealPlant(const Scene& scene) : disturbances_(scene) {
   Reset();
 }
 
-void IdealPlant::Reset() { states_ = start_; }
+void IdealPlant::Reset() {
+  states_ = start_;
+  overlap_steps_.assign(names_.size(), 0);
+  first_overlap_time_.assign(names_.size(), -1.0);
+}
+
+void IdealPlant::RecordOverlaps(double t) {
+  for (size_t i = 0; i < names_.size(); ++i) {
+    if (OverlappedObstacle(obstacles_, states_.x[i], states_.y[i], footprint_radius_[i]) < 0) {
+      continue;
+    }
+    ++overlap_steps_[i];
+    if (first_overlap_time_[i] < 0) first_overlap_time_[i] = t;
+  }
+}
+
+std::vector<PlantRobotFacts> IdealPlant::RobotFacts() const {
+  if (obstacles_.empty()) return {};
+  std::vector<PlantRobotFacts> facts(names_.size());
+  for (size_t i = 0; i < names_.size(); ++i) {
+    facts[i].obstacle_overlap_time = static_cast<double>(overlap_steps_[i]) * dt_;
+    facts[i].first_obstacle_time = first_overlap_time_[i];
+  }
+  return facts;
+}
+
+std::string IdealPlant::ReportJson() const {
+  if (obstacles_.empty()) return "{}";
+  std::string json = "{\"obstacle_overlap\": [";
+  for (size_t i = 0; i < names_.size(); ++i) {
+    json += std::string(i ? ",\n      " : "\n      ") + "{\"name\": " + JsonString(names_[i]) +
+            ", \"footprint_radius\": " + FormatNumber(footprint_radius_[i]) +
+            ", \"time\": " + FormatNumber(static_cast<double>(overlap_steps_[i]) * dt_) +
+            ", \"first_time\": " +
+            (first_overlap_time_[i] < 0 ? "null" : FormatNumber(first_overlap_time_[i])) + "}";
+  }
+  return json + "]}";
+}
+
+std::vector<std::string> IdealPlant::RunWarnings() const {
+  std::vector<std::string> warnings;
+  for (size_t i = 0; i < names_.size(); ++i) {
+    if (obstacles_.empty() || overlap_steps_[i] == 0) continue;
+    warnings.push_back("robot " + names_[i] + ": its footprint overlapped an obstacle for " +
+                       FormatNumber(static_cast<double>(overlap_steps_[i]) * dt_) +
+                       " s (first at t = " + FormatNumber(first_overlap_time_[i]) +
+                       " s); the ideal model has no bodies and drives through obstacles");
+  }
+  return warnings;
+}
 
 void IdealPlant::MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                                      std::vector<double>* rates) {
   const std::vector<DisturbanceValue>& w = disturbances_.At(t);
   for (int i = begin; i < end; ++i) {
-    (*rates)[i] = lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;
+    (*rates)[i] =
+        lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;
   }
 }
 
@@ -42,7 +104,8 @@ void IdealPlant::Advance(const Commands& commands, double t, double dt) {
   double* const wt[3] = {wt_start_.data(), wt_mid_.data(), wt_end_.data()};
   for (int stage = 0; stage < 3; ++stage) {
     const std::vector<DisturbanceValue>& w = disturbances_.At(stage_time[stage]);
-    for (int i = 0; i < count; ++i) wv[stage][i] = w[group_[i]].v, wt[stage][i] = w[group_[i]].theta;
+    for (int i = 0; i < count; ++i)
+      wv[stage][i] = w[group_[i]].v, wt[stage][i] = w[group_[i]].theta;
   }
   double* x_out = states_.x.data();
   double* y_out = states_.y.data();
@@ -80,6 +143,7 @@ void IdealPlant::Advance(const Commands& commands, double t, double dt) {
     v_out[i] = v + sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     theta_out[i] = th + sixth_dt * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
   }
+  if (!obstacles_.empty()) RecordOverlaps(t + dt);
 }
 
 }  // namespace formation

@@ -17,6 +17,10 @@ struct PlantRobotFacts {
   double max_tilt_deg = std::numeric_limits<double>::quiet_NaN();        ///< [deg]
   long collisions = 0;                 ///< robot-robot collisions it took part in
   double first_collision_time = -1.0;  ///< [s]; −1 = none
+  long obstacle_collisions = 0;        ///< collisions with obstacles (bodies)
+  /// Time its footprint overlapped an obstacle (the ideal model, which has no bodies) [s].
+  double obstacle_overlap_time = 0.0;
+  double first_obstacle_time = -1.0;  ///< first obstacle collision or overlap [s]; −1 = none
 };
 
 /// A plant: robots that take (Vc, θc) commands, held for one control period at a time.
@@ -47,7 +51,7 @@ class Plant {
   virtual std::string fault() const { return ""; }
 
   /// Per-robot facts of the run so far, indexed like the scene's robots; empty when the
-  /// backend has none (the ideal model: no motors, no tilt, no contact).
+  /// backend has none (the ideal model without obstacles: no motors, no tilt, no contact).
   virtual std::vector<PlantRobotFacts> RobotFacts() const { return {}; }
 
   /// Backend facts for summary.json as a JSON object (saturation, collisions, rates, ...).

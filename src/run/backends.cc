@@ -1,13 +1,37 @@
 #include "run/backends.h"
 
+#include <map>
+
 #include "common/error.h"
 #include "common/number_format.h"
+#include "model/robot_model.h"
 #include "physics/bullet_plant.h"
 #include "physics/tracker_csv.h"
 #include "plant/ideal_plant.h"
+#include "scene/scene_loader.h"
 
 namespace formation {
 namespace {
+
+// The footprint radius of each robot's model, for a scene with obstacles (none otherwise: the
+// ideal model reads no model file unless it has to).
+std::vector<double> FootprintRadii(const Scene& scene) {
+  std::vector<double> radii;
+  if (scene.obstacles.empty()) return radii;
+  std::map<std::string, double> radius_of;
+  for (const RobotSpec& robot : scene.robots) {
+    auto it = radius_of.find(robot.model);
+    if (it == radius_of.end()) {
+      try {
+        it = radius_of.emplace(robot.model, LoadRobotModel(robot.model).footprint_radius()).first;
+      } catch (const InputError& error) {
+        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
+      }
+    }
+    radii.push_back(it->second);
+  }
+  return radii;
+}
 
 Backend IdealBackend() {
   Backend backend;
@@ -16,13 +40,13 @@ Backend IdealBackend() {
   backend.log_bytes_per_row = 220.0;  // trajectory.csv ~190
   backend.build = [](const Scene& scene) {
     BuiltPlant built;
-    built.plant = std::make_unique<IdealPlant>(scene);
+    built.plant = std::make_unique<IdealPlant>(scene, FootprintRadii(scene));
     built.open_logs = [](const std::string&) {
       return std::vector<std::unique_ptr<TrajectorySink>>();
     };
     return built;
   };
-  backend.check = [](const Scene& scene) { IdealPlant plant(scene); };
+  backend.check = [](const Scene& scene) { IdealPlant plant(scene, FootprintRadii(scene)); };
   backend.describe = [](const Scene&) { return std::string("exact lag model, no contact"); };
   backend.start_warnings = [](const Scene&) { return std::vector<std::string>(); };
   return backend;

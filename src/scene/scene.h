@@ -151,16 +151,29 @@ struct RobotSpec {
   std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
-  std::string follows;      ///< name of the robot whose frame it keeps; empty for the leader
-  int follows_index = -1;   ///< its index in Scene::robots (dependency order); −1 for the leader
-  int level = 0;            ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
-  double distance = 0.0;    ///< d [m], > 0 (at t = 0 when it changes over time)
-  double angle = 0.0;       ///< φ [rad] (at t = 0 when it changes over time)
+  std::string follows;     ///< name of the robot whose frame it keeps; empty for the leader
+  int follows_index = -1;  ///< its index in Scene::robots (dependency order); −1 for the leader
+  int level = 0;           ///< hops to the leader along `follows`: 0 leader, 1, 2, ...
+  double distance = 0.0;   ///< d [m], > 0 (at t = 0 when it changes over time)
+  double angle = 0.0;      ///< φ [rad] (at t = 0 when it changes over time)
   /// d(t) [m] and φ(t) [rad] as expressions in t when the formation changes shape; "" when
   /// they are the constants above.
   std::string distance_expression, angle_expression;
   LinkParams link;          ///< the link from the robot followed to it
   std::string link_origin;  ///< "FILE:LINE:COL: KEY" of its communication entry, for messages
+};
+
+/// A static obstacle resting on the floor (scenes/README.md "world").
+struct Obstacle {
+  enum class Shape { kBox, kCylinder };
+  Shape shape = Shape::kBox;
+  double x = 0.0, y = 0.0;            ///< centre on the floor [m]
+  double size_x = 0.0, size_y = 0.0;  ///< box: edge lengths along its own axes [m], > 0
+  double yaw = 0.0;                   ///< box: rotation about z [rad]
+  double radius = 0.0;                ///< cylinder [m], > 0
+  double height = 0.0;                ///< [m], > 0
+  std::string key_path;               ///< "world.obstacles[2]", for messages
+  std::string origin;                 ///< "FILE:LINE:COL: world.obstacles[2]", for messages
 };
 
 /// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of
@@ -175,6 +188,7 @@ struct Scene {
   RenderCameraConfig render_camera;
   PathSpec path;
   std::vector<RobotSpec> robots;
+  std::vector<Obstacle> obstacles;  ///< world.obstacles; none by default
   /// The changes made to the file's keys (`--set`, a sweep's keys), by origin, in order.
   std::vector<std::string> overrides;
   std::vector<std::string> warnings;  ///< valid but suspicious settings, shown by validate/run

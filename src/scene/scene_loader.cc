@@ -107,6 +107,81 @@ void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraCo
   camera->given = true;
 }
 
+// world: {obstacles: [{box: {center: [x, y], size: [sx, sy, sz], yaw: 0}},
+//                     {cylinder: {center: [x, y], radius: r, height: h}}]}
+void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obstacle>* obstacles) {
+  reader.CheckKeys(node, "world", {"obstacles"});
+  const YAML::Node list = node["obstacles"];
+  if (!list) return;
+  if (!list.IsSequence()) reader.Fail(list, "world.obstacles", "expected a list of obstacles");
+  const auto numbers = [&](const YAML::Node& map, const std::string& path, const char* key,
+                           size_t count, const char* form, double* out) {
+    const YAML::Node values = reader.Require(map, path, key);
+    const std::string value_path = path + "." + key;
+    if (!values.IsSequence() || values.size() != count) {
+      reader.Fail(values, value_path, std::string("expected a list of ") + form);
+    }
+    for (size_t i = 0; i < count; ++i) {
+      out[i] = reader.Number(values[i], value_path + "[" + std::to_string(i) + "]");
+    }
+  };
+  // Element `index` of the list `key` of `map` must satisfy `ok`.
+  const auto check = [&](const YAML::Node& map, const std::string& path, const char* key,
+                         size_t index, bool ok, const char* constraint) {
+    if (ok) return;
+    const YAML::Node value = map[key][index];
+    const std::string value_path = path + "." + key + "[" + std::to_string(index) + "]";
+    reader.Fail(value, value_path, "= " + value.Scalar() + ". Violated constraint: " + constraint);
+  };
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node entry = list[i];
+    const std::string path = "world.obstacles[" + std::to_string(i) + "]";
+    if (!entry.IsMap() || entry.size() != 1) {
+      reader.Fail(entry, path, "expected one of {box: {...}} or {cylinder: {...}}");
+    }
+    Obstacle obstacle;
+    obstacle.key_path = path;
+    obstacle.origin = reader.Where(entry, path);
+    double center[2];
+    if (const YAML::Node box = entry["box"]) {
+      const std::string box_path = path + ".box";
+      reader.CheckKeys(box, box_path, {"center", "size", "yaw"});
+      obstacle.shape = Obstacle::Shape::kBox;
+      numbers(box, box_path, "center", 2, "two numbers [x, y]", center);
+      double size[3];
+      numbers(box, box_path, "size", 3, "three numbers [sx, sy, sz]", size);
+      for (size_t axis = 0; axis < 3; ++axis) {
+        check(box, box_path, "size", axis, kDistance(size[axis]), "in (0, 1e7] m");
+      }
+      for (size_t axis = 0; axis < 2; ++axis) {
+        check(box, box_path, "center", axis, kCoordinate(center[axis]), "within ±1e7 m");
+      }
+      obstacle.size_x = size[0], obstacle.size_y = size[1], obstacle.height = size[2];
+      reader.OptionalNumber(box, box_path, "yaw", &obstacle.yaw, kCoordinate, "within ±1e7");
+    } else if (const YAML::Node cylinder = entry["cylinder"]) {
+      const std::string cylinder_path = path + ".cylinder";
+      reader.CheckKeys(cylinder, cylinder_path, {"center", "radius", "height"});
+      obstacle.shape = Obstacle::Shape::kCylinder;
+      numbers(cylinder, cylinder_path, "center", 2, "two numbers [x, y]", center);
+      for (size_t axis = 0; axis < 2; ++axis) {
+        check(cylinder, cylinder_path, "center", axis, kCoordinate(center[axis]), "within ±1e7 m");
+      }
+      reader.Require(cylinder, cylinder_path, "radius");
+      reader.Require(cylinder, cylinder_path, "height");
+      reader.OptionalNumber(cylinder, cylinder_path, "radius", &obstacle.radius, kDistance,
+                            "in (0, 1e7] m");
+      reader.OptionalNumber(cylinder, cylinder_path, "height", &obstacle.height, kDistance,
+                            "in (0, 1e7] m");
+    } else {
+      reader.Fail(
+          entry, path,
+          "= " + Quoted(entry.begin()->first.as<std::string>()) + ": expected box or cylinder");
+    }
+    obstacle.x = center[0], obstacle.y = center[1];
+    obstacles->push_back(obstacle);
+  }
+}
+
 void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string& path,
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
@@ -490,6 +565,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
   if (const YAML::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
   if (const YAML::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
+  if (const YAML::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
   scene.time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
   CheckTime(scene.time, scene.physics, scene.time_origin);
 
@@ -614,10 +690,15 @@ const char* DirectionName(Direction direction) {
   return direction == Direction::kBoth ? "both" : "forward";
 }
 
+std::string ModelOrigin(const Scene& scene, const RobotSpec& robot) {
+  return robot.model_origin.empty() ? scene.source_path + ": " + robot.key_path + ".model"
+                                    : robot.model_origin;
+}
+
 const std::vector<std::string>& SceneTopLevelKeys() {
   static const std::vector<std::string> keys = {
-      "name",       "time",        "physics", "render",        "model",  "robot",
-      "controller", "disturbance", "sensing", "communication", "leader", "followers"};
+      "name",        "time",    "physics",       "render", "model",  "robot",    "controller",
+      "disturbance", "sensing", "communication", "world",  "leader", "followers"};
   return keys;
 }
 
@@ -719,6 +800,33 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     point("target", camera.target);
     out << YAML::Key << "fov" << YAML::Value << number(camera.fov);
     out << YAML::EndMap << YAML::EndMap;
+  }
+
+  if (!scene.obstacles.empty()) {
+    out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+    for (const Obstacle& obstacle : scene.obstacles) {
+      const auto list = [&](std::initializer_list<double> values) {
+        out << YAML::Flow << YAML::BeginSeq;
+        for (const double value : values) out << number(value);
+        out << YAML::EndSeq;
+      };
+      out << YAML::Flow << YAML::BeginMap;
+      const bool box = obstacle.shape == Obstacle::Shape::kBox;
+      out << YAML::Key << (box ? "box" : "cylinder") << YAML::Value << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "center" << YAML::Value;
+      list({obstacle.x, obstacle.y});
+      if (box) {
+        out << YAML::Key << "size" << YAML::Value;
+        list({obstacle.size_x, obstacle.size_y, obstacle.height});
+        out << YAML::Key << "yaw" << YAML::Value << number(obstacle.yaw);
+      } else {
+        out << YAML::Key << "radius" << YAML::Value << number(obstacle.radius);
+        out << YAML::Key << "height" << YAML::Value << number(obstacle.height);
+      }
+      out << YAML::EndMap << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
   }
 
   const auto robot = [&](const RobotSpec& spec, bool is_leader) {

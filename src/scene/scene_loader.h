@@ -38,4 +38,8 @@ const std::vector<std::string>& SceneTopLevelKeys();
 /// an identical scene, so a run can be repeated from its directory.
 std::string ResolvedSceneYaml(const Scene& scene);
 
+/// "FILE:LINE:COL: KEY" of the `model` key that chose `robot`'s model, or the robot's key path
+/// when it has the default model, for messages about that model file.
+std::string ModelOrigin(const Scene& scene, const RobotSpec& robot);
+
 }  // namespace formation

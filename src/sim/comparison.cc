@@ -134,6 +134,27 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
                           " flips under " + (ra.vbar_chatter ? nb : na) + ").");
     }
   }
+  // Obstacles: bodies hit them under physics; the ideal model's footprints pass through.
+  for (size_t i = 0; i < robots; ++i) {
+    std::vector<std::string> parts;
+    for (const RunSummary* s : {&sa, &sb}) {
+      const PlantRobotFacts& facts = s->robots[i].plant;
+      if (facts.obstacle_collisions > 0) {
+        parts.push_back("hits obstacles " + std::to_string(facts.obstacle_collisions) +
+                        " times under " + s->backend +
+                        " (first at t = " + Seconds(facts.first_obstacle_time) + ")");
+      }
+      if (facts.obstacle_overlap_time > 0.0) {
+        parts.push_back("drives through obstacles for " + Seconds(facts.obstacle_overlap_time) +
+                        " under " + s->backend + " (first at t = " +
+                        Seconds(facts.first_obstacle_time) + "; the model has no body)");
+      }
+    }
+    if (parts.empty()) continue;
+    std::string sentence = sa.robots[i].name;
+    for (size_t p = 0; p < parts.size(); ++p) sentence += (p ? "; " : " ") + parts[p];
+    sentences.push_back(sentence + ".");
+  }
   // Collisions: the ideal model has no contact at all.
   for (const RunSummary* s : {&sa, &sb}) {
     std::vector<std::string> involved;
@@ -159,6 +180,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
 Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b,
                        const RunSummary& summary_a, const RunSummary& summary_b) {
   Comparison comparison;
+  comparison.has_obstacles = !scene.obstacles.empty();
   const size_t robots = scene.robots.size();
   const size_t samples = std::min(a.t.size(), b.t.size());
   comparison.samples = static_cast<long>(samples);
@@ -214,7 +236,12 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, co
            ", \"vbar_sign_flips\": " + std::to_string(m.vbar_sign_flips) +
            ", \"saturated_fraction\": " + number(m.plant.saturated_fraction) +
            ", \"max_tilt_deg\": " + number(m.plant.max_tilt_deg) +
-           ", \"collisions\": " + std::to_string(m.plant.collisions) + "}";
+           ", \"collisions\": " + std::to_string(m.plant.collisions) +
+           (!comparison.has_obstacles
+                ? std::string()
+                : ", \"obstacle_collisions\": " + std::to_string(m.plant.obstacle_collisions) +
+                      ", \"obstacle_overlap_time\": " + number(m.plant.obstacle_overlap_time)) +
+           "}";
   };
   std::string json = "{\n  \"first\": \"" + a.backend + "\", \"second\": \"" + b.backend +
                      "\",\n  \"samples_compared\": " + std::to_string(comparison.samples) +

@@ -39,13 +39,14 @@ struct Comparison {
   long samples = 0;
   /// One sentence per qualitative departure of run b from run a: a robot driving backwards
   /// most of the run on one backend only, a follower ending on the mirrored side of the robot
-  /// it follows, a robot settling on one backend only, collisions, a fault, sustained
-  /// saturation, direction chatter. Empty when there is none.
+  /// it follows, a robot settling on one backend only, collisions, obstacles hit or driven
+  /// through, a fault, sustained saturation, direction chatter. Empty when there is none.
   std::vector<std::string> differences;
   /// How many of them say the formation ended in another mode than in run a: a robot reversing
   /// on one backend only, a follower on another side of the robot it follows, a robot settling
   /// on one backend only. The others (faults, saturation, chatter, collisions) are about how.
   long mode_differences = 0;
+  bool has_obstacles = false;  ///< the scene has obstacles: report contacts with them
 };
 
 /// Compares run `b` against run `a` of `scene`; `summary_a` and `summary_b` are their
