@@ -148,6 +148,41 @@ const char* CameraKindName(CameraKind kind) {
   return "?";
 }
 
+// A box of unit edges centred on the z axis, from z = 0 to 1.
+Mesh UnitBox() {
+  Mesh mesh;
+  for (int corner = 0; corner < 8; ++corner) {
+    mesh.positions.insert(mesh.positions.end(), {(corner & 1) ? 0.5f : -0.5f,
+                                                 (corner & 2) ? 0.5f : -0.5f,
+                                                 (corner & 4) ? 1.0f : 0.0f});
+  }
+  // Two counter-clockwise triangles per face, seen from outside.
+  mesh.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                  2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  return mesh;
+}
+
+// A cylinder of unit radius about the z axis, from z = 0 to 1, as a 32-sided prism.
+Mesh UnitCylinder() {
+  constexpr int kSides = 32;
+  Mesh mesh;
+  for (int k = 0; k < kSides; ++k) {
+    const float angle = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / kSides;
+    for (const float z : {0.0f, 1.0f}) {
+      mesh.positions.insert(mesh.positions.end(), {std::cos(angle), std::sin(angle), z});
+    }
+  }
+  mesh.positions.insert(mesh.positions.end(), {0, 0, 0, 0, 0, 1});  // the caps' centres
+  const std::uint32_t bottom = 2 * kSides, top = bottom + 1;
+  for (std::uint32_t k = 0; k < kSides; ++k) {
+    const std::uint32_t next = (k + 1) % kSides;
+    const std::uint32_t a = 2 * k, b = 2 * next;  // bottom ring; +1 is the top ring
+    mesh.indices.insert(mesh.indices.end(), {a, b, b + 1, a, b + 1, a + 1, bottom, b, a,
+                                             top, a + 1, b + 1});
+  }
+  return mesh;
+}
+
 Rgba RobotColor(int index) {
   static const Rgba kPalette[] = {
       {0.90f, 0.22f, 0.17f, 1}, {0.15f, 0.45f, 0.85f, 1}, {0.20f, 0.68f, 0.30f, 1},
@@ -158,8 +193,13 @@ Rgba RobotColor(int index) {
 }
 
 FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const RenderOptions& options)
-    : model_(model), options_(options), scene_name_(scene.name) {
-  meshes_ = {&model.chassis_mesh, &model.wheel_mesh};
+    : model_(model),
+      options_(options),
+      unit_box_(UnitBox()),
+      unit_cylinder_(UnitCylinder()),
+      obstacles_(scene.obstacles),
+      scene_name_(scene.name) {
+  meshes_ = {&model.chassis_mesh, &model.wheel_mesh, &unit_box_, &unit_cylinder_};
   for (const RobotSpec& robot : scene.robots) {
     follows_.push_back(robot.follows_index);
   }
@@ -352,6 +392,18 @@ DrawList FrameScene::Build(const std::string& label) {
   AddLine(&list, {0, 0, kGroundLift}, {2, 0, kGroundLift}, {0.85f, 0.1f, 0.1f, 1});
   AddLine(&list, {0, 0, kGroundLift}, {0, 2, kGroundLift}, {0.1f, 0.6f, 0.1f, 1});
   AddLine(&list, {0, 0, 0}, {0, 0, 2}, {0.1f, 0.2f, 0.9f, 1});
+  // Obstacles: lit, stone grey, with their shadows.
+  const Eigen::Matrix4f shadow = ShadowProjection(list.light_direction);
+  for (const Obstacle& obstacle : obstacles_) {
+    const bool box = obstacle.shape == Obstacle::Shape::kBox;
+    Eigen::Matrix4f scale = Eigen::Matrix4f::Identity();
+    scale(0, 0) = static_cast<float>(box ? obstacle.size_x : obstacle.radius);
+    scale(1, 1) = static_cast<float>(box ? obstacle.size_y : obstacle.radius);
+    scale(2, 2) = static_cast<float>(obstacle.height);
+    const Eigen::Matrix4f pose = PlanarPose(obstacle.x, obstacle.y, 0.0, obstacle.yaw) * scale;
+    list.meshes.push_back({box ? 2 : 3, pose, {0.62f, 0.58f, 0.52f, 1}, true});
+    list.meshes.push_back({box ? 2 : 3, shadow * pose, {0, 0, 0, 0.28f}, false});
+  }
   // The leader's desired path.
   for (size_t k = 1; k < path_.size(); ++k) {
     AddLine(&list, {path_[k - 1].x(), path_[k - 1].y(), kGroundLift},

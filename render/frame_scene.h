@@ -27,7 +27,8 @@ struct ColorVertex {
   Rgba color;
 };
 
-/// One mesh drawn with a pose: `mesh` 0 is the chassis, 1 a wheel (FrameScene::meshes()).
+/// One mesh drawn with a pose: `mesh` 0 is the chassis, 1 a wheel, 2 a unit box, 3 a unit
+/// cylinder (FrameScene::meshes()); obstacles scale the last two.
 struct MeshDraw {
   int mesh = 0;
   Eigen::Matrix4f model = Eigen::Matrix4f::Identity();  ///< mesh frame to world
@@ -89,7 +90,7 @@ class FrameScene {
   /// The frame for the last observed sample; `label` names the run (the backend).
   DrawList Build(const std::string& label);
 
-  /// The meshes MeshDraw::mesh refers to: 0 chassis, 1 wheel.
+  /// The meshes MeshDraw::mesh refers to: 0 chassis, 1 wheel, 2 unit box, 3 unit cylinder.
   const std::vector<const Mesh*>& meshes() const { return meshes_; }
 
  private:
@@ -106,7 +107,9 @@ class FrameScene {
 
   const RobotModel& model_;
   RenderOptions options_;
+  Mesh unit_box_, unit_cylinder_;  // obstacles: 1 m edges, 1 m high, from the floor up
   std::vector<const Mesh*> meshes_;
+  std::vector<Obstacle> obstacles_;
   std::vector<int> follows_;          // −1 for the leader
   std::vector<Eigen::Vector2f> path_; // the leader's desired path, sampled
   Eigen::Vector3f fixed_eye_, fixed_target_;

@@ -110,8 +110,9 @@ def plot_trajectories(out_dir, runs):
             axes.plot(columns["x"], columns["y"], color=colours[name], lw=1.2,
                       ls=style["ls"], alpha=style["alpha"], label=label(run, name, runs))
             axes.plot(columns["x"][0], columns["y"][0], "o", color=colours[name], ms=5, mfc="none")
-            # Where the robot drove backwards (V < 0): a wide pale band under its trace.
-            backwards = [v < 0 for v in columns["v"]]
+            # Where the robot drove backwards (V < -1 cm/s, as summary.json counts it): a wide
+            # pale band under its trace.
+            backwards = [v < -0.01 for v in columns["v"]]
             if any(backwards):
                 axes.plot([x if b else math.nan for x, b in zip(columns["x"], backwards)],
                           [y if b else math.nan for y, b in zip(columns["y"], backwards)],

@@ -25,6 +25,8 @@ std::string Percent(double share) { return FormatNumber(std::round(share * 100.0
 
 std::string Seconds(double t) { return FormatNumber(std::round(t * 100.0) / 100.0) + " s"; }
 
+std::string Times(long count) { return std::to_string(count) + (count == 1 ? " time" : " times"); }
+
 // Where a follower is relative to the robot it follows, in that robot's direction of travel
 // (its heading, turned round while it drives backwards).
 struct Side {
@@ -140,9 +142,8 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     for (const RunSummary* s : {&sa, &sb}) {
       const PlantRobotFacts& facts = s->robots[i].plant;
       if (facts.obstacle_collisions > 0) {
-        parts.push_back("hits obstacles " + std::to_string(facts.obstacle_collisions) +
-                        " times under " + s->backend +
-                        " (first at t = " + Seconds(facts.first_obstacle_time) + ")");
+        parts.push_back("hits obstacles " + Times(facts.obstacle_collisions) + " under " +
+                        s->backend + " (first at t = " + Seconds(facts.first_obstacle_time) + ")");
       }
       if (facts.obstacle_overlap_time > 0.0) {
         parts.push_back("drives through obstacles for " + Seconds(facts.obstacle_overlap_time) +
@@ -168,8 +169,8 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     }
     if (involved.empty()) continue;
     // Each collision involves two robots.
-    sentences.push_back("Robots collide " + std::to_string(count / 2) + " times under " +
-                        s->backend + " (first at t = " + Seconds(first) +
+    sentences.push_back("Robots collide " + Times(count / 2) + " under " + s->backend +
+                        " (first at t = " + Seconds(first) +
                         "; robots involved: " + NameList(involved, 6) + ").");
   }
   return sentences;

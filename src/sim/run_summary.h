@@ -28,6 +28,9 @@ constexpr double kSettledError = 0.05;  // [m]
 /// More sign flips of V̄ than this within one second is chatter, not a manoeuvre: a robot
 /// reversing on purpose flips a few times per second at most.
 constexpr int kChatterFlipsPerSecond = 20;
+/// A robot drives backwards when V is below −this [m/s]: a body pressed against a wall, or
+/// at rest, jitters around V = 0 without going anywhere.
+constexpr double kBackwardsSpeed = 0.01;
 
 /// Per-robot formation metrics, over every control step of the run.
 struct RobotMetrics {
@@ -41,7 +44,7 @@ struct RobotMetrics {
   double rms_error_last_quarter = 0.0;  ///< RMS of |e| over t ≥ 0.75·duration [m]
   double settling_time = -1.0;  ///< first t after which |e| < kSettledError stays; −1 = never [s]
   double max_abs_v_cmd = 0.0;   ///< max |Vc| [m/s]
-  double backwards_fraction = 0.0;  ///< fraction of steps with V < 0
+  double backwards_fraction = 0.0;  ///< fraction of steps with V < −kBackwardsSpeed
   long vbar_sign_flips = 0;  ///< control instants whose sign of V̄ differs from the previous one's
   double last_vbar_sign_flip_time = -1.0;  ///< t of the last such instant; −1 = none [s]
   bool vbar_chatter = false;  ///< more than kChatterFlipsPerSecond such flips within some second

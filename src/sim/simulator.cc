@@ -55,7 +55,7 @@ struct MetricsAccumulator {
       if (in_last_quarter) error_squared_sum[i] += e2;
       if (e2 >= kSettledError * kSettledError) last_unsettled_step[i] = k;
       max_abs_v_cmd[i] = std::max(max_abs_v_cmd[i], std::abs(control.commands.v_cmd[i]));
-      backwards_steps[i] += states.v[i] < 0.0;
+      backwards_steps[i] += states.v[i] < -kBackwardsSpeed;
       final_error[i] = e2;
     }
   }

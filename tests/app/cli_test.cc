@@ -168,6 +168,60 @@ TEST(Cli, TheReshapeSceneOpensItsSquareIntoAWedgeOnBothBackends) {
   EXPECT_EQ(ReadFile(out / "comparison.json").find("mirrored"), std::string::npos);
 }
 
+TEST(Cli, TheObstacleSceneStopsARobotAtTheWallAndTheIdealModelReportsTheOverlap) {
+  const std::string scene = std::string(FORMATION_SOURCE_DIR) + "/scenes/obstacles.yaml";
+  const fs::path out = testing::FreshTempDirectory("cli_obstacles");
+  const CliResult result = RunCli("compare " + scene + " -q --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // Under bullet f1's axle midpoint never passes the wall's near face (x = 5.9 m): it drives
+  // up to it and stays there, stopped, while the others go on.
+  const testing::CsvTable bullet = testing::ReadCsv(out / "bullet" / "trajectory.csv");
+  double furthest = -1e9, last_x = 0.0, last_v = 1.0, leader_x = 0.0;
+  for (const std::vector<std::string>& row : bullet.rows) {
+    if (row[1] == "leader") leader_x = std::stod(row[bullet.Column("x")]);
+    if (row[1] != "f1") continue;
+    last_x = std::stod(row[bullet.Column("x")]);
+    last_v = std::stod(row[bullet.Column("v")]);
+    furthest = std::max(furthest, last_x);
+  }
+  EXPECT_LT(furthest, 5.9);
+  EXPECT_GT(last_x, 5.5);
+  EXPECT_LT(std::abs(last_v), 0.01);
+  EXPECT_GT(leader_x, 14.5);
+  // Its contacts are counted as obstacle collisions, apart from robot-robot ones; nobody
+  // touches the pillar.
+  const std::string bullet_summary = ReadFile(out / "bullet" / "summary.json");
+  EXPECT_NE(bullet_summary.find("\"obstacle_collisions\": {\"count\": 1, \"events\": [{\"t\": "),
+            std::string::npos)
+      << bullet_summary;
+  EXPECT_NE(bullet_summary.find("\"robot\": \"f1\", \"obstacle\": \"world.obstacles[0]\"}]}"),
+            std::string::npos);
+  EXPECT_NE(bullet_summary.find("\"collisions\": {\"count\": 0,"), std::string::npos);
+  // The ideal model drives f1 through the wall: its footprint of radius r overlaps the 0.2 m
+  // thick wall over 0.2 + 2r metres at 0.5 m/s, sampled every 1 ms.
+  const std::string ideal_summary = ReadFile(out / "ideal" / "summary.json");
+  const std::string f1_entry = "{\"name\": \"f1\", \"footprint_radius\": ";
+  const size_t at = ideal_summary.find(f1_entry);
+  ASSERT_NE(at, std::string::npos) << ideal_summary;
+  const double radius = std::stod(ideal_summary.substr(at + f1_entry.size()));
+  const double time = std::stod(ideal_summary.substr(ideal_summary.find("\"time\": ", at) + 8));
+  EXPECT_NEAR(time, (0.2 + 2 * radius) / 0.5, 0.002);
+  for (const char* other : {"leader", "f2", "f3"}) {
+    const size_t other_at =
+        ideal_summary.find(std::string("{\"name\": \"") + other + "\", \"footprint_radius\": ");
+    ASSERT_NE(other_at, std::string::npos) << other;
+    EXPECT_EQ(ideal_summary.find("\"time\": 0,", other_at),
+              ideal_summary.find("\"time\": ", other_at))
+        << other;
+  }
+  EXPECT_NE(ideal_summary.find("robot f1: its footprint overlapped an obstacle"),
+            std::string::npos);
+  // The comparison says both.
+  const std::string comparison = ReadFile(out / "comparison.json");
+  EXPECT_NE(comparison.find("f1 drives through obstacles for"), std::string::npos) << comparison;
+  EXPECT_NE(comparison.find("hits obstacles 1 time under bullet"), std::string::npos);
+}
+
 TEST(Cli, PerceivedCsvLogsTheMessageAgesAndMeasurementsTheControllersUsed) {
   // A periodic, delayed link without loss: sent every 20 steps, usable 50 steps later, so from
   // t = 0.05 s on each follower uses a message 0.05 s to 0.069 s old. Exact sensors: the

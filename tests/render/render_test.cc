@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "core/obstacles.h"
 #include "model/robot_model.h"
 #include "render/frame_recorder.h"
 #include "render/frame_scene.h"
@@ -81,6 +82,45 @@ TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
   EXPECT_FALSE(list.overlay.empty());  // the time label
 }
 
+TEST(FrameScene, ObstaclesAreDrawnWhereTheyStandAtTheirSize) {
+  Scene scene = TwoRobotScene();
+  Obstacle wall;
+  wall.shape = Obstacle::Shape::kBox;
+  wall.x = 1, wall.y = -1, wall.size_x = 0.4, wall.size_y = 2, wall.height = 0.5, wall.yaw = 0.3;
+  Obstacle pillar;
+  pillar.shape = Obstacle::Shape::kCylinder;
+  pillar.x = -1, pillar.y = 1, pillar.radius = 0.3, pillar.height = 0.8;
+  scene.obstacles = {wall, pillar};
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  FrameScene frames(scene, model, SmallTop());
+  frames.Observe(KnownState(), nullptr);
+  const DrawList list = frames.Build("ideal");
+  // After the robots' 8 meshes: each obstacle and its shadow.
+  ASSERT_EQ(list.meshes.size(), 2u * 4u + 4u);
+  std::vector<const MeshDraw*> drawn;
+  for (const MeshDraw& draw : list.meshes) {
+    if (draw.mesh >= 2 && draw.lit) drawn.push_back(&draw);
+  }
+  ASSERT_EQ(drawn.size(), 2u);
+  const Mesh& box = *frames.meshes()[2];
+  const Mesh& cylinder = *frames.meshes()[3];
+  // Every vertex of the drawn wall is within its footprint, and its top at the height.
+  for (int v = 0; v < box.vertex_count(); ++v) {
+    const Eigen::Vector4f p =
+        drawn[0]->model * Eigen::Vector4f(box.positions[3 * v], box.positions[3 * v + 1],
+                                          box.positions[3 * v + 2], 1.0f);
+    EXPECT_NEAR(DistanceToObstacle(wall, p.x(), p.y()), 0.0, 1e-5);  // corners are on the edge
+    EXPECT_TRUE(std::abs(p.z()) < 1e-6 || std::abs(p.z() - 0.5f) < 1e-6) << p.z();
+  }
+  for (int v = 0; v < cylinder.vertex_count(); ++v) {
+    const Eigen::Vector4f p =
+        drawn[1]->model * Eigen::Vector4f(cylinder.positions[3 * v], cylinder.positions[3 * v + 1],
+                                          cylinder.positions[3 * v + 2], 1);
+    EXPECT_LE(DistanceToObstacle(pillar, p.x(), p.y()), 1e-5);
+    EXPECT_LE(p.z(), 0.8f + 1e-6f);
+  }
+}
+
 TEST(FrameScene, UnknownCameraNameIsRefused) {
   EXPECT_THROW(ParseCameraKind("sideways", "--camera"), InputError);
   EXPECT_EQ(ParseCameraKind("chase", "--camera"), CameraKind::kChase);
@@ -118,8 +158,9 @@ TEST_F(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
   for (int i = 0; i < 2; ++i) {
     const RobotPose pose = KnownState().robots[i];
     // The chassis middle is 6 cm behind the axle.
-    const Eigen::Vector2f centre = Project(list_.view_projection, static_cast<float>(pose.x) - 0.06f,
-                                           static_cast<float>(pose.y), 0.2f, 320, 240);
+    const Eigen::Vector2f centre =
+        Project(list_.view_projection, static_cast<float>(pose.x) - 0.06f,
+                static_cast<float>(pose.y), 0.2f, 320, 240);
     // Shading scales the colour: compare hue by normalising.
     Rgba colour = RobotColor(i);
     // The world axes are drawn red, green and blue from the origin; the red one shares the
@@ -138,13 +179,12 @@ TEST_F(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
         const double expected_sum = 255.0 * (colour.r + colour.g + colour.b);
         if (sum < 30) continue;
         const double scale = expected_sum / sum;
-        const std::uint8_t shaded[3] = {
-            static_cast<std::uint8_t>(std::min(255.0, p[0] * scale)),
-            static_cast<std::uint8_t>(std::min(255.0, p[1] * scale)),
-            static_cast<std::uint8_t>(std::min(255.0, p[2] * scale))};
+        const std::uint8_t shaded[3] = {static_cast<std::uint8_t>(std::min(255.0, p[0] * scale)),
+                                        static_cast<std::uint8_t>(std::min(255.0, p[1] * scale)),
+                                        static_cast<std::uint8_t>(std::min(255.0, p[2] * scale))};
         if (ColorDistance(shaded, colour) > kColourMatch || on_axis(x, y)) continue;
-        const float distance = std::hypot(static_cast<float>(x) - centre.x(),
-                                          static_cast<float>(y) - centre.y());
+        const float distance =
+            std::hypot(static_cast<float>(x) - centre.x(), static_cast<float>(y) - centre.y());
         (distance < kNear ? near : far)++;
       }
     }

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "plant/ideal_plant.h"
+#include "run/backends.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
 #include "test_scenes.h"
@@ -34,10 +35,11 @@ class LastSampleSink final : public TrajectorySink {
 
 RunSummary RunIdeal(const Scene& scene, TrajectorySink* sink) {
   const FormationController controller(scene);
-  IdealPlant plant(scene);
+  // Built as the ideal backend builds it: with the models' footprints when there are obstacles.
+  const BuiltPlant built = FindBackend("ideal", "test").build(scene);
   RunOptions options;
   options.sink = sink;
-  return Simulate(scene, controller, plant, options);
+  return Simulate(scene, controller, *built.plant, options);
 }
 
 // Formation distance and angle of robot i in the frame of robot l (NOTES.md).
