@@ -23,6 +23,8 @@ for b in data["benchmarks"]:
     if b["name"].startswith("BM_IdealRobotSteps"):
         log = "on" if "log:1" in b["name"] else "off"
         print(f"| ideal backend | 1 + {int(b['robots']) - 1} | {log} | {b['robot_steps_per_s'] / 1e6:.1f} M | {b['real_time']:.1f} ms |")
+perception = {int(b["name"].split("perception:")[1].split("/")[0]): b for b in data["benchmarks"]
+              if b["name"].startswith("BM_IdealPerception")}
 for b in data["benchmarks"]:
     if b["name"].startswith("BM_PaperScene"):
         print(f"| paper scene, in process (load, 60 s, CSV) | 4 | on | {60000 * 4 / b['real_time'] * 1e3 / 1e6:.1f} M | {b['real_time']:.1f} ms |")
@@ -35,6 +37,16 @@ for _ in range(15):
     times.append(time.perf_counter() - start)
 summary = json.load(open(os.path.join(out, "timing.json")))
 print(f"| `formation run scenes/paper_square.yaml` (whole process, median of 15) | 4 | on | | {statistics.median(times) * 1e3:.1f} ms |")
+print()
+print("| ideal backend, 1 + 100 robots, 20 s, logging off | per robot-step | against all ideal |")
+print("|---|---:|---:|")
+labels = ["exact sensors, ideal links", "`communication: {period: 0.02, delay: 0.05, loss: 0.1}`",
+          "and `sensing: {position: 0.01, heading: 0.005, speed: 0.02, heading_rate: 0.01}`"]
+for mode, label in enumerate(labels):
+    if mode in perception:
+        ns = 1e9 / perception[mode]["robot_steps_per_s"]
+        base = 1e9 / perception[0]["robot_steps_per_s"]
+        print(f"| {label} | {ns:.0f} ns | {ns / base:.2f}x |")
 print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
 print()

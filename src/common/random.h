@@ -1,16 +1,24 @@
 #pragma once
-// A small random generator whose state is one number (SplitMix64) and a spare normal, so that
-// a stream is fixed by its seed and its index alone: a sweep case's draws, a link's losses, a
-// robot's sensor noise are the same whatever ran before them. Uniform draws are exact integer
-// arithmetic, the same on any machine; Normal() uses the project's own SinCos and glibc's
-// log, which can differ in the last bit between CPUs with and without FMA.
+// A small random generator whose state is one number (SplitMix64), so that a stream is fixed by
+// its seed and its index alone: a sweep case's draws, a link's losses, a robot's sensor noise
+// are the same whatever ran before them. Uniform draws are exact integer arithmetic, the same on
+// any machine. Normal() is a ziggurat (Marsaglia and Tsang 2000, with Doornik's 2005 use of
+// separate bits for the layer): 98.8 % of draws are one multiplication by a constant of the
+// table, the same bits on any machine; the rest use glibc's exp and log, which can differ in the
+// last bit between CPUs with and without FMA.
 
 #include <cmath>
 #include <cstdint>
 
-#include "common/fast_math.h"
-
 namespace formation {
+
+/// The ziggurat's 128 layers of equal area under exp(−x²/2): layer i spans [0, x[i]], x[0] the
+/// width the base layer would have with its tail, x[1] = R = 3.4426..., x[128] = 0.
+struct ZigguratTable {
+  double x[129];
+  double ratio[128];  ///< x[i + 1] / x[i]: below it a draw lies inside layer i + 1
+};
+const ZigguratTable& Ziggurat();
 
 class SeededRandom {
  public:
@@ -19,21 +27,22 @@ class SeededRandom {
       : state_(Mix(seed ^ Mix(0x5157454550ull + index))) {}
   /// In [0, 1), 53 random bits.
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  /// Standard normal (Box–Muller: each pair of uniforms gives two, the second kept for the
-  /// next call, which halves the cost of sensor noise).
+  /// Standard normal.
   double Normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    const ZigguratTable& table = Ziggurat();
+    for (;;) {
+      const std::uint64_t bits = Next();
+      const int layer = static_cast<int>(bits & 127);
+      // The sign and position from the top 53 bits, the layer from the lowest 7.
+      const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;  // [−1, 1), exact
+      if (std::abs(u) < table.ratio[layer]) return u * table.x[layer];
+      if (layer == 0) return Tail(u < 0.0);
+      // In the wedge between the layer's rectangle and the curve: accept under the curve.
+      const double x = u * table.x[layer];
+      const double below = std::exp(-0.5 * (table.x[layer] * table.x[layer] - x * x));
+      const double above = std::exp(-0.5 * (table.x[layer + 1] * table.x[layer + 1] - x * x));
+      if (above + Uniform() * (below - above) < 1.0) return x;
     }
-    const double u1 = 1.0 - Uniform();  // (0, 1]
-    const double u2 = Uniform();
-    const double radius = std::sqrt(-2.0 * std::log(u1));
-    double sin_angle = 0.0, cos_angle = 0.0;
-    SinCos(2.0 * M_PI * u2, &sin_angle, &cos_angle);
-    spare_ = radius * sin_angle;
-    has_spare_ = true;
-    return radius * cos_angle;
   }
 
  private:
@@ -43,9 +52,17 @@ class SeededRandom {
     return z ^ (z >> 31);
   }
   std::uint64_t Next() { return Mix(state_ += 0x9e3779b97f4a7c15ull); }
+  // Beyond R (Marsaglia 1964).
+  double Tail(bool negative) {
+    const double r = Ziggurat().x[1];
+    double x, y;
+    do {
+      x = std::log(1.0 - Uniform()) / r;
+      y = std::log(1.0 - Uniform());
+    } while (-2.0 * y < x * x);
+    return negative ? x - r : r - x;
+  }
   std::uint64_t state_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace formation

@@ -29,9 +29,10 @@ std::string WideFormationYaml(int followers, double duration) {
     const double distance = 1.0 + 0.5 * (i / 16);
     const double angle = -1.2 + 2.4 * (i % 16) / 15.0;
     yaml += "  - {name: f" + std::to_string(i) + ", distance: " + std::to_string(distance) +
-            ", angle: " + std::to_string(angle) + ", start: {x: " +
-            std::to_string(-distance * std::cos(angle) + 0.1) + ", y: " +
-            std::to_string(-distance * std::sin(angle) - 0.1) + ", v: 0.3, theta: 0.5}}\n";
+            ", angle: " + std::to_string(angle) +
+            ", start: {x: " + std::to_string(-distance * std::cos(angle) + 0.1) +
+            ", y: " + std::to_string(-distance * std::sin(angle) - 0.1) +
+            ", v: 0.3, theta: 0.5}}\n";
   }
   return yaml;
 }
@@ -63,6 +64,35 @@ void BM_IdealRobotSteps(benchmark::State& state) {
 BENCHMARK(BM_IdealRobotSteps)
     ->ArgsProduct({{4, 100, 1000, 10000}, {0, 1}})
     ->ArgNames({"followers", "log"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// What sensing and communication cost: the same 1 + 100 robot formation, logging off, with
+// everything ideal (0), a periodic, delayed and lossy link on every follower (1), and that plus
+// noisy sensors on every robot (2). The bound: at most 1.5x of (0) with both on.
+void BM_IdealPerception(benchmark::State& state) {
+  const char* extra[] = {"", "communication: {period: 0.02, delay: 0.05, loss: 0.1}\n",
+                         "communication: {period: 0.02, delay: 0.05, loss: 0.1}\n"
+                         "sensing: {position: 0.01, heading: 0.005, speed: 0.02, "
+                         "heading_rate: 0.01}\n"};
+  const Scene scene =
+      ParseScene(extra[state.range(0)] + WideFormationYaml(100, 20.0), "bench.yaml");
+  const FormationController controller(scene);
+  IdealPlant plant(scene);
+  long robot_steps = 0;
+  for (auto _ : state) {
+    const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
+    if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
+    robot_steps += summary.steps * static_cast<long>(scene.robots.size());
+  }
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IdealPerception)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("perception")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
