@@ -49,7 +49,6 @@ constexpr double kMaxAbsoluteCoordinate = 1e7;  // [m] or [rad]
 constexpr double kMaxRate = 1e6;
 
 const auto kPositive = [](double v) { return v > 0.0; };
-const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxAbsoluteCoordinate; };
 const auto kRate = [](double v) { return v > 0.0 && v <= kMaxRate; };
 const auto kGain = [](double v) { return v >= 0.0 && v <= kMaxRate; };

@@ -27,6 +27,15 @@ std::vector<int> FollowedIndices(const Scene& scene) {
 
 }  // namespace
 
+void MeasuredFormation(double x, double y, double x_l, double y_l, double theta_l, double* distance,
+                       double* angle) {
+  const double c = std::cos(theta_l), s = std::sin(theta_l);
+  const double dx = x_l - x, dy = y_l - y;
+  const double rx = c * dx + s * dy, ry = -s * dx + c * dy;
+  *distance = std::hypot(rx, ry);
+  *angle = std::atan2(ry, rx);
+}
+
 const char kTrajectoryCsvHeader[] =
     "t,robot,x,y,v,theta,v_cmd,theta_cmd,x_ref,y_ref,e_x,e_y,distance,angle";
 
@@ -76,13 +85,40 @@ void TrajectoryCsvWriter::FormatSample(const double* block, std::string* text) c
       continue;
     }
     const double* followed = sample + kSampleFields * l;
-    const double c = std::cos(followed[3]), s = std::sin(followed[3]);
-    const double dx = followed[0] - x, dy = followed[1] - y;
-    const double rx = c * dx + s * dy, ry = -s * dx + c * dy;
-    add(std::hypot(rx, ry));
-    add(std::atan2(ry, rx));
+    double distance, angle;
+    MeasuredFormation(x, y, followed[0], followed[1], followed[3], &distance, &angle);
+    add(distance);
+    add(angle);
     *text += '\n';
   }
+}
+
+TrajectoryColumns::TrajectoryColumns(const Scene& scene) : follows(FollowedIndices(scene)) {}
+
+bool TrajectoryColumns::Record(double time, const RobotStates& states,
+                               const ControlOutput& control) {
+  for (int i = 0; i < states.size(); ++i) {
+    t.push_back(time);
+    robot.push_back(i);
+    x.push_back(states.x[i]);
+    y.push_back(states.y[i]);
+    v.push_back(states.v[i]);
+    theta.push_back(states.theta[i]);
+    v_cmd.push_back(control.commands.v_cmd[i]);
+    theta_cmd.push_back(control.commands.theta_cmd[i]);
+    x_ref.push_back(control.x_ref[i]);
+    y_ref.push_back(control.y_ref[i]);
+    e_x.push_back(states.x[i] - control.x_ref[i]);
+    e_y.push_back(states.y[i] - control.y_ref[i]);
+    double d = std::nan(""), a = std::nan("");
+    if (const int l = follows[static_cast<size_t>(i)]; l >= 0) {
+      MeasuredFormation(states.x[i], states.y[i], states.x[l], states.y[l], states.theta[l], &d,
+                        &a);
+    }
+    distance.push_back(d);
+    angle.push_back(a);
+  }
+  return true;
 }
 
 const char kPerceivedCsvHeader[] = "t,robot,x,y,v,theta,heading_rate,x_ref,y_ref,message_age";

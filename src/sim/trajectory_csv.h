@@ -15,6 +15,11 @@
 
 namespace formation {
 
+/// The formation distance and angle of a robot at (x, y) in the frame of the robot it follows,
+/// at (x_l, y_l) heading θ_l: r = R(θ_l)ᵀ (p_l − p), distance = |r|, angle = atan2(r_y, r_x).
+void MeasuredFormation(double x, double y, double x_l, double y_l, double theta_l, double* distance,
+                       double* angle);
+
 /// The exact header line of trajectory.csv (without newline).
 extern const char kTrajectoryCsvHeader[];
 
@@ -36,6 +41,20 @@ class TrajectoryCsvWriter final : public TrajectorySink {
   std::vector<std::string> names_;
   std::vector<int> follows_;  // −1 for the leader
   BackgroundCsvFile file_;    // after what its formatter reads, so it is destroyed first
+};
+
+/// trajectory.csv's columns in memory, one element per row (robot per sample), with the same
+/// numbers as the file: for the Python bindings, which hand them to NumPy without a copy.
+struct TrajectoryColumns final : public TrajectorySink {
+  explicit TrajectoryColumns(const Scene& scene);
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
+  std::string error() const override { return ""; }
+
+  std::vector<int> follows;  ///< per robot: the index of the robot it follows, −1 for the leader
+  std::vector<double> t;
+  std::vector<int> robot;  ///< index in the scene's robots
+  std::vector<double> x, y, v, theta, v_cmd, theta_cmd, x_ref, y_ref, e_x, e_y;
+  std::vector<double> distance, angle;  ///< NaN for the leader (empty in the file)
 };
 
 /// The exact header line of perceived.csv (without newline).
