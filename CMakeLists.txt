@@ -7,6 +7,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# The libraries also go into the Python extension module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FormationOptions)
 
@@ -17,6 +19,10 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(src)
 add_subdirectory(render)
 add_subdirectory(src/app)
+# The Python package; not in sanitizer builds, whose runtime a Python process cannot load.
+if(NOT FORMATION_SANITIZE AND NOT FORMATION_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(FORMATION_BUILD_TESTS)
   enable_testing()

@@ -49,3 +49,13 @@ add_dependencies(golden_test formation)
 target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)
 add_dependencies(cli_test formation)
+
+# The Python package (python/) under pytest, against the command line.
+if(TARGET formation_python)
+  add_test(NAME python_package
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_BINARY=$<TARGET_FILE:formation>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 600)
+endif()

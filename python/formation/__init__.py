@@ -1,0 +1,219 @@
+"""The formation testbed from Python: scenes, runs, comparisons and sweeps, results as NumPy
+arrays and pandas DataFrames, over the same C++ library as the ``formation`` command.
+
+    import formation
+    scene = formation.load_scene("scenes/paper_square_limited.yaml")
+    scene = scene.with_set({"controller.k": 6})
+    run = formation.run(scene, backend="bullet")      # in memory: nothing written
+    run.status, run.summary["robots"][1]["final_error"]
+    run.trajectory                                    # DataFrame of trajectory.csv's columns
+    cmp = formation.compare(scene)                    # .ideal, .bullet, .deviation, .differences
+    results = formation.sweep("sweeps/disturbance_robustness.yaml", jobs=2)
+
+Bad input raises InputError (a ValueError) with the command line's message; a run that goes
+unstable is a status ("unstable"), not an exception. Runs release the GIL (run several in a
+ThreadPoolExecutor) and Ctrl-C stops them with KeyboardInterrupt.
+"""
+import io
+import json
+import os
+import tempfile
+
+from . import _core
+from ._core import InputError
+
+__all__ = ["InputError", "Scene", "Run", "Comparison", "load_scene", "run", "compare", "sweep"]
+
+try:
+    import pandas as _pandas
+except ImportError:  # a dict of NumPy arrays instead
+    _pandas = None
+
+_TRAJECTORY_COLUMNS = ["t", "robot", "x", "y", "v", "theta", "v_cmd", "theta_cmd", "x_ref",
+                       "y_ref", "e_x", "e_y", "distance", "angle"]
+
+
+def _yaml_value(value):
+    """A Python value as YAML text (JSON is YAML), the way --set reads its values."""
+    if isinstance(value, str):
+        return value
+    return json.dumps(value)
+
+
+class Scene:
+    """A parsed, validated scene: its YAML text, where it came from, and the key changes made to
+    it (the ``--set`` of the command line). Immutable: with_set returns a new Scene."""
+
+    def __init__(self, core, text, source, settings):
+        self._core, self._text, self._source, self._settings = core, text, source, settings
+
+    @property
+    def name(self):
+        return self._core.name
+
+    @property
+    def robots(self):
+        """Robot names, leader first, in dependency order."""
+        return list(self._core.robots)
+
+    @property
+    def warnings(self):
+        return list(self._core.warnings)
+
+    @property
+    def settings(self):
+        """The key changes made to the file, as ``KEY=VALUE`` strings."""
+        return list(self._settings)
+
+    def with_set(self, changes):
+        """A new Scene with keys changed, e.g. ``{"controller.k": 6, "followers[*].start.v": 0}``:
+        the key paths and meaning of ``--set`` (values as YAML). Raises InputError."""
+        settings = self._settings + [f"{key}={_yaml_value(value)}" for key, value in changes.items()]
+        return _parse(self._text, self._source, settings)
+
+    def to_yaml(self):
+        """The resolved scene (every default written out), as a run writes scene.yaml."""
+        return self._core.resolved_yaml()
+
+    def __repr__(self):
+        return f"<formation.Scene {self.name!r}: {len(self.robots)} robots from {self._source}>"
+
+
+def _parse(text, source, settings):
+    if source and os.path.isfile(source) and text is None:
+        return Scene(_core.load_scene_file(source, settings), None, source, settings)
+    return Scene(_core.parse_scene(text, source, settings), text, source, settings)
+
+
+def load_scene(scene, settings=None):
+    """A Scene from a file path, a dict (a scene as YAML would give it) or YAML text. Raises
+    InputError naming the file, line, key path and constraint, as the command line does."""
+    settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
+    if isinstance(scene, Scene):
+        return scene.with_set(dict(s.split("=", 1) for s in settings)) if settings else scene
+    if isinstance(scene, dict):
+        return _parse(json.dumps(scene, indent=1), "<dict>", settings)
+    if isinstance(scene, (str, os.PathLike)) and os.path.isfile(scene):
+        return _parse(None, os.fspath(scene), settings)
+    if isinstance(scene, str) and ("\n" in scene or ":" in scene):
+        return _parse(scene, "<text>", settings)
+    raise InputError(f"{scene}: no such scene file")
+
+
+def _table(columns, names=None):
+    if _pandas is None:
+        return columns
+    frame = _pandas.DataFrame(columns, copy=False)
+    if names is not None and "robot" in frame:
+        frame["robot"] = _pandas.Categorical.from_codes(frame["robot"], categories=names)
+    return frame
+
+
+class Run:
+    """One run: ``status`` ("ok", "unstable", "interrupted", "write_failed"), ``message``,
+    ``summary`` (summary.json as a dict), ``timing`` (timing.json), ``trajectory`` (a DataFrame
+    of trajectory.csv's columns, when logged), ``out`` (its directory, or None)."""
+
+    def __init__(self, scene, backend, result, out):
+        self.scene, self.backend, self.out = scene, backend, out
+        self.status, self.message = result["status"], result["message"]
+        self.summary = json.loads(result["summary_json"])
+        self.timing = json.loads(result["timing_json"])
+        self._columns = result.get("columns")
+        self._trajectory = None
+
+    @property
+    def trajectory(self):
+        """trajectory.csv's columns, one row per robot per logged sample (same numbers)."""
+        if self._trajectory is None:
+            if self._columns is None:
+                if self.out is None:
+                    raise ValueError("this run kept no trajectory")
+                self._trajectory = _read_csv(os.path.join(self.out, "trajectory.csv"))
+            else:
+                self._trajectory = _table(self._columns, self.scene.robots)
+        return self._trajectory
+
+    @property
+    def tracker(self):
+        """tracker.csv of a bullet run written to a directory (out=...), as a DataFrame."""
+        if self.backend != "bullet":
+            raise ValueError("only bullet runs have a tracker log")
+        if self.out is None:
+            raise ValueError("tracker.csv is written only for runs with out=DIR")
+        return _read_csv(os.path.join(self.out, "tracker.csv"))
+
+    def __repr__(self):
+        return f"<formation.Run {self.scene.name!r} [{self.backend}]: {self.status}>"
+
+
+def _read_csv(path):
+    if _pandas is not None:
+        # The files print the shortest text that reads back to each double: read it back exactly.
+        return _pandas.read_csv(path, float_precision="round_trip")
+    import numpy
+    return dict(zip(open(path).readline().strip().split(","),
+                    numpy.genfromtxt(path, delimiter=",", skip_header=1, dtype=None,
+                                     encoding=None, unpack=True)))
+
+
+def run(scene, backend="ideal", out=None, logs=True, overwrite=False):
+    """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
+    ``out=None`` keeps everything in memory; ``out=DIR`` also writes the run directory as
+    ``formation run --out DIR`` does (``logs=False``: summary only). Raises InputError for bad
+    input; an unstable run comes back with ``status == "unstable"``."""
+    scene = load_scene(scene)
+    result = _core.run(scene._core, backend, os.fspath(out) if out else "", logs, overwrite)
+    return Run(scene, backend, result, os.fspath(out) if out else None)
+
+
+class Comparison:
+    """Both backends on one scene: ``ideal`` and ``bullet`` (Runs, summaries only), the
+    per-sample ``deviation`` (comparison.csv: bullet minus ideal), ``differences`` (the plain
+    sentences of ``formation compare``) and ``summary`` (comparison.json)."""
+
+    def __init__(self, scene, result, out):
+        self.scene, self.out = scene, out
+        self.status, self.message = result["status"], result["message"]
+        self.ideal = Run(scene, "ideal", result["ideal"], out and os.path.join(out, "ideal"))
+        self.bullet = Run(scene, "bullet", result["bullet"], out and os.path.join(out, "bullet"))
+        self.differences = list(result["differences"])
+        self.summary = json.loads(result["comparison_json"])
+        self._csv = result["comparison_csv"]
+
+    @property
+    def deviation(self):
+        """t, robot, dx, dy, dpos, dtheta per common sample (bullet minus ideal)."""
+        if _pandas is None:
+            import numpy
+            return numpy.genfromtxt(io.StringIO(self._csv), delimiter=",", names=True,
+                                    dtype=None, encoding=None)
+        return _pandas.read_csv(io.StringIO(self._csv), float_precision="round_trip")
+
+    def __repr__(self):
+        return (f"<formation.Comparison {self.scene.name!r}: {self.status}, "
+                f"{len(self.differences)} differences>")
+
+
+def compare(scene, out=None, logs=True, overwrite=False):
+    """Runs ``scene`` on both backends and compares them, as ``formation compare`` does."""
+    scene = load_scene(scene)
+    result = _core.compare(scene._core, os.fspath(out) if out else "", logs, overwrite)
+    return Comparison(scene, result, os.fspath(out) if out else None)
+
+
+def sweep(path, out=None, jobs=0, force=False, settings=None):
+    """Runs the sweep file ``path`` (``formation sweep``) into ``out`` (default: a new temporary
+    directory), on ``jobs`` threads (0: one per core), and returns its results.csv as a
+    DataFrame; the directory is ``results.attrs["out"]``."""
+    if not out:
+        stem = os.path.splitext(os.path.basename(os.fspath(path)))[0]
+        out = os.path.join(tempfile.mkdtemp(prefix="formation_sweep_"), stem)
+    out = os.fspath(out)
+    settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
+    outcome = _core.sweep(os.fspath(path), out, jobs, force, settings)
+    results = _read_csv(os.path.join(outcome["out"], "results.csv"))
+    if _pandas is not None:
+        results.attrs["out"] = outcome["out"]
+        results.attrs["failed"] = outcome["failed"]
+    return results

@@ -1,0 +1,231 @@
+// formation._core: the run API (src/run/run_scene.h) and the sweep runner for Python, over the
+// same libraries as the command line. Scenes are parsed here from YAML text with --set style
+// overrides; runs release the GIL and stop on Ctrl-C; logged columns go to NumPy without a copy.
+// The Pythonic layer is formation/__init__.py.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/error.h"
+#include "run/run_scene.h"
+#include "scene/overrides.h"
+#include "scene/scene_loader.h"
+#include "sim/comparison.h"
+#include "sim/run_summary.h"
+#include "sim/trajectory_csv.h"
+#include "sweep/sweep_file.h"
+#include "sweep/sweep_runner.h"
+
+namespace py = pybind11;
+
+namespace formation {
+namespace {
+
+// A std::vector handed to NumPy: the array owns the vector through a capsule, so nothing is
+// copied.
+template <typename T>
+py::array_t<T> ToNumpy(std::vector<T>&& values) {
+  auto* owned = new std::vector<T>(std::move(values));
+  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>({owned->size()}, {sizeof(T)}, owned->data(), free_it);
+}
+
+std::vector<SceneOverride> Overrides(const std::vector<std::string>& settings) {
+  std::vector<SceneOverride> overrides;
+  // The origin stays "--set KEY=VALUE": messages are the command line's for the same change.
+  for (const std::string& setting : settings) overrides.push_back(ParseSetOption(setting));
+  return overrides;
+}
+
+// Checks for Ctrl-C while a run has released the GIL: the progress callback takes the GIL for
+// a moment and asks Python whether a signal arrived (only the main thread ever sees one).
+struct Interrupt {
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+
+  void Check() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop = true;
+    }
+  }
+  // After the run, with the GIL held: re-raises the KeyboardInterrupt Python recorded.
+  void RaiseIfInterrupted() const {
+    if (interrupted) throw py::error_already_set();
+  }
+};
+
+py::dict Columns(TrajectoryColumns&& columns) {
+  py::dict out;
+  out["t"] = ToNumpy(std::move(columns.t));
+  out["robot"] = ToNumpy(std::move(columns.robot));
+  const std::pair<const char*, std::vector<double>*> fields[] = {{"x", &columns.x},
+                                                                 {"y", &columns.y},
+                                                                 {"v", &columns.v},
+                                                                 {"theta", &columns.theta},
+                                                                 {"v_cmd", &columns.v_cmd},
+                                                                 {"theta_cmd", &columns.theta_cmd},
+                                                                 {"x_ref", &columns.x_ref},
+                                                                 {"y_ref", &columns.y_ref},
+                                                                 {"e_x", &columns.e_x},
+                                                                 {"e_y", &columns.e_y},
+                                                                 {"distance", &columns.distance},
+                                                                 {"angle", &columns.angle}};
+  for (const auto& [name, values] : fields) out[name] = ToNumpy(std::move(*values));
+  return out;
+}
+
+py::dict RunDict(const RunResult& result, TrajectoryColumns* columns) {
+  py::dict out;
+  out["status"] = RunStatusName(result.summary.status);
+  out["message"] = result.summary.message;
+  out["summary_json"] = SummaryJson(result.summary);
+  out["timing_json"] = TimingJson(result.summary);
+  if (columns) out["columns"] = Columns(std::move(*columns));
+  return out;
+}
+
+}  // namespace
+}  // namespace formation
+
+PYBIND11_MODULE(_core, m) {
+  using namespace formation;
+  m.doc() = "The formation testbed's C++ core (use the formation package, not this module).";
+  // Bad input: the command line's message, as a ValueError subclass.
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Scene>(m, "Scene")
+      .def_property_readonly("name", [](const Scene& s) { return s.name; })
+      .def_property_readonly("source", [](const Scene& s) { return s.source_path; })
+      .def_property_readonly("robots",
+                             [](const Scene& s) {
+                               std::vector<std::string> names;
+                               for (const RobotSpec& r : s.robots) names.push_back(r.name);
+                               return names;
+                             })
+      .def_property_readonly("warnings", [](const Scene& s) { return s.warnings; })
+      .def("resolved_yaml", [](const Scene& s) { return ResolvedSceneYaml(s); });
+
+  m.def(
+      "parse_scene",
+      [](const std::string& text, const std::string& source,
+         const std::vector<std::string>& settings) {
+        return ParseScene(text, source, Overrides(settings));
+      },
+      py::arg("text"), py::arg("source"), py::arg("settings"));
+  m.def(
+      "load_scene_file",
+      [](const std::string& path, const std::vector<std::string>& settings) {
+        return LoadSceneFile(path, Overrides(settings));
+      },
+      py::arg("path"), py::arg("settings"));
+
+  m.def(
+      "run",
+      [](const Scene& scene, const std::string& backend, const std::string& out, bool logs,
+         bool overwrite) {
+        Interrupt interrupt;
+        TrajectoryColumns columns(scene);
+        RunRequest request;
+        request.scene = &scene;
+        request.backend = backend;
+        request.out_dir = out;
+        request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
+        request.overwrite = overwrite;
+        request.sinks = {&columns};
+        request.progress = [&](double) { interrupt.Check(); };
+        request.stop_requested = &interrupt.stop;
+        RunResult result;
+        {
+          py::gil_scoped_release release;
+          result = RunScene(request);
+        }
+        interrupt.RaiseIfInterrupted();
+        return RunDict(result, &columns);
+      },
+      py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
+
+  m.def(
+      "compare",
+      [](const Scene& scene, const std::string& out, bool logs, bool overwrite) {
+        Interrupt interrupt;
+        CompareRequest request;
+        request.scene = &scene;
+        request.out_dir = out;
+        request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
+        request.overwrite = overwrite;
+        request.progress = [&](const std::string&, double) { interrupt.Check(); };
+        request.stop_requested = &interrupt.stop;
+        CompareResult result;
+        {
+          py::gil_scoped_release release;
+          result = CompareScene(request);
+        }
+        interrupt.RaiseIfInterrupted();
+        py::dict outcome;
+        outcome["status"] = RunStatusName(result.status);
+        outcome["message"] = result.message;
+        outcome["ideal"] = RunDict(result.ideal, nullptr);
+        outcome["bullet"] = RunDict(result.bullet, nullptr);
+        outcome["comparison_json"] =
+            ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary);
+        outcome["comparison_csv"] = result.comparison.csv;
+        outcome["differences"] = result.comparison.differences;
+        return outcome;
+      },
+      py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
+
+  m.def(
+      "sweep",
+      [](const std::string& path, const std::string& out, int jobs, bool force,
+         const std::vector<std::string>& settings) {
+        const Sweep sweep = LoadSweepFile(path, Overrides(settings));
+        PrepareSweepDirectory(sweep, out, force);
+        SweepOptions options;
+        options.out_dir = out;
+        options.jobs = jobs;
+        options.force = force;
+        options.progress = false;
+        // The sweep runs on its own thread; this one watches for Ctrl-C meanwhile.
+        Interrupt interrupt;
+        options.stop_requested = &interrupt.stop;
+        SweepOutcome outcome;
+        std::exception_ptr failure;
+        std::atomic<bool> done{false};
+        {
+          py::gil_scoped_release release;
+          std::thread runner([&] {
+            try {
+              outcome = RunSweep(sweep, options);
+            } catch (...) {
+              failure = std::current_exception();
+            }
+            done = true;
+          });
+          while (!done) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            if (!interrupt.stop) interrupt.Check();
+          }
+          runner.join();
+        }
+        if (failure) std::rethrow_exception(failure);
+        interrupt.RaiseIfInterrupted();
+        py::dict result;
+        result["out"] = outcome.out_dir;
+        result["ran"] = outcome.ran;
+        result["failed"] = outcome.failed;
+        result["missing"] = outcome.missing;
+        return result;
+      },
+      py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"));
+}

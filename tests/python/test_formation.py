@@ -1,0 +1,211 @@
+"""The Python package against the command line: the same scenes give the same numbers, the
+same bad input the same messages. Run by CTest (tests/CMakeLists.txt) with PYTHONPATH pointing
+at build/python and FORMATION_BINARY at the formation command."""
+import concurrent.futures
+import json
+import os
+import resource
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy
+import pandas
+import pytest
+
+import formation
+
+SOURCE = os.environ.get("FORMATION_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ["FORMATION_BINARY"]
+PAPER = os.path.join(SOURCE, "scenes", "paper_square_limited.yaml")
+
+
+def cli(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True)
+
+
+def cli_run(tmp_path, scene, *options):
+    out = tmp_path / "cli"
+    result = cli("run", scene, "-q", "--out", str(out), *options)
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def test_a_scene_loads_from_a_file_a_dict_or_yaml_text():
+    scene = formation.load_scene(PAPER)
+    assert scene.name == "paper-square-limited"
+    assert scene.robots == ["leader", "f1", "f2", "f3"]
+    text = open(PAPER).read()
+    assert formation.load_scene(text).to_yaml().split("\n", 1)[1] == scene.to_yaml().split("\n", 1)[1]
+    as_dict = {"name": "two", "time": {"duration": 2, "dt": 0.001, "log_every": 0.01},
+               "leader": {"name": "a", "start": {"x": 0, "y": 0, "v": 1}, "path": {"x": "t", "y": "0"}},
+               "followers": [{"name": "b", "distance": 1, "angle": 0, "start": {"x": -1, "y": 0}}]}
+    assert formation.load_scene(as_dict).robots == ["a", "b"]
+
+
+def test_with_set_uses_the_key_paths_of_set(tmp_path):
+    scene = formation.load_scene(PAPER).with_set({"controller.k": 6, "followers[*].start.v": 0.0})
+    assert scene.settings == ["controller.k=6", "followers[*].start.v=0.0"]
+    run = formation.run(scene)
+    out = cli_run(tmp_path, PAPER, "--set", "controller.k=6", "--set", "followers[*].start.v=0.0")
+    assert_trajectory_equals_csv(run.trajectory, out / "trajectory.csv")
+
+
+def assert_trajectory_equals_csv(frame, path):
+    csv = pandas.read_csv(path, float_precision="round_trip")
+    assert list(frame.columns) == list(csv.columns)
+    assert len(frame) == len(csv)
+    assert (frame["robot"].astype(str).to_numpy() == csv["robot"].to_numpy()).all()
+    for column in csv.columns:
+        if column == "robot":
+            continue
+        # trajectory.csv prints the shortest text that reads back to the same double: equal bits.
+        numpy.testing.assert_array_equal(frame[column].to_numpy(), csv[column].to_numpy(), err_msg=column)
+
+
+@pytest.mark.parametrize("backend,options", [("ideal", []), ("bullet", ["--duration", "3"])])
+def test_a_run_in_memory_gives_the_numbers_of_the_command_line(tmp_path, backend, options):
+    scene = formation.load_scene(PAPER)
+    if options:
+        scene = scene.with_set({"time.duration": 3})
+    run = formation.run(scene, backend=backend, out=None)
+    assert run.status == "ok" and run.out is None
+    out = cli_run(tmp_path, PAPER, "--backend", backend, *options)
+    assert_trajectory_equals_csv(run.trajectory, out / "trajectory.csv")
+    cli_summary = json.load(open(out / "summary.json"))
+    # The CLI's summary names the file it was given and the run's overrides; the rest is equal.
+    for key in ("robots", "plant", "status", "steps", "warnings", "links"):
+        assert run.summary.get(key) == cli_summary.get(key), key
+
+
+def test_a_run_with_a_directory_writes_what_the_command_line_writes(tmp_path):
+    run = formation.run(PAPER, backend="bullet", out=tmp_path / "py", overwrite=True)
+    assert sorted(os.listdir(tmp_path / "py")) == ["scene.yaml", "summary.json", "timing.json",
+                                                   "tracker.csv", "trajectory.csv"]
+    assert list(run.tracker.columns)[:3] == ["t", "robot", "v_cmd"]
+    with pytest.raises(formation.InputError, match="already holds a run"):
+        formation.run(PAPER, out=tmp_path / "py")
+
+
+@pytest.mark.parametrize("broken", ["wrong_type_number.yaml", "cyclic_follows.yaml",
+                                    "shape_distance_not_positive.yaml", "obstacle_on_start.yaml"])
+def test_bad_input_raises_input_error_with_the_command_lines_message(broken):
+    path = os.path.join(SOURCE, "tests", "bad_input", broken)
+    result = cli("run", path, "--out", "/nonexistent/never")
+    assert result.returncode == 1
+    with pytest.raises(formation.InputError) as error:
+        formation.run(path)
+    assert isinstance(error.value, ValueError)
+    assert result.stderr.strip() == "formation: error: " + str(error.value)
+
+
+def test_a_bad_set_names_the_set_and_the_key():
+    result = cli("validate", PAPER, "--set", "controller.kk=6")
+    with pytest.raises(formation.InputError) as error:
+        formation.load_scene(PAPER).with_set({"controller.kk": 6})
+    assert result.stderr.strip() == "formation: error: " + str(error.value)
+    assert "did you mean 'k'" in str(error.value)
+
+
+def test_an_unstable_run_is_a_status_not_an_exception():
+    # The unlimited paper scene at a control period of 0.5 s blows up (as in fault_test).
+    scene = formation.load_scene(os.path.join(SOURCE, "scenes", "paper_square.yaml")).with_set(
+        {"time.dt": 0.5, "time.log_every": 0.5})
+    run = formation.run(scene)
+    assert run.status == "unstable", run.message
+    assert "diverged" in run.message or "non-finite" in run.message
+    assert len(run.trajectory) > 0
+
+
+def test_compare_gives_both_runs_their_deviation_and_the_differences(tmp_path):
+    scene = formation.load_scene(PAPER).with_set({"time.duration": 5})
+    result = formation.compare(scene)
+    out = tmp_path / "cli"
+    assert cli("compare", PAPER, "-q", "--duration", "5", "--out", str(out)).returncode == 0
+    cli_comparison = json.load(open(out / "comparison.json"))
+    assert result.differences == cli_comparison["differences"]
+    assert result.summary["robots"] == cli_comparison["robots"]
+    deviation = result.deviation
+    csv = pandas.read_csv(out / "comparison.csv", float_precision="round_trip")
+    for column in ("dx", "dy", "dpos", "dtheta"):
+        numpy.testing.assert_array_equal(deviation[column].to_numpy(), csv[column].to_numpy())
+    assert result.ideal.summary["robots"] == json.load(open(out / "ideal" / "summary.json"))["robots"]
+
+
+SMALL_SWEEP = textwrap.dedent("""\
+    name: small
+    scene: {scene}
+    set: {{time.duration: 2}}
+    grid: {{controller.k: [2, 4]}}
+    backends: [ideal]
+    outputs: summary
+    """)
+
+
+def test_a_sweep_gives_the_results_of_the_command_line(tmp_path):
+    sweep_file = tmp_path / "small.yaml"
+    sweep_file.write_text(SMALL_SWEEP.format(scene=PAPER))
+    results = formation.sweep(sweep_file, out=tmp_path / "py", jobs=2)
+    assert cli("sweep", str(sweep_file), "-q", "--out", str(tmp_path / "cli")).returncode == 0
+    csv = pandas.read_csv(tmp_path / "cli" / "results.csv", float_precision="round_trip")
+    assert list(results.columns) == list(csv.columns)
+    pandas.testing.assert_frame_equal(results.drop(columns=["wall_time"], errors="ignore"),
+                                      csv.drop(columns=["wall_time"], errors="ignore"))
+    assert results.attrs["failed"] == 0
+
+
+def test_runs_in_threads_run_at_once_and_give_the_same_results():
+    scenes = [formation.load_scene(PAPER).with_set({"controller.k": k, "time.duration": 20})
+              for k in (2, 3, 4, 5)]
+    alone = [formation.run(s).trajectory for s in scenes]
+    start = time.perf_counter()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        together = list(pool.map(lambda s: formation.run(s).trajectory, scenes))
+    for a, b in zip(alone, together):
+        pandas.testing.assert_frame_equal(a, b)
+
+
+def test_ctrl_c_interrupts_a_long_run_promptly_and_the_process_goes_on(tmp_path):
+    script = textwrap.dedent(f"""\
+        import sys, time, formation
+        scene = formation.load_scene({PAPER!r}).with_set({{"time.duration": 100000}})
+        print("started", flush=True)
+        start = time.perf_counter()
+        try:
+            formation.run(scene, logs=False)
+            print("not interrupted")
+        except KeyboardInterrupt:
+            print(f"interrupted after {{time.perf_counter() - start:.2f}} s", flush=True)
+        run = formation.run({PAPER!r})
+        print("then", run.status)
+        """)
+    process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
+                               env=os.environ)
+    assert process.stdout.readline().strip() == "started"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=60)
+    assert time.perf_counter() - sent < 5.0
+    assert "interrupted after" in output, output
+    assert "then ok" in output
+
+
+def test_memory_stays_flat_over_a_thousand_runs():
+    scene = formation.load_scene(PAPER).with_set({"time.duration": 0.2})
+    for _ in range(50):
+        formation.run(scene).trajectory
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    for _ in range(1000):
+        run = formation.run(scene)
+        assert run.status == "ok"
+        run.trajectory
+    grown_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+    assert grown_kb < 10_000, f"{grown_kb} kB more after 1000 runs"
+
+
+def test_help_describes_run():
+    assert "in memory" in formation.run.__doc__
+    assert "InputError" in formation.load_scene.__doc__
