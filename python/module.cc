@@ -142,7 +142,7 @@ PYBIND11_MODULE(_core, m) {
         request.out_dir = out;
         request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
         request.overwrite = overwrite;
-        request.sinks = {&columns};
+        if (logs) request.sinks = {&columns};
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
         RunResult result;
@@ -151,7 +151,7 @@ PYBIND11_MODULE(_core, m) {
           result = RunScene(request);
         }
         interrupt.RaiseIfInterrupted();
-        return RunDict(result, &columns);
+        return RunDict(result, logs ? &columns : nullptr);
       },
       py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
 

@@ -160,7 +160,8 @@ def _read_csv(path):
 def run(scene, backend="ideal", out=None, logs=True, overwrite=False):
     """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
     ``out=None`` keeps everything in memory; ``out=DIR`` also writes the run directory as
-    ``formation run --out DIR`` does (``logs=False``: summary only). Raises InputError for bad
+    ``formation run --out DIR`` does. ``logs=False`` keeps no trajectory (and writes only the
+    summary), for long runs whose log would not fit in memory. Raises InputError for bad
     input; an unstable run comes back with ``status == "unstable"``."""
     scene = load_scene(scene)
     result = _core.run(scene._core, backend, os.fspath(out) if out else "", logs, overwrite)

@@ -30,6 +30,8 @@ namespace {
 
 // Runs shorter than this (wall time) finish before a progress bar would help.
 constexpr double kProgressDelay = 0.5;  // [s]
+// And then redrawn at most this often.
+constexpr double kProgressInterval = 0.1;  // [s]
 
 // A one-line progress bar on stderr, shown only on a terminal and once the run is slow
 // enough to need one.
@@ -44,7 +46,8 @@ class ProgressBar {
   void Update(double fraction) {
     if (!enabled_) return;
     const double elapsed = Elapsed();
-    if (elapsed < kProgressDelay) return;
+    if (elapsed < kProgressDelay || elapsed < last_shown_ + kProgressInterval) return;
+    last_shown_ = elapsed;
     const int width = 30;
     const int filled = static_cast<int>(fraction * width);
     const double remaining = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
@@ -65,6 +68,7 @@ class ProgressBar {
   }
   bool enabled_;
   bool shown_ = false;
+  double last_shown_ = 0.0;  // [s] since the start
   double duration_;
   std::chrono::steady_clock::time_point start_;
 };

@@ -1,5 +1,6 @@
 #include "sim/simulator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -125,7 +126,8 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   const double dt = scene.time.dt;
   const long steps = StepCount(scene.time);
   const long log_stride = LogStride(scene.time);
-  const long progress_stride = std::max(1L, steps / 200);
+  // Progress (and with it the Python bindings' check for Ctrl-C) at least every 1000 steps.
+  const long progress_stride = std::clamp(steps / 200, 1L, 1000L);
   const long last_quarter_start = std::lround(0.75 * static_cast<double>(steps));
 
   RunSummary summary;

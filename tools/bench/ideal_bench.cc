@@ -10,6 +10,7 @@
 
 #include "formation/sliding_mode.h"
 #include "plant/ideal_plant.h"
+#include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_csv.h"
@@ -95,6 +96,22 @@ BENCHMARK(BM_IdealPerception)
     ->ArgName("perception")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The run API in memory on the paper scene, collecting trajectory.csv's columns: what
+// formation.run(scene) does from Python (tools/bench_python.py compares the two).
+void BM_RunApiPaperInMemory(benchmark::State& state) {
+  const Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square.yaml");
+  for (auto _ : state) {
+    TrajectoryColumns columns(scene);
+    RunRequest request;
+    request.scene = &scene;
+    request.sinks = {&columns};
+    const RunResult result = RunScene(request);
+    benchmark::DoNotOptimize(columns.x.data());
+    if (result.summary.status != RunStatus::kOk) state.SkipWithError("not ok");
+  }
+}
+BENCHMARK(BM_RunApiPaperInMemory)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The paper scene as `formation run` does it: load, simulate 60 s, write the CSV.
 void BM_PaperScene(benchmark::State& state) {
