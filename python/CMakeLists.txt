@@ -14,7 +14,7 @@ pybind11_add_module(formation_python MODULE NO_EXTRAS module.cc)
 set_target_properties(formation_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/formation)
-target_link_libraries(formation_python PRIVATE formation_sweep)
+target_link_libraries(formation_python PRIVATE formation_sweep formation_render)
 formation_set_warnings(formation_python)
 
 foreach(file __init__.py __init__.pyi py.typed)

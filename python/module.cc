@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -16,6 +17,10 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/number_format.h"
+#include "model/robot_model.h"
+#include "render/frame_scene.h"
+#include "render/gl_rasterizer.h"
 #include "run/run_scene.h"
 #include "scene/overrides.h"
 #include "scene/scene_loader.h"
@@ -93,6 +98,81 @@ py::dict RunDict(const RunResult& result, TrajectoryColumns* columns) {
   out["timing_json"] = TimingJson(result.summary);
   if (columns) out["columns"] = Columns(std::move(*columns));
   return out;
+}
+
+// Frames of a logged run at the first samples at or after each of `times`, in their order, as
+// height × width × 3 arrays. The frame scene sees every sample before them, so trails and wheel
+// angles are those of a frame sequence.
+std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const std::string& label,
+                                                    const py::array_t<double>& t,
+                                                    const std::vector<py::array_t<double>>& pose,
+                                                    const std::string& camera, int width,
+                                                    int height, const std::vector<double>& times) {
+  const size_t robots = scene.robots.size();
+  const size_t rows = static_cast<size_t>(t.size());
+  if (rows == 0 || rows % robots != 0) throw InputError("the run has no whole logged sample");
+  const size_t samples = rows / robots;
+  const double* time = t.data();
+  const double last = time[rows - 1];
+  std::vector<size_t> order(times.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    order[i] = i;
+    if (!(times[i] >= 0.0 && times[i] <= last + 1e-9)) {
+      throw InputError("frames: t = " + FormatNumber(times[i]) + " s is outside the run (0 to " +
+                       FormatNumber(last) + " s)");
+    }
+  }
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return times[a] < times[b]; });
+  RenderOptions options;
+  options.width = width, options.height = height;
+  options.camera = ParseCameraKind(camera, "camera");
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  std::vector<std::vector<std::uint8_t>> images(times.size());
+  {
+    py::gil_scoped_release release;
+    FrameScene frames(scene, model, options);
+    GlRasterizer rasterizer(width, height, frames.meshes());
+    const double *x = pose[0].data(), *y = pose[1].data(), *theta = pose[2].data();
+    const double *x_ref = pose[3].data(), *y_ref = pose[4].data();
+    Image image;
+    size_t next = 0;
+    double camera_time = 0.0;  // [s] of the next camera update between frames
+    for (size_t sample = 0; sample < samples && next < order.size(); ++sample) {
+      FrameState state;
+      state.t = time[sample * robots];
+      for (size_t i = sample * robots; i < (sample + 1) * robots; ++i) {
+        state.robots.push_back({x[i], y[i], theta[i], x_ref[i], y_ref[i]});
+      }
+      frames.Observe(state, nullptr);
+      if (times[order[next]] > state.t + 1e-9) {
+        // The cameras follow the formation smoothly, frame by frame: move them as a 30 fps
+        // sequence (formation render's default) would between the frames asked for.
+        if (state.t + 1e-9 >= camera_time) {
+          frames.Build(label);
+          camera_time += 1.0 / 30.0;
+        }
+        continue;
+      }
+      camera_time = state.t + 1.0 / 30.0;
+      rasterizer.Render(frames.Build(label), &image);
+      std::vector<std::uint8_t> rgb(static_cast<size_t>(width) * height * 3);
+      for (size_t p = 0; p < rgb.size() / 3; ++p) {
+        for (int c = 0; c < 3; ++c) rgb[3 * p + c] = image.rgba[4 * p + c];
+      }
+      while (next < order.size() && times[order[next]] <= state.t + 1e-9) {
+        images[order[next++]] = rgb;
+      }
+    }
+  }
+  std::vector<py::array_t<std::uint8_t>> arrays;
+  for (std::vector<std::uint8_t>& rgb : images) {
+    auto* owned = new std::vector<std::uint8_t>(std::move(rgb));
+    py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+    arrays.push_back(py::array_t<std::uint8_t>(
+        {static_cast<size_t>(height), static_cast<size_t>(width), size_t{3}},
+        {static_cast<size_t>(width) * 3, size_t{3}, size_t{1}}, owned->data(), free_it));
+  }
+  return arrays;
 }
 
 }  // namespace
@@ -184,6 +264,9 @@ PYBIND11_MODULE(_core, m) {
         return outcome;
       },
       py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
+
+  m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
+        py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"));
 
   m.def(
       "sweep",

@@ -143,6 +143,24 @@ class Run:
             raise ValueError("tracker.csv is written only for runs with out=DIR")
         return _read_csv(os.path.join(self.out, "tracker.csv"))
 
+    def frames(self, camera="top", size=(640, 360), times=None):
+        """Frames of the run as the renderer draws them (``formation render``): a list of
+        height × width × 3 uint8 arrays, one per time in ``times`` [s] (default: 10 evenly
+        spaced), each at the first logged sample at or after it. ``camera``: "top", "chase" or
+        "fixed"."""
+        columns = self._columns
+        if columns is None:
+            frame = self.trajectory  # read from the run directory
+            columns = {k: frame[k].to_numpy(dtype=float) for k in ("t", "x", "y", "theta",
+                                                                  "x_ref", "y_ref")}
+        t = columns["t"]
+        if times is None:
+            times = [t[-1] * i / 9 for i in range(10)] if len(t) else []
+        width, height = size
+        return _core.render_frames(self.scene._core, self.backend, t,
+                                   [columns[k] for k in ("x", "y", "theta", "x_ref", "y_ref")],
+                                   camera, int(width), int(height), [float(x) for x in times])
+
     def __repr__(self):
         return f"<formation.Run {self.scene.name!r} [{self.backend}]: {self.status}>"
 

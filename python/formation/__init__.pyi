@@ -2,6 +2,7 @@
 import os
 from typing import Any, Mapping, Optional, Sequence, Union
 
+import numpy
 import pandas
 
 ScenePath = Union[str, "os.PathLike[str]"]
@@ -33,6 +34,8 @@ class Run:
     def trajectory(self) -> pandas.DataFrame: ...
     @property
     def tracker(self) -> pandas.DataFrame: ...
+    def frames(self, camera: str = ..., size: tuple[int, int] = ...,
+               times: Optional[Sequence[float]] = ...) -> list["numpy.ndarray"]: ...
 
 class Comparison:
     scene: Scene

@@ -209,3 +209,22 @@ def test_memory_stays_flat_over_a_thousand_runs():
 def test_help_describes_run():
     assert "in memory" in formation.run.__doc__
     assert "InputError" in formation.load_scene.__doc__
+
+
+def test_frames_are_the_frames_formation_render_draws(tmp_path):
+    import matplotlib.image
+    scene_file = os.path.join(SOURCE, "scenes", "obstacles.yaml")
+    run = formation.run(formation.load_scene(scene_file).with_set({"time.duration": 2}))
+    frames = run.frames(camera="chase", size=(320, 180), times=[1.0, 0.0])
+    assert [f.shape for f in frames] == [(180, 320, 3)] * 2 and frames[0].dtype == numpy.uint8
+    out = cli_run(tmp_path, scene_file, "--duration", "2")
+    result = cli("render", str(out), "-q", "--camera", "chase", "--size", "320x180", "--fps", "30",
+                 "--out", str(tmp_path / "frames"))
+    assert result.returncode == 0, result.stderr
+    for frame, name in ((frames[0], "frame_00030.png"), (frames[1], "frame_00000.png")):
+        png = (matplotlib.image.imread(tmp_path / "frames" / name)[:, :, :3] * 255).round()
+        assert numpy.abs(png - frame.astype(float)).mean() < 0.5, name
+    # Not a blank image: the scene's colours are there.
+    assert len(numpy.unique(frames[0].reshape(-1, 3), axis=0)) > 100
+    with pytest.raises(formation.InputError, match="outside the run"):
+        run.frames(times=[3.0])
