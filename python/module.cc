@@ -90,13 +90,26 @@ py::dict Columns(TrajectoryColumns&& columns) {
   return out;
 }
 
-py::dict RunDict(const RunResult& result, TrajectoryColumns* columns) {
+py::dict LogDict(LogTable&& table) {
+  py::dict out;
+  out["t"] = ToNumpy(std::move(table.t));
+  out["robot"] = ToNumpy(std::move(table.robot));
+  for (size_t c = 0; c < table.names.size(); ++c) {
+    out[py::str(table.names[c])] = ToNumpy(std::move(table.columns[c]));
+  }
+  return out;
+}
+
+py::dict RunDict(RunResult&& result, TrajectoryColumns* columns) {
   py::dict out;
   out["status"] = RunStatusName(result.summary.status);
   out["message"] = result.summary.message;
   out["summary_json"] = SummaryJson(result.summary);
   out["timing_json"] = TimingJson(result.summary);
   if (columns) out["columns"] = Columns(std::move(*columns));
+  py::dict logs;
+  for (auto& [name, table] : result.logs) logs[py::str(name)] = LogDict(std::move(table));
+  out["logs"] = logs;
   return out;
 }
 
@@ -223,6 +236,7 @@ PYBIND11_MODULE(_core, m) {
         request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
         request.overwrite = overwrite;
         if (logs) request.sinks = {&columns};
+        request.keep_logs_in_memory = logs;
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
         RunResult result;
@@ -231,7 +245,7 @@ PYBIND11_MODULE(_core, m) {
           result = RunScene(request);
         }
         interrupt.RaiseIfInterrupted();
-        return RunDict(result, logs ? &columns : nullptr);
+        return RunDict(std::move(result), logs ? &columns : nullptr);
       },
       py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
 
@@ -255,8 +269,8 @@ PYBIND11_MODULE(_core, m) {
         py::dict outcome;
         outcome["status"] = RunStatusName(result.status);
         outcome["message"] = result.message;
-        outcome["ideal"] = RunDict(result.ideal, nullptr);
-        outcome["bullet"] = RunDict(result.bullet, nullptr);
+        outcome["ideal"] = RunDict(std::move(result.ideal), nullptr);
+        outcome["bullet"] = RunDict(std::move(result.bullet), nullptr);
         outcome["comparison_json"] =
             ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary);
         outcome["comparison_csv"] = result.comparison.csv;

@@ -120,6 +120,7 @@ class Run:
         self.summary = json.loads(result["summary_json"])
         self.timing = json.loads(result["timing_json"])
         self._columns = result.get("columns")
+        self._logs = result.get("logs", {})
         self._trajectory = None
 
     @property
@@ -136,11 +137,14 @@ class Run:
 
     @property
     def tracker(self):
-        """tracker.csv of a bullet run written to a directory (out=...), as a DataFrame."""
+        """tracker.csv's columns of a bullet run (the tracker's lag model, wheel targets and
+        speeds; same numbers as the file), as a DataFrame."""
         if self.backend != "bullet":
             raise ValueError("only bullet runs have a tracker log")
+        if "tracker" in self._logs:
+            return _table(self._logs["tracker"], self.scene.robots)
         if self.out is None:
-            raise ValueError("tracker.csv is written only for runs with out=DIR")
+            raise ValueError("this run kept no tracker log (logs=False)")
         return _read_csv(os.path.join(self.out, "tracker.csv"))
 
     def frames(self, camera="top", size=(640, 360), times=None):

@@ -25,6 +25,22 @@ class TrajectorySink {
   virtual bool Close() { return error().empty(); }
 };
 
+/// A backend's log kept in memory (tracker.csv's columns, for the Python bindings): one row
+/// per robot per logged sample, the robot's index and numeric columns by name.
+struct LogTable {
+  std::vector<std::string> names;            ///< column names, after t and robot
+  std::vector<double> t;                     ///< [s]
+  std::vector<int> robot;                    ///< index in the scene's robots
+  std::vector<std::vector<double>> columns;  ///< one per name, as long as t
+};
+
+/// A sink that fills a LogTable, handed over when the run is over.
+class LogTableSink : public TrajectorySink {
+ public:
+  std::string error() const override { return ""; }
+  virtual LogTable Take() = 0;
+};
+
 /// Forwards every sample to several sinks; fails when any of them fails.
 class TeeSink final : public TrajectorySink {
  public:

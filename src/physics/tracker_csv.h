@@ -10,13 +10,16 @@
 #include <string>
 
 #include "common/output_file.h"
-#include "physics/bullet_plant.h"
 #include "core/trajectory_sink.h"
+#include "physics/bullet_plant.h"
 
 namespace formation {
 
 /// The exact header line of tracker.csv (without newline).
 extern const char kTrackerCsvHeader[];
+
+/// tracker.csv's columns after t and robot.
+constexpr int kTrackerColumns = 13;
 
 /// Writes tracker.csv from a BulletPlant at each logged sample.
 class TrackerCsvWriter final : public TrajectorySink {
@@ -37,6 +40,18 @@ class TrackerCsvWriter final : public TrajectorySink {
   std::vector<std::string> names_;
   OutputFile file_;
   std::string buffer_;
+};
+
+/// tracker.csv's columns in memory, the same numbers.
+class TrackerColumns final : public LogTableSink {
+ public:
+  explicit TrackerColumns(const BulletPlant& plant);
+  bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
+  LogTable Take() override { return std::move(table_); }
+
+ private:
+  const BulletPlant& plant_;
+  LogTable table_;
 };
 
 }  // namespace formation

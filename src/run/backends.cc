@@ -44,6 +44,9 @@ Backend IdealBackend() {
     built.open_logs = [](const std::string&) {
       return std::vector<std::unique_ptr<TrajectorySink>>();
     };
+    built.memory_logs = [] {
+      return std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>>();
+    };
     return built;
   };
   backend.check = [](const Scene& scene) { IdealPlant plant(scene, FootprintRadii(scene)); };
@@ -66,6 +69,11 @@ Backend BulletBackend() {
       std::vector<std::unique_ptr<TrajectorySink>> logs;
       logs.push_back(
           std::make_unique<TrackerCsvWriter>(scene, *bullet, directory + "/tracker.csv"));
+      return logs;
+    };
+    built.memory_logs = [bullet] {
+      std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>> logs;
+      logs.emplace_back("tracker", std::make_unique<TrackerColumns>(*bullet));
       return logs;
     };
     built.plant = std::move(plant);

@@ -20,6 +20,8 @@ struct BuiltPlant {
   /// samples as trajectory.csv. Throws InputError when a file cannot be created.
   std::function<std::vector<std::unique_ptr<TrajectorySink>>(const std::string& directory)>
       open_logs;
+  /// The same logs kept in memory, by name ("tracker"), for runs that write no directory.
+  std::function<std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>>()> memory_logs;
 };
 
 /// One backend: how to build it and what it writes.

@@ -98,7 +98,7 @@ Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::
 
 // Simulates a prepared run into `out` ("" = nowhere) and `sinks`.
 RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, RunOutputs outputs,
-                  const std::vector<TrajectorySink*>& extra_sinks,
+                  const std::vector<TrajectorySink*>& extra_sinks, bool keep_logs_in_memory,
                   const std::function<void(const std::vector<std::string>&)>& started,
                   const std::function<void(double)>& progress,
                   const std::atomic<bool>* stop_requested) {
@@ -129,8 +129,11 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
       return result;
     }
   }
+  std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>> memory_logs;
+  if (keep_logs_in_memory) memory_logs = prepared.built.memory_logs();
   std::vector<TrajectorySink*> sinks;
   for (const auto& log : logs) sinks.push_back(log.get());
+  for (const auto& [name, log] : memory_logs) sinks.push_back(log.get());
   sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
   TeeSink sink(sinks);
 
@@ -146,6 +149,7 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
   for (TrajectorySink* each : sinks) {
     if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
   }
+  for (auto& [name, log] : memory_logs) result.logs[name] = log->Take();
   if (!out.empty()) {
     MarkWriteFailed(
         WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary)),
@@ -164,8 +168,8 @@ RunResult RunScene(const RunRequest& request) {
   const fs::path out = request.out_dir;
   Prepared prepared = Prepare(scene, request.backend, out, request.outputs);
   if (!out.empty()) RefuseToOverwrite(out, "summary.json", "a run", request.overwrite);
-  return Execute(scene, prepared, out, request.outputs, request.sinks, request.started,
-                 request.progress, request.stop_requested);
+  return Execute(scene, prepared, out, request.outputs, request.sinks, request.keep_logs_in_memory,
+                 request.started, request.progress, request.stop_requested);
 }
 
 CompareResult CompareScene(const CompareRequest& request) {
@@ -187,6 +191,7 @@ CompareResult CompareScene(const CompareRequest& request) {
     const std::string backend = names[b];
     *runs[b] = Execute(
         scene, prepared[b], out.empty() ? out : out / backend, request.outputs, {&records[b]},
+        false,
         [&](const std::vector<std::string>& warnings) {
           if (request.started) request.started(backend, warnings);
         },

@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,8 @@ struct RunRequest {
   bool overwrite = false;
   /// Also receive every logged sample; closed at the end (a failure is status write_failed).
   std::vector<TrajectorySink*> sinks;
+  /// Keep the backend's own logs (tracker.csv's columns) in memory, in RunResult::logs.
+  bool keep_logs_in_memory = false;
   /// Called once everything is checked and the directory prepared, just before simulating,
   /// with the backend's start warnings.
   std::function<void(const std::vector<std::string>& start_warnings)> started;
@@ -52,6 +55,8 @@ struct RunResult {
   RunSummary summary;              ///< status, metrics, warnings (scene's, start, run), wall times
   size_t start_warning_count = 0;  ///< how many of summary.warnings, after the scene's, came
                                    ///< before the run (start warnings)
+  /// The backend's own logs by name ("tracker"), with RunRequest::keep_logs_in_memory.
+  std::map<std::string, LogTable> logs;
 };
 
 /// Runs request.scene on request.backend. Throws InputError, before anything is written, for

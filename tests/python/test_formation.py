@@ -74,6 +74,8 @@ def test_a_run_in_memory_gives_the_numbers_of_the_command_line(tmp_path, backend
     assert run.status == "ok" and run.out is None
     out = cli_run(tmp_path, PAPER, "--backend", backend, *options)
     assert_trajectory_equals_csv(run.trajectory, out / "trajectory.csv")
+    if backend == "bullet":
+        assert_trajectory_equals_csv(run.tracker, out / "tracker.csv")
     cli_summary = json.load(open(out / "summary.json"))
     # The CLI's summary names the file it was given and the run's overrides; the rest is equal.
     for key in ("robots", "plant", "status", "steps", "warnings", "links"):
