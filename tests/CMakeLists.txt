@@ -58,4 +58,8 @@ if(TARGET formation_python)
   set_tests_properties(python_package PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_BINARY=$<TARGET_FILE:formation>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 600)
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install_test.sh ${PROJECT_SOURCE_DIR}
+                   ${Python3_EXECUTABLE})
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1200)
 endif()
