@@ -6,6 +6,7 @@ DataFrame.
 
     tools/bench_python.py          # after tools/setup.sh
 """
+import concurrent.futures
 import json
 import os
 import statistics
@@ -42,6 +43,12 @@ def main():
     python = median_seconds(lambda: formation.run(scene), 15)
     python_frame = median_seconds(lambda: formation.run(scene).trajectory, 15)
 
+    # The GIL is released during runs: four runs on as many threads as cores.
+    four = [scene.with_set({"controller.k": k}) for k in (2, 3, 4, 5)]
+    one_by_one = median_seconds(lambda: [formation.run(s) for s in four], 3)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count()) as pool:
+        threaded = median_seconds(lambda: list(pool.map(formation.run, four)), 3)
+
     big = formation.run(scene.with_set({"time.duration": 250, "time.log_every": 0.001}))
     rows = len(big._columns["t"])
     convert = []
@@ -62,6 +69,9 @@ def main():
     print(f"| `formation.run(scene)` | {python * 1e3:.1f} ms | {python / cpp:.2f}x |")
     print(f"| `formation.run(scene).trajectory` (and the DataFrame) | {python_frame * 1e3:.1f} ms "
           f"| {python_frame / cpp:.2f}x |")
+    print(f"| four runs one after another | {one_by_one * 1e3:.1f} ms | |")
+    print(f"| the same four on {os.cpu_count()} threads (ThreadPoolExecutor) | {threaded * 1e3:.1f} ms "
+          f"| {one_by_one / threaded:.2f}x faster |")
     print()
     print("| conversion | wall (median of 5) |")
     print("|---|---:|")

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/number_format.h"
+#include "sim/simulator.h"
 
 namespace formation {
 namespace {
@@ -93,7 +94,16 @@ void TrajectoryCsvWriter::FormatSample(const double* block, std::string* text) c
   }
 }
 
-TrajectoryColumns::TrajectoryColumns(const Scene& scene) : follows(FollowedIndices(scene)) {}
+TrajectoryColumns::TrajectoryColumns(const Scene& scene) : follows(FollowedIndices(scene)) {
+  // Room for the whole run at once, so that recording never moves the columns.
+  const size_t rows = static_cast<size_t>(StepCount(scene.time) / LogStride(scene.time) + 1) *
+                      scene.robots.size();
+  t.reserve(rows), robot.reserve(rows);
+  for (std::vector<double>* column :
+       {&x, &y, &v, &theta, &v_cmd, &theta_cmd, &x_ref, &y_ref, &e_x, &e_y, &distance, &angle}) {
+    column->reserve(rows);
+  }
+}
 
 bool TrajectoryColumns::Record(double time, const RobotStates& states,
                                const ControlOutput& control) {
