@@ -253,9 +253,12 @@ PYBIND11_MODULE(_core, m) {
       "compare",
       [](const Scene& scene, const std::string& out, bool logs, bool overwrite) {
         Interrupt interrupt;
+        TrajectoryColumns ideal_columns(scene), bullet_columns(scene);
         CompareRequest request;
         request.scene = &scene;
         request.out_dir = out;
+        if (logs) request.sinks = {{"ideal", {&ideal_columns}}, {"bullet", {&bullet_columns}}};
+        request.keep_logs_in_memory = logs;
         request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
         request.overwrite = overwrite;
         request.progress = [&](const std::string&, double) { interrupt.Check(); };
@@ -269,8 +272,8 @@ PYBIND11_MODULE(_core, m) {
         py::dict outcome;
         outcome["status"] = RunStatusName(result.status);
         outcome["message"] = result.message;
-        outcome["ideal"] = RunDict(std::move(result.ideal), nullptr);
-        outcome["bullet"] = RunDict(std::move(result.bullet), nullptr);
+        outcome["ideal"] = RunDict(std::move(result.ideal), logs ? &ideal_columns : nullptr);
+        outcome["bullet"] = RunDict(std::move(result.bullet), logs ? &bullet_columns : nullptr);
         outcome["comparison_json"] =
             ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary);
         outcome["comparison_csv"] = result.comparison.csv;

@@ -191,7 +191,7 @@ def run(scene, backend="ideal", out=None, logs=True, overwrite=False):
 
 
 class Comparison:
-    """Both backends on one scene: ``ideal`` and ``bullet`` (Runs, summaries only), the
+    """Both backends on one scene: ``ideal`` and ``bullet`` (Runs, with their trajectories), the
     per-sample ``deviation`` (comparison.csv: bullet minus ideal), ``differences`` (the plain
     sentences of ``formation compare``) and ``summary`` (comparison.json)."""
 

@@ -189,9 +189,13 @@ CompareResult CompareScene(const CompareRequest& request) {
   RunResult* runs[2] = {&result.ideal, &result.bullet};
   for (int b = 0; b < 2; ++b) {
     const std::string backend = names[b];
+    std::vector<TrajectorySink*> sinks = {&records[b]};
+    if (const auto extra = request.sinks.find(backend); extra != request.sinks.end()) {
+      sinks.insert(sinks.end(), extra->second.begin(), extra->second.end());
+    }
     *runs[b] = Execute(
-        scene, prepared[b], out.empty() ? out : out / backend, request.outputs, {&records[b]},
-        false,
+        scene, prepared[b], out.empty() ? out : out / backend, request.outputs, sinks,
+        request.keep_logs_in_memory,
         [&](const std::vector<std::string>& warnings) {
           if (request.started) request.started(backend, warnings);
         },

@@ -70,6 +70,9 @@ struct CompareRequest {
   std::string out_dir;           ///< "" = nothing is written
   RunOutputs outputs = RunOutputs::kLogs;
   bool overwrite = false;  ///< replace a comparison already in out_dir
+  /// Per backend name: sinks that also receive its samples (as RunRequest::sinks).
+  std::map<std::string, std::vector<TrajectorySink*>> sinks;
+  bool keep_logs_in_memory = false;  ///< as RunRequest's, into each RunResult
   std::function<void(const std::string& backend, const std::vector<std::string>&)> started;
   std::function<void(const std::string& backend, double fraction)> progress;
   /// Called when each backend's run is over.

@@ -134,6 +134,10 @@ def test_compare_gives_both_runs_their_deviation_and_the_differences(tmp_path):
     for column in ("dx", "dy", "dpos", "dtheta"):
         numpy.testing.assert_array_equal(deviation[column].to_numpy(), csv[column].to_numpy())
     assert result.ideal.summary["robots"] == json.load(open(out / "ideal" / "summary.json"))["robots"]
+    for backend in ("ideal", "bullet"):
+        run = getattr(result, backend)
+        assert_trajectory_equals_csv(run.trajectory, out / backend / "trajectory.csv")
+    assert_trajectory_equals_csv(result.bullet.tracker, out / "bullet" / "tracker.csv")
 
 
 SMALL_SWEEP = textwrap.dedent("""\
