@@ -234,3 +234,20 @@ def test_frames_are_the_frames_formation_render_draws(tmp_path):
     assert len(numpy.unique(frames[0].reshape(-1, 3), axis=0)) > 100
     with pytest.raises(formation.InputError, match="outside the run"):
         run.frames(times=[3.0])
+
+
+def test_without_pandas_tables_are_dicts_of_numpy_arrays():
+    script = textwrap.dedent(f"""\
+        import sys
+        sys.modules["pandas"] = None  # as if pandas were not installed
+        import numpy, formation
+        run = formation.run({PAPER!r})
+        table = run.trajectory
+        assert isinstance(table, dict), type(table)
+        assert all(isinstance(v, numpy.ndarray) for v in table.values())
+        assert len(table["x"]) == 24004 and table["robot"].dtype == numpy.int32
+        print("ok")
+        """)
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            env=os.environ)
+    assert result.stdout.strip() == "ok", result.stderr
