@@ -28,10 +28,13 @@ def main():
                         help="sweep directory (resumed if it exists)")
     parser.add_argument("--png", default=None, help="figure (default: OUT/success.png)")
     parser.add_argument("--jobs", type=int, default=0, help="cases at once (0: one per core)")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="simulated seconds per case (default: the sweep's 30 s)")
     args = parser.parse_args()
 
+    settings = {"time.duration": args.duration} if args.duration else None
     results = formation.sweep(os.path.join(ROOT, "sweeps", "disturbance_robustness.yaml"),
-                              out=args.out, jobs=args.jobs)
+                              out=args.out, jobs=args.jobs, settings=settings)
     runs = results[results["backend"] != "compare"].copy()
     runs["success"] = (runs["status"] == "ok") & (runs["max_final_error"] < SUCCESS)
     table = runs.pivot_table(index="controller.k", columns=["backend", "amp"], values="success")
