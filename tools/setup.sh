@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 packages=(g++ make cmake pkg-config libyaml-cpp-dev libmuparser-dev libcli11-dev
           libgtest-dev libbenchmark-dev libbullet-dev libtinyobjloader-dev libeigen3-dev
           libosmesa6-dev libstb-dev libpng-dev python3-matplotlib
-          python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-venv)
+          python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-venv
+          python3-wheel)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \
