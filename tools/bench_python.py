@@ -9,9 +9,11 @@ DataFrame.
 import concurrent.futures
 import json
 import os
+import signal
 import statistics
 import subprocess
 import sys
+import threading
 import time
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -59,6 +61,21 @@ def main():
         convert.append(time.perf_counter() - start)
     assert len(frame) == rows
 
+    # Ctrl-C: SIGINT to this process 1 s into a long run, to the KeyboardInterrupt.
+    latency = {}
+    for backend in ("ideal", "bullet"):
+        sent = []
+
+        def interrupt():
+            time.sleep(1.0)
+            sent.append(time.perf_counter())
+            os.kill(os.getpid(), signal.SIGINT)
+        threading.Thread(target=interrupt).start()
+        try:
+            formation.run(scene.with_set({"time.duration": 100000}), backend=backend, logs=False)
+        except KeyboardInterrupt:
+            latency[backend] = time.perf_counter() - sent[0]
+
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo")
                 if l.startswith("model name")), "?")
     print(f"Machine: {cpu}, {os.cpu_count()} cores")
@@ -72,6 +89,9 @@ def main():
     print(f"| four runs one after another | {one_by_one * 1e3:.1f} ms | |")
     print(f"| the same four on {os.cpu_count()} threads (ThreadPoolExecutor) | {threaded * 1e3:.1f} ms "
           f"| {one_by_one / threaded:.2f}x faster |")
+    for backend, seconds in latency.items():
+        print(f"| Ctrl-C during a long {backend} run: SIGINT to KeyboardInterrupt | "
+              f"{seconds * 1e3:.1f} ms | |")
     print()
     print("| conversion | wall (median of 5) |")
     print("|---|---:|")
