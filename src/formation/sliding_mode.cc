@@ -82,6 +82,18 @@ namespace {
   return target;
 }
 
+// What follower i received from the robot it follows, as one struct.
+[[gnu::always_inline]] inline FollowedRobot Received(const FollowedStates& f, int i) {
+  FollowedRobot followed;
+  followed.x = f.x[i];
+  followed.y = f.y[i];
+  followed.v = f.v[i];
+  followed.theta = f.theta[i];
+  followed.v_dot = f.v_dot[i];
+  followed.heading_rate = f.heading_rate[i];
+  return followed;
+}
+
 // The slot of a follower whose shape changes: Slot() of q plus the terms of q̇ and q̈,
 // R(θ_ℓ) q̇ in ṗ_d and 2 θ̇_ℓ R(θ_ℓ) J q̇ + R(θ_ℓ) q̈ in p̈_d.
 TrackingTarget MovingSlot(const FollowedRobot& followed, const SlotMotion& slot) {
@@ -246,13 +258,7 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
   // Each follower writes only its own elements of these distinct arrays.
 #pragma GCC ivdep
   for (int i = range.begin; i < range.end; ++i) {
-    FollowedRobot followed;
-    followed.x = f.x[i];
-    followed.y = f.y[i];
-    followed.v = f.v[i];
-    followed.theta = f.theta[i];
-    followed.v_dot = f.v_dot[i];
-    followed.heading_rate = f.heading_rate[i];
+    const FollowedRobot followed = Received(f, i);
     const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
     const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
                                          target, Gains(i), Lag(i), direction[i]);
@@ -267,13 +273,7 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
   // already updated above, which changes nothing: the new s depends only on V and the old s.
   for (size_t m = moving_of_level_[level].first; m < moving_of_level_[level].second; ++m) {
     const int i = moving_[m].first;
-    FollowedRobot followed;
-    followed.x = f.x[i];
-    followed.y = f.y[i];
-    followed.v = f.v[i];
-    followed.theta = f.theta[i];
-    followed.v_dot = f.v_dot[i];
-    followed.heading_rate = f.heading_rate[i];
+    const FollowedRobot followed = Received(f, i);
     const TrackingTarget target = MovingSlot(followed, moving_[m].second.At(t));
     const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
                                          target, Gains(i), Lag(i), memory->direction[i]);

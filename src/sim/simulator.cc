@@ -184,10 +184,13 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Log: ground truth and what the controllers used. With noisy sensors or late links the
     // slots a follower steered for are not its true slots; errors are measured from the true.
     if (perceiving) {
-      // The measurement is the truth itself; copied only for the logged instants.
-      if (sensors.exact() && k % log_stride == 0) measured_states = truth;
-      control.perceived.x_ref = control.x_ref;
-      control.perceived.y_ref = control.y_ref;
+      // What the controllers used goes only to the logged instants' sinks; with exact sensors
+      // the measurement is the truth itself.
+      if (k % log_stride == 0) {
+        if (sensors.exact()) measured_states = truth;
+        control.perceived.x_ref = control.x_ref;
+        control.perceived.y_ref = control.y_ref;
+      }
       controller.TrueReferences(t, truth, &control);
     }
     metrics.Add(k, dt, k >= last_quarter_start, truth, control);
