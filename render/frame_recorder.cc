@@ -62,7 +62,7 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
   model_ = std::make_unique<RobotModel>(LoadRobotModel(scene.robots[0].model));
   frame_scene_ = std::make_unique<FrameScene>(scene, *model_, options.render);
   rasterizer_ = std::make_unique<GlRasterizer>(options.render.width, options.render.height,
-                                               frame_scene_->meshes());
+                                               frame_scene_->meshes(), options.gl);
   start_ = last_progress_ = std::chrono::steady_clock::now();
 }
 
@@ -131,6 +131,21 @@ bool FrameRecorder::Finish() {
   if (progress_shown_) std::fprintf(stderr, "\r\033[K");
   progress_shown_ = false;
   if (!ok && error_.empty()) error_ = encoder_.error();
+  if (ok && error_.empty() && !timing_written_) {
+    timing_written_ = true;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int frames = std::max(1, next_frame_);
+    const std::string timing =
+        "{\n  \"frames\": " + std::to_string(next_frame_) +
+        ",\n  \"wall_time\": " + FormatNumber(wall) +
+        ",\n  \"frames_per_second\": " + FormatNumber(next_frame_ / std::max(wall, 1e-9)) +
+        ",\n  \"render_ms_per_frame\": " + FormatNumber(1e3 * render_seconds_ / frames) +
+        ",\n  \"encode_ms_per_frame\": " + FormatNumber(1e3 * encode_seconds() / frames) +
+        ",\n  \"gl\": " + JsonString(GlBackendName(rasterizer_->backend())) +
+        ",\n  \"gl_renderer\": " + JsonString(rasterizer_->description()) + "\n}\n";
+    error_ = WriteFileAtomically((fs::path(options_.directory) / "timing.json").string(), timing);
+  }
   return ok && error_.empty();
 }
 

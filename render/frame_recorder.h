@@ -8,21 +8,22 @@
 #include <memory>
 #include <string>
 
+#include "core/trajectory_sink.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
 #include "render/png_writer.h"
-#include "core/trajectory_sink.h"
 
 namespace formation {
 
 /// How a sequence is written.
 struct FrameSequenceOptions {
   RenderOptions render;
-  std::string directory;    ///< where the frames go (created)
-  double fps = 30.0;        ///< frames per simulated second, in (0, 1000]
-  bool fast_png = true;     ///< libpng's fast compression (larger files, ~5x faster)
-  int encoder_threads = 0;  ///< 0 = one less than the cores, at least one
-  bool progress = false;    ///< frames/s on stderr when it is a terminal
+  std::string directory;            ///< where the frames go (created)
+  double fps = 30.0;                ///< frames per simulated second, in (0, 1000]
+  bool fast_png = true;             ///< libpng's fast compression (larger files, ~5x faster)
+  int encoder_threads = 0;          ///< 0 = one less than the cores, at least one
+  bool progress = false;            ///< frames/s on stderr when it is a terminal
+  GlBackend gl = GlBackend::kAuto;  ///< the GL context (gl_context.h)
 };
 
 /// Renders and writes the frames of one sequence.
@@ -40,13 +41,16 @@ class FrameRecorder final : public TrajectorySink {
   bool RecordState(const FrameState& state, const FrameState* ghost);
   std::string error() const override { return error_; }
 
-  /// Waits for the encoders; false (and error()) when a frame could not be written.
+  /// Waits for the encoders and writes DIR/timing.json (frame count, speed, which GL context
+  /// rendered); false (and error()) when a frame or the timing could not be written.
   bool Finish();
   bool Close() override { return Finish(); }
   int frames() const { return next_frame_; }
   /// Wall time rendering (GL) and, summed over encoder threads, encoding and writing [s].
   double render_seconds() const { return render_seconds_; }
   double encode_seconds() const { return encoder_.busy_seconds(); }
+  /// "egl: OpenGL 4.5 (Core Profile) Mesa ..., llvmpipe ...".
+  std::string gl_description() const { return rasterizer_->description(); }
 
  private:
   // Throws InputError when even the most compressible frames of the sequence would not fit.
@@ -66,6 +70,7 @@ class FrameRecorder final : public TrajectorySink {
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_progress_;
   bool progress_shown_ = false;
+  bool timing_written_ = false;
 };
 
 /// Name of frame `index` in a sequence: frame_00042.png.

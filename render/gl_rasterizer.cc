@@ -1,94 +1,49 @@
 #include "render/gl_rasterizer.h"
 
-// Prototypes only, for decltype: nothing here links against libOSMesa.
+// Prototypes only, for decltype: every entry point comes from the context's GetProcAddress.
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
-#include <GL/glext.h>
-#include <dlfcn.h>
+#include <GL/glcorearb.h>
 
 #include <cstring>
 
 #include "common/error.h"
+#include "render/gl_context.h"
 
 namespace formation {
 namespace {
 
-// OSMesa is opened with dlopen when the first frame is rendered, not linked: it pulls in
-// LLVM, whose loading would add ~70 ms to every `formation` command, rendering or not.
-#define FORMATION_GL_FUNCTIONS(X)                                                          \
-  X(AttachShader) X(BindBuffer)                \
-  X(BindFramebuffer) X(BindRenderbuffer) \
-  X(BindVertexArray) X(BlendFunc)            \
-  X(BlitFramebuffer) X(BufferData)          \
-  X(CheckFramebufferStatus) X(Clear)      \
-  X(ClearColor) X(CompileShader)              \
-  X(CreateProgram) X(CreateShader)          \
-  X(DeleteShader) X(DepthFunc)                  \
-  X(DepthMask) X(Disable)                            \
-  X(DrawArrays) X(Enable)                            \
-  X(EnableVertexAttribArray)                             \
-  X(FramebufferRenderbuffer)                             \
-  X(GenBuffers) X(GenFramebuffers)          \
-  X(GenRenderbuffers) X(GenVertexArrays) \
-  X(GetProgramiv) X(GetShaderInfoLog)    \
-  X(GetShaderiv) X(GetString)                    \
-  X(GetUniformLocation) X(LineWidth)      \
-  X(LinkProgram) X(PixelStorei)                \
-  X(ReadPixels) X(RenderbufferStorage)  \
-  X(RenderbufferStorageMultisample)               \
-  X(ShaderSource) X(Uniform1i)                  \
-  X(Uniform3f) X(Uniform4f)                        \
-  X(UniformMatrix4fv) X(UseProgram)        \
-  X(VertexAttribPointer) X(Viewport)
+#define FORMATION_GL_FUNCTIONS(X)                                                                 \
+  X(AttachShader)                                                                                 \
+  X(BindBuffer) X(BindFramebuffer) X(BindRenderbuffer) X(BindVertexArray) X(BlendFunc)            \
+      X(BlitFramebuffer) X(BufferData) X(CheckFramebufferStatus) X(Clear) X(ClearColor)           \
+          X(CompileShader) X(CreateProgram) X(CreateShader) X(DeleteShader) X(DepthFunc)          \
+              X(DepthMask) X(Disable) X(DrawArrays) X(Enable) X(EnableVertexAttribArray)          \
+                  X(FramebufferRenderbuffer) X(GenBuffers) X(GenFramebuffers) X(GenRenderbuffers) \
+                      X(GenVertexArrays) X(GetProgramiv) X(GetShaderInfoLog) X(GetShaderiv)       \
+                          X(GetString) X(GetUniformLocation) X(LineWidth) X(LinkProgram)          \
+                              X(PixelStorei) X(ReadPixels) X(RenderbufferStorage)                 \
+                                  X(RenderbufferStorageMultisample) X(ShaderSource) X(Uniform1i)  \
+                                      X(Uniform3f) X(Uniform4f) X(UniformMatrix4fv) X(UseProgram) \
+                                          X(VertexAttribPointer) X(Viewport)
 
-// The OSMesa and GL entry points, loaded once.
-struct GlApi {
-  decltype(&OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
-  decltype(&OSMesaMakeCurrent) MakeCurrent = nullptr;
-  decltype(&OSMesaDestroyContext) DestroyContext = nullptr;
-  decltype(&OSMesaGetProcAddress) GetProcAddress = nullptr;
+// The GL entry points of one context.
+struct GlFunctions {
 #define FORMATION_DECLARE(name) decltype(&::gl##name) name = nullptr;
   FORMATION_GL_FUNCTIONS(FORMATION_DECLARE)
 #undef FORMATION_DECLARE
-  std::string error;  // why loading failed, "" when it worked
 };
 
-GlApi LoadGlApi() {
-  GlApi api;
-  void* library = nullptr;
-  for (const char* name : {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"}) {
-    if ((library = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
+GlFunctions LoadGlFunctions(const GlContext& context) {
+  GlFunctions gl;
+#define FORMATION_LOAD(name)                                                          \
+  gl.name = reinterpret_cast<decltype(&::gl##name)>(context.ProcAddress("gl" #name)); \
+  if (!gl.name) {                                                                     \
+    throw InputError(std::string("renderer: ") + GlBackendName(context.backend()) +   \
+                     " does not provide gl" #name);                                   \
   }
-  if (!library) {
-    api.error = "renderer: OSMesa is not available (apt-get install libosmesa6): " +
-                std::string(dlerror());
-    return api;
-  }
-  const auto symbol = [&](const char* name) { return dlsym(library, name); };
-  api.CreateContextAttribs = reinterpret_cast<decltype(api.CreateContextAttribs)>(
-      symbol("OSMesaCreateContextAttribs"));
-  api.MakeCurrent = reinterpret_cast<decltype(api.MakeCurrent)>(symbol("OSMesaMakeCurrent"));
-  api.DestroyContext =
-      reinterpret_cast<decltype(api.DestroyContext)>(symbol("OSMesaDestroyContext"));
-  api.GetProcAddress =
-      reinterpret_cast<decltype(api.GetProcAddress)>(symbol("OSMesaGetProcAddress"));
-  if (!api.CreateContextAttribs || !api.MakeCurrent || !api.DestroyContext ||
-      !api.GetProcAddress) {
-    api.error = "renderer: this OSMesa lacks OSMesaCreateContextAttribs (Mesa 11 or later needed)";
-    return api;
-  }
-#define FORMATION_LOAD(name)                                                             \
-  api.name = reinterpret_cast<decltype(&::gl##name)>(api.GetProcAddress("gl" #name));    \
-  if (!api.name) api.error = "renderer: OSMesa does not provide gl" #name;
   FORMATION_GL_FUNCTIONS(FORMATION_LOAD)
 #undef FORMATION_LOAD
-  return api;
-}
-
-// Every rasteriser of the process shares the one table (dlopen'ed once, never closed).
-const GlApi& Gl() {
-  static const GlApi api = LoadGlApi();
-  return api;
+  return gl;
 }
 
 constexpr int kSamples = 4;  // multisampling
@@ -136,8 +91,7 @@ out vec4 fragment;
 void main() { fragment = vertex_color; }
 )glsl";
 
-GLuint Compile(GLenum type, const char* source) {
-  const GlApi& gl = Gl();
+GLuint Compile(const GlFunctions& gl, GLenum type, const char* source) {
   const GLuint shader = gl.CreateShader(type);
   gl.ShaderSource(shader, 1, &source, nullptr);
   gl.CompileShader(shader);
@@ -151,10 +105,10 @@ GLuint Compile(GLenum type, const char* source) {
   return shader;
 }
 
-GLuint Link(const char* vertex, const char* fragment) {
-  const GlApi& gl = Gl();
+GLuint Link(const GlFunctions& gl, const char* vertex, const char* fragment) {
   const GLuint program = gl.CreateProgram();
-  const GLuint vs = Compile(GL_VERTEX_SHADER, vertex), fs = Compile(GL_FRAGMENT_SHADER, fragment);
+  const GLuint vs = Compile(gl, GL_VERTEX_SHADER, vertex);
+  const GLuint fs = Compile(gl, GL_FRAGMENT_SHADER, fragment);
   gl.AttachShader(program, vs);
   gl.AttachShader(program, fs);
   gl.LinkProgram(program);
@@ -170,8 +124,8 @@ GLuint Link(const char* vertex, const char* fragment) {
 
 struct GlRasterizer::Impl {
   int width = 0, height = 0;
-  OSMesaContext context = nullptr;
-  std::vector<std::uint8_t> osmesa_buffer;  // the context's own framebuffer (unused pixels)
+  std::unique_ptr<GlContext> context;
+  GlFunctions gl;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint mesh_program = 0, color_program = 0;
@@ -184,7 +138,6 @@ struct GlRasterizer::Impl {
   std::vector<std::uint8_t> bottom_up;
 
   void Upload(const Mesh& mesh) {
-    const GlApi& gl = Gl();
     // Flat shading: three vertices per triangle, each with the triangle's normal.
     std::vector<float> data;
     data.reserve(static_cast<size_t>(mesh.triangle_count()) * 18);
@@ -195,20 +148,21 @@ struct GlRasterizer::Impl {
       const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
       const float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                           e1[0] * e2[1] - e1[1] * e2[0]};
-      for (int c = 0; c < 3; ++c) data.insert(data.end(), {p[c][0], p[c][1], p[c][2], n[0], n[1], n[2]});
+      for (int c = 0; c < 3; ++c)
+        data.insert(data.end(), {p[c][0], p[c][1], p[c][2], n[0], n[1], n[2]});
     }
     UploadedMesh uploaded;
     gl.GenVertexArrays(1, &uploaded.vao);
     gl.GenBuffers(1, &uploaded.vbo);
     gl.BindVertexArray(uploaded.vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, uploaded.vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
-                 GL_STATIC_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
+                  data.data(), GL_STATIC_DRAW);
     gl.EnableVertexAttribArray(0);
     gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     gl.EnableVertexAttribArray(1);
     gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                          reinterpret_cast<void*>(3 * sizeof(float)));
+                           reinterpret_cast<void*>(3 * sizeof(float)));
     uploaded.vertices = static_cast<GLsizei>(data.size() / 6);
     meshes.push_back(uploaded);
   }
@@ -216,24 +170,22 @@ struct GlRasterizer::Impl {
   void DrawColored(const std::vector<ColorVertex>& vertices, GLenum mode,
                    const Eigen::Matrix4f& transform) {
     if (vertices.empty()) return;
-    const GlApi& gl = Gl();
     gl.UseProgram(color_program);
     gl.UniformMatrix4fv(gl.GetUniformLocation(color_program, "transform"), 1, GL_FALSE,
-                       transform.data());
+                        transform.data());
     gl.BindVertexArray(stream_vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, stream_vbo);
     gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(ColorVertex)),
-                 vertices.data(), GL_STREAM_DRAW);
+                  vertices.data(), GL_STREAM_DRAW);
     gl.DrawArrays(mode, 0, static_cast<GLsizei>(vertices.size()));
   }
 
   void DrawMeshes(const DrawList& list, bool translucent_pass) {
-    const GlApi& gl = Gl();
     gl.UseProgram(mesh_program);
     gl.UniformMatrix4fv(gl.GetUniformLocation(mesh_program, "view_projection"), 1, GL_FALSE,
-                       list.view_projection.data());
+                        list.view_projection.data());
     gl.Uniform3f(gl.GetUniformLocation(mesh_program, "light"), list.light_direction.x(),
-                list.light_direction.y(), list.light_direction.z());
+                 list.light_direction.y(), list.light_direction.z());
     const GLint model = gl.GetUniformLocation(mesh_program, "model");
     const GLint color = gl.GetUniformLocation(mesh_program, "color");
     const GLint lit = gl.GetUniformLocation(mesh_program, "lit");
@@ -250,7 +202,8 @@ struct GlRasterizer::Impl {
   }
 };
 
-GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>& meshes)
+GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>& meshes,
+                           GlBackend backend)
     : impl_(std::make_unique<Impl>()) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
     throw InputError("frame size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -258,28 +211,17 @@ GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>
   }
   Impl& impl = *impl_;
   impl.width = width, impl.height = height;
-  const GlApi& gl = Gl();
-  if (!gl.error.empty()) throw InputError(gl.error);
-  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                            OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-                            OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                            OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  impl.context = gl.CreateContextAttribs(attributes, nullptr);
-  if (!impl.context) {
-    throw InputError("renderer: OSMesa cannot create an OpenGL 3.3 core context (is Mesa's "
-                     "libosmesa6 installed?)");
-  }
-  impl.osmesa_buffer.resize(static_cast<size_t>(width) * height * 4);
-  if (!gl.MakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
-    throw InputError("renderer: OSMesaMakeCurrent failed");
-  }
+  impl.context = CreateGlContext(backend);
+  impl.gl = LoadGlFunctions(*impl.context);
+  const GlFunctions& gl = impl.gl;
   // Multisampled target, and a plain one to resolve into and read from.
   gl.GenFramebuffers(1, &impl.msaa_fbo);
   gl.BindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
   gl.GenRenderbuffers(1, &impl.msaa_color);
   gl.BindRenderbuffer(GL_RENDERBUFFER, impl.msaa_color);
   gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, impl.msaa_color);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                             impl.msaa_color);
   gl.GenRenderbuffers(1, &impl.msaa_depth);
   gl.BindRenderbuffer(GL_RENDERBUFFER, impl.msaa_depth);
   gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width, height);
@@ -293,9 +235,9 @@ GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>
   gl.BindRenderbuffer(GL_RENDERBUFFER, impl.resolve_color);
   gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
   gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                            impl.resolve_color);
-  impl.mesh_program = Link(kMeshVertexShader, kMeshFragmentShader);
-  impl.color_program = Link(kColorVertexShader, kColorFragmentShader);
+                             impl.resolve_color);
+  impl.mesh_program = Link(gl, kMeshVertexShader, kMeshFragmentShader);
+  impl.color_program = Link(gl, kColorVertexShader, kColorFragmentShader);
   gl.GenVertexArrays(1, &impl.stream_vao);
   gl.GenBuffers(1, &impl.stream_vbo);
   gl.BindVertexArray(impl.stream_vao);
@@ -304,29 +246,32 @@ GlRasterizer::GlRasterizer(int width, int height, const std::vector<const Mesh*>
   gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColorVertex), nullptr);
   gl.EnableVertexAttribArray(1);
   gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(ColorVertex),
-                        reinterpret_cast<void*>(offsetof(ColorVertex, color)));
+                         reinterpret_cast<void*>(offsetof(ColorVertex, color)));
   for (const Mesh* mesh : meshes) impl.Upload(*mesh);
 }
 
-GlRasterizer::~GlRasterizer() {
-  if (impl_->context) Gl().DestroyContext(impl_->context);
-}
+GlRasterizer::~GlRasterizer() = default;
+
+GlBackend GlRasterizer::backend() const { return impl_->context->backend(); }
 
 std::string GlRasterizer::description() const {
-  const GlApi& gl = Gl();
+  const GlFunctions& gl = impl_->gl;
   const auto text = [&gl](GLenum name) {
     const GLubyte* value = gl.GetString(name);
     return value ? std::string(reinterpret_cast<const char*>(value)) : std::string("?");
   };
-  return "OpenGL " + text(GL_VERSION) + ", " + text(GL_RENDERER);
+  return std::string(GlBackendName(backend())) + ": OpenGL " + text(GL_VERSION) + ", " +
+         text(GL_RENDERER);
 }
 
 void GlRasterizer::Render(const DrawList& list, Image* image) {
   Impl& impl = *impl_;
   FORMATION_DEMAND(list.width == impl.width && list.height == impl.height);
-  const GlApi& gl = Gl();
-  gl.MakeCurrent(impl.context, impl.osmesa_buffer.data(), GL_UNSIGNED_BYTE, impl.width,
-                    impl.height);
+  const GlFunctions& gl = impl.gl;
+  if (!impl.context->MakeCurrent()) {
+    throw InputError(std::string("renderer: ") + GlBackendName(backend()) +
+                     " cannot make its context current");
+  }
   gl.BindFramebuffer(GL_FRAMEBUFFER, impl.msaa_fbo);
   gl.Viewport(0, 0, impl.width, impl.height);
   gl.ClearColor(list.background.r, list.background.g, list.background.b, 1.0f);
@@ -356,7 +301,7 @@ void GlRasterizer::Render(const DrawList& list, Image* image) {
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, impl.msaa_fbo);
   gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, impl.resolve_fbo);
   gl.BlitFramebuffer(0, 0, impl.width, impl.height, 0, 0, impl.width, impl.height,
-                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
+                     GL_COLOR_BUFFER_BIT, GL_NEAREST);
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, impl.resolve_fbo);
   const size_t row = static_cast<size_t>(impl.width) * 4;
   impl.bottom_up.resize(row * impl.height);

@@ -68,13 +68,17 @@ print(f"paper_square_limited under Bullet, 60 s: wall {s['wall_time']:.2f} s ({s
 # Frames: the paper scene's 60 s at 30 fps, 1280x720, 4x MSAA, from its run directory.
 subprocess.run(["build/formation", "run", "scenes/paper_square.yaml", "--out", out, "--force", "-q"], check=True)
 frames = tempfile.mkdtemp()
-start = time.perf_counter()
-result = subprocess.run(["build/formation", "render", out, "--out", frames], capture_output=True, text=True, check=True)
-wall = time.perf_counter() - start
-line = [l for l in result.stderr.splitlines() if l.startswith("wrote")][-1]
 print()
-print(f"Frames, paper scene 60 s at 30 fps, 1280x720, 4x MSAA, `formation render` end to end: {wall:.1f} s wall")
-print(f"  {line}")
+print("Frames, paper scene 60 s at 30 fps (1801 frames), 1280x720, 4x MSAA, `formation render` end to end:")
+print()
+print("| GL context (`--gl`) | wall | frames/s | render ms/frame | encode ms/frame (encoder threads) |")
+print("|---|---:|---:|---:|---:|")
+for gl in ["osmesa", "egl"]:
+    start = time.perf_counter()
+    subprocess.run(["build/formation", "render", out, "--out", frames + "_" + gl, "--gl", gl, "-q"], check=True)
+    wall = time.perf_counter() - start
+    t = json.load(open(os.path.join(frames + "_" + gl, "timing.json")))
+    print(f"| {gl} | {wall:.1f} s | {t['frames'] / wall:.1f} | {t['render_ms_per_frame']:.1f} | {t['encode_ms_per_frame']:.1f} |")
 # The paper scene's end-to-end commands, wall time of one run each.
 print()
 print("| paper scene, whole command | wall |")

@@ -8,20 +8,34 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake pkg-config libyaml-cpp-dev libmuparser-dev libcli11-dev
           libgtest-dev libbenchmark-dev libbullet-dev libtinyobjloader-dev libeigen3-dev
-          libosmesa6-dev libstb-dev libpng-dev python3-matplotlib
+          libgl-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
+          libstb-dev libpng-dev python3-matplotlib
           python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-venv
           python3-wheel)
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 missing=()
 for package in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \
-    || missing+=("$package")
+  installed "$package" || missing+=("$package")
 done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}" >&2
+# OSMesa is one of the renderer's two GL contexts. Mesa 25.1 and later no longer have it; the
+# renderer then uses EGL alone (render/gl_context.h), so it is installed only where it exists.
+optional=()
+installed libosmesa6 || optional+=(libosmesa6)
+if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get update -q >/dev/null
+  for package in "${optional[@]}"; do
+    if apt-cache show "$package" >/dev/null 2>&1; then
+      missing+=("$package")
+    else
+      echo "setup: $package is not in this distribution; frames will be rendered with EGL" >&2
+    fi
+  done
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
   $sudo apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
 fi
 

@@ -106,6 +106,7 @@ FrameSequenceOptions SequenceOptions(const FramesOptions& frames, bool progress)
   sequence.encoder_threads = frames.encoder_threads;
   sequence.progress = progress;
   sequence.render.camera = ParseCameraKind(frames.camera, "--camera");
+  sequence.gl = ParseGlBackend(frames.gl, "--gl");
   int width = 0, height = 0;
   char extra = 0;
   if (std::sscanf(frames.size.c_str(), "%dx%d%c", &width, &height, &extra) != 2) {
@@ -172,10 +173,11 @@ int MakeVideo(const FramesOptions& frames) {
 void PrintFrames(const FrameRecorder& recorder, const std::string& directory, double wall) {
   std::fprintf(stderr,
                "wrote %d frames to %s in %.2f s (%.1f frames/s; render %.1f ms/frame, "
-               "encode %.1f ms/frame on the encoder threads)\n",
+               "encode %.1f ms/frame on the encoder threads; %s)\n",
                recorder.frames(), directory.c_str(), wall, recorder.frames() / std::max(wall, 1e-9),
                1e3 * recorder.render_seconds() / std::max(1, recorder.frames()),
-               1e3 * recorder.encode_seconds() / std::max(1, recorder.frames()));
+               1e3 * recorder.encode_seconds() / std::max(1, recorder.frames()),
+               recorder.gl_description().c_str());
 }
 
 Scene LoadSceneWithOverrides(const SceneOptions& options) {

@@ -36,6 +36,7 @@ struct FramesOptions {
   bool small_png = false;         ///< default libpng compression instead of the fast one
   int encoder_threads = 0;        ///< PNG encoder threads; 0 = one less than the cores
   std::string video;              ///< "" or an .mp4 to assemble with ffmpeg
+  std::string gl = "auto";        ///< auto | osmesa | egl
 };
 
 /// Options of `formation run`.

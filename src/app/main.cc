@@ -99,6 +99,11 @@ int main(int argc, char** argv) {
                      "PNG encoder threads (0 = one less than the cores); frames do not "
                      "depend on it")
         ->check(CLI::Range(0, 64));
+    command
+        ->add_option("--gl", frames->gl,
+                     "OpenGL context: auto (OSMesa when installed, else EGL), osmesa, or egl "
+                     "(Mesa's surfaceless platform; no display or GPU needed)")
+        ->capture_default_str();
     command->add_option("--video", frames->video,
                         "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
   };

@@ -642,10 +642,12 @@ TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
   EXPECT_NE(result.output.find("wrote 11 frames"), std::string::npos) << result.output;
   int count = 0;
   for (const auto& entry : fs::directory_iterator(out / "frames")) {
+    if (entry.path().filename() == "timing.json") continue;
     ++count;
     EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
   }
   EXPECT_EQ(count, 11);  // t = 0, 0.1, ..., 1
+  EXPECT_NE(ReadFile(out / "frames" / "timing.json").find("\"frames\": 11,"), std::string::npos);
   ASSERT_TRUE(fs::exists(out / "frames" / "frame_00000.png"));
   ASSERT_TRUE(fs::exists(out / "frames" / "frame_00010.png"));
   EXPECT_EQ(PngSize(out / "frames" / "frame_00010.png"), std::make_pair(200, 120));
@@ -665,6 +667,42 @@ TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
     std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
     EXPECT_EQ(ReadFile(out / "live" / name), ReadFile(out / "after" / name)) << name;
   }
+}
+
+// As on a Mesa of 25.1 or later: OSMesa cannot be loaded (FORMATION_OSMESA_LIBRARY names a
+// library that does not exist), so auto renders with EGL, and says so.
+TEST(Cli, RenderWithoutOsMesaFallsBackToEglWithTheSameFrames) {
+  const fs::path out = testing::FreshTempDirectory("cli_render_egl");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string()).exit_code, 0);
+  const std::string frames = " -q --fps 5 --size 160x96 --out ";
+  const CliResult osmesa = RunCli("render " + out.string() + frames + (out / "osmesa").string() +
+                                  " --gl osmesa");
+  ASSERT_EQ(osmesa.exit_code, 0) << osmesa.output;
+  setenv("FORMATION_OSMESA_LIBRARY", "/nonexistent/libOSMesa.so.8", 1);
+  const CliResult automatic = RunCli("render " + out.string() + frames + (out / "auto").string());
+  setenv("FORMATION_EGL_LIBRARY", "/nonexistent/libEGL.so.1", 1);
+  const CliResult neither = RunCli("render " + out.string() + frames + (out / "none").string());
+  unsetenv("FORMATION_OSMESA_LIBRARY");
+  unsetenv("FORMATION_EGL_LIBRARY");
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.output;
+  EXPECT_NE(ReadFile(out / "osmesa" / "timing.json").find("\"gl\": \"osmesa\""), std::string::npos);
+  EXPECT_NE(ReadFile(out / "auto" / "timing.json").find("\"gl\": \"egl\""), std::string::npos);
+  for (int frame = 0; frame <= 5; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+    const std::string a = ReadFile(out / "osmesa" / name);
+    ASSERT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, ReadFile(out / "auto" / name)) << name;
+  }
+  EXPECT_EQ(neither.exit_code, 1);
+  for (const char* package : {"libosmesa6", "libegl1 libegl-mesa0 libgl1-mesa-dri"}) {
+    EXPECT_NE(neither.output.find(package), std::string::npos) << neither.output;
+  }
+  EXPECT_FALSE(fs::exists(out / "none" / "frame_00000.png"));
+  const CliResult unknown = RunCli("render " + out.string() + frames + (out / "x").string() +
+                                   " --gl vulkan");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output.find("--gl vulkan"), std::string::npos) << unknown.output;
 }
 
 TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {

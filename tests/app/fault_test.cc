@@ -66,8 +66,13 @@ int ExpectWholeFrames(const fs::path& dir) {
                 png.compare(png.size() - iend.size(), iend.size(), iend) == 0)
         << name << " is not a whole PNG";
   }
+  // The sequence's timing.json counts the frames that were written.
+  if (names.erase("timing.json")) {
+    EXPECT_NE(ReadFile(dir / "timing.json").find("\"frames\": " + std::to_string(n) + ","),
+              std::string::npos);
+  }
   EXPECT_EQ(names.size(), static_cast<size_t>(n))
-      << "files besides frame_00000.png ... in " << dir << ", e.g. " << *names.rbegin();
+      << "files besides frame_00000.png ... and timing.json in " << dir << ", e.g. " << *names.rbegin();
   return n;
 }
 

@@ -159,7 +159,7 @@ TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
   EXPECT_EQ(compared, 9);
 }
 
-TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
+TEST(Golden, RenderedFrameAndThreadCountsAndGlContextsDoNotMatter) {
   const fs::path out = testing::FreshTempDirectory("golden_frame");
   ASSERT_EQ(Formation("run " + kScenes + "paper_square.yaml --duration 2 -q --out " + out.string() +
                       " --frames " + (out / "a").string() +
@@ -173,7 +173,13 @@ TEST(Golden, RenderedFrameAndThreadCountsDoNotMatter) {
                           " --fps 2 --size 320x180 --encoder-threads 2",
                       "LP_NUM_THREADS=1"),
             0);
-  for (const char* other : {"b", "c"}) {
+  // Both GL contexts draw the golden frame, byte for byte (the same Mesa rasterises both).
+  for (const char* gl : {"osmesa", "egl"}) {
+    ASSERT_EQ(Formation("render " + out.string() + " -q --out " + (out / gl).string() +
+                        " --fps 2 --size 320x180 --gl " + gl),
+              0);
+  }
+  for (const char* other : {"b", "c", "osmesa", "egl"}) {
     for (int frame = 0; frame <= 4; ++frame) {
       const std::string name = "frame_0000" + std::to_string(frame) + ".png";
       EXPECT_EQ(ReadFile(out / "a" / name), ReadFile(out / other / name)) << other << name;

@@ -1,4 +1,5 @@
-// The renderer: stage 1 without GL, then pixels from OSMesa, then frame sequences.
+// The renderer: stage 1 without GL, then pixels from each GL context (OSMesa, EGL), then
+// frame sequences.
 
 #include <gtest/gtest.h>
 
@@ -126,7 +127,9 @@ TEST(FrameScene, UnknownCameraNameIsRefused) {
   EXPECT_EQ(ParseCameraKind("chase", "--camera"), CameraKind::kChase);
 }
 
-class Rendered : public ::testing::Test {
+// Every pixel test runs in both contexts: the test machine has both (tools/setup.sh), so a
+// missing one fails here rather than being skipped.
+class Rendered : public ::testing::TestWithParam<GlBackend> {
  protected:
   void SetUp() override {
     scene_ = TwoRobotScene();
@@ -134,7 +137,7 @@ class Rendered : public ::testing::Test {
     frames_ = std::make_unique<FrameScene>(scene_, *model_, SmallTop());
     frames_->Observe(KnownState(), nullptr);
     list_ = frames_->Build("ideal");
-    rasterizer_ = std::make_unique<GlRasterizer>(320, 240, frames_->meshes());
+    rasterizer_ = std::make_unique<GlRasterizer>(320, 240, frames_->meshes(), GetParam());
     rasterizer_->Render(list_, &image_);
   }
   Scene scene_;
@@ -145,14 +148,22 @@ class Rendered : public ::testing::Test {
   Image image_;
 };
 
-TEST_F(Rendered, AContextRendersHeadless) {
+INSTANTIATE_TEST_SUITE_P(Contexts, Rendered, ::testing::Values(GlBackend::kOsMesa, GlBackend::kEgl),
+                         [](const ::testing::TestParamInfo<GlBackend>& param) {
+                           return std::string(GlBackendName(param.param));
+                         });
+
+TEST_P(Rendered, AContextRendersHeadless) {
   EXPECT_EQ(image_.width, 320);
   EXPECT_EQ(image_.height, 240);
   EXPECT_EQ(image_.rgba.size(), 320u * 240u * 4u);
+  EXPECT_EQ(rasterizer_->backend(), GetParam());
   EXPECT_NE(rasterizer_->description().find("OpenGL"), std::string::npos);
+  EXPECT_EQ(rasterizer_->description().rfind(GlBackendName(GetParam()), 0), 0u)
+      << rasterizer_->description();
 }
 
-TEST_F(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
+TEST_P(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
   constexpr double kColourMatch = 0.35;  // shading darkens, antialiasing blends edges
   constexpr float kNear = 30.0f;         // [px] a robot is ~0.46 m, ~20 px here
   for (int i = 0; i < 2; ++i) {
@@ -193,7 +204,7 @@ TEST_F(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
   }
 }
 
-TEST_F(Rendered, GroundGridLinesAreWhereTheyShouldBe) {
+TEST_P(Rendered, GroundGridLinesAreWhereTheyShouldBe) {
   // The grid line x = 0 crosses the frame; halfway between two lines there is background.
   const Eigen::Vector2f on_line = Project(list_.view_projection, 0.0f, -2.5f, 0.0f, 320, 240);
   const Eigen::Vector2f between = Project(list_.view_projection, 0.5f, -2.5f, 0.0f, 320, 240);
@@ -205,10 +216,50 @@ TEST_F(Rendered, GroundGridLinesAreWhereTheyShouldBe) {
   EXPECT_GT(darkness(on_line), darkness(between) + 20);
 }
 
-TEST_F(Rendered, TheSameStateTwiceGivesIdenticalPixels) {
+TEST_P(Rendered, TheSameStateTwiceGivesIdenticalPixels) {
   Image again;
   rasterizer_->Render(list_, &again);
   EXPECT_EQ(again.rgba, image_.rgba);
+}
+
+TEST(GlContexts, OsMesaAndEglDrawTheSamePixels) {
+  const Scene scene = TwoRobotScene();
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  FrameScene frames(scene, model, SmallTop());
+  frames.Observe(KnownState(), nullptr);
+  const DrawList list = frames.Build("ideal");
+  // Both alive at once, drawing in turns: each Render makes its own context current.
+  GlRasterizer osmesa(320, 240, frames.meshes(), GlBackend::kOsMesa);
+  GlRasterizer egl(320, 240, frames.meshes(), GlBackend::kEgl);
+  Image a, b, a_again;
+  osmesa.Render(list, &a);
+  egl.Render(list, &b);
+  osmesa.Render(list, &a_again);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  // The same Mesa rasterises both, so the pixels are equal, not merely close; a frame with
+  // no robot in it would be equal too, hence the count of robot-coloured pixels.
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.rgba, a_again.rgba);
+  int leader_pixels = 0;
+  for (size_t p = 0; p < b.rgba.size(); p += 4) {
+    if (b.rgba[p] > 2 * b.rgba[p + 1] && b.rgba[p] > 2 * b.rgba[p + 2] && b.rgba[p] > 100) {
+      ++leader_pixels;
+    }
+  }
+  EXPECT_GT(leader_pixels, 50);
+}
+
+TEST(GlContexts, AutoPrefersOsMesaAndNamesAreParsed) {
+  const std::vector<const Mesh*> none;
+  EXPECT_EQ(GlRasterizer(16, 16, none).backend(), GlBackend::kOsMesa);
+  EXPECT_EQ(ParseGlBackend("egl", "--gl"), GlBackend::kEgl);
+  EXPECT_EQ(ParseGlBackend("auto", "--gl"), GlBackend::kAuto);
+  try {
+    ParseGlBackend("vulkan", "--gl");
+    ADD_FAILURE() << "vulkan accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--gl vulkan"), std::string::npos);
+  }
 }
 
 TEST(PngWriter, FramesAreWrittenWholeOrReported) {
