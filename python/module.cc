@@ -149,7 +149,6 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
     const double *x_ref = pose[3].data(), *y_ref = pose[4].data();
     Image image;
     size_t next = 0;
-    double camera_time = 0.0;  // [s] of the next camera update between frames
     for (size_t sample = 0; sample < samples && next < order.size(); ++sample) {
       FrameState state;
       state.t = time[sample * robots];
@@ -157,16 +156,7 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
         state.robots.push_back({x[i], y[i], theta[i], x_ref[i], y_ref[i]});
       }
       frames.Observe(state, nullptr);
-      if (times[order[next]] > state.t + 1e-9) {
-        // The cameras follow the formation smoothly, frame by frame: move them as a 30 fps
-        // sequence (formation render's default) would between the frames asked for.
-        if (state.t + 1e-9 >= camera_time) {
-          frames.Build(label);
-          camera_time += 1.0 / 30.0;
-        }
-        continue;
-      }
-      camera_time = state.t + 1.0 / 30.0;
+      if (times[order[next]] > state.t + 1e-9) continue;
       rasterizer.Render(frames.Build(label), &image);
       std::vector<std::uint8_t> rgb(static_cast<size_t>(width) * height * 3);
       for (size_t p = 0; p < rgb.size() / 3; ++p) {

@@ -138,6 +138,7 @@ bool FrameRecorder::Finish() {
     const int frames = std::max(1, next_frame_);
     const std::string timing =
         "{\n  \"frames\": " + std::to_string(next_frame_) +
+        ",\n  \"fps\": " + FormatNumber(options_.fps) +
         ",\n  \"wall_time\": " + FormatNumber(wall) +
         ",\n  \"frames_per_second\": " + FormatNumber(next_frame_ / std::max(wall, 1e-9)) +
         ",\n  \"render_ms_per_frame\": " + FormatNumber(1e3 * render_seconds_ / frames) +

@@ -25,13 +25,17 @@ namespace {
 // Camera smoothing per frame: the top view zooms out at once and in slowly, so robots never
 // leave the frame and the view does not pump; the chase camera turns with the leader but
 // does not spin with the violent start of some scenes.
+// The cameras follow the formation smoothly, moving these fractions of the way at each step
+// of a fixed kCameraRate clock of the observed samples: a frame shows the same view whatever
+// the frame rate it was rendered at (a strip of a few frames as a 30 fps video).
+constexpr double kCameraRate = 30.0;  // [steps/s]
 constexpr float kZoomInRate = 0.05f;
 constexpr float kPanRate = 0.2f;
 constexpr float kChaseTurnRate = 0.08f;
-constexpr float kTopMargin = 1.25f;       // view extent over the formation's extent
+constexpr float kTopMargin = 1.25f;         // view extent over the formation's extent
 constexpr float kMinimumHalfHeight = 3.0f;  // [m]
-constexpr double kPathSampleStep = 0.05;  // [s]
-constexpr float kGroundLift = 0.002f;     // [m] lines and markers sit just above the floor
+constexpr double kPathSampleStep = 0.05;    // [s]
+constexpr float kGroundLift = 0.002f;       // [m] lines and markers sit just above the floor
 
 Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
                        const Eigen::Vector3f& up) {
@@ -141,9 +145,12 @@ CameraKind ParseCameraKind(const std::string& text, const std::string& option) {
 
 const char* CameraKindName(CameraKind kind) {
   switch (kind) {
-    case CameraKind::kTop: return "top";
-    case CameraKind::kChase: return "chase";
-    case CameraKind::kFixed: return "fixed";
+    case CameraKind::kTop:
+      return "top";
+    case CameraKind::kChase:
+      return "chase";
+    case CameraKind::kFixed:
+      return "fixed";
   }
   return "?";
 }
@@ -152,9 +159,9 @@ const char* CameraKindName(CameraKind kind) {
 Mesh UnitBox() {
   Mesh mesh;
   for (int corner = 0; corner < 8; ++corner) {
-    mesh.positions.insert(mesh.positions.end(), {(corner & 1) ? 0.5f : -0.5f,
-                                                 (corner & 2) ? 0.5f : -0.5f,
-                                                 (corner & 4) ? 1.0f : 0.0f});
+    mesh.positions.insert(
+        mesh.positions.end(),
+        {(corner & 1) ? 0.5f : -0.5f, (corner & 2) ? 0.5f : -0.5f, (corner & 4) ? 1.0f : 0.0f});
   }
   // Two counter-clockwise triangles per face, seen from outside.
   mesh.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
@@ -177,18 +184,18 @@ Mesh UnitCylinder() {
   for (std::uint32_t k = 0; k < kSides; ++k) {
     const std::uint32_t next = (k + 1) % kSides;
     const std::uint32_t a = 2 * k, b = 2 * next;  // bottom ring; +1 is the top ring
-    mesh.indices.insert(mesh.indices.end(), {a, b, b + 1, a, b + 1, a + 1, bottom, b, a,
-                                             top, a + 1, b + 1});
+    mesh.indices.insert(mesh.indices.end(),
+                        {a, b, b + 1, a, b + 1, a + 1, bottom, b, a, top, a + 1, b + 1});
   }
   return mesh;
 }
 
 Rgba RobotColor(int index) {
-  static const Rgba kPalette[] = {
-      {0.90f, 0.22f, 0.17f, 1}, {0.15f, 0.45f, 0.85f, 1}, {0.20f, 0.68f, 0.30f, 1},
-      {0.95f, 0.60f, 0.10f, 1}, {0.55f, 0.30f, 0.75f, 1}, {0.10f, 0.70f, 0.75f, 1},
-      {0.85f, 0.40f, 0.65f, 1}, {0.55f, 0.55f, 0.15f, 1}, {0.45f, 0.30f, 0.20f, 1},
-      {0.35f, 0.35f, 0.40f, 1}};
+  static const Rgba kPalette[] = {{0.90f, 0.22f, 0.17f, 1}, {0.15f, 0.45f, 0.85f, 1},
+                                  {0.20f, 0.68f, 0.30f, 1}, {0.95f, 0.60f, 0.10f, 1},
+                                  {0.55f, 0.30f, 0.75f, 1}, {0.10f, 0.70f, 0.75f, 1},
+                                  {0.85f, 0.40f, 0.65f, 1}, {0.55f, 0.55f, 0.15f, 1},
+                                  {0.45f, 0.30f, 0.20f, 1}, {0.35f, 0.35f, 0.40f, 1}};
   return kPalette[index % 10];
 }
 
@@ -218,7 +225,8 @@ FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const Render
   const RenderCameraConfig& fixed = scene.render_camera;
   if (fixed.given) {
     fixed_eye_ = Eigen::Vector3d(fixed.eye[0], fixed.eye[1], fixed.eye[2]).cast<float>();
-    fixed_target_ = Eigen::Vector3d(fixed.target[0], fixed.target[1], fixed.target[2]).cast<float>();
+    fixed_target_ =
+        Eigen::Vector3d(fixed.target[0], fixed.target[1], fixed.target[2]).cast<float>();
     fixed_fov_ = static_cast<float>(fixed.fov);
   } else {
     if (path_.empty()) low = high = Eigen::Vector2f::Zero();
@@ -241,8 +249,10 @@ void FrameScene::Advance(const FrameState& state, std::vector<Track>* tracks) {
       const double c = std::cos(pose.theta), s = std::sin(pose.theta);
       const double c0 = std::cos(track.last.theta), s0 = std::sin(track.last.theta);
       for (const double side : {1.0, -1.0}) {
-        const double dx = (pose.x - side * half_track * s) - (track.last.x - side * half_track * s0);
-        const double dy = (pose.y + side * half_track * c) - (track.last.y + side * half_track * c0);
+        const double dx =
+            (pose.x - side * half_track * s) - (track.last.x - side * half_track * s0);
+        const double dy =
+            (pose.y + side * half_track * c) - (track.last.y + side * half_track * c0);
         (side > 0 ? track.wheel_left : track.wheel_right) += (dx * c + dy * s) / r;
       }
     }
@@ -261,19 +271,25 @@ void FrameScene::Observe(const FrameState& state, const FrameState* ghost) {
     ghost_ = *ghost;
     Advance(*ghost, &ghost_tracks_);
   }
+  // Once per step of the camera clock passed (log intervals may hold several).
+  constexpr double kSlack = 1e-9;  // [s] sample times are written as k·dt
+  while (state.t + kSlack >= static_cast<double>(camera_steps_) / kCameraRate) {
+    AdvanceCamera(state);
+    ++camera_steps_;
+  }
 }
 
-Eigen::Matrix4f FrameScene::CameraFor(const FrameState& state) {
+void FrameScene::AdvanceCamera(const FrameState& state) {
   const float aspect = static_cast<float>(options_.width) / static_cast<float>(options_.height);
-  const RobotPose& leader = state.robots[0];
   switch (options_.camera) {
     case CameraKind::kTop: {
       Eigen::Vector2f low(1e9f, 1e9f), high(-1e9f, -1e9f);
       std::vector<RobotPose> shown = state.robots;
       if (has_ghost_) shown.insert(shown.end(), ghost_.robots.begin(), ghost_.robots.end());
       for (const RobotPose& pose : shown) {
-        for (const Eigen::Vector2f& p : {Eigen::Vector2f(static_cast<float>(pose.x), static_cast<float>(pose.y)),
-                                        Eigen::Vector2f(static_cast<float>(pose.x_ref), static_cast<float>(pose.y_ref))}) {
+        for (const Eigen::Vector2f& p :
+             {Eigen::Vector2f(static_cast<float>(pose.x), static_cast<float>(pose.y)),
+              Eigen::Vector2f(static_cast<float>(pose.x_ref), static_cast<float>(pose.y_ref))}) {
           if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
           low = low.cwiseMin(p), high = high.cwiseMax(p);
         }
@@ -292,20 +308,34 @@ Eigen::Matrix4f FrameScene::CameraFor(const FrameState& state) {
                                 : view_half_height_ + kZoomInRate * (wanted - view_half_height_);
         // Panning lags: widen the view until the whole formation is inside it.
         const Eigen::Vector2f off = (centre - view_centre_).cwiseAbs();
-        view_half_height_ = std::max({view_half_height_, wanted + off.y(),
-                                      wanted + off.x() / aspect});
+        view_half_height_ =
+            std::max({view_half_height_, wanted + off.y(), wanted + off.x() / aspect});
       }
-      camera_started_ = true;
+      break;
+    }
+    case CameraKind::kChase: {
+      const float heading = static_cast<float>(state.robots[0].theta);
+      if (!camera_started_) chase_heading_ = heading;
+      chase_heading_ += kChaseTurnRate * (heading - chase_heading_);
+      break;
+    }
+    case CameraKind::kFixed:
+      break;
+  }
+  camera_started_ = true;
+}
+
+Eigen::Matrix4f FrameScene::Camera(const FrameState& state) const {
+  const float aspect = static_cast<float>(options_.width) / static_cast<float>(options_.height);
+  const RobotPose& leader = state.robots[0];
+  switch (options_.camera) {
+    case CameraKind::kTop: {
       const Eigen::Vector3f eye(view_centre_.x(), view_centre_.y(), 50.0f);
       return Ortho(view_half_height_ * aspect, view_half_height_, 1.0f, 100.0f) *
              LookAt(eye, Eigen::Vector3f(view_centre_.x(), view_centre_.y(), 0.0f),
                     Eigen::Vector3f(0, 1, 0));
     }
     case CameraKind::kChase: {
-      const float heading = static_cast<float>(leader.theta);
-      if (!camera_started_) chase_heading_ = heading;
-      chase_heading_ += kChaseTurnRate * (heading - chase_heading_);
-      camera_started_ = true;
       const Eigen::Vector3f forward(std::cos(chase_heading_), std::sin(chase_heading_), 0.0f);
       const Eigen::Vector3f at(static_cast<float>(leader.x), static_cast<float>(leader.y), 0.0f);
       const Eigen::Vector3f eye = at - 4.0f * forward + Eigen::Vector3f(0, 0, 2.6f);
@@ -319,8 +349,8 @@ Eigen::Matrix4f FrameScene::CameraFor(const FrameState& state) {
   return Eigen::Matrix4f::Identity();
 }
 
-void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tracks,
-                           float alpha, DrawList* list) const {
+void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
+                           DrawList* list) const {
   const Eigen::Matrix4f shadow = ShadowProjection(list->light_direction);
   const double r = model_.wheel_radius;
   for (size_t i = 0; i < state.robots.size(); ++i) {
@@ -374,13 +404,14 @@ DrawList FrameScene::Build(const std::string& label) {
   list.height = options_.height;
   list.background = {0.82f, 0.87f, 0.92f, 1};
   list.light_direction = Eigen::Vector3f(-0.35f, -0.5f, 1.0f).normalized();
-  list.view_projection = CameraFor(current_);
+  list.view_projection = Camera(current_);
 
   // Floor: a square of grid lines around the formation, 1 m apart, and the axes.
   const float cx = std::round(static_cast<float>(current_.robots[0].x));
   const float cy = std::round(static_cast<float>(current_.robots[0].y));
-  const float reach = std::max(30.0f, 2.5f * view_half_height_ * static_cast<float>(options_.width) /
-                                          static_cast<float>(options_.height));
+  const float reach =
+      std::max(30.0f, 2.5f * view_half_height_ * static_cast<float>(options_.width) /
+                          static_cast<float>(options_.height));
   const int lines = static_cast<int>(reach);
   const Rgba grid{0.55f, 0.6f, 0.65f, 0.6f};
   const float floor_z = 0.5f * kGroundLift;

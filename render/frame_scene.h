@@ -6,7 +6,6 @@
 // pixels.
 
 #include <Eigen/Dense>
-
 #include <deque>
 #include <string>
 #include <vector>
@@ -38,8 +37,8 @@ struct MeshDraw {
 
 /// Everything one frame shows. Drawn in this order: meshes, shadows, triangles, lines, overlay.
 struct DrawList {
-  int width = 0;   ///< [px]
-  int height = 0;  ///< [px]
+  int width = 0;                                                  ///< [px]
+  int height = 0;                                                 ///< [px]
   Eigen::Matrix4f view_projection = Eigen::Matrix4f::Identity();  ///< world to clip space
   Eigen::Vector3f light_direction{0, 0, 1};  ///< towards the light, world frame, unit
   Rgba background;
@@ -58,8 +57,8 @@ const char* CameraKindName(CameraKind kind);
 
 /// How frames look.
 struct RenderOptions {
-  int width = 1280;           ///< [px]
-  int height = 720;           ///< [px]
+  int width = 1280;  ///< [px]
+  int height = 720;  ///< [px]
   CameraKind camera = CameraKind::kTop;
   double trail_seconds = 5.0;  ///< length of the trails [s]
 };
@@ -96,33 +95,37 @@ class FrameScene {
  private:
   struct Track {
     std::deque<std::pair<double, Eigen::Vector2f>> trail;  // (t [s], position [m])
-    double wheel_left = 0.0, wheel_right = 0.0;  // rolled angle [rad]
+    double wheel_left = 0.0, wheel_right = 0.0;            // rolled angle [rad]
     bool seen = false;
     RobotPose last;
   };
   void Advance(const FrameState& state, std::vector<Track>* tracks);
   void AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
                  DrawList* list) const;
-  Eigen::Matrix4f CameraFor(const FrameState& state);
+  // One step of the camera clock: moves the smoothed view towards `state`.
+  void AdvanceCamera(const FrameState& state);
+  // World to clip space for `state` from the smoothed view.
+  Eigen::Matrix4f Camera(const FrameState& state) const;
 
   const RobotModel& model_;
   RenderOptions options_;
   Mesh unit_box_, unit_cylinder_;  // obstacles: 1 m edges, 1 m high, from the floor up
   std::vector<const Mesh*> meshes_;
   std::vector<Obstacle> obstacles_;
-  std::vector<int> follows_;          // −1 for the leader
-  std::vector<Eigen::Vector2f> path_; // the leader's desired path, sampled
+  std::vector<int> follows_;           // −1 for the leader
+  std::vector<Eigen::Vector2f> path_;  // the leader's desired path, sampled
   Eigen::Vector3f fixed_eye_, fixed_target_;
-  float fixed_fov_ = 45.0f;           // [deg]
+  float fixed_fov_ = 45.0f;  // [deg]
   std::string scene_name_;
   FrameState current_, ghost_;
   bool has_ghost_ = false;
   std::vector<Track> tracks_, ghost_tracks_;
   // Camera smoothing state.
   bool camera_started_ = false;
+  long camera_steps_ = 0;  // steps of the camera clock taken
   Eigen::Vector2f view_centre_{0, 0};
-  float view_half_height_ = 5.0f;   // [m], top camera
-  float chase_heading_ = 0.0f;      // [rad]
+  float view_half_height_ = 5.0f;  // [m], top camera
+  float chase_heading_ = 0.0f;     // [rad]
 };
 
 /// The colour of robot `index` (the leader is 0).

@@ -669,14 +669,39 @@ TEST(Cli, RenderFromTheRunDirectoryGivesTheSameFramesAsDuringTheRun) {
   }
 }
 
+// The cameras move on their own clock of the samples, so a frame at time t is the same
+// whether it is one of 30 frames a second or of a strip of five (as `formation report` makes).
+TEST(Cli, AFrameDoesNotDependOnTheFrameRate) {
+  const fs::path out = testing::FreshTempDirectory("cli_render_rate");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 4 -q --out " + out.string()).exit_code, 0);
+  for (const char* camera : {"top", "chase"}) {
+    const std::string options = std::string(" -q --size 160x96 --camera ") + camera + " --out ";
+    ASSERT_EQ(RunCli("render " + out.string() + options + (out / "fast").string() + " --fps 30")
+                  .exit_code,
+              0);
+    ASSERT_EQ(RunCli("render " + out.string() + options + (out / "slow").string() + " --fps 0.5")
+                  .exit_code,
+              0);
+    // t = 2 s and 4 s: frames 60 and 120 at 30 fps, 1 and 2 at 0.5 fps.
+    EXPECT_EQ(ReadFile(out / "fast" / "frame_00060.png"),
+              ReadFile(out / "slow" / "frame_00001.png"))
+        << camera;
+    EXPECT_EQ(ReadFile(out / "fast" / "frame_00120.png"),
+              ReadFile(out / "slow" / "frame_00002.png"))
+        << camera;
+    EXPECT_NE(ReadFile(out / "slow" / "frame_00001.png"),
+              ReadFile(out / "slow" / "frame_00002.png"));
+  }
+}
+
 // As on a Mesa of 25.1 or later: OSMesa cannot be loaded (FORMATION_OSMESA_LIBRARY names a
 // library that does not exist), so auto renders with EGL, and says so.
 TEST(Cli, RenderWithoutOsMesaFallsBackToEglWithTheSameFrames) {
   const fs::path out = testing::FreshTempDirectory("cli_render_egl");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string()).exit_code, 0);
   const std::string frames = " -q --fps 5 --size 160x96 --out ";
-  const CliResult osmesa = RunCli("render " + out.string() + frames + (out / "osmesa").string() +
-                                  " --gl osmesa");
+  const CliResult osmesa =
+      RunCli("render " + out.string() + frames + (out / "osmesa").string() + " --gl osmesa");
   ASSERT_EQ(osmesa.exit_code, 0) << osmesa.output;
   setenv("FORMATION_OSMESA_LIBRARY", "/nonexistent/libOSMesa.so.8", 1);
   const CliResult automatic = RunCli("render " + out.string() + frames + (out / "auto").string());
@@ -699,8 +724,8 @@ TEST(Cli, RenderWithoutOsMesaFallsBackToEglWithTheSameFrames) {
     EXPECT_NE(neither.output.find(package), std::string::npos) << neither.output;
   }
   EXPECT_FALSE(fs::exists(out / "none" / "frame_00000.png"));
-  const CliResult unknown = RunCli("render " + out.string() + frames + (out / "x").string() +
-                                   " --gl vulkan");
+  const CliResult unknown =
+      RunCli("render " + out.string() + frames + (out / "x").string() + " --gl vulkan");
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.output.find("--gl vulkan"), std::string::npos) << unknown.output;
 }
