@@ -62,9 +62,10 @@ add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics
 target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
 
-# `formation plot` looks for its script next to the executable.
+# `formation plot` and `formation report` look for their scripts next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
 configure_file(plot/plot_sweep.py ${CMAKE_BINARY_DIR}/plot_sweep.py COPYONLY)
+configure_file(plot/report.py ${CMAKE_BINARY_DIR}/report.py COPYONLY)
 
 add_library(formation_run run/backends.cc run/run_scene.cc)
 target_link_libraries(formation_run PUBLIC formation_sim formation_physics)

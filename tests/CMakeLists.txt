@@ -49,6 +49,9 @@ add_dependencies(golden_test formation)
 target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)
 add_dependencies(cli_test formation)
+# Reports opened in headless Chromium (tools/test.sh installs it).
+formation_add_test(report_test report/report_test.cc)
+add_dependencies(report_test formation)
 
 # The Python package (python/) under pytest, against the command line.
 if(TARGET formation_python)

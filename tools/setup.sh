@@ -12,6 +12,8 @@ packages=(g++ make cmake pkg-config libyaml-cpp-dev libmuparser-dev libcli11-dev
           libstb-dev libpng-dev python3-matplotlib
           python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-venv
           python3-wheel)
+# tools/test.sh also needs a browser: the report tests open pages in headless Chromium.
+[ "${FORMATION_SETUP_TESTS:-}" = 1 ] && packages+=(chromium)
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 missing=()
 for package in "${packages[@]}"; do

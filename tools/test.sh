@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
+export FORMATION_SETUP_TESTS=1  # tools/setup.sh installs what only the tests need (chromium)
 if [ "${1:-}" = "--sanitize" ]; then
   shift
   export FORMATION_BUILD_DIR=build-sanitize

@@ -133,7 +133,8 @@ std::string FindProgram(const std::string& program) {
   return "";
 }
 
-// Runs argv[0] with argv; returns its exit status (or -1).
+}  // namespace
+
 int Spawn(std::vector<std::string> arguments) {
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
@@ -144,6 +145,8 @@ int Spawn(std::vector<std::string> arguments) {
   waitpid(child, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+namespace {
 
 // Assembles the frames of `frames` into frames.video with ffmpeg, when asked.
 int MakeVideo(const FramesOptions& frames) {
@@ -265,8 +268,12 @@ int RunCommand(const RunCommandOptions& options) {
     PrintFrames(*frames, options.frames.directory,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  if (summary.status != RunStatus::kOk) return ExitCodeOf(summary.status);
-  return frames ? MakeVideo(options.frames) : kExitOk;
+  int exit_code = summary.status != RunStatus::kOk ? ExitCodeOf(summary.status)
+                  : frames                         ? MakeVideo(options.frames)
+                                                   : kExitOk;
+  if (options.report)
+    exit_code = ReportAfter(out.string(), exit_code, options.frames.gl, options.quiet);
+  return exit_code;
 }
 
 int CompareCommand(const CompareCommandOptions& options) {
@@ -314,13 +321,11 @@ int CompareCommand(const CompareCommandOptions& options) {
     }
     std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
   }
-  if (result.status != RunStatus::kOk) {
-    if (result.status == RunStatus::kWriteFailed) {
-      std::fprintf(stderr, "formation: %s\n", result.message.c_str());
-    }
-    return ExitCodeOf(result.status);
+  if (result.status == RunStatus::kWriteFailed) {
+    std::fprintf(stderr, "formation: %s\n", result.message.c_str());
   }
-  return kExitOk;
+  const int exit_code = result.status != RunStatus::kOk ? ExitCodeOf(result.status) : kExitOk;
+  return options.report ? ReportAfter(out.string(), exit_code, "auto", options.quiet) : exit_code;
 }
 
 int RenderCommand(const RenderCommandOptions& options) {
@@ -442,6 +447,25 @@ int ValidateCommand(const SceneOptions& options) {
   return kExitOk;
 }
 
+int RunPythonScript(const char* name, const char* source_path,
+                    const std::vector<std::string>& arguments) {
+  const fs::path python = "/usr/bin/python3";
+  if (!fs::exists(python)) {
+    throw InputError(std::string(name) +
+                     " needs /usr/bin/python3 with matplotlib: apt-get install python3-matplotlib");
+  }
+  // The script sits next to the executable (copied there by the build), else in the sources.
+  std::error_code ignored;
+  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / name;
+  if (!fs::exists(script)) script = source_path;
+  if (!fs::exists(script)) throw InputError(script.string() + ": script not found");
+  std::vector<std::string> argv = {python.string(), script.string()};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  const int status = Spawn(argv);
+  if (status < 0) throw InputError("cannot start " + python.string());
+  return status;
+}
+
 int PlotCommand(const std::string& run_dir) {
   const bool is_sweep = fs::exists(fs::path(run_dir) / "sweep.yaml");
   const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
@@ -452,28 +476,10 @@ int PlotCommand(const std::string& run_dir) {
                      "sweep.yaml); make one with `formation run SCENE --out " +
                      run_dir + "`");
   }
-  const fs::path python = "/usr/bin/python3";
-  if (!fs::exists(python)) {
-    throw InputError(
-        "formation plot needs /usr/bin/python3 with matplotlib: "
-        "apt-get install python3-matplotlib");
-  }
-  // The script sits next to the executable (copied there by the build), else in the sources.
-  std::error_code ignored;
-  const char* script_name = is_sweep ? "plot_sweep.py" : "plot_run.py";
-  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / script_name;
-  if (!fs::exists(script)) script = is_sweep ? kFormationSweepPlotScript : kFormationPlotScript;
-  if (!fs::exists(script)) throw InputError(script.string() + ": plot script not found");
-  const std::string python_text = python.string(), script_text = script.string();
-  char* argv[] = {const_cast<char*>(python_text.c_str()), const_cast<char*>(script_text.c_str()),
-                  const_cast<char*>(run_dir.c_str()), nullptr};
-  pid_t child = 0;
-  if (posix_spawn(&child, argv[0], nullptr, nullptr, argv, environ) != 0) {
-    throw InputError("cannot start " + python_text);
-  }
-  int status = 0;
-  waitpid(child, &status, 0);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? kExitOk : kExitBadInput;
+  const int status = is_sweep
+                         ? RunPythonScript("plot_sweep.py", kFormationSweepPlotScript, {run_dir})
+                         : RunPythonScript("plot_run.py", kFormationPlotScript, {run_dir});
+  return status == 0 ? kExitOk : kExitBadInput;
 }
 
 }  // namespace formation

@@ -47,6 +47,7 @@ struct RunCommandOptions {
   std::string out_dir;            ///< "" = runs/<scene file stem>
   bool force = false;             ///< overwrite a directory that holds a run
   bool quiet = false;             ///< no progress bar, no result line
+  bool report = false;            ///< also write DIR/report.html (`formation report`)
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -59,6 +60,7 @@ struct CompareCommandOptions {
   std::string out_dir;  ///< "" = runs/<scene file stem>_compare
   bool force = false;
   bool quiet = false;
+  bool report = false;  ///< also write DIR/report.html
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -98,6 +100,7 @@ struct SweepCommandOptions {
   std::string time_limit;     ///< Slurm --time, e.g. 01:00:00
   int array_parallelism = 0;  ///< at most this many tasks at once; 0 = no limit
   int cpus_per_task = 0;      ///< 0 = the --jobs value, else 1
+  bool report = false;        ///< also write DIR/report.html once the tables are written
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -110,5 +113,30 @@ int CollectCommand(const std::string& sweep_dir);
 
 /// `formation plot`: draws the figures of a run directory (PNG) with matplotlib.
 int PlotCommand(const std::string& run_dir);
+
+/// Options of `formation report`.
+struct ReportCommandOptions {
+  std::string dir;          ///< a run, comparison or sweep directory
+  std::string out;          ///< "" = DIR/report.html
+  std::string gl = "auto";  ///< the GL context for the strip of frames
+  bool quiet = false;
+};
+
+/// `formation report`: one self-contained HTML page of a run, comparison or sweep directory.
+/// Draws the figures it needs (when missing or older than the logs) and a strip of frames,
+/// then lays the page out (src/plot/report.py).
+int ReportCommand(const ReportCommandOptions& options);
+
+/// For --report: after a command that ended with `exit_code`, writes DIR/report.html when
+/// the command left results (ok or unstable); returns the exit code to end with.
+int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet);
+
+/// Runs argv[0] with argv and waits; returns its exit status (or -1).
+int Spawn(std::vector<std::string> arguments);
+
+/// Runs the Python script `name` (next to the executable, else `source_path`) with
+/// /usr/bin/python3; returns its exit status. Throws InputError when it cannot be started.
+int RunPythonScript(const char* name, const char* source_path,
+                    const std::vector<std::string>& arguments);
 
 }  // namespace formation

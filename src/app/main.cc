@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(BackendNameList()));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
+  run_app->add_flag("--report", run.report,
+                    "Also write DIR/report.html at the end (as `formation report DIR`)");
   run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
   const auto add_frame_options = [](CLI::App* command, formation::FramesOptions* frames) {
     command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
@@ -122,6 +124,8 @@ int main(int argc, char** argv) {
   compare_app->add_option("--out", compare.out_dir,
                           "Comparison directory (default: runs/<scene file stem>_compare)");
   compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
+  compare_app->add_flag("--report", compare.report,
+                        "Also write DIR/report.html at the end (as `formation report DIR`)");
   compare_app->add_flag("-q,--quiet", compare.quiet, "No progress bars or table");
 
   formation::RenderCommandOptions render;
@@ -136,6 +140,20 @@ int main(int argc, char** argv) {
                          "Frames directory (default: RUN_DIR/frames)");
   add_frame_options(render_app, &render.frames);
   render_app->add_flag("-q,--quiet", render.quiet, "No progress or result line");
+
+  formation::ReportCommandOptions report;
+  CLI::App* report_app = app.add_subcommand(
+      "report",
+      "Write one self-contained HTML page (images embedded, nothing fetched) of a run, a "
+      "comparison or a sweep directory: results, tables, figures and a strip of frames. "
+      "Draws the figures it needs with matplotlib.");
+  report_app->add_option("dir", report.dir, "Run, comparison or sweep directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report_app->add_option("--out", report.out, "The page (default: DIR/report.html)");
+  report_app->add_option("--gl", report.gl, "OpenGL context for the frames: auto, osmesa or egl")
+      ->capture_default_str();
+  report_app->add_flag("-q,--quiet", report.quiet, "No result line");
 
   formation::SceneOptions validate_scene;
   CLI::App* validate_app =
@@ -164,6 +182,8 @@ int main(int argc, char** argv) {
                       "Print the number of cases and the first resolved ones (with --slurm: "
                       "write the batch scripts without submitting)");
   sweep_app->add_flag("--force", sweep.force, "Replace a different sweep already in the directory");
+  sweep_app->add_flag("--report", sweep.report,
+                      "Also write DIR/report.html at the end (as `formation report DIR`)");
   sweep_app->add_flag("-q,--quiet", sweep.quiet, "No progress line or result line");
   sweep_app
       ->add_option("--set", sweep.set,
@@ -235,6 +255,7 @@ int main(int argc, char** argv) {
     if (*sweep_app) return formation::SweepCommand(sweep);
     if (*collect_app) return formation::CollectCommand(collect_dir);
     if (*plot_app) return formation::PlotCommand(plot_dir);
+    if (*report_app) return formation::ReportCommand(report);
   } catch (const formation::InputError& error) {
     std::fprintf(stderr, "formation: error: %s\n", error.what());
     return formation::kExitBadInput;

@@ -189,9 +189,13 @@ int SweepCommand(const SweepCommandOptions& options) {
     } else {
       std::fprintf(stderr,
                    "%ld cases of other shards are still missing; `formation collect %s` builds "
-                   "the tables once they are done\n",
-                   outcome.missing, out.c_str());
+                   "the tables once they are done%s\n",
+                   outcome.missing, out.c_str(),
+                   options.report ? ", and `formation report` the page" : "");
     }
+  }
+  if (options.report && outcome.tables_written) {
+    return ReportAfter(out, kExitOk, "auto", options.quiet);
   }
   return kExitOk;
 }

@@ -1,0 +1,145 @@
+// `formation report`: makes what the page shows (figures, a strip of frames), then has
+// src/plot/report.py lay it out as one self-contained HTML file.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "formation_version.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kStripFrames = 6;           // at t = 0, T/5, ..., T
+constexpr char kStripSize[] = "960x540";  // shown at half size, sharp on high-DPI screens
+
+// True when `output` is missing or older than `input` (as make decides).
+bool Stale(const fs::path& output, const fs::path& input) {
+  std::error_code error;
+  const auto made = fs::last_write_time(output, error);
+  if (error) return true;
+  const auto source = fs::last_write_time(input, error);
+  return !error && made < source;
+}
+
+// Draws a run or comparison directory's figures unless they are newer than its log.
+void PlotIfStale(const fs::path& dir, const fs::path& figure, const fs::path& log) {
+  if (!Stale(figure, log)) return;
+  if (PlotCommand(dir.string()) != kExitOk) {
+    throw InputError(dir.string() + ": the figures could not be drawn (see above)");
+  }
+}
+
+// Renders kStripFrames evenly spaced frames of a run or comparison into `strip`.
+void RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& strip,
+                 const std::string& gl) {
+  const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
+  RenderCommandOptions render;
+  render.run_dir = dir.string();
+  render.frames.directory = strip.string();
+  // Frame j is the first sample at or after j / fps: a hair above (n − 1) / T puts the
+  // last frame on the last sample, t = T.
+  render.frames.fps = std::min(1000.0, (kStripFrames - 1) / scene.time.duration * (1.0 + 1e-12));
+  render.frames.size = kStripSize;
+  render.frames.gl = gl;
+  render.quiet = true;
+  if (RenderCommand(render) != kExitOk) {
+    throw InputError(dir.string() + ": the strip of frames could not be rendered");
+  }
+}
+
+// A fresh temporary directory, removed when this goes out of scope.
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory() {
+    std::string pattern = (fs::temp_directory_path() / "formation_report_XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw InputError("cannot create a temporary directory");
+    path_ = pattern;
+  }
+  ~TemporaryDirectory() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+}  // namespace
+
+int ReportCommand(const ReportCommandOptions& options) {
+  const fs::path dir = options.dir;
+  const fs::path out = options.out.empty() ? dir / "report.html" : fs::path(options.out);
+  const bool comparison = fs::exists(dir / "comparison.json");
+  const bool sweep = !comparison && fs::exists(dir / "sweep.yaml");
+  const bool run = !comparison && !sweep && fs::exists(dir / "summary.json");
+  if (!comparison && !sweep && !run) {
+    throw InputError(dir.string() +
+                     ": not a run, comparison or sweep directory (no summary.json, "
+                     "comparison.json or sweep.yaml)");
+  }
+  if (sweep && !fs::exists(dir / "results.csv")) {
+    throw InputError(dir.string() + ": the sweep has no results.csv yet; `formation collect " +
+                     dir.string() + "` makes one from the cases done so far");
+  }
+  TemporaryDirectory strip;
+  std::vector<std::string> arguments = {dir.string(), out.string()};
+  if (sweep) {
+    // plot_sweep.py draws one figure per metric and key (and a map for two keys): all are
+    // redrawn when any is older than the results.
+    fs::path oldest = dir / "sweep_success_fraction.png";  // a name it never writes: missing
+    std::error_code error;
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("sweep_", 0) != 0 || entry.path().extension() != ".png") continue;
+      if (!fs::exists(oldest) ||
+          entry.last_write_time(error) < fs::last_write_time(oldest, error)) {
+        oldest = entry.path();
+      }
+    }
+    PlotIfStale(dir, oldest, dir / "results.csv");
+  } else {
+    const fs::path main_dir = comparison ? dir / "bullet" : dir;
+    if (fs::exists(main_dir / "trajectory.csv")) {  // not when only summaries were written
+      PlotIfStale(dir, dir / "trajectories.png", main_dir / "trajectory.csv");
+      if (comparison) {
+        for (const char* backend : {"ideal", "bullet"}) {
+          PlotIfStale(dir / backend, dir / backend / "trajectories.png",
+                      dir / backend / "trajectory.csv");
+        }
+      }
+      RenderStrip(dir, main_dir, strip.path() / "frames", options.gl);
+      arguments.insert(arguments.end(), {"--strip", (strip.path() / "frames").string()});
+    }
+  }
+  if (RunPythonScript("report.py", kFormationReportScript, arguments) != 0) {
+    std::fprintf(stderr, "formation: %s could not be written\n", out.c_str());
+    return kExitWriteFailed;
+  }
+  if (!options.quiet) std::fprintf(stderr, "wrote %s\n", out.c_str());
+  return kExitOk;
+}
+
+int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet) {
+  if (exit_code != kExitOk && exit_code != kExitUnstable) return exit_code;
+  ReportCommandOptions report;
+  report.dir = dir;
+  report.gl = gl;
+  report.quiet = quiet;
+  try {
+    const int written = ReportCommand(report);
+    return exit_code == kExitOk ? written : exit_code;
+  } catch (const InputError& error) {
+    std::fprintf(stderr, "formation: report: %s\n", error.what());
+    return exit_code == kExitOk ? kExitWriteFailed : exit_code;
+  }
+}
+
+}  // namespace formation

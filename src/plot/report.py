@@ -1,0 +1,451 @@
+#!/usr/bin/python3
+"""One self-contained HTML page for a run, a comparison or a sweep directory.
+
+Usage: report.py DIR OUT [--strip STRIP_DIR]   (normally through `formation report DIR`)
+
+The page embeds every image (data: URIs), fetches nothing, and needs no framework: one small
+inline script sorts tables and drives the frame preview. `formation report` draws the figures
+(plot_run.py, plot_sweep.py) and renders the strip of frames before calling this script; this
+script only reads what is in DIR and lays it out.
+"""
+import base64
+import csv
+import html
+import io
+import json
+import math
+import os
+import sys
+
+STRIP_WIDTH = 480     # [px] frames of the strip and the preview, downscaled when larger
+PREVIEW_FRAMES = 90   # at most this many frames in the scrubbable preview
+MAX_VIDEO_BYTES = 25e6
+
+
+# ---------------------------------------------------------------------------------------------
+# Numbers for people: three significant digits and a unit.
+
+def significant(value, digits=3):
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "–"
+    if value == 0:
+        return "0"
+    text = f"{value:.{digits}g}"
+    if "e" in text:  # 1.23e+04 reads worse than 12300
+        mantissa, exponent = text.split("e")
+        if -4 <= int(exponent) < 7:
+            text = f"{value:.{max(0, digits - 1 - int(exponent))}f}"
+    return text
+
+
+def length(metres):
+    if metres is None or not math.isfinite(metres):
+        return "–"
+    if abs(metres) < 1.0:
+        return significant(metres * 1e3) + " mm"
+    return significant(metres) + " m"
+
+
+def seconds(value):
+    return "–" if value is None else significant(value) + " s"
+
+
+def percent(fraction):
+    return "–" if fraction is None else significant(100.0 * fraction) + " %"
+
+
+def angle(radians):
+    if radians is None:
+        return "–"
+    return f"{significant(radians)} rad ({significant(math.degrees(radians))}°)"
+
+
+def count(value):
+    return "–" if value is None else str(int(value))
+
+
+# ---------------------------------------------------------------------------------------------
+# Pieces of the page.
+
+def escape(text):
+    return html.escape(str(text), quote=True)
+
+
+def data_uri(path, mime):
+    with open(path, "rb") as handle:
+        return f"data:{mime};base64," + base64.b64encode(handle.read()).decode("ascii")
+
+
+def figure(path, caption):
+    if not os.path.exists(path):
+        return ""
+    return (f'<figure><img src="{data_uri(path, "image/png")}" alt="{escape(caption)}">'
+            f"<figcaption>{escape(caption)}</figcaption></figure>")
+
+
+def small_jpeg_uri(path):
+    """A frame downscaled to the strip's width, as a JPEG data URI (Pillow comes with matplotlib)."""
+    from PIL import Image
+    with Image.open(path) as image:
+        image = image.convert("RGB")
+        if image.width > STRIP_WIDTH:
+            image = image.resize((STRIP_WIDTH, round(image.height * STRIP_WIDTH / image.width)),
+                                 Image.LANCZOS)
+        buffer = io.BytesIO()
+        image.save(buffer, "JPEG", quality=82)
+    return "data:image/jpeg;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def table(headers, rows, sort_keys=None):
+    """A sortable table: rows of cell texts; sort_keys (same shape) give the numbers to sort by."""
+    out = ['<table class="sortable"><thead><tr>']
+    out += [f"<th>{escape(h)}</th>" for h in headers]
+    out.append("</tr></thead><tbody>")
+    for r, row in enumerate(rows):
+        out.append("<tr>")
+        for c, cell in enumerate(row):
+            key = sort_keys[r][c] if sort_keys else None
+            attribute = ""
+            if isinstance(key, (int, float)) and math.isfinite(key):
+                attribute = f' data-sort="{key!r}"'
+            out.append(f"<td{attribute}>{cell}</td>")
+        out.append("</tr>")
+    out.append("</tbody></table>")
+    return "".join(out)
+
+
+def frame_files(directory):
+    if not os.path.isdir(directory):
+        return []
+    return sorted(os.path.join(directory, name) for name in os.listdir(directory)
+                  if name.startswith("frame_") and name.endswith(".png"))
+
+
+def frame_time(directory, index, count_, duration):
+    """Frame j is at j / fps, the fps from the sequence's timing.json (else spread evenly)."""
+    timing = os.path.join(directory, "timing.json")
+    if os.path.exists(timing):
+        fps = read_json(timing).get("fps")
+        if fps:
+            return index / fps
+    return duration * index / max(1, count_ - 1)
+
+
+def strip(strip_dir, duration):
+    frames = frame_files(strip_dir)
+    if not frames:
+        return ""
+    cells = []
+    for index, path in enumerate(frames):
+        t = frame_time(strip_dir, index, len(frames), duration)
+        cells.append(f'<figure><img src="{small_jpeg_uri(path)}" alt="frame at t = {significant(t)} s">'
+                     f"<figcaption>t = {significant(t)} s</figcaption></figure>")
+    return '<h2>Frames</h2><div class="strip">' + "".join(cells) + "</div>"
+
+
+def preview(directory, duration):
+    """The run's own frames (DIR/frames, from --frames or `formation render`) with a slider,
+    or an embedded video when ffmpeg made one."""
+    videos = [os.path.join(d, name) for d in (directory, os.path.join(directory, "frames"))
+              if os.path.isdir(d) for name in sorted(os.listdir(d)) if name.endswith(".mp4")]
+    videos = [v for v in videos if os.path.getsize(v) <= MAX_VIDEO_BYTES]
+    if videos:
+        return ('<h2>Preview</h2><video controls muted src="' + data_uri(videos[0], "video/mp4") +
+                '"></video>')
+    frames = frame_files(os.path.join(directory, "frames"))
+    if not frames:
+        return ""
+    stride = max(1, math.ceil(len(frames) / PREVIEW_FRAMES))
+    chosen = list(range(0, len(frames), stride))
+    images = "".join(
+        f'<img src="{small_jpeg_uri(frames[i])}" alt="frame {i}"'
+        f' data-t="{significant(frame_time(os.path.join(directory, "frames"), i, len(frames), duration))}"'
+        f'{"" if k == 0 else " hidden"}>' for k, i in enumerate(chosen))
+    return (f'<h2>Preview</h2><div class="preview">{images}<br>'
+            f'<input type="range" min="0" max="{len(chosen) - 1}" value="0" aria-label="time">'
+            f' <span class="preview-time">t = 0 s</span>'
+            f' <span class="note">({len(chosen)} of the {len(frames)} frames in frames/)</span></div>')
+
+
+def warnings_section(warnings, level=2):
+    if not warnings:
+        return ""
+    return (f'<h{level}>Warnings</h{level}><ul class="warnings">' +
+            "".join(f"<li>{escape(w)}</li>" for w in warnings) + "</ul>")
+
+
+# ---------------------------------------------------------------------------------------------
+# The three kinds of page.
+
+def read_json(path):
+    with open(path) as handle:
+        return json.load(handle)
+
+
+def status_badge(status):
+    kind = "ok" if status == "ok" else "bad"
+    return f'<span class="badge {kind}">{escape(status)}</span>'
+
+
+def run_result_line(summary):
+    robots = summary["robots"]
+    worst = max(robots, key=lambda r: r["final_error"] if r["final_error"] is not None else -1)
+    settled = [r for r in robots if r["settling_time"] is not None]
+    line = (f"{summary['scene']} on the {summary['backend']} backend: "
+            f"{summary['status']} at t = {significant(summary['simulated_time'])} s")
+    if summary.get("message"):
+        line += f" ({summary['message']})"
+    line += (f"; {len(settled)} of {len(robots)} robots settled within 5 cm; "
+             f"the largest final error is {length(worst['final_error'])} ({worst['name']})")
+    return line + "."
+
+
+def robot_table(summary, compact=False):
+    """summary.json's per-robot table; compact (for side by side) keeps the results only."""
+    headers = ["robot", "follows", "distance", "angle", "final |e|", "rms |e|, last quarter",
+               "settling time", "max |Vc|", "backwards", "V̄ sign flips"]
+    rows, keys = [], []
+    shown = [0, 4, 5, 6, 8, 9] if compact else list(range(len(headers)))
+    for r in summary["robots"]:
+        distance = r["distance"] if isinstance(r["distance"], (int, float)) else None
+        shape = r["distance"] if isinstance(r["distance"], str) else None
+        rows.append([escape(r["name"]), escape(r["follows"] or "–"),
+                     escape(shape) if shape else length(distance),
+                     escape(r["angle"]) if isinstance(r["angle"], str) else angle(r["angle"]),
+                     length(r["final_error"]), length(r["rms_error_last_quarter"]),
+                     seconds(r["settling_time"]), significant(r["max_abs_v_cmd"]) + " m/s",
+                     percent(r["backwards_fraction"]), count(r["vbar_sign_flips"])])
+        keys.append([None, None, distance, None, r["final_error"], r["rms_error_last_quarter"],
+                     r["settling_time"], r["max_abs_v_cmd"], r["backwards_fraction"],
+                     r["vbar_sign_flips"]])
+    return table([headers[c] for c in shown], [[row[c] for c in shown] for row in rows],
+                 [[key[c] for c in shown] for key in keys])
+
+
+def run_figures(directory, prefix=""):
+    return '<div class="figures">' + "".join([
+        figure(os.path.join(directory, "trajectories.png"), prefix + "paths and the formation at a few instants"),
+        figure(os.path.join(directory, "formation_distances.png"), prefix + "distance to the followed robot (desired dashed)"),
+        figure(os.path.join(directory, "formation_angles.png"), prefix + "angle in the followed robot's frame (desired dashed)"),
+        figure(os.path.join(directory, "tracking_errors.png"), prefix + "tracking error |p − p_ref|"),
+    ]) + "</div>"
+
+
+def run_page(directory, strip_dir):
+    summary = read_json(os.path.join(directory, "summary.json"))
+    title = f"{summary['scene']} [{summary['backend']}]"
+    body = [f"<h1>{escape(title)} {status_badge(summary['status'])}</h1>",
+            f'<p class="result">{escape(run_result_line(summary))}</p>',
+            f'<p class="meta">scene file {escape(summary.get("scene_file", "?"))}, '
+            f'{escape(summary.get("scene_hash", ""))}; dt {significant(summary["dt"])} s, '
+            f'{summary["steps"]} steps; formation {escape(summary.get("version", "?"))}</p>',
+            warnings_section(summary.get("warnings", [])),
+            "<h2>Robots</h2>", robot_table(summary),
+            "<h2>Figures</h2>", run_figures(directory),
+            strip(strip_dir, summary["simulated_time"]),
+            preview(directory, summary["simulated_time"])]
+    return title, body
+
+
+def compare_page(directory, strip_dir):
+    comparison = read_json(os.path.join(directory, "comparison.json"))
+    first, second = comparison["first"], comparison["second"]
+    summaries = {b: read_json(os.path.join(directory, b, "summary.json")) for b in (first, second)}
+    scene = summaries[first]["scene"]
+    title = f"{scene}: {second} against {first}"
+    differences = comparison.get("differences", [])
+    if differences:
+        top = ("<h2>Where physics departs from the ideal model</h2><ul class=\"differences\">" +
+               "".join(f"<li>{escape(d)}</li>" for d in differences) + "</ul>")
+    else:
+        top = f'<p class="agree">The two backends agree: no difference worth naming.</p>'
+    headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ",
+               f"{first} final |e|", f"{second} final |e|", f"{first} settling", f"{second} settling",
+               f"{second} backwards", f"{second} collisions"]
+    rows, keys = [], []
+    for r in comparison["robots"]:
+        a, b = r[first], r[second]
+        rows.append([escape(r["name"]), length(r["max_position_deviation"]),
+                     length(r["rms_position_deviation"]), length(r["final_position_deviation"]),
+                     angle(r["max_heading_deviation"]), length(a["final_error"]),
+                     length(b["final_error"]), seconds(a["settling_time"]),
+                     seconds(b["settling_time"]), percent(b["backwards_fraction"]),
+                     count(b.get("collisions"))])
+        keys.append([None, r["max_position_deviation"], r["rms_position_deviation"],
+                     r["final_position_deviation"], r["max_heading_deviation"], a["final_error"],
+                     b["final_error"], a["settling_time"], b["settling_time"],
+                     b["backwards_fraction"], b.get("collisions")])
+    side_by_side = "".join(
+        f'<div class="side"><h3>{escape(b)} {status_badge(summaries[b]["status"])}</h3>'
+        f'<p class="result">{escape(run_result_line(summaries[b]))}</p>'
+        f"{robot_table(summaries[b], compact=True)}"
+        + figure(os.path.join(directory, b, "trajectories.png"), f"{b}: paths and the formation")
+        + figure(os.path.join(directory, b, "formation_distances.png"), f"{b}: distances (desired dashed)")
+        + warnings_section(summaries[b].get("warnings", []), level=4) + "</div>"
+        for b in (first, second))
+    body = [f"<h1>{escape(title)}</h1>",
+            f'<p class="meta">{comparison["samples_compared"]} logged samples compared</p>', top,
+            "<h2>Deviation between the backends</h2>",
+            figure(os.path.join(directory, "deviation.png"), f"|p_{second} − p_{first}| per robot"),
+            table(headers, rows, keys),
+            f'<h2>Both runs, side by side</h2><div class="sides">{side_by_side}</div>',
+            f"<h2>Both runs overlaid ({second} solid, {first} dashed)</h2>",
+            run_figures(directory),
+            strip(strip_dir, summaries[first]["simulated_time"]),
+            preview(directory, summaries[first]["simulated_time"])]
+    return title, body
+
+
+def number(text):
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        return None
+    return value if math.isfinite(value) else None
+
+
+def sweep_page(directory):
+    sweep_name = "sweep"
+    keys = []
+    with open(os.path.join(directory, "sweep.yaml")) as handle:
+        in_grid = False
+        for line in handle:
+            if line.startswith("name:"):
+                sweep_name = line.split(":", 1)[1].strip().strip('"')
+            in_grid = line.startswith(("grid:", "random:")) or (in_grid and line.startswith("  "))
+            if in_grid and line.startswith("  ") and ":" in line and not line.startswith("    "):
+                key = line.strip().split(":", 1)[0]
+                if key not in ("samples", "seed"):
+                    keys.append(key)
+    with open(os.path.join(directory, "results.csv"), newline="") as handle:
+        results = list(csv.DictReader(handle))
+    with open(os.path.join(directory, "points.csv"), newline="") as handle:
+        points = list(csv.DictReader(handle))
+    keys = [k for k in keys if points and k in points[0]]
+    failed = [r for r in results if r["status"] != "ok"]
+    title = f"sweep {sweep_name}"
+    cases = len({r["case"] for r in results})
+    body = [f"<h1>{escape(title)}</h1>",
+            f'<p class="result">{cases} cases, {len(results)} runs; {len(failed)} did not end ok.</p>']
+    figures = sorted(name for name in os.listdir(directory)
+                     if name.startswith("sweep_") and name.endswith(".png"))
+    figures.sort(key=lambda name: (name != "sweep_success.png", "success" not in name, name))
+    body.append("<h2>Figures</h2><div class=\"figures\">" + "".join(
+        figure(os.path.join(directory, name), name[len("sweep_"):-len(".png")].replace("_", " "))
+        for name in figures) + "</div>")
+    headers = ["point", "backend"] + keys + ["samples", "success", "max final |e| (median)",
+                                             "max settling (median)"]
+    rows, sort = [], []
+    for p in points:
+        final = number(p.get("max_final_error.q50"))
+        settle = number(p.get("max_settling_time.q50"))
+        success = number(p.get("success_fraction"))
+        rows.append([escape(p["point"]), escape(p["backend"])] + [escape(p[k]) for k in keys] +
+                    [escape(p["samples"]), percent(success), length(final), seconds(settle)])
+        sort.append([number(p["point"]), None] + [number(p[k]) for k in keys] +
+                    [number(p["samples"]), success, final, settle])
+    body += ["<h2>Points</h2>", table(headers, rows, sort)]
+
+    def badness(row):
+        error = number(row.get("max_final_error"))
+        return (row["status"] == "ok", -(error if error is not None else math.inf))
+    worst = sorted(results, key=badness)[:10]
+    headers = ["case", "backend"] + keys + ["status", "max final |e|", "max settling", "message"]
+    rows, sort = [], []
+    for r in worst:
+        case = f"cases/{r['case']}/{r['backend']}"
+        link = (f'<a href="{escape(case)}/">{escape(r["case"])}</a>'
+                if os.path.isdir(os.path.join(directory, case)) else escape(r["case"]))
+        rows.append([link, escape(r["backend"])] + [escape(r[k]) for k in keys] +
+                    [status_badge(r["status"]), length(number(r.get("max_final_error"))),
+                     seconds(number(r.get("max_settling_time"))), escape(r.get("message", ""))])
+        sort.append([number(r["case"]), None] + [number(r[k]) for k in keys] +
+                    [None, number(r.get("max_final_error")), number(r.get("max_settling_time")), None])
+    body += ["<h2>Worst cases</h2>",
+             '<p class="note">Runs that did not end ok first, then by the largest final error; '
+             "each links to its directory.</p>", table(headers, rows, sort)]
+    return title, body
+
+
+STYLE = """
+body { font: 15px/1.45 system-ui, sans-serif; margin: 2em auto; max-width: 1280px; padding: 0 1em; color: #222; }
+h1 { font-size: 1.6em; margin-bottom: .2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ddd; }
+.meta, .note { color: #666; font-size: .9em; }
+.result { font-size: 1.1em; }
+.badge { font-size: .6em; padding: .15em .5em; border-radius: .3em; vertical-align: middle; color: white; }
+.badge.ok { background: #2e7d32; } .badge.bad { background: #c62828; }
+.differences li { font-size: 1.05em; margin: .3em 0; } .agree { color: #2e7d32; font-size: 1.1em; }
+.warnings li { color: #8a5300; }
+table { border-collapse: collapse; margin: .6em 0; font-size: .9em; }
+th, td { border: 1px solid #ddd; padding: .25em .6em; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+th { background: #f4f4f4; cursor: pointer; user-select: none; }
+th.asc::after { content: " ▲"; } th.desc::after { content: " ▼"; }
+.figures { display: flex; flex-wrap: wrap; gap: 1em; }
+figure { margin: 0; } figure img { max-width: 620px; width: 100%; border: 1px solid #eee; }
+figcaption { color: #555; font-size: .85em; }
+.strip { display: flex; flex-wrap: wrap; gap: .5em; } .strip img { width: 240px; }
+.sides { display: flex; gap: 1.5em; } .side { flex: 1; min-width: 0; }
+.side figure img { max-width: 100%; }
+.preview img { width: 640px; max-width: 100%; } .preview input { width: 640px; max-width: 100%; }
+video { width: 640px; max-width: 100%; }
+"""
+
+SCRIPT = """
+document.querySelectorAll('table.sortable th').forEach(function (th, column) {
+  th.addEventListener('click', function () {
+    var body = th.closest('table').tBodies[0];
+    var ascending = !th.classList.contains('asc');
+    th.parentNode.querySelectorAll('th').forEach(function (h) { h.classList.remove('asc', 'desc'); });
+    th.classList.add(ascending ? 'asc' : 'desc');
+    var rows = Array.prototype.slice.call(body.rows);
+    rows.sort(function (a, b) {
+      var x = a.cells[column], y = b.cells[column];
+      var p = x.dataset.sort, q = y.dataset.sort;
+      var order = (p !== undefined && q !== undefined) ? p - q
+        : (p !== undefined) ? -1 : (q !== undefined) ? 1 : x.textContent.localeCompare(y.textContent);
+      return ascending ? order : -order;
+    });
+    rows.forEach(function (row) { body.appendChild(row); });
+  });
+});
+document.querySelectorAll('.preview').forEach(function (preview) {
+  var images = preview.querySelectorAll('img');
+  var slider = preview.querySelector('input');
+  var label = preview.querySelector('.preview-time');
+  slider.addEventListener('input', function () {
+    images.forEach(function (image, i) { image.hidden = i != slider.value; });
+    label.textContent = 't = ' + images[slider.value].dataset.t + ' s';
+  });
+});
+"""
+
+
+def page(title, body):
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>{escape(title)}</title><style>{STYLE}</style></head><body>"
+            + "\n".join(part for part in body if part) +
+            f"<script>{SCRIPT}</script></body></html>\n")
+
+
+def main(argv):
+    if len(argv) not in (3, 5) or (len(argv) == 5 and argv[3] != "--strip"):
+        sys.exit(__doc__)
+    directory, out = argv[1], argv[2]
+    strip_dir = argv[4] if len(argv) == 5 else ""
+    if os.path.exists(os.path.join(directory, "comparison.json")):
+        title, body = compare_page(directory, strip_dir)
+    elif os.path.exists(os.path.join(directory, "summary.json")):
+        title, body = run_page(directory, strip_dir)
+    elif os.path.exists(os.path.join(directory, "results.csv")):
+        title, body = sweep_page(directory)
+    else:
+        sys.exit(f"{directory}: not a run, comparison or sweep directory")
+    temporary = out + ".tmp"
+    with open(temporary, "w", encoding="utf-8") as handle:
+        handle.write(page(title, body))
+    os.replace(temporary, out)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

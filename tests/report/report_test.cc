@@ -1,0 +1,194 @@
+// `formation report` and `--report`: each kind of page opened in headless Chromium
+// (tests/report/browser_check.py), which checks that every image decoded, that nothing was
+// fetched, and that nothing was logged as an error; the pages' content checked from the HTML.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::ReadFile;
+
+const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
+
+struct BrowserVerdict {
+  bool ok = false;
+  int images = 0;
+  std::string json;  // the checker's whole verdict, for failure messages
+};
+
+// Opens `page` in Chromium; the screenshot goes next to it (look at them: the path is printed).
+BrowserVerdict OpenInBrowser(const fs::path& page) {
+  const fs::path screenshot = page.parent_path() / (page.stem().string() + "_screenshot.png");
+  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
+                              "/tests/report/browser_check.py '" + page.string() + "' '" +
+                              screenshot.string() + "' 2>&1";
+  BrowserVerdict verdict;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) verdict.json.append(buffer, n);
+  const int status = pclose(pipe);
+  std::smatch match;
+  if (std::regex_search(verdict.json, match, std::regex("\"images\": (\\d+)"))) {
+    verdict.images = std::stoi(match[1]);
+  }
+  verdict.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+               verdict.json.find("\"ok\": true") != std::string::npos;
+  std::printf("screenshot: %s\n", screenshot.c_str());
+  EXPECT_TRUE(fs::exists(screenshot)) << verdict.json;
+  return verdict;
+}
+
+// Everything the page points at is inside it: no URL but data: URIs and relative links.
+void ExpectSelfContained(const std::string& html) {
+  for (const char* remote : {"http://", "https://", "src=\"/", "src=\"file:", "<link"}) {
+    EXPECT_EQ(html.find(remote), std::string::npos) << remote;
+  }
+  EXPECT_NE(html.find("src=\"data:image/png;base64,"), std::string::npos);
+}
+
+TEST(Report, ARunPageShowsItsResultTablesFiguresFramesAndPreview) {
+  const fs::path out = testing::FreshTempDirectory("report_run");
+  const CommandResult run = testing::RunFormation(
+      "run " + kScenes + "paper_square.yaml --duration 8 --out " + out.string() + " --frames " +
+      (out / "frames").string() + " --fps 5 --size 320x180 --report");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("wrote " + (out / "report.html").string()), std::string::npos)
+      << run.output;
+  const std::string html = ReadFile(out / "report.html");
+  ExpectSelfContained(html);
+  EXPECT_NE(html.find("<title>paper-square [ideal]</title>"), std::string::npos);
+  EXPECT_NE(html.find("on the ideal backend: ok at t = 8 s"), std::string::npos);
+  for (const char* robot : {"leader", "f1", "f2", "f3"}) {
+    EXPECT_NE(html.find("<td>" + std::string(robot) + "</td>"), std::string::npos) << robot;
+  }
+  // Four figures, the strip of six frames, and the preview: 41 frames at 5 fps over 8 s.
+  EXPECT_NE(html.find("paths and the formation"), std::string::npos);
+  EXPECT_NE(html.find("t = 8 s</figcaption>"), std::string::npos);
+  EXPECT_NE(html.find("(41 of the 41 frames in frames/)"), std::string::npos);
+  const BrowserVerdict verdict = OpenInBrowser(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  EXPECT_EQ(verdict.images, 4 + 6 + 41) << verdict.json;
+}
+
+TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
+  const fs::path out = testing::FreshTempDirectory("report_compare");
+  const CommandResult compare = testing::RunFormation(
+      "compare " + kScenes + "paper_square_limited.yaml --duration 12 -q --out " + out.string());
+  ASSERT_EQ(compare.exit_code, 0) << compare.output;
+  const CommandResult report = testing::RunFormation("report " + out.string() + " --gl egl");
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string html = ReadFile(out / "report.html");
+  ExpectSelfContained(html);
+  // Every sentence of comparison.json's differences, in order, before the tables.
+  const std::string json = ReadFile(out / "comparison.json");
+  const size_t list = json.find("\"differences\": [");
+  ASSERT_NE(list, std::string::npos);
+  const std::string differences = json.substr(list, json.find(']', list) - list);
+  std::smatch match;
+  std::string rest = differences;
+  int sentences = 0;
+  size_t last = 0;
+  while (std::regex_search(rest, match, std::regex("\"([^\"]+)\""))) {
+    const std::string sentence = match[1];
+    rest = match.suffix();
+    if (sentence == "differences") continue;
+    // As the page escapes it (Python's html.escape).
+    std::string escaped;
+    for (const char c : sentence) escaped += c == '\'' ? std::string("&#x27;") : std::string(1, c);
+    const size_t at = html.find(escaped);
+    ASSERT_NE(at, std::string::npos) << sentence;
+    EXPECT_GT(at, last) << sentence;
+    last = at;
+    ++sentences;
+  }
+  EXPECT_GT(sentences, 0) << "the limited scene departs from the ideal model: " << differences;
+  EXPECT_LT(last, html.find("Deviation between the backends"));
+  EXPECT_NE(html.find("Both runs, side by side"), std::string::npos);
+  const BrowserVerdict verdict = OpenInBrowser(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  // deviation; each side's paths and distances; the overlaid four; six frames.
+  EXPECT_EQ(verdict.images, 1 + 2 * 2 + 4 + 6) << verdict.json;
+}
+
+TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
+  const fs::path out = testing::FreshTempDirectory("report_sweep");
+  const fs::path sweep = out / "small.yaml";
+  fs::create_directories(out);
+  {
+    std::FILE* file = std::fopen(sweep.c_str(), "w");
+    ASSERT_NE(file, nullptr) << sweep;
+    std::fprintf(file,
+                 "name: small-study\nscene: %spaper_square.yaml\nbackends: [ideal]\n"
+                 "set:\n  time.duration: 3\ngrid:\n  controller.k: [1, 2]\n  amp: [0.0, 3.0]\n"
+                 "template:\n  disturbance.v: \"{amp}*sin(t)\"\noutputs: summary\n",
+                 kScenes.c_str());
+    std::fclose(file);
+  }
+  const CommandResult run = testing::RunFormation("sweep " + sweep.string() + " -q --out " +
+                                                  (out / "sweep").string() + " --report");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string html = ReadFile(out / "sweep" / "report.html");
+  ExpectSelfContained(html);
+  EXPECT_NE(html.find("<title>sweep small-study</title>"), std::string::npos);
+  EXPECT_NE(html.find("4 cases, 4 runs"), std::string::npos);
+  EXPECT_NE(html.find("<th>controller.k</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th>amp</th>"), std::string::npos);
+  // The worst cases link to their directories, which exist.
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(html, match, std::regex("href=\"(cases/[0-9]+/ideal)/\"")))
+      << "no link to a case";
+  EXPECT_TRUE(fs::is_directory(out / "sweep" / std::string(match[1])));
+  const BrowserVerdict verdict = OpenInBrowser(out / "sweep" / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  EXPECT_GE(verdict.images, 2) << verdict.json;  // the success map and one curve at least
+}
+
+TEST(Report, FiguresAreRedrawnWhenTheRunIsNewer) {
+  const fs::path out = testing::FreshTempDirectory("report_stale");
+  const std::string run = "run " + kScenes + "paper_square.yaml -q --force --out " + out.string();
+  ASSERT_EQ(testing::RunFormation(run + " --duration 2 --report").exit_code, 0);
+  const std::string first = ReadFile(out / "trajectories.png");
+  ASSERT_FALSE(first.empty());
+  ASSERT_EQ(testing::RunFormation(run + " --duration 3").exit_code, 0);
+  ASSERT_EQ(testing::RunFormation("report -q " + out.string()).exit_code, 0);
+  EXPECT_NE(ReadFile(out / "trajectories.png"), first);
+  EXPECT_NE(ReadFile(out / "report.html").find("ok at t = 3 s"), std::string::npos);
+}
+
+TEST(Report, AnUnstableRunStillGetsItsPageAndKeepsItsExitCode) {
+  const fs::path out = testing::FreshTempDirectory("report_unstable");
+  // A gain of 10^6 at dt = 0.05 s diverges (as in the CLI's test of unstable runs).
+  const CommandResult run = testing::RunFormation(
+      "run " + kScenes + "paper_square.yaml --dt 0.05 --log-every 0.05 -q --out " + out.string() +
+      " --set controller.k=1e6 --report");
+  ASSERT_EQ(run.exit_code, 3) << run.output;
+  const std::string html = ReadFile(out / "report.html");
+  EXPECT_NE(html.find("badge bad\">unstable"), std::string::npos) << html.substr(0, 2000);
+}
+
+TEST(Report, SomethingThatIsNoRunIsRefusedClearly) {
+  const fs::path out = testing::FreshTempDirectory("report_bad");
+  fs::create_directories(out);
+  const CommandResult empty = testing::RunFormation("report " + out.string());
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.output.find("not a run, comparison or sweep directory"), std::string::npos)
+      << empty.output;
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  const CommandResult missing = testing::RunFormation("report /nonexistent_dir");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("/nonexistent_dir"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace formation
