@@ -15,6 +15,7 @@ function(formation_add_test name source)
 endfunction()
 
 formation_add_test(fast_math_test common/fast_math_test.cc)
+formation_add_test(number_format_test common/number_format_test.cc)
 formation_add_test(random_test common/random_test.cc)
 formation_add_test(scene_loader_test scene/scene_loader_test.cc)
 formation_add_test(expression_test input/expression_test.cc)

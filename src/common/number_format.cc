@@ -25,6 +25,12 @@ std::string FormatNumber(double value) {
   return text;
 }
 
+std::string FormatTime(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.9g", seconds);
+  return text;
+}
+
 std::string JsonString(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {

@@ -15,6 +15,10 @@ void AppendNumber(double value, std::string* out);
 /// The shortest round-trip representation of `value`.
 std::string FormatNumber(double value);
 
+/// A time for a message, e.g. "16.144": nine significant digits, so that the k·dt noise of a
+/// sample time (16.144000000000002) does not show.
+std::string FormatTime(double seconds);
+
 /// `text` as a JSON string literal, quotes and escapes included.
 std::string JsonString(const std::string& text);
 

@@ -506,7 +506,7 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
     const Expression expression(text, where);
     if (const auto bad = FirstOutOfRange(expression, scene.time.dt, steps, stride, range)) {
       throw InputError(where + " = " + Quoted(text) + " is " + FormatNumber(bad->second) +
-                       " at t = " + FormatNumber(bad->first) + " s. Violated constraint: " +
+                       " at t = " + FormatTime(bad->first) + " s. Violated constraint: " +
                        RangeText(range) + " at every control instant");
     }
   }

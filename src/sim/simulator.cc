@@ -178,7 +178,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Stop on numerical trouble, keeping what was logged.
     if (const std::string bad = FindBadValue(scene, truth, control); !bad.empty()) {
       summary.status = RunStatus::kUnstable;
-      summary.message = "unstable at t = " + FormatNumber(t) + " s: " + bad;
+      summary.message = "unstable at t = " + FormatTime(t) + " s: " + bad;
       break;
     }
     // Log: ground truth and what the controllers used. With noisy sensors or late links the
@@ -204,7 +204,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     if (k == steps) break;
     if (options.stop_requested && options.stop_requested->load(std::memory_order_relaxed)) {
       summary.status = RunStatus::kInterrupted;
-      summary.message = "interrupted at t = " + FormatNumber(t) + " s";
+      summary.message = "interrupted at t = " + FormatTime(t) + " s";
       break;
     }
     if (options.progress && k % progress_stride == 0) {
@@ -214,7 +214,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     plant.Advance(control.commands, t, dt);
     if (const std::string fault = plant.fault(); !fault.empty()) {
       summary.status = RunStatus::kUnstable;
-      summary.message = "unstable after t = " + FormatNumber(t) + " s: " + fault;
+      summary.message = "unstable after t = " + FormatTime(t) + " s: " + fault;
       break;
     }
   }
@@ -226,7 +226,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     summary.warnings.push_back(
         "robot " + scene.robots[i].name + ": the sign of V̄ flipped more than " +
         std::to_string(kChatterFlipsPerSecond) + " times within a second (first at t = " +
-        FormatNumber(time) + " s; " + std::to_string(metrics.vbar_sign_flips[i]) +
+        FormatTime(time) + " s; " + std::to_string(metrics.vbar_sign_flips[i]) +
         " flips in all): its heading command chatters near V = 0" +
         (scene.robots[i].controller.low_speed == LowSpeed::kPaper
              ? " (controller.low_speed: hysteresis keeps a direction instead)"
