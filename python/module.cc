@@ -120,7 +120,8 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
                                                     const py::array_t<double>& t,
                                                     const std::vector<py::array_t<double>>& pose,
                                                     const std::string& camera, int width,
-                                                    int height, const std::vector<double>& times) {
+                                                    int height, const std::vector<double>& times,
+                                                    const std::string& gl) {
   const size_t robots = scene.robots.size();
   const size_t rows = static_cast<size_t>(t.size());
   if (rows == 0 || rows % robots != 0) throw InputError("the run has no whole logged sample");
@@ -139,12 +140,13 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
   RenderOptions options;
   options.width = width, options.height = height;
   options.camera = ParseCameraKind(camera, "camera");
+  const GlBackend backend = ParseGlBackend(gl, "gl");
   const RobotModel model = LoadRobotModel(scene.robots[0].model);
   std::vector<std::vector<std::uint8_t>> images(times.size());
   {
     py::gil_scoped_release release;
     FrameScene frames(scene, model, options);
-    GlRasterizer rasterizer(width, height, frames.meshes());
+    GlRasterizer rasterizer(width, height, frames.meshes(), backend);
     const double *x = pose[0].data(), *y = pose[1].data(), *theta = pose[2].data();
     const double *x_ref = pose[3].data(), *y_ref = pose[4].data();
     Image image;
@@ -273,7 +275,8 @@ PYBIND11_MODULE(_core, m) {
       py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
-        py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"));
+        py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),
+        py::arg("gl"));
 
   m.def(
       "sweep",

@@ -147,11 +147,11 @@ class Run:
             raise ValueError("this run kept no tracker log (logs=False)")
         return _read_csv(os.path.join(self.out, "tracker.csv"))
 
-    def frames(self, camera="top", size=(640, 360), times=None):
+    def frames(self, camera="top", size=(640, 360), times=None, gl="auto"):
         """Frames of the run as the renderer draws them (``formation render``): a list of
         height × width × 3 uint8 arrays, one per time in ``times`` [s] (default: 10 evenly
         spaced), each at the first logged sample at or after it. ``camera``: "top", "chase" or
-        "fixed"."""
+        "fixed"; ``gl``: the OpenGL context, "auto", "osmesa" or "egl" (the same pixels)."""
         columns = self._columns
         if columns is None:
             frame = self.trajectory  # read from the run directory
@@ -163,7 +163,8 @@ class Run:
         width, height = size
         return _core.render_frames(self.scene._core, self.backend, t,
                                    [columns[k] for k in ("x", "y", "theta", "x_ref", "y_ref")],
-                                   camera, int(width), int(height), [float(x) for x in times])
+                                   camera, int(width), int(height), [float(x) for x in times],
+                                   gl)
 
     def __repr__(self):
         return f"<formation.Run {self.scene.name!r} [{self.backend}]: {self.status}>"

@@ -1,5 +1,6 @@
 #include "app/commands.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -135,12 +136,17 @@ std::string FindProgram(const std::string& program) {
 
 }  // namespace
 
-int Spawn(std::vector<std::string> arguments) {
+int Spawn(std::vector<std::string> arguments, bool quiet) {
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t child = 0;
-  if (posix_spawn(&child, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  const int started = posix_spawn(&child, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) return -1;
   int status = 0;
   waitpid(child, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -448,7 +454,7 @@ int ValidateCommand(const SceneOptions& options) {
 }
 
 int RunPythonScript(const char* name, const char* source_path,
-                    const std::vector<std::string>& arguments) {
+                    const std::vector<std::string>& arguments, bool quiet) {
   const fs::path python = "/usr/bin/python3";
   if (!fs::exists(python)) {
     throw InputError(std::string(name) +
@@ -461,12 +467,12 @@ int RunPythonScript(const char* name, const char* source_path,
   if (!fs::exists(script)) throw InputError(script.string() + ": script not found");
   std::vector<std::string> argv = {python.string(), script.string()};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const int status = Spawn(argv);
+  const int status = Spawn(argv, quiet);
   if (status < 0) throw InputError("cannot start " + python.string());
   return status;
 }
 
-int PlotCommand(const std::string& run_dir) {
+int PlotCommand(const std::string& run_dir, bool quiet) {
   const bool is_sweep = fs::exists(fs::path(run_dir) / "sweep.yaml");
   const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
                              fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");
@@ -476,9 +482,9 @@ int PlotCommand(const std::string& run_dir) {
                      "sweep.yaml); make one with `formation run SCENE --out " +
                      run_dir + "`");
   }
-  const int status = is_sweep
-                         ? RunPythonScript("plot_sweep.py", kFormationSweepPlotScript, {run_dir})
-                         : RunPythonScript("plot_run.py", kFormationPlotScript, {run_dir});
+  const int status =
+      is_sweep ? RunPythonScript("plot_sweep.py", kFormationSweepPlotScript, {run_dir}, quiet)
+               : RunPythonScript("plot_run.py", kFormationPlotScript, {run_dir}, quiet);
   return status == 0 ? kExitOk : kExitBadInput;
 }
 

@@ -111,8 +111,9 @@ int SweepCommand(const SweepCommandOptions& options);
 /// `formation collect`: rebuilds a sweep's tables from the cases done so far.
 int CollectCommand(const std::string& sweep_dir);
 
-/// `formation plot`: draws the figures of a run directory (PNG) with matplotlib.
-int PlotCommand(const std::string& run_dir);
+/// `formation plot`: draws the figures of a run directory (PNG) with matplotlib; `quiet`
+/// leaves out the list of files written.
+int PlotCommand(const std::string& run_dir, bool quiet = false);
 
 /// Options of `formation report`.
 struct ReportCommandOptions {
@@ -131,12 +132,13 @@ int ReportCommand(const ReportCommandOptions& options);
 /// the command left results (ok or unstable); returns the exit code to end with.
 int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet);
 
-/// Runs argv[0] with argv and waits; returns its exit status (or -1).
-int Spawn(std::vector<std::string> arguments);
+/// Runs argv[0] with argv and waits; returns its exit status (or -1). `quiet` sends its
+/// standard output (not its errors) to /dev/null.
+int Spawn(std::vector<std::string> arguments, bool quiet = false);
 
 /// Runs the Python script `name` (next to the executable, else `source_path`) with
 /// /usr/bin/python3; returns its exit status. Throws InputError when it cannot be started.
 int RunPythonScript(const char* name, const char* source_path,
-                    const std::vector<std::string>& arguments);
+                    const std::vector<std::string>& arguments, bool quiet = false);
 
 }  // namespace formation

@@ -31,7 +31,7 @@ bool Stale(const fs::path& output, const fs::path& input) {
 // Draws a run or comparison directory's figures unless they are newer than its log.
 void PlotIfStale(const fs::path& dir, const fs::path& figure, const fs::path& log) {
   if (!Stale(figure, log)) return;
-  if (PlotCommand(dir.string()) != kExitOk) {
+  if (PlotCommand(dir.string(), /*quiet=*/true) != kExitOk) {
     throw InputError(dir.string() + ": the figures could not be drawn (see above)");
   }
 }

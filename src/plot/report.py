@@ -225,8 +225,8 @@ def robot_table(summary, compact=False):
 def run_figures(directory, prefix=""):
     return '<div class="figures">' + "".join([
         figure(os.path.join(directory, "trajectories.png"), prefix + "paths and the formation at a few instants"),
-        figure(os.path.join(directory, "formation_distances.png"), prefix + "distance to the followed robot (desired dashed)"),
-        figure(os.path.join(directory, "formation_angles.png"), prefix + "angle in the followed robot's frame (desired dashed)"),
+        figure(os.path.join(directory, "formation_distances.png"), prefix + "distance to the followed robot (desired dotted)"),
+        figure(os.path.join(directory, "formation_angles.png"), prefix + "angle in the followed robot's frame (desired dotted)"),
         figure(os.path.join(directory, "tracking_errors.png"), prefix + "tracking error |p − p_ref|"),
     ]) + "</div>"
 
@@ -259,7 +259,7 @@ def compare_page(directory, strip_dir):
                "".join(f"<li>{escape(d)}</li>" for d in differences) + "</ul>")
     else:
         top = f'<p class="agree">The two backends agree: no difference worth naming.</p>'
-    headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ",
+    headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ (turned, unwrapped)",
                f"{first} final |e|", f"{second} final |e|", f"{first} settling", f"{second} settling",
                f"{second} backwards", f"{second} collisions"]
     rows, keys = [], []
@@ -280,7 +280,7 @@ def compare_page(directory, strip_dir):
         f'<p class="result">{escape(run_result_line(summaries[b]))}</p>'
         f"{robot_table(summaries[b], compact=True)}"
         + figure(os.path.join(directory, b, "trajectories.png"), f"{b}: paths and the formation")
-        + figure(os.path.join(directory, b, "formation_distances.png"), f"{b}: distances (desired dashed)")
+        + figure(os.path.join(directory, b, "formation_distances.png"), f"{b}: distances (desired dotted)")
         + warnings_section(summaries[b].get("warnings", []), level=4) + "</div>"
         for b in (first, second))
     body = [f"<h1>{escape(title)}</h1>",
@@ -378,6 +378,7 @@ h1 { font-size: 1.6em; margin-bottom: .2em; } h2 { margin-top: 1.6em; border-bot
 .warnings li { color: #8a5300; }
 table { border-collapse: collapse; margin: .6em 0; font-size: .9em; }
 th, td { border: 1px solid #ddd; padding: .25em .6em; text-align: right; }
+td { white-space: nowrap; }
 th:first-child, td:first-child { text-align: left; }
 th { background: #f4f4f4; cursor: pointer; user-select: none; }
 th.asc::after { content: " ▲"; } th.desc::after { content: " ▼"; }

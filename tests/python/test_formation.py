@@ -232,8 +232,14 @@ def test_frames_are_the_frames_formation_render_draws(tmp_path):
         assert numpy.abs(png - frame.astype(float)).mean() < 0.5, name
     # Not a blank image: the scene's colours are there.
     assert len(numpy.unique(frames[0].reshape(-1, 3), axis=0)) > 100
+    # Either GL context draws the same pixels.
+    for gl in ("osmesa", "egl"):
+        again = run.frames(camera="chase", size=(320, 180), times=[1.0, 0.0], gl=gl)
+        assert all(numpy.array_equal(a, b) for a, b in zip(again, frames)), gl
     with pytest.raises(formation.InputError, match="outside the run"):
         run.frames(times=[3.0])
+    with pytest.raises(formation.InputError, match="gl vulkan: unknown GL backend"):
+        run.frames(gl="vulkan")
 
 
 def test_without_pandas_tables_are_dicts_of_numpy_arrays():
