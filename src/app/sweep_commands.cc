@@ -156,7 +156,15 @@ int SweepCommand(const SweepCommandOptions& options) {
     return kExitOk;
   }
   PrepareSweepDirectory(sweep, out, options.force);
-  if (options.slurm) return SubmitToSlurm(sweep, options, out);
+  if (options.slurm) {
+    if (options.report) {
+      std::fprintf(stderr,
+                   "formation: --report: the cases run later on the cluster; `formation report "
+                   "%s` writes the page once `formation collect` has the tables\n",
+                   out.c_str());
+    }
+    return SubmitToSlurm(sweep, options, out);
+  }
 
   SweepOptions run;
   run.out_dir = out;

@@ -304,7 +304,7 @@ def number(text):
     return value if math.isfinite(value) else None
 
 
-def sweep_page(directory):
+def sweep_page(directory, out):
     sweep_name = "sweep"
     keys = []
     with open(os.path.join(directory, "sweep.yaml")) as handle:
@@ -354,7 +354,9 @@ def sweep_page(directory):
     rows, sort = [], []
     for r in worst:
         case = f"cases/{r['case']}/{r['backend']}"
-        link = (f'<a href="{escape(case)}/">{escape(r["case"])}</a>'
+        # Relative to where the page is, so that the sweep directory can move with it.
+        href = os.path.relpath(os.path.join(directory, case), os.path.dirname(os.path.abspath(out)))
+        link = (f'<a href="{escape(href)}/">{escape(r["case"])}</a>'
                 if os.path.isdir(os.path.join(directory, case)) else escape(r["case"]))
         rows.append([link, escape(r["backend"])] + [escape(r[k]) for k in keys] +
                     [status_badge(r["status"]), length(number(r.get("max_final_error"))),
@@ -439,7 +441,7 @@ def main(argv):
     elif os.path.exists(os.path.join(directory, "summary.json")):
         title, body = run_page(directory, strip_dir)
     elif os.path.exists(os.path.join(directory, "results.csv")):
-        title, body = sweep_page(directory)
+        title, body = sweep_page(directory, out)
     else:
         sys.exit(f"{directory}: not a run, comparison or sweep directory")
     temporary = out + ".tmp"

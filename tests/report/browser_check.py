@@ -8,7 +8,9 @@ third-party client). Prints a JSON verdict and exits 1 when any check fails:
   - every <img> decoded (complete, naturalWidth > 0) and there is at least one;
   - nothing but the page itself and data: URIs was requested (no network, no other file);
   - no console error, no uncaught exception, no error logged by the browser;
-and writes a full-page screenshot.
+  - a click on a numeric column's header sorts the table (both ways), and the preview's slider
+    shows another frame;
+and writes a full-page screenshot (before any click).
 """
 import base64
 import json
@@ -101,6 +103,39 @@ IMAGE_CHECK = """(() => {
 })()"""
 
 
+# Then as a reader would use it: sort the first all-numeric column both ways, and move the
+# preview's slider to its end. null where the page has no such table or preview.
+INTERACTION_CHECK = """(() => {
+  const result = {sorted: null, slider: null};
+  const table = document.querySelector('table.sortable');
+  if (table) {
+    const headers = table.tHead.rows[0].cells;
+    const column = c => Array.from(table.tBodies[0].rows).map(r => r.cells[c]);
+    for (let c = 0; c < headers.length; ++c) {
+      const cells = column(c);
+      if (cells.length < 2 || !cells.every(x => x.dataset.sort !== undefined)) continue;
+      headers[c].click();
+      const up = column(c).map(x => parseFloat(x.dataset.sort));
+      headers[c].click();
+      const down = column(c).map(x => parseFloat(x.dataset.sort));
+      result.sorted = up.every((v, i) => i == 0 || up[i - 1] <= v) &&
+                      down.every((v, i) => i == 0 || down[i - 1] >= v) &&
+                      up[0] < up[up.length - 1];
+      break;
+    }
+  }
+  const preview = document.querySelector('.preview');
+  if (preview) {
+    const slider = preview.querySelector('input');
+    const images = preview.querySelectorAll('img');
+    slider.value = images.length - 1;
+    slider.dispatchEvent(new Event('input'));
+    result.slider = images.length > 1 && !images[images.length - 1].hidden && images[0].hidden;
+  }
+  return JSON.stringify(result);
+})()"""
+
+
 def main(argv):
     if len(argv) != 3:
         sys.exit(__doc__)
@@ -129,6 +164,8 @@ def main(argv):
                           captureBeyondViewport=True)["data"]
         with open(screenshot, "wb") as handle:
             handle.write(base64.b64decode(shot))
+        used = json.loads(tools.call("Runtime.evaluate", session, expression=INTERACTION_CHECK,
+                                     returnByValue=True)["result"]["value"])
         requests, errors = [], []
         for event in tools.events:
             method, params = event.get("method"), event.get("params", {})
@@ -146,9 +183,11 @@ def main(argv):
     finally:
         tools.close()
         shutil.rmtree(user_dir, ignore_errors=True)
-    verdict = {"ok": facts["images"] > 0 and not facts["undecoded"] and not requests and not errors,
+    verdict = {"ok": (facts["images"] > 0 and not facts["undecoded"] and not requests and
+                      not errors and used["sorted"] is not False and used["slider"] is not False),
                "images": facts["images"], "undecoded": facts["undecoded"], "requests": requests,
-               "errors": errors, "title": facts["title"], "height": facts["height"]}
+               "errors": errors, "sorted": used["sorted"], "slider": used["slider"],
+               "title": facts["title"], "height": facts["height"]}
     print(json.dumps(verdict))
     return 0 if verdict["ok"] else 1
 

@@ -79,6 +79,8 @@ TEST(Report, ARunPageShowsItsResultTablesFiguresFramesAndPreview) {
   const BrowserVerdict verdict = OpenInBrowser(out / "report.html");
   EXPECT_TRUE(verdict.ok) << verdict.json;
   EXPECT_EQ(verdict.images, 4 + 6 + 41) << verdict.json;
+  EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
+  EXPECT_NE(verdict.json.find("\"slider\": true"), std::string::npos) << verdict.json;
 }
 
 TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
@@ -119,6 +121,7 @@ TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
   EXPECT_TRUE(verdict.ok) << verdict.json;
   // deviation; each side's paths and distances; the overlaid four; six frames.
   EXPECT_EQ(verdict.images, 1 + 2 * 2 + 4 + 6) << verdict.json;
+  EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
 }
 
 TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
@@ -152,6 +155,7 @@ TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
   const BrowserVerdict verdict = OpenInBrowser(out / "sweep" / "report.html");
   EXPECT_TRUE(verdict.ok) << verdict.json;
   EXPECT_GE(verdict.images, 2) << verdict.json;  // the success map and one curve at least
+  EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
 }
 
 TEST(Report, FiguresAreRedrawnWhenTheRunIsNewer) {
