@@ -16,6 +16,7 @@ endfunction()
 
 formation_add_test(fast_math_test common/fast_math_test.cc)
 formation_add_test(number_format_test common/number_format_test.cc)
+formation_add_test(worker_pool_test common/worker_pool_test.cc)
 formation_add_test(random_test common/random_test.cc)
 formation_add_test(scene_loader_test scene/scene_loader_test.cc)
 formation_add_test(expression_test input/expression_test.cc)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "common/error.h"
 #include "common/number_format.h"
@@ -96,6 +97,12 @@ int ExitCodeOf(RunStatus status) {
       return kExitWriteFailed;
   }
   return kExitUnstable;
+}
+
+// --threads: 0 = one per core.
+int ThreadsFor(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 // Frame options as the recorder takes them; throws InputError for a bad size or camera.
@@ -260,6 +267,7 @@ int RunCommand(const RunCommandOptions& options) {
   };
   request.progress = [&progress](double fraction) { progress.Update(fraction); };
   request.stop_requested = options.stop_requested;
+  request.threads = ThreadsFor(options.threads);
   const auto start = std::chrono::steady_clock::now();
   const RunResult result = RunScene(request);
   progress.Finish();
@@ -304,6 +312,7 @@ int CompareCommand(const CompareCommandOptions& options) {
     }
   };
   request.stop_requested = options.stop_requested;
+  request.threads = ThreadsFor(options.threads);
   const CompareResult result = CompareScene(request);
   const RunSummary* summaries[2] = {&result.ideal.summary, &result.bullet.summary};
   const Comparison& comparison = result.comparison;

@@ -46,6 +46,7 @@ struct RunCommandOptions {
   std::string backend = "ideal";  ///< ideal | bullet
   std::string out_dir;            ///< "" = runs/<scene file stem>
   bool force = false;             ///< overwrite a directory that holds a run
+  int threads = 0;                ///< for a large formation's per-robot work; 0 = the cores
   bool quiet = false;             ///< no progress bar, no result line
   bool report = false;            ///< also write DIR/report.html (`formation report`)
   const std::atomic<bool>* stop_requested = nullptr;
@@ -59,6 +60,7 @@ struct CompareCommandOptions {
   SceneOptions scene;
   std::string out_dir;  ///< "" = runs/<scene file stem>_compare
   bool force = false;
+  int threads = 0;  ///< as RunCommandOptions::threads
   bool quiet = false;
   bool report = false;  ///< also write DIR/report.html
   const std::atomic<bool>* stop_requested = nullptr;

@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(BackendNameList()));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
+  run_app
+      ->add_option("--threads", run.threads,
+                   "Threads for a large formation's robots (0 = one per core); the results are "
+                   "the same bytes for any count (the ideal backend; Bullet uses one)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   run_app->add_flag("--report", run.report,
                     "Also write DIR/report.html at the end (as `formation report DIR`)");
   run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
@@ -124,6 +130,12 @@ int main(int argc, char** argv) {
   compare_app->add_option("--out", compare.out_dir,
                           "Comparison directory (default: runs/<scene file stem>_compare)");
   compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
+  compare_app
+      ->add_option("--threads", compare.threads,
+                   "Threads for a large formation's robots (0 = one per core); the results are "
+                   "the same bytes for any count (the ideal backend; Bullet uses one)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   compare_app->add_flag("--report", compare.report,
                         "Also write DIR/report.html at the end (as `formation report DIR`)");
   compare_app->add_flag("-q,--quiet", compare.quiet, "No progress bars or table");

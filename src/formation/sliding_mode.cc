@@ -238,7 +238,13 @@ void FormationController::TrueReferences(double t, const RobotStates& truth,
 
 void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
                                        ControllerMemory* memory, ControlOutput* out) const {
-  const LevelRange range = levels_[level];
+  ComputeRobots(level, levels_[level].begin, levels_[level].end, t, states, memory, out);
+}
+
+void FormationController::ComputeRobots(int level, int begin, int end, double t,
+                                        const RobotStates& states, ControllerMemory* memory,
+                                        ControlOutput* out) const {
+  const LevelRange range{begin, end};
   double* direction = memory->direction.data();
   double* vbar_sign = out->vbar_sign.data();
   double* v_cmd = out->commands.v_cmd.data();
@@ -273,6 +279,7 @@ void FormationController::ComputeLevel(int level, double t, const RobotStates& s
   // already updated above, which changes nothing: the new s depends only on V and the old s.
   for (size_t m = moving_of_level_[level].first; m < moving_of_level_[level].second; ++m) {
     const int i = moving_[m].first;
+    if (i < begin || i >= end) continue;
     const FollowedRobot followed = Received(f, i);
     const TrackingTarget target = MovingSlot(followed, moving_[m].second.At(t));
     const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],

@@ -127,6 +127,10 @@ class FormationController {
   /// updates their directions in *memory. It reads nothing of other robots.
   void ComputeLevel(int level, double t, const RobotStates& states, ControllerMemory* memory,
                     ControlOutput* out) const;
+  /// The same for the robots [begin, end) of that level only: parts of a level may be
+  /// computed on different threads, each writing only its own robots' elements.
+  void ComputeRobots(int level, int begin, int end, double t, const RobotStates& states,
+                     ControllerMemory* memory, ControlOutput* out) const;
 
   /// Replaces the followers' desired positions at t in *out by their true slots: from the
   /// true states of the robots they follow (what the logs and metrics compare against when

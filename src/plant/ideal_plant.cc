@@ -6,6 +6,12 @@
 #include "core/obstacles.h"
 
 namespace formation {
+namespace {
+
+// Robots per part when Advance is spread over threads (~40 ns per robot and step).
+constexpr int kRobotsPerPart = 1024;
+
+}  // namespace
 
 IdealPlant::IdealPlant(const Scene& scene, std::vector<double> footprint_radius)
     : disturbances_(scene),
@@ -88,7 +94,10 @@ std::vector<std::string> IdealPlant::RunWarnings() const {
 
 void IdealPlant::MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                                      std::vector<double>* rates) {
+  std::unique_lock<std::mutex> lock(disturbances_mutex_);
+  // Parts of one level ask for the same t: the table is filled once and then only read.
   const std::vector<DisturbanceValue>& w = disturbances_.At(t);
+  lock.unlock();
   for (int i = begin; i < end; ++i) {
     (*rates)[i] =
         lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;
@@ -100,11 +109,20 @@ void IdealPlant::Advance(const Commands& commands, double t, double dt) {
   // reads only contiguous arrays and vectorises.
   const int count = states_.size();
   const double stage_time[3] = {t, t + 0.5 * dt, t + dt};
+  for (int stage = 0; stage < 3; ++stage)
+    stage_disturbances_[stage] = disturbances_.At(stage_time[stage]);
+  // Robots in parts on the workers: each reads and writes only its own elements.
+  ForEachPart(workers_, 0, count, kRobotsPerPart,
+              [&](int begin, int end) { AdvanceRobots(begin, end, commands, dt); });
+  if (!obstacles_.empty()) RecordOverlaps(t + dt);
+}
+
+void IdealPlant::AdvanceRobots(int begin, int end, const Commands& commands, double dt) {
   double* const wv[3] = {wv_start_.data(), wv_mid_.data(), wv_end_.data()};
   double* const wt[3] = {wt_start_.data(), wt_mid_.data(), wt_end_.data()};
   for (int stage = 0; stage < 3; ++stage) {
-    const std::vector<DisturbanceValue>& w = disturbances_.At(stage_time[stage]);
-    for (int i = 0; i < count; ++i)
+    const std::vector<DisturbanceValue>& w = stage_disturbances_[stage];
+    for (int i = begin; i < end; ++i)
       wv[stage][i] = w[group_[i]].v, wt[stage][i] = w[group_[i]].theta;
   }
   double* x_out = states_.x.data();
@@ -114,7 +132,7 @@ void IdealPlant::Advance(const Commands& commands, double t, double dt) {
   const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
   // Each robot reads and writes only its own elements of these distinct arrays.
 #pragma GCC ivdep
-  for (int i = 0; i < count; ++i) {
+  for (int i = begin; i < end; ++i) {
     const double lv = lambda_v_[i], lt = lambda_theta_[i];
     const double vc = commands.v_cmd[i], tc = commands.theta_cmd[i];
     const double x = x_out[i], y = y_out[i], v = v_out[i], th = theta_out[i];
@@ -143,7 +161,6 @@ void IdealPlant::Advance(const Commands& commands, double t, double dt) {
     v_out[i] = v + sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     theta_out[i] = th + sixth_dt * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
   }
-  if (!obstacles_.empty()) RecordOverlaps(t + dt);
 }
 
 }  // namespace formation

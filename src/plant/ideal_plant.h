@@ -11,6 +11,7 @@
 // robot, the time its footprint (a circle of the robot model's footprint radius) overlapped
 // one, sampled at every control instant.
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -34,18 +35,25 @@ class IdealPlant final : public Plant {
   void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                            std::vector<double>* rates) override;
   void Advance(const Commands& commands, double t, double dt) override;
+  void UseWorkers(WorkerPool* workers) override { workers_ = workers; }
   /// With obstacles: each robot's time overlapping them; otherwise none.
   std::vector<PlantRobotFacts> RobotFacts() const override;
   std::string ReportJson() const override;
   std::vector<std::string> RunWarnings() const override;
 
  private:
+  // RK4 over [t, t + dt] for the robots [begin, end), with stage_disturbances_ set.
+  void AdvanceRobots(int begin, int end, const Commands& commands, double dt);
+
   RobotStates start_;
   RobotStates states_;
   std::vector<double> lambda_v_;      // [1/s]
   std::vector<double> lambda_theta_;  // [1/s]
   DisturbanceTable disturbances_;
-  std::vector<int> group_;  // disturbance group of each robot
+  std::mutex disturbances_mutex_;  // parts of a level measure heading rates at once
+  WorkerPool* workers_ = nullptr;
+  std::vector<DisturbanceValue> stage_disturbances_[3];  // at t, t + dt/2, t + dt
+  std::vector<int> group_;                               // disturbance group of each robot
   // Disturbances at the three RK4 stage times, one value per robot, reused every step.
   std::vector<double> wv_start_, wv_mid_, wv_end_, wt_start_, wt_mid_, wt_end_;
   // Obstacles: the footprints and, per robot, control instants spent overlapping one.

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/worker_pool.h"
 #include "core/robot_state.h"
 
 namespace formation {
@@ -45,6 +46,11 @@ class Plant {
 
   /// Holds `commands` over [t, t + dt] and advances every robot to t + dt.
   virtual void Advance(const Commands& commands, double t, double dt) = 0;
+
+  /// Threads the plant may spread its per-robot work over (Advance, and MeasureHeadingRates
+  /// being called for parts of a level at once), with the same results; null = none. A plant
+  /// that cannot split its work ignores them.
+  virtual void UseWorkers(WorkerPool* /*workers*/) {}
 
   /// Why the plant cannot go on, or "" while it is healthy (a body that flipped, left the
   /// ground or went non-finite). The simulator checks it after every Advance.

@@ -101,7 +101,8 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
                   const std::vector<TrajectorySink*>& extra_sinks, bool keep_logs_in_memory,
                   const std::function<void(const std::vector<std::string>&)>& started,
                   const std::function<void(double)>& progress,
-                  const std::atomic<bool>* stop_requested) {
+                  const std::atomic<bool>* stop_requested, int threads) {
+  FORMATION_DEMAND(threads >= 1);
   const std::string& backend = prepared.backend->name;
   Plant& plant = *prepared.built.plant;
   RunResult result;
@@ -145,7 +146,11 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
   options.sink = &sink;
   options.progress = progress;
   options.stop_requested = stop_requested;
+  std::unique_ptr<WorkerPool> workers;
+  if (threads > 1) workers = std::make_unique<WorkerPool>(threads);
+  options.workers = workers.get();
   result.summary = Simulate(scene, controller, plant, options);
+  result.summary.threads = threads;
   for (TrajectorySink* each : sinks) {
     if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
   }
@@ -169,7 +174,7 @@ RunResult RunScene(const RunRequest& request) {
   Prepared prepared = Prepare(scene, request.backend, out, request.outputs);
   if (!out.empty()) RefuseToOverwrite(out, "summary.json", "a run", request.overwrite);
   return Execute(scene, prepared, out, request.outputs, request.sinks, request.keep_logs_in_memory,
-                 request.started, request.progress, request.stop_requested);
+                 request.started, request.progress, request.stop_requested, request.threads);
 }
 
 CompareResult CompareScene(const CompareRequest& request) {
@@ -202,7 +207,7 @@ CompareResult CompareScene(const CompareRequest& request) {
         [&](double fraction) {
           if (request.progress) request.progress(backend, fraction);
         },
-        request.stop_requested);
+        request.stop_requested, request.threads);
     if (request.finished) request.finished(backend, *runs[b]);
   }
   result.comparison =

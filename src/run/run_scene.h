@@ -48,6 +48,9 @@ struct RunRequest {
   /// Called now and then with the fraction of the run done.
   std::function<void(double fraction)> progress;
   const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
+  /// Threads for one large formation's per-robot work (the ideal backend's law and plant),
+  /// ≥ 1; the results are the same bytes for any count.
+  int threads = 1;
 };
 
 /// How a run went.
@@ -78,6 +81,7 @@ struct CompareRequest {
   /// Called when each backend's run is over.
   std::function<void(const std::string& backend, const RunResult& result)> finished;
   const std::atomic<bool>* stop_requested = nullptr;
+  int threads = 1;  ///< as RunRequest's
 };
 
 struct CompareResult {

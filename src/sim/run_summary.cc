@@ -91,7 +91,8 @@ std::string TimingJson(const RunSummary& summary) {
   std::string out = "{\n  \"backend\": " + JsonString(summary.backend) +
                     ",\n  \"simulated_time\": " + Number(summary.simulated_time) +
                     ",\n  \"wall_time\": " + Number(summary.wall_time) +
-                    ",\n  \"real_time_factor\": " + Number(summary.real_time_factor);
+                    ",\n  \"real_time_factor\": " + Number(summary.real_time_factor) +
+                    ",\n  \"threads\": " + std::to_string(summary.threads);
   for (const auto& [part, seconds] : summary.plant_wall_times) {
     out += ",\n  " + JsonString("wall_time_" + part) + ": " + Number(seconds);
   }

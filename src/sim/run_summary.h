@@ -74,6 +74,7 @@ struct RunSummary {
   std::string plant_report = "{}";  ///< the backend's own facts, a JSON object (Plant::ReportJson)
   /// Wall time inside parts of the backend [s], e.g. {"physics", 1.9} (Plant::WallTimes).
   std::vector<std::pair<std::string, double>> plant_wall_times;
+  int threads = 1;  ///< threads the run was given (timing.json; the results do not depend on it)
 };
 
 /// summary.json: the run's results (non-finite numbers as null), no wall-clock times.

@@ -1,9 +1,10 @@
 #include "sim/simulator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <map>
+#include <limits>
 
 #include "common/number_format.h"
 #include "formation_version.h"
@@ -14,6 +15,9 @@ namespace {
 
 // A state beyond this has left any experiment; treat it as divergence, not a result.
 constexpr double kDivergenceBound = 1e6;  // [m], [m/s] and [rad]
+// Robots per part of the per-robot work when it is spread over threads: a part must be worth
+// the threads' meeting (a few microseconds) at ~75 ns per robot and step.
+constexpr int kRobotsPerPart = 512;
 
 // Per-robot running sums behind RobotMetrics.
 struct MetricsAccumulator {
@@ -25,10 +29,11 @@ struct MetricsAccumulator {
   std::vector<double> vbar_sign;    // at the previous step
   std::vector<long> vbar_sign_flips;
   std::vector<long> last_flip_step;  // −1 = none
-  // Steps of each chattering candidate's last kChatterFlipsPerSecond flips (a ring), kept
-  // only for robots that flip at all; and the first time each exceeded the rate [s].
-  std::map<int, std::vector<long>> recent_flips;
-  std::map<int, double> chatter_time;
+  // Steps of each robot's last kChatterFlipsPerSecond flips (a ring, empty until it flips),
+  // and the first time it exceeded the rate [s] (NaN = never). One element per robot, so
+  // that parts of the formation can be added up on different threads.
+  std::vector<std::vector<long>> recent_flips;
+  std::vector<double> chatter_time;
   long quarter_steps = 0;
 
   explicit MetricsAccumulator(int count)
@@ -39,17 +44,21 @@ struct MetricsAccumulator {
         final_error(count, 0.0),
         vbar_sign(count, 0.0),
         vbar_sign_flips(count, 0),
-        last_flip_step(count, -1) {}
+        last_flip_step(count, -1),
+        recent_flips(count),
+        chatter_time(count, std::numeric_limits<double>::quiet_NaN()) {}
 
-  void Add(long k, double dt, bool in_last_quarter, const RobotStates& states,
+  bool chattered(int i) const { return !std::isnan(chatter_time[i]); }
+
+  // Step k of the robots [begin, end); CountStep once per step.
+  void CountStep(bool in_last_quarter) { quarter_steps += in_last_quarter; }
+  void Add(int begin, int end, long k, double dt, bool in_last_quarter, const RobotStates& states,
            const ControlOutput& control) {
-    const int count = states.size();
-    quarter_steps += in_last_quarter;
-    for (int i = 0; i < count; ++i) {
+    for (int i = begin; i < end; ++i) {
       if (k > 0 && control.vbar_sign[i] != vbar_sign[i]) AddFlip(i, k, dt);
       vbar_sign[i] = control.vbar_sign[i];
     }
-    for (int i = 0; i < count; ++i) {
+    for (int i = begin; i < end; ++i) {
       const double ex = states.x[i] - control.x_ref[i];
       const double ey = states.y[i] - control.y_ref[i];
       const double e2 = ex * ex + ey * ey;
@@ -72,21 +81,18 @@ struct MetricsAccumulator {
     }
     // ring[slot] is the flip kChatterFlipsPerSecond flips ago: this one is one more within
     // a second when that one is less than a second back.
-    if (static_cast<double>(k - ring[slot]) * dt < 1.0 && !chatter_time.count(i)) {
+    if (static_cast<double>(k - ring[slot]) * dt < 1.0 && !chattered(i)) {
       chatter_time[i] = static_cast<double>(k) * dt;
     }
     ring[slot] = k;
   }
 };
 
-// Finds the first robot and variable that is non-finite or beyond kDivergenceBound; returns
-// "" when all are fine.
-std::string FindBadValue(const Scene& scene, const RobotStates& states,
-                         const ControlOutput& control) {
-  const int count = states.size();
-  // Fast path: one pass with no branches per robot.
+// The largest magnitude of the robots [begin, end)'s states and commands; NaN when one is NaN.
+double WorstMagnitude(int begin, int end, const RobotStates& states, const ControlOutput& control) {
+  // One pass with no branches per robot.
   double worst = 0.0;
-  for (int i = 0; i < count; ++i) {
+  for (int i = begin; i < end; ++i) {
     const double m = std::max({std::abs(states.x[i]), std::abs(states.y[i]), std::abs(states.v[i]),
                                std::abs(states.theta[i]), std::abs(control.commands.v_cmd[i]),
                                std::abs(control.commands.theta_cmd[i])});
@@ -94,7 +100,14 @@ std::string FindBadValue(const Scene& scene, const RobotStates& states,
     // std::max drops NaN depending on argument order; catch it explicitly.
     if (m != m) worst = m;
   }
-  if (worst <= kDivergenceBound) return "";
+  return worst;
+}
+
+// Finds the first robot and variable that is non-finite or beyond kDivergenceBound (once
+// WorstMagnitude said there is one).
+std::string FindBadValue(const Scene& scene, const RobotStates& states,
+                         const ControlOutput& control) {
+  const int count = states.size();
   for (int i = 0; i < count; ++i) {
     const std::pair<const char*, double> values[] = {{"x", states.x[i]},
                                                      {"y", states.y[i]},
@@ -153,6 +166,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   MetricsAccumulator metrics(count);
 
   plant.Reset();
+  plant.UseWorkers(options.workers);
   for (state.step = 0;; ++state.step) {
     const long k = state.step;
     const double t = state.t = static_cast<double>(k) * dt;
@@ -163,22 +177,31 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     const RobotStates& measured = sensors.exact() ? truth : measured_states;
     // Communicate and compute, level by level: a follower receives what the robot it follows
     // broadcast after computing its command at this instant, with its measured heading rate.
+    // Each robot reads what the robots of earlier levels computed and writes only its own
+    // elements, so the robots of one level may be computed in parts on several threads.
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       const LevelRange range = controller.levels()[level];
-      if (level > 0) {
-        links.Deliver(range, k, measured, control.commands, control.heading_rate, &state.links,
-                      &control.followed);
-      }
-      controller.ComputeLevel(static_cast<int>(level), t, measured, &state.memory, &control);
-      plant.MeasureHeadingRates(range.begin, range.end, control.commands, t, &control.heading_rate);
-      if (!sensors.exact()) {
-        sensors.MeasureRates(range.begin, range.end, &state.noise, &control.heading_rate);
-      }
+      ForEachPart(options.workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
+        if (level > 0) {
+          links.Deliver({begin, end}, k, measured, control.commands, control.heading_rate,
+                        &state.links, &control.followed);
+        }
+        controller.ComputeRobots(static_cast<int>(level), begin, end, t, measured, &state.memory,
+                                 &control);
+        plant.MeasureHeadingRates(begin, end, control.commands, t, &control.heading_rate);
+        if (!sensors.exact()) sensors.MeasureRates(begin, end, &state.noise, &control.heading_rate);
+      });
     }
-    // Stop on numerical trouble, keeping what was logged.
-    if (const std::string bad = FindBadValue(scene, truth, control); !bad.empty()) {
+    // Stop on numerical trouble, keeping what was logged. Checked in parts; which robot and
+    // variable is found again on one thread, so the message does not depend on the parts.
+    std::atomic<bool> diverged{false};
+    ForEachPart(options.workers, 0, count, kRobotsPerPart, [&](int begin, int end) {
+      if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
+    });
+    if (diverged) {
       summary.status = RunStatus::kUnstable;
-      summary.message = "unstable at t = " + FormatTime(t) + " s: " + bad;
+      summary.message =
+          "unstable at t = " + FormatTime(t) + " s: " + FindBadValue(scene, truth, control);
       break;
     }
     // Log: ground truth and what the controllers used. With noisy sensors or late links the
@@ -193,7 +216,11 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
       }
       controller.TrueReferences(t, truth, &control);
     }
-    metrics.Add(k, dt, k >= last_quarter_start, truth, control);
+    const bool in_last_quarter = k >= last_quarter_start;
+    ForEachPart(options.workers, 0, count, kRobotsPerPart, [&](int begin, int end) {
+      metrics.Add(begin, end, k, dt, in_last_quarter, truth, control);
+    });
+    metrics.CountStep(in_last_quarter);
     summary.steps = k;
     summary.simulated_time = t;
     if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, control)) {
@@ -222,7 +249,9 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.plant_report = plant.ReportJson();
   summary.plant_wall_times = plant.WallTimes();
   for (std::string& warning : plant.RunWarnings()) summary.warnings.push_back(std::move(warning));
-  for (const auto& [i, time] : metrics.chatter_time) {
+  for (int i = 0; i < count; ++i) {
+    if (!metrics.chattered(i)) continue;
+    const double time = metrics.chatter_time[i];
     summary.warnings.push_back(
         "robot " + scene.robots[i].name + ": the sign of V̄ flipped more than " +
         std::to_string(kChatterFlipsPerSecond) + " times within a second (first at t = " +
@@ -255,7 +284,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     m.backwards_fraction =
         static_cast<double>(metrics.backwards_steps[i]) / static_cast<double>(summary.steps + 1);
     m.vbar_sign_flips = metrics.vbar_sign_flips[i];
-    m.vbar_chatter = metrics.chatter_time.count(i) > 0;
+    m.vbar_chatter = metrics.chattered(i);
     if (static_cast<size_t>(i) < facts.size()) m.plant = facts[i];
     m.last_vbar_sign_flip_time =
         metrics.last_flip_step[i] < 0 ? -1.0 : static_cast<double>(metrics.last_flip_step[i]) * dt;

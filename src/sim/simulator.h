@@ -26,6 +26,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/worker_pool.h"
 #include "core/trajectory_sink.h"
 #include "formation/sliding_mode.h"
 #include "plant/plant.h"
@@ -58,6 +59,10 @@ struct RunOptions {
   std::function<void(double fraction)> progress;
   /// Set from a signal handler to end the run early with status interrupted.
   const std::atomic<bool>* stop_requested = nullptr;
+  /// Threads for the per-robot work of large formations (the controller, the checks and
+  /// metrics, and the plant where it can); null = the calling thread only. The results are
+  /// the same bytes either way.
+  WorkerPool* workers = nullptr;
 };
 
 /// Runs `scene` on `plant` with `controller` and returns the summary (status, metrics, timing).

@@ -143,3 +143,61 @@ TEST(Backends, TheTableNamesEachBackendOnce) {
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+// A formation large enough to be split over threads: 1200 followers of the leader, 1300 that
+// follow those (a second level), some with a shape that changes, some reversing (hysteresis),
+// and a disturbance per robot for a few.
+std::string LargeFormationYaml() {
+  std::string yaml =
+      "name: large\ntime: {duration: 0.5, dt: 0.001, log_every: 0.05}\n"
+      "controller: {v_max: 3.0, omega_max: 20.0}\n"
+      "disturbance: {v: \"sin(t)\", theta: \"cos(2*t)\"}\n"
+      "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0.78}, path: {x: \"-5*sin(t/5)\","
+      " y: \"t/5\"}}\nfollowers:\n";
+  for (int i = 0; i < 2500; ++i) {
+    const bool second = i >= 1200;
+    const double distance = 1.0 + 0.01 * (i % 97);
+    const double angle = -1.5 + 3.0 * (i % 31) / 30.0;
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", follows: " + (second ? "f" + std::to_string(i - 1200) : std::string("leader")) +
+            ", distance: " +
+            (i % 211 == 0 ? "\"" + std::to_string(distance) + " + 0.2*sin(t)\""
+                          : std::to_string(distance)) +
+            ", angle: " + std::to_string(angle) + ", start: {x: " + std::to_string(0.3 * (i % 50)) +
+            ", y: " + std::to_string(0.3 * (i / 50)) + ", v: " + (i % 7 == 0 ? "-0.2" : "0.3") +
+            ", theta: " + std::to_string(0.1 * (i % 60)) + "}" +
+            (i % 5 == 0 ? ", controller: {low_speed: hysteresis}" : "") +
+            (i % 301 == 0 ? ", disturbance: {v: \"0.5*sin(3*t)\", theta: \"0\"}" : "") + "}\n";
+  }
+  return yaml;
+}
+
+TEST(RunScene, ALargeFormationGivesTheSameBytesOnAnyNumberOfThreads) {
+  const Scene scene = ParseScene(LargeFormationYaml(), "large.yaml");
+  ASSERT_EQ(scene.robots.size(), 2501u);
+  std::string trajectory, summary;
+  for (int threads : {1, 2, 3, 4}) {
+    const fs::path dir = FreshTempDirectory("run_threads_" + std::to_string(threads));
+    RunRequest request;
+    request.scene = &scene;
+    request.out_dir = dir.string();
+    request.threads = threads;
+    const RunResult result = RunScene(request);
+    ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
+    EXPECT_EQ(result.summary.threads, threads);
+    if (threads == 1) {
+      trajectory = ReadFile(dir / "trajectory.csv");
+      summary = ReadFile(dir / "summary.json");
+      ASSERT_GT(trajectory.size(), 1000000u);
+      continue;
+    }
+    EXPECT_TRUE(ReadFile(dir / "trajectory.csv") == trajectory) << threads << " threads";
+    EXPECT_EQ(ReadFile(dir / "summary.json"), summary) << threads << " threads";
+  }
+}
+
+}  // namespace
+}  // namespace formation

@@ -68,6 +68,35 @@ BENCHMARK(BM_IdealRobotSteps)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The same formations on a pool of threads (the caller and threads − 1 workers), logging off:
+// the target is ≥ 1.8x at 10 000 robots on two.
+void BM_IdealThreads(benchmark::State& state) {
+  const int followers = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const double duration = std::max(0.1, std::round(2e7 / (followers + 1) / 1000.0) / 1000.0);
+  const Scene scene = ParseScene(WideFormationYaml(followers, duration), "bench.yaml");
+  const FormationController controller(scene);
+  IdealPlant plant(scene);
+  WorkerPool workers(threads);
+  long robot_steps = 0;
+  for (auto _ : state) {
+    RunOptions options;
+    options.workers = &workers;
+    const RunSummary summary = Simulate(scene, controller, plant, options);
+    if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
+    robot_steps += (summary.steps) * static_cast<long>(scene.robots.size());
+  }
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
+  state.counters["robots"] = static_cast<double>(scene.robots.size());
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_IdealThreads)
+    ->ArgsProduct({{1000, 10000}, {1, 2}})
+    ->ArgNames({"followers", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // What sensing and communication cost: the same 1 + 100 robot formation, logging off, with
 // everything ideal (0), a periodic, delayed and lossy link on every follower (1), and that plus
 // noisy sensors on every robot (2). The bound: at most 1.5x of (0) with both on.
