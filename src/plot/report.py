@@ -76,10 +76,11 @@ def data_uri(path, mime):
         return f"data:{mime};base64," + base64.b64encode(handle.read()).decode("ascii")
 
 
-def figure(path, caption):
+def figure(path, caption, wide=False):
     if not os.path.exists(path):
         return ""
-    return (f'<figure><img src="{data_uri(path, "image/png")}" alt="{escape(caption)}">'
+    kind = ' class="wide"' if wide else ""
+    return (f'<figure{kind}><img src="{data_uri(path, "image/png")}" alt="{escape(caption)}">'
             f"<figcaption>{escape(caption)}</figcaption></figure>")
 
 
@@ -331,7 +332,8 @@ def sweep_page(directory, out):
                      if name.startswith("sweep_") and name.endswith(".png"))
     figures.sort(key=lambda name: (name != "sweep_success.png", "success" not in name, name))
     body.append("<h2>Figures</h2><div class=\"figures\">" + "".join(
-        figure(os.path.join(directory, name), name[len("sweep_"):-len(".png")].replace("_", " "))
+        figure(os.path.join(directory, name), name[len("sweep_"):-len(".png")].replace("_", " "),
+               wide=name == "sweep_success.png")
         for name in figures) + "</div>")
     headers = ["point", "backend"] + keys + ["samples", "success", "max final |e| (median)",
                                              "max settling (median)"]
@@ -349,11 +351,17 @@ def sweep_page(directory, out):
     def badness(row):
         error = number(row.get("max_final_error"))
         return (row["status"] == "ok", -(error if error is not None else math.inf))
-    worst = sorted(results, key=badness)[:10]
+    # The "compare" rows of a sweep on both backends have no errors of their own.
+    ranked = [r for r in results if r["status"] != "ok" or number(r.get("max_final_error")) is not None]
+    worst = sorted(ranked, key=badness)[:10]
+    # Case directories are numbered with leading zeros (cases/007 of a thousand).
+    cases_dir = os.path.join(directory, "cases")
+    case_names = {str(int(name)): name for name in (os.listdir(cases_dir) if os.path.isdir(cases_dir) else [])
+                  if name.isdigit()}
     headers = ["case", "backend"] + keys + ["status", "max final |e|", "max settling", "message"]
     rows, sort = [], []
     for r in worst:
-        case = f"cases/{r['case']}/{r['backend']}"
+        case = f"cases/{case_names.get(r['case'], r['case'])}/{r['backend']}"
         # Relative to where the page is, so that the sweep directory can move with it.
         href = os.path.relpath(os.path.join(directory, case), os.path.dirname(os.path.abspath(out)))
         link = (f'<a href="{escape(href)}/">{escape(r["case"])}</a>'
@@ -386,6 +394,7 @@ th { background: #f4f4f4; cursor: pointer; user-select: none; }
 th.asc::after { content: " ▲"; } th.desc::after { content: " ▼"; }
 .figures { display: flex; flex-wrap: wrap; gap: 1em; }
 figure { margin: 0; } figure img { max-width: 620px; width: 100%; border: 1px solid #eee; }
+figure.wide { flex-basis: 100%; } figure.wide img { max-width: 100%; }
 figcaption { color: #555; font-size: .85em; }
 .strip { display: flex; flex-wrap: wrap; gap: .5em; } .strip img { width: 240px; }
 .sides { display: flex; gap: 1.5em; } .side { flex: 1; min-width: 0; }

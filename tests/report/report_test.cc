@@ -147,11 +147,15 @@ TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
   EXPECT_NE(html.find("4 cases, 4 runs"), std::string::npos);
   EXPECT_NE(html.find("<th>controller.k</th>"), std::string::npos);
   EXPECT_NE(html.find("<th>amp</th>"), std::string::npos);
-  // The worst cases link to their directories, which exist.
-  std::smatch match;
-  ASSERT_TRUE(std::regex_search(html, match, std::regex("href=\"(cases/[0-9]+/ideal)/\"")))
-      << "no link to a case";
-  EXPECT_TRUE(fs::is_directory(out / "sweep" / std::string(match[1])));
+  // Every worst case links to its directory, which exists (cases/0 ... cases/3 here).
+  const std::regex link("href=\"(cases/[0-9]+/ideal)/\"");
+  int links = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
+       ++it) {
+    EXPECT_TRUE(fs::is_directory(out / "sweep" / std::string((*it)[1]))) << (*it)[1];
+    ++links;
+  }
+  EXPECT_EQ(links, 4);
   const BrowserVerdict verdict = OpenInBrowser(out / "sweep" / "report.html");
   EXPECT_TRUE(verdict.ok) << verdict.json;
   EXPECT_GE(verdict.images, 2) << verdict.json;  // the success map and one curve at least
