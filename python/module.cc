@@ -218,13 +218,16 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "run",
       [](const Scene& scene, const std::string& backend, const std::string& out, bool logs,
-         bool overwrite) {
+         bool overwrite, int threads) {
+        if (threads < 1)
+          throw InputError("threads = " + std::to_string(threads) + ": must be >= 1");
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
         RunRequest request;
         request.scene = &scene;
         request.backend = backend;
         request.out_dir = out;
+        request.threads = threads;
         request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
         request.overwrite = overwrite;
         if (logs) request.sinks = {&columns};
@@ -239,7 +242,8 @@ PYBIND11_MODULE(_core, m) {
         interrupt.RaiseIfInterrupted();
         return RunDict(std::move(result), logs ? &columns : nullptr);
       },
-      py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
+      py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
+      py::arg("threads"));
 
   m.def(
       "compare",

@@ -48,6 +48,14 @@ for mode, label in enumerate(labels):
         base = 1e9 / perception[0]["robot_steps_per_s"]
         print(f"| {label} | {ns:.0f} ns | {ns / base:.2f}x |")
 print()
+print("| ideal backend on threads (`--threads`), logging off | robots | threads | robot-steps/s | against one thread |")
+print("|---|---:|---:|---:|---:|")
+threaded = {(int(b["robots"]), int(b["threads"])): b for b in data["benchmarks"] if b["name"].startswith("BM_IdealThreads")}
+for (robots, threads), b in sorted(threaded.items()):
+    one = threaded.get((robots, 1))
+    ratio = b["robot_steps_per_s"] / one["robot_steps_per_s"] if one else float("nan")
+    print(f"| wide formation | {robots} | {threads} | {b['robot_steps_per_s'] / 1e6:.1f} M | {ratio:.2f}x |")
+print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
 print()
 print("| Bullet backend | robots | physics steps per simulated second | real-time factor |")

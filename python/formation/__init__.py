@@ -180,14 +180,16 @@ def _read_csv(path):
                                      encoding=None, unpack=True)))
 
 
-def run(scene, backend="ideal", out=None, logs=True, overwrite=False):
+def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1):
     """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
     ``out=None`` keeps everything in memory; ``out=DIR`` also writes the run directory as
     ``formation run --out DIR`` does. ``logs=False`` keeps no trajectory (and writes only the
-    summary), for long runs whose log would not fit in memory. Raises InputError for bad
-    input; an unstable run comes back with ``status == "unstable"``."""
+    summary), for long runs whose log would not fit in memory. ``threads`` spreads a large
+    formation's robots over threads (``--threads``; the same numbers for any count). Raises
+    InputError for bad input; an unstable run comes back with ``status == "unstable"``."""
     scene = load_scene(scene)
-    result = _core.run(scene._core, backend, os.fspath(out) if out else "", logs, overwrite)
+    result = _core.run(scene._core, backend, os.fspath(out) if out else "", logs, overwrite,
+                       int(threads))
     return Run(scene, backend, result, os.fspath(out) if out else None)
 
 

@@ -257,3 +257,21 @@ def test_without_pandas_tables_are_dicts_of_numpy_arrays():
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                             env=os.environ)
     assert result.stdout.strip() == "ok", result.stderr
+
+
+def test_threads_give_the_same_numbers():
+    # 1 + 1100 followers: enough robots for the law and the plant to be split in parts.
+    followers = "".join(
+        f"  - {{name: f{i}, distance: {1 + 0.01 * (i % 90)}, angle: {-1.2 + 0.1 * (i % 25)},"
+        f" start: {{x: {-0.2 * (i % 40)}, y: {0.2 * (i // 40)}, v: 0.3, theta: 0.5}}}}\n"
+        for i in range(1100))
+    scene = formation.load_scene(
+        "name: wide\ntime: {duration: 0.2, dt: 0.001, log_every: 0.01}\n"
+        "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: t, y: '0'}}\n"
+        "followers:\n" + followers)
+    one = formation.run(scene, threads=1)
+    two = formation.run(scene, threads=2)
+    assert one.trajectory.equals(two.trajectory)
+    assert one.summary == two.summary
+    with pytest.raises(formation.InputError, match="threads = 0"):
+        formation.run(scene, threads=0)
