@@ -179,6 +179,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // broadcast after computing its command at this instant, with its measured heading rate.
     // Each robot reads what the robots of earlier levels computed and writes only its own
     // elements, so the robots of one level may be computed in parts on several threads.
+    std::atomic<bool> diverged{false};
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       const LevelRange range = controller.levels()[level];
       ForEachPart(options.workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
@@ -190,14 +191,12 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
                                  &control);
         plant.MeasureHeadingRates(begin, end, control.commands, t, &control.heading_rate);
         if (!sensors.exact()) sensors.MeasureRates(begin, end, &state.noise, &control.heading_rate);
+        // Numerical trouble, found by the part that computed the robot (every robot once).
+        if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
       });
     }
-    // Stop on numerical trouble, keeping what was logged. Checked in parts; which robot and
-    // variable is found again on one thread, so the message does not depend on the parts.
-    std::atomic<bool> diverged{false};
-    ForEachPart(options.workers, 0, count, kRobotsPerPart, [&](int begin, int end) {
-      if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
-    });
+    // Stop on numerical trouble, keeping what was logged. Which robot and variable is found
+    // again on one thread, so the message does not depend on the parts.
     if (diverged) {
       summary.status = RunStatus::kUnstable;
       summary.message =

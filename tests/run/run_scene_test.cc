@@ -175,6 +175,32 @@ std::string LargeFormationYaml() {
   return yaml;
 }
 
+TEST(RunScene, ALargeFormationDivergesTheSameWayOnAnyNumberOfThreads) {
+  std::string yaml = LargeFormationYaml();
+  const std::string time = "{duration: 0.5, dt: 0.001, log_every: 0.05}";
+  yaml.replace(yaml.find(time), time.size(), "{duration: 20, dt: 0.05, log_every: 0.05}");
+  // A disturbance that grows without bound drives every robot's speed past 1e6 m/s.
+  const std::string bounded = "{v: \"sin(t)\"";
+  yaml.replace(yaml.find(bounded), bounded.size(), "{v: \"exp(t)\"");
+  const Scene scene = ParseScene(yaml, "large.yaml");
+  std::string summary;
+  for (int threads : {1, 2}) {
+    const fs::path dir = FreshTempDirectory("run_threads_unstable_" + std::to_string(threads));
+    RunRequest request;
+    request.scene = &scene;
+    request.out_dir = dir.string();
+    request.threads = threads;
+    const RunResult result = RunScene(request);
+    ASSERT_EQ(result.summary.status, RunStatus::kUnstable) << result.summary.message;
+    if (threads == 1) {
+      summary = ReadFile(dir / "summary.json");
+      EXPECT_NE(summary.find("unstable at t = "), std::string::npos) << summary.substr(0, 400);
+    } else {
+      EXPECT_EQ(ReadFile(dir / "summary.json"), summary);
+    }
+  }
+}
+
 TEST(RunScene, ALargeFormationGivesTheSameBytesOnAnyNumberOfThreads) {
   const Scene scene = ParseScene(LargeFormationYaml(), "large.yaml");
   ASSERT_EQ(scene.robots.size(), 2501u);
