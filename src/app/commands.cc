@@ -99,6 +99,20 @@ int ExitCodeOf(RunStatus status) {
   return kExitUnstable;
 }
 
+// Frames get a directory of their own: their timing.json would replace a run's.
+void RefuseFramesInRunDirectory(const fs::path& frames, const fs::path& run) {
+  const auto normal = [](const fs::path& path) {
+    std::error_code ignored;
+    fs::path result = fs::weakly_canonical(fs::absolute(path), ignored).lexically_normal();
+    return result.has_filename() ? result : result.parent_path();  // "runs/x/" is "runs/x"
+  };
+  if (normal(frames) == normal(run)) {
+    throw InputError(frames.string() +
+                     ": frames go in a directory of their own, not the run's (e.g. " +
+                     (run / "frames").string() + ")");
+  }
+}
+
 // --threads: 0 = one per core.
 int ThreadsFor(int requested) {
   if (requested > 0) return requested;
@@ -246,6 +260,7 @@ int RunCommand(const RunCommandOptions& options) {
       options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path) : options.out_dir;
   std::unique_ptr<FrameRecorder> frames;
   if (!options.frames.directory.empty()) {
+    RefuseFramesInRunDirectory(options.frames.directory, out);
     // The recorder makes its directory: the scene must pass the backend's checks first.
     FindBackend(options.backend, "--backend").check(scene);
     frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
@@ -360,6 +375,9 @@ int RenderCommand(const RenderCommandOptions& options) {
   if (comparison) ghosts = ReadTrajectoryCsv((dir / "ideal" / "trajectory.csv").string(), scene);
   FramesOptions frames = options.frames;
   if (frames.directory.empty()) frames.directory = (dir / "frames").string();
+  for (const fs::path& run : {dir, main_dir, dir / "ideal"}) {
+    RefuseFramesInRunDirectory(frames.directory, run);
+  }
   FrameRecorder recorder(scene, SequenceOptions(frames, !options.quiet),
                          comparison                             ? std::string("bullet")
                          : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")

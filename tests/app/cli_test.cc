@@ -749,6 +749,18 @@ TEST(Cli, BadFrameOptionsFailBeforeAnyFrame) {
   EXPECT_NE(no_room.output.find("20000001 frames of 8192x8192 need at least"), std::string::npos)
       << no_room.output;
   EXPECT_FALSE(fs::exists(out / "g"));
+  // Frames in the run's own directory would replace its timing.json.
+  const CliResult into_run = RunCli("run " + kPaperScene + " --duration 1 --out " + out.string() +
+                                    "/h --frames " + out.string() + "/h/");
+  EXPECT_EQ(into_run.exit_code, 1);
+  EXPECT_NE(into_run.output.find("frames go in a directory of their own"), std::string::npos)
+      << into_run.output;
+  ASSERT_EQ(
+      RunCli("run " + kPaperScene + " --duration 1 -q --out " + out.string() + "/h").exit_code, 0);
+  const std::string timing = ReadFile(out / "h" / "timing.json");
+  EXPECT_EQ(RunCli("render " + out.string() + "/h --out " + out.string() + "/h").exit_code, 1);
+  EXPECT_EQ(ReadFile(out / "h" / "timing.json"), timing);
+  EXPECT_FALSE(fs::exists(out / "h" / "frame_00000.png"));
   const CliResult missing = RunCli("render /nonexistent");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
