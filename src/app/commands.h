@@ -123,6 +123,7 @@ struct ReportCommandOptions {
   std::string out;          ///< "" = DIR/report.html
   std::string gl = "auto";  ///< the GL context for the strip of frames
   bool quiet = false;
+  const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
 };
 
 /// `formation report`: one self-contained HTML page of a run, comparison or sweep directory.

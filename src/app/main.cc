@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
 
   // Commands that write results stop cleanly at their next check; validate and plot write
   // nothing of their own, so a signal ends them at once (the default action).
-  if (*run_app || *compare_app || *render_app || *sweep_app) {
+  if (*run_app || *compare_app || *render_app || *sweep_app || *report_app) {
     std::signal(SIGINT, RequestStop);
     std::signal(SIGTERM, RequestStop);
     std::signal(SIGHUP, RequestStop);
@@ -258,6 +258,7 @@ int main(int argc, char** argv) {
   run.stop_requested = &g_stop_requested;
   compare.stop_requested = &g_stop_requested;
   render.stop_requested = &g_stop_requested;
+  report.stop_requested = &g_stop_requested;
   sweep.stop_requested = &g_stop_requested;
   try {
     if (*run_app) return formation::RunCommand(run);

@@ -37,8 +37,9 @@ void PlotIfStale(const fs::path& dir, const fs::path& figure, const fs::path& lo
 }
 
 // Renders kStripFrames evenly spaced frames of a run or comparison into `strip`.
-void RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& strip,
-                 const std::string& gl) {
+// Returns kExitOk or kExitInterrupted.
+int RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& strip,
+                const std::string& gl, const std::atomic<bool>* stop_requested) {
   const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
   RenderCommandOptions render;
   render.run_dir = dir.string();
@@ -49,9 +50,17 @@ void RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& 
   render.frames.size = kStripSize;
   render.frames.gl = gl;
   render.quiet = true;
-  if (RenderCommand(render) != kExitOk) {
+  render.stop_requested = stop_requested;
+  const int status = RenderCommand(render);
+  if (status == kExitInterrupted) return status;
+  if (status != kExitOk) {
     throw InputError(dir.string() + ": the strip of frames could not be rendered");
   }
+  return kExitOk;
+}
+
+bool Stopped(const std::atomic<bool>* stop_requested) {
+  return stop_requested && stop_requested->load();
 }
 
 // A fresh temporary directory, removed when this goes out of scope.
@@ -89,37 +98,52 @@ int ReportCommand(const ReportCommandOptions& options) {
     throw InputError(dir.string() + ": the sweep has no results.csv yet; `formation collect " +
                      dir.string() + "` makes one from the cases done so far");
   }
+  const auto interrupted = [&out] {
+    std::fprintf(stderr, "formation: interrupted; %s was not written\n", out.c_str());
+    return kExitInterrupted;
+  };
   TemporaryDirectory strip;
   std::vector<std::string> arguments = {dir.string(), out.string()};
-  if (sweep) {
-    // plot_sweep.py draws one figure per metric and key (and a map for two keys): all are
-    // redrawn when any is older than the results.
-    fs::path oldest = dir / "sweep_success_fraction.png";  // a name it never writes: missing
-    std::error_code error;
-    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("sweep_", 0) != 0 || entry.path().extension() != ".png") continue;
-      if (!fs::exists(oldest) ||
-          entry.last_write_time(error) < fs::last_write_time(oldest, error)) {
-        oldest = entry.path();
-      }
-    }
-    PlotIfStale(dir, oldest, dir / "results.csv");
-  } else {
-    const fs::path main_dir = comparison ? dir / "bullet" : dir;
-    if (fs::exists(main_dir / "trajectory.csv")) {  // not when only summaries were written
-      PlotIfStale(dir, dir / "trajectories.png", main_dir / "trajectory.csv");
-      if (comparison) {
-        for (const char* backend : {"ideal", "bullet"}) {
-          PlotIfStale(dir / backend, dir / backend / "trajectories.png",
-                      dir / backend / "trajectory.csv");
+  try {
+    if (sweep) {
+      // plot_sweep.py draws one figure per metric and key (and a map for two keys): all are
+      // redrawn when any is older than the results.
+      fs::path oldest = dir / "sweep_success_fraction.png";  // a name it never writes: missing
+      std::error_code error;
+      for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("sweep_", 0) != 0 || entry.path().extension() != ".png") continue;
+        if (!fs::exists(oldest) ||
+            entry.last_write_time(error) < fs::last_write_time(oldest, error)) {
+          oldest = entry.path();
         }
       }
-      RenderStrip(dir, main_dir, strip.path() / "frames", options.gl);
-      arguments.insert(arguments.end(), {"--strip", (strip.path() / "frames").string()});
+      PlotIfStale(dir, oldest, dir / "results.csv");
+    } else {
+      const fs::path main_dir = comparison ? dir / "bullet" : dir;
+      if (fs::exists(main_dir / "trajectory.csv")) {  // not when only summaries were written
+        PlotIfStale(dir, dir / "trajectories.png", main_dir / "trajectory.csv");
+        if (comparison) {
+          for (const char* backend : {"ideal", "bullet"}) {
+            PlotIfStale(dir / backend, dir / backend / "trajectories.png",
+                        dir / backend / "trajectory.csv");
+          }
+        }
+        if (RenderStrip(dir, main_dir, strip.path() / "frames", options.gl,
+                        options.stop_requested) == kExitInterrupted) {
+          return interrupted();
+        }
+        arguments.insert(arguments.end(), {"--strip", (strip.path() / "frames").string()});
+      }
     }
+  } catch (const InputError&) {
+    // A plot script stopped by the same Ctrl-C fails; say what happened instead.
+    if (!Stopped(options.stop_requested)) throw;
+    return interrupted();
   }
+  // A page that report.py finished is whole (written to a temporary name and renamed).
   if (RunPythonScript("report.py", kFormationReportScript, arguments) != 0) {
+    if (Stopped(options.stop_requested)) return interrupted();
     std::fprintf(stderr, "formation: %s could not be written\n", out.c_str());
     return kExitWriteFailed;
   }

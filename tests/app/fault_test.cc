@@ -72,7 +72,8 @@ int ExpectWholeFrames(const fs::path& dir) {
               std::string::npos);
   }
   EXPECT_EQ(names.size(), static_cast<size_t>(n))
-      << "files besides frame_00000.png ... and timing.json in " << dir << ", e.g. " << *names.rbegin();
+      << "files besides frame_00000.png ... and timing.json in " << dir << ", e.g. "
+      << *names.rbegin();
   return n;
 }
 
@@ -111,6 +112,27 @@ TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
   const int frames = ExpectWholeFrames(dir / "frames");
   EXPECT_GT(frames, 20);
   EXPECT_LT(frames, 1801);  // 60 s at 30 frames/s, had it finished
+}
+
+// Stopped while it draws the figures: the page is not written, and the strip's temporary
+// directory does not stay behind.
+TEST_P(StopSignal, EndsAReportWithoutAPageOrLeftovers) {
+  const fs::path dir = testing::FreshTempDirectory("fault_report_" + std::to_string(GetParam()));
+  ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml -q --out " +
+                                  (dir / "run").string())
+                .exit_code,
+            0);
+  const fs::path temporary = dir / "tmp";
+  fs::create_directories(temporary);
+  BackgroundFormation report({"report", (dir / "run").string(), "-q"},
+                             "TMPDIR=" + temporary.string());
+  ASSERT_TRUE(report.started());
+  ASSERT_TRUE(report.WaitForFile(dir / "run" / "trajectories.png", 20));
+  report.Signal(GetParam());
+  EXPECT_EQ(ExitCode(report.Wait()), 130);
+  EXPECT_FALSE(fs::exists(dir / "run" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "report.html.tmp"));
+  EXPECT_TRUE(fs::is_empty(temporary));
 }
 
 TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
