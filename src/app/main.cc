@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
       "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
       "formation plot runs/paper_square\n  formation compare "
-      "scenes/paper_square_limited.yaml\n  formation render runs/paper_square --camera chase");
+      "scenes/paper_square_limited.yaml --report   # then open its report.html\n"
+      "  formation render runs/paper_square --camera chase");
 
   RunCommandOptions run;
   CLI::App* run_app = app.add_subcommand(
