@@ -3,7 +3,8 @@
 
 #include <unistd.h>
 
-#include <cmath>
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
