@@ -32,9 +32,10 @@ def significant(value, digits=3):
         return "0"
     text = f"{value:.{digits}g}"
     if "e" in text:  # 1.23e+04 reads worse than 12300
-        mantissa, exponent = text.split("e")
-        if -4 <= int(exponent) < 7:
-            text = f"{value:.{max(0, digits - 1 - int(exponent))}f}"
+        exponent = int(text.split("e")[1])
+        if -4 <= exponent < 7:
+            decimals = digits - 1 - exponent
+            text = f"{round(value, decimals):.{max(0, decimals)}f}"
     return text
 
 
@@ -192,10 +193,11 @@ def run_result_line(summary):
     robots = summary["robots"]
     worst = max(robots, key=lambda r: r["final_error"] if r["final_error"] is not None else -1)
     settled = [r for r in robots if r["settling_time"] is not None]
-    line = (f"{summary['scene']} on the {summary['backend']} backend: "
-            f"{summary['status']} at t = {significant(summary['simulated_time'])} s")
-    if summary.get("message"):
-        line += f" ({summary['message']})"
+    line = f"{summary['scene']} on the {summary['backend']} backend: "
+    if summary["status"] == "ok" or not summary.get("message"):
+        line += f"{summary['status']} at t = {significant(summary['simulated_time'])} s"
+    else:  # the message says when
+        line += summary["message"]
     line += (f"; {len(settled)} of {len(robots)} robots settled within 5 cm; "
              f"the largest final error is {length(worst['final_error'])} ({worst['name']})")
     return line + "."
