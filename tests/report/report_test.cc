@@ -6,9 +6,10 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <string>
+#include <vector>
 
 #include "test_util.h"
 
@@ -38,15 +39,27 @@ BrowserVerdict OpenInBrowser(const fs::path& page) {
   char buffer[4096];
   while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) verdict.json.append(buffer, n);
   const int status = pclose(pipe);
-  std::smatch match;
-  if (std::regex_search(verdict.json, match, std::regex("\"images\": (\\d+)"))) {
-    verdict.images = std::stoi(match[1]);
-  }
+  const size_t images = verdict.json.find("\"images\": ");
+  if (images != std::string::npos) verdict.images = std::atoi(verdict.json.c_str() + images + 10);
   verdict.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
                verdict.json.find("\"ok\": true") != std::string::npos;
   std::printf("screenshot: %s\n", screenshot.c_str());
   EXPECT_TRUE(fs::exists(screenshot)) << verdict.json;
   return verdict;
+}
+
+// The string literals of a piece of JSON, unescaped (sentences hold no \u escapes).
+std::vector<std::string> JsonStrings(const std::string& json) {
+  std::vector<std::string> strings;
+  for (size_t at = json.find('"'); at != std::string::npos; at = json.find('"', at + 1)) {
+    std::string text;
+    for (++at; at < json.size() && json[at] != '"'; ++at) {
+      if (json[at] == '\\' && at + 1 < json.size()) ++at;
+      text += json[at];
+    }
+    strings.push_back(text);
+  }
+  return strings;
 }
 
 // Everything the page points at is inside it: no URL but data: URIs and relative links.
@@ -97,13 +110,9 @@ TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
   const size_t list = json.find("\"differences\": [");
   ASSERT_NE(list, std::string::npos);
   const std::string differences = json.substr(list, json.find(']', list) - list);
-  std::smatch match;
-  std::string rest = differences;
   int sentences = 0;
   size_t last = 0;
-  while (std::regex_search(rest, match, std::regex("\"([^\"]+)\""))) {
-    const std::string sentence = match[1];
-    rest = match.suffix();
+  for (const std::string& sentence : JsonStrings(differences)) {
     if (sentence == "differences") continue;
     // As the page escapes it (Python's html.escape).
     std::string escaped;
@@ -148,11 +157,14 @@ TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
   EXPECT_NE(html.find("<th>controller.k</th>"), std::string::npos);
   EXPECT_NE(html.find("<th>amp</th>"), std::string::npos);
   // Every worst case links to its directory, which exists (cases/0 ... cases/3 here).
-  const std::regex link("href=\"(cases/[0-9]+/ideal)/\"");
   int links = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
-       ++it) {
-    EXPECT_TRUE(fs::is_directory(out / "sweep" / std::string((*it)[1]))) << (*it)[1];
+  const std::string link = "href=\"cases/";
+  for (size_t at = html.find(link); at != std::string::npos; at = html.find(link, at + 1)) {
+    const size_t begin = at + 6, end = html.find('"', begin);
+    const std::string target = html.substr(begin, end - begin);  // cases/N/ideal/
+    ASSERT_GT(target.size(), 7u) << target;
+    EXPECT_EQ(target.substr(target.size() - 7), "/ideal/") << target;
+    EXPECT_TRUE(fs::is_directory(out / "sweep" / target)) << target;
     ++links;
   }
   EXPECT_EQ(links, 4);
