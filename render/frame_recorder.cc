@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/worker_pool.h"
 #include "model/robot_model.h"
 
 namespace formation {
@@ -26,8 +26,7 @@ std::string FrameFileName(int index) {
 
 int EncoderThreads(int requested) {
   if (requested > 0) return requested;
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  return std::max(1, cores - 1);
+  return std::max(1, CoreCount() - 1);
 }
 
 FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& options,

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "common/error.h"
 #include "common/number_format.h"
@@ -116,7 +115,7 @@ void RefuseFramesInRunDirectory(const fs::path& frames, const fs::path& run) {
 // --threads: 0 = one per core.
 int ThreadsFor(int requested) {
   if (requested > 0) return requested;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return CoreCount();
 }
 
 // Frame options as the recorder takes them; throws InputError for a bad size or camera.

@@ -16,6 +16,10 @@
 
 namespace formation {
 
+/// Threads the machine runs at once (its cores), at least 1: the default of --threads, --jobs
+/// and the PNG encoders.
+int CoreCount();
+
 class WorkerPool {
  public:
   /// `threads` in all, the caller included (≥ 1; 1 runs everything on the caller).

@@ -9,7 +9,7 @@
 namespace formation {
 namespace {
 
-// The law and the slot target, inlined into the loops of ComputeLevel so that they vectorise
+// The law and the slot target, inlined into the loops of ComputeRobots so that they vectorise
 // (branch-free, fast_math instead of libm calls). The exported functions below wrap them.
 [[gnu::always_inline]] inline RobotCommand Command(double x, double y, double v, double theta,
                                                    const TrackingTarget& target,
@@ -234,11 +234,6 @@ void FormationController::TrueReferences(double t, const RobotStates& truth,
     out->x_ref[i] = target.x;
     out->y_ref[i] = target.y;
   }
-}
-
-void FormationController::ComputeLevel(int level, double t, const RobotStates& states,
-                                       ControllerMemory* memory, ControlOutput* out) const {
-  ComputeRobots(level, levels_[level].begin, levels_[level].end, t, states, memory, out);
 }
 
 void FormationController::ComputeRobots(int level, int begin, int end, double t,

@@ -121,14 +121,12 @@ class FormationController {
   /// The memory at t = 0: each robot's s is the sign of its start speed (+1 for 0).
   ControllerMemory InitialMemory() const;
 
-  /// Computes the commands and desired positions of the robots of `levels()[level]` at time t
-  /// [s] from `states` (what each robot measured of itself) and, for followers, what they
-  /// received from the robot they follow (out->followed, filled by the communicate stage), and
-  /// updates their directions in *memory. It reads nothing of other robots.
-  void ComputeLevel(int level, double t, const RobotStates& states, ControllerMemory* memory,
-                    ControlOutput* out) const;
-  /// The same for the robots [begin, end) of that level only: parts of a level may be
-  /// computed on different threads, each writing only its own robots' elements.
+  /// Computes the commands and desired positions of the robots [begin, end) of
+  /// `levels()[level]` at time t [s] from `states` (what each robot measured of itself) and,
+  /// for followers, what they received from the robot they follow (out->followed, filled by
+  /// the communicate stage), and updates their directions in *memory. It reads nothing of
+  /// other robots and writes only their elements, so parts of a level may be computed on
+  /// different threads.
   void ComputeRobots(int level, int begin, int end, double t, const RobotStates& states,
                      ControllerMemory* memory, ControlOutput* out) const;
 

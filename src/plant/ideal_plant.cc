@@ -92,12 +92,16 @@ std::vector<std::string> IdealPlant::RunWarnings() const {
   return warnings;
 }
 
+void IdealPlant::BeginInstant(double t) {
+  instant_ = t;
+  instant_disturbances_ = disturbances_.At(t);
+}
+
 void IdealPlant::MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                                      std::vector<double>* rates) {
-  std::unique_lock<std::mutex> lock(disturbances_mutex_);
-  // Parts of one level ask for the same t: the table is filled once and then only read.
-  const std::vector<DisturbanceValue>& w = disturbances_.At(t);
-  lock.unlock();
+  // Without BeginInstant (one caller, one thread), from the table itself.
+  const std::vector<DisturbanceValue>& w =
+      t == instant_ ? instant_disturbances_ : disturbances_.At(t);
   for (int i = begin; i < end; ++i) {
     (*rates)[i] =
         lambda_theta_[i] * (commands.theta_cmd[i] - states_.theta[i]) + w[group_[i]].theta;

@@ -11,7 +11,7 @@
 // robot, the time its footprint (a circle of the robot model's footprint radius) overlapped
 // one, sampled at every control instant.
 
-#include <mutex>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +32,7 @@ class IdealPlant final : public Plant {
   void Reset() override;
   const RobotStates& states() const override { return states_; }
   /// The true rate of model (1) at t under the command just computed: λθ(θc − θ) + w_θ(t).
+  void BeginInstant(double t) override;
   void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                            std::vector<double>* rates) override;
   void Advance(const Commands& commands, double t, double dt) override;
@@ -50,7 +51,10 @@ class IdealPlant final : public Plant {
   std::vector<double> lambda_v_;      // [1/s]
   std::vector<double> lambda_theta_;  // [1/s]
   DisturbanceTable disturbances_;
-  std::mutex disturbances_mutex_;  // parts of a level measure heading rates at once
+  // The disturbances at the instant of BeginInstant, which heading-rate measurements then
+  // only read (the table's cache is not for threads).
+  double instant_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<DisturbanceValue> instant_disturbances_;
   WorkerPool* workers_ = nullptr;
   std::vector<DisturbanceValue> stage_disturbances_[3];  // at t, t + dt/2, t + dt
   std::vector<int> group_;                               // disturbance group of each robot

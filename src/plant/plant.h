@@ -38,6 +38,10 @@ class Plant {
   /// Measured states of all robots at the current instant t (the simulator owns t).
   virtual const RobotStates& states() const = 0;
 
+  /// Called once at each control instant t before the MeasureHeadingRates calls for t, which
+  /// parts of a level may then make at once from several threads.
+  virtual void BeginInstant(double /*t*/) {}
+
   /// Heading rates θ̇ [rad/s] of robots [begin, end) at the current instant t, as their gyros
   /// report them, given the commands just computed for them (NOTES.md: a follower uses the
   /// measured rate of the robot it follows). Writes (*rates)[i] for i in [begin, end).

@@ -180,6 +180,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Each robot reads what the robots of earlier levels computed and writes only its own
     // elements, so the robots of one level may be computed in parts on several threads.
     std::atomic<bool> diverged{false};
+    plant.BeginInstant(t);
     for (size_t level = 0; level < controller.levels().size(); ++level) {
       const LevelRange range = controller.levels()[level];
       ForEachPart(options.workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
@@ -292,6 +293,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   summary.real_time_factor = summary.simulated_time / std::max(summary.wall_time, 1e-9);
+  plant.UseWorkers(nullptr);  // the pool may not outlive the run
   return summary;
 }
 

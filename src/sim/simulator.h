@@ -7,10 +7,11 @@
 //     for each dependency level (leader first, then followers of followers):
 //       communicate: links.Deliver(...)        what each follower received from the robot it
 //                                              follows (its broadcast after computing at t_k)
-//       compute: controller.ComputeLevel(...)  commands at t_k from measurements and received
+//       compute: controller.ComputeRobots(...) commands at t_k from measurements and received
 //                                              messages only (zero-order hold); each robot's
 //                                              direction s of low_speed: hysteresis
 //       sense:   plant.MeasureHeadingRates(...) the heading rate the level broadcasts
+//       (a level's robots in parts on RunOptions::workers, when it has many)
 //     check the states and commands            non-finite or diverged -> status unstable
 //     log:     metrics; sink.Record(t_k, ...)  ground truth and what the controllers used
 //                                              (control.perceived, when it is not the truth),

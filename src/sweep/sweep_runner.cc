@@ -16,6 +16,7 @@
 #include "common/input_file.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/worker_pool.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/run_summary.h"
@@ -421,10 +422,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
   }
   const long to_run = outcome.shard_cases - outcome.already_done;
   const int jobs = static_cast<int>(std::max(
-      1L, std::min<long>(options.jobs > 0
-                             ? options.jobs
-                             : static_cast<long>(std::max(1u, std::thread::hardware_concurrency())),
-                         to_run)));
+      1L,
+      std::min<long>(options.jobs > 0 ? options.jobs : static_cast<long>(CoreCount()), to_run)));
   std::atomic<long> next{0};
   std::atomic<long> ran{0}, failed{0};
   std::atomic<int> running{jobs};

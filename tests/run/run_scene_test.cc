@@ -175,6 +175,16 @@ std::string LargeFormationYaml() {
   return yaml;
 }
 
+// `scene` run into a fresh directory named after `name` on `threads` threads.
+RunResult RunOnThreads(const Scene& scene, const std::string& name, int threads, fs::path* dir) {
+  *dir = FreshTempDirectory(name + "_" + std::to_string(threads));
+  RunRequest request;
+  request.scene = &scene;
+  request.out_dir = dir->string();
+  request.threads = threads;
+  return RunScene(request);
+}
+
 TEST(RunScene, ALargeFormationDivergesTheSameWayOnAnyNumberOfThreads) {
   std::string yaml = LargeFormationYaml();
   const std::string time = "{duration: 0.5, dt: 0.001, log_every: 0.05}";
@@ -185,12 +195,8 @@ TEST(RunScene, ALargeFormationDivergesTheSameWayOnAnyNumberOfThreads) {
   const Scene scene = ParseScene(yaml, "large.yaml");
   std::string summary;
   for (int threads : {1, 2}) {
-    const fs::path dir = FreshTempDirectory("run_threads_unstable_" + std::to_string(threads));
-    RunRequest request;
-    request.scene = &scene;
-    request.out_dir = dir.string();
-    request.threads = threads;
-    const RunResult result = RunScene(request);
+    fs::path dir;
+    const RunResult result = RunOnThreads(scene, "run_threads_unstable", threads, &dir);
     ASSERT_EQ(result.summary.status, RunStatus::kUnstable) << result.summary.message;
     if (threads == 1) {
       summary = ReadFile(dir / "summary.json");
@@ -206,12 +212,8 @@ TEST(RunScene, ALargeFormationGivesTheSameBytesOnAnyNumberOfThreads) {
   ASSERT_EQ(scene.robots.size(), 2501u);
   std::string trajectory, summary;
   for (int threads : {1, 2, 3, 4}) {
-    const fs::path dir = FreshTempDirectory("run_threads_" + std::to_string(threads));
-    RunRequest request;
-    request.scene = &scene;
-    request.out_dir = dir.string();
-    request.threads = threads;
-    const RunResult result = RunScene(request);
+    fs::path dir;
+    const RunResult result = RunOnThreads(scene, "run_threads", threads, &dir);
     ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
     EXPECT_EQ(result.summary.threads, threads);
     if (threads == 1) {

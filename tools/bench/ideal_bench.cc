@@ -38,17 +38,20 @@ std::string WideFormationYaml(int followers, double duration) {
   return yaml;
 }
 
-void BM_IdealRobotSteps(benchmark::State& state) {
-  const int followers = static_cast<int>(state.range(0));
-  const bool logging = state.range(1) != 0;
+// Robot-steps per second of the wide formation of `followers`, with or without the CSV log,
+// on a pool of `threads` (the caller and threads − 1 workers; 1 = none).
+void MeasureRobotSteps(benchmark::State& state, int followers, bool logging, int threads) {
   // About 2e7 robot-steps per run, at least 100 steps.
   const double duration = std::max(0.1, std::round(2e7 / (followers + 1) / 1000.0) / 1000.0);
   const Scene scene = ParseScene(WideFormationYaml(followers, duration), "bench.yaml");
   const FormationController controller(scene);
   IdealPlant plant(scene);
+  std::unique_ptr<WorkerPool> workers;
+  if (threads > 1) workers = std::make_unique<WorkerPool>(threads);
   long robot_steps = 0;
   for (auto _ : state) {
     RunOptions options;
+    options.workers = workers.get();
     std::unique_ptr<TrajectoryCsvWriter> log;
     if (logging) {
       log = std::make_unique<TrajectoryCsvWriter>(scene, "/tmp/formation_bench_trajectory.csv");
@@ -61,6 +64,11 @@ void BM_IdealRobotSteps(benchmark::State& state) {
   state.counters["robot_steps_per_s"] =
       benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
   state.counters["robots"] = static_cast<double>(scene.robots.size());
+  state.counters["threads"] = threads;
+}
+
+void BM_IdealRobotSteps(benchmark::State& state) {
+  MeasureRobotSteps(state, static_cast<int>(state.range(0)), state.range(1) != 0, 1);
 }
 BENCHMARK(BM_IdealRobotSteps)
     ->ArgsProduct({{4, 100, 1000, 10000}, {0, 1}})
@@ -71,25 +79,8 @@ BENCHMARK(BM_IdealRobotSteps)
 // The same formations on a pool of threads (the caller and threads − 1 workers), logging off:
 // the target is ≥ 1.8x at 10 000 robots on two.
 void BM_IdealThreads(benchmark::State& state) {
-  const int followers = static_cast<int>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  const double duration = std::max(0.1, std::round(2e7 / (followers + 1) / 1000.0) / 1000.0);
-  const Scene scene = ParseScene(WideFormationYaml(followers, duration), "bench.yaml");
-  const FormationController controller(scene);
-  IdealPlant plant(scene);
-  WorkerPool workers(threads);
-  long robot_steps = 0;
-  for (auto _ : state) {
-    RunOptions options;
-    options.workers = &workers;
-    const RunSummary summary = Simulate(scene, controller, plant, options);
-    if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
-    robot_steps += (summary.steps) * static_cast<long>(scene.robots.size());
-  }
-  state.counters["robot_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
-  state.counters["robots"] = static_cast<double>(scene.robots.size());
-  state.counters["threads"] = threads;
+  MeasureRobotSteps(state, static_cast<int>(state.range(0)), false,
+                    static_cast<int>(state.range(1)));
 }
 BENCHMARK(BM_IdealThreads)
     ->ArgsProduct({{1000, 10000}, {1, 2}})
