@@ -1,0 +1,34 @@
+#pragma once
+// Which robots the physics may step in separate Bullet worlds ("cells"), one control period
+// at a time.
+//
+// Two robots can only touch within a period if the discs that bound their bodies, grown by
+// the distance each can travel in that period, overlap. Robots linked by such overlaps,
+// transitively, form a contact group and must share a world; robots of different groups
+// cannot touch, so their worlds can be stepped on different threads. A group's cell depends
+// only on the robots' states and the previous cells, never on the thread count, so results
+// are the same bytes on any number of threads.
+//
+// Plain functions over plain data, so that the rules can be tested without Bullet.
+
+#include <vector>
+
+namespace formation {
+
+/// Per robot, the smallest index in its contact group: robots i and j are linked when the
+/// distance between (x[i], y[i]) and (x[j], y[j]) is below reach[i] + reach[j]. A robot whose
+/// position or reach is not finite is alone in its group. Linear in the robots (a grid of
+/// the largest reach) for any spread of positions.
+std::vector<int> ContactGroups(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& reach);
+
+/// A cell in [0, cells) per robot such that every contact group (`group_of`, as
+/// ContactGroups gives it) is in one cell. Moves as few robots as it can from `previous` (a
+/// cell per robot, or −1 where it has none yet): a group keeps the cell most of its robots
+/// were in (the lowest such cell on a tie), groups without one go to the least loaded cell,
+/// then groups move from the fullest cell to the emptiest while that narrows a gap of more
+/// than max(1, robots / (8 · cells)).
+std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
+                             const std::vector<int>& previous);
+
+}  // namespace formation
