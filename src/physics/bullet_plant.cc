@@ -10,13 +10,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "common/worker_pool.h"
 #include "core/disturbance.h"
 #include "core/obstacles.h"
 #include "physics/indexed_island_world.h"
+#include "physics/partition.h"
 #include "physics/tracker.h"
 #include "scene/scene_loader.h"
 
@@ -50,6 +53,15 @@ constexpr size_t kMaxListedCollisions = 50;
 constexpr int kWheelGroup = 64;  // a bit Bullet's predefined filters leave free
 constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
 
+// Robots that may touch within a control period share a world (physics/partition.h): the
+// discs bounding their bodies, grown by twice the distance each covers at its top or current
+// speed, and by this much (Bullet's contact threshold is 0.02 m), overlap.
+constexpr double kContactSlack = 0.05;  // [m]
+// Worlds ("cells") stepped on threads: up to one per robot and at most this many, whatever the
+// thread count, so that results do not depend on it. More cells than threads balance the
+// threads' loads when groups are uneven; each cell costs a few µs per step.
+constexpr int kMaxCells = 16;
+
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
 constexpr int kRightWheel = 1;
@@ -59,11 +71,24 @@ double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
 btVector3 ToBt(const std::array<double, 3>& v) { return btVector3(v[0], v[1], v[2]); }
 
+// A collision object of a robot and the filter it is added to a world with.
+struct RobotCollider {
+  btMultiBodyLinkCollider* object = nullptr;  // owned by Impl::colliders
+  int group = 0;
+  int mask = 0;
+};
+
 // One robot's Bullet objects and bookkeeping.
 struct RobotBody {
   const RobotModel* model = nullptr;
   btMultiBody* body = nullptr;  // owned by Impl::bodies
   btMultiBodyJointMotor* motors[2] = {nullptr, nullptr};
+  std::vector<RobotCollider> colliders;  // chassis first, then the links in order
+  int cell = -1;                         // the world it is in (Impl::cells)
+  // Radius of a sphere about the axle midpoint that holds the whole body in any pose.
+  double bound_radius = 0.0;        // [m]
+  double speed = 0.0;               // of the axle midpoint at the last measurement [m/s]
+  std::string fault;                // what went wrong at the last measurement, if anything
   double resting_com_height = 0.0;  // [m]
   double yaw_previous = 0.0;        // wrapped [rad]
   double theta = 0.0;               // unwrapped chassis heading [rad]
@@ -91,6 +116,34 @@ double SaturatedShare(const RobotBody& robot, double steps) {
          steps;
 }
 
+// One Bullet world with its floor and obstacles, holding the robots of some contact groups.
+struct Cell {
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btRigidBody> ground;
+  std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
+  std::vector<int> robots;                              // ascending
+  // Pairs of user indices (robots 0, 1, ...; obstacle k is −2 − k) in contact after the last
+  // step, in the dispatcher's order.
+  std::vector<std::pair<int, int>> touching;
+
+  ~Cell() {
+    // The world first, without removing its objects one by one: each removal searches
+    // Bullet's arrays, which made tearing down n robots O(n²) (5.8 s at 10 000 robots). The
+    // world's destructor releases each broadphase proxy, searching the overlapping pairs for
+    // it: those are dropped first, in one pass. The objects are freed after the world.
+    if (!world) return;
+    struct DropEveryPair : btOverlapCallback {
+      bool processOverlap(btBroadphasePair&) override { return true; }
+    } drop;
+    broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&drop, dispatcher.get());
+    world.reset();
+  }
+};
+
 }  // namespace
 
 struct BulletPlant::Impl {
@@ -100,19 +153,20 @@ struct BulletPlant::Impl {
   DisturbanceTable disturbances;
   double physics_step = 0.0;  // [s]
   long steps_per_control = 1;
+  int cell_count = 1;  // worlds, fixed for the scene
+  WorkerPool* workers = nullptr;
 
-  // The world and what lives in it; rebuilt by Build().
-  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  // The worlds and what lives in them; rebuilt by Build(). Shapes are shared by the worlds
+  // (collision only reads them); bodies move between worlds when the partition changes.
+  std::vector<std::unique_ptr<Cell>> cells;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  btCollisionShape* floor_shape = nullptr;
+  std::vector<btCollisionShape*> obstacle_shapes;
   std::vector<std::unique_ptr<btMultiBody>> bodies;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
-  std::unique_ptr<btRigidBody> ground;
-  std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
+  std::vector<int> cell_of;  // per robot
+  long cell_moves = 0;       // robots moved between worlds so far
 
   std::vector<RobotBody> robots;
   RobotStates states;
@@ -120,8 +174,8 @@ struct BulletPlant::Impl {
   std::vector<TrackerSample> tracker;
   std::string fault;
   double time = 0.0;          // [s] of the last physics step's end
-  double wall_physics = 0.0;  // wall time spent in Bullet's stepSimulation [s]
-  double wall_tracker = 0.0;  // wall time spent measuring and in the tracker [s]
+  double wall_physics = 0.0;  // wall time spent stepping the worlds (with their trackers) [s]
+  double wall_tracker = 0.0;  // the rest of the plant's step: partition, collision records [s]
   long collision_count = 0;
   std::vector<std::pair<double, std::pair<int, int>>> collision_events;
   // Robot pair (or robot and −2 − obstacle index) -> last time in contact [s].
@@ -132,27 +186,13 @@ struct BulletPlant::Impl {
   explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
 
   void Clear() {
-    // The world first, without removing its objects one by one: each removal searches
-    // Bullet's arrays, which made tearing down n robots O(n²) (5.8 s at 10 000 robots). The
-    // world's destructor releases each broadphase proxy, searching the overlapping pairs for
-    // it: those are dropped first, in one pass. The objects are freed after the world.
-    if (world) {
-      struct DropEveryPair : btOverlapCallback {
-        bool processOverlap(btBroadphasePair&) override { return true; }
-      } drop;
-      broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&drop, dispatcher.get());
-    }
-    world.reset();
+    cells.clear();  // the worlds before the objects in them
     motors.clear();
     colliders.clear();
     bodies.clear();
-    ground.reset();
-    obstacles.clear();
     shapes.clear();
-    solver.reset();
-    broadphase.reset();
-    dispatcher.reset();
-    collision_configuration.reset();
+    floor_shape = nullptr;
+    obstacle_shapes.clear();
   }
 
   btCollisionShape* Keep(btCollisionShape* shape) {
@@ -169,7 +209,7 @@ struct BulletPlant::Impl {
     collider->setRestitution(0.0);
     collider->setUserIndex(robot);
     collider->setActivationState(DISABLE_DEACTIVATION);
-    world->addCollisionObject(collider.get(), group, mask);
+    robots[robot].colliders.push_back({collider.get(), group, mask});
     if (link < 0) {
       body->setBaseCollider(collider.get());
     } else {
@@ -178,7 +218,7 @@ struct BulletPlant::Impl {
     colliders.push_back(std::move(collider));
   }
 
-  // One robot at its start pose and speed, wheels already turning.
+  // One robot at its start pose and speed, wheels already turning, in no world yet.
   void BuildRobot(int index) {
     const RobotSpec& spec = scene.robots[index];
     const RobotModel& model = *model_of[index];
@@ -225,7 +265,10 @@ struct BulletPlant::Impl {
     body->setBaseOmega(btVector3(0, 0, 0));
     body->setJointVel(kLeftWheel, spec.start.v / r);
     body->setJointVel(kRightWheel, spec.start.v / r);
-    world->addMultiBody(body);
+    RobotBody& robot = robots[index];
+    robot = RobotBody{};
+    robot.model = &model;
+    robot.body = body;
 
     // Collision shapes: the chassis hull, exact spheres to roll on, caster balls.
     auto* hull = new btConvexHullShape();
@@ -265,16 +308,23 @@ struct BulletPlant::Impl {
     body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
     // Wheel motors: velocity servos whose per-step impulse is the torque limit times the step.
-    RobotBody& robot = robots[index];
-    robot = RobotBody{};
-    robot.model = &model;
-    robot.body = body;
     for (const int link : {kLeftWheel, kRightWheel}) {
       auto motor = std::make_unique<btMultiBodyJointMotor>(body, link, 0, spec.start.v / r,
                                                            model.max_torque * physics_step);
-      world->addMultiBodyConstraint(motor.get());
       robot.motors[link] = motor.get();
       motors.push_back(std::move(motor));
+    }
+    // The bound: hull vertices (with the margin), the wheel spheres, the caster balls.
+    robot.bound_radius = 0.5 * model.track + r;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+      const double length =
+          btVector3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2])
+              .length();
+      robot.bound_radius = std::max(robot.bound_radius, length + kHullMargin);
+    }
+    for (const CasterSpec& caster : model.casters) {
+      const btVector3 centre(caster.x, caster.y, -r + caster.radius + caster.clearance);
+      robot.bound_radius = std::max(robot.bound_radius, centre.length() + caster.radius);
     }
     robot.resting_com_height = r + model.chassis_com[2];
     robot.yaw_previous = WrapToPi(theta);
@@ -289,116 +339,188 @@ struct BulletPlant::Impl {
     bodies.push_back(std::move(owned));
   }
 
+  // An empty world with the floor and every obstacle.
+  std::unique_ptr<Cell> MakeCell() {
+    auto cell = std::make_unique<Cell>();
+    cell->collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
+    cell->dispatcher = std::make_unique<btCollisionDispatcher>(cell->collision_configuration.get());
+    cell->broadphase = std::make_unique<btDbvtBroadphase>();
+    cell->solver = std::make_unique<btMultiBodyConstraintSolver>();
+    cell->world = std::make_unique<IndexedIslandWorld>(cell->dispatcher.get(),
+                                                       cell->broadphase.get(), cell->solver.get(),
+                                                       cell->collision_configuration.get());
+    btMultiBodyDynamicsWorld& world = *cell->world;
+    world.setGravity(btVector3(0, 0, -kGravity));
+    world.getSolverInfo().m_numIterations = scene.physics.solver_iterations;
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, floor_shape);
+    cell->ground = std::make_unique<btRigidBody>(info);
+    cell->ground->setFriction(scene.physics.ground_friction);
+    cell->ground->setUserIndex(-1);
+    world.addRigidBody(cell->ground.get());
+    for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+      cell->obstacles.push_back(MakeObstacle(static_cast<int>(k)));
+      world.addRigidBody(cell->obstacles.back().get());
+    }
+    return cell;
+  }
+
+  void AddToCell(int index, int c) {
+    RobotBody& robot = robots[index];
+    Cell& cell = *cells[c];
+    cell.world->addMultiBody(robot.body);
+    for (const RobotCollider& collider : robot.colliders) {
+      cell.world->addCollisionObject(collider.object, collider.group, collider.mask);
+    }
+    for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
+    cell.robots.insert(std::upper_bound(cell.robots.begin(), cell.robots.end(), index), index);
+    robot.cell = c;
+  }
+
+  void RemoveFromCell(int index) {
+    RobotBody& robot = robots[index];
+    Cell& cell = *cells[robot.cell];
+    for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
+    for (const RobotCollider& collider : robot.colliders) {
+      cell.world->removeCollisionObject(collider.object);
+    }
+    cell.world->removeMultiBody(robot.body);
+    cell.robots.erase(std::lower_bound(cell.robots.begin(), cell.robots.end(), index));
+    robot.cell = -1;
+  }
+
+  // Contact groups for the next control period of dt, and the cells that hold them; robots
+  // whose cell changes move (all removals first, then the additions, in robot order).
+  void Partition(double dt) {
+    const size_t n = robots.size();
+    std::vector<double> reach(n);
+    for (size_t i = 0; i < n; ++i) {
+      const RobotBody& robot = robots[i];
+      const double speed = std::max(robot.speed, robot.model->top_speed());
+      reach[i] = robot.bound_radius + 2.0 * speed * dt + kContactSlack;
+    }
+    const std::vector<int> next =
+        AssignCells(ContactGroups(states.x, states.y, reach), cell_count, cell_of);
+    for (size_t i = 0; i < n; ++i) {
+      if (robots[i].cell >= 0 && next[i] != robots[i].cell) RemoveFromCell(static_cast<int>(i));
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (robots[i].cell == next[i]) continue;
+      if (cell_of[i] >= 0) ++cell_moves;
+      AddToCell(static_cast<int>(i), next[i]);
+    }
+    cell_of = next;
+  }
+
   void Build() {
     Clear();
-    collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
-    dispatcher = std::make_unique<btCollisionDispatcher>(collision_configuration.get());
-    broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btMultiBodyConstraintSolver>();
-    world = std::make_unique<IndexedIslandWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                                 collision_configuration.get());
-    world->setGravity(btVector3(0, 0, -kGravity));
-    world->getSolverInfo().m_numIterations = scene.physics.solver_iterations;
-
-    btCollisionShape* floor = Keep(new btStaticPlaneShape(btVector3(0, 0, 1), 0));
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, floor);
-    ground = std::make_unique<btRigidBody>(info);
-    ground->setFriction(scene.physics.ground_friction);
-    ground->setUserIndex(-1);
-    world->addRigidBody(ground.get());
-    obstacles.clear();
-    for (size_t k = 0; k < scene.obstacles.size(); ++k) AddObstacle(static_cast<int>(k));
-
-    robots.assign(scene.robots.size(), RobotBody{});
+    floor_shape = Keep(new btStaticPlaneShape(btVector3(0, 0, 1), 0));
+    for (const Obstacle& spec : scene.obstacles) {
+      obstacle_shapes.push_back(
+          spec.shape == Obstacle::Shape::kBox
+              ? Keep(new btBoxShape(
+                    btVector3(0.5 * spec.size_x, 0.5 * spec.size_y, 0.5 * spec.height)))
+              : Keep(new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height))));
+    }
+    robots.clear();
+    robots.resize(scene.robots.size());
     for (size_t i = 0; i < scene.robots.size(); ++i) BuildRobot(static_cast<int>(i));
+    for (int c = 0; c < cell_count; ++c) cells.push_back(MakeCell());
+    cell_of.assign(robots.size(), -1);
+    cell_moves = 0;
     time = 0.0;
     wall_physics = wall_tracker = 0.0;
-    fault.clear();
     collision_count = 0;
     collision_events.clear();
     last_touch.clear();
     obstacle_collision_count = 0;
     obstacle_events.clear();
-    Measure();
+    for (size_t i = 0; i < robots.size(); ++i) Measure(i);
+    TakeFirstFault();
+    Partition(scene.time.dt);
   }
 
-  // Reads every robot's axle-midpoint state from the bodies, and keeps each tracker's lag model
-  // within reach of its body (anti-windup).
-  void Measure() {
-    for (size_t i = 0; i < robots.size(); ++i) {
-      RobotBody& robot = robots[i];
-      const RobotModel& model = *robot.model;
-      btMultiBody* body = robot.body;
-      const btQuaternion orientation = body->getWorldToBaseRot().inverse();
-      const btMatrix3x3 rotation(orientation);
-      const btVector3 to_axle = rotation * (-ToBt(model.chassis_com));
-      const btVector3 axle = body->getBasePos() + to_axle;
-      const btVector3 omega = body->getBaseOmega();
-      const btVector3 axle_velocity = body->getBaseVel() + omega.cross(to_axle);
-      const btVector3 forward = rotation * btVector3(1, 0, 0);
-      const double yaw = std::atan2(forward.y(), forward.x());
-      robot.theta += WrapToPi(yaw - robot.yaw_previous);
-      robot.yaw_previous = yaw;
-      states.x[i] = axle.x();
-      states.y[i] = axle.y();
-      states.v[i] = axle_velocity.x() * std::cos(yaw) + axle_velocity.y() * std::sin(yaw);
-      states.theta[i] = robot.theta;
-      yaw_rates[i] = omega.z();
-      const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
-      TrackerSample& sample = tracker[i];
-      sample.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
-      robot.lag_model = held;
-      sample.v_model = held.v;
-      sample.theta_model = held.theta;
-      sample.wheel_left_target = robot.targets.left;
-      sample.wheel_right_target = robot.targets.right;
-      sample.wheel_left = body->getJointVel(kLeftWheel);
-      sample.wheel_right = body->getJointVel(kRightWheel);
-      sample.v_lag = robot.lag_free.v;
-      sample.theta_lag = robot.lag_free.theta;
-      // Faults: non-finite, flipped, airborne.
-      const btVector3 up = rotation * btVector3(0, 0, 1);
-      const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / M_PI;
-      robot.max_tilt = std::max(robot.max_tilt, tilt);
-      if (fault.empty()) {
-        const std::string who = "robot " + scene.robots[i].name + " (bullet): ";
-        const double height = body->getBasePos().z();
-        if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length() + up.z())) {
-          fault = who + "the body state went non-finite";
-        } else if (tilt > kFlippedTilt) {
-          fault = who + "the chassis flipped (tilt " + FormatNumber(std::round(tilt)) + "°)";
-        } else if (height > robot.resting_com_height + kAirborneHeight) {
-          fault = who + "the chassis left the ground (" + FormatNumber(height) + " m up)";
-        }
+  // The run's fault: the first robot's, in robot order, that has one.
+  void TakeFirstFault() {
+    fault.clear();
+    for (const RobotBody& robot : robots) {
+      if (!robot.fault.empty()) {
+        fault = robot.fault;
+        return;
+      }
+    }
+  }
+
+  // Reads a robot's axle-midpoint state from its body, and keeps its tracker's lag model
+  // within reach of the body (anti-windup). Touches only robot i's data: cells measure their
+  // robots on different threads.
+  void Measure(size_t i) {
+    RobotBody& robot = robots[i];
+    const RobotModel& model = *robot.model;
+    btMultiBody* body = robot.body;
+    const btQuaternion orientation = body->getWorldToBaseRot().inverse();
+    const btMatrix3x3 rotation(orientation);
+    const btVector3 to_axle = rotation * (-ToBt(model.chassis_com));
+    const btVector3 axle = body->getBasePos() + to_axle;
+    const btVector3 omega = body->getBaseOmega();
+    const btVector3 axle_velocity = body->getBaseVel() + omega.cross(to_axle);
+    const btVector3 forward = rotation * btVector3(1, 0, 0);
+    const double yaw = std::atan2(forward.y(), forward.x());
+    robot.theta += WrapToPi(yaw - robot.yaw_previous);
+    robot.yaw_previous = yaw;
+    states.x[i] = axle.x();
+    states.y[i] = axle.y();
+    states.v[i] = axle_velocity.x() * std::cos(yaw) + axle_velocity.y() * std::sin(yaw);
+    states.theta[i] = robot.theta;
+    yaw_rates[i] = omega.z();
+    robot.speed = axle_velocity.length();
+    const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
+    TrackerSample& sample = tracker[i];
+    sample.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
+    robot.lag_model = held;
+    sample.v_model = held.v;
+    sample.theta_model = held.theta;
+    sample.wheel_left_target = robot.targets.left;
+    sample.wheel_right_target = robot.targets.right;
+    sample.wheel_left = body->getJointVel(kLeftWheel);
+    sample.wheel_right = body->getJointVel(kRightWheel);
+    sample.v_lag = robot.lag_free.v;
+    sample.theta_lag = robot.lag_free.theta;
+    // Faults: non-finite, flipped, airborne.
+    const btVector3 up = rotation * btVector3(0, 0, 1);
+    const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    robot.max_tilt = std::max(robot.max_tilt, tilt);
+    if (robot.fault.empty()) {
+      const auto who = [&] { return "robot " + scene.robots[i].name + " (bullet): "; };
+      const double height = body->getBasePos().z();
+      if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length() + up.z())) {
+        robot.fault = who() + "the body state went non-finite";
+      } else if (tilt > kFlippedTilt) {
+        robot.fault = who() + "the chassis flipped (tilt " + FormatNumber(std::round(tilt)) + "°)";
+      } else if (height > robot.resting_com_height + kAirborneHeight) {
+        robot.fault = who() + "the chassis left the ground (" + FormatNumber(height) + " m up)";
       }
     }
   }
 
   // A static collider resting on the floor, with the ground's friction.
-  void AddObstacle(int k) {
+  std::unique_ptr<btRigidBody> MakeObstacle(int k) const {
     const Obstacle& spec = scene.obstacles[static_cast<size_t>(k)];
-    btCollisionShape* shape =
-        spec.shape == Obstacle::Shape::kBox
-            ? Keep(new btBoxShape(
-                  btVector3(0.5 * spec.size_x, 0.5 * spec.size_y, 0.5 * spec.height)))
-            : Keep(new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height)));
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, obstacle_shapes[k]);
     info.m_startWorldTransform.setIdentity();
     info.m_startWorldTransform.setOrigin(btVector3(spec.x, spec.y, 0.5 * spec.height));
     info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), spec.yaw));
     auto body = std::make_unique<btRigidBody>(info);
     body->setFriction(scene.physics.ground_friction);
     body->setUserIndex(-2 - k);
-    world->addRigidBody(body.get());
-    obstacles.push_back(std::move(body));
+    return body;
   }
 
-  // Robot pairs touching after a step. A pair that touches again within kCollisionGap of its
-  // last contact is the same collision (bodies bounce and slide along each other).
-  void RecordCollisions() {
-    const int manifolds = dispatcher->getNumManifolds();
+  // The pairs in contact in a cell after its step: robot with robot, robot with obstacle.
+  static void FindTouching(Cell& cell) {
+    cell.touching.clear();
+    const int manifolds = cell.dispatcher->getNumManifolds();
     for (int m = 0; m < manifolds; ++m) {
-      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      const btPersistentManifold* manifold = cell.dispatcher->getManifoldByIndexInternal(m);
       const int a = manifold->getBody0()->getUserIndex();
       const int b = manifold->getBody1()->getUserIndex();
       // Robots are 0, 1, ...; the ground −1; obstacle k is −2 − k.
@@ -408,92 +530,125 @@ struct BulletPlant::Impl {
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
         touching |= manifold->getContactPoint(c).getDistance() <= 0.0;
       }
-      if (!touching) continue;
-      const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
-      const auto last = last_touch.find(pair);
-      const bool new_contact = last == last_touch.end() || time - last->second > kCollisionGap;
-      if (with_obstacle) {
+      if (touching) cell.touching.push_back({a, b});
+    }
+  }
+
+  // Collisions from the cells' contacts, cell by cell. A pair that touches again within
+  // kCollisionGap of its last contact is the same collision (bodies bounce and slide along
+  // each other).
+  void RecordCollisions() {
+    for (const std::unique_ptr<Cell>& cell : cells) {
+      for (const auto& [a, b] : cell->touching) {
+        const bool with_obstacle = std::min(a, b) <= -2;
+        const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
+        const auto last = last_touch.find(pair);
+        const bool new_contact = last == last_touch.end() || time - last->second > kCollisionGap;
         last_touch[pair] = time;
         if (!new_contact) continue;
-        RobotBody& robot = robots[static_cast<size_t>(pair.second)];
-        ++obstacle_collision_count;
-        if (robot.obstacle_collisions++ == 0) robot.first_obstacle_time = time;
-        if (obstacle_events.size() < kMaxListedCollisions) {
-          obstacle_events.push_back({time, {pair.second, -2 - pair.first}});
+        if (with_obstacle) {
+          RobotBody& robot = robots[static_cast<size_t>(pair.second)];
+          ++obstacle_collision_count;
+          if (robot.obstacle_collisions++ == 0) robot.first_obstacle_time = time;
+          if (obstacle_events.size() < kMaxListedCollisions) {
+            obstacle_events.push_back({time, {pair.second, -2 - pair.first}});
+          }
+          continue;
         }
-        continue;
-      }
-      if (new_contact) {
         ++collision_count;
         for (const int robot : {a, b}) {
           if (robots[robot].collisions++ == 0) robots[robot].first_collision_time = time;
         }
-        if (collision_events.size() < kMaxListedCollisions) {
+        if (collision_events.size() < kMaxListedCollisions)
           collision_events.push_back({time, pair});
-        }
       }
-      last_touch[pair] = time;
     }
+  }
+
+  // Robot i's tracker for one physics step of h: its lag model advanced under the held
+  // commands and the disturbances w, the wheel targets that follow it, and the disturbance as
+  // a force if the scene says so.
+  void Track(size_t i, const Commands& commands, const std::vector<DisturbanceValue>& w, double h) {
+    const PhysicsDisturbance where = scene.physics.disturbance;
+    const bool in_model = where != PhysicsDisturbance::kForce;
+    const bool as_force = where != PhysicsDisturbance::kModel;
+    RobotBody& robot = robots[i];
+    const LagParams& lag = scene.robots[i].lag;
+    const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
+    const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
+    const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
+    robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
+    robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
+    robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
+    const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
+    if (as_force) {
+      // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate:
+      // on a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the
+      // same rate offset. The wheel servos then resist both, within their torque limit.
+      const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
+      robot.body->addBaseForce(rotation * btVector3(robot.mass * wi.v, 0, 0));
+      robot.body->addBaseTorque(btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
+    }
+    robot.targets =
+        TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i], *robot.model);
+    robot.motors[0]->setVelocityTarget(robot.targets.left);
+    robot.motors[1]->setVelocityTarget(robot.targets.right);
+  }
+
+  // Saturation of robot i's wheels at the step just taken (of h, ending at `end`).
+  void CountSaturation(size_t i, double h, double end) {
+    RobotBody& robot = robots[i];
+    const double limit = robot.model->max_torque * h;
+    const bool torque =
+        std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
+        std::abs(robot.motors[1]->getAppliedImpulse(0)) >= kTorqueSaturation * limit;
+    robot.speed_saturated_steps += robot.targets.saturated;
+    robot.torque_saturated_steps += torque;
+    if ((torque || robot.targets.saturated) && robot.first_saturation_time < 0) {
+      robot.first_saturation_time = end;
+    }
+  }
+
+  // One physics step of one world: its robots' trackers, Bullet, their measurements. Reads
+  // only shared data and writes only its robots' and its own, so cells run on any threads.
+  void StepCell(Cell& cell, const Commands& commands, const std::vector<DisturbanceValue>& w,
+                double t) {
+    const double h = physics_step;
+    for (const int i : cell.robots) Track(static_cast<size_t>(i), commands, w, h);
+    cell.world->stepSimulation(h, 0);
+    for (const int i : cell.robots) {
+      Measure(static_cast<size_t>(i));
+      CountSaturation(static_cast<size_t>(i), h, t + h);
+    }
+    FindTouching(cell);
   }
 
   void Step(const Commands& commands, double t) {
     using Clock = std::chrono::steady_clock;
     const Clock::time_point start = Clock::now();
-    const double h = physics_step;
-    const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * h);
-    const PhysicsDisturbance where = scene.physics.disturbance;
-    const bool in_model = where != PhysicsDisturbance::kForce;
-    const bool as_force = where != PhysicsDisturbance::kModel;
-    for (size_t i = 0; i < robots.size(); ++i) {
-      RobotBody& robot = robots[i];
-      const LagParams& lag = scene.robots[i].lag;
-      const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
-      const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
-      const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
-      robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
-      robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
-      robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
-      const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
-      if (as_force) {
-        // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate:
-        // on a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the
-        // same rate offset. The wheel servos then resist both, within their torque limit.
-        const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
-        robot.body->addBaseForce(rotation * btVector3(robot.mass * wi.v, 0, 0));
-        robot.body->addBaseTorque(btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
-      }
-      robot.targets =
-          TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i], *robot.model);
-      robot.motors[0]->setVelocityTarget(robot.targets.left);
-      robot.motors[1]->setVelocityTarget(robot.targets.right);
-    }
+    const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * physics_step);
+    const int count = static_cast<int>(cells.size());
+    const std::function<void(int)> step_cell = [&](int c) { StepCell(*cells[c], commands, w, t); };
     const Clock::time_point physics_start = Clock::now();
-    world->stepSimulation(h, 0);
+    if (workers && workers->threads() > 1 && count > 1) {
+      workers->Run(count, step_cell);
+    } else {
+      for (int c = 0; c < count; ++c) step_cell(c);
+    }
     const Clock::time_point physics_end = Clock::now();
     wall_physics += std::chrono::duration<double>(physics_end - physics_start).count();
-    time = t + h;
-    // Measure (which keeps the models within reach of their bodies), and count saturation.
-    Measure();
-    for (size_t i = 0; i < robots.size(); ++i) {
-      RobotBody& robot = robots[i];
-      const double limit = robot.model->max_torque * h;
-      const bool torque =
-          std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
-          std::abs(robot.motors[1]->getAppliedImpulse(0)) >= kTorqueSaturation * limit;
-      robot.speed_saturated_steps += robot.targets.saturated;
-      robot.torque_saturated_steps += torque;
-      if ((torque || robot.targets.saturated) && robot.first_saturation_time < 0) {
-        robot.first_saturation_time = time;
-      }
-    }
+    time = t + physics_step;
+    TakeFirstFault();
     RecordCollisions();
     wall_tracker += std::chrono::duration<double>(Clock::now() - start).count() -
                     std::chrono::duration<double>(physics_end - physics_start).count();
   }
 };
 
-BulletPlant::BulletPlant(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
+BulletPlant::BulletPlant(const Scene& scene, int cells) : impl_(std::make_unique<Impl>(scene)) {
   LoadAndCheck(*impl_);
+  const int robots = static_cast<int>(scene.robots.size());
+  impl_->cell_count = std::max(1, cells > 0 ? cells : std::min(robots, kMaxCells));
   impl_->Build();
 }
 
@@ -575,10 +730,20 @@ void BulletPlant::Advance(const Commands& commands, double t, double dt) {
   Impl& impl = *impl_;
   FORMATION_DEMAND(std::abs(dt - impl.physics_step * static_cast<double>(impl.steps_per_control)) <=
                    1e-12 * dt);
+  if (impl.fault.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    impl.Partition(dt);
+    impl.wall_tracker +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   for (long s = 0; s < impl.steps_per_control && impl.fault.empty(); ++s) {
     impl.Step(commands, t + static_cast<double>(s) * impl.physics_step);
   }
 }
+
+void BulletPlant::UseWorkers(WorkerPool* workers) { impl_->workers = workers; }
+
+const std::vector<int>& BulletPlant::cells() const { return impl_->cell_of; }
 
 std::string BulletPlant::fault() const { return impl_->fault; }
 
@@ -704,7 +869,8 @@ std::string BulletPlant::ReportJson() const {
       "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
       ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
       ", \"solver_iterations\": " + std::to_string(impl.scene.physics.solver_iterations) +
-      ",\n    \"robots\": [";
+      ", \"worlds\": " + std::to_string(impl.cells.size()) +
+      ", \"world_moves\": " + std::to_string(impl.cell_moves) + ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];

@@ -14,7 +14,12 @@
 // tilt is reported, and a run warns when it passed 20°.
 //
 // Rates: a control period dt holds PhysicsStepsPerControl() physics steps (scene.physics).
-// Reset() rebuilds the Bullet world from scratch, so runs repeat bit for bit.
+// Reset() rebuilds the Bullet worlds from scratch, so runs repeat bit for bit.
+//
+// Threads: robots are stepped in separate Bullet worlds, robots that may touch within the
+// next control period always in the same one (physics/partition.h), and the worlds on the
+// threads of Plant::UseWorkers. The grouping never depends on the thread count, so neither do
+// the results.
 
 #include <memory>
 #include <string>
@@ -46,9 +51,10 @@ std::vector<std::string> BulletStartWarnings(const Scene& scene);
 
 class BulletPlant final : public Plant {
  public:
-  /// Loads the robots' models and builds the world. Throws InputError for a bad model file or
-  /// mesh, or robots whose start footprints overlap.
-  explicit BulletPlant(const Scene& scene);
+  /// Loads the robots' models and builds the worlds: `cells` of them, or by default one per
+  /// robot up to 16. Throws InputError for a bad model file or mesh, or robots whose start
+  /// footprints overlap.
+  explicit BulletPlant(const Scene& scene, int cells = 0);
   ~BulletPlant() override;
   /// What the constructor checks (models, meshes, overlapping starts), without building the
   /// world: for `validate`, so that a 50 000-robot scene is checked in seconds. Throws
@@ -61,7 +67,10 @@ class BulletPlant final : public Plant {
   /// The chassis yaw rates (the gyros); the commands just computed play no part.
   void MeasureHeadingRates(int begin, int end, const Commands& commands, double t,
                            std::vector<double>* rates) override;
+  /// Regroups the robots for the period dt (those that may touch in one world), then steps the
+  /// worlds dt in physics steps, on the workers' threads when there are some.
   void Advance(const Commands& commands, double t, double dt) override;
+  void UseWorkers(WorkerPool* workers) override;
   std::string fault() const override;
   std::string ReportJson() const override;
   std::vector<PlantRobotFacts> RobotFacts() const override;
@@ -77,6 +86,9 @@ class BulletPlant final : public Plant {
   const std::vector<TrackerSample>& tracker() const;
   /// Physics steps per second [Hz].
   double physics_rate() const;
+  /// The world each robot is in for the current control period. Robots in different worlds
+  /// cannot touch before the next one.
+  const std::vector<int>& cells() const;
 
  private:
   struct Impl;

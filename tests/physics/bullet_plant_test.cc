@@ -8,13 +8,20 @@
 
 #include "common/error.h"
 #include "formation/sliding_mode.h"
+#include "model/robot_model.h"
 #include "plant/ideal_plant.h"
+#include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
 #include "sim/trajectory_csv.h"
+#include "test_util.h"
 
 namespace formation {
 namespace {
+
+namespace fs = std::filesystem;
+using testing::FreshTempDirectory;
+using testing::ReadFile;
 
 // Departure of the body from the unclamped lag model over 2 s, as a share of the step: the
 // measured envelope (tools/physics_envelope, README table) with margin. Small steps only: the
@@ -164,6 +171,157 @@ TEST(BulletPlant, RobotsDrivenAtEachOtherDoNotPassThrough) {
   EXPECT_GT(closest, 0.3);
   EXPECT_NE(plant.ReportJson().find("\"collisions\": {\"count\": 1"), std::string::npos)
       << plant.ReportJson();
+}
+
+// Robots in different worlds must not be able to touch: their footprints are apart.
+void ExpectWorldsApart(const BulletPlant& plant, const std::vector<double>& footprint, double t) {
+  const RobotStates& states = plant.states();
+  for (size_t i = 0; i < footprint.size(); ++i) {
+    for (size_t j = i + 1; j < footprint.size(); ++j) {
+      if (plant.cells()[i] == plant.cells()[j]) continue;
+      ASSERT_GT(std::hypot(states.x[i] - states.x[j], states.y[i] - states.y[j]),
+                footprint[i] + footprint[j])
+          << "robots " << i << " and " << j << " in worlds " << plant.cells()[i] << " and "
+          << plant.cells()[j] << " at t = " << t;
+    }
+  }
+}
+
+TEST(BulletPlant, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheContactRecorded) {
+  const Scene scene =
+      TwoRobots("{x: 3, y: 0, v: 0, theta: 3.141592653589793}", "{x: 0, y: 0, v: 0, theta: 0}");
+  BulletPlant plant(scene);
+  const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
+  ASSERT_NE(plant.cells()[0], plant.cells()[1]) << "3 m apart at rest";
+  Commands commands;
+  commands.theta_cmd = {0.0, M_PI};
+  bool shared = false, split_again = false;
+  for (long k = 0; k < 8000 && plant.fault().empty(); ++k) {
+    const double t = static_cast<double>(k) * 0.001;
+    // Towards each other for 3 s (they meet after about 1.5 s and push), then back apart.
+    const double v = t < 3.0 ? 1.0 : -1.0;
+    commands.v_cmd = {v, v};
+    plant.Advance(commands, t, 0.001);
+    ExpectWorldsApart(plant, {footprint, footprint}, t + 0.001);
+    if (HasFailure()) return;
+    const bool together = plant.cells()[0] == plant.cells()[1];
+    shared |= together;
+    split_again |= shared && !together;
+  }
+  ASSERT_TRUE(plant.fault().empty()) << plant.fault();
+  EXPECT_TRUE(shared);
+  EXPECT_TRUE(split_again);
+  EXPECT_GT(plant.states().x[1] - plant.states().x[0], 2.0);
+  const std::string report = plant.ReportJson();
+  EXPECT_NE(report.find("\"collisions\": {\"count\": 1"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"worlds\": 2, \"world_moves\": 2"), std::string::npos) << report;
+}
+
+// Rows of robots each heading for the mirror image of its start across the leader's line, so
+// that every row's robots meet in the middle: many robots crowd, collide and part again.
+std::string CrossingRowsYaml(int followers, double duration) {
+  std::string yaml = "name: crossing\ntime: {duration: " + std::to_string(duration) +
+                     ", dt: 0.01, log_every: 0.01}\ncontroller: {v_max: 0.6}\n"
+                     "leader: {name: leader, start: {x: 0, y: 0, v: 0, theta: 0},"
+                     " path: {x: \"0.1*t\", y: \"0\"}}\nfollowers:\n";
+  for (int i = 0; i < followers; ++i) {
+    const double side = 1.0 * (i % 10 - 4.5), back = 1.0 + 1.0 * (i / 10);
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", distance: " + std::to_string(std::hypot(back, side)) +
+            ", angle: " + std::to_string(std::atan2(side, back)) +
+            ", start: {x: " + std::to_string(-back) + ", y: " + std::to_string(side) +
+            ", v: 0, theta: 0}}\n";
+  }
+  return yaml;
+}
+
+// Checks at every logged instant that robots in different worlds are apart.
+class WorldsApartCheck final : public TrajectorySink {
+ public:
+  WorldsApartCheck(const BulletPlant& plant, std::vector<double> footprint)
+      : plant_(plant), footprint_(std::move(footprint)) {}
+  bool Record(double t, const RobotStates& /*states*/, const ControlOutput& /*control*/) override {
+    ExpectWorldsApart(plant_, footprint_, t);
+    ++checks_;
+    return !::testing::Test::HasFailure();
+  }
+  std::string error() const override { return "robots in different worlds touch"; }
+  long checks() const { return checks_; }
+
+ private:
+  const BulletPlant& plant_;
+  std::vector<double> footprint_;
+  long checks_ = 0;
+};
+
+TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
+  const Scene scene = ParseScene(CrossingRowsYaml(39, 4.0), "crossing.yaml");
+  const FormationController controller(scene);
+  const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
+  std::vector<long> collisions, robots_hit;
+  std::vector<double> first;
+  for (const int cells : {1, 0}) {
+    BulletPlant plant(scene, cells);
+    WorldsApartCheck check(plant, std::vector<double>(40, footprint));
+    RunOptions options;
+    options.sink = &check;
+    const RunSummary summary = Simulate(scene, controller, plant, options);
+    ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
+    EXPECT_EQ(check.checks(), 401);
+    long count = 0, hit = 0;
+    double earliest = 1e9;
+    for (const PlantRobotFacts& robot : plant.RobotFacts()) {
+      count += robot.collisions;
+      hit += robot.collisions > 0;
+      if (robot.collisions > 0) earliest = std::min(earliest, robot.first_collision_time);
+    }
+    collisions.push_back(count);
+    robots_hit.push_back(hit);
+    first.push_back(earliest);
+    if (cells == 0) {
+      EXPECT_NE(plant.ReportJson().find("\"worlds\": 16"), std::string::npos);
+      EXPECT_EQ(plant.ReportJson().find("\"world_moves\": 0,"), std::string::npos);
+    }
+  }
+  // Contacts make a crowd chaotic: bit-level differences (the order of contacts in a world)
+  // grow, so how often robots bump again differs between the two (48 and 60 collisions when
+  // this was written). Which robots were hit and the first contact do not.
+  std::cerr << "collisions " << collisions[0] << " " << collisions[1] << ", robots hit "
+            << robots_hit[0] << " " << robots_hit[1] << ", first " << first[0] << " " << first[1]
+            << "\n";
+  EXPECT_GT(collisions[0], 20);
+  EXPECT_GT(collisions[1], 20);
+  EXPECT_NEAR(static_cast<double>(robots_hit[1]), static_cast<double>(robots_hit[0]), 4.0);
+  EXPECT_NEAR(first[1], first[0], 0.01);
+}
+
+TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
+  const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
+  std::string trajectory, tracker, summary;
+  for (const int threads : {1, 2, 4}) {
+    const fs::path dir = FreshTempDirectory("bullet_threads_" + std::to_string(threads));
+    RunRequest request;
+    request.scene = &scene;
+    request.backend = "bullet";
+    request.out_dir = dir.string();
+    request.threads = threads;
+    const RunResult result = RunScene(request);
+    ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
+    if (threads == 1) {
+      trajectory = ReadFile(dir / "trajectory.csv");
+      tracker = ReadFile(dir / "tracker.csv");
+      summary = ReadFile(dir / "summary.json");
+      ASSERT_GT(trajectory.size(), 1000000u);
+      // The crowd collides, and robots change worlds as they meet and part.
+      EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
+      EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
+      EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
+      continue;
+    }
+    EXPECT_TRUE(ReadFile(dir / "trajectory.csv") == trajectory) << threads << " threads";
+    EXPECT_TRUE(ReadFile(dir / "tracker.csv") == tracker) << threads << " threads";
+    EXPECT_EQ(ReadFile(dir / "summary.json"), summary) << threads << " threads";
+  }
 }
 
 TEST(BulletPlant, OverlappingStartsAreRefused) {

@@ -4,9 +4,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "common/worker_pool.h"
 #include "formation/sliding_mode.h"
 #include "physics/bullet_plant.h"
 #include "scene/scene_loader.h"
@@ -34,12 +38,17 @@ std::string LatticeYaml(int followers, double duration, double dt) {
   return yaml;
 }
 
-void Run(benchmark::State& state, const Scene& scene) {
+// The whole step loop on `threads` (the formation layer's and the worlds'), with `cells`
+// worlds (0: the plant's default).
+void Run(benchmark::State& state, const Scene& scene, int threads, int cells = 0) {
   const FormationController controller(scene);
-  BulletPlant plant(scene);
+  BulletPlant plant(scene, cells);
+  WorkerPool workers(threads);
+  RunOptions options;
+  options.workers = &workers;
   double simulated = 0.0, wall = 0.0;
   for (auto _ : state) {
-    const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
+    const RunSummary summary = Simulate(scene, controller, plant, options);
     if (summary.status != RunStatus::kOk) state.SkipWithError(summary.message.c_str());
     simulated += summary.simulated_time;
     wall += summary.wall_time;
@@ -47,6 +56,8 @@ void Run(benchmark::State& state, const Scene& scene) {
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["robots"] = static_cast<double>(scene.robots.size());
   state.counters["physics_hz"] = plant.physics_rate();
+  state.counters["threads"] = threads;
+  state.counters["worlds"] = *std::max_element(plant.cells().begin(), plant.cells().end()) + 1;
 }
 
 void BM_BulletPaperSceneLimited(benchmark::State& state) {
@@ -54,17 +65,38 @@ void BM_BulletPaperSceneLimited(benchmark::State& state) {
   TimeConfig time = scene.time;
   time.duration = 10.0;
   OverrideTime(time, "benchmark", &scene);
-  Run(state, scene);
+  Run(state, scene, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_BulletPaperSceneLimited)->Unit(benchmark::kMillisecond)->Iterations(1);
+// Rows: one world on one thread (the physics before worlds were split), the default worlds
+// on one thread, and on two.
+void WorldRows(benchmark::internal::Benchmark* benchmark, std::vector<int64_t> before) {
+  for (const auto& [threads, worlds] : {std::pair{1, 1}, {1, 0}, {2, 0}}) {
+    std::vector<int64_t> args = before;
+    args.push_back(threads);
+    args.push_back(worlds);
+    benchmark->Args(args);
+  }
+}
+
+BENCHMARK(BM_BulletPaperSceneLimited)
+    ->Apply([](benchmark::internal::Benchmark* b) { WorldRows(b, {}); })
+    ->ArgNames({"threads", "worlds"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_BulletLattice(benchmark::State& state) {
   const int followers = static_cast<int>(state.range(0));
   const double duration = followers >= 999 ? 0.5 : 2.0;
-  Run(state, ParseScene(LatticeYaml(followers, duration, 0.01), "lattice.yaml"));
+  Run(state, ParseScene(LatticeYaml(followers, duration, 0.01), "lattice.yaml"),
+      static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
 }
-BENCHMARK(BM_BulletLattice)->Arg(3)->Arg(99)->Arg(999)->ArgName("followers")
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_BulletLattice)
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      for (const int followers : {3, 99, 999}) WorldRows(b, {followers});
+    })
+    ->ArgNames({"followers", "threads", "worlds"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace formation
