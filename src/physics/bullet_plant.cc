@@ -57,9 +57,13 @@ constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
 // discs bounding their bodies, grown by twice the distance each covers at its top or current
 // speed, and by this much (Bullet's contact threshold is 0.02 m), overlap.
 constexpr double kContactSlack = 0.05;  // [m]
-// Worlds ("cells") stepped on threads: up to one per robot and at most this many, whatever the
-// thread count, so that results do not depend on it. More cells than threads balance the
-// threads' loads when groups are uneven; each cell costs a few µs per step.
+// Worlds ("cells") stepped on threads: one per this many robots, at most kMaxCells, whatever
+// the thread count, so that results do not depend on it. More cells than threads balance the
+// threads' loads when groups are uneven. A small formation stays in one world: its results
+// are those of earlier versions, which they would not be bit for bit in several (robots that
+// meet join a world whose contact order is then another), and two threads gain little on a
+// few robots.
+constexpr int kRobotsPerCell = 8;
 constexpr int kMaxCells = 16;
 
 // Link indices of a robot's multibody.
@@ -648,7 +652,7 @@ struct BulletPlant::Impl {
 BulletPlant::BulletPlant(const Scene& scene, int cells) : impl_(std::make_unique<Impl>(scene)) {
   LoadAndCheck(*impl_);
   const int robots = static_cast<int>(scene.robots.size());
-  impl_->cell_count = std::max(1, cells > 0 ? cells : std::min(robots, kMaxCells));
+  impl_->cell_count = cells > 0 ? cells : std::clamp(robots / kRobotsPerCell, 1, kMaxCells);
   impl_->Build();
 }
 

@@ -51,9 +51,9 @@ std::vector<std::string> BulletStartWarnings(const Scene& scene);
 
 class BulletPlant final : public Plant {
  public:
-  /// Loads the robots' models and builds the worlds: `cells` of them, or by default one per
-  /// robot up to 16. Throws InputError for a bad model file or mesh, or robots whose start
-  /// footprints overlap.
+  /// Loads the robots' models and builds the worlds: `cells` of them, or by default one per 8
+  /// robots, at least 1 and at most 16. Throws InputError for a bad model file or mesh, or robots
+  /// whose start footprints overlap.
   explicit BulletPlant(const Scene& scene, int cells = 0);
   ~BulletPlant() override;
   /// What the constructor checks (models, meshes, overlapping starts), without building the

@@ -190,7 +190,7 @@ void ExpectWorldsApart(const BulletPlant& plant, const std::vector<double>& foot
 TEST(BulletPlant, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheContactRecorded) {
   const Scene scene =
       TwoRobots("{x: 3, y: 0, v: 0, theta: 3.141592653589793}", "{x: 0, y: 0, v: 0, theta: 0}");
-  BulletPlant plant(scene);
+  BulletPlant plant(scene, 2);  // two robots are one world by default
   const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
   ASSERT_NE(plant.cells()[0], plant.cells()[1]) << "3 m apart at rest";
   Commands commands;
@@ -279,7 +279,7 @@ TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
     robots_hit.push_back(hit);
     first.push_back(earliest);
     if (cells == 0) {
-      EXPECT_NE(plant.ReportJson().find("\"worlds\": 16"), std::string::npos);
+      EXPECT_NE(plant.ReportJson().find("\"worlds\": 5"), std::string::npos);
       EXPECT_EQ(plant.ReportJson().find("\"world_moves\": 0,"), std::string::npos);
     }
   }
