@@ -9,7 +9,9 @@ tools/setup.sh >/dev/null
 json=$(mktemp)
 bullet_json=$(mktemp)
 build/ideal_bench --benchmark_format=json --benchmark_min_time=1 >"$json" 2>/dev/null
-build/bullet_bench --benchmark_format=json >"$bullet_json" 2>/dev/null
+# Three runs of each Bullet row, the median kept: on a shared VM single runs vary by ±30 %.
+build/bullet_bench --benchmark_format=json --benchmark_repetitions=3 \
+  --benchmark_report_aggregates_only=true >"$bullet_json" 2>/dev/null
 /usr/bin/python3 - "$json" "$bullet_json" <<'PY'
 import json, os, platform, statistics, subprocess, sys, tempfile, time
 data = json.load(open(sys.argv[1]))
@@ -58,11 +60,18 @@ for (robots, threads), b in sorted(threaded.items()):
 print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
 print()
-print("| Bullet backend | robots | physics steps per simulated second | real-time factor |")
-print("|---|---:|---:|---:|")
-for b in bullet["benchmarks"]:
+print("| Bullet backend (median of 3) | robots | physics steps per simulated second | worlds | threads | real-time factor | against one world, one thread |")
+print("|---|---:|---:|---:|---:|---:|---:|")
+medians = [b for b in bullet["benchmarks"] if b.get("aggregate_name") == "median"]
+one_world = {}
+for b in medians:
     what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
-    print(f"| {what} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['real_time_factor']:.2f}x |")
+    key = (what, int(b["robots"]))
+    if "worlds:1/" in b["name"]:
+        one_world[key] = b["real_time_factor"]
+    ratio = b["real_time_factor"] / one_world[key] if key in one_world else float("nan")
+    print(f"| {what} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['worlds']:.0f} | {b['threads']:.0f} | "
+          f"{b['real_time_factor']:.2f}x | {ratio:.2f}x |")
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
                 "--out", out, "--force", "-q"], check=True)

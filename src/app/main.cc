@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
   run_app
       ->add_option("--threads", run.threads,
-                   "Threads for a large formation's robots (0 = one per core); the results are "
-                   "the same bytes for any count (the ideal backend; Bullet uses one)")
+                   "Threads for a large formation's robots (0 = one per core): the ideal "
+                   "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
+                   "are the same bytes for any count")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   run_app->add_flag("--report", run.report,
@@ -133,8 +134,9 @@ int main(int argc, char** argv) {
   compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
   compare_app
       ->add_option("--threads", compare.threads,
-                   "Threads for a large formation's robots (0 = one per core); the results are "
-                   "the same bytes for any count (the ideal backend; Bullet uses one)")
+                   "Threads for a large formation's robots (0 = one per core): the ideal "
+                   "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
+                   "are the same bytes for any count")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   compare_app->add_flag("--report", compare.report,

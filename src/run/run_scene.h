@@ -48,8 +48,8 @@ struct RunRequest {
   /// Called now and then with the fraction of the run done.
   std::function<void(double fraction)> progress;
   const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
-  /// Threads for one large formation's per-robot work (the ideal backend's law and plant),
-  /// ≥ 1; the results are the same bytes for any count.
+  /// Threads for one large formation's per-robot work (the ideal backend's law and plant, the
+  /// Bullet backend's worlds), ≥ 1; the results are the same bytes for any count.
   int threads = 1;
 };
 
