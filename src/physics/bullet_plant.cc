@@ -18,6 +18,7 @@
 #include "common/worker_pool.h"
 #include "core/disturbance.h"
 #include "core/obstacles.h"
+#include "physics/caster_contact.h"
 #include "physics/indexed_island_world.h"
 #include "physics/partition.h"
 #include "physics/tracker.h"
@@ -49,7 +50,7 @@ constexpr size_t kMaxListedCollisions = 50;
 // Collision groups. The wheels roll on spheres of the wheel radius, which bulge 10 cm sideways
 // and up to twice the axle height: against another robot they would be ramps that a chassis
 // rides up and rolls over on. So wheel spheres touch only the floor; robots meet through
-// their chassis hulls and casters.
+// their chassis hulls (the casters, constraint rows against the floor, touch nothing else).
 constexpr int kWheelGroup = 64;  // a bit Bullet's predefined filters leave free
 constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
 
@@ -69,7 +70,6 @@ constexpr int kMaxCells = 16;
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
 constexpr int kRightWheel = 1;
-constexpr int kFirstCaster = 2;
 
 double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
@@ -87,6 +87,7 @@ struct RobotBody {
   const RobotModel* model = nullptr;
   btMultiBody* body = nullptr;  // owned by Impl::bodies
   btMultiBodyJointMotor* motors[2] = {nullptr, nullptr};
+  std::vector<CasterContact*> casters;   // owned by Impl::caster_contacts
   std::vector<RobotCollider> colliders;  // chassis first, then the links in order
   int cell = -1;                         // the world it is in (Impl::cells)
   // Radius of a sphere about the axle midpoint that holds the whole body in any pose.
@@ -169,6 +170,7 @@ struct BulletPlant::Impl {
   std::vector<std::unique_ptr<btMultiBody>> bodies;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
+  std::vector<std::unique_ptr<CasterContact>> caster_contacts;
   std::vector<int> cell_of;  // per robot
   long cell_moves = 0;       // robots moved between worlds so far
 
@@ -192,6 +194,7 @@ struct BulletPlant::Impl {
   void Clear() {
     cells.clear();  // the worlds before the objects in them
     motors.clear();
+    caster_contacts.clear();
     colliders.clear();
     bodies.clear();
     shapes.clear();
@@ -226,12 +229,25 @@ struct BulletPlant::Impl {
   void BuildRobot(int index) {
     const RobotSpec& spec = scene.robots[index];
     const RobotModel& model = *model_of[index];
-    const int links = kFirstCaster + static_cast<int>(model.casters.size());
+    const int links = 2;  // the wheels
     const btVector3 com = ToBt(model.chassis_com);
-    auto owned = std::make_unique<btMultiBody>(links, model.chassis_mass,
-                                               ToBt(model.chassis_inertia), false, false);
-    btMultiBody* body = owned.get();
     const double r = model.wheel_radius;
+    // The casters' balls are point masses carried by the chassis (parallel axes about its
+    // centre of mass; they are 1 % of the robot).
+    double mass = model.chassis_mass;
+    btVector3 inertia = ToBt(model.chassis_inertia);
+    std::vector<btVector3> caster_centres;
+    for (const CasterSpec& caster : model.casters) {
+      const btVector3 centre =
+          btVector3(caster.x, caster.y, -r + caster.radius + caster.clearance) - com;
+      const btVector3 squared = centre * centre;
+      mass += kCasterMass;
+      inertia += kCasterMass * btVector3(squared.y() + squared.z(), squared.x() + squared.z(),
+                                         squared.x() + squared.y());
+      caster_centres.push_back(centre);
+    }
+    auto owned = std::make_unique<btMultiBody>(links, mass, inertia, false, false);
+    btMultiBody* body = owned.get();
     // Wheels: discs on revolute joints about the chassis y axis (forward rolling = +y spin).
     const double wheel_axial = 0.5 * model.wheel_mass * r * r;
     const double wheel_radial = model.wheel_mass * r * r / 4.0;
@@ -241,16 +257,6 @@ struct BulletPlant::Impl {
           link, model.wheel_mass, btVector3(wheel_radial, wheel_axial, wheel_radial), -1,
           btQuaternion::getIdentity(), btVector3(0, 1, 0),
           btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0), true);
-    }
-    // Casters: balls on fixed joints, separate links so that they can be frictionless while
-    // the chassis is not (one compound collider would be slower to collide, too).
-    for (size_t c = 0; c < model.casters.size(); ++c) {
-      const CasterSpec& caster = model.casters[c];
-      const double inertia = 0.4 * kCasterMass * caster.radius * caster.radius;
-      const btVector3 centre(caster.x, caster.y, -r + caster.radius + caster.clearance);
-      body->setupFixed(kFirstCaster + static_cast<int>(c), kCasterMass,
-                       btVector3(inertia, inertia, inertia), -1, btQuaternion::getIdentity(),
-                       centre - com, btVector3(0, 0, 0));
     }
     body->finalizeMultiDof();
     body->setLinearDamping(0.0);
@@ -296,18 +302,11 @@ struct BulletPlant::Impl {
                 btBroadphaseProxy::DefaultFilter, kBodyMask);
     btCollisionShape* wheel_shape = Keep(new btSphereShape(r));
     for (int link = 0; link < links; ++link) {
-      btCollisionShape* shape = wheel_shape;
-      double friction = model.wheel_friction;
-      int group = kWheelGroup, mask = btBroadphaseProxy::StaticFilter;
-      if (link >= kFirstCaster) {
-        shape = Keep(new btSphereShape(model.casters[link - kFirstCaster].radius));
-        friction = 0.0;
-        group = btBroadphaseProxy::DefaultFilter, mask = kBodyMask;
-      }
       btTransform pose;
       pose.setOrigin(local_origin[link + 1]);
       pose.setRotation(world_to_local[link + 1].inverse());
-      AddCollider(body, link, shape, friction, index, pose, group, mask);
+      AddCollider(body, link, wheel_shape, model.wheel_friction, index, pose, kWheelGroup,
+                  btBroadphaseProxy::StaticFilter);
     }
     body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
@@ -317,6 +316,12 @@ struct BulletPlant::Impl {
                                                            model.max_torque * physics_step);
       robot.motors[link] = motor.get();
       motors.push_back(std::move(motor));
+    }
+    for (size_t c = 0; c < model.casters.size(); ++c) {
+      auto contact =
+          std::make_unique<CasterContact>(body, caster_centres[c], model.casters[c].radius);
+      robot.casters.push_back(contact.get());
+      caster_contacts.push_back(std::move(contact));
     }
     // The bound: hull vertices (with the margin), the wheel spheres, the caster balls.
     robot.bound_radius = 0.5 * model.track + r;
@@ -376,6 +381,7 @@ struct BulletPlant::Impl {
       cell.world->addCollisionObject(collider.object, collider.group, collider.mask);
     }
     for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
+    for (CasterContact* caster : robot.casters) cell.world->addMultiBodyConstraint(caster);
     cell.robots.insert(std::upper_bound(cell.robots.begin(), cell.robots.end(), index), index);
     robot.cell = c;
   }
@@ -384,6 +390,7 @@ struct BulletPlant::Impl {
     RobotBody& robot = robots[index];
     Cell& cell = *cells[robot.cell];
     for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
+    for (CasterContact* caster : robot.casters) cell.world->removeMultiBodyConstraint(caster);
     for (const RobotCollider& collider : robot.colliders) {
       cell.world->removeCollisionObject(collider.object);
     }

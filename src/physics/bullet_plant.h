@@ -1,7 +1,8 @@
 #pragma once
 // The physics backend: every robot a differential-drive rigid-body system in Bullet (a
 // btMultiBody: chassis with its convex-hull collision shape, two wheels on revolute joints
-// driven by velocity motors with a torque limit, passive ball casters) on a static floor,
+// driven by velocity motors with a torque limit, passive ball casters, each one constraint
+// row against the floor: physics/caster_contact.h) on a static floor,
 // gravity on, robots colliding with each other.
 //
 // The formation layer's commands reach the wheels through the low-level tracker
