@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/fast_math.h"
+#include "common/independent_iterations.h"
 
 namespace formation {
 namespace {
@@ -257,7 +258,7 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
   }
   const FollowedStates& f = out->followed;
   // Each follower writes only its own elements of these distinct arrays.
-#pragma GCC ivdep
+  FORMATION_INDEPENDENT_ITERATIONS
   for (int i = range.begin; i < range.end; ++i) {
     const FollowedRobot followed = Received(f, i);
     const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);

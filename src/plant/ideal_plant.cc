@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/fast_math.h"
+#include "common/independent_iterations.h"
 #include "common/number_format.h"
 #include "core/obstacles.h"
 
@@ -135,7 +136,7 @@ void IdealPlant::AdvanceRobots(int begin, int end, const Commands& commands, dou
   double* theta_out = states_.theta.data();
   const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
   // Each robot reads and writes only its own elements of these distinct arrays.
-#pragma GCC ivdep
+  FORMATION_INDEPENDENT_ITERATIONS
   for (int i = begin; i < end; ++i) {
     const double lv = lambda_v_[i], lt = lambda_theta_[i];
     const double vc = commands.v_cmd[i], tc = commands.theta_cmd[i];
