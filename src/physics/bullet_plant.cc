@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <map>
 
 #include "common/error.h"
@@ -89,7 +88,6 @@ struct RobotBody {
   btMultiBodyJointMotor* motors[2] = {nullptr, nullptr};
   std::vector<CasterContact*> casters;   // owned by Impl::caster_contacts
   std::vector<RobotCollider> colliders;  // chassis first, then the links in order
-  int cell = -1;                         // the world it is in (Impl::cells)
   // Radius of a sphere about the axle midpoint that holds the whole body in any pose.
   double bound_radius = 0.0;        // [m]
   double speed = 0.0;               // of the axle midpoint at the last measurement [m/s]
@@ -236,7 +234,7 @@ struct BulletPlant::Impl {
     // centre of mass; they are 1 % of the robot).
     double mass = model.chassis_mass;
     btVector3 inertia = ToBt(model.chassis_inertia);
-    std::vector<btVector3> caster_centres;
+    std::vector<btVector3> caster_centres;  // in the base frame, about the centre of mass
     for (const CasterSpec& caster : model.casters) {
       const btVector3 centre =
           btVector3(caster.x, caster.y, -r + caster.radius + caster.clearance) - com;
@@ -331,9 +329,9 @@ struct BulletPlant::Impl {
               .length();
       robot.bound_radius = std::max(robot.bound_radius, length + kHullMargin);
     }
-    for (const CasterSpec& caster : model.casters) {
-      const btVector3 centre(caster.x, caster.y, -r + caster.radius + caster.clearance);
-      robot.bound_radius = std::max(robot.bound_radius, centre.length() + caster.radius);
+    for (size_t c = 0; c < model.casters.size(); ++c) {
+      robot.bound_radius = std::max(robot.bound_radius,
+                                    (caster_centres[c] + com).length() + model.casters[c].radius);
     }
     robot.resting_com_height = r + model.chassis_com[2];
     robot.yaw_previous = WrapToPi(theta);
@@ -383,12 +381,12 @@ struct BulletPlant::Impl {
     for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
     for (CasterContact* caster : robot.casters) cell.world->addMultiBodyConstraint(caster);
     cell.robots.insert(std::upper_bound(cell.robots.begin(), cell.robots.end(), index), index);
-    robot.cell = c;
+    cell_of[index] = c;
   }
 
   void RemoveFromCell(int index) {
     RobotBody& robot = robots[index];
-    Cell& cell = *cells[robot.cell];
+    Cell& cell = *cells[cell_of[index]];
     for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
     for (CasterContact* caster : robot.casters) cell.world->removeMultiBodyConstraint(caster);
     for (const RobotCollider& collider : robot.colliders) {
@@ -396,30 +394,33 @@ struct BulletPlant::Impl {
     }
     cell.world->removeMultiBody(robot.body);
     cell.robots.erase(std::lower_bound(cell.robots.begin(), cell.robots.end(), index));
-    robot.cell = -1;
+    cell_of[index] = -1;
   }
 
   // Contact groups for the next control period of dt, and the cells that hold them; robots
-  // whose cell changes move (all removals first, then the additions, in robot order).
+  // whose cell changes move (all removals first, then the additions, in robot order). With
+  // one cell, every robot is in it and nothing needs grouping.
   void Partition(double dt) {
     const size_t n = robots.size();
-    std::vector<double> reach(n);
-    for (size_t i = 0; i < n; ++i) {
-      const RobotBody& robot = robots[i];
-      const double speed = std::max(robot.speed, robot.model->top_speed());
-      reach[i] = robot.bound_radius + 2.0 * speed * dt + kContactSlack;
+    std::vector<int> next(n, 0);
+    if (cell_count > 1) {
+      std::vector<double> reach(n);
+      for (size_t i = 0; i < n; ++i) {
+        const RobotBody& robot = robots[i];
+        const double speed = std::max(robot.speed, robot.model->top_speed());
+        reach[i] = robot.bound_radius + 2.0 * speed * dt + kContactSlack;
+      }
+      next = AssignCells(ContactGroups(states.x, states.y, reach), cell_count, cell_of);
     }
-    const std::vector<int> next =
-        AssignCells(ContactGroups(states.x, states.y, reach), cell_count, cell_of);
     for (size_t i = 0; i < n; ++i) {
-      if (robots[i].cell >= 0 && next[i] != robots[i].cell) RemoveFromCell(static_cast<int>(i));
+      if (cell_of[i] >= 0 && next[i] != cell_of[i]) {
+        RemoveFromCell(static_cast<int>(i));
+        ++cell_moves;
+      }
     }
     for (size_t i = 0; i < n; ++i) {
-      if (robots[i].cell == next[i]) continue;
-      if (cell_of[i] >= 0) ++cell_moves;
-      AddToCell(static_cast<int>(i), next[i]);
+      if (cell_of[i] != next[i]) AddToCell(static_cast<int>(i), next[i]);
     }
-    cell_of = next;
   }
 
   void Build() {
@@ -639,12 +640,11 @@ struct BulletPlant::Impl {
     const Clock::time_point start = Clock::now();
     const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * physics_step);
     const int count = static_cast<int>(cells.size());
-    const std::function<void(int)> step_cell = [&](int c) { StepCell(*cells[c], commands, w, t); };
     const Clock::time_point physics_start = Clock::now();
     if (workers && workers->threads() > 1 && count > 1) {
-      workers->Run(count, step_cell);
+      workers->Run(count, [&](int c) { StepCell(*cells[c], commands, w, t); });
     } else {
-      for (int c = 0; c < count; ++c) step_cell(c);
+      for (const std::unique_ptr<Cell>& cell : cells) StepCell(*cell, commands, w, t);
     }
     const Clock::time_point physics_end = Clock::now();
     wall_physics += std::chrono::duration<double>(physics_end - physics_start).count();
@@ -741,7 +741,7 @@ void BulletPlant::Advance(const Commands& commands, double t, double dt) {
   Impl& impl = *impl_;
   FORMATION_DEMAND(std::abs(dt - impl.physics_step * static_cast<double>(impl.steps_per_control)) <=
                    1e-12 * dt);
-  if (impl.fault.empty()) {
+  if (impl.fault.empty() && impl.cell_count > 1) {
     const auto start = std::chrono::steady_clock::now();
     impl.Partition(dt);
     impl.wall_tracker +=
