@@ -60,7 +60,7 @@ formation_set_warnings(formation_sim)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/partition.cc
-                              physics/tracker_csv.cc)
+                              physics/tracker_csv.cc physics/wheel_replay.cc)
 target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
 

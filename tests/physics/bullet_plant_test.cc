@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "common/error.h"
 #include "formation/sliding_mode.h"
 #include "model/robot_model.h"
+#include "physics/wheel_replay.h"
 #include "plant/ideal_plant.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
@@ -154,6 +156,57 @@ TEST(BulletPlant, ConstantCurvatureTurnMatchesUnicycleKinematics) {
   DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
             &travelled);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
+}
+
+// The bounds for a second engine replaying the logged wheel targets (per metre
+// driven, and as a share of the heading turned through); measured 0.01 % or less.
+constexpr double kReplayDrift = 0.003;
+constexpr double kReplayTurn = 0.006;
+
+TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDrives) {
+  const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
+  const struct {
+    const char* name;
+    std::function<double(double)> heading;
+  } drives[] = {
+      {"straight", [](double) { return 0.0; }},
+      {"circle", [](double t) { return 0.5 * t + 0.05; }},  // the lag model turns at 0.5 rad/s
+      {"S-curve", [](double t) { return 0.8 * std::sin(0.5 * t); }},
+  };
+  for (const auto& drive : drives) {
+    BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
+    const ReplayGap gap = DriveAndReplay(plant, model, 1.0, drive.heading, 0.001, 12000);
+    ASSERT_EQ(gap.fault, "") << drive.name;
+    EXPECT_GT(gap.travelled, 11.9) << drive.name;
+    EXPECT_LT(gap.drift_per_metre, kReplayDrift) << drive.name;
+    if (std::string(drive.name) != "straight") {
+      EXPECT_LT(gap.turn_error, kReplayTurn) << drive.name;
+    }
+  }
+}
+
+TEST(WheelReplay, OppositeWheelsTurnInPlaceAndEqualWheelsDriveStraight) {
+  WheelReplay replay;
+  // 0.1 m wheels on a 0.3 m track: ±3 rad/s turns at 2 rad/s, for π/2 s.
+  for (int k = 0; k < 1000; ++k) ReplayWheels(-3.0, 3.0, 0.1, 0.3, M_PI / 2000, &replay);
+  EXPECT_NEAR(replay.theta, M_PI, 1e-12);
+  EXPECT_NEAR(std::hypot(replay.x, replay.y), 0.0, 1e-12);
+  EXPECT_NEAR(replay.turned, M_PI, 1e-12);
+  ReplayWheels(10.0, 10.0, 0.1, 0.3, 2.0, &replay);
+  EXPECT_NEAR(replay.x, -2.0, 1e-12);
+  EXPECT_NEAR(replay.travelled, 2.0, 1e-12);
+}
+
+TEST(WheelReplay, UnequalWheelsFollowTheArcExactly) {
+  WheelReplay replay;
+  // v = 1 m/s, ω = 0.5 rad/s: a circle of radius 2 about (0, 2), in one step or in many.
+  WheelReplay stepped;
+  ReplayWheels(9.25, 10.75, 0.1, 0.3, M_PI, &replay);
+  for (int k = 0; k < 100; ++k) ReplayWheels(9.25, 10.75, 0.1, 0.3, M_PI / 100, &stepped);
+  EXPECT_NEAR(replay.x, 2.0 * std::sin(0.5 * M_PI), 1e-12);
+  EXPECT_NEAR(replay.y, 2.0 - 2.0 * std::cos(0.5 * M_PI), 1e-12);
+  EXPECT_NEAR(stepped.x, replay.x, 1e-12);
+  EXPECT_NEAR(stepped.y, replay.y, 1e-12);
 }
 
 TEST(BulletPlant, RobotsDrivenAtEachOtherDoNotPassThrough) {

@@ -3,6 +3,8 @@
 //
 //   physics_envelope [--model FILE] [--iterations N]   step responses of one robot
 //   physics_envelope --solver-table [--model FILE]     solver iterations -> wheel error, cost
+//   physics_envelope --rate-table [--model FILE]       physics rate x iterations -> accuracy,
+//                                                      wheel-target replay, cost
 //
 // Each step response holds one command from a steady start for 2 s and compares the body with
 // the unclamped lag model of eq. (1) driven by the same command (tracker.csv's v_lag,
@@ -16,8 +18,11 @@
 #include <cstdlib>
 #include <string>
 
+#include "common/number_format.h"
 #include "formation/sliding_mode.h"
+#include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
 
@@ -28,15 +33,16 @@ constexpr double kDt = 0.001;  // [s]
 
 // One robot under test at the origin (the leader) and one parked far away (a scene needs a
 // follower); both on `model`.
-Scene OneRobot(const std::string& model, int iterations, double v0, double duration = 5.0) {
-  const std::string yaml =
-      "name: envelope\ntime: {duration: " + std::to_string(duration) +
-      ", dt: 0.001, log_every: 0.01}\nphysics: {solver_iterations: " + std::to_string(iterations) +
-      "}\nmodel: \"" + model +
-      "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
-      ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
-      "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
-      "50}}\n";
+Scene OneRobot(const std::string& model, int iterations, double v0, double duration = 5.0,
+               double dt = kDt) {
+  const std::string yaml = "name: envelope\ntime: {duration: " + FormatNumber(duration) +
+                           ", dt: " + FormatNumber(dt) + ", log_every: " + FormatNumber(dt) +
+                           "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
+                           ", rate: " + FormatNumber(1.0 / dt) + "}\nmodel: \"" + model +
+                           "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
+                           ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
+                           "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
+                           "50}}\n";
   return ParseScene(yaml, "envelope.yaml");
 }
 
@@ -51,18 +57,19 @@ struct StepResult {
 // Holds (v_cmd, θc) on robot a starting at speed v0 for `duration`; compares V (or θ) with the
 // unclamped lag model.
 StepResult Step(const std::string& model, int iterations, double v0, double v_cmd, double theta_cmd,
-                bool heading, double duration = 2.0) {
-  BulletPlant plant(OneRobot(model, iterations, v0));
+                bool heading, double duration = 2.0, double dt = kDt) {
+  BulletPlant plant(OneRobot(model, iterations, v0, 5.0, dt));
   Commands commands;
-  commands.v_cmd = {v_cmd, 0.0};
-  commands.theta_cmd = {theta_cmd, 0.0};
+  commands.Resize(2);
+  commands.v_cmd[0] = v_cmd;
+  commands.theta_cmd[0] = theta_cmd;
   StepResult result;
   result.speed_extreme = v0;
-  const long steps = std::lround(duration / kDt);
+  const long steps = std::lround(duration / dt);
   double sum = 0.0;
   long clamped = 0;
   for (long k = 0; k < steps && plant.fault().empty(); ++k) {
-    plant.Advance(commands, static_cast<double>(k) * kDt, kDt);
+    plant.Advance(commands, static_cast<double>(k) * dt, dt);
     const TrackerSample& sample = plant.tracker()[0];
     const double error =
         heading ? plant.states().theta[0] - sample.theta_lag : plant.states().v[0] - sample.v_lag;
@@ -111,8 +118,7 @@ void StepTable(const std::string& model, int iterations) {
   // Creep: held at Vc = 0, θc = 0 for 5 s from rest.
   BulletPlant plant(OneRobot(model, iterations, 0.0));
   Commands hold;
-  hold.v_cmd = {0.0, 0.0};
-  hold.theta_cmd = {0.0, 0.0};
+  hold.Resize(2);
   for (long k = 0; k < 5000; ++k) plant.Advance(hold, static_cast<double>(k) * kDt, kDt);
   std::printf("\nHeld at Vc = 0, θc = 0 from rest for 5 s: V = %.2g m/s, drifted %.2g m.\n",
               plant.states().v[0], std::hypot(plant.states().x[0], plant.states().y[0]));
@@ -132,8 +138,8 @@ void SolverTable(const std::string& model) {
     for (const int turning : {0, 1}) {
       BulletPlant plant(OneRobot(model, iterations, 1.0));
       Commands commands;
-      commands.v_cmd = {1.0, 0.0};
-      commands.theta_cmd = {0.0, 0.0};
+      commands.Resize(2);
+      commands.v_cmd[0] = 1.0;
       long samples = 0;
       for (long k = 0; k < 3000; ++k) {
         const double t = static_cast<double>(k) * kDt;
@@ -163,13 +169,97 @@ void SolverTable(const std::string& model) {
   }
 }
 
+// One robot driven at 1 m/s for 12 s with the heading command heading(t), one physics step per
+// control step of dt, against the replay of its wheel targets (physics/wheel_replay.h).
+ReplayGap ReplayDrive(const std::string& model_file, int iterations, double dt,
+                      double (*heading)(double)) {
+  constexpr double kDuration = 12.0;  // [s]
+  BulletPlant plant(OneRobot(model_file, iterations, 1.0, kDuration, dt));
+  return DriveAndReplay(plant, LoadRobotModel(model_file), 1.0, heading, dt,
+                        std::lround(kDuration / dt));
+}
+
+double Straight(double /*t*/) { return 0.0; }
+double Circle(double t) { return 0.5 * t + 0.05; }  // the lag model turns at 0.5 rad/s
+double SCurve(double t) { return 0.8 * std::sin(0.5 * t); }
+
+// Real-time factor of the 100-robot lattice of tools/bench (straight path, starting in its
+// slots) for 2 s, one physics step per control step of dt.
+double LatticeRealTimeFactor(const std::string& model, int iterations, double dt) {
+  std::string yaml = "name: lattice\ntime: {duration: 2, dt: " + FormatNumber(dt) +
+                     ", log_every: " + FormatNumber(dt) +
+                     "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
+                     ", rate: " + FormatNumber(1.0 / dt) + "}\nmodel: \"" + model +
+                     "\"\ncontroller: {v_max: 3.0, omega_max: 20.0}\n"
+                     "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0},"
+                     " path: {x: \"0.5*t\", y: \"0\"}}\nfollowers:\n";
+  constexpr int kFollowers = 99, kColumns = 32;
+  for (int i = 0; i < kFollowers; ++i) {
+    const double back = 1.2 * (1 + i / kColumns), side = 1.2 * (i % kColumns - kColumns / 2);
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", distance: " + FormatNumber(std::hypot(back, side)) +
+            ", angle: " + FormatNumber(std::atan2(-side, back)) +
+            ", start: {x: " + FormatNumber(-back) + ", y: " + FormatNumber(side) +
+            ", v: 0.5, theta: 0}}\n";
+  }
+  const Scene scene = ParseScene(yaml, "lattice.yaml");
+  const FormationController controller(scene);
+  BulletPlant plant(scene, 1);
+  const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
+  return summary.status == RunStatus::kOk ? summary.real_time_factor : std::nan("");
+}
+
+std::string Percent(double share) {
+  if (std::isnan(share)) return "–";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f %%", 100 * share);
+  return text;
+}
+
+// Physics rate × solver iterations -> the accuracy the tests hold (step responses against the
+// lag model) and the wheel-target replay's drift and turn error, against the cost.
+void RateTable(const std::string& model) {
+  std::printf("Model %s; control step = one physics step; one world, one thread\n\n",
+              model.c_str());
+  std::printf(
+      "| physics Hz | solver iterations | speed 0 -> 1 m/s | heading 0.5 rad at rest | heading "
+      "0.5 rad at 1 m/s | hard turn 3 m/s, -2 rad: max tilt | replay drift straight / circle / "
+      "S-curve [per m] | replay turn error circle / S-curve | 100-robot lattice, real-time "
+      "factor |\n|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+  for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0}) {
+    for (const int iterations : {5, 10, 20}) {
+      const double dt = 1.0 / rate;
+      const StepResult speed = Step(model, iterations, 0.0, 1.0, 0.0, false, 2.0, dt);
+      const StepResult at_rest = Step(model, iterations, 0.0, 0.0, 0.5, true, 2.0, dt);
+      const StepResult driving = Step(model, iterations, 1.0, 1.0, 0.5, true, 2.0, dt);
+      const StepResult hard = Step(model, iterations, 3.0, 3.0, -2.0, true, 2.0, dt);
+      const ReplayGap straight = ReplayDrive(model, iterations, dt, Straight);
+      const ReplayGap circle = ReplayDrive(model, iterations, dt, Circle);
+      const ReplayGap s_curve = ReplayDrive(model, iterations, dt, SCurve);
+      std::string faults;
+      for (const std::string* fault : {&speed.fault, &at_rest.fault, &driving.fault, &hard.fault,
+                                       &straight.fault, &circle.fault, &s_curve.fault}) {
+        if (!fault->empty()) faults += " (" + *fault + ")";
+      }
+      std::printf("| %.0f | %d | %s | %s | %s | %.1f° | %s / %s / %s | %s / %s | %.2fx |%s\n", rate,
+                  iterations, Percent(speed.rms_share).c_str(), Percent(at_rest.rms_share).c_str(),
+                  Percent(driving.rms_share).c_str(), hard.max_tilt,
+                  Percent(straight.drift_per_metre).c_str(),
+                  Percent(circle.drift_per_metre).c_str(), Percent(s_curve.drift_per_metre).c_str(),
+                  Percent(circle.turn_error).c_str(), Percent(s_curve.turn_error).c_str(),
+                  LatticeRealTimeFactor(model, iterations, dt), faults.c_str());
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace formation
 
 int main(int argc, char** argv) {
   std::string model = std::string(FORMATION_SOURCE_DIR) + "/models/diffbot.yaml";
   int iterations = formation::PhysicsConfig{}.solver_iterations;
-  bool solver_table = false;
+  bool solver_table = false, rate_table = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--model" && i + 1 < argc) {
@@ -178,14 +268,19 @@ int main(int argc, char** argv) {
       iterations = std::atoi(argv[++i]);
     } else if (arg == "--solver-table") {
       solver_table = true;
+    } else if (arg == "--rate-table") {
+      rate_table = true;
     } else {
       std::fprintf(stderr,
-                   "usage: physics_envelope [--model FILE] [--iterations N] [--solver-table]\n");
+                   "usage: physics_envelope [--model FILE] [--iterations N] [--solver-table | "
+                   "--rate-table]\n");
       return arg == "--help" || arg == "-h" ? 0 : 1;
     }
   }
   try {
-    if (solver_table) {
+    if (rate_table) {
+      formation::RateTable(model);
+    } else if (solver_table) {
       formation::SolverTable(model);
     } else {
       formation::StepTable(model, iterations);

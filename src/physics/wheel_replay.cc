@@ -1,0 +1,57 @@
+#include "physics/wheel_replay.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace formation {
+
+void ReplayWheels(double left, double right, double wheel_radius, double track, double h,
+                  WheelReplay* replay) {
+  const double v = 0.5 * wheel_radius * (left + right);
+  const double w = wheel_radius * (right - left) / track;
+  const double theta = replay->theta;
+  if (std::abs(w * h) > 1e-9) {
+    replay->x += v / w * (std::sin(theta + w * h) - std::sin(theta));
+    replay->y -= v / w * (std::cos(theta + w * h) - std::cos(theta));
+  } else {  // straight, to within rounding
+    replay->x += v * h * std::cos(theta);
+    replay->y += v * h * std::sin(theta);
+  }
+  replay->theta += w * h;
+  replay->travelled += std::abs(v) * h;
+  replay->turned += std::abs(w) * h;
+}
+
+ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
+                         const std::function<double(double)>& heading, double dt, long steps) {
+  // The targets are logged once per control step: one physics step each, or steps are lost.
+  FORMATION_DEMAND(std::abs(plant.physics_rate() * dt - 1.0) < 1e-9);
+  Commands commands;
+  const size_t robots = plant.states().x.size();
+  commands.v_cmd.assign(robots, 0.0);
+  commands.theta_cmd.assign(robots, 0.0);
+  commands.v_cmd[0] = v_cmd;
+  for (size_t i = 1; i < robots; ++i) commands.theta_cmd[i] = plant.states().theta[i];
+  WheelReplay replay{plant.states().x[0], plant.states().y[0], plant.states().theta[0]};
+  for (long k = 0; k < steps && plant.fault().empty(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    commands.theta_cmd[0] = heading(t);
+    plant.Advance(commands, t, dt);
+    const TrackerSample& sample = plant.tracker()[0];
+    ReplayWheels(sample.wheel_left_target, sample.wheel_right_target, model.wheel_radius,
+                 model.track, dt, &replay);
+  }
+  ReplayGap gap;
+  gap.fault = plant.fault();
+  gap.travelled = replay.travelled;
+  gap.drift_per_metre = std::hypot(plant.states().x[0] - replay.x, plant.states().y[0] - replay.y) /
+                        std::max(replay.travelled, 1e-9);
+  gap.turn_error = replay.turned >= 0.5
+                       ? std::abs(plant.states().theta[0] - replay.theta) / replay.turned
+                       : std::nan("");
+  return gap;
+}
+
+}  // namespace formation

@@ -1,0 +1,41 @@
+#pragma once
+// A second, ideal engine for checking the first: the wheel speed targets a Bullet robot was
+// given, replayed on exact differential-drive kinematics (wheels exactly at their targets over
+// each physics step, rolling without slip). Where the body ends against the replay, per metre
+// driven, is what slip, servo error and solver artefacts added; a body that does what its
+// wheels were told keeps within a fraction of a percent. No Bullet here.
+
+#include <functional>
+#include <string>
+
+#include "physics/bullet_plant.h"
+
+namespace formation {
+
+/// The ideal differential drive's pose and what it has covered.
+struct WheelReplay {
+  double x = 0.0, y = 0.0, theta = 0.0;  ///< axle midpoint [m], heading [rad], world frame
+  double travelled = 0.0;                ///< path length [m]
+  double turned = 0.0;                   ///< heading turned through, ∫|ω| dt [rad]
+};
+
+/// Advances `replay` by h [s] with the wheels held at `left`, `right` [rad/s], along the arc.
+void ReplayWheels(double left, double right, double wheel_radius, double track, double h,
+                  WheelReplay* replay);
+
+/// How far a body ended from the replay of its wheel targets.
+struct ReplayGap {
+  double drift_per_metre = 0.0;  ///< position gap / distance travelled
+  /// |heading gap| / heading turned through; NaN when the replay turned through < 0.5 rad.
+  double turn_error = 0.0;
+  double travelled = 0.0;  ///< [m]
+  std::string fault;       ///< the plant's, if the drive ended early
+};
+
+/// Drives robot 0 of `plant` for `steps` control steps of dt, each exactly one physics step,
+/// at speed command v_cmd and heading command heading(t), and replays its wheel targets from
+/// its start pose. Robot 0 uses `model`.
+ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
+                         const std::function<double(double)>& heading, double dt, long steps);
+
+}  // namespace formation
