@@ -133,7 +133,7 @@ struct Cell {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<IndexedIslandWorld> world;
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
   std::vector<int> robots;                              // ascending
@@ -354,6 +354,29 @@ struct BulletPlant::Impl {
     bodies.push_back(std::move(owned));
   }
 
+  // A wheel is a sphere, which touches the floor (or an obstacle) at one point. Bullet keeps up
+  // to four points per manifold: where the wheel touched at earlier steps stays in it while
+  // rolling lifts that point less than the breaking threshold, and still gets its normal and
+  // friction rows. At 300 Hz and above the new point replaces the old; at 100 Hz a wheel
+  // carried 3.6 points on average, and a physics step cost 2.3 times one at 300 Hz. Only the
+  // deepest point, this step's, is kept.
+  static void KeepWheelContactPoint(btPersistentManifold& manifold) {
+    const auto is_wheel = [](const btCollisionObject* object) {
+      return (object->getBroadphaseHandle()->m_collisionFilterGroup & kWheelGroup) != 0;
+    };
+    if (!is_wheel(manifold.getBody0()) && !is_wheel(manifold.getBody1())) return;
+    while (manifold.getNumContacts() > 1) {
+      int shallowest = 0;
+      for (int c = 1; c < manifold.getNumContacts(); ++c) {
+        if (manifold.getContactPoint(c).getDistance() >
+            manifold.getContactPoint(shallowest).getDistance()) {
+          shallowest = c;
+        }
+      }
+      manifold.removeContactPoint(shallowest);
+    }
+  }
+
   // An empty world with the floor and every obstacle.
   std::unique_ptr<Cell> MakeCell() {
     auto cell = std::make_unique<Cell>();
@@ -364,6 +387,7 @@ struct BulletPlant::Impl {
     cell->world = std::make_unique<IndexedIslandWorld>(cell->dispatcher.get(),
                                                        cell->broadphase.get(), cell->solver.get(),
                                                        cell->collision_configuration.get());
+    cell->world->SetManifoldHook(KeepWheelContactPoint);
     btMultiBodyDynamicsWorld& world = *cell->world;
     world.setGravity(btVector3(0, 0, -kGravity));
     world.getSolverInfo().m_numIterations = scene.physics.solver_iterations;

@@ -1,5 +1,6 @@
 #pragma once
-// btMultiBodyDynamicsWorld with a linear-time hand-out of joint motors to simulation islands.
+// btMultiBodyDynamicsWorld with a linear-time hand-out of joint motors to simulation islands,
+// and a hook on each contact manifold between collision detection and the solve.
 //
 // Bullet 3.24 gives each island its constraints by scanning every constraint of the world,
 // for every island. Each robot is its own island (robots only touch through contacts), so a
@@ -11,6 +12,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyInplaceSolverIslandCallback.h>
 
 #include <algorithm>
+#include <functional>
+#include <utility>
 
 namespace formation {
 
@@ -76,6 +79,24 @@ class IndexedIslandWorld final : public btMultiBodyDynamicsWorld {
     delete m_solverMultiBodyIslandCallback;
     m_solverMultiBodyIslandCallback = new IndexedIslandCallback(solver, dispatcher);
   }
+
+  /// Called on every contact manifold after each step's collision detection, before the
+  /// solver turns contact points into constraint rows.
+  void SetManifoldHook(std::function<void(btPersistentManifold&)> hook) {
+    manifold_hook_ = std::move(hook);
+  }
+
+  void performDiscreteCollisionDetection() override {
+    btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
+    if (!manifold_hook_) return;
+    btDispatcher& dispatcher = *getDispatcher();
+    for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+      manifold_hook_(*dispatcher.getManifoldByIndexInternal(m));
+    }
+  }
+
+ private:
+  std::function<void(btPersistentManifold&)> manifold_hook_;
 };
 
 }  // namespace formation

@@ -98,6 +98,21 @@ BENCHMARK(BM_BulletLattice)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+// The cost of the physics rate and the solver iterations (the rate table of
+// `physics_envelope --rate-table` gives their accuracy): the 100-robot lattice in one world on
+// one thread, control every 10 ms.
+void BM_BulletLatticeRate(benchmark::State& state) {
+  Scene scene = ParseScene(LatticeYaml(99, 2.0, 0.01), "lattice.yaml");
+  scene.physics.rate = static_cast<double>(state.range(0));
+  scene.physics.solver_iterations = static_cast<int>(state.range(1));
+  Run(state, scene, 1, 1);
+}
+BENCHMARK(BM_BulletLatticeRate)
+    ->ArgsProduct({{100, 200, 300}, {10, 20}})
+    ->ArgNames({"rate", "iterations"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
 }  // namespace
 }  // namespace formation
 

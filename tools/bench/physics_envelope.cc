@@ -226,7 +226,7 @@ void RateTable(const std::string& model) {
       "0.5 rad at 1 m/s | hard turn 3 m/s, -2 rad: max tilt | replay drift straight / circle / "
       "S-curve [per m] | replay turn error circle / S-curve | 100-robot lattice, real-time "
       "factor |\n|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
-  for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0}) {
+  for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0}) {
     for (const int iterations : {5, 10, 20}) {
       const double dt = 1.0 / rate;
       const StepResult speed = Step(model, iterations, 0.0, 1.0, 0.0, false, 2.0, dt);
