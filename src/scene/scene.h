@@ -97,7 +97,7 @@ enum class PhysicsDisturbance {
 };
 
 struct PhysicsConfig {
-  /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 240 Hz that
+  /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 100 Hz that
   /// puts a whole number of physics steps in the control period dt.
   double rate = 0.0;
   /// Constraint solver iterations per physics step, >= 1. 20: wheel speeds within ~0.15 % of

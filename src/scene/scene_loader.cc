@@ -748,8 +748,10 @@ std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
 }
 
 long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics) {
-  // The automatic rate: the fewest steps per control period with a step of at most 1/240 s.
-  constexpr double kMinimumAutomaticRate = 240.0;  // [Hz]
+  // The automatic rate: the fewest steps per control period with a step of at most 10 ms, the
+  // lowest rate of the measured table (`physics_envelope --rate-table`, tools/BENCHMARKS.md) at
+  // which step responses, kinematics and the wheel-target replay keep their tolerances.
+  constexpr double kMinimumAutomaticRate = 100.0;  // [Hz]
   if (physics.rate > 0.0) return std::max(1L, std::lround(time.dt * physics.rate));
   return std::max(1L, static_cast<long>(std::ceil(time.dt * kMinimumAutomaticRate - 1e-9)));
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "formation/sliding_mode.h"
 #include "model/robot_model.h"
 #include "physics/wheel_replay.h"
@@ -36,11 +37,14 @@ constexpr double kTurnInPlaceCreep = 0.01;    // [m/s]
 constexpr double kKinematicsRelative = 0.01;  // of the distance travelled
 
 // Robot a at the origin and robot b far away (or where asked), both at rest unless told.
+// The control period dt, with the automatic physics rate (1000 Hz at the default 1 ms).
 Scene TwoRobots(const std::string& b_start = "{x: -10, y: 10, v: 0, theta: 0}",
-                const std::string& a_start = "{x: 0, y: 0, v: 0, theta: 0}") {
+                const std::string& a_start = "{x: 0, y: 0, v: 0, theta: 0}", double dt = 0.001) {
   return ParseScene(R"yaml(
 name: two
-time: {duration: 5.0, dt: 0.001, log_every: 0.01}
+time: {duration: 5.0, dt: )yaml" +
+                        FormatNumber(dt) +
+                        R"yaml(, log_every: 0.01}
 leader: {name: a, start: )yaml" +
                         a_start + R"yaml(, path: {x: "t", y: "0"}}
 followers:
@@ -64,12 +68,13 @@ struct StepResponse {
   double min_v = 1e9, max_v = -1e9;  // [m/s]
 };
 
-StepResponse Respond(BulletPlant& plant, const Commands& commands, bool heading) {
+StepResponse Respond(BulletPlant& plant, const Commands& commands, bool heading,
+                     double dt = 0.001) {
   StepResponse response;
   double sum = 0.0;
-  const long steps = 2000;
+  const long steps = std::lround(2.0 / dt);
   for (long k = 1; k <= steps; ++k) {
-    plant.Advance(commands, static_cast<double>(k - 1) * 0.001, 0.001);
+    plant.Advance(commands, static_cast<double>(k - 1) * dt, dt);
     const TrackerSample& sample = plant.tracker()[0];
     const double error =
         heading ? plant.states().theta[0] - sample.theta_lag : plant.states().v[0] - sample.v_lag;
@@ -163,7 +168,9 @@ TEST(BulletPlant, ConstantCurvatureTurnMatchesUnicycleKinematics) {
 constexpr double kReplayDrift = 0.003;
 constexpr double kReplayTurn = 0.006;
 
-TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDrives) {
+// Drives robot a at 1 m/s for 12 s, straight, on a circle and on an S-curve, with control and
+// physics steps of dt, against the replay of its wheel targets.
+void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
   const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
   const struct {
     const char* name;
@@ -174,15 +181,45 @@ TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDri
       {"S-curve", [](double t) { return 0.8 * std::sin(0.5 * t); }},
   };
   for (const auto& drive : drives) {
-    BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
-    const ReplayGap gap = DriveAndReplay(plant, model, 1.0, drive.heading, 0.001, 12000);
+    BulletPlant plant(
+        TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}", dt));
+    ASSERT_DOUBLE_EQ(plant.physics_rate() * dt, 1.0);
+    const ReplayGap gap =
+        DriveAndReplay(plant, model, 1.0, drive.heading, dt, std::lround(12.0 / dt));
     ASSERT_EQ(gap.fault, "") << drive.name;
     EXPECT_GT(gap.travelled, 11.9) << drive.name;
-    EXPECT_LT(gap.drift_per_metre, kReplayDrift) << drive.name;
+    EXPECT_LT(gap.drift_per_metre, kReplayDrift) << drive.name << " at dt " << dt;
     if (std::string(drive.name) != "straight") {
-      EXPECT_LT(gap.turn_error, kReplayTurn) << drive.name;
+      EXPECT_LT(gap.turn_error, kReplayTurn) << drive.name << " at dt " << dt;
     }
   }
+}
+
+TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDrives) {
+  ExpectTheBodyGoesWhereItsWheelTargetsSay(0.001);  // measured 0.01 % or less
+}
+
+// 100 Hz, the lowest automatic rate (a control period of 10 ms): the step responses keep the
+// tolerances of 1000 Hz and the body its wheels' path (measured 1.1 %, 1.9 %, 2.0 %; replay
+// 0.09 %/m and 0.05 % of the turn at most).
+TEST(BulletPlant, AtTheLowestAutomaticRateTheBodyStillFollowsTheLagModelAndItsWheels) {
+  constexpr double kDt = 0.01;
+  {
+    BulletPlant plant(
+        TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 0, theta: 0}", kDt));
+    EXPECT_DOUBLE_EQ(plant.physics_rate(), 100.0);
+    const StepResponse response = Respond(plant, Hold(1.0, 0.0), false, kDt);
+    EXPECT_LT(response.rms, kSpeedStepOne) << "speed step, rms " << response.rms;
+    EXPECT_NEAR(plant.states().v[0], 1.0, 0.01);
+  }
+  for (const double v0 : {0.0, 1.0}) {
+    BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}",
+                                "{x: 0, y: 0, v: " + FormatNumber(v0) + ", theta: 0}", kDt));
+    const StepResponse response = Respond(plant, Hold(v0, 0.5), true, kDt);
+    EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "heading step at " << v0 << " m/s";
+    EXPECT_NEAR(plant.states().theta[0], 0.5, 0.005);
+  }
+  ExpectTheBodyGoesWhereItsWheelTargetsSay(kDt);
 }
 
 TEST(WheelReplay, OppositeWheelsTurnInPlaceAndEqualWheelsDriveStraight) {
@@ -271,7 +308,9 @@ TEST(BulletPlant, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheConta
 }
 
 // Rows of robots each heading for the mirror image of its start across the leader's line, so
-// that every row's robots meet in the middle: many robots crowd, collide and part again.
+// that every row's robots meet in the middle: many robots crowd, collide and part again. They
+// start driving at 0.5 m/s straight for the line: from rest, the law's heading commands swing
+// for a second or more (the low-speed regime), and when the rows meet would be luck.
 std::string CrossingRowsYaml(int followers, double duration) {
   std::string yaml = "name: crossing\ntime: {duration: " + std::to_string(duration) +
                      ", dt: 0.01, log_every: 0.01}\ncontroller: {v_max: 0.6}\n"
@@ -283,7 +322,7 @@ std::string CrossingRowsYaml(int followers, double duration) {
             ", distance: " + std::to_string(std::hypot(back, side)) +
             ", angle: " + std::to_string(std::atan2(side, back)) +
             ", start: {x: " + std::to_string(-back) + ", y: " + std::to_string(side) +
-            ", v: 0, theta: 0}}\n";
+            ", v: 0.5, theta: " + std::to_string(side > 0 ? -M_PI / 2 : M_PI / 2) + "}}\n";
   }
   return yaml;
 }
@@ -337,8 +376,9 @@ TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
     }
   }
   // Contacts make a crowd chaotic: bit-level differences (the order of contacts in a world)
-  // grow, so how often robots bump again differs between the two (48 and 60 collisions when
-  // this was written). Which robots were hit and the first contact do not.
+  // grow, so how often robots bump again differs between the two (102 and 76 collisions when
+  // this was written, 28 and 27 robots hit, both first at 0.57 s). Which robots were hit and
+  // the first contact do not.
   std::cerr << "collisions " << collisions[0] << " " << collisions[1] << ", robots hit "
             << robots_hit[0] << " " << robots_hit[1] << ", first " << first[0] << " " << first[1]
             << "\n";

@@ -80,10 +80,10 @@ TEST(SceneLoader, AcceptsConstantExpressionsForNumbers) {
 }
 
 TEST(SceneLoader, DistanceAndAngleMayBeExpressionsInTime) {
-  const Scene scene = ParseScene(
-      PaperWith("distance: 2.0, angle: 0.0,",
-                "distance: \"2 + 0.5*tanh(t - 20)\", angle: \"0.1*sin(t)\","),
-      "shape.yaml");
+  const Scene scene =
+      ParseScene(PaperWith("distance: 2.0, angle: 0.0,",
+                           "distance: \"2 + 0.5*tanh(t - 20)\", angle: \"0.1*sin(t)\","),
+                 "shape.yaml");
   const RobotSpec& f3 = scene.robots[3];
   EXPECT_EQ(f3.distance_expression, "2 + 0.5*tanh(t - 20)");
   EXPECT_EQ(f3.angle_expression, "0.1*sin(t)");
@@ -287,6 +287,23 @@ TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedCountedAfterParsing) {
             ", \"distance\": 1, \"angle\": 0, \"start\": {x: 0, y: 0}}\n";
   }
   ExpectError(yaml, {"bad.yaml:4:3: followers", "lists 100001 robots", "at most 100000"});
+}
+
+TEST(PhysicsStepsPerControl, TheAutomaticRateIsTheFewestStepsOfAtMostTenMilliseconds) {
+  PhysicsConfig automatic;
+  const auto steps = [&](double dt, const PhysicsConfig& physics) {
+    TimeConfig time;
+    time.dt = dt;
+    return PhysicsStepsPerControl(time, physics);
+  };
+  EXPECT_EQ(steps(0.001, automatic), 1);  // 1000 Hz
+  EXPECT_EQ(steps(0.004, automatic), 1);  // 250 Hz
+  EXPECT_EQ(steps(0.01, automatic), 1);   // 100 Hz
+  EXPECT_EQ(steps(0.015, automatic), 2);  // 133 Hz
+  EXPECT_EQ(steps(0.05, automatic), 5);   // 100 Hz
+  PhysicsConfig given;
+  given.rate = 300.0;
+  EXPECT_EQ(steps(0.01, given), 3);
 }
 
 }  // namespace
