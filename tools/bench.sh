@@ -63,6 +63,8 @@ print()
 print("| Bullet backend (median of 3) | robots | physics steps per simulated second | worlds | threads | real-time factor | against one world, one thread |")
 print("|---|---:|---:|---:|---:|---:|---:|")
 medians = [b for b in bullet["benchmarks"] if b.get("aggregate_name") == "median"]
+rates = [b for b in medians if b["name"].startswith("BM_BulletLatticeRate")]
+medians = [b for b in medians if not b["name"].startswith("BM_BulletLatticeRate")]
 one_world = {}
 for b in medians:
     what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
@@ -72,6 +74,12 @@ for b in medians:
     ratio = b["real_time_factor"] / one_world[key] if key in one_world else float("nan")
     print(f"| {what} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['worlds']:.0f} | {b['threads']:.0f} | "
           f"{b['real_time_factor']:.2f}x | {ratio:.2f}x |")
+print()
+print("| Bullet backend, lattice formation (median of 3) | robots | physics Hz | solver iterations | worlds | threads | real-time factor |")
+print("|---|---:|---:|---:|---:|---:|---:|")
+for b in rates:
+    print(f"| physics rate and iterations | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['solver_iterations']:.0f} | "
+          f"{b['worlds']:.0f} | {b['threads']:.0f} | {b['real_time_factor']:.2f}x |")
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
                 "--out", out, "--force", "-q"], check=True)

@@ -98,18 +98,24 @@ BENCHMARK(BM_BulletLattice)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-// The cost of the physics rate and the solver iterations (the rate table of
-// `physics_envelope --rate-table` gives their accuracy): the 100-robot lattice in one world on
-// one thread, control every 10 ms.
+// The cost of the physics rate and the solver iterations (`physics_envelope --rate-table`
+// gives their accuracy): the 100-robot lattice in one world on one thread, control every
+// 10 ms; and the 1000-robot lattice at 300 Hz, the rate the target was set at, on two
+// threads.
 void BM_BulletLatticeRate(benchmark::State& state) {
-  Scene scene = ParseScene(LatticeYaml(99, 2.0, 0.01), "lattice.yaml");
-  scene.physics.rate = static_cast<double>(state.range(0));
-  scene.physics.solver_iterations = static_cast<int>(state.range(1));
-  Run(state, scene, 1, 1);
+  const int followers = static_cast<int>(state.range(0));
+  Scene scene =
+      ParseScene(LatticeYaml(followers, followers >= 999 ? 0.5 : 2.0, 0.01), "lattice.yaml");
+  scene.physics.rate = static_cast<double>(state.range(1));
+  scene.physics.solver_iterations = static_cast<int>(state.range(2));
+  const int threads = static_cast<int>(state.range(3));
+  Run(state, scene, threads, threads == 1 ? 1 : 0);
+  state.counters["solver_iterations"] = scene.physics.solver_iterations;
 }
 BENCHMARK(BM_BulletLatticeRate)
-    ->ArgsProduct({{100, 200, 300}, {10, 20}})
-    ->ArgNames({"rate", "iterations"})
+    ->ArgsProduct({{99}, {100, 300}, {10, 20}, {1}})
+    ->Args({999, 300, 20, 2})
+    ->ArgNames({"followers", "rate", "iterations", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
