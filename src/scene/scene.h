@@ -100,10 +100,11 @@ struct PhysicsConfig {
   /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 100 Hz that
   /// puts a whole number of physics steps in the control period dt.
   double rate = 0.0;
-  /// Constraint solver iterations per physics step, >= 1. 20: wheel speeds within ~0.15 % of
-  /// their targets, the Monte Carlo of random starts tuned at it, ~80 % of the speed of 10
-  /// (tools/BENCHMARKS.md, solver table).
-  int solver_iterations = 20;
+  /// Constraint solver iterations per physics step, >= 1. 10: the fewest of the measured rate
+  /// table (`physics_envelope --rate-table`, tools/BENCHMARKS.md) that keep the step responses
+  /// and the wheel-target replay within their tests' tolerances at every automatic rate (5
+  /// drift 0.44 %/m at 100 Hz); 1.6x the speed of 20 on the paper scene.
+  int solver_iterations = 10;
   double ground_friction = 1.0;  ///< Coulomb coefficient of the floor (Bullet multiplies it by
                                  ///< the wheel's), > 0
   PhysicsDisturbance disturbance = PhysicsDisturbance::kModel;

@@ -29,7 +29,7 @@ using testing::ReadFile;
 // Departure of the body from the unclamped lag model over 2 s, as a share of the step: the
 // measured envelope (tools/physics_envelope, README table) with margin. Small steps only: the
 // large ones are out of the robot's reach (traction and motor limits) by design.
-constexpr double kSpeedStepHalf = 0.005;     // 0 -> 0.5 m/s, measured 0.1 %
+constexpr double kSpeedStepHalf = 0.005;     // 0 -> 0.5 m/s, measured 0.04 %
 constexpr double kSpeedStepOne = 0.02;       // 0 -> 1 m/s, measured 1.0 %
 constexpr double kHeadingStepSmall = 0.035;  // 0.5 rad at rest or at 1 m/s, measured 2.4 %
 // Turning in place must not push the robot along (the centre of mass sits on the axle line).
@@ -200,8 +200,8 @@ TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDri
 }
 
 // 100 Hz, the lowest automatic rate (a control period of 10 ms): the step responses keep the
-// tolerances of 1000 Hz and the body its wheels' path (measured 1.1 %, 1.9 %, 2.0 %; replay
-// 0.09 %/m and 0.05 % of the turn at most).
+// tolerances of 1000 Hz and the body its wheels' path (measured at the default 10 iterations:
+// 1.1 %, 2.0 %, 2.1 %; replay 0.23 %/m on the S-curve, 0.09 % of the turn at most).
 TEST(BulletPlant, AtTheLowestAutomaticRateTheBodyStillFollowsTheLagModelAndItsWheels) {
   constexpr double kDt = 0.01;
   {
