@@ -41,11 +41,11 @@ constexpr double kAirborneHeight = 0.15;  // [m]
 constexpr double kTiltWarning = 20.0;  // [deg]
 // Share of a wheel's speed error each motor closes per physics step (Bullet's kd). Bullet's
 // default, 1, closes it all, and with a converged solve (20 iterations or more) that drives the
-// robot into a period-2 oscillation: the chassis pitches back and forth every physics step,
-// the wheels' reaction, and the body drifts off what its wheels were told (the wheel-target
-// replay's S-curve, tools/BENCHMARKS.md: 1.9 %/m at 1000 Hz, 17 %/m at 100 Hz; still 1.5 %/m
-// at 0.9). At 0.8 and below every rate from 100 Hz and every iteration count keep within
-// 0.4 %/m, converging as the iterations grow; 0.7 leaves a margin.
+// robot into a period-2 oscillation: the chassis pitches back and forth every physics step
+// under the wheels' reaction torque, and the body drifts off what its wheels were told (the
+// wheel-target replay's S-curve, tools/BENCHMARKS.md: 1.9 %/m at 1000 Hz, 17 %/m at 100 Hz;
+// still 1.5 %/m at 0.9). At 0.8 and below every rate from 100 Hz and every iteration count
+// keep within 0.4 %/m, converging as the iterations grow; 0.7 leaves a margin.
 constexpr double kMotorVelocityGain = 0.7;
 // A motor is torque-saturated when its impulse reaches this fraction of the limit.
 constexpr double kTorqueSaturation = 0.999;
