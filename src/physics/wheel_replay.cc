@@ -24,6 +24,15 @@ void ReplayWheels(double left, double right, double wheel_radius, double track, 
   replay->turned += std::abs(w) * h;
 }
 
+const std::array<ReplayDrive, 3>& ReplayDrives() {
+  static const std::array<ReplayDrive, 3> drives = {{
+      {"straight", [](double) { return 0.0; }},
+      {"circle", [](double t) { return 0.5 * t + 0.05; }},  // θc leads by ω/λθ
+      {"S-curve", [](double t) { return 0.8 * std::sin(0.5 * t); }},
+  }};
+  return drives;
+}
+
 ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
                          const std::function<double(double)>& heading, double dt, long steps) {
   // The targets are logged once per control step: one physics step each, or steps are lost.

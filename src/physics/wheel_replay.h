@@ -5,6 +5,7 @@
 // driven, is what slip, servo error and solver artefacts added; a body that does what its
 // wheels were told keeps within a fraction of a percent. No Bullet here.
 
+#include <array>
 #include <functional>
 #include <string>
 
@@ -31,6 +32,16 @@ struct ReplayGap {
   double travelled = 0.0;  ///< [m]
   std::string fault;       ///< the plant's, if the drive ended early
 };
+
+/// A heading command for a drive at 1 m/s.
+struct ReplayDrive {
+  const char* name;
+  double (*heading)(double t);  ///< θc(t) [rad]
+};
+
+/// The drives the replay is checked on: straight, a circle (the lag model turns at 0.5 rad/s)
+/// and an S-curve (θc = 0.8 sin 0.5t). Only the last two turn enough for a turn error.
+const std::array<ReplayDrive, 3>& ReplayDrives();
 
 /// Drives robot 0 of `plant` for `steps` control steps of dt, each exactly one physics step,
 /// at speed command v_cmd and heading command heading(t), and replays its wheel targets from

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <sstream>
 
 #include "common/error.h"
@@ -172,15 +171,7 @@ constexpr double kReplayTurn = 0.006;
 // physics steps of dt, against the replay of its wheel targets.
 void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
   const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
-  const struct {
-    const char* name;
-    std::function<double(double)> heading;
-  } drives[] = {
-      {"straight", [](double) { return 0.0; }},
-      {"circle", [](double t) { return 0.5 * t + 0.05; }},  // the lag model turns at 0.5 rad/s
-      {"S-curve", [](double t) { return 0.8 * std::sin(0.5 * t); }},
-  };
-  for (const auto& drive : drives) {
+  for (const ReplayDrive& drive : ReplayDrives()) {
     BulletPlant plant(
         TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}", dt));
     ASSERT_DOUBLE_EQ(plant.physics_rate() * dt, 1.0);
@@ -189,7 +180,7 @@ void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
     ASSERT_EQ(gap.fault, "") << drive.name;
     EXPECT_GT(gap.travelled, 11.9) << drive.name;
     EXPECT_LT(gap.drift_per_metre, kReplayDrift) << drive.name << " at dt " << dt;
-    if (std::string(drive.name) != "straight") {
+    if (std::string(drive.name) != "straight") {  // NaN fails: a curve must have turned
       EXPECT_LT(gap.turn_error, kReplayTurn) << drive.name << " at dt " << dt;
     }
   }

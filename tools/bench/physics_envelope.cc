@@ -20,6 +20,7 @@
 
 #include "common/number_format.h"
 #include "formation/sliding_mode.h"
+#include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
 #include "physics/wheel_replay.h"
@@ -169,40 +170,23 @@ void SolverTable(const std::string& model) {
   }
 }
 
-// One robot driven at 1 m/s for 12 s with the heading command heading(t), one physics step per
-// control step of dt, against the replay of its wheel targets (physics/wheel_replay.h).
-ReplayGap ReplayDrive(const std::string& model_file, int iterations, double dt,
-                      double (*heading)(double)) {
+// One robot driven at 1 m/s for 12 s on `drive`, one physics step per control step of dt,
+// against the replay of its wheel targets (physics/wheel_replay.h).
+ReplayGap Replay(const std::string& model_file, int iterations, double dt,
+                 const ReplayDrive& drive) {
   constexpr double kDuration = 12.0;  // [s]
   BulletPlant plant(OneRobot(model_file, iterations, 1.0, kDuration, dt));
-  return DriveAndReplay(plant, LoadRobotModel(model_file), 1.0, heading, dt,
+  return DriveAndReplay(plant, LoadRobotModel(model_file), 1.0, drive.heading, dt,
                         std::lround(kDuration / dt));
 }
 
-double Straight(double /*t*/) { return 0.0; }
-double Circle(double t) { return 0.5 * t + 0.05; }  // the lag model turns at 0.5 rad/s
-double SCurve(double t) { return 0.8 * std::sin(0.5 * t); }
-
-// Real-time factor of the 100-robot lattice of tools/bench (straight path, starting in its
-// slots) for 2 s, one physics step per control step of dt.
+// Real-time factor of bullet_bench's 100-robot lattice (tools/bench/lattice_scene.h) for 2 s,
+// one physics step per control step of dt, all robots on `model`.
 double LatticeRealTimeFactor(const std::string& model, int iterations, double dt) {
-  std::string yaml = "name: lattice\ntime: {duration: 2, dt: " + FormatNumber(dt) +
-                     ", log_every: " + FormatNumber(dt) +
-                     "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
-                     ", rate: " + FormatNumber(1.0 / dt) + "}\nmodel: \"" + model +
-                     "\"\ncontroller: {v_max: 3.0, omega_max: 20.0}\n"
-                     "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0},"
-                     " path: {x: \"0.5*t\", y: \"0\"}}\nfollowers:\n";
-  constexpr int kFollowers = 99, kColumns = 32;
-  for (int i = 0; i < kFollowers; ++i) {
-    const double back = 1.2 * (1 + i / kColumns), side = 1.2 * (i % kColumns - kColumns / 2);
-    yaml += "  - {name: f" + std::to_string(i) +
-            ", distance: " + FormatNumber(std::hypot(back, side)) +
-            ", angle: " + FormatNumber(std::atan2(-side, back)) +
-            ", start: {x: " + FormatNumber(-back) + ", y: " + FormatNumber(side) +
-            ", v: 0.5, theta: 0}}\n";
-  }
-  const Scene scene = ParseScene(yaml, "lattice.yaml");
+  Scene scene = ParseScene(LatticeYaml(99, 2.0, dt), "lattice.yaml");
+  for (RobotSpec& robot : scene.robots) robot.model = model;
+  scene.physics.rate = 1.0 / dt;
+  scene.physics.solver_iterations = iterations;
   const FormationController controller(scene);
   BulletPlant plant(scene, 1);
   const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
@@ -233,9 +217,9 @@ void RateTable(const std::string& model) {
       const StepResult at_rest = Step(model, iterations, 0.0, 0.0, 0.5, true, 2.0, dt);
       const StepResult driving = Step(model, iterations, 1.0, 1.0, 0.5, true, 2.0, dt);
       const StepResult hard = Step(model, iterations, 3.0, 3.0, -2.0, true, 2.0, dt);
-      const ReplayGap straight = ReplayDrive(model, iterations, dt, Straight);
-      const ReplayGap circle = ReplayDrive(model, iterations, dt, Circle);
-      const ReplayGap s_curve = ReplayDrive(model, iterations, dt, SCurve);
+      const ReplayGap straight = Replay(model, iterations, dt, ReplayDrives()[0]);
+      const ReplayGap circle = Replay(model, iterations, dt, ReplayDrives()[1]);
+      const ReplayGap s_curve = Replay(model, iterations, dt, ReplayDrives()[2]);
       std::string faults;
       for (const std::string* fault : {&speed.fault, &at_rest.fault, &driving.fault, &hard.fault,
                                        &straight.fault, &circle.fault, &s_curve.fault}) {
