@@ -73,6 +73,8 @@ constexpr double kContactSlack = 0.05;  // [m]
 // few robots.
 constexpr int kRobotsPerCell = 8;
 constexpr int kMaxCells = 16;
+// Manifolds and collision algorithms pooled per robot a world holds (MakeCell).
+constexpr int kPoolPerRobot = 8;
 
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
@@ -380,7 +382,17 @@ struct BulletPlant::Impl {
   // An empty world with the floor and every obstacle.
   std::unique_ptr<Cell> MakeCell() {
     auto cell = std::make_unique<Cell>();
-    cell->collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
+    // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms, and building
+    // their free lists touches every page: 6 MB per world, which cost 14-94 ms for the 12
+    // worlds of 100 robots, more than a tenth of a 2 s run. A world needs a few per robot it
+    // holds (wheels and chassis against the floor, obstacles, neighbours); when a pool runs
+    // out Bullet allocates from the heap, so the size only moves cost, never results.
+    btDefaultCollisionConstructionInfo pools;
+    const int per_world = static_cast<int>(robots.size()) / cell_count + 1;
+    pools.m_defaultMaxPersistentManifoldPoolSize =
+        std::min(4096, kPoolPerRobot * per_world + static_cast<int>(scene.obstacles.size()) + 16);
+    pools.m_defaultMaxCollisionAlgorithmPoolSize = pools.m_defaultMaxPersistentManifoldPoolSize;
+    cell->collision_configuration = std::make_unique<btDefaultCollisionConfiguration>(pools);
     cell->dispatcher = std::make_unique<btCollisionDispatcher>(cell->collision_configuration.get());
     cell->broadphase = std::make_unique<btDbvtBroadphase>();
     cell->solver = std::make_unique<btMultiBodyConstraintSolver>();
