@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "common/fast_math.h"
 #include "common/independent_iterations.h"
+#include "common/lanes.h"
 
 namespace formation {
 namespace {
@@ -198,7 +199,8 @@ FormationController::FormationController(const Scene& scene) : path_(scene) {
   }
 }
 
-ControllerParams FormationController::Gains(int i) const {
+// Inlined into the loops of ComputeRobots, which vectorise only without the call.
+[[gnu::always_inline]] inline ControllerParams FormationController::Gains(int i) const {
   ControllerParams gains;
   gains.lambda = lambda_[i];
   gains.k = k_[i];
@@ -258,19 +260,21 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
   }
   const FollowedStates& f = out->followed;
   // Each follower writes only its own elements of these distinct arrays.
-  FORMATION_INDEPENDENT_ITERATIONS
-  for (int i = range.begin; i < range.end; ++i) {
-    const FollowedRobot followed = Received(f, i);
-    const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
-    const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
-                                         target, Gains(i), Lag(i), direction[i]);
-    v_cmd[i] = command.v_cmd;
-    theta_cmd[i] = command.theta_cmd;
-    vbar_sign[i] = command.vbar_sign;
-    direction[i] = command.vbar_sign;
-    x_ref[i] = target.x;
-    y_ref[i] = target.y;
-  }
+  WithWidestLanes([&] {
+    FORMATION_INDEPENDENT_ITERATIONS
+    for (int i = range.begin; i < range.end; ++i) {
+      const FollowedRobot followed = Received(f, i);
+      const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
+      const RobotCommand command = Command(states.x[i], states.y[i], states.v[i], states.theta[i],
+                                           target, Gains(i), Lag(i), direction[i]);
+      v_cmd[i] = command.v_cmd;
+      theta_cmd[i] = command.theta_cmd;
+      vbar_sign[i] = command.vbar_sign;
+      direction[i] = command.vbar_sign;
+      x_ref[i] = target.x;
+      y_ref[i] = target.y;
+    }
+  });
   // Followers whose shape changes: the same with q(t), q̇ and q̈. Their direction s was
   // already updated above, which changes nothing: the new s depends only on V and the old s.
   for (size_t m = moving_of_level_[level].first; m < moving_of_level_[level].second; ++m) {

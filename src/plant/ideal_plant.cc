@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/fast_math.h"
 #include "common/independent_iterations.h"
+#include "common/lanes.h"
 #include "common/number_format.h"
 #include "core/obstacles.h"
 
@@ -136,36 +137,38 @@ void IdealPlant::AdvanceRobots(int begin, int end, const Commands& commands, dou
   double* theta_out = states_.theta.data();
   const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
   // Each robot reads and writes only its own elements of these distinct arrays.
-  FORMATION_INDEPENDENT_ITERATIONS
-  for (int i = begin; i < end; ++i) {
-    const double lv = lambda_v_[i], lt = lambda_theta_[i];
-    const double vc = commands.v_cmd[i], tc = commands.theta_cmd[i];
-    const double x = x_out[i], y = y_out[i], v = v_out[i], th = theta_out[i];
-    double s, c;
-    // Stage 1 at t.
-    SinCos(th, &s, &c);
-    const double k1x = v * c, k1y = v * s;
-    const double k1v = lv * (vc - v) + wv_start_[i], k1t = lt * (tc - th) + wt_start_[i];
-    // Stage 2 at t + dt/2.
-    const double v2 = v + half_dt * k1v, th2 = th + half_dt * k1t;
-    SinCos(th2, &s, &c);
-    const double k2x = v2 * c, k2y = v2 * s;
-    const double k2v = lv * (vc - v2) + wv_mid_[i], k2t = lt * (tc - th2) + wt_mid_[i];
-    // Stage 3 at t + dt/2.
-    const double v3 = v + half_dt * k2v, th3 = th + half_dt * k2t;
-    SinCos(th3, &s, &c);
-    const double k3x = v3 * c, k3y = v3 * s;
-    const double k3v = lv * (vc - v3) + wv_mid_[i], k3t = lt * (tc - th3) + wt_mid_[i];
-    // Stage 4 at t + dt.
-    const double v4 = v + dt * k3v, th4 = th + dt * k3t;
-    SinCos(th4, &s, &c);
-    const double k4x = v4 * c, k4y = v4 * s;
-    const double k4v = lv * (vc - v4) + wv_end_[i], k4t = lt * (tc - th4) + wt_end_[i];
-    x_out[i] = x + sixth_dt * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-    y_out[i] = y + sixth_dt * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
-    v_out[i] = v + sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-    theta_out[i] = th + sixth_dt * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
-  }
+  WithWidestLanes([&] {
+    FORMATION_INDEPENDENT_ITERATIONS
+    for (int i = begin; i < end; ++i) {
+      const double lv = lambda_v_[i], lt = lambda_theta_[i];
+      const double vc = commands.v_cmd[i], tc = commands.theta_cmd[i];
+      const double x = x_out[i], y = y_out[i], v = v_out[i], th = theta_out[i];
+      double s, c;
+      // Stage 1 at t.
+      SinCos(th, &s, &c);
+      const double k1x = v * c, k1y = v * s;
+      const double k1v = lv * (vc - v) + wv_start_[i], k1t = lt * (tc - th) + wt_start_[i];
+      // Stage 2 at t + dt/2.
+      const double v2 = v + half_dt * k1v, th2 = th + half_dt * k1t;
+      SinCos(th2, &s, &c);
+      const double k2x = v2 * c, k2y = v2 * s;
+      const double k2v = lv * (vc - v2) + wv_mid_[i], k2t = lt * (tc - th2) + wt_mid_[i];
+      // Stage 3 at t + dt/2.
+      const double v3 = v + half_dt * k2v, th3 = th + half_dt * k2t;
+      SinCos(th3, &s, &c);
+      const double k3x = v3 * c, k3y = v3 * s;
+      const double k3v = lv * (vc - v3) + wv_mid_[i], k3t = lt * (tc - th3) + wt_mid_[i];
+      // Stage 4 at t + dt.
+      const double v4 = v + dt * k3v, th4 = th + dt * k3t;
+      SinCos(th4, &s, &c);
+      const double k4x = v4 * c, k4y = v4 * s;
+      const double k4v = lv * (vc - v4) + wv_end_[i], k4t = lt * (tc - th4) + wt_end_[i];
+      x_out[i] = x + sixth_dt * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+      y_out[i] = y + sixth_dt * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+      v_out[i] = v + sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+      theta_out[i] = th + sixth_dt * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
+    }
+  });
 }
 
 }  // namespace formation

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/lanes.h"
 #include "plant/ideal_plant.h"
 #include "run/backends.h"
 #include "scene/scene_loader.h"
@@ -169,6 +170,54 @@ TEST(Simulator, SameSceneTwiceGivesByteIdenticalCsv) {
   const std::string first = ReadFile(dir + "first.csv");
   EXPECT_GT(first.size(), 1000000u);
   EXPECT_EQ(first, ReadFile(dir + "second.csv"));
+}
+
+// 1 + 48 + 48 robots in two levels (each robot of the second follows one of the first), with
+// every switch and low-speed choice of the law among them, so that the loops run their vector
+// bodies and every select in them.
+std::string WideTwoLevelYaml() {
+  std::string yaml =
+      "name: lanes\ntime: {duration: 4.0, dt: 0.001, log_every: 0.01}\n"
+      "controller: {v_max: 3.0, omega_max: 20.0}\n"
+      "disturbance: {v: \"sin(t)\", theta: \"0.5*cos(t)\"}\n"
+      "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0.78}, path: {x: \"-5*sin(t/5)\","
+      " y: \"t/5\"}}\nfollowers:\n";
+  const char* laws[] = {"{}", "{low_speed: hysteresis}", "{direction: forward}",
+                        "{switch: sign, k: 2.0}"};
+  for (int level = 0; level < 2; ++level) {
+    for (int i = 0; i < 48; ++i) {
+      const std::string name = (level == 0 ? "a" : "b") + std::to_string(i);
+      const double angle = -1.5 + 3.0 * i / 47.0;
+      const double distance = 1.0 + 0.05 * i;
+      yaml += "  - {name: " + name +
+              (level == 0 ? std::string() : ", follows: a" + std::to_string(i)) +
+              ", distance: " + std::to_string(distance) + ", angle: " + std::to_string(angle) +
+              ", controller: " + laws[level == 0 ? i % 3 : i % 4] +
+              ", start: {x: " + std::to_string(-3.0 * level - distance * std::cos(angle)) +
+              ", y: " + std::to_string(0.2 * i - distance * std::sin(angle)) +
+              ", v: " + std::to_string(0.02 * (i % 7) - 0.04) +
+              ", theta: " + std::to_string(0.1 * (i % 5)) + "}}\n";
+    }
+  }
+  return yaml;
+}
+
+TEST(Simulator, WideAndNarrowVectorLanesGiveTheSameBytes) {
+  UseNarrowLanes(false);
+  if (!WideLanes()) GTEST_SKIP() << "this CPU has no AVX2: there is one lane width to run";
+  const Scene scene = ParseScene(WideTwoLevelYaml(), "lanes.yaml");
+  const std::string dir = ::testing::TempDir();
+  for (const bool narrow : {false, true}) {
+    UseNarrowLanes(narrow);
+    ASSERT_EQ(WideLanes(), !narrow);
+    TrajectoryCsvWriter writer(scene, dir + (narrow ? "narrow.csv" : "wide.csv"));
+    ASSERT_EQ(RunIdeal(scene, &writer).status, RunStatus::kOk);
+    ASSERT_TRUE(writer.Close());
+  }
+  UseNarrowLanes(false);
+  const std::string wide = ReadFile(dir + "wide.csv");
+  EXPECT_GT(wide.size(), 1000000u);
+  EXPECT_TRUE(wide == ReadFile(dir + "narrow.csv"));
 }
 
 TEST(Simulator, MetricsReportBackwardsDrivingAndPeakCommands) {
