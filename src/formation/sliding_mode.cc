@@ -222,20 +222,39 @@ ControllerMemory FormationController::InitialMemory() const {
 
 void FormationController::TrueReferences(double t, const RobotStates& truth,
                                          ControlOutput* out) const {
-  size_t next_moving = 0;
-  for (size_t i = 1; i < follows_.size(); ++i) {
-    const int l = follows_[i];
-    FollowedRobot followed;
-    followed.x = truth.x[l];
-    followed.y = truth.y[l];
-    followed.theta = truth.theta[l];
-    double qx = slot_x_[i], qy = slot_y_[i];
-    if (next_moving < moving_.size() && moving_[next_moving].first == static_cast<int>(i)) {
-      moving_[next_moving++].second.Position(t, &qx, &qy);
+  const int* follows = follows_.data();
+  const double* x = truth.x.data();
+  const double* y = truth.y.data();
+  const double* theta = truth.theta.data();
+  double* x_ref = out->x_ref.data();
+  double* y_ref = out->y_ref.data();
+  const int count = static_cast<int>(follows_.size());
+  // Every follower from its fixed slot, in one loop that vectorises, then the followers
+  // whose shape changes again from q(t).
+  WithWidestLanes([&] {
+    FORMATION_INDEPENDENT_ITERATIONS
+    for (int i = 1; i < count; ++i) {
+      const int l = follows[i];
+      FollowedRobot followed;
+      followed.x = x[l];
+      followed.y = y[l];
+      followed.theta = theta[l];
+      const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
+      x_ref[i] = target.x;
+      y_ref[i] = target.y;
     }
+  });
+  for (const auto& [i, shape] : moving_) {
+    const int l = follows[i];
+    FollowedRobot followed;
+    followed.x = x[l];
+    followed.y = y[l];
+    followed.theta = theta[l];
+    double qx, qy;
+    shape.Position(t, &qx, &qy);
     const TrackingTarget target = Slot(followed, qx, qy);
-    out->x_ref[i] = target.x;
-    out->y_ref[i] = target.y;
+    x_ref[i] = target.x;
+    y_ref[i] = target.y;
   }
 }
 

@@ -173,13 +173,14 @@ TEST(Simulator, SameSceneTwiceGivesByteIdenticalCsv) {
 }
 
 // 1 + 48 + 48 robots in two levels (each robot of the second follows one of the first), with
-// every switch and low-speed choice of the law among them, so that the loops run their vector
-// bodies and every select in them.
-std::string WideTwoLevelYaml() {
+// every switch and low-speed choice of the law among them and one slot that changes shape, so
+// that the loops run their vector bodies and every select in them.
+std::string WideTwoLevelYaml(const std::string& sensing = "") {
   std::string yaml =
       "name: lanes\ntime: {duration: 4.0, dt: 0.001, log_every: 0.01}\n"
       "controller: {v_max: 3.0, omega_max: 20.0}\n"
-      "disturbance: {v: \"sin(t)\", theta: \"0.5*cos(t)\"}\n"
+      "disturbance: {v: \"sin(t)\", theta: \"0.5*cos(t)\"}\n" +
+      sensing +
       "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0.78}, path: {x: \"-5*sin(t/5)\","
       " y: \"t/5\"}}\nfollowers:\n";
   const char* laws[] = {"{}", "{low_speed: hysteresis}", "{direction: forward}",
@@ -189,14 +190,16 @@ std::string WideTwoLevelYaml() {
       const std::string name = (level == 0 ? "a" : "b") + std::to_string(i);
       const double angle = -1.5 + 3.0 * i / 47.0;
       const double distance = 1.0 + 0.05 * i;
-      yaml += "  - {name: " + name +
-              (level == 0 ? std::string() : ", follows: a" + std::to_string(i)) +
-              ", distance: " + std::to_string(distance) + ", angle: " + std::to_string(angle) +
-              ", controller: " + laws[level == 0 ? i % 3 : i % 4] +
-              ", start: {x: " + std::to_string(-3.0 * level - distance * std::cos(angle)) +
-              ", y: " + std::to_string(0.2 * i - distance * std::sin(angle)) +
-              ", v: " + std::to_string(0.02 * (i % 7) - 0.04) +
-              ", theta: " + std::to_string(0.1 * (i % 5)) + "}}\n";
+      yaml +=
+          "  - {name: " + name + (level == 0 ? std::string() : ", follows: a" + std::to_string(i)) +
+          ", distance: " +
+          (level == 1 && i == 5 ? std::string("\"1.2 + 0.3*sin(t)\"") : std::to_string(distance)) +
+          ", angle: " + std::to_string(angle) +
+          ", controller: " + laws[level == 0 ? i % 3 : i % 4] +
+          ", start: {x: " + std::to_string(-3.0 * level - distance * std::cos(angle)) +
+          ", y: " + std::to_string(0.2 * i - distance * std::sin(angle)) +
+          ", v: " + std::to_string(0.02 * (i % 7) - 0.04) +
+          ", theta: " + std::to_string(0.1 * (i % 5)) + "}}\n";
     }
   }
   return yaml;
@@ -205,19 +208,25 @@ std::string WideTwoLevelYaml() {
 TEST(Simulator, WideAndNarrowVectorLanesGiveTheSameBytes) {
   UseNarrowLanes(false);
   if (!WideLanes()) GTEST_SKIP() << "this CPU has no AVX2: there is one lane width to run";
-  const Scene scene = ParseScene(WideTwoLevelYaml(), "lanes.yaml");
-  const std::string dir = ::testing::TempDir();
-  for (const bool narrow : {false, true}) {
-    UseNarrowLanes(narrow);
-    ASSERT_EQ(WideLanes(), !narrow);
-    TrajectoryCsvWriter writer(scene, dir + (narrow ? "narrow.csv" : "wide.csv"));
-    ASSERT_EQ(RunIdeal(scene, &writer).status, RunStatus::kOk);
-    ASSERT_TRUE(writer.Close());
+  // Exact and noisy sensors (with a late, lossy link: the true slots are then computed apart).
+  for (const std::string sensing : {"",
+                                    "sensing: {position: 0.01, heading: 0.005}\n"
+                                    "communication: {period: 0.02, delay: 0.05, loss: 0.1}\n"}) {
+    SCOPED_TRACE(sensing);
+    const Scene scene = ParseScene(WideTwoLevelYaml(sensing), "lanes.yaml");
+    const std::string dir = ::testing::TempDir();
+    for (const bool narrow : {false, true}) {
+      UseNarrowLanes(narrow);
+      ASSERT_EQ(WideLanes(), !narrow);
+      TrajectoryCsvWriter writer(scene, dir + (narrow ? "narrow.csv" : "wide.csv"));
+      ASSERT_EQ(RunIdeal(scene, &writer).status, RunStatus::kOk);
+      ASSERT_TRUE(writer.Close());
+    }
+    UseNarrowLanes(false);
+    const std::string wide = ReadFile(dir + "wide.csv");
+    EXPECT_GT(wide.size(), 1000000u);
+    EXPECT_TRUE(wide == ReadFile(dir + "narrow.csv"));
   }
-  UseNarrowLanes(false);
-  const std::string wide = ReadFile(dir + "wide.csv");
-  EXPECT_GT(wide.size(), 1000000u);
-  EXPECT_TRUE(wide == ReadFile(dir + "narrow.csv"));
 }
 
 TEST(Simulator, MetricsReportBackwardsDrivingAndPeakCommands) {
