@@ -18,7 +18,8 @@ struct ZigguratTable {
   double x[129];
   double ratio[128];  ///< x[i + 1] / x[i]: below it a draw lies inside layer i + 1
 };
-const ZigguratTable& Ziggurat();
+extern const ZigguratTable kZiggurat;
+inline const ZigguratTable& Ziggurat() { return kZiggurat; }
 
 class SeededRandom {
  public:
