@@ -8,7 +8,7 @@ namespace {
 std::atomic<bool> narrow_lanes{false};
 
 bool CpuHasAvx2() {
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#if FORMATION_HAS_WIDE_LANES
   static const bool has = __builtin_cpu_supports("avx2");
   return has;
 #else

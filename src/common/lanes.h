@@ -6,6 +6,12 @@
 // an ISA of its own, not enabled), so no product is contracted into a sum. Elsewhere than GCC
 // on x86-64 there is one version.
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define FORMATION_HAS_WIDE_LANES 1
+#else
+#define FORMATION_HAS_WIDE_LANES 0
+#endif
+
 namespace formation {
 
 /// Whether the AVX2 versions run: the CPU has AVX2 and UseNarrowLanes(true) is not in force.
@@ -15,7 +21,7 @@ bool WideLanes();
 /// tests compare the two.
 void UseNarrowLanes(bool narrow);
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#if FORMATION_HAS_WIDE_LANES
 // f's body inlined (flatten) into a function compiled for AVX2, where its loops vectorise
 // four wide.
 template <typename F>
@@ -31,7 +37,7 @@ template <typename F>
 /// Runs f, with its loops compiled for the widest lanes WideLanes() allows.
 template <typename F>
 inline void WithWidestLanes(const F& f) {
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#if FORMATION_HAS_WIDE_LANES
   if (WideLanes()) return RunWide(f);
 #endif
   RunNarrow(f);

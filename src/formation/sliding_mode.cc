@@ -229,32 +229,27 @@ void FormationController::TrueReferences(double t, const RobotStates& truth,
   double* x_ref = out->x_ref.data();
   double* y_ref = out->y_ref.data();
   const int count = static_cast<int>(follows_.size());
-  // Every follower from its fixed slot, in one loop that vectorises, then the followers
-  // whose shape changes again from q(t).
-  WithWidestLanes([&] {
-    FORMATION_INDEPENDENT_ITERATIONS
-    for (int i = 1; i < count; ++i) {
-      const int l = follows[i];
-      FollowedRobot followed;
-      followed.x = x[l];
-      followed.y = y[l];
-      followed.theta = theta[l];
-      const TrackingTarget target = Slot(followed, slot_x_[i], slot_y_[i]);
-      x_ref[i] = target.x;
-      y_ref[i] = target.y;
-    }
-  });
-  for (const auto& [i, shape] : moving_) {
+  // Follower i's slot q placed from the true pose of the robot it follows.
+  const auto place = [&](int i, double qx, double qy) {
     const int l = follows[i];
     FollowedRobot followed;
     followed.x = x[l];
     followed.y = y[l];
     followed.theta = theta[l];
-    double qx, qy;
-    shape.Position(t, &qx, &qy);
     const TrackingTarget target = Slot(followed, qx, qy);
     x_ref[i] = target.x;
     y_ref[i] = target.y;
+  };
+  // Every follower from its fixed slot, in one loop that vectorises, then the followers
+  // whose shape changes again from q(t).
+  WithWidestLanes([&] {
+    FORMATION_INDEPENDENT_ITERATIONS
+    for (int i = 1; i < count; ++i) place(i, slot_x_[i], slot_y_[i]);
+  });
+  for (const auto& [i, shape] : moving_) {
+    double qx, qy;
+    shape.Position(t, &qx, &qy);
+    place(i, qx, qy);
   }
 }
 
