@@ -408,6 +408,45 @@ TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
   }
 }
 
+// Everything a large physics run can combine draws on state the worlds must not share: each
+// robot's sensor noise and link losses, a moving slot, obstacles that every world holds a copy
+// of. Robots hit the obstacles and change worlds on the way. (Whether they also hit one another
+// is chaos here: the noise changes how they spin near V = 0; the crowd of 200 above collides.)
+TEST(BulletPlant, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAnyNumberOfThreads) {
+  std::string yaml = CrossingRowsYaml(47, 3.0);
+  yaml +=
+      "  - {name: mover, distance: \"1 + 0.5*t\", angle: \"0.3*t\","
+      " start: {x: 0, y: -2, v: 0.3, theta: 0}}\n"
+      "sensing: {position: 0.01, heading: 0.005, speed: 0.02, heading_rate: 0.01, seed: 3}\n"
+      "communication: {period: 0.02, delay: 0.04, loss: 0.1, seed: 2}\n"
+      "world:\n  obstacles:\n"
+      "    - cylinder: {center: [-3.0, 0.0], radius: 0.15, height: 0.5}\n"
+      "    - box: {center: [-1.0, 0.0], size: [0.2, 0.2, 0.4], yaw: 0.4}\n";
+  const Scene scene = ParseScene(yaml, "crossing.yaml");
+  std::string trajectory, summary;
+  for (const int threads : {1, 2, 3}) {
+    const fs::path dir = FreshTempDirectory("bullet_perceiving_" + std::to_string(threads));
+    RunRequest request;
+    request.scene = &scene;
+    request.backend = "bullet";
+    request.out_dir = dir.string();
+    request.threads = threads;
+    const RunResult result = RunScene(request);
+    ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
+    if (threads == 1) {
+      trajectory = ReadFile(dir / "trajectory.csv");
+      summary = ReadFile(dir / "summary.json");
+      ASSERT_GT(trajectory.size(), 100000u);
+      EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
+      EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
+      EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
+      continue;
+    }
+    EXPECT_TRUE(ReadFile(dir / "trajectory.csv") == trajectory) << threads << " threads";
+    EXPECT_EQ(ReadFile(dir / "summary.json"), summary) << threads << " threads";
+  }
+}
+
 TEST(BulletPlant, OverlappingStartsAreRefused) {
   try {
     BulletPlant plant(TwoRobots("{x: 0.3, y: 0, v: 0, theta: 0}"));
