@@ -33,8 +33,9 @@ const std::array<ReplayDrive, 3>& ReplayDrives() {
   return drives;
 }
 
-ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
-                         const std::function<double(double)>& heading, double dt, long steps) {
+RecordedDrive DriveAndRecord(BulletPlant& plant, double v_cmd,
+                             const std::function<double(double)>& heading, double dt, long steps,
+                             std::string* fault) {
   // The targets are logged once per control step: one physics step each, or steps are lost.
   FORMATION_DEMAND(std::abs(plant.physics_rate() * dt - 1.0) < 1e-9);
   Commands commands;
@@ -43,23 +44,50 @@ ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_c
   commands.theta_cmd.assign(robots, 0.0);
   commands.v_cmd[0] = v_cmd;
   for (size_t i = 1; i < robots; ++i) commands.theta_cmd[i] = plant.states().theta[i];
-  WheelReplay replay{plant.states().x[0], plant.states().y[0], plant.states().theta[0]};
+  RecordedDrive drive;
+  drive.x0 = plant.states().x[0];
+  drive.y0 = plant.states().y[0];
+  drive.theta0 = plant.states().theta[0];
+  drive.v0 = plant.states().v[0];
+  drive.h = dt;
   for (long k = 0; k < steps && plant.fault().empty(); ++k) {
     const double t = static_cast<double>(k) * dt;
     commands.theta_cmd[0] = heading(t);
     plant.Advance(commands, t, dt);
     const TrackerSample& sample = plant.tracker()[0];
-    ReplayWheels(sample.wheel_left_target, sample.wheel_right_target, model.wheel_radius,
-                 model.track, dt, &replay);
+    drive.targets.push_back({sample.wheel_left_target, sample.wheel_right_target});
   }
+  drive.x = plant.states().x[0];
+  drive.y = plant.states().y[0];
+  drive.theta = plant.states().theta[0];
+  *fault = plant.fault();
+  return drive;
+}
+
+WheelReplay ReplayOnKinematics(const RecordedDrive& drive, const RobotModel& model) {
+  WheelReplay replay{drive.x0, drive.y0, drive.theta0};
+  for (const auto& [left, right] : drive.targets) {
+    ReplayWheels(left, right, model.wheel_radius, model.track, drive.h, &replay);
+  }
+  return replay;
+}
+
+ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta) {
   ReplayGap gap;
-  gap.fault = plant.fault();
-  gap.travelled = replay.travelled;
-  gap.drift_per_metre = std::hypot(plant.states().x[0] - replay.x, plant.states().y[0] - replay.y) /
-                        std::max(replay.travelled, 1e-9);
-  gap.turn_error = replay.turned >= 0.5
-                       ? std::abs(plant.states().theta[0] - replay.theta) / replay.turned
-                       : std::nan("");
+  gap.travelled = reference.travelled;
+  gap.drift_per_metre =
+      std::hypot(x - reference.x, y - reference.y) / std::max(reference.travelled, 1e-9);
+  gap.turn_error =
+      reference.turned >= 0.5 ? std::abs(theta - reference.theta) / reference.turned : std::nan("");
+  return gap;
+}
+
+ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
+                         const std::function<double(double)>& heading, double dt, long steps) {
+  std::string fault;
+  const RecordedDrive drive = DriveAndRecord(plant, v_cmd, heading, dt, steps, &fault);
+  ReplayGap gap = GapTo(ReplayOnKinematics(drive, model), drive.x, drive.y, drive.theta);
+  gap.fault = fault;
   return gap;
 }
 

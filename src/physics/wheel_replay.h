@@ -10,6 +10,7 @@
 #include <string>
 
 #include "physics/bullet_plant.h"
+#include "physics/recorded_drive.h"
 
 namespace formation {
 
@@ -44,8 +45,20 @@ struct ReplayDrive {
 const std::array<ReplayDrive, 3>& ReplayDrives();
 
 /// Drives robot 0 of `plant` for `steps` control steps of dt, each exactly one physics step,
-/// at speed command v_cmd and heading command heading(t), and replays its wheel targets from
-/// its start pose. Robot 0 uses `model`.
+/// at speed command v_cmd and heading command heading(t), and records its wheel targets.
+/// `fault` gets the plant's if the drive ended early (the record then ends there).
+RecordedDrive DriveAndRecord(BulletPlant& plant, double v_cmd,
+                             const std::function<double(double)>& heading, double dt, long steps,
+                             std::string* fault);
+
+/// `drive`'s wheel targets replayed on `model`'s exact kinematics from its start.
+WheelReplay ReplayOnKinematics(const RecordedDrive& drive, const RobotModel& model);
+
+/// How far the pose (x, y, theta) is from where `reference` ended, per metre it travelled and
+/// per radian it turned through.
+ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta);
+
+/// DriveAndRecord, then the body's end against ReplayOnKinematics. Robot 0 uses `model`.
 ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
                          const std::function<double(double)>& heading, double dt, long steps);
 
