@@ -4,6 +4,7 @@
 #          <- formation (control law), plant (Plant interface, ideal backend)
 #          <- sim (step loop, metrics, logs, comparison)
 #   input <- model (robot files, meshes);  model + plant <- physics (Bullet backend)
+#   physics <- ode_replay (a second rigid-body engine replaying Bullet's wheel targets: checks)
 #   model + core <- render (frames)
 #   sim + physics <- run
 #   run (the run API: backends by name, run and compare a scene, write the run directory)
@@ -63,6 +64,13 @@ add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics
                               physics/tracker_csv.cc physics/wheel_replay.cc)
 target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
+
+# The Open Dynamics Engine (double precision in Debian), only for checking the Bullet backend:
+# the tests and physics_envelope link it, the formation tool does not.
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(formation_ode_replay physics/ode_replay.cc)
+target_link_libraries(formation_ode_replay PUBLIC formation_physics PRIVATE PkgConfig::ODE)
+formation_set_warnings(formation_ode_replay)
 
 # `formation plot` and `formation report` look for their scripts next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)

@@ -25,6 +25,11 @@ struct WheelReplay {
 void ReplayWheels(double left, double right, double wheel_radius, double track, double h,
                   WheelReplay* replay);
 
+/// What a replay of the wheel targets may leave between a body and the replay (issue 14's
+/// bounds, whatever the engine): of the distance driven, and of the heading turned through.
+constexpr double kReplayDriftBound = 0.003;  // 0.3 %/m
+constexpr double kReplayTurnBound = 0.006;   // 0.6 %
+
 /// How far a body ended from the replay of its wheel targets.
 struct ReplayGap {
   double drift_per_metre = 0.0;  ///< position gap / distance travelled

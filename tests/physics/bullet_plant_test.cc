@@ -162,11 +162,6 @@ TEST(BulletPlant, ConstantCurvatureTurnMatchesUnicycleKinematics) {
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
 
-// The bounds for a second engine replaying the logged wheel targets (per metre
-// driven, and as a share of the heading turned through); measured 0.01 % or less.
-constexpr double kReplayDrift = 0.003;
-constexpr double kReplayTurn = 0.006;
-
 // Drives robot a at 1 m/s for 12 s, straight, on a circle and on an S-curve, with control and
 // physics steps of dt, against the replay of its wheel targets.
 void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
@@ -179,9 +174,9 @@ void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
         DriveAndReplay(plant, model, 1.0, drive.heading, dt, std::lround(12.0 / dt));
     ASSERT_EQ(gap.fault, "") << drive.name;
     EXPECT_GT(gap.travelled, 11.9) << drive.name;
-    EXPECT_LT(gap.drift_per_metre, kReplayDrift) << drive.name << " at dt " << dt;
+    EXPECT_LT(gap.drift_per_metre, kReplayDriftBound) << drive.name << " at dt " << dt;
     if (std::string(drive.name) != "straight") {  // NaN fails: a curve must have turned
-      EXPECT_LT(gap.turn_error, kReplayTurn) << drive.name << " at dt " << dt;
+      EXPECT_LT(gap.turn_error, kReplayTurnBound) << drive.name << " at dt " << dt;
     }
   }
 }

@@ -12,9 +12,10 @@ target_compile_definitions(bullet_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_
 formation_set_warnings(bullet_bench)
 set_target_properties(bullet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# Accuracy tables, not timings: step responses against the lag model, solver iterations.
+# Accuracy tables, not timings: step responses against the lag model, solver iterations, the
+# wheel-target replays on kinematics and in ODE.
 add_executable(physics_envelope physics_envelope.cc)
-target_link_libraries(physics_envelope PRIVATE formation_app)
+target_link_libraries(physics_envelope PRIVATE formation_app formation_ode_replay)
 target_compile_definitions(physics_envelope PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(physics_envelope)
 set_target_properties(physics_envelope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -23,6 +23,7 @@
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/ode_replay.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
@@ -171,13 +172,25 @@ void SolverTable(const std::string& model) {
 }
 
 // One robot driven at 1 m/s for 12 s on `drive`, one physics step per control step of dt,
-// against the replay of its wheel targets (physics/wheel_replay.h).
-ReplayGap Replay(const std::string& model_file, int iterations, double dt,
-                 const ReplayDrive& drive) {
+// against the replays of its wheel targets on exact kinematics (physics/wheel_replay.h) and in
+// ODE (physics/ode_replay.h).
+struct Replays {
+  ReplayGap kinematic, ode;
+};
+Replays Replay(const std::string& model_file, int iterations, double dt, const ReplayDrive& drive) {
   constexpr double kDuration = 12.0;  // [s]
-  BulletPlant plant(OneRobot(model_file, iterations, 1.0, kDuration, dt));
-  return DriveAndReplay(plant, LoadRobotModel(model_file), 1.0, drive.heading, dt,
-                        std::lround(kDuration / dt));
+  const Scene scene = OneRobot(model_file, iterations, 1.0, kDuration, dt);
+  BulletPlant plant(scene);
+  const RobotModel model = LoadRobotModel(model_file);
+  std::string fault;
+  const RecordedDrive record =
+      DriveAndRecord(plant, 1.0, drive.heading, dt, std::lround(kDuration / dt), &fault);
+  Replays replays;
+  replays.kinematic = GapTo(ReplayOnKinematics(record, model), record.x, record.y, record.theta);
+  replays.kinematic.fault = fault;
+  replays.ode = BodyAgainstOde(record, model, scene.physics.ground_friction);
+  if (!fault.empty()) replays.ode.fault = fault;
+  return replays;
 }
 
 // Real-time factor of bullet_bench's 100-robot lattice (tools/bench/lattice_scene.h) for 2 s,
@@ -208,8 +221,9 @@ void RateTable(const std::string& model) {
   std::printf(
       "| physics Hz | solver iterations | speed 0 -> 1 m/s | heading 0.5 rad at rest | heading "
       "0.5 rad at 1 m/s | hard turn 3 m/s, -2 rad: max tilt | replay drift straight / circle / "
-      "S-curve [per m] | replay turn error circle / S-curve | 100-robot lattice, real-time "
-      "factor |\n|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+      "S-curve [per m] | replay turn error circle / S-curve | against an ODE replay: drift "
+      "straight / circle / S-curve [per m] | against ODE: turn error circle / S-curve | 100-robot "
+      "lattice, real-time factor |\n|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|\n");
   for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0}) {
     for (const int iterations : {5, 10, 20}) {
       const double dt = 1.0 / rate;
@@ -217,20 +231,29 @@ void RateTable(const std::string& model) {
       const StepResult at_rest = Step(model, iterations, 0.0, 0.0, 0.5, true, 2.0, dt);
       const StepResult driving = Step(model, iterations, 1.0, 1.0, 0.5, true, 2.0, dt);
       const StepResult hard = Step(model, iterations, 3.0, 3.0, -2.0, true, 2.0, dt);
-      const ReplayGap straight = Replay(model, iterations, dt, ReplayDrives()[0]);
-      const ReplayGap circle = Replay(model, iterations, dt, ReplayDrives()[1]);
-      const ReplayGap s_curve = Replay(model, iterations, dt, ReplayDrives()[2]);
+      const Replays straight = Replay(model, iterations, dt, ReplayDrives()[0]);
+      const Replays circle = Replay(model, iterations, dt, ReplayDrives()[1]);
+      const Replays s_curve = Replay(model, iterations, dt, ReplayDrives()[2]);
       std::string faults;
-      for (const std::string* fault : {&speed.fault, &at_rest.fault, &driving.fault, &hard.fault,
-                                       &straight.fault, &circle.fault, &s_curve.fault}) {
+      for (const std::string* fault :
+           {&speed.fault, &at_rest.fault, &driving.fault, &hard.fault, &straight.kinematic.fault,
+            &circle.kinematic.fault, &s_curve.kinematic.fault, &straight.ode.fault,
+            &circle.ode.fault, &s_curve.ode.fault}) {
         if (!fault->empty()) faults += " (" + *fault + ")";
       }
-      std::printf("| %.0f | %d | %s | %s | %s | %.1f° | %s / %s / %s | %s / %s | %.2fx |%s\n", rate,
-                  iterations, Percent(speed.rms_share).c_str(), Percent(at_rest.rms_share).c_str(),
-                  Percent(driving.rms_share).c_str(), hard.max_tilt,
-                  Percent(straight.drift_per_metre).c_str(),
-                  Percent(circle.drift_per_metre).c_str(), Percent(s_curve.drift_per_metre).c_str(),
-                  Percent(circle.turn_error).c_str(), Percent(s_curve.turn_error).c_str(),
+      const auto drifts = [](const Replays& a, const Replays& b, const Replays& c, bool ode) {
+        const auto of = [ode](const Replays& r) { return ode ? r.ode : r.kinematic; };
+        return Percent(of(a).drift_per_metre) + " / " + Percent(of(b).drift_per_metre) + " / " +
+               Percent(of(c).drift_per_metre);
+      };
+      std::printf("| %.0f | %d | %s | %s | %s | %.1f° | %s | %s / %s | %s | %s / %s | %.2fx |%s\n",
+                  rate, iterations, Percent(speed.rms_share).c_str(),
+                  Percent(at_rest.rms_share).c_str(), Percent(driving.rms_share).c_str(),
+                  hard.max_tilt, drifts(straight, circle, s_curve, false).c_str(),
+                  Percent(circle.kinematic.turn_error).c_str(),
+                  Percent(s_curve.kinematic.turn_error).c_str(),
+                  drifts(straight, circle, s_curve, true).c_str(),
+                  Percent(circle.ode.turn_error).c_str(), Percent(s_curve.ode.turn_error).c_str(),
                   LatticeRealTimeFactor(model, iterations, dt), faults.c_str());
       std::fflush(stdout);
     }

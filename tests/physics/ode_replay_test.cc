@@ -1,0 +1,107 @@
+#include "physics/ode_replay.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "common/number_format.h"
+#include "model/robot_model.h"
+#include "physics/bullet_plant.h"
+#include "physics/wheel_replay.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace {
+
+RobotModel Diffbot() { return LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml"); }
+
+// Robot a, alone in its corner: the driven one. Control period dt, one physics step each.
+Scene OneDrivenRobot(double dt) {
+  return ParseScene("name: two\ntime: {duration: 20.0, dt: " + FormatNumber(dt) +
+                        ", log_every: 0.01}\n"
+                        "leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: \"t\","
+                        " y: \"0\"}}\nfollowers:\n"
+                        "  - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10, v: 0,"
+                        " theta: 0}}\n",
+                    "two.yaml");
+}
+
+// Wheel targets held for `seconds`, from a start at v0 along x.
+RecordedDrive Held(double left, double right, double v0, double seconds, double h) {
+  RecordedDrive drive;
+  drive.v0 = v0;
+  drive.h = h;
+  drive.targets.assign(static_cast<size_t>(std::lround(seconds / h)), {left, right});
+  return drive;
+}
+
+TEST(OdeReplay, HeldWheelTargetsDriveTheOdeRobotAlongTheirArc) {
+  const RobotModel model = Diffbot();
+  for (const double h : {0.001, 0.01}) {
+    // Straight at 1 m/s, and an arc of 0.5 rad/s (10 and 9.25 and 10.75 rad/s at the wheels).
+    for (const double turn : {0.0, 0.5}) {
+      const double v = 1.0, r = model.wheel_radius, half = 0.5 * model.track;
+      const RecordedDrive drive = Held((v - turn * half) / r, (v + turn * half) / r, v, 12.0, h);
+      const OdeReplayEnd end = ReplayInOde(drive, model, 1.0);
+      ASSERT_EQ(end.fault, "");
+      const ReplayGap gap = GapTo(ReplayOnKinematics(drive, model), end.x, end.y, end.theta);
+      std::cerr << "h " << h << " turn " << turn << ": ODE against kinematics "
+                << gap.drift_per_metre * 100 << " %/m, turn " << gap.turn_error * 100 << " %, tilt "
+                << end.max_tilt << "\n";
+      EXPECT_NEAR(gap.travelled, 12.0, 1e-6);
+      EXPECT_LT(gap.drift_per_metre, kReplayDriftBound) << "h " << h << " turn " << turn;
+      if (turn > 0) {
+        EXPECT_LT(gap.turn_error, kReplayTurnBound) << "h " << h;
+      }
+      EXPECT_LT(end.max_tilt, 1.0);
+    }
+  }
+}
+
+// The ODE robot is a body, not kinematics: wheels told 3 m/s from rest spin up within their
+// torque and slip on the floor until the robot has caught up, which friction (0.9 g at most)
+// takes a third of a second or more for; from then on it keeps pace.
+TEST(OdeReplay, WheelTargetsBeyondTractionLeaveTheOdeRobotBehind) {
+  const RobotModel model = Diffbot();
+  const double h = 0.001, wheel = 3.0 / model.wheel_radius;
+  RecordedDrive drive = Held(wheel, wheel, 0.0, 1.5, h);
+  const OdeReplayEnd at_1_5 = ReplayInOde(drive, model, 1.0);
+  drive.targets.resize(static_cast<size_t>(std::lround(2.0 / h)), drive.targets[0]);
+  const OdeReplayEnd at_2 = ReplayInOde(drive, model, 1.0);
+  ASSERT_EQ(at_2.fault, "");
+  const double lost = 3.0 * 2.0 - at_2.x;  // behind the kinematic replay [m]
+  std::cerr << "lost " << lost << " m, last half second " << at_2.x - at_1_5.x << " m\n";
+  // Accelerating at 0.9 g at best for 3 / 8.8 = 0.34 s loses 0.51 m or more.
+  EXPECT_GT(lost, 0.5);
+  EXPECT_LT(lost, 1.5);
+  EXPECT_NEAR(at_2.x - at_1_5.x, 1.5, 0.03);  // at 3 m/s by then
+  EXPECT_NEAR(at_2.y, 0.0, 0.01);
+  EXPECT_NEAR(at_2.theta, 0.0, 0.01);
+}
+
+TEST(OdeReplay, ASecondEngineReplayingTheWheelTargetsPutsTheRobotWhereBulletDid) {
+  const RobotModel model = Diffbot();
+  for (const double dt : {0.001, 0.01}) {
+    for (const ReplayDrive& drive : ReplayDrives()) {
+      const Scene scene = OneDrivenRobot(dt);
+      BulletPlant plant(scene);
+      std::string fault;
+      const RecordedDrive record =
+          DriveAndRecord(plant, 1.0, drive.heading, dt, std::lround(12.0 / dt), &fault);
+      ASSERT_EQ(fault, "") << drive.name;
+      const ReplayGap gap = BodyAgainstOde(record, model, scene.physics.ground_friction);
+      ASSERT_EQ(gap.fault, "") << drive.name;
+      std::cerr << drive.name << " dt " << dt << ": Bullet against ODE "
+                << gap.drift_per_metre * 100 << " %/m, turn " << gap.turn_error * 100 << " %\n";
+      EXPECT_GT(gap.travelled, 11.9) << drive.name;
+      EXPECT_LT(gap.drift_per_metre, kReplayDriftBound) << drive.name << " at dt " << dt;
+      if (std::string(drive.name) != "straight") {  // NaN fails: a curve must have turned
+        EXPECT_LT(gap.turn_error, kReplayTurnBound) << drive.name << " at dt " << dt;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace formation
