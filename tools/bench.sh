@@ -64,7 +64,8 @@ print("| Bullet backend (median of 3) | robots | physics steps per simulated sec
 print("|---|---:|---:|---:|---:|---:|---:|")
 medians = [b for b in bullet["benchmarks"] if b.get("aggregate_name") == "median"]
 rates = [b for b in medians if b["name"].startswith("BM_BulletLatticeRate")]
-medians = [b for b in medians if not b["name"].startswith("BM_BulletLatticeRate")]
+engines = [b for b in medians if b["name"].startswith("BM_EngineRobotStep")]
+medians = [b for b in medians if not b["name"].startswith(("BM_BulletLatticeRate", "BM_EngineRobotStep"))]
 one_world = {}
 for b in medians:
     what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
@@ -80,6 +81,12 @@ print("|---|---:|---:|---:|---:|---:|---:|")
 for b in rates:
     print(f"| physics rate and iterations | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['solver_iterations']:.0f} | "
           f"{b['worlds']:.0f} | {b['threads']:.0f} | {b['real_time_factor']:.2f}x |")
+print()
+print("| one robot's physics step, 1000 Hz, S-curve (median of 3) | per robot-step |")
+print("|---|---:|")
+for b in engines:
+    engine = "ODE, `dWorldStep`, replaying Bullet's wheel targets" if "ode:1" in b["name"] else "Bullet multibody and tracker"
+    print(f"| {engine} | {b['us_per_robot_step']:.1f} µs |")
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
                 "--out", out, "--force", "-q"], check=True)

@@ -7,7 +7,7 @@ formation_set_warnings(ideal_bench)
 set_target_properties(ideal_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(bullet_bench bullet_bench.cc)
-target_link_libraries(bullet_bench PRIVATE formation_app benchmark::benchmark)
+target_link_libraries(bullet_bench PRIVATE formation_app formation_ode_replay benchmark::benchmark)
 target_compile_definitions(bullet_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(bullet_bench)
 set_target_properties(bullet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -13,7 +14,10 @@
 #include "common/worker_pool.h"
 #include "formation/sliding_mode.h"
 #include "lattice_scene.h"
+#include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/ode_replay.h"
+#include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
 
@@ -100,6 +104,54 @@ BENCHMARK(BM_BulletLatticeRate)
     ->ArgNames({"followers", "rate", "iterations", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// What a robot's physics step costs in each engine: two robots, one driven on the replay's
+// S-curve for 12 s at 1000 Hz and one parked, in Bullet (the tracker and the multibody world,
+// no formation layer) and in ODE (both replayed from Bullet's record of their wheel targets,
+// physics/ode_replay.h).
+void BM_EngineRobotStep(benchmark::State& state) {
+  const bool ode = state.range(0) == 1;
+  constexpr double kDt = 0.001, kDuration = 12.0;
+  const Scene scene = ParseScene(
+      "name: two\ntime: {duration: 20.0, dt: 0.001, log_every: 0.01}\n"
+      "leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
+      "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10, v: 0, theta: 0}}\n",
+      "two.yaml");
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  const long steps = std::lround(kDuration / kDt);
+  std::string fault;
+  BulletPlant recorder(scene);
+  const RecordedDrive driven =
+      DriveAndRecord(recorder, 1.0, ReplayDrives()[2].heading, kDt, steps, &fault);
+  RecordedDrive parked;
+  parked.x0 = -10;
+  parked.y0 = 10;
+  parked.h = kDt;
+  parked.targets.assign(static_cast<size_t>(steps), {0.0, 0.0});
+  double wall = 0.0;
+  long runs = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    if (ode) {
+      benchmark::DoNotOptimize(ReplayInOde(driven, model, scene.physics.ground_friction));
+      benchmark::DoNotOptimize(ReplayInOde(parked, model, scene.physics.ground_friction));
+    } else {
+      BulletPlant plant(scene);
+      benchmark::DoNotOptimize(
+          DriveAndRecord(plant, 1.0, ReplayDrives()[2].heading, kDt, steps, &fault));
+    }
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++runs;
+  }
+  if (!fault.empty()) state.SkipWithError(fault.c_str());
+  state.counters["us_per_robot_step"] = wall * 1e6 / static_cast<double>(runs * 2 * steps);
+}
+BENCHMARK(BM_EngineRobotStep)
+    ->ArgNames({"ode"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace formation
