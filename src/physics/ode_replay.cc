@@ -6,7 +6,7 @@
 #include <array>
 #include <cmath>
 #include <mutex>
-#include <vector>
+#include <utility>
 
 namespace formation {
 namespace {
@@ -69,7 +69,6 @@ class OdeRobot {
       dGeomSetBody(ball, chassis_);
       dGeomSetOffsetPosition(ball, caster.x - com[0], caster.y - com[1],
                              caster.radius + caster.clearance - r - com[2]);
-      casters_.push_back(ball);
     }
 
     // Wheels: discs of the model's inertia rolling on exact spheres, on hinges about the
@@ -152,7 +151,6 @@ class OdeRobot {
   dJointGroupID contacts_ = nullptr;
   dGeomID floor_ = nullptr;
   dBodyID chassis_ = nullptr;
-  std::vector<dGeomID> casters_;
   std::array<dGeomID, 2> wheels_{};
   std::array<dJointID, 2> motors_{};
 };
@@ -164,7 +162,7 @@ OdeReplayEnd ReplayInOde(const RecordedDrive& drive, const RobotModel& model,
   PrepareOde();
   OdeRobot robot(model, drive, ground_friction);
   OdeReplayEnd end;
-  double x = 0, y = 0, yaw = 0, tilt = 0;
+  double x = drive.x0, y = drive.y0, yaw = 0, tilt = 0;
   double heading = drive.theta0, yaw_before = std::remainder(drive.theta0, 2.0 * M_PI);
   for (const auto& [left, right] : drive.targets) {
     robot.Step(left, right, drive.h);

@@ -5,7 +5,7 @@
 // pyramids, its own joint motors), so where both engines put the robot, the physics is the
 // robot's and not one solver's artefact. The kinematic replay (physics/wheel_replay.h) says
 // where a robot without slip would be; this one says what another engine makes of the same
-// body, wheels and floor. No Bullet here: only the record of a drive.
+// body, wheels and floor. The ODE robot knows nothing of Bullet's: it reads only the record.
 
 #include <string>
 

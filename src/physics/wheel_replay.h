@@ -1,8 +1,8 @@
 #pragma once
-// An ideal engine for checking the first: the wheel speed targets a Bullet robot was
-// given, replayed on exact differential-drive kinematics (wheels exactly at their targets over
-// each physics step, rolling without slip). Where the body ends against the replay, per metre
-// driven, is what slip, servo error and solver artefacts added; a body that does what its
+// An ideal reference for checking the Bullet backend: the wheel speed targets a Bullet robot
+// was given, replayed on exact differential-drive kinematics (wheels exactly at their targets
+// over each physics step, rolling without slip). Where the body ends against the replay, per
+// metre driven, is what slip, servo error and solver artefacts added; a body that does what its
 // wheels were told keeps within a fraction of a percent. physics/ode_replay.h replays the same
 // record in a second rigid-body engine.
 
