@@ -374,33 +374,45 @@ TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
   EXPECT_NEAR(first[1], first[0], 0.01);
 }
 
-TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
-  const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
+// `scene` under Bullet on each of `thread_counts` (the first is the reference): its logs and
+// summary the same bytes on every count. Returns the reference's summary.json, whose
+// trajectory must hold more than `min_trajectory` bytes.
+std::string ExpectTheSameBytesOnEveryThreadCount(const Scene& scene, const std::string& name,
+                                                 std::initializer_list<int> thread_counts,
+                                                 size_t min_trajectory) {
   std::string trajectory, tracker, summary;
-  for (const int threads : {1, 2, 4}) {
-    const fs::path dir = FreshTempDirectory("bullet_threads_" + std::to_string(threads));
+  for (const int threads : thread_counts) {
+    const fs::path dir = FreshTempDirectory(name + "_" + std::to_string(threads));
     RunRequest request;
     request.scene = &scene;
     request.backend = "bullet";
     request.out_dir = dir.string();
     request.threads = threads;
     const RunResult result = RunScene(request);
-    ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
-    if (threads == 1) {
+    EXPECT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
+    if (result.summary.status != RunStatus::kOk) return "";
+    if (trajectory.empty()) {
       trajectory = ReadFile(dir / "trajectory.csv");
       tracker = ReadFile(dir / "tracker.csv");
       summary = ReadFile(dir / "summary.json");
-      ASSERT_GT(trajectory.size(), 1000000u);
-      // The crowd collides, and robots change worlds as they meet and part.
-      EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
-      EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
-      EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
+      EXPECT_GT(trajectory.size(), min_trajectory);
       continue;
     }
     EXPECT_TRUE(ReadFile(dir / "trajectory.csv") == trajectory) << threads << " threads";
     EXPECT_TRUE(ReadFile(dir / "tracker.csv") == tracker) << threads << " threads";
     EXPECT_EQ(ReadFile(dir / "summary.json"), summary) << threads << " threads";
   }
+  return summary;
+}
+
+TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
+  const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
+  const std::string summary =
+      ExpectTheSameBytesOnEveryThreadCount(scene, "bullet_threads", {1, 2, 4}, 1000000u);
+  // The crowd collides, and robots change worlds as they meet and part.
+  EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
+  EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
+  EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
 }
 
 // Everything a large physics run can combine draws on state the worlds must not share: each
@@ -418,28 +430,11 @@ TEST(BulletPlant, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAnyNum
       "    - cylinder: {center: [-3.0, 0.0], radius: 0.15, height: 0.5}\n"
       "    - box: {center: [-1.0, 0.0], size: [0.2, 0.2, 0.4], yaw: 0.4}\n";
   const Scene scene = ParseScene(yaml, "crossing.yaml");
-  std::string trajectory, summary;
-  for (const int threads : {1, 2, 3}) {
-    const fs::path dir = FreshTempDirectory("bullet_perceiving_" + std::to_string(threads));
-    RunRequest request;
-    request.scene = &scene;
-    request.backend = "bullet";
-    request.out_dir = dir.string();
-    request.threads = threads;
-    const RunResult result = RunScene(request);
-    ASSERT_EQ(result.summary.status, RunStatus::kOk) << result.summary.message;
-    if (threads == 1) {
-      trajectory = ReadFile(dir / "trajectory.csv");
-      summary = ReadFile(dir / "summary.json");
-      ASSERT_GT(trajectory.size(), 100000u);
-      EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
-      EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
-      EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
-      continue;
-    }
-    EXPECT_TRUE(ReadFile(dir / "trajectory.csv") == trajectory) << threads << " threads";
-    EXPECT_EQ(ReadFile(dir / "summary.json"), summary) << threads << " threads";
-  }
+  const std::string summary =
+      ExpectTheSameBytesOnEveryThreadCount(scene, "bullet_perceiving", {1, 2, 3}, 100000u);
+  EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
+  EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
+  EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
 }
 
 TEST(BulletPlant, OverlappingStartsAreRefused) {
