@@ -18,6 +18,7 @@
 #include "formation_version.h"
 #include "render/frame_recorder.h"
 #include "run/backends.h"
+#include "run/run_directory.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/comparison.h"
@@ -110,6 +111,14 @@ void RefuseFramesInRunDirectory(const fs::path& frames, const fs::path& run) {
                      ": frames go in a directory of their own, not the run's (e.g. " +
                      (run / "frames").string() + ")");
   }
+}
+
+// A frames directory for a new sequence: the frames of an earlier one go first.
+DirectoryLock ClaimFrames(const std::string& directory) {
+  DirectoryLock claim = ClaimForNewResult(directory, DirectoryKind::kFrames, Existing::kReplace);
+  const std::string error = BeginResult(directory, DirectoryKind::kFrames, Existing::kReplace);
+  if (!error.empty()) throw InputError(error);
+  return claim;
 }
 
 // --threads: 0 = one per core.
@@ -257,11 +266,16 @@ int RunCommand(const RunCommandOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options.scene);
   const fs::path out =
       options.out_dir.empty() ? DefaultRunDirectory(options.scene.scene_path) : options.out_dir;
+  // Held for the whole command (its frames and report too); nothing is written yet.
+  const DirectoryLock claim = ClaimForNewResult(
+      out.string(), DirectoryKind::kRun, options.force ? Existing::kReplace : Existing::kRefuse);
   std::unique_ptr<FrameRecorder> frames;
+  DirectoryLock frames_claim;
   if (!options.frames.directory.empty()) {
     RefuseFramesInRunDirectory(options.frames.directory, out);
     // The recorder makes its directory: the scene must pass the backend's checks first.
     FindBackend(options.backend, "--backend").check(scene);
+    frames_claim = ClaimFrames(options.frames.directory);
     frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
                                              options.backend);
   }
@@ -309,6 +323,9 @@ int CompareCommand(const CompareCommandOptions& options) {
   const fs::path out = options.out_dir.empty()
                            ? fs::path(DefaultRunDirectory(options.scene.scene_path) + "_compare")
                            : fs::path(options.out_dir);
+  const DirectoryLock claim =
+      ClaimForNewResult(out.string(), DirectoryKind::kComparison,
+                        options.force ? Existing::kReplace : Existing::kRefuse);
   std::unique_ptr<ProgressBar> progress;
   CompareRequest request;
   request.scene = &scene;
@@ -359,6 +376,7 @@ int CompareCommand(const CompareCommandOptions& options) {
 
 int RenderCommand(const RenderCommandOptions& options) {
   const fs::path dir = options.run_dir;
+  const DirectoryLock claim = ClaimToAddTo(dir.string());
   const bool comparison =
       fs::exists(dir / "ideal" / "trajectory.csv") && fs::exists(dir / "bullet" / "trajectory.csv");
   const fs::path main_dir = comparison ? dir / "bullet" : dir;
@@ -377,6 +395,7 @@ int RenderCommand(const RenderCommandOptions& options) {
   for (const fs::path& run : {dir, main_dir, dir / "ideal"}) {
     RefuseFramesInRunDirectory(frames.directory, run);
   }
+  const DirectoryLock frames_claim = ClaimFrames(frames.directory);
   FrameRecorder recorder(scene, SequenceOptions(frames, !options.quiet),
                          comparison                             ? std::string("bullet")
                          : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
@@ -499,6 +518,7 @@ int RunPythonScript(const char* name, const char* source_path,
 }
 
 int PlotCommand(const std::string& run_dir, bool quiet) {
+  const DirectoryLock claim = ClaimToAddTo(run_dir);
   const bool is_sweep = fs::exists(fs::path(run_dir) / "sweep.yaml");
   const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
                              fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");

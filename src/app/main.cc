@@ -25,6 +25,15 @@ void RequestStop(int signal) {
   }
 }
 
+// Catches `signal` unless the process started with it ignored: nohup ignores SIGHUP, a
+// script's `trap '' INT` and a shell's background jobs ignore SIGINT, and those runs are
+// meant to go on.
+void StopOn(int signal) {
+  struct sigaction inherited {};
+  if (sigaction(signal, nullptr, &inherited) == 0 && inherited.sa_handler == SIG_IGN) return;
+  std::signal(signal, RequestStop);
+}
+
 std::string BackendHelp() {
   std::string help = "Plant backend:";
   for (const formation::Backend& backend : formation::Backends()) {
@@ -251,9 +260,7 @@ int main(int argc, char** argv) {
   // Commands that write results stop cleanly at their next check; validate and plot write
   // nothing of their own, so a signal ends them at once (the default action).
   if (*run_app || *compare_app || *render_app || *sweep_app || *report_app) {
-    std::signal(SIGINT, RequestStop);
-    std::signal(SIGTERM, RequestStop);
-    std::signal(SIGHUP, RequestStop);
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) StopOn(signal);
   }
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
   // disk, instead of the process being killed with a core dump.

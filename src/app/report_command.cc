@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "common/error.h"
 #include "formation_version.h"
+#include "run/run_directory.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -87,6 +88,7 @@ class TemporaryDirectory {
 int ReportCommand(const ReportCommandOptions& options) {
   const fs::path dir = options.dir;
   const fs::path out = options.out.empty() ? dir / "report.html" : fs::path(options.out);
+  const DirectoryLock claim = ClaimToAddTo(dir.string());
   const bool comparison = fs::exists(dir / "comparison.json");
   const bool sweep = !comparison && fs::exists(dir / "sweep.yaml");
   const bool run = !comparison && !sweep && fs::exists(dir / "summary.json");

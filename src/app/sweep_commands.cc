@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "common/error.h"
 #include "common/output_file.h"
+#include "run/run_directory.h"
 #include "sweep/sweep_file.h"
 #include "sweep/sweep_runner.h"
 
@@ -155,6 +156,9 @@ int SweepCommand(const SweepCommandOptions& options) {
     PrintDryRun(sweep, out);
     return kExitOk;
   }
+  // Shards of one sweep (Slurm's array tasks) write their cases side by side.
+  const DirectoryLock claim =
+      ClaimForNewResult(out, DirectoryKind::kSweep, Existing::kKeep, /*shared=*/shards > 1);
   PrepareSweepDirectory(sweep, out, options.force);
   if (options.slurm) {
     if (options.report) {
@@ -209,6 +213,7 @@ int SweepCommand(const SweepCommandOptions& options) {
 }
 
 int CollectCommand(const std::string& sweep_dir) {
+  const DirectoryLock claim = ClaimToAddTo(sweep_dir);
   const CollectOutcome outcome = CollectSweep(sweep_dir);
   std::fprintf(stderr,
                "%s: %ld of %ld cases collected (%ld missing, %ld failed); wrote "

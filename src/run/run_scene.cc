@@ -8,6 +8,7 @@
 #include "common/output_file.h"
 #include "formation/sliding_mode.h"
 #include "run/backends.h"
+#include "run/run_directory.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
 
@@ -32,30 +33,6 @@ void CheckRoomForLogs(const Scene& scene, const Backend& backend, const fs::path
         scene.time_origin.empty() ? scene.source_path + ": time" : scene.time_origin;
     throw InputError(origin + text);
   }
-}
-
-// Refuses a directory that already holds `marker` (a run's summary.json, a comparison's
-// comparison.json) unless `overwrite`.
-void RefuseToOverwrite(const fs::path& out, const char* marker, const char* what, bool overwrite) {
-  if (overwrite || !fs::exists(out / marker)) return;
-  throw InputError(out.string() + ": already holds " + what + " (" + marker +
-                   "); pass --force to overwrite it or --out to choose another directory");
-}
-
-// Makes `out` and removes what an earlier run left there, so that no file of another run
-// (tracker.csv of a bullet run under an ideal one) stays beside the new ones. Returns "" or
-// why the directory cannot be used.
-std::string PrepareDirectory(const fs::path& out) {
-  std::error_code error;
-  fs::create_directories(out, error);
-  if (error) return out.string() + ": cannot create the run directory: " + error.message();
-  std::vector<std::string> stale = {"summary.json", "timing.json", "trajectory.csv",
-                                    "perceived.csv"};
-  for (const Backend& backend : Backends()) {
-    stale.insert(stale.end(), backend.log_files.begin(), backend.log_files.end());
-  }
-  for (const std::string& name : stale) fs::remove(out / name, error);
-  return "";
 }
 
 // A run that could not start writing: what there is to say about it.
@@ -101,14 +78,17 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
                   const std::vector<TrajectorySink*>& extra_sinks, bool keep_logs_in_memory,
                   const std::function<void(const std::vector<std::string>&)>& started,
                   const std::function<void(double)>& progress,
-                  const std::atomic<bool>* stop_requested, int threads) {
+                  const std::atomic<bool>* stop_requested, int threads, Existing existing) {
   FORMATION_DEMAND(threads >= 1);
   const std::string& backend = prepared.backend->name;
   Plant& plant = *prepared.built.plant;
   RunResult result;
   std::vector<std::unique_ptr<TrajectorySink>> logs;
+  DirectoryLock claim;
   if (!out.empty()) {
-    std::string error = PrepareDirectory(out);
+    // Held already when the caller claimed it first (a comparison, `run --frames`).
+    claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, existing);
+    std::string error = BeginResult(out.string(), DirectoryKind::kRun, existing);
     if (error.empty()) {
       error = WriteFileAtomically((out / "scene.yaml").string(), ResolvedSceneYaml(scene));
     }
@@ -156,9 +136,11 @@ RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, R
   }
   for (auto& [name, log] : memory_logs) result.logs[name] = log->Take();
   if (!out.empty()) {
-    MarkWriteFailed(
-        WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary)),
-        &result.summary);
+    const std::string summary_error =
+        WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary));
+    MarkWriteFailed(summary_error, &result.summary);
+    // Without its summary the directory stays visibly unfinished.
+    if (summary_error.empty()) MarkWriteFailed(MarkFinished(out.string()), &result.summary);
     MarkWriteFailed(WriteFileAtomically((out / "timing.json").string(), TimingJson(result.summary)),
                     &result.summary);
   }
@@ -172,9 +154,12 @@ RunResult RunScene(const RunRequest& request) {
   const Scene& scene = *request.scene;
   const fs::path out = request.out_dir;
   Prepared prepared = Prepare(scene, request.backend, out, request.outputs);
-  if (!out.empty()) RefuseToOverwrite(out, "summary.json", "a run", request.overwrite);
+  const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
+  DirectoryLock claim;
+  if (!out.empty()) claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, existing);
   return Execute(scene, prepared, out, request.outputs, request.sinks, request.keep_logs_in_memory,
-                 request.started, request.progress, request.stop_requested, request.threads);
+                 request.started, request.progress, request.stop_requested, request.threads,
+                 existing);
 }
 
 CompareResult CompareScene(const CompareRequest& request) {
@@ -187,7 +172,13 @@ CompareResult CompareScene(const CompareRequest& request) {
   for (int b = 0; b < 2; ++b) {
     prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs);
   }
-  if (!out.empty()) RefuseToOverwrite(out, "comparison.json", "a comparison", request.overwrite);
+  const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
+  DirectoryLock claim;
+  if (!out.empty()) {
+    claim = ClaimForNewResult(out.string(), DirectoryKind::kComparison, existing);
+    const std::string error = BeginResult(out.string(), DirectoryKind::kComparison, existing);
+    if (!error.empty()) throw InputError(error);
+  }
 
   CompareResult result;
   RecordingSink records[2];
@@ -207,7 +198,7 @@ CompareResult CompareScene(const CompareRequest& request) {
         [&](double fraction) {
           if (request.progress) request.progress(backend, fraction);
         },
-        request.stop_requested, request.threads);
+        request.stop_requested, request.threads, Existing::kRefuse);
     if (request.finished) request.finished(backend, *runs[b]);
   }
   result.comparison =
@@ -225,12 +216,19 @@ CompareResult CompareScene(const CompareRequest& request) {
     // comparison.csv is a log (a row per robot and sample), written with the other logs.
     if (request.outputs == RunOutputs::kLogs)
       files.emplace_back("comparison.csv", result.comparison.csv);
+    bool written = true;
     for (const auto& [name, text] : files) {
       const std::string error = WriteFileAtomically((out / name).string(), text);
+      written = written && error.empty();
       if (!error.empty() && result.status == RunStatus::kOk) {
         result.status = RunStatus::kWriteFailed;
         result.message = error;
       }
+    }
+    const std::string finished = written ? MarkFinished(out.string()) : "";
+    if (!finished.empty() && result.status == RunStatus::kOk) {
+      result.status = RunStatus::kWriteFailed;
+      result.message = finished;
     }
   }
   return result;

@@ -17,6 +17,7 @@
 #include "common/number_format.h"
 #include "common/output_file.h"
 #include "common/worker_pool.h"
+#include "run/run_directory.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
 #include "sim/run_summary.h"
@@ -334,6 +335,9 @@ CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& case
     fs::remove_all(temporary, ignored);
     fs::create_directories(temporary, ignored);
   }
+  // Held through the rename (the lock is on a file inside, which moves with it), so that a
+  // resuming shard never takes a live case for an abandoned one.
+  const DirectoryLock lock = LockCaseDirectory(temporary.string());
   const CaseOutput output = RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested);
   CaseOutcome outcome;
   outcome.failed = output.failed;
@@ -396,16 +400,16 @@ void PrepareSweepDirectory(const Sweep& sweep, const std::string& out_dir, bool 
                          "cases would not belong to it. Pass --force to replace them, or "
                          "--out to choose another directory");
       }
-      std::error_code ignored;
-      fs::remove_all(dir / "cases", ignored);
-      for (const char* table : {"results.csv", "points.csv", "timings.csv"}) {
-        fs::remove(dir / table, ignored);
-      }
+      // Its cases, tables, figures and Slurm scripts: the directory then holds one sweep.
+      const std::string error = BeginResult(out_dir, DirectoryKind::kSweep, Existing::kReplace);
+      if (!error.empty()) throw InputError(error);
     }
   }
   std::error_code error;
   fs::create_directories(dir / "cases", error);
   if (error) throw InputError(out_dir + ": cannot create the sweep directory: " + error.message());
+  // Cases a killed process was writing: run again, from the start.
+  RemoveAbandonedCases((dir / "cases").string());
   WriteOrThrow(dir / "sweep.yaml", resolved);
 }
 

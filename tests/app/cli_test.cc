@@ -646,7 +646,10 @@ TEST(Cli, FramesOfAShortRunHaveTheExpectedCountSizeAndNames) {
   EXPECT_NE(result.output.find("wrote 11 frames"), std::string::npos) << result.output;
   int count = 0;
   for (const auto& entry : fs::directory_iterator(out / "frames")) {
-    if (entry.path().filename() == "timing.json") continue;
+    // timing.json, and the lock every writer of a directory holds.
+    if (entry.path().filename() == "timing.json" || entry.path().filename() == ".formation") {
+      continue;
+    }
     ++count;
     EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
   }

@@ -66,6 +66,7 @@ int ExpectWholeFrames(const fs::path& dir) {
                 png.compare(png.size() - iend.size(), iend.size(), iend) == 0)
         << name << " is not a whole PNG";
   }
+  names.erase(".formation");  // the lock every writer of a directory holds
   // The sequence's timing.json counts the frames that were written.
   if (names.erase("timing.json")) {
     EXPECT_NE(ReadFile(dir / "timing.json").find("\"frames\": " + std::to_string(n) + ","),

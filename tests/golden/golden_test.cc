@@ -149,7 +149,11 @@ TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
   }
   int compared = 0;
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(first)) {
-    if (!entry.is_regular_file() || entry.path().filename() == "timing.json") continue;
+    // timing.json, and .formation, the empty file every writer of a directory locks.
+    if (!entry.is_regular_file() || entry.path().filename() == "timing.json" ||
+        entry.path().filename() == ".formation") {
+      continue;
+    }
     const fs::path other = second / fs::relative(entry.path(), first);
     EXPECT_EQ(ReadFile(entry.path()), ReadFile(other)) << other;
     ++compared;

@@ -84,8 +84,9 @@ def test_a_run_in_memory_gives_the_numbers_of_the_command_line(tmp_path, backend
 
 def test_a_run_with_a_directory_writes_what_the_command_line_writes(tmp_path):
     run = formation.run(PAPER, backend="bullet", out=tmp_path / "py", overwrite=True)
-    assert sorted(os.listdir(tmp_path / "py")) == ["scene.yaml", "summary.json", "timing.json",
-                                                   "tracker.csv", "trajectory.csv"]
+    # .formation: the lock every writer of a run directory holds while it writes.
+    assert sorted(os.listdir(tmp_path / "py")) == [".formation", "scene.yaml", "summary.json",
+                                                   "timing.json", "tracker.csv", "trajectory.csv"]
     assert list(run.tracker.columns)[:3] == ["t", "robot", "v_cmd"]
     with pytest.raises(formation.InputError, match="already holds a run"):
         formation.run(PAPER, out=tmp_path / "py")
