@@ -50,6 +50,8 @@ formation_add_test(golden_test golden/golden_test.cc)
 formation_add_test(fuzz_regression_test app/fuzz_regression_test.cc)
 formation_add_test(fault_test app/fault_test.cc)
 add_dependencies(fault_test formation)
+formation_add_test(run_directory_test app/run_directory_test.cc)
+add_dependencies(run_directory_test formation)
 add_dependencies(golden_test formation)
 target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)

@@ -122,10 +122,13 @@ namespace formation::testing {
 /// `formation ARGUMENTS...` started in the background, for sending it signals.
 class BackgroundFormation {
  public:
-  /// `shell_prefix` (e.g. "ulimit -f 64;") runs in /bin/sh before `exec formation`.
+  /// `shell_prefix` (e.g. "ulimit -f 64;") runs in /bin/sh before `exec formation`;
+  /// `launcher` (e.g. "nohup") is a program that execs formation in turn.
   explicit BackgroundFormation(const std::vector<std::string>& arguments,
-                               const std::string& shell_prefix = "") {
-    std::string command = shell_prefix + " exec " + std::string(FORMATION_BINARY);
+                               const std::string& shell_prefix = "",
+                               const std::string& launcher = "") {
+    std::string command =
+        shell_prefix + " exec " + launcher + " " + std::string(FORMATION_BINARY);
     for (const std::string& argument : arguments) command += " '" + argument + "'";
     std::string shell = "/bin/sh", dash_c = "-c";
     char* argv[] = {shell.data(), dash_c.data(), command.data(), nullptr};

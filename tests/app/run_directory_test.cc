@@ -1,0 +1,283 @@
+// Run directories under a hostile but realistic user: two writers at once, kill -9 at random
+// moments, directories holding the user's own files, --force over an earlier run's frames and
+// figures, nohup and `trap '' INT`, a killed sweep resumed. Each must end with one run's files
+// and nothing of the user's lost.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::BackgroundFormation;
+using testing::FreshTempDirectory;
+using testing::ReadFile;
+using testing::RunFormation;
+
+const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
+
+int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+
+// The hash scene.yaml's first line gives its source ("... (fnv1a64:...)").
+std::string SceneYamlHash(const fs::path& dir) {
+  const std::string text = ReadFile(dir / "scene.yaml");
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(R"(\((fnv1a64:[0-9a-f]+)\))"))) return "";
+  return match[1];
+}
+
+std::string SummaryField(const fs::path& dir, const std::string& key) {
+  const std::string text = ReadFile(dir / "summary.json");
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("\"" + key + "\": \"([^\"]*)\""))) return "";
+  return match[1];
+}
+
+std::set<std::string> Names(const fs::path& dir) {
+  std::set<std::string> names;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    names.insert(entry.path().filename().string());
+  }
+  return names;
+}
+
+TEST(RunDirectory, TwoWritersStartedAtOnceNeverMixTheirFiles) {
+  const fs::path root = FreshTempDirectory("run_directory_two_writers");
+  fs::create_directories(root);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const fs::path out = root / ("d" + std::to_string(attempt));
+    const fs::path log_a = root / ("a" + std::to_string(attempt) + ".txt");
+    const fs::path log_b = root / ("b" + std::to_string(attempt) + ".txt");
+    // Two different scenes on two backends, so that a mixed directory would show.
+    BackgroundFormation a({"run", kScenes + "paper_square.yaml", "--backend", "bullet",
+                           "--duration", "3", "--out", out.string(), "-q"},
+                          "exec 2>'" + log_a.string() + "';");
+    BackgroundFormation b({"run", kScenes + "paper_square_limited.yaml", "--duration", "20",
+                           "--dt", "0.0002", "--out", out.string(), "-q"},
+                          "exec 2>'" + log_b.string() + "';");
+    ASSERT_TRUE(a.started() && b.started());
+    const int code_a = ExitCode(a.Wait());
+    const int code_b = ExitCode(b.Wait());
+    ASSERT_TRUE((code_a == 0 && code_b == 1) || (code_a == 1 && code_b == 0))
+        << "attempt " << attempt << ": exit codes " << code_a << " and " << code_b << "\n"
+        << ReadFile(log_a) << ReadFile(log_b);
+    const bool a_ran = code_a == 0;
+    const std::string loser = ReadFile(a_ran ? log_b : log_a);
+    const pid_t winner = a_ran ? a.pid() : b.pid();
+    EXPECT_NE(loser.find(out.string() + ": in use by process " + std::to_string(winner)),
+              std::string::npos)
+        << loser;
+    // Every file from the run that ran.
+    EXPECT_EQ(SummaryField(out, "scene_hash"), SceneYamlHash(out));
+    EXPECT_EQ(SummaryField(out, "backend"), a_ran ? "bullet" : "ideal");
+    EXPECT_EQ(fs::exists(out / "tracker.csv"), a_ran);
+    EXPECT_FALSE(fs::exists(out / "unfinished.json"));
+    EXPECT_NE(ReadFile(out / "scene.yaml").find(a_ran ? "paper_square.yaml" : "paper_square_limited"),
+              std::string::npos);
+  }
+}
+
+TEST(RunDirectory, ARunKilledAtAnyMomentIsUnfinishedUntilReplacedWithForce) {
+  const fs::path root = FreshTempDirectory("run_directory_kill");
+  std::mt19937 random(24);  // the same moments every time
+  std::uniform_int_distribution<int> delay_ms(0, 600);
+  int unfinished = 0;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const fs::path out = root / ("d" + std::to_string(attempt));
+    const std::vector<std::string> frames = {"--frames", (out / "frames").string(), "--size",
+                                             "160x90", "--fps", "10"};
+    std::vector<std::string> arguments = {"run", kScenes + "paper_square_limited.yaml",
+                                          "--backend", "bullet", "--duration", "2",
+                                          "--out", out.string(), "-q"};
+    arguments.insert(arguments.end(), frames.begin(), frames.end());
+    {
+      BackgroundFormation run(arguments);
+      ASSERT_TRUE(run.started());
+      // From its first byte on, at a random moment of the run.
+      run.WaitForFile(out / "unfinished.json", 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+      run.Signal(SIGKILL);
+      run.Wait();
+    }
+    if (fs::exists(out / "summary.json") && !fs::exists(out / "unfinished.json")) {
+      continue;  // it finished first: a whole run, refused as one below
+    }
+    ++unfinished;
+    ASSERT_TRUE(fs::exists(out / "unfinished.json")) << out;
+    const testing::CommandResult again =
+        RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --out " +
+                     out.string());
+    EXPECT_EQ(again.exit_code, 1) << again.output;
+    EXPECT_NE(again.output.find(out.string() + ": an unfinished run"), std::string::npos)
+        << again.output;
+    const testing::CommandResult report = RunFormation("report " + out.string());
+    EXPECT_EQ(report.exit_code, 1) << report.output;
+    EXPECT_NE(report.output.find("unfinished"), std::string::npos) << report.output;
+    EXPECT_EQ(report.output.find("Traceback"), std::string::npos) << report.output;
+    // Replaced: an ideal run without frames, so nothing of the killed Bullet run may stay.
+    const testing::CommandResult forced =
+        RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --force --out " +
+                     out.string());
+    ASSERT_EQ(forced.exit_code, 0) << forced.output;
+    EXPECT_EQ(Names(out), (std::set<std::string>{".formation", "scene.yaml", "summary.json",
+                                                 "timing.json", "trajectory.csv"}))
+        << out;
+    EXPECT_EQ(SummaryField(out, "backend"), "ideal");
+  }
+  // The moments fall inside the run often enough for this to test something.
+  EXPECT_GE(unfinished, 10);
+  std::printf("%d of 20 runs were killed before their summary\n", unfinished);
+}
+
+TEST(RunDirectory, FilesFormationDidNotWriteAreNeverTouched) {
+  const fs::path root = FreshTempDirectory("run_directory_user_files");
+  const std::string run = "run " + kScenes + "paper_square.yaml --duration 1 -q --out ";
+  // A directory of the user's own, with a file of a name formation writes.
+  const fs::path mine = root / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "trajectory.csv") << "my own data\n";
+  for (const char* force : {"", " --force"}) {
+    const testing::CommandResult result = RunFormation(run + mine.string() + force);
+    EXPECT_EQ(result.exit_code, 1) << result.output;
+    EXPECT_NE(result.output.find((mine / "trajectory.csv").string() + ": not written by formation"),
+              std::string::npos)
+        << result.output;
+    EXPECT_EQ(ReadFile(mine / "trajectory.csv"), "my own data\n");
+    EXPECT_EQ(Names(mine), std::set<std::string>{"trajectory.csv"});  // no lock put in either
+  }
+  // A run directory the user added a file to.
+  const fs::path run_dir = root / "run";
+  ASSERT_EQ(RunFormation(run + run_dir.string()).exit_code, 0);
+  std::ofstream(run_dir / "notes.txt") << "keep me\n";
+  for (const char* force : {"", " --force"}) {
+    const testing::CommandResult result = RunFormation(run + run_dir.string() + force);
+    EXPECT_EQ(result.exit_code, 1) << result.output;
+    EXPECT_NE(result.output.find((run_dir / "notes.txt").string() + ": not a file formation "
+                                                                     "writes here"),
+              std::string::npos)
+        << result.output;
+    EXPECT_EQ(ReadFile(run_dir / "notes.txt"), "keep me\n");
+    EXPECT_TRUE(fs::exists(run_dir / "summary.json"));
+  }
+  // A frames directory with a file of the user's.
+  const fs::path frames = root / "frames";
+  fs::create_directories(frames);
+  std::ofstream(frames / "poster.png") << "not a frame\n";
+  const testing::CommandResult render =
+      RunFormation("render " + run_dir.string() + " -q --size 64x36 --out " + frames.string());
+  EXPECT_EQ(render.exit_code, 1) << render.output;
+  EXPECT_EQ(ReadFile(frames / "poster.png"), "not a frame\n");
+}
+
+TEST(RunDirectory, ForceLeavesOneRunWithoutTheEarlierFramesOrFigures) {
+  const fs::path out = FreshTempDirectory("run_directory_force");
+  const std::string run = "run " + kScenes + "paper_square.yaml --duration 1 -q --out " +
+                          out.string();
+  ASSERT_EQ(
+      RunFormation(run + " --frames " + (out / "frames").string() + " --size 64x36 --fps 5")
+          .exit_code,
+      0);
+  // Figures and a video as `plot` and `--video` name them (made here without matplotlib or
+  // ffmpeg).
+  std::ofstream(out / "trajectories.png") << "figure\n";
+  std::ofstream(out / "movie.mp4") << "video\n";
+  std::ofstream(out / "report.html") << "page\n";
+  ASSERT_TRUE(fs::exists(out / "frames" / "frame_00000.png"));
+  const testing::CommandResult plain = RunFormation(run);
+  EXPECT_EQ(plain.exit_code, 1) << plain.output;
+  EXPECT_NE(plain.output.find("already holds a run (summary.json)"), std::string::npos);
+  ASSERT_EQ(RunFormation(run + " --force").exit_code, 0);
+  EXPECT_EQ(Names(out), (std::set<std::string>{".formation", "scene.yaml", "summary.json",
+                                               "timing.json", "trajectory.csv"}));
+}
+
+TEST(RunDirectory, ARunUnderNohupOrAnIgnoredInterruptCompletes) {
+  const fs::path root = FreshTempDirectory("run_directory_ignored_signals");
+  struct Case {
+    std::string name, shell_prefix, launcher;
+    std::vector<int> signals;
+    int exit_code;
+  };
+  const std::vector<Case> cases = {
+      {"trap", "trap '' HUP INT;", "", {SIGHUP, SIGINT}, 0},
+      {"nohup", "exec >/dev/null 2>&1;", "nohup", {SIGHUP}, 0},
+      // Without either, a SIGHUP stops the run cleanly: the check that the signal arrives.
+      {"plain", "", "", {SIGHUP}, 130},
+  };
+  for (const Case& each : cases) {
+    const fs::path out = root / each.name;
+    BackgroundFormation process({"run", kScenes + "paper_square_limited.yaml", "--backend",
+                                 "bullet", "--duration", "4", "--out", out.string(), "-q"},
+                                each.shell_prefix, each.launcher);
+    ASSERT_TRUE(process.started());
+    ASSERT_TRUE(process.WaitForFile(out / "trajectory.csv", 1)) << each.name;
+    for (const int signal : each.signals) process.Signal(signal);
+    EXPECT_EQ(ExitCode(process.Wait()), each.exit_code) << each.name;
+    EXPECT_NE(ReadFile(out / "summary.json")
+                  .find(each.exit_code == 0 ? "\"status\": \"ok\"" : "\"status\": \"interrupted\""),
+              std::string::npos)
+        << each.name;
+  }
+}
+
+TEST(RunDirectory, AResumedSweepRemovesTheCasesOfAKilledOne) {
+  const fs::path out = FreshTempDirectory("run_directory_sweep");
+  const std::string sweep = std::string(FORMATION_SOURCE_DIR) + "/sweeps/disturbance_robustness.yaml";
+  {
+    BackgroundFormation first({"sweep", sweep, "--out", out.string(), "-q", "-j", "2"});
+    ASSERT_TRUE(first.started());
+    // Killed while its first cases are being written.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    bool writing = false;
+    while (!writing && std::chrono::steady_clock::now() < deadline) {
+      for (const std::string& name : Names(out / "cases")) {
+        writing = writing || name.find(".tmp.") != std::string::npos;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(writing);
+    first.Signal(SIGKILL);
+    first.Wait();
+  }
+  // A second writer while one runs is refused; a resumed one clears what the dead one left.
+  BackgroundFormation resumed({"sweep", sweep, "--out", out.string(), "-q", "-j", "1"});
+  ASSERT_TRUE(resumed.started());
+  bool cleared = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!cleared && std::chrono::steady_clock::now() < deadline) {
+    cleared = true;
+    for (const std::string& name : Names(out / "cases")) {
+      // The live process's own temporary case is named by its pid.
+      if (name.find(".tmp.") != std::string::npos &&
+          name.find(".tmp." + std::to_string(resumed.pid()) + ".") == std::string::npos) {
+        cleared = false;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(cleared);
+  const testing::CommandResult second =
+      RunFormation("sweep " + sweep + " -q --out " + out.string());
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  EXPECT_NE(second.output.find(": in use by process " + std::to_string(resumed.pid())),
+            std::string::npos)
+      << second.output;
+  resumed.Signal(SIGTERM);
+  EXPECT_EQ(ExitCode(resumed.Wait()), 130);
+}
+
+}  // namespace
+}  // namespace formation
