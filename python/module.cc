@@ -188,6 +188,8 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "The formation testbed's C++ core (use the formation package, not this module).";
   // Bad input: the command line's message, as a ValueError subclass.
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  m.attr("max_threads") = kMaxThreads;
+  m.attr("max_jobs") = kMaxSweepJobs;
 
   py::class_<Scene>(m, "Scene")
       .def_property_readonly("name", [](const Scene& s) { return s.name; })
@@ -219,8 +221,6 @@ PYBIND11_MODULE(_core, m) {
       "run",
       [](const Scene& scene, const std::string& backend, const std::string& out, bool logs,
          bool overwrite, int threads) {
-        if (threads < 1)
-          throw InputError("threads = " + std::to_string(threads) + ": must be >= 1");
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
         RunRequest request;

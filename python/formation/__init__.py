@@ -16,6 +16,7 @@ ThreadPoolExecutor) and Ctrl-C stops them with KeyboardInterrupt.
 """
 import io
 import json
+import numbers
 import os
 import tempfile
 
@@ -97,7 +98,30 @@ def load_scene(scene, settings=None):
         return _parse(None, os.fspath(scene), settings)
     if isinstance(scene, str) and ("\n" in scene or ":" in scene):
         return _parse(scene, "<text>", settings)
-    raise InputError(f"{scene}: no such scene file")
+    if not isinstance(scene, (str, os.PathLike)):
+        raise TypeError(f"scene: expected a Scene, a file path, a dict or YAML text, not "
+                        f"{type(scene).__name__}")
+    raise InputError(f"{os.fspath(scene)}: no such scene file")
+
+
+def _check_type(name, value, types, expected):
+    if not isinstance(value, types) or (isinstance(value, bool) and bool not in types):
+        raise TypeError(f"{name}: expected {expected}, not {type(value).__name__}")
+
+
+def _check_count(name, value, low, high):
+    """An integer argument in [low, high]: TypeError for another type, ValueError outside."""
+    _check_type(name, value, (numbers.Integral,), "an integer")
+    if not low <= value <= high:
+        raise ValueError(f"{name} = {value}: must be in [{low}, {high}]")
+
+
+def _check_out(out):
+    if out is not None:
+        _check_type("out", out, (str, os.PathLike), "a directory path or None")
+        if not os.fspath(out):
+            raise ValueError("out = '': give a directory, or None to keep the run in memory")
+    return os.fspath(out) if out else ""
 
 
 def _table(columns, names=None):
@@ -187,10 +211,14 @@ def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1)
     summary), for long runs whose log would not fit in memory. ``threads`` spreads a large
     formation's robots over threads (``--threads``; the same numbers for any count). Raises
     InputError for bad input; an unstable run comes back with ``status == "unstable"``."""
+    _check_type("backend", backend, (str,), "a backend name")
+    _check_type("logs", logs, (bool,), "True or False")
+    _check_type("overwrite", overwrite, (bool,), "True or False")
+    _check_count("threads", threads, 1, _core.max_threads)
+    out = _check_out(out)
     scene = load_scene(scene)
-    result = _core.run(scene._core, backend, os.fspath(out) if out else "", logs, overwrite,
-                       int(threads))
-    return Run(scene, backend, result, os.fspath(out) if out else None)
+    result = _core.run(scene._core, backend, out, logs, overwrite, int(threads))
+    return Run(scene, backend, result, out or None)
 
 
 class Comparison:
@@ -223,21 +251,29 @@ class Comparison:
 
 def compare(scene, out=None, logs=True, overwrite=False):
     """Runs ``scene`` on both backends and compares them, as ``formation compare`` does."""
+    _check_type("logs", logs, (bool,), "True or False")
+    _check_type("overwrite", overwrite, (bool,), "True or False")
+    out = _check_out(out)
     scene = load_scene(scene)
-    result = _core.compare(scene._core, os.fspath(out) if out else "", logs, overwrite)
-    return Comparison(scene, result, os.fspath(out) if out else None)
+    result = _core.compare(scene._core, out, logs, overwrite)
+    return Comparison(scene, result, out or None)
 
 
 def sweep(path, out=None, jobs=0, force=False, settings=None):
     """Runs the sweep file ``path`` (``formation sweep``) into ``out`` (default: a new temporary
     directory), on ``jobs`` threads (0: one per core), and returns its results.csv as a
     DataFrame; the directory is ``results.attrs["out"]``."""
+    _check_type("path", path, (str, os.PathLike), "a sweep file path")
+    _check_count("jobs", jobs, 0, _core.max_jobs)
+    _check_type("force", force, (bool,), "True or False")
+    if out is not None:
+        _check_out(out)
     if not out:
         stem = os.path.splitext(os.path.basename(os.fspath(path)))[0]
         out = os.path.join(tempfile.mkdtemp(prefix="formation_sweep_"), stem)
     out = os.fspath(out)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
-    outcome = _core.sweep(os.fspath(path), out, jobs, force, settings)
+    outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings)
     results = _read_csv(os.path.join(outcome["out"], "results.csv"))
     if _pandas is not None:
         results.attrs["out"] = outcome["out"]

@@ -113,14 +113,6 @@ void RefuseFramesInRunDirectory(const fs::path& frames, const fs::path& run) {
   }
 }
 
-// A frames directory for a new sequence: the frames of an earlier one go first.
-DirectoryLock ClaimFrames(const std::string& directory) {
-  DirectoryLock claim = ClaimForNewResult(directory, DirectoryKind::kFrames, Existing::kReplace);
-  const std::string error = BeginResult(directory, DirectoryKind::kFrames, Existing::kReplace);
-  if (!error.empty()) throw InputError(error);
-  return claim;
-}
-
 // --threads: 0 = one per core.
 int ThreadsFor(int requested) {
   if (requested > 0) return requested;
@@ -148,6 +140,18 @@ FrameSequenceOptions SequenceOptions(const FramesOptions& frames, bool progress)
   sequence.render.width = width;
   sequence.render.height = height;
   return sequence;
+}
+
+// A recorder of a new sequence of frames in its claimed directory: the frames of an earlier
+// sequence go once the recorder has checked its options, so a refused one removes nothing.
+std::unique_ptr<FrameRecorder> RecordFrames(const Scene& scene, const FramesOptions& frames,
+                                            bool progress, const std::string& label,
+                                            DirectoryLock* claim) {
+  *claim = ClaimForNewResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
+  auto recorder = std::make_unique<FrameRecorder>(scene, SequenceOptions(frames, progress), label);
+  const std::string error = BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
+  if (!error.empty()) throw InputError(error);
+  return recorder;
 }
 
 // Finds `program` on PATH.
@@ -221,20 +225,17 @@ void PrintFrames(const FrameRecorder& recorder, const std::string& directory, do
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
   std::vector<SceneOverride> overrides;
   for (const std::string& text : options.set) overrides.push_back(ParseSetOption(text));
-  Scene scene = LoadSceneFile(options.scene_path, overrides);
-  if (options.duration || options.dt || options.log_every) {
-    TimeConfig time = scene.time;
-    if (options.duration) time.duration = *options.duration;
-    if (options.dt) time.dt = *options.dt;
-    if (options.log_every) time.log_every = *options.log_every;
-    if (options.dt && !options.log_every && time.log_every < time.dt) time.log_every = time.dt;
-    OverrideTime(time, "command line (--duration/--dt/--log-every)", &scene);
-    // Recorded with the --set overrides, so that the resolved scene.yaml says what changed.
-    if (options.duration)
-      scene.overrides.push_back("--duration " + FormatNumber(*options.duration));
-    if (options.dt) scene.overrides.push_back("--dt " + FormatNumber(*options.dt));
-    if (options.log_every)
-      scene.overrides.push_back("--log-every " + FormatNumber(*options.log_every));
+  TimeOverride time;
+  time.duration = options.duration;
+  time.dt = options.dt;
+  time.log_every = options.log_every;
+  time.origin = "command line (--duration/--dt/--log-every)";
+  Scene scene = LoadSceneFile(options.scene_path, overrides, time);
+  // Recorded with the --set overrides, so that the resolved scene.yaml says what changed.
+  if (options.duration) scene.overrides.push_back("--duration " + FormatNumber(*options.duration));
+  if (options.dt) scene.overrides.push_back("--dt " + FormatNumber(*options.dt));
+  if (options.log_every) {
+    scene.overrides.push_back("--log-every " + FormatNumber(*options.log_every));
   }
   return scene;
 }
@@ -275,9 +276,7 @@ int RunCommand(const RunCommandOptions& options) {
     RefuseFramesInRunDirectory(options.frames.directory, out);
     // The recorder makes its directory: the scene must pass the backend's checks first.
     FindBackend(options.backend, "--backend").check(scene);
-    frames_claim = ClaimFrames(options.frames.directory);
-    frames = std::make_unique<FrameRecorder>(scene, SequenceOptions(options.frames, false),
-                                             options.backend);
+    frames = RecordFrames(scene, options.frames, false, options.backend, &frames_claim);
   }
   ProgressBar progress(!options.quiet, scene.time.duration);
   RunRequest request;
@@ -395,11 +394,14 @@ int RenderCommand(const RenderCommandOptions& options) {
   for (const fs::path& run : {dir, main_dir, dir / "ideal"}) {
     RefuseFramesInRunDirectory(frames.directory, run);
   }
-  const DirectoryLock frames_claim = ClaimFrames(frames.directory);
-  FrameRecorder recorder(scene, SequenceOptions(frames, !options.quiet),
-                         comparison                             ? std::string("bullet")
-                         : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
-                                                                : std::string("ideal"));
+  DirectoryLock frames_claim;
+  const std::unique_ptr<FrameRecorder> recording =
+      RecordFrames(scene, frames, !options.quiet,
+                   comparison                             ? std::string("bullet")
+                   : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
+                                                          : std::string("ideal"),
+                   &frames_claim);
+  FrameRecorder& recorder = *recording;
   const auto to_state = [](const LoggedSample& sample) {
     FrameState state;
     state.t = sample.t;

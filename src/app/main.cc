@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "formation_version.h"
 #include "run/backends.h"
+#include "run/run_scene.h"
 
 namespace {
 
@@ -33,6 +34,15 @@ void StopOn(int signal) {
   if (sigaction(signal, nullptr, &inherited) == 0 && inherited.sa_handler == SIG_IGN) return;
   std::signal(signal, RequestStop);
 }
+
+// A directory option given as '': refused instead of falling back to the default.
+const CLI::Validator kNotEmpty(
+    [](const std::string& value) {
+      return value.empty() ? std::string("an empty path; give a directory (or leave the option "
+                                         "out for the default)")
+                           : std::string();
+    },
+    "PATH");
 
 std::string BackendHelp() {
   std::string help = "Plant backend:";
@@ -91,14 +101,15 @@ int main(int argc, char** argv) {
   run_app->add_option("--backend", run.backend, BackendHelp())
       ->capture_default_str()
       ->check(CLI::IsMember(BackendNameList()));
-  run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)");
+  run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)")
+      ->check(kNotEmpty);
   run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
   run_app
       ->add_option("--threads", run.threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
                    "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
                    "are the same bytes for any count")
-      ->check(CLI::Range(0, 256))
+      ->check(CLI::Range(0, formation::kMaxThreads))
       ->capture_default_str();
   run_app->add_flag("--report", run.report,
                     "Also write DIR/report.html at the end (as `formation report DIR`)");
@@ -126,9 +137,11 @@ int main(int argc, char** argv) {
     command->add_option("--video", frames->video,
                         "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
   };
-  run_app->add_option("--frames", run.frames.directory,
-                      "Render frame images (frame_00000.png, ...) into this directory while "
-                      "the run goes");
+  run_app
+      ->add_option("--frames", run.frames.directory,
+                   "Render frame images (frame_00000.png, ...) into this directory while "
+                   "the run goes")
+      ->check(kNotEmpty);
   add_frame_options(run_app, &run.frames);
   formation::CompareCommandOptions compare;
   CLI::App* compare_app = app.add_subcommand(
@@ -138,15 +151,17 @@ int main(int argc, char** argv) {
       "sentences, each way physics departs in kind from the ideal run (reversing, mirrored "
       "slots, settling, collisions, faults, saturation, direction chatter).");
   add_scene_options(compare_app, &compare.scene);
-  compare_app->add_option("--out", compare.out_dir,
-                          "Comparison directory (default: runs/<scene file stem>_compare)");
+  compare_app
+      ->add_option("--out", compare.out_dir,
+                   "Comparison directory (default: runs/<scene file stem>_compare)")
+      ->check(kNotEmpty);
   compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
   compare_app
       ->add_option("--threads", compare.threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
                    "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
                    "are the same bytes for any count")
-      ->check(CLI::Range(0, 256))
+      ->check(CLI::Range(0, formation::kMaxThreads))
       ->capture_default_str();
   compare_app->add_flag("--report", compare.report,
                         "Also write DIR/report.html at the end (as `formation report DIR`)");
@@ -160,8 +175,9 @@ int main(int argc, char** argv) {
   render_app->add_option("run_dir", render.run_dir, "Run or comparison directory")
       ->required()
       ->check(CLI::ExistingDirectory);
-  render_app->add_option("--out", render.frames.directory,
-                         "Frames directory (default: RUN_DIR/frames)");
+  render_app
+      ->add_option("--out", render.frames.directory, "Frames directory (default: RUN_DIR/frames)")
+      ->check(kNotEmpty);
   add_frame_options(render_app, &render.frames);
   render_app->add_flag("-q,--quiet", render.quiet, "No progress or result line");
 
@@ -174,7 +190,8 @@ int main(int argc, char** argv) {
   report_app->add_option("dir", report.dir, "Run, comparison or sweep directory")
       ->required()
       ->check(CLI::ExistingDirectory);
-  report_app->add_option("--out", report.out, "The page (default: DIR/report.html)");
+  report_app->add_option("--out", report.out, "The page (default: DIR/report.html)")
+      ->check(kNotEmpty);
   report_app->add_option("--gl", report.gl, "OpenGL context for the frames: auto, osmesa or egl")
       ->capture_default_str();
   report_app->add_flag("-q,--quiet", report.quiet, "No result line");
@@ -196,10 +213,11 @@ int main(int argc, char** argv) {
                    "Sweep file (YAML), e.g. sweeps/disturbance_robustness.yaml")
       ->required()
       ->check(CLI::ExistingFile);
-  sweep_app->add_option("--out", sweep.out_dir,
-                        "Sweep directory (default: runs/<sweep file stem>)");
+  sweep_app
+      ->add_option("--out", sweep.out_dir, "Sweep directory (default: runs/<sweep file stem>)")
+      ->check(kNotEmpty);
   sweep_app->add_option("--jobs,-j", sweep.jobs, "Cases at once (default: one per core)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1, formation::kMaxSweepJobs));
   sweep_app->add_option("--shard", sweep.shard,
                         "Run only shard I of N (cases c with c % N == I - 1), e.g. 2/8");
   sweep_app->add_flag("--dry-run", sweep.dry_run,
@@ -229,7 +247,7 @@ int main(int argc, char** argv) {
   sweep_app
       ->add_option("--cpus-per-task", sweep.cpus_per_task,
                    "--slurm: CPUs (and jobs) per task (default: --jobs, else 1)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1, formation::kMaxSweepJobs));
 
   std::string collect_dir;
   CLI::App* collect_app = app.add_subcommand(

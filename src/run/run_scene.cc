@@ -63,7 +63,11 @@ struct Prepared {
 };
 
 Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::path& out,
-                 RunOutputs outputs) {
+                 RunOutputs outputs, int threads) {
+  if (threads < 1 || threads > kMaxThreads) {
+    throw InputError("threads = " + std::to_string(threads) + ": must be in [1, " +
+                     std::to_string(kMaxThreads) + "]");
+  }
   Prepared prepared;
   prepared.backend = &FindBackend(backend_name, "--backend");
   prepared.built = prepared.backend->build(scene);
@@ -153,7 +157,7 @@ RunResult RunScene(const RunRequest& request) {
   FORMATION_DEMAND(request.scene != nullptr);
   const Scene& scene = *request.scene;
   const fs::path out = request.out_dir;
-  Prepared prepared = Prepare(scene, request.backend, out, request.outputs);
+  Prepared prepared = Prepare(scene, request.backend, out, request.outputs, request.threads);
   const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
   DirectoryLock claim;
   if (!out.empty()) claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, existing);
@@ -170,7 +174,8 @@ CompareResult CompareScene(const CompareRequest& request) {
   // Both plants first: a bad model or overlapping starts fail before anything runs.
   Prepared prepared[2];
   for (int b = 0; b < 2; ++b) {
-    prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs);
+    prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs,
+                          request.threads);
   }
   const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
   DirectoryLock claim;

@@ -24,6 +24,12 @@
 
 namespace formation {
 
+/// The most threads one run spreads a formation over: past the cores they only cost (4096
+/// threads make a 2 s run take 24 s), and a typo of 10^6 would start that many.
+constexpr int kMaxThreads = 256;
+/// The most cases a sweep runs at once (`--jobs`).
+constexpr int kMaxSweepJobs = 4096;
+
 /// What RunScene writes into the run directory.
 enum class RunOutputs {
   kLogs,     ///< scene.yaml, summary.json, timing.json, trajectory.csv and the backend's logs
@@ -63,7 +69,7 @@ struct RunResult {
 };
 
 /// Runs request.scene on request.backend. Throws InputError, before anything is written, for
-/// an unknown backend, a scene the backend cannot run, logs that would not fit on the disk or
+/// threads outside [1, kMaxThreads], an unknown backend, a scene the backend cannot run, logs that would not fit on the disk or
 /// an out_dir that already holds a run (without overwrite).
 RunResult RunScene(const RunRequest& request);
 

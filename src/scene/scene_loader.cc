@@ -556,7 +556,7 @@ void AddWarnings(Scene* scene) {
   }
 }
 
-Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
+Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOverride& time_override) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
   reader.CheckKeys(root, "", SceneTopLevelKeys());
   Scene scene;
@@ -566,6 +566,15 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root) {
   if (const YAML::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
   if (const YAML::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
   scene.time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
+  if (!time_override.empty()) {
+    if (time_override.duration) scene.time.duration = *time_override.duration;
+    if (time_override.dt) scene.time.dt = *time_override.dt;
+    if (time_override.log_every) scene.time.log_every = *time_override.log_every;
+    if (time_override.dt && !time_override.log_every && scene.time.log_every < scene.time.dt) {
+      scene.time.log_every = scene.time.dt;
+    }
+    scene.time_origin = time_override.origin;
+  }
   CheckTime(scene.time, scene.physics, scene.time_origin);
 
   // Scene-wide defaults, which each robot entry then copies and overrides.
@@ -715,12 +724,12 @@ YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_
 }  // namespace
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
-                 const std::vector<SceneOverride>& overrides) {
+                 const std::vector<SceneOverride>& overrides, const TimeOverride& time) {
   YAML::Node root = LoadDocument(yaml_text, source_name);
   std::map<std::string, std::string> origins;
   ApplyOverrides(overrides, &root, &origins);
   const YamlReader reader(source_name, std::move(origins));
-  Scene scene = ReadScene(reader, root);
+  Scene scene = ReadScene(reader, root, time);
   // The hash stands for what was run: the file's bytes and every change made to them.
   std::string hashed = yaml_text;
   for (const SceneOverride& change : overrides) {
@@ -731,8 +740,10 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
   return scene;
 }
 
-Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides) {
-  Scene scene = ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides);
+Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides,
+                    const TimeOverride& time) {
+  Scene scene =
+      ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time);
   scene.source_path = path;
   return scene;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing scene files (YAML). The format is documented in scenes/README.md.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,15 +10,27 @@
 
 namespace formation {
 
+/// Time settings given outside the file (--duration, --dt, --log-every), which replace the
+/// file's before anything that depends on them is checked (expressions over the run, links).
+struct TimeOverride {
+  std::optional<double> duration;   ///< [s]
+  std::optional<double> dt;         ///< [s]; a log_every shorter than it becomes dt
+  std::optional<double> log_every;  ///< [s]
+  std::string origin;               ///< names them in messages, e.g. "--duration/--dt"
+  bool empty() const { return !duration && !dt && !log_every; }
+};
+
 /// Reads and validates the scene file at `path`. Throws InputError naming the file, line,
 /// key path, value and violated constraint.
 /// `overrides` are applied in order to the file's keys first and validated as if the file had
-/// said so (messages about them name their origin, e.g. "--set controller.k=-1").
-Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides = {});
+/// said so (messages about them name their origin, e.g. "--set controller.k=-1"); `time`
+/// then replaces the time settings.
+Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides = {},
+                    const TimeOverride& time = {});
 
 /// Parses and validates scene text; `source_name` stands for the file name in messages.
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
-                 const std::vector<SceneOverride>& overrides = {});
+                 const std::vector<SceneOverride>& overrides = {}, const TimeOverride& time = {});
 
 /// The concrete key paths `pattern` (with [*]) matches in the scene text after `overrides`
 /// ("followers[*].start.theta" -> followers[0].start.theta, followers[1].start.theta, ...),

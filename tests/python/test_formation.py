@@ -274,5 +274,5 @@ def test_threads_give_the_same_numbers():
     two = formation.run(scene, threads=2)
     assert one.trajectory.equals(two.trajectory)
     assert one.summary == two.summary
-    with pytest.raises(formation.InputError, match="threads = 0"):
+    with pytest.raises(ValueError, match="threads = 0"):
         formation.run(scene, threads=0)
