@@ -105,6 +105,11 @@ int ReportCommand(const ReportCommandOptions& options) {
     std::fprintf(stderr, "formation: interrupted; %s was not written\n", out.c_str());
     return kExitInterrupted;
   };
+  // A damaged log or summary is refused before any figure is drawn from it.
+  if (!sweep && RunPythonScript("report.py", kFormationReportScript, {"--check", dir.string()}) ==
+                    kExitBadInput) {
+    return kExitBadInput;
+  }
   TemporaryDirectory strip;
   std::vector<std::string> arguments = {dir.string(), out.string()};
   try {
@@ -145,8 +150,11 @@ int ReportCommand(const ReportCommandOptions& options) {
     return interrupted();
   }
   // A page that report.py finished is whole (written to a temporary name and renamed).
-  if (RunPythonScript("report.py", kFormationReportScript, arguments) != 0) {
+  const int status = RunPythonScript("report.py", kFormationReportScript, arguments);
+  if (status != 0) {
     if (Stopped(options.stop_requested)) return interrupted();
+    // A damaged file of the directory: report.py said which, and where.
+    if (status == kExitBadInput) return kExitBadInput;
     std::fprintf(stderr, "formation: %s could not be written\n", out.c_str());
     return kExitWriteFailed;
   }

@@ -16,13 +16,13 @@ Writes into DIR:
   tracking_errors.png      |e| = |p - p_ref| on a log scale, with the 0.05 m settling band
   deviation.png            (comparison only) |p_bullet - p_ideal| per robot
 """
-import csv
-import json
 import math
 import os
 import sys
 
 import matplotlib
+
+from run_files import BadRunFile, guarded, number, read_csv, read_json
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -32,12 +32,13 @@ SNAPSHOTS = 6  # instants at which the formation is drawn on the trajectory figu
 
 def read_csv_by_robot(path):
     robots = {}
-    with open(path, newline="") as handle:
-        for row in csv.DictReader(handle):
-            columns = robots.setdefault(row["robot"], {})
-            for key, text in row.items():
-                if key != "robot":
-                    columns.setdefault(key, []).append(float(text) if text != "" else math.nan)
+    for line, row in enumerate(read_csv(path), start=2):
+        if "robot" not in row:
+            raise BadRunFile(f"{path}:1: no robot column")
+        columns = robots.setdefault(row["robot"], {})
+        for key, text in row.items():
+            if key != "robot":
+                columns.setdefault(key, []).append(number(path, line, key, text))
     return robots
 
 
@@ -47,8 +48,7 @@ def read_run(run_dir, label, style):
     summary = {}
     summary_path = os.path.join(run_dir, "summary.json")
     if os.path.exists(summary_path):
-        with open(summary_path) as handle:
-            summary = json.load(handle)
+        summary = read_json(summary_path)
     return {"label": label, "robots": robots, "summary": summary, "style": style}
 
 
@@ -295,4 +295,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    guarded(main)

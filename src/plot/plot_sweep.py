@@ -4,12 +4,13 @@ grid key (median and the 5-95 % band over the samples, one line per value of the
 keys, ideal dashed and physics solid), and for a two-key grid a heat map of the success
 fraction per backend. Writes DIR/sweep_<metric>_vs_<key>.png and DIR/sweep_success.png."""
 
-import csv
 import math
 import os
 import sys
 
 import matplotlib
+
+from run_files import BadRunFile, guarded, read_csv
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -38,10 +39,11 @@ def read_points(directory):
     if not os.path.exists(path):
         sys.exit(f"formation plot: {path} is missing; run `formation collect {directory}` once "
                  "the cases are done")
-    with open(path, newline="") as file:
-        rows = list(csv.DictReader(file))
-    header = rows[0].keys() if rows else []
-    keys = list(header)[2:list(header).index("samples")]
+    rows = read_csv(path)
+    header = list(rows[0].keys()) if rows else []
+    if rows and "samples" not in header:
+        raise BadRunFile(f"{path}:1: no samples column; the file is not a sweep's points.csv")
+    keys = header[2:header.index("samples")] if rows else []
     return rows, keys
 
 
@@ -161,4 +163,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    guarded(main)

@@ -2,6 +2,7 @@
 """One self-contained HTML page for a run, a comparison or a sweep directory.
 
 Usage: report.py DIR OUT [--strip STRIP_DIR]   (normally through `formation report DIR`)
+       report.py --check DIR                    (are DIR's logs and summaries whole?)
 
 The page embeds every image (data: URIs), fetches nothing, and needs no framework: one small
 inline script sorts tables and drives the frame preview. `formation report` draws the figures
@@ -9,13 +10,13 @@ inline script sorts tables and drives the frame preview. `formation report` draw
 script only reads what is in DIR and lays it out.
 """
 import base64
-import csv
 import html
 import io
-import json
 import math
 import os
 import sys
+
+from run_files import check_log_end, guarded, read_csv, read_json
 
 STRIP_WIDTH = 480     # [px] frames of the strip and the preview, downscaled when larger
 PREVIEW_FRAMES = 90   # at most this many frames in the scrubbable preview
@@ -179,11 +180,6 @@ def warnings_section(warnings, level=2):
 # ---------------------------------------------------------------------------------------------
 # The three kinds of page.
 
-def read_json(path):
-    with open(path) as handle:
-        return json.load(handle)
-
-
 def status_badge(status):
     kind = "ok" if status == "ok" else "bad"
     return f'<span class="badge {kind}">{escape(status)}</span>'
@@ -320,10 +316,8 @@ def sweep_page(directory, out):
                 key = line.strip().split(":", 1)[0]
                 if key not in ("samples", "seed"):
                     keys.append(key)
-    with open(os.path.join(directory, "results.csv"), newline="") as handle:
-        results = list(csv.DictReader(handle))
-    with open(os.path.join(directory, "points.csv"), newline="") as handle:
-        points = list(csv.DictReader(handle))
+    results = read_csv(os.path.join(directory, "results.csv"))
+    points = read_csv(os.path.join(directory, "points.csv"))
     keys = [k for k in keys if points and k in points[0]]
     failed = [r for r in results if r["status"] != "ok"]
     title = f"sweep {sweep_name}"
@@ -442,11 +436,27 @@ def page(title, body):
             f"<script>{SCRIPT}</script></body></html>\n")
 
 
+def check_directory(directory):
+    """Every log ends on a whole row and every summary is JSON, the logs the page does not
+    show too: a page must not present a damaged run. Raises BadRunFile."""
+    for run_dir in (directory, os.path.join(directory, "ideal"), os.path.join(directory, "bullet")):
+        for log in ("trajectory.csv", "tracker.csv", "perceived.csv", "comparison.csv"):
+            if os.path.exists(os.path.join(run_dir, log)):
+                check_log_end(os.path.join(run_dir, log))
+        for summary in ("summary.json", "comparison.json"):
+            if os.path.exists(os.path.join(run_dir, summary)):
+                read_json(os.path.join(run_dir, summary))
+
+
 def main(argv):
+    if len(argv) == 3 and argv[1] == "--check":
+        check_directory(argv[2])
+        return
     if len(argv) not in (3, 5) or (len(argv) == 5 and argv[3] != "--strip"):
         sys.exit(__doc__)
     directory, out = argv[1], argv[2]
     strip_dir = argv[4] if len(argv) == 5 else ""
+    check_directory(directory)
     if os.path.exists(os.path.join(directory, "comparison.json")):
         title, body = compare_page(directory, strip_dir)
     elif os.path.exists(os.path.join(directory, "summary.json")):
@@ -462,4 +472,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    guarded(main, sys.argv)

@@ -279,5 +279,57 @@ TEST(RunDirectory, AResumedSweepRemovesTheCasesOfAKilledOne) {
   EXPECT_EQ(ExitCode(resumed.Wait()), 130);
 }
 
+// A copy of `from` with `file` cut to its first `bytes` bytes, or replaced by `text`.
+fs::path Damaged(const fs::path& from, const fs::path& to, const std::string& file,
+                 std::uintmax_t bytes, const std::string& text = "") {
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  if (text.empty()) {
+    fs::resize_file(to / file, bytes);
+  } else {
+    std::ofstream(to / file, std::ios::trunc) << text;
+  }
+  return to;
+}
+
+TEST(RunDirectory, DamagedFilesAreNamedWithTheirLineAndNoTraceback) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "needs /usr/bin/python3 with matplotlib";
+  const fs::path root = FreshTempDirectory("run_directory_damaged");
+  const fs::path good = root / "good";
+  ASSERT_EQ(RunFormation("compare " + kScenes + "paper_square_limited.yaml --duration 2 -q --out " +
+                         good.string())
+                .exit_code,
+            0);
+  struct Case {
+    std::string file, text;
+    std::uintmax_t bytes;
+    std::vector<std::string> commands;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"bullet/trajectory.csv", "", 30000, {"plot", "report", "render"}, "trajectory.csv:"},
+      {"bullet/tracker.csv", "", 7000, {"report"}, "tracker.csv: the last row is cut short"},
+      {"comparison.csv", "", 5000, {"plot", "report"}, "comparison.csv:"},
+      {"ideal/summary.json", "{\"status\": ", 0, {"plot", "report"},
+       "summary.json:1:12: not valid JSON"},
+      {"comparison.json", "{bad", 0, {"report"}, "comparison.json:1:2: not valid JSON"},
+  };
+  int index = 0;
+  for (const Case& each : cases) {
+    for (const std::string& command : each.commands) {
+      const fs::path dir = Damaged(good, root / ("d" + std::to_string(index++)), each.file,
+                                   each.bytes, each.text);
+      const testing::CommandResult result =
+          RunFormation(command + " " + dir.string() + (command == "render" ? " --size 64x36" : ""));
+      EXPECT_EQ(result.exit_code, 1) << command << " " << each.file << "\n" << result.output;
+      EXPECT_NE(result.output.find(each.says), std::string::npos)
+          << command << " " << each.file << "\n" << result.output;
+      EXPECT_EQ(result.output.find("Traceback"), std::string::npos) << result.output;
+    }
+  }
+  // The undamaged directory gets its page: the failures above are the damage.
+  EXPECT_EQ(RunFormation("plot " + good.string()).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace formation
