@@ -25,8 +25,8 @@ target_link_libraries(formation_common PRIVATE Threads::Threads)
 formation_set_warnings(formation_common)
 
 # Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
-add_library(formation_input input/expression.cc)
-target_link_libraries(formation_input PUBLIC formation_common PRIVATE muparser::muparser)
+add_library(formation_input input/expression.cc input/yaml_merge.cc)
+target_link_libraries(formation_input PUBLIC formation_common yaml-cpp PRIVATE muparser::muparser)
 formation_set_warnings(formation_input)
 
 add_library(formation_scene scene/scene_loader.cc scene/overrides.cc)

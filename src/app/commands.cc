@@ -241,12 +241,33 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
 }
 
 void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& out) {
+  if (summary.robots.empty()) {  // it never started: nothing was run or written
+    std::fprintf(stderr, "formation: %s [%s]: %s\n", scene.name.c_str(), summary.backend.c_str(),
+                 summary.message.c_str());
+    return;
+  }
+  // Each robot of a small formation; of a large one the first few and the worst.
+  constexpr size_t kListed = 8;
   std::string errors;
-  for (const RobotMetrics& robot : summary.robots) {
+  const auto add = [&errors](const RobotMetrics& robot) {
     char text[96];
-    std::snprintf(text, sizeof(text), "%s%s %.3g m", errors.empty() ? "" : ", ", robot.name.c_str(),
-                  robot.final_error);
-    errors += text;
+    std::snprintf(text, sizeof(text), "%.3g m", robot.final_error);
+    errors += (errors.empty() ? "" : ", ") + robot.name + " " + text;
+  };
+  const size_t robots = summary.robots.size();
+  for (size_t i = 0; i < std::min(robots, kListed); ++i) add(summary.robots[i]);
+  if (robots > kListed) {
+    // NaN (a robot that went non-finite) counts as the worst.
+    size_t worst = 0;
+    for (size_t i = 1; i < robots; ++i) {
+      const double e = summary.robots[i].final_error, w = summary.robots[worst].final_error;
+      if (std::isnan(e) || (!std::isnan(w) && e > w)) worst = i;
+    }
+    errors += ", ... (" + std::to_string(robots - kListed) + " more; the largest: ";
+    const std::string before = errors;
+    errors.clear();
+    add(summary.robots[worst]);
+    errors = before + errors + ")";
   }
   // An unstable run's last logged state is the last finite one, before the step that failed.
   const bool unstable = summary.status == RunStatus::kUnstable;

@@ -21,12 +21,18 @@ namespace {
 
 // "I/N" of --shard.
 void ParseShard(const std::string& text, int* shard, int* shards) {
-  int i = 0, n = 0;
+  // More shards than this are more than any cluster's array; each shard is a process.
+  constexpr long long kMaxShards = 1000000;
+  long long i = 0, n = 0;
   char extra = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
+  if (std::sscanf(text.c_str(), "%lld/%lld%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
     throw InputError("--shard " + text + ": expected I/N with 1 <= I <= N, e.g. 2/8");
   }
-  *shard = i, *shards = n;
+  if (n > kMaxShards) {
+    throw InputError("--shard " + text + ": N = " + std::to_string(n) + " shards; at most " +
+                     std::to_string(kMaxShards) + " are supported");
+  }
+  *shard = static_cast<int>(i), *shards = static_cast<int>(n);
 }
 
 void PrintDryRun(const Sweep& sweep, const std::string& out_dir) {

@@ -20,6 +20,10 @@ namespace {
 void CheckRoomForLogs(const Scene& scene, const Backend& backend, const fs::path& out) {
   const double rows = static_cast<double>(StepCount(scene.time) / LogStride(scene.time) + 1) *
                       static_cast<double>(scene.robots.size());
+  // A directory that could not be made (under /proc, a file in its path) is reported as such
+  // when the run begins, not as a full disk.
+  std::error_code error;
+  if (!fs::is_directory(out, error)) return;
   const double needed = rows * backend.log_bytes_per_row;
   const double available = AvailableBytesFor(out.string());
   if (available >= 0 && needed > available) {

@@ -21,6 +21,7 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "input/expression.h"
+#include "input/yaml_merge.h"
 #include "input/yaml_reader.h"
 #include "scene/yaml_overrides.h"
 
@@ -38,6 +39,8 @@ constexpr double kMaxSteps = 1e9;
 
 // More followers than this is a mistake in a generated scene, not an experiment.
 constexpr size_t kMaxFollowers = 100000;
+// A robot's name is a CSV field and a label in figures and the terminal.
+constexpr size_t kMaxNameLength = 256;
 // kMaxFollowers one-line followers fit in ~20 MB; a scene beyond this is the wrong file (and
 // this cap bounds the parse, ~1 s; the robots are counted after it).
 constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
@@ -292,6 +295,35 @@ void ReadModelPath(const YamlReader& reader, const YAML::Node& node, const std::
   robot->model_origin = reader.Where(model, YamlReader::Join(path, "model"));
 }
 
+// What is wrong with a robot's name, or "". Names go into CSV logs, file names of the
+// report and the terminal: one short line of printable text, without a CSV's separators.
+std::string NameProblem(const std::string& name) {
+  if (name.empty()) return "a name must not be empty";
+  if (name.size() > kMaxNameLength) {
+    return "is " + std::to_string(name.size()) + " characters long; a name has at most " +
+           std::to_string(kMaxNameLength);
+  }
+  for (size_t i = 0; i < name.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(name[i]);
+    if (byte < 0x20 || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof(code), "U+%04X", byte);
+      const std::string which = byte == '\n'   ? " (a line break)"
+                                : byte == '\r' ? " (a carriage return)"
+                                : byte == '\t' ? " (a tab)"
+                                : byte == 0x1b ? " (escape)"
+                                : byte == 0    ? " (NUL)"
+                                               : "";
+      return "contains the control character " + std::string(code) + which + " at character " +
+             std::to_string(i + 1) + "; a name is one line of printable characters";
+    }
+  }
+  if (name.find_first_of(",\"") != std::string::npos) {
+    return "a name must not contain commas or quotes (it is a field of the CSV logs)";
+  }
+  return "";
+}
+
 // The keys a robot entry shares between leader and followers: its name, start and overrides.
 void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std::string& path,
                      RobotSpec* robot) {
@@ -299,10 +331,8 @@ void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std
   robot->line = node.Mark().line + 1;
   const YAML::Node name = reader.Require(node, path, "name");
   robot->name = reader.String(name, path + ".name");
-  if (robot->name.empty() || robot->name.find_first_of(",\"\n\r") != std::string::npos) {
-    reader.Fail(
-        name, path + ".name",
-        "= " + Quoted(robot->name) + ": a name must be non-empty, without commas or quotes");
+  if (const std::string problem = NameProblem(robot->name); !problem.empty()) {
+    reader.Fail(name, path + ".name", "= " + Quoted(robot->name) + ": " + problem);
   }
   ReadStart(reader, reader.Require(node, path, "start"), path + ".start", &robot->start);
   if (const YAML::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
@@ -514,6 +544,12 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
 
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
+  if (time.log_every > time.duration) {
+    scene->warnings.push_back("time.log_every = " + FormatNumber(time.log_every) +
+                              " s is longer than the run (duration = " +
+                              FormatNumber(time.duration) +
+                              " s): the log holds t = 0 only. Log at most every duration.");
+  }
   std::set<std::string> followed;
   for (const RobotSpec& robot : scene->robots) followed.insert(robot.follows);
   std::vector<std::string> chattering;
@@ -712,21 +748,37 @@ const std::vector<std::string>& SceneTopLevelKeys() {
 
 namespace {
 
-YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_name) {
+// The document with its merge keys resolved; `origins` gets where merged values are written.
+YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
+                        std::map<std::string, std::string>* origins) {
+  YAML::Node root;
   try {
-    return YAML::Load(yaml_text);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     throw InputError(source_name + ":" + std::to_string(error.mark.line + 1) + ":" +
                      std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.msg);
   }
+  ResolveMergeKeys(root, source_name, origins);
+  // Top-level keys starting with "x-" hold what merge keys refer to (x-follower: &follower
+  // {...}), as in Docker Compose files; they are not scene keys.
+  if (root.IsMap()) {
+    std::vector<YAML::Node> extensions;
+    for (const auto& entry : root) {
+      if (entry.first.IsScalar() && entry.first.Scalar().rfind("x-", 0) == 0) {
+        extensions.push_back(entry.first);
+      }
+    }
+    for (const YAML::Node& key : extensions) root.remove(key);
+  }
+  return root;
 }
 
 }  // namespace
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
                  const std::vector<SceneOverride>& overrides, const TimeOverride& time) {
-  YAML::Node root = LoadDocument(yaml_text, source_name);
   std::map<std::string, std::string> origins;
+  YAML::Node root = LoadDocument(yaml_text, source_name, &origins);
   ApplyOverrides(overrides, &root, &origins);
   const YamlReader reader(source_name, std::move(origins));
   Scene scene = ReadScene(reader, root, time);
@@ -752,8 +804,8 @@ std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
                                             const std::string& source_name,
                                             const std::vector<SceneOverride>& overrides,
                                             const std::string& pattern, const std::string& origin) {
-  YAML::Node root = LoadDocument(yaml_text, source_name);
   std::map<std::string, std::string> origins;
+  YAML::Node root = LoadDocument(yaml_text, source_name, &origins);
   ApplyOverrides(overrides, &root, &origins);
   return ExpandKeyPath(root, pattern, origin);
 }

@@ -863,3 +863,56 @@ TEST(Cli, StartsFromRestUnderThePaperLowSpeedRuleAreWarnedAboutAndTheirFlipsCoun
 
 }  // namespace
 }  // namespace formation
+
+namespace formation {
+namespace {
+
+TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
+  const std::string sweep = std::string(FORMATION_SOURCE_DIR) + "/sweeps/disturbance_robustness.yaml";
+  const CliResult empty_out = RunCli("run " + kPaperScene + " --out ''");
+  EXPECT_EQ(empty_out.exit_code, 1);
+  EXPECT_NE(empty_out.output.find("--out: an empty path"), std::string::npos) << empty_out.output;
+  // A shard count beyond an int was read as another number that passed the check.
+  const CliResult shard = RunCli("sweep " + sweep + " --dry-run --shard 1/1000000000000");
+  EXPECT_EQ(shard.exit_code, 1);
+  EXPECT_NE(shard.output.find("N = 1000000000000 shards; at most 1000000"), std::string::npos)
+      << shard.output;
+  // A file where the run directory should be: no "wrote" before the error.
+  const fs::path file = testing::FreshTempDirectory("cli_out_is_a_file");
+  std::ofstream(file) << "mine\n";
+  const CliResult on_file = RunCli("run " + kPaperScene + " --duration 1 --out " + file.string());
+  EXPECT_EQ(on_file.exit_code, 1);
+  EXPECT_NE(on_file.output.find("exists and is not a directory"), std::string::npos);
+  EXPECT_EQ(on_file.output.find("wrote"), std::string::npos) << on_file.output;
+  EXPECT_EQ(testing::ReadFile(file), "mine\n");
+  // A directory that cannot be made is an output that cannot be written, not a full disk.
+  const CliResult proc = RunCli("run " + kPaperScene + " --duration 1 --out /proc/self/run");
+  EXPECT_EQ(proc.exit_code, 4);
+  EXPECT_NE(proc.output.find("/proc/self/run: cannot create the directory"), std::string::npos)
+      << proc.output;
+  EXPECT_EQ(proc.output.find("free"), std::string::npos) << proc.output;
+}
+
+TEST(Cli, TheResultLineOfALargeFormationNamesAFewRobotsAndTheWorst) {
+  std::string yaml =
+      "name: wide\ntime: {duration: 0.1, dt: 0.01, log_every: 0.01}\n"
+      "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: t, y: '0'}}\n"
+      "followers:\n";
+  for (int i = 0; i < 40; ++i) {
+    yaml += "  - {name: f" + std::to_string(i) + ", distance: 1, angle: " +
+            std::to_string(0.1 * i) + ", start: {x: " + std::to_string(-1 - i) +
+            ", y: 0, v: 0.5, theta: 0}}\n";
+  }
+  const fs::path dir = testing::FreshTempDirectory("cli_wide");
+  fs::create_directories(dir);
+  std::ofstream(dir / "wide.yaml") << yaml;
+  const CliResult result = RunCli("run " + (dir / "wide.yaml").string() + " --out " +
+                                  (dir / "run").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("f6 "), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("f20 "), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("(33 more; the largest: f39 "), std::string::npos) << result.output;
+}
+
+}  // namespace
+}  // namespace formation

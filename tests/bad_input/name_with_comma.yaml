@@ -1,6 +1,6 @@
 # expect: followers[1].name
 # expect: "f,2"
-# expect: without commas
+# expect: must not contain commas or quotes
 name: bad
 time: {duration: 2.0, dt: 0.01, log_every: 0.01}
 controller: {k: 4.0}

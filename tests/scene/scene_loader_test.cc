@@ -244,7 +244,7 @@ TEST(SceneLoader, AHugeValueIsShownCutShortInItsMessage) {
   } catch (const InputError& error) {
     const std::string message = error.what();
     EXPECT_NE(message.find("followers[0].name: = \"f,xxx"), std::string::npos) << message;
-    EXPECT_NE(message.find("...\" (5002 characters): a name must be"), std::string::npos)
+    EXPECT_NE(message.find("...\" (5002 characters): is 5002 characters long"), std::string::npos)
         << message;
     EXPECT_LT(message.size(), 300u);
   }
@@ -304,6 +304,64 @@ TEST(PhysicsStepsPerControl, TheAutomaticRateIsTheFewestStepsOfAtMostTenMillisec
   PhysicsConfig given;
   given.rate = 300.0;
   EXPECT_EQ(steps(0.01, given), 3);
+}
+
+}  // namespace
+}  // namespace formation
+
+namespace formation {
+namespace {
+
+constexpr char kMergedScene[] = R"(name: merged
+x-follower: &follower {distance: 1.5, start: {x: -1, y: 0, v: 0.5, theta: 0}, controller: {k: 6}}
+leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: "t", y: "0"}}
+followers:
+  - {<<: *follower, name: f1, angle: 1}
+  - <<: *follower
+    name: f2
+    angle: -1
+    distance: 2
+)";
+
+TEST(SceneLoader, MergeKeysCopyABaseAndTheEntryWins) {
+  const Scene scene = ParseScene(kMergedScene, "merged.yaml");
+  ASSERT_EQ(scene.robots.size(), 3u);
+  EXPECT_DOUBLE_EQ(scene.robots[1].distance, 1.5);
+  EXPECT_DOUBLE_EQ(scene.robots[2].distance, 2.0);  // its own key, not the base's
+  EXPECT_DOUBLE_EQ(scene.robots[1].controller.k, 6.0);
+  EXPECT_DOUBLE_EQ(scene.robots[2].start.x, -1.0);
+  // Copies: changing one robot's merged key leaves the other's alone.
+  const Scene changed = ParseScene(kMergedScene, "merged.yaml",
+                                   {ParseSetOption("followers[0].start.x=-3")});
+  EXPECT_DOUBLE_EQ(changed.robots[1].start.x, -3.0);
+  EXPECT_DOUBLE_EQ(changed.robots[2].start.x, -1.0);
+}
+
+TEST(SceneLoader, AMergedValueThatIsWrongIsNamedWhereTheBaseSaysIt) {
+  std::string yaml = kMergedScene;
+  yaml.replace(yaml.find("distance: 1.5"), 13, "distance: -1");
+  ExpectError(yaml, {"bad.yaml:2:", ", merged at 5:6: followers[0].distance: = -1"});
+}
+
+TEST(SceneLoader, ALogIntervalLongerThanTheRunIsWarnedAbout) {
+  const Scene scene = ParseScene(
+      PaperWith("log_every: 0.01", "log_every: 100"), "paper.yaml",
+      {ParseSetOption("time.duration=10")});
+  bool warned = false;
+  for (const std::string& warning : scene.warnings) {
+    warned = warned || warning.find("the log holds t = 0 only") != std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+}
+
+TEST(SceneLoader, TimeGivenOutsideTheFileBoundsTheExpressionCheck) {
+  // exp(t*20) overflows at t = 35.5 s: refused for the file's 60 s, run for 2 s.
+  const std::string yaml = PaperWith("v: \"sin(t)\"", "v: \"exp(t*20)\"");
+  ExpectError(yaml, {"is inf at t = 35.49 s"});
+  TimeOverride time;
+  time.duration = 2.0;
+  time.origin = "--duration";
+  EXPECT_DOUBLE_EQ(ParseScene(yaml, "paper.yaml", {}, time).time.duration, 2.0);
 }
 
 }  // namespace
