@@ -190,6 +190,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   m.attr("max_threads") = kMaxThreads;
   m.attr("max_jobs") = kMaxSweepJobs;
+  m.attr("max_followers") = kMaxFollowers;
 
   py::class_<Scene>(m, "Scene")
       .def_property_readonly("name", [](const Scene& s) { return s.name; })

@@ -25,8 +25,12 @@ target_link_libraries(formation_common PRIVATE Threads::Threads)
 formation_set_warnings(formation_common)
 
 # Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
-add_library(formation_input input/expression.cc input/yaml_merge.cc)
-target_link_libraries(formation_input PUBLIC formation_common yaml-cpp PRIVATE muparser::muparser)
+add_library(formation_input input/expression.cc input/yaml_limits.cc input/yaml_merge.cc)
+find_package(PkgConfig REQUIRED)
+# libyaml streams a document for its limits before yaml-cpp builds it (input/yaml_limits.h).
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
+target_link_libraries(formation_input PUBLIC formation_common yaml-cpp
+                      PRIVATE muparser::muparser PkgConfig::LIBYAML)
 formation_set_warnings(formation_input)
 
 add_library(formation_scene scene/scene_loader.cc scene/overrides.cc)
@@ -58,7 +62,6 @@ target_link_libraries(formation_sim PUBLIC formation_control formation_plant)
 formation_set_warnings(formation_sim)
 
 # Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works).
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/partition.cc
                               physics/tracker_csv.cc physics/wheel_replay.cc)

@@ -93,6 +93,11 @@ def load_scene(scene, settings=None):
     if isinstance(scene, Scene):
         return scene.with_set(dict(s.split("=", 1) for s in settings)) if settings else scene
     if isinstance(scene, dict):
+        # Counted before the dict becomes text: writing 10^6 followers out takes seconds.
+        followers = scene.get("followers")
+        if hasattr(followers, "__len__") and len(followers) > _core.max_followers:
+            raise InputError(f"<dict>: followers: lists {len(followers)} robots; at most "
+                             f"{_core.max_followers} are supported")
         return _parse(json.dumps(scene, indent=1), "<dict>", settings)
     if isinstance(scene, (str, os.PathLike)) and os.path.isfile(scene):
         return _parse(None, os.fspath(scene), settings)

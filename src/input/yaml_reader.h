@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -101,11 +102,29 @@ class YamlReader {
     return child;
   }
 
+  // A scalar read as YAML reads a number. Plain decimals go through std::from_chars (the same
+  // correctly rounded value as yaml-cpp's stringstream, at a fraction of the cost, which a
+  // scene of 10^4 robots notices); the rest (+1, .inf, hex) through yaml-cpp.
+  static bool DecodeNumber(const YAML::Node& node, double* value) {
+    const std::string& text = node.Scalar();
+    if (!text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '-' ||
+                          text[0] == '.')) {
+      double parsed = 0.0;
+      const auto result = std::from_chars(text.data(), text.data() + text.size(), parsed);
+      if (result.ec == std::errc() && result.ptr == text.data() + text.size() &&
+          std::isfinite(parsed)) {
+        *value = parsed;
+        return true;
+      }
+    }
+    return YAML::convert<double>::decode(node, *value);
+  }
+
   double Number(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) Fail(node, path, "expected a number, got " + Describe(node));
     const std::string& text = node.Scalar();
     double value = 0.0;
-    if (!YAML::convert<double>::decode(node, value)) {
+    if (!DecodeNumber(node, &value)) {
       // A constant expression such as "pi/4" reads better than 0.7853981634.
       std::optional<double> constant = ConstantExpression(text);
       if (!constant) {
@@ -173,7 +192,7 @@ class YamlReader {
     if (!child) return;
     const std::string child_path = Join(path, key);
     double ignored = 0.0;
-    if (!child.IsScalar() || YAML::convert<double>::decode(child, ignored) ||
+    if (!child.IsScalar() || DecodeNumber(child, &ignored) ||
         ConstantExpression(child.Scalar())) {
       expression->clear();
       OptionalNumber(map, path, key, value, check, constraint);

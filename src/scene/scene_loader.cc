@@ -21,6 +21,7 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "input/expression.h"
+#include "input/yaml_limits.h"
 #include "input/yaml_merge.h"
 #include "input/yaml_reader.h"
 #include "scene/yaml_overrides.h"
@@ -38,7 +39,9 @@ constexpr long kMaxScannedInstants = 2000000;
 constexpr double kMaxSteps = 1e9;
 
 // More followers than this is a mistake in a generated scene, not an experiment.
-constexpr size_t kMaxFollowers = 100000;
+constexpr char kTooManyFollowers[] =
+    "robots; at most 100000 are supported (the ideal backend steps ~1e7 robot-steps/s, so 1e5 "
+    "robots already take 10 ms per control step)";
 // A robot's name is a CSV field and a label in figures and the terminal.
 constexpr size_t kMaxNameLength = 256;
 // kMaxFollowers one-line followers fit in ~20 MB; a scene beyond this is the wrong file (and
@@ -651,12 +654,9 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOver
   if (followers.size() == 0) {
     reader.Fail(followers, "followers", "is empty: a formation needs at least one follower");
   }
-  if (followers.size() > kMaxFollowers) {
+  if (followers.size() > kMaxFollowers) {  // grown past the limit by overrides
     reader.Fail(followers, "followers",
-                "lists " + std::to_string(followers.size()) + " robots; at most " +
-                    std::to_string(kMaxFollowers) +
-                    " are supported (the ideal backend steps "
-                    "~1e7 robot-steps/s, so 1e5 robots already take 10 ms per control step)");
+                "lists " + std::to_string(followers.size()) + " " + kTooManyFollowers);
   }
   std::vector<YAML::Node> follows_nodes(1);
   for (size_t i = 0; i < followers.size(); ++i) {
@@ -751,6 +751,13 @@ namespace {
 // The document with its merge keys resolved; `origins` gets where merged values are written.
 YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
                         std::map<std::string, std::string>* origins) {
+  DocumentLimits limits;
+  limits.list_key = "followers";
+  limits.max_entries = static_cast<long>(kMaxFollowers);
+  limits.entries_text = kTooManyFollowers;
+  // The fullest follower entry (every section, expressions) is about 60 values.
+  limits.max_nodes = static_cast<long>(kMaxFollowers) * 80;
+  CheckDocumentLimits(yaml_text, source_name, limits);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -828,153 +835,277 @@ void OverrideTime(const TimeConfig& time, const std::string& origin, Scene* scen
   AddWarnings(scene);
 }
 
+namespace {
+
+// The resolved scene's fixed layout, written directly: block mappings for the scene and each
+// robot, flow mappings for their sections, strings double-quoted. (yaml-cpp's emitter wrote
+// the same bytes but spent 30-45 % of a 10 000-robot run's start-up deciding, by regular
+// expressions, how to quote each scalar it was told how to quote.)
+class ResolvedWriter {
+ public:
+  std::string& text() { return text_; }
+
+  // "  key:" at `indent` spaces, after a line break unless this opens a "- " entry; its value
+  // follows after a space, a block below it on the next lines.
+  void Key(int indent, const char* key) {
+    if (!entry_) text_ += "\n" + std::string(static_cast<size_t>(indent), ' ');
+    entry_ = false;
+    text_ += key;
+    text_ += ':';
+    value_ = true;
+  }
+  // A "- " list entry at `indent`, whose first key follows on the same line.
+  void Entry(int indent) {
+    text_ += "\n" + std::string(static_cast<size_t>(indent), ' ') + "- ";
+    entry_ = true;
+    value_ = false;
+  }
+  void Quoted(const std::string& value) {
+    Value();
+    text_ += '"';
+    for (const char c : value) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        text_ += '\\';
+        text_ += c;
+      } else if (c == '\n') {
+        text_ += "\\n";
+      } else if (c == '\t') {
+        text_ += "\\t";
+      } else if (c == '\r') {
+        text_ += "\\r";
+      } else if (byte < 0x20 || byte == 0x7f) {
+        char escape[8];
+        std::snprintf(escape, sizeof(escape), "\\x%02X", byte);
+        text_ += escape;
+      } else {
+        text_ += c;
+      }
+    }
+    text_ += '"';
+  }
+  void Plain(const std::string& value) {
+    Value();
+    text_ += value;
+  }
+  void Number(double value) {
+    Value();
+    text_ += FormatNumber(value);
+  }
+
+  // {key: value, ...}: Open, then Field/QuotedField per key, then Close.
+  void Open() {
+    Value();
+    text_ += '{';
+    first_ = true;
+  }
+  void Field(const char* key, double value) {
+    Separate(key);
+    Number(value);
+  }
+  void PlainField(const char* key, const std::string& value) {
+    Separate(key);
+    Plain(value);
+  }
+  void QuotedField(const char* key, const std::string& value) {
+    Separate(key);
+    Quoted(value);
+  }
+  // key: {  (a flow mapping inside a flow mapping)
+  void OpenField(const char* key) {
+    Separate(key);
+    Open();
+  }
+  void Close() {
+    text_ += '}';
+    first_ = false;
+  }
+  void List(std::initializer_list<double> values) {
+    Value();
+    text_ += '[';
+    bool first = true;
+    for (const double value : values) {
+      if (!first) text_ += ", ";
+      first = false;
+      text_ += FormatNumber(value);
+    }
+    text_ += ']';
+  }
+  void ListField(const char* key, std::initializer_list<double> values) {
+    Separate(key);
+    List(values);
+  }
+
+ private:
+  // The space between a block key and its value on the same line.
+  void Value() {
+    if (value_) text_ += ' ';
+    value_ = false;
+    entry_ = false;
+  }
+  void Separate(const char* key) {
+    if (!first_) text_ += ", ";
+    first_ = false;
+    text_ += key;
+    text_ += ": ";
+  }
+  std::string text_;
+  bool entry_ = false;  // a "- " was just written
+  bool value_ = false;  // a block key was just written
+  bool first_ = true;   // no field yet in the open flow mapping
+};
+
+}  // namespace
+
 std::string ResolvedSceneYaml(const Scene& scene) {
-  YAML::Emitter out;
-  const auto number = [](double value) { return FormatNumber(value); };
-  std::string overrides;
-  for (const std::string& origin : scene.overrides) overrides += "\n  " + origin;
-  out << YAML::Comment(
-      "Resolved scene: every default written out. Source: " +
-      (scene.source_path.empty() ? std::string("(text)") : scene.source_path) + " (" +
-      scene.source_hash + ")" +
-      (overrides.empty() ? "" : "\nOverrides, applied in this order:" + overrides));
-  out << YAML::BeginMap;
-  out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << scene.name;
-  out << YAML::Key << "time" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "duration" << YAML::Value << number(scene.time.duration);
-  out << YAML::Key << "dt" << YAML::Value << number(scene.time.dt);
-  out << YAML::Key << "log_every" << YAML::Value << number(scene.time.log_every);
-  out << YAML::EndMap;
-  out << YAML::Key << "physics" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "rate" << YAML::Value << number(scene.physics.rate);
-  out << YAML::Key << "solver_iterations" << YAML::Value << scene.physics.solver_iterations;
-  out << YAML::Key << "ground_friction" << YAML::Value << number(scene.physics.ground_friction);
-  out << YAML::Key << "disturbance" << YAML::Value
-      << PhysicsDisturbanceName(scene.physics.disturbance);
-  out << YAML::EndMap;
+  ResolvedWriter out;
+  std::string& text = out.text();
+  text.reserve(512 + 900 * scene.robots.size());
+  text += "# Resolved scene: every default written out. Source: " +
+          (scene.source_path.empty() ? std::string("(text)") : scene.source_path) + " (" +
+          scene.source_hash + ")";
+  if (!scene.overrides.empty()) {
+    text += "\n# Overrides, applied in this order:";
+    for (const std::string& origin : scene.overrides) text += "\n#   " + origin;
+  }
+  out.Key(0, "name");
+  out.Quoted(scene.name);
+  out.Key(0, "time");
+  out.Open();
+  out.Field("duration", scene.time.duration);
+  out.Field("dt", scene.time.dt);
+  out.Field("log_every", scene.time.log_every);
+  out.Close();
+  out.Key(0, "physics");
+  out.Open();
+  out.Field("rate", scene.physics.rate);
+  out.PlainField("solver_iterations", std::to_string(scene.physics.solver_iterations));
+  out.Field("ground_friction", scene.physics.ground_friction);
+  out.PlainField("disturbance", PhysicsDisturbanceName(scene.physics.disturbance));
+  out.Close();
   if (scene.render_camera.given) {
     const RenderCameraConfig& camera = scene.render_camera;
-    const auto point = [&](const char* key, const std::array<double, 3>& p) {
-      out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << number(p[0])
-          << number(p[1]) << number(p[2]) << YAML::EndSeq;
-    };
-    out << YAML::Key << "render" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    point("eye", camera.eye);
-    point("target", camera.target);
-    out << YAML::Key << "fov" << YAML::Value << number(camera.fov);
-    out << YAML::EndMap << YAML::EndMap;
+    out.Key(0, "render");
+    out.Open();
+    out.OpenField("camera");
+    out.ListField("eye", {camera.eye[0], camera.eye[1], camera.eye[2]});
+    out.ListField("target", {camera.target[0], camera.target[1], camera.target[2]});
+    out.Field("fov", camera.fov);
+    out.Close();
+    out.Close();
   }
-
   if (!scene.obstacles.empty()) {
-    out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+    out.Key(0, "world");
+    out.Key(2, "obstacles");
     for (const Obstacle& obstacle : scene.obstacles) {
-      const auto list = [&](std::initializer_list<double> values) {
-        out << YAML::Flow << YAML::BeginSeq;
-        for (const double value : values) out << number(value);
-        out << YAML::EndSeq;
-      };
-      out << YAML::Flow << YAML::BeginMap;
+      out.Entry(4);
       const bool box = obstacle.shape == Obstacle::Shape::kBox;
-      out << YAML::Key << (box ? "box" : "cylinder") << YAML::Value << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "center" << YAML::Value;
-      list({obstacle.x, obstacle.y});
+      out.Open();
+      out.OpenField(box ? "box" : "cylinder");
+      out.ListField("center", {obstacle.x, obstacle.y});
       if (box) {
-        out << YAML::Key << "size" << YAML::Value;
-        list({obstacle.size_x, obstacle.size_y, obstacle.height});
-        out << YAML::Key << "yaw" << YAML::Value << number(obstacle.yaw);
+        out.ListField("size", {obstacle.size_x, obstacle.size_y, obstacle.height});
+        out.Field("yaw", obstacle.yaw);
       } else {
-        out << YAML::Key << "radius" << YAML::Value << number(obstacle.radius);
-        out << YAML::Key << "height" << YAML::Value << number(obstacle.height);
+        out.Field("radius", obstacle.radius);
+        out.Field("height", obstacle.height);
       }
-      out << YAML::EndMap << YAML::EndMap;
+      out.Close();
+      out.Close();
     }
-    out << YAML::EndSeq << YAML::EndMap;
   }
-
   const auto robot = [&](const RobotSpec& spec, bool is_leader) {
-    out << YAML::BeginMap;
-    out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << spec.name;
+    const int indent = is_leader ? 2 : 4;
+    out.Key(indent, "name");
+    out.Quoted(spec.name);
     if (!is_leader) {
-      out << YAML::Key << "follows" << YAML::Value << YAML::DoubleQuoted << spec.follows;
-      const auto shape = [&](const char* key, double value, const std::string& expression) {
-        out << YAML::Key << key << YAML::Value;
-        if (expression.empty()) {
-          out << number(value);
-        } else {
-          out << YAML::DoubleQuoted << expression;
-        }
-      };
-      shape("distance", spec.distance, spec.distance_expression);
-      shape("angle", spec.angle, spec.angle_expression);
+      out.Key(indent, "follows");
+      out.Quoted(spec.follows);
+      out.Key(indent, "distance");
+      if (spec.distance_expression.empty()) {
+        out.Number(spec.distance);
+      } else {
+        out.Quoted(spec.distance_expression);
+      }
+      out.Key(indent, "angle");
+      if (spec.angle_expression.empty()) {
+        out.Number(spec.angle);
+      } else {
+        out.Quoted(spec.angle_expression);
+      }
     }
-    out << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "x" << YAML::Value << number(spec.start.x);
-    out << YAML::Key << "y" << YAML::Value << number(spec.start.y);
-    out << YAML::Key << "v" << YAML::Value << number(spec.start.v);
-    out << YAML::Key << "theta" << YAML::Value << number(spec.start.theta);
-    out << YAML::EndMap;
+    out.Key(indent, "start");
+    out.Open();
+    out.Field("x", spec.start.x);
+    out.Field("y", spec.start.y);
+    out.Field("v", spec.start.v);
+    out.Field("theta", spec.start.theta);
+    out.Close();
     if (is_leader) {
-      out << YAML::Key << "path" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "x" << YAML::Value << YAML::DoubleQuoted << scene.path.x;
-      out << YAML::Key << "y" << YAML::Value << YAML::DoubleQuoted << scene.path.y;
-      out << YAML::EndMap;
+      out.Key(indent, "path");
+      out.Open();
+      out.QuotedField("x", scene.path.x);
+      out.QuotedField("y", scene.path.y);
+      out.Close();
     }
-    out << YAML::Key << "model" << YAML::Value << YAML::DoubleQuoted << spec.model;
-    out << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "lambda_v" << YAML::Value << number(spec.lag.lambda_v);
-    out << YAML::Key << "lambda_theta" << YAML::Value << number(spec.lag.lambda_theta);
-    out << YAML::EndMap;
+    out.Key(indent, "model");
+    out.Quoted(spec.model);
+    out.Key(indent, "robot");
+    out.Open();
+    out.Field("lambda_v", spec.lag.lambda_v);
+    out.Field("lambda_theta", spec.lag.lambda_theta);
+    out.Close();
     const ControllerParams& c = spec.controller;
-    out << YAML::Key << "controller" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "lambda" << YAML::Value << number(c.lambda);
-    out << YAML::Key << "k" << YAML::Value << number(c.k);
-    out << YAML::Key << "switch" << YAML::Value
-        << (c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
-    out << YAML::Key << "switch_slope" << YAML::Value << number(c.switch_slope);
-    out << YAML::Key << "v_min" << YAML::Value << number(c.v_min);
-    if (std::isfinite(c.v_max)) out << YAML::Key << "v_max" << YAML::Value << number(c.v_max);
-    if (std::isfinite(c.omega_max)) {
-      out << YAML::Key << "omega_max" << YAML::Value << number(c.omega_max);
-    }
-    out << YAML::Key << "low_speed" << YAML::Value << LowSpeedName(c.low_speed);
-    out << YAML::Key << "direction" << YAML::Value << DirectionName(c.direction);
-    out << YAML::EndMap;
-    out << YAML::Key << "disturbance" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "v" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.v;
-    out << YAML::Key << "theta" << YAML::Value << YAML::DoubleQuoted << spec.disturbance.theta;
-    out << YAML::EndMap;
+    out.Key(indent, "controller");
+    out.Open();
+    out.Field("lambda", c.lambda);
+    out.Field("k", c.k);
+    out.PlainField("switch", c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
+    out.Field("switch_slope", c.switch_slope);
+    out.Field("v_min", c.v_min);
+    if (std::isfinite(c.v_max)) out.Field("v_max", c.v_max);
+    if (std::isfinite(c.omega_max)) out.Field("omega_max", c.omega_max);
+    out.PlainField("low_speed", LowSpeedName(c.low_speed));
+    out.PlainField("direction", DirectionName(c.direction));
+    out.Close();
+    out.Key(indent, "disturbance");
+    out.Open();
+    out.QuotedField("v", spec.disturbance.v);
+    out.QuotedField("theta", spec.disturbance.theta);
+    out.Close();
     // Written only for noisy sensors and links that are not ideal, so that scenes without any
     // stay as they were.
     const SensingParams& sensing = spec.sensing;
     if (!sensing.exact() || sensing.seed != SensingParams().seed) {
-      out << YAML::Key << "sensing" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "position" << YAML::Value << number(sensing.position);
-      out << YAML::Key << "heading" << YAML::Value << number(sensing.heading);
-      out << YAML::Key << "speed" << YAML::Value << number(sensing.speed);
-      out << YAML::Key << "heading_rate" << YAML::Value << number(sensing.heading_rate);
-      out << YAML::Key << "seed" << YAML::Value << number(sensing.seed);
-      out << YAML::EndMap;
+      out.Key(indent, "sensing");
+      out.Open();
+      out.Field("position", sensing.position);
+      out.Field("heading", sensing.heading);
+      out.Field("speed", sensing.speed);
+      out.Field("heading_rate", sensing.heading_rate);
+      out.Field("seed", sensing.seed);
+      out.Close();
     }
     const LinkParams& link = spec.link;
     if (!is_leader && (!link.ideal() || link.seed != LinkParams().seed)) {
-      out << YAML::Key << "communication" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      if (link.period > 0.0) out << YAML::Key << "period" << YAML::Value << number(link.period);
-      out << YAML::Key << "delay" << YAML::Value << number(link.delay);
-      out << YAML::Key << "loss" << YAML::Value << number(link.loss);
-      out << YAML::Key << "seed" << YAML::Value << number(link.seed);
-      out << YAML::EndMap;
+      out.Key(indent, "communication");
+      out.Open();
+      if (link.period > 0.0) out.Field("period", link.period);
+      out.Field("delay", link.delay);
+      out.Field("loss", link.loss);
+      out.Field("seed", link.seed);
+      out.Close();
     }
-    out << YAML::EndMap;
   };
-  out << YAML::Key << "leader" << YAML::Value;
+  out.Key(0, "leader");
   robot(scene.robots.front(), true);
-  out << YAML::Key << "followers" << YAML::Value << YAML::BeginSeq;
-  for (size_t i = 1; i < scene.robots.size(); ++i) robot(scene.robots[i], false);
-  out << YAML::EndSeq;
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  out.Key(0, "followers");
+  for (size_t i = 1; i < scene.robots.size(); ++i) {
+    out.Entry(2);
+    robot(scene.robots[i], false);
+  }
+  text += "\n";
+  return text;
 }
 
 }  // namespace formation

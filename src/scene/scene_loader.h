@@ -10,6 +10,11 @@
 
 namespace formation {
 
+/// The most followers a scene may list (the ideal backend steps ~1e7 robot-steps/s, so 1e5
+/// robots already take 10 ms per control step). Counted while reading, before anything is
+/// built.
+constexpr size_t kMaxFollowers = 100000;
+
 /// Time settings given outside the file (--duration, --dt, --log-every), which replace the
 /// file's before anything that depends on them is checked (expressions over the run, links).
 struct TimeOverride {

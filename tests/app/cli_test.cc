@@ -916,3 +916,50 @@ TEST(Cli, TheResultLineOfALargeFormationNamesAFewRobotsAndTheWorst) {
 
 }  // namespace
 }  // namespace formation
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+namespace formation {
+namespace {
+
+TEST(Cli, AMillionFollowersAreRefusedWhileReadingWithoutBuildingThem) {
+  const fs::path dir = testing::FreshTempDirectory("cli_million");
+  fs::create_directories(dir);
+  for (const bool as_mapping : {false, true}) {
+    const fs::path file = dir / (as_mapping ? "mapping.yaml" : "list.yaml");
+    {
+      std::ofstream out(file);
+      out << "name: huge\nleader: {name: l, start: {x: 0, y: 0, v: 0, theta: 0}, path: {x: t, "
+             "y: '0'}}\nfollowers:\n";
+      for (int i = 0; i < 1000000; ++i) {
+        if (as_mapping) {
+          out << "  f" << i << ": {distance: 1}\n";
+        } else {
+          out << "- {name: f" << i << ", distance: 1, angle: 0}\n";
+        }
+      }
+    }
+    // The child's peak memory, from the kernel.
+    const std::string command = std::string(FORMATION_BINARY) + " validate " + file.string() +
+                                " > " + (dir / "out.txt").string() + " 2>&1";
+    const pid_t child = fork();
+    if (child == 0) {
+      execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    ASSERT_EQ(wait4(child, &status, 0, &usage), child);
+    const std::string output = testing::ReadFile(dir / "out.txt");
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
+    // Stopped at the entry past the limit: the rest of the document was never read.
+    EXPECT_NE(output.find(file.string() + ":100004:"), std::string::npos) << output;
+    EXPECT_NE(output.find("followers: lists more than 100000 robots"), std::string::npos)
+        << output;
+    EXPECT_LT(usage.ru_maxrss, 500 * 1024) << "peak KB";  // was 7.1 GB
+  }
+}
+
+}  // namespace
+}  // namespace formation

@@ -276,3 +276,26 @@ def test_threads_give_the_same_numbers():
     assert one.summary == two.summary
     with pytest.raises(ValueError, match="threads = 0"):
         formation.run(scene, threads=0)
+
+
+def test_a_million_followers_are_refused_before_the_scene_is_written_out():
+    followers = {f"f{i}": {"distance": 1} for i in range(10**6)}
+    scene = {"name": "huge", "leader": {"name": "l", "start": {"x": 0, "y": 0, "v": 0, "theta": 0},
+                                        "path": {"x": "t", "y": "0"}}, "followers": followers}
+    with pytest.raises(formation.InputError, match="lists 1000000 robots; at most 100000"):
+        formation.load_scene(scene)
+    with pytest.raises(formation.InputError, match="lists 1000000 robots"):
+        formation.run(scene)
+
+
+def test_wrong_argument_types_are_type_errors_and_bad_counts_value_errors():
+    with pytest.raises(TypeError, match="scene: expected a Scene"):
+        formation.run(None)
+    with pytest.raises(TypeError, match="threads: expected an integer"):
+        formation.run(PAPER, threads="4")
+    with pytest.raises(ValueError, match=r"threads = 1000000: must be in \[1, 256\]"):
+        formation.run(PAPER, threads=10**6)
+    with pytest.raises(ValueError, match="out = ''"):
+        formation.run(PAPER, out="")
+    with pytest.raises(ValueError, match="jobs = 100000"):
+        formation.sweep(os.path.join(SOURCE, "sweeps", "disturbance_robustness.yaml"), jobs=100000)

@@ -277,8 +277,9 @@ TEST(SceneLoader, OverrideTimeChecksTheNewValues) {
 namespace formation {
 namespace {
 
-TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedCountedAfterParsing) {
-  // Quoted keys: a count of the text `name:` would miss every one of them.
+TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedWhileReading) {
+  // Quoted keys: a count of the text `name:` would miss every one of them. The count stops at
+  // the first entry past the limit, before the document is built.
   std::string yaml =
       "name: huge\nleader: {name: leader, start: {x: 0, y: 0}, path: {x: t, y: 0}}\n"
       "followers:\n";
@@ -286,7 +287,7 @@ TEST(SceneLoader, AbsurdlyManyFollowersAreRefusedCountedAfterParsing) {
     yaml += "  - {\"name\": f" + std::to_string(i) +
             ", \"distance\": 1, \"angle\": 0, \"start\": {x: 0, y: 0}}\n";
   }
-  ExpectError(yaml, {"bad.yaml:4:3: followers", "lists 100001 robots", "at most 100000"});
+  ExpectError(yaml, {"bad.yaml:100004:5: followers: lists more than 100000 robots"});
 }
 
 TEST(PhysicsStepsPerControl, TheAutomaticRateIsTheFewestStepsOfAtMostTenMilliseconds) {
