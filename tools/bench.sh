@@ -40,6 +40,25 @@ for _ in range(15):
 summary = json.load(open(os.path.join(out, "timing.json")))
 print(f"| `formation run scenes/paper_square.yaml` (whole process, median of 15) | 4 | on | | {statistics.median(times) * 1e3:.1f} ms |")
 print()
+print("| start-up of a 10 000-robot scene (1 + 9 999, dt 1 ms), one core | wall |")
+print("|---|---:|")
+parts = {0: "file to first step: all of the below", 1: "read and check the scene (yaml-cpp, libyaml's count)",
+         2: "write the resolved scene.yaml", 3: "build the law and the ideal plant"}
+for b in data["benchmarks"]:
+    if b["name"].startswith("BM_StartUp"):
+        print(f"| {parts[int(b['part'])]} | {b['real_time']:.0f} ms |")
+# The whole process on the same scene, run for 2 s: start-up against the run on 1 and 2 threads.
+for threads in (1, 2):
+    walls = []
+    for _ in range(3):
+        start = time.perf_counter()
+        subprocess.run(["build/formation", "run", "/tmp/formation_bench_startup_10k.yaml", "--out", out,
+                        "--force", "-q", "--threads", str(threads)], check=True)
+        walls.append(time.perf_counter() - start)
+    run_wall = json.load(open(os.path.join(out, "timing.json")))["wall_time"]
+    print(f"| `formation run` of it for 2 s on {threads} thread{'s' if threads > 1 else ''} (whole process, median of 3; "
+          f"the run itself {run_wall:.2f} s) | {statistics.median(walls) * 1e3:.0f} ms |")
+print()
 print("| ideal backend, 1 + 100 robots, 20 s, logging off | per robot-step | against all ideal |")
 print("|---|---:|---:|")
 labels = ["exact sensors, ideal links", "`communication: {period: 0.02, delay: 0.05, loss: 0.1}`",

@@ -149,6 +149,34 @@ void BM_PaperScene(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperScene)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// From a 10 000-robot scene file to the first step, as `formation run` goes: read and check
+// the scene, write the resolved scene.yaml, build the law and the plant (issue 24's start-up).
+// Each part alone beside the whole, so that the table says where start-up goes.
+void BM_StartUp(benchmark::State& state) {
+  const std::string path = "/tmp/formation_bench_startup_10k.yaml";
+  if (std::FILE* file = std::fopen(path.c_str(), "w")) {
+    const std::string yaml = WideFormationYaml(9999, 2.0);
+    std::fwrite(yaml.data(), 1, yaml.size(), file);
+    std::fclose(file);
+  }
+  const int part = static_cast<int>(state.range(0));
+  const Scene loaded = LoadSceneFile(path);
+  for (auto _ : state) {
+    if (part == 0 || part == 1) {
+      const Scene scene = LoadSceneFile(path);
+      benchmark::DoNotOptimize(scene.robots.data());
+    }
+    if (part == 0 || part == 2) benchmark::DoNotOptimize(ResolvedSceneYaml(loaded).size());
+    if (part == 0 || part == 3) {
+      const FormationController controller(loaded);
+      IdealPlant plant(loaded);
+      benchmark::DoNotOptimize(&plant);
+    }
+  }
+  state.counters["part"] = part;
+}
+BENCHMARK(BM_StartUp)->DenseRange(0, 3)->ArgName("part")->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 }  // namespace formation
 
