@@ -25,7 +25,8 @@ target_link_libraries(formation_common PRIVATE Threads::Threads)
 formation_set_warnings(formation_common)
 
 # Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
-add_library(formation_input input/expression.cc input/yaml_limits.cc input/yaml_merge.cc)
+add_library(formation_input input/expression.cc input/yaml_limits.cc input/yaml_merge.cc
+            input/yaml_tree.cc)
 find_package(PkgConfig REQUIRED)
 # libyaml streams a document for its limits before yaml-cpp builds it (input/yaml_limits.h).
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)

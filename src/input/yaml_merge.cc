@@ -13,15 +13,15 @@ constexpr long kMaxMergedNodes = 5'000'000;
 // Mappings nested deeper than this are no scene (and would overflow the stack).
 constexpr int kMaxDepth = 200;
 
-std::string LineAndColumn(const YAML::Node& node) {
-  return std::to_string(node.Mark().line + 1) + ":" + std::to_string(node.Mark().column + 1);
+std::string LineAndColumn(const yaml::Node& node) {
+  return std::to_string(node.mark().line + 1) + ":" + std::to_string(node.mark().column + 1);
 }
 
-std::string Where(const std::string& source, const YAML::Node& node) {
+std::string Where(const std::string& source, const yaml::Node& node) {
   return source + ":" + LineAndColumn(node);
 }
 
-long NodeCount(const YAML::Node& node, long limit) {
+long NodeCount(const yaml::Node& node, long limit) {
   long count = 1;
   if (node.IsMap()) {
     for (const auto& entry : node) {
@@ -47,7 +47,7 @@ std::string Child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-void Resolve(YAML::Node node, const std::string& path, int depth, Merging* merging) {
+void Resolve(yaml::Node node, const std::string& path, int depth, Merging* merging) {
   const std::string& source = merging->source;
   if (depth > kMaxDepth) {
     throw InputError(Where(source, node) + ": nested more than " + std::to_string(kMaxDepth) +
@@ -55,7 +55,7 @@ void Resolve(YAML::Node node, const std::string& path, int depth, Merging* mergi
   }
   if (node.IsSequence()) {
     size_t index = 0;
-    for (YAML::Node item : node) {
+    for (yaml::Node item : node) {
       Resolve(item, path + "[" + std::to_string(index++) + "]", depth + 1, merging);
     }
     return;
@@ -66,20 +66,20 @@ void Resolve(YAML::Node node, const std::string& path, int depth, Merging* mergi
       Resolve(entry.second, Child(path, entry.first.Scalar()), depth + 1, merging);
     }
   }
-  const YAML::Node merge = node["<<"];
+  const yaml::Node merge = node["<<"];
   if (!merge) return;
   // The key's own line: an alias's node has the line of the anchor it names.
-  YAML::Node merge_key;
+  yaml::Node merge_key;
   for (const auto& entry : node) {
     if (entry.first.IsScalar() && entry.first.Scalar() == "<<") merge_key = entry.first;
   }
-  std::vector<YAML::Node> bases;
+  std::vector<yaml::Node> bases;
   if (merge.IsMap()) {
     bases.push_back(merge);
   } else if (merge.IsSequence()) {
-    for (const YAML::Node& base : merge) bases.push_back(base);
+    for (const yaml::Node& base : merge) bases.push_back(base);
   }
-  for (const YAML::Node& base : bases) {
+  for (const yaml::Node& base : bases) {
     if (!base.IsMap()) bases.clear();
   }
   if (bases.empty()) {
@@ -87,7 +87,7 @@ void Resolve(YAML::Node node, const std::string& path, int depth, Merging* mergi
                      ": <<: a merge key takes a mapping or a list of mappings (e.g. <<: *base "
                      "with base: &base {...})");
   }
-  for (const YAML::Node& base : bases) {
+  for (const yaml::Node& base : bases) {
     for (const auto& entry : base) {
       const std::string key = entry.first.Scalar();
       if (key == "<<" || node[key]) continue;
@@ -96,17 +96,17 @@ void Resolve(YAML::Node node, const std::string& path, int depth, Merging* mergi
         throw InputError(Where(source, merge_key) + ": merge keys expand to more than " +
                          std::to_string(kMaxMergedNodes) + " values");
       }
-      node[key] = YAML::Clone(entry.second);
+      node.Set(key, entry.second.Clone());
       (*merging->origins)[Child(path, key)] =
           Where(source, entry.second) + ", merged at " + LineAndColumn(merge_key);
     }
   }
-  node.remove("<<");
+  node.Remove("<<");
 }
 
 }  // namespace
 
-void ResolveMergeKeys(YAML::Node root, const std::string& source,
+void ResolveMergeKeys(yaml::Node root, const std::string& source,
                       std::map<std::string, std::string>* origins) {
   Merging merging{source, origins};
   Resolve(root, "", 0, &merging);

@@ -1,12 +1,12 @@
 #pragma once
-// YAML merge keys (`<<: *base`, `<<: [*a, *b]`), which yaml-cpp reads as a plain key "<<":
+// YAML merge keys (`<<: *base`, `<<: [*a, *b]`), which the parser reads as a plain key "<<":
 // each is replaced by the keys of the mapping(s) it names that the mapping does not set
 // itself (the first of a list wins), as YAML 1.1's merge type defines them.
 
-#include <yaml-cpp/yaml.h>
-
 #include <map>
 #include <string>
+
+#include "input/yaml_tree.h"
 
 namespace formation {
 
@@ -16,7 +16,7 @@ namespace formation {
 /// ("scene.yaml:2:24, merged at 5:5"), as YamlReader takes them. Throws InputError naming
 /// `source` and the line for a merge key whose value is not a mapping or a list of mappings,
 /// and for merges that would expand beyond a sane size (a "billion laughs" document).
-void ResolveMergeKeys(YAML::Node root, const std::string& source,
+void ResolveMergeKeys(yaml::Node root, const std::string& source,
                       std::map<std::string, std::string>* origins);
 
 }  // namespace formation

@@ -1,9 +1,7 @@
 #pragma once
 // Reading YAML input files (scenes, robot models, sweeps) with messages that name the file, line,
 // column, key path, value and the violated constraint. Internal to the libraries that parse
-// YAML; nothing outside them sees yaml-cpp.
-
-#include <yaml-cpp/yaml.h>
+// YAML; nothing outside them sees the YAML tree (input/yaml_tree.h).
 
 #include <algorithm>
 #include <cctype>
@@ -19,6 +17,7 @@
 #include "common/error.h"
 #include "common/number_format.h"
 #include "input/expression.h"
+#include "input/yaml_tree.h"
 
 namespace formation {
 
@@ -38,6 +37,18 @@ inline int EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+/// The first document of `text` (read from `source`). Throws InputError
+/// ("SOURCE:LINE:COL: not valid YAML: ...") for text that is not YAML.
+inline yaml::Node LoadYaml(const std::string& text, const std::string& source) {
+  yaml::Node root;
+  yaml::ParseError error;
+  if (!yaml::Parse(text, &root, &error)) {
+    throw InputError(source + ":" + std::to_string(error.mark.line + 1) + ":" +
+                     std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.problem);
+  }
+  return root;
+}
+
 /// Reads one YAML document, carrying the file name so every message can say where it is.
 class YamlReader {
  public:
@@ -49,9 +60,9 @@ class YamlReader {
 
   // "file:line:col: key_path" for messages about `node`, or "origin: key_path" when an
   // override put it there.
-  std::string Where(const YAML::Node& node, const std::string& key_path) const {
+  std::string Where(const yaml::Node& node, const std::string& key_path) const {
     if (const std::string* origin = OverrideOrigin(key_path)) return *origin + ": " + key_path;
-    const YAML::Mark mark = node.Mark();
+    const yaml::Mark mark = node.mark();
     std::string where = source_;
     if (mark.line >= 0) {
       where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
@@ -59,7 +70,7 @@ class YamlReader {
     return where + ": " + (key_path.empty() ? std::string("(top level)") : key_path);
   }
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key_path,
+  [[noreturn]] void Fail(const yaml::Node& node, const std::string& key_path,
                          const std::string& problem) const {
     throw InputError(Where(node, key_path) + ": " + problem);
   }
@@ -68,12 +79,12 @@ class YamlReader {
     return path.empty() ? key : path + "." + key;
   }
 
-  void RequireMap(const YAML::Node& node, const std::string& path) const {
+  void RequireMap(const yaml::Node& node, const std::string& path) const {
     if (!node.IsMap()) Fail(node, path, "expected a mapping of keys, got " + Describe(node));
   }
 
   // Every key of `node` must be one of `allowed`; unknown keys usually are typos.
-  void CheckKeys(const YAML::Node& node, const std::string& path,
+  void CheckKeys(const yaml::Node& node, const std::string& path,
                  const std::vector<std::string>& allowed) const {
     RequireMap(node, path);
     std::set<std::string> seen;
@@ -96,31 +107,17 @@ class YamlReader {
     }
   }
 
-  YAML::Node Require(const YAML::Node& map, const std::string& path, const std::string& key) const {
-    const YAML::Node child = map[key];
+  yaml::Node Require(const yaml::Node& map, const std::string& path, const std::string& key) const {
+    const yaml::Node child = map[key];
     if (!child) Fail(map, path, "missing required key '" + key + "'");
     return child;
   }
 
-  // A scalar read as YAML reads a number. Plain decimals go through std::from_chars (the same
-  // correctly rounded value as yaml-cpp's stringstream, at a fraction of the cost, which a
-  // scene of 10^4 robots notices); the rest (+1, .inf, hex) through yaml-cpp.
-  static bool DecodeNumber(const YAML::Node& node, double* value) {
-    const std::string& text = node.Scalar();
-    if (!text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '-' ||
-                          text[0] == '.')) {
-      double parsed = 0.0;
-      const auto result = std::from_chars(text.data(), text.data() + text.size(), parsed);
-      if (result.ec == std::errc() && result.ptr == text.data() + text.size() &&
-          std::isfinite(parsed)) {
-        *value = parsed;
-        return true;
-      }
-    }
-    return YAML::convert<double>::decode(node, *value);
+  static bool DecodeNumber(const yaml::Node& node, double* value) {
+    return yaml::DecodeNumber(node.Scalar(), value);
   }
 
-  double Number(const YAML::Node& node, const std::string& path) const {
+  double Number(const yaml::Node& node, const std::string& path) const {
     if (!node.IsScalar()) Fail(node, path, "expected a number, got " + Describe(node));
     const std::string& text = node.Scalar();
     double value = 0.0;
@@ -143,10 +140,10 @@ class YamlReader {
 
   // Reads `key` of `map` into *value when present, checking `constraint` (text shown when the
   // check fails, e.g. "> 0").
-  void OptionalNumber(const YAML::Node& map, const std::string& path, const std::string& key,
+  void OptionalNumber(const yaml::Node& map, const std::string& path, const std::string& key,
                       double* value, const std::function<bool(double)>& check = nullptr,
                       const std::string& constraint = "") const {
-    const YAML::Node child = map[key];
+    const yaml::Node child = map[key];
     if (!child) return;
     const std::string child_path = Join(path, key);
     const double read = Number(child, child_path);
@@ -157,16 +154,16 @@ class YamlReader {
     *value = read;
   }
 
-  std::string String(const YAML::Node& node, const std::string& path) const {
+  std::string String(const yaml::Node& node, const std::string& path) const {
     if (!node.IsScalar()) Fail(node, path, "expected a text value, got " + Describe(node));
     return node.Scalar();
   }
 
   // Reads `key` of `map` into *value when present: one of the named `choices`.
   template <typename Enum>
-  void OptionalChoice(const YAML::Node& map, const std::string& path, const std::string& key,
+  void OptionalChoice(const yaml::Node& map, const std::string& path, const std::string& key,
                       const std::vector<std::pair<std::string, Enum>>& choices, Enum* value) const {
-    const YAML::Node child = map[key];
+    const yaml::Node child = map[key];
     if (!child) return;
     const std::string child_path = Join(path, key);
     const std::string text = String(child, child_path);
@@ -184,11 +181,11 @@ class YamlReader {
   // Reads `key` of `map` when present: a number (or constant expression) into *value, checked
   // like OptionalNumber, or an expression in t into *expression with its value at t = 0 into
   // *value (checked the same; the caller checks the rest of the run).
-  void OptionalNumberOrExpression(const YAML::Node& map, const std::string& path,
+  void OptionalNumberOrExpression(const yaml::Node& map, const std::string& path,
                                   const std::string& key, double* value, std::string* expression,
                                   const std::function<bool(double)>& check,
                                   const std::string& constraint) const {
-    const YAML::Node child = map[key];
+    const yaml::Node child = map[key];
     if (!child) return;
     const std::string child_path = Join(path, key);
     double ignored = 0.0;
@@ -216,9 +213,9 @@ class YamlReader {
   }
 
   // An expression in t, given as text or as a plain number.
-  void OptionalExpression(const YAML::Node& map, const std::string& path, const std::string& key,
+  void OptionalExpression(const yaml::Node& map, const std::string& path, const std::string& key,
                           std::string* text) const {
-    const YAML::Node child = map[key];
+    const yaml::Node child = map[key];
     if (!child) return;
     const std::string child_path = Join(path, key);
     *text = String(child, child_path);
@@ -246,7 +243,7 @@ class YamlReader {
     return nullptr;
   }
 
-  static std::string Describe(const YAML::Node& node) {
+  static std::string Describe(const yaml::Node& node) {
     if (node.IsMap()) return "a mapping";
     if (node.IsSequence()) return "a list";
     if (node.IsNull()) return "nothing (null)";

@@ -20,7 +20,7 @@ constexpr double kMaxSize = 10.0;  // [m] and [kg·m²]
 constexpr std::uintmax_t kMaxModelBytes = 1u << 20;
 const auto kSize = [](double v) { return v > 0.0 && v <= kMaxSize; };
 
-double RequiredNumber(const YamlReader& reader, const YAML::Node& map, const std::string& path,
+double RequiredNumber(const YamlReader& reader, const yaml::Node& map, const std::string& path,
                       const std::string& key, const std::function<bool(double)>& check,
                       const std::string& constraint) {
   reader.Require(map, path, key);
@@ -29,9 +29,9 @@ double RequiredNumber(const YamlReader& reader, const YAML::Node& map, const std
   return value;
 }
 
-std::array<double, 3> Vector3(const YamlReader& reader, const YAML::Node& map,
+std::array<double, 3> Vector3(const YamlReader& reader, const yaml::Node& map,
                               const std::string& path, const std::string& key) {
-  const YAML::Node node = reader.Require(map, path, key);
+  const yaml::Node node = reader.Require(map, path, key);
   const std::string key_path = path + "." + key;
   if (!node.IsSequence() || node.size() != 3) {
     reader.Fail(node, key_path, "expected a list of three numbers [x, y, z]");
@@ -43,9 +43,9 @@ std::array<double, 3> Vector3(const YamlReader& reader, const YAML::Node& map,
   return value;
 }
 
-Mesh MeshNextTo(const std::string& model_path, const YamlReader& reader, const YAML::Node& map,
+Mesh MeshNextTo(const std::string& model_path, const YamlReader& reader, const yaml::Node& map,
                 const std::string& path) {
-  const YAML::Node node = reader.Require(map, path, "mesh");
+  const yaml::Node node = reader.Require(map, path, "mesh");
   const std::string file = reader.String(node, path + ".mesh");
   const std::filesystem::path mesh_path = std::filesystem::path(model_path).parent_path() / file;
   try {
@@ -71,13 +71,7 @@ double RobotModel::footprint_radius() const {
 RobotModel LoadRobotModel(const std::string& path) {
   const std::string text = ReadInputFile(path, "robot model file", kMaxModelBytes);
   const YamlReader reader(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw InputError(path + ":" + std::to_string(error.mark.line + 1) +
-                     ": not valid YAML: " + error.msg);
-  }
+  const yaml::Node root = LoadYaml(text, path);
   if (!root || root.IsNull()) throw InputError(path + ": the model file is empty");
   reader.CheckKeys(root, "", {"name", "resembles", "chassis", "wheels", "casters", "tracker"});
   RobotModel model;
@@ -85,7 +79,7 @@ RobotModel LoadRobotModel(const std::string& path) {
   model.name = reader.String(reader.Require(root, "", "name"), "name");
   if (root["resembles"]) model.resembles = reader.String(root["resembles"], "resembles");
 
-  const YAML::Node chassis = reader.Require(root, "", "chassis");
+  const yaml::Node chassis = reader.Require(root, "", "chassis");
   reader.CheckKeys(chassis, "chassis", {"mesh", "mass", "com", "inertia"});
   model.chassis_mass = RequiredNumber(reader, chassis, "chassis", "mass", kPositive, "> 0");
   model.chassis_com = Vector3(reader, chassis, "chassis", "com");
@@ -99,7 +93,7 @@ RobotModel LoadRobotModel(const std::string& path) {
   }
   model.chassis_mesh = MeshNextTo(path, reader, chassis, "chassis");
 
-  const YAML::Node wheels = reader.Require(root, "", "wheels");
+  const yaml::Node wheels = reader.Require(root, "", "wheels");
   reader.CheckKeys(wheels, "wheels",
                    {"mesh", "radius", "mass", "track", "friction", "max_torque", "max_speed"});
   model.wheel_radius = RequiredNumber(reader, wheels, "wheels", "radius", kSize, "in (0, 10] m");
@@ -110,7 +104,7 @@ RobotModel LoadRobotModel(const std::string& path) {
   model.max_speed = RequiredNumber(reader, wheels, "wheels", "max_speed", kPositive, "> 0");
   model.wheel_mesh = MeshNextTo(path, reader, wheels, "wheels");
 
-  const YAML::Node casters = reader.Require(root, "", "casters");
+  const yaml::Node casters = reader.Require(root, "", "casters");
   if (!casters.IsSequence() || casters.size() == 0) {
     reader.Fail(casters, "casters", "expected a list of at least one caster");
   }
@@ -133,7 +127,7 @@ RobotModel LoadRobotModel(const std::string& path) {
   }
   // Required: with zero gains nothing pulls the body onto the lag model and it drifts off
   // (a 0.5 rad heading step settles at 0.43 rad), so no silent default.
-  const YAML::Node tracker = reader.Require(root, "", "tracker");
+  const yaml::Node tracker = reader.Require(root, "", "tracker");
   reader.CheckKeys(tracker, "tracker", {"heading_gain", "speed_gain"});
   model.heading_gain =
       RequiredNumber(reader, tracker, "tracker", "heading_gain", kNonNegative, ">= 0");

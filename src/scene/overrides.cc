@@ -21,15 +21,16 @@ std::string Joined(const std::string& path, const KeyPathPart& part) {
   return part.is_key() && !path.empty() ? path + "." + part.key : path + PartText(part);
 }
 
-YAML::Node ParseValue(const SceneOverride& change) {
-  try {
-    return YAML::Load(change.value);
-  } catch (const YAML::Exception& error) {
-    throw InputError(change.origin + ": the value is not valid YAML: " + error.msg);
+yaml::Node ParseValue(const SceneOverride& change) {
+  yaml::Node value;
+  yaml::ParseError error;
+  if (!yaml::Parse(change.value, &value, &error)) {
+    throw InputError(change.origin + ": the value is not valid YAML: " + error.problem);
   }
+  return value;
 }
 
-std::string Describe(const YAML::Node& node) {
+std::string Describe(const yaml::Node& node) {
   if (node.IsMap()) return "a mapping";
   if (node.IsSequence()) return "a list of " + std::to_string(node.size());
   if (node.IsNull()) return "nothing";
@@ -39,7 +40,7 @@ std::string Describe(const YAML::Node& node) {
 // Walks `parts` from `node` (at `path`), calling `reach(parent, part, path)` at the last part
 // of every matching path. `make` creates missing mappings on the way.
 template <typename Reach>
-void Walk(YAML::Node node, const std::vector<KeyPathPart>& parts, size_t at,
+void Walk(yaml::Node node, const std::vector<KeyPathPart>& parts, size_t at,
           const std::string& path, const std::string& origin, bool make,
           std::map<std::string, std::string>* origins, const Reach& reach) {
   const KeyPathPart& part = parts[at];
@@ -52,13 +53,12 @@ void Walk(YAML::Node node, const std::vector<KeyPathPart>& parts, size_t at,
                        " is " + Describe(node) + ", not a mapping of keys");
     }
     if (last) return reach(node, part, here);
-    YAML::Node child = node[part.key];
+    yaml::Node child = node[part.key];
     if (!child) {
       if (!make) return;
-      child = YAML::Node(YAML::NodeType::Map);
-      node[part.key] = child;
+      child = yaml::Node::NewMap();
+      node.Set(part.key, child);
       (*origins)[here] = origin;
-      child = node[part.key];
     }
     return Walk(child, parts, at + 1, here, origin, make, origins, reach);
   }
@@ -150,31 +150,31 @@ SceneOverride ParseSetOption(const std::string& text) {
   return change;
 }
 
-void ApplyOverrides(const std::vector<SceneOverride>& overrides, YAML::Node* root,
+void ApplyOverrides(const std::vector<SceneOverride>& overrides, yaml::Node* root,
                     std::map<std::string, std::string>* origins) {
   for (const SceneOverride& change : overrides) {
     const std::vector<KeyPathPart> parts = ParseKeyPath(change.key_path, change.origin);
-    if (!*root || root->IsNull()) *root = YAML::Node(YAML::NodeType::Map);
+    if (!*root || root->IsNull()) *root = yaml::Node::NewMap();
     Walk(*root, parts, 0, "", change.origin, true, origins,
-         [&](YAML::Node parent, const KeyPathPart& part, const std::string& path) {
+         [&](yaml::Node parent, const KeyPathPart& part, const std::string& path) {
            // A value of its own for every place, so that no two places share a node.
            if (part.is_key()) {
-             parent[part.key] = ParseValue(change);
+             parent.Set(part.key, ParseValue(change));
            } else {
-             parent[static_cast<size_t>(part.index)] = ParseValue(change);
+             parent.SetItem(static_cast<size_t>(part.index), ParseValue(change));
            }
            (*origins)[path] = change.origin;
          });
   }
 }
 
-std::vector<std::string> ExpandKeyPath(const YAML::Node& root, const std::string& pattern,
+std::vector<std::string> ExpandKeyPath(const yaml::Node& root, const std::string& pattern,
                                        const std::string& origin) {
   std::vector<std::string> paths;
   std::map<std::string, std::string> unused;
   // Keys the document lacks are made in a copy, as applying the path would make them.
-  Walk(YAML::Clone(root), ParseKeyPath(pattern, origin), 0, "", origin, true, &unused,
-       [&](YAML::Node, const KeyPathPart&, const std::string& path) { paths.push_back(path); });
+  Walk(root.Clone(), ParseKeyPath(pattern, origin), 0, "", origin, true, &unused,
+       [&](yaml::Node, const KeyPathPart&, const std::string& path) { paths.push_back(path); });
   return paths;
 }
 

@@ -1,6 +1,5 @@
 #include "scene/scene_loader.h"
 
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,14 +59,14 @@ const auto kRate = [](double v) { return v > 0.0 && v <= kMaxRate; };
 const auto kGain = [](double v) { return v >= 0.0 && v <= kMaxRate; };
 const auto kDistance = [](double v) { return v > 0.0 && v <= kMaxAbsoluteCoordinate; };
 
-void ReadTime(const YamlReader& reader, const YAML::Node& node, TimeConfig* time) {
+void ReadTime(const YamlReader& reader, const yaml::Node& node, TimeConfig* time) {
   reader.CheckKeys(node, "time", {"duration", "dt", "log_every"});
   reader.OptionalNumber(node, "time", "duration", &time->duration, kPositive, "> 0");
   reader.OptionalNumber(node, "time", "dt", &time->dt, kPositive, "> 0");
   reader.OptionalNumber(node, "time", "log_every", &time->log_every, kPositive, "> 0");
 }
 
-void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig* physics) {
+void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig* physics) {
   reader.CheckKeys(node, "physics",
                    {"rate", "solver_iterations", "ground_friction", "disturbance"});
   reader.OptionalNumber(
@@ -88,12 +87,12 @@ void ReadPhysics(const YamlReader& reader, const YAML::Node& node, PhysicsConfig
                         &physics->disturbance);
 }
 
-void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraConfig* camera) {
+void ReadRender(const YamlReader& reader, const yaml::Node& node, RenderCameraConfig* camera) {
   reader.CheckKeys(node, "render", {"camera"});
-  const YAML::Node fixed = reader.Require(node, "render", "camera");
+  const yaml::Node fixed = reader.Require(node, "render", "camera");
   reader.CheckKeys(fixed, "render.camera", {"eye", "target", "fov"});
   for (const char* key : {"eye", "target"}) {
-    const YAML::Node point = reader.Require(fixed, "render.camera", key);
+    const yaml::Node point = reader.Require(fixed, "render.camera", key);
     const std::string path = std::string("render.camera.") + key;
     if (!point.IsSequence() || point.size() != 3) {
       reader.Fail(point, path, "expected a list of three numbers [x, y, z]");
@@ -114,14 +113,14 @@ void ReadRender(const YamlReader& reader, const YAML::Node& node, RenderCameraCo
 
 // world: {obstacles: [{box: {center: [x, y], size: [sx, sy, sz], yaw: 0}},
 //                     {cylinder: {center: [x, y], radius: r, height: h}}]}
-void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obstacle>* obstacles) {
+void ReadWorld(const YamlReader& reader, const yaml::Node& node, std::vector<Obstacle>* obstacles) {
   reader.CheckKeys(node, "world", {"obstacles"});
-  const YAML::Node list = node["obstacles"];
+  const yaml::Node list = node["obstacles"];
   if (!list) return;
   if (!list.IsSequence()) reader.Fail(list, "world.obstacles", "expected a list of obstacles");
-  const auto numbers = [&](const YAML::Node& map, const std::string& path, const char* key,
+  const auto numbers = [&](const yaml::Node& map, const std::string& path, const char* key,
                            size_t count, const char* form, double* out) {
-    const YAML::Node values = reader.Require(map, path, key);
+    const yaml::Node values = reader.Require(map, path, key);
     const std::string value_path = path + "." + key;
     if (!values.IsSequence() || values.size() != count) {
       reader.Fail(values, value_path, std::string("expected a list of ") + form);
@@ -131,15 +130,15 @@ void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obs
     }
   };
   // Element `index` of the list `key` of `map` must satisfy `ok`.
-  const auto check = [&](const YAML::Node& map, const std::string& path, const char* key,
+  const auto check = [&](const yaml::Node& map, const std::string& path, const char* key,
                          size_t index, bool ok, const char* constraint) {
     if (ok) return;
-    const YAML::Node value = map[key][index];
+    const yaml::Node value = map[key][index];
     const std::string value_path = path + "." + key + "[" + std::to_string(index) + "]";
     reader.Fail(value, value_path, "= " + value.Scalar() + ". Violated constraint: " + constraint);
   };
   for (size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node entry = list[i];
+    const yaml::Node entry = list[i];
     const std::string path = "world.obstacles[" + std::to_string(i) + "]";
     if (!entry.IsMap() || entry.size() != 1) {
       reader.Fail(entry, path, "expected one of {box: {...}} or {cylinder: {...}}");
@@ -148,7 +147,7 @@ void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obs
     obstacle.key_path = path;
     obstacle.origin = reader.Where(entry, path);
     double center[2];
-    if (const YAML::Node box = entry["box"]) {
+    if (const yaml::Node box = entry["box"]) {
       const std::string box_path = path + ".box";
       reader.CheckKeys(box, box_path, {"center", "size", "yaw"});
       obstacle.shape = Obstacle::Shape::kBox;
@@ -163,7 +162,7 @@ void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obs
       }
       obstacle.size_x = size[0], obstacle.size_y = size[1], obstacle.height = size[2];
       reader.OptionalNumber(box, box_path, "yaw", &obstacle.yaw, kCoordinate, "within ±1e7");
-    } else if (const YAML::Node cylinder = entry["cylinder"]) {
+    } else if (const yaml::Node cylinder = entry["cylinder"]) {
       const std::string cylinder_path = path + ".cylinder";
       reader.CheckKeys(cylinder, cylinder_path, {"center", "radius", "height"});
       obstacle.shape = Obstacle::Shape::kCylinder;
@@ -180,21 +179,21 @@ void ReadWorld(const YamlReader& reader, const YAML::Node& node, std::vector<Obs
     } else {
       reader.Fail(
           entry, path,
-          "= " + Quoted(entry.begin()->first.as<std::string>()) + ": expected box or cylinder");
+          "= " + Quoted(entry.begin()->first.Scalar()) + ": expected box or cylinder");
     }
     obstacle.x = center[0], obstacle.y = center[1];
     obstacles->push_back(obstacle);
   }
 }
 
-void ReadLag(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadLag(const YamlReader& reader, const yaml::Node& node, const std::string& path,
              LagParams* lag) {
   reader.CheckKeys(node, path, {"lambda_v", "lambda_theta"});
   reader.OptionalNumber(node, path, "lambda_v", &lag->lambda_v, kRate, "in (0, 1e6] 1/s");
   reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate, "in (0, 1e6] 1/s");
 }
 
-void ReadController(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.CheckKeys(node, path,
                    {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max",
@@ -218,14 +217,14 @@ void ReadController(const YamlReader& reader, const YAML::Node& node, const std:
                         &controller->direction);
 }
 
-void ReadDisturbance(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadDisturbance(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                      DisturbanceSpec* disturbance) {
   reader.CheckKeys(node, path, {"v", "theta"});
   reader.OptionalExpression(node, path, "v", &disturbance->v);
   reader.OptionalExpression(node, path, "theta", &disturbance->theta);
 }
 
-void ReadLink(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadLink(const YamlReader& reader, const yaml::Node& node, const std::string& path,
               LinkParams* link) {
   reader.CheckKeys(node, path, {"period", "delay", "loss", "seed"});
   reader.OptionalNumber(node, path, "period", &link->period, kPositive,
@@ -241,7 +240,7 @@ void ReadLink(const YamlReader& reader, const YAML::Node& node, const std::strin
       "a whole number in [0, 2^53)");
 }
 
-void ReadSensing(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadSensing(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                  SensingParams* sensing) {
   reader.CheckKeys(node, path, {"position", "heading", "speed", "heading_rate", "seed"});
   const auto deviation = [](double v) { return v >= 0.0 && v <= kMaxAbsoluteCoordinate; };
@@ -270,7 +269,7 @@ void CheckLinks(const Scene& scene) {
   }
 }
 
-void ReadStart(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadStart(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                StartState* start) {
   reader.CheckKeys(node, path, {"x", "y", "v", "theta"});
   reader.Require(node, path, "x");
@@ -283,9 +282,9 @@ void ReadStart(const YamlReader& reader, const YAML::Node& node, const std::stri
 
 // A robot model file, relative to the scene file; kept absolute so that a resolved scene
 // written elsewhere still finds it.
-void ReadModelPath(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadModelPath(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                    RobotSpec* robot) {
-  const YAML::Node model = node["model"];
+  const yaml::Node model = node["model"];
   if (!model) return;
   const std::string text = reader.String(model, YamlReader::Join(path, "model"));
   std::filesystem::path file(text);
@@ -328,24 +327,24 @@ std::string NameProblem(const std::string& name) {
 }
 
 // The keys a robot entry shares between leader and followers: its name, start and overrides.
-void ReadRobotCommon(const YamlReader& reader, const YAML::Node& node, const std::string& path,
+void ReadRobotCommon(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                      RobotSpec* robot) {
   robot->key_path = path;
-  robot->line = node.Mark().line + 1;
-  const YAML::Node name = reader.Require(node, path, "name");
+  robot->line = node.mark().line + 1;
+  const yaml::Node name = reader.Require(node, path, "name");
   robot->name = reader.String(name, path + ".name");
   if (const std::string problem = NameProblem(robot->name); !problem.empty()) {
     reader.Fail(name, path + ".name", "= " + Quoted(robot->name) + ": " + problem);
   }
   ReadStart(reader, reader.Require(node, path, "start"), path + ".start", &robot->start);
-  if (const YAML::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
-  if (const YAML::Node controller = node["controller"]) {
+  if (const yaml::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
+  if (const yaml::Node controller = node["controller"]) {
     ReadController(reader, controller, path + ".controller", &robot->controller);
   }
-  if (const YAML::Node disturbance = node["disturbance"]) {
+  if (const yaml::Node disturbance = node["disturbance"]) {
     ReadDisturbance(reader, disturbance, path + ".disturbance", &robot->disturbance);
   }
-  if (const YAML::Node sensing = node["sensing"]) {
+  if (const yaml::Node sensing = node["sensing"]) {
     ReadSensing(reader, sensing, path + ".sensing", &robot->sensing);
   }
   ReadModelPath(reader, node, path, robot);
@@ -396,7 +395,7 @@ void CheckTime(const TimeConfig& time, const PhysicsConfig& physics, const std::
 // Names unique, `follows` naming an existing robot, and no cycles: every chain must end at
 // the leader.
 void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
-                         const std::vector<YAML::Node>& follows_nodes) {
+                         const std::vector<yaml::Node>& follows_nodes) {
   std::map<std::string, int> index;
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& robot = scene.robots[i];
@@ -595,15 +594,15 @@ void AddWarnings(Scene* scene) {
   }
 }
 
-Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOverride& time_override) {
+Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOverride& time_override) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
   reader.CheckKeys(root, "", SceneTopLevelKeys());
   Scene scene;
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
-  if (const YAML::Node time = root["time"]) ReadTime(reader, time, &scene.time);
-  if (const YAML::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
-  if (const YAML::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
-  if (const YAML::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
+  if (const yaml::Node time = root["time"]) ReadTime(reader, time, &scene.time);
+  if (const yaml::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
+  if (const yaml::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
+  if (const yaml::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
   scene.time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
   if (!time_override.empty()) {
     if (time_override.duration) scene.time.duration = *time_override.duration;
@@ -620,28 +619,28 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOver
   RobotSpec defaults;
   defaults.model = kFormationDefaultModel;
   ReadModelPath(reader, root, "", &defaults);
-  if (const YAML::Node lag = root["robot"]) ReadLag(reader, lag, "robot", &defaults.lag);
-  if (const YAML::Node controller = root["controller"]) {
+  if (const yaml::Node lag = root["robot"]) ReadLag(reader, lag, "robot", &defaults.lag);
+  if (const yaml::Node controller = root["controller"]) {
     ReadController(reader, controller, "controller", &defaults.controller);
   }
-  if (const YAML::Node disturbance = root["disturbance"]) {
+  if (const yaml::Node disturbance = root["disturbance"]) {
     ReadDisturbance(reader, disturbance, "disturbance", &defaults.disturbance);
   }
-  if (const YAML::Node sensing = root["sensing"]) {
+  if (const yaml::Node sensing = root["sensing"]) {
     ReadSensing(reader, sensing, "sensing", &defaults.sensing);
   }
-  if (const YAML::Node link = root["communication"]) {
+  if (const yaml::Node link = root["communication"]) {
     ReadLink(reader, link, "communication", &defaults.link);
     defaults.link_origin = reader.Where(link, "communication");
   }
 
-  const YAML::Node leader = reader.Require(root, "", "leader");
+  const yaml::Node leader = reader.Require(root, "", "leader");
   reader.CheckKeys(
       leader, "leader",
       {"name", "start", "path", "model", "robot", "controller", "disturbance", "sensing"});
   RobotSpec leader_spec = defaults;
   ReadRobotCommon(reader, leader, "leader", &leader_spec);
-  const YAML::Node path = reader.Require(leader, "leader", "path");
+  const yaml::Node path = reader.Require(leader, "leader", "path");
   reader.CheckKeys(path, "leader.path", {"x", "y"});
   reader.Require(path, "leader.path", "x");
   reader.Require(path, "leader.path", "y");
@@ -649,7 +648,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOver
   reader.OptionalExpression(path, "leader.path", "y", &scene.path.y);
   scene.robots.push_back(leader_spec);
 
-  const YAML::Node followers = reader.Require(root, "", "followers");
+  const yaml::Node followers = reader.Require(root, "", "followers");
   if (!followers.IsSequence()) reader.Fail(followers, "followers", "expected a list of robots");
   if (followers.size() == 0) {
     reader.Fail(followers, "followers", "is empty: a formation needs at least one follower");
@@ -658,16 +657,16 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOver
     reader.Fail(followers, "followers",
                 "lists " + std::to_string(followers.size()) + " " + kTooManyFollowers);
   }
-  std::vector<YAML::Node> follows_nodes(1);
+  std::vector<yaml::Node> follows_nodes(1);
   for (size_t i = 0; i < followers.size(); ++i) {
-    const YAML::Node entry = followers[i];
+    const yaml::Node entry = followers[i];
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
     reader.CheckKeys(entry, entry_path,
                      {"name", "distance", "angle", "follows", "start", "model", "robot",
                       "controller", "disturbance", "sensing", "communication"});
     RobotSpec follower = defaults;
     ReadRobotCommon(reader, entry, entry_path, &follower);
-    if (const YAML::Node link = entry["communication"]) {
+    if (const yaml::Node link = entry["communication"]) {
       ReadLink(reader, link, entry_path + ".communication", &follower.link);
       follower.link_origin = reader.Where(link, entry_path + ".communication");
     }
@@ -679,7 +678,7 @@ Scene ReadScene(const YamlReader& reader, const YAML::Node& root, const TimeOver
                                       &follower.angle_expression, kCoordinate, "within ±1e7");
     follower.follows = leader_spec.name;
     follows_nodes.push_back(entry["follows"] ? entry["follows"] : entry);
-    if (const YAML::Node follows = entry["follows"]) {
+    if (const yaml::Node follows = entry["follows"]) {
       follower.follows = reader.String(follows, entry_path + ".follows");
     }
     scene.robots.push_back(follower);
@@ -749,7 +748,7 @@ const std::vector<std::string>& SceneTopLevelKeys() {
 namespace {
 
 // The document with its merge keys resolved; `origins` gets where merged values are written.
-YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
+yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
                         std::map<std::string, std::string>* origins) {
   DocumentLimits limits;
   limits.list_key = "followers";
@@ -758,24 +757,18 @@ YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_
   // The fullest follower entry (every section, expressions) is about 60 values.
   limits.max_nodes = static_cast<long>(kMaxFollowers) * 80;
   CheckDocumentLimits(yaml_text, source_name, limits);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& error) {
-    throw InputError(source_name + ":" + std::to_string(error.mark.line + 1) + ":" +
-                     std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.msg);
-  }
+  yaml::Node root = LoadYaml(yaml_text, source_name);
   ResolveMergeKeys(root, source_name, origins);
   // Top-level keys starting with "x-" hold what merge keys refer to (x-follower: &follower
   // {...}), as in Docker Compose files; they are not scene keys.
   if (root.IsMap()) {
-    std::vector<YAML::Node> extensions;
+    std::vector<std::string> extensions;
     for (const auto& entry : root) {
       if (entry.first.IsScalar() && entry.first.Scalar().rfind("x-", 0) == 0) {
-        extensions.push_back(entry.first);
+        extensions.push_back(entry.first.Scalar());
       }
     }
-    for (const YAML::Node& key : extensions) root.remove(key);
+    for (const std::string& key : extensions) root.Remove(key);
   }
   return root;
 }
@@ -785,7 +778,7 @@ YAML::Node LoadDocument(const std::string& yaml_text, const std::string& source_
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
                  const std::vector<SceneOverride>& overrides, const TimeOverride& time) {
   std::map<std::string, std::string> origins;
-  YAML::Node root = LoadDocument(yaml_text, source_name, &origins);
+  yaml::Node root = LoadDocument(yaml_text, source_name, &origins);
   ApplyOverrides(overrides, &root, &origins);
   const YamlReader reader(source_name, std::move(origins));
   Scene scene = ReadScene(reader, root, time);
@@ -812,7 +805,7 @@ std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
                                             const std::vector<SceneOverride>& overrides,
                                             const std::string& pattern, const std::string& origin) {
   std::map<std::string, std::string> origins;
-  YAML::Node root = LoadDocument(yaml_text, source_name, &origins);
+  yaml::Node root = LoadDocument(yaml_text, source_name, &origins);
   ApplyOverrides(overrides, &root, &origins);
   return ExpandKeyPath(root, pattern, origin);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Applying SceneOverrides to a parsed YAML document; internal to the scene library.
 
-#include <yaml-cpp/yaml.h>
+#include "input/yaml_tree.h"
 
 #include <map>
 #include <string>
@@ -16,12 +16,12 @@ namespace formation {
 /// written or made, the override's origin. Throws InputError naming the override for a path
 /// that matches nothing (an index beyond a list, [*] of no list, a key inside a value that is
 /// not a mapping) or a value that is not YAML.
-void ApplyOverrides(const std::vector<SceneOverride>& overrides, YAML::Node* root,
+void ApplyOverrides(const std::vector<SceneOverride>& overrides, yaml::Node* root,
                     std::map<std::string, std::string>* origins);
 
 /// The concrete key paths `pattern` matches in `root` ([*] expanded over the lists there).
 /// Throws InputError like ApplyOverrides.
-std::vector<std::string> ExpandKeyPath(const YAML::Node& root, const std::string& pattern,
+std::vector<std::string> ExpandKeyPath(const yaml::Node& root, const std::string& pattern,
                                        const std::string& origin);
 
 }  // namespace formation

@@ -53,7 +53,7 @@ std::string ClosestSceneKey(const std::string& name) {
   return best;
 }
 
-std::string ScalarText(const YamlReader& reader, const YAML::Node& node, const std::string& path) {
+std::string ScalarText(const YamlReader& reader, const yaml::Node& node, const std::string& path) {
   if (!node.IsScalar()) {
     reader.Fail(node, path, "expected a number or a text value (a scalar)");
   }
@@ -62,7 +62,7 @@ std::string ScalarText(const YamlReader& reader, const YAML::Node& node, const s
 
 // The scene key path written as `key_node` in `section` (set, template, random.draw), and in
 // *origin where it is for messages. Throws InputError for a bad path or one that is no scene key.
-std::string SceneKeyPath(const YamlReader& reader, const YAML::Node& key_node,
+std::string SceneKeyPath(const YamlReader& reader, const yaml::Node& key_node,
                          const std::string& section, std::string* origin) {
   const std::string key = reader.String(key_node, section);
   const std::string path = section + "." + key;
@@ -77,19 +77,17 @@ std::string SceneKeyPath(const YamlReader& reader, const YAML::Node& key_node,
 }
 
 // Overrides from a mapping of key paths to values (`set:`), in file order.
-void ReadSet(const YamlReader& reader, const YAML::Node& node, std::vector<SceneOverride>* set) {
+void ReadSet(const YamlReader& reader, const yaml::Node& node, std::vector<SceneOverride>* set) {
   reader.RequireMap(node, "set");
   for (const auto& entry : node) {
     SceneOverride change;
     change.key_path = SceneKeyPath(reader, entry.first, "set", &change.origin);
-    YAML::Emitter value;
-    value << YAML::Flow << entry.second;
-    change.value = value.c_str();
+    change.value = yaml::FlowText(entry.second);
     set->push_back(change);
   }
 }
 
-void ReadGrid(const YamlReader& reader, const YAML::Node& node, std::vector<GridKey>* grid) {
+void ReadGrid(const YamlReader& reader, const yaml::Node& node, std::vector<GridKey>* grid) {
   reader.RequireMap(node, "grid");
   if (node.size() == 0) reader.Fail(node, "grid", "is empty: give at least one key and values");
   std::set<std::string> seen;
@@ -120,7 +118,7 @@ void ReadGrid(const YamlReader& reader, const YAML::Node& node, std::vector<Grid
   }
 }
 
-void ReadTemplates(const YamlReader& reader, const YAML::Node& node,
+void ReadTemplates(const YamlReader& reader, const yaml::Node& node,
                    const std::vector<GridKey>& grid, std::vector<TemplateKey>* templates) {
   reader.RequireMap(node, "template");
   for (const auto& entry : node) {
@@ -146,7 +144,7 @@ void ReadTemplates(const YamlReader& reader, const YAML::Node& node,
   }
 }
 
-void ReadRandom(const YamlReader& reader, const YAML::Node& node, Sweep* sweep) {
+void ReadRandom(const YamlReader& reader, const yaml::Node& node, Sweep* sweep) {
   reader.CheckKeys(node, "random", {"samples", "seed", "draw"});
   double samples = 1.0, seed = 0.0;
   reader.OptionalNumber(
@@ -159,7 +157,7 @@ void ReadRandom(const YamlReader& reader, const YAML::Node& node, Sweep* sweep) 
       "a whole number in [0, 2^53)");
   sweep->samples = static_cast<long>(samples);
   sweep->seed = static_cast<std::uint64_t>(seed);
-  const YAML::Node draw = node["draw"];
+  const yaml::Node draw = node["draw"];
   if (!draw) return;
   reader.RequireMap(draw, "random.draw");
   for (const auto& entry : draw) {
@@ -173,7 +171,7 @@ void ReadRandom(const YamlReader& reader, const YAML::Node& node, Sweep* sweep) 
                   "{normal: [mean, std]}");
     }
     const std::string kind = reader.String(entry.second.begin()->first, path);
-    const YAML::Node parameters = entry.second.begin()->second;
+    const yaml::Node parameters = entry.second.begin()->second;
     const std::string parameters_path = path + "." + kind;
     if (kind != "uniform" && kind != "normal") {
       reader.Fail(entry.second.begin()->first, parameters_path,
@@ -280,13 +278,7 @@ SweepCase ResolveCase(const Sweep& sweep, long index) {
 
 Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& extra_set) {
   const std::string text = ReadInputFile(path, "sweep file", kMaxSweepBytes);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw InputError(path + ":" + std::to_string(error.mark.line + 1) + ":" +
-                     std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.msg);
-  }
+  const yaml::Node root = LoadYaml(text, path);
   const YamlReader reader(path);
   if (!root || root.IsNull()) throw InputError(path + ": the sweep file is empty");
   reader.CheckKeys(
@@ -296,7 +288,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
   sweep.source_path = path;
   sweep.name = root["name"] ? reader.String(root["name"], "name") : fs::path(path).stem().string();
 
-  const YAML::Node scene = reader.Require(root, "", "scene");
+  const yaml::Node scene = reader.Require(root, "", "scene");
   fs::path scene_path = reader.String(scene, "scene");
   if (scene_path.is_relative()) scene_path = fs::path(path).parent_path() / scene_path;
   sweep.scene_path = fs::absolute(scene_path).lexically_normal().string();
@@ -306,7 +298,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
     reader.Fail(scene, "scene", error.what());
   }
   sweep.scene_hash = Fnv1a64(sweep.scene_text);
-  if (const YAML::Node hash = root["scene_hash"]) {
+  if (const yaml::Node hash = root["scene_hash"]) {
     // A resolved sweep (DIR/sweep.yaml) records the scene it was made for.
     if (reader.String(hash, "scene_hash") != sweep.scene_hash) {
       reader.Fail(hash, "scene_hash",
@@ -315,7 +307,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
     }
   }
 
-  if (const YAML::Node backends = root["backends"]) {
+  if (const yaml::Node backends = root["backends"]) {
     if (!backends.IsSequence() || backends.size() == 0) {
       reader.Fail(backends, "backends", "expected a non-empty list, e.g. [ideal, bullet]");
     }
@@ -332,7 +324,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
       sweep.backends.push_back(name);
     }
   }
-  if (const YAML::Node set = root["set"]) ReadSet(reader, set, &sweep.set);
+  if (const yaml::Node set = root["set"]) ReadSet(reader, set, &sweep.set);
   for (const SceneOverride& change : extra_set) {
     // A later setting of the same key replaces the earlier one, at the end of the order.
     sweep.set.erase(
@@ -341,11 +333,11 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
         sweep.set.end());
     sweep.set.push_back(change);
   }
-  if (const YAML::Node grid = root["grid"]) ReadGrid(reader, grid, &sweep.grid);
-  if (const YAML::Node templates = root["template"]) {
+  if (const yaml::Node grid = root["grid"]) ReadGrid(reader, grid, &sweep.grid);
+  if (const yaml::Node templates = root["template"]) {
     ReadTemplates(reader, templates, sweep.grid, &sweep.templates);
   }
-  if (const YAML::Node random = root["random"]) ReadRandom(reader, random, &sweep);
+  if (const yaml::Node random = root["random"]) ReadRandom(reader, random, &sweep);
   if (!root["grid"] && !root["random"]) {
     reader.Fail(root, "", "nothing to sweep: give a grid, a random section, or both");
   }
@@ -360,7 +352,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
                        " is no scene key and no template uses it, so it would change nothing");
     }
   }
-  if (const YAML::Node outputs = root["outputs"]) {
+  if (const yaml::Node outputs = root["outputs"]) {
     const std::string value = reader.String(outputs, "outputs");
     if (value != "summary" && value != "logs") {
       reader.Fail(outputs, "outputs", "= " + Quoted(value) + ": expected summary or logs");

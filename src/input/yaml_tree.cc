@@ -1,0 +1,351 @@
+#include "input/yaml_tree.h"
+
+#include <yaml.h>
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace formation::yaml {
+
+struct Node::Data {
+  Type type = Type::kNull;
+  Mark mark;
+  std::string scalar;
+  std::vector<Entry> entries;  // a mapping's (key, value), or a list's (item, -)
+};
+
+namespace {
+
+const std::string& EmptyText() {
+  static const std::string empty;
+  return empty;
+}
+
+const std::vector<Entry>& NoEntries() {
+  static const std::vector<Entry> none;
+  return none;
+}
+
+// Deeper than any document of the project, and shallow enough that the recursive parts
+// (copies, destruction) never run out of stack.
+constexpr size_t kMaxDepth = 200;
+
+Mark MarkOf(const yaml_mark_t& mark) {
+  return {static_cast<int>(mark.line), static_cast<int>(mark.column)};
+}
+
+// What YAML 1.2's core schema reads as null, written plain.
+bool IsNullText(const std::string& text) {
+  return text.empty() || text == "~" || text == "null" || text == "Null" || text == "NULL";
+}
+
+}  // namespace
+
+Node Node::NewMap() {
+  auto data = std::make_shared<Data>();
+  data->type = Type::kMap;
+  return Node(std::move(data));
+}
+
+Node Node::NewScalar(std::string text, Mark mark) {
+  auto data = std::make_shared<Data>();
+  data->type = Type::kScalar;
+  data->scalar = std::move(text);
+  data->mark = mark;
+  return Node(std::move(data));
+}
+
+Node::Type Node::type() const { return data_ ? data_->type : Type::kUndefined; }
+
+const std::string& Node::Scalar() const {
+  return data_ && data_->type == Type::kScalar ? data_->scalar : EmptyText();
+}
+
+Mark Node::mark() const { return data_ ? data_->mark : Mark{}; }
+
+size_t Node::size() const {
+  return data_ && (data_->type == Type::kMap || data_->type == Type::kSequence)
+             ? data_->entries.size()
+             : 0;
+}
+
+Node Node::operator[](const std::string& key) const {
+  if (!data_ || data_->type != Type::kMap) return Node();
+  for (const Entry& entry : data_->entries) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) return entry.second;
+  }
+  return Node();
+}
+
+Node Node::operator[](size_t index) const {
+  if (!data_ || data_->type != Type::kSequence || index >= data_->entries.size()) return Node();
+  return data_->entries[index].first;
+}
+
+const std::vector<Entry>& Node::entries() const {
+  return data_ && (data_->type == Type::kMap || data_->type == Type::kSequence) ? data_->entries
+                                                                                : NoEntries();
+}
+
+void Node::Set(const std::string& key, Node value) {
+  if (!data_ || data_->type != Type::kMap) return;
+  for (Entry& entry : data_->entries) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) {
+      entry.second = std::move(value);
+      return;
+    }
+  }
+  data_->entries.push_back({NewScalar(key), std::move(value)});
+}
+
+void Node::SetItem(size_t index, Node value) {
+  if (!data_ || data_->type != Type::kSequence || index >= data_->entries.size()) return;
+  data_->entries[index].first = std::move(value);
+}
+
+void Node::Remove(const std::string& key) {
+  if (!data_ || data_->type != Type::kMap) return;
+  std::vector<Entry>& entries = data_->entries;
+  std::vector<Entry> kept;
+  kept.reserve(entries.size());
+  for (Entry& entry : entries) {
+    if (!(entry.first.IsScalar() && entry.first.Scalar() == key)) kept.push_back(std::move(entry));
+  }
+  entries = std::move(kept);
+}
+
+Node Node::Clone() const {
+  if (!data_) return Node();
+  auto data = std::make_shared<Data>(*data_);
+  for (Entry& entry : data->entries) {
+    entry.first = entry.first.Clone();
+    entry.second = entry.second.Clone();
+  }
+  return Node(std::move(data));
+}
+
+// Builds the tree from libyaml's events.
+class TreeBuilder {
+ public:
+  static std::shared_ptr<Node::Data> Make(Node::Type type, const yaml_mark_t& mark) {
+    auto data = std::make_shared<Node::Data>();
+    data->type = type;
+    data->mark = MarkOf(mark);
+    return data;
+  }
+  static Node Wrap(std::shared_ptr<Node::Data> data) { return Node(std::move(data)); }
+  static std::vector<Entry>& EntriesOf(Node& node) { return node.data_->entries; }
+  static bool IsMapNode(const Node& node) { return node.data_->type == Node::Type::kMap; }
+};
+
+bool Parse(const std::string& text, Node* root, ParseError* error) {
+  yaml_parser_t parser;
+  yaml_parser_initialize(&parser);
+  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
+                               text.size());
+  struct Open {
+    Node node;
+    bool key_next = true;  // a mapping's next node is a key
+  };
+  std::vector<Open> open;
+  std::map<std::string, Node> anchors;
+  std::vector<Node> pending_keys;  // keys whose values come next, innermost last
+  bool done = false, ok = true;
+  *root = Node();
+  // Adds a finished node to the collection it is in, or makes it the document.
+  const auto add = [&](Node node) {
+    if (open.empty()) {
+      if (!*root) *root = node;
+      return;
+    }
+    Open& parent = open.back();
+    std::vector<Entry>& entries = TreeBuilder::EntriesOf(parent.node);
+    if (!TreeBuilder::IsMapNode(parent.node)) {
+      entries.push_back({std::move(node), Node()});
+    } else if (parent.key_next) {
+      pending_keys.push_back(std::move(node));
+      parent.key_next = false;
+    } else {
+      entries.push_back({std::move(pending_keys.back()), std::move(node)});
+      pending_keys.pop_back();
+      parent.key_next = true;
+    }
+  };
+  while (!done) {
+    yaml_event_t event;
+    if (!yaml_parser_parse(&parser, &event)) {
+      error->mark = MarkOf(parser.problem_mark);
+      error->problem = parser.problem ? parser.problem : "not valid YAML";
+      if (parser.context) error->problem = std::string(parser.context) + ": " + error->problem;
+      ok = false;
+      break;
+    }
+    const auto anchor_of = [](const yaml_char_t* anchor) {
+      return anchor ? std::string(reinterpret_cast<const char*>(anchor)) : std::string();
+    };
+    switch (event.type) {
+      case YAML_SCALAR_EVENT: {
+        std::string value(reinterpret_cast<const char*>(event.data.scalar.value),
+                          event.data.scalar.length);
+        const bool plain = event.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+        const bool null = plain && IsNullText(value) && !event.data.scalar.tag;
+        auto data = TreeBuilder::Make(null ? Node::Type::kNull : Node::Type::kScalar,
+                                      event.start_mark);
+        if (!null) data->scalar = std::move(value);
+        Node node = TreeBuilder::Wrap(std::move(data));
+        const std::string anchor = anchor_of(event.data.scalar.anchor);
+        if (!anchor.empty()) anchors[anchor] = node;
+        add(std::move(node));
+        break;
+      }
+      case YAML_ALIAS_EVENT: {
+        const auto found = anchors.find(anchor_of(event.data.alias.anchor));
+        if (found == anchors.end()) {
+          error->mark = MarkOf(event.start_mark);
+          error->problem = "unknown anchor *" + anchor_of(event.data.alias.anchor);
+          ok = false;
+          done = true;
+        } else {
+          add(found->second);
+        }
+        break;
+      }
+      case YAML_SEQUENCE_START_EVENT:
+      case YAML_MAPPING_START_EVENT: {
+        const bool map = event.type == YAML_MAPPING_START_EVENT;
+        if (open.size() >= kMaxDepth) {
+          error->mark = MarkOf(event.start_mark);
+          error->problem = "nested more than " + std::to_string(kMaxDepth) + " levels deep";
+          ok = false;
+          done = true;
+          break;
+        }
+        Node node = TreeBuilder::Wrap(
+            TreeBuilder::Make(map ? Node::Type::kMap : Node::Type::kSequence, event.start_mark));
+        const std::string anchor =
+            anchor_of(map ? event.data.mapping_start.anchor : event.data.sequence_start.anchor);
+        if (!anchor.empty()) anchors[anchor] = node;
+        open.push_back({std::move(node), true});
+        break;
+      }
+      case YAML_SEQUENCE_END_EVENT:
+      case YAML_MAPPING_END_EVENT: {
+        Node node = std::move(open.back().node);
+        open.pop_back();
+        add(std::move(node));
+        break;
+      }
+      case YAML_DOCUMENT_END_EVENT:
+      case YAML_STREAM_END_EVENT:
+        done = true;  // the first document only
+        break;
+      default:
+        break;
+    }
+    yaml_event_delete(&event);
+  }
+  yaml_parser_delete(&parser);
+  if (ok && !*root) *root = TreeBuilder::Wrap(TreeBuilder::Make(Node::Type::kNull, {}));  // empty
+  return ok;
+}
+
+namespace {
+
+void AppendFlow(const Node& node, std::string* out) {
+  switch (node.type()) {
+    case Node::Type::kUndefined:
+    case Node::Type::kNull:
+      *out += "~";
+      return;
+    case Node::Type::kScalar: {
+      const std::string& text = node.Scalar();
+      bool plain = !text.empty() && !IsNullText(text) && text[0] != '-' && text[0] != '.';
+      double number = 0.0;
+      plain = plain || DecodeNumber(text, &number);
+      for (const char c : text) {
+        plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' ||
+                          c == '-' || c == '+');
+      }
+      if (plain) {
+        *out += text;
+        return;
+      }
+      *out += '"';
+      for (const char c : text) {
+        const auto byte = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\') {
+          *out += '\\';
+          *out += c;
+        } else if (byte < 0x20 || byte == 0x7f) {
+          char escape[8];
+          std::snprintf(escape, sizeof(escape), "\\x%02X", byte);
+          *out += escape;
+        } else {
+          *out += c;
+        }
+      }
+      *out += '"';
+      return;
+    }
+    case Node::Type::kSequence:
+    case Node::Type::kMap: {
+      const bool map = node.IsMap();
+      *out += map ? '{' : '[';
+      bool first = true;
+      for (const Entry& entry : node) {
+        if (!first) *out += ", ";
+        first = false;
+        AppendFlow(entry.first, out);
+        if (map) {
+          *out += ": ";
+          AppendFlow(entry.second, out);
+        }
+      }
+      *out += map ? '}' : ']';
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::string FlowText(const Node& node) {
+  std::string text;
+  AppendFlow(node, &text);
+  return text;
+}
+
+bool DecodeNumber(const std::string& text, double* value) {
+  if (text == ".inf" || text == ".Inf" || text == ".INF" || text == "+.inf" || text == "+.Inf" ||
+      text == "+.INF") {
+    *value = HUGE_VAL;
+    return true;
+  }
+  if (text == "-.inf" || text == "-.Inf" || text == "-.INF") {
+    *value = -HUGE_VAL;
+    return true;
+  }
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") {
+    *value = NAN;
+    return true;
+  }
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  // Digits, a point or a sign first: from_chars also reads "inf" and "nan", which YAML does not.
+  if (begin == end || !(std::isdigit(static_cast<unsigned char>(*begin)) || *begin == '-' ||
+                        *begin == '.')) {
+    return false;
+  }
+  double parsed = 0.0;
+  const auto result = std::from_chars(begin, end, parsed);
+  if (result.ptr != end || result.ec == std::errc::invalid_argument) return false;
+  if (result.ec == std::errc::result_out_of_range) return false;
+  *value = parsed;
+  return true;
+}
+
+}  // namespace formation::yaml
