@@ -25,22 +25,21 @@ target_link_libraries(formation_common PRIVATE Threads::Threads)
 formation_set_warnings(formation_common)
 
 # Reading input files: expressions in t (muParser) and YAML with file/line/key messages.
-add_library(formation_input input/expression.cc input/yaml_limits.cc input/yaml_merge.cc
-            input/yaml_tree.cc)
+add_library(formation_input input/expression.cc input/yaml_merge.cc input/yaml_tree.cc)
 find_package(PkgConfig REQUIRED)
-# libyaml streams a document for its limits before yaml-cpp builds it (input/yaml_limits.h).
+# libyaml parses every YAML document into input/yaml_tree.h.
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
-target_link_libraries(formation_input PUBLIC formation_common yaml-cpp
+target_link_libraries(formation_input PUBLIC formation_common
                       PRIVATE muparser::muparser PkgConfig::LIBYAML)
 formation_set_warnings(formation_input)
 
 add_library(formation_scene scene/scene_loader.cc scene/overrides.cc)
-target_link_libraries(formation_scene PUBLIC formation_input PRIVATE yaml-cpp)
+target_link_libraries(formation_scene PUBLIC formation_input)
 formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
 add_library(formation_model model/mesh.cc model/robot_model.cc)
-target_link_libraries(formation_model PUBLIC formation_input PRIVATE yaml-cpp tinyobjloader::tinyobjloader)
+target_link_libraries(formation_model PUBLIC formation_input PRIVATE tinyobjloader::tinyobjloader)
 formation_set_warnings(formation_model)
 
 # Types shared by the formation layer, the backends and the renderer: robot states and

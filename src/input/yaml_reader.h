@@ -38,13 +38,15 @@ inline int EditDistance(const std::string& a, const std::string& b) {
 }
 
 /// The first document of `text` (read from `source`). Throws InputError
-/// ("SOURCE:LINE:COL: not valid YAML: ...") for text that is not YAML.
-inline yaml::Node LoadYaml(const std::string& text, const std::string& source) {
+/// ("SOURCE:LINE:COL: not valid YAML: ...") for text that is not YAML or passes `limits`.
+inline yaml::Node LoadYaml(const std::string& text, const std::string& source,
+                           const yaml::Limits* limits = nullptr) {
   yaml::Node root;
   yaml::ParseError error;
-  if (!yaml::Parse(text, &root, &error)) {
+  if (!yaml::Parse(text, &root, &error, limits)) {
     throw InputError(source + ":" + std::to_string(error.mark.line + 1) + ":" +
-                     std::to_string(error.mark.column + 1) + ": not valid YAML: " + error.problem);
+                     std::to_string(error.mark.column + 1) + ": " +
+                     (error.limit ? "" : "not valid YAML: ") + error.problem);
   }
   return root;
 }

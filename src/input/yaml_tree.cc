@@ -141,7 +141,7 @@ class TreeBuilder {
   static bool IsMapNode(const Node& node) { return node.data_->type == Node::Type::kMap; }
 };
 
-bool Parse(const std::string& text, Node* root, ParseError* error) {
+bool Parse(const std::string& text, Node* root, ParseError* error, const Limits* limits) {
   yaml_parser_t parser;
   yaml_parser_initialize(&parser);
   yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
@@ -149,12 +149,36 @@ bool Parse(const std::string& text, Node* root, ParseError* error) {
   struct Open {
     Node node;
     bool key_next = true;  // a mapping's next node is a key
+    bool counted = false;  // limits->list_key's value: its entries are counted
+  };
+  long counted_entries = 0, nodes = 0;
+  const auto refuse = [&](const yaml_mark_t& mark, const std::string& problem) {
+    error->mark = MarkOf(mark);
+    error->problem = problem;
+    error->limit = true;
+    return false;
   };
   std::vector<Open> open;
   std::map<std::string, Node> anchors;
   std::vector<Node> pending_keys;  // keys whose values come next, innermost last
   bool done = false, ok = true;
   *root = Node();
+  // Checks the limits for a node about to start at `mark`: false when one is passed.
+  const auto within_limits = [&](const yaml_mark_t& mark) {
+    if (!limits) return true;
+    if (++nodes > limits->max_nodes) {
+      return refuse(mark, "the document holds more than " + std::to_string(limits->max_nodes) +
+                              " values; no scene is this large");
+    }
+    if (open.empty()) return true;
+    const Open& parent = open.back();
+    const bool is_value = !TreeBuilder::IsMapNode(parent.node) || !parent.key_next;
+    if (parent.counted && is_value && ++counted_entries > limits->max_entries) {
+      return refuse(mark, limits->list_key + ": lists more than " +
+                              std::to_string(limits->max_entries) + " " + limits->entries_text);
+    }
+    return true;
+  };
   // Adds a finished node to the collection it is in, or makes it the document.
   const auto add = [&](Node node) {
     if (open.empty()) {
@@ -188,6 +212,11 @@ bool Parse(const std::string& text, Node* root, ParseError* error) {
     };
     switch (event.type) {
       case YAML_SCALAR_EVENT: {
+        if (!within_limits(event.start_mark)) {
+          ok = false;
+          done = true;
+          break;
+        }
         std::string value(reinterpret_cast<const char*>(event.data.scalar.value),
                           event.data.scalar.length);
         const bool plain = event.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
@@ -202,6 +231,11 @@ bool Parse(const std::string& text, Node* root, ParseError* error) {
         break;
       }
       case YAML_ALIAS_EVENT: {
+        if (!within_limits(event.start_mark)) {
+          ok = false;
+          done = true;
+          break;
+        }
         const auto found = anchors.find(anchor_of(event.data.alias.anchor));
         if (found == anchors.end()) {
           error->mark = MarkOf(event.start_mark);
@@ -216,6 +250,11 @@ bool Parse(const std::string& text, Node* root, ParseError* error) {
       case YAML_SEQUENCE_START_EVENT:
       case YAML_MAPPING_START_EVENT: {
         const bool map = event.type == YAML_MAPPING_START_EVENT;
+        if (!within_limits(event.start_mark)) {
+          ok = false;
+          done = true;
+          break;
+        }
         if (open.size() >= kMaxDepth) {
           error->mark = MarkOf(event.start_mark);
           error->problem = "nested more than " + std::to_string(kMaxDepth) + " levels deep";
@@ -228,7 +267,11 @@ bool Parse(const std::string& text, Node* root, ParseError* error) {
         const std::string anchor =
             anchor_of(map ? event.data.mapping_start.anchor : event.data.sequence_start.anchor);
         if (!anchor.empty()) anchors[anchor] = node;
-        open.push_back({std::move(node), true});
+        // The value of the top-level key limits->list_key.
+        const bool counted = limits && open.size() == 1 && TreeBuilder::IsMapNode(open[0].node) &&
+                             !open[0].key_next && !pending_keys.empty() &&
+                             pending_keys.back().Scalar() == limits->list_key;
+        open.push_back({std::move(node), true, counted});
         break;
       }
       case YAML_SEQUENCE_END_EVENT:

@@ -85,15 +85,26 @@ struct Entry {
   operator const Node&() const { return first; }  // a list's item
 };
 
-/// A document that is not valid YAML: where and why (libyaml's words).
+/// A document that is not valid YAML, or passes a limit: where and why (libyaml's words).
 struct ParseError {
   Mark mark;
   std::string problem;
+  bool limit = false;  ///< valid YAML, but past a Limits
+};
+
+/// What a document may hold, checked while it is read, so that a refusal costs what was read
+/// up to there: a tree of 10^6 robots takes seconds and gigabytes to build before it could be
+/// counted.
+struct Limits {
+  std::string list_key;  ///< the top-level key whose entries are counted ("followers")
+  long max_entries = 0;  ///< entries under it at most (a list's items or a mapping's keys)
+  long max_nodes = 0;    ///< scalars, lists and mappings in the document at most
+  std::string entries_text;  ///< after "lists more than N ", e.g. "robots; at most ..."
 };
 
 /// Parses the first document of `text`; a null node for an empty one. Returns false and
-/// `*error` for text that is not YAML.
-bool Parse(const std::string& text, Node* root, ParseError* error);
+/// `*error` for text that is not YAML or passes `limits`.
+bool Parse(const std::string& text, Node* root, ParseError* error, const Limits* limits = nullptr);
 
 /// The node as one line of flow YAML that Parse reads back to the same tree ("{a: 1, b: [x,
 /// \"2*sin(t)\"]}"): scalars plain when they are simple words or numbers, else quoted.

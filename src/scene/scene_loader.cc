@@ -20,7 +20,6 @@
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "input/expression.h"
-#include "input/yaml_limits.h"
 #include "input/yaml_merge.h"
 #include "input/yaml_reader.h"
 #include "scene/yaml_overrides.h"
@@ -750,14 +749,13 @@ namespace {
 // The document with its merge keys resolved; `origins` gets where merged values are written.
 yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
                         std::map<std::string, std::string>* origins) {
-  DocumentLimits limits;
+  yaml::Limits limits;
   limits.list_key = "followers";
   limits.max_entries = static_cast<long>(kMaxFollowers);
   limits.entries_text = kTooManyFollowers;
   // The fullest follower entry (every section, expressions) is about 60 values.
   limits.max_nodes = static_cast<long>(kMaxFollowers) * 80;
-  CheckDocumentLimits(yaml_text, source_name, limits);
-  yaml::Node root = LoadYaml(yaml_text, source_name);
+  yaml::Node root = LoadYaml(yaml_text, source_name, &limits);
   ResolveMergeKeys(root, source_name, origins);
   // Top-level keys starting with "x-" hold what merge keys refer to (x-follower: &follower
   // {...}), as in Docker Compose files; they are not scene keys.
