@@ -756,7 +756,8 @@ yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_
   // The fullest follower entry (every section, expressions) is about 60 values.
   limits.max_nodes = static_cast<long>(kMaxFollowers) * 80;
   yaml::Node root = LoadYaml(yaml_text, source_name, &limits);
-  ResolveMergeKeys(root, source_name, origins);
+  // Merging walks every node; a document without "<<" has nothing to merge.
+  if (yaml_text.find("<<") != std::string::npos) ResolveMergeKeys(root, source_name, origins);
   // Top-level keys starting with "x-" hold what merge keys refer to (x-follower: &follower
   // {...}), as in Docker Compose files; they are not scene keys.
   if (root.IsMap()) {
