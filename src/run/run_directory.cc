@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "common/output_file.h"
 #include "run/backends.h"
 
@@ -308,23 +309,6 @@ std::string HostName() {
   char name[256] = {};
   if (::gethostname(name, sizeof(name) - 1) != 0) return "";
   return name;
-}
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof(escaped), "\\u%04x", c);
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 // The value of "key" in the one-line JSON object unfinished.json holds; "" when missing.
