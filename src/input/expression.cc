@@ -27,10 +27,18 @@ void Compile(const std::string& text, double* t, mu::Parser* parser) {
   parser->Eval();
 }
 
+std::string TooLong(const std::string& text) {
+  return "is " + std::to_string(text.size()) + " characters long; an expression has at most " +
+         std::to_string(kMaxExpressionLength);
+}
+
 }  // namespace
 
 Expression::Expression(const std::string& text, const std::string& context)
     : impl_(std::make_unique<Impl>()), text_(text) {
+  if (text.size() > kMaxExpressionLength) {
+    throw InputError(context + " = " + Quoted(text) + ": " + TooLong(text));
+  }
   try {
     Compile(text, &impl_->t, &impl_->parser);
     is_constant_ = impl_->parser.GetUsedVar().empty();
@@ -59,6 +67,7 @@ void CheckExpression(const std::string& text, const std::string& context) {
 }
 
 std::string ExpressionError(const std::string& text) {
+  if (text.size() > kMaxExpressionLength) return TooLong(text);
   double t = 0.0;
   mu::Parser parser;
   try {

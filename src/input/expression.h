@@ -2,10 +2,15 @@
 // A scalar function of time written by the user, e.g. "-5*sin(t/5)". Parsed by muParser:
 // the usual operators and functions, the variable t [s] and the constants pi and e.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
 namespace formation {
+
+/// The longest expression text read: a piecewise path of a few hundred pieces fits, and
+/// muParser never compiles a document-sized one.
+constexpr size_t kMaxExpressionLength = 10000;
 
 /// A compiled expression in the single variable t.
 class Expression {
