@@ -103,7 +103,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(BackendNameList()));
   run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)")
       ->check(kNotEmpty);
-  run_app->add_flag("--force", run.force, "Overwrite a run directory that already holds a run");
+  run_app->add_flag("--force", run.force,
+                    "Replace the run (or the unfinished run of a killed process) the directory "
+                    "holds: exactly the files formation wrote there; any other file is refused");
   run_app
       ->add_option("--threads", run.threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
@@ -155,7 +157,9 @@ int main(int argc, char** argv) {
       ->add_option("--out", compare.out_dir,
                    "Comparison directory (default: runs/<scene file stem>_compare)")
       ->check(kNotEmpty);
-  compare_app->add_flag("--force", compare.force, "Overwrite an existing comparison");
+  compare_app->add_flag("--force", compare.force,
+                        "Replace the comparison the directory holds (only the files formation "
+                        "wrote there)");
   compare_app
       ->add_option("--threads", compare.threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
