@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <regex>
 #include <set>
 #include <string>
 
@@ -30,19 +29,22 @@ const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
 
 int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 
+// The text between `open` and the next `close` after it in `text`, or "".
+std::string Between(const std::string& text, const std::string& open, char close) {
+  const size_t start = text.find(open);
+  if (start == std::string::npos) return "";
+  const size_t end = text.find(close, start + open.size());
+  return end == std::string::npos ? "" : text.substr(start + open.size(), end - start - open.size());
+}
+
 // The hash scene.yaml's first line gives its source ("... (fnv1a64:...)").
 std::string SceneYamlHash(const fs::path& dir) {
-  const std::string text = ReadFile(dir / "scene.yaml");
-  std::smatch match;
-  if (!std::regex_search(text, match, std::regex(R"(\((fnv1a64:[0-9a-f]+)\))"))) return "";
-  return match[1];
+  const std::string hash = Between(ReadFile(dir / "scene.yaml"), "(fnv1a64:", ')');
+  return hash.empty() ? "" : "fnv1a64:" + hash;
 }
 
 std::string SummaryField(const fs::path& dir, const std::string& key) {
-  const std::string text = ReadFile(dir / "summary.json");
-  std::smatch match;
-  if (!std::regex_search(text, match, std::regex("\"" + key + "\": \"([^\"]*)\""))) return "";
-  return match[1];
+  return Between(ReadFile(dir / "summary.json"), "\"" + key + "\": \"", '"');
 }
 
 std::set<std::string> Names(const fs::path& dir) {
