@@ -89,11 +89,16 @@ class YamlReader {
   void CheckKeys(const yaml::Node& node, const std::string& path,
                  const std::vector<std::string>& allowed) const {
     RequireMap(node, path);
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) Fail(entry.first, path, "keys must be plain names");
-      const std::string key = entry.first.Scalar();
-      if (!seen.insert(key).second) Fail(entry.first, Join(path, key), "duplicate key");
+    const std::vector<yaml::Entry>& entries = node.entries();
+    for (size_t i = 0; i < entries.size(); ++i) {
+      const yaml::Node& key_node = entries[i].first;
+      if (!key_node.IsScalar()) Fail(key_node, path, "keys must be plain names");
+      const std::string& key = key_node.Scalar();
+      // Mappings are a handful of keys: a scan of the earlier ones costs less than a set, which
+      // a scene of 10^4 robots notices.
+      for (size_t j = 0; j < i; ++j) {
+        if (entries[j].first.Scalar() == key) Fail(key_node, Join(path, key), "duplicate key");
+      }
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string best;
       int best_distance = 3;
@@ -103,7 +108,7 @@ class YamlReader {
       }
       std::string known;
       for (const std::string& candidate : allowed) known += (known.empty() ? "" : ", ") + candidate;
-      Fail(entry.first, Join(path, key),
+      Fail(key_node, Join(path, key),
            "unknown key" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
                "; allowed here: " + known);
     }

@@ -657,6 +657,8 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOver
                 "lists " + std::to_string(followers.size()) + " " + kTooManyFollowers);
   }
   std::vector<yaml::Node> follows_nodes(1);
+  scene.robots.reserve(followers.size() + 1);
+  follows_nodes.reserve(followers.size() + 1);
   for (size_t i = 0; i < followers.size(); ++i) {
     const yaml::Node entry = followers[i];
     const std::string entry_path = "followers[" + std::to_string(i) + "]";
@@ -680,7 +682,7 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOver
     if (const yaml::Node follows = entry["follows"]) {
       follower.follows = reader.String(follows, entry_path + ".follows");
     }
-    scene.robots.push_back(follower);
+    scene.robots.push_back(std::move(follower));
   }
   CheckFormationGraph(reader, scene, follows_nodes);
   // Dependency order, so that each level of the formation is one contiguous range. Robots
