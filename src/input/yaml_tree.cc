@@ -316,21 +316,7 @@ void AppendFlow(const Node& node, std::string* out) {
         *out += text;
         return;
       }
-      *out += '"';
-      for (const char c : text) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (c == '"' || c == '\\') {
-          *out += '\\';
-          *out += c;
-        } else if (byte < 0x20 || byte == 0x7f) {
-          char escape[8];
-          std::snprintf(escape, sizeof(escape), "\\x%02X", byte);
-          *out += escape;
-        } else {
-          *out += c;
-        }
-      }
-      *out += '"';
+      *out += DoubleQuoted(text);
       return;
     }
     case Node::Type::kSequence:
@@ -354,6 +340,30 @@ void AppendFlow(const Node& node, std::string* out) {
 }
 
 }  // namespace
+
+std::string DoubleQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof(escape), "\\x%02X", byte);
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
 
 std::string FlowText(const Node& node) {
   std::string text;

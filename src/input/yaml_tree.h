@@ -106,6 +106,10 @@ struct Limits {
 /// `*error` for text that is not YAML or passes `limits`.
 bool Parse(const std::string& text, Node* root, ParseError* error, const Limits* limits = nullptr);
 
+/// `text` as a YAML double-quoted scalar: quotes and backslashes escaped, line breaks and tabs
+/// as \n \r \t, other control characters as \xNN.
+std::string DoubleQuoted(const std::string& text);
+
 /// The node as one line of flow YAML that Parse reads back to the same tree ("{a: 1, b: [x,
 /// \"2*sin(t)\"]}"): scalars plain when they are simple words or numbers, else quoted.
 std::string FlowText(const Node& node);

@@ -856,27 +856,7 @@ class ResolvedWriter {
   }
   void Quoted(const std::string& value) {
     Value();
-    text_ += '"';
-    for (const char c : value) {
-      const auto byte = static_cast<unsigned char>(c);
-      if (c == '"' || c == '\\') {
-        text_ += '\\';
-        text_ += c;
-      } else if (c == '\n') {
-        text_ += "\\n";
-      } else if (c == '\t') {
-        text_ += "\\t";
-      } else if (c == '\r') {
-        text_ += "\\r";
-      } else if (byte < 0x20 || byte == 0x7f) {
-        char escape[8];
-        std::snprintf(escape, sizeof(escape), "\\x%02X", byte);
-        text_ += escape;
-      } else {
-        text_ += c;
-      }
-    }
-    text_ += '"';
+    text_ += yaml::DoubleQuoted(value);
   }
   void Plain(const std::string& value) {
     Value();
