@@ -33,7 +33,7 @@ target_link_libraries(formation_input PUBLIC formation_common
                       PRIVATE muparser::muparser PkgConfig::LIBYAML)
 formation_set_warnings(formation_input)
 
-add_library(formation_scene scene/scene_loader.cc scene/overrides.cc)
+add_library(formation_scene scene/scene_loader.cc scene/overrides.cc scene/law_schema.cc)
 target_link_libraries(formation_scene PUBLIC formation_input)
 formation_set_warnings(formation_scene)
 
@@ -48,8 +48,9 @@ add_library(formation_core core/reference_path.cc core/disturbance.cc core/obsta
 target_link_libraries(formation_core PUBLIC formation_scene)
 formation_set_warnings(formation_core)
 
-add_library(formation_control formation/sliding_mode.cc)
-target_link_libraries(formation_control PUBLIC formation_core)
+add_library(formation_control formation/targets.cc formation/sliding_mode.cc formation/kanayama.cc
+                              formation/laws.cc formation/formation_controller.cc)
+target_link_libraries(formation_control PUBLIC formation_core PRIVATE ${CMAKE_DL_LIBS})
 formation_set_warnings(formation_control)
 
 add_library(formation_plant plant/ideal_plant.cc)

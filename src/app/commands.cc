@@ -14,7 +14,7 @@
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "formation_version.h"
 #include "render/frame_recorder.h"
 #include "run/backends.h"
@@ -95,6 +95,8 @@ int ExitCodeOf(RunStatus status) {
       return kExitInterrupted;
     case RunStatus::kWriteFailed:
       return kExitWriteFailed;
+    case RunStatus::kError:
+      return kExitBadInput;  // the user's law is at fault, like a bad scene
   }
   return kExitUnstable;
 }

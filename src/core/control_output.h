@@ -12,15 +12,29 @@ namespace formation {
 /// What each follower knew of the robot it follows at one instant (FollowedRobot, one array
 /// per field, indexed by the follower). Unused for the leader.
 struct FollowedStates {
-  std::vector<double> x, y, v, theta;  ///< [m], [m], [m/s], [rad]
-  std::vector<double> v_dot;           ///< [m/s²]
-  std::vector<double> heading_rate;    ///< [rad/s]
-  std::vector<double> age;             ///< how long ago the message used was sent [s]
+  std::vector<double> x, y, v, theta;   ///< [m], [m], [m/s], [rad]
+  std::vector<double> v_cmd, theta_cmd;  ///< its command (Vc, θc) [m/s], [rad]
+  std::vector<double> v_dot;             ///< [m/s²]
+  std::vector<double> heading_rate;      ///< [rad/s]
+  std::vector<double> age;               ///< how long ago the message used was sent [s]
 
   void Resize(int count) {
-    for (std::vector<double>* field : {&x, &y, &v, &theta, &v_dot, &heading_rate, &age}) {
+    for (std::vector<double>* field :
+         {&x, &y, &v, &theta, &v_cmd, &theta_cmd, &v_dot, &heading_rate, &age}) {
       field->assign(count, 0.0);
     }
+  }
+};
+
+/// Each robot's slot target at one instant: p_d, ṗ_d, p̈_d (world frame), the same for every
+/// law (one array per field, indexed by robot).
+struct SlotTargets {
+  std::vector<double> x, y;    ///< p_d [m]
+  std::vector<double> vx, vy;  ///< ṗ_d [m/s]
+  std::vector<double> ax, ay;  ///< p̈_d [m/s²]
+
+  void Resize(int count) {
+    for (std::vector<double>* field : {&x, &y, &vx, &vy, &ax, &ay}) field->assign(count, 0.0);
   }
 };
 
@@ -39,13 +53,14 @@ struct ControlOutput {
   std::vector<double> y_ref;         ///< desired y [m]
   std::vector<double> vbar_sign;     ///< sign of the V̄ each robot used (±1)
   std::vector<double> heading_rate;  ///< the θ̇ each robot measured and broadcast [rad/s]
+  SlotTargets targets;               ///< what each law tracked (x_ref, y_ref are p_d)
   FollowedStates followed;
   Perception perceived;
 
   void Resize(int count) {
     commands.Resize(count), x_ref.assign(count, 0.0), y_ref.assign(count, 0.0);
     vbar_sign.assign(count, 1.0), heading_rate.assign(count, 0.0);
-    followed.Resize(count);
+    targets.Resize(count), followed.Resize(count);
   }
 };
 

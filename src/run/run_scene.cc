@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "common/output_file.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "run/backends.h"
 #include "run/run_directory.h"
 #include "scene/scene_loader.h"

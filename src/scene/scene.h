@@ -39,8 +39,11 @@ enum class Direction {
   kForward,  ///< Vc ≥ 0 and V̄ = max(V, ε): a robot that must not reverse
 };
 
-/// Gains of the sliding-mode law of NOTES.md ("controller:" in a scene).
+/// The formation law of a robot and its gains ("controller:" in a scene). `law` picks the law
+/// (scene/law_schema.h); the typed fields below `law` are the sliding-mode law's, v_min to
+/// direction every law's, and `params` any other law's own keys.
 struct ControllerParams {
+  std::string law = "sliding_mode";  ///< controller.law: a name in LawSchemas()
   double lambda = 5.0;  ///< sliding-surface slope λ = λx = λy [1/s], > 0
   double k = 4.0;       ///< switching gain k = kx = ky [m/s²], >= 0
   SwitchFunction switch_function = SwitchFunction::kTanh;  ///< σ
@@ -50,6 +53,9 @@ struct ControllerParams {
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
   LowSpeed low_speed = LowSpeed::kPaper;                       ///< direction of V̄ while |V| < ε
   Direction direction = Direction::kBoth;                      ///< may the robot reverse
+  /// The values of a law's own keys, in the order of its LawSchema::keys (empty for
+  /// sliding_mode).
+  std::vector<double> params;
 };
 
 /// "paper" or "hysteresis".

@@ -22,6 +22,7 @@
 #include "input/expression.h"
 #include "input/yaml_merge.h"
 #include "input/yaml_reader.h"
+#include "scene/law_schema.h"
 #include "scene/yaml_overrides.h"
 
 namespace formation {
@@ -192,25 +193,85 @@ void ReadLag(const YamlReader& reader, const yaml::Node& node, const std::string
   reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate, "in (0, 1e6] 1/s");
 }
 
+// Reads a controller block for a robot whose law so far is controller->law (the scene-wide
+// one, for a robot's own block). A block that names another law starts that law's own keys
+// from their defaults; the shared keys (v_min, ...) stay as inherited.
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                     ControllerParams* controller) {
-  reader.CheckKeys(node, path,
-                   {"lambda", "k", "switch", "switch_slope", "v_min", "v_max", "omega_max",
-                    "low_speed", "direction"});
-  reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
-  reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
-  reader.OptionalChoice(node, path, "switch",
-                        {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
-                        &controller->switch_function);
-  reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
-                        "in (0, 1e6] s/m");
+  reader.RequireMap(node, path);
+  if (const yaml::Node law = node["law"]) {
+    const std::string name = reader.String(law, path + ".law");
+    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name);
+    if (!schema) {
+      reader.Fail(law, path + ".law",
+                  "= " + Quoted(name) + ": unknown law; available: " + LawNames());
+    }
+    if (name != controller->law) {
+      const ControllerParams fresh;
+      controller->lambda = fresh.lambda, controller->k = fresh.k;
+      controller->switch_function = fresh.switch_function;
+      controller->switch_slope = fresh.switch_slope, controller->low_speed = fresh.low_speed;
+      controller->params.clear();
+      for (const LawKey& key : schema->keys) controller->params.push_back(key.default_value);
+      controller->law = name;
+    }
+  }
+  const std::shared_ptr<const LawSchema> schema = FindLawSchema(controller->law);
+  if (!schema) reader.Fail(node, path, "law " + Quoted(controller->law) + " is not registered");
+  const bool sliding_mode = controller->law == kSlidingModeLaw;
+  std::vector<std::string> own = sliding_mode ? SlidingModeKeys() : std::vector<std::string>();
+  for (const LawKey& key : schema->keys) own.push_back(key.name);
+  std::vector<std::string> allowed = {"law"};
+  allowed.insert(allowed.end(), own.begin(), own.end());
+  allowed.insert(allowed.end(), SharedLawKeys().begin(), SharedLawKeys().end());
+  // A key of another law is a mistake about which law the robot runs, not a typo.
+  for (const yaml::Entry& entry : node.entries()) {
+    if (!entry.first.IsScalar()) continue;
+    const std::string& key = entry.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string other;
+    const std::vector<std::string>& sliding_keys = SlidingModeKeys();
+    if (std::find(sliding_keys.begin(), sliding_keys.end(), key) != sliding_keys.end()) {
+      other = kSlidingModeLaw;
+    }
+    for (const LawSchema& each : LawSchemas()) {
+      for (const LawKey& each_key : each.keys) {
+        if (other.empty() && each_key.name == key) other = each.name;
+      }
+    }
+    if (other.empty()) continue;
+    std::string keys;
+    for (const std::string& name : own) keys += (keys.empty() ? "" : ", ") + name;
+    reader.Fail(entry.first, YamlReader::Join(path, key),
+                "is a key of law " + other + ", not of law " + controller->law +
+                    " (which this robot uses; its own keys: " +
+                    (keys.empty() ? std::string("none") : keys) +
+                    "; every law's: v_min, v_max, omega_max, direction)");
+  }
+  reader.CheckKeys(node, path, allowed);
+  if (sliding_mode) {
+    reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
+    reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
+    reader.OptionalChoice(node, path, "switch",
+                          {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
+                          &controller->switch_function);
+    reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
+                          "in (0, 1e6] s/m");
+    reader.OptionalChoice(node, path, "low_speed",
+                          {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
+                          &controller->low_speed);
+  }
+  controller->params.resize(schema->keys.size());
+  for (size_t i = 0; i < schema->keys.size(); ++i) {
+    const LawKey& key = schema->keys[i];
+    reader.OptionalNumber(
+        node, path, key.name, &controller->params[i],
+        [&key](double v) { return WithinBounds(key, v); }, LawKeyBounds(key));
+  }
   reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
   reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
   reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kRate,
                         "in (0, 1e6] rad/s");
-  reader.OptionalChoice(node, path, "low_speed",
-                        {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
-                        &controller->low_speed);
   reader.OptionalChoice(node, path, "direction",
                         {{"both", Direction::kBoth}, {"forward", Direction::kForward}},
                         &controller->direction);
@@ -1032,14 +1093,21 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     const ControllerParams& c = spec.controller;
     out.Key(indent, "controller");
     out.Open();
-    out.Field("lambda", c.lambda);
-    out.Field("k", c.k);
-    out.PlainField("switch", c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
-    out.Field("switch_slope", c.switch_slope);
+    out.PlainField("law", c.law);
+    if (c.law == kSlidingModeLaw) {
+      out.Field("lambda", c.lambda);
+      out.Field("k", c.k);
+      out.PlainField("switch", c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
+      out.Field("switch_slope", c.switch_slope);
+    } else if (const std::shared_ptr<const LawSchema> schema = FindLawSchema(c.law)) {
+      for (size_t i = 0; i < schema->keys.size() && i < c.params.size(); ++i) {
+        out.Field(schema->keys[i].name.c_str(), c.params[i]);
+      }
+    }
     out.Field("v_min", c.v_min);
     if (std::isfinite(c.v_max)) out.Field("v_max", c.v_max);
     if (std::isfinite(c.omega_max)) out.Field("omega_max", c.omega_max);
-    out.PlainField("low_speed", LowSpeedName(c.low_speed));
+    if (c.law == kSlidingModeLaw) out.PlainField("low_speed", LowSpeedName(c.low_speed));
     out.PlainField("direction", DirectionName(c.direction));
     out.Close();
     out.Key(indent, "disturbance");

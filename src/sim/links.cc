@@ -39,6 +39,8 @@ void Links::Deliver(LevelRange range, long k, const RobotStates& sent, const Com
       received->y[i] = sent.y[l];
       received->v[i] = sent.v[l];
       received->theta[i] = sent.theta[l];
+      received->v_cmd[i] = commands.v_cmd[l];
+      received->theta_cmd[i] = commands.theta_cmd[l];
       received->v_dot[i] = lambda_v_[l] * (commands.v_cmd[l] - sent.v[l]);
       received->heading_rate[i] = heading_rates[l];
     }
@@ -80,6 +82,8 @@ void Links::Deliver(LevelRange range, long k, const RobotStates& sent, const Com
     received->y[i] = m.y;
     received->v[i] = m.v;
     received->theta[i] = m.theta;
+    received->v_cmd[i] = m.v_cmd;
+    received->theta_cmd[i] = m.theta_cmd;
     received->v_dot[i] = lambda_v_[l] * (m.v_cmd - m.v);
     received->heading_rate[i] = m.heading_rate;
   }

@@ -18,7 +18,7 @@
 #include "common/random.h"
 #include "core/control_output.h"
 #include "core/robot_state.h"
-#include "formation/sliding_mode.h"
+#include "formation/targets.h"  // LevelRange
 #include "scene/scene.h"
 
 namespace formation {

@@ -28,6 +28,8 @@ const char* RunStatusName(RunStatus status) {
       return "interrupted";
     case RunStatus::kWriteFailed:
       return "write_failed";
+    case RunStatus::kError:
+      return "error";
   }
   return "unknown";
 }

@@ -17,9 +17,10 @@ enum class RunStatus {
   kUnstable,     ///< a state or command went non-finite or diverged
   kInterrupted,  ///< stopped by SIGINT/SIGTERM/SIGHUP
   kWriteFailed,  ///< an output file could not be written (disk full, ...)
+  kError,        ///< a law failed: it threw, or a law not built in gave a non-finite command
 };
 
-/// "ok", "unstable", "interrupted", "write_failed".
+/// "ok", "unstable", "interrupted", "write_failed", "error".
 const char* RunStatusName(RunStatus status);
 
 /// A robot within this of its slot (|e|) is in it: the settling time and the comparison's

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "common/number_format.h"
 #include "formation_version.h"
@@ -165,6 +166,11 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   const bool perceiving = !sensors.exact() || !links.ideal();
   MetricsAccumulator metrics(count);
 
+  // A law that must run on one thread (a Python law) takes the whole formation with it.
+  WorkerPool* level_workers = controller.thread_safe() ? options.workers : nullptr;
+  std::mutex law_error_mutex;
+  std::string law_error;
+
   plant.Reset();
   plant.UseWorkers(options.workers);
   for (state.step = 0;; ++state.step) {
@@ -180,21 +186,35 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     // Each robot reads what the robots of earlier levels computed and writes only its own
     // elements, so the robots of one level may be computed in parts on several threads.
     std::atomic<bool> diverged{false};
+    std::atomic<bool> law_failed{false};
     plant.BeginInstant(t);
-    for (size_t level = 0; level < controller.levels().size(); ++level) {
+    for (size_t level = 0; level < controller.levels().size() && !law_failed; ++level) {
       const LevelRange range = controller.levels()[level];
-      ForEachPart(options.workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
+      ForEachPart(level_workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
         if (level > 0) {
           links.Deliver({begin, end}, k, measured, control.commands, control.heading_rate,
                         &state.links, &control.followed);
         }
-        controller.ComputeRobots(static_cast<int>(level), begin, end, t, measured, &state.memory,
-                                 &control);
+        try {
+          controller.ComputeRobots(static_cast<int>(level), begin, end, t, measured,
+                                   &state.memory, &control);
+        } catch (const LawError& error) {
+          const std::lock_guard<std::mutex> lock(law_error_mutex);
+          if (!law_failed) law_error = error.what();
+          law_failed = true;
+          return;
+        }
+        if (options.commands) options.commands(t, begin, end, &control.commands);
         plant.MeasureHeadingRates(begin, end, control.commands, t, &control.heading_rate);
         if (!sensors.exact()) sensors.MeasureRates(begin, end, &state.noise, &control.heading_rate);
         // Numerical trouble, found by the part that computed the robot (every robot once).
         if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
       });
+    }
+    if (law_failed) {
+      summary.status = RunStatus::kError;
+      summary.message = law_error;
+      break;
     }
     // Stop on numerical trouble, keeping what was logged. Which robot and variable is found
     // again on one thread, so the message does not depend on the parts.

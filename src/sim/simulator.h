@@ -7,9 +7,9 @@
 //     for each dependency level (leader first, then followers of followers):
 //       communicate: links.Deliver(...)        what each follower received from the robot it
 //                                              follows (its broadcast after computing at t_k)
-//       compute: controller.ComputeRobots(...) commands at t_k from measurements and received
-//                                              messages only (zero-order hold); each robot's
-//                                              direction s of low_speed: hysteresis
+//       compute: controller.ComputeRobots(...) slot targets, then each robot's law: commands
+//                                              at t_k from measurements and received messages
+//                                              only (zero-order hold), and the laws' memory
 //       sense:   plant.MeasureHeadingRates(...) the heading rate the level broadcasts
 //       (a level's robots in parts on RunOptions::workers, when it has many)
 //     check the states and commands            non-finite or diverged -> status unstable
@@ -29,7 +29,7 @@
 
 #include "common/worker_pool.h"
 #include "core/trajectory_sink.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
 #include "sim/links.h"
@@ -64,6 +64,10 @@ struct RunOptions {
   /// metrics, and the plant where it can); null = the calling thread only. The results are
   /// the same bytes either way.
   WorkerPool* workers = nullptr;
+  /// Called after the laws computed the commands of robots [begin, end) at t, before the
+  /// level's heading rates are measured and broadcast: may replace some of them (commands
+  /// given from outside, Simulation::step). Null = none.
+  std::function<void(double t, int begin, int end, Commands* commands)> commands;
 };
 
 /// Runs `scene` on `plant` with `controller` and returns the summary (status, metrics, timing).

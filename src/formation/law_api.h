@@ -1,0 +1,157 @@
+#pragma once
+// The formation testbed's law SDK: the seam between the formation layer and a formation law,
+// header-only, with nothing but the standard library. The built-in laws (sliding_mode,
+// kanayama) are written against it too, and a plug-in law is one shared library that
+// includes it (docs/laws.md; examples/plugin_law/).
+//
+// At each control instant t_k the formation layer goes through the formation's dependency
+// levels (level 0 the leader, level n the robots that follow one of level n−1). For each
+// level it
+//   1. delivers to each follower what the robot it follows broadcast (over its link),
+//   2. computes every robot's slot target p_d, ṗ_d, p̈_d (the leader's from its path, a
+//      follower's from what it received; the same for every law),
+//   3. calls Compute of each law for that law's robots of the level,
+// and holds the commands (Vc, θc) a law wrote over [t_k, t_k + dt]. A law sees only these
+// inputs: never the plant, never the true state.
+//
+// A plug-in law:
+//
+//   #include <formation/law_api.h>
+//   class PurePursuit : public formation::Controller {
+//    public:
+//     explicit PurePursuit(const std::vector<formation::LawRobot>& robots) { ... }
+//     void Compute(const formation::LawInputs& in, const int* robots, int count,
+//                  double* memory, const formation::LawOutputs& out) const override { ... }
+//   };
+//   FORMATION_REGISTER_LAW(PurePursuit, "pure_pursuit", "pure pursuit of the slot",
+//                          {{"lookahead", 0.5, 0.0, 100.0, false, "m", "look-ahead distance"}})
+//
+// built as a shared library and loaded with `formation run scene.yaml --plugin liblaw.so`,
+// it is used by robots whose scene says `controller: {law: pure_pursuit, lookahead: 0.8}`.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace formation {
+
+/// Version of this interface; a plug-in built against another is refused.
+constexpr int kLawApiVersion = 1;
+
+/// What a law is given at one control instant for the robots of one dependency level. Every
+/// array is indexed by robot index (the scene's robots in dependency order: the leader is 0);
+/// a law reads the elements of the robots it is called for.
+struct LawInputs {
+  double t = 0.0;  ///< t_k [s]
+  int level = 0;   ///< 0 = the leader; n = followers of robots of level n − 1
+
+  /// What each robot measured of itself (its sensors; the truth with exact sensors).
+  const double* x = nullptr;      ///< [m]
+  const double* y = nullptr;      ///< [m]
+  const double* v = nullptr;      ///< forward speed V [m/s]
+  const double* theta = nullptr;  ///< heading θ [rad], continuous
+
+  /// What each follower received from the robot it follows (undefined for the leader): that
+  /// robot's measured state, its command, its nominal V̇ = λv (Vc − V) and measured θ̇.
+  const double* received_x = nullptr;             ///< [m]
+  const double* received_y = nullptr;             ///< [m]
+  const double* received_v = nullptr;             ///< [m/s]
+  const double* received_theta = nullptr;         ///< [rad]
+  const double* received_v_cmd = nullptr;         ///< Vc [m/s]
+  const double* received_theta_cmd = nullptr;     ///< θc [rad]
+  const double* received_v_dot = nullptr;         ///< [m/s²]
+  const double* received_heading_rate = nullptr;  ///< [rad/s]
+
+  /// Each robot's slot target: p_d, ṗ_d, p̈_d (world frame).
+  const double* target_x = nullptr;   ///< [m]
+  const double* target_y = nullptr;   ///< [m]
+  const double* target_vx = nullptr;  ///< [m/s]
+  const double* target_vy = nullptr;  ///< [m/s]
+  const double* target_ax = nullptr;  ///< [m/s²]
+  const double* target_ay = nullptr;  ///< [m/s²]
+};
+
+/// Where a law writes its robots' commands (indexed like LawInputs).
+struct LawOutputs {
+  double* v_cmd = nullptr;      ///< Vc [m/s]
+  double* theta_cmd = nullptr;  ///< θc [rad], absolute
+  /// The sign (±1) of the speed the heading command divides by, for the chatter metrics of
+  /// laws that have one (sliding_mode's V̄); 1 before Compute, and a law without one leaves it.
+  double* vbar_sign = nullptr;
+};
+
+/// What a law knows of one of its robots before the run.
+struct LawRobot {
+  int index = 0;  ///< its robot index
+  std::string name;
+  double start_x = 0.0, start_y = 0.0, start_v = 0.0, start_theta = 0.0;  ///< at t = 0
+  double lambda_v = 10.0, lambda_theta = 10.0;  ///< the lag rates of its model (1) [1/s]
+  /// The limits every law has (controller.v_min, v_max, omega_max, direction); v_max and
+  /// omega_max are infinite when not given.
+  double v_min = 0.05, v_max = 0.0, omega_max = 0.0;
+  bool forward_only = false;  ///< direction: forward (Vc ≥ 0)
+  /// The values of the law's own keys, in the order the law declared them.
+  std::vector<double> params;
+};
+
+/// One law, for the robots of a scene that use it.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  /// Doubles of memory the formation layer keeps per robot between control instants (so a
+  /// run repeats, and memory goes with the run's state). 0: the law keeps none.
+  virtual int memory_width() const { return 0; }
+  /// Writes robot `robot`'s memory at t = 0 (memory_width() doubles).
+  virtual void InitialMemory(int /*robot*/, double* /*memory*/) const {}
+  /// True when Compute may be called for parts of a level from several threads at once (it
+  /// then must write only its robots' elements). False: one call per level, on one thread.
+  virtual bool thread_safe() const { return true; }
+
+  /// Computes the commands of `robots` (`count` ascending robot indices of in.level, all of
+  /// this law) into `out`, and updates their memory: robot i's is memory[i * memory_width()]
+  /// and the memory_width() − 1 doubles after it. Throw std::exception to end the run with
+  /// status error and your message.
+  virtual void Compute(const LawInputs& in, const int* robots, int count, double* memory,
+                       const LawOutputs& out) const = 0;
+};
+
+/// One numeric scene key of a law: controller.<name>, default and bounds
+/// (min < value ≤ max, or min ≤ value with min_inclusive).
+struct LawKey {
+  std::string name;
+  double default_value = 0.0;
+  double min = 0.0;
+  double max = 1e6;
+  bool min_inclusive = false;
+  std::string unit;         ///< e.g. "1/s"; "" = none
+  std::string description;  ///< one line for --help
+};
+
+/// A law as a plug-in registers it.
+struct LawDefinition {
+  int api_version = kLawApiVersion;
+  std::string name;         ///< controller.law
+  std::string description;  ///< one line for --help
+  std::vector<LawKey> keys;
+  /// Builds the law for its robots (LawRobot::params in the order of `keys`).
+  std::function<std::unique_ptr<Controller>(const std::vector<LawRobot>& robots)> make;
+};
+
+}  // namespace formation
+
+/// Defines the entry point of a plug-in law (one per shared library): `Class` has a
+/// constructor from `const std::vector<formation::LawRobot>&`; the keys are a braced list of
+/// formation::LawKey.
+#define FORMATION_REGISTER_LAW(Class, law_name, law_description, ...)                       \
+  extern "C" __attribute__((visibility("default"))) formation::LawDefinition*               \
+  formation_law_plugin_v1() {                                                                \
+    static formation::LawDefinition definition{                                              \
+        formation::kLawApiVersion, law_name, law_description,                                \
+        std::vector<formation::LawKey> __VA_ARGS__,                                          \
+        [](const std::vector<formation::LawRobot>& robots) -> std::unique_ptr<formation::Controller> { \
+          return std::make_unique<Class>(robots);                                            \
+        }};                                                                                  \
+    return &definition;                                                                      \
+  }

@@ -1,0 +1,165 @@
+#include "formation/laws.h"
+
+#include <dlfcn.h>
+
+#include <map>
+#include <mutex>
+
+#include "common/error.h"
+#include "formation/kanayama.h"
+#include "formation/sliding_mode.h"
+
+namespace formation {
+namespace {
+
+struct AddedLaw {
+  LawFactory build;
+  std::string origin;
+};
+
+// Laws added at run time, by name, and the plug-ins loaded (by path: their law's name).
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, AddedLaw> added;
+  std::map<std::string, std::string> plugins;
+};
+
+Registry& TheRegistry() {
+  static Registry registry;
+  return registry;
+}
+
+LawFactory BuiltInFactory(const std::string& name) {
+  if (name == kSlidingModeLaw) {
+    return [](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      return std::make_unique<SlidingModeLaw>(scene, robots);
+    };
+  }
+  if (name == "kanayama") {
+    return [](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      return std::make_unique<KanayamaLaw>(scene, robots);
+    };
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+LawRobot DescribeLawRobot(const Scene& scene, int robot) {
+  const RobotSpec& spec = scene.robots[static_cast<size_t>(robot)];
+  LawRobot described;
+  described.index = robot;
+  described.name = spec.name;
+  described.start_x = spec.start.x, described.start_y = spec.start.y;
+  described.start_v = spec.start.v, described.start_theta = spec.start.theta;
+  described.lambda_v = spec.lag.lambda_v, described.lambda_theta = spec.lag.lambda_theta;
+  described.v_min = spec.controller.v_min;
+  described.v_max = spec.controller.v_max;
+  described.omega_max = spec.controller.omega_max;
+  described.forward_only = spec.controller.direction == Direction::kForward;
+  described.params = spec.controller.params;
+  return described;
+}
+
+std::vector<Law> Laws() {
+  std::vector<Law> laws;
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  for (const LawSchema& schema : LawSchemas()) {
+    Law law;
+    law.schema = schema;
+    if (schema.built_in) {
+      law.build = BuiltInFactory(schema.name);
+      law.origin = "built in";
+    } else if (const auto added = registry.added.find(schema.name);
+               added != registry.added.end()) {
+      law.build = added->second.build;
+      law.origin = added->second.origin;
+    }
+    if (law.build) laws.push_back(std::move(law));
+  }
+  return laws;
+}
+
+Law FindLaw(const std::string& name, const std::string& origin) {
+  for (Law& law : Laws()) {
+    if (law.schema.name == name) return law;
+  }
+  throw InputError(origin + " = " + Quoted(name) + ": unknown law; available: " + LawNames());
+}
+
+void AddLaw(const LawDefinition& definition, const std::string& origin) {
+  if (definition.api_version != kLawApiVersion) {
+    throw InputError(origin + ": law " + Quoted(definition.name) + " was built for law API " +
+                     std::to_string(definition.api_version) + "; this formation has " +
+                     std::to_string(kLawApiVersion));
+  }
+  if (!definition.make) throw InputError(origin + ": law " + Quoted(definition.name) + " has no factory");
+  LawSchema schema;
+  schema.name = definition.name;
+  schema.description = definition.description;
+  schema.keys = definition.keys;
+  try {
+    AddLawSchema(schema);
+  } catch (const InputError& error) {
+    throw InputError(origin + ": " + error.what());
+  }
+  const auto make = definition.make;
+  AddedLaw added;
+  added.origin = origin;
+  added.build = [make](const Scene& scene,
+                       const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+    std::vector<LawRobot> described;
+    for (const int i : robots) described.push_back(DescribeLawRobot(scene, i));
+    std::unique_ptr<Controller> law = make(described);
+    if (!law) throw InputError("a law's factory returned no law");
+    return law;
+  };
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  registry.added[definition.name] = std::move(added);
+}
+
+void RemoveLaw(const std::string& name) {
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  registry.added.erase(name);
+  RemoveLawSchema(name);
+}
+
+std::string LoadLawPlugin(const std::string& path) {
+  Registry& registry = TheRegistry();
+  {
+    const std::lock_guard<std::mutex> lock(registry.mutex);
+    if (const auto loaded = registry.plugins.find(path); loaded != registry.plugins.end()) {
+      return loaded->second;
+    }
+  }
+  // A path without a slash would make dlopen search the library path; a plug-in is a file.
+  const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+  // Kept loaded for the life of the process: its law's code may run in any later run.
+  void* library = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!library) {
+    const char* error = dlerror();
+    throw InputError("--plugin " + path + ": cannot load it: " +
+                     (error ? std::string(error) : std::string("(no reason given)")));
+  }
+  using Entry = LawDefinition* (*)();
+  dlerror();
+  void* symbol = dlsym(library, "formation_law_plugin_v1");
+  if (!symbol) {
+    const char* error = dlerror();
+    throw InputError("--plugin " + path +
+                     ": not a formation law plug-in (no formation_law_plugin_v1, which "
+                     "FORMATION_REGISTER_LAW defines): " +
+                     (error ? std::string(error) : std::string("")));
+  }
+  const LawDefinition* definition = reinterpret_cast<Entry>(symbol)();
+  if (!definition) throw InputError("--plugin " + path + ": its entry point returned no law");
+  AddLaw(*definition, "--plugin " + path);
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  registry.plugins[path] = definition->name;
+  return definition->name;
+}
+
+}  // namespace formation

@@ -1,0 +1,145 @@
+#include "scene/law_schema.h"
+
+#include <algorithm>
+#include <cctype>
+#include <mutex>
+
+#include "common/error.h"
+#include "common/number_format.h"
+
+namespace formation {
+namespace {
+
+std::vector<std::shared_ptr<const LawSchema>> BuiltInSchemas() {
+  LawSchema sliding_mode;
+  sliding_mode.name = kSlidingModeLaw;
+  sliding_mode.description =
+      "the paper's robust sliding-mode law (NOTES.md): lambda, k, switch, switch_slope, "
+      "low_speed";
+  LawSchema kanayama;
+  kanayama.name = "kanayama";
+  kanayama.description =
+      "Kanayama et al. (1990) tracking law, a classic baseline that knows nothing of the lags "
+      "or disturbances";
+  kanayama.keys = {
+      {"k_x", 2.0, 0.0, 1e6, false, "1/s", "gain on the along-track error e_x"},
+      {"k_y", 4.0, 0.0, 1e6, false, "1/m²", "gain on the cross-track error e_y"},
+      {"k_theta", 4.0, 0.0, 1e6, false, "1/m", "gain on sin of the heading error e_θ"},
+  };
+  return {std::make_shared<const LawSchema>(sliding_mode),
+          std::make_shared<const LawSchema>(kanayama)};
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::vector<std::shared_ptr<const LawSchema>> schemas = BuiltInSchemas();
+};
+
+Registry& TheRegistry() {
+  static Registry registry;
+  return registry;
+}
+
+bool IsIdentifier(const std::string& name) {
+  if (name.empty() || name.size() > 64 || std::isdigit(static_cast<unsigned char>(name[0]))) {
+    return false;
+  }
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+}  // namespace
+
+const std::vector<std::string>& SharedLawKeys() {
+  static const std::vector<std::string> keys = {"v_min", "v_max", "omega_max", "direction"};
+  return keys;
+}
+
+const std::vector<std::string>& SlidingModeKeys() {
+  static const std::vector<std::string> keys = {"lambda", "k", "switch", "switch_slope",
+                                                "low_speed"};
+  return keys;
+}
+
+std::vector<LawSchema> LawSchemas() {
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  std::vector<LawSchema> schemas;
+  for (const auto& schema : registry.schemas) schemas.push_back(*schema);
+  return schemas;
+}
+
+std::shared_ptr<const LawSchema> FindLawSchema(const std::string& name) {
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  for (const auto& schema : registry.schemas) {
+    if (schema->name == name) return schema;
+  }
+  return nullptr;
+}
+
+std::string LawNames() {
+  std::string names;
+  for (const LawSchema& schema : LawSchemas()) names += (names.empty() ? "" : ", ") + schema.name;
+  return names;
+}
+
+std::string LawKeyBounds(const LawKey& key) {
+  return std::string("in ") + (key.min_inclusive ? "[" : "(") + FormatNumber(key.min) + ", " +
+         FormatNumber(key.max) + "]" + (key.unit.empty() ? "" : " " + key.unit);
+}
+
+bool WithinBounds(const LawKey& key, double value) {
+  return (key.min_inclusive ? value >= key.min : value > key.min) && value <= key.max;
+}
+
+void AddLawSchema(const LawSchema& schema) {
+  const std::string what = "law " + Quoted(schema.name);
+  if (!IsIdentifier(schema.name)) {
+    throw InputError(what + ": a law's name is a plain identifier (letters, digits, _; at most "
+                            "64 characters)");
+  }
+  std::vector<std::string> names;
+  for (const LawKey& key : schema.keys) {
+    if (!IsIdentifier(key.name)) {
+      throw InputError(what + ": key " + Quoted(key.name) + " is not a plain identifier");
+    }
+    const std::vector<std::string>& shared = SharedLawKeys();
+    if (key.name == "law" || std::find(shared.begin(), shared.end(), key.name) != shared.end() ||
+        std::find(names.begin(), names.end(), key.name) != names.end()) {
+      throw InputError(what + ": key " + Quoted(key.name) +
+                       " is given twice (law, v_min, v_max, omega_max and direction are every "
+                       "law's)");
+    }
+    if (!(key.min <= key.max) || !WithinBounds(key, key.default_value)) {
+      throw InputError(what + ": key " + key.name + "'s default " +
+                       FormatNumber(key.default_value) + " is not " + LawKeyBounds(key));
+    }
+    names.push_back(key.name);
+  }
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  for (auto& existing : registry.schemas) {
+    if (existing->name != schema.name) continue;
+    if (existing->built_in) throw InputError(what + ": a built-in law has that name");
+    LawSchema added = schema;
+    added.built_in = false;
+    existing = std::make_shared<const LawSchema>(std::move(added));
+    return;
+  }
+  LawSchema added = schema;
+  added.built_in = false;
+  registry.schemas.push_back(std::make_shared<const LawSchema>(std::move(added)));
+}
+
+void RemoveLawSchema(const std::string& name) {
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  auto& schemas = registry.schemas;
+  schemas.erase(std::remove_if(schemas.begin(), schemas.end(),
+                               [&](const auto& s) { return !s->built_in && s->name == name; }),
+                schemas.end());
+}
+
+}  // namespace formation
