@@ -86,8 +86,19 @@ std::string LawNames() {
 }
 
 std::string LawKeyBounds(const LawKey& key) {
-  return std::string("in ") + (key.min_inclusive ? "[" : "(") + FormatNumber(key.min) + ", " +
-         FormatNumber(key.max) + "]" + (key.unit.empty() ? "" : " " + key.unit);
+  // 1e6 as the scene's other bounds write it, not 1e+06.
+  const auto number = [](double value) {
+    std::string text = FormatNumber(value);
+    const size_t exponent = text.find("e+");
+    if (exponent != std::string::npos) {
+      size_t digits = exponent + 2;
+      while (digits + 1 < text.size() && text[digits] == '0') ++digits;
+      text = text.substr(0, exponent + 1) + text.substr(digits);
+    }
+    return text;
+  };
+  return std::string("in ") + (key.min_inclusive ? "[" : "(") + number(key.min) + ", " +
+         number(key.max) + "]" + (key.unit.empty() ? "" : " " + key.unit);
 }
 
 bool WithinBounds(const LawKey& key, double value) {

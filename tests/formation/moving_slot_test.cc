@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "formation/sliding_mode.h"
+#include "formation/targets.h"
 
 namespace formation {
 namespace {

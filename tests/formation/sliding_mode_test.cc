@@ -1,4 +1,5 @@
 #include "formation/sliding_mode.h"
+#include "formation/targets.h"
 
 #include <gtest/gtest.h>
 

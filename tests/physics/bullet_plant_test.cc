@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "model/robot_model.h"
 #include "physics/wheel_replay.h"
 #include "plant/ideal_plant.h"
