@@ -20,6 +20,7 @@
 #include "run/backends.h"
 #include "run/run_directory.h"
 #include "run/run_scene.h"
+#include "scene/law_schema.h"
 #include "scene/scene_loader.h"
 #include "sim/comparison.h"
 #include "sim/simulator.h"
@@ -242,6 +243,31 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
   return scene;
 }
 
+// "laws: kanayama (f1, f3), sliding_mode (leader, f2)", or "" when every robot runs the
+// paper's law.
+std::string LawsLine(const Scene& scene) {
+  constexpr size_t kListed = 8;
+  std::vector<std::pair<std::string, std::vector<std::string>>> laws;
+  bool only_default = true;
+  for (const RobotSpec& robot : scene.robots) {
+    only_default = only_default && robot.controller.law == kSlidingModeLaw;
+    auto it = std::find_if(laws.begin(), laws.end(),
+                           [&](const auto& law) { return law.first == robot.controller.law; });
+    if (it == laws.end()) it = laws.insert(laws.end(), {robot.controller.law, {}});
+    it->second.push_back(robot.name);
+  }
+  if (only_default) return "";
+  std::string line = "laws:";
+  for (size_t l = 0; l < laws.size(); ++l) {
+    const std::vector<std::string>& names = laws[l].second;
+    line += std::string(l ? ", " : " ") + laws[l].first + " (";
+    for (size_t i = 0; i < std::min(names.size(), kListed); ++i) line += (i ? ", " : "") + names[i];
+    if (names.size() > kListed) line += ", ... " + std::to_string(names.size() - kListed) + " more";
+    line += ")";
+  }
+  return line;
+}
+
 void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& out) {
   if (summary.robots.empty()) {  // it never started: nothing was run or written
     std::fprintf(stderr, "formation: %s [%s]: %s\n", scene.name.c_str(), summary.backend.c_str(),
@@ -280,6 +306,9 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
                unstable ? "; last finite state" : "", summary.simulated_time,
                unstable ? "" : "final ", unstable ? " there" : "", errors.c_str(),
                summary.wall_time, summary.real_time_factor, out.c_str());
+  if (const std::string laws = LawsLine(scene); !laws.empty()) {
+    std::fprintf(stderr, "  %s\n", laws.c_str());
+  }
   if (!summary.message.empty()) std::fprintf(stderr, "%s\n", summary.message.c_str());
 }
 
@@ -371,11 +400,12 @@ int CompareCommand(const CompareCommandOptions& options) {
   const Comparison& comparison = result.comparison;
   if (!options.quiet) {
     std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(), comparison.samples);
-    std::printf("  %-12s %12s %12s %12s %14s %14s\n", "robot", "max dpos [m]", "rms dpos [m]",
-                "final dpos", "ideal |e| end", "bullet |e| end");
+    std::printf("  %-12s %-14s %12s %12s %12s %14s %14s\n", "robot", "law", "max dpos [m]",
+                "rms dpos [m]", "final dpos", "ideal |e| end", "bullet |e| end");
     for (size_t i = 0; i < comparison.robots.size(); ++i) {
       const RobotDeviation& d = comparison.robots[i];
-      std::printf("  %-12s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(), d.max_position,
+      std::printf("  %-12s %-14s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(),
+                  scene.robots[i].controller.law.c_str(), d.max_position,
                   d.rms_position, d.final_position, summaries[0]->robots[i].final_error,
                   summaries[1]->robots[i].final_error);
     }

@@ -26,15 +26,15 @@ struct FollowedStates {
   }
 };
 
-/// Each robot's slot target at one instant: p_d, ṗ_d, p̈_d (world frame), the same for every
-/// law (one array per field, indexed by robot).
+/// The derivatives of each robot's slot target at one instant: ṗ_d, p̈_d (world frame), the
+/// same for every law (one array per field, indexed by robot). p_d itself is
+/// ControlOutput::x_ref, y_ref.
 struct SlotTargets {
-  std::vector<double> x, y;    ///< p_d [m]
   std::vector<double> vx, vy;  ///< ṗ_d [m/s]
   std::vector<double> ax, ay;  ///< p̈_d [m/s²]
 
   void Resize(int count) {
-    for (std::vector<double>* field : {&x, &y, &vx, &vy, &ax, &ay}) field->assign(count, 0.0);
+    for (std::vector<double>* field : {&vx, &vy, &ax, &ay}) field->assign(count, 0.0);
   }
 };
 
@@ -49,11 +49,13 @@ struct Perception {
 /// Commands and desired positions for all robots at one instant, and the inputs they came from.
 struct ControlOutput {
   Commands commands;
-  std::vector<double> x_ref;         ///< desired x [m]
-  std::vector<double> y_ref;         ///< desired y [m]
+  /// The desired position p_d each law tracked, until the step loop replaces the followers'
+  /// by their true slots for the logs (when sensors are noisy or links late).
+  std::vector<double> x_ref;         ///< [m]
+  std::vector<double> y_ref;         ///< [m]
   std::vector<double> vbar_sign;     ///< sign of the V̄ each robot used (±1)
   std::vector<double> heading_rate;  ///< the θ̇ each robot measured and broadcast [rad/s]
-  SlotTargets targets;               ///< what each law tracked (x_ref, y_ref are p_d)
+  SlotTargets targets;               ///< ṗ_d and p̈_d of what each law tracked
   FollowedStates followed;
   Perception perceived;
 

@@ -77,7 +77,7 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
   in.received_v_cmd = f.v_cmd.data(), in.received_theta_cmd = f.theta_cmd.data();
   in.received_v_dot = f.v_dot.data(), in.received_heading_rate = f.heading_rate.data();
   const SlotTargets& targets = out->targets;
-  in.target_x = targets.x.data(), in.target_y = targets.y.data();
+  in.target_x = out->x_ref.data(), in.target_y = out->y_ref.data();
   in.target_vx = targets.vx.data(), in.target_vy = targets.vy.data();
   in.target_ax = targets.ax.data(), in.target_ay = targets.ay.data();
   LawOutputs law_out;

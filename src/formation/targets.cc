@@ -64,7 +64,6 @@ TrackingTarget MovingSlot(const FollowedRobot& followed, const SlotMotion& slot)
 // Writes robot i's target into *out.
 [[gnu::always_inline]] inline void Store(int i, const TrackingTarget& target, ControlOutput* out) {
   SlotTargets& targets = out->targets;
-  targets.x[i] = target.x, targets.y[i] = target.y;
   targets.vx[i] = target.vx, targets.vy[i] = target.vy;
   targets.ax[i] = target.ax, targets.ay[i] = target.ay;
   out->x_ref[i] = target.x, out->y_ref[i] = target.y;

@@ -83,7 +83,7 @@ class FormationTargets {
   int follows(int robot) const { return follows_[robot]; }
 
   /// Computes the targets of the robots [begin, end) of `levels()[level]` at t [s] into
-  /// out->targets (and out->x_ref, y_ref), followers' from what they received
+  /// out->x_ref, y_ref (p_d) and out->targets (ṗ_d, p̈_d), followers' from what they received
   /// (out->followed). Writes only their elements, so parts of a level may be computed on
   /// different threads.
   void Compute(int level, int begin, int end, double t, ControlOutput* out) const;

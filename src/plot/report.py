@@ -201,20 +201,22 @@ def run_result_line(summary):
 
 def robot_table(summary, compact=False):
     """summary.json's per-robot table; compact (for side by side) keeps the results only."""
-    headers = ["robot", "follows", "distance", "angle", "final |e|", "rms |e|, last quarter",
-               "settling time", "max |Vc|", "backwards", "V̄ sign flips"]
+    headers = ["robot", "law", "follows", "distance", "angle", "final |e|",
+               "rms |e|, last quarter", "settling time", "max |Vc|", "backwards", "V̄ sign flips"]
     rows, keys = [], []
-    shown = [0, 4, 5, 6, 8, 9] if compact else list(range(len(headers)))
+    shown = [0, 1, 5, 6, 7, 9, 10] if compact else list(range(len(headers)))
     for r in summary["robots"]:
         distance = r["distance"] if isinstance(r["distance"], (int, float)) else None
         shape = r["distance"] if isinstance(r["distance"], str) else None
-        rows.append([escape(r["name"]), escape(r["follows"] or "–"),
+        # Summaries written before laws could be chosen ran the paper's.
+        law = r.get("law", "sliding_mode")
+        rows.append([escape(r["name"]), escape(law), escape(r["follows"] or "–"),
                      escape(shape) if shape else length(distance),
                      escape(r["angle"]) if isinstance(r["angle"], str) else angle(r["angle"]),
                      length(r["final_error"]), length(r["rms_error_last_quarter"]),
                      seconds(r["settling_time"]), significant(r["max_abs_v_cmd"]) + " m/s",
                      percent(r["backwards_fraction"]), count(r["vbar_sign_flips"])])
-        keys.append([None, None, distance, None, r["final_error"], r["rms_error_last_quarter"],
+        keys.append([None, None, None, distance, None, r["final_error"], r["rms_error_last_quarter"],
                      r["settling_time"], r["max_abs_v_cmd"], r["backwards_fraction"],
                      r["vbar_sign_flips"]])
     return table([headers[c] for c in shown], [[row[c] for c in shown] for row in rows],

@@ -60,6 +60,7 @@ std::string SummaryJson(const RunSummary& summary) {
     const RobotMetrics& m = summary.robots[i];
     robots += std::string(i ? ",\n" : "\n") + "    {\"name\": " + JsonString(m.name) +
               ", \"follows\": " + (m.follows.empty() ? "null" : JsonString(m.follows)) +
+              ", \"law\": " + JsonString(m.law) +
               ", \"distance\": " + Shape(m, m.distance, m.distance_expression) +
               ", \"angle\": " + Shape(m, m.angle, m.angle_expression) +
               ",\n     \"final_error\": " + Number(m.final_error) +

@@ -37,6 +37,7 @@ constexpr double kBackwardsSpeed = 0.01;
 struct RobotMetrics {
   std::string name;
   std::string follows;    ///< "" for the leader
+  std::string law;        ///< its controller.law
   double distance = 0.0;  ///< desired d [m] (followers)
   double angle = 0.0;     ///< desired φ [rad] (followers)
   /// d(t) and φ(t) as written when the formation changes shape; "" when constant.

@@ -289,6 +289,7 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
     RobotMetrics m;
     m.name = robot.name;
     m.follows = robot.follows;
+    m.law = robot.controller.law;
     m.distance = robot.distance;
     m.angle = robot.angle;
     m.distance_expression = robot.distance_expression;

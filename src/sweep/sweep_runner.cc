@@ -94,10 +94,10 @@ struct RunRowValues {
 };
 
 std::string RowText(const Sweep& sweep, const SweepCase& c, const std::string& backend,
-                    const RunRowValues& row) {
+                    const std::string& law, const RunRowValues& row) {
   std::string text = std::to_string(c.index) + "," + backend;
   for (const std::string& value : c.values) text += "," + CsvField(value);
-  text += "," + row.status + "," + std::to_string(row.steps);
+  text += "," + CsvField(law) + "," + row.status + "," + std::to_string(row.steps);
   for (size_t m = 0; m < kMetricsBeforeRobots; ++m) text += "," + Number(row.metrics[m]);
   for (size_t i = 0; i < sweep.robots.size() * kRobotColumns; ++i) {
     text += "," + (i < row.robot.size() ? Number(row.robot[i]) : std::string());
@@ -180,9 +180,11 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
     scene.source_path = sweep.scene_path;
   } catch (const InputError& error) {
     for (const std::string& backend : sweep.backends) {
-      output.rows += RowText(sweep, c, backend, BadInputRow(error.what()));
+      output.rows += RowText(sweep, c, backend, "", BadInputRow(error.what()));
     }
-    if (sweep.compares()) output.rows += RowText(sweep, c, "compare", BadInputRow(error.what()));
+    if (sweep.compares()) {
+      output.rows += RowText(sweep, c, "compare", "", BadInputRow(error.what()));
+    }
     output.failed = true;
     return output;
   }
@@ -190,8 +192,16 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
     output.timings +=
         std::to_string(c.index) + "," + backend + "," + FormatNumber(summary.wall_time) + "\n";
   };
+  // The laws of the case's robots, in the order they first appear ("kanayama+sliding_mode").
+  std::vector<std::string> used;
+  std::string laws;
+  for (const RobotSpec& robot : scene.robots) {
+    if (std::find(used.begin(), used.end(), robot.controller.law) != used.end()) continue;
+    used.push_back(robot.controller.law);
+    laws += (laws.empty() ? "" : "+") + robot.controller.law;
+  }
   const auto add = [&](const std::string& backend, const RunRowValues& row) {
-    output.rows += RowText(sweep, c, backend, row);
+    output.rows += RowText(sweep, c, backend, laws, row);
     if (row.status == "interrupted") output.interrupted = true;
     if (row.status != "ok") output.failed = true;
   };
@@ -377,7 +387,7 @@ std::string CaseDirectoryName(const Sweep& sweep, long index) {
 std::string ResultsHeader(const Sweep& sweep) {
   std::string header = "case,backend";
   for (const std::string& column : sweep.value_columns()) header += "," + CsvField(column);
-  header += ",status,steps";
+  header += ",law,status,steps";
   for (int m = 0; m < 4; ++m) header += "," + MetricNames()[m];
   for (const std::string& robot : sweep.robots) {
     for (const char* metric :
