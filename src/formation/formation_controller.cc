@@ -9,7 +9,9 @@
 
 namespace formation {
 
-FormationController::FormationController(const Scene& scene) : targets_(scene) {
+FormationController::FormationController(const Scene& scene,
+                                         const std::map<std::string, LawFactory>& given)
+    : targets_(scene) {
   const int count = static_cast<int>(scene.robots.size());
   law_of_.assign(count, 0);
   for (int i = 0; i < count; ++i) {
@@ -28,14 +30,25 @@ FormationController::FormationController(const Scene& scene) : targets_(scene) {
     it->robots_of_level[static_cast<size_t>(scene.robots[i].level)].push_back(i);
   }
   for (LawInUse& use : laws_) {
-    const Law law = FindLaw(use.name, scene.source_path + ": controller.law");
     std::vector<int> robots;
     for (const std::vector<int>& level : use.robots_of_level) {
       robots.insert(robots.end(), level.begin(), level.end());
     }
-    use.built_in = law.schema.built_in;
-    use.law = law.build(scene, robots);
-    FORMATION_DEMAND(use.law != nullptr);
+    if (const auto passed = given.find(use.name); passed != given.end()) {
+      use.built_in = false;
+      use.law = passed->second(scene, robots);
+    } else {
+      const Law law = FindLaw(use.name, scene.source_path + ": controller.law");
+      if (!law.build) {
+        throw InputError("robot " + scene.robots[static_cast<size_t>(robots[0])].name +
+                         ": law " + use.name +
+                         " was declared but not given to this run (a Python law: pass it "
+                         "with laws={\"" + use.name + "\": ...})");
+      }
+      use.built_in = law.schema.built_in;
+      use.law = law.build(scene, robots);
+    }
+    if (!use.law) throw InputError("law " + use.name + ": its factory built no law");
     use.width = use.law->memory_width();
     if (use.width < 0 || use.width > 1024) {
       throw InputError("law " + use.name + ": memory_width() = " + std::to_string(use.width) +

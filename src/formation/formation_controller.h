@@ -4,6 +4,7 @@
 // level, so each follower uses the command its followed robot computed at the same instant.
 // One formation may mix laws; each law sees only its own robots.
 
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "core/control_output.h"
 #include "core/robot_state.h"
 #include "formation/law_api.h"
+#include "formation/laws.h"
 #include "formation/targets.h"
 #include "scene/scene.h"
 
@@ -32,9 +34,11 @@ class LawError : public std::runtime_error {
 
 class FormationController {
  public:
-  /// Builds every law the scene's robots use. Throws InputError for a law that is not
-  /// registered or cannot be built.
-  explicit FormationController(const Scene& scene);
+  /// Builds every law the scene's robots use: from `given` (laws passed with this run, by
+  /// name, e.g. Python laws) first, then from the registry (formation/laws.h). Throws
+  /// InputError for a law that is in neither or cannot be built.
+  explicit FormationController(const Scene& scene,
+                               const std::map<std::string, LawFactory>& given = {});
 
   /// The robots of each dependency level.
   const std::vector<LevelRange>& levels() const { return targets_.levels(); }

@@ -76,7 +76,7 @@ std::vector<Law> Laws() {
       law.build = added->second.build;
       law.origin = added->second.origin;
     }
-    if (law.build) laws.push_back(std::move(law));
+    laws.push_back(std::move(law));  // a declared law without a factory has no build
   }
   return laws;
 }
@@ -118,6 +118,13 @@ void AddLaw(const LawDefinition& definition, const std::string& origin) {
   Registry& registry = TheRegistry();
   const std::lock_guard<std::mutex> lock(registry.mutex);
   registry.added[definition.name] = std::move(added);
+}
+
+void DeclareLaw(const LawSchema& schema) {
+  AddLawSchema(schema);
+  Registry& registry = TheRegistry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  registry.added.erase(schema.name);
 }
 
 void RemoveLaw(const std::string& name) {

@@ -22,7 +22,7 @@ using LawFactory =
 /// A law's schema and factory.
 struct Law {
   LawSchema schema;
-  LawFactory build;
+  LawFactory build;  ///< null for a law only declared (a Python law, given with each run)
   std::string origin;  ///< "built in", or the plug-in's path, for --help and messages
 };
 
@@ -35,6 +35,9 @@ Law FindLaw(const std::string& name, const std::string& origin);
 /// Adds (or replaces) a law defined outside the built-in ones; its robots get LawRobot
 /// descriptions. Throws InputError for a clash with a built-in law or bad keys.
 void AddLaw(const LawDefinition& definition, const std::string& origin);
+/// Declares a law whose factory comes with each run (FormationController's `given`): scenes
+/// may then name it. Throws InputError like AddLaw.
+void DeclareLaw(const LawSchema& schema);
 /// Removes a law added with AddLaw.
 void RemoveLaw(const std::string& name);
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 
+#include "common/error.h"
 #include "common/number_format.h"
 #include "formation_version.h"
 #include "sim/links.h"
@@ -133,138 +134,176 @@ bool Perceives(const Scene& scene) { return !Sensors(scene).exact() || !Links(sc
 long StepCount(const TimeConfig& time) { return std::lround(time.duration / time.dt); }
 long LogStride(const TimeConfig& time) { return std::lround(time.log_every / time.dt); }
 
-RunSummary Simulate(const Scene& scene, const FormationController& controller, Plant& plant,
-                    const RunOptions& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const int count = static_cast<int>(scene.robots.size());
-  const double dt = scene.time.dt;
-  const long steps = StepCount(scene.time);
-  const long log_stride = LogStride(scene.time);
-  // Progress (and with it the Python bindings' check for Ctrl-C) at least every 1000 steps.
-  const long progress_stride = std::clamp(steps / 200, 1L, 1000L);
-  const long last_quarter_start = std::lround(0.75 * static_cast<double>(steps));
-
+struct Simulator::Impl {
+  const Scene& scene;
+  const FormationController& controller;
+  Plant& plant;
+  RunOptions options;
+  std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
+  int count = 0;
+  double dt = 0.0;
+  long steps = 0, log_stride = 1, progress_stride = 1, last_quarter_start = 0;
   RunSummary summary;
-  summary.backend = plant.backend();
-  summary.scene_name = scene.name;
-  summary.scene_source = scene.source_path;
-  summary.scene_hash = scene.source_hash;
-  summary.version = kFormationVersion;
-  summary.dt = dt;
-  summary.duration = scene.time.duration;
-  summary.warnings = scene.warnings;
-  for (std::string& warning : plant.StartWarnings()) summary.warnings.push_back(std::move(warning));
-
   RunState state;
-  state.control.Resize(count);
-  state.memory = controller.InitialMemory();
-  ControlOutput& control = state.control;
-  const Links links(scene);
-  state.links = links.InitialState();
-  const Sensors sensors(scene);
-  state.noise = sensors.InitialState();
-  const bool perceiving = !sensors.exact() || !links.ideal();
-  MetricsAccumulator metrics(count);
-
+  Links links;
+  Sensors sensors;
+  bool perceiving = false;
+  MetricsAccumulator metrics;
   // A law that must run on one thread (a Python law) takes the whole formation with it.
-  WorkerPool* level_workers = controller.thread_safe() ? options.workers : nullptr;
+  WorkerPool* level_workers = nullptr;
+  bool done = false;
+  bool finished = false;
+
+  Impl(const Scene& scene_in, const FormationController& controller_in, Plant& plant_in,
+       const RunOptions& options_in)
+      : scene(scene_in),
+        controller(controller_in),
+        plant(plant_in),
+        options(options_in),
+        count(static_cast<int>(scene_in.robots.size())),
+        dt(scene_in.time.dt),
+        steps(StepCount(scene_in.time)),
+        log_stride(LogStride(scene_in.time)),
+        // Progress (and with it the Python bindings' check for Ctrl-C) at least every 1000
+        // steps.
+        progress_stride(std::clamp(steps / 200, 1L, 1000L)),
+        last_quarter_start(std::lround(0.75 * static_cast<double>(steps))),
+        links(scene_in),
+        sensors(scene_in),
+        metrics(static_cast<int>(scene_in.robots.size())) {
+    summary.backend = plant.backend();
+    summary.scene_name = scene.name;
+    summary.scene_source = scene.source_path;
+    summary.scene_hash = scene.source_hash;
+    summary.version = kFormationVersion;
+    summary.dt = dt;
+    summary.duration = scene.time.duration;
+    summary.warnings = scene.warnings;
+    for (std::string& warning : plant.StartWarnings()) {
+      summary.warnings.push_back(std::move(warning));
+    }
+    state.control.Resize(count);
+    state.memory = controller.InitialMemory();
+    state.links = links.InitialState();
+    state.noise = sensors.InitialState();
+    perceiving = !sensors.exact() || !links.ideal();
+    level_workers = controller.thread_safe() ? options.workers : nullptr;
+    plant.Reset();
+    plant.UseWorkers(options.workers);
+  }
+
+  // One pass of the loop of simulator.h at step state.step; sets `done` when the run is over.
+  void Step();
+  RunSummary Finish();
+};
+
+void Simulator::Impl::Step() {
+  ControlOutput& control = state.control;
   std::mutex law_error_mutex;
   std::string law_error;
-
-  plant.Reset();
-  plant.UseWorkers(options.workers);
-  for (state.step = 0;; ++state.step) {
-    const long k = state.step;
-    const double t = state.t = static_cast<double>(k) * dt;
-    // Sense: what each robot measures of itself at t_k (the true state with exact sensors).
-    const RobotStates& truth = plant.states();
-    RobotStates& measured_states = control.perceived.measured;
-    if (!sensors.exact()) sensors.Measure(truth, &state.noise, &measured_states);
-    const RobotStates& measured = sensors.exact() ? truth : measured_states;
-    // Communicate and compute, level by level: a follower receives what the robot it follows
-    // broadcast after computing its command at this instant, with its measured heading rate.
-    // Each robot reads what the robots of earlier levels computed and writes only its own
-    // elements, so the robots of one level may be computed in parts on several threads.
-    std::atomic<bool> diverged{false};
-    std::atomic<bool> law_failed{false};
-    plant.BeginInstant(t);
-    for (size_t level = 0; level < controller.levels().size() && !law_failed; ++level) {
-      const LevelRange range = controller.levels()[level];
-      ForEachPart(level_workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
-        if (level > 0) {
-          links.Deliver({begin, end}, k, measured, control.commands, control.heading_rate,
-                        &state.links, &control.followed);
-        }
-        try {
-          controller.ComputeRobots(static_cast<int>(level), begin, end, t, measured,
-                                   &state.memory, &control);
-        } catch (const LawError& error) {
-          const std::lock_guard<std::mutex> lock(law_error_mutex);
-          if (!law_failed) law_error = error.what();
-          law_failed = true;
-          return;
-        }
-        if (options.commands) options.commands(t, begin, end, &control.commands);
-        plant.MeasureHeadingRates(begin, end, control.commands, t, &control.heading_rate);
-        if (!sensors.exact()) sensors.MeasureRates(begin, end, &state.noise, &control.heading_rate);
-        // Numerical trouble, found by the part that computed the robot (every robot once).
-        if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
-      });
-    }
-    if (law_failed) {
-      summary.status = RunStatus::kError;
-      summary.message = law_error;
-      break;
-    }
-    // Stop on numerical trouble, keeping what was logged. Which robot and variable is found
-    // again on one thread, so the message does not depend on the parts.
-    if (diverged) {
-      summary.status = RunStatus::kUnstable;
-      summary.message =
-          "unstable at t = " + FormatTime(t) + " s: " + FindBadValue(scene, truth, control);
-      break;
-    }
-    // Log: ground truth and what the controllers used. With noisy sensors or late links the
-    // slots a follower steered for are not its true slots; errors are measured from the true.
-    if (perceiving) {
-      // What the controllers used goes only to the logged instants' sinks; with exact sensors
-      // the measurement is the truth itself.
-      if (k % log_stride == 0) {
-        if (sensors.exact()) measured_states = truth;
-        control.perceived.x_ref = control.x_ref;
-        control.perceived.y_ref = control.y_ref;
+  const long k = state.step;
+  const double t = state.t = static_cast<double>(k) * dt;
+  // Sense: what each robot measures of itself at t_k (the true state with exact sensors).
+  const RobotStates& truth = plant.states();
+  RobotStates& measured_states = control.perceived.measured;
+  if (!sensors.exact()) sensors.Measure(truth, &state.noise, &measured_states);
+  const RobotStates& measured = sensors.exact() ? truth : measured_states;
+  // Communicate and compute, level by level: a follower receives what the robot it follows
+  // broadcast after computing its command at this instant, with its measured heading rate.
+  // Each robot reads what the robots of earlier levels computed and writes only its own
+  // elements, so the robots of one level may be computed in parts on several threads.
+  std::atomic<bool> diverged{false};
+  std::atomic<bool> law_failed{false};
+  plant.BeginInstant(t);
+  for (size_t level = 0; level < controller.levels().size() && !law_failed; ++level) {
+    const LevelRange range = controller.levels()[level];
+    ForEachPart(level_workers, range.begin, range.end, kRobotsPerPart, [&](int begin, int end) {
+      if (level > 0) {
+        links.Deliver({begin, end}, k, measured, control.commands, control.heading_rate,
+                      &state.links, &control.followed);
       }
-      controller.TrueReferences(t, truth, &control);
-    }
-    const bool in_last_quarter = k >= last_quarter_start;
-    ForEachPart(options.workers, 0, count, kRobotsPerPart, [&](int begin, int end) {
-      metrics.Add(begin, end, k, dt, in_last_quarter, truth, control);
+      try {
+        controller.ComputeRobots(static_cast<int>(level), begin, end, t, measured,
+                                 &state.memory, &control);
+      } catch (const LawError& error) {
+        const std::lock_guard<std::mutex> lock(law_error_mutex);
+        if (!law_failed) law_error = error.what();
+        law_failed = true;
+        return;
+      }
+      if (options.commands) options.commands(t, begin, end, &control.commands);
+      plant.MeasureHeadingRates(begin, end, control.commands, t, &control.heading_rate);
+      if (!sensors.exact()) sensors.MeasureRates(begin, end, &state.noise, &control.heading_rate);
+      // Numerical trouble, found by the part that computed the robot (every robot once).
+      if (!(WorstMagnitude(begin, end, truth, control) <= kDivergenceBound)) diverged = true;
     });
-    metrics.CountStep(in_last_quarter);
-    summary.steps = k;
-    summary.simulated_time = t;
-    if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, control)) {
-      summary.status = RunStatus::kWriteFailed;
-      summary.message = options.sink->error();
-      break;
-    }
-    if (k == steps) break;
-    if (options.stop_requested && options.stop_requested->load(std::memory_order_relaxed)) {
-      summary.status = RunStatus::kInterrupted;
-      summary.message = "interrupted at t = " + FormatTime(t) + " s";
-      break;
-    }
-    if (options.progress && k % progress_stride == 0) {
-      options.progress(static_cast<double>(k) / static_cast<double>(steps));
-    }
-    // Advance: the plant holds the commands over [t_k, t_k + dt].
-    plant.Advance(control.commands, t, dt);
-    if (const std::string fault = plant.fault(); !fault.empty()) {
-      summary.status = RunStatus::kUnstable;
-      summary.message = "unstable after t = " + FormatTime(t) + " s: " + fault;
-      break;
-    }
   }
+  if (law_failed) {
+    summary.status = RunStatus::kError;
+    summary.message = law_error;
+    done = true;
+    return;
+  }
+  // Stop on numerical trouble, keeping what was logged. Which robot and variable is found
+  // again on one thread, so the message does not depend on the parts.
+  if (diverged) {
+    summary.status = RunStatus::kUnstable;
+    summary.message =
+        "unstable at t = " + FormatTime(t) + " s: " + FindBadValue(scene, truth, control);
+    done = true;
+    return;
+  }
+  // Log: ground truth and what the controllers used. With noisy sensors or late links the
+  // slots a follower steered for are not its true slots; errors are measured from the true.
+  if (perceiving) {
+    // What the controllers used goes only to the logged instants' sinks; with exact sensors
+    // the measurement is the truth itself.
+    if (k % log_stride == 0) {
+      if (sensors.exact()) measured_states = truth;
+      control.perceived.x_ref = control.x_ref;
+      control.perceived.y_ref = control.y_ref;
+    }
+    controller.TrueReferences(t, truth, &control);
+  }
+  const bool in_last_quarter = k >= last_quarter_start;
+  ForEachPart(options.workers, 0, count, kRobotsPerPart, [&](int begin, int end) {
+    metrics.Add(begin, end, k, dt, in_last_quarter, truth, control);
+  });
+  metrics.CountStep(in_last_quarter);
+  summary.steps = k;
+  summary.simulated_time = t;
+  if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, control)) {
+    summary.status = RunStatus::kWriteFailed;
+    summary.message = options.sink->error();
+    done = true;
+    return;
+  }
+  if (k == steps) {
+    done = true;
+    return;
+  }
+  if (options.stop_requested && options.stop_requested->load(std::memory_order_relaxed)) {
+    summary.status = RunStatus::kInterrupted;
+    summary.message = "interrupted at t = " + FormatTime(t) + " s";
+    done = true;
+    return;
+  }
+  if (options.progress && k % progress_stride == 0) {
+    options.progress(static_cast<double>(k) / static_cast<double>(steps));
+  }
+  // Advance: the plant holds the commands over [t_k, t_k + dt].
+  plant.Advance(control.commands, t, dt);
+  if (const std::string fault = plant.fault(); !fault.empty()) {
+    summary.status = RunStatus::kUnstable;
+    summary.message = "unstable after t = " + FormatTime(t) + " s: " + fault;
+    done = true;
+    return;
+  }
+  ++state.step;
+}
+
+RunSummary Simulator::Impl::Finish() {
+  finished = true;
   summary.links = links.Report(scene, state.links);
   summary.plant_report = plant.ReportJson();
   summary.plant_wall_times = plant.WallTimes();
@@ -316,6 +355,45 @@ RunSummary Simulate(const Scene& scene, const FormationController& controller, P
   summary.real_time_factor = summary.simulated_time / std::max(summary.wall_time, 1e-9);
   plant.UseWorkers(nullptr);  // the pool may not outlive the run
   return summary;
+}
+
+
+Simulator::Simulator(const Scene& scene, const FormationController& controller, Plant& plant,
+                     const RunOptions& options)
+    : impl_(std::make_unique<Impl>(scene, controller, plant, options)) {}
+
+Simulator::~Simulator() {
+  if (!impl_->finished) impl_->plant.UseWorkers(nullptr);  // the pool may not outlive the run
+}
+
+bool Simulator::done() const { return impl_->done; }
+
+void Simulator::Step() {
+  FORMATION_DEMAND(!impl_->done);
+  impl_->Step();
+}
+
+const RunState& Simulator::state() const { return impl_->state; }
+
+const RobotStates& Simulator::truth() const { return impl_->plant.states(); }
+
+void Simulator::Stop(RunStatus status, const std::string& message) {
+  if (impl_->done) return;
+  impl_->summary.status = status;
+  impl_->summary.message = message;
+  impl_->done = true;
+}
+
+RunSummary Simulator::Finish() {
+  FORMATION_DEMAND(!impl_->finished);
+  return impl_->Finish();
+}
+
+RunSummary Simulate(const Scene& scene, const FormationController& controller, Plant& plant,
+                    const RunOptions& options) {
+  Simulator simulator(scene, controller, plant, options);
+  while (!simulator.done()) simulator.Step();
+  return simulator.Finish();
 }
 
 }  // namespace formation

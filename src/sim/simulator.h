@@ -25,6 +25,8 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "common/worker_pool.h"
@@ -70,8 +72,41 @@ struct RunOptions {
   std::function<void(double t, int begin, int end, Commands* commands)> commands;
 };
 
-/// Runs `scene` on `plant` with `controller` and returns the summary (status, metrics, timing).
-/// `plant` and `controller` must have been built from `scene`.
+/// A run of `scene` on `plant` with `controller`, one pass of the loop above at a time (the
+/// step-by-step API: Python's Simulation). `scene`, `controller`, `plant` and whatever
+/// `options` point to must outlive it; plant and controller must have been built from scene.
+class Simulator {
+ public:
+  Simulator(const Scene& scene, const FormationController& controller, Plant& plant,
+            const RunOptions& options);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// One pass at k = state().step: sense, communicate and compute the commands at t_k, check,
+  /// log, then (unless k is the last step or the run stopped) advance the plant to t_k + dt.
+  /// duration/dt + 1 passes make a run. Must not be called once done().
+  void Step();
+  /// True once the last step was computed and logged, or the run stopped (status not ok).
+  bool done() const;
+  /// The run's changing state: state().step is the next k, and state().control what was
+  /// computed at the last pass (commands, slot targets, what was received).
+  const RunState& state() const;
+  /// The true state of every robot now (at t = state().step · dt once advanced).
+  const RobotStates& truth() const;
+  /// Ends the run early with `status` and `message` (e.g. closed from Python before the end).
+  void Stop(RunStatus status, const std::string& message);
+  /// The summary of the steps taken (status, metrics, warnings, wall time). Once.
+  RunSummary Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs `scene` on `plant` with `controller` to the end and returns the summary (status,
+/// metrics, timing): Simulator stepped until done. `plant` and `controller` must have been
+/// built from `scene`.
 RunSummary Simulate(const Scene& scene, const FormationController& controller, Plant& plant,
                     const RunOptions& options);
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/worker_pool.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "plant/ideal_plant.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"

@@ -19,7 +19,7 @@
 #include <string>
 
 #include "common/number_format.h"
-#include "formation/sliding_mode.h"
+#include "formation/formation_controller.h"
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
