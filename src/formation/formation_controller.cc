@@ -62,6 +62,7 @@ ControllerMemory FormationController::InitialMemory() const {
   ControllerMemory memory;
   const size_t count = law_of_.size();
   for (const LawInUse& use : laws_) {
+    use.law->Reset();
     std::vector<double> values(count * static_cast<size_t>(use.width), 0.0);
     if (use.width > 0) {
       for (const std::vector<int>& level : use.robots_of_level) {

@@ -49,7 +49,7 @@ class FormationController {
   /// False when a law must be called on one thread, once per level (Python laws).
   bool thread_safe() const { return thread_safe_; }
 
-  /// The memory at t = 0.
+  /// Resets every law (Controller::Reset) and returns the memory at t = 0: once per run.
   ControllerMemory InitialMemory() const;
 
   /// Computes the targets and commands of the robots [begin, end) of `levels()[level]` at t

@@ -100,6 +100,10 @@ class Controller {
  public:
   virtual ~Controller() = default;
 
+  /// Called at the start of each run that uses the law, before InitialMemory and the first
+  /// Compute (one law object may serve several runs in turn, e.g. both of a comparison).
+  virtual void Reset() {}
+
   /// Doubles of memory the formation layer keeps per robot between control instants (so a
   /// run repeats, and memory goes with the run's state). 0: the law keeps none.
   virtual int memory_width() const { return 0; }

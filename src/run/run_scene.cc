@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "common/error.h"
@@ -64,16 +65,19 @@ void MarkWriteFailed(const std::string& error, RunSummary* summary) {
 struct Prepared {
   const Backend* backend = nullptr;
   BuiltPlant built;
+  std::unique_ptr<FormationController> controller;
 };
 
 Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::path& out,
-                 RunOutputs outputs, int threads) {
+                 RunOutputs outputs, int threads,
+                 const std::map<std::string, LawFactory>& laws) {
   if (threads < 1 || threads > kMaxThreads) {
     throw InputError("threads = " + std::to_string(threads) + ": must be in [1, " +
                      std::to_string(kMaxThreads) + "]");
   }
   Prepared prepared;
   prepared.backend = &FindBackend(backend_name, "--backend");
+  prepared.controller = std::make_unique<FormationController>(scene, laws);
   prepared.built = prepared.backend->build(scene);
   if (!out.empty() && outputs == RunOutputs::kLogs) {
     CheckRoomForLogs(scene, *prepared.backend, out);
@@ -81,93 +85,195 @@ Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::
   return prepared;
 }
 
-// Simulates a prepared run into `out` ("" = nowhere) and `sinks`.
-RunResult Execute(const Scene& scene, Prepared& prepared, const fs::path& out, RunOutputs outputs,
-                  const std::vector<TrajectorySink*>& extra_sinks, bool keep_logs_in_memory,
-                  const std::function<void(const std::vector<std::string>&)>& started,
-                  const std::function<void(double)>& progress,
-                  const std::atomic<bool>* stop_requested, int threads, Existing existing) {
-  FORMATION_DEMAND(threads >= 1);
-  const std::string& backend = prepared.backend->name;
-  Plant& plant = *prepared.built.plant;
+// How Execute runs: everything of a RunRequest but the scene, the backend and the directory.
+struct ExecuteOptions {
+  RunOutputs outputs = RunOutputs::kLogs;
+  std::vector<TrajectorySink*> sinks;
+  bool keep_logs_in_memory = false;
+  std::function<void(const std::vector<std::string>&)> started;
+  std::function<void(double)> progress;
+  const std::atomic<bool>* stop_requested = nullptr;
+  int threads = 1;
+  Existing existing = Existing::kRefuse;
+};
+
+}  // namespace
+
+// A prepared run into `out` ("" = nowhere) and the sinks, a pass of the step loop at a time.
+struct SteppedRun::Impl {
+  const Scene& scene;
+  Prepared prepared;
+  fs::path out;
   RunResult result;
-  std::vector<std::unique_ptr<TrajectorySink>> logs;
+  bool failed_before_running = false;
   DirectoryLock claim;
-  if (!out.empty()) {
-    // Held already when the caller claimed it first (a comparison, `run --frames`).
-    claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, existing);
-    std::string error = BeginResult(out.string(), DirectoryKind::kRun, existing);
-    if (error.empty()) {
-      error = WriteFileAtomically((out / "scene.yaml").string(), ResolvedSceneYaml(scene));
-    }
-    if (error.empty() && outputs == RunOutputs::kLogs) {
-      try {
-        logs.push_back(
-            std::make_unique<TrajectoryCsvWriter>(scene, (out / "trajectory.csv").string()));
-        if (Perceives(scene)) {
+  std::vector<std::unique_ptr<TrajectorySink>> logs;
+  std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>> memory_logs;
+  std::vector<TrajectorySink*> sinks;
+  std::unique_ptr<TeeSink> sink;
+  std::unique_ptr<WorkerPool> workers;
+  CommandOverride override_now;
+  std::unique_ptr<Simulator> simulator;
+  int threads = 1;
+  bool finished = false;
+
+  Impl(const Scene& scene_in, Prepared&& prepared_in, const fs::path& out_in,
+       const ExecuteOptions& options)
+      : scene(scene_in), prepared(std::move(prepared_in)), out(out_in), threads(options.threads) {
+    FORMATION_DEMAND(threads >= 1);
+    const std::string& backend = prepared.backend->name;
+    if (!out.empty()) {
+      // Held already when the caller claimed it first (a comparison, `run --frames`).
+      claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, options.existing);
+      std::string error = BeginResult(out.string(), DirectoryKind::kRun, options.existing);
+      if (error.empty()) {
+        error = WriteFileAtomically((out / "scene.yaml").string(), ResolvedSceneYaml(scene));
+      }
+      if (error.empty() && options.outputs == RunOutputs::kLogs) {
+        try {
           logs.push_back(
-              std::make_unique<PerceivedCsvWriter>(scene, (out / "perceived.csv").string()));
+              std::make_unique<TrajectoryCsvWriter>(scene, (out / "trajectory.csv").string()));
+          if (Perceives(scene)) {
+            logs.push_back(
+                std::make_unique<PerceivedCsvWriter>(scene, (out / "perceived.csv").string()));
+          }
+          for (auto& log : prepared.built.open_logs(out.string())) logs.push_back(std::move(log));
+        } catch (const InputError& failure) {
+          error = failure.what();
         }
-        for (auto& log : prepared.built.open_logs(out.string())) logs.push_back(std::move(log));
-      } catch (const InputError& failure) {
-        error = failure.what();
+      }
+      if (!error.empty()) {
+        result.summary = FailedBeforeRunning(scene, backend, error);
+        failed_before_running = true;
+        return;
       }
     }
-    if (!error.empty()) {
-      result.summary = FailedBeforeRunning(scene, backend, error);
-      return result;
-    }
-  }
-  std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>> memory_logs;
-  if (keep_logs_in_memory) memory_logs = prepared.built.memory_logs();
-  std::vector<TrajectorySink*> sinks;
-  for (const auto& log : logs) sinks.push_back(log.get());
-  for (const auto& [name, log] : memory_logs) sinks.push_back(log.get());
-  sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
-  TeeSink sink(sinks);
+    if (options.keep_logs_in_memory) memory_logs = prepared.built.memory_logs();
+    for (const auto& log : logs) sinks.push_back(log.get());
+    for (const auto& [name, log] : memory_logs) sinks.push_back(log.get());
+    sinks.insert(sinks.end(), options.sinks.begin(), options.sinks.end());
+    sink = std::make_unique<TeeSink>(sinks);
 
-  const FormationController controller(scene);
-  const std::vector<std::string> start_warnings = plant.StartWarnings();
-  result.start_warning_count = start_warnings.size();
-  if (started) started(start_warnings);
-  RunOptions options;
-  options.sink = &sink;
-  options.progress = progress;
-  options.stop_requested = stop_requested;
-  std::unique_ptr<WorkerPool> workers;
-  if (threads > 1) workers = std::make_unique<WorkerPool>(threads);
-  options.workers = workers.get();
-  result.summary = Simulate(scene, controller, plant, options);
-  result.summary.threads = threads;
-  for (TrajectorySink* each : sinks) {
-    if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
+    Plant& plant = *prepared.built.plant;
+    const std::vector<std::string> start_warnings = plant.StartWarnings();
+    result.start_warning_count = start_warnings.size();
+    if (options.started) options.started(start_warnings);
+    RunOptions run;
+    run.sink = sink.get();
+    run.progress = options.progress;
+    run.stop_requested = options.stop_requested;
+    if (threads > 1) workers = std::make_unique<WorkerPool>(threads);
+    run.workers = workers.get();
+    run.commands = [this](double t, int begin, int end, Commands* commands) {
+      if (override_now) override_now(t, begin, end, commands);
+    };
+    simulator = std::make_unique<Simulator>(scene, *prepared.controller, plant, run);
   }
-  for (auto& [name, log] : memory_logs) result.logs[name] = log->Take();
-  if (!out.empty()) {
-    const std::string summary_error =
-        WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary));
-    MarkWriteFailed(summary_error, &result.summary);
-    // Without its summary the directory stays visibly unfinished.
-    if (summary_error.empty()) MarkWriteFailed(MarkFinished(out.string()), &result.summary);
-    MarkWriteFailed(WriteFileAtomically((out / "timing.json").string(), TimingJson(result.summary)),
-                    &result.summary);
+
+  RunResult Finish() {
+    finished = true;
+    if (failed_before_running) return std::move(result);
+    result.summary = simulator->Finish();
+    result.summary.threads = threads;
+    for (TrajectorySink* each : sinks) {
+      if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
+    }
+    for (auto& [name, log] : memory_logs) result.logs[name] = log->Take();
+    if (!out.empty()) {
+      const std::string summary_error =
+          WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary));
+      MarkWriteFailed(summary_error, &result.summary);
+      // Without its summary the directory stays visibly unfinished.
+      if (summary_error.empty()) MarkWriteFailed(MarkFinished(out.string()), &result.summary);
+      MarkWriteFailed(
+          WriteFileAtomically((out / "timing.json").string(), TimingJson(result.summary)),
+          &result.summary);
+    }
+    return std::move(result);
   }
-  return result;
+};
+
+namespace {
+
+std::unique_ptr<SteppedRun::Impl> MakeRun(const Scene& scene, Prepared&& prepared,
+                                          const fs::path& out, const ExecuteOptions& options) {
+  return std::make_unique<SteppedRun::Impl>(scene, std::move(prepared), out, options);
+}
+
+// A prepared run to the end.
+RunResult Execute(const Scene& scene, Prepared&& prepared, const fs::path& out,
+                  const ExecuteOptions& options) {
+  SteppedRun run(MakeRun(scene, std::move(prepared), out, options));
+  while (!run.done()) run.Step();
+  return run.Finish();
+}
+
+ExecuteOptions OptionsOf(const RunRequest& request) {
+  ExecuteOptions options;
+  options.outputs = request.outputs;
+  options.sinks = request.sinks;
+  options.keep_logs_in_memory = request.keep_logs_in_memory;
+  options.started = request.started;
+  options.progress = request.progress;
+  options.stop_requested = request.stop_requested;
+  options.threads = request.threads;
+  options.existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
+  return options;
 }
 
 }  // namespace
 
-RunResult RunScene(const RunRequest& request) {
+SteppedRun::SteppedRun(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+SteppedRun::SteppedRun(const RunRequest& request) {
   FORMATION_DEMAND(request.scene != nullptr);
   const Scene& scene = *request.scene;
   const fs::path out = request.out_dir;
-  Prepared prepared = Prepare(scene, request.backend, out, request.outputs, request.threads);
-  const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
+  Prepared prepared = Prepare(scene, request.backend, out, request.outputs, request.threads,
+                              request.laws);
+  const ExecuteOptions options = OptionsOf(request);
   DirectoryLock claim;
-  if (!out.empty()) claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, existing);
-  return Execute(scene, prepared, out, request.outputs, request.sinks, request.keep_logs_in_memory,
-                 request.started, request.progress, request.stop_requested, request.threads,
-                 existing);
+  if (!out.empty()) claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, options.existing);
+  impl_ = MakeRun(scene, std::move(prepared), out, options);
+}
+
+SteppedRun::~SteppedRun() = default;
+SteppedRun::SteppedRun(SteppedRun&&) noexcept = default;
+
+bool SteppedRun::done() const {
+  return impl_->finished || impl_->failed_before_running || impl_->simulator->done();
+}
+
+void SteppedRun::Step(const CommandOverride& commands) {
+  FORMATION_DEMAND(!done());
+  impl_->override_now = commands;
+  impl_->simulator->Step();
+  impl_->override_now = nullptr;
+}
+
+const RunState* SteppedRun::state() const {
+  return impl_->simulator ? &impl_->simulator->state() : nullptr;
+}
+
+const RobotStates* SteppedRun::truth() const {
+  return impl_->simulator ? &impl_->simulator->truth() : nullptr;
+}
+
+const FormationController& SteppedRun::controller() const { return *impl_->prepared.controller; }
+
+void SteppedRun::Stop(RunStatus status, const std::string& message) {
+  if (impl_->simulator) impl_->simulator->Stop(status, message);
+}
+
+RunResult SteppedRun::Finish() {
+  FORMATION_DEMAND(!impl_->finished);
+  return impl_->Finish();
+}
+
+RunResult RunScene(const RunRequest& request) {
+  SteppedRun run(request);
+  while (!run.done()) run.Step();
+  return run.Finish();
 }
 
 CompareResult CompareScene(const CompareRequest& request) {
@@ -179,7 +285,7 @@ CompareResult CompareScene(const CompareRequest& request) {
   Prepared prepared[2];
   for (int b = 0; b < 2; ++b) {
     prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs,
-                          request.threads);
+                          request.threads, request.laws);
   }
   const Existing existing = request.overwrite ? Existing::kReplace : Existing::kRefuse;
   DirectoryLock claim;
@@ -198,16 +304,19 @@ CompareResult CompareScene(const CompareRequest& request) {
     if (const auto extra = request.sinks.find(backend); extra != request.sinks.end()) {
       sinks.insert(sinks.end(), extra->second.begin(), extra->second.end());
     }
-    *runs[b] = Execute(
-        scene, prepared[b], out.empty() ? out : out / backend, request.outputs, sinks,
-        request.keep_logs_in_memory,
-        [&](const std::vector<std::string>& warnings) {
-          if (request.started) request.started(backend, warnings);
-        },
-        [&](double fraction) {
-          if (request.progress) request.progress(backend, fraction);
-        },
-        request.stop_requested, request.threads, Existing::kRefuse);
+    ExecuteOptions options;
+    options.outputs = request.outputs;
+    options.sinks = sinks;
+    options.keep_logs_in_memory = request.keep_logs_in_memory;
+    options.started = [&](const std::vector<std::string>& warnings) {
+      if (request.started) request.started(backend, warnings);
+    };
+    options.progress = [&](double fraction) {
+      if (request.progress) request.progress(backend, fraction);
+    };
+    options.stop_requested = request.stop_requested;
+    options.threads = request.threads;
+    *runs[b] = Execute(scene, std::move(prepared[b]), out.empty() ? out : out / backend, options);
     if (request.finished) request.finished(backend, *runs[b]);
   }
   result.comparison =

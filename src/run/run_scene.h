@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/laws.h"
 #include "scene/scene.h"
 #include "sim/comparison.h"
 #include "sim/run_summary.h"
@@ -57,6 +58,8 @@ struct RunRequest {
   /// Threads for one large formation's per-robot work (the ideal backend's law and plant, the
   /// Bullet backend's worlds), ≥ 1; the results are the same bytes for any count.
   int threads = 1;
+  /// Laws given with this run by name (Python laws), used before the registry's.
+  std::map<std::string, LawFactory> laws;
 };
 
 /// How a run went.
@@ -66,6 +69,42 @@ struct RunResult {
                                    ///< before the run (start warnings)
   /// The backend's own logs by name ("tracker"), with RunRequest::keep_logs_in_memory.
   std::map<std::string, LogTable> logs;
+};
+
+/// Replaces some robots' commands at one control instant, after their laws computed them and
+/// before they are broadcast: (t, the robots [begin, end) just computed, their commands).
+using CommandOverride = std::function<void(double t, int begin, int end, Commands* commands)>;
+
+/// A RunScene one pass of the step loop at a time (sim/simulator.h), for driving a run from
+/// outside (Python's Simulation): made, it has checked everything and prepared the directory;
+/// Finish closes the logs and writes the summary.
+class SteppedRun {
+ public:
+  /// Throws InputError like RunScene, before anything is written.
+  explicit SteppedRun(const RunRequest& request);
+  ~SteppedRun();
+  SteppedRun(SteppedRun&&) noexcept;
+
+  /// True once the run is over (its last step, a status that is not ok, or Finish).
+  bool done() const;
+  /// One pass at the next control instant; `commands` (may be null) replaces chosen robots'
+  /// commands there. Must not be called once done().
+  void Step(const CommandOverride& commands = nullptr);
+  /// The run's changing state and the true robot states; null when it could not start (its
+  /// directory could not be written: Finish says why).
+  const RunState* state() const;
+  const RobotStates* truth() const;
+  const FormationController& controller() const;
+  /// Ends it early: Finish then reports `status` and `message`.
+  void Stop(RunStatus status, const std::string& message);
+  /// Closes the logs and writes summary.json and timing.json. Once.
+  RunResult Finish();
+
+  struct Impl;
+  explicit SteppedRun(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Runs request.scene on request.backend. Throws InputError, before anything is written, for
@@ -88,6 +127,7 @@ struct CompareRequest {
   std::function<void(const std::string& backend, const RunResult& result)> finished;
   const std::atomic<bool>* stop_requested = nullptr;
   int threads = 1;  ///< as RunRequest's
+  std::map<std::string, LawFactory> laws;  ///< as RunRequest's
 };
 
 struct CompareResult {

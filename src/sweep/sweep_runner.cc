@@ -520,7 +520,7 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
   outcome.cases = sweep.cases;
   const std::vector<std::string>& metrics = MetricNames();
   const size_t values = sweep.value_columns().size();
-  const size_t status_column = 2 + values;
+  const size_t status_column = 2 + values + 1;  // after case, backend, the values and law
   const size_t first_metric = status_column + 2;
   const size_t robot_columns = sweep.robots.size() * kRobotColumns;
   std::vector<std::string> row_backends = sweep.backends;

@@ -195,8 +195,8 @@ grid:
   const auto result = RunFormation("sweep " + file.string() + " -q --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const std::string results = ReadFile(out / "results.csv");
-  EXPECT_NE(results.find("\n0,ideal,0,ok,3000,"), std::string::npos) << results;
-  EXPECT_NE(results.find("\n1,ideal,1e300*t,unstable,"), std::string::npos) << results;
+  EXPECT_NE(results.find("\n0,ideal,0,sliding_mode,ok,3000,"), std::string::npos) << results;
+  EXPECT_NE(results.find("\n1,ideal,1e300*t,sliding_mode,unstable,"), std::string::npos) << results;
   EXPECT_NE(ReadFile(out / "points.csv").find("\n1,ideal,1e300*t,1,0,"), std::string::npos);
 }
 
@@ -212,8 +212,9 @@ outputs: logs
   const auto result = RunFormation("sweep " + file.string() + " -q --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const std::string results = ReadFile(out / "results.csv");
-  for (const char* row : {"\n0,ideal,2,ok,1000,", "\n0,bullet,2,ok,1000,", "\n0,compare,2,ok,1000,",
-                          "\n1,compare,4,ok,1000,"}) {
+  for (const char* row : {"\n0,ideal,2,sliding_mode,ok,1000,", "\n0,bullet,2,sliding_mode,ok,1000,",
+                          "\n0,compare,2,sliding_mode,ok,1000,",
+                          "\n1,compare,4,sliding_mode,ok,1000,"}) {
     EXPECT_NE(results.find(row), std::string::npos) << row << " in\n" << results;
   }
   for (const char* file_name : {"comparison.json", "ideal/summary.json", "bullet/trajectory.csv",
