@@ -8,16 +8,22 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "formation/formation_controller.h"
+#include "formation/laws.h"
+#include "scene/law_schema.h"
 #include "model/robot_model.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
@@ -180,6 +186,361 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
   return arrays;
 }
 
+
+// A Python object, released with the GIL held wherever its last owner lets go (runs drop
+// their laws with the GIL released).
+using SharedObject = std::shared_ptr<py::object>;
+
+SharedObject Share(py::object object) {
+  return SharedObject(new py::object(std::move(object)), [](py::object* owned) {
+    py::gil_scoped_acquire gil;
+    delete owned;
+  });
+}
+
+// The Python traceback of the error being handled, as text.
+std::string Traceback(py::error_already_set& error) {
+  try {
+    const py::object lines = py::module_::import("traceback")
+                                 .attr("format_exception")(error.type(), error.value(),
+                                                           error.trace());
+    std::string text;
+    for (const py::handle line : lines) text += line.cast<std::string>();
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    return text;
+  } catch (...) {
+    return error.what();
+  }
+}
+
+// A law written in Python (formation/__init__.py: run(..., laws=...)): its compute(t, level)
+// is called once per dependency level and control step, with NumPy arrays of the level's
+// robots (LawInputs by name), filled again before each call.
+class PythonLaw final : public Controller {
+ public:
+  PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots)
+      : law_(std::move(law)), name_(std::move(name)) {
+    for (const int i : robots) described_.push_back(DescribeLawRobot(scene, i));
+    py::gil_scoped_acquire gil;
+    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
+    std::map<int, std::vector<size_t>> by_level;  // level -> positions in described_
+    for (size_t r = 0; r < robots.size(); ++r) {
+      by_level[scene.robots[static_cast<size_t>(robots[r])].level].push_back(r);
+    }
+    const py::module_ types = py::module_::import("types");
+    for (const auto& [level, positions] : by_level) {
+      Level& out = levels_[level];
+      const size_t n = positions.size();
+      py::dict attributes;
+      attributes["index"] = level;
+      py::array_t<long> indices(n);
+      py::list names;
+      std::vector<std::pair<const char*, std::vector<double>>> constants = {
+          {"lambda_v", {}}, {"lambda_theta", {}}, {"v_min", {}},
+          {"v_max", {}},    {"omega_max", {}},    {"forward_only", {}}};
+      for (size_t j = 0; j < n; ++j) {
+        const LawRobot& robot = described_[positions[j]];
+        out.robots.push_back(robot.index);
+        indices.mutable_data()[j] = robot.index;
+        names.append(robot.name);
+        const double values[] = {robot.lambda_v, robot.lambda_theta, robot.v_min,
+                                 robot.v_max,    robot.omega_max,    robot.forward_only ? 1.0 : 0.0};
+        for (size_t c = 0; c < constants.size(); ++c) constants[c].second.push_back(values[c]);
+      }
+      attributes["robots"] = indices;
+      attributes["names"] = names;
+      for (auto& [key, values] : constants) attributes[key] = ToNumpy(std::move(values));
+      py::dict params;
+      if (schema) {
+        for (size_t k = 0; k < schema->keys.size(); ++k) {
+          std::vector<double> values;
+          for (const size_t position : positions) values.push_back(described_[position].params[k]);
+          params[py::str(schema->keys[k].name)] = ToNumpy(std::move(values));
+        }
+      }
+      attributes["params"] = params;
+      for (const char* field : kInputFields) {
+        py::array_t<double> array(n);
+        out.data.push_back(array.mutable_data());
+        out.arrays.push_back(array);
+        attributes[field] = array;
+      }
+      out.level = types.attr("SimpleNamespace")(**attributes);
+    }
+  }
+
+  ~PythonLaw() override {
+    py::gil_scoped_acquire gil;
+    levels_.clear();
+  }
+
+  bool thread_safe() const override { return false; }
+
+  void Reset() override {
+    py::gil_scoped_acquire gil;
+    if (!py::hasattr(*law_, "reset")) return;
+    py::list robots;
+    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
+    for (const LawRobot& robot : described_) {
+      py::dict entry;
+      entry["index"] = robot.index;
+      entry["name"] = robot.name;
+      entry["start"] = py::make_tuple(robot.start_x, robot.start_y, robot.start_v,
+                                      robot.start_theta);
+      entry["lambda_v"] = robot.lambda_v;
+      entry["lambda_theta"] = robot.lambda_theta;
+      entry["v_min"] = robot.v_min;
+      entry["v_max"] = robot.v_max;
+      entry["omega_max"] = robot.omega_max;
+      entry["forward_only"] = robot.forward_only;
+      py::dict params;
+      for (size_t k = 0; schema && k < schema->keys.size(); ++k) {
+        params[py::str(schema->keys[k].name)] = robot.params[k];
+      }
+      entry["params"] = params;
+      robots.append(entry);
+    }
+    try {
+      law_->attr("reset")(robots);
+    } catch (py::error_already_set& error) {
+      throw std::runtime_error("reset(robots) raised:\n" + Traceback(error));
+    }
+  }
+
+  void Compute(const LawInputs& in, const int* robots, int count, double*,
+               const LawOutputs& out) const override {
+    py::gil_scoped_acquire gil;
+    const auto found = levels_.find(in.level);
+    FORMATION_DEMAND(found != levels_.end());
+    const Level& level = found->second;
+    FORMATION_DEMAND(static_cast<size_t>(count) == level.robots.size());
+    const double* inputs[] = {in.x,
+                              in.y,
+                              in.v,
+                              in.theta,
+                              in.received_x,
+                              in.received_y,
+                              in.received_v,
+                              in.received_theta,
+                              in.received_v_cmd,
+                              in.received_theta_cmd,
+                              in.received_v_dot,
+                              in.received_heading_rate,
+                              in.target_x,
+                              in.target_y,
+                              in.target_vx,
+                              in.target_vy,
+                              in.target_ax,
+                              in.target_ay};
+    static_assert(sizeof(inputs) / sizeof(inputs[0]) == kInputFieldCount);
+    for (size_t f = 0; f < kInputFieldCount; ++f) {
+      double* data = level.data[f];
+      for (int r = 0; r < count; ++r) data[r] = inputs[f][robots[r]];
+    }
+    const std::string which = Robots(level, in.level);
+    py::object result;
+    try {
+      result = law_->attr("compute")(in.t, level.level);
+    } catch (py::error_already_set& error) {
+      throw std::runtime_error(which + ": compute raised:\n" + Traceback(error));
+    }
+    if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result) ||
+        py::len(result) != 2) {
+      throw std::runtime_error(which + ": compute returned " +
+                               py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
+                               "; expected a pair (v_cmd, theta_cmd) of arrays");
+    }
+    const char* names[2] = {"v_cmd", "theta_cmd"};
+    double* targets[2] = {out.v_cmd, out.theta_cmd};
+    for (int c = 0; c < 2; ++c) {
+      py::array_t<double, py::array::forcecast> array;
+      try {
+        array = py::array_t<double, py::array::forcecast>::ensure(result[py::int_(c)]);
+      } catch (py::error_already_set&) {
+      }
+      if (!array) {
+        PyErr_Clear();
+        throw std::runtime_error(which + ": compute returned a " + names[c] +
+                                 " that is not numbers");
+      }
+      const bool scalar_for_one = array.ndim() == 0 && count == 1;
+      if (!scalar_for_one && (array.ndim() != 1 || array.shape(0) != count)) {
+        std::string shape = "(";
+        for (py::ssize_t d = 0; d < array.ndim(); ++d) {
+          shape += (d ? ", " : "") + std::to_string(array.shape(d));
+        }
+        shape += array.ndim() == 1 ? ",)" : ")";
+        throw std::runtime_error(which + ": compute returned " + names[c] + " of shape " + shape +
+                                 "; expected (" + std::to_string(count) + ",), one per robot");
+      }
+      const auto view = array.unchecked();
+      for (int r = 0; r < count; ++r) {
+        targets[c][robots[r]] = scalar_for_one ? *array.data() : view(r);
+      }
+    }
+  }
+
+ private:
+  static constexpr const char* kInputFields[] = {
+      "x",          "y",          "v",
+      "theta",      "received_x", "received_y",
+      "received_v", "received_theta", "received_v_cmd",
+      "received_theta_cmd", "received_v_dot", "received_heading_rate",
+      "target_x",   "target_y",   "target_vx",
+      "target_vy",  "target_ax",  "target_ay"};
+  static constexpr size_t kInputFieldCount = sizeof(kInputFields) / sizeof(kInputFields[0]);
+
+  struct Level {
+    std::vector<int> robots;
+    py::object level;
+    std::vector<py::array_t<double>> arrays;  // kInputFields, in order (filled in Compute)
+    std::vector<double*> data;                // their buffers
+  };
+
+  // "robots f1, f2 (level 1)" for messages.
+  static std::string Robots(const Level& level, int index) {
+    py::list names = level.level.attr("names");
+    std::string text = py::len(names) == 1 ? "robot " : "robots ";
+    constexpr size_t kListed = 8;
+    for (size_t i = 0; i < std::min(py::len(names), kListed); ++i) {
+      text += (i ? ", " : "") + names[i].cast<std::string>();
+    }
+    if (py::len(names) > kListed) text += ", ...";
+    return text + " (level " + std::to_string(index) + ")";
+  }
+
+  SharedObject law_;
+  std::string name_;
+  std::vector<LawRobot> described_;
+  std::map<int, Level> levels_;
+};
+
+// Laws given to a run from Python: {"name": object with compute(t, level)}.
+std::map<std::string, LawFactory> PythonLaws(const py::dict& laws) {
+  std::map<std::string, LawFactory> factories;
+  for (const auto& [key, value] : laws) {
+    const std::string name = key.cast<std::string>();
+    const SharedObject law = Share(py::reinterpret_borrow<py::object>(value));
+    factories[name] = [law, name](const Scene& scene,
+                                  const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      return std::make_unique<PythonLaw>(law, name, scene, robots);
+    };
+  }
+  return factories;
+}
+
+
+// A run stepped from Python (formation.Simulation): a SteppedRun with its scene and in-memory
+// trajectory.
+class Simulation {
+ public:
+  Simulation(const Scene& scene, const std::string& backend, const std::string& out, bool logs,
+             bool overwrite, int threads, const py::dict& laws)
+      : scene_(scene), columns_(scene_) {
+    RunRequest request;
+    request.scene = &scene_;
+    request.backend = backend;
+    request.out_dir = out;
+    request.threads = threads;
+    request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
+    request.overwrite = overwrite;
+    if (logs) request.sinks = {&columns_};
+    request.keep_logs_in_memory = logs;
+    request.laws = PythonLaws(laws);
+    logs_ = logs;
+    py::gil_scoped_release release;
+    run_ = std::make_unique<SteppedRun>(request);
+  }
+
+  ~Simulation() {
+    py::gil_scoped_release release;
+    run_.reset();
+  }
+
+  bool done() const { return closed_ || run_->done(); }
+
+  double t() const {
+    const RunState* state = run_->state();
+    return state ? static_cast<double>(state->step) * scene_.time.dt : 0.0;
+  }
+
+  long steps_taken() const { return steps_taken_; }
+
+  void Step(int n, const py::dict& commands) {
+    if (closed_) throw InputError("step: the simulation is closed");
+    if (n < 0) throw InputError("step: n = " + std::to_string(n) + ": must be ≥ 0");
+    std::vector<std::tuple<int, double, double>> given;
+    for (const auto& [key, value] : commands) {
+      const std::string name = py::str(key).cast<std::string>();
+      int index = -1;
+      for (size_t i = 0; i < scene_.robots.size(); ++i) {
+        if (scene_.robots[i].name == name) index = static_cast<int>(i);
+      }
+      if (index < 0) throw InputError("commands: no robot " + Quoted(name) + " in the scene");
+      const auto pair = value.cast<std::vector<double>>();
+      if (pair.size() != 2 || !std::isfinite(pair[0]) || !std::isfinite(pair[1])) {
+        throw InputError("commands[" + Quoted(name) +
+                         "]: expected (v_cmd, theta_cmd), two finite numbers");
+      }
+      given.emplace_back(index, pair[0], pair[1]);
+    }
+    const CommandOverride override_commands = [&given](double, int begin, int end,
+                                                       Commands* out) {
+      for (const auto& [i, v, theta] : given) {
+        if (i >= begin && i < end) out->v_cmd[i] = v, out->theta_cmd[i] = theta;
+      }
+    };
+    {
+      py::gil_scoped_release release;
+      for (int k = 0; k < n && !run_->done(); ++k) {
+        run_->Step(given.empty() ? nullptr : override_commands);
+        ++steps_taken_;
+      }
+    }
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+
+  // The columns of trajectory.csv now: each robot's pose and speed at t, the commands it holds
+  // (from the last step; NaN before the first) and its true slot at t.
+  py::dict State() const {
+    const RunState* state = run_->state();
+    const RobotStates* truth = run_->truth();
+    if (!state || !truth) throw InputError("state: the run could not start (see close())");
+    ControlOutput control = state->control;
+    if (steps_taken_ == 0) {
+      std::fill(control.commands.v_cmd.begin(), control.commands.v_cmd.end(), NAN);
+      std::fill(control.commands.theta_cmd.begin(), control.commands.theta_cmd.end(), NAN);
+    }
+    run_->controller().TrueReferences(t(), *truth, &control);
+    TrajectoryColumns columns(scene_);
+    columns.Record(t(), *truth, control);
+    return Columns(std::move(columns));
+  }
+
+  py::dict Close() {
+    if (closed_) throw InputError("close: the simulation is closed already");
+    closed_ = true;
+    RunResult result;
+    {
+      py::gil_scoped_release release;
+      if (!run_->done()) {
+        run_->Stop(RunStatus::kInterrupted,
+                   "closed at t = " + FormatTime(t()) + " s, before the end of the run");
+      }
+      result = run_->Finish();
+    }
+    return RunDict(std::move(result), logs_ ? &columns_ : nullptr);
+  }
+
+ private:
+  Scene scene_;
+  TrajectoryColumns columns_;
+  std::unique_ptr<SteppedRun> run_;
+  bool logs_ = true;
+  bool closed_ = false;
+  long steps_taken_ = 0;
+};
+
 }  // namespace
 }  // namespace formation
 
@@ -219,9 +580,44 @@ PYBIND11_MODULE(_core, m) {
       py::arg("path"), py::arg("settings"));
 
   m.def(
+      "declare_law",
+      [](const std::string& name, const std::string& description,
+         const std::vector<std::tuple<std::string, double, double, double>>& keys) {
+        LawSchema schema;
+        schema.name = name;
+        schema.description = description;
+        for (const auto& [key, value, low, high] : keys) {
+          LawKey law_key;
+          law_key.name = key, law_key.default_value = value;
+          law_key.min = low, law_key.max = high, law_key.min_inclusive = true;
+          schema.keys.push_back(law_key);
+        }
+        DeclareLaw(schema);
+      },
+      py::arg("name"), py::arg("description"), py::arg("keys"));
+  m.def("load_plugin", &LoadLawPlugin, py::arg("path"));
+  m.def("law_names", [] {
+    std::vector<std::string> names;
+    for (const LawSchema& schema : LawSchemas()) names.push_back(schema.name);
+    return names;
+  });
+
+  py::class_<Simulation>(m, "Simulation")
+      .def(py::init<const Scene&, const std::string&, const std::string&, bool, bool, int,
+                    const py::dict&>(),
+           py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"),
+           py::arg("overwrite"), py::arg("threads"), py::arg("laws"))
+      .def_property_readonly("t", &Simulation::t)
+      .def_property_readonly("done", &Simulation::done)
+      .def_property_readonly("steps_taken", &Simulation::steps_taken)
+      .def("step", &Simulation::Step, py::arg("n"), py::arg("commands"))
+      .def("state", &Simulation::State)
+      .def("close", &Simulation::Close);
+
+  m.def(
       "run",
       [](const Scene& scene, const std::string& backend, const std::string& out, bool logs,
-         bool overwrite, int threads) {
+         bool overwrite, int threads, const py::dict& laws) {
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
         RunRequest request;
@@ -235,6 +631,7 @@ PYBIND11_MODULE(_core, m) {
         request.keep_logs_in_memory = logs;
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
+        request.laws = PythonLaws(laws);
         RunResult result;
         {
           py::gil_scoped_release release;
@@ -244,11 +641,12 @@ PYBIND11_MODULE(_core, m) {
         return RunDict(std::move(result), logs ? &columns : nullptr);
       },
       py::arg("scene"), py::arg("backend"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
-      py::arg("threads"));
+      py::arg("threads"), py::arg("laws"));
 
   m.def(
       "compare",
-      [](const Scene& scene, const std::string& out, bool logs, bool overwrite) {
+      [](const Scene& scene, const std::string& out, bool logs, bool overwrite,
+         const py::dict& laws) {
         Interrupt interrupt;
         TrajectoryColumns ideal_columns(scene), bullet_columns(scene);
         CompareRequest request;
@@ -260,6 +658,7 @@ PYBIND11_MODULE(_core, m) {
         request.overwrite = overwrite;
         request.progress = [&](const std::string&, double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
+        request.laws = PythonLaws(laws);
         CompareResult result;
         {
           py::gil_scoped_release release;
@@ -277,7 +676,7 @@ PYBIND11_MODULE(_core, m) {
         outcome["differences"] = result.comparison.differences;
         return outcome;
       },
-      py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"));
+      py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"), py::arg("laws"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),
@@ -286,7 +685,7 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "sweep",
       [](const std::string& path, const std::string& out, int jobs, bool force,
-         const std::vector<std::string>& settings) {
+         const std::vector<std::string>& settings, const py::dict& laws) {
         const Sweep sweep = LoadSweepFile(path, Overrides(settings));
         PrepareSweepDirectory(sweep, out, force);
         SweepOptions options;
@@ -294,6 +693,23 @@ PYBIND11_MODULE(_core, m) {
         options.jobs = jobs;
         options.force = force;
         options.progress = false;
+        // Each run gets its own copy of a Python law: cases run at once must not share memory.
+        const py::object deepcopy = py::module_::import("copy").attr("deepcopy");
+        for (const auto& [key, value] : laws) {
+          const std::string name = key.cast<std::string>();
+          const SharedObject prototype = Share(py::reinterpret_borrow<py::object>(value));
+          const SharedObject copier = Share(deepcopy);
+          options.laws[name] = [prototype, copier, name](const Scene& scene,
+                                                         const std::vector<int>& robots)
+              -> std::unique_ptr<Controller> {
+            SharedObject copy;
+            {
+              py::gil_scoped_acquire gil;
+              copy = Share((*copier)(*prototype));
+            }
+            return std::make_unique<PythonLaw>(copy, name, scene, robots);
+          };
+        }
         // The sweep runs on its own thread; this one watches for Ctrl-C meanwhile.
         Interrupt interrupt;
         options.stop_requested = &interrupt.stop;
@@ -325,5 +741,6 @@ PYBIND11_MODULE(_core, m) {
         result["missing"] = outcome.missing;
         return result;
       },
-      py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"));
+      py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"),
+      py::arg("laws"));
 }

@@ -10,6 +10,14 @@ arrays and pandas DataFrames, over the same C++ library as the ``formation`` com
     cmp = formation.compare(scene)                    # .ideal, .bullet, .deviation, .differences
     results = formation.sweep("sweeps/disturbance_robustness.yaml", jobs=2)
 
+Laws of your own (docs/laws.md): a class with ``compute(self, t, level)`` returning
+``(v_cmd, theta_cmd)`` arrays for the robots of one dependency level, given to a run by name
+and chosen in the scene with ``controller: {law: my_law}``:
+
+    run = formation.run(scene, laws={"my_law": MyLaw()})
+    sim = formation.Simulation(scene, laws={"my_law": MyLaw()})   # step by step
+    sim.step(10, commands={"f2": (0.5, 0.1)}); sim.state; sim.close()
+
 Bad input raises InputError (a ValueError) with the command line's message; a run that goes
 unstable is a status ("unstable"), not an exception. Runs release the GIL (run several in a
 ThreadPoolExecutor) and Ctrl-C stops them with KeyboardInterrupt.
@@ -23,7 +31,8 @@ import tempfile
 from . import _core
 from ._core import InputError
 
-__all__ = ["InputError", "Scene", "Run", "Comparison", "load_scene", "run", "compare", "sweep"]
+__all__ = ["InputError", "Scene", "Run", "Comparison", "Simulation", "load_scene", "run",
+           "compare", "sweep", "load_plugin", "law_names"]
 
 try:
     import pandas as _pandas
@@ -86,9 +95,57 @@ def _parse(text, source, settings):
     return Scene(_core.parse_scene(text, source, settings), text, source, settings)
 
 
-def load_scene(scene, settings=None):
+_KEY_BOUND = 1e6  # a Python law's keys are within ±this unless it says otherwise
+
+
+def _declare_laws(laws):
+    """Checks ``laws`` ({name: law object}) and declares each to the scene reader, with the
+    keys its class lists (``keys = {"gain": 1.0}`` or ``{"gain": (1.0, low, high)}``)."""
+    if laws is None:
+        return {}
+    _check_type("laws", laws, (dict,), "a dict of law name to law object")
+    for name, law in laws.items():
+        _check_type("laws key", name, (str,), "a law name")
+        if not callable(getattr(law, "compute", None)):
+            raise TypeError(f"laws[{name!r}]: {type(law).__name__} has no compute(t, level) "
+                            f"method")
+        keys = []
+        for key, spec in dict(getattr(law, "keys", {}) or {}).items():
+            default, low, high = (spec if isinstance(spec, (tuple, list))
+                                  else (spec, -_KEY_BOUND, _KEY_BOUND))
+            keys.append((str(key), float(default), float(low), float(high)))
+        doc = (type(law).__doc__ or "").strip().splitlines()
+        _core.declare_law(name, doc[0] if doc else "a Python law", keys)
+    return dict(laws)
+
+
+def law_names():
+    """Every law a scene may name in ``controller.law``: built in, loaded, declared."""
+    return list(_core.law_names())
+
+
+def load_plugin(path):
+    """Loads a C++ plug-in law (a shared library made with FORMATION_REGISTER_LAW, the
+    ``--plugin`` of the command line) and returns its law's name."""
+    _check_type("path", path, (str, os.PathLike), "a shared library path")
+    return _core.load_plugin(os.fspath(path))
+
+
+def _load_plugins(plugins):
+    if plugins is None:
+        return
+    if isinstance(plugins, (str, os.PathLike)):
+        plugins = [plugins]
+    for path in plugins:
+        load_plugin(path)
+
+
+def load_scene(scene, settings=None, laws=None, plugins=None):
     """A Scene from a file path, a dict (a scene as YAML would give it) or YAML text. Raises
-    InputError naming the file, line, key path and constraint, as the command line does."""
+    InputError naming the file, line, key path and constraint, as the command line does.
+    ``laws`` and ``plugins`` make the laws a scene names known (as run's)."""
+    _declare_laws(laws)
+    _load_plugins(plugins)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
     if isinstance(scene, Scene):
         return scene.with_set(dict(s.split("=", 1) for s in settings)) if settings else scene
@@ -209,20 +266,26 @@ def _read_csv(path):
                                      encoding=None, unpack=True)))
 
 
-def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1):
+def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1, laws=None,
+        plugins=None):
     """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
     ``out=None`` keeps everything in memory; ``out=DIR`` also writes the run directory as
     ``formation run --out DIR`` does. ``logs=False`` keeps no trajectory (and writes only the
     summary), for long runs whose log would not fit in memory. ``threads`` spreads a large
-    formation's robots over threads (``--threads``; the same numbers for any count). Raises
-    InputError for bad input; an unstable run comes back with ``status == "unstable"``."""
+    formation's robots over threads (``--threads``; the same numbers for any count). ``laws``:
+    Python laws by name ({"my_law": MyLaw()}) for the robots whose scene names them;
+    ``plugins``: C++ plug-in laws to load (paths). Raises InputError for bad input; an unstable
+    run comes back with ``status == "unstable"``, one whose Python law raised or returned a bad
+    command with ``status == "error"`` and the traceback in ``message``."""
     _check_type("backend", backend, (str,), "a backend name")
     _check_type("logs", logs, (bool,), "True or False")
     _check_type("overwrite", overwrite, (bool,), "True or False")
     _check_count("threads", threads, 1, _core.max_threads)
     out = _check_out(out)
+    laws = _declare_laws(laws)
+    _load_plugins(plugins)
     scene = load_scene(scene)
-    result = _core.run(scene._core, backend, out, logs, overwrite, int(threads))
+    result = _core.run(scene._core, backend, out, logs, overwrite, int(threads), laws)
     return Run(scene, backend, result, out or None)
 
 
@@ -254,20 +317,25 @@ class Comparison:
                 f"{len(self.differences)} differences>")
 
 
-def compare(scene, out=None, logs=True, overwrite=False):
-    """Runs ``scene`` on both backends and compares them, as ``formation compare`` does."""
+def compare(scene, out=None, logs=True, overwrite=False, laws=None, plugins=None):
+    """Runs ``scene`` on both backends and compares them, as ``formation compare`` does
+    (``laws`` and ``plugins`` as run's; a Python law object serves both runs in turn, its
+    reset() called before each)."""
     _check_type("logs", logs, (bool,), "True or False")
     _check_type("overwrite", overwrite, (bool,), "True or False")
     out = _check_out(out)
+    laws = _declare_laws(laws)
+    _load_plugins(plugins)
     scene = load_scene(scene)
-    result = _core.compare(scene._core, out, logs, overwrite)
+    result = _core.compare(scene._core, out, logs, overwrite, laws)
     return Comparison(scene, result, out or None)
 
 
-def sweep(path, out=None, jobs=0, force=False, settings=None):
+def sweep(path, out=None, jobs=0, force=False, settings=None, laws=None, plugins=None):
     """Runs the sweep file ``path`` (``formation sweep``) into ``out`` (default: a new temporary
     directory), on ``jobs`` threads (0: one per core), and returns its results.csv as a
-    DataFrame; the directory is ``results.attrs["out"]``."""
+    DataFrame; the directory is ``results.attrs["out"]``. ``laws`` and ``plugins`` as run's;
+    each run gets its own ``copy.deepcopy`` of a Python law (cases run at once)."""
     _check_type("path", path, (str, os.PathLike), "a sweep file path")
     _check_count("jobs", jobs, 0, _core.max_jobs)
     _check_type("force", force, (bool,), "True or False")
@@ -278,9 +346,81 @@ def sweep(path, out=None, jobs=0, force=False, settings=None):
         out = os.path.join(tempfile.mkdtemp(prefix="formation_sweep_"), stem)
     out = os.fspath(out)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
-    outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings)
+    laws = _declare_laws(laws)
+    _load_plugins(plugins)
+    outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings, laws)
     results = _read_csv(os.path.join(outcome["out"], "results.csv"))
     if _pandas is not None:
         results.attrs["out"] = outcome["out"]
         results.attrs["failed"] = outcome["failed"]
     return results
+
+
+class Simulation:
+    """A run stepped from Python (reinforcement learning, teleoperation, a law that needs the
+    loop): ``Simulation(scene, backend="ideal", out=None, laws=None, ...)``.
+
+    ``step(n=1, commands=None)`` takes n control steps; ``commands={"f2": (v_cmd, theta_cmd)}``
+    replaces those robots' commands for them (the robots following f2 see it, as they would
+    see f2's law's). ``t`` is the time of the next step, ``state`` a DataFrame of
+    trajectory.csv's columns now: the pose and speed at ``t``, the commands held since the last
+    step (NaN before the first) and each robot's true slot at ``t``. The run is over when
+    ``done`` (duration/dt + 1 steps: the last computes and logs t = duration). ``close()``
+    writes the run directory (when ``out`` is given) and returns the Run; closed before
+    ``done``, its status is "interrupted". Stepped to the end it is ``run()`` to the bit."""
+
+    def __init__(self, scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
+                 laws=None, plugins=None):
+        _check_type("backend", backend, (str,), "a backend name")
+        _check_type("logs", logs, (bool,), "True or False")
+        _check_type("overwrite", overwrite, (bool,), "True or False")
+        _check_count("threads", threads, 1, _core.max_threads)
+        out = _check_out(out)
+        laws = _declare_laws(laws)
+        _load_plugins(plugins)
+        self.scene, self.backend, self.out = load_scene(scene), backend, out or None
+        self._sim = _core.Simulation(self.scene._core, backend, out, logs, overwrite,
+                                     int(threads), laws)
+        self._run = None
+
+    @property
+    def t(self):
+        return self._sim.t
+
+    @property
+    def done(self):
+        return self._sim.done
+
+    def step(self, n=1, commands=None):
+        """Takes ``n`` control steps (fewer when the run ends first); returns self."""
+        _check_count("n", n, 0, 2**31 - 1)
+        if commands is not None:
+            _check_type("commands", commands, (dict,), "a dict of robot name to (v_cmd, theta_cmd)")
+        self._sim.step(int(n), dict(commands or {}))
+        return self
+
+    @property
+    def state(self):
+        return _table(self._sim.state(), self.scene.robots)
+
+    def close(self):
+        """Ends the run (writing its directory) and returns it as a Run."""
+        if self._run is None:
+            self._run = Run(self.scene, self.backend, self._sim.close(), self.out)
+        return self._run
+
+    def run_to_end(self):
+        """Steps until done and closes: the same Run as ``formation.run``."""
+        while not self.done:
+            self.step(100000)
+        return self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        return (f"<formation.Simulation {self.scene.name!r} [{self.backend}] at t = {self.t:g} s"
+                f"{', done' if self.done else ''}>")

@@ -62,14 +62,18 @@ ControllerMemory FormationController::InitialMemory() const {
   ControllerMemory memory;
   const size_t count = law_of_.size();
   for (const LawInUse& use : laws_) {
-    use.law->Reset();
     std::vector<double> values(count * static_cast<size_t>(use.width), 0.0);
-    if (use.width > 0) {
-      for (const std::vector<int>& level : use.robots_of_level) {
-        for (const int i : level) {
-          use.law->InitialMemory(i, values.data() + static_cast<size_t>(i) * use.width);
+    try {
+      use.law->Reset();
+      if (use.width > 0) {
+        for (const std::vector<int>& level : use.robots_of_level) {
+          for (const int i : level) {
+            use.law->InitialMemory(i, values.data() + static_cast<size_t>(i) * use.width);
+          }
         }
       }
+    } catch (const std::exception& error) {
+      throw LawError("law " + use.name + " failed to start: " + error.what());
     }
     memory.laws.push_back(std::move(values));
   }

@@ -46,9 +46,9 @@ KanayamaLaw::KanayamaLaw(const Scene& scene, const std::vector<int>& robots)
   for (const int i : robots) {
     const RobotSpec& robot = scene.robots[static_cast<size_t>(i)];
     const ControllerParams& c = robot.controller;
-    FORMATION_DEMAND(c.law == "kanayama" && c.params.size() == 3);
+    FORMATION_DEMAND(c.law == "kanayama" && c.params().size() == 3);
     KanayamaGains& gains = gains_[static_cast<size_t>(i)];
-    gains.k_x = c.params[0], gains.k_y = c.params[1], gains.k_theta = c.params[2];
+    gains.k_x = c.params()[0], gains.k_y = c.params()[1], gains.k_theta = c.params()[2];
     gains.v_min = c.v_min, gains.v_max = c.v_max, gains.omega_max = c.omega_max;
     gains.forward_only = c.direction == Direction::kForward;
     gains.lambda_theta = robot.lag.lambda_theta;

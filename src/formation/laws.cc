@@ -57,7 +57,7 @@ LawRobot DescribeLawRobot(const Scene& scene, int robot) {
   described.v_max = spec.controller.v_max;
   described.omega_max = spec.controller.omega_max;
   described.forward_only = spec.controller.direction == Direction::kForward;
-  described.params = spec.controller.params;
+  described.params = spec.controller.params();
   return described;
 }
 

@@ -166,6 +166,8 @@ void FormationTargets::TrueReferences(double t, const RobotStates& truth,
     shape.Position(t, &qx, &qy);
     place(i, qx, qy);
   }
+  const TrackingTarget leader = path_.At(t);
+  x_ref[0] = leader.x, y_ref[0] = leader.y;
 }
 
 void FormationTargets::Compute(int level, int begin, int end, double t,

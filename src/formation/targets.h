@@ -88,9 +88,9 @@ class FormationTargets {
   /// different threads.
   void Compute(int level, int begin, int end, double t, ControlOutput* out) const;
 
-  /// Replaces the followers' desired positions at t in *out by their true slots: from the
-  /// true states of the robots they follow (what the logs and metrics compare against when
-  /// sensors are noisy or links late). The leader's stays its path.
+  /// Sets every robot's desired position at t in *out to its true slot: the leader's path, a
+  /// follower's slot from the true state of the robot it follows (what the logs and metrics
+  /// compare against when sensors are noisy or links late).
   void TrueReferences(double t, const RobotStates& truth, ControlOutput* out) const;
 
  private:

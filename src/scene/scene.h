@@ -53,9 +53,16 @@ struct ControllerParams {
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
   LowSpeed low_speed = LowSpeed::kPaper;                       ///< direction of V̄ while |V| < ε
   Direction direction = Direction::kBoth;                      ///< may the robot reverse
-  /// The values of a law's own keys, in the order of its LawSchema::keys (empty for
-  /// sliding_mode).
-  std::vector<double> params;
+  /// The values of each law's own keys (but sliding_mode's, the typed fields above), in the
+  /// order of its LawSchema::keys: the chosen law's and any given for another law (a robot
+  /// that switches to it inherits them).
+  std::map<std::string, std::vector<double>> law_params;
+  /// The chosen law's own key values (empty for sliding_mode).
+  const std::vector<double>& params() const {
+    static const std::vector<double> none;
+    const auto found = law_params.find(law);
+    return found == law_params.end() ? none : found->second;
+  }
 };
 
 /// "paper" or "hysteresis".

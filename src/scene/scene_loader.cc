@@ -193,50 +193,78 @@ void ReadLag(const YamlReader& reader, const yaml::Node& node, const std::string
   reader.OptionalNumber(node, path, "lambda_theta", &lag->lambda_theta, kRate, "in (0, 1e6] 1/s");
 }
 
-// Reads a controller block for a robot whose law so far is controller->law (the scene-wide
-// one, for a robot's own block). A block that names another law starts that law's own keys
-// from their defaults; the shared keys (v_min, ...) stay as inherited.
+// The values of law `schema`'s own keys in *values (its defaults first), read from `node`.
+void ReadLawKeys(const YamlReader& reader, const yaml::Node& node, const std::string& path,
+                 const LawSchema& schema, std::vector<double>* values) {
+  if (values->size() != schema.keys.size()) {
+    values->clear();
+    for (const LawKey& key : schema.keys) values->push_back(key.default_value);
+  }
+  for (size_t i = 0; i < schema.keys.size(); ++i) {
+    const LawKey& key = schema.keys[i];
+    reader.OptionalNumber(
+        node, path, key.name, &(*values)[i], [&key](double v) { return WithinBounds(key, v); },
+        LawKeyBounds(key));
+  }
+}
+
+void ReadSlidingModeKeys(const YamlReader& reader, const yaml::Node& node,
+                         const std::string& path, ControllerParams* controller) {
+  reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
+  reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
+  reader.OptionalChoice(node, path, "switch",
+                        {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
+                        &controller->switch_function);
+  reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
+                        "in (0, 1e6] s/m");
+  reader.OptionalChoice(node, path, "low_speed",
+                        {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
+                        &controller->low_speed);
+}
+
+// A law's own key names (sliding_mode's typed ones, or its schema's).
+std::vector<std::string> OwnKeys(const LawSchema& schema) {
+  if (schema.name == kSlidingModeLaw) return SlidingModeKeys();
+  std::vector<std::string> keys;
+  for (const LawKey& key : schema.keys) keys.push_back(key.name);
+  return keys;
+}
+
+// Reads a controller block over *controller (the scene-wide one, for a robot's own block).
+// Flat keys are the chosen law's (`law`, else the inherited one) and every law's shared ones;
+// a mapping under a law's name (`kanayama: {k_x: 3}`) gives that law's keys whichever law is
+// chosen, for the robots that run it. Every law's values are inherited, so a robot that
+// switches law gets the scene-wide values of the law it switches to.
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.RequireMap(node, path);
   if (const yaml::Node law = node["law"]) {
     const std::string name = reader.String(law, path + ".law");
-    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name);
-    if (!schema) {
+    if (!FindLawSchema(name)) {
       reader.Fail(law, path + ".law",
-                  "= " + Quoted(name) + ": unknown law; available: " + LawNames());
+                  "= " + Quoted(name) + ": unknown law; available: " + LawNames() +
+                      " (a Python law is given with laws={...}, a C++ plug-in with --plugin)");
     }
-    if (name != controller->law) {
-      const ControllerParams fresh;
-      controller->lambda = fresh.lambda, controller->k = fresh.k;
-      controller->switch_function = fresh.switch_function;
-      controller->switch_slope = fresh.switch_slope, controller->low_speed = fresh.low_speed;
-      controller->params.clear();
-      for (const LawKey& key : schema->keys) controller->params.push_back(key.default_value);
-      controller->law = name;
-    }
+    controller->law = name;
   }
   const std::shared_ptr<const LawSchema> schema = FindLawSchema(controller->law);
   if (!schema) reader.Fail(node, path, "law " + Quoted(controller->law) + " is not registered");
-  const bool sliding_mode = controller->law == kSlidingModeLaw;
-  std::vector<std::string> own = sliding_mode ? SlidingModeKeys() : std::vector<std::string>();
-  for (const LawKey& key : schema->keys) own.push_back(key.name);
+  const std::vector<LawSchema> schemas = LawSchemas();
+  const std::vector<std::string> own = OwnKeys(*schema);
   std::vector<std::string> allowed = {"law"};
   allowed.insert(allowed.end(), own.begin(), own.end());
   allowed.insert(allowed.end(), SharedLawKeys().begin(), SharedLawKeys().end());
-  // A key of another law is a mistake about which law the robot runs, not a typo.
+  for (const LawSchema& each : schemas) allowed.push_back(each.name);
+  // A flat key of another law is a mistake about which law the robot runs, not a typo.
   for (const yaml::Entry& entry : node.entries()) {
     if (!entry.first.IsScalar()) continue;
     const std::string& key = entry.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string other;
-    const std::vector<std::string>& sliding_keys = SlidingModeKeys();
-    if (std::find(sliding_keys.begin(), sliding_keys.end(), key) != sliding_keys.end()) {
-      other = kSlidingModeLaw;
-    }
-    for (const LawSchema& each : LawSchemas()) {
-      for (const LawKey& each_key : each.keys) {
-        if (other.empty() && each_key.name == key) other = each.name;
+    for (const LawSchema& each : schemas) {
+      const std::vector<std::string> keys = OwnKeys(each);
+      if (other.empty() && std::find(keys.begin(), keys.end(), key) != keys.end()) {
+        other = each.name;
       }
     }
     if (other.empty()) continue;
@@ -246,27 +274,27 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
                 "is a key of law " + other + ", not of law " + controller->law +
                     " (which this robot uses; its own keys: " +
                     (keys.empty() ? std::string("none") : keys) +
-                    "; every law's: v_min, v_max, omega_max, direction)");
+                    "; every law's: v_min, v_max, omega_max, direction). For the robots that "
+                    "run " + other + ", write it as " + YamlReader::Join(path, other) + "." +
+                    key);
   }
   reader.CheckKeys(node, path, allowed);
-  if (sliding_mode) {
-    reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
-    reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
-    reader.OptionalChoice(node, path, "switch",
-                          {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
-                          &controller->switch_function);
-    reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
-                          "in (0, 1e6] s/m");
-    reader.OptionalChoice(node, path, "low_speed",
-                          {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
-                          &controller->low_speed);
+  // Other laws' blocks first, so that a flat key of the chosen law has the last word.
+  for (const LawSchema& each : schemas) {
+    const yaml::Node block = node[each.name];
+    if (!block) continue;
+    const std::string block_path = YamlReader::Join(path, each.name);
+    reader.CheckKeys(block, block_path, OwnKeys(each));
+    if (each.name == kSlidingModeLaw) {
+      ReadSlidingModeKeys(reader, block, block_path, controller);
+    } else {
+      ReadLawKeys(reader, block, block_path, each, &controller->law_params[each.name]);
+    }
   }
-  controller->params.resize(schema->keys.size());
-  for (size_t i = 0; i < schema->keys.size(); ++i) {
-    const LawKey& key = schema->keys[i];
-    reader.OptionalNumber(
-        node, path, key.name, &controller->params[i],
-        [&key](double v) { return WithinBounds(key, v); }, LawKeyBounds(key));
+  if (schema->name == kSlidingModeLaw) {
+    ReadSlidingModeKeys(reader, node, path, controller);
+  } else {
+    ReadLawKeys(reader, node, path, *schema, &controller->law_params[schema->name]);
   }
   reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
   reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
@@ -1100,8 +1128,8 @@ std::string ResolvedSceneYaml(const Scene& scene) {
       out.PlainField("switch", c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
       out.Field("switch_slope", c.switch_slope);
     } else if (const std::shared_ptr<const LawSchema> schema = FindLawSchema(c.law)) {
-      for (size_t i = 0; i < schema->keys.size() && i < c.params.size(); ++i) {
-        out.Field(schema->keys[i].name.c_str(), c.params[i]);
+      for (size_t i = 0; i < schema->keys.size() && i < c.params().size(); ++i) {
+        out.Field(schema->keys[i].name.c_str(), c.params()[i]);
       }
     }
     out.Field("v_min", c.v_min);

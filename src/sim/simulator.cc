@@ -183,7 +183,13 @@ struct Simulator::Impl {
       summary.warnings.push_back(std::move(warning));
     }
     state.control.Resize(count);
-    state.memory = controller.InitialMemory();
+    try {
+      state.memory = controller.InitialMemory();
+    } catch (const LawError& error) {
+      summary.status = RunStatus::kError;
+      summary.message = error.what();
+      done = true;
+    }
     state.links = links.InitialState();
     state.noise = sensors.InitialState();
     perceiving = !sensors.exact() || !links.ideal();

@@ -171,7 +171,8 @@ struct CaseOutput {
 
 // Runs one case into `dir` (which exists and is empty).
 CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
-                   const std::atomic<bool>* stop_requested) {
+                   const std::atomic<bool>* stop_requested,
+                   const std::map<std::string, LawFactory>& laws) {
   CaseOutput output;
   const RunOutputs outputs = sweep.write_logs ? RunOutputs::kLogs : RunOutputs::kSummary;
   Scene scene;
@@ -194,14 +195,14 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
   };
   // The laws of the case's robots, in the order they first appear ("kanayama+sliding_mode").
   std::vector<std::string> used;
-  std::string laws;
+  std::string law_column;
   for (const RobotSpec& robot : scene.robots) {
     if (std::find(used.begin(), used.end(), robot.controller.law) != used.end()) continue;
     used.push_back(robot.controller.law);
-    laws += (laws.empty() ? "" : "+") + robot.controller.law;
+    law_column += (law_column.empty() ? "" : "+") + robot.controller.law;
   }
   const auto add = [&](const std::string& backend, const RunRowValues& row) {
-    output.rows += RowText(sweep, c, backend, laws, row);
+    output.rows += RowText(sweep, c, backend, law_column, row);
     if (row.status == "interrupted") output.interrupted = true;
     if (row.status != "ok") output.failed = true;
   };
@@ -212,6 +213,7 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
       request.out_dir = dir.string();
       request.outputs = outputs;
       request.stop_requested = stop_requested;
+      request.laws = laws;
       const CompareResult result = CompareScene(request);
       add("ideal", RunRow(result.ideal.summary));
       add("bullet", RunRow(result.bullet.summary));
@@ -226,6 +228,7 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
         request.out_dir = (dir / backend).string();
         request.outputs = outputs;
         request.stop_requested = stop_requested;
+        request.laws = laws;
         const RunResult result = RunScene(request);
         add(backend, RunRow(result.summary));
         timing(backend, result.summary);
@@ -334,7 +337,8 @@ std::string WriteOrThrow(const fs::path& path, const std::string& text) {
 }  // namespace
 
 CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& cases_dir_text,
-                         int worker, const std::atomic<bool>* stop_requested) {
+                         int worker, const std::atomic<bool>* stop_requested,
+                         const std::map<std::string, LawFactory>& laws) {
   const fs::path cases_dir = cases_dir_text;
   const std::string name = CaseDirectoryName(sweep, index);
   const fs::path temporary = cases_dir / ("." + name + ".tmp." + std::to_string(::getpid()) + "." +
@@ -348,7 +352,7 @@ CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& case
   // Held through the rename (the lock is on a file inside, which moves with it), so that a
   // resuming shard never takes a live case for an abandoned one.
   const DirectoryLock lock = LockCaseDirectory(temporary.string());
-  const CaseOutput output = RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested);
+  const CaseOutput output = RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested, laws);
   CaseOutcome outcome;
   outcome.failed = output.failed;
   if (output.interrupted) {
@@ -452,7 +456,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
       const long index = shard_case(k);
       if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, index))) continue;
       const CaseOutcome output =
-          RunSweepCase(sweep, index, cases_dir.string(), worker_index, options.stop_requested);
+          RunSweepCase(sweep, index, cases_dir.string(), worker_index, options.stop_requested,
+                       options.laws);
       if (output.interrupted) {
         interrupted = true;
         return;

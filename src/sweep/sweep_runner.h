@@ -15,9 +15,11 @@
 // case order, so they are the same bytes whatever the jobs, shards or machines that ran them.
 
 #include <atomic>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "formation/laws.h"
 #include "sweep/sweep_file.h"
 
 namespace formation {
@@ -30,6 +32,8 @@ struct SweepOptions {
   bool force = false;    ///< replace a different sweep already in out_dir
   bool progress = true;  ///< a progress line on stderr
   const std::atomic<bool>* stop_requested = nullptr;
+  /// Laws given with every case's runs (Python laws), as RunRequest::laws.
+  std::map<std::string, LawFactory> laws;
 };
 
 struct SweepOutcome {
@@ -53,7 +57,8 @@ struct CaseOutcome {
 /// Runs case `index` of `sweep` into CASES_DIR/<case>: written under a temporary name (of
 /// this process and `worker`) and renamed when whole. The unit of work of RunSweep.
 CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& cases_dir, int worker,
-                         const std::atomic<bool>* stop_requested);
+                         const std::atomic<bool>* stop_requested,
+                         const std::map<std::string, LawFactory>& laws = {});
 
 /// Default directory of a sweep file: runs/<file stem>.
 std::string DefaultSweepDirectory(const std::string& sweep_path);

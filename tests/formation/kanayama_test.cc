@@ -119,7 +119,7 @@ followers:
 TEST(Kanayama, MixedLawsEachRobotRunsItsOwn) {
   const Scene mixed = ParseScene(MixedYaml("controller: {law: kanayama, k_x: 3}"), "mixed.yaml");
   EXPECT_EQ(mixed.robots[1].controller.law, "kanayama");
-  EXPECT_EQ(mixed.robots[1].controller.params, (std::vector<double>{3.0, 4.0, 4.0}));
+  EXPECT_EQ(mixed.robots[1].controller.params(), (std::vector<double>{3.0, 4.0, 4.0}));
   const Scene plain = ParseScene(MixedYaml("controller: {}"), "plain.yaml");
   const FormationController controller(mixed);
   EXPECT_EQ(controller.law_name(0), "sliding_mode");
@@ -152,7 +152,7 @@ TEST(Kanayama, ResolvedSceneKeepsTheLawAndItsKeys) {
   EXPECT_NE(resolved.find("k_theta: 2.5"), std::string::npos) << resolved;
   const Scene again = ParseScene(resolved, "resolved.yaml");
   EXPECT_EQ(again.robots[1].controller.law, "kanayama");
-  EXPECT_EQ(again.robots[1].controller.params, mixed.robots[1].controller.params);
+  EXPECT_EQ(again.robots[1].controller.params(), mixed.robots[1].controller.params());
   // The same text after the first line, which names the source.
   const std::string again_text = ResolvedSceneYaml(again);
   EXPECT_EQ(again_text.substr(again_text.find('\n')), resolved.substr(resolved.find('\n')));
@@ -200,11 +200,34 @@ TEST(Kanayama, ATopLevelLawAppliesToEveryRobotAndARobotMaySwitchBack) {
       MixedYaml("controller: {law: sliding_mode, k: 3}").substr(1);
   const Scene scene = ParseScene(yaml, "top.yaml");
   EXPECT_EQ(scene.robots[0].controller.law, "kanayama");
-  EXPECT_EQ(scene.robots[0].controller.params[0], 1.5);
+  EXPECT_EQ(scene.robots[0].controller.params()[0], 1.5);
   EXPECT_EQ(scene.robots[1].controller.law, "sliding_mode");
   EXPECT_EQ(scene.robots[1].controller.k, 3.0);
   EXPECT_EQ(scene.robots[1].controller.v_max, 2.0);  // the shared keys are inherited
-  EXPECT_TRUE(scene.robots[1].controller.params.empty());
+  EXPECT_TRUE(scene.robots[1].controller.params().empty());
+}
+
+TEST(Kanayama, ALawsKeysMayBeGivenUnderItsNameWhicheverLawIsChosen) {
+  // Scene-wide: the paper's law with its gains, and kanayama's gains for the robots that run
+  // it; f1 switches to kanayama and inherits them; its own block sets one more.
+  const std::string yaml =
+      "controller: {lambda: 3, kanayama: {k_x: 1.5, k_y: 2}}\n" +
+      MixedYaml("controller: {law: kanayama, k_theta: 7, sliding_mode: {k: 9}}").substr(1);
+  const Scene scene = ParseScene(yaml, "namespaced.yaml");
+  EXPECT_EQ(scene.robots[0].controller.law, "sliding_mode");
+  EXPECT_EQ(scene.robots[0].controller.lambda, 3.0);
+  EXPECT_EQ(scene.robots[1].controller.law, "kanayama");
+  EXPECT_EQ(scene.robots[1].controller.params(), (std::vector<double>{1.5, 2.0, 7.0}));
+  EXPECT_EQ(scene.robots[1].controller.k, 9.0);  // kept for the paper's law, unused here
+  // The message for a flat key of another law says how to give it.
+  EXPECT_NE(LoadError(MixedYaml("controller: {law: kanayama, k: 3}"))
+                .find("write it as followers[0].controller.sliding_mode.k"),
+            std::string::npos)
+      << LoadError(MixedYaml("controller: {law: kanayama, k: 3}"));
+  EXPECT_NE(LoadError(MixedYaml("controller: {kanayama: {k: 3}}"))
+                .find("followers[0].controller.kanayama.k: unknown key"),
+            std::string::npos)
+      << LoadError(MixedYaml("controller: {kanayama: {k: 3}}"));
 }
 
 }  // namespace
