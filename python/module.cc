@@ -345,7 +345,7 @@ class PythonLaw final : public Controller {
       throw std::runtime_error(which + ": compute raised:\n" + Traceback(error));
     }
     if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result) ||
-        py::len(result) != 2) {
+        py::isinstance<py::array>(result) || py::len(result) != 2) {
       throw std::runtime_error(which + ": compute returned " +
                                py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
                                "; expected a pair (v_cmd, theta_cmd) of arrays");

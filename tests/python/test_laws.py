@@ -1,0 +1,247 @@
+"""Laws written in Python and the step-by-step Simulation: the seam carries what a law needs
+(the kanayama baseline written again equals the built-in one), every error path of a Python
+law ends the run with status error and a message naming the robot, t and the traceback, and a
+Simulation stepped to the end is run() to the bit."""
+import importlib.util
+import json
+import os
+import subprocess
+
+import numpy
+import pytest
+
+import formation
+
+SOURCE = os.environ.get("FORMATION_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ["FORMATION_BINARY"]
+BASELINE = os.path.join(SOURCE, "scenes", "baseline_square.yaml")
+PAPER = os.path.join(SOURCE, "scenes", "paper_square_limited.yaml")
+
+
+def example_law():
+    spec = importlib.util.spec_from_file_location(
+        "kanayama_law", os.path.join(SOURCE, "examples", "python_law", "kanayama_law.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.KanayamaLaw
+
+
+def short(path, seconds=10, laws=None, **settings):
+    return formation.load_scene(path, {"time.duration": seconds, **settings}, laws=laws)
+
+
+class Hold:
+    """Holds each robot's speed and heading."""
+
+    def compute(self, t, level):
+        return level.v, level.theta
+
+
+def mixed_scene(law_of_f1):
+    """The baseline scene on 10 s with f1 (and f3 following it in a chain) on `law_of_f1`."""
+    return {
+        "name": "mixed", "time": {"duration": 10, "dt": 0.001, "log_every": 0.01},
+        "controller": {"law": "kanayama", "v_max": 3, "omega_max": 20,
+                       "sliding_mode": {"lambda": 5, "k": 4}},
+        "disturbance": {"v": "0.3*sin(t)", "theta": "0.3*sin(t)"},
+        "communication": {"delay": 0.02},
+        "leader": {"name": "leader", "start": {"x": 4, "y": 1, "v": 0.5, "theta": 0.78},
+                   "path": {"x": "-5*sin(t/5)", "y": "t/5"}},
+        "followers": [
+            {"name": "f1", "distance": 1.4, "angle": 0.78, "controller": {"law": law_of_f1},
+             "start": {"x": 2, "y": 0, "v": 0.6, "theta": 0.1}},
+            {"name": "f2", "distance": 1.4, "angle": -0.78, "controller": {"law": "sliding_mode"},
+             "start": {"x": 4, "y": -3, "v": 0.1, "theta": -0.2}},
+            {"name": "f3", "follows": "f1", "distance": 1, "angle": 0,
+             "start": {"x": 1, "y": -1, "v": 0.3, "theta": -0.3}}]}
+
+
+def test_the_baseline_written_in_python_equals_the_built_in_law():
+    built_in = formation.run(short(BASELINE))
+    law = example_law()()
+    scene = short(BASELINE, laws={"py_kanayama": law}, **{"controller.law": "py_kanayama"})
+    mine = formation.run(scene, laws={"py_kanayama": law})
+    assert built_in.status == mine.status == "ok", mine.message
+    gap = numpy.hypot(built_in.trajectory["x"] - mine.trajectory["x"],
+                      built_in.trajectory["y"] - mine.trajectory["y"])
+    assert len(gap) == len(built_in.trajectory) and gap.max() < 1e-9
+
+
+def test_mixed_laws_chains_and_delayed_links_match_the_built_in_one():
+    law = example_law()()
+    built_in = formation.run(mixed_scene("kanayama"))
+    mine = formation.run(mixed_scene("py_kanayama"), laws={"py_kanayama": law})
+    assert mine.status == "ok", mine.message
+    assert [r["law"] for r in mine.summary["robots"]] == [
+        "kanayama", "py_kanayama", "sliding_mode", "kanayama"]
+    gap = numpy.hypot(built_in.trajectory["x"] - mine.trajectory["x"],
+                      built_in.trajectory["y"] - mine.trajectory["y"])
+    assert gap.max() < 1e-9
+
+
+def test_a_law_sees_the_seams_inputs_by_name():
+    seen = {}
+
+    class Spy:
+        keys = {"gain": (2.5, 0.0, 10.0)}
+
+        def reset(self, robots):
+            seen["robots"] = robots
+
+        def compute(self, t, level):
+            if level.index == 1 and "level" not in seen:
+                seen["level"] = {k: (v.copy() if hasattr(v, "copy") else v)
+                                 for k, v in vars(level).items()}
+                seen["t"] = t
+            return level.v, level.theta
+
+    scene = mixed_scene("spy")
+    scene["controller"] = {"law": "spy", "gain": 3, "v_max": 3}
+    del scene["followers"][0]["controller"], scene["followers"][1]["controller"]
+    scene["followers"][2]["follows"] = "leader"
+    run = formation.run(scene, laws={"spy": Spy()})
+    assert run.status == "ok", run.message
+    level = seen["level"]
+    assert list(level["names"]) == ["f1", "f2", "f3"] and list(level["robots"]) == [1, 2, 3]
+    assert seen["t"] == 0.0
+    for name in ("x", "y", "v", "theta", "received_x", "received_y", "received_v",
+                 "received_theta", "received_v_cmd", "received_theta_cmd", "received_v_dot",
+                 "received_heading_rate", "target_x", "target_y", "target_vx", "target_vy",
+                 "target_ax", "target_ay", "lambda_v", "lambda_theta", "v_min", "v_max",
+                 "omega_max", "forward_only"):
+        assert level[name].shape == (3,), name
+    assert list(level["x"]) == [2.0, 4.0, 1.0]  # the start states
+    assert list(level["received_x"]) == [4.0, 4.0, 4.0]  # all follow the leader
+    assert list(level["params"]["gain"]) == [3.0, 3.0, 3.0]
+    assert list(level["v_max"]) == [3.0, 3.0, 3.0]
+    assert seen["robots"][1]["name"] == "f1" and seen["robots"][1]["start"] == (2.0, 0.0, 0.6, 0.1)
+
+
+@pytest.mark.parametrize("body, expected", [
+    ("raise RuntimeError('no luck')", "RuntimeError: no luck"),
+    ("return level.v", "expected a pair (v_cmd, theta_cmd)"),
+    ("return level.v[:1], level.theta", "v_cmd of shape (1,); expected (2,), one per robot"),
+    ("return level.v, 'fast'", "theta_cmd that is not numbers"),
+    ("return level.v * numpy.nan, level.theta", "gave robot f1 a non-finite command"),
+])
+def test_a_failing_law_ends_the_run_with_status_error_and_the_logs_kept(tmp_path, body, expected):
+    namespace = {"numpy": numpy}
+    exec("class Bad:\n    def compute(self, t, level):\n"
+         "        if t < 0.5 or level.index == 0:\n            return level.v, level.theta\n"
+         f"        {body}\n", namespace)
+    yaml = mixed_scene("bad")
+    for follower in yaml["followers"]:
+        follower["controller"] = {"law": "bad"}
+    out = tmp_path / "run"
+    run = formation.run(yaml, out=out, laws={"bad": namespace["Bad"]()})
+    assert run.status == "error"
+    assert expected in run.message, run.message
+    assert "t = 0.5 s" in run.message and "law bad" in run.message
+    if "Error" in expected:
+        assert "Traceback" in run.message and "robots f1, f2 (level 1)" in run.message
+    summary = json.load(open(out / "summary.json"))
+    assert summary["status"] == "error" and summary["message"] == run.message
+    assert not (out / "unfinished.json").exists()
+    assert len(run.trajectory) == 4 * 50  # every sample before t = 0.5 s
+
+
+def test_a_law_that_raises_in_reset_is_an_error_before_any_step():
+    class Broken:
+        def reset(self, robots):
+            raise ValueError("bad robots")
+
+        def compute(self, t, level):
+            return level.v, level.theta
+
+    run = formation.run(mixed_scene("broken"), laws={"broken": Broken()})
+    assert run.status == "error" and "ValueError: bad robots" in run.message
+    assert "law broken failed to start" in run.message
+
+
+def test_laws_are_checked_before_running():
+    with pytest.raises(TypeError, match="has no compute"):
+        formation.run(mixed_scene("x"), laws={"x": object()})
+    with pytest.raises(TypeError, match="laws: expected a dict"):
+        formation.run(mixed_scene("x"), laws=[Hold()])
+    with pytest.raises(formation.InputError, match="unknown law; available: sliding_mode, kanayama"):
+        formation.run(mixed_scene("never_declared"))
+    formation.load_scene(mixed_scene("declared_only"), laws={"declared_only": Hold()})
+    with pytest.raises(formation.InputError, match="was declared but not given to this run"):
+        formation.run(mixed_scene("declared_only"))
+    with pytest.raises(formation.InputError, match="a built-in law has that name"):
+        formation.run(mixed_scene("kanayama"), laws={"kanayama": Hold()})
+
+
+def test_a_python_law_in_a_comparison_and_a_sweep(tmp_path):
+    law = example_law()()
+    scene = short(BASELINE, 3, laws={"py_kanayama": law}, **{"controller.law": "py_kanayama"})
+    comparison = formation.compare(scene, laws={"py_kanayama": law})
+    built_in = formation.compare(short(BASELINE, 3))
+    assert comparison.status == "ok", comparison.message
+    # The ideal model to 1e-9 m; Bullet's contacts make the last bits of the two laws' NumPy
+    # and libm sines grow to ~1e-9 m in 3 s, still far below anything physical.
+    for backend, tolerance in (("ideal", 1e-9), ("bullet", 1e-6)):
+        mine = getattr(comparison, backend).trajectory
+        theirs = getattr(built_in, backend).trajectory
+        assert numpy.abs(mine["x"] - theirs["x"]).max() < tolerance, backend
+    sweep_file = tmp_path / "laws.yaml"
+    sweep_file.write_text(
+        f"scene: {BASELINE}\nset: {{time.duration: 2}}\n"
+        "grid:\n  controller.law: [kanayama, py_kanayama]\n  controller.k_x: [1, 3]\n")
+    results = formation.sweep(sweep_file, out=tmp_path / "sweep", jobs=2,
+                              laws={"py_kanayama": example_law()()})
+    assert list(results["law"]) == ["kanayama"] * 2 + ["py_kanayama"] * 2
+    assert (results["status"] == "ok").all()
+    assert list(results["max_final_error"][:2]) == pytest.approx(
+        list(results["max_final_error"][2:]), abs=1e-9)
+
+
+def test_a_simulation_stepped_to_the_end_is_run_to_the_bit(tmp_path):
+    scene = short(PAPER, 2)
+    reference = formation.run(scene, out=tmp_path / "run")
+    sim = formation.Simulation(scene, out=tmp_path / "sim")
+    assert sim.t == 0.0 and not sim.done
+    state = sim.state
+    assert list(state["x"]) == [4.0, 2.0, 4.0, 5.0] and numpy.isnan(state["v_cmd"]).all()
+    sim.step(10)
+    assert sim.t == pytest.approx(0.01)
+    while not sim.done:
+        sim.step(333)
+    run = sim.close()
+    assert run.status == "ok"
+    assert run.trajectory.equals(reference.trajectory)
+    assert open(tmp_path / "sim" / "trajectory.csv").read() == \
+        open(tmp_path / "run" / "trajectory.csv").read()
+    for name in ("robots", "steps", "status", "warnings"):
+        assert run.summary[name] == reference.summary[name], name
+
+
+def test_commands_from_outside_replace_a_robots_law_for_that_step():
+    scene = short(PAPER, 1)
+    sim = formation.Simulation(scene)
+    for _ in range(200):
+        sim.step(commands={"f2": (0.0, -0.2)})
+    state = sim.state
+    f2 = state[state["robot"] == "f2"]
+    assert float(f2["v_cmd"].iloc[0]) == 0.0 and float(f2["theta_cmd"].iloc[0]) == -0.2
+    # Held at Vc = 0 from V = 0.1 with λv = 10 (and the disturbance's share), it stopped.
+    assert abs(float(f2["v"].iloc[0])) < 0.05
+    # f1's law was not replaced.
+    f1 = state[state["robot"] == "f1"]
+    assert float(f1["v_cmd"].iloc[0]) != 0.0
+    with pytest.raises(formation.InputError, match="no robot \"f9\""):
+        sim.step(commands={"f9": (0, 0)})
+    with pytest.raises(formation.InputError, match="two finite numbers"):
+        sim.step(commands={"f1": (float("nan"), 0)})
+    run = sim.close()
+    assert run.status == "interrupted" and "before the end" in run.message
+
+
+def test_a_simulation_closed_early_leaves_a_finished_directory(tmp_path):
+    sim = formation.Simulation(short(PAPER, 2), out=tmp_path / "sim")
+    sim.step(100)
+    assert (tmp_path / "sim" / "unfinished.json").exists()
+    run = sim.close()
+    assert run.status == "interrupted"
+    assert not (tmp_path / "sim" / "unfinished.json").exists()
+    assert json.load(open(tmp_path / "sim" / "summary.json"))["status"] == "interrupted"
