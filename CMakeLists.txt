@@ -11,6 +11,7 @@ endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FormationOptions)
+include(GNUInstallDirs)
 
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)

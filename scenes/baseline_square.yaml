@@ -1,6 +1,6 @@
 # The paper's square formation (paper_square_limited.yaml: the same path, starts, limits and
 # sin(t) disturbances) run by the classic baseline, Kanayama et al.'s tracking law, on every
-# robot. The paper's gains are kept under `sliding_mode:`, so that
+# robot. Each law's gains are under its name, so that any law may be chosen:
 #   formation run scenes/baseline_square.yaml --set controller.law=sliding_mode
 # is the paper's run again, and `--set followers[1].controller.law=sliding_mode` mixes them.
 name: baseline-square
@@ -8,13 +8,11 @@ time: {duration: 60.0, dt: 0.001, log_every: 0.01}
 robot: {lambda_v: 10.0, lambda_theta: 10.0}
 controller:
   law: kanayama
-  k_x: 2.0
-  k_y: 4.0
-  k_theta: 4.0
+  kanayama: {k_x: 2.0, k_y: 4.0, k_theta: 4.0}
+  sliding_mode: {lambda: 5.0, k: 4.0, switch: tanh, switch_slope: 5.0}
   v_min: 0.05
   v_max: 3.0
   omega_max: 20.0
-  sliding_mode: {lambda: 5.0, k: 4.0, switch: tanh, switch_slope: 5.0}
 disturbance: {v: "sin(t)", theta: "sin(t)"}
 leader:
   name: leader

@@ -89,3 +89,28 @@ formation_set_warnings(formation_run)
 add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)
 target_link_libraries(formation_sweep PUBLIC formation_run PRIVATE yaml-cpp Threads::Threads)
 formation_set_warnings(formation_sweep)
+
+# The law SDK (formation/law_api.h, the seam's types, the Controller base and
+# FORMATION_REGISTER_LAW): header-only, installed by `cmake --install` with a CMake package
+# config, for plug-in laws built out of tree with find_package(formation) (examples/plugin_law).
+add_library(formation_law_api INTERFACE)
+target_include_directories(formation_law_api INTERFACE
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(formation_law_api INTERFACE cxx_std_17)
+set_target_properties(formation_law_api PROPERTIES EXPORT_NAME law_api)
+add_library(formation::law_api ALIAS formation_law_api)
+install(FILES formation/law_api.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/formation)
+install(TARGETS formation_law_api EXPORT formationTargets)
+set(formation_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/formation)
+install(EXPORT formationTargets NAMESPACE formation:: DESTINATION ${formation_cmake_dir})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/formationConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
+                              INSTALL_DESTINATION ${formation_cmake_dir})
+# A plug-in built against 0.1 loads into any 0.1.x (the API version is checked at load too).
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+        DESTINATION ${formation_cmake_dir})

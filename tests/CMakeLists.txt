@@ -57,6 +57,31 @@ add_dependencies(golden_test formation)
 target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)
 add_dependencies(cli_test formation)
+# Plug-in laws: the examples (built here against the in-tree SDK) and two made for the tests.
+foreach(plugin kanayama_plugin pure_pursuit)
+  add_library(test_${plugin} MODULE ${PROJECT_SOURCE_DIR}/examples/plugin_law/${plugin}.cc)
+endforeach()
+add_library(test_throwing_law MODULE app/plugins/throwing_law.cc)
+add_library(test_no_entry MODULE app/plugins/no_entry.cc)
+foreach(plugin test_kanayama_plugin test_pure_pursuit test_throwing_law test_no_entry)
+  target_link_libraries(${plugin} PRIVATE formation_law_api)
+  set_target_properties(${plugin} PROPERTIES CXX_VISIBILITY_PRESET hidden)
+  formation_set_warnings(${plugin})
+endforeach()
+formation_add_test(plugin_test app/plugin_test.cc)
+add_dependencies(plugin_test formation test_kanayama_plugin test_pure_pursuit test_throwing_law
+                 test_no_entry)
+target_compile_definitions(plugin_test PRIVATE
+  FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>"
+  FORMATION_PURE_PURSUIT_PLUGIN="$<TARGET_FILE:test_pure_pursuit>"
+  FORMATION_THROWING_PLUGIN="$<TARGET_FILE:test_throwing_law>"
+  FORMATION_NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>")
+# The SDK as a user gets it: installed, then the examples built out of tree against it.
+add_test(NAME plugin_sdk_out_of_tree
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/plugin_sdk_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(plugin_sdk_out_of_tree PROPERTIES TIMEOUT 300)
+
 # Reports opened in headless Chromium (tools/test.sh installs it).
 formation_add_test(report_test report/report_test.cc)
 add_dependencies(report_test formation)

@@ -17,6 +17,7 @@
 #include "formation/formation_controller.h"
 #include "formation_version.h"
 #include "render/frame_recorder.h"
+#include "formation/laws.h"
 #include "run/backends.h"
 #include "run/run_directory.h"
 #include "run/run_scene.h"
@@ -226,6 +227,7 @@ void PrintFrames(const FrameRecorder& recorder, const std::string& directory, do
 }
 
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
+  LoadPlugins(options.plugins);
   std::vector<SceneOverride> overrides;
   for (const std::string& text : options.set) overrides.push_back(ParseSetOption(text));
   TimeOverride time;
@@ -437,7 +439,7 @@ int RenderCommand(const RenderCommandOptions& options) {
                      ": not a run or comparison directory (needs scene.yaml and "
                      "trajectory.csv, as `formation run` writes them)");
   }
-  const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
+  const Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
   const std::vector<LoggedSample> samples =
       ReadTrajectoryCsv((main_dir / "trajectory.csv").string(), scene);
   std::vector<LoggedSample> ghosts;
@@ -587,6 +589,10 @@ int PlotCommand(const std::string& run_dir, bool quiet) {
       is_sweep ? RunPythonScript("plot_sweep.py", kFormationSweepPlotScript, {run_dir}, quiet)
                : RunPythonScript("plot_run.py", kFormationPlotScript, {run_dir}, quiet);
   return status == 0 ? kExitOk : kExitBadInput;
+}
+
+void LoadPlugins(const std::vector<std::string>& plugins) {
+  for (const std::string& plugin : plugins) LoadLawPlugin(plugin);
 }
 
 }  // namespace formation

@@ -25,6 +25,7 @@ struct SceneOptions {
   std::optional<double> dt;         ///< overrides time.dt [s]
   std::optional<double> log_every;  ///< overrides time.log_every [s]
   std::vector<std::string> set;     ///< --set KEY=VALUE, applied in order
+  std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the scene is read
 };
 
 /// Frame image sequences (`--frames` of run, and `render`).
@@ -103,6 +104,7 @@ struct SweepCommandOptions {
   int array_parallelism = 0;  ///< at most this many tasks at once; 0 = no limit
   int cpus_per_task = 0;      ///< 0 = the --jobs value, else 1
   bool report = false;        ///< also write DIR/report.html once the tables are written
+  std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the sweep is read
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -111,7 +113,10 @@ struct SweepCommandOptions {
 int SweepCommand(const SweepCommandOptions& options);
 
 /// `formation collect`: rebuilds a sweep's tables from the cases done so far.
-int CollectCommand(const std::string& sweep_dir);
+int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins);
+
+/// Loads each --plugin law (formation/laws.h). Throws InputError naming the file.
+void LoadPlugins(const std::vector<std::string>& plugins);
 
 /// `formation plot`: draws the figures of a run directory (PNG) with matplotlib; `quiet`
 /// leaves out the list of files written.

@@ -80,7 +80,16 @@ int main(int argc, char** argv) {
       "run",
       "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
       "into the run directory.");
-  const auto add_scene_options = [](CLI::App* command, formation::SceneOptions* scene) {
+  const auto add_plugin_option = [](CLI::App* command, std::vector<std::string>* plugins) {
+    command
+        ->add_option("--plugin", *plugins,
+                     "Load a formation law from a shared library built with the law SDK "
+                     "(formation/law_api.h, FORMATION_REGISTER_LAW; repeatable); scenes then "
+                     "name it in controller.law")
+        ->allow_extra_args(false);
+  };
+  const auto add_scene_options = [&add_plugin_option](CLI::App* command,
+                                                      formation::SceneOptions* scene) {
     command
         ->add_option("scene", scene->scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
         ->required()
@@ -96,6 +105,7 @@ int main(int argc, char** argv) {
                      "'disturbance.v=2*sin(t)'")
         ->allow_extra_args(false)
         ->take_all();
+    add_plugin_option(command, &scene->plugins);
   };
   add_scene_options(run_app, &run.scene);
   run_app->add_option("--backend", run.backend, BackendHelp())
@@ -237,6 +247,7 @@ int main(int argc, char** argv) {
                    "sweep file's set)")
       ->allow_extra_args(false)
       ->take_all();
+  add_plugin_option(sweep_app, &sweep.plugins);
   sweep_app->add_flag("--slurm", sweep.slurm,
                       "Write DIR/slurm/sweep.sbatch (a job array, one shard per task) and "
                       "collect.sbatch (after the array) and submit both with sbatch");
@@ -261,6 +272,8 @@ int main(int argc, char** argv) {
   collect_app->add_option("sweep_dir", collect_dir, "Sweep directory written by `formation sweep`")
       ->required()
       ->check(CLI::ExistingDirectory);
+  std::vector<std::string> collect_plugins;
+  add_plugin_option(collect_app, &collect_plugins);
 
   std::string plot_dir;
   CLI::App* plot_app = app.add_subcommand(
@@ -298,7 +311,7 @@ int main(int argc, char** argv) {
     if (*render_app) return formation::RenderCommand(render);
     if (*validate_app) return formation::ValidateCommand(validate_scene);
     if (*sweep_app) return formation::SweepCommand(sweep);
-    if (*collect_app) return formation::CollectCommand(collect_dir);
+    if (*collect_app) return formation::CollectCommand(collect_dir, collect_plugins);
     if (*plot_app) return formation::PlotCommand(plot_dir);
     if (*report_app) return formation::ReportCommand(report);
   } catch (const formation::InputError& error) {

@@ -42,7 +42,7 @@ void PlotIfStale(const fs::path& dir, const fs::path& figure, const fs::path& lo
 // Returns kExitOk or kExitInterrupted.
 int RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& strip,
                 const std::string& gl, const std::atomic<bool>* stop_requested) {
-  const Scene scene = LoadSceneFile((main_dir / "scene.yaml").string());
+  const Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
   RenderCommandOptions render;
   render.run_dir = dir.string();
   render.frames.directory = strip.string();

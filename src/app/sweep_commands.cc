@@ -95,6 +95,11 @@ int SubmitToSlurm(const Sweep& sweep, const SweepCommandOptions& options, const 
                    : options.jobs > 0        ? options.jobs
                                              : 1;
   const std::string self = SelfPath();
+  // The tasks load the same plug-in laws, from wherever they run.
+  std::string plugins;
+  for (const std::string& plugin : options.plugins) {
+    plugins += " --plugin " + ShellQuoted(fs::absolute(plugin).string());
+  }
   const fs::path slurm = dir / "slurm";
   std::error_code error;
   fs::create_directories(slurm, error);
@@ -111,7 +116,7 @@ int SubmitToSlurm(const Sweep& sweep, const SweepCommandOptions& options, const 
       "#SBATCH --output=" + (slurm / "shard-%a.out").string() + "\n" + "exec " + ShellQuoted(self) +
       " sweep " + ShellQuoted((dir / "sweep.yaml").string()) + " --out " +
       ShellQuoted(dir.string()) + " --shard $((SLURM_ARRAY_TASK_ID + 1))/" +
-      std::to_string(shards) + " --jobs ${SLURM_CPUS_PER_TASK:-1}\n";
+      std::to_string(shards) + " --jobs ${SLURM_CPUS_PER_TASK:-1}" + plugins + "\n";
   const std::string collect_script =
       "#!/bin/sh\n# Written by formation sweep --slurm: builds the tables once every shard has "
       "ended.\n#SBATCH --job-name=" +
@@ -119,7 +124,7 @@ int SubmitToSlurm(const Sweep& sweep, const SweepCommandOptions& options, const 
       (options.partition.empty() ? std::string()
                                  : "#SBATCH --partition=" + options.partition + "\n") +
       "#SBATCH --output=" + (slurm / "collect.out").string() + "\nexec " + ShellQuoted(self) +
-      " collect " + ShellQuoted(dir.string()) + "\n";
+      " collect " + ShellQuoted(dir.string()) + plugins + "\n";
   for (const auto& [name, text] :
        {std::pair<const char*, std::string>{"sweep.sbatch", sweep_script},
         {"collect.sbatch", collect_script}}) {
@@ -155,6 +160,7 @@ int SweepCommand(const SweepCommandOptions& options) {
   for (const std::string& text : options.set) set.push_back(ParseSetOption(text));
   int shard = 1, shards = 1;
   if (!options.shard.empty()) ParseShard(options.shard, &shard, &shards);
+  LoadPlugins(options.plugins);
   const Sweep sweep = LoadSweepFile(options.sweep_path, set);
   const std::string out =
       options.out_dir.empty() ? DefaultSweepDirectory(options.sweep_path) : options.out_dir;
@@ -218,7 +224,8 @@ int SweepCommand(const SweepCommandOptions& options) {
   return kExitOk;
 }
 
-int CollectCommand(const std::string& sweep_dir) {
+int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins) {
+  LoadPlugins(plugins);
   const DirectoryLock claim = ClaimToAddTo(sweep_dir);
   const CollectOutcome outcome = CollectSweep(sweep_dir);
   std::fprintf(stderr,

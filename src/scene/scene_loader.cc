@@ -235,12 +235,17 @@ std::vector<std::string> OwnKeys(const LawSchema& schema) {
 // a mapping under a law's name (`kanayama: {k_x: 3}`) gives that law's keys whichever law is
 // chosen, for the robots that run it. Every law's values are inherited, so a robot that
 // switches law gets the scene-wide values of the law it switches to.
+// Set while LoadRunSceneFile reads a run directory's scene.yaml.
+thread_local bool tolerate_unknown_laws = false;
+
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.RequireMap(node, path);
   if (const yaml::Node law = node["law"]) {
     const std::string name = reader.String(law, path + ".law");
-    if (!FindLawSchema(name)) {
+    if (!FindLawSchema(name) && tolerate_unknown_laws) {
+      controller->law = name;  // its keys are the law's business; the shared ones are read
+    } else if (!FindLawSchema(name)) {
       reader.Fail(law, path + ".law",
                   "= " + Quoted(name) + ": unknown law; available: " + LawNames() +
                       " (a Python law is given with laws={...}, a C++ plug-in with --plugin)");
@@ -248,6 +253,13 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
     controller->law = name;
   }
   const std::shared_ptr<const LawSchema> schema = FindLawSchema(controller->law);
+  if (!schema && tolerate_unknown_laws) {
+    reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
+    reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
+    reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kRate,
+                          "in (0, 1e6] rad/s");
+    return;
+  }
   if (!schema) reader.Fail(node, path, "law " + Quoted(controller->law) + " is not registered");
   const std::vector<LawSchema> schemas = LawSchemas();
   const std::vector<std::string> own = OwnKeys(*schema);
@@ -888,6 +900,14 @@ Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& o
       ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time);
   scene.source_path = path;
   return scene;
+}
+
+Scene LoadRunSceneFile(const std::string& path) {
+  struct Tolerate {
+    Tolerate() { tolerate_unknown_laws = true; }
+    ~Tolerate() { tolerate_unknown_laws = false; }
+  } tolerate;
+  return LoadSceneFile(path);
 }
 
 std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,

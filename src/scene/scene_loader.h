@@ -33,6 +33,11 @@ struct TimeOverride {
 Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides = {},
                     const TimeOverride& time = {});
 
+/// Reads a run directory's scene.yaml for drawing and reporting the run: as LoadSceneFile, but
+/// a law this process does not know (the run's Python or plug-in law) is kept by name with its
+/// own keys unchecked. Such a scene cannot be run again without the law.
+Scene LoadRunSceneFile(const std::string& path);
+
 /// Parses and validates scene text; `source_name` stands for the file name in messages.
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
                  const std::vector<SceneOverride>& overrides = {}, const TimeOverride& time = {});

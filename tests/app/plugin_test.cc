@@ -1,0 +1,158 @@
+// C++ plug-in laws through the command line: the kanayama baseline written again against the
+// SDK (examples/plugin_law) gives the built-in law's trajectory to the bit, on mixed laws, a
+// chain and a delayed link; a plug-in's keys are checked like any law's; a plug-in that throws
+// ends its run with status error; what is not a plug-in is refused with the path and dlerror.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::RunFormation;
+
+const std::string kSource = FORMATION_SOURCE_DIR;
+
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("formation_plugin_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A formation whose f1 (and f3, which follows it) run `law`, with a delayed link and the
+// paper's law on f2.
+std::string MixedScene(const fs::path& dir, const std::string& law) {
+  const fs::path file = dir / (law + ".yaml");
+  std::ofstream(file) << "name: mixed\ntime: {duration: 8, dt: 0.001, log_every: 0.01}\n"
+                         "controller: {law: kanayama, v_max: 3, omega_max: 20}\n"
+                         "disturbance: {v: \"0.3*sin(t)\", theta: \"0.3*sin(t)\"}\n"
+                         "communication: {delay: 0.02}\n"
+                         "leader: {name: leader, start: {x: 4, y: 1, v: 0.5, theta: 0.78},\n"
+                         "         path: {x: \"-5*sin(t/5)\", y: \"t/5\"}}\n"
+                         "followers:\n"
+                         "  - {name: f1, distance: 1.4, angle: 0.78, controller: {law: " +
+                             law +
+                             ", k_x: 2.5},\n"
+                             "     start: {x: 2, y: 0, v: 0.6, theta: 0.1}}\n"
+                             "  - {name: f2, distance: 1.4, angle: -0.78,\n"
+                             "     controller: {law: sliding_mode, lambda: 5, k: 4},\n"
+                             "     start: {x: 4, y: -3, v: 0.1, theta: -0.2}}\n"
+                             "  - {name: f3, follows: f1, distance: 1, angle: 0,\n"
+                             "     controller: {law: " +
+                             law + "}, start: {x: 1, y: -1, v: 0.3, theta: -0.3}}\n";
+  return file.string();
+}
+
+TEST(Plugin, TheBaselineWrittenAsAPluginIsTheBuiltInLawToTheBit) {
+  const fs::path dir = Fresh("baseline");
+  const std::string plugin = FORMATION_KANAYAMA_PLUGIN;
+  const auto built_in =
+      RunFormation("run " + MixedScene(dir, "kanayama") + " -q --out " + (dir / "a").string());
+  ASSERT_EQ(built_in.exit_code, 0) << built_in.output;
+  const auto mine = RunFormation("run " + MixedScene(dir, "kanayama_plugin") + " -q --out " +
+                                 (dir / "b").string() + " --plugin " + plugin);
+  ASSERT_EQ(mine.exit_code, 0) << mine.output;
+  const std::string a = ReadFile(dir / "a" / "trajectory.csv");
+  ASSERT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, ReadFile(dir / "b" / "trajectory.csv"));
+  EXPECT_NE(ReadFile(dir / "b" / "summary.json").find("\"law\": \"kanayama_plugin\""),
+            std::string::npos);
+  // The resolved scene names the plug-in's law and keys; render draws it without the plug-in.
+  const std::string resolved = ReadFile(dir / "b" / "scene.yaml");
+  EXPECT_NE(resolved.find("controller: {law: kanayama_plugin, k_x: 2.5, k_y: 4, k_theta: 4,"),
+            std::string::npos)
+      << resolved;
+  const auto render = RunFormation("render " + (dir / "b").string() +
+                                   " --size 160x90 --fps 1 -q");
+  EXPECT_EQ(render.exit_code, 0) << render.output;
+  // Running it again needs the plug-in, and says so.
+  const auto again = RunFormation("run " + (dir / "b" / "scene.yaml").string() + " -q --out " +
+                                  (dir / "c").string());
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("unknown law; available: sliding_mode, kanayama (a Python law is "
+                              "given with laws={...}, a C++ plug-in with --plugin)"),
+            std::string::npos)
+      << again.output;
+}
+
+TEST(Plugin, APluginsKeysAreCheckedAndListed) {
+  const fs::path dir = Fresh("keys");
+  const std::string plugin = FORMATION_PURE_PURSUIT_PLUGIN;
+  const std::string scene = kSource + "/scenes/baseline_square.yaml";
+  const auto ok = RunFormation("run " + scene + " --duration 5 -q --out " + (dir / "a").string() +
+                               " --plugin " + plugin + " --set controller.law=pure_pursuit" +
+                               " --set controller.lookahead=0.2");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ReadFile(dir / "a" / "scene.yaml").find("lookahead: 0.2"), std::string::npos);
+  const auto bad = RunFormation("validate " + scene + " --plugin " + plugin +
+                                " --set controller.law=pure_pursuit --set controller.k_v=-1");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("--set controller.k_v=-1: controller.k_v: = -1. Violated "
+                            "constraint: k_v in [0, 1e6] 1/s"),
+            std::string::npos)
+      << bad.output;
+  const auto help = RunFormation("run --help --plugin " + plugin);
+  EXPECT_NE(help.output.find("--plugin"), std::string::npos);
+}
+
+TEST(Plugin, APluginThatThrowsEndsItsRunWithStatusErrorAndTheLogSoFar) {
+  const fs::path dir = Fresh("throwing");
+  const auto result = RunFormation(
+      "run " + kSource + "/scenes/paper_square.yaml --duration 2 -q --out " +
+      (dir / "a").string() + " --plugin " + FORMATION_THROWING_PLUGIN +
+      " --set followers[0].controller.law=throwing --set followers[0].controller.lambda=5");
+  // lambda is the paper's law's key: f1 runs another law now.
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("is a key of law sliding_mode, not of law throwing"),
+            std::string::npos)
+      << result.output;
+  const auto run = RunFormation("run " + kSource + "/scenes/baseline_square.yaml --duration 2 -q"
+                                " --out " + (dir / "b").string() + " --plugin " +
+                                FORMATION_THROWING_PLUGIN +
+                                " --set followers[1].controller.law=throwing");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  const std::string summary = ReadFile(dir / "b" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"error\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("law throwing failed at t = 0.5 s: the plug-in gave up"),
+            std::string::npos)
+      << summary;
+  EXPECT_FALSE(fs::exists(dir / "b" / "unfinished.json"));
+  // 50 samples of 4 robots before t = 0.5 s, and the header.
+  const std::string log = ReadFile(dir / "b" / "trajectory.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 4 * 50);
+}
+
+TEST(Plugin, WhatIsNotAPluginIsRefusedWithThePathAndDlerror) {
+  const fs::path dir = Fresh("refused");
+  const std::string scene = kSource + "/scenes/paper_square.yaml";
+  const auto missing = RunFormation("validate " + scene + " --plugin " + (dir / "no.so").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("--plugin " + (dir / "no.so").string() + ": cannot load it: " +
+                                (dir / "no.so").string() +
+                                ": cannot open shared object file: No such file or directory"),
+            std::string::npos)
+      << missing.output;
+  std::ofstream(dir / "text.so") << std::string(4096, 'x');
+  const auto text = RunFormation("validate " + scene + " --plugin " + (dir / "text.so").string());
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_NE(text.output.find("text.so: cannot load it: "), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find("invalid ELF header"), std::string::npos) << text.output;
+  const auto other =
+      RunFormation("validate " + scene + " --plugin " + std::string(FORMATION_NO_ENTRY_PLUGIN));
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.output.find("not a formation law plug-in (no formation_law_plugin_v1, which "
+                              "FORMATION_REGISTER_LAW defines)"),
+            std::string::npos)
+      << other.output;
+}
+
+}  // namespace
+}  // namespace formation
