@@ -536,6 +536,8 @@ int ValidateCommand(const SceneOptions& options) {
     }
     std::printf("\n");
   }
+  const std::string laws = LawsLine(scene);
+  std::printf("  %s\n", laws.empty() ? "laws: sliding_mode (every robot)" : laws.c_str());
   PrintWarnings(scene);
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
   for (const Backend& backend : Backends()) {

@@ -7,6 +7,8 @@
 
 #include "app/commands.h"
 #include "common/error.h"
+#include "common/number_format.h"
+#include "formation/laws.h"
 #include "formation_version.h"
 #include "run/backends.h"
 #include "run/run_scene.h"
@@ -50,6 +52,21 @@ std::string BackendHelp() {
     help += " " + backend.name + " (" + backend.description + ")";
   }
   return help;
+}
+
+// The laws a scene may name in controller.law, for the footers of the commands that run scenes.
+std::string LawHelp() {
+  std::string help = "Laws (controller.law; docs/laws.md):";
+  for (const formation::Law& law : formation::Laws()) {
+    help += "\n  " + law.schema.name + ": " + law.schema.description;
+    std::string keys;
+    for (const formation::LawKey& key : law.schema.keys) {
+      keys += (keys.empty() ? "" : ", ") + key.name + " (" + formation::FormatNumber(key.default_value) +
+              (key.unit.empty() ? "" : " " + key.unit) + ")";
+    }
+    if (!keys.empty()) help += "; keys " + keys;
+  }
+  return help + "\n  ... and laws loaded with --plugin LIB.so (the SDK: formation/law_api.h)";
 }
 
 std::vector<std::string> BackendNameList() {
@@ -108,6 +125,7 @@ int main(int argc, char** argv) {
     add_plugin_option(command, &scene->plugins);
   };
   add_scene_options(run_app, &run.scene);
+  run_app->footer(LawHelp());
   run_app->add_option("--backend", run.backend, BackendHelp())
       ->capture_default_str()
       ->check(CLI::IsMember(BackendNameList()));
@@ -163,6 +181,7 @@ int main(int argc, char** argv) {
       "sentences, each way physics departs in kind from the ideal run (reversing, mirrored "
       "slots, settling, collisions, faults, saturation, direction chatter).");
   add_scene_options(compare_app, &compare.scene);
+  compare_app->footer(LawHelp());
   compare_app
       ->add_option("--out", compare.out_dir,
                    "Comparison directory (default: runs/<scene file stem>_compare)")
@@ -214,6 +233,7 @@ int main(int argc, char** argv) {
   CLI::App* validate_app =
       app.add_subcommand("validate", "Check a scene file and print the formation it describes.");
   add_scene_options(validate_app, &validate_scene);
+  validate_app->footer(LawHelp());
 
   formation::SweepCommandOptions sweep;
   CLI::App* sweep_app = app.add_subcommand(

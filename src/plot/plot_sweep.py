@@ -2,7 +2,8 @@
 """Figures of a sweep directory (formation plot DIR): each metric of points.csv against each
 grid key (median and the 5-95 % band over the samples, one line per value of the other grid
 keys, ideal dashed and physics solid), and for a two-key grid a heat map of the success
-fraction per backend. Writes DIR/sweep_<metric>_vs_<key>.png and DIR/sweep_success.png."""
+fraction per backend (a three-key grid: one row of heat maps per value of its first key, e.g.
+per law). Writes DIR/sweep_<metric>_vs_<key>.png and DIR/sweep_success.png."""
 
 import math
 import os
@@ -110,34 +111,44 @@ def plot_metric(directory, rows, keys, metric, label, key):
 
 
 def plot_heat_map(directory, rows, keys):
-    if len(keys) != 2:
+    """The success fraction over a two-key grid, one panel per backend; over a three-key grid
+    (a law, say, then two keys) one row of those panels per value of the first key."""
+    if len(keys) not in (2, 3):
         return None
+    facet_key = keys[0] if len(keys) == 3 else None
+    y_key, x_key = keys[-2], keys[-1]
+    facets = axis_values(rows, facet_key)[0] if facet_key else [None]
     backends = [b for b in ("ideal", "bullet", "compare") if any(r["backend"] == b for r in rows)]
-    xs, _ = axis_values(rows, keys[1])
-    ys, _ = axis_values(rows, keys[0])
-    fig, axes = plt.subplots(1, len(backends), figsize=(4.2 * len(backends) + 1.5, 4), squeeze=False,
-                             constrained_layout=True)
-    for ax, backend in zip(axes[0], backends):
-        grid = [[math.nan] * len(xs) for _ in ys]
-        for row in rows:
-            if row["backend"] == backend:
-                grid[ys.index(row[keys[0]])][xs.index(row[keys[1]])] = column(row, "success_fraction", "")
-        image = ax.imshow(grid, origin="lower", cmap="viridis", vmin=0, vmax=1, aspect="auto")
-        for i, line in enumerate(grid):
-            for j, value in enumerate(line):
-                if not math.isnan(value):
-                    ax.text(j, i, f"{value:.2g}", ha="center", va="center",
-                            color="white" if value < 0.6 else "black", fontsize=8)
-        ax.set_xticks(range(len(xs)), xs)
-        ax.set_yticks(range(len(ys)), ys)
-        ax.set_xlabel(keys[1])
-        ax.set_ylabel(keys[0])
-        ax.set_title({"compare": "same formation mode on both"}.get(backend, f"{backend}: success"),
-                     fontsize=10)
-        if ax is not axes[0][0]:
-            ax.set_ylabel("")
-            ax.set_yticklabels([])
-    fig.colorbar(image, ax=axes[0].tolist(), shrink=0.85, label="fraction of cases")
+    xs, _ = axis_values(rows, x_key)
+    ys, _ = axis_values(rows, y_key)
+    fig, axes = plt.subplots(len(facets), len(backends),
+                             figsize=(4.2 * len(backends) + 1.5, 3.6 * len(facets) + 0.4),
+                             squeeze=False, constrained_layout=True)
+    image = None
+    for facet, panel_row in zip(facets, axes):
+        for ax, backend in zip(panel_row, backends):
+            grid = [[math.nan] * len(xs) for _ in ys]
+            for row in rows:
+                if row["backend"] == backend and (facet is None or row[facet_key] == facet):
+                    grid[ys.index(row[y_key])][xs.index(row[x_key])] = column(
+                        row, "success_fraction", "")
+            image = ax.imshow(grid, origin="lower", cmap="viridis", vmin=0, vmax=1, aspect="auto")
+            for i, line in enumerate(grid):
+                for j, value in enumerate(line):
+                    if not math.isnan(value):
+                        ax.text(j, i, f"{value:.2g}", ha="center", va="center",
+                                color="white" if value < 0.6 else "black", fontsize=8)
+            ax.set_xticks(range(len(xs)), xs)
+            ax.set_yticks(range(len(ys)), ys)
+            ax.set_xlabel(x_key)
+            ax.set_ylabel(y_key)
+            title = {"compare": "same formation mode on both"}.get(backend, f"{backend}: success")
+            ax.set_title(title if facet is None else f"{facet_key} = {facet}\n{title}",
+                         fontsize=10)
+            if ax is not panel_row[0]:
+                ax.set_ylabel("")
+                ax.set_yticklabels([])
+    fig.colorbar(image, ax=axes.ravel().tolist(), shrink=0.85, label="fraction of cases")
     path = os.path.join(directory, "sweep_success.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -273,6 +273,42 @@ TEST(Sweep, OnTheIdealModelTheLawHoldsTheFormationWhenTheGainExceedsTheDisturban
   EXPECT_EQ(rows, 20);
 }
 
+TEST(Sweep, OnTheIdealModelThePapersLawHoldsWhereTheBaselineDoesNot) {
+  // The shipped law study on the ideal backend only (docs/studies.md): the sliding-mode law
+  // succeeds everywhere but k = 2 at amp = 2; Kanayama's law only undisturbed, and at the
+  // largest gains with amp = 0.5.
+  const fs::path shipped = fs::path(FORMATION_SOURCE_DIR) / "sweeps" / "law_robustness.yaml";
+  std::ifstream in(shipped);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string body = text.str();
+  body.replace(body.find("backends: [ideal, bullet]"), 25, "backends: [ideal]");
+  body.replace(body.find("../scenes/"), 10, std::string(FORMATION_SOURCE_DIR) + "/scenes/");
+  const fs::path dir = testing::FreshTempDirectory("sweep_laws");
+  fs::create_directories(dir);
+  std::ofstream(dir / "laws.yaml") << body;
+  const auto result = RunFormation("sweep " + (dir / "laws.yaml").string() + " -q --out " +
+                                   (dir / "out").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::ifstream points(dir / "out" / "points.csv");
+  std::string line;
+  std::getline(points, line);
+  ASSERT_EQ(line.rfind("point,backend,law,scale,amp,samples,success_fraction,", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(points, line)) {
+    std::stringstream fields(line);
+    std::string point, backend, law, scale, amp, samples, success;
+    for (std::string* field : {&point, &backend, &law, &scale, &amp, &samples, &success}) {
+      std::getline(fields, *field, ',');
+    }
+    const bool expected = law == "sliding_mode" ? !(scale == "0.5" && amp == "2.0")
+                                                : amp == "0.0" || (scale == "2" && amp == "0.5");
+    EXPECT_EQ(success, expected ? "1" : "0") << law << ", scale " << scale << ", amp " << amp;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 24);
+}
+
 struct BadSweep {
   fs::path file;
   std::vector<std::string> expected;

@@ -25,3 +25,10 @@ target_link_libraries(sweep_bench PRIVATE formation_app benchmark::benchmark)
 target_compile_definitions(sweep_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(sweep_bench)
 set_target_properties(sweep_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The reference law of the Python-law benchmark (tools/bench/python_law_bench.py).
+add_library(bench_hold_law MODULE hold_law.cc)
+target_link_libraries(bench_hold_law PRIVATE formation_law_api)
+set_target_properties(bench_hold_law PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                                                CXX_VISIBILITY_PRESET hidden)
+formation_set_warnings(bench_hold_law)
