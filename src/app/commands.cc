@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "common/error.h"
@@ -428,6 +430,18 @@ int CompareCommand(const CompareCommandOptions& options) {
   return options.report ? ReportAfter(out.string(), exit_code, "auto", options.quiet) : exit_code;
 }
 
+// The backend a run directory's summary.json names (its frames are labelled with it); "" when
+// it has none yet.
+std::string RunBackend(const fs::path& run_dir) {
+  std::ifstream in(run_dir / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"backend\": \"";
+  const size_t at = text.find(key);
+  if (at == std::string::npos) return "";
+  const size_t end = text.find('"', at + key.size());
+  return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
+}
+
 int RenderCommand(const RenderCommandOptions& options) {
   const fs::path dir = options.run_dir;
   const DirectoryLock claim = ClaimToAddTo(dir.string());
@@ -452,9 +466,7 @@ int RenderCommand(const RenderCommandOptions& options) {
   DirectoryLock frames_claim;
   const std::unique_ptr<FrameRecorder> recording =
       RecordFrames(scene, frames, !options.quiet,
-                   comparison                             ? std::string("bullet")
-                   : fs::exists(main_dir / "tracker.csv") ? std::string("bullet")
-                                                          : std::string("ideal"),
+                   RunBackend(main_dir),
                    &frames_claim);
   FrameRecorder& recorder = *recording;
   const auto to_state = [](const LoggedSample& sample) {

@@ -14,6 +14,7 @@
 #include "common/random.h"
 #include "formation_version.h"
 #include "input/yaml_reader.h"
+#include "run/backends.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -315,8 +316,11 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
     for (size_t i = 0; i < backends.size(); ++i) {
       const std::string item_path = "backends[" + std::to_string(i) + "]";
       const std::string name = reader.String(backends[i], item_path);
-      if (name != "ideal" && name != "bullet") {
-        reader.Fail(backends[i], item_path, "= " + Quoted(name) + ": expected ideal or bullet");
+      const std::vector<Backend>& known = Backends();
+      if (std::none_of(known.begin(), known.end(),
+                       [&](const Backend& backend) { return backend.name == name; })) {
+        reader.Fail(backends[i], item_path,
+                    "= " + Quoted(name) + ": unknown backend; available: " + BackendNames());
       }
       if (std::find(sweep.backends.begin(), sweep.backends.end(), name) != sweep.backends.end()) {
         reader.Fail(backends[i], item_path, "is listed twice");
