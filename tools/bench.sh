@@ -143,3 +143,6 @@ for label, args in [
     print(f"| {label} | {time.perf_counter() - start:.2f} s |")
 PY
 rm -f "$json" "$bullet_json"
+echo
+# A Python law against the same law as a C++ plug-in (issue 25).
+PYTHONPATH=build/python /usr/bin/python3 tools/bench/python_law_bench.py build
