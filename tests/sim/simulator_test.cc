@@ -12,6 +12,8 @@
 #include "common/lanes.h"
 #include "plant/ideal_plant.h"
 #include "run/backends.h"
+#include "scene/law_schema.h"
+#include "scene/overrides.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
 #include "test_scenes.h"
@@ -80,7 +82,18 @@ TEST(Simulator, EveryShippedSceneConverges) {
   for (const auto& entry : std::filesystem::directory_iterator(ShippedScene(""))) {
     if (entry.path().extension() != ".yaml") continue;
     ++scenes;
-    const Scene scene = LoadSceneFile(entry.path().string());
+    Scene scene = LoadSceneFile(entry.path().string());
+    // A scene of the baseline law (which does not reject the disturbance: docs/studies.md)
+    // runs as shipped within 0.2 m, and with the paper's law converges like the others.
+    if (scene.robots[0].controller.law != kSlidingModeLaw) {
+      const RunSummary baseline = RunIdeal(scene, nullptr);
+      ASSERT_EQ(baseline.status, RunStatus::kOk) << entry.path() << ": " << baseline.message;
+      for (const RobotMetrics& robot : baseline.robots) {
+        EXPECT_LT(robot.final_error, 0.2) << entry.path() << " " << robot.name;
+      }
+      scene = LoadSceneFile(entry.path().string(),
+                            {ParseSetOption("controller.law=" + std::string(kSlidingModeLaw))});
+    }
     const RunSummary summary = RunIdeal(scene, nullptr);
     ASSERT_EQ(summary.status, RunStatus::kOk) << entry.path() << ": " << summary.message;
     // Late links and noisy sensors keep followers off their true slots by design; their
