@@ -92,7 +92,7 @@ if(TARGET formation_python)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_package PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_BINARY=$<TARGET_FILE:formation>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_BINARY=$<TARGET_FILE:formation>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORMATION_TEST_PLUGIN=$<TARGET_FILE:test_kanayama_plugin>"
     TIMEOUT 600)
   add_test(NAME python_pip_install
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install_test.sh ${PROJECT_SOURCE_DIR}

@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "test_util.h"
@@ -128,6 +130,34 @@ TEST(Plugin, APluginThatThrowsEndsItsRunWithStatusErrorAndTheLogSoFar) {
   // 50 samples of 4 robots before t = 0.5 s, and the header.
   const std::string log = ReadFile(dir / "b" / "trajectory.csv");
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 4 * 50);
+}
+
+TEST(Plugin, ASweepRunsAPluginLawBesideTheBuiltInOne) {
+  const fs::path dir = Fresh("sweep");
+  std::ofstream(dir / "laws.yaml") << "scene: " << kSource
+                                   << "/scenes/baseline_square.yaml\nset: {time.duration: 2}\n"
+                                      "grid:\n  controller.law: [kanayama, kanayama_plugin]\n";
+  const std::string sweep = "sweep " + (dir / "laws.yaml").string() + " -q --out " +
+                            (dir / "out").string();
+  const auto refused = RunFormation(sweep);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("unknown law"), std::string::npos) << refused.output;
+  const auto result = RunFormation(sweep + " --plugin " + FORMATION_KANAYAMA_PLUGIN);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string results = ReadFile(dir / "out" / "results.csv");
+  // The two rows, after "case,backend,controller.law,law,status,steps,", are the same numbers.
+  std::vector<std::string> rows;
+  std::stringstream lines(results);
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u) << results;
+  const auto numbers = [](const std::string& row) {
+    size_t at = 0;
+    for (int comma = 0; comma < 6; ++comma) at = row.find(',', at) + 1;
+    return row.substr(at);
+  };
+  EXPECT_NE(rows[1].find(",kanayama,kanayama,ok,"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[2].find(",kanayama_plugin,kanayama_plugin,ok,"), std::string::npos) << rows[2];
+  EXPECT_EQ(numbers(rows[1]), numbers(rows[2]));
 }
 
 TEST(Plugin, WhatIsNotAPluginIsRefusedWithThePathAndDlerror) {

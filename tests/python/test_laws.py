@@ -245,3 +245,26 @@ def test_a_simulation_closed_early_leaves_a_finished_directory(tmp_path):
     assert run.status == "interrupted"
     assert not (tmp_path / "sim" / "unfinished.json").exists()
     assert json.load(open(tmp_path / "sim" / "summary.json"))["status"] == "interrupted"
+
+
+def test_a_simulation_with_a_python_law_is_its_run():
+    law = example_law()()
+    scene = short(BASELINE, 2, laws={"py_kanayama": law}, **{"controller.law": "py_kanayama"})
+    reference = formation.run(scene, laws={"py_kanayama": law})
+    sim = formation.Simulation(scene, laws={"py_kanayama": law})
+    run = sim.run_to_end()
+    assert run.status == "ok", run.message
+    assert run.trajectory.equals(reference.trajectory)
+
+
+def test_a_plugin_law_from_python():
+    plugin = os.environ["FORMATION_TEST_PLUGIN"]  # built and set by CTest (tests/CMakeLists.txt)
+    assert formation.load_plugin(plugin) == "kanayama_plugin"
+    assert "kanayama_plugin" in formation.law_names()
+    built_in = formation.run(short(BASELINE, 3))
+    scene = short(BASELINE, 3, **{"controller.law": "kanayama_plugin"})
+    mine = formation.run(scene, plugins=[plugin])
+    assert mine.status == "ok", mine.message
+    assert mine.trajectory.equals(built_in.trajectory)
+    with pytest.raises(formation.InputError, match="cannot load it"):
+        formation.load_plugin(os.path.join(os.path.dirname(plugin), "missing.so"))
