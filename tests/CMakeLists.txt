@@ -71,6 +71,9 @@ endforeach()
 formation_add_test(plugin_test app/plugin_test.cc)
 add_dependencies(plugin_test formation test_kanayama_plugin test_pure_pursuit test_throwing_law
                  test_no_entry)
+add_dependencies(slurm_test test_kanayama_plugin)
+target_compile_definitions(slurm_test PRIVATE
+  FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>")
 target_compile_definitions(plugin_test PRIVATE
   FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>"
   FORMATION_PURE_PURSUIT_PLUGIN="$<TARGET_FILE:test_pure_pursuit>"

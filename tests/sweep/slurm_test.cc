@@ -101,5 +101,42 @@ TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
             std::string::npos);
 }
 
+TEST_F(LocalSlurm, ATaskLoadsThePluginLawTheSweepWasGiven) {
+  // Two shards, one case each: the built-in kanayama and the plug-in written again from the
+  // SDK; the array's tasks and the collect job load the plug-in from the scripts' --plugin.
+  const fs::path dir = testing::FreshTempDirectory("sweep_slurm_plugin");
+  fs::create_directories(dir);
+  const fs::path file = dir / "laws.yaml";
+  std::ofstream(file) << "scene: " << FORMATION_SOURCE_DIR << "/scenes/baseline_square.yaml\n"
+                      << "set: {time.duration: 2}\n"
+                      << "grid:\n  controller.law: [kanayama, kanayama_plugin]\n";
+  const fs::path cluster = file.parent_path() / "cluster";
+  const auto submitted =
+      RunFormation("sweep " + file.string() + " --slurm --shards 2 --out " + cluster.string() +
+                       " --plugin " + FORMATION_KANAYAMA_PLUGIN,
+                   environment_);
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  const fs::path collect_log = cluster / "slurm" / "collect.out";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (
+      std::chrono::steady_clock::now() < deadline &&
+      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string log = fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+  ASSERT_NE(log.find("2 of 2 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
+  const std::string results = ReadFile(cluster / "results.csv");
+  const size_t first = results.find("\n0,ideal,kanayama,kanayama,ok,");
+  const size_t second = results.find("\n1,ideal,kanayama_plugin,kanayama_plugin,ok,");
+  ASSERT_NE(first, std::string::npos) << results;
+  ASSERT_NE(second, std::string::npos) << results;
+  // The same numbers after the law columns.
+  const auto numbers = [&](size_t at) {
+    const size_t ok = results.find(",ok,", at);
+    return results.substr(ok, results.find('\n', ok) - ok);
+  };
+  EXPECT_EQ(numbers(first), numbers(second));
+}
+
 }  // namespace
 }  // namespace formation
