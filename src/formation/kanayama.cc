@@ -24,11 +24,10 @@ KanayamaCommand KanayamaStep(double x, double y, double theta, const TrackingTar
   const double e_theta = std::atan2(std::sin(theta_r - theta), std::cos(theta_r - theta));
   double v = v_r * std::cos(e_theta) + gains.k_x * e_x;
   double omega = omega_r + v_r * (gains.k_y * e_y + gains.k_theta * std::sin(e_theta));
-  const bool v_limited = gains.v_max > 0.0 && std::isfinite(gains.v_max);
-  if (v_limited) v = std::clamp(v, -gains.v_max, gains.v_max);
+  if (std::isfinite(gains.v_max)) v = std::clamp(v, -gains.v_max, gains.v_max);
   if (gains.forward_only) v = std::max(v, 0.0);
   double increment = omega / gains.lambda_theta;
-  if (gains.omega_max > 0.0 && std::isfinite(gains.omega_max)) {
+  if (std::isfinite(gains.omega_max)) {
     const double max_increment = gains.omega_max / gains.lambda_theta;
     increment = std::clamp(increment, -max_increment, max_increment);
   }

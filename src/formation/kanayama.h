@@ -14,6 +14,7 @@
 //   has: Vc ∈ [−v_max, v_max], Vc ≥ 0 under direction: forward, ω/λθ ∈ [−ω_max/λθ, ω_max/λθ].
 // Its memory is θ_r.
 
+#include <limits>
 #include <vector>
 
 #include "core/reference_path.h"
@@ -28,8 +29,8 @@ struct KanayamaGains {
   double k_y = 4.0;      ///< [1/m²]
   double k_theta = 4.0;  ///< [1/m]
   double v_min = 0.05;   ///< below this |ṗ_d| the reference heading is held [m/s]
-  double v_max = 0.0;    ///< |Vc| limit [m/s]; ≤ 0 or inf = none
-  double omega_max = 0.0;  ///< |ω| limit [rad/s]; ≤ 0 or inf = none
+  double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
+  double omega_max = std::numeric_limits<double>::infinity();  ///< |ω| limit [rad/s]; inf = none
   bool forward_only = false;
   double lambda_theta = 10.0;  ///< the heading lag λθ the command is mapped through [1/s]
 };

@@ -30,6 +30,7 @@
 // it is used by robots whose scene says `controller: {law: pure_pursuit, lookahead: 0.8}`.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,7 +90,9 @@ struct LawRobot {
   double lambda_v = 10.0, lambda_theta = 10.0;  ///< the lag rates of its model (1) [1/s]
   /// The limits every law has (controller.v_min, v_max, omega_max, direction); v_max and
   /// omega_max are infinite when not given.
-  double v_min = 0.05, v_max = 0.0, omega_max = 0.0;
+  double v_min = 0.05;
+  double v_max = std::numeric_limits<double>::infinity();
+  double omega_max = std::numeric_limits<double>::infinity();
   bool forward_only = false;  ///< direction: forward (Vc ≥ 0)
   /// The values of the law's own keys, in the order the law declared them.
   std::vector<double> params;
