@@ -1,7 +1,8 @@
 # One small library per folder; dependencies point one way:
 #   common <- input (expressions, YAML reading) <- scene (the read-only Scene)
 #          <- core (states, commands, reference path, disturbances, log sinks)
-#          <- formation (control law), plant (Plant interface, ideal backend)
+#          <- formation (the seam law_api.h, slot targets, the laws and their registry;
+#             plug-ins are dlopen'ed here), plant (Plant interface, ideal backend)
 #          <- sim (step loop, metrics, logs, comparison)
 #   input <- model (robot files, meshes);  model + plant <- physics (Bullet backend)
 #   physics <- ode_replay (a second rigid-body engine replaying Bullet's wheel targets: checks)
@@ -10,7 +11,8 @@
 #   run (the run API: backends by name, run and compare a scene, write the run directory)
 #     <- sweep (studies of many runs) <- app (CLI)
 # The YAML parser is private to the libraries that read files (scene, model, sweep), muParser
-# to input's Expression.
+# to input's Expression. formation/law_api.h (standard library only) is also the installed SDK
+# of plug-in laws; scene reads each law's keys from scene/law_schema.h, which it includes.
 
 configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/formation_version.h)
 
