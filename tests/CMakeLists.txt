@@ -2,16 +2,22 @@ find_package(GTest REQUIRED)
 find_package(PNG REQUIRED)
 include(GoogleTest)
 
-# One test executable per unit; tests/ mirrors src/.
+# One test executable per unit; tests/ mirrors src/. RESOURCE_LOCK R: its tests never run at
+# the same time as others holding R (under ctest -j).
 function(formation_add_test name source)
-  add_executable(${name} ${source} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "RESOURCE_LOCK" "")
+  add_executable(${name} ${source} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE formation_app GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORMATION_BINARY="$<TARGET_FILE:formation>")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   formation_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(arg_RESOURCE_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${arg_RESOURCE_LOCK})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 formation_add_test(fast_math_test common/fast_math_test.cc)
@@ -42,8 +48,9 @@ formation_add_test(run_scene_test run/run_scene_test.cc)
 formation_add_test(sweep_test sweep/sweep_test.cc)
 add_dependencies(sweep_test formation)
 # The Slurm round trip starts a real one-node cluster (tools/slurm_local.sh, which installs
-# slurm-wlm and munge when missing); it needs root.
-formation_add_test(slurm_test sweep/slurm_test.cc)
+# slurm-wlm and munge when missing); it needs root. One cluster at a time: two would install
+# the packages at once (dpkg's lock) and share the node's ports.
+formation_add_test(slurm_test sweep/slurm_test.cc RESOURCE_LOCK local_slurm)
 add_dependencies(slurm_test formation)
 formation_add_test(cli_test app/cli_test.cc)
 formation_add_test(bad_input_test app/bad_input_test.cc)
