@@ -337,16 +337,17 @@ class PythonLaw final : public Controller {
       double* data = level.data[f];
       for (int r = 0; r < count; ++r) data[r] = inputs[f][robots[r]];
     }
-    const std::string which = Robots(level, in.level);
+    // Which robots, for a message: only built when there is one.
+    const auto which = [&] { return Robots(level, in.level); };
     py::object result;
     try {
       result = law_->attr("compute")(in.t, level.level);
     } catch (py::error_already_set& error) {
-      throw std::runtime_error(which + ": compute raised:\n" + Traceback(error));
+      throw std::runtime_error(which() + ": compute raised:\n" + Traceback(error));
     }
     if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result) ||
         py::isinstance<py::array>(result) || py::len(result) != 2) {
-      throw std::runtime_error(which + ": compute returned " +
+      throw std::runtime_error(which() + ": compute returned " +
                                py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
                                "; expected a pair (v_cmd, theta_cmd) of arrays");
     }
@@ -360,7 +361,7 @@ class PythonLaw final : public Controller {
       }
       if (!array) {
         PyErr_Clear();
-        throw std::runtime_error(which + ": compute returned a " + names[c] +
+        throw std::runtime_error(which() + ": compute returned a " + names[c] +
                                  " that is not numbers");
       }
       const bool scalar_for_one = array.ndim() == 0 && count == 1;
@@ -370,7 +371,7 @@ class PythonLaw final : public Controller {
           shape += (d ? ", " : "") + std::to_string(array.shape(d));
         }
         shape += array.ndim() == 1 ? ",)" : ")";
-        throw std::runtime_error(which + ": compute returned " + names[c] + " of shape " + shape +
+        throw std::runtime_error(which() + ": compute returned " + names[c] + " of shape " + shape +
                                  "; expected (" + std::to_string(count) + ",), one per robot");
       }
       const auto view = array.unchecked();
@@ -430,6 +431,23 @@ std::map<std::string, LawFactory> PythonLaws(const py::dict& laws) {
 }
 
 
+// The request of a run from Python: logged columns into *columns (when `logs`), Python laws.
+RunRequest PythonRunRequest(const Scene& scene, const std::string& backend, const std::string& out,
+                            bool logs, bool overwrite, int threads, const py::dict& laws,
+                            TrajectoryColumns* columns) {
+  RunRequest request;
+  request.scene = &scene;
+  request.backend = backend;
+  request.out_dir = out;
+  request.threads = threads;
+  request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
+  request.overwrite = overwrite;
+  if (logs) request.sinks = {columns};
+  request.keep_logs_in_memory = logs;
+  request.laws = PythonLaws(laws);
+  return request;
+}
+
 // A run stepped from Python (formation.Simulation): a SteppedRun with its scene and in-memory
 // trajectory.
 class Simulation {
@@ -437,16 +455,8 @@ class Simulation {
   Simulation(const Scene& scene, const std::string& backend, const std::string& out, bool logs,
              bool overwrite, int threads, const py::dict& laws)
       : scene_(scene), columns_(scene_) {
-    RunRequest request;
-    request.scene = &scene_;
-    request.backend = backend;
-    request.out_dir = out;
-    request.threads = threads;
-    request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
-    request.overwrite = overwrite;
-    if (logs) request.sinks = {&columns_};
-    request.keep_logs_in_memory = logs;
-    request.laws = PythonLaws(laws);
+    const RunRequest request =
+        PythonRunRequest(scene_, backend, out, logs, overwrite, threads, laws, &columns_);
     logs_ = logs;
     py::gil_scoped_release release;
     run_ = std::make_unique<SteppedRun>(request);
@@ -620,18 +630,10 @@ PYBIND11_MODULE(_core, m) {
          bool overwrite, int threads, const py::dict& laws) {
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
-        RunRequest request;
-        request.scene = &scene;
-        request.backend = backend;
-        request.out_dir = out;
-        request.threads = threads;
-        request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
-        request.overwrite = overwrite;
-        if (logs) request.sinks = {&columns};
-        request.keep_logs_in_memory = logs;
+        RunRequest request =
+            PythonRunRequest(scene, backend, out, logs, overwrite, threads, laws, &columns);
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
-        request.laws = PythonLaws(laws);
         RunResult result;
         {
           py::gil_scoped_release release;

@@ -266,6 +266,18 @@ def _read_csv(path):
                                      encoding=None, unpack=True)))
 
 
+def _run_arguments(backend, out, logs, overwrite, threads, laws, plugins):
+    """Checks the arguments of one run (run, Simulation); the directory and the laws."""
+    _check_type("backend", backend, (str,), "a backend name")
+    _check_type("logs", logs, (bool,), "True or False")
+    _check_type("overwrite", overwrite, (bool,), "True or False")
+    _check_count("threads", threads, 1, _core.max_threads)
+    out = _check_out(out)
+    laws = _declare_laws(laws)
+    _load_plugins(plugins)
+    return out, laws
+
+
 def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1, laws=None,
         plugins=None):
     """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
@@ -277,13 +289,7 @@ def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
     ``plugins``: C++ plug-in laws to load (paths). Raises InputError for bad input; an unstable
     run comes back with ``status == "unstable"``, one whose Python law raised or returned a bad
     command with ``status == "error"`` and the traceback in ``message``."""
-    _check_type("backend", backend, (str,), "a backend name")
-    _check_type("logs", logs, (bool,), "True or False")
-    _check_type("overwrite", overwrite, (bool,), "True or False")
-    _check_count("threads", threads, 1, _core.max_threads)
-    out = _check_out(out)
-    laws = _declare_laws(laws)
-    _load_plugins(plugins)
+    out, laws = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
     scene = load_scene(scene)
     result = _core.run(scene._core, backend, out, logs, overwrite, int(threads), laws)
     return Run(scene, backend, result, out or None)
@@ -371,13 +377,7 @@ class Simulation:
 
     def __init__(self, scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
                  laws=None, plugins=None):
-        _check_type("backend", backend, (str,), "a backend name")
-        _check_type("logs", logs, (bool,), "True or False")
-        _check_type("overwrite", overwrite, (bool,), "True or False")
-        _check_count("threads", threads, 1, _core.max_threads)
-        out = _check_out(out)
-        laws = _declare_laws(laws)
-        _load_plugins(plugins)
+        out, laws = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
         self.scene, self.backend, self.out = load_scene(scene), backend, out or None
         self._sim = _core.Simulation(self.scene._core, backend, out, logs, overwrite,
                                      int(threads), laws)

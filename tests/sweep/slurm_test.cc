@@ -37,6 +37,19 @@ std::string Shell(const std::string& command, int* status) {
   return output;
 }
 
+// The log of a submitted sweep's collect job once it says it is done, polled for (no fixed
+// sleeps) for up to 3 minutes.
+std::string CollectLog(const fs::path& sweep_dir) {
+  const fs::path collect_log = sweep_dir / "slurm" / "collect.out";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (
+      std::chrono::steady_clock::now() < deadline &&
+      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+}
+
 // A real single-node Slurm (tools/slurm_local.sh), started for the test and stopped after it.
 class LocalSlurm : public ::testing::Test {
  protected:
@@ -82,15 +95,7 @@ TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
       "sweep " + file.string() + " --slurm --shards 3 --out " + cluster.string(), environment_);
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
   EXPECT_NE(submitted.output.find("submitted job array"), std::string::npos) << submitted.output;
-  // The collect job's log says it is done; poll for it (no fixed sleeps).
-  const fs::path collect_log = cluster / "slurm" / "collect.out";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
-  while (
-      std::chrono::steady_clock::now() < deadline &&
-      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const std::string log = fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+  const std::string log = CollectLog(cluster);
   ASSERT_NE(log.find("20 of 20 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
   for (int shard = 0; shard < 3; ++shard) {
     EXPECT_TRUE(fs::exists(cluster / "slurm" / ("shard-" + std::to_string(shard) + ".out")));
@@ -116,14 +121,7 @@ TEST_F(LocalSlurm, ATaskLoadsThePluginLawTheSweepWasGiven) {
                        " --plugin " + FORMATION_KANAYAMA_PLUGIN,
                    environment_);
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
-  const fs::path collect_log = cluster / "slurm" / "collect.out";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
-  while (
-      std::chrono::steady_clock::now() < deadline &&
-      (!fs::exists(collect_log) || ReadFile(collect_log).find("collected") == std::string::npos)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const std::string log = fs::exists(collect_log) ? ReadFile(collect_log) : "(no collect.out)";
+  const std::string log = CollectLog(cluster);
   ASSERT_NE(log.find("2 of 2 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
   const std::string results = ReadFile(cluster / "results.csv");
   const size_t first = results.find("\n0,ideal,kanayama,kanayama,ok,");

@@ -237,23 +237,28 @@ TEST(Sweep, DryRunPrintsTheCasesAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST(Sweep, OnTheIdealModelTheLawHoldsTheFormationWhenTheGainExceedsTheDisturbance) {
-  // The shipped disturbance study on the ideal backend only (the README's claim): with
-  // d = amp·sin t on both channels, success exactly when k > amp, except where the limited
-  // scene's speed limit caps the law (k = 8, amp = 4).
-  const fs::path shipped =
-      fs::path(FORMATION_SOURCE_DIR) / "sweeps" / "disturbance_robustness.yaml";
-  std::ifstream in(shipped);
+// A fresh directory holding sweeps/NAME.yaml on the ideal backend only, as NAME.yaml (its
+// scene path made absolute).
+fs::path IdealHalfOfShippedSweep(const std::string& name) {
+  std::ifstream in(fs::path(FORMATION_SOURCE_DIR) / "sweeps" / (name + ".yaml"));
   std::stringstream text;
   text << in.rdbuf();
   std::string body = text.str();
   body.replace(body.find("backends: [ideal, bullet]"), 25, "backends: [ideal]");
   body.replace(body.find("../scenes/"), 10, std::string(FORMATION_SOURCE_DIR) + "/scenes/");
-  const fs::path dir = testing::FreshTempDirectory("sweep_disturbance");
+  const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
   fs::create_directories(dir);
-  std::ofstream(dir / "d.yaml") << body;
-  const auto result =
-      RunFormation("sweep " + (dir / "d.yaml").string() + " -q --out " + (dir / "out").string());
+  std::ofstream(dir / (name + ".yaml")) << body;
+  return dir;
+}
+
+TEST(Sweep, OnTheIdealModelTheLawHoldsTheFormationWhenTheGainExceedsTheDisturbance) {
+  // The shipped disturbance study on the ideal backend only (the README's claim): with
+  // d = amp·sin t on both channels, success exactly when k > amp, except where the limited
+  // scene's speed limit caps the law (k = 8, amp = 4).
+  const fs::path dir = IdealHalfOfShippedSweep("disturbance_robustness");
+  const auto result = RunFormation("sweep " + (dir / "disturbance_robustness.yaml").string() +
+                                   " -q --out " + (dir / "out").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   std::ifstream points(dir / "out" / "points.csv");
   std::string line;
@@ -277,18 +282,9 @@ TEST(Sweep, OnTheIdealModelThePapersLawHoldsWhereTheBaselineDoesNot) {
   // The shipped law study on the ideal backend only (docs/studies.md): the sliding-mode law
   // succeeds everywhere but k = 2 at amp = 2; Kanayama's law only undisturbed, and at the
   // largest gains with amp = 0.5.
-  const fs::path shipped = fs::path(FORMATION_SOURCE_DIR) / "sweeps" / "law_robustness.yaml";
-  std::ifstream in(shipped);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string body = text.str();
-  body.replace(body.find("backends: [ideal, bullet]"), 25, "backends: [ideal]");
-  body.replace(body.find("../scenes/"), 10, std::string(FORMATION_SOURCE_DIR) + "/scenes/");
-  const fs::path dir = testing::FreshTempDirectory("sweep_laws");
-  fs::create_directories(dir);
-  std::ofstream(dir / "laws.yaml") << body;
-  const auto result = RunFormation("sweep " + (dir / "laws.yaml").string() + " -q --out " +
-                                   (dir / "out").string());
+  const fs::path dir = IdealHalfOfShippedSweep("law_robustness");
+  const auto result = RunFormation("sweep " + (dir / "law_robustness.yaml").string() +
+                                   " -q --out " + (dir / "out").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   std::ifstream points(dir / "out" / "points.csv");
   std::string line;
