@@ -4,10 +4,11 @@
 #          <- formation (the seam law_api.h, slot targets, the laws and their registry;
 #             plug-ins are dlopen'ed here), plant (Plant interface, ideal backend)
 #          <- sim (step loop, metrics, logs, comparison)
-#   input <- model (robot files, meshes);  model + plant <- physics (Bullet backend)
-#   physics <- ode_replay (a second rigid-body engine replaying Bullet's wheel targets: checks)
+#   input <- model (robot files, meshes);  model + plant <- physics (what every rigid-body
+#          engine shares: physics/rigid_plant.h; the Bullet engine)
+#   physics <- ode (the ODE engine, and its replay of Bullet's wheel targets)
 #   model + core <- render (frames)
-#   sim + physics <- run
+#   sim + physics + ode <- run
 #   run (the run API: backends by name, run and compare a scene, write the run directory)
 #     <- sweep (studies of many runs) <- app (CLI)
 # The YAML parser is private to the libraries that read files (scene, model, sweep), muParser
@@ -66,17 +67,17 @@ formation_set_warnings(formation_sim)
 
 # Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-add_library(formation_physics physics/tracker.cc physics/bullet_plant.cc physics/partition.cc
+add_library(formation_physics physics/tracker.cc physics/rigid_plant.cc physics/bullet_plant.cc physics/partition.cc
                               physics/tracker_csv.cc physics/wheel_replay.cc)
 target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_physics)
 
-# The Open Dynamics Engine (double precision in Debian), only for checking the Bullet backend:
-# the tests and physics_envelope link it, the formation tool does not.
+# The Open Dynamics Engine (double precision in Debian): the second physics backend, and the
+# replay of Bullet's wheel targets on the same ODE robot (a check of the Bullet backend).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-add_library(formation_ode_replay physics/ode_replay.cc)
-target_link_libraries(formation_ode_replay PUBLIC formation_physics PRIVATE PkgConfig::ODE)
-formation_set_warnings(formation_ode_replay)
+add_library(formation_ode physics/ode_robot.cc physics/ode_plant.cc physics/ode_replay.cc)
+target_link_libraries(formation_ode PUBLIC formation_physics PkgConfig::ODE)
+formation_set_warnings(formation_ode)
 
 # `formation plot` and `formation report` look for their scripts next to the executable.
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
@@ -85,7 +86,7 @@ configure_file(plot/report.py ${CMAKE_BINARY_DIR}/report.py COPYONLY)
 configure_file(plot/run_files.py ${CMAKE_BINARY_DIR}/run_files.py COPYONLY)
 
 add_library(formation_run run/backends.cc run/run_directory.cc run/run_scene.cc)
-target_link_libraries(formation_run PUBLIC formation_sim formation_physics)
+target_link_libraries(formation_run PUBLIC formation_sim formation_physics formation_ode)
 formation_set_warnings(formation_run)
 
 add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)

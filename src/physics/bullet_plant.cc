@@ -8,20 +8,10 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <map>
 
-#include "common/error.h"
-#include "common/number_format.h"
-#include "common/worker_pool.h"
-#include "core/disturbance.h"
-#include "core/obstacles.h"
 #include "physics/caster_contact.h"
 #include "physics/indexed_island_world.h"
-#include "physics/partition.h"
-#include "physics/tracker.h"
-#include "scene/scene_loader.h"
 
 namespace formation {
 namespace {
@@ -33,12 +23,6 @@ constexpr double kHullMargin = 0.005;  // [m]
 constexpr double kCasterMass = 0.05;  // [kg]
 // Friction of chassis hulls against each other and the floor (robot-robot contact).
 constexpr double kChassisFriction = 0.5;
-// Faults: a chassis tilted beyond 60° has flipped; a chassis this far above its resting
-// height has left the ground.
-constexpr double kFlippedTilt = 60.0;     // [deg]
-constexpr double kAirborneHeight = 0.15;  // [m]
-// A tilt past this is worth a warning: the robot was on its way to rolling over.
-constexpr double kTiltWarning = 20.0;  // [deg]
 // Share of a wheel's speed error each motor closes per physics step (Bullet's kd). Bullet's
 // default, 1, closes it all, and with a converged solve (20 iterations or more) that drives the
 // robot into a period-2 oscillation: the chassis pitches back and forth every physics step
@@ -49,10 +33,6 @@ constexpr double kTiltWarning = 20.0;  // [deg]
 constexpr double kMotorVelocityGain = 0.7;
 // A motor is torque-saturated when its impulse reaches this fraction of the limit.
 constexpr double kTorqueSaturation = 0.999;
-// Contacts of one pair closer together in time than this are one collision.
-constexpr double kCollisionGap = 0.5;  // [s]
-// summary.json lists at most this many collision events (all are counted).
-constexpr size_t kMaxListedCollisions = 50;
 
 // Collision groups. The wheels roll on spheres of the wheel radius, which bulge 10 cm sideways
 // and up to twice the axle height: against another robot they would be ramps that a chassis
@@ -61,26 +41,12 @@ constexpr size_t kMaxListedCollisions = 50;
 constexpr int kWheelGroup = 64;  // a bit Bullet's predefined filters leave free
 constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
 
-// Robots that may touch within a control period share a world (physics/partition.h): the
-// discs bounding their bodies, grown by twice the distance each covers at its top or current
-// speed, and by this much (Bullet's contact threshold is 0.02 m), overlap.
-constexpr double kContactSlack = 0.05;  // [m]
-// Worlds ("cells") stepped on threads: one per this many robots, at most kMaxCells, whatever
-// the thread count, so that results do not depend on it. More cells than threads balance the
-// threads' loads when groups are uneven. A small formation stays in one world: its results
-// are those of earlier versions, which they would not be bit for bit in several (robots that
-// meet join a world whose contact order is then another), and two threads gain little on a
-// few robots.
-constexpr int kRobotsPerCell = 8;
-constexpr int kMaxCells = 16;
 // Manifolds and collision algorithms pooled per robot a world holds (MakeCell).
 constexpr int kPoolPerRobot = 8;
 
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
 constexpr int kRightWheel = 1;
-
-double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
 btVector3 ToBt(const std::array<double, 3>& v) { return btVector3(v[0], v[1], v[2]); }
 
@@ -91,43 +57,14 @@ struct RobotCollider {
   int mask = 0;
 };
 
-// One robot's Bullet objects and bookkeeping.
-struct RobotBody {
+// One robot's Bullet objects.
+struct BulletRobot {
   const RobotModel* model = nullptr;
   btMultiBody* body = nullptr;  // owned by Impl::bodies
   btMultiBodyJointMotor* motors[2] = {nullptr, nullptr};
   std::vector<CasterContact*> casters;   // owned by Impl::caster_contacts
   std::vector<RobotCollider> colliders;  // chassis first, then the links in order
-  // Radius of a sphere about the axle midpoint that holds the whole body in any pose.
-  double bound_radius = 0.0;        // [m]
-  double speed = 0.0;               // of the axle midpoint at the last measurement [m/s]
-  std::string fault;                // what went wrong at the last measurement, if anything
-  double resting_com_height = 0.0;  // [m]
-  double yaw_previous = 0.0;        // wrapped [rad]
-  double theta = 0.0;               // unwrapped chassis heading [rad]
-  LagModelState lag_model;          // the tracker's, kept within reach of the body
-  LagModelState lag_free;  // the same lag model never clamped (tracker.csv v_lag, theta_lag)
-  double max_tilt = 0.0;   // [deg]
-  long collisions = 0;     // robot-robot collisions it took part in
-  double first_collision_time = -1.0;  // [s]
-  long obstacle_collisions = 0;
-  double first_obstacle_time = -1.0;  // [s]
-  WheelTargets targets;
-  double max_abs_v_cmd = 0.0;  // [m/s]
-  long speed_saturated_steps = 0;
-  long torque_saturated_steps = 0;
-  double first_saturation_time = -1.0;  // [s]
-  // For a disturbance applied as a force (physics.disturbance): the body's whole mass and
-  // its moment of inertia about the vertical (chassis and wheels; the casters are 1 % of it).
-  double mass = 0.0;         // [kg]
-  double yaw_inertia = 0.0;  // [kg m²]
 };
-
-// Share of the physics steps so far at which a wheel motor was at its speed or torque limit.
-double SaturatedShare(const RobotBody& robot, double steps) {
-  return static_cast<double>(std::max(robot.speed_saturated_steps, robot.torque_saturated_steps)) /
-         steps;
-}
 
 // One Bullet world with its floor and obstacles, holding the robots of some contact groups.
 struct Cell {
@@ -138,10 +75,6 @@ struct Cell {
   std::unique_ptr<IndexedIslandWorld> world;
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
-  std::vector<int> robots;                              // ascending
-  // Pairs of user indices (robots 0, 1, ...; obstacle k is −2 − k) in contact after the last
-  // step, in the dispatcher's order.
-  std::vector<std::pair<int, int>> touching;
 
   ~Cell() {
     // The world first, without removing its objects one by one: each removal searches
@@ -160,17 +93,11 @@ struct Cell {
 }  // namespace
 
 struct BulletPlant::Impl {
-  const Scene scene;  // a copy: the plant may outlive the scene it was built from
-  std::map<std::string, RobotModel> models;  // by file path
-  std::vector<const RobotModel*> model_of;   // per robot
-  DisturbanceTable disturbances;
-  double physics_step = 0.0;  // [s]
-  long steps_per_control = 1;
-  int cell_count = 1;  // worlds, fixed for the scene
-  WorkerPool* workers = nullptr;
+  const Scene& scene;  // the plant's copy
+  int cell_count = 1;
 
-  // The worlds and what lives in them; rebuilt by Build(). Shapes are shared by the worlds
-  // (collision only reads them); bodies move between worlds when the partition changes.
+  // The worlds and what lives in them; rebuilt by BuildWorlds(). Shapes are shared by the
+  // worlds (collision only reads them); bodies move between worlds when the partition changes.
   std::vector<std::unique_ptr<Cell>> cells;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   btCollisionShape* floor_shape = nullptr;
@@ -179,25 +106,9 @@ struct BulletPlant::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
   std::vector<std::unique_ptr<CasterContact>> caster_contacts;
-  std::vector<int> cell_of;  // per robot
-  long cell_moves = 0;       // robots moved between worlds so far
+  std::vector<BulletRobot> robots;
 
-  std::vector<RobotBody> robots;
-  RobotStates states;
-  std::vector<double> yaw_rates;
-  std::vector<TrackerSample> tracker;
-  std::string fault;
-  double time = 0.0;          // [s] of the last physics step's end
-  double wall_physics = 0.0;  // wall time spent stepping the worlds (with their trackers) [s]
-  double wall_tracker = 0.0;  // the rest of the plant's step: partition, collision records [s]
-  long collision_count = 0;
-  std::vector<std::pair<double, std::pair<int, int>>> collision_events;
-  // Robot pair (or robot and −2 − obstacle index) -> last time in contact [s].
-  std::map<std::pair<int, int>, double> last_touch;
-  long obstacle_collision_count = 0;
-  std::vector<std::pair<double, std::pair<int, int>>> obstacle_events;  // (t, (robot, obstacle))
-
-  explicit Impl(const Scene& s) : scene(s), disturbances(s) {}
+  explicit Impl(const Scene& s) : scene(s) {}
 
   void Clear() {
     cells.clear();  // the worlds before the objects in them
@@ -208,6 +119,7 @@ struct BulletPlant::Impl {
     shapes.clear();
     floor_shape = nullptr;
     obstacle_shapes.clear();
+    robots.clear();
   }
 
   btCollisionShape* Keep(btCollisionShape* shape) {
@@ -224,7 +136,7 @@ struct BulletPlant::Impl {
     collider->setRestitution(0.0);
     collider->setUserIndex(robot);
     collider->setActivationState(DISABLE_DEACTIVATION);
-    robots[robot].colliders.push_back({collider.get(), group, mask});
+    robots[static_cast<size_t>(robot)].colliders.push_back({collider.get(), group, mask});
     if (link < 0) {
       body->setBaseCollider(collider.get());
     } else {
@@ -234,9 +146,7 @@ struct BulletPlant::Impl {
   }
 
   // One robot at its start pose and speed, wheels already turning, in no world yet.
-  void BuildRobot(int index) {
-    const RobotSpec& spec = scene.robots[index];
-    const RobotModel& model = *model_of[index];
+  void BuildRobot(int index, const RobotSpec& spec, const RobotModel& model, double physics_step) {
     const int links = 2;  // the wheels
     const btVector3 com = ToBt(model.chassis_com);
     const double r = model.wheel_radius;
@@ -283,8 +193,8 @@ struct BulletPlant::Impl {
     body->setBaseOmega(btVector3(0, 0, 0));
     body->setJointVel(kLeftWheel, spec.start.v / r);
     body->setJointVel(kRightWheel, spec.start.v / r);
-    RobotBody& robot = robots[index];
-    robot = RobotBody{};
+    BulletRobot& robot = robots[static_cast<size_t>(index)];
+    robot = BulletRobot{};
     robot.model = &model;
     robot.body = body;
 
@@ -331,28 +241,6 @@ struct BulletPlant::Impl {
       robot.casters.push_back(contact.get());
       caster_contacts.push_back(std::move(contact));
     }
-    // The bound: hull vertices (with the margin), the wheel spheres, the caster balls.
-    robot.bound_radius = 0.5 * model.track + r;
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
-      const double length =
-          btVector3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2])
-              .length();
-      robot.bound_radius = std::max(robot.bound_radius, length + kHullMargin);
-    }
-    for (size_t c = 0; c < model.casters.size(); ++c) {
-      robot.bound_radius = std::max(robot.bound_radius,
-                                    (caster_centres[c] + com).length() + model.casters[c].radius);
-    }
-    robot.resting_com_height = r + model.chassis_com[2];
-    robot.yaw_previous = WrapToPi(theta);
-    robot.theta = theta;
-    robot.lag_model = {spec.start.v, theta};
-    robot.lag_free = robot.lag_model;
-    const double half_track = 0.5 * model.track;
-    robot.mass = model.chassis_mass + 2.0 * model.wheel_mass;
-    robot.yaw_inertia = model.chassis_inertia[2] +
-                        2.0 * (wheel_radial + model.wheel_mass * half_track * half_track);
-    robot.targets = {spec.start.v / r, spec.start.v / r, false};
     bodies.push_back(std::move(owned));
   }
 
@@ -388,7 +276,7 @@ struct BulletPlant::Impl {
     // holds (wheels and chassis against the floor, obstacles, neighbours); when a pool runs
     // out Bullet allocates from the heap, so the size only moves cost, never results.
     btDefaultCollisionConstructionInfo pools;
-    const int per_world = static_cast<int>(robots.size()) / cell_count + 1;
+    const int per_world = static_cast<int>(scene.robots.size()) / cell_count + 1;
     pools.m_defaultMaxPersistentManifoldPoolSize =
         std::min(4096, kPoolPerRobot * per_world + static_cast<int>(scene.obstacles.size()) + 16);
     pools.m_defaultMaxCollisionAlgorithmPoolSize = pools.m_defaultMaxPersistentManifoldPoolSize;
@@ -415,149 +303,6 @@ struct BulletPlant::Impl {
     return cell;
   }
 
-  void AddToCell(int index, int c) {
-    RobotBody& robot = robots[index];
-    Cell& cell = *cells[c];
-    cell.world->addMultiBody(robot.body);
-    for (const RobotCollider& collider : robot.colliders) {
-      cell.world->addCollisionObject(collider.object, collider.group, collider.mask);
-    }
-    for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
-    for (CasterContact* caster : robot.casters) cell.world->addMultiBodyConstraint(caster);
-    cell.robots.insert(std::upper_bound(cell.robots.begin(), cell.robots.end(), index), index);
-    cell_of[index] = c;
-  }
-
-  void RemoveFromCell(int index) {
-    RobotBody& robot = robots[index];
-    Cell& cell = *cells[cell_of[index]];
-    for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
-    for (CasterContact* caster : robot.casters) cell.world->removeMultiBodyConstraint(caster);
-    for (const RobotCollider& collider : robot.colliders) {
-      cell.world->removeCollisionObject(collider.object);
-    }
-    cell.world->removeMultiBody(robot.body);
-    cell.robots.erase(std::lower_bound(cell.robots.begin(), cell.robots.end(), index));
-    cell_of[index] = -1;
-  }
-
-  // Contact groups for the next control period of dt, and the cells that hold them; robots
-  // whose cell changes move (all removals first, then the additions, in robot order). With
-  // one cell, every robot is in it and nothing needs grouping.
-  void Partition(double dt) {
-    const size_t n = robots.size();
-    std::vector<int> next(n, 0);
-    if (cell_count > 1) {
-      std::vector<double> reach(n);
-      for (size_t i = 0; i < n; ++i) {
-        const RobotBody& robot = robots[i];
-        const double speed = std::max(robot.speed, robot.model->top_speed());
-        reach[i] = robot.bound_radius + 2.0 * speed * dt + kContactSlack;
-      }
-      next = AssignCells(ContactGroups(states.x, states.y, reach), cell_count, cell_of);
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (cell_of[i] >= 0 && next[i] != cell_of[i]) {
-        RemoveFromCell(static_cast<int>(i));
-        ++cell_moves;
-      }
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (cell_of[i] != next[i]) AddToCell(static_cast<int>(i), next[i]);
-    }
-  }
-
-  void Build() {
-    Clear();
-    floor_shape = Keep(new btStaticPlaneShape(btVector3(0, 0, 1), 0));
-    for (const Obstacle& spec : scene.obstacles) {
-      obstacle_shapes.push_back(
-          spec.shape == Obstacle::Shape::kBox
-              ? Keep(new btBoxShape(
-                    btVector3(0.5 * spec.size_x, 0.5 * spec.size_y, 0.5 * spec.height)))
-              : Keep(new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height))));
-    }
-    robots.clear();
-    robots.resize(scene.robots.size());
-    for (size_t i = 0; i < scene.robots.size(); ++i) BuildRobot(static_cast<int>(i));
-    for (int c = 0; c < cell_count; ++c) cells.push_back(MakeCell());
-    cell_of.assign(robots.size(), -1);
-    cell_moves = 0;
-    time = 0.0;
-    wall_physics = wall_tracker = 0.0;
-    collision_count = 0;
-    collision_events.clear();
-    last_touch.clear();
-    obstacle_collision_count = 0;
-    obstacle_events.clear();
-    for (size_t i = 0; i < robots.size(); ++i) Measure(i);
-    TakeFirstFault();
-    Partition(scene.time.dt);
-  }
-
-  // The run's fault: the first robot's, in robot order, that has one.
-  void TakeFirstFault() {
-    fault.clear();
-    for (const RobotBody& robot : robots) {
-      if (!robot.fault.empty()) {
-        fault = robot.fault;
-        return;
-      }
-    }
-  }
-
-  // Reads a robot's axle-midpoint state from its body, and keeps its tracker's lag model
-  // within reach of the body (anti-windup). Touches only robot i's data: cells measure their
-  // robots on different threads.
-  void Measure(size_t i) {
-    RobotBody& robot = robots[i];
-    const RobotModel& model = *robot.model;
-    btMultiBody* body = robot.body;
-    const btQuaternion orientation = body->getWorldToBaseRot().inverse();
-    const btMatrix3x3 rotation(orientation);
-    const btVector3 to_axle = rotation * (-ToBt(model.chassis_com));
-    const btVector3 axle = body->getBasePos() + to_axle;
-    const btVector3 omega = body->getBaseOmega();
-    const btVector3 axle_velocity = body->getBaseVel() + omega.cross(to_axle);
-    const btVector3 forward = rotation * btVector3(1, 0, 0);
-    const double yaw = std::atan2(forward.y(), forward.x());
-    robot.theta += WrapToPi(yaw - robot.yaw_previous);
-    robot.yaw_previous = yaw;
-    states.x[i] = axle.x();
-    states.y[i] = axle.y();
-    states.v[i] = axle_velocity.x() * std::cos(yaw) + axle_velocity.y() * std::sin(yaw);
-    states.theta[i] = robot.theta;
-    yaw_rates[i] = omega.z();
-    robot.speed = axle_velocity.length();
-    const LagModelState held = ClampToBody(robot.lag_model, states.v[i], states.theta[i]);
-    TrackerSample& sample = tracker[i];
-    sample.clamped = held.v != robot.lag_model.v || held.theta != robot.lag_model.theta;
-    robot.lag_model = held;
-    sample.v_model = held.v;
-    sample.theta_model = held.theta;
-    sample.wheel_left_target = robot.targets.left;
-    sample.wheel_right_target = robot.targets.right;
-    sample.wheel_left = body->getJointVel(kLeftWheel);
-    sample.wheel_right = body->getJointVel(kRightWheel);
-    sample.v_lag = robot.lag_free.v;
-    sample.theta_lag = robot.lag_free.theta;
-    // Faults: non-finite, flipped, airborne.
-    const btVector3 up = rotation * btVector3(0, 0, 1);
-    const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / M_PI;
-    robot.max_tilt = std::max(robot.max_tilt, tilt);
-    if (robot.fault.empty()) {
-      const auto who = [&] { return "robot " + scene.robots[i].name + " (bullet): "; };
-      const double height = body->getBasePos().z();
-      if (!std::isfinite(axle.x() + axle.y() + height + axle_velocity.length() + up.z())) {
-        robot.fault = who() + "the body state went non-finite";
-      } else if (tilt > kFlippedTilt) {
-        robot.fault = who() + "the chassis flipped (tilt " + FormatNumber(std::round(tilt)) + "°)";
-      } else if (height > robot.resting_com_height + kAirborneHeight) {
-        robot.fault = who() + "the chassis left the ground (" + FormatNumber(height) + " m up)";
-      }
-    }
-  }
-
   // A static collider resting on the floor, with the ground's friction.
   std::unique_ptr<btRigidBody> MakeObstacle(int k) const {
     const Obstacle& spec = scene.obstacles[static_cast<size_t>(k)];
@@ -572,8 +317,8 @@ struct BulletPlant::Impl {
   }
 
   // The pairs in contact in a cell after its step: robot with robot, robot with obstacle.
-  static void FindTouching(Cell& cell) {
-    cell.touching.clear();
+  static void FindTouching(const Cell& cell, std::vector<std::pair<int, int>>* touching) {
+    touching->clear();
     const int manifolds = cell.dispatcher->getNumManifolds();
     for (int m = 0; m < manifolds; ++m) {
       const btPersistentManifold* manifold = cell.dispatcher->getManifoldByIndexInternal(m);
@@ -582,386 +327,120 @@ struct BulletPlant::Impl {
       // Robots are 0, 1, ...; the ground −1; obstacle k is −2 − k.
       const bool with_obstacle = std::min(a, b) <= -2 && std::max(a, b) >= 0;
       if (!with_obstacle && (a < 0 || b < 0 || a == b)) continue;
-      bool touching = false;
+      bool in_contact = false;
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
-        touching |= manifold->getContactPoint(c).getDistance() <= 0.0;
+        in_contact |= manifold->getContactPoint(c).getDistance() <= 0.0;
       }
-      if (touching) cell.touching.push_back({a, b});
+      if (in_contact) touching->push_back({a, b});
     }
   }
 
-  // Collisions from the cells' contacts, cell by cell. A pair that touches again within
-  // kCollisionGap of its last contact is the same collision (bodies bounce and slide along
-  // each other).
-  void RecordCollisions() {
-    for (const std::unique_ptr<Cell>& cell : cells) {
-      for (const auto& [a, b] : cell->touching) {
-        const bool with_obstacle = std::min(a, b) <= -2;
-        const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
-        const auto last = last_touch.find(pair);
-        const bool new_contact = last == last_touch.end() || time - last->second > kCollisionGap;
-        last_touch[pair] = time;
-        if (!new_contact) continue;
-        if (with_obstacle) {
-          RobotBody& robot = robots[static_cast<size_t>(pair.second)];
-          ++obstacle_collision_count;
-          if (robot.obstacle_collisions++ == 0) robot.first_obstacle_time = time;
-          if (obstacle_events.size() < kMaxListedCollisions) {
-            obstacle_events.push_back({time, {pair.second, -2 - pair.first}});
-          }
-          continue;
-        }
-        ++collision_count;
-        for (const int robot : {a, b}) {
-          if (robots[robot].collisions++ == 0) robots[robot].first_collision_time = time;
-        }
-        if (collision_events.size() < kMaxListedCollisions)
-          collision_events.push_back({time, pair});
-      }
-    }
-  }
-
-  // Robot i's tracker for one physics step of h: its lag model advanced under the held
-  // commands and the disturbances w, the wheel targets that follow it, and the disturbance as
-  // a force if the scene says so.
-  void Track(size_t i, const Commands& commands, const std::vector<DisturbanceValue>& w, double h) {
-    const PhysicsDisturbance where = scene.physics.disturbance;
-    const bool in_model = where != PhysicsDisturbance::kForce;
-    const bool as_force = where != PhysicsDisturbance::kModel;
-    RobotBody& robot = robots[i];
-    const LagParams& lag = scene.robots[i].lag;
-    const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
-    const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
-    const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
-    robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
-    robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
-    robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
-    const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
-    if (as_force) {
-      // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate:
-      // on a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the
-      // same rate offset. The wheel servos then resist both, within their torque limit.
-      const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
-      robot.body->addBaseForce(rotation * btVector3(robot.mass * wi.v, 0, 0));
-      robot.body->addBaseTorque(btVector3(0, 0, robot.yaw_inertia * lag.lambda_theta * wi.theta));
-    }
-    robot.targets =
-        TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i], *robot.model);
-    robot.motors[0]->setVelocityTarget(robot.targets.left, kMotorVelocityGain);
-    robot.motors[1]->setVelocityTarget(robot.targets.right, kMotorVelocityGain);
-  }
-
-  // Saturation of robot i's wheels at the step just taken (of h, ending at `end`).
-  void CountSaturation(size_t i, double h, double end) {
-    RobotBody& robot = robots[i];
-    const double limit = robot.model->max_torque * h;
-    const bool torque =
-        std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
-        std::abs(robot.motors[1]->getAppliedImpulse(0)) >= kTorqueSaturation * limit;
-    robot.speed_saturated_steps += robot.targets.saturated;
-    robot.torque_saturated_steps += torque;
-    if ((torque || robot.targets.saturated) && robot.first_saturation_time < 0) {
-      robot.first_saturation_time = end;
-    }
-  }
-
-  // One physics step of one world: its robots' trackers, Bullet, their measurements. Reads
-  // only shared data and writes only its robots' and its own, so cells run on any threads.
-  void StepCell(Cell& cell, const Commands& commands, const std::vector<DisturbanceValue>& w,
-                double t) {
-    const double h = physics_step;
-    for (const int i : cell.robots) Track(static_cast<size_t>(i), commands, w, h);
-    cell.world->stepSimulation(h, 0);
-    for (const int i : cell.robots) {
-      Measure(static_cast<size_t>(i));
-      CountSaturation(static_cast<size_t>(i), h, t + h);
-    }
-    FindTouching(cell);
-  }
-
-  void Step(const Commands& commands, double t) {
-    using Clock = std::chrono::steady_clock;
-    const Clock::time_point start = Clock::now();
-    const std::vector<DisturbanceValue>& w = disturbances.At(t + 0.5 * physics_step);
-    const int count = static_cast<int>(cells.size());
-    const Clock::time_point physics_start = Clock::now();
-    if (workers && workers->threads() > 1 && count > 1) {
-      workers->Run(count, [&](int c) { StepCell(*cells[c], commands, w, t); });
-    } else {
-      for (const std::unique_ptr<Cell>& cell : cells) StepCell(*cell, commands, w, t);
-    }
-    const Clock::time_point physics_end = Clock::now();
-    wall_physics += std::chrono::duration<double>(physics_end - physics_start).count();
-    time = t + physics_step;
-    TakeFirstFault();
-    RecordCollisions();
-    wall_tracker += std::chrono::duration<double>(Clock::now() - start).count() -
-                    std::chrono::duration<double>(physics_end - physics_start).count();
-  }
 };
 
-BulletPlant::BulletPlant(const Scene& scene, int cells) : impl_(std::make_unique<Impl>(scene)) {
-  LoadAndCheck(*impl_);
-  const int robots = static_cast<int>(scene.robots.size());
-  impl_->cell_count = cells > 0 ? cells : std::clamp(robots / kRobotsPerCell, 1, kMaxCells);
-  impl_->Build();
-}
-
-void BulletPlant::CheckScene(const Scene& scene) {
-  Impl impl(scene);
-  LoadAndCheck(impl);
-}
-
-void BulletPlant::LoadAndCheck(Impl& impl) {
-  const Scene& scene = impl.scene;
-  for (const RobotSpec& robot : scene.robots) {
-    auto it = impl.models.find(robot.model);
-    if (it == impl.models.end()) {
-      try {
-        it = impl.models.emplace(robot.model, LoadRobotModel(robot.model)).first;
-      } catch (const InputError& error) {
-        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
-      }
-    }
-    impl.model_of.push_back(&it->second);
-  }
-  // Starts that overlap would be resolved by Bullet as an explosion: refuse them. Swept along
-  // x, so that a large formation is checked in n log n, not n².
-  std::vector<size_t> by_x(scene.robots.size());
-  std::map<const RobotModel*, double> radius_of;  // footprint_radius() walks the whole mesh
-  for (const RobotModel* model : impl.model_of) radius_of.emplace(model, model->footprint_radius());
-  std::vector<double> radius(scene.robots.size());
-  double widest = 0.0;
-  for (size_t i = 0; i < by_x.size(); ++i) {
-    by_x[i] = i;
-    radius[i] = radius_of.at(impl.model_of[i]);
-    widest = std::max(widest, radius[i]);
-  }
-  std::sort(by_x.begin(), by_x.end(), [&scene](size_t a, size_t b) {
-    return std::make_pair(scene.robots[a].start.x, a) < std::make_pair(scene.robots[b].start.x, b);
-  });
-  for (size_t p = 0; p < by_x.size(); ++p) {
-    for (size_t q = p + 1; q < by_x.size(); ++q) {
-      const size_t i = std::min(by_x[p], by_x[q]), j = std::max(by_x[p], by_x[q]);
-      const RobotSpec& a = scene.robots[i];
-      const RobotSpec& b = scene.robots[j];
-      if (std::abs(scene.robots[by_x[q]].start.x - scene.robots[by_x[p]].start.x) >= 2 * widest) {
-        break;
-      }
-      const double gap = std::hypot(a.start.x - b.start.x, a.start.y - b.start.y);
-      const double needed = radius[i] + radius[j];
-      if (gap < needed) {
-        const int line = std::max(a.line, b.line);
-        throw InputError(scene.source_path + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
-                         a.key_path + " (" + a.name + ") and " + b.key_path + " (" + b.name +
-                         ") start " + FormatNumber(std::round(gap * 1000) / 1000) +
-                         " m apart; their bodies need " +
-                         FormatNumber(std::round(needed * 1000) / 1000) +
-                         " m (footprint radii) and would overlap under --backend bullet");
-      }
-    }
-  }
-  CheckStartsClearOfObstacles(scene, radius);
-  impl.steps_per_control = PhysicsStepsPerControl(scene.time, scene.physics);
-  impl.physics_step = scene.time.dt / static_cast<double>(impl.steps_per_control);
-  const int count = static_cast<int>(scene.robots.size());
-  impl.states.Resize(count);
-  impl.yaw_rates.assign(count, 0.0);
-  impl.tracker.assign(count, TrackerSample{});
+BulletPlant::BulletPlant(const Scene& scene, int cells)
+    : RigidBodyPlant(scene, "bullet", cells), impl_(std::make_unique<Impl>(this->scene())) {
+  impl_->cell_count = world_count();
+  Build();
 }
 
 BulletPlant::~BulletPlant() { impl_->Clear(); }
 
-void BulletPlant::Reset() { impl_->Build(); }
+void BulletPlant::CheckScene(const Scene& scene) { LoadAndCheckModels(scene, "bullet"); }
 
-const RobotStates& BulletPlant::states() const { return impl_->states; }
+void BulletPlant::ClearWorlds() { impl_->Clear(); }
 
-void BulletPlant::MeasureHeadingRates(int begin, int end, const Commands& /*commands*/,
-                                      double /*t*/, std::vector<double>* rates) {
-  for (int i = begin; i < end; ++i) (*rates)[i] = impl_->yaw_rates[i];
-}
-
-void BulletPlant::Advance(const Commands& commands, double t, double dt) {
+void BulletPlant::BuildWorlds() {
   Impl& impl = *impl_;
-  FORMATION_DEMAND(std::abs(dt - impl.physics_step * static_cast<double>(impl.steps_per_control)) <=
-                   1e-12 * dt);
-  if (impl.fault.empty() && impl.cell_count > 1) {
-    const auto start = std::chrono::steady_clock::now();
-    impl.Partition(dt);
-    impl.wall_tracker +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Scene& scene = impl.scene;
+  impl.floor_shape = impl.Keep(new btStaticPlaneShape(btVector3(0, 0, 1), 0));
+  for (const Obstacle& spec : scene.obstacles) {
+    impl.obstacle_shapes.push_back(
+        spec.shape == Obstacle::Shape::kBox
+            ? impl.Keep(new btBoxShape(
+                  btVector3(0.5 * spec.size_x, 0.5 * spec.size_y, 0.5 * spec.height)))
+            : impl.Keep(
+                  new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height))));
   }
-  for (long s = 0; s < impl.steps_per_control && impl.fault.empty(); ++s) {
-    impl.Step(commands, t + static_cast<double>(s) * impl.physics_step);
+  impl.robots.resize(scene.robots.size());
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    impl.BuildRobot(static_cast<int>(i), scene.robots[i], model_of(static_cast<int>(i)),
+                    physics_step());
   }
+  for (int c = 0; c < impl.cell_count; ++c) impl.cells.push_back(impl.MakeCell());
 }
 
-void BulletPlant::UseWorkers(WorkerPool* workers) { impl_->workers = workers; }
-
-const std::vector<int>& BulletPlant::cells() const { return impl_->cell_of; }
-
-std::string BulletPlant::fault() const { return impl_->fault; }
-
-const std::vector<TrackerSample>& BulletPlant::tracker() const { return impl_->tracker; }
-
-double BulletPlant::physics_rate() const { return 1.0 / impl_->physics_step; }
-
-std::vector<std::string> BulletPlant::StartWarnings() const {
-  return BulletStartWarnings(impl_->scene);
+void BulletPlant::AddToWorld(int index, int c) {
+  const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
+  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
+  cell.world->addMultiBody(robot.body);
+  for (const RobotCollider& collider : robot.colliders) {
+    cell.world->addCollisionObject(collider.object, collider.group, collider.mask);
+  }
+  for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
+  for (CasterContact* caster : robot.casters) cell.world->addMultiBodyConstraint(caster);
 }
 
-std::vector<std::string> BulletStartWarnings(const Scene& scene) {
-  std::vector<std::string> at_rest;
-  for (const RobotSpec& robot : scene.robots) {
-    if (robot.controller.low_speed == LowSpeed::kPaper &&
-        robot.controller.direction == Direction::kBoth &&
-        std::abs(robot.start.v) < robot.controller.v_min) {
-      at_rest.push_back(robot.key_path + " (" + robot.name + ")");
-    }
+void BulletPlant::RemoveFromWorld(int index, int c) {
+  const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
+  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
+  for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
+  for (CasterContact* caster : robot.casters) cell.world->removeMultiBodyConstraint(caster);
+  for (const RobotCollider& collider : robot.colliders) {
+    cell.world->removeCollisionObject(collider.object);
   }
-  if (at_rest.empty()) return {};
-  return {NameList(at_rest) +
-          ": starts with |V| below controller.v_min under low_speed: paper; a body at "
-          "rest measures V of about ±1e-4 m/s, so the sign of V̄ and the heading command "
-          "can flip every control step (set controller.low_speed: hysteresis)"};
+  cell.world->removeMultiBody(robot.body);
 }
 
-std::vector<std::string> BulletPlant::RunWarnings() const {
-  // Saturation beyond this share of the run means the robot, not the law, shaped the result.
-  constexpr double kSaturationWarning = 0.05;
-  // Beyond this many robots a warning is one line naming the worst; the plant section of
-  // summary.json has every robot's numbers.
-  constexpr size_t kListedRobots = 4;
-  const Impl& impl = *impl_;
-  const double steps = std::max(1.0, impl.time / impl.physics_step);
-  std::vector<std::pair<double, size_t>> too_fast, saturated;  // (how much, robot)
-  for (size_t i = 0; i < impl.robots.size(); ++i) {
-    const RobotBody& robot = impl.robots[i];
-    if (robot.max_abs_v_cmd > robot.model->top_speed())
-      too_fast.push_back({robot.max_abs_v_cmd, i});
-    const double share = SaturatedShare(robot, steps);
-    if (share > kSaturationWarning) saturated.push_back({share, i});
+void BulletPlant::DriveWheels(int index, const WheelTargets& targets, const ChassisPush* push) {
+  const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
+  if (push) {
+    const btMatrix3x3 rotation(robot.body->getWorldToBaseRot().inverse());
+    robot.body->addBaseForce(rotation * btVector3(push->forward_force, 0, 0));
+    robot.body->addBaseTorque(btVector3(0, 0, push->yaw_torque));
   }
-  const auto who = [&impl](size_t i) {
-    return "robot " + impl.scene.robots[i].name + " (model " + impl.robots[i].model->name + ")";
-  };
-  const auto speed = [](double v) { return FormatNumber(std::round(v * 100) / 100) + " m/s"; };
-  const auto percent = [](double share) {
-    return FormatNumber(std::round(share * 1000) / 10) + " %";
-  };
-  std::vector<std::string> warnings;
-  const auto report = [&](std::vector<std::pair<double, size_t>> found, const auto& amount,
-                          const auto& one, const std::string& many) {
-    if (found.size() <= kListedRobots) {
-      for (const auto& [value, i] : found) warnings.push_back(who(i) + ": " + one(value, i));
-      return;
-    }
-    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a > b; });
-    std::string worst;
-    for (size_t k = 0; k < 3; ++k) {
-      worst +=
-          (k ? ", " : "") + impl.scene.robots[found[k].second].name + " " + amount(found[k].first);
-    }
-    warnings.push_back(std::to_string(found.size()) + " robots " + many + " (worst: " + worst +
-                       "; every robot's numbers are in summary.json)");
-  };
-  std::vector<std::pair<double, size_t>> tilted;
-  for (size_t i = 0; i < impl.robots.size(); ++i) {
-    if (impl.robots[i].max_tilt > kTiltWarning) tilted.push_back({impl.robots[i].max_tilt, i});
-  }
-  const auto degrees = [](double tilt) { return FormatNumber(std::round(tilt * 10) / 10) + "°"; };
-  report(
-      tilted, degrees,
-      [&](double tilt, size_t) {
-        return "its chassis tilted up to " + degrees(tilt) +
-               (tilt > kFlippedTilt ? ": it rolled over"
-                                    : " (a flip is declared at " + degrees(kFlippedTilt) +
-                                          "): it was close to rolling over");
-      },
-      "tilted past " + degrees(kTiltWarning));
-  report(
-      too_fast, speed,
-      [&](double v, size_t i) {
-        return "commanded speeds up to " + speed(v) + " exceed its top speed of " +
-               speed(impl.robots[i].model->top_speed()) +
-               "; the motors cannot follow (set controller.v_max, or use a faster model)";
-      },
-      "were commanded faster than their top speed");
-  report(
-      saturated, percent,
-      [&](double share, size_t) {
-        return "its wheel motors were at their speed or torque limit " + percent(share) +
-               " of the time; it could not follow the lag model then";
-      },
-      "had their wheel motors at their speed or torque limit more than 5 % of the time");
-  return warnings;
+  robot.motors[0]->setVelocityTarget(targets.left, kMotorVelocityGain);
+  robot.motors[1]->setVelocityTarget(targets.right, kMotorVelocityGain);
 }
 
-std::vector<std::pair<std::string, double>> BulletPlant::WallTimes() const {
-  return {{"physics", impl_->wall_physics}, {"tracker", impl_->wall_tracker}};
+void BulletPlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touching) {
+  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
+  cell.world->stepSimulation(h, 0);
+  Impl::FindTouching(cell, touching);
 }
 
-std::vector<PlantRobotFacts> BulletPlant::RobotFacts() const {
-  const Impl& impl = *impl_;
-  const double steps = std::max(1.0, impl.time / impl.physics_step);
-  std::vector<PlantRobotFacts> facts(impl.robots.size());
-  for (size_t i = 0; i < impl.robots.size(); ++i) {
-    const RobotBody& robot = impl.robots[i];
-    facts[i].saturated_fraction = SaturatedShare(robot, steps);
-    facts[i].max_tilt_deg = robot.max_tilt;
-    facts[i].collisions = robot.collisions;
-    facts[i].first_collision_time = robot.first_collision_time;
-    facts[i].obstacle_collisions = robot.obstacle_collisions;
-    facts[i].first_obstacle_time = robot.first_obstacle_time;
-  }
-  return facts;
+BodyReading BulletPlant::ReadBody(int index, double h) const {
+  const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
+  const btMultiBody* body = robot.body;
+  const btQuaternion orientation = body->getWorldToBaseRot().inverse();
+  const btMatrix3x3 rotation(orientation);
+  const btVector3 to_axle = rotation * (-ToBt(robot.model->chassis_com));
+  const btVector3 axle = body->getBasePos() + to_axle;
+  const btVector3 omega = body->getBaseOmega();
+  const btVector3 axle_velocity = body->getBaseVel() + omega.cross(to_axle);
+  const btVector3 forward = rotation * btVector3(1, 0, 0);
+  const btVector3 up = rotation * btVector3(0, 0, 1);
+  BodyReading reading;
+  reading.x = axle.x();
+  reading.y = axle.y();
+  reading.vx = axle_velocity.x();
+  reading.vy = axle_velocity.y();
+  reading.vz = axle_velocity.z();
+  reading.yaw = std::atan2(forward.y(), forward.x());
+  reading.yaw_rate = omega.z();
+  reading.up_z = up.z();
+  reading.com_height = body->getBasePos().z();
+  reading.wheel_left = body->getJointVel(kLeftWheel);
+  reading.wheel_right = body->getJointVel(kRightWheel);
+  if (h <= 0.0) return reading;  // no step yet: the motors hold no impulse
+  const double limit = robot.model->max_torque * h;
+  reading.torque_saturated =
+      std::abs(robot.motors[0]->getAppliedImpulse(0)) >= kTorqueSaturation * limit ||
+      std::abs(robot.motors[1]->getAppliedImpulse(0)) >= kTorqueSaturation * limit;
+  return reading;
 }
 
-std::string BulletPlant::ReportJson() const {
-  const Impl& impl = *impl_;
-  const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
-  std::string json =
-      "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
-      ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
-      ", \"solver_iterations\": " + std::to_string(impl.scene.physics.solver_iterations) +
-      ", \"worlds\": " + std::to_string(impl.cells.size()) +
-      ", \"world_moves\": " + std::to_string(impl.cell_moves) + ",\n    \"robots\": [";
-  const double steps = std::max(1.0, impl.time / impl.physics_step);
-  for (size_t i = 0; i < impl.robots.size(); ++i) {
-    const RobotBody& robot = impl.robots[i];
-    json += std::string(i ? ",\n      " : "\n      ") +
-            "{\"name\": " + quote(impl.scene.robots[i].name) +
-            ", \"model\": " + quote(robot.model->name) +
-            ", \"top_speed\": " + FormatNumber(robot.model->top_speed()) +
-            ", \"speed_saturated_fraction\": " +
-            FormatNumber(static_cast<double>(robot.speed_saturated_steps) / steps) +
-            ", \"torque_saturated_fraction\": " +
-            FormatNumber(static_cast<double>(robot.torque_saturated_steps) / steps) +
-            ", \"first_saturation_time\": " +
-            (robot.first_saturation_time < 0 ? "null" : FormatNumber(robot.first_saturation_time)) +
-            ", \"max_tilt_deg\": " + FormatNumber(robot.max_tilt) + "}";
-  }
-  json += "],\n    \"collisions\": {\"count\": " + std::to_string(impl.collision_count) +
-          ", \"events\": [";
-  for (size_t e = 0; e < impl.collision_events.size(); ++e) {
-    const auto& [t, pair] = impl.collision_events[e];
-    json += std::string(e ? ", " : "") + "{\"t\": " + FormatNumber(t) + ", \"robots\": [" +
-            quote(impl.scene.robots[pair.first].name) + ", " +
-            quote(impl.scene.robots[pair.second].name) + "]}";
-  }
-  json += "]}";
-  if (!impl.scene.obstacles.empty()) {
-    json += ",\n    \"obstacle_collisions\": {\"count\": " +
-            std::to_string(impl.obstacle_collision_count) + ", \"events\": [";
-    for (size_t e = 0; e < impl.obstacle_events.size(); ++e) {
-      const auto& [t, pair] = impl.obstacle_events[e];
-      json += std::string(e ? ", " : "") + "{\"t\": " + FormatNumber(t) +
-              ", \"robot\": " + quote(impl.scene.robots[pair.first].name) +
-              ", \"obstacle\": " + quote(impl.scene.obstacles[pair.second].key_path) + "}";
-    }
-    json += "]}";
-  }
-  return json + "}";
+std::string BulletPlant::EngineJson() const {
+  return "\"solver_iterations\": " + std::to_string(impl_->scene.physics.solver_iterations);
 }
 
 }  // namespace formation

@@ -33,7 +33,7 @@ std::array<double, kTrackerColumns> TrackerRow(int i, const RobotStates& states,
 
 }  // namespace
 
-TrackerCsvWriter::TrackerCsvWriter(const Scene& scene, const BulletPlant& plant,
+TrackerCsvWriter::TrackerCsvWriter(const Scene& scene, const RigidBodyPlant& plant,
                                    const std::string& path)
     : plant_(plant), file_(path) {
   for (const RobotSpec& robot : scene.robots) names_.push_back(robot.name);
@@ -67,7 +67,7 @@ bool TrackerCsvWriter::Close() {
   return file_.Close();
 }
 
-TrackerColumns::TrackerColumns(const BulletPlant& plant) : plant_(plant) {
+TrackerColumns::TrackerColumns(const RigidBodyPlant& plant) : plant_(plant) {
   // The header's names after t and robot.
   std::string name;
   for (const char c : std::string(kTrackerCsvHeader) + ",") {

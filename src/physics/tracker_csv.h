@@ -11,7 +11,7 @@
 
 #include "common/output_file.h"
 #include "core/trajectory_sink.h"
-#include "physics/bullet_plant.h"
+#include "physics/rigid_plant.h"
 
 namespace formation {
 
@@ -21,11 +21,11 @@ extern const char kTrackerCsvHeader[];
 /// tracker.csv's columns after t and robot.
 constexpr int kTrackerColumns = 13;
 
-/// Writes tracker.csv from a BulletPlant at each logged sample.
+/// Writes tracker.csv from a rigid-body plant at each logged sample.
 class TrackerCsvWriter final : public TrajectorySink {
  public:
   /// Opens `path`. Throws InputError when it cannot.
-  TrackerCsvWriter(const Scene& scene, const BulletPlant& plant, const std::string& path);
+  TrackerCsvWriter(const Scene& scene, const RigidBodyPlant& plant, const std::string& path);
   ~TrackerCsvWriter() override;
   TrackerCsvWriter(const TrackerCsvWriter&) = delete;
   TrackerCsvWriter& operator=(const TrackerCsvWriter&) = delete;
@@ -36,7 +36,7 @@ class TrackerCsvWriter final : public TrajectorySink {
   bool Close() override;
 
  private:
-  const BulletPlant& plant_;
+  const RigidBodyPlant& plant_;
   std::vector<std::string> names_;
   OutputFile file_;
   std::string buffer_;
@@ -45,12 +45,12 @@ class TrackerCsvWriter final : public TrajectorySink {
 /// tracker.csv's columns in memory, the same numbers.
 class TrackerColumns final : public LogTableSink {
  public:
-  explicit TrackerColumns(const BulletPlant& plant);
+  explicit TrackerColumns(const RigidBodyPlant& plant);
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
   LogTable Take() override { return std::move(table_); }
 
  private:
-  const BulletPlant& plant_;
+  const RigidBodyPlant& plant_;
   LogTable table_;
 };
 

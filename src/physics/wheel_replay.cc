@@ -33,7 +33,7 @@ const std::array<ReplayDrive, 3>& ReplayDrives() {
   return drives;
 }
 
-RecordedDrive DriveAndRecord(BulletPlant& plant, double v_cmd,
+RecordedDrive DriveAndRecord(RigidBodyPlant& plant, double v_cmd,
                              const std::function<double(double)>& heading, double dt, long steps,
                              std::string* fault) {
   // The targets are logged once per control step: one physics step each, or steps are lost.
@@ -82,7 +82,7 @@ ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta) 
   return gap;
 }
 
-ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
+ReplayGap DriveAndReplay(RigidBodyPlant& plant, const RobotModel& model, double v_cmd,
                          const std::function<double(double)>& heading, double dt, long steps) {
   std::string fault;
   const RecordedDrive drive = DriveAndRecord(plant, v_cmd, heading, dt, steps, &fault);

@@ -10,7 +10,7 @@
 #include <functional>
 #include <string>
 
-#include "physics/bullet_plant.h"
+#include "physics/rigid_plant.h"
 #include "physics/recorded_drive.h"
 
 namespace formation {
@@ -53,7 +53,7 @@ const std::array<ReplayDrive, 3>& ReplayDrives();
 /// Drives robot 0 of `plant` for `steps` control steps of dt, each exactly one physics step,
 /// at speed command v_cmd and heading command heading(t), and records its wheel targets.
 /// `fault` gets the plant's if the drive ended early (the record then ends there).
-RecordedDrive DriveAndRecord(BulletPlant& plant, double v_cmd,
+RecordedDrive DriveAndRecord(RigidBodyPlant& plant, double v_cmd,
                              const std::function<double(double)>& heading, double dt, long steps,
                              std::string* fault);
 
@@ -65,7 +65,7 @@ WheelReplay ReplayOnKinematics(const RecordedDrive& drive, const RobotModel& mod
 ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta);
 
 /// DriveAndRecord, then the body's end against ReplayOnKinematics. Robot 0 uses `model`.
-ReplayGap DriveAndReplay(BulletPlant& plant, const RobotModel& model, double v_cmd,
+ReplayGap DriveAndReplay(RigidBodyPlant& plant, const RobotModel& model, double v_cmd,
                          const std::function<double(double)>& heading, double dt, long steps);
 
 }  // namespace formation

@@ -6,6 +6,7 @@
 #include "common/number_format.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/ode_plant.h"
 #include "physics/tracker_csv.h"
 #include "plant/ideal_plant.h"
 #include "scene/scene_loader.h"
@@ -55,49 +56,71 @@ Backend IdealBackend() {
   return backend;
 }
 
-Backend BulletBackend() {
+// A rigid-body backend of engine `Engine` (a RigidBodyPlant): tracker.csv beside the trajectory.
+template <typename Engine>
+Backend RigidBodyBackend(const std::string& name, const std::string& description,
+                         const std::function<std::string(const PhysicsConfig&)>& solver) {
   Backend backend;
-  backend.name = "bullet";
-  backend.description = "Bullet rigid-body robots driven by the lag-model tracker";
+  backend.name = name;
+  backend.description = description;
   backend.log_bytes_per_row = 450.0;  // trajectory.csv ~190 + tracker.csv ~210
   backend.log_files = {"tracker.csv"};
   backend.build = [](const Scene& scene) {
-    auto plant = std::make_unique<BulletPlant>(scene);
-    const BulletPlant* bullet = plant.get();
+    auto plant = std::make_unique<Engine>(scene);
+    const RigidBodyPlant* rigid = plant.get();
     BuiltPlant built;
-    built.open_logs = [&scene, bullet](const std::string& directory) {
+    built.open_logs = [&scene, rigid](const std::string& directory) {
       std::vector<std::unique_ptr<TrajectorySink>> logs;
       logs.push_back(
-          std::make_unique<TrackerCsvWriter>(scene, *bullet, directory + "/tracker.csv"));
+          std::make_unique<TrackerCsvWriter>(scene, *rigid, directory + "/tracker.csv"));
       return logs;
     };
-    built.memory_logs = [bullet] {
+    built.memory_logs = [rigid] {
       std::vector<std::pair<std::string, std::unique_ptr<LogTableSink>>> logs;
-      logs.emplace_back("tracker", std::make_unique<TrackerColumns>(*bullet));
+      logs.emplace_back("tracker", std::make_unique<TrackerColumns>(*rigid));
       return logs;
     };
     built.plant = std::move(plant);
     return built;
   };
-  backend.check = [](const Scene& scene) { BulletPlant::CheckScene(scene); };
-  backend.describe = [](const Scene& scene) {
+  backend.check = [](const Scene& scene) { Engine::CheckScene(scene); };
+  backend.describe = [solver](const Scene& scene) {
     const long steps = PhysicsStepsPerControl(scene.time, scene.physics);
     const PhysicsDisturbance disturbance = scene.physics.disturbance;
     return "physics at " + FormatNumber(static_cast<double>(steps) / scene.time.dt) + " Hz (" +
-           std::to_string(steps) + " steps per control period), disturbances " +
+           std::to_string(steps) + " steps per control period, " + solver(scene.physics) +
+           "), disturbances " +
            (disturbance == PhysicsDisturbance::kModel   ? "in the lag model"
             : disturbance == PhysicsDisturbance::kForce ? "as a force and torque on the chassis"
                                                         : "in the lag model and as a force and "
                                                           "torque on the chassis");
   };
-  backend.start_warnings = [](const Scene& scene) { return BulletStartWarnings(scene); };
+  backend.start_warnings = [](const Scene& scene) { return RigidBodyStartWarnings(scene); };
   return backend;
+}
+
+Backend BulletBackend() {
+  return RigidBodyBackend<BulletPlant>(
+      "bullet", "Bullet rigid-body robots driven by the lag-model tracker (the reference)",
+      [](const PhysicsConfig& physics) {
+        return std::to_string(physics.solver_iterations) + " solver iterations";
+      });
+}
+
+Backend OdeBackend() {
+  return RigidBodyBackend<OdePlant>(
+      "ode", "the same robots in the Open Dynamics Engine, driven by the same tracker",
+      [](const PhysicsConfig& physics) {
+        return physics.ode_solver == OdeSolver::kQuick
+                   ? "dWorldQuickStep, " + std::to_string(physics.ode_iterations) + " iterations"
+                   : std::string("dWorldStep");
+      });
 }
 
 }  // namespace
 
 const std::vector<Backend>& Backends() {
-  static const std::vector<Backend> backends = {IdealBackend(), BulletBackend()};
+  static const std::vector<Backend> backends = {IdealBackend(), BulletBackend(), OdeBackend()};
   return backends;
 }
 

@@ -103,6 +103,12 @@ struct DisturbanceSpec {
 
 /// Settings of the physics backend ("physics:" in a scene); the ideal backend ignores them.
 /// Where the scene's disturbances w_v, w_θ act on a physics body.
+/// ODE's stepper (physics.ode_solver).
+enum class OdeSolver {
+  kStep,   ///< dWorldStep: a direct LCP solve per island
+  kQuick,  ///< dWorldQuickStep: iterative SOR, physics.ode_iterations sweeps
+};
+
 enum class PhysicsDisturbance {
   kModel,  ///< in the tracker's lag model, as the paper defines them (the default)
   kForce,  ///< as a force and yaw torque on the chassis, which the wheel servos then fight
@@ -121,7 +127,14 @@ struct PhysicsConfig {
   double ground_friction = 1.0;  ///< Coulomb coefficient of the floor (Bullet multiplies it by
                                  ///< the wheel's), > 0
   PhysicsDisturbance disturbance = PhysicsDisturbance::kModel;
+  /// ODE's stepper under --backend ode: dWorldStep (exact LCP) or dWorldQuickStep.
+  OdeSolver ode_solver = OdeSolver::kStep;
+  /// dWorldQuickStep's SOR iterations per physics step, >= 1 (ode_solver: quick only).
+  int ode_iterations = 20;
 };
+
+/// "step" or "quick".
+const char* OdeSolverName(OdeSolver solver);
 
 /// "model", "force" or "both".
 const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance);

@@ -68,7 +68,8 @@ void ReadTime(const YamlReader& reader, const yaml::Node& node, TimeConfig* time
 
 void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig* physics) {
   reader.CheckKeys(node, "physics",
-                   {"rate", "solver_iterations", "ground_friction", "disturbance"});
+                   {"rate", "solver_iterations", "ground_friction", "disturbance", "ode_solver",
+                    "ode_iterations"});
   reader.OptionalNumber(
       node, "physics", "rate", &physics->rate, [](double v) { return v >= 0.0 && v <= 1e6; },
       "in [0, 1e6] Hz (0 = automatic)");
@@ -85,6 +86,15 @@ void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig
                          {"force", PhysicsDisturbance::kForce},
                          {"both", PhysicsDisturbance::kBoth}},
                         &physics->disturbance);
+  reader.OptionalChoice(node, "physics", "ode_solver",
+                        {{"step", OdeSolver::kStep}, {"quick", OdeSolver::kQuick}},
+                        &physics->ode_solver);
+  double ode_iterations = physics->ode_iterations;
+  reader.OptionalNumber(
+      node, "physics", "ode_iterations", &ode_iterations,
+      [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
+      "a whole number in [1, 1000]");
+  physics->ode_iterations = static_cast<int>(ode_iterations);
 }
 
 void ReadRender(const YamlReader& reader, const yaml::Node& node, RenderCameraConfig* camera) {
@@ -815,6 +825,10 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOver
 
 }  // namespace
 
+const char* OdeSolverName(OdeSolver solver) {
+  return solver == OdeSolver::kQuick ? "quick" : "step";
+}
+
 const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
   switch (disturbance) {
     case PhysicsDisturbance::kModel:
@@ -1065,6 +1079,8 @@ std::string ResolvedSceneYaml(const Scene& scene) {
   out.PlainField("solver_iterations", std::to_string(scene.physics.solver_iterations));
   out.Field("ground_friction", scene.physics.ground_friction);
   out.PlainField("disturbance", PhysicsDisturbanceName(scene.physics.disturbance));
+  out.PlainField("ode_solver", OdeSolverName(scene.physics.ode_solver));
+  out.PlainField("ode_iterations", std::to_string(scene.physics.ode_iterations));
   out.Close();
   if (scene.render_camera.given) {
     const RenderCameraConfig& camera = scene.render_camera;

@@ -137,8 +137,10 @@ TEST(CompareScene, InMemoryComparesBothBackends) {
 }
 
 TEST(Backends, TheTableNamesEachBackendOnce) {
-  EXPECT_EQ(BackendNames(), "ideal, bullet");
-  EXPECT_EQ(FindBackend("bullet", "test").log_files, std::vector<std::string>{"tracker.csv"});
+  EXPECT_EQ(BackendNames(), "ideal, bullet, ode");
+  for (const char* physics : {"bullet", "ode"}) {
+    EXPECT_EQ(FindBackend(physics, "test").log_files, std::vector<std::string>{"tracker.csv"});
+  }
 }
 
 }  // namespace

@@ -1,0 +1,213 @@
+#include "physics/ode_plant.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/ode_robot.h"
+
+namespace formation {
+namespace {
+
+constexpr double kGravity = 9.81;  // [m/s²]
+
+// One robot's ODE objects: its bodies while it is in a world, its state while it moves.
+struct OdeRobotSlot {
+  std::unique_ptr<OdeRobot> bodies;  // null between worlds
+  OdeRobotState state;               // the start, or where it was when it left a world
+  OdeGeomTag chassis_tag, wheel_tag;
+};
+
+// One ODE world with its floor, obstacles and contact joints.
+struct OdeWorld {
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;
+  dJointGroupID contacts = nullptr;
+  dGeomID floor = nullptr;
+  std::vector<dGeomID> obstacles;
+  std::vector<int> robots;  // ascending
+  // Filled by the space's contact callback during a step.
+  std::vector<std::pair<int, int>>* touching = nullptr;
+
+  OdeWorld() = default;
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+  ~OdeWorld() {
+    if (!world) return;
+    dGeomDestroy(floor);
+    dJointGroupDestroy(contacts);
+    dSpaceDestroy(space);  // and the obstacles in it; robots are gone first
+    dWorldDestroy(world);
+  }
+};
+
+}  // namespace
+
+struct OdePlant::Impl {
+  const Scene& scene;  // the plant's copy
+  int world_count = 1;
+  std::vector<OdeRobotSlot> robots;
+  std::vector<std::unique_ptr<OdeWorld>> worlds;
+  std::vector<OdeGeomTag> obstacle_tags;
+
+  explicit Impl(const Scene& s) : scene(s) {}
+
+  void Clear() {
+    for (OdeRobotSlot& robot : robots) robot.bodies.reset();  // before their worlds
+    worlds.clear();
+    robots.clear();
+    obstacle_tags.clear();
+  }
+
+  std::unique_ptr<OdeWorld> MakeWorld() {
+    auto world = std::make_unique<OdeWorld>();
+    world->world = dWorldCreate();
+    dWorldSetGravity(world->world, 0, 0, -kGravity);
+    dWorldSetQuickStepNumIterations(world->world, scene.physics.ode_iterations);
+    world->space = dHashSpaceCreate(nullptr);
+    world->contacts = dJointGroupCreate(0);
+    world->floor = dCreatePlane(nullptr, 0, 0, 1, 0);
+    for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+      const Obstacle& spec = scene.obstacles[k];
+      dGeomID geom = spec.shape == Obstacle::Shape::kBox
+                         ? dCreateBox(world->space, spec.size_x, spec.size_y, spec.height)
+                         : dCreateCylinder(world->space, spec.radius, spec.height);
+      dGeomSetPosition(geom, spec.x, spec.y, 0.5 * spec.height);
+      dMatrix3 rotation;
+      dRFromAxisAndAngle(rotation, 0, 0, 1, spec.yaw);
+      dGeomSetRotation(geom, rotation);
+      dGeomSetData(geom, &obstacle_tags[k]);
+      dGeomSetCategoryBits(geom, kOdeObstacleCategory);
+      dGeomSetCollideBits(geom, kOdeChassisCategory | kOdeWheelCategory);
+      world->obstacles.push_back(geom);
+    }
+    return world;
+  }
+
+  // Contacts between two geoms of a world's space: chassis with chassis, chassis or wheel with
+  // an obstacle. Pairs that touch are recorded for the collision counts.
+  static void Near(void* data, dGeomID a, dGeomID b) {
+    OdeWorld& world = *static_cast<OdeWorld*>(data);
+    const auto* tag_a = static_cast<const OdeGeomTag*>(dGeomGetData(a));
+    const auto* tag_b = static_cast<const OdeGeomTag*>(dGeomGetData(b));
+    if (tag_a->owner == tag_b->owner) return;  // a robot's own wheel and chassis
+    const int touching = AddOdeContacts(world.world, world.contacts, a, b,
+                                        tag_a->friction * tag_b->friction);
+    if (touching > 0) world.touching->push_back({tag_a->owner, tag_b->owner});
+  }
+};
+
+OdePlant::OdePlant(const Scene& scene, int cells)
+    : RigidBodyPlant(scene, "ode", cells), impl_(std::make_unique<Impl>(this->scene())) {
+  PrepareOdeThread();
+  impl_->world_count = world_count();
+  Build();
+}
+
+OdePlant::~OdePlant() { impl_->Clear(); }
+
+void OdePlant::CheckScene(const Scene& scene) { LoadAndCheckModels(scene, "ode"); }
+
+void OdePlant::ClearWorlds() { impl_->Clear(); }
+
+void OdePlant::BuildWorlds() {
+  Impl& impl = *impl_;
+  const Scene& scene = impl.scene;
+  impl.obstacle_tags.resize(scene.obstacles.size());
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+    impl.obstacle_tags[k] = {-2 - static_cast<int>(k), scene.physics.ground_friction, false};
+  }
+  impl.robots.resize(scene.robots.size());
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    const RobotModel& model = model_of(static_cast<int>(i));
+    const StartState& start = scene.robots[i].start;
+    OdeRobotSlot& robot = impl.robots[i];
+    robot.state = OdeStartState(model, start.x, start.y, start.theta, start.v);
+    robot.chassis_tag = {static_cast<int>(i), kOdeChassisFriction, false};
+    robot.wheel_tag = {static_cast<int>(i), model.wheel_friction, true};
+  }
+  for (int c = 0; c < impl.world_count; ++c) impl.worlds.push_back(impl.MakeWorld());
+}
+
+void OdePlant::AddToWorld(int index, int c) {
+  OdeRobotSlot& robot = impl_->robots[static_cast<size_t>(index)];
+  OdeWorld& world = *impl_->worlds[static_cast<size_t>(c)];
+  robot.bodies = std::make_unique<OdeRobot>(world.world, world.space, model_of(index), robot.state,
+                                            &robot.chassis_tag, &robot.wheel_tag);
+  world.robots.insert(std::upper_bound(world.robots.begin(), world.robots.end(), index), index);
+}
+
+void OdePlant::RemoveFromWorld(int index, int c) {
+  OdeRobotSlot& robot = impl_->robots[static_cast<size_t>(index)];
+  OdeWorld& world = *impl_->worlds[static_cast<size_t>(c)];
+  robot.state = robot.bodies->State();
+  robot.bodies.reset();
+  world.robots.erase(std::lower_bound(world.robots.begin(), world.robots.end(), index));
+}
+
+void OdePlant::DriveWheels(int index, const WheelTargets& targets, const ChassisPush* push) {
+  OdeRobot& robot = *impl_->robots[static_cast<size_t>(index)].bodies;
+  if (push) robot.Push(push->forward_force, push->yaw_torque);
+  robot.SetWheelTargets(targets.left, targets.right);
+}
+
+void OdePlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touching) {
+  PrepareOdeThread();  // the workers' threads need ODE's collision scratch too
+  Impl& impl = *impl_;
+  OdeWorld& world = *impl.worlds[static_cast<size_t>(c)];
+  touching->clear();
+  world.touching = touching;
+  for (const int i : world.robots) {
+    impl.robots[static_cast<size_t>(i)].bodies->TouchFloor(
+        world.floor, impl.scene.physics.ground_friction, world.contacts);
+  }
+  dSpaceCollide(world.space, &world, &Impl::Near);
+  if (impl.scene.physics.ode_solver == OdeSolver::kQuick) {
+    dWorldQuickStep(world.world, h);
+  } else {
+    dWorldStep(world.world, h);
+  }
+  dJointGroupEmpty(world.contacts);
+  world.touching = nullptr;
+}
+
+BodyReading OdePlant::ReadBody(int index, double h) const {
+  const OdeRobotSlot& slot = impl_->robots[static_cast<size_t>(index)];
+  BodyReading reading;
+  if (!slot.bodies) {  // the start, before the robot is in a world
+    const OdeRobot::Pose pose = OdeRobot::PoseOf(model_of(index), slot.state);
+    reading = {pose.x,   pose.y,        pose.vx,         pose.vy,
+               pose.vz,  pose.yaw,      pose.yaw_rate,   pose.up_z,
+               pose.com_height, slot.state.targets[0], slot.state.targets[1], false};
+    return reading;
+  }
+  const OdeRobot& robot = *slot.bodies;
+  const OdeRobot::Pose pose = robot.pose();
+  reading.x = pose.x;
+  reading.y = pose.y;
+  reading.vx = pose.vx;
+  reading.vy = pose.vy;
+  reading.vz = pose.vz;
+  reading.yaw = pose.yaw;
+  reading.yaw_rate = pose.yaw_rate;
+  reading.up_z = pose.up_z;
+  reading.com_height = pose.com_height;
+  reading.wheel_left = robot.wheel_rate(0);
+  reading.wheel_right = robot.wheel_rate(1);
+  if (h <= 0.0) return reading;  // no step yet: the motors applied nothing
+  // A motor is torque-saturated when its torque reaches this fraction of the limit.
+  constexpr double kTorqueSaturation = 0.999;
+  const double limit = kTorqueSaturation * model_of(index).max_torque;
+  reading.torque_saturated =
+      std::abs(robot.motor_torque(0)) >= limit || std::abs(robot.motor_torque(1)) >= limit;
+  return reading;
+}
+
+std::string OdePlant::EngineJson() const {
+  const PhysicsConfig& physics = impl_->scene.physics;
+  return std::string("\"ode_solver\": \"") + OdeSolverName(physics.ode_solver) + "\"" +
+         (physics.ode_solver == OdeSolver::kQuick
+              ? ", \"ode_iterations\": " + std::to_string(physics.ode_iterations)
+              : std::string());
+}
+
+}  // namespace formation
