@@ -1,7 +1,10 @@
 #include "physics/ode_plant.h"
 
+#include <ode/threading_impl.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physics/ode_robot.h"
 
@@ -9,6 +12,9 @@ namespace formation {
 namespace {
 
 constexpr double kGravity = 9.81;  // [m/s²]
+// Up to this many robots per world, a simple space (every pair of geoms) is cheaper than a
+// hash space: for the paper scene's 4 robots the hash space was 9 % of ODE's time.
+constexpr size_t kSimpleSpaceRobots = 16;
 
 // One robot's ODE objects: its bodies while it is in a world, its state while it moves.
 struct OdeRobotSlot {
@@ -19,12 +25,19 @@ struct OdeRobotSlot {
 
 // One ODE world with its floor, obstacles and contact joints.
 struct OdeWorld {
+  // ODE steps every world with one process-wide threading object by default, which two
+  // threads stepping two worlds at once corrupt (an assertion in ODE's ReleaseAJob): each
+  // world has its own.
+  dThreadingImplementationID threading = nullptr;
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contacts = nullptr;
   dGeomID floor = nullptr;
   std::vector<dGeomID> obstacles;
   std::vector<int> robots;  // ascending
+  long messages = 0;        // ODE's warnings in its steps (TakeOdeMessages)
+  std::string error;        // why the world cannot be stepped on (its bodies read non-finite)
+  bool threw = false;       // ODE threw in a step: its objects cannot be destroyed safely
   // Filled by the space's contact callback during a step.
   std::vector<std::pair<int, int>>* touching = nullptr;
 
@@ -32,11 +45,14 @@ struct OdeWorld {
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
   ~OdeWorld() {
-    if (!world) return;
+    // A step ODE gave up on leaves its threading object and arena mid-job, and destroying
+    // them fails ODE's own checks: such a world is left to the process's end.
+    if (!world || threw) return;
     dGeomDestroy(floor);
     dJointGroupDestroy(contacts);
     dSpaceDestroy(space);  // and the obstacles in it; robots are gone first
     dWorldDestroy(world);
+    dThreadingFreeImplementation(threading);
   }
 };
 
@@ -46,24 +62,40 @@ struct OdePlant::Impl {
   const Scene& scene;  // the plant's copy
   int world_count = 1;
   std::vector<OdeRobotSlot> robots;
+  std::vector<int> world_of;  // per robot, −1 between worlds
   std::vector<std::unique_ptr<OdeWorld>> worlds;
   std::vector<OdeGeomTag> obstacle_tags;
 
   explicit Impl(const Scene& s) : scene(s) {}
 
   void Clear() {
-    for (OdeRobotSlot& robot : robots) robot.bodies.reset();  // before their worlds
+    for (size_t i = 0; i < robots.size(); ++i) {  // before their worlds
+      const bool broken = world_of[i] >= 0 && worlds[static_cast<size_t>(world_of[i])]->threw;
+      if (broken) {
+        (void)robots[i].bodies.release();  // see ~OdeWorld
+      } else {
+        robots[i].bodies.reset();
+      }
+    }
     worlds.clear();
     robots.clear();
+    world_of.clear();
     obstacle_tags.clear();
   }
 
   std::unique_ptr<OdeWorld> MakeWorld() {
     auto world = std::make_unique<OdeWorld>();
     world->world = dWorldCreate();
+    world->threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(
+        world->world, dThreadingImplementationGetFunctions(world->threading), world->threading);
     dWorldSetGravity(world->world, 0, 0, -kGravity);
     dWorldSetQuickStepNumIterations(world->world, scene.physics.ode_iterations);
-    world->space = dHashSpaceCreate(nullptr);
+    // A world of a few robots tests every pair of its geoms (ODE's simple space); a larger one
+    // hashes them into a grid first.
+    const size_t per_world = scene.robots.size() / static_cast<size_t>(world_count);
+    world->space = per_world <= kSimpleSpaceRobots ? dSimpleSpaceCreate(nullptr)
+                                                   : dHashSpaceCreate(nullptr);
     world->contacts = dJointGroupCreate(0);
     world->floor = dCreatePlane(nullptr, 0, 0, 1, 0);
     for (size_t k = 0; k < scene.obstacles.size(); ++k) {
@@ -91,7 +123,7 @@ struct OdePlant::Impl {
     const auto* tag_b = static_cast<const OdeGeomTag*>(dGeomGetData(b));
     if (tag_a->owner == tag_b->owner) return;  // a robot's own wheel and chassis
     const int touching = AddOdeContacts(world.world, world.contacts, a, b,
-                                        tag_a->friction * tag_b->friction);
+                                        tag_a->friction * tag_b->friction, !tag_a->wheel && !tag_b->wheel);
     if (touching > 0) world.touching->push_back({tag_a->owner, tag_b->owner});
   }
 };
@@ -117,6 +149,7 @@ void OdePlant::BuildWorlds() {
     impl.obstacle_tags[k] = {-2 - static_cast<int>(k), scene.physics.ground_friction, false};
   }
   impl.robots.resize(scene.robots.size());
+  impl.world_of.assign(scene.robots.size(), -1);
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotModel& model = model_of(static_cast<int>(i));
     const StartState& start = scene.robots[i].start;
@@ -131,9 +164,12 @@ void OdePlant::BuildWorlds() {
 void OdePlant::AddToWorld(int index, int c) {
   OdeRobotSlot& robot = impl_->robots[static_cast<size_t>(index)];
   OdeWorld& world = *impl_->worlds[static_cast<size_t>(c)];
-  robot.bodies = std::make_unique<OdeRobot>(world.world, world.space, model_of(index), robot.state,
-                                            &robot.chassis_tag, &robot.wheel_tag);
+  // Wheels meet only obstacles: without any, they need not be in the space.
+  dSpaceID wheel_space = impl_->scene.obstacles.empty() ? nullptr : world.space;
+  robot.bodies = std::make_unique<OdeRobot>(world.world, world.space, wheel_space, model_of(index),
+                                            robot.state, &robot.chassis_tag, &robot.wheel_tag);
   world.robots.insert(std::upper_bound(world.robots.begin(), world.robots.end(), index), index);
+  impl_->world_of[static_cast<size_t>(index)] = c;
 }
 
 void OdePlant::RemoveFromWorld(int index, int c) {
@@ -141,11 +177,20 @@ void OdePlant::RemoveFromWorld(int index, int c) {
   OdeWorld& world = *impl_->worlds[static_cast<size_t>(c)];
   robot.state = robot.bodies->State();
   robot.bodies.reset();
+  impl_->world_of[static_cast<size_t>(index)] = -1;
   world.robots.erase(std::lower_bound(world.robots.begin(), world.robots.end(), index));
 }
 
 void OdePlant::DriveWheels(int index, const WheelTargets& targets, const ChassisPush* push) {
   OdeRobot& robot = *impl_->robots[static_cast<size_t>(index)].bodies;
+  // ODE would step a non-finite force into a non-finite body and abort on it: the body's state
+  // is then non-finite without asking ODE.
+  if (!std::isfinite(targets.left + targets.right +
+                     (push ? push->forward_force + push->yaw_torque : 0.0))) {
+    impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]->error =
+        "a non-finite force or wheel target";
+    return;
+  }
   if (push) robot.Push(push->forward_force, push->yaw_torque);
   robot.SetWheelTargets(targets.left, targets.right);
 }
@@ -160,13 +205,21 @@ void OdePlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touc
     impl.robots[static_cast<size_t>(i)].bodies->TouchFloor(
         world.floor, impl.scene.physics.ground_friction, world.contacts);
   }
-  dSpaceCollide(world.space, &world, &Impl::Near);
-  if (impl.scene.physics.ode_solver == OdeSolver::kQuick) {
-    dWorldQuickStep(world.world, h);
-  } else {
-    dWorldStep(world.world, h);
+  if (world.error.empty()) {
+    try {
+      dSpaceCollide(world.space, &world, &Impl::Near);
+      if (impl.scene.physics.ode_solver == OdeSolver::kQuick) {
+        dWorldQuickStep(world.world, h);
+      } else {
+        dWorldStep(world.world, h);
+      }
+    } catch (const OdeStepError& error) {
+      world.error = error.what();
+      world.threw = true;
+    }
   }
   dJointGroupEmpty(world.contacts);
+  world.messages += TakeOdeMessages();
   world.touching = nullptr;
 }
 
@@ -181,6 +234,11 @@ BodyReading OdePlant::ReadBody(int index, double h) const {
     return reading;
   }
   const OdeRobot& robot = *slot.bodies;
+  if (!impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]->error.empty()) {
+    // ODE gave up on the step: the bodies' state is not to be trusted.
+    reading.com_height = std::numeric_limits<double>::quiet_NaN();
+    return reading;
+  }
   const OdeRobot::Pose pose = robot.pose();
   reading.x = pose.x;
   reading.y = pose.y;
@@ -204,10 +262,13 @@ BodyReading OdePlant::ReadBody(int index, double h) const {
 
 std::string OdePlant::EngineJson() const {
   const PhysicsConfig& physics = impl_->scene.physics;
+  long messages = 0;
+  for (const std::unique_ptr<OdeWorld>& world : impl_->worlds) messages += world->messages;
   return std::string("\"ode_solver\": \"") + OdeSolverName(physics.ode_solver) + "\"" +
          (physics.ode_solver == OdeSolver::kQuick
               ? ", \"ode_iterations\": " + std::to_string(physics.ode_iterations)
-              : std::string());
+              : std::string()) +
+         ", \"ode_lcp_warnings\": " + std::to_string(messages);
 }
 
 }  // namespace formation

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 
@@ -10,6 +12,15 @@ namespace {
 
 // A sphere on a plane touches at one point, a box at up to four, two boxes at up to eight.
 constexpr int kMaxContacts = 8;
+// The contacts of a box with another box or an obstacle are up to eight points on one face,
+// rows that are linearly dependent: dWorldStep's LCP then fails ("LCP internal error, s <= 0")
+// and lets the boxes pass through each other. A little constraint force mixing on those rows
+// (ODE's manual suggests 1e-9 to 1) makes the problem well posed; it lets a box sink by
+// CFM x force, 1e-5 m/(N s) x 100 N ~ 1 mm/s, against the ERP's correction of 20 % per step.
+constexpr double kBoxContactCfm = 1e-4;
+// Share of a wheel's speed error each motor closes per physics step, as Bullet's motors do
+// (physics/bullet_plant.cc: a motor that closes all of it rocks the chassis every step).
+constexpr double kMotorVelocityGain = 0.7;
 
 // The chassis frame rotated by yaw about z, applied to a vector of it.
 std::array<double, 3> Rotate(double yaw, double x, double y, double z) {
@@ -55,12 +66,39 @@ void MeshBox(const Mesh& mesh, std::array<double, 3>* centre, std::array<double,
   }
 }
 
+thread_local long ode_messages = 0;
+
+// ODE's messages are warnings of a step that went on (the LCP solver's "s <= 0" when
+// contact rows are degenerate): counted, for summary.json, not printed.
+void CountOdeMessage(int /*number*/, const char* /*format*/, va_list /*arguments*/) {
+  ++ode_messages;
+}
+
+// ODE's errors and failed internal checks (a quaternion it cannot normalise once a body went
+// non-finite) would abort the process: they end the step instead, and the run with a fault.
+[[noreturn]] void ThrowOdeError(int /*number*/, const char* format, va_list arguments) {
+  char text[512];
+  std::vsnprintf(text, sizeof(text), format, arguments);
+  throw OdeStepError(text);
+}
+
 }  // namespace
 
 void PrepareOdeThread() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&CountOdeMessage);
+    dSetDebugHandler(&ThrowOdeError);
+    dSetErrorHandler(&ThrowOdeError);
+  });
   dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+long TakeOdeMessages() {
+  const long count = ode_messages;
+  ode_messages = 0;
+  return count;
 }
 
 OdeRobotState OdeStartState(const RobotModel& model, double x, double y, double theta, double v) {
@@ -90,20 +128,25 @@ OdeRobotState OdeStartState(const RobotModel& model, double x, double y, double 
   return state;
 }
 
-int AddOdeContacts(dWorldID world, dJointGroupID group, dGeomID a, dGeomID b, double friction) {
+int AddOdeContacts(dWorldID world, dJointGroupID group, dGeomID a, dGeomID b, double friction,
+                   bool soft) {
   std::array<dContact, kMaxContacts> contact{};
   const int count = dCollide(a, b, kMaxContacts, &contact[0].geom, sizeof(dContact));
   for (int i = 0; i < count; ++i) {
     // Coulomb friction with the normal force of the solve (a pyramid), as Bullet combines it.
     contact[i].surface.mode = friction > 0.0 ? dContactApprox1 : 0;
     contact[i].surface.mu = friction;
+    if (soft) {
+      contact[i].surface.mode |= dContactSoftCFM;
+      contact[i].surface.soft_cfm = kBoxContactCfm;
+    }
     dJointID joint = dJointCreateContact(world, group, &contact[i]);
     dJointAttach(joint, dGeomGetBody(contact[i].geom.g1), dGeomGetBody(contact[i].geom.g2));
   }
   return count;
 }
 
-OdeRobot::OdeRobot(dWorldID world, dSpaceID space, const RobotModel& model,
+OdeRobot::OdeRobot(dWorldID world, dSpaceID space, dSpaceID wheel_space, const RobotModel& model,
                    const OdeRobotState& state, const OdeGeomTag* chassis_tag,
                    const OdeGeomTag* wheel_tag)
     : model_(model), world_(world) {
@@ -142,7 +185,7 @@ OdeRobot::OdeRobot(dWorldID world, dSpaceID space, const RobotModel& model,
     dMassSetParameters(&mass, model.wheel_mass, 0, 0, 0, radial, axial, radial, 0, 0, 0);
     dBodySetMass(wheel, &mass);
     WriteState(wheel, state.wheels[side]);
-    dGeomID sphere = dCreateSphere(space, r);
+    dGeomID sphere = dCreateSphere(wheel_space, r);
     dGeomSetBody(sphere, wheel);
     dGeomSetData(sphere, const_cast<OdeGeomTag*>(wheel_tag));
     dGeomSetCategoryBits(sphere, kOdeWheelCategory);
@@ -154,6 +197,7 @@ OdeRobot::OdeRobot(dWorldID world, dSpaceID space, const RobotModel& model,
     dJointSetHingeAxis(hinge, c[1], c[5], c[9]);  // the chassis y axis
     dJointSetHingeParam(hinge, dParamFMax, model.max_torque);
     dJointSetHingeParam(hinge, dParamVel, state.targets[side]);
+    targets_[side] = state.targets[side];
     dJointSetFeedback(hinge, &feedback_[side]);
     wheel_bodies_[side] = wheel;
     wheels_[side] = sphere;
@@ -175,14 +219,19 @@ OdeRobotState OdeRobot::State() const {
   state.chassis = ReadState(chassis_);
   for (size_t side = 0; side < 2; ++side) {
     state.wheels[side] = ReadState(wheel_bodies_[side]);
-    state.targets[side] = dJointGetHingeParam(motors_[side], dParamVel);
+    state.targets[side] = targets_[side];
   }
   return state;
 }
 
 void OdeRobot::SetWheelTargets(double left, double right) {
-  dJointSetHingeParam(motors_[0], dParamVel, left);
-  dJointSetHingeParam(motors_[1], dParamVel, right);
+  const double targets[2] = {left, right};
+  for (size_t side = 0; side < 2; ++side) {
+    const double rate = dJointGetHingeAngleRate(motors_[side]);
+    dJointSetHingeParam(motors_[side], dParamVel,
+                        rate + kMotorVelocityGain * (targets[side] - rate));
+    targets_[side] = targets[side];
+  }
 }
 
 void OdeRobot::Push(double forward_force, double yaw_torque) {
@@ -193,10 +242,10 @@ void OdeRobot::Push(double forward_force, double yaw_torque) {
 
 void OdeRobot::TouchFloor(dGeomID floor, double ground_friction, dJointGroupID group) {
   for (dGeomID wheel : wheels_) {
-    AddOdeContacts(world_, group, wheel, floor, model_.wheel_friction * ground_friction);
+    AddOdeContacts(world_, group, wheel, floor, model_.wheel_friction * ground_friction, false);
   }
-  for (dGeomID caster : casters_) AddOdeContacts(world_, group, caster, floor, 0.0);
-  AddOdeContacts(world_, group, box_, floor, kOdeChassisFriction * ground_friction);
+  for (dGeomID caster : casters_) AddOdeContacts(world_, group, caster, floor, 0.0, false);
+  AddOdeContacts(world_, group, box_, floor, kOdeChassisFriction * ground_friction, true);
 }
 
 OdeRobot::Pose OdeRobot::pose() const {

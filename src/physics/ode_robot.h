@@ -14,14 +14,26 @@
 #include <ode/ode.h>
 
 #include <array>
+#include <stdexcept>
 #include <vector>
 
 #include "model/robot_model.h"
 
 namespace formation {
 
-/// ODE's global state once per process, its collision scratch once per calling thread.
+/// ODE's global state once per process (with the handlers below), its collision scratch once
+/// per calling thread.
 void PrepareOdeThread();
+
+/// What ODE's error and internal-check handlers throw from inside a step (ODE would abort).
+class OdeStepError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// ODE's warning messages on this thread since the last call (LCP solves that failed on
+/// degenerate contact rows: the step goes on with a partial solution).
+long TakeOdeMessages();
 
 /// One rigid body's state, enough to build it again in another world.
 struct OdeBodyState {
@@ -59,18 +71,20 @@ constexpr unsigned long kOdeObstacleCategory = 4;
 /// Friction of chassis boxes (robot-robot contact), the same as Bullet's hulls.
 constexpr double kOdeChassisFriction = 0.5;
 
-/// Adds up to `max` Coulomb contacts between geoms a and b (tags as dGeomGetData) to `group`
-/// of `world`; returns how many touch. Frictionless when either surface is.
-int AddOdeContacts(dWorldID world, dJointGroupID group, dGeomID a, dGeomID b, double friction);
+/// Adds the Coulomb contacts (friction `friction`, none when 0) between geoms a and b to
+/// `group` of `world`; returns how many touch. `soft`: a box's contacts (a little constraint
+/// force mixing, see ode_robot.cc).
+int AddOdeContacts(dWorldID world, dJointGroupID group, dGeomID a, dGeomID b, double friction,
+                   bool soft);
 
 /// The bodies, joints and geoms of one robot in one world, destroyed with it.
 class OdeRobot {
  public:
-  /// Builds `model` at `state` in `world`. The chassis box and wheel spheres go into `space`
-  /// (null: none, the robot touches only the floor), tagged with `chassis_tag` and
-  /// `wheel_tag` (which must outlive the robot).
-  OdeRobot(dWorldID world, dSpaceID space, const RobotModel& model, const OdeRobotState& state,
-           const OdeGeomTag* chassis_tag, const OdeGeomTag* wheel_tag);
+  /// Builds `model` at `state` in `world`. The chassis box goes into `space` and the wheel
+  /// spheres into `wheel_space` (null: none; they then touch only the floor), tagged with
+  /// `chassis_tag` and `wheel_tag` (which must outlive the robot).
+  OdeRobot(dWorldID world, dSpaceID space, dSpaceID wheel_space, const RobotModel& model,
+           const OdeRobotState& state, const OdeGeomTag* chassis_tag, const OdeGeomTag* wheel_tag);
   ~OdeRobot();
   OdeRobot(const OdeRobot&) = delete;
   OdeRobot& operator=(const OdeRobot&) = delete;
@@ -105,6 +119,7 @@ class OdeRobot {
   std::array<dBodyID, 2> wheel_bodies_{};
   std::array<dJointID, 2> motors_{};
   std::array<dJointFeedback, 2> feedback_{};
+  std::array<double, 2> targets_{};  // the wheel targets asked for [rad/s]
   dGeomID box_ = nullptr;
   std::array<dGeomID, 2> wheels_{};
   std::vector<dGeomID> casters_;

@@ -1,12 +1,13 @@
-// Real-time factor of the Bullet backend (simulated seconds per wall second, the whole step
-// loop: formation layer, tracker, physics) for the limited paper scene and for formations of
-// 100 and 1000 robots. Run through tools/bench.sh.
+// Real-time factor of the physics backends, Bullet and ODE side by side (simulated seconds per
+// wall second, the whole step loop: formation layer, tracker, physics) for the limited paper
+// scene and for formations of 100 and 1000 robots. Run through tools/bench.sh.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/ode_plant.h"
 #include "physics/ode_replay.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
@@ -24,11 +26,18 @@
 namespace formation {
 namespace {
 
-// The whole step loop on `threads` (the formation layer's and the worlds'), with `cells`
-// worlds (0: the plant's default).
-void Run(benchmark::State& state, const Scene& scene, int threads, int cells = 0) {
+// Engine 0 is Bullet, 1 ODE.
+std::unique_ptr<RigidBodyPlant> MakePlant(int engine, const Scene& scene, int cells = 0) {
+  if (engine == 1) return std::make_unique<OdePlant>(scene, cells);
+  return std::make_unique<BulletPlant>(scene, cells);
+}
+
+// The whole step loop of `engine` on `threads` (the formation layer's and the worlds'), with
+// `cells` worlds (0: the plant's default).
+void Run(benchmark::State& state, int engine, const Scene& scene, int threads, int cells = 0) {
   const FormationController controller(scene);
-  BulletPlant plant(scene, cells);
+  const std::unique_ptr<RigidBodyPlant> built = MakePlant(engine, scene, cells);
+  RigidBodyPlant& plant = *built;
   WorkerPool workers(threads);
   RunOptions options;
   options.workers = &workers;
@@ -43,6 +52,7 @@ void Run(benchmark::State& state, const Scene& scene, int threads, int cells = 0
   state.counters["robots"] = static_cast<double>(scene.robots.size());
   state.counters["physics_hz"] = plant.physics_rate();
   state.counters["threads"] = threads;
+  state.counters["engine"] = engine;
   state.counters["worlds"] = *std::max_element(plant.cells().begin(), plant.cells().end()) + 1;
 }
 
@@ -51,7 +61,8 @@ void BM_BulletPaperSceneLimited(benchmark::State& state) {
   TimeConfig time = scene.time;
   time.duration = 10.0;
   OverrideTime(time, "benchmark", &scene);
-  Run(state, scene, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Run(state, static_cast<int>(state.range(0)), scene, static_cast<int>(state.range(1)),
+      static_cast<int>(state.range(2)));
 }
 // Rows: one world on one thread (the physics before worlds were split), the default worlds
 // on one thread, and on two.
@@ -65,22 +76,27 @@ void WorldRows(benchmark::internal::Benchmark* benchmark, std::vector<int64_t> b
 }
 
 BENCHMARK(BM_BulletPaperSceneLimited)
-    ->Apply([](benchmark::internal::Benchmark* b) { WorldRows(b, {}); })
-    ->ArgNames({"threads", "worlds"})
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      for (const int engine : {0, 1}) WorldRows(b, {engine});
+    })
+    ->ArgNames({"engine", "threads", "worlds"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 void BM_BulletLattice(benchmark::State& state) {
-  const int followers = static_cast<int>(state.range(0));
+  const int followers = static_cast<int>(state.range(1));
   const double duration = followers >= 999 ? 0.5 : 2.0;
-  Run(state, ParseScene(LatticeYaml(followers, duration, 0.01), "lattice.yaml"),
-      static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  Run(state, static_cast<int>(state.range(0)),
+      ParseScene(LatticeYaml(followers, duration, 0.01), "lattice.yaml"),
+      static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
 }
 BENCHMARK(BM_BulletLattice)
     ->Apply([](benchmark::internal::Benchmark* b) {
-      for (const int followers : {3, 99, 999}) WorldRows(b, {followers});
+      for (const int engine : {0, 1}) {
+        for (const int followers : {3, 99, 999}) WorldRows(b, {engine, followers});
+      }
     })
-    ->ArgNames({"followers", "threads", "worlds"})
+    ->ArgNames({"engine", "followers", "threads", "worlds"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
@@ -95,7 +111,7 @@ void BM_BulletLatticeRate(benchmark::State& state) {
   scene.physics.rate = static_cast<double>(state.range(1));
   scene.physics.solver_iterations = static_cast<int>(state.range(2));
   const int threads = static_cast<int>(state.range(3));
-  Run(state, scene, threads, threads == 1 ? 1 : 0);
+  Run(state, 0, scene, threads, threads == 1 ? 1 : 0);
   state.counters["solver_iterations"] = scene.physics.solver_iterations;
 }
 BENCHMARK(BM_BulletLatticeRate)
@@ -106,11 +122,12 @@ BENCHMARK(BM_BulletLatticeRate)
     ->Iterations(1);
 
 // What a robot's physics step costs in each engine: two robots, one driven on the replay's
-// S-curve for 12 s at 1000 Hz and one parked, in Bullet (the tracker and the multibody world,
-// no formation layer) and in ODE (both replayed from Bullet's record of their wheel targets,
-// physics/ode_replay.h).
+// S-curve for 12 s at 1000 Hz and one parked, with the tracker and no formation layer, in
+// Bullet and in ODE (engine 0, 1), and in ODE replaying Bullet's record of both robots' wheel
+// targets without a tracker (engine 2, physics/ode_replay.h).
 void BM_EngineRobotStep(benchmark::State& state) {
-  const bool ode = state.range(0) == 1;
+  const int engine = static_cast<int>(state.range(0));
+  const bool replay = engine == 2;
   constexpr double kDt = 0.001, kDuration = 12.0;
   const Scene scene = ParseScene(
       "name: two\ntime: {duration: 20.0, dt: 0.001, log_every: 0.01}\n"
@@ -132,13 +149,13 @@ void BM_EngineRobotStep(benchmark::State& state) {
   long runs = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    if (ode) {
+    if (replay) {
       benchmark::DoNotOptimize(ReplayInOde(driven, model, scene.physics.ground_friction));
       benchmark::DoNotOptimize(ReplayInOde(parked, model, scene.physics.ground_friction));
     } else {
-      BulletPlant plant(scene);
+      const std::unique_ptr<RigidBodyPlant> plant = MakePlant(engine, scene);
       benchmark::DoNotOptimize(
-          DriveAndRecord(plant, 1.0, ReplayDrives()[2].heading, kDt, steps, &fault));
+          DriveAndRecord(*plant, 1.0, ReplayDrives()[2].heading, kDt, steps, &fault));
     }
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++runs;
@@ -147,9 +164,8 @@ void BM_EngineRobotStep(benchmark::State& state) {
   state.counters["us_per_robot_step"] = wall * 1e6 / static_cast<double>(runs * 2 * steps);
 }
 BENCHMARK(BM_EngineRobotStep)
-    ->ArgNames({"ode"})
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"engine"})
+    ->DenseRange(0, 2)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

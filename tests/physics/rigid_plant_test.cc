@@ -1,4 +1,5 @@
 #include "physics/bullet_plant.h"
+#include "physics/ode_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -53,6 +54,12 @@ followers:
                     "two.yaml");
 }
 
+std::unique_ptr<RigidBodyPlant> MakePlant(const std::string& engine, const Scene& scene,
+                                          int cells = 0) {
+  if (engine == "ode") return std::make_unique<OdePlant>(scene, cells);
+  return std::make_unique<BulletPlant>(scene, cells);
+}
+
 Commands Hold(double v_cmd, double theta_cmd) {
   Commands commands;
   commands.v_cmd = {v_cmd, 0.0};
@@ -67,7 +74,7 @@ struct StepResponse {
   double min_v = 1e9, max_v = -1e9;  // [m/s]
 };
 
-StepResponse Respond(BulletPlant& plant, const Commands& commands, bool heading,
+StepResponse Respond(RigidBodyPlant& plant, const Commands& commands, bool heading,
                      double dt = 0.001) {
   StepResponse response;
   double sum = 0.0;
@@ -85,9 +92,24 @@ StepResponse Respond(BulletPlant& plant, const Commands& commands, bool heading,
   return response;
 }
 
-TEST(BulletPlant, SpeedStepsFollowTheLagModel) {
+// Every test of this file runs on each physics engine: they are about the robot, the tracker
+// and the bookkeeping every engine shares (physics/rigid_plant.h), not about one engine.
+class PhysicsEngine : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int cells = 0) const {
+    return formation::MakePlant(GetParam(), scene, cells);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Engines, PhysicsEngine, ::testing::Values("bullet", "ode"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+
+TEST_P(PhysicsEngine, SpeedStepsFollowTheLagModel) {
   for (const auto& [target, bound] : {std::pair{0.5, kSpeedStepHalf}, {1.0, kSpeedStepOne}}) {
-    BulletPlant plant(TwoRobots());
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots());
+  RigidBodyPlant& plant = *plant_owned;
     const StepResponse response = Respond(plant, Hold(target, 0.0), false);
     EXPECT_LT(response.rms, bound * target) << "step to " << target << " m/s";
     // The lag model's own V after 2 s is target·(1 − e^−20): the body got there too.
@@ -97,8 +119,9 @@ TEST(BulletPlant, SpeedStepsFollowTheLagModel) {
   }
 }
 
-TEST(BulletPlant, HeadingStepAtRestTurnsInPlace) {
-  BulletPlant plant(TwoRobots());
+TEST_P(PhysicsEngine, HeadingStepAtRestTurnsInPlace) {
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots());
+  RigidBodyPlant& plant = *plant_owned;
   const StepResponse response = Respond(plant, Hold(0.0, 0.5), true);
   EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "rms " << response.rms;
   EXPECT_NEAR(plant.states().theta[0], 0.5, 0.005);
@@ -107,8 +130,9 @@ TEST(BulletPlant, HeadingStepAtRestTurnsInPlace) {
   EXPECT_LT(std::hypot(plant.states().x[0], plant.states().y[0]), 0.01);
 }
 
-TEST(BulletPlant, HeadingStepWhileDrivingFollowsTheLagModel) {
-  BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
+TEST_P(PhysicsEngine, HeadingStepWhileDrivingFollowsTheLagModel) {
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
+  RigidBodyPlant& plant = *plant_owned;
   const StepResponse response = Respond(plant, Hold(1.0, 0.5), true);
   EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "rms " << response.rms;
   EXPECT_NEAR(plant.states().theta[0], 0.5, 0.005);
@@ -117,10 +141,11 @@ TEST(BulletPlant, HeadingStepWhileDrivingFollowsTheLagModel) {
   EXPECT_NEAR(plant.states().v[0], 1.0, 0.01);
 }
 
-TEST(BulletPlant, HardTurnAtTopSpeedDoesNotTip) {
+TEST_P(PhysicsEngine, HardTurnAtTopSpeedDoesNotTip) {
   // 3 m/s and a −2 rad heading step: the old default robot (COM 13 cm up, friction 1.2) rolled
   // over at 0.63 s. The robot slides instead: half-track / COM height 2.1 > friction 0.9.
-  BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 3, theta: 0}"));
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 3, theta: 0}"));
+  RigidBodyPlant& plant = *plant_owned;
   for (long k = 0; k < 2000; ++k) {
     plant.Advance(Hold(3.0, -2.0), static_cast<double>(k) * 0.001, 0.001);
     ASSERT_EQ(plant.fault(), "") << "at step " << k;
@@ -129,8 +154,9 @@ TEST(BulletPlant, HardTurnAtTopSpeedDoesNotTip) {
 }
 
 // Drives both backends with the same commands; returns the final position gap and distance.
-void DriveBoth(const Scene& scene, double turn_rate, double* gap, double* travelled) {
-  BulletPlant bullet(scene);
+void DriveBoth(const std::string& engine, const Scene& scene, double turn_rate, double* gap, double* travelled) {
+  const std::unique_ptr<RigidBodyPlant> bullet_owned = MakePlant(engine, scene);
+  RigidBodyPlant& bullet = *bullet_owned;
   IdealPlant ideal(scene);
   Commands commands = Hold(1.0, 0.0);
   *travelled = 0.0;
@@ -147,28 +173,29 @@ void DriveBoth(const Scene& scene, double turn_rate, double* gap, double* travel
                     bullet.states().y[0] - ideal.states().y[0]);
 }
 
-TEST(BulletPlant, StraightDriveMatchesUnicycleKinematics) {
+TEST_P(PhysicsEngine, StraightDriveMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0, &gap,
+  DriveBoth(GetParam(), TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0, &gap,
             &travelled);
   EXPECT_GT(travelled, 4.9);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
 
-TEST(BulletPlant, ConstantCurvatureTurnMatchesUnicycleKinematics) {
+TEST_P(PhysicsEngine, ConstantCurvatureTurnMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
+  DriveBoth(GetParam(), TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
             &travelled);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
 
 // Drives robot a at 1 m/s for 12 s, straight, on a circle and on an S-curve, with control and
 // physics steps of dt, against the replay of its wheel targets.
-void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
+void ExpectTheBodyGoesWhereItsWheelTargetsSay(const std::string& engine, double dt) {
   const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
   for (const ReplayDrive& drive : ReplayDrives()) {
-    BulletPlant plant(
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, 
         TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}", dt));
+  RigidBodyPlant& plant = *plant_owned;
     ASSERT_DOUBLE_EQ(plant.physics_rate() * dt, 1.0);
     const ReplayGap gap =
         DriveAndReplay(plant, model, 1.0, drive.heading, dt, std::lround(12.0 / dt));
@@ -181,31 +208,33 @@ void ExpectTheBodyGoesWhereItsWheelTargetsSay(double dt) {
   }
 }
 
-TEST(BulletPlant, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDrives) {
-  ExpectTheBodyGoesWhereItsWheelTargetsSay(0.001);  // measured 0.01 % or less
+TEST_P(PhysicsEngine, TheBodyGoesWhereItsWheelTargetsSayOnStraightCircleAndSCurveDrives) {
+  ExpectTheBodyGoesWhereItsWheelTargetsSay(GetParam(), 0.001);  // measured 0.01 % or less
 }
 
 // 100 Hz, the lowest automatic rate (a control period of 10 ms): the step responses keep the
 // tolerances of 1000 Hz and the body its wheels' path (measured at the default 10 iterations:
 // 1.1 %, 2.0 %, 2.1 %; replay 0.23 %/m on the S-curve, 0.09 % of the turn at most).
-TEST(BulletPlant, AtTheLowestAutomaticRateTheBodyStillFollowsTheLagModelAndItsWheels) {
+TEST_P(PhysicsEngine, AtTheLowestAutomaticRateTheBodyStillFollowsTheLagModelAndItsWheels) {
   constexpr double kDt = 0.01;
   {
-    BulletPlant plant(
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(
         TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 0, theta: 0}", kDt));
+  RigidBodyPlant& plant = *plant_owned;
     EXPECT_DOUBLE_EQ(plant.physics_rate(), 100.0);
     const StepResponse response = Respond(plant, Hold(1.0, 0.0), false, kDt);
     EXPECT_LT(response.rms, kSpeedStepOne) << "speed step, rms " << response.rms;
     EXPECT_NEAR(plant.states().v[0], 1.0, 0.01);
   }
   for (const double v0 : {0.0, 1.0}) {
-    BulletPlant plant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}",
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}",
                                 "{x: 0, y: 0, v: " + FormatNumber(v0) + ", theta: 0}", kDt));
+  RigidBodyPlant& plant = *plant_owned;
     const StepResponse response = Respond(plant, Hold(v0, 0.5), true, kDt);
     EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "heading step at " << v0 << " m/s";
     EXPECT_NEAR(plant.states().theta[0], 0.5, 0.005);
   }
-  ExpectTheBodyGoesWhereItsWheelTargetsSay(kDt);
+  ExpectTheBodyGoesWhereItsWheelTargetsSay(GetParam(), kDt);
 }
 
 TEST(WheelReplay, OppositeWheelsTurnInPlaceAndEqualWheelsDriveStraight) {
@@ -232,9 +261,10 @@ TEST(WheelReplay, UnequalWheelsFollowTheArcExactly) {
   EXPECT_NEAR(stepped.y, replay.y, 1e-12);
 }
 
-TEST(BulletPlant, RobotsDrivenAtEachOtherDoNotPassThrough) {
-  BulletPlant plant(
+TEST_P(PhysicsEngine, RobotsDrivenAtEachOtherDoNotPassThrough) {
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(
       TwoRobots("{x: 2, y: 0, v: 1, theta: 3.141592653589793}", "{x: 0, y: 0, v: 1, theta: 0}"));
+  RigidBodyPlant& plant = *plant_owned;
   Commands commands;
   commands.v_cmd = {1.0, 1.0};
   commands.theta_cmd = {0.0, M_PI};
@@ -250,7 +280,7 @@ TEST(BulletPlant, RobotsDrivenAtEachOtherDoNotPassThrough) {
 }
 
 // Robots in different worlds must not be able to touch: their footprints are apart.
-void ExpectWorldsApart(const BulletPlant& plant, const std::vector<double>& footprint, double t) {
+void ExpectWorldsApart(const RigidBodyPlant& plant, const std::vector<double>& footprint, double t) {
   const RobotStates& states = plant.states();
   for (size_t i = 0; i < footprint.size(); ++i) {
     for (size_t j = i + 1; j < footprint.size(); ++j) {
@@ -263,10 +293,11 @@ void ExpectWorldsApart(const BulletPlant& plant, const std::vector<double>& foot
   }
 }
 
-TEST(BulletPlant, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheContactRecorded) {
+TEST_P(PhysicsEngine, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheContactRecorded) {
   const Scene scene =
       TwoRobots("{x: 3, y: 0, v: 0, theta: 3.141592653589793}", "{x: 0, y: 0, v: 0, theta: 0}");
-  BulletPlant plant(scene, 2);  // two robots are one world by default
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, 2);
+  RigidBodyPlant& plant = *plant_owned;  // two robots are one world by default
   const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
   ASSERT_NE(plant.cells()[0], plant.cells()[1]) << "3 m apart at rest";
   Commands commands;
@@ -316,7 +347,7 @@ std::string CrossingRowsYaml(int followers, double duration) {
 // Checks at every logged instant that robots in different worlds are apart.
 class WorldsApartCheck final : public TrajectorySink {
  public:
-  WorldsApartCheck(const BulletPlant& plant, std::vector<double> footprint)
+  WorldsApartCheck(const RigidBodyPlant& plant, std::vector<double> footprint)
       : plant_(plant), footprint_(std::move(footprint)) {}
   bool Record(double t, const RobotStates& /*states*/, const ControlOutput& /*control*/) override {
     ExpectWorldsApart(plant_, footprint_, t);
@@ -327,19 +358,20 @@ class WorldsApartCheck final : public TrajectorySink {
   long checks() const { return checks_; }
 
  private:
-  const BulletPlant& plant_;
+  const RigidBodyPlant& plant_;
   std::vector<double> footprint_;
   long checks_ = 0;
 };
 
-TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
+TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
   const Scene scene = ParseScene(CrossingRowsYaml(39, 4.0), "crossing.yaml");
   const FormationController controller(scene);
   const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
   std::vector<long> collisions, robots_hit;
   std::vector<double> first;
   for (const int cells : {1, 0}) {
-    BulletPlant plant(scene, cells);
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, cells);
+  RigidBodyPlant& plant = *plant_owned;
     WorldsApartCheck check(plant, std::vector<double>(40, footprint));
     RunOptions options;
     options.sink = &check;
@@ -377,7 +409,7 @@ TEST(BulletPlant, ACrowdInManyWorldsCollidesAsInOneWorld) {
 // `scene` under Bullet on each of `thread_counts` (the first is the reference): its logs and
 // summary the same bytes on every count. Returns the reference's summary.json, whose
 // trajectory must hold more than `min_trajectory` bytes.
-std::string ExpectTheSameBytesOnEveryThreadCount(const Scene& scene, const std::string& name,
+std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, const Scene& scene, const std::string& name,
                                                  std::initializer_list<int> thread_counts,
                                                  size_t min_trajectory) {
   std::string trajectory, tracker, summary;
@@ -385,7 +417,7 @@ std::string ExpectTheSameBytesOnEveryThreadCount(const Scene& scene, const std::
     const fs::path dir = FreshTempDirectory(name + "_" + std::to_string(threads));
     RunRequest request;
     request.scene = &scene;
-    request.backend = "bullet";
+    request.backend = engine;
     request.out_dir = dir.string();
     request.threads = threads;
     const RunResult result = RunScene(request);
@@ -405,10 +437,10 @@ std::string ExpectTheSameBytesOnEveryThreadCount(const Scene& scene, const std::
   return summary;
 }
 
-TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
+TEST_P(PhysicsEngine, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
   const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
   const std::string summary =
-      ExpectTheSameBytesOnEveryThreadCount(scene, "bullet_threads", {1, 2, 4}, 1000000u);
+      ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "bullet_threads", {1, 2, 4}, 1000000u);
   // The crowd collides, and robots change worlds as they meet and part.
   EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
@@ -419,7 +451,7 @@ TEST(BulletPlant, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
 // robot's sensor noise and link losses, a moving slot, obstacles that every world holds a copy
 // of. Robots hit the obstacles and change worlds on the way. (Whether they also hit one another
 // is chaos here: the noise changes how they spin near V = 0; the crowd of 200 above collides.)
-TEST(BulletPlant, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAnyNumberOfThreads) {
+TEST_P(PhysicsEngine, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAnyNumberOfThreads) {
   std::string yaml = CrossingRowsYaml(47, 3.0);
   yaml +=
       "  - {name: mover, distance: \"1 + 0.5*t\", angle: \"0.3*t\","
@@ -431,23 +463,25 @@ TEST(BulletPlant, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAnyNum
       "    - box: {center: [-1.0, 0.0], size: [0.2, 0.2, 0.4], yaw: 0.4}\n";
   const Scene scene = ParseScene(yaml, "crossing.yaml");
   const std::string summary =
-      ExpectTheSameBytesOnEveryThreadCount(scene, "bullet_perceiving", {1, 2, 3}, 100000u);
+      ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "bullet_perceiving", {1, 2, 3}, 100000u);
   EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
   EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
 }
 
-TEST(BulletPlant, OverlappingStartsAreRefused) {
+TEST_P(PhysicsEngine, OverlappingStartsAreRefused) {
   try {
-    BulletPlant plant(TwoRobots("{x: 0.3, y: 0, v: 0, theta: 0}"));
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: 0.3, y: 0, v: 0, theta: 0}"));
+  RigidBodyPlant& plant = *plant_owned;
     FAIL();
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("would overlap"), std::string::npos) << error.what();
   }
 }
 
-TEST(BulletPlant, HeadingIsUnwrappedAndRateIsTheChassisYawRate) {
-  BulletPlant plant(TwoRobots());
+TEST_P(PhysicsEngine, HeadingIsUnwrappedAndRateIsTheChassisYawRate) {
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots());
+  RigidBodyPlant& plant = *plant_owned;
   Commands commands = Hold(0.0, 0.0);
   std::vector<double> rates(2, 0.0);
   for (long k = 0; k < 2000; ++k) {
@@ -459,9 +493,10 @@ TEST(BulletPlant, HeadingIsUnwrappedAndRateIsTheChassisYawRate) {
   EXPECT_NEAR(rates[0], 5.0, 0.5);
 }
 
-std::string RunToCsv(const Scene& scene, const std::string& path) {
+std::string RunToCsv(const std::string& engine, const Scene& scene, const std::string& path) {
   const FormationController controller(scene);
-  BulletPlant plant(scene);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, scene);
+  RigidBodyPlant& plant = *plant_owned;
   TrajectoryCsvWriter log(scene, path);
   RunOptions options;
   options.sink = &log;
@@ -474,18 +509,18 @@ std::string RunToCsv(const Scene& scene, const std::string& path) {
   return text.str();
 }
 
-TEST(BulletPlant, SameSceneTwiceGivesByteIdenticalCsv) {
+TEST_P(PhysicsEngine, SameSceneTwiceGivesByteIdenticalCsv) {
   Scene scene =
       LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
   TimeConfig time = scene.time;
   time.duration = 3.0;
   OverrideTime(time, "test", &scene);
-  const std::string first = RunToCsv(scene, ::testing::TempDir() + "bullet_first.csv");
+  const std::string first = RunToCsv(GetParam(), scene, ::testing::TempDir() + "bullet_first.csv");
   EXPECT_GT(first.size(), 10000u);
-  EXPECT_EQ(first, RunToCsv(scene, ::testing::TempDir() + "bullet_second.csv"));
+  EXPECT_EQ(first, RunToCsv(GetParam(), scene, ::testing::TempDir() + "bullet_second.csv"));
 }
 
-TEST(BulletPlant, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
+TEST_P(PhysicsEngine, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
   // Six followers 6-11 m from their slots, turning and speeding up at once: all six hold their
   // wheel motors at a limit most of the first 2 s.
   std::string yaml =
@@ -498,7 +533,8 @@ TEST(BulletPlant, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
   }
   const Scene scene = ParseScene(yaml, "far.yaml");
   const FormationController controller(scene);
-  BulletPlant plant(scene);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene);
+  RigidBodyPlant& plant = *plant_owned;
   const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
   int grouped = 0;
   for (const std::string& warning : summary.warnings) {
@@ -526,7 +562,7 @@ std::vector<std::pair<bool, bool>> Sides(const Scene& scene, const RobotStates& 
   return sides;
 }
 
-TEST(BulletPlant, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSides) {
+TEST_P(PhysicsEngine, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSides) {
   // The shipped scene with low_speed: hysteresis and ε = 0.5 m/s. (At ε = 0.05 this start
   // turns the leader's braking into reversing under physics and the square forms mirrored:
   // the law's low-speed heading gain 1/(λθ ε) is beyond what the body can follow;
@@ -544,7 +580,8 @@ TEST(BulletPlant, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSides) {
   replace("duration: 60.0", "duration: 30.0");
   const Scene scene = ParseScene(yaml, "paper_square_limited_hysteresis.yaml");
   const FormationController controller(scene);
-  BulletPlant bullet(scene);
+  const std::unique_ptr<RigidBodyPlant> bullet_owned = MakePlant(scene);
+  RigidBodyPlant& bullet = *bullet_owned;
   IdealPlant ideal(scene);
   for (Plant* plant : {static_cast<Plant*>(&bullet), static_cast<Plant*>(&ideal)}) {
     const RunSummary summary = Simulate(scene, controller, *plant, RunOptions{});
@@ -559,7 +596,7 @@ TEST(BulletPlant, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSides) {
 
 // A robot held at Vc = 0, θc = 0 under constant disturbances w_v = `w` [m/s²], w_θ = 0.5 rad/s
 // applied where `where` says; its (V, θ) after 2 s.
-std::pair<double, double> HeldUnderDisturbance(const std::string& where, double w) {
+std::pair<double, double> HeldUnderDisturbance(const std::string& engine, const std::string& where, double w) {
   const Scene scene = ParseScene(R"yaml(
 name: disturbed
 time: {duration: 5.0, dt: 0.001, log_every: 0.01}
@@ -572,7 +609,8 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10}}
 )yaml",
                                  "disturbed.yaml");
-  BulletPlant plant(scene);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, scene);
+  RigidBodyPlant& plant = *plant_owned;
   const double duration = w > 10 ? 0.2 : 2.0;
   for (long k = 0; k < std::lround(duration / 0.001); ++k) {
     plant.Advance(Hold(0.0, 0.0), static_cast<double>(k) * 0.001, 0.001);
@@ -580,35 +618,36 @@ followers:
   return {plant.states().v[0], plant.states().theta[0]};
 }
 
-TEST(BulletPlant, DisturbanceInTheModelMovesTheBodyAsTheLagModelSays) {
+TEST_P(PhysicsEngine, DisturbanceInTheModelMovesTheBodyAsTheLagModelSays) {
   // Steady state of V̇ = λv(0 − V) + w_v and θ̇ = λθ(0 − θ) + w_θ with λ = 10: w/10.
-  const auto [v, theta] = HeldUnderDisturbance("model", 0.5);
+  const auto [v, theta] = HeldUnderDisturbance(GetParam(), "model", 0.5);
   EXPECT_NEAR(v, 0.05, 0.005);
   EXPECT_NEAR(theta, 0.05, 0.005);
 }
 
-TEST(BulletPlant, DisturbanceAsAForceIsRejectedByTheWheelServosWithinTheirTorque) {
-  const auto [v, theta] = HeldUnderDisturbance("force", 0.5);
+TEST_P(PhysicsEngine, DisturbanceAsAForceIsRejectedByTheWheelServosWithinTheirTorque) {
+  const auto [v, theta] = HeldUnderDisturbance(GetParam(), "force", 0.5);
   EXPECT_LT(std::abs(v), 0.005);
   EXPECT_LT(std::abs(theta), 0.005);
   // Both: the model's share moves it as above, the force's share is rejected.
-  const auto [v_both, theta_both] = HeldUnderDisturbance("both", 0.5);
+  const auto [v_both, theta_both] = HeldUnderDisturbance(GetParam(), "both", 0.5);
   EXPECT_NEAR(v_both, 0.05, 0.005);
   EXPECT_NEAR(theta_both, 0.05, 0.005);
 }
 
-TEST(BulletPlant, DisturbanceForceBeyondTractionPushesTheBody) {
+TEST_P(PhysicsEngine, DisturbanceForceBeyondTractionPushesTheBody) {
   // 200 m/s² on a ~10 kg robot: 2 kN against ~100 N of traction.
-  const auto [v, theta] = HeldUnderDisturbance("force", 200.0);
+  const auto [v, theta] = HeldUnderDisturbance(GetParam(), "force", 200.0);
   EXPECT_GT(v, 5.0);
   (void)theta;
 }
 
 // A run of `scene` on Bullet that must end in a fault: its summary, and the log it kept.
-std::pair<RunSummary, std::string> FaultyRun(const std::string& yaml, const std::string& name) {
+std::pair<RunSummary, std::string> FaultyRun(const std::string& engine, const std::string& yaml, const std::string& name) {
   const Scene scene = ParseScene(yaml, name);
   const FormationController controller(scene);
-  BulletPlant plant(scene);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, scene);
+  RigidBodyPlant& plant = *plant_owned;
   const std::string path = ::testing::TempDir() + name + ".csv";
   TrajectoryCsvWriter log(scene, path);
   RunOptions options;
@@ -636,9 +675,9 @@ void ExpectFaultWithLogKept(const RunSummary& summary, const std::string& csv,
   EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }
 
-TEST(BulletPlant, ARobotThatRollsOverEndsTheRunAsUnstableAndKeepsTheLog) {
+TEST_P(PhysicsEngine, ARobotThatRollsOverEndsTheRunAsUnstableAndKeepsTheLog) {
   const std::string model = std::string(FORMATION_SOURCE_DIR) + "/tests/physics/models/tippy.yaml";
-  const auto [summary, csv] = FaultyRun(R"yaml(
+  const auto [summary, csv] = FaultyRun(GetParam(), R"yaml(
 name: tipping
 time: {duration: 5.0, dt: 0.001, log_every: 0.01}
 model: ")yaml" + model + R"yaml("
@@ -659,9 +698,13 @@ followers:
   EXPECT_LT(summary.simulated_time, 5.0);
 }
 
+// Bullet only: at 30 m/s a chassis goes 3 cm into the other in one physics step, and Bullet's
+// penetration recovery throws it up; ODE's box contacts push the two apart along the floor
+// (the run ends ok). What an engine makes of an impact at 9 times the top speed is the
+// engine's; the airborne fault itself is the shared code's (physics/rigid_plant.cc).
 TEST(BulletPlant, ARobotThrownOffTheGroundEndsTheRunAsUnstableAndKeepsTheLog) {
   // Launched at 30 m/s (far beyond its top speed) into a parked robot 1 m ahead.
-  const auto [summary, csv] = FaultyRun(R"yaml(
+  const auto [summary, csv] = FaultyRun("bullet", R"yaml(
 name: crash
 time: {duration: 2.0, dt: 0.001, log_every: 0.01}
 leader: {name: a, start: {x: 0, y: 0, v: 0, theta: 0}, path: {x: "0", y: "0"}}
@@ -673,9 +716,9 @@ followers:
   EXPECT_LT(summary.simulated_time, 0.2);
 }
 
-TEST(BulletPlant, ABodyStateThatGoesNonFiniteEndsTheRunAsUnstableAndKeepsTheLog) {
+TEST_P(PhysicsEngine, ABodyStateThatGoesNonFiniteEndsTheRunAsUnstableAndKeepsTheLog) {
   // 1e308 m/s² as a force on a 9 kg chassis overflows to infinity at t = 0.5 s.
-  const auto [summary, csv] = FaultyRun(R"yaml(
+  const auto [summary, csv] = FaultyRun(GetParam(), R"yaml(
 name: overflow
 time: {duration: 2.0, dt: 0.001, log_every: 0.01}
 physics: {disturbance: force}
@@ -685,7 +728,7 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0}}
 )yaml",
                                         "overflow");
-  ExpectFaultWithLogKept(summary, csv, "robot a (bullet): the body state went non-finite");
+  ExpectFaultWithLogKept(summary, csv, "robot a (" + GetParam() + "): the body state went non-finite");
   EXPECT_NEAR(summary.simulated_time, 0.5, 0.002);
 }
 
