@@ -670,12 +670,12 @@ PYBIND11_MODULE(_core, m) {
         py::dict outcome;
         outcome["status"] = RunStatusName(result.status);
         outcome["message"] = result.message;
-        outcome["ideal"] = RunDict(std::move(result.ideal), logs ? &ideal_columns : nullptr);
-        outcome["bullet"] = RunDict(std::move(result.bullet), logs ? &bullet_columns : nullptr);
+        outcome["ideal"] = RunDict(std::move(result.runs[0]), logs ? &ideal_columns : nullptr);
+        outcome["bullet"] = RunDict(std::move(result.runs[1]), logs ? &bullet_columns : nullptr);
         outcome["comparison_json"] =
-            ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary);
-        outcome["comparison_csv"] = result.comparison.csv;
-        outcome["differences"] = result.comparison.differences;
+            ComparisonJson(result.comparisons[0], result.runs[0].summary, result.runs[1].summary);
+        outcome["comparison_csv"] = result.comparisons[0].csv;
+        outcome["differences"] = result.comparisons[0].differences;
         return outcome;
       },
       py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"), py::arg("laws"));

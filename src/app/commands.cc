@@ -17,9 +17,9 @@
 #include "common/number_format.h"
 #include "common/output_file.h"
 #include "formation/formation_controller.h"
+#include "formation/laws.h"
 #include "formation_version.h"
 #include "render/frame_recorder.h"
-#include "formation/laws.h"
 #include "run/backends.h"
 #include "run/run_directory.h"
 #include "run/run_scene.h"
@@ -155,7 +155,8 @@ std::unique_ptr<FrameRecorder> RecordFrames(const Scene& scene, const FramesOpti
                                             DirectoryLock* claim) {
   *claim = ClaimForNewResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
   auto recorder = std::make_unique<FrameRecorder>(scene, SequenceOptions(frames, progress), label);
-  const std::string error = BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
+  const std::string error =
+      BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
   if (!error.empty()) throw InputError(error);
   return recorder;
 }
@@ -384,10 +385,11 @@ int CompareCommand(const CompareCommandOptions& options) {
   std::unique_ptr<ProgressBar> progress;
   CompareRequest request;
   request.scene = &scene;
+  request.backends = options.backends;
   request.out_dir = out.string();
   request.overwrite = options.force;
   request.started = [&](const std::string& backend, const std::vector<std::string>&) {
-    if (!options.quiet && backend == "ideal") PrintWarnings(scene);
+    if (!options.quiet && backend == options.backends.front()) PrintWarnings(scene);
     progress = std::make_unique<ProgressBar>(!options.quiet, scene.time.duration);
   };
   request.progress = [&](const std::string&, double fraction) { progress->Update(fraction); };
@@ -400,28 +402,61 @@ int CompareCommand(const CompareCommandOptions& options) {
   request.stop_requested = options.stop_requested;
   request.threads = ThreadsFor(options.threads);
   const CompareResult result = CompareScene(request);
-  const RunSummary* summaries[2] = {&result.ideal.summary, &result.bullet.summary};
-  const Comparison& comparison = result.comparison;
   if (!options.quiet) {
-    std::printf("%s: bullet against ideal, %ld samples\n", scene.name.c_str(), comparison.samples);
-    std::printf("  %-12s %-14s %12s %12s %12s %14s %14s\n", "robot", "law", "max dpos [m]",
-                "rms dpos [m]", "final dpos", "ideal |e| end", "bullet |e| end");
-    for (size_t i = 0; i < comparison.robots.size(); ++i) {
-      const RobotDeviation& d = comparison.robots[i];
-      std::printf("  %-12s %-14s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(),
-                  scene.robots[i].controller.law.c_str(), d.max_position,
-                  d.rms_position, d.final_position, summaries[0]->robots[i].final_error,
-                  summaries[1]->robots[i].final_error);
-    }
-    if (comparison.differences.empty()) {
-      std::printf("No qualitative difference: the same outcome on both backends.\n");
-    } else {
-      std::printf("Where physics departs from the ideal model:\n");
-      for (const std::string& sentence : comparison.differences) {
-        std::printf("  - %s\n", sentence.c_str());
+    const RunSummary& reference = result.runs[0].summary;
+    for (size_t k = 1; k < result.runs.size(); ++k) {
+      const Comparison& comparison = result.comparisons[k - 1];
+      const RunSummary& other = result.runs[k].summary;
+      const std::string& a = result.backends[0];
+      const std::string& b = result.backends[k];
+      std::printf("%s: %s against %s, %ld samples\n", scene.name.c_str(), b.c_str(), a.c_str(),
+                  comparison.samples);
+      std::printf("  %-12s %-14s %12s %12s %12s %14s %14s\n", "robot", "law", "max dpos [m]",
+                  "rms dpos [m]", "final dpos", (a + " |e| end").c_str(), (b + " |e| end").c_str());
+      for (size_t i = 0; i < comparison.robots.size(); ++i) {
+        const RobotDeviation& d = comparison.robots[i];
+        std::printf("  %-12s %-14s %12.4g %12.4g %12.4g %14.4g %14.4g\n", d.name.c_str(),
+                    scene.robots[i].controller.law.c_str(), d.max_position, d.rms_position,
+                    d.final_position, reference.robots[i].final_error, other.robots[i].final_error);
+      }
+      if (comparison.differences.empty()) {
+        std::printf("No qualitative difference: the same outcome under %s and %s.\n", a.c_str(),
+                    b.c_str());
+      } else {
+        std::printf("Where %s departs from %s:\n", b.c_str(), a.c_str());
+        for (const std::string& sentence : comparison.differences) {
+          std::printf("  - %s\n", sentence.c_str());
+        }
       }
     }
-    std::printf("wrote %s/{ideal,bullet,comparison.csv,comparison.json}\n", out.c_str());
+    const EngineComparison& engines = result.engines;
+    if (!engines.engines.empty()) {
+      std::printf("Engines (%s) against %s:\n", NameList(engines.engines).c_str(),
+                  result.backends[0].c_str());
+      if (engines.sentences.empty()) {
+        std::printf("  No engine departs in kind from %s.\n", result.backends[0].c_str());
+      }
+      for (const std::string& sentence : engines.sentences) {
+        std::printf("  - %s\n", sentence.c_str());
+      }
+      for (size_t k = 0; k < engines.between.size(); ++k) {
+        double max = 0.0, rms = 0.0;
+        for (const RobotDeviation& d : engines.between[k].robots) {
+          max = std::max(max, d.max_position);
+          rms = std::max(rms, d.rms_position);
+        }
+        std::printf("  %s against %s: robots up to %.4g m apart (largest RMS %.4g m)\n",
+                    engines.engines[k + 1].c_str(), engines.engines[0].c_str(), max, rms);
+      }
+    }
+    std::string written;
+    for (const std::string& backend : result.backends) written += backend + ",";
+    written += "comparison.csv,comparison.json";
+    for (size_t k = 2; k < result.backends.size(); ++k) {
+      written += ",comparison_" + result.backends[k] + ".{csv,json}";
+    }
+    if (!engines.engines.empty()) written += ",engines.json";
+    std::printf("wrote %s/{%s}\n", out.c_str(), written.c_str());
   }
   if (result.status == RunStatus::kWriteFailed) {
     std::fprintf(stderr, "formation: %s\n", result.message.c_str());
@@ -465,9 +500,7 @@ int RenderCommand(const RenderCommandOptions& options) {
   }
   DirectoryLock frames_claim;
   const std::unique_ptr<FrameRecorder> recording =
-      RecordFrames(scene, frames, !options.quiet,
-                   RunBackend(main_dir),
-                   &frames_claim);
+      RecordFrames(scene, frames, !options.quiet, RunBackend(main_dir), &frames_claim);
   FrameRecorder& recorder = *recording;
   const auto to_state = [](const LoggedSample& sample) {
     FrameState state;

@@ -59,6 +59,7 @@ int RunCommand(const RunCommandOptions& options);
 /// Options of `formation compare`.
 struct CompareCommandOptions {
   SceneOptions scene;
+  std::vector<std::string> backends = {"ideal", "bullet"};  ///< the first is the reference
   std::string out_dir;  ///< "" = runs/<scene file stem>_compare
   bool force = false;
   int threads = 0;  ///< as RunCommandOptions::threads
@@ -67,8 +68,9 @@ struct CompareCommandOptions {
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
-/// `formation compare`: runs the scene on both backends into DIR/ideal and DIR/bullet and
-/// writes comparison.csv and comparison.json, and prints a table.
+/// `formation compare`: runs the scene on each backend into DIR/<backend>, writes each one's
+/// comparison against the first (CompareScene) and prints a table per comparison and the
+/// engines' verdict.
 int CompareCommand(const CompareCommandOptions& options);
 
 /// Options of `formation render`.

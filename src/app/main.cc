@@ -176,12 +176,22 @@ int main(int argc, char** argv) {
   formation::CompareCommandOptions compare;
   CLI::App* compare_app = app.add_subcommand(
       "compare",
-      "Run a scene on both backends (ideal and bullet) and compare them: writes "
-      "DIR/ideal, DIR/bullet, comparison.csv and comparison.json, prints a table and, in plain "
-      "sentences, each way physics departs in kind from the ideal run (reversing, mirrored "
-      "slots, settling, collisions, faults, saturation, direction chatter).");
+      "Run a scene on two or more backends (by default ideal and bullet) and compare each with "
+      "the first: writes DIR/<backend> for each, comparison.csv and comparison.json (the "
+      "second against the first), comparison_<backend>.{csv,json} for any further one, prints "
+      "a table and, in plain sentences, each way physics departs in kind from the first run "
+      "(reversing, mirrored slots, settling, collisions, faults, saturation, direction "
+      "chatter). With two physics engines or more (--backends ideal,bullet,ode) it also says "
+      "which departures every engine shows (physics) and which only some do (the engine), "
+      "and writes engines.json.");
   add_scene_options(compare_app, &compare.scene);
   compare_app->footer(LawHelp());
+  compare_app
+      ->add_option("--backends", compare.backends,
+                   "Backends to run, comma-separated, the first the reference (" +
+                       formation::BackendNames() + ")")
+      ->delimiter(',')
+      ->capture_default_str();
   compare_app
       ->add_option("--out", compare.out_dir,
                    "Comparison directory (default: runs/<scene file stem>_compare)")

@@ -334,7 +334,6 @@ struct BulletPlant::Impl {
       if (in_contact) touching->push_back({a, b});
     }
   }
-
 };
 
 BulletPlant::BulletPlant(const Scene& scene, int cells)

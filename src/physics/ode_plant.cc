@@ -94,8 +94,8 @@ struct OdePlant::Impl {
     // A world of a few robots tests every pair of its geoms (ODE's simple space); a larger one
     // hashes them into a grid first.
     const size_t per_world = scene.robots.size() / static_cast<size_t>(world_count);
-    world->space = per_world <= kSimpleSpaceRobots ? dSimpleSpaceCreate(nullptr)
-                                                   : dHashSpaceCreate(nullptr);
+    world->space =
+        per_world <= kSimpleSpaceRobots ? dSimpleSpaceCreate(nullptr) : dHashSpaceCreate(nullptr);
     world->contacts = dJointGroupCreate(0);
     world->floor = dCreatePlane(nullptr, 0, 0, 1, 0);
     for (size_t k = 0; k < scene.obstacles.size(); ++k) {
@@ -122,8 +122,9 @@ struct OdePlant::Impl {
     const auto* tag_a = static_cast<const OdeGeomTag*>(dGeomGetData(a));
     const auto* tag_b = static_cast<const OdeGeomTag*>(dGeomGetData(b));
     if (tag_a->owner == tag_b->owner) return;  // a robot's own wheel and chassis
-    const int touching = AddOdeContacts(world.world, world.contacts, a, b,
-                                        tag_a->friction * tag_b->friction, !tag_a->wheel && !tag_b->wheel);
+    const int touching =
+        AddOdeContacts(world.world, world.contacts, a, b, tag_a->friction * tag_b->friction,
+                       !tag_a->wheel && !tag_b->wheel);
     if (touching > 0) world.touching->push_back({tag_a->owner, tag_b->owner});
   }
 };
@@ -228,13 +229,23 @@ BodyReading OdePlant::ReadBody(int index, double h) const {
   BodyReading reading;
   if (!slot.bodies) {  // the start, before the robot is in a world
     const OdeRobot::Pose pose = OdeRobot::PoseOf(model_of(index), slot.state);
-    reading = {pose.x,   pose.y,        pose.vx,         pose.vy,
-               pose.vz,  pose.yaw,      pose.yaw_rate,   pose.up_z,
-               pose.com_height, slot.state.targets[0], slot.state.targets[1], false};
+    reading = {pose.x,
+               pose.y,
+               pose.vx,
+               pose.vy,
+               pose.vz,
+               pose.yaw,
+               pose.yaw_rate,
+               pose.up_z,
+               pose.com_height,
+               slot.state.targets[0],
+               slot.state.targets[1],
+               false};
     return reading;
   }
   const OdeRobot& robot = *slot.bodies;
-  if (!impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]->error.empty()) {
+  if (!impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]
+           ->error.empty()) {
     // ODE gave up on the step: the bodies' state is not to be trusted.
     reading.com_height = std::numeric_limits<double>::quiet_NaN();
     return reading;

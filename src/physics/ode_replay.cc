@@ -25,8 +25,8 @@ class ReplayWorld {
     contacts_ = dJointGroupCreate(0);
     floor_ = dCreatePlane(nullptr, 0, 0, 1, 0);
     robot_ = std::make_unique<OdeRobot>(
-        world_, nullptr, nullptr, model, OdeStartState(model, drive.x0, drive.y0, drive.theta0, drive.v0),
-        &tag_, &tag_);
+        world_, nullptr, nullptr, model,
+        OdeStartState(model, drive.x0, drive.y0, drive.theta0, drive.v0), &tag_, &tag_);
   }
   ~ReplayWorld() {
     robot_.reset();

@@ -37,10 +37,10 @@ long TakeOdeMessages();
 
 /// One rigid body's state, enough to build it again in another world.
 struct OdeBodyState {
-  std::array<double, 3> position{};  ///< of the centre of mass [m]
+  std::array<double, 3> position{};            ///< of the centre of mass [m]
   std::array<double, 4> rotation{1, 0, 0, 0};  ///< quaternion (w, x, y, z)
-  std::array<double, 3> linear{};    ///< [m/s]
-  std::array<double, 3> angular{};   ///< [rad/s]
+  std::array<double, 3> linear{};              ///< [m/s]
+  std::array<double, 3> angular{};             ///< [rad/s]
 };
 
 /// A robot's state: chassis, left and right wheel, and the motors' targets [rad/s].

@@ -133,7 +133,8 @@ LoadedModels LoadAndCheckModels(const Scene& scene, const std::string& engine) {
   // along x, so that a large formation is checked in n log n, not n².
   std::vector<size_t> by_x(scene.robots.size());
   std::map<const RobotModel*, double> radius_of;  // footprint_radius() walks the whole mesh
-  for (const RobotModel* model : models.of_robot) radius_of.emplace(model, model->footprint_radius());
+  for (const RobotModel* model : models.of_robot)
+    radius_of.emplace(model, model->footprint_radius());
   std::vector<double> radius(scene.robots.size());
   double widest = 0.0;
   for (size_t i = 0; i < by_x.size(); ++i) {
@@ -401,8 +402,8 @@ void RigidBodyPlant::StepWorldAndRobots(int c, const Commands& commands,
     robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
     robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
     const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
-    robot.targets = TrackModel(robot.lag_model, model_rate, impl.states.v[i],
-                               impl.states.theta[i], *robot.model);
+    robot.targets = TrackModel(robot.lag_model, model_rate, impl.states.v[i], impl.states.theta[i],
+                               *robot.model);
     // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate: on
     // a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the same
     // rate offset. The wheel servos then resist both, within their torque limit.
@@ -583,12 +584,11 @@ std::vector<PlantRobotFacts> RigidBodyPlant::RobotFacts() const {
 std::string RigidBodyPlant::ReportJson() const {
   const Impl& impl = *impl_;
   const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
-  std::string json =
-      "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
-      ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
-      ", " + EngineJson() +
-      ", \"worlds\": " + std::to_string(impl.cell_count) +
-      ", \"world_moves\": " + std::to_string(impl.cell_moves) + ",\n    \"robots\": [";
+  std::string json = "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
+                     ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
+                     ", " + EngineJson() + ", \"worlds\": " + std::to_string(impl.cell_count) +
+                     ", \"world_moves\": " + std::to_string(impl.cell_moves) +
+                     ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {
     const RobotBody& robot = impl.robots[i];

@@ -29,9 +29,9 @@ struct LagModelState {
 
 /// Wheel speed targets for one physics step.
 struct WheelTargets {
-  double left = 0.0;        ///< [rad/s]
-  double right = 0.0;       ///< [rad/s]
-  bool saturated = false;   ///< a target was scaled down to the motor's speed limit
+  double left = 0.0;       ///< [rad/s]
+  double right = 0.0;      ///< [rad/s]
+  bool saturated = false;  ///< a target was scaled down to the motor's speed limit
 };
 
 /// Advances the lag model by h [s] under a held command and held disturbance, exactly.

@@ -10,8 +10,8 @@
 #include <functional>
 #include <string>
 
-#include "physics/rigid_plant.h"
 #include "physics/recorded_drive.h"
+#include "physics/rigid_plant.h"
 
 namespace formation {
 

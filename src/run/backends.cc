@@ -63,6 +63,7 @@ Backend RigidBodyBackend(const std::string& name, const std::string& description
   Backend backend;
   backend.name = name;
   backend.description = description;
+  backend.physics_engine = true;
   backend.log_bytes_per_row = 450.0;  // trajectory.csv ~190 + tracker.csv ~210
   backend.log_files = {"tracker.csv"};
   backend.build = [](const Scene& scene) {
@@ -71,8 +72,7 @@ Backend RigidBodyBackend(const std::string& name, const std::string& description
     BuiltPlant built;
     built.open_logs = [&scene, rigid](const std::string& directory) {
       std::vector<std::unique_ptr<TrajectorySink>> logs;
-      logs.push_back(
-          std::make_unique<TrackerCsvWriter>(scene, *rigid, directory + "/tracker.csv"));
+      logs.push_back(std::make_unique<TrackerCsvWriter>(scene, *rigid, directory + "/tracker.csv"));
       return logs;
     };
     built.memory_logs = [rigid] {

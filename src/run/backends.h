@@ -28,6 +28,8 @@ struct BuiltPlant {
 struct Backend {
   std::string name;         ///< "ideal", "bullet": the --backend value and summary.json's backend
   std::string description;  ///< one line for --help
+  /// A rigid-body physics engine: comparisons say which departures all engines show.
+  bool physics_engine = false;
   /// Bytes of logs per robot and logged sample (trajectory.csv and its own logs), measured on
   /// the shipped scenes and rounded up: for refusing runs whose logs cannot fit on the disk.
   double log_bytes_per_row = 0.0;

@@ -1,11 +1,13 @@
 #include "run/run_scene.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "common/output_file.h"
 #include "formation/formation_controller.h"
 #include "run/backends.h"
@@ -69,8 +71,7 @@ struct Prepared {
 };
 
 Prepared Prepare(const Scene& scene, const std::string& backend_name, const fs::path& out,
-                 RunOutputs outputs, int threads,
-                 const std::map<std::string, LawFactory>& laws) {
+                 RunOutputs outputs, int threads, const std::map<std::string, LawFactory>& laws) {
   if (threads < 1 || threads > kMaxThreads) {
     throw InputError("threads = " + std::to_string(threads) + ": must be in [1, " +
                      std::to_string(kMaxThreads) + "]");
@@ -229,8 +230,8 @@ SteppedRun::SteppedRun(const RunRequest& request) {
   FORMATION_DEMAND(request.scene != nullptr);
   const Scene& scene = *request.scene;
   const fs::path out = request.out_dir;
-  Prepared prepared = Prepare(scene, request.backend, out, request.outputs, request.threads,
-                              request.laws);
+  Prepared prepared =
+      Prepare(scene, request.backend, out, request.outputs, request.threads, request.laws);
   const ExecuteOptions options = OptionsOf(request);
   DirectoryLock claim;
   if (!out.empty()) claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, options.existing);
@@ -280,10 +281,24 @@ CompareResult CompareScene(const CompareRequest& request) {
   FORMATION_DEMAND(request.scene != nullptr);
   const Scene& scene = *request.scene;
   const fs::path out = request.out_dir;
-  const char* names[2] = {"ideal", "bullet"};
-  // Both plants first: a bad model or overlapping starts fail before anything runs.
-  Prepared prepared[2];
-  for (int b = 0; b < 2; ++b) {
+  const std::vector<std::string>& names = request.backends;
+  if (names.size() < 2) {
+    throw InputError(
+        "--backends: a comparison needs two backends or more (the first is the "
+        "reference); available: " +
+        BackendNames());
+  }
+  for (size_t b = 0; b < names.size(); ++b) {
+    FindBackend(names[b], "--backends");
+    if (std::find(names.begin(), names.begin() + static_cast<long>(b), names[b]) !=
+        names.begin() + static_cast<long>(b)) {
+      throw InputError("--backends: " + Quoted(names[b]) + " is listed twice");
+    }
+  }
+  const size_t count = names.size();
+  // Every plant first: a bad model or overlapping starts fail before anything runs.
+  std::vector<Prepared> prepared(count);
+  for (size_t b = 0; b < count; ++b) {
     prepared[b] = Prepare(scene, names[b], out.empty() ? out : out / names[b], request.outputs,
                           request.threads, request.laws);
   }
@@ -296,9 +311,10 @@ CompareResult CompareScene(const CompareRequest& request) {
   }
 
   CompareResult result;
-  RecordingSink records[2];
-  RunResult* runs[2] = {&result.ideal, &result.bullet};
-  for (int b = 0; b < 2; ++b) {
+  result.backends = names;
+  result.runs.resize(count);
+  std::vector<RecordingSink> records(count);
+  for (size_t b = 0; b < count; ++b) {
     const std::string backend = names[b];
     std::vector<TrajectorySink*> sinks = {&records[b]};
     if (const auto extra = request.sinks.find(backend); extra != request.sinks.end()) {
@@ -316,24 +332,50 @@ CompareResult CompareScene(const CompareRequest& request) {
     };
     options.stop_requested = request.stop_requested;
     options.threads = request.threads;
-    *runs[b] = Execute(scene, std::move(prepared[b]), out.empty() ? out : out / backend, options);
-    if (request.finished) request.finished(backend, *runs[b]);
+    result.runs[b] =
+        Execute(scene, std::move(prepared[b]), out.empty() ? out : out / backend, options);
+    if (request.finished) request.finished(backend, result.runs[b]);
   }
-  result.comparison =
-      CompareRuns(scene, records[0], records[1], result.ideal.summary, result.bullet.summary);
-  for (const RunResult* run : runs) {
-    if (result.status == RunStatus::kOk && run->summary.status != RunStatus::kOk) {
-      result.status = run->summary.status;
-      result.message = run->summary.message;
+  std::vector<std::string> engines;
+  std::vector<size_t> engine_runs;
+  for (size_t b = 1; b < count; ++b) {
+    result.comparisons.push_back(
+        CompareRuns(scene, records[0], records[b], result.runs[0].summary, result.runs[b].summary));
+    if (FindBackend(names[b], "--backends").physics_engine) {
+      engines.push_back(names[b]);
+      engine_runs.push_back(b);
+    }
+  }
+  if (engines.size() >= 2) {
+    std::vector<const Comparison*> against;
+    std::vector<Comparison> between;
+    for (size_t e = 0; e < engines.size(); ++e) {
+      against.push_back(&result.comparisons[engine_runs[e] - 1]);
+      if (e == 0) continue;
+      between.push_back(CompareRuns(scene, records[engine_runs[0]], records[engine_runs[e]],
+                                    result.runs[engine_runs[0]].summary,
+                                    result.runs[engine_runs[e]].summary));
+    }
+    result.engines = CompareEngines(engines, against, std::move(between));
+  }
+  for (const RunResult& run : result.runs) {
+    if (result.status == RunStatus::kOk && run.summary.status != RunStatus::kOk) {
+      result.status = run.summary.status;
+      result.message = run.summary.message;
     }
   }
   if (!out.empty()) {
-    std::vector<std::pair<const char*, std::string>> files = {
-        {"comparison.json",
-         ComparisonJson(result.comparison, result.ideal.summary, result.bullet.summary)}};
-    // comparison.csv is a log (a row per robot and sample), written with the other logs.
-    if (request.outputs == RunOutputs::kLogs)
-      files.emplace_back("comparison.csv", result.comparison.csv);
+    std::vector<std::pair<std::string, std::string>> files;
+    for (size_t b = 1; b < count; ++b) {
+      const Comparison& comparison = result.comparisons[b - 1];
+      const std::string stem = b == 1 ? "comparison" : "comparison_" + names[b];
+      files.emplace_back(stem + ".json", ComparisonJson(comparison, result.runs[0].summary,
+                                                        result.runs[b].summary));
+      // comparison.csv is a log (a row per robot and sample), written with the other logs.
+      if (request.outputs == RunOutputs::kLogs) files.emplace_back(stem + ".csv", comparison.csv);
+    }
+    if (!result.engines.engines.empty())
+      files.emplace_back("engines.json", EnginesJson(result.engines));
     bool written = true;
     for (const auto& [name, text] : files) {
       const std::string error = WriteFileAtomically((out / name).string(), text);

@@ -112,9 +112,11 @@ class SteppedRun {
 /// an out_dir that already holds a run (without overwrite).
 RunResult RunScene(const RunRequest& request);
 
-/// Both backends on one scene, and how they differ.
+/// Backends on one scene, and how each differs from the first.
 struct CompareRequest {
   const Scene* scene = nullptr;  ///< must outlive the call
+  /// Two or more, each once; the first is the reference the others are compared against.
+  std::vector<std::string> backends = {"ideal", "bullet"};
   std::string out_dir;           ///< "" = nothing is written
   RunOutputs outputs = RunOutputs::kLogs;
   bool overwrite = false;  ///< replace a comparison already in out_dir
@@ -131,16 +133,23 @@ struct CompareRequest {
 };
 
 struct CompareResult {
-  RunResult ideal;
-  RunResult bullet;
-  Comparison comparison;
+  std::vector<std::string> backends;  ///< as requested
+  std::vector<RunResult> runs;        ///< per backend
+  /// comparisons[k - 1]: runs[k] against runs[0].
+  std::vector<Comparison> comparisons;
+  /// When two or more backends after the first are physics engines: which departures from the
+  /// reference each shows. Empty engines otherwise.
+  EngineComparison engines;
   RunStatus status = RunStatus::kOk;  ///< the first run's status that is not ok, or the
                                       ///< writing of the comparison's files
   std::string message;                ///< why, when status is not ok
 };
 
-/// Runs request.scene on the ideal and the bullet backend and compares them. Throws
-/// InputError like RunScene, before either run starts.
+/// Runs request.scene on each of request.backends into out_dir/<backend>, and writes each
+/// backend's comparison against the first: comparison.{json,csv} for the second,
+/// comparison_<backend>.{json,csv} for any further one, and engines.json when two or more
+/// physics engines ran. Throws InputError like RunScene (and for a backends list of fewer
+/// than two, unknown or repeated ones), before any run starts.
 CompareResult CompareScene(const CompareRequest& request);
 
 }  // namespace formation

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/error.h"
 #include "common/number_format.h"
 
 namespace formation {
@@ -49,10 +50,18 @@ std::string Describe(Side side) {
 
 // `*mode_differences` counts the sentences that say the formation ended in another mode
 // (reversing on one backend only, another side of the robot followed, settling on one only).
+// `*kinds` gets, per sentence, what run b does that run a does not, without backend names
+// ("f2 reverses"), or "" for a sentence about run a alone: the key CompareEngines matches.
 std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
                                      const RecordingSink& b, const RunSummary& sa,
-                                     const RunSummary& sb, long* mode_differences) {
+                                     const RunSummary& sb, long* mode_differences,
+                                     std::vector<std::string>* kinds) {
   std::vector<std::string> sentences;
+  // Every push_back below is followed by its kind; a sentence without one is about run a.
+  const auto kind = [&](const std::string& what) {
+    kinds->resize(sentences.size() - 1);
+    kinds->push_back(what);
+  };
   const std::string& na = sa.backend;
   const std::string& nb = sb.backend;
   // A fault first: it explains everything after it.
@@ -60,6 +69,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     if (s->status != RunStatus::kOk) {
       sentences.push_back("The " + s->backend + " run ended " + RunStatusName(s->status) +
                           " at t = " + Seconds(s->simulated_time) + ": " + s->message);
+      if (s == &sb) kind(std::string("the run ends ") + RunStatusName(s->status));
     }
   }
   const size_t robots = std::min(sa.robots.size(), sb.robots.size());
@@ -71,6 +81,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       sentences.push_back(ra.name + " drives backwards " + Percent(rb.backwards_fraction) +
                           " of the run under " + nb + ", " + Percent(ra.backwards_fraction) +
                           " under " + na + ".");
+      kind(ra.name + (rb.backwards_fraction > kMostly ? " reverses" : " does not reverse"));
     }
   }
   // Mirrored slots: at the last sample both runs reached.
@@ -101,6 +112,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
           (settled ? " ends on the mirrored side of " : " ends on another side of ") +
           scene.robots[l].name + " (" + Describe(side_b) + " in its direction of travel under " +
           nb + ", " + Describe(side_a) + " under " + na + unsettled + ").");
+      kind(scene.robots[i].name + " ends on another side of " + scene.robots[l].name);
     }
   }
   for (size_t i = 0; i < robots; ++i) {
@@ -117,6 +129,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       sentences.push_back(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
                           Seconds(settled.settling_time) + ") but not under " + no + " (" + error +
                           " m from it at the end).");
+      kind(ra.name + (ra.settling_time < 0 ? " settles" : " does not settle"));
     }
     for (const RobotMetrics* r : {&ra, &rb}) {
       const std::string& name = r == &ra ? na : nb;
@@ -124,6 +137,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
         sentences.push_back(r->name + "'s wheel motors are at their speed or torque limit " +
                             Percent(r->plant.saturated_fraction) + " of the run under " + name +
                             ": the robot, not the law, shapes its motion then.");
+        if (r == &rb) kind(r->name + "'s wheel motors saturate");
       }
     }
     if (ra.vbar_chatter != rb.vbar_chatter) {
@@ -134,6 +148,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
                           " times, more than " + std::to_string(kChatterFlipsPerSecond) +
                           " within a second (" + std::to_string(calm.vbar_sign_flips) +
                           " flips under " + (ra.vbar_chatter ? nb : na) + ").");
+      if (rb.vbar_chatter) kind(ra.name + "'s direction chatters");
     }
   }
   // Obstacles: bodies hit them under physics; the ideal model's footprints pass through.
@@ -155,6 +170,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     std::string sentence = sa.robots[i].name;
     for (size_t p = 0; p < parts.size(); ++p) sentence += (p ? "; " : " ") + parts[p];
     sentences.push_back(sentence + ".");
+    if (sb.robots[i].plant.obstacle_collisions > 0) kind(sa.robots[i].name + " hits obstacles");
   }
   // Collisions: the ideal model has no contact at all.
   for (const RunSummary* s : {&sa, &sb}) {
@@ -172,7 +188,9 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     sentences.push_back("Robots collide " + Times(count / 2) + " under " + s->backend +
                         " (first at t = " + Seconds(first) +
                         "; robots involved: " + NameList(involved, 6) + ").");
+    if (s == &sb) kind("robots collide");
   }
+  kinds->resize(sentences.size());
   return sentences;
 }
 
@@ -219,8 +237,8 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
     comparison.robots[i].rms_position =
         samples ? std::sqrt(squared[i] / static_cast<double>(samples)) : 0.0;
   }
-  comparison.differences =
-      Differences(scene, a, b, summary_a, summary_b, &comparison.mode_differences);
+  comparison.differences = Differences(scene, a, b, summary_a, summary_b,
+                                       &comparison.mode_differences, &comparison.kinds);
   return comparison;
 }
 
@@ -268,6 +286,89 @@ std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, co
     json += std::string(i ? "," : "") + "\n    " + JsonString(comparison.differences[i]);
   }
   return json + (comparison.differences.empty() ? "]\n}\n" : "\n  ]\n}\n");
+}
+
+}  // namespace formation
+
+namespace formation {
+
+EngineComparison CompareEngines(const std::vector<std::string>& engines,
+                                const std::vector<const Comparison*>& against_reference,
+                                std::vector<Comparison> between) {
+  FORMATION_DEMAND(engines.size() == against_reference.size() && engines.size() >= 2);
+  EngineComparison result;
+  result.engines = engines;
+  result.between = std::move(between);
+  // Each departure in the order it first appears, with the engines that show it.
+  std::vector<std::pair<std::string, std::vector<bool>>> departures;
+  for (size_t e = 0; e < engines.size(); ++e) {
+    for (const std::string& kind : against_reference[e]->kinds) {
+      if (kind.empty()) continue;
+      auto it = std::find_if(departures.begin(), departures.end(),
+                             [&kind](const auto& d) { return d.first == kind; });
+      if (it == departures.end()) {
+        departures.push_back({kind, std::vector<bool>(engines.size(), false)});
+        it = departures.end() - 1;
+      }
+      it->second[e] = true;
+    }
+  }
+  // "bullet", "bullet and ode", "bullet, mujoco and ode".
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (size_t i = 0; i < names.size(); ++i) {
+      text += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+    }
+    return text;
+  };
+  const auto capitalised = [](std::string text) {
+    if (!text.empty() && text[0] >= 'a' && text[0] <= 'z')
+      text[0] = static_cast<char>(text[0] - 'a' + 'A');
+    return text;
+  };
+  for (const auto& [kind, shown] : departures) {
+    std::vector<std::string> with, without;
+    for (size_t e = 0; e < engines.size(); ++e) (shown[e] ? with : without).push_back(engines[e]);
+    if (without.empty()) {
+      result.sentences.push_back(capitalised(kind) + " under " + listed(with) +
+                                 ": a departure of the physics, not of one engine.");
+    } else {
+      ++result.engine_dependent;
+      result.sentences.push_back(capitalised(kind) + " under " + listed(with) + " but not under " +
+                                 listed(without) + ": this departure depends on the engine.");
+    }
+  }
+  return result;
+}
+
+std::string EnginesJson(const EngineComparison& engines) {
+  const auto number = [](double value) {
+    return std::isfinite(value) ? FormatNumber(value) : std::string("null");
+  };
+  std::string json = "{\n  \"engines\": [";
+  for (size_t e = 0; e < engines.engines.size(); ++e) {
+    json += std::string(e ? ", " : "") + JsonString(engines.engines[e]);
+  }
+  json += "],\n  \"engine_dependent\": " + std::to_string(engines.engine_dependent) +
+          ",\n  \"sentences\": [";
+  for (size_t i = 0; i < engines.sentences.size(); ++i) {
+    json += std::string(i ? "," : "") + "\n    " + JsonString(engines.sentences[i]);
+  }
+  json += std::string(engines.sentences.empty() ? "" : "\n  ") + "],\n  \"between\": [";
+  for (size_t k = 0; k < engines.between.size(); ++k) {
+    const Comparison& c = engines.between[k];
+    json += std::string(k ? "," : "") + "\n    {\"first\": " + JsonString(engines.engines[0]) +
+            ", \"second\": " + JsonString(engines.engines[k + 1]) + ", \"robots\": [";
+    for (size_t i = 0; i < c.robots.size(); ++i) {
+      const RobotDeviation& d = c.robots[i];
+      json += std::string(i ? ", " : "") + "{\"name\": " + JsonString(d.name) +
+              ", \"max_position_deviation\": " + number(d.max_position) +
+              ", \"rms_position_deviation\": " + number(d.rms_position) +
+              ", \"final_position_deviation\": " + number(d.final_position) + "}";
+    }
+    json += "]}";
+  }
+  return json + (engines.between.empty() ? "]\n}\n" : "\n  ]\n}\n");
 }
 
 }  // namespace formation

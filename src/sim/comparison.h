@@ -46,6 +46,9 @@ struct Comparison {
   /// on one backend only, a follower on another side of the robot it follows, a robot settling
   /// on one backend only. The others (faults, saturation, chatter, collisions) are about how.
   long mode_differences = 0;
+  /// Per sentence of `differences`, what run b does that run a does not, in words without
+  /// backend names ("f2 reverses", "robots collide"); "" for a sentence about run a alone.
+  std::vector<std::string> kinds;
   bool has_obstacles = false;  ///< the scene has obstacles: report contacts with them
 };
 
@@ -53,6 +56,28 @@ struct Comparison {
 /// summaries.
 Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const RecordingSink& b,
                        const RunSummary& summary_a, const RunSummary& summary_b);
+
+/// Which departures from the reference are physics and which are one engine's: `engines`
+/// (two or more physics backends) each compared against the same reference run.
+struct EngineComparison {
+  std::vector<std::string> engines;
+  /// A departure every engine shows ("f2 reverses under bullet and ode: physics, not one
+  /// engine") or only some show ("f2 reverses under bullet but not under ode: this departure
+  /// depends on the engine"), in the order they first appear.
+  std::vector<std::string> sentences;
+  long engine_dependent = 0;  ///< how many of them only some engines show
+  /// Each engine after the first against the first: how far their robots are apart.
+  std::vector<Comparison> between;
+};
+
+/// `against_reference[k]` is engine k's run compared against the reference, `between[k - 1]`
+/// engine k's against engine 0's.
+EngineComparison CompareEngines(const std::vector<std::string>& engines,
+                                const std::vector<const Comparison*>& against_reference,
+                                std::vector<Comparison> between);
+
+/// engines.json: the sentences and the engines' deviations from the first engine.
+std::string EnginesJson(const EngineComparison& engines);
 
 /// comparison.json: the deviations and both runs' summaries side by side.
 std::string ComparisonJson(const Comparison& comparison, const RunSummary& a, const RunSummary& b);

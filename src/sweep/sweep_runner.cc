@@ -140,17 +140,17 @@ RunRowValues RunRow(const RunSummary& summary) {
 RunRowValues CompareRow(const CompareResult& result) {
   RunRowValues row;
   row.status = RunStatusName(result.status);
-  row.steps = std::min(result.ideal.summary.steps, result.bullet.summary.steps);
+  row.steps = std::min(result.runs[0].summary.steps, result.runs[1].summary.steps);
   row.message = result.message;
   std::fill(std::begin(row.metrics), std::end(row.metrics), NAN);
   double max_final = 0, max_position = 0;
-  for (const RobotDeviation& d : result.comparison.robots) {
+  for (const RobotDeviation& d : result.comparisons[0].robots) {
     max_final = std::max(max_final, d.final_position);
     max_position = std::max(max_position, d.max_position);
   }
   row.metrics[6] = max_final, row.metrics[7] = max_position;
-  row.metrics[8] = static_cast<double>(result.comparison.differences.size());
-  row.metrics[9] = static_cast<double>(result.comparison.mode_differences);
+  row.metrics[8] = static_cast<double>(result.comparisons[0].differences.size());
+  row.metrics[9] = static_cast<double>(result.comparisons[0].mode_differences);
   return row;
 }
 
@@ -215,11 +215,11 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
       request.stop_requested = stop_requested;
       request.laws = laws;
       const CompareResult result = CompareScene(request);
-      add("ideal", RunRow(result.ideal.summary));
-      add("bullet", RunRow(result.bullet.summary));
+      add("ideal", RunRow(result.runs[0].summary));
+      add("bullet", RunRow(result.runs[1].summary));
       add("compare", CompareRow(result));
-      timing("ideal", result.ideal.summary);
-      timing("bullet", result.bullet.summary);
+      timing("ideal", result.runs[0].summary);
+      timing("bullet", result.runs[1].summary);
     } else {
       for (const std::string& backend : sweep.backends) {
         RunRequest request;

@@ -1,6 +1,3 @@
-#include "physics/bullet_plant.h"
-#include "physics/ode_plant.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +8,8 @@
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
 #include "model/robot_model.h"
+#include "physics/bullet_plant.h"
+#include "physics/ode_plant.h"
 #include "physics/wheel_replay.h"
 #include "plant/ideal_plant.h"
 #include "run/run_scene.h"
@@ -102,14 +101,14 @@ class PhysicsEngine : public ::testing::TestWithParam<std::string> {
 };
 
 INSTANTIATE_TEST_SUITE_P(Engines, PhysicsEngine, ::testing::Values("bullet", "ode"),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const ::testing::TestParamInfo<std::string>& engine) {
+                           return engine.param;
                          });
 
 TEST_P(PhysicsEngine, SpeedStepsFollowTheLagModel) {
   for (const auto& [target, bound] : {std::pair{0.5, kSpeedStepHalf}, {1.0, kSpeedStepOne}}) {
     const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots());
-  RigidBodyPlant& plant = *plant_owned;
+    RigidBodyPlant& plant = *plant_owned;
     const StepResponse response = Respond(plant, Hold(target, 0.0), false);
     EXPECT_LT(response.rms, bound * target) << "step to " << target << " m/s";
     // The lag model's own V after 2 s is target·(1 − e^−20): the body got there too.
@@ -131,7 +130,8 @@ TEST_P(PhysicsEngine, HeadingStepAtRestTurnsInPlace) {
 }
 
 TEST_P(PhysicsEngine, HeadingStepWhileDrivingFollowsTheLagModel) {
-  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
+  const std::unique_ptr<RigidBodyPlant> plant_owned =
+      MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"));
   RigidBodyPlant& plant = *plant_owned;
   const StepResponse response = Respond(plant, Hold(1.0, 0.5), true);
   EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "rms " << response.rms;
@@ -144,7 +144,8 @@ TEST_P(PhysicsEngine, HeadingStepWhileDrivingFollowsTheLagModel) {
 TEST_P(PhysicsEngine, HardTurnAtTopSpeedDoesNotTip) {
   // 3 m/s and a −2 rad heading step: the old default robot (COM 13 cm up, friction 1.2) rolled
   // over at 0.63 s. The robot slides instead: half-track / COM height 2.1 > friction 0.9.
-  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 3, theta: 0}"));
+  const std::unique_ptr<RigidBodyPlant> plant_owned =
+      MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 3, theta: 0}"));
   RigidBodyPlant& plant = *plant_owned;
   for (long k = 0; k < 2000; ++k) {
     plant.Advance(Hold(3.0, -2.0), static_cast<double>(k) * 0.001, 0.001);
@@ -154,7 +155,8 @@ TEST_P(PhysicsEngine, HardTurnAtTopSpeedDoesNotTip) {
 }
 
 // Drives both backends with the same commands; returns the final position gap and distance.
-void DriveBoth(const std::string& engine, const Scene& scene, double turn_rate, double* gap, double* travelled) {
+void DriveBoth(const std::string& engine, const Scene& scene, double turn_rate, double* gap,
+               double* travelled) {
   const std::unique_ptr<RigidBodyPlant> bullet_owned = MakePlant(engine, scene);
   RigidBodyPlant& bullet = *bullet_owned;
   IdealPlant ideal(scene);
@@ -175,7 +177,8 @@ void DriveBoth(const std::string& engine, const Scene& scene, double turn_rate, 
 
 TEST_P(PhysicsEngine, StraightDriveMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(GetParam(), TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0, &gap,
+  DriveBoth(GetParam(),
+            TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.0, &gap,
             &travelled);
   EXPECT_GT(travelled, 4.9);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
@@ -183,7 +186,8 @@ TEST_P(PhysicsEngine, StraightDriveMatchesUnicycleKinematics) {
 
 TEST_P(PhysicsEngine, ConstantCurvatureTurnMatchesUnicycleKinematics) {
   double gap = 0, travelled = 0;
-  DriveBoth(GetParam(), TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
+  DriveBoth(GetParam(),
+            TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}"), 0.5, &gap,
             &travelled);
   EXPECT_LT(gap, kKinematicsRelative * travelled) << "gap " << gap;
 }
@@ -193,9 +197,9 @@ TEST_P(PhysicsEngine, ConstantCurvatureTurnMatchesUnicycleKinematics) {
 void ExpectTheBodyGoesWhereItsWheelTargetsSay(const std::string& engine, double dt) {
   const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
   for (const ReplayDrive& drive : ReplayDrives()) {
-    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, 
-        TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}", dt));
-  RigidBodyPlant& plant = *plant_owned;
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(
+        engine, TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 1, theta: 0}", dt));
+    RigidBodyPlant& plant = *plant_owned;
     ASSERT_DOUBLE_EQ(plant.physics_rate() * dt, 1.0);
     const ReplayGap gap =
         DriveAndReplay(plant, model, 1.0, drive.heading, dt, std::lround(12.0 / dt));
@@ -220,16 +224,17 @@ TEST_P(PhysicsEngine, AtTheLowestAutomaticRateTheBodyStillFollowsTheLagModelAndI
   {
     const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(
         TwoRobots("{x: -10, y: 10, v: 0, theta: 0}", "{x: 0, y: 0, v: 0, theta: 0}", kDt));
-  RigidBodyPlant& plant = *plant_owned;
+    RigidBodyPlant& plant = *plant_owned;
     EXPECT_DOUBLE_EQ(plant.physics_rate(), 100.0);
     const StepResponse response = Respond(plant, Hold(1.0, 0.0), false, kDt);
     EXPECT_LT(response.rms, kSpeedStepOne) << "speed step, rms " << response.rms;
     EXPECT_NEAR(plant.states().v[0], 1.0, 0.01);
   }
   for (const double v0 : {0.0, 1.0}) {
-    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}",
-                                "{x: 0, y: 0, v: " + FormatNumber(v0) + ", theta: 0}", kDt));
-  RigidBodyPlant& plant = *plant_owned;
+    const std::unique_ptr<RigidBodyPlant> plant_owned =
+        MakePlant(TwoRobots("{x: -10, y: 10, v: 0, theta: 0}",
+                            "{x: 0, y: 0, v: " + FormatNumber(v0) + ", theta: 0}", kDt));
+    RigidBodyPlant& plant = *plant_owned;
     const StepResponse response = Respond(plant, Hold(v0, 0.5), true, kDt);
     EXPECT_LT(response.rms, kHeadingStepSmall * 0.5) << "heading step at " << v0 << " m/s";
     EXPECT_NEAR(plant.states().theta[0], 0.5, 0.005);
@@ -280,7 +285,8 @@ TEST_P(PhysicsEngine, RobotsDrivenAtEachOtherDoNotPassThrough) {
 }
 
 // Robots in different worlds must not be able to touch: their footprints are apart.
-void ExpectWorldsApart(const RigidBodyPlant& plant, const std::vector<double>& footprint, double t) {
+void ExpectWorldsApart(const RigidBodyPlant& plant, const std::vector<double>& footprint,
+                       double t) {
   const RobotStates& states = plant.states();
   for (size_t i = 0; i < footprint.size(); ++i) {
     for (size_t j = i + 1; j < footprint.size(); ++j) {
@@ -371,7 +377,7 @@ TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
   std::vector<double> first;
   for (const int cells : {1, 0}) {
     const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, cells);
-  RigidBodyPlant& plant = *plant_owned;
+    RigidBodyPlant& plant = *plant_owned;
     WorldsApartCheck check(plant, std::vector<double>(40, footprint));
     RunOptions options;
     options.sink = &check;
@@ -409,7 +415,8 @@ TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
 // `scene` under Bullet on each of `thread_counts` (the first is the reference): its logs and
 // summary the same bytes on every count. Returns the reference's summary.json, whose
 // trajectory must hold more than `min_trajectory` bytes.
-std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, const Scene& scene, const std::string& name,
+std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, const Scene& scene,
+                                                 const std::string& name,
                                                  std::initializer_list<int> thread_counts,
                                                  size_t min_trajectory) {
   std::string trajectory, tracker, summary;
@@ -439,8 +446,8 @@ std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, cons
 
 TEST_P(PhysicsEngine, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
   const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
-  const std::string summary =
-      ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "bullet_threads", {1, 2, 4}, 1000000u);
+  const std::string summary = ExpectTheSameBytesOnEveryThreadCount(
+      GetParam(), scene, "bullet_threads", {1, 2, 4}, 1000000u);
   // The crowd collides, and robots change worlds as they meet and part.
   EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
@@ -462,8 +469,8 @@ TEST_P(PhysicsEngine, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAn
       "    - cylinder: {center: [-3.0, 0.0], radius: 0.15, height: 0.5}\n"
       "    - box: {center: [-1.0, 0.0], size: [0.2, 0.2, 0.4], yaw: 0.4}\n";
   const Scene scene = ParseScene(yaml, "crossing.yaml");
-  const std::string summary =
-      ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "bullet_perceiving", {1, 2, 3}, 100000u);
+  const std::string summary = ExpectTheSameBytesOnEveryThreadCount(
+      GetParam(), scene, "bullet_perceiving", {1, 2, 3}, 100000u);
   EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
   EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
@@ -471,11 +478,12 @@ TEST_P(PhysicsEngine, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAn
 
 TEST_P(PhysicsEngine, OverlappingStartsAreRefused) {
   try {
-    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(TwoRobots("{x: 0.3, y: 0, v: 0, theta: 0}"));
-  RigidBodyPlant& plant = *plant_owned;
+    MakePlant(TwoRobots("{x: 0.3, y: 0, v: 0, theta: 0}"));
     FAIL();
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("would overlap"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("would overlap under --backend " + GetParam()),
+              std::string::npos)
+        << error.what();
   }
 }
 
@@ -596,7 +604,8 @@ TEST_P(PhysicsEngine, LimitedPaperSceneWithHysteresisConvergesOnTheIdealRunsSide
 
 // A robot held at Vc = 0, θc = 0 under constant disturbances w_v = `w` [m/s²], w_θ = 0.5 rad/s
 // applied where `where` says; its (V, θ) after 2 s.
-std::pair<double, double> HeldUnderDisturbance(const std::string& engine, const std::string& where, double w) {
+std::pair<double, double> HeldUnderDisturbance(const std::string& engine, const std::string& where,
+                                               double w) {
   const Scene scene = ParseScene(R"yaml(
 name: disturbed
 time: {duration: 5.0, dt: 0.001, log_every: 0.01}
@@ -643,7 +652,8 @@ TEST_P(PhysicsEngine, DisturbanceForceBeyondTractionPushesTheBody) {
 }
 
 // A run of `scene` on Bullet that must end in a fault: its summary, and the log it kept.
-std::pair<RunSummary, std::string> FaultyRun(const std::string& engine, const std::string& yaml, const std::string& name) {
+std::pair<RunSummary, std::string> FaultyRun(const std::string& engine, const std::string& yaml,
+                                             const std::string& name) {
   const Scene scene = ParseScene(yaml, name);
   const FormationController controller(scene);
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, scene);
@@ -728,7 +738,8 @@ followers:
   - {name: b, distance: 1, angle: 0, start: {x: -1, y: 0}}
 )yaml",
                                         "overflow");
-  ExpectFaultWithLogKept(summary, csv, "robot a (" + GetParam() + "): the body state went non-finite");
+  ExpectFaultWithLogKept(summary, csv,
+                         "robot a (" + GetParam() + "): the body state went non-finite");
   EXPECT_NEAR(summary.simulated_time, 0.5, 0.002);
 }
 

@@ -128,12 +128,12 @@ TEST(CompareScene, InMemoryComparesBothBackends) {
   request.scene = &scene;
   const CompareResult result = CompareScene(request);
   ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
-  EXPECT_EQ(result.ideal.summary.backend, "ideal");
-  EXPECT_EQ(result.bullet.summary.backend, "bullet");
-  EXPECT_EQ(result.comparison.robots.size(), 4u);
-  EXPECT_EQ(result.comparison.samples, 101);
+  EXPECT_EQ(result.runs[0].summary.backend, "ideal");
+  EXPECT_EQ(result.runs[1].summary.backend, "bullet");
+  EXPECT_EQ(result.comparisons[0].robots.size(), 4u);
+  EXPECT_EQ(result.comparisons[0].samples, 101);
   // Physics starts where the ideal model starts and then departs from it.
-  EXPECT_GT(result.comparison.robots[0].max_position, 0.0);
+  EXPECT_GT(result.comparisons[0].robots[0].max_position, 0.0);
 }
 
 TEST(Backends, TheTableNamesEachBackendOnce) {
