@@ -127,16 +127,19 @@ TEST(Golden, IdealPaperSceneTrajectory) {
   Check("ideal_paper_square_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
 }
 
-TEST(Golden, BulletPaperSceneTrajectory) {
-  const fs::path out = testing::FreshTempDirectory("golden_bullet");
-  ASSERT_EQ(Formation("run " + kScenes +
-                      "paper_square_limited.yaml --backend bullet "
-                      "--duration 10 -q --out " +
-                      out.string()),
+// Each physics engine's run of the limited paper scene, to the byte.
+void CheckPhysicsPaperScene(const std::string& engine) {
+  const fs::path out = testing::FreshTempDirectory("golden_" + engine);
+  ASSERT_EQ(Formation("run " + kScenes + "paper_square_limited.yaml --backend " + engine +
+                      " --duration 10 -q --out " + out.string()),
             0);
-  Check("bullet_paper_square_limited_10s_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
-  Check("bullet_paper_square_limited_10s_tracker", Fnv1a64(ReadFile(out / "tracker.csv")));
+  Check(engine + "_paper_square_limited_10s_trajectory", Fnv1a64(ReadFile(out / "trajectory.csv")));
+  Check(engine + "_paper_square_limited_10s_tracker", Fnv1a64(ReadFile(out / "tracker.csv")));
 }
+
+TEST(Golden, BulletPaperSceneTrajectory) { CheckPhysicsPaperScene("bullet"); }
+
+TEST(Golden, OdePaperSceneTrajectory) { CheckPhysicsPaperScene("ode"); }
 
 TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
   // A comparison runs both backends, so this covers every file a run writes.

@@ -136,6 +136,59 @@ TEST(CompareScene, InMemoryComparesBothBackends) {
   EXPECT_GT(result.comparisons[0].robots[0].max_position, 0.0);
 }
 
+// Three backends: each compared against the first, and the engines' verdict. A gentle
+// formation (a leader at 0.5 m/s, followers starting in their slots) departs from the ideal
+// model in no kind under either engine: no sentence, but the engines' distance from each other.
+TEST(CompareScene, ThreeBackendsCompareEachWithTheFirstAndTheEnginesWithEachOther) {
+  const Scene scene = ParseScene(R"yaml(
+name: gentle
+time: {duration: 4.0, dt: 0.001, log_every: 0.01}
+controller: {v_max: 1.0, omega_max: 3.0, low_speed: hysteresis}
+leader: {name: l, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: "0.5*t", y: "0.2*sin(0.3*t)"}}
+followers:
+  - {name: a, distance: 1.5, angle: 0.6, start: {x: -1.24, y: -0.85, v: 0.5, theta: 0}}
+  - {name: b, distance: 1.5, angle: -0.6, start: {x: -1.24, y: 0.85, v: 0.5, theta: 0}}
+)yaml",
+                                 "gentle.yaml");
+  const fs::path dir = FreshTempDirectory("compare_three");
+  CompareRequest request;
+  request.scene = &scene;
+  request.backends = {"ideal", "bullet", "ode"};
+  request.out_dir = (dir / "cmp").string();
+  const CompareResult result = CompareScene(request);
+  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
+  ASSERT_EQ(result.runs.size(), 3u);
+  ASSERT_EQ(result.comparisons.size(), 2u);
+  EXPECT_EQ(result.runs[2].summary.backend, "ode");
+  EXPECT_EQ(result.engines.engines, (std::vector<std::string>{"bullet", "ode"}));
+  EXPECT_TRUE(result.engines.sentences.empty()) << result.engines.sentences[0];
+  ASSERT_EQ(result.engines.between.size(), 1u);
+  // The two engines drive the same robot: close, but not the same bytes.
+  for (const RobotDeviation& d : result.engines.between[0].robots) {
+    EXPECT_GT(d.max_position, 0.0) << d.name;
+    EXPECT_LT(d.max_position, 0.05) << d.name;
+  }
+  for (const char* file :
+       {"ideal/trajectory.csv", "bullet/trajectory.csv", "ode/tracker.csv", "comparison.json",
+        "comparison.csv", "comparison_ode.json", "comparison_ode.csv", "engines.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "cmp" / file)) << file;
+  }
+  std::ifstream in(dir / "cmp" / "comparison_ode.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"first\": \"ideal\", \"second\": \"ode\""), std::string::npos) << json;
+}
+
+TEST(CompareScene, ABackendsListOfOneOrWithARepeatIsRefusedBeforeAnyRun) {
+  const Scene scene = ShortPaperScene(1.0);
+  for (const std::vector<std::string>& backends :
+       {std::vector<std::string>{"bullet"}, {"ideal", "ideal"}, {"ideal", "mujoco"}}) {
+    CompareRequest request;
+    request.scene = &scene;
+    request.backends = backends;
+    EXPECT_THROW(CompareScene(request), InputError) << backends.back();
+  }
+}
+
 TEST(Backends, TheTableNamesEachBackendOnce) {
   EXPECT_EQ(BackendNames(), "ideal, bullet, ode");
   for (const char* physics : {"bullet", "ode"}) {

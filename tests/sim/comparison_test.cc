@@ -119,5 +119,27 @@ TEST(Comparison, AFaultIsNamedFirst) {
   EXPECT_EQ(comparison.mode_differences, 0) << "a fault is not a formation mode";
 }
 
+// The engines' verdict from each engine's comparison with the reference: a departure every
+// engine shows is the physics', one that only some show names them and is the engine's.
+TEST(CompareEngines, SaysWhichDeparturesEveryEngineShowsAndWhichOnlySome) {
+  Comparison bullet, ode, mujoco;
+  bullet.kinds = {"f2 reverses", "", "robots collide"};
+  ode.kinds = {"robots collide"};
+  mujoco.kinds = {"robots collide", "f2 reverses"};
+  const EngineComparison verdict =
+      CompareEngines({"bullet", "ode", "mujoco"}, {&bullet, &ode, &mujoco}, {});
+  ASSERT_EQ(verdict.sentences.size(), 2u);
+  EXPECT_EQ(verdict.sentences[0],
+            "F2 reverses under bullet and mujoco but not under ode: this departure depends on "
+            "the engine.");
+  EXPECT_EQ(verdict.sentences[1],
+            "Robots collide under bullet, ode and mujoco: a departure of "
+            "the physics, not of one engine.");
+  EXPECT_EQ(verdict.engine_dependent, 1);
+  // Engines that agree in every kind: no sentence at all.
+  Comparison calm_a, calm_b;
+  EXPECT_TRUE(CompareEngines({"bullet", "ode"}, {&calm_a, &calm_b}, {}).sentences.empty());
+}
+
 }  // namespace
 }  // namespace formation
