@@ -647,14 +647,18 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "compare",
-      [](const Scene& scene, const std::string& out, bool logs, bool overwrite,
-         const py::dict& laws) {
+      [](const Scene& scene, const std::vector<std::string>& backends, const std::string& out,
+         bool logs, bool overwrite, const py::dict& laws) {
         Interrupt interrupt;
-        TrajectoryColumns ideal_columns(scene), bullet_columns(scene);
+        std::vector<std::unique_ptr<TrajectoryColumns>> columns;
         CompareRequest request;
         request.scene = &scene;
+        request.backends = backends;
         request.out_dir = out;
-        if (logs) request.sinks = {{"ideal", {&ideal_columns}}, {"bullet", {&bullet_columns}}};
+        for (const std::string& backend : backends) {
+          columns.push_back(std::make_unique<TrajectoryColumns>(scene));
+          if (logs) request.sinks[backend] = {columns.back().get()};
+        }
         request.keep_logs_in_memory = logs;
         request.outputs = logs ? RunOutputs::kLogs : RunOutputs::kSummary;
         request.overwrite = overwrite;
@@ -670,15 +674,28 @@ PYBIND11_MODULE(_core, m) {
         py::dict outcome;
         outcome["status"] = RunStatusName(result.status);
         outcome["message"] = result.message;
-        outcome["ideal"] = RunDict(std::move(result.runs[0]), logs ? &ideal_columns : nullptr);
-        outcome["bullet"] = RunDict(std::move(result.runs[1]), logs ? &bullet_columns : nullptr);
-        outcome["comparison_json"] =
-            ComparisonJson(result.comparisons[0], result.runs[0].summary, result.runs[1].summary);
-        outcome["comparison_csv"] = result.comparisons[0].csv;
-        outcome["differences"] = result.comparisons[0].differences;
+        outcome["backends"] = result.backends;
+        py::list comparisons;
+        for (size_t k = 1; k < result.runs.size(); ++k) {
+          const Comparison& comparison = result.comparisons[k - 1];
+          py::dict one;
+          one["json"] = ComparisonJson(comparison, result.runs[0].summary, result.runs[k].summary);
+          one["csv"] = comparison.csv;
+          one["differences"] = comparison.differences;
+          comparisons.append(one);
+        }
+        outcome["comparisons"] = comparisons;
+        outcome["engines_json"] =
+            result.engines.engines.empty() ? std::string() : EnginesJson(result.engines);
+        py::list runs;
+        for (size_t k = 0; k < result.runs.size(); ++k) {
+          runs.append(RunDict(std::move(result.runs[k]), logs ? columns[k].get() : nullptr));
+        }
+        outcome["runs"] = runs;
         return outcome;
       },
-      py::arg("scene"), py::arg("out"), py::arg("logs"), py::arg("overwrite"), py::arg("laws"));
+      py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"),
+      py::arg("overwrite"), py::arg("laws"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),

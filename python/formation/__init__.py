@@ -296,44 +296,74 @@ def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
 
 
 class Comparison:
-    """Both backends on one scene: ``ideal`` and ``bullet`` (Runs, with their trajectories), the
-    per-sample ``deviation`` (comparison.csv: bullet minus ideal), ``differences`` (the plain
-    sentences of ``formation compare``) and ``summary`` (comparison.json)."""
+    """Backends on one scene, each compared with the first (``formation compare``):
+    ``backends`` in order; ``runs`` (a dict of Runs by backend, with their trajectories, also
+    reachable as attributes: ``ideal``, ``bullet``, ``ode``); for the second backend against
+    the first, ``deviation`` (comparison.csv: second minus first), ``differences`` (the plain
+    sentences) and ``summary`` (comparison.json); ``against(backend)`` the same for any later
+    backend; ``engines`` (engines.json as a dict, or None with fewer than two physics engines)."""
 
     def __init__(self, scene, result, out):
         self.scene, self.out = scene, out
         self.status, self.message = result["status"], result["message"]
-        self.ideal = Run(scene, "ideal", result["ideal"], out and os.path.join(out, "ideal"))
-        self.bullet = Run(scene, "bullet", result["bullet"], out and os.path.join(out, "bullet"))
-        self.differences = list(result["differences"])
-        self.summary = json.loads(result["comparison_json"])
-        self._csv = result["comparison_csv"]
+        self.backends = list(result["backends"])
+        self.runs = {name: Run(scene, name, run, out and os.path.join(out, name))
+                     for name, run in zip(self.backends, result["runs"])}
+        self._against = {name: c for name, c in zip(self.backends[1:], result["comparisons"])}
+        first = self._against[self.backends[1]]
+        self.differences = list(first["differences"])
+        self.summary = json.loads(first["json"])
+        self._csv = first["csv"]
+        self.engines = json.loads(result["engines_json"]) if result["engines_json"] else None
+
+    def __getattr__(self, name):
+        runs = self.__dict__.get("runs", {})
+        if name in runs:
+            return runs[name]
+        raise AttributeError(f"{type(self).__name__!r} has no attribute {name!r}"
+                             f" (backends: {', '.join(runs)})")
+
+    def against(self, backend):
+        """(differences, summary, deviation) of ``backend``'s run against the first's."""
+        if backend not in self._against:
+            raise ValueError(f"backend = {backend!r}: compared backends are "
+                             f"{', '.join(self.backends[1:])}")
+        c = self._against[backend]
+        return list(c["differences"]), json.loads(c["json"]), _read_deviation(c["csv"])
 
     @property
     def deviation(self):
-        """t, robot, dx, dy, dpos, dtheta per common sample (bullet minus ideal)."""
-        if _pandas is None:
-            import numpy
-            return numpy.genfromtxt(io.StringIO(self._csv), delimiter=",", names=True,
-                                    dtype=None, encoding=None)
-        return _pandas.read_csv(io.StringIO(self._csv), float_precision="round_trip")
+        """t, robot, dx, dy, dpos, dtheta per common sample (second backend minus first)."""
+        return _read_deviation(self._csv)
 
     def __repr__(self):
-        return (f"<formation.Comparison {self.scene.name!r}: {self.status}, "
-                f"{len(self.differences)} differences>")
+        return (f"<formation.Comparison {self.scene.name!r} ({', '.join(self.backends)}): "
+                f"{self.status}, {len(self.differences)} differences>")
 
 
-def compare(scene, out=None, logs=True, overwrite=False, laws=None, plugins=None):
-    """Runs ``scene`` on both backends and compares them, as ``formation compare`` does
-    (``laws`` and ``plugins`` as run's; a Python law object serves both runs in turn, its
-    reset() called before each)."""
+def _read_deviation(csv):
+    if _pandas is None:
+        import numpy
+        return numpy.genfromtxt(io.StringIO(csv), delimiter=",", names=True,
+                                dtype=None, encoding=None)
+    return _pandas.read_csv(io.StringIO(csv), float_precision="round_trip")
+
+
+def compare(scene, out=None, logs=True, overwrite=False, laws=None, plugins=None,
+            backends=("ideal", "bullet")):
+    """Runs ``scene`` on each of ``backends`` (two or more, the first the reference; by default
+    the ideal model and Bullet) and compares each with the first, as ``formation compare
+    --backends`` does (``laws`` and ``plugins`` as run's; a Python law object serves the runs
+    in turn, its reset() called before each)."""
     _check_type("logs", logs, (bool,), "True or False")
     _check_type("overwrite", overwrite, (bool,), "True or False")
+    if isinstance(backends, str) or not all(isinstance(b, str) for b in backends):
+        raise TypeError(f"backends = {backends!r}: expected a list of backend names")
     out = _check_out(out)
     laws = _declare_laws(laws)
     _load_plugins(plugins)
     scene = load_scene(scene)
-    result = _core.compare(scene._core, out, logs, overwrite, laws)
+    result = _core.compare(scene._core, list(backends), out, logs, overwrite, laws)
     return Comparison(scene, result, out or None)
 
 

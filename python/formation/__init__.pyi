@@ -42,10 +42,15 @@ class Comparison:
     out: Optional[str]
     status: str
     message: str
+    backends: list[str]
+    runs: dict[str, Run]
     ideal: Run
     bullet: Run
     differences: list[str]
     summary: dict[str, Any]
+    engines: Optional[dict[str, Any]]
+    def __getattr__(self, backend: str) -> Run: ...
+    def against(self, backend: str) -> tuple[list[str], dict[str, Any], pandas.DataFrame]: ...
     @property
     def deviation(self) -> pandas.DataFrame: ...
 
@@ -83,7 +88,8 @@ def run(scene: SceneLike, backend: str = ..., out: Optional[ScenePath] = ..., lo
         overwrite: bool = ..., threads: int = ..., laws: Laws = ...,
         plugins: Plugins = ...) -> Run: ...
 def compare(scene: SceneLike, out: Optional[ScenePath] = ..., logs: bool = ...,
-            overwrite: bool = ..., laws: Laws = ..., plugins: Plugins = ...) -> Comparison: ...
+            overwrite: bool = ..., laws: Laws = ..., plugins: Plugins = ...,
+            backends: Sequence[str] = ...) -> Comparison: ...
 def sweep(path: ScenePath, out: Optional[ScenePath] = ..., jobs: int = ..., force: bool = ...,
           settings: Optional[Mapping[str, Any]] = ..., laws: Laws = ...,
           plugins: Plugins = ...) -> pandas.DataFrame: ...

@@ -423,7 +423,12 @@ int CompareCommand(const CompareCommandOptions& options) {
         std::printf("No qualitative difference: the same outcome under %s and %s.\n", a.c_str(),
                     b.c_str());
       } else {
-        std::printf("Where %s departs from %s:\n", b.c_str(), a.c_str());
+        // Two backends, the ideal model first: the comparison as it has always read.
+        if (result.backends.size() == 2 && a == "ideal") {
+          std::printf("Where physics departs from the ideal model:\n");
+        } else {
+          std::printf("Where %s departs from %s:\n", b.c_str(), a.c_str());
+        }
         for (const std::string& sentence : comparison.differences) {
           std::printf("  - %s\n", sentence.c_str());
         }

@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "common/error.h"
+#include "common/number_format.h"
 #include "common/output_file.h"
 #include "run/run_directory.h"
 #include "sweep/sweep_file.h"
@@ -36,15 +37,11 @@ void ParseShard(const std::string& text, int* shard, int* shards) {
 }
 
 void PrintDryRun(const Sweep& sweep, const std::string& out_dir) {
+  const std::string on = sweep.compares() ? NameList(sweep.backends, sweep.backends.size()) +
+                                                 ", each compared with " + sweep.backends[0]
+                                           : sweep.backends[0];
   std::printf("%s: %ld cases (%ld grid points x %ld samples) on %s, into %s\n", sweep.name.c_str(),
-              sweep.cases, sweep.grid_points, sweep.samples,
-              sweep.compares() ? "ideal and bullet, compared" : sweep.backends[0].c_str(),
-              out_dir.c_str());
-  if (sweep.backends.size() > 1 && !sweep.compares()) {
-    std::printf("  backends:");
-    for (const std::string& backend : sweep.backends) std::printf(" %s", backend.c_str());
-    std::printf("\n");
-  }
+              sweep.cases, sweep.grid_points, sweep.samples, on.c_str(), out_dir.c_str());
   const std::vector<std::string> columns = sweep.value_columns();
   const long shown = std::min(sweep.cases, 5L);
   for (long c = 0; c < shown; ++c) {

@@ -24,7 +24,25 @@ METRICS = [
     ("differences", "differences physics vs ideal"),
     ("mode_differences", "formation-mode differences (reversing, sides, settling)"),
 ]
-STYLE = {"ideal": "--", "bullet": "-", "compare": ":"}
+STYLE = {"ideal": "--", "bullet": "-", "ode": "-."}
+
+
+def style(backend):
+    """The line style of a backend's rows (a comparison's dotted)."""
+    return ":" if backend.startswith("compare") else STYLE.get(backend, (0, (5, 1, 1, 1)))
+
+
+def is_compare(backend):
+    return backend.startswith("compare")
+
+
+def row_backends(rows):
+    """The backends of the rows in the order they first appear (results.csv's order)."""
+    seen = []
+    for row in rows:
+        if row["backend"] not in seen:
+            seen.append(row["backend"])
+    return seen
 
 
 def number(text):
@@ -77,16 +95,16 @@ def plot_metric(directory, rows, keys, metric, label, key):
     for (backend, *other_values), group in sorted(groups.items()):
         colour = colours.setdefault(tuple(other_values), f"C{len(colours) % 10}")
         compare_metric = metric in ("differences", "mode_differences")
-        if compare_metric and backend != "compare":
+        if compare_metric and not is_compare(backend):
             continue
-        if not compare_metric and backend == "compare" and metric != "success_fraction":
+        if not compare_metric and is_compare(backend) and metric != "success_fraction":
             continue
         xs = [values.index(r[key]) if not numeric else float(r[key]) for r in group]
         medians = [column(r, metric, "q50") for r in group]
         if all(math.isnan(m) for m in medians):
             continue
         name = backend + "".join(f", {k}={v}" for k, v in zip(others, other_values))
-        line, = ax.plot(xs, medians, STYLE.get(backend, "-"), color=colour, marker="o", ms=3,
+        line, = ax.plot(xs, medians, linestyle=style(backend), color=colour, marker="o", ms=3,
                         label=name)
         if metric != "success_fraction":
             low = [column(r, metric, "q05") for r in group]
@@ -118,7 +136,7 @@ def plot_heat_map(directory, rows, keys):
     facet_key = keys[0] if len(keys) == 3 else None
     y_key, x_key = keys[-2], keys[-1]
     facets = axis_values(rows, facet_key)[0] if facet_key else [None]
-    backends = [b for b in ("ideal", "bullet", "compare") if any(r["backend"] == b for r in rows)]
+    backends = row_backends(rows)
     xs, _ = axis_values(rows, x_key)
     ys, _ = axis_values(rows, y_key)
     fig, axes = plt.subplots(len(facets), len(backends),
@@ -142,7 +160,9 @@ def plot_heat_map(directory, rows, keys):
             ax.set_yticks(range(len(ys)), ys)
             ax.set_xlabel(x_key)
             ax.set_ylabel(y_key)
-            title = {"compare": "same formation mode on both"}.get(backend, f"{backend}: success")
+            title = ("same formation mode on both" if backend == "compare"
+                     else f"{backend[len('compare_'):]}: same formation mode as the first"
+                     if is_compare(backend) else f"{backend}: success")
             ax.set_title(title if facet is None else f"{facet_key} = {facet}\n{title}",
                          fontsize=10)
             if ax is not panel_row[0]:

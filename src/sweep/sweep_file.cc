@@ -215,11 +215,14 @@ std::string Substitute(const TemplateKey& key, const Sweep& sweep,
 
 }  // namespace
 
-bool Sweep::compares() const {
-  const auto listed = [&](const char* backend) {
-    return std::find(backends.begin(), backends.end(), backend) != backends.end();
-  };
-  return listed("ideal") && listed("bullet");
+bool Sweep::compares() const { return backends.size() >= 2; }
+
+std::vector<std::string> Sweep::compare_rows() const {
+  std::vector<std::string> rows;
+  for (size_t k = 1; k < backends.size(); ++k) {
+    rows.push_back(k == 1 ? "compare" : "compare_" + backends[k]);
+  }
+  return rows;
 }
 
 std::vector<std::string> Sweep::value_columns() const {

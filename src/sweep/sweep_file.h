@@ -60,7 +60,12 @@ struct Sweep {
   long grid_points = 1;
   long cases = 1;
 
-  bool compares() const;  ///< both ideal and bullet are listed: each case is compared too
+  /// Two backends or more are listed: each case's runs are compared with the first's too.
+  bool compares() const;
+  /// The rows of those comparisons in results.csv: "compare" for the second backend against
+  /// the first, "compare_<backend>" for each further one (as comparison.json and
+  /// comparison_<backend>.json).
+  std::vector<std::string> compare_rows() const;
   /// Column names of results.csv for the case's values: grid keys, then drawn key paths.
   std::vector<std::string> value_columns() const;
 };

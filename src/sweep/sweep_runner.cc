@@ -137,20 +137,28 @@ RunRowValues RunRow(const RunSummary& summary) {
   return row;
 }
 
-RunRowValues CompareRow(const CompareResult& result) {
+// Backend k's run against the first's.
+RunRowValues CompareRow(const CompareResult& result, size_t k) {
+  const RunSummary& first = result.runs[0].summary;
+  const RunSummary& other = result.runs[k].summary;
+  const Comparison& comparison = result.comparisons[k - 1];
   RunRowValues row;
-  row.status = RunStatusName(result.status);
-  row.steps = std::min(result.runs[0].summary.steps, result.runs[1].summary.steps);
-  row.message = result.message;
+  row.status = RunStatusName(first.status != RunStatus::kOk ? first.status : other.status);
+  row.message = first.status != RunStatus::kOk ? first.message : other.message;
+  if (row.status == std::string("ok") && result.status == RunStatus::kWriteFailed) {
+    row.status = RunStatusName(result.status);
+    row.message = result.message;
+  }
+  row.steps = std::min(first.steps, other.steps);
   std::fill(std::begin(row.metrics), std::end(row.metrics), NAN);
   double max_final = 0, max_position = 0;
-  for (const RobotDeviation& d : result.comparisons[0].robots) {
+  for (const RobotDeviation& d : comparison.robots) {
     max_final = std::max(max_final, d.final_position);
     max_position = std::max(max_position, d.max_position);
   }
   row.metrics[6] = max_final, row.metrics[7] = max_position;
-  row.metrics[8] = static_cast<double>(result.comparisons[0].differences.size());
-  row.metrics[9] = static_cast<double>(result.comparisons[0].mode_differences);
+  row.metrics[8] = static_cast<double>(comparison.differences.size());
+  row.metrics[9] = static_cast<double>(comparison.mode_differences);
   return row;
 }
 
@@ -183,8 +191,8 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
     for (const std::string& backend : sweep.backends) {
       output.rows += RowText(sweep, c, backend, "", BadInputRow(error.what()));
     }
-    if (sweep.compares()) {
-      output.rows += RowText(sweep, c, "compare", "", BadInputRow(error.what()));
+    for (const std::string& row : sweep.compare_rows()) {
+      output.rows += RowText(sweep, c, row, "", BadInputRow(error.what()));
     }
     output.failed = true;
     return output;
@@ -210,16 +218,16 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
     if (sweep.compares()) {
       CompareRequest request;
       request.scene = &scene;
+      request.backends = sweep.backends;
       request.out_dir = dir.string();
       request.outputs = outputs;
       request.stop_requested = stop_requested;
       request.laws = laws;
       const CompareResult result = CompareScene(request);
-      add("ideal", RunRow(result.runs[0].summary));
-      add("bullet", RunRow(result.runs[1].summary));
-      add("compare", CompareRow(result));
-      timing("ideal", result.runs[0].summary);
-      timing("bullet", result.runs[1].summary);
+      for (size_t k = 0; k < result.runs.size(); ++k) add(sweep.backends[k], RunRow(result.runs[k].summary));
+      const std::vector<std::string> compare_rows = sweep.compare_rows();
+      for (size_t k = 1; k < result.runs.size(); ++k) add(compare_rows[k - 1], CompareRow(result, k));
+      for (size_t k = 0; k < result.runs.size(); ++k) timing(sweep.backends[k], result.runs[k].summary);
     } else {
       for (const std::string& backend : sweep.backends) {
         RunRequest request;
@@ -238,7 +246,7 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
     // What the backend refuses (overlapping bodies drawn at random): this case's failure.
     output = CaseOutput();
     for (const std::string& backend : sweep.backends) add(backend, BadInputRow(error.what()));
-    if (sweep.compares()) add("compare", BadInputRow(error.what()));
+    for (const std::string& row : sweep.compare_rows()) add(row, BadInputRow(error.what()));
   }
   return output;
 }
@@ -529,7 +537,7 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
   const size_t first_metric = status_column + 2;
   const size_t robot_columns = sweep.robots.size() * kRobotColumns;
   std::vector<std::string> row_backends = sweep.backends;
-  if (sweep.compares()) row_backends.push_back("compare");
+  for (const std::string& row : sweep.compare_rows()) row_backends.push_back(row);
 
   // The row tables are streamed to their files (10^5 cases make ~30 MB of rows); only each
   // metric's values stay in memory, for the quantiles of points.csv.
@@ -576,8 +584,8 @@ CollectOutcome CollectSweep(const std::string& dir_text) {
         if (!text.empty()) numbers[m] = std::strtod(text.c_str(), nullptr);
       }
       bool success = ok;
-      if (backend == "compare") {
-        // The same formation mode on both backends.
+      if (backend.rfind("compare", 0) == 0) {
+        // The same formation mode under both backends.
         success = success && numbers[9] == 0.0;
       } else {
         for (size_t r = 0; r < sweep.robots.size(); ++r) {

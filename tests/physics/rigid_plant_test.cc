@@ -421,7 +421,7 @@ std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, cons
                                                  size_t min_trajectory) {
   std::string trajectory, tracker, summary;
   for (const int threads : thread_counts) {
-    const fs::path dir = FreshTempDirectory(name + "_" + std::to_string(threads));
+    const fs::path dir = FreshTempDirectory(engine + "_" + name + "_" + std::to_string(threads));
     RunRequest request;
     request.scene = &scene;
     request.backend = engine;

@@ -141,6 +141,28 @@ def test_compare_gives_both_runs_their_deviation_and_the_differences(tmp_path):
     assert_trajectory_equals_csv(result.bullet.tracker, out / "bullet" / "tracker.csv")
 
 
+def test_compare_on_three_backends_matches_the_cli_and_names_the_engines(tmp_path):
+    scene = formation.load_scene(PAPER).with_set({"time.duration": 2})
+    result = formation.compare(scene, backends=["ideal", "bullet", "ode"])
+    assert result.backends == ["ideal", "bullet", "ode"]
+    out = tmp_path / "cli"
+    assert cli("compare", PAPER, "-q", "--duration", "2", "--backends", "ideal,bullet,ode",
+               "--out", str(out)).returncode == 0
+    differences, summary, deviation = result.against("ode")
+    cli_ode = json.load(open(out / "comparison_ode.json"))
+    assert (summary["first"], summary["second"]) == ("ideal", "ode")
+    assert differences == cli_ode["differences"]
+    csv = pandas.read_csv(out / "comparison_ode.csv", float_precision="round_trip")
+    numpy.testing.assert_array_equal(deviation["dpos"].to_numpy(), csv["dpos"].to_numpy())
+    assert result.engines == json.load(open(out / "engines.json"))
+    assert result.engines["engines"] == ["bullet", "ode"]
+    assert_trajectory_equals_csv(result.ode.trajectory, out / "ode" / "trajectory.csv")
+    with pytest.raises(ValueError, match="compared backends are bullet, ode"):
+        result.against("ideal")
+    with pytest.raises(formation.InputError, match="listed twice"):
+        formation.compare(scene, backends=["ideal", "ideal"])
+
+
 SMALL_SWEEP = textwrap.dedent("""\
     name: small
     scene: {scene}
