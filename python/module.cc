@@ -8,9 +8,9 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <map>
 #include <memory>
@@ -23,11 +23,11 @@
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
 #include "formation/laws.h"
-#include "scene/law_schema.h"
 #include "model/robot_model.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
 #include "run/run_scene.h"
+#include "scene/law_schema.h"
 #include "scene/overrides.h"
 #include "scene/scene_loader.h"
 #include "sim/comparison.h"
@@ -186,7 +186,6 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
   return arrays;
 }
 
-
 // A Python object, released with the GIL held wherever its last owner lets go (runs drop
 // their laws with the GIL released).
 using SharedObject = std::shared_ptr<py::object>;
@@ -201,9 +200,9 @@ SharedObject Share(py::object object) {
 // The Python traceback of the error being handled, as text.
 std::string Traceback(py::error_already_set& error) {
   try {
-    const py::object lines = py::module_::import("traceback")
-                                 .attr("format_exception")(error.type(), error.value(),
-                                                           error.trace());
+    const py::object lines =
+        py::module_::import("traceback")
+            .attr("format_exception")(error.type(), error.value(), error.trace());
     std::string text;
     for (const py::handle line : lines) text += line.cast<std::string>();
     while (!text.empty() && text.back() == '\n') text.pop_back();
@@ -243,8 +242,9 @@ class PythonLaw final : public Controller {
         out.robots.push_back(robot.index);
         indices.mutable_data()[j] = robot.index;
         names.append(robot.name);
-        const double values[] = {robot.lambda_v, robot.lambda_theta, robot.v_min,
-                                 robot.v_max,    robot.omega_max,    robot.forward_only ? 1.0 : 0.0};
+        const double values[] = {robot.lambda_v,  robot.lambda_theta,
+                                 robot.v_min,     robot.v_max,
+                                 robot.omega_max, robot.forward_only ? 1.0 : 0.0};
         for (size_t c = 0; c < constants.size(); ++c) constants[c].second.push_back(values[c]);
       }
       attributes["robots"] = indices;
@@ -285,8 +285,8 @@ class PythonLaw final : public Controller {
       py::dict entry;
       entry["index"] = robot.index;
       entry["name"] = robot.name;
-      entry["start"] = py::make_tuple(robot.start_x, robot.start_y, robot.start_v,
-                                      robot.start_theta);
+      entry["start"] =
+          py::make_tuple(robot.start_x, robot.start_y, robot.start_v, robot.start_theta);
       entry["lambda_v"] = robot.lambda_v;
       entry["lambda_theta"] = robot.lambda_theta;
       entry["v_min"] = robot.v_min;
@@ -382,13 +382,24 @@ class PythonLaw final : public Controller {
   }
 
  private:
-  static constexpr const char* kInputFields[] = {
-      "x",          "y",          "v",
-      "theta",      "received_x", "received_y",
-      "received_v", "received_theta", "received_v_cmd",
-      "received_theta_cmd", "received_v_dot", "received_heading_rate",
-      "target_x",   "target_y",   "target_vx",
-      "target_vy",  "target_ax",  "target_ay"};
+  static constexpr const char* kInputFields[] = {"x",
+                                                 "y",
+                                                 "v",
+                                                 "theta",
+                                                 "received_x",
+                                                 "received_y",
+                                                 "received_v",
+                                                 "received_theta",
+                                                 "received_v_cmd",
+                                                 "received_theta_cmd",
+                                                 "received_v_dot",
+                                                 "received_heading_rate",
+                                                 "target_x",
+                                                 "target_y",
+                                                 "target_vx",
+                                                 "target_vy",
+                                                 "target_ax",
+                                                 "target_ay"};
   static constexpr size_t kInputFieldCount = sizeof(kInputFields) / sizeof(kInputFields[0]);
 
   struct Level {
@@ -429,7 +440,6 @@ std::map<std::string, LawFactory> PythonLaws(const py::dict& laws) {
   }
   return factories;
 }
-
 
 // The request of a run from Python: logged columns into *columns (when `logs`), Python laws.
 RunRequest PythonRunRequest(const Scene& scene, const std::string& backend, const std::string& out,
@@ -494,8 +504,7 @@ class Simulation {
       }
       given.emplace_back(index, pair[0], pair[1]);
     }
-    const CommandOverride override_commands = [&given](double, int begin, int end,
-                                                       Commands* out) {
+    const CommandOverride override_commands = [&given](double, int begin, int end, Commands* out) {
       for (const auto& [i, v, theta] : given) {
         if (i >= begin && i < end) out->v_cmd[i] = v, out->theta_cmd[i] = theta;
       }
@@ -694,8 +703,8 @@ PYBIND11_MODULE(_core, m) {
         outcome["runs"] = runs;
         return outcome;
       },
-      py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"),
-      py::arg("overwrite"), py::arg("laws"));
+      py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
+      py::arg("laws"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),
@@ -718,9 +727,9 @@ PYBIND11_MODULE(_core, m) {
           const std::string name = key.cast<std::string>();
           const SharedObject prototype = Share(py::reinterpret_borrow<py::object>(value));
           const SharedObject copier = Share(deepcopy);
-          options.laws[name] = [prototype, copier, name](const Scene& scene,
-                                                         const std::vector<int>& robots)
-              -> std::unique_ptr<Controller> {
+          options.laws[name] = [prototype, copier, name](
+                                   const Scene& scene,
+                                   const std::vector<int>& robots) -> std::unique_ptr<Controller> {
             SharedObject copy;
             {
               py::gil_scoped_acquire gil;

@@ -38,8 +38,8 @@ void ParseShard(const std::string& text, int* shard, int* shards) {
 
 void PrintDryRun(const Sweep& sweep, const std::string& out_dir) {
   const std::string on = sweep.compares() ? NameList(sweep.backends, sweep.backends.size()) +
-                                                 ", each compared with " + sweep.backends[0]
-                                           : sweep.backends[0];
+                                                ", each compared with " + sweep.backends[0]
+                                          : sweep.backends[0];
   std::printf("%s: %ld cases (%ld grid points x %ld samples) on %s, into %s\n", sweep.name.c_str(),
               sweep.cases, sweep.grid_points, sweep.samples, on.c_str(), out_dir.c_str());
   const std::vector<std::string> columns = sweep.value_columns();

@@ -38,9 +38,7 @@ constexpr double kUnlockedCaseGrace = 60.0;  // [s]
 
 enum class EntryKind { kFile, kRun, kComparison, kCase, kSweep, kFrames, kCases, kSlurm };
 
-bool StartsWith(const std::string& text, const char* prefix) {
-  return text.rfind(prefix, 0) == 0;
-}
+bool StartsWith(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -49,8 +47,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 // What a writer leaves for a moment: NAME.tmp.PID.N, a figure's NAME.tmp.png, report.html.tmp,
 // the frames directory's write probe.
 bool IsTemporary(const std::string& name) {
-  return name.find(".tmp.") != std::string::npos || EndsWith(name, ".tmp") ||
-         name == ".write_test";
+  return name.find(".tmp.") != std::string::npos || EndsWith(name, ".tmp") || name == ".write_test";
 }
 
 bool IsFrameName(const std::string& name) {
@@ -68,10 +65,10 @@ bool IsBackendName(const std::string& name) {
 
 // The figures of plot_run.py: a run's six and a comparison's deviation.
 bool IsRunFigure(const std::string& name) {
-  static const std::set<std::string> figures = {
-      "trajectories.png",  "formation_distances.png", "formation_angles.png",
-      "speed_commands.png", "heading_commands.png",   "tracking_errors.png",
-      "deviation.png"};
+  static const std::set<std::string> figures = {"trajectories.png",     "formation_distances.png",
+                                                "formation_angles.png", "speed_commands.png",
+                                                "heading_commands.png", "tracking_errors.png",
+                                                "deviation.png"};
   return figures.count(name) > 0;
 }
 
@@ -106,8 +103,16 @@ std::optional<EntryKind> KnownEntry(EntryKind kind, const std::string& name, boo
     case EntryKind::kComparison:
     case EntryKind::kCase:
       if (name == "report.html" || name == "comparison.csv" || name == "comparison.json" ||
-          IsRunFigure(name) || EndsWith(name, ".mp4")) {
+          name == "engines.json" || IsRunFigure(name) || EndsWith(name, ".mp4")) {
         return file(true);
+      }
+      // comparison_<backend>.{csv,json}: a third backend's and beyond.
+      for (const char* extension : {".csv", ".json"}) {
+        const std::string ext = extension;
+        if (StartsWith(name, "comparison_") && EndsWith(name, ext) &&
+            IsBackendName(name.substr(11, name.size() - 11 - ext.size()))) {
+          return file(true);
+        }
       }
       if (kind == EntryKind::kCase && (name == "row.csv" || name == "timing.csv")) {
         return file(true);
@@ -281,8 +286,7 @@ int OpenAndLock(const fs::path& dir, bool shared, std::string* holder) {
   const fs::path path = dir / kLockName;
   const int descriptor = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (descriptor < 0) {
-    throw InputError(dir.string() + ": cannot write into the directory: " +
-                     std::strerror(errno));
+    throw InputError(dir.string() + ": cannot write into the directory: " + std::strerror(errno));
   }
   if (::flock(descriptor, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int error = errno;
@@ -298,7 +302,7 @@ int OpenAndLock(const fs::path& dir, bool shared, std::string* holder) {
 
 std::string NowText() {
   const std::time_t now = std::time(nullptr);
-  std::tm utc {};
+  std::tm utc{};
   gmtime_r(&now, &utc);
   char text[32];
   std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
@@ -340,8 +344,8 @@ void RemoveKnownEntries(const fs::path& dir) {
     if (HeldHere(KeyOf(entry.string()))) continue;
     fs::remove_all(entry, error);
     if (error) {
-      throw InputError(entry.string() + ": cannot remove it to replace the run: " +
-                       error.message());
+      throw InputError(entry.string() +
+                       ": cannot remove it to replace the run: " + error.message());
     }
   }
 }
@@ -454,14 +458,14 @@ DirectoryLock ClaimForNewResult(const std::string& dir, DirectoryKind kind, Exis
   if (existing == Existing::kRefuse) {
     const std::string unfinished = UnfinishedRun(dir);
     if (!unfinished.empty()) {
-      throw InputError(unfinished + "; pass --force to replace it or --out to choose another "
-                                    "directory");
+      throw InputError(unfinished +
+                       "; pass --force to replace it or --out to choose another "
+                       "directory");
     }
     if (HoldsAnything(dir, true)) {
-      const char* marker = kind == DirectoryKind::kComparison ? "comparison.json"
-                                                               : "summary.json";
-      const fs::path named = fs::exists(fs::path(dir) / marker) ? fs::path(dir) / marker
-                                                                 : fs::path(AnyEntry(dir));
+      const char* marker = kind == DirectoryKind::kComparison ? "comparison.json" : "summary.json";
+      const fs::path named =
+          fs::exists(fs::path(dir) / marker) ? fs::path(dir) / marker : fs::path(AnyEntry(dir));
       throw InputError(dir + ": already holds " + KindWord(kind) + " (" +
                        named.filename().string() +
                        "); pass --force to replace it or --out to choose another directory");
@@ -495,9 +499,9 @@ std::string BeginResult(const std::string& dir, DirectoryKind kind, Existing exi
 std::string MarkFinished(const std::string& dir) {
   std::error_code error;
   fs::remove(fs::path(dir) / kUnfinishedName, error);
-  return error ? (fs::path(dir) / kUnfinishedName).string() + ": cannot remove it: " +
-                     error.message()
-               : "";
+  return error
+             ? (fs::path(dir) / kUnfinishedName).string() + ": cannot remove it: " + error.message()
+             : "";
 }
 
 DirectoryLock ClaimToAddTo(const std::string& dir) {

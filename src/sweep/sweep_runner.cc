@@ -224,10 +224,13 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
       request.stop_requested = stop_requested;
       request.laws = laws;
       const CompareResult result = CompareScene(request);
-      for (size_t k = 0; k < result.runs.size(); ++k) add(sweep.backends[k], RunRow(result.runs[k].summary));
+      for (size_t k = 0; k < result.runs.size(); ++k)
+        add(sweep.backends[k], RunRow(result.runs[k].summary));
       const std::vector<std::string> compare_rows = sweep.compare_rows();
-      for (size_t k = 1; k < result.runs.size(); ++k) add(compare_rows[k - 1], CompareRow(result, k));
-      for (size_t k = 0; k < result.runs.size(); ++k) timing(sweep.backends[k], result.runs[k].summary);
+      for (size_t k = 1; k < result.runs.size(); ++k)
+        add(compare_rows[k - 1], CompareRow(result, k));
+      for (size_t k = 0; k < result.runs.size(); ++k)
+        timing(sweep.backends[k], result.runs[k].summary);
     } else {
       for (const std::string& backend : sweep.backends) {
         RunRequest request;
@@ -360,7 +363,8 @@ CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& case
   // Held through the rename (the lock is on a file inside, which moves with it), so that a
   // resuming shard never takes a live case for an abandoned one.
   const DirectoryLock lock = LockCaseDirectory(temporary.string());
-  const CaseOutput output = RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested, laws);
+  const CaseOutput output =
+      RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested, laws);
   CaseOutcome outcome;
   outcome.failed = output.failed;
   if (output.interrupted) {
@@ -463,9 +467,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
       if (k >= outcome.shard_cases) return;
       const long index = shard_case(k);
       if (CaseIsDone(cases_dir, CaseDirectoryName(sweep, index))) continue;
-      const CaseOutcome output =
-          RunSweepCase(sweep, index, cases_dir.string(), worker_index, options.stop_requested,
-                       options.laws);
+      const CaseOutcome output = RunSweepCase(sweep, index, cases_dir.string(), worker_index,
+                                              options.stop_requested, options.laws);
       if (output.interrupted) {
         interrupted = true;
         return;

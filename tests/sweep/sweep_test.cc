@@ -126,6 +126,36 @@ TEST(Sweep, TablesAreTheSameBytesWhateverTheJobsAndShards) {
   EXPECT_EQ(ReadFile(root / "two" / "results.csv"), results);
 }
 
+// Three backends: a row per backend and a comparison row per backend after the first, the same
+// bytes on any number of jobs and shards. 2 grid points x 2 samples of 1 s.
+TEST(Sweep, ThreeBackendsGiveARowEachAndACompareRowPerBackendTheSameBytesOnAnyJobsAndShards) {
+  const fs::path file =
+      WriteSweep("three", std::string("backends: [ideal, bullet, ode]\n") +
+                              "set: {time.duration: 1}\ngrid:\n  controller.k: [1, 4]\n"
+                              "random:\n  samples: 2\n  seed: 3\n  draw:\n"
+                              "    followers[*].start.theta: {uniform: [-1, 1]}\n");
+  const fs::path root = file.parent_path();
+  for (const auto& [dir, options] : {std::pair<std::string, std::string>{"one", "--jobs 1"},
+                                     {"two", "--jobs 2"},
+                                     {"shards", "--shard 2/2 --jobs 1"},
+                                     {"shards", "--shard 1/2 --jobs 2"}}) {
+    const auto result = RunFormation("sweep " + file.string() + " -q --out " +
+                                     (root / dir).string() + " " + options);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+  }
+  const std::string results = ReadFile(root / "one" / "results.csv");
+  EXPECT_EQ(Lines(results), 1 + 4 * 5);  // 4 cases x (ideal, bullet, ode, compare, compare_ode)
+  for (const char* row : {",ideal,", ",bullet,", ",ode,", ",compare,", ",compare_ode,"}) {
+    EXPECT_NE(results.find(row), std::string::npos) << row;
+  }
+  EXPECT_EQ(Lines(ReadFile(root / "one" / "points.csv")), 1 + 2 * 5);
+  for (const char* dir : {"two", "shards"}) {
+    EXPECT_EQ(ReadFile(root / dir / "results.csv"), results) << dir;
+    EXPECT_EQ(ReadFile(root / dir / "points.csv"), ReadFile(root / "one" / "points.csv")) << dir;
+  }
+  EXPECT_TRUE(fs::exists(root / "one" / "cases"));
+}
+
 TEST(Sweep, AnInterruptedSweepResumesWithNoCaseLostOrRunTwice) {
   // 60 cases of 20 s: long enough to interrupt in the middle.
   const std::string body = SmallSweep(20, 15);
@@ -212,9 +242,9 @@ outputs: logs
   const auto result = RunFormation("sweep " + file.string() + " -q --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const std::string results = ReadFile(out / "results.csv");
-  for (const char* row : {"\n0,ideal,2,sliding_mode,ok,1000,", "\n0,bullet,2,sliding_mode,ok,1000,",
-                          "\n0,compare,2,sliding_mode,ok,1000,",
-                          "\n1,compare,4,sliding_mode,ok,1000,"}) {
+  for (const char* row :
+       {"\n0,ideal,2,sliding_mode,ok,1000,", "\n0,bullet,2,sliding_mode,ok,1000,",
+        "\n0,compare,2,sliding_mode,ok,1000,", "\n1,compare,4,sliding_mode,ok,1000,"}) {
     EXPECT_NE(results.find(row), std::string::npos) << row << " in\n" << results;
   }
   for (const char* file_name : {"comparison.json", "ideal/summary.json", "bullet/trajectory.csv",
