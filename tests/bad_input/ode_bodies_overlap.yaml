@@ -1,0 +1,19 @@
+# backend: ode
+# expect: would overlap under --backend ode
+name: bad
+time: {duration: 2.0, dt: 0.01, log_every: 0.01}
+controller: {k: 4.0}
+physics: {}
+leader:
+  name: leader
+  start: {x: 0.0, y: 0.0, v: 0.5, theta: 0.0}
+  path: {x: "t", y: "0"}
+followers:
+  - name: f1
+    distance: 1.0
+    angle: 0.0
+    start: {x: 0.1, y: 0.0, v: 0.5, theta: 0.0}
+  - name: f2
+    distance: 1.0
+    angle: 1.5707963
+    start: {x: 0.0, y: -1.0, v: 0.5, theta: 0.0}
