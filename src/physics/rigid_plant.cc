@@ -418,6 +418,32 @@ void RigidBodyPlant::StepWorldAndRobots(int c, const Commands& commands,
   }
 }
 
+void RigidBodyPlant::ReplayWheelTargets(const RecordedDrive& drive, double* x, double* y,
+                                        double* theta, std::string* fault) {
+  Impl& impl = *impl_;
+  FORMATION_DEMAND(std::abs(drive.h - impl.physics_step) <= 1e-12 * drive.h);
+  for (const auto& [left, right] : drive.targets) {
+    if (!impl.fault.empty()) break;
+    for (int c = 0; c < impl.cell_count; ++c) {
+      const std::vector<int>& members = impl.cell_robots[static_cast<size_t>(c)];
+      for (const int i : members) {
+        RobotBody& robot = impl.robots[static_cast<size_t>(i)];
+        robot.targets = i == 0 ? WheelTargets{left, right, false} : WheelTargets{};
+        DriveWheels(i, robot.targets, nullptr);
+      }
+      StepWorld(c, impl.physics_step, &impl.touching[static_cast<size_t>(c)]);
+      for (const int i : members)
+        impl.Measure(static_cast<size_t>(i), ReadBody(i, impl.physics_step));
+    }
+    impl.time += impl.physics_step;
+    impl.TakeFirstFault();
+  }
+  *x = impl.states.x[0];
+  *y = impl.states.y[0];
+  *theta = impl.states.theta[0];
+  *fault = impl.fault;
+}
+
 void RigidBodyPlant::Reset() { Build(); }
 
 const RobotStates& RigidBodyPlant::states() const { return impl_->states; }

@@ -33,6 +33,7 @@
 
 #include "core/disturbance.h"
 #include "model/robot_model.h"
+#include "physics/recorded_drive.h"
 #include "physics/tracker.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
@@ -117,6 +118,14 @@ class RigidBodyPlant : public Plant {
   /// The world each robot is in for the current control period. Robots in different worlds
   /// cannot touch before the next one.
   const std::vector<int>& cells() const;
+
+  /// Where robot 0 ends when its wheels are given `drive`'s targets at each physics step (of
+  /// drive.h, which must be the plant's), the other robots' wheels held still: the wheel
+  /// targets another engine's tracker gave (physics/wheel_replay.h records them), on this
+  /// engine's body, without a tracker. Call it on a plant just built (or Reset) from a scene
+  /// whose robot 0 starts where the drive did. `*fault` gets the plant's, if it ended early.
+  void ReplayWheelTargets(const RecordedDrive& drive, double* x, double* y, double* theta,
+                          std::string* fault);
 
  protected:
   /// Loads and checks the models (LoadAndCheckModels) and sizes the worlds: `cells` of them,
