@@ -163,7 +163,7 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
       for (size_t i = sample * robots; i < (sample + 1) * robots; ++i) {
         state.robots.push_back({x[i], y[i], theta[i], x_ref[i], y_ref[i]});
       }
-      frames.Observe(state, nullptr);
+      frames.Observe(state);
       if (times[order[next]] > state.t + 1e-9) continue;
       rasterizer.Render(frames.Build(label), &image);
       std::vector<std::uint8_t> rgb(static_cast<size_t>(width) * height * 3);

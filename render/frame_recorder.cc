@@ -93,11 +93,11 @@ bool FrameRecorder::Record(double t, const RobotStates& states, const ControlOut
     state.robots[i] = {states.x[i], states.y[i], states.theta[i], control.x_ref[i],
                        control.y_ref[i]};
   }
-  return RecordState(state, nullptr);
+  return RecordState(state);
 }
 
-bool FrameRecorder::RecordState(const FrameState& state, const FrameState* ghost) {
-  frame_scene_->Observe(state, ghost);
+bool FrameRecorder::RecordState(const FrameState& state, const std::vector<GhostState>& ghosts) {
+  frame_scene_->Observe(state, ghosts);
   while (next_frame_ < total_frames_ &&
          static_cast<double>(next_frame_) / options_.fps <= state.t + kFrameTimeSlack) {
     const auto start = std::chrono::steady_clock::now();

@@ -37,8 +37,8 @@ class FrameRecorder final : public TrajectorySink {
 
   /// A logged sample of a run (the TrajectorySink of `formation run --frames`).
   bool Record(double t, const RobotStates& states, const ControlOutput& control) override;
-  /// A logged sample with a translucent ghost run (a comparison's ideal model), or none.
-  bool RecordState(const FrameState& state, const FrameState* ghost);
+  /// A logged sample with the translucent ghost runs (a comparison's other backends), or none.
+  bool RecordState(const FrameState& state, const std::vector<GhostState>& ghosts = {});
   std::string error() const override { return error_; }
 
   /// Waits for the encoders and writes DIR/timing.json (frame count, speed, which GL context

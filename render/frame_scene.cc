@@ -236,7 +236,6 @@ FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const Render
     fixed_eye_ = fixed_target_ + Eigen::Vector3f(-0.35f * span, -0.9f * span, 0.7f * span);
   }
   tracks_.resize(scene.robots.size());
-  ghost_tracks_.resize(scene.robots.size());
 }
 
 void FrameScene::Advance(const FrameState& state, std::vector<Track>* tracks) {
@@ -263,13 +262,18 @@ void FrameScene::Advance(const FrameState& state, std::vector<Track>* tracks) {
   }
 }
 
-void FrameScene::Observe(const FrameState& state, const FrameState* ghost) {
+void FrameScene::Observe(const FrameState& state, const std::vector<GhostState>& ghosts) {
   current_ = state;
   Advance(state, &tracks_);
-  has_ghost_ = ghost != nullptr;
-  if (ghost) {
-    ghost_ = *ghost;
-    Advance(*ghost, &ghost_tracks_);
+  ghosts_.resize(ghosts.size());
+  ghost_labels_.resize(ghosts.size());
+  ghost_alphas_.resize(ghosts.size());
+  ghost_tracks_.resize(ghosts.size(), std::vector<Track>(tracks_.size()));
+  for (size_t g = 0; g < ghosts.size(); ++g) {
+    ghosts_[g] = *ghosts[g].state;
+    ghost_labels_[g] = ghosts[g].label;
+    ghost_alphas_[g] = ghosts[g].alpha;
+    Advance(ghosts_[g], &ghost_tracks_[g]);
   }
   // Once per step of the camera clock passed (log intervals may hold several).
   constexpr double kSlack = 1e-9;  // [s] sample times are written as k·dt
@@ -285,7 +289,9 @@ void FrameScene::AdvanceCamera(const FrameState& state) {
     case CameraKind::kTop: {
       Eigen::Vector2f low(1e9f, 1e9f), high(-1e9f, -1e9f);
       std::vector<RobotPose> shown = state.robots;
-      if (has_ghost_) shown.insert(shown.end(), ghost_.robots.begin(), ghost_.robots.end());
+      for (const FrameState& ghost : ghosts_) {
+        shown.insert(shown.end(), ghost.robots.begin(), ghost.robots.end());
+      }
       for (const RobotPose& pose : shown) {
         for (const Eigen::Vector2f& p :
              {Eigen::Vector2f(static_cast<float>(pose.x), static_cast<float>(pose.y)),
@@ -440,15 +446,20 @@ DrawList FrameScene::Build(const std::string& label) {
     AddLine(&list, {path_[k - 1].x(), path_[k - 1].y(), kGroundLift},
             {path_[k].x(), path_[k].y(), kGroundLift}, {0.1f, 0.1f, 0.1f, 0.8f});
   }
-  if (has_ghost_) AddRobots(ghost_, ghost_tracks_, 0.35f, &list);
+  for (size_t g = 0; g < ghosts_.size(); ++g) {
+    AddRobots(ghosts_[g], ghost_tracks_[g], ghost_alphas_[g], &list);
+  }
   AddRobots(current_, tracks_, 1.0f, &list);
 
   char text[160];
   std::snprintf(text, sizeof(text), "t = %6.2f s   %s   %s", current_.t, label.c_str(),
                 scene_name_.c_str());
   AddText(&list, 16, 14, 2.5f, text, {0.05f, 0.05f, 0.05f, 1});
+  std::string translucent;
+  for (const std::string& ghost : ghost_labels_)
+    translucent += (translucent.empty() ? "" : ", ") + ghost;
   std::snprintf(text, sizeof(text), "camera: %s%s", CameraKindName(options_.camera),
-                has_ghost_ ? "   (translucent: ideal model)" : "");
+                translucent.empty() ? "" : ("   (translucent: " + translucent + ")").c_str());
   AddText(&list, 16, static_cast<float>(options_.height) - 34, 2.0f, text,
           {0.15f, 0.15f, 0.15f, 1});
   return list;

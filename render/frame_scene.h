@@ -75,6 +75,14 @@ struct FrameState {
   std::vector<RobotPose> robots;
 };
 
+/// Another run of the same scene drawn translucent beside the main one (a comparison's
+/// reference, or its further backends), and the one instant of it to draw.
+struct GhostState {
+  const FrameState* state = nullptr;
+  std::string label;    ///< "ideal model", "ode"
+  float alpha = 0.35f;  ///< the reference 0.35; further backends more opaque
+};
+
 /// Builds DrawLists for a sequence of instants of one scene. It remembers what a sequence
 /// needs across frames (trails, wheel angles, the smoothed camera), so it must see every
 /// logged sample in order (Observe) and is asked for frames at some of them (Build).
@@ -83,9 +91,10 @@ class FrameScene {
   /// `model` gives the meshes and dimensions drawn for every robot.
   FrameScene(const Scene& scene, const RobotModel& model, const RenderOptions& options);
 
-  /// Takes one logged sample of the main run (and of a ghost run drawn translucent, e.g. the
-  /// ideal model beside physics); updates trails and wheel angles.
-  void Observe(const FrameState& state, const FrameState* ghost);
+  /// Takes one logged sample of the main run (and of the ghost runs drawn translucent, e.g. the
+  /// ideal model beside physics; always the same runs in the same order); updates trails and
+  /// wheel angles.
+  void Observe(const FrameState& state, const std::vector<GhostState>& ghosts = {});
   /// The frame for the last observed sample; `label` names the run (the backend).
   DrawList Build(const std::string& label);
 
@@ -117,9 +126,12 @@ class FrameScene {
   Eigen::Vector3f fixed_eye_, fixed_target_;
   float fixed_fov_ = 45.0f;  // [deg]
   std::string scene_name_;
-  FrameState current_, ghost_;
-  bool has_ghost_ = false;
-  std::vector<Track> tracks_, ghost_tracks_;
+  FrameState current_;
+  std::vector<FrameState> ghosts_;
+  std::vector<std::string> ghost_labels_;
+  std::vector<float> ghost_alphas_;
+  std::vector<Track> tracks_;
+  std::vector<std::vector<Track>> ghost_tracks_;  // per ghost run
   // Camera smoothing state.
   bool camera_started_ = false;
   long camera_steps_ = 0;  // steps of the camera clock taken

@@ -482,12 +482,39 @@ std::string RunBackend(const fs::path& run_dir) {
   return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
 }
 
+// The backends of a comparison directory in its order: the reference (comparison.json's
+// "first"), the second, then each with a comparison_<backend>.json; empty for a run directory.
+std::vector<std::string> ComparisonBackends(const fs::path& dir) {
+  std::ifstream in(dir / "comparison.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto field = [&text](const std::string& key) {
+    const std::string quoted = "\"" + key + "\": \"";
+    const size_t at = text.find(quoted);
+    if (at == std::string::npos) return std::string();
+    const size_t end = text.find('"', at + quoted.size());
+    return end == std::string::npos ? std::string()
+                                    : text.substr(at + quoted.size(), end - at - quoted.size());
+  };
+  std::vector<std::string> backends = {field("first"), field("second")};
+  if (backends[0].empty() || backends[1].empty()) return {};
+  for (const Backend& backend : Backends()) {
+    if (fs::exists(dir / ("comparison_" + backend.name + ".json")))
+      backends.push_back(backend.name);
+  }
+  for (const std::string& backend : backends) {
+    if (!fs::exists(dir / backend / "trajectory.csv")) return {};
+  }
+  return backends;
+}
+
 int RenderCommand(const RenderCommandOptions& options) {
   const fs::path dir = options.run_dir;
   const DirectoryLock claim = ClaimToAddTo(dir.string());
-  const bool comparison =
-      fs::exists(dir / "ideal" / "trajectory.csv") && fs::exists(dir / "bullet" / "trajectory.csv");
-  const fs::path main_dir = comparison ? dir / "bullet" : dir;
+  // A comparison: its second backend drawn solid, the reference and any further backend
+  // translucent beside it.
+  const std::vector<std::string> backends = ComparisonBackends(dir);
+  const bool comparison = !backends.empty();
+  const fs::path main_dir = comparison ? dir / backends[1] : dir;
   if (!fs::exists(main_dir / "trajectory.csv") || !fs::exists(main_dir / "scene.yaml")) {
     throw InputError(dir.string() +
                      ": not a run or comparison directory (needs scene.yaml and "
@@ -496,12 +523,18 @@ int RenderCommand(const RenderCommandOptions& options) {
   const Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
   const std::vector<LoggedSample> samples =
       ReadTrajectoryCsv((main_dir / "trajectory.csv").string(), scene);
-  std::vector<LoggedSample> ghosts;
-  if (comparison) ghosts = ReadTrajectoryCsv((dir / "ideal" / "trajectory.csv").string(), scene);
+  std::vector<std::vector<LoggedSample>> ghost_runs;
+  std::vector<std::string> ghost_names;
+  for (size_t b = 0; b < backends.size(); ++b) {
+    if (b == 1) continue;
+    ghost_runs.push_back(ReadTrajectoryCsv((dir / backends[b] / "trajectory.csv").string(), scene));
+    ghost_names.push_back(backends[b]);
+  }
   FramesOptions frames = options.frames;
   if (frames.directory.empty()) frames.directory = (dir / "frames").string();
-  for (const fs::path& run : {dir, main_dir, dir / "ideal"}) {
-    RefuseFramesInRunDirectory(frames.directory, run);
+  RefuseFramesInRunDirectory(frames.directory, dir);
+  for (const std::string& backend : backends) {
+    RefuseFramesInRunDirectory(frames.directory, dir / backend);
   }
   DirectoryLock frames_claim;
   const std::unique_ptr<FrameRecorder> recording =
@@ -525,12 +558,20 @@ int RenderCommand(const RenderCommandOptions& options) {
       break;
     }
     const FrameState state = to_state(samples[k]);
-    if (comparison && k < ghosts.size()) {
-      const FrameState ghost = to_state(ghosts[k]);
-      ok = recorder.RecordState(state, &ghost);
-    } else {
-      ok = recorder.RecordState(state, nullptr);
+    // A ghost run that ended earlier (a fault) stays where it stopped.
+    std::vector<FrameState> ghost_states;
+    std::vector<GhostState> ghosts;
+    ghost_states.reserve(ghost_runs.size());
+    for (size_t g = 0; g < ghost_runs.size(); ++g) {
+      if (ghost_runs[g].empty()) continue;
+      ghost_states.push_back(to_state(ghost_runs[g][std::min(k, ghost_runs[g].size() - 1)]));
+      const std::string name = ghost_names[g] == "ideal" ? "ideal model" : ghost_names[g];
+      // With more than one ghost, which is which: the reference faintest.
+      ghosts.push_back({&ghost_states.back(),
+                        ghost_runs.size() == 1 ? name : name + (g == 0 ? " faint" : " half"),
+                        g == 0 ? 0.35f : 0.6f});
     }
+    ok = recorder.RecordState(state, ghosts);
   }
   ok = recorder.Finish() && ok;
   if (!ok) {

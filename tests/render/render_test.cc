@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "common/error.h"
@@ -67,7 +68,7 @@ TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
   const Scene scene = TwoRobotScene();
   const RobotModel model = LoadRobotModel(scene.robots[0].model);
   FrameScene frames(scene, model, SmallTop());
-  frames.Observe(KnownState(), nullptr);
+  frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   EXPECT_EQ(list.width, 320);
   for (const RobotPose& pose : KnownState().robots) {
@@ -83,6 +84,39 @@ TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
   EXPECT_FALSE(list.overlay.empty());  // the time label
 }
 
+// A comparison of three backends: the main run solid, the reference faint, a further backend
+// half translucent, each robot of each run drawn, the camera keeping all of them in view.
+TEST(FrameScene, EveryGhostRunIsDrawnAtItsOwnTranslucency) {
+  const Scene scene = TwoRobotScene();
+  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  FrameScene frames(scene, model, SmallTop());
+  FrameState reference = KnownState(), further = KnownState();
+  for (RobotPose& pose : reference.robots) pose.x -= 1.0;
+  for (RobotPose& pose : further.robots) pose.y += 1.0;
+  frames.Observe(KnownState(),
+                 {{&reference, "ideal model faint", 0.35f}, {&further, "ode half", 0.6f}});
+  const DrawList list = frames.Build("bullet");
+  // Three runs of two robots: a chassis and two wheels each; shadows under the main run only.
+  ASSERT_EQ(list.meshes.size(), 2u * 4u + 2u * 2u * 3u);
+  std::map<float, int> lit_by_alpha;
+  for (const MeshDraw& draw : list.meshes) {
+    if (draw.lit) ++lit_by_alpha[draw.color.a];
+  }
+  EXPECT_EQ(lit_by_alpha[1.0f], 6);  // the main run's chassis and wheels
+  EXPECT_EQ(lit_by_alpha[0.35f], 6);
+  EXPECT_EQ(lit_by_alpha[0.6f], 6);
+  for (const FrameState* run : {&reference, &further}) {
+    for (const RobotPose& pose : run->robots) {
+      const Eigen::Vector2f pixel = Project(list.view_projection, static_cast<float>(pose.x),
+                                            static_cast<float>(pose.y), 0.2f, 320, 240);
+      EXPECT_GT(pixel.x(), 0);
+      EXPECT_LT(pixel.x(), 320);
+      EXPECT_GT(pixel.y(), 0);
+      EXPECT_LT(pixel.y(), 240);
+    }
+  }
+}
+
 TEST(FrameScene, ObstaclesAreDrawnWhereTheyStandAtTheirSize) {
   Scene scene = TwoRobotScene();
   Obstacle wall;
@@ -94,7 +128,7 @@ TEST(FrameScene, ObstaclesAreDrawnWhereTheyStandAtTheirSize) {
   scene.obstacles = {wall, pillar};
   const RobotModel model = LoadRobotModel(scene.robots[0].model);
   FrameScene frames(scene, model, SmallTop());
-  frames.Observe(KnownState(), nullptr);
+  frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   // After the robots' 8 meshes: each obstacle and its shadow.
   ASSERT_EQ(list.meshes.size(), 2u * 4u + 4u);
@@ -135,7 +169,7 @@ class Rendered : public ::testing::TestWithParam<GlBackend> {
     scene_ = TwoRobotScene();
     model_ = std::make_unique<RobotModel>(LoadRobotModel(scene_.robots[0].model));
     frames_ = std::make_unique<FrameScene>(scene_, *model_, SmallTop());
-    frames_->Observe(KnownState(), nullptr);
+    frames_->Observe(KnownState());
     list_ = frames_->Build("ideal");
     rasterizer_ = std::make_unique<GlRasterizer>(320, 240, frames_->meshes(), GetParam());
     rasterizer_->Render(list_, &image_);
@@ -226,7 +260,7 @@ TEST(GlContexts, OsMesaAndEglDrawTheSamePixels) {
   const Scene scene = TwoRobotScene();
   const RobotModel model = LoadRobotModel(scene.robots[0].model);
   FrameScene frames(scene, model, SmallTop());
-  frames.Observe(KnownState(), nullptr);
+  frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   // Both alive at once, drawing in turns: each Render makes its own context current.
   GlRasterizer osmesa(320, 240, frames.meshes(), GlBackend::kOsMesa);
