@@ -482,8 +482,6 @@ std::string RunBackend(const fs::path& run_dir) {
   return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
 }
 
-// The backends of a comparison directory in its order: the reference (comparison.json's
-// "first"), the second, then each with a comparison_<backend>.json; empty for a run directory.
 std::vector<std::string> ComparisonBackends(const fs::path& dir) {
   std::ifstream in(dir / "comparison.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

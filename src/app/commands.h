@@ -3,6 +3,7 @@
 // returns the process exit code; bad input is thrown as InputError for main() to report.
 
 #include <atomic>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,10 +22,10 @@ enum ExitCode : int {
 /// Which scene, and the time settings the command line overrides.
 struct SceneOptions {
   std::string scene_path;
-  std::optional<double> duration;   ///< overrides time.duration [s]
-  std::optional<double> dt;         ///< overrides time.dt [s]
-  std::optional<double> log_every;  ///< overrides time.log_every [s]
-  std::vector<std::string> set;     ///< --set KEY=VALUE, applied in order
+  std::optional<double> duration;    ///< overrides time.duration [s]
+  std::optional<double> dt;          ///< overrides time.dt [s]
+  std::optional<double> log_every;   ///< overrides time.log_every [s]
+  std::vector<std::string> set;      ///< --set KEY=VALUE, applied in order
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the scene is read
 };
 
@@ -60,7 +61,7 @@ int RunCommand(const RunCommandOptions& options);
 struct CompareCommandOptions {
   SceneOptions scene;
   std::vector<std::string> backends = {"ideal", "bullet"};  ///< the first is the reference
-  std::string out_dir;  ///< "" = runs/<scene file stem>_compare
+  std::string out_dir;                                      ///< "" = runs/<scene file stem>_compare
   bool force = false;
   int threads = 0;  ///< as RunCommandOptions::threads
   bool quiet = false;
@@ -72,6 +73,11 @@ struct CompareCommandOptions {
 /// comparison against the first (CompareScene) and prints a table per comparison and the
 /// engines' verdict.
 int CompareCommand(const CompareCommandOptions& options);
+
+/// The backends of a comparison directory in its order: the reference (comparison.json's
+/// "first"), the second, then each with a comparison_<backend>.json; empty when `dir` is not a
+/// comparison whose runs all have a trajectory.csv.
+std::vector<std::string> ComparisonBackends(const std::filesystem::path& dir);
 
 /// Options of `formation render`.
 struct RenderCommandOptions {
@@ -102,10 +108,10 @@ struct SweepCommandOptions {
   bool slurm = false;
   int shards = 0;  ///< array tasks; 0 = min(cases, 16)
   std::string partition;
-  std::string time_limit;     ///< Slurm --time, e.g. 01:00:00
-  int array_parallelism = 0;  ///< at most this many tasks at once; 0 = no limit
-  int cpus_per_task = 0;      ///< 0 = the --jobs value, else 1
-  bool report = false;        ///< also write DIR/report.html once the tables are written
+  std::string time_limit;            ///< Slurm --time, e.g. 01:00:00
+  int array_parallelism = 0;         ///< at most this many tasks at once; 0 = no limit
+  int cpus_per_task = 0;             ///< 0 = the --jobs value, else 1
+  bool report = false;               ///< also write DIR/report.html once the tables are written
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the sweep is read
   const std::atomic<bool>* stop_requested = nullptr;
 };

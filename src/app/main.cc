@@ -40,8 +40,9 @@ void StopOn(int signal) {
 // A directory option given as '': refused instead of falling back to the default.
 const CLI::Validator kNotEmpty(
     [](const std::string& value) {
-      return value.empty() ? std::string("an empty path; give a directory (or leave the option "
-                                         "out for the default)")
+      return value.empty() ? std::string(
+                                 "an empty path; give a directory (or leave the option "
+                                 "out for the default)")
                            : std::string();
     },
     "PATH");
@@ -61,7 +62,8 @@ std::string LawHelp() {
     help += "\n  " + law.schema.name + ": " + law.schema.description;
     std::string keys;
     for (const formation::LawKey& key : law.schema.keys) {
-      keys += (keys.empty() ? "" : ", ") + key.name + " (" + formation::FormatNumber(key.default_value) +
+      keys += (keys.empty() ? "" : ", ") + key.name + " (" +
+              formation::FormatNumber(key.default_value) +
               (key.unit.empty() ? "" : " " + key.unit) + ")";
     }
     if (!keys.empty()) help += "; keys " + keys;
@@ -257,8 +259,7 @@ int main(int argc, char** argv) {
                    "Sweep file (YAML), e.g. sweeps/disturbance_robustness.yaml")
       ->required()
       ->check(CLI::ExistingFile);
-  sweep_app
-      ->add_option("--out", sweep.out_dir, "Sweep directory (default: runs/<sweep file stem>)")
+  sweep_app->add_option("--out", sweep.out_dir, "Sweep directory (default: runs/<sweep file stem>)")
       ->check(kNotEmpty);
   sweep_app->add_option("--jobs,-j", sweep.jobs, "Cases at once (default: one per core)")
       ->check(CLI::Range(1, formation::kMaxSweepJobs));

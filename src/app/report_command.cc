@@ -128,11 +128,14 @@ int ReportCommand(const ReportCommandOptions& options) {
       }
       PlotIfStale(dir, oldest, dir / "results.csv");
     } else {
-      const fs::path main_dir = comparison ? dir / "bullet" : dir;
+      // A comparison's second backend is its main run (drawn solid).
+      const std::vector<std::string> backends =
+          comparison ? ComparisonBackends(dir) : std::vector<std::string>();
+      const fs::path main_dir = backends.empty() ? dir : dir / backends[1];
       if (fs::exists(main_dir / "trajectory.csv")) {  // not when only summaries were written
         PlotIfStale(dir, dir / "trajectories.png", main_dir / "trajectory.csv");
         if (comparison) {
-          for (const char* backend : {"ideal", "bullet"}) {
+          for (const std::string& backend : backends) {
             PlotIfStale(dir / backend, dir / backend / "trajectories.png",
                         dir / backend / "trajectory.csv");
           }

@@ -256,30 +256,51 @@ def plot_deviation(out_dir, runs):
     for i, name in enumerate(deviation):
         t, dpos = deviation[name]["t"], deviation[name]["dpos"]
         axes.plot(t, dpos, color=f"C{i % 10}", lw=1, label=name)
-        # Thick where the robot drove backwards under physics, dotted-thick under the ideal model.
-        for backend, ls in (("bullet", "-"), ("ideal", ":")):
+        # Thick where the robot drove backwards under the second backend, dotted-thick under the
+        # first.
+        for backend, ls in ((runs[0]["label"], "-"), (runs[1]["label"], ":")):
             v = reversing.get(backend, {}).get(name, {}).get("v", [])
             marked = [d if k < len(v) and v[k] < 0 else math.nan for k, d in enumerate(dpos)]
             if any(not math.isnan(m) for m in marked):
                 axes.plot(t, marked, color=f"C{i % 10}", lw=4, ls=ls, alpha=0.35,
                           label=f"{name} driving backwards ({backend})")
     axes.set_xlabel("t [s]")
-    axes.set_ylabel("|p_bullet - p_ideal| [m]")
+    axes.set_ylabel(f"|p_{runs[0]['label']} - p_{runs[1]['label']}| [m]")
     axes.grid(True, lw=0.3)
     axes.legend(loc="best", fontsize=8)
-    axes.set_title(title(runs, "Position deviation, physics against ideal model"))
+    axes.set_title(title(runs, f"Position deviation, {runs[0]['label']} against {runs[1]['label']}"))
     save(figure, out_dir, "deviation.png")
+
+
+def comparison_backends(out_dir):
+    """A comparison directory's backends, the reference first and the second next (its
+    comparison.json), then those of its comparison_<backend>.json; [] for a run directory."""
+    path = os.path.join(out_dir, "comparison.json")
+    if not os.path.exists(path):
+        # A comparison written before comparison.json existed, or a run.
+        legacy = ["ideal", "bullet"]
+        return legacy if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
+                             for b in legacy) else []
+    comparison = read_json(path)
+    backends = [comparison["first"], comparison["second"]]
+    backends += sorted(name[len("comparison_"):-len(".json")] for name in os.listdir(out_dir)
+                       if name.startswith("comparison_") and name.endswith(".json"))
+    return backends if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
+                           for b in backends) else []
 
 
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out_dir = sys.argv[1]
-    comparison = all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
-                     for b in ("ideal", "bullet"))
+    backends = comparison_backends(out_dir)
+    comparison = bool(backends)
     if comparison:
-        runs = [read_run(os.path.join(out_dir, "bullet"), "bullet", {"ls": "-", "alpha": 1.0}),
-                read_run(os.path.join(out_dir, "ideal"), "ideal", {"ls": "--", "alpha": 0.6})]
+        # The second backend solid, the reference dashed, further backends dash-dotted.
+        runs = [read_run(os.path.join(out_dir, backends[1]), backends[1], {"ls": "-", "alpha": 1.0}),
+                read_run(os.path.join(out_dir, backends[0]), backends[0], {"ls": "--", "alpha": 0.6})]
+        runs += [read_run(os.path.join(out_dir, b), b, {"ls": "-.", "alpha": 0.8})
+                 for b in backends[2:]]
     else:
         runs = [read_run(out_dir, "run", {"ls": "-", "alpha": 1.0})]
     if not runs[0]["robots"]:

@@ -255,11 +255,34 @@ def compare_page(directory, strip_dir):
     scene = summaries[first]["scene"]
     title = f"{scene}: {second} against {first}"
     differences = comparison.get("differences", [])
+    heading = ("Where physics departs from the ideal model" if first == "ideal"
+               else f"Where {second} departs from {first}")
     if differences:
-        top = ("<h2>Where physics departs from the ideal model</h2><ul class=\"differences\">" +
+        top = (f"<h2>{escape(heading)}</h2><ul class=\"differences\">" +
                "".join(f"<li>{escape(d)}</li>" for d in differences) + "</ul>")
     else:
         top = f'<p class="agree">The two backends agree: no difference worth naming.</p>'
+    # Further backends (comparison_<backend>.json), and the engines' verdict (engines.json).
+    for name in sorted(os.listdir(directory)):
+        if not (name.startswith("comparison_") and name.endswith(".json")):
+            continue
+        other = read_json(os.path.join(directory, name))
+        sentences = other.get("differences", [])
+        top += (f"<h2>Where {escape(other['second'])} departs from {escape(first)}</h2>" +
+                ("<ul class=\"differences\">" + "".join(f"<li>{escape(d)}</li>" for d in sentences)
+                 + "</ul>" if sentences else '<p class="agree">No difference worth naming.</p>'))
+    engines_path = os.path.join(directory, "engines.json")
+    if os.path.exists(engines_path):
+        engines = read_json(engines_path)
+        verdict = engines.get("sentences", [])
+        top += (f"<h2>Physics or the engine? ({escape(', '.join(engines['engines']))})</h2>" +
+                ("<ul class=\"differences\">" + "".join(f"<li>{escape(d)}</li>" for d in verdict)
+                 + "</ul>" if verdict else
+                 '<p class="agree">No engine departs in kind from the reference.</p>'))
+        for between in engines.get("between", []):
+            largest = max((r["max_position_deviation"] or 0.0 for r in between["robots"]), default=0.0)
+            top += (f'<p class="meta">{escape(between["second"])} against {escape(between["first"])}: '
+                    f"robots up to {length(largest)} apart</p>")
     headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ (turned, unwrapped)",
                f"{first} final |e|", f"{second} final |e|", f"{first} settling", f"{second} settling",
                f"{second} backwards", f"{second} collisions"]
@@ -441,11 +464,18 @@ def page(title, body):
 def check_directory(directory):
     """Every log ends on a whole row and every summary is JSON, the logs the page does not
     show too: a page must not present a damaged run. Raises BadRunFile."""
-    for run_dir in (directory, os.path.join(directory, "ideal"), os.path.join(directory, "bullet")):
-        for log in ("trajectory.csv", "tracker.csv", "perceived.csv", "comparison.csv"):
+    # The directory and, in a comparison, each backend's run directory.
+    run_dirs = [directory] + [os.path.join(directory, name) for name in sorted(os.listdir(directory))
+                              if os.path.exists(os.path.join(directory, name, "summary.json"))]
+    extra = sorted(name for name in os.listdir(directory)
+                   if name.startswith("comparison_") or name == "engines.json")
+    for run_dir in run_dirs:
+        for log in ["trajectory.csv", "tracker.csv", "perceived.csv", "comparison.csv"] + [
+                name for name in extra if name.endswith(".csv")]:
             if os.path.exists(os.path.join(run_dir, log)):
                 check_log_end(os.path.join(run_dir, log))
-        for summary in ("summary.json", "comparison.json"):
+        for summary in ["summary.json", "comparison.json"] + [
+                name for name in extra if name.endswith(".json")]:
             if os.path.exists(os.path.join(run_dir, summary)):
                 read_json(os.path.join(run_dir, summary))
 
