@@ -831,6 +831,37 @@ TEST(Cli, CompareOfASceneBothBackendsAgreeOnListsNoDifference) {
   }
 }
 
+// The same scene on all three backends: every robot converges under ODE too, and the engines
+// section names the one departure only one engine shows (b1 reversing under ODE when this was
+// written) or none; it never calls a departure both engines show the engine's.
+TEST(Cli, FromRestConvergesUnderOdeAndTheEnginesSectionSaysWhichEngineDeparts) {
+  const fs::path out = testing::FreshTempDirectory("cli_compare_three");
+  const CliResult result =
+      RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+             "/scenes/from_rest.yaml --backends ideal,bullet,ode --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("Engines (bullet, ode) against ideal:"), std::string::npos)
+      << result.output;
+  const std::string summary = ReadFile(out / "ode" / "summary.json");
+  for (size_t at = summary.find("\"final_error\": "); at != std::string::npos;
+       at = summary.find("\"final_error\": ", at + 1)) {
+    EXPECT_LT(std::stod(summary.substr(at + 15, 12)), 0.05) << summary;
+  }
+  // The count engines.json gives is that of its sentences saying so, and each is printed.
+  const std::string engines = ReadFile(out / "engines.json");
+  long dependent = 0;
+  for (size_t at = engines.find("depends on the engine"); at != std::string::npos;
+       at = engines.find("depends on the engine", at + 1)) {
+    ++dependent;
+  }
+  EXPECT_NE(engines.find("\"engine_dependent\": " + std::to_string(dependent)), std::string::npos)
+      << engines;
+  if (dependent > 0) {
+    EXPECT_NE(result.output.find("this departure depends on the engine."), std::string::npos)
+        << result.output;
+  }
+}
+
 TEST(Cli, StartsFromRestUnderThePaperLowSpeedRuleAreWarnedAboutAndTheirFlipsCounted) {
   const fs::path dir = testing::FreshTempDirectory("cli_from_rest_paper");
   fs::create_directories(dir);
@@ -868,7 +899,8 @@ namespace formation {
 namespace {
 
 TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
-  const std::string sweep = std::string(FORMATION_SOURCE_DIR) + "/sweeps/disturbance_robustness.yaml";
+  const std::string sweep =
+      std::string(FORMATION_SOURCE_DIR) + "/sweeps/disturbance_robustness.yaml";
   const CliResult empty_out = RunCli("run " + kPaperScene + " --out ''");
   EXPECT_EQ(empty_out.exit_code, 1);
   EXPECT_NE(empty_out.output.find("--out: an empty path"), std::string::npos) << empty_out.output;
@@ -899,15 +931,15 @@ TEST(Cli, TheResultLineOfALargeFormationNamesAFewRobotsAndTheWorst) {
       "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, path: {x: t, y: '0'}}\n"
       "followers:\n";
   for (int i = 0; i < 40; ++i) {
-    yaml += "  - {name: f" + std::to_string(i) + ", distance: 1, angle: " +
-            std::to_string(0.1 * i) + ", start: {x: " + std::to_string(-1 - i) +
-            ", y: 0, v: 0.5, theta: 0}}\n";
+    yaml += "  - {name: f" + std::to_string(i) +
+            ", distance: 1, angle: " + std::to_string(0.1 * i) +
+            ", start: {x: " + std::to_string(-1 - i) + ", y: 0, v: 0.5, theta: 0}}\n";
   }
   const fs::path dir = testing::FreshTempDirectory("cli_wide");
   fs::create_directories(dir);
   std::ofstream(dir / "wide.yaml") << yaml;
-  const CliResult result = RunCli("run " + (dir / "wide.yaml").string() + " --out " +
-                                  (dir / "run").string());
+  const CliResult result =
+      RunCli("run " + (dir / "wide.yaml").string() + " --out " + (dir / "run").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("f6 "), std::string::npos) << result.output;
   EXPECT_EQ(result.output.find("f20 "), std::string::npos) << result.output;
@@ -955,8 +987,7 @@ TEST(Cli, AMillionFollowersAreRefusedWhileReadingWithoutBuildingThem) {
     EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << output;
     // Stopped at the entry past the limit: the rest of the document was never read.
     EXPECT_NE(output.find(file.string() + ":100004:"), std::string::npos) << output;
-    EXPECT_NE(output.find("followers: lists more than 100000 robots"), std::string::npos)
-        << output;
+    EXPECT_NE(output.find("followers: lists more than 100000 robots"), std::string::npos) << output;
     EXPECT_LT(usage.ru_maxrss, 500 * 1024) << "peak KB";  // was 7.1 GB
   }
 }

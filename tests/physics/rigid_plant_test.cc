@@ -523,9 +523,10 @@ TEST_P(PhysicsEngine, SameSceneTwiceGivesByteIdenticalCsv) {
   TimeConfig time = scene.time;
   time.duration = 3.0;
   OverrideTime(time, "test", &scene);
-  const std::string first = RunToCsv(GetParam(), scene, ::testing::TempDir() + "bullet_first.csv");
+  const std::string first =
+      RunToCsv(GetParam(), scene, ::testing::TempDir() + GetParam() + "_first.csv");
   EXPECT_GT(first.size(), 10000u);
-  EXPECT_EQ(first, RunToCsv(GetParam(), scene, ::testing::TempDir() + "bullet_second.csv"));
+  EXPECT_EQ(first, RunToCsv(GetParam(), scene, ::testing::TempDir() + GetParam() + "_second.csv"));
 }
 
 TEST_P(PhysicsEngine, AWarningThatHoldsForManyRobotsIsOneLineNamingTheWorst) {
@@ -658,7 +659,7 @@ std::pair<RunSummary, std::string> FaultyRun(const std::string& engine, const st
   const FormationController controller(scene);
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(engine, scene);
   RigidBodyPlant& plant = *plant_owned;
-  const std::string path = ::testing::TempDir() + name + ".csv";
+  const std::string path = ::testing::TempDir() + engine + "_" + name + ".csv";
   TrajectoryCsvWriter log(scene, path);
   RunOptions options;
   options.sink = &log;
