@@ -1,6 +1,7 @@
-// How closely a Bullet robot follows the paper's lag model, and what it costs: the tables of
+// How closely a physics robot follows the paper's lag model, and what it costs: the tables of
 // the physics notes (README "What the physics shows", tools/BENCHMARKS.md), measured.
 //
+//   physics_envelope [--engine bullet|ode] [--ode-solver step|quick] ...   (default bullet)
 //   physics_envelope [--model FILE] [--iterations N]   step responses of one robot
 //   physics_envelope --solver-table [--model FILE]     solver iterations -> wheel error, cost
 //   physics_envelope --rate-table [--model FILE]       physics rate x iterations -> accuracy,
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "common/number_format.h"
@@ -23,6 +25,7 @@
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/ode_plant.h"
 #include "physics/ode_replay.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
@@ -33,6 +36,23 @@ namespace {
 
 constexpr double kDt = 0.001;  // [s]
 
+// The engine under test (--engine, --ode-solver); --iterations sets its solver's iterations.
+std::string g_engine = "bullet";
+std::string g_ode_solver = "step";
+
+// "bullet, 10 solver iterations", "ode, dWorldStep".
+std::string EngineName(int iterations) {
+  if (g_engine != "ode") return "bullet, " + std::to_string(iterations) + " solver iterations";
+  return g_ode_solver == "quick"
+             ? "ode, dWorldQuickStep " + std::to_string(iterations) + " iterations"
+             : std::string("ode, dWorldStep");
+}
+
+std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int cells = 0) {
+  if (g_engine == "ode") return std::make_unique<OdePlant>(scene, cells);
+  return std::make_unique<BulletPlant>(scene, cells);
+}
+
 // One robot under test at the origin (the leader) and one parked far away (a scene needs a
 // follower); both on `model`.
 Scene OneRobot(const std::string& model, int iterations, double v0, double duration = 5.0,
@@ -40,7 +60,9 @@ Scene OneRobot(const std::string& model, int iterations, double v0, double durat
   const std::string yaml = "name: envelope\ntime: {duration: " + FormatNumber(duration) +
                            ", dt: " + FormatNumber(dt) + ", log_every: " + FormatNumber(dt) +
                            "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
-                           ", rate: " + FormatNumber(1.0 / dt) + "}\nmodel: \"" + model +
+                           ", ode_iterations: " + std::to_string(iterations) +
+                           ", ode_solver: " + g_ode_solver + ", rate: " + FormatNumber(1.0 / dt) +
+                           "}\nmodel: \"" + model +
                            "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
                            ", theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
                            "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -50, y: "
@@ -60,7 +82,9 @@ struct StepResult {
 // unclamped lag model.
 StepResult Step(const std::string& model, int iterations, double v0, double v_cmd, double theta_cmd,
                 bool heading, double duration = 2.0, double dt = kDt) {
-  BulletPlant plant(OneRobot(model, iterations, v0, 5.0, dt));
+  const std::unique_ptr<RigidBodyPlant> plant_owned =
+      MakePlant(OneRobot(model, iterations, v0, 5.0, dt));
+  RigidBodyPlant& plant = *plant_owned;
   Commands commands;
   commands.Resize(2);
   commands.v_cmd[0] = v_cmd;
@@ -88,8 +112,8 @@ StepResult Step(const std::string& model, int iterations, double v0, double v_cm
 }
 
 void StepTable(const std::string& model, int iterations) {
-  std::printf("Model %s, %d solver iterations, 1000 Hz physics, lag rates 10/s\n\n", model.c_str(),
-              iterations);
+  std::printf("Model %s, %s, 1000 Hz physics, lag rates 10/s\n\n", model.c_str(),
+              EngineName(iterations).c_str());
   std::printf(
       "| step | RMS departure from the lag model (share of the step) | tracker model held to "
       "the body | most negative V | max tilt | fault |\n|---|---:|---:|---:|---:|---|\n");
@@ -118,7 +142,8 @@ void StepTable(const std::string& model, int iterations) {
                 r.fault.empty() ? "none" : r.fault.c_str());
   }
   // Creep: held at Vc = 0, θc = 0 for 5 s from rest.
-  BulletPlant plant(OneRobot(model, iterations, 0.0));
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(OneRobot(model, iterations, 0.0));
+  RigidBodyPlant& plant = *plant_owned;
   Commands hold;
   hold.Resize(2);
   for (long k = 0; k < 5000; ++k) plant.Advance(hold, static_cast<double>(k) * kDt, kDt);
@@ -129,7 +154,7 @@ void StepTable(const std::string& model, int iterations) {
 // Wheel speed error against the logged targets in a steady turning drive (1 m/s, 0.5 rad/s,
 // the last second of 3 s), and the real-time factor of paper_square_limited's first 10 s.
 void SolverTable(const std::string& model) {
-  std::printf("Model %s, 1000 Hz physics\n\n", model.c_str());
+  std::printf("Model %s, %s, 1000 Hz physics\n\n", model.c_str(), g_engine.c_str());
   std::printf(
       "| solver iterations | wheel off its target, straight 1 m/s [rad/s] | turning 0.5 rad/s "
       "[rad/s] | paper_square_limited 10 s, real-time factor |\n|---:|---:|---:|---:|\n");
@@ -138,7 +163,9 @@ void SolverTable(const std::string& model) {
     // (turn_rate 0) and turning at 0.5 rad/s.
     double errors[2] = {0.0, 0.0};
     for (const int turning : {0, 1}) {
-      BulletPlant plant(OneRobot(model, iterations, 1.0));
+      const std::unique_ptr<RigidBodyPlant> plant_owned =
+          MakePlant(OneRobot(model, iterations, 1.0));
+      RigidBodyPlant& plant = *plant_owned;
       Commands commands;
       commands.Resize(2);
       commands.v_cmd[0] = 1.0;
@@ -163,7 +190,8 @@ void SolverTable(const std::string& model) {
     time.duration = 10.0;
     OverrideTime(time, "physics_envelope", &scene);
     const FormationController controller(scene);
-    BulletPlant paper(scene);
+    const std::unique_ptr<RigidBodyPlant> paper_owned = MakePlant(scene);
+    RigidBodyPlant& paper = *paper_owned;
     const RunSummary summary = Simulate(scene, controller, paper, RunOptions{});
     std::printf("| %d | %.2g | %.2g | %.1fx%s |\n", iterations, errors[0], errors[1],
                 summary.real_time_factor,
@@ -180,7 +208,8 @@ struct Replays {
 Replays Replay(const std::string& model_file, int iterations, double dt, const ReplayDrive& drive) {
   constexpr double kDuration = 12.0;  // [s]
   const Scene scene = OneRobot(model_file, iterations, 1.0, kDuration, dt);
-  BulletPlant plant(scene);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene);
+  RigidBodyPlant& plant = *plant_owned;
   const RobotModel model = LoadRobotModel(model_file);
   std::string fault;
   const RecordedDrive record =
@@ -201,7 +230,8 @@ double LatticeRealTimeFactor(const std::string& model, int iterations, double dt
   scene.physics.rate = 1.0 / dt;
   scene.physics.solver_iterations = iterations;
   const FormationController controller(scene);
-  BulletPlant plant(scene, 1);
+  const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, 1);
+  RigidBodyPlant& plant = *plant_owned;
   const RunSummary summary = Simulate(scene, controller, plant, RunOptions{});
   return summary.status == RunStatus::kOk ? summary.real_time_factor : std::nan("");
 }
@@ -216,8 +246,8 @@ std::string Percent(double share) {
 // Physics rate × solver iterations -> the accuracy the tests hold (step responses against the
 // lag model) and the wheel-target replay's drift and turn error, against the cost.
 void RateTable(const std::string& model) {
-  std::printf("Model %s; control step = one physics step; one world, one thread\n\n",
-              model.c_str());
+  std::printf("Model %s, %s; control step = one physics step; one world, one thread\n\n",
+              model.c_str(), g_engine.c_str());
   std::printf(
       "| physics Hz | solver iterations | speed 0 -> 1 m/s | heading 0.5 rad at rest | heading "
       "0.5 rad at 1 m/s | hard turn 3 m/s, -2 rad: max tilt | replay drift straight / circle / "
@@ -273,14 +303,18 @@ int main(int argc, char** argv) {
       model = argv[++i];
     } else if (arg == "--iterations" && i + 1 < argc) {
       iterations = std::atoi(argv[++i]);
+    } else if (arg == "--engine" && i + 1 < argc) {
+      formation::g_engine = argv[++i];
+    } else if (arg == "--ode-solver" && i + 1 < argc) {
+      formation::g_ode_solver = argv[++i];
     } else if (arg == "--solver-table") {
       solver_table = true;
     } else if (arg == "--rate-table") {
       rate_table = true;
     } else {
       std::fprintf(stderr,
-                   "usage: physics_envelope [--model FILE] [--iterations N] [--solver-table | "
-                   "--rate-table]\n");
+                   "usage: physics_envelope [--engine bullet|ode] [--ode-solver step|quick] "
+                   "[--model FILE] [--iterations N] [--solver-table | --rate-table]\n");
       return arg == "--help" || arg == "-h" ? 0 : 1;
     }
   }
