@@ -29,7 +29,7 @@ class Plant {
  public:
   virtual ~Plant() = default;
 
-  /// Short backend name written into logs and summaries ("ideal", "bullet").
+  /// Short backend name written into logs and summaries ("ideal", "bullet", "ode").
   virtual std::string backend() const = 0;
 
   /// Puts every robot back at its start state (the simulator's t = 0).
