@@ -251,7 +251,10 @@ def run_page(directory, strip_dir):
 def compare_page(directory, strip_dir):
     comparison = read_json(os.path.join(directory, "comparison.json"))
     first, second = comparison["first"], comparison["second"]
-    summaries = {b: read_json(os.path.join(directory, b, "summary.json")) for b in (first, second)}
+    further = sorted(name[len("comparison_"):-len(".json")] for name in os.listdir(directory)
+                     if name.startswith("comparison_") and name.endswith(".json"))
+    backends = [first, second] + further
+    summaries = {b: read_json(os.path.join(directory, b, "summary.json")) for b in backends}
     scene = summaries[first]["scene"]
     title = f"{scene}: {second} against {first}"
     differences = comparison.get("differences", [])
@@ -306,14 +309,16 @@ def compare_page(directory, strip_dir):
         + figure(os.path.join(directory, b, "trajectories.png"), f"{b}: paths and the formation")
         + figure(os.path.join(directory, b, "formation_distances.png"), f"{b}: distances (desired dotted)")
         + warnings_section(summaries[b].get("warnings", []), level=4) + "</div>"
-        for b in (first, second))
+        for b in backends)
     body = [f"<h1>{escape(title)}</h1>",
             f'<p class="meta">{comparison["samples_compared"]} logged samples compared</p>', top,
             "<h2>Deviation between the backends</h2>",
             figure(os.path.join(directory, "deviation.png"), f"|p_{second} − p_{first}| per robot"),
             table(headers, rows, keys),
-            f'<h2>Both runs, side by side</h2><div class="sides">{side_by_side}</div>',
-            f"<h2>Both runs overlaid ({second} solid, {first} dashed)</h2>",
+            f'<h2>{"Both runs" if not further else "The runs"}, side by side</h2>'
+            f'<div class="sides">{side_by_side}</div>',
+            f"<h2>{'Both runs' if not further else 'The runs'} overlaid ({second} solid, {first} dashed"
+            + "".join(f", {escape(b)} dash-dotted" for b in further) + ")</h2>",
             run_figures(directory),
             strip(strip_dir, summaries[first]["simulated_time"]),
             preview(directory, summaries[first]["simulated_time"])]
@@ -418,7 +423,7 @@ figure { margin: 0; } figure img { max-width: 620px; width: 100%; border: 1px so
 figure.wide { flex-basis: 100%; } figure.wide img { max-width: 100%; }
 figcaption { color: #555; font-size: .85em; }
 .strip { display: flex; flex-wrap: wrap; gap: .5em; } .strip img { width: 240px; }
-.sides { display: flex; gap: 1.5em; } .side { flex: 1; min-width: 0; }
+.sides { display: flex; gap: 1.5em; } .side { flex: 1; min-width: 0; overflow-x: auto; }
 .side figure img { max-width: 100%; }
 .preview img { width: 640px; max-width: 100%; } .preview input { width: 640px; max-width: 100%; }
 video { width: 640px; max-width: 100%; }
