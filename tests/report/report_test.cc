@@ -133,6 +133,39 @@ TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
   EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
 }
 
+// Three backends: each further backend's differences and the engines' verdict on the page, in
+// words, before the tables; every backend side by side; the page opens in a browser.
+TEST(Report, AThreeBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
+  const fs::path out = testing::FreshTempDirectory("report_compare_three");
+  const CommandResult compare =
+      testing::RunFormation("compare " + kScenes +
+                            "paper_square_limited.yaml --duration 3 --backends ideal,bullet,ode "
+                            "-q --out " +
+                            out.string());
+  ASSERT_EQ(compare.exit_code, 0) << compare.output;
+  const CommandResult report = testing::RunFormation("report " + out.string() + " --gl egl");
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string html = ReadFile(out / "report.html");
+  ExpectSelfContained(html);
+  const size_t tables = html.find("Deviation between the backends");
+  const size_t further = html.find("<h2>Where ode departs from ideal</h2>");
+  const size_t verdict = html.find("<h2>Physics or the engine? (bullet, ode)</h2>");
+  ASSERT_NE(further, std::string::npos);
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(further, tables);
+  EXPECT_LT(verdict, tables);
+  for (const std::string& sentence : JsonStrings(ReadFile(out / "engines.json"))) {
+    if (sentence.find("under ") == std::string::npos) continue;  // keys and engine names
+    std::string escaped;
+    for (const char c : sentence) escaped += c == '\'' ? std::string("&#x27;") : std::string(1, c);
+    EXPECT_NE(html.find(escaped), std::string::npos) << sentence;
+  }
+  for (const char* side : {"<h3>ideal ", "<h3>bullet ", "<h3>ode "}) {
+    EXPECT_NE(html.find(side), std::string::npos) << side;
+  }
+  EXPECT_TRUE(OpenInBrowser(out / "report.html").ok);
+}
+
 TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
   const fs::path out = testing::FreshTempDirectory("report_sweep");
   const fs::path sweep = out / "small.yaml";
