@@ -89,11 +89,15 @@ def plot_metric(directory, rows, keys, metric, label, key):
     groups = {}
     for row in rows:
         groups.setdefault((row["backend"],) + tuple(row[k] for k in others), []).append(row)
-    # One colour per value of the other keys, the same on every backend; the backend is the
-    # line style (ideal dashed, physics solid).
-    colours = {}
+    # One colour per backend (and comparison row), in results.csv's order; the values of the
+    # other keys are the line style, or without other keys the backend's own style.
+    colours = {b: f"C{k % 10}" for k, b in enumerate(row_backends(rows))}
+    dashes = {}
     for (backend, *other_values), group in sorted(groups.items()):
-        colour = colours.setdefault(tuple(other_values), f"C{len(colours) % 10}")
+        colour = colours[backend]
+        line_style = (style(backend) if not others else
+                      dashes.setdefault(tuple(other_values),
+                                        ["-", "--", ":", "-.", (0, (5, 1, 1, 1))][len(dashes) % 5]))
         compare_metric = metric in ("differences", "mode_differences")
         if compare_metric and not is_compare(backend):
             continue
@@ -104,7 +108,7 @@ def plot_metric(directory, rows, keys, metric, label, key):
         if all(math.isnan(m) for m in medians):
             continue
         name = backend + "".join(f", {k}={v}" for k, v in zip(others, other_values))
-        line, = ax.plot(xs, medians, linestyle=style(backend), color=colour, marker="o", ms=3,
+        line, = ax.plot(xs, medians, linestyle=line_style, color=colour, marker="o", ms=3,
                         label=name)
         if metric != "success_fraction":
             low = [column(r, metric, "q05") for r in group]
