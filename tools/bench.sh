@@ -79,21 +79,26 @@ for (robots, threads), b in sorted(threaded.items()):
 print()
 print(f"Paper scene: 60 s simulated, dt = 1 ms, 60 000 steps; real-time factor of the simulation alone {summary['real_time_factor']:.0f}x.")
 print()
-print("| Bullet backend (median of 3) | robots | physics steps per simulated second | worlds | threads | real-time factor | against one world, one thread |")
-print("|---|---:|---:|---:|---:|---:|---:|")
+print("| physics backend (median of 3) | engine | robots | physics steps per simulated second | worlds | threads | real-time factor | against one world, one thread | against Bullet |")
+print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
 medians = [b for b in bullet["benchmarks"] if b.get("aggregate_name") == "median"]
 rates = [b for b in medians if b["name"].startswith("BM_BulletLatticeRate")]
 engines = [b for b in medians if b["name"].startswith("BM_EngineRobotStep")]
 medians = [b for b in medians if not b["name"].startswith(("BM_BulletLatticeRate", "BM_EngineRobotStep"))]
-one_world = {}
+one_world, on_bullet = {}, {}
 for b in medians:
     what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
-    key = (what, int(b["robots"]))
+    engine = "ode" if "engine:1/" in b["name"] else "bullet"
+    key = (what, engine, int(b["robots"]))
     if "worlds:1/" in b["name"]:
         one_world[key] = b["real_time_factor"]
+    row = (what, int(b["robots"]), b["threads"], "worlds:1/" in b["name"])
+    if engine == "bullet":
+        on_bullet[row] = b["real_time_factor"]
     ratio = b["real_time_factor"] / one_world[key] if key in one_world else float("nan")
-    print(f"| {what} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['worlds']:.0f} | {b['threads']:.0f} | "
-          f"{b['real_time_factor']:.2f}x | {ratio:.2f}x |")
+    against = b["real_time_factor"] / on_bullet[row] if row in on_bullet else float("nan")
+    print(f"| {what} | {engine} | {int(b['robots'])} | {b['physics_hz']:.0f} | {b['worlds']:.0f} | {b['threads']:.0f} | "
+          f"{b['real_time_factor']:.2f}x | {ratio:.2f}x | {against:.2f}x |")
 print()
 print("| Bullet backend, lattice formation (median of 3) | robots | physics Hz | solver iterations | worlds | threads | real-time factor |")
 print("|---|---:|---:|---:|---:|---:|---:|")
@@ -104,7 +109,8 @@ print()
 print("| one robot's physics step, 1000 Hz, S-curve (median of 3) | per robot-step |")
 print("|---|---:|")
 for b in engines:
-    engine = "ODE, `dWorldStep`, replaying Bullet's wheel targets" if "ode:1" in b["name"] else "Bullet multibody and tracker"
+    engine = {"engine:0": "Bullet multibody and tracker", "engine:1": "ODE `dWorldStep` and tracker",
+              "engine:2": "ODE, `dWorldStep`, replaying Bullet's wheel targets"}[b["name"].split("/")[1]]
     print(f"| {engine} | {b['us_per_robot_step']:.1f} µs |")
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",
