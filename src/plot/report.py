@@ -248,6 +248,29 @@ def run_page(directory, strip_dir):
     return title, body
 
 
+def deviation_table(comparison):
+    """The per-robot deviation of a comparison.json's second run from its first, and both runs'
+    outcomes, as a sortable table."""
+    first, second = comparison["first"], comparison["second"]
+    headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ (turned, unwrapped)",
+               f"{first} final |e|", f"{second} final |e|", f"{first} settling", f"{second} settling",
+               f"{second} backwards", f"{second} collisions"]
+    rows, keys = [], []
+    for r in comparison["robots"]:
+        a, b = r[first], r[second]
+        rows.append([escape(r["name"]), length(r["max_position_deviation"]),
+                     length(r["rms_position_deviation"]), length(r["final_position_deviation"]),
+                     angle(r["max_heading_deviation"]), length(a["final_error"]),
+                     length(b["final_error"]), seconds(a["settling_time"]),
+                     seconds(b["settling_time"]), percent(b["backwards_fraction"]),
+                     count(b.get("collisions"))])
+        keys.append([None, r["max_position_deviation"], r["rms_position_deviation"],
+                     r["final_position_deviation"], r["max_heading_deviation"], a["final_error"],
+                     b["final_error"], a["settling_time"], b["settling_time"],
+                     b["backwards_fraction"], b.get("collisions")])
+    return table(headers, rows, keys)
+
+
 def compare_page(directory, strip_dir):
     comparison = read_json(os.path.join(directory, "comparison.json"))
     first, second = comparison["first"], comparison["second"]
@@ -286,22 +309,6 @@ def compare_page(directory, strip_dir):
             largest = max((r["max_position_deviation"] or 0.0 for r in between["robots"]), default=0.0)
             top += (f'<p class="meta">{escape(between["second"])} against {escape(between["first"])}: '
                     f"robots up to {length(largest)} apart</p>")
-    headers = ["robot", "max Δpos", "rms Δpos", "final Δpos", "max Δθ (turned, unwrapped)",
-               f"{first} final |e|", f"{second} final |e|", f"{first} settling", f"{second} settling",
-               f"{second} backwards", f"{second} collisions"]
-    rows, keys = [], []
-    for r in comparison["robots"]:
-        a, b = r[first], r[second]
-        rows.append([escape(r["name"]), length(r["max_position_deviation"]),
-                     length(r["rms_position_deviation"]), length(r["final_position_deviation"]),
-                     angle(r["max_heading_deviation"]), length(a["final_error"]),
-                     length(b["final_error"]), seconds(a["settling_time"]),
-                     seconds(b["settling_time"]), percent(b["backwards_fraction"]),
-                     count(b.get("collisions"))])
-        keys.append([None, r["max_position_deviation"], r["rms_position_deviation"],
-                     r["final_position_deviation"], r["max_heading_deviation"], a["final_error"],
-                     b["final_error"], a["settling_time"], b["settling_time"],
-                     b["backwards_fraction"], b.get("collisions")])
     side_by_side = "".join(
         f'<div class="side"><h3>{escape(b)} {status_badge(summaries[b]["status"])}</h3>'
         f'<p class="result">{escape(run_result_line(summaries[b]))}</p>'
@@ -314,7 +321,10 @@ def compare_page(directory, strip_dir):
             f'<p class="meta">{comparison["samples_compared"]} logged samples compared</p>', top,
             "<h2>Deviation between the backends</h2>",
             figure(os.path.join(directory, "deviation.png"), f"|p_{second} − p_{first}| per robot"),
-            table(headers, rows, keys),
+            (f"<h3>{escape(second)} against {escape(first)}</h3>" if further else ""),
+            deviation_table(comparison),
+            "".join(f"<h3>{escape(b)} against {escape(first)}</h3>" + deviation_table(
+                read_json(os.path.join(directory, f"comparison_{b}.json"))) for b in further),
             f'<h2>{"Both runs" if not further else "The runs"}, side by side</h2>'
             f'<div class="sides">{side_by_side}</div>',
             f"<h2>{'Both runs' if not further else 'The runs'} overlaid ({second} solid, {first} dashed"
