@@ -1,8 +1,11 @@
 #pragma once
 // The Open Dynamics Engine as the rigid-body backend's engine (physics/rigid_plant.h has what
 // every engine shares): each robot built as physics/ode_robot.h builds it, each world a dWorld
-// with a hash space for robot-robot and robot-obstacle contacts and the floor as a plane every
-// robot touches directly. physics.ode_solver picks ODE's stepper: "step" (dWorldStep, a direct
+// (with its own threading object, so that worlds step on several threads at once) with a
+// space for robot-robot and robot-obstacle contacts (simple up to 16 robots per world, hashed
+// above) and the floor as a plane every robot touches directly. ODE's errors end the step
+// and the run as a fault instead of aborting; its LCP warnings are counted (summary.json's
+// ode_lcp_warnings). physics.ode_solver picks ODE's stepper: "step" (dWorldStep, a direct
 // LCP solve) or "quick" (dWorldQuickStep, physics.ode_iterations SOR iterations).
 //
 // A robot moving between worlds is built again in its new world from its bodies' state

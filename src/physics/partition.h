@@ -1,5 +1,5 @@
 #pragma once
-// Which robots the physics may step in separate Bullet worlds ("cells"), one control period
+// Which robots the physics may step in separate engine worlds ("cells"), one control period
 // at a time.
 //
 // Two robots can only touch within a period if the discs that bound their bodies, grown by
@@ -9,7 +9,7 @@
 // only on the robots' states and the previous cells, never on the thread count, so results
 // are the same bytes on any number of threads.
 //
-// Plain functions over plain data, so that the rules can be tested without Bullet.
+// Plain functions over plain data, so that the rules can be tested without an engine.
 
 #include <vector>
 

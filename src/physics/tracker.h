@@ -14,7 +14,7 @@
 // scaled together (same turn radius) when one exceeds the motor's speed limit. The wheel
 // motors (velocity servos with a torque limit) realise the targets. When the body cannot
 // follow (motor or friction limits), the model is kept within a band of the body (anti-windup),
-// so that it does not run away from a robot that cannot keep up. No Bullet here.
+// so that it does not run away from a robot that cannot keep up. No engine here.
 
 #include "model/robot_model.h"
 #include "scene/scene.h"

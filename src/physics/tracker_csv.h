@@ -1,5 +1,5 @@
 #pragma once
-// tracker.csv of a Bullet run: at the same samples as trajectory.csv, per robot
+// tracker.csv of a physics run (Bullet or ODE): at the same samples as trajectory.csv, per robot
 //   t,robot,v_cmd,theta_cmd,v_model,theta_model,v,theta,
 //   wheel_left_target,wheel_right_target,wheel_left,wheel_right,v_lag,theta_lag,clamped
 // the commands, the tracker's lag model (after anti-windup), the body's speed and heading, the

@@ -1,5 +1,5 @@
 #pragma once
-// An ideal reference for checking the Bullet backend: the wheel speed targets a Bullet robot
+// An ideal reference for checking a physics backend: the wheel speed targets a physics robot
 // was given, replayed on exact differential-drive kinematics (wheels exactly at their targets
 // over each physics step, rolling without slip). Where the body ends against the replay, per
 // metre driven, is what slip, servo error and solver artefacts added; a body that does what its

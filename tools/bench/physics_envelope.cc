@@ -256,6 +256,8 @@ void RateTable(const std::string& model) {
       "lattice, real-time factor |\n|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|\n");
   for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0}) {
     for (const int iterations : {5, 10, 20}) {
+      // dWorldStep has no iterations: one row per rate.
+      if (g_engine == "ode" && g_ode_solver == "step" && iterations != 10) continue;
       const double dt = 1.0 / rate;
       const StepResult speed = Step(model, iterations, 0.0, 1.0, 0.0, false, 2.0, dt);
       const StepResult at_rest = Step(model, iterations, 0.0, 0.0, 0.5, true, 2.0, dt);
