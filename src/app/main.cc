@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "formation: leader-follower formation control testbed (sliding-mode law of "
       "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
-      "Mobile Robots\") on the paper's ideal model and on Bullet rigid-body physics."};
+      "Mobile Robots\") on the paper's ideal model and on rigid-body physics (Bullet, or ODE)."};
   app.set_version_flag("--version", formation::kFormationVersion);
   app.require_subcommand(1);
   app.footer(
@@ -215,8 +215,9 @@ int main(int argc, char** argv) {
   formation::RenderCommandOptions render;
   CLI::App* render_app = app.add_subcommand(
       "render",
-      "Render the frames of a run (or of a comparison: physics solid, ideal model "
-      "translucent) from its directory, without running it again.");
+      "Render the frames of a run (or of a comparison: its second backend solid, the reference "
+      "faint, any further backend half translucent) from its directory, without running it "
+      "again.");
   render_app->add_option("run_dir", render.run_dir, "Run or comparison directory")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -251,8 +252,9 @@ int main(int argc, char** argv) {
   CLI::App* sweep_app = app.add_subcommand(
       "sweep",
       "Run every case of a sweep file (a grid of scene keys and variables, random draws per "
-      "grid point, on one or both backends) on all cores, or submit it to Slurm; writes "
-      "DIR/cases/, results.csv (one row per case and backend) and points.csv (per grid "
+      "grid point, on one backend or more, each compared with the first) on all cores, or "
+      "submit it to Slurm; writes DIR/cases/, results.csv (one row per case and backend, and "
+      "per comparison) and points.csv (per grid "
       "point: success fraction and statistics). Stopped sweeps resume where they stopped.");
   sweep_app
       ->add_option("sweep", sweep.sweep_path,
