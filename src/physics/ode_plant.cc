@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kGravity = 9.81;  // [m/s²]
 // Up to this many robots per world, a simple space (every pair of geoms) is cheaper than a
-// hash space: for the paper scene's 4 robots the hash space was 9 % of ODE's time.
+// hash space: on the paper scene's 4 robots the hash space was 7 % of the samples.
 constexpr size_t kSimpleSpaceRobots = 16;
 
 // One robot's ODE objects: its bodies while it is in a world, its state while it moves.
