@@ -470,30 +470,32 @@ int CompareCommand(const CompareCommandOptions& options) {
   return options.report ? ReportAfter(out.string(), exit_code, "auto", options.quiet) : exit_code;
 }
 
+namespace {
+
+// The first string value of `key` in the JSON file `path` (the project's own summaries, which
+// write each key once on its line); "" when the file or the key is missing.
+std::string JsonStringField(const fs::path& path, const std::string& key) {
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string quoted = "\"" + key + "\": \"";
+  const size_t at = text.find(quoted);
+  if (at == std::string::npos) return "";
+  const size_t end = text.find('"', at + quoted.size());
+  return end == std::string::npos ? "" : text.substr(at + quoted.size(), end - at - quoted.size());
+}
+
+}  // namespace
+
 // The backend a run directory's summary.json names (its frames are labelled with it); "" when
 // it has none yet.
 std::string RunBackend(const fs::path& run_dir) {
-  std::ifstream in(run_dir / "summary.json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "\"backend\": \"";
-  const size_t at = text.find(key);
-  if (at == std::string::npos) return "";
-  const size_t end = text.find('"', at + key.size());
-  return end == std::string::npos ? "" : text.substr(at + key.size(), end - at - key.size());
+  return JsonStringField(run_dir / "summary.json", "backend");
 }
 
 std::vector<std::string> ComparisonBackends(const fs::path& dir) {
-  std::ifstream in(dir / "comparison.json");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto field = [&text](const std::string& key) {
-    const std::string quoted = "\"" + key + "\": \"";
-    const size_t at = text.find(quoted);
-    if (at == std::string::npos) return std::string();
-    const size_t end = text.find('"', at + quoted.size());
-    return end == std::string::npos ? std::string()
-                                    : text.substr(at + quoted.size(), end - at - quoted.size());
-  };
-  std::vector<std::string> backends = {field("first"), field("second")};
+  const fs::path comparison = dir / "comparison.json";
+  std::vector<std::string> backends = {JsonStringField(comparison, "first"),
+                                       JsonStringField(comparison, "second")};
   if (backends[0].empty() || backends[1].empty()) return {};
   for (const Backend& backend : Backends()) {
     if (fs::exists(dir / ("comparison_" + backend.name + ".json")))

@@ -94,7 +94,6 @@ struct Cell {
 
 struct BulletPlant::Impl {
   const Scene& scene;  // the plant's copy
-  int cell_count = 1;
 
   // The worlds and what lives in them; rebuilt by BuildWorlds(). Shapes are shared by the
   // worlds (collision only reads them); bodies move between worlds when the partition changes.
@@ -267,8 +266,8 @@ struct BulletPlant::Impl {
     }
   }
 
-  // An empty world with the floor and every obstacle.
-  std::unique_ptr<Cell> MakeCell() {
+  // An empty world with the floor and every obstacle, one of `cell_count`.
+  std::unique_ptr<Cell> MakeCell(int cell_count) {
     auto cell = std::make_unique<Cell>();
     // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms, and building
     // their free lists touches every page: 6 MB per world, which cost 14-94 ms for the 12
@@ -338,7 +337,6 @@ struct BulletPlant::Impl {
 
 BulletPlant::BulletPlant(const Scene& scene, int cells)
     : RigidBodyPlant(scene, "bullet", cells), impl_(std::make_unique<Impl>(this->scene())) {
-  impl_->cell_count = world_count();
   Build();
 }
 
@@ -365,7 +363,7 @@ void BulletPlant::BuildWorlds() {
     impl.BuildRobot(static_cast<int>(i), scene.robots[i], model_of(static_cast<int>(i)),
                     physics_step());
   }
-  for (int c = 0; c < impl.cell_count; ++c) impl.cells.push_back(impl.MakeCell());
+  for (int c = 0; c < world_count(); ++c) impl.cells.push_back(impl.MakeCell(world_count()));
 }
 
 void BulletPlant::AddToWorld(int index, int c) {

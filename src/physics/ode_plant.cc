@@ -34,10 +34,9 @@ struct OdeWorld {
   dJointGroupID contacts = nullptr;
   dGeomID floor = nullptr;
   std::vector<dGeomID> obstacles;
-  std::vector<int> robots;  // ascending
-  long messages = 0;        // ODE's warnings in its steps (TakeOdeMessages)
-  std::string error;        // why the world cannot be stepped on (its bodies read non-finite)
-  bool threw = false;       // ODE threw in a step: its objects cannot be destroyed safely
+  long messages = 0;   // ODE's warnings in its steps (TakeOdeMessages)
+  std::string error;   // why the world cannot be stepped on (its bodies read non-finite)
+  bool threw = false;  // ODE threw in a step: its objects cannot be destroyed safely
   // Filled by the space's contact callback during a step.
   std::vector<std::pair<int, int>>* touching = nullptr;
 
@@ -60,15 +59,14 @@ struct OdeWorld {
 
 struct OdePlant::Impl {
   const Scene& scene;  // the plant's copy
-  int world_count = 1;
   std::vector<OdeRobotSlot> robots;
-  std::vector<int> world_of;  // per robot, −1 between worlds
   std::vector<std::unique_ptr<OdeWorld>> worlds;
   std::vector<OdeGeomTag> obstacle_tags;
 
   explicit Impl(const Scene& s) : scene(s) {}
 
-  void Clear() {
+  // `world_of`: the world each robot is in (RigidBodyPlant::cells()).
+  void Clear(const std::vector<int>& world_of) {
     for (size_t i = 0; i < robots.size(); ++i) {  // before their worlds
       const bool broken = world_of[i] >= 0 && worlds[static_cast<size_t>(world_of[i])]->threw;
       if (broken) {
@@ -79,11 +77,11 @@ struct OdePlant::Impl {
     }
     worlds.clear();
     robots.clear();
-    world_of.clear();
     obstacle_tags.clear();
   }
 
-  std::unique_ptr<OdeWorld> MakeWorld() {
+  // An empty world with the floor and every obstacle, one of `world_count`.
+  std::unique_ptr<OdeWorld> MakeWorld(int world_count) {
     auto world = std::make_unique<OdeWorld>();
     world->world = dWorldCreate();
     world->threading = dThreadingAllocateSelfThreadedImplementation();
@@ -132,15 +130,14 @@ struct OdePlant::Impl {
 OdePlant::OdePlant(const Scene& scene, int cells)
     : RigidBodyPlant(scene, "ode", cells), impl_(std::make_unique<Impl>(this->scene())) {
   PrepareOdeThread();
-  impl_->world_count = world_count();
   Build();
 }
 
-OdePlant::~OdePlant() { impl_->Clear(); }
+OdePlant::~OdePlant() { impl_->Clear(cells()); }
 
 void OdePlant::CheckScene(const Scene& scene) { LoadAndCheckModels(scene, "ode"); }
 
-void OdePlant::ClearWorlds() { impl_->Clear(); }
+void OdePlant::ClearWorlds() { impl_->Clear(cells()); }
 
 void OdePlant::BuildWorlds() {
   Impl& impl = *impl_;
@@ -150,7 +147,6 @@ void OdePlant::BuildWorlds() {
     impl.obstacle_tags[k] = {-2 - static_cast<int>(k), scene.physics.ground_friction, false};
   }
   impl.robots.resize(scene.robots.size());
-  impl.world_of.assign(scene.robots.size(), -1);
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotModel& model = model_of(static_cast<int>(i));
     const StartState& start = scene.robots[i].start;
@@ -159,7 +155,7 @@ void OdePlant::BuildWorlds() {
     robot.chassis_tag = {static_cast<int>(i), kOdeChassisFriction, false};
     robot.wheel_tag = {static_cast<int>(i), model.wheel_friction, true};
   }
-  for (int c = 0; c < impl.world_count; ++c) impl.worlds.push_back(impl.MakeWorld());
+  for (int c = 0; c < world_count(); ++c) impl.worlds.push_back(impl.MakeWorld(world_count()));
 }
 
 void OdePlant::AddToWorld(int index, int c) {
@@ -169,17 +165,13 @@ void OdePlant::AddToWorld(int index, int c) {
   dSpaceID wheel_space = impl_->scene.obstacles.empty() ? nullptr : world.space;
   robot.bodies = std::make_unique<OdeRobot>(world.world, world.space, wheel_space, model_of(index),
                                             robot.state, &robot.chassis_tag, &robot.wheel_tag);
-  world.robots.insert(std::upper_bound(world.robots.begin(), world.robots.end(), index), index);
-  impl_->world_of[static_cast<size_t>(index)] = c;
 }
 
-void OdePlant::RemoveFromWorld(int index, int c) {
+void OdePlant::RemoveFromWorld(int index, int /*world*/) {
+  // Its bodies are destroyed with their geoms and joints, which leaves the world.
   OdeRobotSlot& robot = impl_->robots[static_cast<size_t>(index)];
-  OdeWorld& world = *impl_->worlds[static_cast<size_t>(c)];
   robot.state = robot.bodies->State();
   robot.bodies.reset();
-  impl_->world_of[static_cast<size_t>(index)] = -1;
-  world.robots.erase(std::lower_bound(world.robots.begin(), world.robots.end(), index));
 }
 
 void OdePlant::DriveWheels(int index, const WheelTargets& targets, const ChassisPush* push) {
@@ -188,7 +180,7 @@ void OdePlant::DriveWheels(int index, const WheelTargets& targets, const Chassis
   // is then non-finite without asking ODE.
   if (!std::isfinite(targets.left + targets.right +
                      (push ? push->forward_force + push->yaw_torque : 0.0))) {
-    impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]->error =
+    impl_->worlds[static_cast<size_t>(cells()[static_cast<size_t>(index)])]->error =
         "a non-finite force or wheel target";
     return;
   }
@@ -202,7 +194,7 @@ void OdePlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touc
   OdeWorld& world = *impl.worlds[static_cast<size_t>(c)];
   touching->clear();
   world.touching = touching;
-  for (const int i : world.robots) {
+  for (const int i : robots_in(c)) {
     impl.robots[static_cast<size_t>(i)].bodies->TouchFloor(
         world.floor, impl.scene.physics.ground_friction, world.contacts);
   }
@@ -226,42 +218,16 @@ void OdePlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touc
 
 BodyReading OdePlant::ReadBody(int index, double h) const {
   const OdeRobotSlot& slot = impl_->robots[static_cast<size_t>(index)];
-  BodyReading reading;
-  if (!slot.bodies) {  // the start, before the robot is in a world
-    const OdeRobot::Pose pose = OdeRobot::PoseOf(model_of(index), slot.state);
-    reading = {pose.x,
-               pose.y,
-               pose.vx,
-               pose.vy,
-               pose.vz,
-               pose.yaw,
-               pose.yaw_rate,
-               pose.up_z,
-               pose.com_height,
-               slot.state.targets[0],
-               slot.state.targets[1],
-               false};
-    return reading;
-  }
+  // Before the robot is in a world: its start.
+  if (!slot.bodies) return OdeRobot::ReadingOf(model_of(index), slot.state);
   const OdeRobot& robot = *slot.bodies;
-  if (!impl_->worlds[static_cast<size_t>(impl_->world_of[static_cast<size_t>(index)])]
-           ->error.empty()) {
+  if (!impl_->worlds[static_cast<size_t>(cells()[static_cast<size_t>(index)])]->error.empty()) {
     // ODE gave up on the step: the bodies' state is not to be trusted.
+    BodyReading reading;
     reading.com_height = std::numeric_limits<double>::quiet_NaN();
     return reading;
   }
-  const OdeRobot::Pose pose = robot.pose();
-  reading.x = pose.x;
-  reading.y = pose.y;
-  reading.vx = pose.vx;
-  reading.vy = pose.vy;
-  reading.vz = pose.vz;
-  reading.yaw = pose.yaw;
-  reading.yaw_rate = pose.yaw_rate;
-  reading.up_z = pose.up_z;
-  reading.com_height = pose.com_height;
-  reading.wheel_left = robot.wheel_rate(0);
-  reading.wheel_right = robot.wheel_rate(1);
+  BodyReading reading = robot.reading();
   if (h <= 0.0) return reading;  // no step yet: the motors applied nothing
   // A motor is torque-saturated when its torque reaches this fraction of the limit.
   constexpr double kTorqueSaturation = 0.999;

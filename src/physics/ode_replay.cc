@@ -43,7 +43,7 @@ class ReplayWorld {
     dWorldStep(world_, h);
     dJointGroupEmpty(contacts_);
   }
-  OdeRobot::Pose pose() const { return robot_->pose(); }
+  BodyReading reading() const { return robot_->reading(); }
 
  private:
   double ground_friction_;
@@ -65,7 +65,7 @@ OdeReplayEnd ReplayInOde(const RecordedDrive& drive, const RobotModel& model,
   double heading = drive.theta0, yaw_before = std::remainder(drive.theta0, 2.0 * M_PI);
   for (const auto& [left, right] : drive.targets) {
     robot.Step(left, right, drive.h);
-    const OdeRobot::Pose pose = robot.pose();
+    const BodyReading pose = robot.reading();
     x = pose.x;
     y = pose.y;
     yaw = pose.yaw;

@@ -92,7 +92,9 @@ void PrepareOdeThread() {
     dSetDebugHandler(&ThrowOdeError);
     dSetErrorHandler(&ThrowOdeError);
   });
-  dAllocateODEDataForThread(dAllocateMaskAll);
+  // Once per thread: the ODE plant asks on every step of every world, from whichever worker.
+  thread_local bool prepared = false;
+  if (!prepared) prepared = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
 }
 
 long TakeOdeMessages() {
@@ -227,11 +229,12 @@ OdeRobotState OdeRobot::State() const {
 void OdeRobot::SetWheelTargets(double left, double right) {
   const double targets[2] = {left, right};
   for (size_t side = 0; side < 2; ++side) {
-    const double rate = dJointGetHingeAngleRate(motors_[side]);
+    const double rate = rates_read_ ? rates_[side] : dJointGetHingeAngleRate(motors_[side]);
     dJointSetHingeParam(motors_[side], dParamVel,
                         rate + kMotorVelocityGain * (targets[side] - rate));
     targets_[side] = targets[side];
   }
+  rates_read_ = false;  // the step about to be taken moves the wheels
 }
 
 void OdeRobot::Push(double forward_force, double yaw_torque) {
@@ -248,20 +251,28 @@ void OdeRobot::TouchFloor(dGeomID floor, double ground_friction, dJointGroupID g
   AddOdeContacts(world_, group, box_, floor, kOdeChassisFriction * ground_friction, true);
 }
 
-OdeRobot::Pose OdeRobot::pose() const {
-  return PoseOf(model_, dBodyGetPosition(chassis_), dBodyGetRotation(chassis_),
-                dBodyGetLinearVel(chassis_), dBodyGetAngularVel(chassis_));
+BodyReading OdeRobot::reading() const {
+  BodyReading reading = ReadingOf(model_, dBodyGetPosition(chassis_), dBodyGetRotation(chassis_),
+                                  dBodyGetLinearVel(chassis_), dBodyGetAngularVel(chassis_));
+  for (size_t side = 0; side < 2; ++side) rates_[side] = dJointGetHingeAngleRate(motors_[side]);
+  rates_read_ = true;
+  reading.wheel_left = rates_[0];
+  reading.wheel_right = rates_[1];
+  return reading;
 }
 
-OdeRobot::Pose OdeRobot::PoseOf(const RobotModel& model, const OdeRobotState& state) {
+BodyReading OdeRobot::ReadingOf(const RobotModel& model, const OdeRobotState& state) {
   const OdeBodyState& c = state.chassis;
   const dQuaternion q = {c.rotation[0], c.rotation[1], c.rotation[2], c.rotation[3]};
   dMatrix3 m;
   dQtoR(q, m);
-  return PoseOf(model, c.position.data(), m, c.linear.data(), c.angular.data());
+  BodyReading reading = ReadingOf(model, c.position.data(), m, c.linear.data(), c.angular.data());
+  reading.wheel_left = state.targets[0];
+  reading.wheel_right = state.targets[1];
+  return reading;
 }
 
-OdeRobot::Pose OdeRobot::PoseOf(const RobotModel& model, const double* p, const double* m,
+BodyReading OdeRobot::ReadingOf(const RobotModel& model, const double* p, const double* m,
                                 const double* v, const double* w) {
   // m is row-major 3x4.
   const std::array<double, 3>& com = model.chassis_com;
@@ -269,21 +280,17 @@ OdeRobot::Pose OdeRobot::PoseOf(const RobotModel& model, const double* p, const 
   const double to_axle[3] = {-(m[0] * com[0] + m[1] * com[1] + m[2] * com[2]),
                              -(m[4] * com[0] + m[5] * com[1] + m[6] * com[2]),
                              -(m[8] * com[0] + m[9] * com[1] + m[10] * com[2])};
-  Pose pose;
-  pose.x = p[0] + to_axle[0];
-  pose.y = p[1] + to_axle[1];
-  pose.vx = v[0] + (w[1] * to_axle[2] - w[2] * to_axle[1]);
-  pose.vy = v[1] + (w[2] * to_axle[0] - w[0] * to_axle[2]);
-  pose.vz = v[2] + (w[0] * to_axle[1] - w[1] * to_axle[0]);
-  pose.yaw = std::atan2(m[4], m[0]);
-  pose.yaw_rate = w[2];
-  pose.up_z = m[10];
-  pose.com_height = p[2];
-  return pose;
-}
-
-double OdeRobot::wheel_rate(int side) const {
-  return dJointGetHingeAngleRate(motors_[static_cast<size_t>(side)]);
+  BodyReading reading;
+  reading.x = p[0] + to_axle[0];
+  reading.y = p[1] + to_axle[1];
+  reading.vx = v[0] + (w[1] * to_axle[2] - w[2] * to_axle[1]);
+  reading.vy = v[1] + (w[2] * to_axle[0] - w[0] * to_axle[2]);
+  reading.vz = v[2] + (w[0] * to_axle[1] - w[1] * to_axle[0]);
+  reading.yaw = std::atan2(m[4], m[0]);
+  reading.yaw_rate = w[2];
+  reading.up_z = m[10];
+  reading.com_height = p[2];
+  return reading;
 }
 
 double OdeRobot::motor_torque(int side) const {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "model/robot_model.h"
+#include "physics/body_reading.h"
 
 namespace formation {
 
@@ -97,22 +98,18 @@ class OdeRobot {
   /// friction `ground_friction`.
   void TouchFloor(dGeomID floor, double ground_friction, dJointGroupID group);
 
-  /// Axle midpoint [m] and its velocity [m/s], chassis yaw [rad], yaw rate [rad/s], the z of
-  /// its up axis, the height of its centre of mass [m].
-  struct Pose {
-    double x, y, vx, vy, vz, yaw, yaw_rate, up_z, com_height;
-  };
-  Pose pose() const;
-  /// The pose of a robot of `model` in `state` (between worlds).
-  static Pose PoseOf(const RobotModel& model, const OdeRobotState& state);
-  /// Wheel spin relative to the chassis, forward rolling positive [rad/s].
-  double wheel_rate(int side) const;
+  /// The body now: axle midpoint and its velocity, chassis yaw, yaw rate, up axis, height of
+  /// the centre of mass, and the wheels' spin relative to the chassis (forward rolling
+  /// positive). torque_saturated is left false: the plant judges it from motor_torque.
+  BodyReading reading() const;
+  /// The same of a robot of `model` in `state` (between worlds), its wheels at their targets.
+  static BodyReading ReadingOf(const RobotModel& model, const OdeRobotState& state);
   /// The torque the motor of wheel `side` applied in the last step, about its axis [N m].
   double motor_torque(int side) const;
 
  private:
-  static Pose PoseOf(const RobotModel& model, const double* position, const double* rotation,
-                     const double* linear, const double* angular);
+  static BodyReading ReadingOf(const RobotModel& model, const double* position,
+                               const double* rotation, const double* linear, const double* angular);
   const RobotModel& model_;
   dWorldID world_;
   dBodyID chassis_ = nullptr;
@@ -120,6 +117,10 @@ class OdeRobot {
   std::array<dJointID, 2> motors_{};
   std::array<dJointFeedback, 2> feedback_{};
   std::array<double, 2> targets_{};  // the wheel targets asked for [rad/s]
+  // The wheels' rates read by reading() after a step, which SetWheelTargets then uses for the
+  // next step instead of asking ODE again (the bodies have not moved in between); used once.
+  mutable std::array<double, 2> rates_{};
+  mutable bool rates_read_ = false;
   dGeomID box_ = nullptr;
   std::array<dGeomID, 2> wheels_{};
   std::vector<dGeomID> casters_;

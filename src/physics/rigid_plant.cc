@@ -256,6 +256,32 @@ struct RigidBodyPlant::Impl {
     }
   }
 
+  // Robot i's tracker for one physics step: its lag model advanced under the held commands and
+  // the disturbances w, the wheel targets that follow it (robots[i].targets), and the
+  // disturbance as a push (*push) if the scene says so (the return value).
+  bool Track(size_t i, const Commands& commands, const std::vector<DisturbanceValue>& w,
+             ChassisPush* push) {
+    const double h = physics_step;
+    const PhysicsDisturbance where = scene.physics.disturbance;
+    const bool in_model = where != PhysicsDisturbance::kForce;
+    RobotBody& robot = robots[i];
+    const LagParams& lag = scene.robots[i].lag;
+    const DisturbanceValue& wi = w[disturbances.group_of(static_cast<int>(i))];
+    const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
+    const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
+    robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
+    robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
+    robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
+    const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
+    robot.targets =
+        TrackModel(robot.lag_model, model_rate, states.v[i], states.theta[i], *robot.model);
+    // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate: on
+    // a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the same
+    // rate offset. The wheel servos then resist both, within their torque limit.
+    *push = {robot.mass * wi.v, robot.yaw_inertia * lag.lambda_theta * wi.theta};
+    return where != PhysicsDisturbance::kModel;
+  }
+
   // Saturation of robot i's wheels at the step just taken (of h, ending at `end`).
   void CountSaturation(size_t i, bool torque, double end) {
     RobotBody& robot = robots[i];
@@ -319,6 +345,9 @@ const RobotModel& RigidBodyPlant::model_of(int robot) const {
 }
 double RigidBodyPlant::physics_step() const { return impl_->physics_step; }
 int RigidBodyPlant::world_count() const { return impl_->cell_count; }
+const std::vector<int>& RigidBodyPlant::robots_in(int world) const {
+  return impl_->cell_robots[static_cast<size_t>(world)];
+}
 
 void RigidBodyPlant::Build() {
   Impl& impl = *impl_;
@@ -380,36 +409,12 @@ void RigidBodyPlant::Partition(double dt) {
   }
 }
 
-void RigidBodyPlant::StepWorldAndRobots(int c, const Commands& commands,
-                                        const std::vector<DisturbanceValue>& w, double t) {
+template <typename Drive>
+void RigidBodyPlant::StepWorldAndRobots(int c, double t, const Drive& drive) {
   Impl& impl = *impl_;
   const double h = impl.physics_step;
-  const PhysicsDisturbance where = impl.scene.physics.disturbance;
-  const bool in_model = where != PhysicsDisturbance::kForce;
-  const bool as_force = where != PhysicsDisturbance::kModel;
   const std::vector<int>& members = impl.cell_robots[static_cast<size_t>(c)];
-  // Each robot's tracker for the step: its lag model advanced under the held commands and the
-  // disturbances w, the wheel targets that follow it, and the disturbance as a push if the
-  // scene says so.
-  for (const int index : members) {
-    const size_t i = static_cast<size_t>(index);
-    RobotBody& robot = impl.robots[i];
-    const LagParams& lag = impl.scene.robots[i].lag;
-    const DisturbanceValue& wi = w[impl.disturbances.group_of(index)];
-    const double w_v = in_model ? wi.v : 0.0, w_theta = in_model ? wi.theta : 0.0;
-    const double v_cmd = commands.v_cmd[i], theta_cmd = commands.theta_cmd[i];
-    robot.max_abs_v_cmd = std::max(robot.max_abs_v_cmd, std::abs(v_cmd));
-    robot.lag_model = AdvanceLagModel(robot.lag_model, lag, v_cmd, theta_cmd, w_v, w_theta, h);
-    robot.lag_free = AdvanceLagModel(robot.lag_free, lag, v_cmd, theta_cmd, wi.v, wi.theta, h);
-    const double model_rate = lag.lambda_theta * (theta_cmd - robot.lag_model.theta) + w_theta;
-    robot.targets = TrackModel(robot.lag_model, model_rate, impl.states.v[i], impl.states.theta[i],
-                               *robot.model);
-    // w_v is an acceleration of V: a force m·w_v along the heading. w_θ is a heading rate: on
-    // a body whose yaw rate relaxes at λθ (the lag model), a torque I·λθ·w_θ holds the same
-    // rate offset. The wheel servos then resist both, within their torque limit.
-    const ChassisPush push{robot.mass * wi.v, robot.yaw_inertia * lag.lambda_theta * wi.theta};
-    DriveWheels(index, robot.targets, as_force ? &push : nullptr);
-  }
+  for (const int index : members) drive(index);
   StepWorld(c, h, &impl.touching[static_cast<size_t>(c)]);
   for (const int index : members) {
     const BodyReading body = ReadBody(index, h);
@@ -425,15 +430,11 @@ void RigidBodyPlant::ReplayWheelTargets(const RecordedDrive& drive, double* x, d
   for (const auto& [left, right] : drive.targets) {
     if (!impl.fault.empty()) break;
     for (int c = 0; c < impl.cell_count; ++c) {
-      const std::vector<int>& members = impl.cell_robots[static_cast<size_t>(c)];
-      for (const int i : members) {
+      StepWorldAndRobots(c, impl.time, [&](int i) {
         RobotBody& robot = impl.robots[static_cast<size_t>(i)];
         robot.targets = i == 0 ? WheelTargets{left, right, false} : WheelTargets{};
         DriveWheels(i, robot.targets, nullptr);
-      }
-      StepWorld(c, impl.physics_step, &impl.touching[static_cast<size_t>(c)]);
-      for (const int i : members)
-        impl.Measure(static_cast<size_t>(i), ReadBody(i, impl.physics_step));
+      });
     }
     impl.time += impl.physics_step;
     impl.TakeFirstFault();
@@ -471,11 +472,16 @@ void RigidBodyPlant::Advance(const Commands& commands, double t, double dt) {
     const Clock::time_point start = Clock::now();
     const std::vector<DisturbanceValue>& w = impl.disturbances.At(step_t + 0.5 * impl.physics_step);
     const Clock::time_point physics_start = Clock::now();
+    // Each robot's tracker gives its wheels their targets for the step.
+    const auto track = [&](int i) {
+      ChassisPush push;
+      const bool as_force = impl.Track(static_cast<size_t>(i), commands, w, &push);
+      DriveWheels(i, impl.robots[static_cast<size_t>(i)].targets, as_force ? &push : nullptr);
+    };
     if (impl.workers && impl.workers->threads() > 1 && impl.cell_count > 1) {
-      impl.workers->Run(impl.cell_count,
-                        [&](int c) { StepWorldAndRobots(c, commands, w, step_t); });
+      impl.workers->Run(impl.cell_count, [&](int c) { StepWorldAndRobots(c, step_t, track); });
     } else {
-      for (int c = 0; c < impl.cell_count; ++c) StepWorldAndRobots(c, commands, w, step_t);
+      for (int c = 0; c < impl.cell_count; ++c) StepWorldAndRobots(c, step_t, track);
     }
     const Clock::time_point physics_end = Clock::now();
     impl.wall_physics += seconds(physics_end - physics_start);

@@ -33,6 +33,7 @@
 
 #include "core/disturbance.h"
 #include "model/robot_model.h"
+#include "physics/body_reading.h"
 #include "physics/recorded_drive.h"
 #include "physics/tracker.h"
 #include "plant/plant.h"
@@ -53,18 +54,6 @@ struct TrackerSample {
   double v_lag = 0.0;      ///< [m/s]
   double theta_lag = 0.0;  ///< [rad]
   bool clamped = false;    ///< the tracker's model was held to the body at the last step
-};
-
-/// What an engine reads off one robot's body after a physics step (world frame).
-struct BodyReading {
-  double x = 0.0, y = 0.0;                     ///< axle midpoint [m]
-  double vx = 0.0, vy = 0.0, vz = 0.0;         ///< velocity of the axle midpoint [m/s]
-  double yaw = 0.0;                            ///< of the chassis x axis, wrapped [rad]
-  double yaw_rate = 0.0;                       ///< chassis angular velocity about z [rad/s]
-  double up_z = 1.0;                           ///< z component of the chassis z axis
-  double com_height = 0.0;                     ///< of the chassis centre of mass [m]
-  double wheel_left = 0.0, wheel_right = 0.0;  ///< joint rates, forward rolling positive [rad/s]
-  bool torque_saturated = false;  ///< a wheel motor was at its torque limit in the step
 };
 
 /// The disturbance as a push on the chassis (physics.disturbance force or both).
@@ -140,6 +129,8 @@ class RigidBodyPlant : public Plant {
   const RobotModel& model_of(int robot) const;
   double physics_step() const;
   int world_count() const;
+  /// The robots in world `world`, ascending.
+  const std::vector<int>& robots_in(int world) const;
 
   // The engine's part. Robots and worlds are indices; a world holds robots in ascending order.
   /// Destroys every world and body (before Build, and at the end).
@@ -167,11 +158,11 @@ class RigidBodyPlant : public Plant {
   struct Impl;
   // Regroups the robots for a control period of dt and moves those whose world changes.
   void Partition(double dt);
-  // One physics step of world c from t: its robots' trackers, the engine, their measurements.
-  // Reads only shared data and writes only its robots' and its own, so worlds run on any
-  // threads.
-  void StepWorldAndRobots(int c, const Commands& commands, const std::vector<DisturbanceValue>& w,
-                          double t);
+  // One physics step of world c from t: drive(robot) gives each of its robots its wheel
+  // targets (the tracker, or a replay), the engine steps, the robots are measured. Reads only
+  // shared data and writes only its robots' and its own, so worlds run on any threads.
+  template <typename Drive>
+  void StepWorldAndRobots(int c, double t, const Drive& drive);
   std::unique_ptr<Impl> impl_;
 };
 

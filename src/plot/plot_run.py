@@ -22,7 +22,7 @@ import sys
 
 import matplotlib
 
-from run_files import BadRunFile, guarded, number, read_csv, read_json
+from run_files import BadRunFile, comparison_backends, guarded, number, read_csv, read_json
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -270,23 +270,6 @@ def plot_deviation(out_dir, runs):
     axes.legend(loc="best", fontsize=8)
     axes.set_title(title(runs, f"Position deviation, {runs[0]['label']} against {runs[1]['label']}"))
     save(figure, out_dir, "deviation.png")
-
-
-def comparison_backends(out_dir):
-    """A comparison directory's backends, the reference first and the second next (its
-    comparison.json), then those of its comparison_<backend>.json; [] for a run directory."""
-    path = os.path.join(out_dir, "comparison.json")
-    if not os.path.exists(path):
-        # A comparison written before comparison.json existed, or a run.
-        legacy = ["ideal", "bullet"]
-        return legacy if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
-                             for b in legacy) else []
-    comparison = read_json(path)
-    backends = [comparison["first"], comparison["second"]]
-    backends += sorted(name[len("comparison_"):-len(".json")] for name in os.listdir(out_dir)
-                       if name.startswith("comparison_") and name.endswith(".json"))
-    return backends if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
-                           for b in backends) else []
 
 
 def main():

@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from run_files import check_log_end, guarded, read_csv, read_json
+from run_files import check_log_end, further_backends, guarded, read_csv, read_json
 
 STRIP_WIDTH = 480     # [px] frames of the strip and the preview, downscaled when larger
 PREVIEW_FRAMES = 90   # at most this many frames in the scrubbable preview
@@ -274,8 +274,7 @@ def deviation_table(comparison):
 def compare_page(directory, strip_dir):
     comparison = read_json(os.path.join(directory, "comparison.json"))
     first, second = comparison["first"], comparison["second"]
-    further = sorted(name[len("comparison_"):-len(".json")] for name in os.listdir(directory)
-                     if name.startswith("comparison_") and name.endswith(".json"))
+    further = further_backends(directory)
     backends = [first, second] + further
     summaries = {b: read_json(os.path.join(directory, b, "summary.json")) for b in backends}
     scene = summaries[first]["scene"]
@@ -289,10 +288,8 @@ def compare_page(directory, strip_dir):
     else:
         top = f'<p class="agree">The two backends agree: no difference worth naming.</p>'
     # Further backends (comparison_<backend>.json), and the engines' verdict (engines.json).
-    for name in sorted(os.listdir(directory)):
-        if not (name.startswith("comparison_") and name.endswith(".json")):
-            continue
-        other = read_json(os.path.join(directory, name))
+    for backend in further:
+        other = read_json(os.path.join(directory, f"comparison_{backend}.json"))
         sentences = other.get("differences", [])
         top += (f"<h2>Where {escape(other['second'])} departs from {escape(first)}</h2>" +
                 ("<ul class=\"differences\">" + "".join(f"<li>{escape(d)}</li>" for d in sentences)

@@ -8,6 +8,7 @@ code 1, as `formation render` reports the same files, never a traceback.
 import csv
 import json
 import math
+import os
 import sys
 
 EXIT_BAD_INPUT = 1
@@ -52,6 +53,29 @@ def read_csv(path):
                              f"{len(fields)}")
         rows.append(dict(zip(header, fields)))
     return rows
+
+
+def further_backends(out_dir):
+    """The backends of a comparison directory after its first two: those with a
+    comparison_<backend>.json, in name order."""
+    return sorted(name[len("comparison_"):-len(".json")] for name in os.listdir(out_dir)
+                  if name.startswith("comparison_") and name.endswith(".json"))
+
+
+def comparison_backends(out_dir):
+    """A comparison directory's backends, the reference first and the second next (its
+    comparison.json), then the further ones; [] for a run directory."""
+    path = os.path.join(out_dir, "comparison.json")
+    if not os.path.exists(path):
+        # A comparison written before comparison.json existed, or a run.
+        legacy = ["ideal", "bullet"]
+        return legacy if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
+                             for b in legacy) else []
+    comparison = read_json(path)
+    backends = [comparison["first"], comparison["second"]]
+    backends += further_backends(out_dir)
+    return backends if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
+                           for b in backends) else []
 
 
 def check_log_end(path):

@@ -1,6 +1,5 @@
 #include "scene/scene_loader.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -73,12 +72,16 @@ void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig
   reader.OptionalNumber(
       node, "physics", "rate", &physics->rate, [](double v) { return v >= 0.0 && v <= 1e6; },
       "in [0, 1e6] Hz (0 = automatic)");
-  double iterations = physics->solver_iterations;
-  reader.OptionalNumber(
-      node, "physics", "solver_iterations", &iterations,
-      [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
-      "a whole number in [1, 1000]");
-  physics->solver_iterations = static_cast<int>(iterations);
+  // A solver's iterations per physics step: Bullet's, or dWorldQuickStep's.
+  const auto read_iterations = [&](const char* key, int* value) {
+    double iterations = *value;
+    reader.OptionalNumber(
+        node, "physics", key, &iterations,
+        [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
+        "a whole number in [1, 1000]");
+    *value = static_cast<int>(iterations);
+  };
+  read_iterations("solver_iterations", &physics->solver_iterations);
   reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
                         "> 0");
   reader.OptionalChoice(node, "physics", "disturbance",
@@ -89,12 +92,7 @@ void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig
   reader.OptionalChoice(node, "physics", "ode_solver",
                         {{"step", OdeSolver::kStep}, {"quick", OdeSolver::kQuick}},
                         &physics->ode_solver);
-  double ode_iterations = physics->ode_iterations;
-  reader.OptionalNumber(
-      node, "physics", "ode_iterations", &ode_iterations,
-      [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
-      "a whole number in [1, 1000]");
-  physics->ode_iterations = static_cast<int>(ode_iterations);
+  read_iterations("ode_iterations", &physics->ode_iterations);
 }
 
 void ReadRender(const YamlReader& reader, const yaml::Node& node, RenderCameraConfig* camera) {
@@ -187,9 +185,8 @@ void ReadWorld(const YamlReader& reader, const yaml::Node& node, std::vector<Obs
       reader.OptionalNumber(cylinder, cylinder_path, "height", &obstacle.height, kDistance,
                             "in (0, 1e7] m");
     } else {
-      reader.Fail(
-          entry, path,
-          "= " + Quoted(entry.begin()->first.Scalar()) + ": expected box or cylinder");
+      reader.Fail(entry, path,
+                  "= " + Quoted(entry.begin()->first.Scalar()) + ": expected box or cylinder");
     }
     obstacle.x = center[0], obstacle.y = center[1];
     obstacles->push_back(obstacle);
@@ -218,8 +215,8 @@ void ReadLawKeys(const YamlReader& reader, const yaml::Node& node, const std::st
   }
 }
 
-void ReadSlidingModeKeys(const YamlReader& reader, const yaml::Node& node,
-                         const std::string& path, ControllerParams* controller) {
+void ReadSlidingModeKeys(const YamlReader& reader, const yaml::Node& node, const std::string& path,
+                         ControllerParams* controller) {
   reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
   reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
   reader.OptionalChoice(node, path, "switch",
@@ -297,8 +294,8 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
                     " (which this robot uses; its own keys: " +
                     (keys.empty() ? std::string("none") : keys) +
                     "; every law's: v_min, v_max, omega_max, direction). For the robots that "
-                    "run " + other + ", write it as " + YamlReader::Join(path, other) + "." +
-                    key);
+                    "run " +
+                    other + ", write it as " + YamlReader::Join(path, other) + "." + key);
   }
   reader.CheckKeys(node, path, allowed);
   // Other laws' blocks first, so that a flat key of the chosen law has the last word.
@@ -657,10 +654,10 @@ void CheckExpressionsOverTheRun(const std::string& source, const Scene& scene) {
 void AddWarnings(Scene* scene) {
   const TimeConfig& time = scene->time;
   if (time.log_every > time.duration) {
-    scene->warnings.push_back("time.log_every = " + FormatNumber(time.log_every) +
-                              " s is longer than the run (duration = " +
-                              FormatNumber(time.duration) +
-                              " s): the log holds t = 0 only. Log at most every duration.");
+    scene->warnings.push_back(
+        "time.log_every = " + FormatNumber(time.log_every) +
+        " s is longer than the run (duration = " + FormatNumber(time.duration) +
+        " s): the log holds t = 0 only. Log at most every duration.");
   }
   std::set<std::string> followed;
   for (const RobotSpec& robot : scene->robots) followed.insert(robot.follows);
@@ -704,7 +701,8 @@ void AddWarnings(Scene* scene) {
   }
 }
 
-Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOverride& time_override) {
+Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
+                const TimeOverride& time_override) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
   reader.CheckKeys(root, "", SceneTopLevelKeys());
   Scene scene;

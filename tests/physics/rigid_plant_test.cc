@@ -412,7 +412,7 @@ TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
   EXPECT_NEAR(first[1], first[0], 0.01);
 }
 
-// `scene` under Bullet on each of `thread_counts` (the first is the reference): its logs and
+// `scene` under `engine` on each of `thread_counts` (the first is the reference): its logs and
 // summary the same bytes on every count. Returns the reference's summary.json, whose
 // trajectory must hold more than `min_trajectory` bytes.
 std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, const Scene& scene,
@@ -446,8 +446,8 @@ std::string ExpectTheSameBytesOnEveryThreadCount(const std::string& engine, cons
 
 TEST_P(PhysicsEngine, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads) {
   const Scene scene = ParseScene(CrossingRowsYaml(199, 2.0), "crossing.yaml");
-  const std::string summary = ExpectTheSameBytesOnEveryThreadCount(
-      GetParam(), scene, "bullet_threads", {1, 2, 4}, 1000000u);
+  const std::string summary =
+      ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "crowd_threads", {1, 2, 4}, 1000000u);
   // The crowd collides, and robots change worlds as they meet and part.
   EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
@@ -470,7 +470,7 @@ TEST_P(PhysicsEngine, ACrowdThatSensesTalksAndHitsObstaclesGivesTheSameBytesOnAn
       "    - box: {center: [-1.0, 0.0], size: [0.2, 0.2, 0.4], yaw: 0.4}\n";
   const Scene scene = ParseScene(yaml, "crossing.yaml");
   const std::string summary = ExpectTheSameBytesOnEveryThreadCount(
-      GetParam(), scene, "bullet_perceiving", {1, 2, 3}, 100000u);
+      GetParam(), scene, "crowd_perceiving", {1, 2, 3}, 100000u);
   EXPECT_EQ(summary.find("\"obstacle_collisions\": {\"count\": 0"), std::string::npos);
   EXPECT_NE(summary.find("\"worlds\": 6"), std::string::npos);
   EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
@@ -652,7 +652,7 @@ TEST_P(PhysicsEngine, DisturbanceForceBeyondTractionPushesTheBody) {
   (void)theta;
 }
 
-// A run of `scene` on Bullet that must end in a fault: its summary, and the log it kept.
+// A run of `scene` on `engine` that must end in a fault: its summary, and the log it kept.
 std::pair<RunSummary, std::string> FaultyRun(const std::string& engine, const std::string& yaml,
                                              const std::string& name) {
   const Scene scene = ParseScene(yaml, name);
