@@ -23,7 +23,7 @@
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
 #include "formation/laws.h"
-#include "model/robot_model.h"
+#include "model/model_cache.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
 #include "run/run_scene.h"
@@ -147,11 +147,11 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
   options.width = width, options.height = height;
   options.camera = ParseCameraKind(camera, "camera");
   const GlBackend backend = ParseGlBackend(gl, "gl");
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
+  std::vector<SharedRobotModel> models = SceneRobotModels(scene);
   std::vector<std::vector<std::uint8_t>> images(times.size());
   {
     py::gil_scoped_release release;
-    FrameScene frames(scene, model, options);
+    FrameScene frames(scene, std::move(models), options);
     GlRasterizer rasterizer(width, height, frames.meshes(), backend);
     const double *x = pose[0].data(), *y = pose[1].data(), *theta = pose[2].data();
     const double *x_ref = pose[3].data(), *y_ref = pose[4].data();

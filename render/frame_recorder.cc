@@ -58,8 +58,7 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
   } else {
     throw InputError(options.directory + ": the frames directory is not writable");
   }
-  model_ = std::make_unique<RobotModel>(LoadRobotModel(scene.robots[0].model));
-  frame_scene_ = std::make_unique<FrameScene>(scene, *model_, options.render);
+  frame_scene_ = std::make_unique<FrameScene>(scene, SceneRobotModels(scene), options.render);
   rasterizer_ = std::make_unique<GlRasterizer>(options.render.width, options.render.height,
                                                frame_scene_->meshes(), options.gl);
   start_ = last_progress_ = std::chrono::steady_clock::now();

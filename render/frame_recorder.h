@@ -29,8 +29,8 @@ struct FrameSequenceOptions {
 /// Renders and writes the frames of one sequence.
 class FrameRecorder final : public TrajectorySink {
  public:
-  /// Checks the directory (creates it; refuses one that cannot be written), loads the meshes of
-  /// the scene's first robot model and creates the GL context, all before any frame is
+  /// Checks the directory (creates it; refuses one that cannot be written), loads every robot's
+  /// model (shared across the run) and creates the GL context, all before any frame is
   /// written. Throws InputError.
   FrameRecorder(const Scene& scene, const FrameSequenceOptions& options, std::string label);
   ~FrameRecorder() override;
@@ -59,7 +59,6 @@ class FrameRecorder final : public TrajectorySink {
   FrameSequenceOptions options_;
   std::string label_;
   double duration_ = 0.0;
-  std::unique_ptr<RobotModel> model_;
   std::unique_ptr<FrameScene> frame_scene_;
   std::unique_ptr<GlRasterizer> rasterizer_;
   PngWriterPool encoder_;

@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <utility>
 
 #include "common/error.h"
 #include "core/reference_path.h"
@@ -199,14 +202,28 @@ Rgba RobotColor(int index) {
   return kPalette[index % 10];
 }
 
-FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const RenderOptions& options)
-    : model_(model),
+FrameScene::FrameScene(const Scene& scene, std::vector<SharedRobotModel> models,
+                       const RenderOptions& options)
+    : models_(std::move(models)),
       options_(options),
       unit_box_(UnitBox()),
       unit_cylinder_(UnitCylinder()),
       obstacles_(scene.obstacles),
       scene_name_(scene.name) {
-  meshes_ = {&model.chassis_mesh, &model.wheel_mesh, &unit_box_, &unit_cylinder_};
+  if (models_.size() != scene.robots.size()) {
+    throw std::invalid_argument("FrameScene: one model per robot");
+  }
+  meshes_ = {&unit_box_, &unit_cylinder_};
+  std::map<const RobotModel*, int> first_mesh;  // robots sharing a model share its meshes
+  for (const SharedRobotModel& model : models_) {
+    auto it = first_mesh.find(model.get());
+    if (it == first_mesh.end()) {
+      it = first_mesh.emplace(model.get(), static_cast<int>(meshes_.size())).first;
+      meshes_.push_back(&model->chassis_visual);
+      meshes_.push_back(&model->wheel_mesh);
+    }
+    chassis_mesh_.push_back(it->second);
+  }
   for (const RobotSpec& robot : scene.robots) {
     follows_.push_back(robot.follows_index);
   }
@@ -239,8 +256,8 @@ FrameScene::FrameScene(const Scene& scene, const RobotModel& model, const Render
 }
 
 void FrameScene::Advance(const FrameState& state, std::vector<Track>* tracks) {
-  const double half_track = 0.5 * model_.track, r = model_.wheel_radius;
   for (size_t i = 0; i < state.robots.size(); ++i) {
+    const double half_track = 0.5 * models_[i]->track, r = models_[i]->wheel_radius;
     Track& track = (*tracks)[i];
     const RobotPose& pose = state.robots[i];
     if (track.seen) {
@@ -358,24 +375,26 @@ Eigen::Matrix4f FrameScene::Camera(const FrameState& state) const {
 void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
                            DrawList* list) const {
   const Eigen::Matrix4f shadow = ShadowProjection(list->light_direction);
-  const double r = model_.wheel_radius;
   for (size_t i = 0; i < state.robots.size(); ++i) {
+    const RobotModel& model = *models_[i];
+    const double r = model.wheel_radius;
+    const int chassis = chassis_mesh_[i], wheel = chassis + 1;
     const RobotPose& pose = state.robots[i];
     Rgba color = RobotColor(static_cast<int>(i));
     color.a = alpha;
     // The chassis frame is at the axle midpoint at wheel-centre height.
     const Eigen::Matrix4f body = PlanarPose(pose.x, pose.y, r, pose.theta);
-    list->meshes.push_back({0, body, color, true});
+    list->meshes.push_back({chassis, body, color, true});
     const Rgba tyre{0.12f, 0.12f, 0.12f, alpha};
     for (const double side : {1.0, -1.0}) {
       Eigen::Matrix4f offset = Eigen::Matrix4f::Identity();
-      offset(1, 3) = static_cast<float>(side * 0.5 * model_.track);
+      offset(1, 3) = static_cast<float>(side * 0.5 * model.track);
       const double angle = side > 0 ? tracks[i].wheel_left : tracks[i].wheel_right;
-      list->meshes.push_back({1, body * offset * RotationY(angle), tyre, true});
+      list->meshes.push_back({wheel, body * offset * RotationY(angle), tyre, true});
     }
     if (alpha >= 1.0f) {
       const Rgba shade{0, 0, 0, 0.28f};
-      list->meshes.push_back({0, shadow * body, shade, false});
+      list->meshes.push_back({chassis, shadow * body, shade, false});
     }
     // Trail.
     Rgba trail = color;
@@ -438,8 +457,8 @@ DrawList FrameScene::Build(const std::string& label) {
     scale(1, 1) = static_cast<float>(box ? obstacle.size_y : obstacle.radius);
     scale(2, 2) = static_cast<float>(obstacle.height);
     const Eigen::Matrix4f pose = PlanarPose(obstacle.x, obstacle.y, 0.0, obstacle.yaw) * scale;
-    list.meshes.push_back({box ? 2 : 3, pose, {0.62f, 0.58f, 0.52f, 1}, true});
-    list.meshes.push_back({box ? 2 : 3, shadow * pose, {0, 0, 0, 0.28f}, false});
+    list.meshes.push_back({box ? kUnitBoxMesh : kUnitCylinderMesh, pose, {0.62f, 0.58f, 0.52f, 1}, true});
+    list.meshes.push_back({box ? kUnitBoxMesh : kUnitCylinderMesh, shadow * pose, {0, 0, 0, 0.28f}, false});
   }
   // The leader's desired path.
   for (size_t k = 1; k < path_.size(); ++k) {

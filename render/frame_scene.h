@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
+#include "model/model_cache.h"
 #include "scene/scene.h"
 
 namespace formation {
@@ -26,8 +26,12 @@ struct ColorVertex {
   Rgba color;
 };
 
-/// One mesh drawn with a pose: `mesh` 0 is the chassis, 1 a wheel, 2 a unit box, 3 a unit
-/// cylinder (FrameScene::meshes()); obstacles scale the last two.
+/// The meshes MeshDraw::mesh indexes (FrameScene::meshes()): a unit box and a unit cylinder,
+/// which obstacles scale, then each distinct robot model's chassis and wheel.
+constexpr int kUnitBoxMesh = 0;
+constexpr int kUnitCylinderMesh = 1;
+
+/// One mesh drawn with a pose.
 struct MeshDraw {
   int mesh = 0;
   Eigen::Matrix4f model = Eigen::Matrix4f::Identity();  ///< mesh frame to world
@@ -88,8 +92,9 @@ struct GhostState {
 /// logged sample in order (Observe) and is asked for frames at some of them (Build).
 class FrameScene {
  public:
-  /// `model` gives the meshes and dimensions drawn for every robot.
-  FrameScene(const Scene& scene, const RobotModel& model, const RenderOptions& options);
+  /// `models` gives each robot's meshes and dimensions (SceneRobotModels), one per robot.
+  FrameScene(const Scene& scene, std::vector<SharedRobotModel> models,
+             const RenderOptions& options);
 
   /// Takes one logged sample of the main run (and of the ghost runs drawn translucent, e.g. the
   /// ideal model beside physics; always the same runs in the same order); updates trails and
@@ -98,8 +103,11 @@ class FrameScene {
   /// The frame for the last observed sample; `label` names the run (the backend).
   DrawList Build(const std::string& label);
 
-  /// The meshes MeshDraw::mesh refers to: 0 chassis, 1 wheel, 2 unit box, 3 unit cylinder.
+  /// The meshes MeshDraw::mesh refers to: kUnitBoxMesh, kUnitCylinderMesh, then each distinct
+  /// model's chassis and wheel.
   const std::vector<const Mesh*>& meshes() const { return meshes_; }
+  /// Robot `robot`'s chassis mesh in meshes(); its wheel is the next one.
+  int chassis_mesh_of(int robot) const { return chassis_mesh_[static_cast<size_t>(robot)]; }
 
  private:
   struct Track {
@@ -116,7 +124,8 @@ class FrameScene {
   // World to clip space for `state` from the smoothed view.
   Eigen::Matrix4f Camera(const FrameState& state) const;
 
-  const RobotModel& model_;
+  std::vector<SharedRobotModel> models_;  // per robot
+  std::vector<int> chassis_mesh_;         // per robot, into meshes_
   RenderOptions options_;
   Mesh unit_box_, unit_cylinder_;  // obstacles: 1 m edges, 1 m high, from the floor up
   std::vector<const Mesh*> meshes_;

@@ -41,8 +41,8 @@ target_link_libraries(formation_scene PUBLIC formation_input)
 formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
-add_library(formation_model model/mesh.cc model/robot_model.cc)
-target_link_libraries(formation_model PUBLIC formation_input PRIVATE tinyobjloader::tinyobjloader)
+add_library(formation_model model/mesh.cc model/robot_model.cc model/model_cache.cc)
+target_link_libraries(formation_model PUBLIC formation_scene PRIVATE tinyobjloader::tinyobjloader)
 formation_set_warnings(formation_model)
 
 # Types shared by the formation layer, the backends and the renderer: robot states and

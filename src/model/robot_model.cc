@@ -92,6 +92,7 @@ RobotModel LoadRobotModel(const std::string& path) {
     }
   }
   model.chassis_mesh = MeshNextTo(path, reader, chassis, "chassis");
+  model.chassis_visual = model.chassis_mesh;
 
   const yaml::Node wheels = reader.Require(root, "", "wheels");
   reader.CheckKeys(wheels, "wheels",
@@ -103,6 +104,12 @@ RobotModel LoadRobotModel(const std::string& path) {
   model.max_torque = RequiredNumber(reader, wheels, "wheels", "max_torque", kPositive, "> 0");
   model.max_speed = RequiredNumber(reader, wheels, "wheels", "max_speed", kPositive, "> 0");
   model.wheel_mesh = MeshNextTo(path, reader, wheels, "wheels");
+  // A model file's wheel is a uniform disc; its caster balls are 50 g each beside the chassis,
+  // enough to keep Bullet's solver well conditioned.
+  const double r = model.wheel_radius;
+  model.wheel_axial_inertia = 0.5 * model.wheel_mass * r * r;
+  model.wheel_radial_inertia = model.wheel_mass * r * r / 4.0;
+  model.caster_mass = 0.05;
 
   const yaml::Node casters = reader.Require(root, "", "casters");
   if (!casters.IsSequence() || casters.size() == 0) {

@@ -25,18 +25,24 @@ struct RobotModel {
   std::string name;
   std::string source_path;  ///< the model file
   std::string resembles;    ///< what real robot it is sized after
-  Mesh chassis_mesh;        ///< chassis frame
-  Mesh wheel_mesh;          ///< wheel frame: origin at the wheel centre, axle along y
+  Mesh chassis_mesh;        ///< chassis frame: its convex hull is the collision shape
+  Mesh chassis_visual;      ///< chassis frame: what frames draw (a URDF's visuals)
+  Mesh wheel_mesh;          ///< drawn; wheel frame: origin at the wheel centre, axle along y
   double chassis_mass = 0.0;                   ///< [kg], > 0
   std::array<double, 3> chassis_com{};         ///< centre of mass, chassis frame [m]
   std::array<double, 3> chassis_inertia{};     ///< principal moments about the COM [kg m²]
   double wheel_radius = 0.0;   ///< [m], > 0
   double wheel_mass = 0.0;     ///< [kg], > 0, each
+  double wheel_axial_inertia = 0.0;   ///< about the axle [kg m²], > 0
+  double wheel_radial_inertia = 0.0;  ///< about a diameter [kg m²], > 0
   double track = 0.0;          ///< distance between the wheel contact points [m], > 0
   double wheel_friction = 0.0; ///< Coulomb coefficient, > 0
   double max_torque = 0.0;     ///< per wheel motor [N m], > 0
   double max_speed = 0.0;      ///< per wheel [rad/s], > 0
   std::vector<CasterSpec> casters;  ///< at least one
+  /// Each caster ball's mass, carried by the chassis [kg]: 0 when the chassis mass already
+  /// holds the casters (a URDF's caster links are summed into the chassis).
+  double caster_mass = 0.0;
   double heading_gain = 0.0;   ///< tracker's pull of body heading onto the model's [1/s], >= 0
   double speed_gain = 0.0;     ///< tracker's pull of body speed onto the model's [1/s], >= 0
 

@@ -19,8 +19,6 @@ namespace {
 constexpr double kGravity = 9.81;  // [m/s²]
 // Collision margin of the chassis hull; Bullet's default 0.04 m would fatten it visibly.
 constexpr double kHullMargin = 0.005;  // [m]
-// Caster balls are point masses of this much, enough to keep the solver well conditioned.
-constexpr double kCasterMass = 0.05;  // [kg]
 // Friction of chassis hulls against each other and the floor (robot-robot contact).
 constexpr double kChassisFriction = 0.5;
 // Share of a wheel's speed error each motor closes per physics step (Bullet's kd). Bullet's
@@ -158,16 +156,16 @@ struct BulletPlant::Impl {
       const btVector3 centre =
           btVector3(caster.x, caster.y, -r + caster.radius + caster.clearance) - com;
       const btVector3 squared = centre * centre;
-      mass += kCasterMass;
-      inertia += kCasterMass * btVector3(squared.y() + squared.z(), squared.x() + squared.z(),
+      mass += model.caster_mass;
+      inertia += model.caster_mass * btVector3(squared.y() + squared.z(), squared.x() + squared.z(),
                                          squared.x() + squared.y());
       caster_centres.push_back(centre);
     }
     auto owned = std::make_unique<btMultiBody>(links, mass, inertia, false, false);
     btMultiBody* body = owned.get();
     // Wheels: discs on revolute joints about the chassis y axis (forward rolling = +y spin).
-    const double wheel_axial = 0.5 * model.wheel_mass * r * r;
-    const double wheel_radial = model.wheel_mass * r * r / 4.0;
+    const double wheel_axial = model.wheel_axial_inertia;
+    const double wheel_radial = model.wheel_radial_inertia;
     for (const int link : {kLeftWheel, kRightWheel}) {
       const double side = link == kLeftWheel ? 1.0 : -1.0;
       body->setupRevolute(

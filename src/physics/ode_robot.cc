@@ -180,7 +180,7 @@ OdeRobot::OdeRobot(dWorldID world, dSpaceID space, dSpaceID wheel_space, const R
   // Wheels: discs of the model's inertia rolling on exact spheres, on hinges about the
   // chassis y axis (left at +y). Each hinge has the wheel first, so that its rate is the
   // wheel's spin relative to the chassis, forward rolling positive: Bullet's joint velocity.
-  const double axial = 0.5 * model.wheel_mass * r * r, radial = model.wheel_mass * r * r / 4.0;
+  const double axial = model.wheel_axial_inertia, radial = model.wheel_radial_inertia;
   const dReal* c = dBodyGetRotation(chassis_);  // row-major 3x4
   for (size_t side = 0; side < 2; ++side) {
     dBodyID wheel = dBodyCreate(world);

@@ -106,7 +106,7 @@ RobotBody StartBody(const RobotSpec& spec, const RobotModel& model) {
   robot.lag_model = {spec.start.v, spec.start.theta};
   robot.lag_free = robot.lag_model;
   const double half_track = 0.5 * model.track;
-  const double wheel_radial = model.wheel_mass * r * r / 4.0;
+  const double wheel_radial = model.wheel_radial_inertia;
   robot.mass = model.chassis_mass + 2.0 * model.wheel_mass;
   robot.yaw_inertia =
       model.chassis_inertia[2] + 2.0 * (wheel_radial + model.wheel_mass * half_track * half_track);
@@ -116,30 +116,19 @@ RobotBody StartBody(const RobotSpec& spec, const RobotModel& model) {
 
 }  // namespace
 
-LoadedModels LoadAndCheckModels(const Scene& scene, const std::string& engine) {
-  LoadedModels models;
-  for (const RobotSpec& robot : scene.robots) {
-    auto it = models.by_path.find(robot.model);
-    if (it == models.by_path.end()) {
-      try {
-        it = models.by_path.emplace(robot.model, LoadRobotModel(robot.model)).first;
-      } catch (const InputError& error) {
-        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
-      }
-    }
-    models.of_robot.push_back(&it->second);
-  }
+std::vector<SharedRobotModel> LoadAndCheckModels(const Scene& scene, const std::string& engine) {
+  const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
   // Starts that overlap would be resolved by the engine as an explosion: refuse them. Swept
   // along x, so that a large formation is checked in n log n, not n².
   std::vector<size_t> by_x(scene.robots.size());
   std::map<const RobotModel*, double> radius_of;  // footprint_radius() walks the whole mesh
-  for (const RobotModel* model : models.of_robot)
-    radius_of.emplace(model, model->footprint_radius());
+  for (const SharedRobotModel& model : models)
+    radius_of.emplace(model.get(), model->footprint_radius());
   std::vector<double> radius(scene.robots.size());
   double widest = 0.0;
   for (size_t i = 0; i < by_x.size(); ++i) {
     by_x[i] = i;
-    radius[i] = radius_of.at(models.of_robot[i]);
+    radius[i] = radius_of.at(models[i].get());
     widest = std::max(widest, radius[i]);
   }
   std::sort(by_x.begin(), by_x.end(), [&scene](size_t a, size_t b) {
@@ -173,7 +162,7 @@ LoadedModels LoadAndCheckModels(const Scene& scene, const std::string& engine) {
 struct RigidBodyPlant::Impl {
   const Scene scene;  // a copy: the plant may outlive the scene it was built from
   const std::string engine;
-  LoadedModels models;
+  std::vector<SharedRobotModel> models;
   DisturbanceTable disturbances;
   double physics_step = 0.0;  // [s]
   long steps_per_control = 1;
@@ -341,7 +330,7 @@ RigidBodyPlant::~RigidBodyPlant() = default;
 
 const Scene& RigidBodyPlant::scene() const { return impl_->scene; }
 const RobotModel& RigidBodyPlant::model_of(int robot) const {
-  return *impl_->models.of_robot[static_cast<size_t>(robot)];
+  return *impl_->models[static_cast<size_t>(robot)];
 }
 double RigidBodyPlant::physics_step() const { return impl_->physics_step; }
 int RigidBodyPlant::world_count() const { return impl_->cell_count; }
@@ -355,7 +344,7 @@ void RigidBodyPlant::Build() {
   const size_t n = impl.scene.robots.size();
   impl.robots.clear();
   for (size_t i = 0; i < n; ++i) {
-    impl.robots.push_back(StartBody(impl.scene.robots[i], *impl.models.of_robot[i]));
+    impl.robots.push_back(StartBody(impl.scene.robots[i], *impl.models[i]));
   }
   BuildWorlds();
   impl.cell_robots.assign(static_cast<size_t>(impl.cell_count), {});

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "core/disturbance.h"
-#include "model/robot_model.h"
+#include "model/model_cache.h"
 #include "physics/body_reading.h"
 #include "physics/recorded_drive.h"
 #include "physics/tracker.h"
@@ -66,14 +66,11 @@ struct ChassisPush {
 /// of ±1e-4 m/s, so their V̄ would flip sign every control step), without building a plant.
 std::vector<std::string> RigidBodyStartWarnings(const Scene& scene);
 
-/// The robots' models of `scene`, each file loaded once, and the start checks every rigid-body
-/// backend makes: the models and meshes load, no two start footprints overlap, no start is in an
-/// obstacle. Throws InputError naming the scene's file, line and robots, and `engine`.
-struct LoadedModels {
-  std::map<std::string, RobotModel> by_path;
-  std::vector<const RobotModel*> of_robot;  ///< into by_path
-};
-LoadedModels LoadAndCheckModels(const Scene& scene, const std::string& engine);
+/// The robots' models of `scene` (SceneRobotModels: each file loaded once per process), after
+/// the start checks every rigid-body backend makes: the models and meshes load, no two start
+/// footprints overlap, no start is in an obstacle. Throws InputError naming the scene's file,
+/// line and robots, and `engine`.
+std::vector<SharedRobotModel> LoadAndCheckModels(const Scene& scene, const std::string& engine);
 
 class RigidBodyPlant : public Plant {
  public:

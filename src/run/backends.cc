@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
-#include "model/robot_model.h"
+#include "model/model_cache.h"
 #include "physics/bullet_plant.h"
 #include "physics/ode_plant.h"
 #include "physics/tracker_csv.h"
@@ -19,17 +19,8 @@ namespace {
 std::vector<double> FootprintRadii(const Scene& scene) {
   std::vector<double> radii;
   if (scene.obstacles.empty()) return radii;
-  std::map<std::string, double> radius_of;
-  for (const RobotSpec& robot : scene.robots) {
-    auto it = radius_of.find(robot.model);
-    if (it == radius_of.end()) {
-      try {
-        it = radius_of.emplace(robot.model, LoadRobotModel(robot.model).footprint_radius()).first;
-      } catch (const InputError& error) {
-        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
-      }
-    }
-    radii.push_back(it->second);
+  for (const SharedRobotModel& model : SceneRobotModels(scene)) {
+    radii.push_back(model->footprint_radius());
   }
   return radii;
 }

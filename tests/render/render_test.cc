@@ -11,7 +11,7 @@
 
 #include "common/error.h"
 #include "core/obstacles.h"
-#include "model/robot_model.h"
+#include "model/model_cache.h"
 #include "render/frame_recorder.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
@@ -66,8 +66,7 @@ double ColorDistance(const std::uint8_t* pixel, const Rgba& color) {
 
 TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
   const Scene scene = TwoRobotScene();
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
-  FrameScene frames(scene, model, SmallTop());
+  FrameScene frames(scene, SceneRobotModels(scene), SmallTop());
   frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   EXPECT_EQ(list.width, 320);
@@ -88,8 +87,7 @@ TEST(FrameScene, TopCameraKeepsEveryRobotInView) {
 // half translucent, each robot of each run drawn, the camera keeping all of them in view.
 TEST(FrameScene, EveryGhostRunIsDrawnAtItsOwnTranslucency) {
   const Scene scene = TwoRobotScene();
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
-  FrameScene frames(scene, model, SmallTop());
+  FrameScene frames(scene, SceneRobotModels(scene), SmallTop());
   FrameState reference = KnownState(), further = KnownState();
   for (RobotPose& pose : reference.robots) pose.x -= 1.0;
   for (RobotPose& pose : further.robots) pose.y += 1.0;
@@ -126,19 +124,18 @@ TEST(FrameScene, ObstaclesAreDrawnWhereTheyStandAtTheirSize) {
   pillar.shape = Obstacle::Shape::kCylinder;
   pillar.x = -1, pillar.y = 1, pillar.radius = 0.3, pillar.height = 0.8;
   scene.obstacles = {wall, pillar};
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
-  FrameScene frames(scene, model, SmallTop());
+  FrameScene frames(scene, SceneRobotModels(scene), SmallTop());
   frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   // After the robots' 8 meshes: each obstacle and its shadow.
   ASSERT_EQ(list.meshes.size(), 2u * 4u + 4u);
   std::vector<const MeshDraw*> drawn;
   for (const MeshDraw& draw : list.meshes) {
-    if (draw.mesh >= 2 && draw.lit) drawn.push_back(&draw);
+    if (draw.mesh <= kUnitCylinderMesh && draw.lit) drawn.push_back(&draw);
   }
   ASSERT_EQ(drawn.size(), 2u);
-  const Mesh& box = *frames.meshes()[2];
-  const Mesh& cylinder = *frames.meshes()[3];
+  const Mesh& box = *frames.meshes()[kUnitBoxMesh];
+  const Mesh& cylinder = *frames.meshes()[kUnitCylinderMesh];
   // Every vertex of the drawn wall is within its footprint, and its top at the height.
   for (int v = 0; v < box.vertex_count(); ++v) {
     const Eigen::Vector4f p =
@@ -167,15 +164,13 @@ class Rendered : public ::testing::TestWithParam<GlBackend> {
  protected:
   void SetUp() override {
     scene_ = TwoRobotScene();
-    model_ = std::make_unique<RobotModel>(LoadRobotModel(scene_.robots[0].model));
-    frames_ = std::make_unique<FrameScene>(scene_, *model_, SmallTop());
+    frames_ = std::make_unique<FrameScene>(scene_, SceneRobotModels(scene_), SmallTop());
     frames_->Observe(KnownState());
     list_ = frames_->Build("ideal");
     rasterizer_ = std::make_unique<GlRasterizer>(320, 240, frames_->meshes(), GetParam());
     rasterizer_->Render(list_, &image_);
   }
   Scene scene_;
-  std::unique_ptr<RobotModel> model_;
   std::unique_ptr<FrameScene> frames_;
   DrawList list_;
   std::unique_ptr<GlRasterizer> rasterizer_;
@@ -258,8 +253,7 @@ TEST_P(Rendered, TheSameStateTwiceGivesIdenticalPixels) {
 
 TEST(GlContexts, OsMesaAndEglDrawTheSamePixels) {
   const Scene scene = TwoRobotScene();
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
-  FrameScene frames(scene, model, SmallTop());
+  FrameScene frames(scene, SceneRobotModels(scene), SmallTop());
   frames.Observe(KnownState());
   const DrawList list = frames.Build("ideal");
   // Both alive at once, drawing in turns: each Render makes its own context current.
