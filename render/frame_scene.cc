@@ -158,40 +158,15 @@ const char* CameraKindName(CameraKind kind) {
   return "?";
 }
 
-// A box of unit edges centred on the z axis, from z = 0 to 1.
-Mesh UnitBox() {
-  Mesh mesh;
-  for (int corner = 0; corner < 8; ++corner) {
-    mesh.positions.insert(
-        mesh.positions.end(),
-        {(corner & 1) ? 0.5f : -0.5f, (corner & 2) ? 0.5f : -0.5f, (corner & 4) ? 1.0f : 0.0f});
-  }
-  // Two counter-clockwise triangles per face, seen from outside.
-  mesh.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                  2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+namespace {
+
+// Obstacles stand on the floor: primitives of unit size, lifted onto it.
+Mesh OnTheFloor(Mesh mesh) {
+  for (size_t i = 2; i < mesh.positions.size(); i += 3) mesh.positions[i] += 0.5f;
   return mesh;
 }
 
-// A cylinder of unit radius about the z axis, from z = 0 to 1, as a 32-sided prism.
-Mesh UnitCylinder() {
-  constexpr int kSides = 32;
-  Mesh mesh;
-  for (int k = 0; k < kSides; ++k) {
-    const float angle = 2.0f * static_cast<float>(M_PI) * static_cast<float>(k) / kSides;
-    for (const float z : {0.0f, 1.0f}) {
-      mesh.positions.insert(mesh.positions.end(), {std::cos(angle), std::sin(angle), z});
-    }
-  }
-  mesh.positions.insert(mesh.positions.end(), {0, 0, 0, 0, 0, 1});  // the caps' centres
-  const std::uint32_t bottom = 2 * kSides, top = bottom + 1;
-  for (std::uint32_t k = 0; k < kSides; ++k) {
-    const std::uint32_t next = (k + 1) % kSides;
-    const std::uint32_t a = 2 * k, b = 2 * next;  // bottom ring; +1 is the top ring
-    mesh.indices.insert(mesh.indices.end(),
-                        {a, b, b + 1, a, b + 1, a + 1, bottom, b, a, top, a + 1, b + 1});
-  }
-  return mesh;
-}
+}  // namespace
 
 Rgba RobotColor(int index) {
   static const Rgba kPalette[] = {{0.90f, 0.22f, 0.17f, 1}, {0.15f, 0.45f, 0.85f, 1},
@@ -206,8 +181,8 @@ FrameScene::FrameScene(const Scene& scene, std::vector<SharedRobotModel> models,
                        const RenderOptions& options)
     : models_(std::move(models)),
       options_(options),
-      unit_box_(UnitBox()),
-      unit_cylinder_(UnitCylinder()),
+      unit_box_(OnTheFloor(BoxMesh(1, 1, 1))),
+      unit_cylinder_(OnTheFloor(CylinderMesh(1, 1))),
       obstacles_(scene.obstacles),
       scene_name_(scene.name) {
   if (models_.size() != scene.robots.size()) {

@@ -41,8 +41,16 @@ target_link_libraries(formation_scene PUBLIC formation_input)
 formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
-add_library(formation_model model/mesh.cc model/robot_model.cc model/model_cache.cc)
-target_link_libraries(formation_model PUBLIC formation_scene PRIVATE tinyobjloader::tinyobjloader)
+add_library(formation_model model/mesh.cc model/robot_model.cc model/model_cache.cc
+            model/urdf_model.cc)
+# URDF robots: Debian's liburdfdom (urdf_parser), and TinyXML for the <gazebo> tags it skips.
+find_package(urdfdom REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+target_include_directories(formation_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(formation_model PUBLIC formation_scene
+                      PRIVATE tinyobjloader::tinyobjloader ${urdfdom_LIBRARIES} PkgConfig::TINYXML
+                      Eigen3::Eigen)
 formation_set_warnings(formation_model)
 
 # Types shared by the formation layer, the backends and the renderer: robot states and

@@ -19,6 +19,7 @@
 #include "formation/formation_controller.h"
 #include "formation/laws.h"
 #include "formation_version.h"
+#include "model/model_cache.h"
 #include "render/frame_recorder.h"
 #include "run/backends.h"
 #include "run/run_directory.h"
@@ -590,6 +591,36 @@ int RenderCommand(const RenderCommandOptions& options) {
   return MakeVideo(frames);
 }
 
+namespace {
+
+// Each model the scene's robots use, as the physics backends will read it (a model that does not
+// load is reported by the backends' checks below).
+void PrintModels(const Scene& scene) {
+  std::vector<SharedRobotModel> models;
+  try {
+    models = SceneRobotModels(scene);
+  } catch (const InputError&) {
+    return;
+  }
+  for (size_t i = 0; i < models.size(); ++i) {
+    bool seen = false;
+    for (size_t j = 0; j < i; ++j) seen = seen || models[j] == models[i];
+    if (seen) continue;
+    std::string robots;
+    int count = 0;
+    for (size_t j = i; j < models.size(); ++j) {
+      if (models[j] != models[i]) continue;
+      if (++count <= 6) robots += (robots.empty() ? "" : ", ") + scene.robots[j].name;
+    }
+    if (count > 6) robots += " and " + std::to_string(count - 6) + " more";
+    std::printf("  model %s (%s), for %s:\n", models[i]->name.c_str(),
+                models[i]->source_path.c_str(), robots.c_str());
+    for (const std::string& fact : ModelFacts(*models[i])) std::printf("    %s\n", fact.c_str());
+  }
+}
+
+}  // namespace
+
 int ValidateCommand(const SceneOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options);
   const std::string& scene_path = options.scene_path;
@@ -630,6 +661,7 @@ int ValidateCommand(const SceneOptions& options) {
   const std::string laws = LawsLine(scene);
   std::printf("  %s\n", laws.empty() ? "laws: sliding_mode (every robot)" : laws.c_str());
   PrintWarnings(scene);
+  PrintModels(scene);
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
   for (const Backend& backend : Backends()) {
     try {

@@ -1,6 +1,8 @@
 #include "model/robot_model.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -8,6 +10,7 @@
 #include "common/error.h"
 #include "common/input_file.h"
 #include "input/yaml_reader.h"
+#include "model/urdf_model.h"
 
 namespace formation {
 namespace {
@@ -68,7 +71,44 @@ double RobotModel::footprint_radius() const {
   return std::max(radius, wheel_reach);
 }
 
+std::vector<std::string> ModelFacts(const RobotModel& model) {
+  const auto n = [](double value) {  // four figures: facts to read, not to copy back
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.4g", value);
+    return std::string(text);
+  };
+  const std::array<double, 3>& com = model.chassis_com;
+  std::vector<std::string> facts = {
+      "mass " + n(model.total_mass()) + " kg: chassis " + n(model.chassis_mass) +
+          ", wheels 2 x " + n(model.wheel_mass) + ", casters " +
+          std::to_string(model.casters.size()) + " x " + n(model.caster_mass),
+      "chassis centre of mass (" + n(com[0]) + ", " + n(com[1]) + ", " + n(com[2]) +
+          ") m from the axle midpoint, " + n(model.wheel_radius + com[2]) +
+          " m above the floor; moments (" + n(model.chassis_inertia[0]) + ", " +
+          n(model.chassis_inertia[1]) + ", " + n(model.chassis_inertia[2]) + ") kg m²",
+      "wheels: radius " + n(model.wheel_radius) + " m, track " + n(model.track) +
+          " m, friction " + n(model.wheel_friction) + "; motors " + n(model.max_torque) +
+          " N m and " + n(model.max_speed) + " rad/s",
+  };
+  std::string casters = "casters:";
+  for (const CasterSpec& caster : model.casters) {
+    casters += " (" + n(caster.x) + ", " + n(caster.y) + ") m ball " + n(caster.radius) + " m" +
+               (caster.clearance > 0.0 ? " " + n(caster.clearance) + " m clear" : " touching") +
+               ";";
+  }
+  casters.pop_back();
+  facts.push_back(casters);
+  facts.push_back("envelope: top speed " + n(model.top_speed()) + " m/s, top yaw rate in place " +
+                  n(model.top_yaw_rate()) + " rad/s; tracker gains heading " +
+                  n(model.heading_gain) + " 1/s, speed " + n(model.speed_gain) + " 1/s");
+  for (const std::string& line : model.derivation) facts.push_back("from: " + line);
+  return facts;
+}
+
 RobotModel LoadRobotModel(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".urdf") return LoadUrdfModel(path);
   const std::string text = ReadInputFile(path, "robot model file", kMaxModelBytes);
   const YamlReader reader(path);
   const yaml::Node root = LoadYaml(text, path);

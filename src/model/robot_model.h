@@ -45,15 +45,29 @@ struct RobotModel {
   double caster_mass = 0.0;
   double heading_gain = 0.0;   ///< tracker's pull of body heading onto the model's [1/s], >= 0
   double speed_gain = 0.0;     ///< tracker's pull of body speed onto the model's [1/s], >= 0
+  /// Where the values a file does not state came from, one line each ("wheels.friction 0.9:
+  /// the default, no <gazebo> mu1 and no sidecar"); `formation validate` prints them.
+  std::vector<std::string> derivation;
 
   /// Top forward speed, wheels at max_speed [m/s].
   double top_speed() const { return max_speed * wheel_radius; }
+  /// Top yaw rate turning in place, wheels at ±max_speed [rad/s].
+  double top_yaw_rate() const { return 2.0 * top_speed() / track; }
+  /// Chassis, wheels and caster balls [kg].
+  double total_mass() const {
+    return chassis_mass + 2.0 * wheel_mass + caster_mass * static_cast<double>(casters.size());
+  }
   /// Radius of a circle around the axle midpoint that holds the whole robot in plan [m].
   double footprint_radius() const;
 };
 
-/// Reads and checks a model file and its meshes (paths relative to the model file). Throws
-/// InputError naming the file, key, value and violated constraint.
+/// What `formation validate` prints of a model, one line each: masses, centre of mass, wheels,
+/// casters, limits, the wheel envelope, then `derivation`.
+std::vector<std::string> ModelFacts(const RobotModel& model);
+
+/// Reads and checks a model file and its meshes (paths relative to the model file), or a URDF
+/// (a .urdf file, urdf_model.h). Throws InputError naming the file, key, value and violated
+/// constraint.
 RobotModel LoadRobotModel(const std::string& path);
 
 }  // namespace formation
