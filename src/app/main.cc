@@ -2,14 +2,17 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app/commands.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "formation/laws.h"
 #include "formation_version.h"
+#include "model/urdf_model.h"
 #include "run/backends.h"
 #include "run/run_scene.h"
 
@@ -87,6 +90,14 @@ int main(int argc, char** argv) {
       "Mobile Robots\") on the paper's ideal model and on rigid-body physics (Bullet, or ODE)."};
   app.set_version_flag("--version", formation::kFormationVersion);
   app.require_subcommand(1);
+  // URDF meshes named package://NAME/...: folders holding NAME/, given anywhere on the line.
+  std::vector<std::string> model_path;
+  app.add_option("--model-path", model_path,
+                 "Folders searched for a URDF's package://NAME/ meshes (each holds NAME/; "
+                 "repeatable, or colon-separated), after FORMATION_MODEL_PATH")
+      ->delimiter(':')
+      ->allow_extra_args(false);
+  app.fallthrough();
   app.footer(
       "Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
       "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
@@ -333,6 +344,22 @@ int main(int argc, char** argv) {
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
   // disk, instead of the process being killed with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);
+  std::vector<std::string> search;
+  if (const char* from_environment = std::getenv("FORMATION_MODEL_PATH")) {
+    std::string folders = from_environment;
+    for (size_t start = 0; start <= folders.size();) {
+      const size_t colon = std::min(folders.find(':', start), folders.size());
+      if (colon > start) search.push_back(folders.substr(start, colon - start));
+      start = colon + 1;
+    }
+  }
+  search.insert(search.end(), model_path.begin(), model_path.end());
+  formation::SetModelSearchPath(search);
+  if (!model_path.empty()) {  // and for the processes a sweep starts (its Slurm tasks)
+    std::string joined;
+    for (const std::string& folder : search) joined += (joined.empty() ? "" : ":") + folder;
+    setenv("FORMATION_MODEL_PATH", joined.c_str(), 1);
+  }
   run.stop_requested = &g_stop_requested;
   compare.stop_requested = &g_stop_requested;
   render.stop_requested = &g_stop_requested;

@@ -97,6 +97,11 @@ class UrdfReader {
     model.name = urdf->getName();
     model.resembles = sidecar.resembles;
     Place(urdf->getRoot(), Eigen::Isometry3d::Identity(), false, "");
+    // liburdfdom keeps links by name; the model keeps them (and so its casters) in file order.
+    std::stable_sort(links_.begin() + 1, links_.end(),
+                     [this](const PlacedLink& a, const PlacedLink& b) {
+                       return link_order_[a.link->name] < link_order_[b.link->name];
+                     });
     FindWheels();
     SetChassisFrame();
     ReadWheels(&model, sidecar);
@@ -144,6 +149,12 @@ class UrdfReader {
     document.Parse(xml_.c_str());
     const TiXmlElement* robot = document.RootElement();
     if (!robot) return;
+    for (const TiXmlElement* link = robot->FirstChildElement("link"); link;
+         link = link->NextSiblingElement("link")) {
+      if (const char* name = link->Attribute("name")) {
+        link_order_.emplace(name, static_cast<int>(link_order_.size()));
+      }
+    }
     for (const TiXmlElement* gazebo = robot->FirstChildElement("gazebo"); gazebo;
          gazebo = gazebo->NextSiblingElement("gazebo")) {
       const char* reference = gazebo->Attribute("reference");
@@ -476,14 +487,16 @@ class UrdfReader {
     model->max_speed = limit("velocity", &urdf::JointLimits::velocity, sidecar.max_speed,
                              "max_speed");
 
-    // Friction: the sidecar's, else the wheels' <gazebo> mu1, else the default.
+    // Friction: the sidecar's, else the smaller of the wheels' <gazebo> mu1, else the default.
     std::string from = "the default (no <gazebo> mu1 on the wheel links, no sidecar value)";
     model->wheel_friction = kDefaultFriction;
-    for (const PlacedLink* wheel : {&right, &left}) {
+    bool tagged = false;
+    for (const PlacedLink* wheel : {&left, &right}) {
       auto it = gazebo_mu_.find(wheel->link->name);
-      if (it != gazebo_mu_.end()) {
+      if (it != gazebo_mu_.end() && (!tagged || it->second < model->wheel_friction)) {
         model->wheel_friction = it->second;
         from = "<gazebo reference=\"" + wheel->link->name + "\"> mu1";
+        tagged = true;
       }
     }
     if (sidecar.friction) model->wheel_friction = *sidecar.friction, from = sidecar.path;
@@ -696,6 +709,7 @@ class UrdfReader {
   const std::string path_;
   std::string xml_;
   std::map<std::string, double> gazebo_mu_;
+  std::map<std::string, int> link_order_;  // <link> elements in the file's order
   std::vector<PlacedLink> links_;  // the root first
   std::map<std::string, urdf::JointSharedPtr> joints_;
   std::vector<Eigen::Vector3d> wheel_axes_;
