@@ -189,15 +189,19 @@ FrameScene::FrameScene(const Scene& scene, std::vector<SharedRobotModel> models,
     throw std::invalid_argument("FrameScene: one model per robot");
   }
   meshes_ = {&unit_box_, &unit_cylinder_};
-  std::map<const RobotModel*, int> first_mesh;  // robots sharing a model share its meshes
+  // Robots sharing a model share its meshes. Rings sized for the 0.3 m diffbot shrink with a
+  // smaller robot, so as not to hide it.
+  std::map<const RobotModel*, std::pair<int, float>> drawn;  // first mesh, ring scale
   for (const SharedRobotModel& model : models_) {
-    auto it = first_mesh.find(model.get());
-    if (it == first_mesh.end()) {
-      it = first_mesh.emplace(model.get(), static_cast<int>(meshes_.size())).first;
+    auto it = drawn.find(model.get());
+    if (it == drawn.end()) {
+      const auto scale = static_cast<float>(std::min(1.0, model->footprint_radius() / 0.3));
+      it = drawn.emplace(model.get(), std::pair{static_cast<int>(meshes_.size()), scale}).first;
       meshes_.push_back(&model->chassis_visual);
       meshes_.push_back(&model->wheel_mesh);
     }
-    chassis_mesh_.push_back(it->second);
+    chassis_mesh_.push_back(it->second.first);
+    ring_scale_.push_back(it->second.second);
   }
   for (const RobotSpec& robot : scene.robots) {
     follows_.push_back(robot.follows_index);
@@ -384,8 +388,8 @@ void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tr
     if (follows_[i] >= 0 && std::isfinite(pose.x_ref) && std::isfinite(pose.y_ref)) {
       Rgba ring = color;
       ring.a = 0.8f * alpha;
-      AddRing(list, static_cast<float>(pose.x_ref), static_cast<float>(pose.y_ref), 0.14f, 0.2f,
-              ring);
+      AddRing(list, static_cast<float>(pose.x_ref), static_cast<float>(pose.y_ref),
+              0.14f * ring_scale_[i], 0.2f * ring_scale_[i], ring);
       const RobotPose& followed = state.robots[follows_[i]];
       AddLine(list, {static_cast<float>(pose.x), static_cast<float>(pose.y), 0.25f},
               {static_cast<float>(followed.x), static_cast<float>(followed.y), 0.25f},

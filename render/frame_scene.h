@@ -126,6 +126,7 @@ class FrameScene {
 
   std::vector<SharedRobotModel> models_;  // per robot
   std::vector<int> chassis_mesh_;         // per robot, into meshes_
+  std::vector<float> ring_scale_;         // per robot, of its desired position's ring
   RenderOptions options_;
   Mesh unit_box_, unit_cylinder_;  // obstacles: 1 m edges, 1 m high, from the floor up
   std::vector<const Mesh*> meshes_;

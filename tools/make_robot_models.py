@@ -186,7 +186,7 @@ def waffle_pi():
         "wheel_radius": r, "wheel_width": 0.018, "track": 0.287, "axle_height": r,
         "wheel_mass": 0.0285, "friction": 0.9,
         "velocity": 0.26 / r, "effort": 3.0,
-        "body": {"mass": 1.55, "com": (-0.064, 0, 0.050), "gyration_box": (0.266, 0.266, 0.094),
+        "body": {"mass": 1.62, "com": (-0.064, 0, 0.050), "gyration_box": (0.266, 0.266, 0.094),
                  "boxes": [((0.266, 0.266, 0.094), (-0.064, 0, 0.057))]},
         "extras": [{"name": "lidar_link", "at": (-0.064, 0, 0.122), "mass": 0.114,
                     "radius": 0.035, "length": 0.037}],

@@ -10,8 +10,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="-0.064 0 0.05"/>
-      <mass value="1.55"/>
-      <inertia ixx="0.0102806333" ixy="0" ixz="0" iyy="0.0102806333" iyz="0" izz="0.0182786333"/>
+      <mass value="1.62"/>
+      <inertia ixx="0.01074492" ixy="0" ixz="0" iyy="0.01074492" iyz="0" izz="0.01910412"/>
     </inertial>
     <collision>
       <origin xyz="-0.064 0 0.057"/>

@@ -29,23 +29,31 @@ std::string Seconds(double t) { return FormatNumber(std::round(t * 100.0) / 100.
 std::string Times(long count) { return std::to_string(count) + (count == 1 ? " time" : " times"); }
 
 // Where a follower is relative to the robot it follows, in that robot's direction of travel
-// (its heading, turned round while it drives backwards).
+// (its heading, turned round while it drives backwards): +1 ahead / to the left, −1 behind / to
+// the right, 0 on the line (within 5 % of their distance: a slot straight behind is on neither
+// side, and noise must not make it a mirror image).
 struct Side {
-  bool ahead = false;
-  bool left = false;
+  int ahead = 0;
+  int left = 0;
 };
+constexpr double kOnTheLine = 0.05;  // of the distance between the two robots
 
 Side SideOf(const RobotStates& states, int follower, int followed) {
   const double travel = states.theta[followed] + (states.v[followed] < 0.0 ? M_PI : 0.0);
   const double dx = states.x[follower] - states.x[followed];
   const double dy = states.y[follower] - states.y[followed];
-  return {std::cos(travel) * dx + std::sin(travel) * dy > 0.0,
-          std::cos(travel) * dy - std::sin(travel) * dx > 0.0};
+  const double line = kOnTheLine * std::hypot(dx, dy);
+  const auto sign = [line](double offset) { return offset > line ? 1 : offset < -line ? -1 : 0; };
+  return {sign(std::cos(travel) * dx + std::sin(travel) * dy),
+          sign(std::cos(travel) * dy - std::sin(travel) * dx)};
 }
 
+bool Opposite(Side a, Side b) { return a.ahead * b.ahead < 0 || a.left * b.left < 0; }
+
 std::string Describe(Side side) {
-  return std::string(side.ahead ? "ahead of it" : "behind it") + " and " +
-         (side.left ? "to its left" : "to its right");
+  return std::string(side.ahead > 0 ? "ahead of it" : side.ahead < 0 ? "behind it" : "level with it") +
+         " and " +
+         (side.left > 0 ? "to its left" : side.left < 0 ? "to its right" : "in line with it");
 }
 
 // `*mode_differences` counts the sentences that say the formation ended in another mode
@@ -93,7 +101,7 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       const int l = scene.robots[i].follows_index;
       const Side side_a = SideOf(end_a, static_cast<int>(i), l);
       const Side side_b = SideOf(end_b, static_cast<int>(i), l);
-      if (side_a.ahead == side_b.ahead && side_a.left == side_b.left) continue;
+      if (!Opposite(side_a, side_b)) continue;
       // In its slot on both backends, the follower is in the mirrored slot; otherwise it is
       // merely elsewhere, and the sentence says how far from its slot.
       const bool settled = i < robots && sa.robots[i].final_error < kSettledError &&

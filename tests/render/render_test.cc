@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -157,6 +159,31 @@ TEST(FrameScene, UnknownCameraNameIsRefused) {
   EXPECT_THROW(ParseCameraKind("sideways", "--camera"), InputError);
   EXPECT_EQ(ParseCameraKind("chase", "--camera"), CameraKind::kChase);
 }
+// Pixels of `colour`'s hue (shading scales it, antialiasing blends edges) within `radius` px of
+// `centre` and beyond it, leaving out those `skip` says.
+std::pair<int, int> ColourPixels(const Image& image, const Rgba& colour,
+                                 const Eigen::Vector2f& centre, float radius,
+                                 const std::function<bool(int, int)>& skip = nullptr) {
+  constexpr double kColourMatch = 0.35;
+  int near = 0, far = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      const double sum = p[0] + p[1] + p[2];
+      const double expected_sum = 255.0 * (colour.r + colour.g + colour.b);
+      if (sum < 30) continue;
+      const double scale = expected_sum / sum;
+      const std::uint8_t shaded[3] = {static_cast<std::uint8_t>(std::min(255.0, p[0] * scale)),
+                                      static_cast<std::uint8_t>(std::min(255.0, p[1] * scale)),
+                                      static_cast<std::uint8_t>(std::min(255.0, p[2] * scale))};
+      if (ColorDistance(shaded, colour) > kColourMatch || (skip && skip(x, y))) continue;
+      const float distance =
+          std::hypot(static_cast<float>(x) - centre.x(), static_cast<float>(y) - centre.y());
+      (distance < radius ? near : far)++;
+    }
+  }
+  return {near, far};
+}
 
 // Every pixel test runs in both contexts: the test machine has both (tools/setup.sh), so a
 // missing one fails here rather than being skipped.
@@ -193,7 +220,6 @@ TEST_P(Rendered, AContextRendersHeadless) {
 }
 
 TEST_P(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
-  constexpr double kColourMatch = 0.35;  // shading darkens, antialiasing blends edges
   constexpr float kNear = 30.0f;         // [px] a robot is ~0.46 m, ~20 px here
   for (int i = 0; i < 2; ++i) {
     const RobotPose pose = KnownState().robots[i];
@@ -211,26 +237,37 @@ TEST_P(Rendered, EachRobotsColourIsAtItsProjectedPositionAndNowhereFar) {
       return std::abs(static_cast<float>(y) - origin.y()) < 4.0f &&
              static_cast<float>(x) > origin.x() - 4.0f && static_cast<float>(x) < x_end.x() + 4.0f;
     };
-    int near = 0, far = 0;
-    for (int y = 0; y < image_.height; ++y) {
-      for (int x = 0; x < image_.width; ++x) {
-        const std::uint8_t* p = image_.at(x, y);
-        const double sum = p[0] + p[1] + p[2];
-        const double expected_sum = 255.0 * (colour.r + colour.g + colour.b);
-        if (sum < 30) continue;
-        const double scale = expected_sum / sum;
-        const std::uint8_t shaded[3] = {static_cast<std::uint8_t>(std::min(255.0, p[0] * scale)),
-                                        static_cast<std::uint8_t>(std::min(255.0, p[1] * scale)),
-                                        static_cast<std::uint8_t>(std::min(255.0, p[2] * scale))};
-        if (ColorDistance(shaded, colour) > kColourMatch || on_axis(x, y)) continue;
-        const float distance =
-            std::hypot(static_cast<float>(x) - centre.x(), static_cast<float>(y) - centre.y());
-        (distance < kNear ? near : far)++;
-      }
-    }
+    const auto [near, far] = ColourPixels(image_, colour, centre, kNear, on_axis);
     EXPECT_GT(near, 50) << "robot " << i;
     EXPECT_EQ(far, 0) << "robot " << i;
   }
+}
+
+// Robot b on a TurtleBot3 Burger beside robot a on the diffbot: b is drawn as the Burger (a
+// fifth of the diffbot's plan area), a as before, to the pixel.
+TEST_P(Rendered, AMixedFormationDrawsEachRobotAsItself) {
+  Scene mixed = TwoRobotScene();
+  mixed.robots[1].model =
+      FORMATION_SOURCE_DIR "/models/turtlebot3_burger/turtlebot3_burger.urdf";
+  FrameScene frames(mixed, SceneRobotModels(mixed), SmallTop());
+  frames.Observe(KnownState());
+  const DrawList list = frames.Build("ideal");
+  ASSERT_EQ(frames.meshes().size(), 2u + 2u * 2u);  // two primitives, two models
+  EXPECT_NE(frames.chassis_mesh_of(0), frames.chassis_mesh_of(1));
+  GlRasterizer rasterizer(320, 240, frames.meshes(), GetParam());
+  Image image;
+  rasterizer.Render(list, &image);
+  const auto centre = [&](int i) {
+    const RobotPose pose = KnownState().robots[static_cast<size_t>(i)];
+    return Project(list.view_projection, static_cast<float>(pose.x),
+                   static_cast<float>(pose.y), 0.1f, 320, 240);
+  };
+  const int diffbot_b = ColourPixels(image_, RobotColor(1), centre(1), 30.0f).first;
+  const int burger_b = ColourPixels(image, RobotColor(1), centre(1), 30.0f).first;
+  EXPECT_GT(burger_b, 5);
+  EXPECT_LT(burger_b, diffbot_b / 3) << "diffbot " << diffbot_b << " px";
+  EXPECT_EQ(ColourPixels(image, RobotColor(0), centre(0), 30.0f).first,
+            ColourPixels(image_, RobotColor(0), centre(0), 30.0f).first);
 }
 
 TEST_P(Rendered, GroundGridLinesAreWhereTheyShouldBe) {
