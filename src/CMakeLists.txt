@@ -91,9 +91,10 @@ formation_set_warnings(formation_ode)
 configure_file(plot/plot_run.py ${CMAKE_BINARY_DIR}/plot_run.py COPYONLY)
 configure_file(plot/plot_sweep.py ${CMAKE_BINARY_DIR}/plot_sweep.py COPYONLY)
 configure_file(plot/report.py ${CMAKE_BINARY_DIR}/report.py COPYONLY)
+configure_file(plot/plot_identify.py ${CMAKE_BINARY_DIR}/plot_identify.py COPYONLY)
 configure_file(plot/run_files.py ${CMAKE_BINARY_DIR}/run_files.py COPYONLY)
 
-add_library(formation_run run/backends.cc run/run_directory.cc run/run_scene.cc)
+add_library(formation_run run/backends.cc run/identify.cc run/run_directory.cc run/run_scene.cc)
 target_link_libraries(formation_run PUBLIC formation_sim formation_physics formation_ode)
 formation_set_warnings(formation_run)
 

@@ -1,5 +1,5 @@
 # The `formation` command line: every library below it, wired together.
-add_library(formation_app commands.cc sweep_commands.cc report_command.cc)
+add_library(formation_app commands.cc sweep_commands.cc report_command.cc identify_command.cc)
 target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render)
 formation_set_warnings(formation_app)
 

@@ -22,6 +22,7 @@
 #include "model/model_cache.h"
 #include "render/frame_recorder.h"
 #include "run/backends.h"
+#include "run/identify.h"
 #include "run/run_directory.h"
 #include "run/run_scene.h"
 #include "scene/law_schema.h"
@@ -668,7 +669,11 @@ int ValidateCommand(const SceneOptions& options) {
       backend.check(scene);
       std::printf("  %s backend: ready, %s\n", backend.name.c_str(),
                   backend.describe(scene).c_str());
-      for (const std::string& warning : backend.start_warnings(scene)) {
+      std::vector<std::string> warnings = backend.start_warnings(scene);
+      for (std::string& warning : RealisedLagWarnings(scene, backend)) {
+        warnings.push_back(std::move(warning));
+      }
+      for (const std::string& warning : warnings) {
         std::fprintf(stderr, "warning: %s: under --backend %s: %s\n", scene.source_path.c_str(),
                      backend.name.c_str(), warning.c_str());
       }

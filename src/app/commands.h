@@ -91,6 +91,21 @@ struct RenderCommandOptions {
 /// its directory, without running it again.
 int RenderCommand(const RenderCommandOptions& options);
 
+/// Options of `formation identify`.
+struct IdentifyCommandOptions {
+  std::string model;                ///< a model file (YAML or URDF)
+  std::string backend = "bullet";
+  double lambda_v = 0.0;            ///< the lags to drive it with; 0 = a ladder of lags
+  double lambda_theta = 0.0;
+  std::string out_dir;              ///< "" = runs/identify_<model file stem>
+  bool force = false;
+  bool quiet = false;
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// `formation identify`: fits the paper's lags and limits to a robot driven through steps.
+int IdentifyCommand(const IdentifyCommandOptions& options);
+
 /// `formation validate`: loads and checks a scene, prints what it holds and any warnings.
 int ValidateCommand(const SceneOptions& options);
 

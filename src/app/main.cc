@@ -319,6 +319,30 @@ int main(int argc, char** argv) {
   std::vector<std::string> collect_plugins;
   add_plugin_option(collect_app, &collect_plugins);
 
+  formation::IdentifyCommandOptions identify;
+  CLI::App* identify_app = app.add_subcommand(
+      "identify",
+      "Drive one robot alone through speed and heading steps on a backend and fit the paper's "
+      "first-order lags (lambda_v, lambda_theta) and limits to what its body does; prints a "
+      "robot:/controller: block for a scene and writes identify.{json,csv}, identified.yaml "
+      "and identify.png.");
+  identify_app->add_option("model", identify.model, "Robot model: a model file or a URDF")
+      ->required()
+      ->check(CLI::ExistingFile);
+  identify_app->add_option("--backend", identify.backend, "bullet, ode, or ideal")
+      ->capture_default_str();
+  identify_app
+      ->add_option("--lambda-v", identify.lambda_v,
+                   "Drive it with this speed lag [1/s] (the ideal backend: the robot's own); "
+                   "without it, lags climb from 1/s until the robot no longer follows")
+      ->check(CLI::PositiveNumber);
+  identify_app->add_option("--lambda-theta", identify.lambda_theta, "The heading lag, likewise")
+      ->check(CLI::PositiveNumber);
+  identify_app->add_option("--out", identify.out_dir,
+                           "Output directory (default: runs/identify_<model file stem>)");
+  identify_app->add_flag("--force", identify.force, "Replace an identification already in --out");
+  identify_app->add_flag("-q,--quiet", identify.quiet, "No progress lines");
+
   std::string plot_dir;
   CLI::App* plot_app = app.add_subcommand(
       "plot",
@@ -338,7 +362,7 @@ int main(int argc, char** argv) {
 
   // Commands that write results stop cleanly at their next check; validate and plot write
   // nothing of their own, so a signal ends them at once (the default action).
-  if (*run_app || *compare_app || *render_app || *sweep_app || *report_app) {
+  if (*run_app || *compare_app || *render_app || *sweep_app || *report_app || *identify_app) {
     for (const int signal : {SIGINT, SIGTERM, SIGHUP}) StopOn(signal);
   }
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
@@ -365,6 +389,7 @@ int main(int argc, char** argv) {
   render.stop_requested = &g_stop_requested;
   report.stop_requested = &g_stop_requested;
   sweep.stop_requested = &g_stop_requested;
+  identify.stop_requested = &g_stop_requested;
   try {
     if (*run_app) return formation::RunCommand(run);
     if (*compare_app) return formation::CompareCommand(compare);
@@ -374,6 +399,7 @@ int main(int argc, char** argv) {
     if (*collect_app) return formation::CollectCommand(collect_dir, collect_plugins);
     if (*plot_app) return formation::PlotCommand(plot_dir);
     if (*report_app) return formation::ReportCommand(report);
+    if (*identify_app) return formation::IdentifyCommand(identify);
   } catch (const formation::InputError& error) {
     std::fprintf(stderr, "formation: error: %s\n", error.what());
     return formation::kExitBadInput;

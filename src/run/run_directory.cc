@@ -36,7 +36,9 @@ constexpr double kUnlockedCaseGrace = 60.0;  // [s]
 
 // ---- The names the project writes ---------------------------------------------------------
 
-enum class EntryKind { kFile, kRun, kComparison, kCase, kSweep, kFrames, kCases, kSlurm };
+enum class EntryKind {
+  kFile, kRun, kComparison, kCase, kSweep, kFrames, kCases, kSlurm, kIdentification
+};
 
 bool StartsWith(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
 bool EndsWith(const std::string& text, const std::string& suffix) {
@@ -134,6 +136,9 @@ std::optional<EntryKind> KnownEntry(EntryKind kind, const std::string& name, boo
       return file(EndsWith(name, ".sbatch") || EndsWith(name, ".out"));
     case EntryKind::kFrames:
       return file(IsFrameName(name) || name == "timing.json" || EndsWith(name, ".mp4"));
+    case EntryKind::kIdentification:
+      return file(name == "identify.json" || name == "identify.csv" || name == "identify.png" ||
+                  name == "identified.yaml");
     case EntryKind::kFile:
       break;
   }
@@ -150,6 +155,8 @@ EntryKind EntryKindOf(DirectoryKind kind) {
       return EntryKind::kSweep;
     case DirectoryKind::kFrames:
       return EntryKind::kFrames;
+    case DirectoryKind::kIdentification:
+      return EntryKind::kIdentification;
   }
   return EntryKind::kRun;
 }
@@ -360,6 +367,8 @@ std::string KindWord(DirectoryKind kind) {
       return "a sweep";
     case DirectoryKind::kFrames:
       return "frames";
+    case DirectoryKind::kIdentification:
+      return "an identification";
   }
   return "a run";
 }
@@ -463,7 +472,9 @@ DirectoryLock ClaimForNewResult(const std::string& dir, DirectoryKind kind, Exis
                        "directory");
     }
     if (HoldsAnything(dir, true)) {
-      const char* marker = kind == DirectoryKind::kComparison ? "comparison.json" : "summary.json";
+      const char* marker = kind == DirectoryKind::kComparison        ? "comparison.json"
+                           : kind == DirectoryKind::kIdentification ? "identify.json"
+                                                                    : "summary.json";
       const fs::path named =
           fs::exists(fs::path(dir) / marker) ? fs::path(dir) / marker : fs::path(AnyEntry(dir));
       throw InputError(dir + ": already holds " + KindWord(kind) + " (" +
@@ -488,7 +499,10 @@ std::string BeginResult(const std::string& dir, DirectoryKind kind, Existing exi
   } catch (const InputError& failure) {
     return failure.what();
   }
-  if (kind != DirectoryKind::kRun && kind != DirectoryKind::kComparison) return "";
+  if (kind != DirectoryKind::kRun && kind != DirectoryKind::kComparison &&
+      kind != DirectoryKind::kIdentification) {
+    return "";
+  }
   const std::string marker = "{\"pid\": " + std::to_string(::getpid()) +
                              ", \"host\": " + JsonString(HostName()) + ", \"started\": \"" +
                              NowText() + "\", \"command\": " + JsonString(CommandOf(::getpid())) +

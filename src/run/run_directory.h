@@ -26,6 +26,7 @@ enum class DirectoryKind {
   kComparison,  ///< a comparison: a directory per backend, comparison.csv/json, figures
   kSweep,       ///< a sweep: sweep.yaml, cases/, the tables, slurm/, its figures
   kFrames,      ///< frame_NNNNN.png and the sequence's timing.json
+  kIdentification,  ///< `formation identify`: identify.json, identify.csv, its figure, the block
 };
 
 /// What a claim does with the results a directory already holds.

@@ -11,6 +11,7 @@
 #include "common/output_file.h"
 #include "formation/formation_controller.h"
 #include "run/backends.h"
+#include "run/identify.h"
 #include "run/run_directory.h"
 #include "scene/scene_loader.h"
 #include "sim/trajectory_csv.h"
@@ -156,7 +157,10 @@ struct SteppedRun::Impl {
     sink = std::make_unique<TeeSink>(sinks);
 
     Plant& plant = *prepared.built.plant;
-    const std::vector<std::string> start_warnings = plant.StartWarnings();
+    std::vector<std::string> start_warnings = plant.StartWarnings();
+    for (std::string& warning : RealisedLagWarnings(scene, *prepared.backend)) {
+      start_warnings.push_back(std::move(warning));
+    }
     result.start_warning_count = start_warnings.size();
     if (options.started) options.started(start_warnings);
     RunOptions run;

@@ -1,0 +1,335 @@
+#include "run/identify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "common/error.h"
+#include "common/number_format.h"
+#include "model/model_cache.h"
+#include "scene/scene_loader.h"
+
+namespace formation {
+namespace {
+
+// The lags a physics robot is driven with, climbing until it stops following [1/s].
+constexpr double kLadder[] = {1, 2, 3, 5, 7, 10, 15, 20, 30, 50};
+// Step sizes: speed steps from rest as shares of the model's top speed, heading steps at rest.
+constexpr double kSpeedShares[] = {0.1, 0.25, 0.5, 0.75, 1.0};
+constexpr double kHeadingSteps[] = {0.1, 0.25, 0.5, 1.0, 2.0};  // [rad]
+constexpr double kSaturatingShare = 1.5;  // of the top speed, to find the speed it reaches
+constexpr double kSpinStep = 3.0;         // [rad] at rest, to find the yaw rate in place
+constexpr double kRateWindow = 0.01;      // [s] over which the yaw rate is measured
+
+std::string N(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", value);
+  return text;
+}
+
+// The robot under test at the origin at rest and one parked far away (a scene needs a
+// follower), both on `model`, with lags (lambda_v, lambda_theta).
+Scene OneRobot(const std::string& model, double dt, const PhysicsConfig& physics,
+               double lambda_v, double lambda_theta) {
+  Scene scene = ParseScene("name: identify\ntime: {duration: 1000, dt: " + FormatNumber(dt) +
+                               ", log_every: " + FormatNumber(dt) + "}\nmodel: " + Quoted(model) +
+                               "\nleader: {name: robot, start: {x: 0, y: 0, v: 0, theta: 0}, "
+                               "path: {x: \"t\", y: \"0\"}}\nfollowers:\n  - {name: parked, "
+                               "distance: 1, angle: 0, start: {x: -50, y: 50}}\n",
+                           "identify.yaml");
+  scene.physics = physics;
+  for (RobotSpec& robot : scene.robots) robot.lag = {lambda_v, lambda_theta};
+  return scene;
+}
+
+// The body's departure from y(t) = size (1 − e^(−λt)), RMS as a share of the step.
+double Departure(const StepResponse& response, double lambda) {
+  double sum = 0.0;
+  for (size_t k = 0; k < response.t.size(); ++k) {
+    const double model = response.size * (1.0 - std::exp(-lambda * response.t[k]));
+    sum += (response.body[k] - model) * (response.body[k] - model);
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, response.t.size()))) /
+         std::abs(response.size);
+}
+
+// The λ of least departure: a logarithmic scan, then golden sections around the best.
+double FitLag(const StepResponse& response) {
+  double best = 1.0, best_departure = 1e300;
+  for (double log_lambda = -2.0; log_lambda <= 3.5; log_lambda += 0.05) {
+    const double departure = Departure(response, std::pow(10.0, log_lambda));
+    if (departure < best_departure) best_departure = departure, best = log_lambda;
+  }
+  double low = best - 0.05, high = best + 0.05;
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 60; ++i) {
+    const double a = high - golden * (high - low), b = low + golden * (high - low);
+    if (Departure(response, std::pow(10.0, a)) < Departure(response, std::pow(10.0, b))) {
+      high = b;
+    } else {
+      low = a;
+    }
+  }
+  return std::pow(10.0, 0.5 * (low + high));
+}
+
+class Identifier {
+ public:
+  Identifier(const IdentifyRequest& request, const Backend& backend)
+      : request_(request), backend_(backend) {}
+
+  // Holds a speed (or heading) command of `size` from rest for `seconds`.
+  StepResponse Respond(bool heading, double size, double lambda, double seconds) const {
+    const Scene scene = OneRobot(request_.model, request_.dt, request_.physics,
+                                 heading ? 10.0 : lambda, heading ? lambda : 10.0);
+    BuiltPlant built = backend_.build(scene);
+    Plant& plant = *built.plant;
+    Commands commands;
+    commands.Resize(2);
+    (heading ? commands.theta_cmd : commands.v_cmd)[0] = size;
+    StepResponse response;
+    response.heading = heading;
+    response.size = size;
+    response.lambda_request = lambda;
+    const long steps = std::lround(seconds / request_.dt);
+    for (long k = 0; k < steps; ++k) {
+      plant.Advance(commands, static_cast<double>(k) * request_.dt, request_.dt);
+      if (!plant.fault().empty()) {
+        throw InputError(request_.model + ": under " + backend_.name + " the robot failed in a " +
+                         (heading ? "heading" : "speed") + " step of " + N(size) + ": " +
+                         plant.fault());
+      }
+      response.t.push_back(static_cast<double>(k + 1) * request_.dt);
+      response.body.push_back(heading ? plant.states().theta[0] : plant.states().v[0]);
+    }
+    response.lambda_fit = FitLag(response);
+    response.rms_fit = Departure(response, response.lambda_fit);
+    response.rms_request = Departure(response, lambda);
+    return response;
+  }
+
+  const IdentifyRequest& request() const { return request_; }
+
+ private:
+  const IdentifyRequest& request_;
+  const Backend& backend_;
+};
+
+// The speed reached under a command beyond the top speed, and the yaw rate turning in place.
+void MeasureLimits(const Identifier& identifier, double top_speed, double request_v,
+                   double request_theta, Identification* out) {
+  const StepResponse run =
+      identifier.Respond(false, kSaturatingShare * top_speed, request_v,
+                         identifier.request().step_seconds);
+  const size_t from = run.body.size() * 3 / 4;
+  double sum = 0.0;
+  for (size_t k = from; k < run.body.size(); ++k) sum += run.body[k];
+  out->v_max = sum / static_cast<double>(run.body.size() - from);
+  const StepResponse spin =
+      identifier.Respond(true, kSpinStep, request_theta, identifier.request().step_seconds);
+  const auto window = static_cast<size_t>(std::max(1L, std::lround(kRateWindow /
+                                                                    identifier.request().dt)));
+  out->omega_max = 0.0;
+  for (size_t k = 0; k + window < spin.body.size(); ++k) {
+    out->omega_max = std::max(out->omega_max, std::abs(spin.body[k + window] - spin.body[k]) /
+                                                  (spin.t[k + window] - spin.t[k]));
+  }
+}
+
+}  // namespace
+
+Identification IdentifyRobot(const IdentifyRequest& request,
+                             const std::function<void(const std::string&)>& progress) {
+  const Backend& backend = FindBackend(request.backend, "--backend");
+  const SharedRobotModel model = CachedRobotModel(request.model);
+  Identification out;
+  out.model = request.model;
+  out.model_name = model->name;
+  out.backend = backend.name;
+  out.top_speed = model->top_speed();
+  out.top_yaw_rate = model->top_yaw_rate();
+  out.reference_speed = 0.5 * out.top_speed;
+  const Identifier identifier(request, backend);
+  const auto say = [&progress](const std::string& what) {
+    if (progress) progress(what);
+  };
+
+  // The lags to judge the robot at: given, or the fastest rung of the ladder it follows.
+  out.request_v = request.lambda_v;
+  out.request_theta = request.lambda_theta;
+  if (request.lambda_v <= 0.0 || request.lambda_theta <= 0.0) {
+    bool speed_climbing = request.lambda_v <= 0.0, heading_climbing = request.lambda_theta <= 0.0;
+    for (const double lambda : kLadder) {
+      if (!speed_climbing && !heading_climbing) break;
+      say("lags " + N(lambda) + "/s");
+      LadderRung rung;
+      rung.lambda_request = lambda;
+      if (speed_climbing) {
+        rung.speed_share =
+            identifier.Respond(false, out.reference_speed, lambda, request.step_seconds)
+                .rms_request;
+        if (rung.speed_share <= kFollowedShare || out.request_v <= 0.0) out.request_v = lambda;
+        speed_climbing = rung.speed_share <= kFollowedShare;
+      }
+      if (heading_climbing) {
+        rung.heading_share =
+            identifier.Respond(true, out.reference_heading, lambda, request.step_seconds)
+                .rms_request;
+        if (rung.heading_share <= kFollowedShare || out.request_theta <= 0.0) {
+          out.request_theta = lambda;
+        }
+        heading_climbing = rung.heading_share <= kFollowedShare;
+      }
+      out.ladder.push_back(rung);
+    }
+  }
+
+  // Every step size at those lags.
+  for (const double share : kSpeedShares) {
+    say("speed step " + N(share * out.top_speed) + " m/s");
+    out.steps.push_back(
+        identifier.Respond(false, share * out.top_speed, out.request_v, request.step_seconds));
+  }
+  for (const double size : kHeadingSteps) {
+    say("heading step " + N(size) + " rad");
+    out.steps.push_back(identifier.Respond(true, size, out.request_theta, request.step_seconds));
+  }
+  for (const StepResponse& step : out.steps) {
+    if (step.rms_request > kFollowedShare) continue;
+    double& largest = step.heading ? out.largest_heading_step : out.largest_speed_step;
+    largest = std::max(largest, step.size);
+    if (!step.heading && std::abs(step.size - out.reference_speed) < 1e-12) {
+      out.lambda_v = step.lambda_fit;
+    }
+    if (step.heading && std::abs(step.size - out.reference_heading) < 1e-12) {
+      out.lambda_theta = step.lambda_fit;
+    }
+  }
+  // A reference step not followed within 5 %: its fit is still the closest first-order lag.
+  for (const StepResponse& step : out.steps) {
+    if (!step.heading && out.lambda_v == 0.0 && std::abs(step.size - out.reference_speed) < 1e-12) {
+      out.lambda_v = step.lambda_fit;
+    }
+    if (step.heading && out.lambda_theta == 0.0 &&
+        std::abs(step.size - out.reference_heading) < 1e-12) {
+      out.lambda_theta = step.lambda_fit;
+    }
+  }
+  if (backend.physics_engine) {
+    say("limits");
+    MeasureLimits(identifier, out.top_speed, out.request_v, out.request_theta, &out);
+  } else {  // the paper's model follows any command
+    out.v_max = out.omega_max = std::numeric_limits<double>::infinity();
+  }
+  return out;
+}
+
+std::string IdentifiedSceneBlock(const Identification& id) {
+  std::string block = "# " + id.model_name + " under " + id.backend +
+                      " (formation identify): follows the lag model within 5 % on speed steps "
+                      "up to " + N(id.largest_speed_step) + " m/s and heading steps up to " +
+                      N(id.largest_heading_step) + " rad\n" + "robot: {lambda_v: " +
+                      N(id.lambda_v) + ", lambda_theta: " + N(id.lambda_theta) + "}\n";
+  if (std::isfinite(id.v_max)) {
+    block += "controller: {v_max: " + N(id.v_max) + ", omega_max: " + N(id.omega_max) +
+             "}   # the top speed and yaw rate in place it reached\n";
+  }
+  return block;
+}
+
+std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& backend) {
+  if (!backend.physics_engine) return {};
+  struct Check {
+    double speed_share = 0.0, heading_share = 0.0, speed_step = 0.0;
+    double v_max = 0.0, omega_max = 0.0;
+  };
+  using Key = std::tuple<std::string, std::string, double, double, double, double, int, double,
+                         int, int>;
+  static std::mutex mutex;
+  static std::map<Key, Check> checked;
+  std::map<std::string, std::vector<std::string>> robots_of;  // warning -> robots
+  std::vector<std::string> order;
+  const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    const RobotSpec& robot = scene.robots[i];
+    const RobotModel& model = *models[i];
+    const double speed_step = 0.5 * std::min(model.top_speed(), robot.controller.v_max);
+    const PhysicsConfig& physics = scene.physics;
+    const Key key{robot.model,           backend.name,
+                  robot.lag.lambda_v,    robot.lag.lambda_theta,
+                  scene.time.dt,         physics.rate,
+                  physics.solver_iterations, physics.ground_friction,
+                  static_cast<int>(physics.ode_solver), physics.ode_iterations};
+    Check check;
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      auto it = checked.find(key);
+      if (it == checked.end()) {
+        IdentifyRequest request;
+        request.model = robot.model;
+        request.backend = backend.name;
+        request.dt = scene.time.dt;
+        request.physics = physics;
+        request.step_seconds = 2.0;
+        const Identifier identifier(request, backend);
+        check.speed_step = speed_step;
+        check.speed_share =
+            identifier.Respond(false, speed_step, robot.lag.lambda_v, 2.0).rms_request;
+        check.heading_share =
+            identifier.Respond(true, 1.0, robot.lag.lambda_theta, 2.0).rms_request;
+        Identification limits;
+        MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v, robot.lag.lambda_theta,
+                      &limits);
+        check.v_max = limits.v_max;
+        check.omega_max = limits.omega_max;
+        it = checked.emplace(key, check).first;
+      }
+      check = it->second;
+    }
+    const std::string identify = "`formation identify " + robot.model + " --backend " +
+                                 backend.name + "` finds what it follows";
+    std::vector<std::string> warnings;
+    if (check.speed_share > kFollowedShare) {
+      warnings.push_back("robot.lambda_v = " + N(robot.lag.lambda_v) + "/s is more than model " +
+                         model.name + " realises under " + backend.name + ": its speed step 0 -> " +
+                         N(check.speed_step) + " m/s departs " + N(100 * check.speed_share) +
+                         " % RMS from the lag (5 % allowed); " + identify);
+    }
+    if (check.heading_share > kFollowedShare) {
+      warnings.push_back("robot.lambda_theta = " + N(robot.lag.lambda_theta) +
+                         "/s is more than model " + model.name + " realises under " +
+                         backend.name + ": its heading step of 1 rad departs " +
+                         N(100 * check.heading_share) + " % RMS from the lag (5 % allowed); " +
+                         identify);
+    }
+    if (robot.controller.v_max > 1.001 * check.v_max) {
+      warnings.push_back("controller.v_max = " + N(robot.controller.v_max) +
+                         " m/s is above the top speed identified for model " + model.name +
+                         " under " + backend.name + ", " + N(check.v_max) + " m/s");
+    }
+    if (robot.controller.omega_max > 1.001 * check.omega_max) {
+      warnings.push_back("controller.omega_max = " + N(robot.controller.omega_max) +
+                         " rad/s is above the yaw rate in place identified for model " +
+                         model.name + " under " + backend.name + ", " + N(check.omega_max) +
+                         " rad/s");
+    }
+    for (const std::string& warning : warnings) {
+      if (robots_of[warning].empty()) order.push_back(warning);
+      robots_of[warning].push_back(robot.name);
+    }
+  }
+  std::vector<std::string> out;
+  for (const std::string& warning : order) {
+    const std::vector<std::string>& robots = robots_of[warning];
+    std::string names;
+    for (size_t k = 0; k < robots.size() && k < 6; ++k) names += (k ? ", " : "") + robots[k];
+    if (robots.size() > 6) names += " and " + std::to_string(robots.size() - 6) + " more";
+    out.push_back((robots.size() == 1 ? "robot " : "robots ") + names + ": " + warning);
+  }
+  return out;
+}
+
+}  // namespace formation

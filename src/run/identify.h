@@ -1,0 +1,78 @@
+#pragma once
+// The paper's lag model as a robot realises it: drives one robot alone through speed and
+// heading steps on a backend and fits eq. (1)'s first-order lags to what its body does
+// (`formation identify`), and warns when a scene asks more of a model than it was found to do.
+
+#include <string>
+#include <vector>
+
+#include "run/backends.h"
+#include "scene/scene.h"
+
+namespace formation {
+
+/// A body follows a lag when its RMS departure from it is within this share of the step.
+constexpr double kFollowedShare = 0.05;
+
+/// One step response: the command held from a steady start, and the fits.
+struct StepResponse {
+  bool heading = false;          ///< a heading step at rest, else a speed step from rest
+  double size = 0.0;             ///< [m/s] or [rad]
+  double lambda_request = 0.0;   ///< the lag the robot was driven with [1/s]
+  std::vector<double> t, body;   ///< from the step [s]; the body's V [m/s] or θ [rad]
+  double lambda_fit = 0.0;       ///< the first-order lag closest to the body [1/s]
+  double rms_fit = 0.0;          ///< RMS departure from that fit, share of the step
+  double rms_request = 0.0;      ///< RMS departure from the lag it was driven with, share
+};
+
+/// One rung of the ladder of lags a physics robot is driven with.
+struct LadderRung {
+  double lambda_request = 0.0;  ///< [1/s]
+  double speed_share = 0.0;     ///< the reference speed step's departure, share of the step
+  double heading_share = 0.0;   ///< the reference heading step's departure
+};
+
+struct IdentifyRequest {
+  std::string model;             ///< model file (YAML or URDF)
+  std::string backend = "bullet";
+  /// The lags to drive the robot with (the ideal backend: the robot's own lags); 0 = climb a
+  /// ladder of lags and keep the fastest the robot follows (a physics backend).
+  double lambda_v = 0.0, lambda_theta = 0.0;
+  double dt = 0.001;             ///< control period [s]
+  PhysicsConfig physics;         ///< rate, solver, floor friction
+  double step_seconds = 3.0;     ///< each response [s]
+};
+
+struct Identification {
+  std::string model, model_name, backend;
+  double top_speed = 0.0;            ///< the model's wheels at max_speed [m/s]
+  double top_yaw_rate = 0.0;         ///< the model's, in place [rad/s]
+  double reference_speed = 0.0;      ///< the speed step the ladder judges by [m/s]
+  double reference_heading = 1.0;    ///< the heading step it judges by [rad]
+  double lambda_v = 0.0, lambda_theta = 0.0;  ///< fitted on the reference steps [1/s]
+  double request_v = 0.0, request_theta = 0.0;  ///< the lags they were realised at [1/s]
+  /// Top speed reached under a command 1.5 times the model's [m/s], and the top yaw rate turning
+  /// in place [rad/s]; infinite on a backend without limits (the ideal model).
+  double v_max = 0.0;
+  double omega_max = 0.0;
+  double largest_speed_step = 0.0;    ///< followed within 5 % at request_v [m/s]
+  double largest_heading_step = 0.0;  ///< followed within 5 % at request_theta [rad]
+  std::vector<LadderRung> ladder;     ///< empty when the lags were given
+  std::vector<StepResponse> steps;    ///< speed, then heading steps of each size
+};
+
+/// Drives the robot and fits. `progress` (may be null) gets each response's name as it starts.
+/// Throws InputError for a model that does not load or an unknown backend.
+Identification IdentifyRobot(const IdentifyRequest& request,
+                             const std::function<void(const std::string&)>& progress = nullptr);
+
+/// A robot:/controller: block for a scene, with comments.
+std::string IdentifiedSceneBlock(const Identification& identification);
+
+/// Where `scene` asks more of its robots' models than `backend` realises: robot lags whose
+/// reference steps depart more than 5 % from the lag, command limits above the identified top
+/// speed or yaw rate. Each distinct model, lags and physics settings is identified once per
+/// process (four short responses). None for a backend that is not a physics engine.
+std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& backend);
+
+}  // namespace formation
