@@ -1,7 +1,9 @@
 # A mixed formation: a Pioneer 3-DX leads a TurtleBot3 Waffle Pi and two Burgers in a wedge on a
 # gentle S. Each robot is its own model (models/), with its own command limits: the Pioneer's
 # 1.2 m/s, the Waffle Pi's 0.26 m/s, the Burgers' 0.22 m/s. The path asks 0.1 m/s at most, so
-# that the TurtleBots on the outside of a bend can keep up. Frames draw each robot as itself.
+# that the TurtleBots on the outside of a bend can keep up. Each robot's lags are ones
+# `formation identify` finds its model follows under Bullet and ODE (validate warns otherwise).
+# Frames draw each robot as itself.
 name: mixed-pioneer-turtlebots
 time: {duration: 90.0, dt: 0.001, log_every: 0.01}
 model: ../models/turtlebot3_burger/turtlebot3_burger.urdf
@@ -27,6 +29,7 @@ followers:
   - name: waffle
     model: ../models/turtlebot3_waffle_pi/turtlebot3_waffle_pi.urdf
     controller: {v_max: 0.26, omega_max: 1.8}
+    robot: {lambda_theta: 3.0}   # `formation identify`: a 1 rad heading step departs 9.7 % at 5/s
     distance: 1.0
     angle: 0.0
     start: {x: -1.1, y: 0.1, v: 0.0, theta: 0.0}

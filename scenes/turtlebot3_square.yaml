@@ -28,12 +28,12 @@ followers:
   - name: f1
     distance: 0.4949747468
     angle: 0.7853981634
-    start: {x: 0.5, y: -0.1, v: 0.0, theta: 3.0}
+    start: {x: 0.45, y: 0.25, v: 0.0, theta: 2.8}
   - name: f2
     distance: 0.4949747468
     angle: -0.7853981634
-    start: {x: 0.1, y: 0.5, v: 0.0, theta: -3.0}
+    start: {x: 0.25, y: -0.45, v: 0.0, theta: -2.9}
   - name: f3
     distance: 0.7
     angle: 0.0
-    start: {x: 0.7, y: 0.3, v: 0.0, theta: 3.1}
+    start: {x: 0.8, y: 0.1, v: 0.0, theta: 3.0}

@@ -95,8 +95,8 @@ void PrintIdentification(const Identification& id) {
     std::printf("    %-10s %-12s %-12s\n", "lag [1/s]", "speed", "heading");
     for (const LadderRung& rung : id.ladder) {
       std::printf("    %-10g %-12s %-12s\n", rung.lambda_request,
-                  rung.speed_share > 0 ? Percent(rung.speed_share).c_str() : "-",
-                  rung.heading_share > 0 ? Percent(rung.heading_share).c_str() : "-");
+                  std::isnan(rung.speed_share) ? "-" : Percent(rung.speed_share).c_str(),
+                  std::isnan(rung.heading_share) ? "-" : Percent(rung.heading_share).c_str());
     }
   }
   std::printf("  step responses (speed at lag %g/s, heading at lag %g/s):\n", id.request_v,

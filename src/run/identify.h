@@ -3,6 +3,7 @@
 // heading steps on a backend and fits eq. (1)'s first-order lags to what its body does
 // (`formation identify`), and warns when a scene asks more of a model than it was found to do.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,10 @@ struct StepResponse {
 /// One rung of the ladder of lags a physics robot is driven with.
 struct LadderRung {
   double lambda_request = 0.0;  ///< [1/s]
-  double speed_share = 0.0;     ///< the reference speed step's departure, share of the step
-  double heading_share = 0.0;   ///< the reference heading step's departure
+  /// The reference speed and heading steps' departures, shares of the step; NaN where the
+  /// ladder had stopped climbing for that step.
+  double speed_share = std::numeric_limits<double>::quiet_NaN();
+  double heading_share = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct IdentifyRequest {

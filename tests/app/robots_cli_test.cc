@@ -1,0 +1,126 @@
+// Real robots from the command line: URDF models in validate and run, package:// meshes found
+// through --model-path, `formation identify`, and the shipped real-robot scenes.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "test_util.h"
+
+namespace formation {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::ReadFile;
+using testing::RunFormation;
+
+const std::string kSource = FORMATION_SOURCE_DIR;
+
+TEST(RobotsCli, ValidatePrintsWhatItUnderstoodOfEachModel) {
+  const auto result = RunFormation("validate " + kSource + "/scenes/mixed_pioneer_turtlebots.yaml");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  for (const char* fact :
+       {"model pioneer3dx (", "for pioneer:", "model turtlebot3_waffle_pi (", "for waffle:",
+        "model turtlebot3_burger (", "for burger_left, burger_right:", "mass 1.006 kg",
+        "wheels: radius 0.033 m, track 0.16 m", "motors 1.5 N m and 6.667 rad/s",
+        "top speed 0.22 m/s, top yaw rate in place 2.75 rad/s", "top speed 1.2 m/s",
+        "from: wheels.max_speed 6.66666666667: joint 'wheel_left_joint' <limit velocity>",
+        "casters: (-0.177, 0.064) m ball 0.005 m touching"}) {
+    EXPECT_NE(result.output.find(fact), std::string::npos) << fact << "\n" << result.output;
+  }
+}
+
+// A TurtleBot3-like package laid out as ROS has it, its meshes named package://, found only
+// with --model-path; run under Bullet from the URDF.
+TEST(RobotsCli, PackageMeshesComeFromTheModelPath) {
+  const fs::path root = testing::FreshTempDirectory("robots_cli_packages");
+  fs::create_directories(root / "share" / "tb3_description" / "meshes");
+  fs::create_directories(root / "robot");
+  const std::string shipped = kSource + "/models/turtlebot3_burger/";
+  for (const char* mesh : {"turtlebot3_burger_base.obj", "turtlebot3_burger_wheel.obj"}) {
+    fs::copy_file(shipped + "meshes/" + mesh, root / "share" / "tb3_description" / "meshes" / mesh);
+  }
+  std::string urdf = ReadFile(shipped + "turtlebot3_burger.urdf");
+  for (size_t at; (at = urdf.find("\"meshes/")) != std::string::npos;) {
+    urdf.replace(at, 8, "\"package://tb3_description/meshes/");
+  }
+  std::ofstream(root / "robot" / "burger.urdf") << urdf;
+  std::ofstream(root / "robot" / "scene.yaml")
+      << "name: package-burger\ntime: {duration: 2, dt: 0.001}\nmodel: burger.urdf\n"
+         "controller: {v_max: 0.2, omega_max: 2.0}\nrobot: {lambda_v: 5, lambda_theta: 2}\n"
+         "leader: {name: a, start: {x: 0, y: 0, v: 0.1}, path: {x: \"0.1*t\", y: \"0\"}}\n"
+         "followers:\n  - {name: b, distance: 0.5, angle: 0, start: {x: -0.5, y: 0, v: 0.1}}\n";
+  const std::string scene = (root / "robot" / "scene.yaml").string();
+  const auto without = RunFormation("run " + scene + " --backend bullet -q --out " +
+                                    (root / "without").string());
+  EXPECT_EQ(without.exit_code, 1) << without.output;
+  EXPECT_NE(without.output.find("package 'tb3_description'"), std::string::npos) << without.output;
+  EXPECT_NE(without.output.find("scene.yaml:3"), std::string::npos) << without.output;
+  const auto with = RunFormation("run " + scene + " --backend bullet --model-path " +
+                                 (root / "share").string() + " --out " + (root / "with").string());
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  EXPECT_NE(with.output.find("package-burger [bullet]: ok"), std::string::npos) << with.output;
+}
+
+TEST(RobotsCli, IdentifyWritesTheFitAndABlockForAScene) {
+  const fs::path out = testing::FreshTempDirectory("robots_cli_identify");
+  const auto result =
+      RunFormation("identify " + kSource + "/models/diffbot.yaml --backend ideal --lambda-v 6 "
+                   "--lambda-theta 3 -q --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("robot: {lambda_v: 6, lambda_theta: 3}"), std::string::npos)
+      << result.output;
+  EXPECT_NE(ReadFile(out / "identified.yaml").find("robot: {lambda_v: 6, lambda_theta: 3}"),
+            std::string::npos);
+  const std::string json = ReadFile(out / "identify.json");
+  const size_t at = json.find("\"lambda_v\": ");
+  ASSERT_NE(at, std::string::npos) << json;
+  EXPECT_NEAR(std::stod(json.substr(at + 12)), 6.0, 0.05 * 6.0) << json;
+  EXPECT_NE(json.find("\"v_max\": null"), std::string::npos) << json;
+  const std::string csv = ReadFile(out / "identify.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "step,kind,size,lambda_request,lambda_fit,t,body,fitted,requested");
+  EXPECT_GT(fs::file_size(out / "identify.png"), 10000u);
+  EXPECT_FALSE(fs::exists(out / "unfinished.json"));
+  // A second identification does not replace the first without --force.
+  const auto again = RunFormation("identify " + kSource + "/models/diffbot.yaml --backend ideal "
+                                  "--lambda-v 6 --lambda-theta 3 -q --out " + out.string());
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("already holds an identification"), std::string::npos)
+      << again.output;
+  const auto half = RunFormation("identify " + kSource + "/models/diffbot.yaml --lambda-v 6 -q");
+  EXPECT_EQ(half.exit_code, 1);
+  EXPECT_NE(half.output.find("--lambda-v and --lambda-theta go together"), std::string::npos);
+}
+
+// Mixed formations converge on both engines, and the TurtleBot3 square holds its formation:
+// within 1 cm of every slot after 40 s (the scenes run on to 90 and 120 s).
+TEST(RobotsCli, TheRealRobotScenesConvergeOnEveryBackend) {
+  for (const char* scene : {"turtlebot3_square", "mixed_pioneer_turtlebots"}) {
+    const fs::path out = testing::FreshTempDirectory(std::string("robots_cli_") + scene);
+    const auto result = RunFormation("compare " + kSource + "/scenes/" + scene +
+                                     ".yaml --backends ideal,bullet,ode --duration 40 --out " +
+                                     out.string());
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    for (const char* backend : {"ideal", "bullet", "ode"}) {
+      const std::string summary = ReadFile(out / backend / "summary.json");
+      EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << scene << backend;
+    }
+    EXPECT_NE(result.output.find("No engine departs in kind from ideal."), std::string::npos)
+        << result.output;
+    // Every robot ends within 1 cm of its slot under each engine.
+    for (const char* backend : {"bullet", "ode"}) {
+      const std::string summary = ReadFile(out / backend / "summary.json");
+      for (size_t at = summary.find("\"final_error\": "); at != std::string::npos;
+           at = summary.find("\"final_error\": ", at + 1)) {
+        EXPECT_LT(std::stod(summary.substr(at + 15)), 0.01) << scene << " " << backend;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace formation
