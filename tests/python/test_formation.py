@@ -265,6 +265,31 @@ def test_frames_are_the_frames_formation_render_draws(tmp_path):
         run.frames(gl="vulkan")
 
 
+def test_frames_draw_each_robot_of_a_mixed_formation_as_itself():
+    # The mixed scene's Pioneer leads TurtleBots; the same run drawn with every robot on the
+    # Pioneer (the first robot's model) has larger robots where the TurtleBots are.
+    scene_file = os.path.join(SOURCE, "scenes", "mixed_pioneer_turtlebots.yaml")
+    mixed = formation.load_scene(scene_file).with_set({"time.duration": 1})
+    pioneer = os.path.join(SOURCE, "models", "pioneer3dx", "pioneer3dx.urdf")
+    same = mixed.with_set({f"followers[{i}].model": pioneer for i in range(3)})
+    drawn = [formation.run(s).frames(camera="top", size=(480, 270), times=[1.0])[0]
+             for s in (mixed, same)]
+    # The followers' colours (render/frame_scene.cc's palette), hue matched as shading scales it.
+    palette = numpy.array([[0.15, 0.45, 0.85], [0.20, 0.68, 0.30], [0.95, 0.60, 0.10]])
+
+    def follower_pixels(frame):
+        rgb = frame.astype(float) / 255.0
+        total = rgb.sum(axis=2, keepdims=True) + 1e-9
+        count = 0
+        for colour in palette:
+            shaded = numpy.clip(rgb * colour.sum() / total, 0, 1)
+            count += int((numpy.abs(shaded - colour).sum(axis=2) < 0.2).sum())
+        return count
+
+    counts = [follower_pixels(f) for f in drawn]
+    assert 20 < counts[0] < 0.5 * counts[1], counts
+
+
 def test_without_pandas_tables_are_dicts_of_numpy_arrays():
     script = textwrap.dedent(f"""\
         import sys
