@@ -46,8 +46,9 @@ TEST(Identify, FindsAPhysicsRobotsLimitsAndTheStepsItCannotFollow) {
   EXPECT_NEAR(id.v_max, 0.22, 0.05 * 0.22);
   EXPECT_NEAR(id.omega_max, 2.75, 0.05 * 2.75);
   ASSERT_FALSE(id.ladder.empty());
-  EXPECT_GE(id.request_theta, 2.0);
-  EXPECT_LT(id.request_theta, 10.0);
+  // Its heading follows a 1 rad step within 5 % at 5/s (3.9 %) but not at 7/s, nor a 2 rad step.
+  EXPECT_DOUBLE_EQ(id.request_theta, 5.0);
+  EXPECT_DOUBLE_EQ(id.largest_heading_step, 1.0);
   // The heading ladder stops at the first rung whose reference step it does not follow; the
   // speed ladder climbs on.
   size_t tried = 0;
@@ -63,6 +64,23 @@ TEST(Identify, FindsAPhysicsRobotsLimitsAndTheStepsItCannotFollow) {
       EXPECT_GT(step.rms_request, kFollowedShare);
     }
   }
+}
+
+// The paper's limited square asks 20 rad/s of the diffbot, which under Bullet turns in place at
+// about 17 rad/s (its wheels slip: 23 rad/s at the wheels).
+TEST(Identify, ThePaperScenesYawLimitIsAboveWhatTheDiffbotTurnsInPlaceUnderBullet) {
+  const Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square_limited.yaml");
+  bool said = false;
+  for (const std::string& warning : RealisedLagWarnings(scene, FindBackend("bullet", "test"))) {
+    const size_t at = warning.find("controller.omega_max = 20 rad/s is above the yaw rate in "
+                                   "place identified for model diffbot under bullet, ");
+    if (at == std::string::npos) continue;
+    said = true;
+    const double identified = std::stod(warning.substr(warning.find(", ", at + 60) + 2));
+    EXPECT_GT(identified, 15.5) << warning;
+    EXPECT_LT(identified, 18.5) << warning;
+  }
+  EXPECT_TRUE(said);
 }
 
 TEST(Identify, AScenesLagsAboveWhatItsModelRealisesAreWarned) {
