@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "common/error.h"
+#include "common/number_format.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -16,22 +17,35 @@ struct CachedFile {
   SharedRobotModel model;
 };
 
+// The settings as part of the cache's key.
+std::string SettingsKey(const ModelSettings& settings) {
+  std::string key;
+  for (const std::optional<double>& value :
+       {settings.heading_gain, settings.speed_gain, settings.friction, settings.max_torque,
+        settings.max_speed, settings.caster_clearance}) {
+    key += value ? "|" + FormatNumber(*value) : "|-";
+  }
+  return key;
+}
+
 }  // namespace
 
-SharedRobotModel CachedRobotModel(const std::string& path) {
+SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings) {
   static std::mutex mutex;
   static std::map<std::string, CachedFile> cache;
   std::error_code error;
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   const auto written = std::filesystem::last_write_time(path, error);
-  if (error) return std::make_shared<const RobotModel>(LoadRobotModel(path));  // says why
+  if (error) return std::make_shared<const RobotModel>(LoadRobotModel(path, settings));  // why
+  const std::string key = path + SettingsKey(settings);
   const std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(path);
+  auto it = cache.find(key);
   if (it != cache.end() && it->second.size == size && it->second.written == written) {
     return it->second.model;
   }
-  CachedFile file{size, written, std::make_shared<const RobotModel>(LoadRobotModel(path))};
-  cache[path] = file;
+  CachedFile file{size, written,
+                  std::make_shared<const RobotModel>(LoadRobotModel(path, settings))};
+  cache[key] = file;
   return file.model;
 }
 
@@ -40,12 +54,28 @@ std::vector<SharedRobotModel> SceneRobotModels(const Scene& scene) {
   models.reserve(scene.robots.size());
   for (const RobotSpec& robot : scene.robots) {
     try {
-      models.push_back(CachedRobotModel(robot.model));
+      models.push_back(CachedRobotModel(robot.model, robot.model_settings));
     } catch (const InputError& error) {
       throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
     }
   }
   return models;
+}
+
+Scene WithModelValues(const Scene& scene) {
+  Scene out = scene;
+  const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
+  for (size_t i = 0; i < out.robots.size(); ++i) {
+    if (std::filesystem::path(out.robots[i].model).extension() != ".urdf") continue;
+    const RobotModel& model = *models[i];
+    ModelSettings& settings = out.robots[i].model_settings;
+    settings.heading_gain = model.heading_gain;
+    settings.speed_gain = model.speed_gain;
+    settings.friction = model.wheel_friction;
+    settings.max_torque = model.max_torque;
+    settings.max_speed = model.max_speed;
+  }
+  return out;
 }
 
 }  // namespace formation

@@ -13,12 +13,18 @@ namespace formation {
 
 using SharedRobotModel = std::shared_ptr<const RobotModel>;
 
-/// The model in `path`, read on first use and kept for the process. A file changed on disk
-/// since (size or modification time) is read again. Thread-safe. Throws as LoadRobotModel.
-SharedRobotModel CachedRobotModel(const std::string& path);
+/// The model in `path` (with a scene's `settings`), read on first use and kept for the process.
+/// A file changed on disk since (size or modification time) is read again. Thread-safe. Throws
+/// as LoadRobotModel.
+SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings = {});
 
 /// Each robot's model of `scene`, in robot order (robots with the same file share one). Throws
 /// InputError prefixed with where the scene chose the model.
 std::vector<SharedRobotModel> SceneRobotModels(const Scene& scene);
+
+/// `scene` with the values each URDF robot's model took from its sidecar or a default written
+/// under its `model:` (tracker gains, wheel friction and limits), so that the resolved scene
+/// states every value the run used. Model files state theirs already.
+Scene WithModelValues(const Scene& scene);
 
 }  // namespace formation

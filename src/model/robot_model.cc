@@ -105,10 +105,14 @@ std::vector<std::string> ModelFacts(const RobotModel& model) {
   return facts;
 }
 
-RobotModel LoadRobotModel(const std::string& path) {
+RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings) {
   std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".urdf") return LoadUrdfModel(path);
+  if (extension == ".urdf") return LoadUrdfModel(path, settings);
+  if (!settings.empty()) {
+    throw InputError(path + ": tracker, wheels and casters under a scene's model: are for URDF "
+                            "robots; a model file states them itself (edit it, or copy it)");
+  }
   const std::string text = ReadInputFile(path, "robot model file", kMaxModelBytes);
   const YamlReader reader(path);
   const yaml::Node root = LoadYaml(text, path);

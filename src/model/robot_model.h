@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/mesh.h"
+#include "scene/scene.h"
 
 namespace formation {
 
@@ -67,7 +68,8 @@ std::vector<std::string> ModelFacts(const RobotModel& model);
 
 /// Reads and checks a model file and its meshes (paths relative to the model file), or a URDF
 /// (a .urdf file, urdf_model.h). Throws InputError naming the file, key, value and violated
-/// constraint.
-RobotModel LoadRobotModel(const std::string& path);
+/// constraint. `settings` (a scene's keys under `model:`) are for URDF robots only; a model
+/// file states every value itself, and is refused with them.
+RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings = {});
 
 }  // namespace formation

@@ -86,12 +86,13 @@ struct Shape {
 
 class UrdfReader {
  public:
-  explicit UrdfReader(std::string path) : path_(std::move(path)) {}
+  UrdfReader(std::string path, const ModelSettings& settings)
+      : path_(std::move(path)), settings_(settings) {}
 
   RobotModel Read() {
     urdf::ModelInterfaceSharedPtr urdf = Parse();
     ReadGazeboFriction();
-    const Sidecar sidecar = ReadSidecar();
+    const Sidecar sidecar = WithSceneSettings(ReadSidecar());
     RobotModel model;
     model.source_path = path_;
     model.name = urdf->getName();
@@ -107,23 +108,41 @@ class UrdfReader {
     ReadWheels(&model, sidecar);
     ReadChassis(&model, sidecar);
     CheckStands(model);
-    model.heading_gain = sidecar.heading_gain.value_or(kDefaultHeadingGain);
-    model.speed_gain = sidecar.speed_gain.value_or(kDefaultSpeedGain);
-    model.derivation.push_back(
-        "tracker gains " + FormatNumber(model.heading_gain) + " and " +
-        FormatNumber(model.speed_gain) + " 1/s: " +
-        (sidecar.heading_gain && sidecar.speed_gain ? sidecar.path
-                                                    : "the defaults where " + Sidecar().path +
-                                                          "gives none (URDF carries no gains)"));
+    const std::string no_gains = "the default (URDF carries no tracker gains; neither " +
+                                 UrdfSidecarPath(path_) + " nor the scene gives one)";
+    model.heading_gain = sidecar.heading_gain ? sidecar.heading_gain->value : kDefaultHeadingGain;
+    model.speed_gain = sidecar.speed_gain ? sidecar.speed_gain->value : kDefaultSpeedGain;
+    model.derivation.push_back("tracker.heading_gain " + FormatNumber(model.heading_gain) +
+                               ": " + (sidecar.heading_gain ? sidecar.heading_gain->from : no_gains));
+    model.derivation.push_back("tracker.speed_gain " + FormatNumber(model.speed_gain) + ": " +
+                               (sidecar.speed_gain ? sidecar.speed_gain->from : no_gains));
     return model;
   }
 
  private:
+  // A value the URDF does not carry, and where it was given.
+  struct Given {
+    double value = 0.0;
+    std::string from;  // the sidecar's path, or "the scene's model:"
+  };
   struct Sidecar {
     std::string path = "(no sidecar)";
     std::string resembles;
-    std::optional<double> heading_gain, speed_gain, friction, max_torque, max_speed, clearance;
+    std::optional<Given> heading_gain, speed_gain, friction, max_torque, max_speed, clearance;
   };
+
+  Sidecar WithSceneSettings(Sidecar sidecar) const {
+    const auto take = [](const std::optional<double>& scene, std::optional<Given>* value) {
+      if (scene) *value = Given{*scene, "the scene's model: keys"};
+    };
+    take(settings_.heading_gain, &sidecar.heading_gain);
+    take(settings_.speed_gain, &sidecar.speed_gain);
+    take(settings_.friction, &sidecar.friction);
+    take(settings_.max_torque, &sidecar.max_torque);
+    take(settings_.max_speed, &sidecar.max_speed);
+    take(settings_.caster_clearance, &sidecar.clearance);
+    return sidecar;
+  }
 
   [[noreturn]] void Fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
 
@@ -183,14 +202,14 @@ class UrdfReader {
     if (root["resembles"]) sidecar.resembles = reader.String(root["resembles"], "resembles");
     const auto positive = [](double v) { return v > 0.0; };
     const auto non_negative = [](double v) { return v >= 0.0; };
-    const auto read = [&](const char* section, const char* key, std::optional<double>* value,
+    const auto read = [&](const char* section, const char* key, std::optional<Given>* value,
                           const std::function<bool(double)>& check, const char* constraint) {
       const yaml::Node map = root[section];
       if (!map) return;
       if (!map[key]) return;
       double number = 0.0;
       reader.OptionalNumber(map, section, key, &number, check, constraint);
-      *value = number;
+      *value = Given{number, path};
     };
     if (root["tracker"]) reader.CheckKeys(root["tracker"], "tracker", {"heading_gain", "speed_gain"});
     if (root["wheels"]) {
@@ -462,7 +481,7 @@ class UrdfReader {
 
     // Limits: the smaller of the two joints', else the sidecar's.
     const auto limit = [&](const char* what, double urdf::JointLimits::*field,
-                           const std::optional<double>& fallback, const char* key) {
+                           const std::optional<Given>& fallback, const char* key) {
       double value = 0.0;
       std::string from;
       for (const PlacedLink* wheel : {&left, &right}) {
@@ -473,10 +492,10 @@ class UrdfReader {
           from = "joint " + Quote(joint->name) + " <limit " + what + ">";
         }
       }
-      if (fallback) value = *fallback, from = sidecar.path;
+      if (fallback) value = fallback->value, from = fallback->from;
       if (!(value > 0.0)) {
         Fail("joint " + Quote(left.joint) + ": no <limit " + what + "> on the wheel joints; give "
-             "wheels." + key + " in " + UrdfSidecarPath(path_));
+             "wheels." + key + " in " + UrdfSidecarPath(path_) + " or under the scene's model:");
       }
       model->derivation.push_back(std::string("wheels.") + key + " " + FormatNumber(value) +
                                   ": " + from);
@@ -499,7 +518,7 @@ class UrdfReader {
         tagged = true;
       }
     }
-    if (sidecar.friction) model->wheel_friction = *sidecar.friction, from = sidecar.path;
+    if (sidecar.friction) model->wheel_friction = sidecar.friction->value, from = sidecar.friction->from;
     model->derivation.push_back("wheels.friction " + FormatNumber(model->wheel_friction) + ": " +
                                 from);
 
@@ -575,7 +594,7 @@ class UrdfReader {
           caster.x = pose.translation().x();
           caster.y = pose.translation().y();
           caster.radius = shape.is_sphere ? shape.radius : 0.5 * (high - low);
-          caster.clearance = sidecar.clearance.value_or(std::max(0.0, gap));
+          caster.clearance = sidecar.clearance ? sidecar.clearance->value : std::max(0.0, gap);
           if (caster.radius + caster.clearance >= r) {
             Fail(owner + ": the caster (radius " + FormatNumber(caster.radius) +
                  " m) reaches above the wheel centres; a caster hangs under the chassis");
@@ -586,7 +605,7 @@ class UrdfReader {
               "caster " + Quote(placed.link->name) + " at (" + FormatNumber(caster.x) + ", " +
               FormatNumber(caster.y) + ") m, ball radius " + FormatNumber(caster.radius) +
               " m, clearance " + FormatNumber(caster.clearance) + " m" +
-              (sidecar.clearance ? " (" + sidecar.path + ")" : " (as the URDF places it)"));
+              (sidecar.clearance ? " (" + sidecar.clearance->from + ")" : " (as the URDF places it)"));
           continue;  // drawn with the chassis' visuals, not part of its collision hull
         }
         Append(placed_mesh, Eigen::Isometry3d::Identity(), &model->chassis_mesh);
@@ -707,6 +726,7 @@ class UrdfReader {
   }
 
   const std::string path_;
+  const ModelSettings settings_;
   std::string xml_;
   std::map<std::string, double> gazebo_mu_;
   std::map<std::string, int> link_order_;  // <link> elements in the file's order
@@ -728,6 +748,8 @@ std::string UrdfSidecarPath(const std::string& urdf_path) {
   return (path.parent_path() / (path.stem().string() + ".formation.yaml")).string();
 }
 
-RobotModel LoadUrdfModel(const std::string& path) { return UrdfReader(path).Read(); }
+RobotModel LoadUrdfModel(const std::string& path, const ModelSettings& settings) {
+  return UrdfReader(path, settings).Read();
+}
 
 }  // namespace formation

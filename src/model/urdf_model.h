@@ -20,7 +20,8 @@ const std::vector<std::string>& ModelSearchPath();
 /// joint and why, for every way the robot cannot be simulated (no wheel pair, more than two
 /// candidate wheels, a wheel axis that is not horizontal, a zero or missing inertia, a mesh
 /// that cannot be read, a robot that cannot stand).
-RobotModel LoadUrdfModel(const std::string& path);
+/// `settings` (a scene's keys under `model:`) override the sidecar's.
+RobotModel LoadUrdfModel(const std::string& path, const ModelSettings& settings = {});
 
 /// The sidecar file of a URDF: robot.urdf -> robot.formation.yaml.
 std::string UrdfSidecarPath(const std::string& urdf_path);

@@ -10,6 +10,7 @@
 #include "common/number_format.h"
 #include "common/output_file.h"
 #include "formation/formation_controller.h"
+#include "model/model_cache.h"
 #include "run/backends.h"
 #include "run/identify.h"
 #include "run/run_directory.h"
@@ -129,7 +130,9 @@ struct SteppedRun::Impl {
       claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, options.existing);
       std::string error = BeginResult(out.string(), DirectoryKind::kRun, options.existing);
       if (error.empty()) {
-        error = WriteFileAtomically((out / "scene.yaml").string(), ResolvedSceneYaml(scene));
+        const std::string resolved = ResolvedSceneYaml(
+            prepared.backend->physics_engine ? WithModelValues(scene) : scene);
+        error = WriteFileAtomically((out / "scene.yaml").string(), resolved);
       }
       if (error.empty() && options.outputs == RunOutputs::kLogs) {
         try {

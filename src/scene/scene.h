@@ -6,6 +6,7 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -164,6 +165,19 @@ struct PathSpec {
   std::string y;
 };
 
+/// What a scene says of a URDF robot beside its file, `model: {file: robot.urdf, tracker: ...}`:
+/// the keys of its sidecar (models/README.md, "URDF robots"), which they override. Unset: the
+/// sidecar's, else the default.
+struct ModelSettings {
+  std::optional<double> heading_gain, speed_gain;       ///< tracker [1/s], >= 0
+  std::optional<double> friction, max_torque, max_speed;  ///< wheels, > 0
+  std::optional<double> caster_clearance;               ///< casters [m], >= 0
+  bool empty() const {
+    return !heading_gain && !speed_gain && !friction && !max_torque && !max_speed &&
+           !caster_clearance;
+  }
+};
+
 /// One robot, defaults resolved. The leader is robots[0] and has no `follows`.
 struct RobotSpec {
   std::string name;
@@ -176,6 +190,7 @@ struct RobotSpec {
   SensingParams sensing;
   std::string model;         ///< robot model file for the physics backend (absolute path)
   std::string model_origin;  ///< "FILE:LINE:COL: KEY" that chose it; "" for the default
+  ModelSettings model_settings;  ///< keys under `model:` beside its file (URDF robots)
   // Followers only (eq. 2): the slot q = −distance·(cos angle, sin angle) in the frame of
   // the robot followed.
   std::string follows;     ///< name of the robot whose frame it keeps; empty for the leader

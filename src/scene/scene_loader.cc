@@ -388,12 +388,44 @@ void ReadStart(const YamlReader& reader, const yaml::Node& node, const std::stri
 }
 
 // A robot model file, relative to the scene file; kept absolute so that a resolved scene
-// written elsewhere still finds it.
+// written elsewhere still finds it. `model: {file: ..., tracker: ..., wheels: ..., casters: ...}`
+// also gives a URDF robot's sidecar keys.
 void ReadModelPath(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                    RobotSpec* robot) {
   const yaml::Node model = node["model"];
   if (!model) return;
-  const std::string text = reader.String(model, YamlReader::Join(path, "model"));
+  const std::string model_path = YamlReader::Join(path, "model");
+  yaml::Node file_node = model;
+  std::string file_path = model_path;
+  ModelSettings settings;
+  if (model.IsMap()) {
+    reader.CheckKeys(model, model_path, {"file", "tracker", "wheels", "casters"});
+    file_node = reader.Require(model, model_path, "file");
+    file_path = YamlReader::Join(model_path, "file");
+    const auto non_negative = [](double v) { return v >= 0.0; };
+    const auto positive = [](double v) { return v > 0.0; };
+    const auto read = [&](const char* section, const std::vector<std::string>& keys,
+                          const char* key, std::optional<double>* value,
+                          const std::function<bool(double)>& check, const char* constraint) {
+      const yaml::Node map = model[section];
+      if (!map) return;
+      const std::string section_path = YamlReader::Join(model_path, section);
+      reader.CheckKeys(map, section_path, keys);
+      if (!map[key]) return;
+      double number = 0.0;
+      reader.OptionalNumber(map, section_path, key, &number, check, constraint);
+      *value = number;
+    };
+    const std::vector<std::string> tracker = {"heading_gain", "speed_gain"};
+    const std::vector<std::string> wheels = {"friction", "max_torque", "max_speed"};
+    read("tracker", tracker, "heading_gain", &settings.heading_gain, non_negative, ">= 0");
+    read("tracker", tracker, "speed_gain", &settings.speed_gain, non_negative, ">= 0");
+    read("wheels", wheels, "friction", &settings.friction, positive, "> 0");
+    read("wheels", wheels, "max_torque", &settings.max_torque, positive, "> 0");
+    read("wheels", wheels, "max_speed", &settings.max_speed, positive, "> 0");
+    read("casters", {"clearance"}, "clearance", &settings.caster_clearance, non_negative, ">= 0");
+  }
+  const std::string text = reader.String(file_node, file_path);
   std::filesystem::path file(text);
   if (file.is_relative()) {
     file = std::filesystem::path(reader.source()).parent_path() / file;
@@ -401,7 +433,8 @@ void ReadModelPath(const YamlReader& reader, const yaml::Node& node, const std::
   std::error_code error;
   const std::filesystem::path absolute = std::filesystem::absolute(file, error);
   robot->model = (error ? file : absolute).lexically_normal().string();
-  robot->model_origin = reader.Where(model, YamlReader::Join(path, "model"));
+  robot->model_origin = reader.Where(model, model_path);
+  robot->model_settings = settings;
 }
 
 // What is wrong with a robot's name, or "". Names go into CSV logs, file names of the
@@ -1146,7 +1179,31 @@ std::string ResolvedSceneYaml(const Scene& scene) {
       out.Close();
     }
     out.Key(indent, "model");
-    out.Quoted(spec.model);
+    const ModelSettings& model = spec.model_settings;
+    if (model.empty()) {
+      out.Quoted(spec.model);
+    } else {
+      out.Open();
+      out.QuotedField("file", spec.model);
+      const auto section = [&out](const char* name,
+                                  std::initializer_list<std::pair<const char*, std::optional<double>>>
+                                      fields) {
+        bool any = false;
+        for (const auto& field : fields) any = any || field.second.has_value();
+        if (!any) return;
+        out.OpenField(name);
+        for (const auto& [key, value] : fields) {
+          if (value) out.Field(key, *value);
+        }
+        out.Close();
+      };
+      section("tracker", {{"heading_gain", model.heading_gain}, {"speed_gain", model.speed_gain}});
+      section("wheels", {{"friction", model.friction},
+                         {"max_torque", model.max_torque},
+                         {"max_speed", model.max_speed}});
+      section("casters", {{"clearance", model.caster_clearance}});
+      out.Close();
+    }
     out.Key(indent, "robot");
     out.Open();
     out.Field("lambda_v", spec.lag.lambda_v);

@@ -281,6 +281,33 @@ TEST(UrdfModel, TheSidecarGivesWhatUrdfDoesNotCarry) {
   EXPECT_TRUE(default_said);
 }
 
+// Keys under a scene's model: override the sidecar, and the resolved scene states every value
+// a URDF robot took from a sidecar or a default, so that it repeats the run.
+TEST(UrdfModel, TheScenesModelKeysOverrideTheSidecarAndTheResolvedSceneStatesThem) {
+  const std::string urdf = WriteUrdf("scene_keys", DiffbotUrdf(), "tracker: {heading_gain: 12}\n");
+  const Scene scene = ParseScene("name: keys\ntime: {duration: 1, dt: 0.01}\nmodel: {file: " + urdf +
+                                     ", tracker: {speed_gain: 1.5}, wheels: {friction: 0.6}}\n"
+                                     "leader: {name: a, start: {x: 0, y: 0}, path: {x: t, y: '0'}}\n"
+                                     "followers:\n  - {name: b, distance: 1, angle: 0, start: "
+                                     "{x: -1, y: 0}}\n",
+                                 "keys.yaml");
+  const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
+  EXPECT_DOUBLE_EQ(models[0]->heading_gain, 12.0);  // the sidecar's
+  EXPECT_DOUBLE_EQ(models[0]->speed_gain, 1.5);     // the scene's
+  EXPECT_DOUBLE_EQ(models[0]->wheel_friction, 0.6);
+  EXPECT_EQ(models[0].get(), models[1].get());
+  const Scene resolved = ParseScene(ResolvedSceneYaml(WithModelValues(scene)), "resolved.yaml");
+  const ModelSettings& stated = resolved.robots[1].model_settings;
+  ASSERT_TRUE(stated.heading_gain && stated.speed_gain && stated.friction && stated.max_torque &&
+              stated.max_speed);
+  EXPECT_DOUBLE_EQ(*stated.heading_gain, 12.0);
+  EXPECT_DOUBLE_EQ(*stated.speed_gain, 1.5);
+  EXPECT_DOUBLE_EQ(*stated.friction, 0.6);
+  EXPECT_DOUBLE_EQ(*stated.max_torque, 8.0);
+  EXPECT_DOUBLE_EQ(*stated.max_speed, 35.0);
+  EXPECT_FALSE(stated.caster_clearance);  // the URDF places its casters itself
+}
+
 TEST(UrdfModel, PackageMeshesAreFoundAboveTheUrdfOrOnTheSearchPath) {
   // my_robot/urdf/my_robot.urdf naming package://my_robot/meshes/chassis.obj.
   const fs::path root = fs::path(::testing::TempDir()) / "urdf_packages";
