@@ -276,7 +276,7 @@ TEST(UrdfModel, TheSidecarGivesWhatUrdfDoesNotCarry) {
   EXPECT_DOUBLE_EQ(bare.heading_gain, 20.0);
   bool default_said = false;
   for (const std::string& line : bare.derivation) {
-    default_said = default_said || line.find("defaults") != std::string::npos;
+    default_said = default_said || line.find("tracker.heading_gain 20: the default") != std::string::npos;
   }
   EXPECT_TRUE(default_said);
 }
