@@ -623,6 +623,14 @@ void PrintModels(const Scene& scene) {
 }  // namespace
 
 int ValidateCommand(const SceneOptions& options) {
+  // A URDF alone: what the physics backends would make of the robot.
+  if (fs::path(options.scene_path).extension() == ".urdf") {
+    const SharedRobotModel model = CachedRobotModel(options.scene_path);
+    std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
+                options.scene_path.c_str(), model->name.c_str());
+    for (const std::string& fact : ModelFacts(*model)) std::printf("  %s\n", fact.c_str());
+    return kExitOk;
+  }
   const Scene scene = LoadSceneWithOverrides(options);
   const std::string& scene_path = options.scene_path;
   // Build what a run would build, so expression and graph errors surface here too.

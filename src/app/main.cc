@@ -255,7 +255,9 @@ int main(int argc, char** argv) {
 
   formation::SceneOptions validate_scene;
   CLI::App* validate_app =
-      app.add_subcommand("validate", "Check a scene file and print the formation it describes.");
+      app.add_subcommand("validate",
+                         "Check a scene file and print the formation it describes and the robot "
+                         "models it uses (or a .urdf alone: the robot it describes).");
   add_scene_options(validate_app, &validate_scene);
   validate_app->footer(LawHelp());
 

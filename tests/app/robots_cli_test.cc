@@ -33,6 +33,21 @@ TEST(RobotsCli, ValidatePrintsWhatItUnderstoodOfEachModel) {
   }
 }
 
+TEST(RobotsCli, ValidateTakesAUrdfAlone) {
+  const auto result = RunFormation("validate " + kSource + "/models/pioneer3dx/pioneer3dx.urdf");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("robot model \"pioneer3dx\" is valid"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("top speed 1.2 m/s, top yaw rate in place 7.273 rad/s"),
+            std::string::npos)
+      << result.output;
+  const auto broken =
+      RunFormation("validate " + kSource + "/tests/bad_input/models/three_wheels.urdf");
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_NE(broken.output.find("three_wheels.urdf: 3 candidate wheels"), std::string::npos)
+      << broken.output;
+}
+
 // A TurtleBot3-like package laid out as ROS has it, its meshes named package://, found only
 // with --model-path; run under Bullet from the URDF.
 TEST(RobotsCli, PackageMeshesComeFromTheModelPath) {
