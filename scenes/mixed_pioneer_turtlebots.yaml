@@ -7,7 +7,7 @@
 name: mixed-pioneer-turtlebots
 time: {duration: 90.0, dt: 0.001, log_every: 0.01}
 model: ../models/turtlebot3_burger/turtlebot3_burger.urdf
-robot: {lambda_v: 5.0, lambda_theta: 5.0}
+robot: {lambda_v: 5.0, lambda_theta: 3.0}
 controller:
   lambda: 2.0
   k: 1.0
@@ -29,7 +29,7 @@ followers:
   - name: waffle
     model: ../models/turtlebot3_waffle_pi/turtlebot3_waffle_pi.urdf
     controller: {v_max: 0.26, omega_max: 1.8}
-    robot: {lambda_theta: 3.0}   # `formation identify`: a 1 rad heading step departs 9.7 % at 5/s
+    robot: {lambda_theta: 2.0}   # `formation identify`: a 1 rad heading step departs 5.2 % at 3/s
     distance: 1.0
     angle: 0.0
     start: {x: -1.1, y: 0.1, v: 0.0, theta: 0.0}

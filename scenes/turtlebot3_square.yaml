@@ -8,7 +8,7 @@
 name: turtlebot3-square
 time: {duration: 120.0, dt: 0.001, log_every: 0.01}
 model: ../models/turtlebot3_burger/turtlebot3_burger.urdf
-robot: {lambda_v: 5.0, lambda_theta: 5.0}
+robot: {lambda_v: 5.0, lambda_theta: 3.0}   # identify: a 1 rad heading step departs 6.7 % at 5/s
 controller:
   lambda: 2.0
   k: 1.0

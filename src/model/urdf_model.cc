@@ -321,6 +321,12 @@ class UrdfReader {
            Quote(links_[wheel_links_[1]].joint) + ": the wheel centres are " +
            FormatNumber(std::abs(a.z() - b.z())) + " m apart in height; the robot would lean");
     }
+    if (std::abs((a - b).dot(x_axis)) > kLengthTolerance) {
+      Fail("joints " + Quote(links_[wheel_links_[0]].joint) + " and " +
+           Quote(links_[wheel_links_[1]].joint) + ": the wheels are " +
+           FormatNumber(std::abs((a - b).dot(x_axis))) +
+           " m apart along the direction of travel; drive wheels share one axle");
+    }
     Eigen::Matrix3d rotation;
     rotation << x_axis, y_axis, Eigen::Vector3d::UnitZ();
     Eigen::Isometry3d chassis = Eigen::Isometry3d::Identity();

@@ -45,29 +45,44 @@ Scene OneRobot(const std::string& model, double dt, const PhysicsConfig& physics
   return scene;
 }
 
-// The body's departure from y(t) = size (1 − e^(−λt)), RMS as a share of the step.
+// The body's departure from y(t) = size (1 − e^(−λt)), RMS as a share of the step, over the
+// lag's settling: five time constants 5/λ (all of the response when it is shorter), so that the
+// share does not shrink with a longer response.
 double Departure(const StepResponse& response, double lambda) {
+  const double window = 5.0 / lambda;
+  double sum = 0.0;
+  size_t count = 0;
+  for (size_t k = 0; k < response.t.size() && (count == 0 || response.t[k] <= window); ++k) {
+    const double model = response.size * (1.0 - std::exp(-lambda * response.t[k]));
+    sum += (response.body[k] - model) * (response.body[k] - model);
+    ++count;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, count))) /
+         std::abs(response.size);
+}
+
+// The λ of least squared departure over the whole response.
+double FitError(const StepResponse& response, double lambda) {
   double sum = 0.0;
   for (size_t k = 0; k < response.t.size(); ++k) {
     const double model = response.size * (1.0 - std::exp(-lambda * response.t[k]));
     sum += (response.body[k] - model) * (response.body[k] - model);
   }
-  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, response.t.size()))) /
-         std::abs(response.size);
+  return sum;
 }
 
-// The λ of least departure: a logarithmic scan, then golden sections around the best.
+// The λ of least squared departure: a logarithmic scan, then golden sections around the best.
 double FitLag(const StepResponse& response) {
   double best = 1.0, best_departure = 1e300;
   for (double log_lambda = -2.0; log_lambda <= 3.5; log_lambda += 0.05) {
-    const double departure = Departure(response, std::pow(10.0, log_lambda));
+    const double departure = FitError(response, std::pow(10.0, log_lambda));
     if (departure < best_departure) best_departure = departure, best = log_lambda;
   }
   double low = best - 0.05, high = best + 0.05;
   const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
   for (int i = 0; i < 60; ++i) {
     const double a = high - golden * (high - low), b = low + golden * (high - low);
-    if (Departure(response, std::pow(10.0, a)) < Departure(response, std::pow(10.0, b))) {
+    if (FitError(response, std::pow(10.0, a)) < FitError(response, std::pow(10.0, b))) {
       high = b;
     } else {
       low = a;
@@ -118,18 +133,18 @@ class Identifier {
   const Backend& backend_;
 };
 
-// The speed reached under a command beyond the top speed, and the yaw rate turning in place.
+// The speed reached under a command beyond the top speed, and the yaw rate turning in place,
+// each response `seconds` long.
 void MeasureLimits(const Identifier& identifier, double top_speed, double request_v,
-                   double request_theta, Identification* out) {
+                   double request_theta, double speed_seconds, double spin_seconds,
+                   Identification* out) {
   const StepResponse run =
-      identifier.Respond(false, kSaturatingShare * top_speed, request_v,
-                         identifier.request().step_seconds);
+      identifier.Respond(false, kSaturatingShare * top_speed, request_v, speed_seconds);
   const size_t from = run.body.size() * 3 / 4;
   double sum = 0.0;
   for (size_t k = from; k < run.body.size(); ++k) sum += run.body[k];
   out->v_max = sum / static_cast<double>(run.body.size() - from);
-  const StepResponse spin =
-      identifier.Respond(true, kSpinStep, request_theta, identifier.request().step_seconds);
+  const StepResponse spin = identifier.Respond(true, kSpinStep, request_theta, spin_seconds);
   const auto window = static_cast<size_t>(std::max(1L, std::lround(kRateWindow /
                                                                     identifier.request().dt)));
   out->omega_max = 0.0;
@@ -137,6 +152,11 @@ void MeasureLimits(const Identifier& identifier, double top_speed, double reques
     out->omega_max = std::max(out->omega_max, std::abs(spin.body[k + window] - spin.body[k]) /
                                                   (spin.t[k + window] - spin.t[k]));
   }
+}
+
+// Long enough for a lag of `lambda` to settle (five time constants), within [low, high] [s].
+double Settling(double lambda, double low, double high) {
+  return std::clamp(5.0 / lambda, low, high);
 }
 
 }  // namespace
@@ -220,7 +240,8 @@ Identification IdentifyRobot(const IdentifyRequest& request,
   }
   if (backend.physics_engine) {
     say("limits");
-    MeasureLimits(identifier, out.top_speed, out.request_v, out.request_theta, &out);
+    MeasureLimits(identifier, out.top_speed, out.request_v, out.request_theta,
+                  request.step_seconds, request.step_seconds, &out);
   } else {  // the paper's model follows any command
     out.v_max = out.omega_max = std::numeric_limits<double>::infinity();
   }
@@ -273,16 +294,20 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
         request.backend = backend.name;
         request.dt = scene.time.dt;
         request.physics = physics;
-        request.step_seconds = 2.0;
         const Identifier identifier(request, backend);
         check.speed_step = speed_step;
+        const double v_seconds = Settling(robot.lag.lambda_v, 0.5, 2.0);
         check.speed_share =
-            identifier.Respond(false, speed_step, robot.lag.lambda_v, 2.0).rms_request;
+            identifier.Respond(false, speed_step, robot.lag.lambda_v, v_seconds).rms_request;
         check.heading_share =
-            identifier.Respond(true, 1.0, robot.lag.lambda_theta, 2.0).rms_request;
+            identifier
+                .Respond(true, 1.0, robot.lag.lambda_theta,
+                         Settling(robot.lag.lambda_theta, 0.5, 2.0))
+                .rms_request;
+        // The top speed needs the body to get there; the spin's top rate comes early.
         Identification limits;
-        MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v, robot.lag.lambda_theta,
-                      &limits);
+        MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v,
+                      robot.lag.lambda_theta, std::max(1.0, v_seconds), 1.0, &limits);
         check.v_max = limits.v_max;
         check.omega_max = limits.omega_max;
         it = checked.emplace(key, check).first;

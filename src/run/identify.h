@@ -12,7 +12,8 @@
 
 namespace formation {
 
-/// A body follows a lag when its RMS departure from it is within this share of the step.
+/// A body follows a lag when its RMS departure from it, over five time constants of the lag,
+/// is within this share of the step.
 constexpr double kFollowedShare = 0.05;
 
 /// One step response: the command held from a steady start, and the fits.
@@ -22,8 +23,10 @@ struct StepResponse {
   double lambda_request = 0.0;   ///< the lag the robot was driven with [1/s]
   std::vector<double> t, body;   ///< from the step [s]; the body's V [m/s] or θ [rad]
   double lambda_fit = 0.0;       ///< the first-order lag closest to the body [1/s]
-  double rms_fit = 0.0;          ///< RMS departure from that fit, share of the step
-  double rms_request = 0.0;      ///< RMS departure from the lag it was driven with, share
+  /// RMS departures, shares of the step over five time constants of each lag: from that fit,
+  /// and from the lag it was driven with.
+  double rms_fit = 0.0;
+  double rms_request = 0.0;
 };
 
 /// One rung of the ladder of lags a physics robot is driven with.

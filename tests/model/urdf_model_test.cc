@@ -222,6 +222,10 @@ TEST(UrdfModel, EveryUnusableUrdfIsNamedWithItsPartAndWhy) {
                                      R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0.3"/>)");
   ExpectError(WriteUrdf("tilted", tilted),
               {"tilted.urdf", "joint 'left_wheel_joint'", "not horizontal"});
+  const std::string staggered = Replace(good, R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0"/>)",
+                                        R"(<origin xyz="0.05 0.15 0"/><axis xyz="0 1 0"/>)");
+  ExpectError(WriteUrdf("staggered", staggered),
+              {"staggered.urdf", "'left_wheel_joint' and 'right_wheel_joint'", "one axle"});
   const std::string weightless = Replace(good, R"(<inertial><mass value="0.5"/>
       <inertia ixx="0.0012500000000000002" ixy="0" ixz="0" iyy="0.0025000000000000005" iyz="0" izz="0.0012500000000000002"/></inertial>)", "");
   ExpectError(WriteUrdf("weightless", weightless),

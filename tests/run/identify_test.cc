@@ -46,8 +46,8 @@ TEST(Identify, FindsAPhysicsRobotsLimitsAndTheStepsItCannotFollow) {
   EXPECT_NEAR(id.v_max, 0.22, 0.05 * 0.22);
   EXPECT_NEAR(id.omega_max, 2.75, 0.05 * 2.75);
   ASSERT_FALSE(id.ladder.empty());
-  // Its heading follows a 1 rad step within 5 % at 5/s (3.9 %) but not at 7/s, nor a 2 rad step.
-  EXPECT_DOUBLE_EQ(id.request_theta, 5.0);
+  // Its heading follows a 1 rad step within 5 % at 3/s but not at 5/s, nor a 2 rad step at 3/s.
+  EXPECT_DOUBLE_EQ(id.request_theta, 3.0);
   EXPECT_DOUBLE_EQ(id.largest_heading_step, 1.0);
   // The heading ladder stops at the first rung whose reference step it does not follow; the
   // speed ladder climbs on.
@@ -81,6 +81,16 @@ TEST(Identify, ThePaperScenesYawLimitIsAboveWhatTheDiffbotTurnsInPlaceUnderBulle
     EXPECT_LT(identified, 18.5) << warning;
   }
   EXPECT_TRUE(said);
+  // And its lags of 10/s are more than a 1 rad heading step follows within 5 %, on either engine.
+  for (const char* engine : {"bullet", "ode"}) {
+    bool lag_said = false;
+    for (const std::string& warning : RealisedLagWarnings(scene, FindBackend(engine, "test"))) {
+      lag_said = lag_said || warning.find("robot.lambda_theta = 10/s is more than model diffbot "
+                                          "realises under " + std::string(engine)) !=
+                                 std::string::npos;
+    }
+    EXPECT_TRUE(lag_said) << engine;
+  }
 }
 
 TEST(Identify, AScenesLagsAboveWhatItsModelRealisesAreWarned) {
