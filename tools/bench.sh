@@ -150,5 +150,21 @@ for label, args in [
 PY
 rm -f "$json" "$bullet_json"
 echo
+# Real robots outside the step loop (issue 27): reading a model, a scene's lag check, identify.
+echo "| real robots (robot_model_bench) | wall | CPU |"
+echo "|---|---:|---:|"
+build/robot_model_bench --benchmark_format=json 2>/dev/null | /usr/bin/python3 -c '
+import json, sys
+for b in json.load(sys.stdin)["benchmarks"]:
+    name = b["name"]
+    engine = "ODE" if "engine:1" in name else "Bullet"
+    if name.startswith("BM_LoadRobotModel"):
+        what = "read the model " + b.get("label", "")
+    elif name.startswith("BM_SceneLagCheck"):
+        what = "a scene lag check, paper scene, " + engine
+    else:
+        what = "`formation identify` of the Burger, " + engine
+    print("| %s | %.3g ms | %.3g ms |" % (what, b["real_time"], b["cpu_time"]))'
+echo
 # A Python law against the same law as a C++ plug-in (issue 25).
 PYTHONPATH=build/python /usr/bin/python3 tools/bench/python_law_bench.py build

@@ -32,8 +32,8 @@ std::string N(double value) {
 
 // The robot under test at the origin at rest and one parked far away (a scene needs a
 // follower), both on `model`, with lags (lambda_v, lambda_theta).
-Scene OneRobot(const std::string& model, double dt, const PhysicsConfig& physics,
-               double lambda_v, double lambda_theta) {
+Scene OneRobot(const std::string& model, const ModelSettings& settings, double dt,
+               const PhysicsConfig& physics, double lambda_v, double lambda_theta) {
   Scene scene = ParseScene("name: identify\ntime: {duration: 1000, dt: " + FormatNumber(dt) +
                                ", log_every: " + FormatNumber(dt) + "}\nmodel: " + Quoted(model) +
                                "\nleader: {name: robot, start: {x: 0, y: 0, v: 0, theta: 0}, "
@@ -41,7 +41,10 @@ Scene OneRobot(const std::string& model, double dt, const PhysicsConfig& physics
                                "distance: 1, angle: 0, start: {x: -50, y: 50}}\n",
                            "identify.yaml");
   scene.physics = physics;
-  for (RobotSpec& robot : scene.robots) robot.lag = {lambda_v, lambda_theta};
+  for (RobotSpec& robot : scene.robots) {
+    robot.lag = {lambda_v, lambda_theta};
+    robot.model_settings = settings;
+  }
   return scene;
 }
 
@@ -98,7 +101,8 @@ class Identifier {
 
   // Holds a speed (or heading) command of `size` from rest for `seconds`.
   StepResponse Respond(bool heading, double size, double lambda, double seconds) const {
-    const Scene scene = OneRobot(request_.model, request_.dt, request_.physics,
+    const Scene scene = OneRobot(request_.model, request_.model_settings, request_.dt,
+                                 request_.physics,
                                  heading ? 10.0 : lambda, heading ? lambda : 10.0);
     BuiltPlant built = backend_.build(scene);
     Plant& plant = *built.plant;
@@ -164,7 +168,7 @@ double Settling(double lambda, double low, double high) {
 Identification IdentifyRobot(const IdentifyRequest& request,
                              const std::function<void(const std::string&)>& progress) {
   const Backend& backend = FindBackend(request.backend, "--backend");
-  const SharedRobotModel model = CachedRobotModel(request.model);
+  const SharedRobotModel model = CachedRobotModel(request.model, request.model_settings);
   Identification out;
   out.model = request.model;
   out.model_name = model->name;
@@ -261,56 +265,64 @@ std::string IdentifiedSceneBlock(const Identification& id) {
   return block;
 }
 
+RealisedLagCheck CheckRealisedLags(const RobotSpec& robot, const RobotModel& model,
+                                   const Scene& scene, const Backend& backend) {
+  IdentifyRequest request;
+  request.model = robot.model;
+  request.model_settings = robot.model_settings;
+  request.backend = backend.name;
+  request.dt = scene.time.dt;
+  request.physics = scene.physics;
+  const Identifier identifier(request, backend);
+  RealisedLagCheck check;
+  check.speed_step = 0.5 * std::min(model.top_speed(), robot.controller.v_max);
+  const double v_seconds = Settling(robot.lag.lambda_v, 0.5, 2.0);
+  check.speed_share =
+      identifier.Respond(false, check.speed_step, robot.lag.lambda_v, v_seconds).rms_request;
+  check.heading_share = identifier
+                            .Respond(true, 1.0, robot.lag.lambda_theta,
+                                     Settling(robot.lag.lambda_theta, 0.5, 2.0))
+                            .rms_request;
+  // The top speed needs the body to get there; the spin's top rate comes early.
+  Identification limits;
+  MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v, robot.lag.lambda_theta,
+                std::max(1.0, v_seconds), 1.0, &limits);
+  check.v_max = limits.v_max;
+  check.omega_max = limits.omega_max;
+  return check;
+}
+
 std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& backend) {
   if (!backend.physics_engine) return {};
-  struct Check {
-    double speed_share = 0.0, heading_share = 0.0, speed_step = 0.0;
-    double v_max = 0.0, omega_max = 0.0;
-  };
-  using Key = std::tuple<std::string, std::string, double, double, double, double, int, double,
-                         int, int>;
+  // The model (file and settings: one shared object), backend, lags, speed limit, physics.
+  using Key = std::tuple<const RobotModel*, std::string, double, double, double, double, double,
+                         int, double, int, int>;
   static std::mutex mutex;
-  static std::map<Key, Check> checked;
+  static std::map<Key, RealisedLagCheck> checked;
   std::map<std::string, std::vector<std::string>> robots_of;  // warning -> robots
   std::vector<std::string> order;
   const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& robot = scene.robots[i];
     const RobotModel& model = *models[i];
-    const double speed_step = 0.5 * std::min(model.top_speed(), robot.controller.v_max);
     const PhysicsConfig& physics = scene.physics;
-    const Key key{robot.model,           backend.name,
-                  robot.lag.lambda_v,    robot.lag.lambda_theta,
-                  scene.time.dt,         physics.rate,
-                  physics.solver_iterations, physics.ground_friction,
-                  static_cast<int>(physics.ode_solver), physics.ode_iterations};
-    Check check;
+    const Key key{&model,
+                  backend.name,
+                  robot.lag.lambda_v,
+                  robot.lag.lambda_theta,
+                  robot.controller.v_max,
+                  scene.time.dt,
+                  physics.rate,
+                  physics.solver_iterations,
+                  physics.ground_friction,
+                  static_cast<int>(physics.ode_solver),
+                  physics.ode_iterations};
+    RealisedLagCheck check;
     {
       const std::lock_guard<std::mutex> lock(mutex);
       auto it = checked.find(key);
       if (it == checked.end()) {
-        IdentifyRequest request;
-        request.model = robot.model;
-        request.backend = backend.name;
-        request.dt = scene.time.dt;
-        request.physics = physics;
-        const Identifier identifier(request, backend);
-        check.speed_step = speed_step;
-        const double v_seconds = Settling(robot.lag.lambda_v, 0.5, 2.0);
-        check.speed_share =
-            identifier.Respond(false, speed_step, robot.lag.lambda_v, v_seconds).rms_request;
-        check.heading_share =
-            identifier
-                .Respond(true, 1.0, robot.lag.lambda_theta,
-                         Settling(robot.lag.lambda_theta, 0.5, 2.0))
-                .rms_request;
-        // The top speed needs the body to get there; the spin's top rate comes early.
-        Identification limits;
-        MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v,
-                      robot.lag.lambda_theta, std::max(1.0, v_seconds), 1.0, &limits);
-        check.v_max = limits.v_max;
-        check.omega_max = limits.omega_max;
-        it = checked.emplace(key, check).first;
+        it = checked.emplace(key, CheckRealisedLags(robot, model, scene, backend)).first;
       }
       check = it->second;
     }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/robot_model.h"
 #include "run/backends.h"
 #include "scene/scene.h"
 
@@ -40,6 +41,7 @@ struct LadderRung {
 
 struct IdentifyRequest {
   std::string model;             ///< model file (YAML or URDF)
+  ModelSettings model_settings;  ///< a scene's keys under model: (URDF robots)
   std::string backend = "bullet";
   /// The lags to drive the robot with (the ideal backend: the robot's own lags); 0 = climb a
   /// ladder of lags and keep the fastest the robot follows (a physics backend).
@@ -74,6 +76,21 @@ Identification IdentifyRobot(const IdentifyRequest& request,
 
 /// A robot:/controller: block for a scene, with comments.
 std::string IdentifiedSceneBlock(const Identification& identification);
+
+/// What a scene's robot asks of its model, checked on a backend: the reference steps at the
+/// robot's lags and the limits reached.
+struct RealisedLagCheck {
+  double speed_step = 0.0;      ///< half of the smaller of top speed and controller.v_max [m/s]
+  double speed_share = 0.0;     ///< its RMS departure from the lag, share of the step
+  double heading_share = 0.0;   ///< a 1 rad heading step's
+  double v_max = 0.0;           ///< the top speed reached [m/s]
+  double omega_max = 0.0;       ///< the yaw rate in place reached [rad/s]
+};
+
+/// Four short responses of `robot`'s model on `backend` (a physics engine) with the scene's
+/// control period and physics settings; not cached.
+RealisedLagCheck CheckRealisedLags(const RobotSpec& robot, const RobotModel& model,
+                                   const Scene& scene, const Backend& backend);
 
 /// Where `scene` asks more of its robots' models than `backend` realises: robot lags whose
 /// reference steps depart more than 5 % from the lag, command limits above the identified top

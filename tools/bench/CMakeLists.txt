@@ -32,3 +32,9 @@ target_link_libraries(bench_hold_law PRIVATE formation_law_api)
 set_target_properties(bench_hold_law PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                                                 CXX_VISIBILITY_PRESET hidden)
 formation_set_warnings(bench_hold_law)
+
+add_executable(robot_model_bench robot_model_bench.cc)
+target_link_libraries(robot_model_bench PRIVATE formation_app benchmark::benchmark)
+target_compile_definitions(robot_model_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+formation_set_warnings(robot_model_bench)
+set_target_properties(robot_model_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
