@@ -474,7 +474,8 @@ class UrdfReader {
         std::abs(InertiaOf(left).mass - InertiaOf(right).mass) > 1e-6 * InertiaOf(left).mass) {
       Fail("links " + Quote(left.link->name) + " and " + Quote(right.link->name) +
            ": the wheels differ (radius " + FormatNumber(radius[0]) + " and " +
-           FormatNumber(radius[1]) + " m); the model simulates two equal wheels");
+           FormatNumber(radius[1]) + " m, mass " + FormatNumber(InertiaOf(left).mass) + " and " +
+           FormatNumber(InertiaOf(right).mass) + " kg); the model simulates two equal wheels");
     }
     if (!(radius[0] > 0.0 && radius[0] <= kMaxSize)) {
       Fail("link " + Quote(left.link->name) + ": wheel radius " + FormatNumber(radius[0]) +
