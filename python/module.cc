@@ -26,6 +26,7 @@
 #include "model/model_cache.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
+#include "run/identify.h"
 #include "run/run_scene.h"
 #include "scene/law_schema.h"
 #include "scene/overrides.h"
@@ -705,6 +706,52 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
       py::arg("laws"));
+
+  m.def(
+      "identify",
+      [](const std::string& model, const std::string& backend, double lambda_v,
+         double lambda_theta) {
+        IdentifyRequest request;
+        request.model = model;
+        request.backend = backend;
+        request.lambda_v = lambda_v;
+        request.lambda_theta = lambda_theta;
+        Identification id;
+        {
+          py::gil_scoped_release release;
+          id = IdentifyRobot(request);
+        }
+        py::dict out;
+        out["model"] = id.model;
+        out["model_name"] = id.model_name;
+        out["backend"] = id.backend;
+        out["lambda_v"] = id.lambda_v;
+        out["lambda_theta"] = id.lambda_theta;
+        out["request_v"] = id.request_v;
+        out["request_theta"] = id.request_theta;
+        out["v_max"] = id.v_max;
+        out["omega_max"] = id.omega_max;
+        out["largest_speed_step"] = id.largest_speed_step;
+        out["largest_heading_step"] = id.largest_heading_step;
+        out["scene_block"] = IdentifiedSceneBlock(id);
+        py::list steps;
+        for (const StepResponse& step : id.steps) {
+          py::dict row;
+          row["kind"] = step.heading ? "heading" : "speed";
+          row["size"] = step.size;
+          row["lambda_request"] = step.lambda_request;
+          row["lambda_fit"] = step.lambda_fit;
+          row["departure_from_fit"] = step.rms_fit;
+          row["departure_from_request"] = step.rms_request;
+          row["t"] = py::array_t<double>(static_cast<py::ssize_t>(step.t.size()), step.t.data());
+          row["body"] =
+              py::array_t<double>(static_cast<py::ssize_t>(step.body.size()), step.body.data());
+          steps.append(row);
+        }
+        out["steps"] = steps;
+        return out;
+      },
+      py::arg("model"), py::arg("backend"), py::arg("lambda_v"), py::arg("lambda_theta"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),

@@ -32,7 +32,7 @@ from . import _core
 from ._core import InputError
 
 __all__ = ["InputError", "Scene", "Run", "Comparison", "Simulation", "load_scene", "run",
-           "compare", "sweep", "load_plugin", "law_names"]
+           "compare", "sweep", "load_plugin", "law_names", "identify"]
 
 try:
     import pandas as _pandas
@@ -117,6 +117,26 @@ def _declare_laws(laws):
         doc = (type(law).__doc__ or "").strip().splitlines()
         _core.declare_law(name, doc[0] if doc else "a Python law", keys)
     return dict(laws)
+
+
+def identify(model, backend="bullet", lambda_v=None, lambda_theta=None):
+    """The paper's lag model as a robot realises it (`formation identify`): drives the robot of
+    `model` (a model file or a URDF) alone through speed and heading steps on `backend` and fits
+    first-order lags. Without lags, a physics robot is driven with lags climbing from 1/s until
+    it no longer follows within 5 %; the ideal backend's robot has the lags given.
+
+    Returns a dict: lambda_v, lambda_theta (fitted on the reference steps), request_v,
+    request_theta (the lags they were realised at), v_max, omega_max (reached; inf on the ideal
+    model), largest_speed_step, largest_heading_step (followed within 5 %), scene_block (a
+    robot:/controller: block for a scene) and steps (each response: kind, size, the lags, the
+    departures, t and body as NumPy arrays)."""
+    if (lambda_v is None) != (lambda_theta is None):
+        raise InputError("lambda_v and lambda_theta go together (or neither: a ladder of lags)")
+    for name, value in (("lambda_v", lambda_v), ("lambda_theta", lambda_theta)):
+        if value is not None and not value > 0:
+            raise InputError(f"{name} = {value}: must be > 0")
+    return _core.identify(os.fspath(model), backend, float(lambda_v or 0.0),
+                          float(lambda_theta or 0.0))
 
 
 def law_names():

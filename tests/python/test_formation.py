@@ -290,6 +290,19 @@ def test_frames_draw_each_robot_of_a_mixed_formation_as_itself():
     assert 20 < counts[0] < 0.5 * counts[1], counts
 
 
+def test_identify_recovers_the_lags_of_the_ideal_robot_and_refuses_half_a_pair():
+    diffbot = os.path.join(SOURCE, "models", "diffbot.yaml")
+    fit = formation.identify(diffbot, backend="ideal", lambda_v=6.0, lambda_theta=3.0)
+    assert abs(fit["lambda_v"] - 6.0) < 0.3 and abs(fit["lambda_theta"] - 3.0) < 0.15
+    assert fit["v_max"] == float("inf")
+    assert "robot: {lambda_v: 6, lambda_theta: 3}" in fit["scene_block"]
+    assert len(fit["steps"]) == 10 and fit["steps"][0]["body"].shape == fit["steps"][0]["t"].shape
+    with pytest.raises(formation.InputError, match="go together"):
+        formation.identify(diffbot, lambda_v=6.0)
+    with pytest.raises(formation.InputError, match="unknown backend"):
+        formation.identify(diffbot, backend="mujoco", lambda_v=1.0, lambda_theta=1.0)
+
+
 def test_without_pandas_tables_are_dicts_of_numpy_arrays():
     script = textwrap.dedent(f"""\
         import sys
