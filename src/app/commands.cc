@@ -624,7 +624,7 @@ void PrintModels(const Scene& scene) {
 
 int ValidateCommand(const SceneOptions& options) {
   // A URDF alone: what the physics backends would make of the robot.
-  if (fs::path(options.scene_path).extension() == ".urdf") {
+  if (IsUrdfPath(options.scene_path)) {
     const SharedRobotModel model = CachedRobotModel(options.scene_path);
     std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
                 options.scene_path.c_str(), model->name.c_str());

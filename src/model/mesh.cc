@@ -97,10 +97,15 @@ Mesh LoadStlMesh(const std::string& path) {
   return mesh;
 }
 
-Mesh LoadMesh(const std::string& path) {
+std::string LowercaseExtension(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+Mesh LoadMesh(const std::string& path) {
+  const std::string extension = LowercaseExtension(path);
   if (extension == ".obj") return LoadObjMesh(path);
   if (extension == ".stl") return LoadStlMesh(path);
   throw InputError(path + ": meshes in " + (extension.empty() ? "files without an extension"

@@ -26,6 +26,9 @@ Mesh LoadObjMesh(const std::string& path);
 /// ASCII files may begin with "solid" either way). Throws InputError as LoadObjMesh.
 Mesh LoadStlMesh(const std::string& path);
 
+/// The extension of `path` in lower case, with its dot (".stl"), or "".
+std::string LowercaseExtension(const std::string& path);
+
 /// LoadObjMesh or LoadStlMesh by the file's extension (any case); any other format is refused
 /// with the file and the format named.
 Mesh LoadMesh(const std::string& path);

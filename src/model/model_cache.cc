@@ -52,12 +52,19 @@ SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& 
 std::vector<SharedRobotModel> SceneRobotModels(const Scene& scene) {
   std::vector<SharedRobotModel> models;
   models.reserve(scene.robots.size());
+  // Robots of one model look it up (and stat its file) once: a formation is mostly one model.
+  std::map<std::string, SharedRobotModel> seen;
   for (const RobotSpec& robot : scene.robots) {
-    try {
-      models.push_back(CachedRobotModel(robot.model, robot.model_settings));
-    } catch (const InputError& error) {
-      throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
+    const std::string key = robot.model + SettingsKey(robot.model_settings);
+    auto it = seen.find(key);
+    if (it == seen.end()) {
+      try {
+        it = seen.emplace(key, CachedRobotModel(robot.model, robot.model_settings)).first;
+      } catch (const InputError& error) {
+        throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
+      }
     }
+    models.push_back(it->second);
   }
   return models;
 }
@@ -66,7 +73,7 @@ Scene WithModelValues(const Scene& scene) {
   Scene out = scene;
   const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
   for (size_t i = 0; i < out.robots.size(); ++i) {
-    if (std::filesystem::path(out.robots[i].model).extension() != ".urdf") continue;
+    if (!IsUrdfPath(out.robots[i].model)) continue;
     const RobotModel& model = *models[i];
     ModelSettings& settings = out.robots[i].model_settings;
     settings.heading_gain = model.heading_gain;

@@ -1,6 +1,5 @@
 #include "model/robot_model.h"
 
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -71,6 +70,8 @@ double RobotModel::footprint_radius() const {
   return std::max(radius, wheel_reach);
 }
 
+bool IsUrdfPath(const std::string& path) { return LowercaseExtension(path) == ".urdf"; }
+
 std::vector<std::string> ModelFacts(const RobotModel& model) {
   const auto n = [](double value) {  // four figures: facts to read, not to copy back
     char text[32];
@@ -106,9 +107,7 @@ std::vector<std::string> ModelFacts(const RobotModel& model) {
 }
 
 RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".urdf") return LoadUrdfModel(path, settings);
+  if (IsUrdfPath(path)) return LoadUrdfModel(path, settings);
   if (!settings.empty()) {
     throw InputError(path + ": tracker, wheels and casters under a scene's model: are for URDF "
                             "robots; a model file states them itself (edit it, or copy it)");

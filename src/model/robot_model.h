@@ -62,6 +62,9 @@ struct RobotModel {
   double footprint_radius() const;
 };
 
+/// True for a URDF (a .urdf file, in any case), which LoadRobotModel reads as urdf_model.h says.
+bool IsUrdfPath(const std::string& path);
+
 /// What `formation validate` prints of a model, one line each: masses, centre of mass, wheels,
 /// casters, limits, the wheel envelope, then `derivation`.
 std::vector<std::string> ModelFacts(const RobotModel& model);

@@ -91,7 +91,7 @@ class UrdfReader {
 
   RobotModel Read() {
     urdf::ModelInterfaceSharedPtr urdf = Parse();
-    ReadGazeboFriction();
+    ReadWhatUrdfdomSkips();
     const Sidecar sidecar = WithSceneSettings(ReadSidecar());
     RobotModel model;
     model.source_path = path_;
@@ -162,8 +162,9 @@ class UrdfReader {
     return model;
   }
 
-  // <gazebo reference="LINK"><mu1>μ</mu1></gazebo>: the only friction URDF files carry.
-  void ReadGazeboFriction() {
+  // What liburdfdom does not keep: the order of the <link> elements, and the only friction URDF
+  // files carry, <gazebo reference="LINK"><mu1>μ</mu1></gazebo>.
+  void ReadWhatUrdfdomSkips() {
     TiXmlDocument document;
     document.Parse(xml_.c_str());
     const TiXmlElement* robot = document.RootElement();

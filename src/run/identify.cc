@@ -181,6 +181,20 @@ Identification IdentifyRobot(const IdentifyRequest& request,
     if (progress) progress(what);
   };
 
+  // The reference steps' responses by (heading, lag): the ladder's are kept for the step set.
+  std::map<std::pair<bool, double>, StepResponse> references;
+  const auto reference = [&](bool heading, double lambda) -> const StepResponse& {
+    auto it = references.find({heading, lambda});
+    if (it == references.end()) {
+      const double size = heading ? out.reference_heading : out.reference_speed;
+      it = references
+               .emplace(std::pair{heading, lambda},
+                        identifier.Respond(heading, size, lambda, request.step_seconds))
+               .first;
+    }
+    return it->second;
+  };
+
   // The lags to judge the robot at: given, or the fastest rung of the ladder it follows.
   out.request_v = request.lambda_v;
   out.request_theta = request.lambda_theta;
@@ -192,16 +206,12 @@ Identification IdentifyRobot(const IdentifyRequest& request,
       LadderRung rung;
       rung.lambda_request = lambda;
       if (speed_climbing) {
-        rung.speed_share =
-            identifier.Respond(false, out.reference_speed, lambda, request.step_seconds)
-                .rms_request;
+        rung.speed_share = reference(false, lambda).rms_request;
         if (rung.speed_share <= kFollowedShare || out.request_v <= 0.0) out.request_v = lambda;
         speed_climbing = rung.speed_share <= kFollowedShare;
       }
       if (heading_climbing) {
-        rung.heading_share =
-            identifier.Respond(true, out.reference_heading, lambda, request.step_seconds)
-                .rms_request;
+        rung.heading_share = reference(true, lambda).rms_request;
         if (rung.heading_share <= kFollowedShare || out.request_theta <= 0.0) {
           out.request_theta = lambda;
         }
@@ -211,36 +221,28 @@ Identification IdentifyRobot(const IdentifyRequest& request,
     }
   }
 
-  // Every step size at those lags.
+  // Every step size at those lags; the reference steps' fits are the lags identified (the
+  // closest first-order lag, followed within 5 % or not).
   for (const double share : kSpeedShares) {
     say("speed step " + N(share * out.top_speed) + " m/s");
-    out.steps.push_back(
-        identifier.Respond(false, share * out.top_speed, out.request_v, request.step_seconds));
+    out.steps.push_back(share * out.top_speed == out.reference_speed
+                            ? reference(false, out.request_v)
+                            : identifier.Respond(false, share * out.top_speed, out.request_v,
+                                                 request.step_seconds));
   }
   for (const double size : kHeadingSteps) {
     say("heading step " + N(size) + " rad");
-    out.steps.push_back(identifier.Respond(true, size, out.request_theta, request.step_seconds));
+    out.steps.push_back(size == out.reference_heading
+                            ? reference(true, out.request_theta)
+                            : identifier.Respond(true, size, out.request_theta,
+                                                 request.step_seconds));
   }
+  out.lambda_v = reference(false, out.request_v).lambda_fit;
+  out.lambda_theta = reference(true, out.request_theta).lambda_fit;
   for (const StepResponse& step : out.steps) {
     if (step.rms_request > kFollowedShare) continue;
     double& largest = step.heading ? out.largest_heading_step : out.largest_speed_step;
     largest = std::max(largest, step.size);
-    if (!step.heading && std::abs(step.size - out.reference_speed) < 1e-12) {
-      out.lambda_v = step.lambda_fit;
-    }
-    if (step.heading && std::abs(step.size - out.reference_heading) < 1e-12) {
-      out.lambda_theta = step.lambda_fit;
-    }
-  }
-  // A reference step not followed within 5 %: its fit is still the closest first-order lag.
-  for (const StepResponse& step : out.steps) {
-    if (!step.heading && out.lambda_v == 0.0 && std::abs(step.size - out.reference_speed) < 1e-12) {
-      out.lambda_v = step.lambda_fit;
-    }
-    if (step.heading && out.lambda_theta == 0.0 &&
-        std::abs(step.size - out.reference_heading) < 1e-12) {
-      out.lambda_theta = step.lambda_fit;
-    }
   }
   if (backend.physics_engine) {
     say("limits");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "model/model_test_util.h"
 #include "test_util.h"
 
 namespace formation {
@@ -32,17 +33,7 @@ std::string BrokenModel(const std::string& name, const std::string& from, const 
   return (dir / "diffbot.yaml").string();
 }
 
-void ExpectError(const std::string& path, const std::vector<std::string>& fragments) {
-  try {
-    LoadRobotModel(path);
-    FAIL() << "no error for " << path;
-  } catch (const InputError& error) {
-    for (const std::string& fragment : fragments) {
-      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos)
-          << error.what() << " lacks " << fragment;
-    }
-  }
-}
+using testing::ExpectLoadError;
 
 TEST(RobotModel, LoadsTheShippedRobot) {
   const RobotModel model = LoadRobotModel(kModels + "diffbot.yaml");
@@ -59,30 +50,30 @@ TEST(RobotModel, LoadsTheShippedRobot) {
 }
 
 TEST(RobotModel, MissingKeyIsReported) {
-  ExpectError(BrokenModel("missing", "  mass: 8.0                      # kg\n", ""),
+  ExpectLoadError(BrokenModel("missing", "  mass: 8.0                      # kg\n", ""),
               {"diffbot.yaml", "chassis", "missing required key 'mass'"});
 }
 
 TEST(RobotModel, NonPhysicalValuesAreRejected) {
-  ExpectError(BrokenModel("zero_mass", "mass: 8.0", "mass: 0"),
+  ExpectLoadError(BrokenModel("zero_mass", "mass: 8.0", "mass: 0"),
               {"chassis.mass", "Violated constraint: mass > 0"});
-  ExpectError(BrokenModel("negative_radius", "radius: 0.1 ", "radius: -0.1 "),
+  ExpectLoadError(BrokenModel("negative_radius", "radius: 0.1 ", "radius: -0.1 "),
               {"wheels.radius", "-0.1"});
-  ExpectError(BrokenModel("huge_inertia", "inertia: [0.04, 0.08, 0.08]", "inertia: [0.04, 1e9, 0.08]"),
+  ExpectLoadError(BrokenModel("huge_inertia", "inertia: [0.04, 0.08, 0.08]", "inertia: [0.04, 1e9, 0.08]"),
               {"chassis.inertia[1]"});
 }
 
 TEST(RobotModel, MissingMeshIsReportedWithTheModelKey) {
-  ExpectError(BrokenModel("no_mesh", "mesh: diffbot_wheel.obj", "mesh: nowhere.obj"),
+  ExpectLoadError(BrokenModel("no_mesh", "mesh: diffbot_wheel.obj", "mesh: nowhere.obj"),
               {"wheels.mesh", "nowhere.obj", "cannot open"});
 }
 
 TEST(RobotModel, MalformedMeshIsReported) {
   const std::string path = BrokenModel("bad_mesh", "mesh: diffbot_wheel.obj", "mesh: bad.obj");
   std::ofstream(fs::path(path).parent_path() / "bad.obj") << "this is not an OBJ file\n";
-  ExpectError(path, {"bad.obj", "no faces"});
+  ExpectLoadError(path, {"bad.obj", "no faces"});
   std::ofstream(fs::path(path).parent_path() / "bad.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 9\n";
-  ExpectError(path, {"bad.obj"});
+  ExpectLoadError(path, {"bad.obj"});
 }
 
 TEST(Mesh, TriangulatesPolygonsIntoOneIndexBuffer) {

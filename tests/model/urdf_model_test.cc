@@ -11,6 +11,7 @@
 #include "model/model_cache.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
+#include "model/model_test_util.h"
 #include "test_util.h"
 
 namespace formation {
@@ -97,17 +98,7 @@ std::string Replace(std::string text, const std::string& from, const std::string
   return text;
 }
 
-void ExpectError(const std::string& path, const std::vector<std::string>& fragments) {
-  try {
-    LoadRobotModel(path);
-    FAIL() << "no error for " << path;
-  } catch (const InputError& error) {
-    for (const std::string& fragment : fragments) {
-      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos)
-          << error.what() << "\n  lacks: " << fragment;
-    }
-  }
-}
+using testing::ExpectLoadError;
 
 TEST(UrdfModel, ShippedRobotsLoadToTheirSpecifications) {
   struct Spec {
@@ -213,46 +204,46 @@ TEST(UrdfModel, EveryUnusableUrdfIsNamedWithItsPartAndWhy) {
   </joint>
   <link name="third_wheel"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
   </robot>)";
-  ExpectError(WriteUrdf("three", Replace(good, "</robot>", third_wheel)),
+  ExpectLoadError(WriteUrdf("three", Replace(good, "</robot>", third_wheel)),
               {"three.urdf", "3 candidate wheels", "'left_wheel_joint'", "'third_wheel_joint'"});
   const std::string no_right = Replace(good, R"(<joint name="right_wheel_joint" type="continuous">)",
                                        R"(<joint name="right_wheel_joint" type="fixed">)");
-  ExpectError(WriteUrdf("one_wheel", no_right), {"one_wheel.urdf", "no wheel pair", "found 1"});
+  ExpectLoadError(WriteUrdf("one_wheel", no_right), {"one_wheel.urdf", "no wheel pair", "found 1"});
   const std::string tilted = Replace(good, R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0"/>)",
                                      R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0.3"/>)");
-  ExpectError(WriteUrdf("tilted", tilted),
+  ExpectLoadError(WriteUrdf("tilted", tilted),
               {"tilted.urdf", "joint 'left_wheel_joint'", "not horizontal"});
   const std::string staggered = Replace(good, R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0"/>)",
                                         R"(<origin xyz="0.05 0.15 0"/><axis xyz="0 1 0"/>)");
-  ExpectError(WriteUrdf("staggered", staggered),
+  ExpectLoadError(WriteUrdf("staggered", staggered),
               {"staggered.urdf", "'left_wheel_joint' and 'right_wheel_joint'", "one axle"});
   const std::string weightless = Replace(good, R"(<inertial><mass value="0.5"/>
       <inertia ixx="0.0012500000000000002" ixy="0" ixz="0" iyy="0.0025000000000000005" iyz="0" izz="0.0012500000000000002"/></inertial>)", "");
-  ExpectError(WriteUrdf("weightless", weightless),
+  ExpectLoadError(WriteUrdf("weightless", weightless),
               {"weightless.urdf", "link 'left_wheel'", "zero or missing inertia"});
   const std::string no_chassis_inertia = Replace(good, R"(<inertial><origin xyz="0 0 -0.03"/><mass value="8"/>
       <inertia ixx="0.04" ixy="0" ixz="0" iyy="0.08" iyz="0" izz="0.08"/></inertial>)", "");
-  ExpectError(WriteUrdf("no_inertia", no_chassis_inertia),
+  ExpectLoadError(WriteUrdf("no_inertia", no_chassis_inertia),
               {"no_inertia.urdf", "link 'chassis'", "zero or missing inertia"});
   const std::string missing_mesh = Replace(good, "diffbot_chassis.obj", "no_such_chassis.obj");
-  ExpectError(WriteUrdf("missing_mesh", missing_mesh),
+  ExpectLoadError(WriteUrdf("missing_mesh", missing_mesh),
               {"missing_mesh.urdf", "link 'chassis'", "no_such_chassis.obj"});
   const std::string dae = Replace(good, "diffbot_chassis.obj", "diffbot_chassis.dae");
-  ExpectError(WriteUrdf("dae", dae), {"dae.urdf", ".dae format", "OBJ (.obj) or STL (.stl)"});
+  ExpectLoadError(WriteUrdf("dae", dae), {"dae.urdf", ".dae format", "OBJ (.obj) or STL (.stl)"});
   // Without the rear caster the centre of mass is on the axle line, ahead of nothing: the front
   // caster alone does not hold it (it is 3 mm clear), and moved back it tips.
   const std::string tips = Replace(Replace(good, R"(<origin xyz="-0.22 0 -0.07"/>)",
                                            R"(<origin xyz="-0.22 0 0.05"/>)"),
                                    R"(<origin xyz="0 0 -0.03"/><mass value="8"/>)",
                                    R"(<origin xyz="-0.05 0 -0.03"/><mass value="8"/>)");
-  ExpectError(WriteUrdf("tips", tips), {"tips.urdf", "cannot stand", "centre of mass"});
+  ExpectLoadError(WriteUrdf("tips", tips), {"tips.urdf", "cannot stand", "centre of mass"});
   const std::string no_limits = Replace(Replace(good, R"(<limit effort="8" velocity="35"/>)", ""),
                                         R"(<limit effort="8" velocity="35"/>)", "");
-  ExpectError(WriteUrdf("no_limits", no_limits),
+  ExpectLoadError(WriteUrdf("no_limits", no_limits),
               {"no_limits.urdf", "<limit effort>", "wheels.max_torque", "no_limits.formation.yaml"});
-  ExpectError(WriteUrdf("not_xml", "<robot name='x'><link name='a'>"),
+  ExpectLoadError(WriteUrdf("not_xml", "<robot name='x'><link name='a'>"),
               {"not_xml.urdf", "not a URDF liburdfdom can read"});
-  ExpectError(WriteUrdf("bad_sidecar", good, "tracker: {heading_gain: -1, speed_gain: 3}\n"),
+  ExpectLoadError(WriteUrdf("bad_sidecar", good, "tracker: {heading_gain: -1, speed_gain: 3}\n"),
               {"bad_sidecar.formation.yaml:1", "tracker.heading_gain", ">= 0"});
 }
 
@@ -326,7 +317,7 @@ TEST(UrdfModel, PackageMeshesAreFoundAboveTheUrdfOrOnTheSearchPath) {
   std::ofstream(root / "my_robot" / "urdf" / "my_robot.urdf") << text;
   const std::string path = (root / "my_robot" / "urdf" / "my_robot.urdf").string();
   SetModelSearchPath({});
-  ExpectError(path, {"my_robot.urdf", "package://parts/meshes/c.obj", "package 'parts'",
+  ExpectLoadError(path, {"my_robot.urdf", "package://parts/meshes/c.obj", "package 'parts'",
                      "--model-path"});
   SetModelSearchPath({(root / "shared").string()});
   EXPECT_EQ(LoadRobotModel(path).chassis_mesh.vertex_count(),
