@@ -20,7 +20,8 @@ configure_file(formation_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/form
 add_library(formation_common common/error.cc common/hash.cc common/number_format.cc
                              common/output_file.cc common/input_file.cc
                              common/background_csv.cc common/random.cc
-                             common/worker_pool.cc common/lanes.cc)
+                             common/worker_pool.cc common/lanes.cc
+                             common/test_hold.cc)
 target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)

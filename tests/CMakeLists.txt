@@ -63,7 +63,11 @@ formation_add_test(fault_test app/fault_test.cc)
 add_dependencies(fault_test formation)
 formation_add_test(run_directory_test app/run_directory_test.cc)
 add_dependencies(run_directory_test formation)
-add_dependencies(golden_test formation)
+add_executable(libm_fingerprint golden/libm_fingerprint.cc)
+formation_set_warnings(libm_fingerprint)
+add_dependencies(golden_test formation libm_fingerprint)
+target_compile_definitions(golden_test PRIVATE
+  FORMATION_LIBM_FINGERPRINT="$<TARGET_FILE:libm_fingerprint>")
 target_link_libraries(golden_test PRIVATE PNG::PNG)  # decodes frames to compare pixels
 add_dependencies(bad_input_test formation)
 add_dependencies(cli_test formation)

@@ -152,6 +152,25 @@ class BackgroundFormation {
     reaped_ = true;
     return status_;
   }
+  /// Stops the process (SIGSTOP) and waits until it is stopped: true, or false if it ended
+  /// first. What a test sees while it is stopped is the moment a signal sent now lands.
+  bool Pause() {
+    if (reaped_) return false;
+    kill(pid_, SIGSTOP);
+    int status = 0;
+    if (waitpid(pid_, &status, WUNTRACED) != pid_) return false;
+    if (WIFSTOPPED(status)) return true;
+    status_ = status;
+    reaped_ = true;
+    return false;
+  }
+  /// Lets a paused process go on; signals sent while it was stopped arrive first.
+  void Resume() const { kill(pid_, SIGCONT); }
+  /// True once the process has ended (it is then reaped); false while it runs.
+  bool Ended() {
+    if (!reaped_ && waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
+    return reaped_;
+  }
   /// True once `path` holds at least `bytes` bytes, false if the process ended first or
   /// `timeout` passed (polls; no fixed sleeps, so slow sanitizer builds pass too).
   bool WaitForFile(const std::filesystem::path& path, std::uintmax_t bytes,
@@ -175,5 +194,23 @@ class BackgroundFormation {
   int status_ = 0;
   bool reaped_ = false;
 };
+
+/// Polls `done` every 2 ms until it is true (returns true) or `timeout` passes (false). For
+/// waits on another process, which has no fixed length on a loaded or slow machine.
+template <typename Predicate>
+bool WaitUntil(Predicate done, std::chrono::seconds timeout = std::chrono::seconds(300)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+/// The shell prefix that makes a BackgroundFormation pause at `point` (src/common/test_hold.h)
+/// until `path` is removed.
+inline std::string HoldAt(const std::string& point, const std::filesystem::path& path) {
+  return "FORMATION_TEST_HOLD='" + point + ":" + path.string() + "'; export FORMATION_TEST_HOLD;";
+}
 
 }  // namespace formation::testing

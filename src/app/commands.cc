@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "common/error.h"
+#include "common/test_hold.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
 #include "formation/formation_controller.h"
@@ -623,6 +624,7 @@ void PrintModels(const Scene& scene) {
 }  // namespace
 
 int ValidateCommand(const SceneOptions& options) {
+  HoldForTest("validating");
   // A URDF alone: what the physics backends would make of the robot.
   if (IsUrdfPath(options.scene_path)) {
     const SharedRobotModel model = CachedRobotModel(options.scene_path);

@@ -22,6 +22,7 @@
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/test_hold.h"
 #include "run/backends.h"
 
 namespace formation {
@@ -427,7 +428,10 @@ DirectoryLock LockForWriting(const std::string& dir, bool shared, bool adopt) {
   fs::create_directories(dir, error);
   // Not bad input but an output that cannot be written: BeginResult says so.
   if (error) return lock;
-  if (!adopt && !fs::exists(fs::path(dir) / kLockName) && HoldsAnything(dir, false)) {
+  // Entries first, the lock file after: another writer that makes the directory at the same
+  // moment puts its lock file in before anything else, so this order never mistakes it for a
+  // folder of the user's.
+  if (!adopt && HoldsAnything(dir, true) && !fs::exists(fs::path(dir) / kLockName)) {
     throw InputError(AnyEntry(dir) +
                      ": not written by formation (the directory has no .formation file), and "
                      "formation never overwrites or deletes files it did not write, with or "
@@ -482,6 +486,7 @@ DirectoryLock ClaimForNewResult(const std::string& dir, DirectoryKind kind, Exis
                        "); pass --force to replace it or --out to choose another directory");
     }
   }
+  HoldForTest("claimed");
   return lock;
 }
 
@@ -521,6 +526,14 @@ std::string MarkFinished(const std::string& dir) {
 DirectoryLock ClaimToAddTo(const std::string& dir) {
   std::error_code error;
   if (!fs::is_directory(dir, error)) throw InputError(dir + ": no such directory");
+  // A folder without the lock file is not the project's: putting one in would make its files
+  // replaceable by a later `run --force`, so a command that adds to results refuses it whole.
+  if (!HeldHere(KeyOf(dir)) && !fs::exists(fs::path(dir) / kLockName, error)) {
+    throw InputError(dir +
+                     ": not a run, comparison or sweep directory formation wrote (it has no "
+                     ".formation file); plot, render and report add only to those, and put "
+                     "nothing into other folders");
+  }
   DirectoryLock lock = LockForWriting(dir, false, true);
   const std::string unfinished = UnfinishedRun(dir);
   if (!unfinished.empty()) {

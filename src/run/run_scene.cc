@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/test_hold.h"
 #include "formation/formation_controller.h"
 #include "model/model_cache.h"
 #include "run/backends.h"
@@ -183,11 +184,13 @@ struct SteppedRun::Impl {
     if (failed_before_running) return std::move(result);
     result.summary = simulator->Finish();
     result.summary.threads = threads;
+    HoldForTest("finishing");
     for (TrajectorySink* each : sinks) {
       if (!each->Close()) MarkWriteFailed(each->error(), &result.summary);
     }
     for (auto& [name, log] : memory_logs) result.logs[name] = log->Take();
     if (!out.empty()) {
+      HoldForTest("summary");
       const std::string summary_error =
           WriteFileAtomically((out / "summary.json").string(), SummaryJson(result.summary));
       MarkWriteFailed(summary_error, &result.summary);

@@ -27,6 +27,16 @@ using testing::ReadFile;
 const std::string kScenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
 // Two trajectory.csv blocks: the run is well under way, and far from its end.
 constexpr std::uintmax_t kUnderWay = 64 * 1024;
+
+// Sends `signal` to `process` at a moment when `unfinished` (what it writes at its end) does
+// not exist yet: stopped first, so that the signal lands inside the run for certain however
+// fast or loaded the machine is, then let go to take it.
+void SignalMidRun(BackgroundFormation& process, int signal, const fs::path& unfinished) {
+  ASSERT_TRUE(process.Pause()) << "it ended before the signal";
+  ASSERT_FALSE(fs::exists(unfinished)) << "it got to the end before the signal";
+  process.Signal(signal);
+  process.Resume();
+}
 // trajectory.csv of paper_square_limited: 4 robots every 10 ms for 60 s, and the header.
 constexpr long kFullLogRows = 4 * 6001 + 1;
 
@@ -88,7 +98,7 @@ TEST_P(StopSignal, EndsABulletRunCleanlyWithItsLogAndSummary) {
                            "-q", "--out", out.string()});
   ASSERT_TRUE(run.started());
   ASSERT_TRUE(run.WaitForFile(out / "trajectory.csv", kUnderWay));
-  run.Signal(GetParam());
+  SignalMidRun(run, GetParam(), out / "summary.json");
   EXPECT_EQ(ExitCode(run.Wait()), 130);
   const std::string summary = ReadFile(out / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
@@ -108,7 +118,7 @@ TEST_P(StopSignal, EndsARenderWithOnlyWholeFrames) {
                               (dir / "frames").string()});
   ASSERT_TRUE(render.started());
   ASSERT_TRUE(render.WaitForFile(dir / "frames" / "frame_00020.png", 1));
-  render.Signal(GetParam());
+  SignalMidRun(render, GetParam(), dir / "frames" / "timing.json");
   EXPECT_EQ(ExitCode(render.Wait()), 130);
   const int frames = ExpectWholeFrames(dir / "frames");
   EXPECT_GT(frames, 20);
@@ -129,7 +139,7 @@ TEST_P(StopSignal, EndsAReportWithoutAPageOrLeftovers) {
                              "TMPDIR=" + temporary.string());
   ASSERT_TRUE(report.started());
   ASSERT_TRUE(report.WaitForFile(dir / "run" / "trajectories.png", 20));
-  report.Signal(GetParam());
+  SignalMidRun(report, GetParam(), dir / "run" / "report.html");
   EXPECT_EQ(ExitCode(report.Wait()), 130);
   EXPECT_FALSE(fs::exists(dir / "run" / "report.html"));
   EXPECT_FALSE(fs::exists(dir / "run" / "report.html.tmp"));
@@ -143,7 +153,7 @@ TEST_P(StopSignal, EndsARunWithFramesWithItsSummaryAndWholeFrames) {
                            "--size", "160x90"});
   ASSERT_TRUE(run.started());
   ASSERT_TRUE(run.WaitForFile(out / "frames" / "frame_00010.png", 1));
-  run.Signal(GetParam());
+  SignalMidRun(run, GetParam(), out / "summary.json");
   EXPECT_EQ(ExitCode(run.Wait()), 130);
   EXPECT_NE(ReadFile(out / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
   EXPECT_GT(ExpectWholeFrames(out / "frames"), 10);
@@ -156,7 +166,7 @@ TEST_P(StopSignal, EndsACompareWithBothSummariesAndTheComparisonSoFar) {
       {"compare", kScenes + "paper_square_limited.yaml", "-q", "--out", out.string()});
   ASSERT_TRUE(compare.started());
   ASSERT_TRUE(compare.WaitForFile(out / "bullet" / "trajectory.csv", kUnderWay));
-  compare.Signal(GetParam());
+  SignalMidRun(compare, GetParam(), out / "bullet" / "summary.json");
   EXPECT_EQ(ExitCode(compare.Wait()), 130);
   EXPECT_NE(ReadFile(out / "ideal" / "summary.json").find("\"status\": \"ok\""), std::string::npos);
   EXPECT_NE(ReadFile(out / "bullet" / "summary.json").find("\"status\": \"interrupted\""),

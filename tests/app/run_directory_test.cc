@@ -56,32 +56,43 @@ std::set<std::string> Names(const fs::path& dir) {
   return names;
 }
 
+// Both writers start at once, and each pauses as soon as it holds the directory
+// (FORMATION_TEST_HOLD, src/common/test_hold.h): whichever claims it first holds it until the
+// other has been refused, so the overlap is certain on any machine, at any speed or load.
 TEST(RunDirectory, TwoWritersStartedAtOnceNeverMixTheirFiles) {
   const fs::path root = FreshTempDirectory("run_directory_two_writers");
   fs::create_directories(root);
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    const fs::path out = root / ("d" + std::to_string(attempt));
-    const fs::path log_a = root / ("a" + std::to_string(attempt) + ".txt");
-    const fs::path log_b = root / ("b" + std::to_string(attempt) + ".txt");
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    const std::string n = std::to_string(attempt);
+    const fs::path out = root / ("d" + n);
+    const fs::path log_a = root / ("a" + n + ".txt"), log_b = root / ("b" + n + ".txt");
+    const fs::path hold_a = root / ("hold_a" + n), hold_b = root / ("hold_b" + n);
     // Two different scenes on two backends, so that a mixed directory would show.
     BackgroundFormation a({"run", kScenes + "paper_square.yaml", "--backend", "bullet",
-                           "--duration", "3", "--out", out.string(), "-q"},
-                          "exec 2>'" + log_a.string() + "';");
-    BackgroundFormation b({"run", kScenes + "paper_square_limited.yaml", "--duration", "20",
-                           "--dt", "0.0002", "--out", out.string(), "-q"},
-                          "exec 2>'" + log_b.string() + "';");
+                           "--duration", "1", "--out", out.string(), "-q"},
+                          testing::HoldAt("claimed", hold_a) + "exec 2>'" + log_a.string() + "';");
+    BackgroundFormation b({"run", kScenes + "paper_square_limited.yaml", "--duration", "2",
+                           "--out", out.string(), "-q"},
+                          testing::HoldAt("claimed", hold_b) + "exec 2>'" + log_b.string() + "';");
     ASSERT_TRUE(a.started() && b.started());
-    const int code_a = ExitCode(a.Wait());
-    const int code_b = ExitCode(b.Wait());
-    ASSERT_TRUE((code_a == 0 && code_b == 1) || (code_a == 1 && code_b == 0))
-        << "attempt " << attempt << ": exit codes " << code_a << " and " << code_b << "\n"
+    ASSERT_TRUE(testing::WaitUntil([&] { return fs::exists(hold_a) || fs::exists(hold_b); }))
+        << "attempt " << attempt << ": neither writer claimed the directory\n"
         << ReadFile(log_a) << ReadFile(log_b);
-    const bool a_ran = code_a == 0;
-    const std::string loser = ReadFile(a_ran ? log_b : log_a);
-    const pid_t winner = a_ran ? a.pid() : b.pid();
-    EXPECT_NE(loser.find(out.string() + ": in use by process " + std::to_string(winner)),
+    const bool a_ran = fs::exists(hold_a);
+    BackgroundFormation& winner = a_ran ? a : b;
+    BackgroundFormation& loser = a_ran ? b : a;
+    const fs::path loser_hold = a_ran ? hold_b : hold_a;
+    // The winner holds the directory until the loser is done: the loser must be refused.
+    ASSERT_TRUE(testing::WaitUntil([&] { return loser.Ended() || fs::exists(loser_hold); }));
+    ASSERT_FALSE(fs::exists(loser_hold)) << "attempt " << attempt << ": both writers hold " << out;
+    EXPECT_EQ(ExitCode(loser.Wait()), 1) << "attempt " << attempt;
+    EXPECT_FALSE(winner.Ended()) << "attempt " << attempt << ": the winner did not wait";
+    const std::string refusal = ReadFile(a_ran ? log_b : log_a);
+    EXPECT_NE(refusal.find(out.string() + ": in use by process " + std::to_string(winner.pid())),
               std::string::npos)
-        << loser;
+        << refusal;
+    fs::remove(a_ran ? hold_a : hold_b);
+    EXPECT_EQ(ExitCode(winner.Wait()), 0) << ReadFile(a_ran ? log_a : log_b);
     // Every file from the run that ran.
     EXPECT_EQ(SummaryField(out, "scene_hash"), SceneYamlHash(out));
     EXPECT_EQ(SummaryField(out, "backend"), a_ran ? "bullet" : "ideal");
@@ -92,56 +103,92 @@ TEST(RunDirectory, TwoWritersStartedAtOnceNeverMixTheirFiles) {
   }
 }
 
+// What a kill left in `out` must read as an unfinished run: refused by a plain run, named by
+// report, and replaced whole by --force.
+void ExpectUnfinishedUntilReplaced(const fs::path& out) {
+  ASSERT_TRUE(fs::exists(out / "unfinished.json")) << out;
+  const testing::CommandResult again =
+      RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --out " +
+                   out.string());
+  EXPECT_EQ(again.exit_code, 1) << again.output;
+  EXPECT_NE(again.output.find(out.string() + ": an unfinished run"), std::string::npos)
+      << again.output;
+  const testing::CommandResult report = RunFormation("report " + out.string());
+  EXPECT_EQ(report.exit_code, 1) << report.output;
+  EXPECT_NE(report.output.find("unfinished"), std::string::npos) << report.output;
+  EXPECT_EQ(report.output.find("Traceback"), std::string::npos) << report.output;
+  // Replaced: an ideal run without frames, so nothing of the killed Bullet run may stay.
+  const testing::CommandResult forced =
+      RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --force --out " +
+                   out.string());
+  ASSERT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_EQ(Names(out), (std::set<std::string>{".formation", "scene.yaml", "summary.json",
+                                               "timing.json", "trajectory.csv"}))
+      << out;
+  EXPECT_EQ(SummaryField(out, "backend"), "ideal");
+}
+
+std::vector<std::string> KilledRunArguments(const fs::path& out) {
+  return {"run", kScenes + "paper_square_limited.yaml", "--backend", "bullet", "--duration", "2",
+          "--out", out.string(), "-q", "--frames", (out / "frames").string(), "--size", "160x90",
+          "--fps", "10"};
+}
+
+// The kill moments are drawn inside the run as long as it lasts on this machine: the same run
+// is timed first, and a moment that still came after the end (the machine got faster) is
+// drawn again from a shorter span. The last moments, while logs and frames are closed and
+// while the summary is written, are reached for certain by pausing there.
 TEST(RunDirectory, ARunKilledAtAnyMomentIsUnfinishedUntilReplacedWithForce) {
   const fs::path root = FreshTempDirectory("run_directory_kill");
-  std::mt19937 random(24);  // the same moments every time
-  std::uniform_int_distribution<int> delay_ms(0, 600);
-  int unfinished = 0;
-  for (int attempt = 0; attempt < 20; ++attempt) {
+  double span_ms = 0;  // from unfinished.json's first byte to the end of the run
+  {
+    const fs::path out = root / "timed";
+    BackgroundFormation run(KilledRunArguments(out));
+    ASSERT_TRUE(run.started());
+    ASSERT_TRUE(run.WaitForFile(out / "unfinished.json", 1));
+    const auto begun = std::chrono::steady_clock::now();
+    ASSERT_EQ(ExitCode(run.Wait()), 0);
+    span_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begun)
+                  .count();
+  }
+  std::mt19937 random(24);  // the same fractions of the run every time
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  const int wanted = 12;
+  int killed = 0, late = 0;
+  for (int attempt = 0; killed < wanted && attempt < 60; ++attempt) {
     const fs::path out = root / ("d" + std::to_string(attempt));
-    const std::vector<std::string> frames = {"--frames", (out / "frames").string(), "--size",
-                                             "160x90", "--fps", "10"};
-    std::vector<std::string> arguments = {"run", kScenes + "paper_square_limited.yaml",
-                                          "--backend", "bullet", "--duration", "2",
-                                          "--out", out.string(), "-q"};
-    arguments.insert(arguments.end(), frames.begin(), frames.end());
     {
-      BackgroundFormation run(arguments);
+      BackgroundFormation run(KilledRunArguments(out));
       ASSERT_TRUE(run.started());
-      // From its first byte on, at a random moment of the run.
-      run.WaitForFile(out / "unfinished.json", 1);
-      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+      ASSERT_TRUE(run.WaitForFile(out / "unfinished.json", 1));
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(static_cast<long>(fraction(random) * span_ms * 1000)));
       run.Signal(SIGKILL);
       run.Wait();
     }
     if (fs::exists(out / "summary.json") && !fs::exists(out / "unfinished.json")) {
-      continue;  // it finished first: a whole run, refused as one below
+      ++late;  // it finished first: a whole run. Draw from a shorter span.
+      span_ms *= 0.7;
+      continue;
     }
-    ++unfinished;
-    ASSERT_TRUE(fs::exists(out / "unfinished.json")) << out;
-    const testing::CommandResult again =
-        RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --out " +
-                     out.string());
-    EXPECT_EQ(again.exit_code, 1) << again.output;
-    EXPECT_NE(again.output.find(out.string() + ": an unfinished run"), std::string::npos)
-        << again.output;
-    const testing::CommandResult report = RunFormation("report " + out.string());
-    EXPECT_EQ(report.exit_code, 1) << report.output;
-    EXPECT_NE(report.output.find("unfinished"), std::string::npos) << report.output;
-    EXPECT_EQ(report.output.find("Traceback"), std::string::npos) << report.output;
-    // Replaced: an ideal run without frames, so nothing of the killed Bullet run may stay.
-    const testing::CommandResult forced =
-        RunFormation("run " + kScenes + "paper_square_limited.yaml --duration 1 -q --force --out " +
-                     out.string());
-    ASSERT_EQ(forced.exit_code, 0) << forced.output;
-    EXPECT_EQ(Names(out), (std::set<std::string>{".formation", "scene.yaml", "summary.json",
-                                                 "timing.json", "trajectory.csv"}))
-        << out;
-    EXPECT_EQ(SummaryField(out, "backend"), "ideal");
+    ++killed;
+    ExpectUnfinishedUntilReplaced(out);
   }
-  // The moments fall inside the run often enough for this to test something.
-  EXPECT_GE(unfinished, 10);
-  std::printf("%d of 20 runs were killed before their summary\n", unfinished);
+  EXPECT_EQ(killed, wanted) << late << " moments came after the run's end";
+  std::printf("%d runs killed inside a run of %.0f ms (%d drawn again after it ended)\n", killed,
+              span_ms, late);
+  for (const char* point : {"finishing", "summary"}) {
+    const fs::path out = root / point;
+    const fs::path hold = root / (std::string("hold_") + point);
+    BackgroundFormation run(KilledRunArguments(out), testing::HoldAt(point, hold));
+    ASSERT_TRUE(run.started());
+    ASSERT_TRUE(testing::WaitUntil([&] { return fs::exists(hold) || run.Ended(); }));
+    ASSERT_TRUE(fs::exists(hold)) << point << ": the run ended before it";
+    run.Signal(SIGKILL);
+    run.Wait();
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << point;
+    ExpectUnfinishedUntilReplaced(out);
+  }
 }
 
 TEST(RunDirectory, FilesFormationDidNotWriteAreNeverTouched) {
@@ -159,6 +206,20 @@ TEST(RunDirectory, FilesFormationDidNotWriteAreNeverTouched) {
         << result.output;
     EXPECT_EQ(ReadFile(mine / "trajectory.csv"), "my own data\n");
     EXPECT_EQ(Names(mine), std::set<std::string>{"trajectory.csv"});  // no lock put in either
+  }
+  // Commands that add to a result (figures, frames, a page) put nothing into a folder of the
+  // user's, not even the lock file: with one, a later `run --force` would replace the user's
+  // file.
+  for (const std::string command : {"plot", "render", "report"}) {
+    const testing::CommandResult result = RunFormation(command + " " + mine.string());
+    EXPECT_EQ(result.exit_code, 1) << command << "\n" << result.output;
+    EXPECT_NE(result.output.find(mine.string() + ": not a run, comparison or sweep directory"),
+              std::string::npos)
+        << command << "\n" << result.output;
+    EXPECT_EQ(Names(mine), std::set<std::string>{"trajectory.csv"}) << command;
+    const testing::CommandResult forced = RunFormation(run + mine.string() + " --force");
+    EXPECT_EQ(forced.exit_code, 1) << forced.output;
+    EXPECT_EQ(ReadFile(mine / "trajectory.csv"), "my own data\n") << command;
   }
   // A run directory the user added a file to.
   const fs::path run_dir = root / "run";
@@ -226,7 +287,11 @@ TEST(RunDirectory, ARunUnderNohupOrAnIgnoredInterruptCompletes) {
                                 each.shell_prefix, each.launcher);
     ASSERT_TRUE(process.started());
     ASSERT_TRUE(process.WaitForFile(out / "trajectory.csv", 1)) << each.name;
+    // Stopped before the signals, so that they land inside the run for certain.
+    ASSERT_TRUE(process.Pause()) << each.name << ": it ended before the signals";
+    ASSERT_FALSE(fs::exists(out / "summary.json")) << each.name;
     for (const int signal : each.signals) process.Signal(signal);
+    process.Resume();
     EXPECT_EQ(ExitCode(process.Wait()), each.exit_code) << each.name;
     EXPECT_NE(ReadFile(out / "summary.json")
                   .find(each.exit_code == 0 ? "\"status\": \"ok\"" : "\"status\": \"interrupted\""),
@@ -271,6 +336,9 @@ TEST(RunDirectory, AResumedSweepRemovesTheCasesOfAKilledOne) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(cleared);
+  // Stopped while it holds the directory (its first of 40 cases at most), so that the second
+  // writer below meets it for certain.
+  ASSERT_TRUE(resumed.Pause()) << "the resumed sweep ended before the second writer";
   const testing::CommandResult second =
       RunFormation("sweep " + sweep + " -q --out " + out.string());
   EXPECT_EQ(second.exit_code, 1) << second.output;
@@ -278,6 +346,7 @@ TEST(RunDirectory, AResumedSweepRemovesTheCasesOfAKilledOne) {
             std::string::npos)
       << second.output;
   resumed.Signal(SIGTERM);
+  resumed.Resume();
   EXPECT_EQ(ExitCode(resumed.Wait()), 130);
 }
 

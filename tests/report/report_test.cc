@@ -238,6 +238,7 @@ TEST(Report, SomethingThatIsNoRunIsRefusedClearly) {
   EXPECT_NE(empty.output.find("not a run, comparison or sweep directory"), std::string::npos)
       << empty.output;
   EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::is_empty(out));  // not even the lock file
   const CommandResult missing = testing::RunFormation("report /nonexistent_dir");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("/nonexistent_dir"), std::string::npos) << missing.output;
