@@ -71,10 +71,22 @@ struct Interrupt {
       stop = true;
     }
   }
+  // A KeyboardInterrupt raised inside a Python law's compute (the signal arrived while Python
+  // code ran): the run stops at its next step, as for one seen between steps. With the GIL.
+  void RaisedInLaw(py::error_already_set&& error) {
+    if (!interrupted) raised_in_law = std::make_unique<py::error_already_set>(std::move(error));
+    interrupted = true;
+    stop = true;
+  }
   // After the run, with the GIL held: re-raises the KeyboardInterrupt Python recorded.
   void RaiseIfInterrupted() const {
-    if (interrupted) throw py::error_already_set();
+    if (!interrupted) return;
+    if (raised_in_law) raised_in_law->restore();
+    throw py::error_already_set();
   }
+
+ private:
+  std::unique_ptr<py::error_already_set> raised_in_law;
 };
 
 py::dict Columns(TrajectoryColumns&& columns) {
@@ -218,8 +230,9 @@ std::string Traceback(py::error_already_set& error) {
 // robots (LawInputs by name), filled again before each call.
 class PythonLaw final : public Controller {
  public:
-  PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots)
-      : law_(std::move(law)), name_(std::move(name)) {
+  PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots,
+            Interrupt* interrupt)
+      : law_(std::move(law)), name_(std::move(name)), interrupt_(interrupt) {
     for (const int i : robots) described_.push_back(DescribeLawRobot(scene, i));
     py::gil_scoped_acquire gil;
     const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
@@ -344,6 +357,16 @@ class PythonLaw final : public Controller {
     try {
       result = law_->attr("compute")(in.t, level.level);
     } catch (py::error_already_set& error) {
+      // Ctrl-C is the user stopping the run, not the law failing: this step's commands hold
+      // each robot's speed and heading, and the run ends as interrupted before the next.
+      if (interrupt_ != nullptr && error.matches(PyExc_KeyboardInterrupt)) {
+        interrupt_->RaisedInLaw(std::move(error));
+        for (int r = 0; r < count; ++r) {
+          out.v_cmd[robots[r]] = in.v[robots[r]];
+          out.theta_cmd[robots[r]] = in.theta[robots[r]];
+        }
+        return;
+      }
       throw std::runtime_error(which() + ": compute raised:\n" + Traceback(error));
     }
     if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result) ||
@@ -424,19 +447,21 @@ class PythonLaw final : public Controller {
 
   SharedObject law_;
   std::string name_;
+  Interrupt* interrupt_;  // the run's, when its caller watches for Ctrl-C; else null
   std::vector<LawRobot> described_;
   std::map<int, Level> levels_;
 };
 
 // Laws given to a run from Python: {"name": object with compute(t, level)}.
-std::map<std::string, LawFactory> PythonLaws(const py::dict& laws) {
+std::map<std::string, LawFactory> PythonLaws(const py::dict& laws, Interrupt* interrupt) {
   std::map<std::string, LawFactory> factories;
   for (const auto& [key, value] : laws) {
     const std::string name = key.cast<std::string>();
     const SharedObject law = Share(py::reinterpret_borrow<py::object>(value));
-    factories[name] = [law, name](const Scene& scene,
-                                  const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      return std::make_unique<PythonLaw>(law, name, scene, robots);
+    factories[name] = [law, name, interrupt](
+                          const Scene& scene,
+                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      return std::make_unique<PythonLaw>(law, name, scene, robots, interrupt);
     };
   }
   return factories;
@@ -445,7 +470,7 @@ std::map<std::string, LawFactory> PythonLaws(const py::dict& laws) {
 // The request of a run from Python: logged columns into *columns (when `logs`), Python laws.
 RunRequest PythonRunRequest(const Scene& scene, const std::string& backend, const std::string& out,
                             bool logs, bool overwrite, int threads, const py::dict& laws,
-                            TrajectoryColumns* columns) {
+                            TrajectoryColumns* columns, Interrupt* interrupt) {
   RunRequest request;
   request.scene = &scene;
   request.backend = backend;
@@ -455,7 +480,7 @@ RunRequest PythonRunRequest(const Scene& scene, const std::string& backend, cons
   request.overwrite = overwrite;
   if (logs) request.sinks = {columns};
   request.keep_logs_in_memory = logs;
-  request.laws = PythonLaws(laws);
+  request.laws = PythonLaws(laws, interrupt);
   return request;
 }
 
@@ -467,7 +492,7 @@ class Simulation {
              bool overwrite, int threads, const py::dict& laws)
       : scene_(scene), columns_(scene_) {
     const RunRequest request =
-        PythonRunRequest(scene_, backend, out, logs, overwrite, threads, laws, &columns_);
+        PythonRunRequest(scene_, backend, out, logs, overwrite, threads, laws, &columns_, nullptr);
     logs_ = logs;
     py::gil_scoped_release release;
     run_ = std::make_unique<SteppedRun>(request);
@@ -641,7 +666,8 @@ PYBIND11_MODULE(_core, m) {
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
         RunRequest request =
-            PythonRunRequest(scene, backend, out, logs, overwrite, threads, laws, &columns);
+            PythonRunRequest(scene, backend, out, logs, overwrite, threads, laws, &columns,
+                             &interrupt);
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
         RunResult result;
@@ -674,7 +700,7 @@ PYBIND11_MODULE(_core, m) {
         request.overwrite = overwrite;
         request.progress = [&](const std::string&, double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
-        request.laws = PythonLaws(laws);
+        request.laws = PythonLaws(laws, &interrupt);
         CompareResult result;
         {
           py::gil_scoped_release release;
@@ -782,7 +808,7 @@ PYBIND11_MODULE(_core, m) {
               py::gil_scoped_acquire gil;
               copy = Share((*copier)(*prototype));
             }
-            return std::make_unique<PythonLaw>(copy, name, scene, robots);
+            return std::make_unique<PythonLaw>(copy, name, scene, robots, nullptr);
           };
         }
         // The sweep runs on its own thread; this one watches for Ctrl-C meanwhile.

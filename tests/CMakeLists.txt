@@ -78,14 +78,17 @@ foreach(plugin kanayama_plugin pure_pursuit)
 endforeach()
 add_library(test_throwing_law MODULE app/plugins/throwing_law.cc)
 add_library(test_no_entry MODULE app/plugins/no_entry.cc)
-foreach(plugin test_kanayama_plugin test_pure_pursuit test_throwing_law test_no_entry)
+add_library(test_throwing_anything MODULE app/plugins/throwing_anything.cc)
+add_library(test_throwing_again MODULE app/plugins/throwing_again.cc)
+foreach(plugin test_kanayama_plugin test_pure_pursuit test_throwing_law test_no_entry
+               test_throwing_anything test_throwing_again)
   target_link_libraries(${plugin} PRIVATE formation_law_api)
   set_target_properties(${plugin} PROPERTIES CXX_VISIBILITY_PRESET hidden)
   formation_set_warnings(${plugin})
 endforeach()
 formation_add_test(plugin_test app/plugin_test.cc)
 add_dependencies(plugin_test formation test_kanayama_plugin test_pure_pursuit test_throwing_law
-                 test_no_entry)
+                 test_no_entry test_throwing_anything test_throwing_again)
 add_dependencies(slurm_test test_kanayama_plugin)
 target_compile_definitions(slurm_test PRIVATE
   FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>")
@@ -93,6 +96,8 @@ target_compile_definitions(plugin_test PRIVATE
   FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>"
   FORMATION_PURE_PURSUIT_PLUGIN="$<TARGET_FILE:test_pure_pursuit>"
   FORMATION_THROWING_PLUGIN="$<TARGET_FILE:test_throwing_law>"
+  FORMATION_THROWING_ANYTHING_PLUGIN="$<TARGET_FILE:test_throwing_anything>"
+  FORMATION_THROWING_AGAIN_PLUGIN="$<TARGET_FILE:test_throwing_again>"
   FORMATION_NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>")
 # The SDK as a user gets it: installed, then the examples built out of tree against it.
 add_test(NAME plugin_sdk_out_of_tree

@@ -9,6 +9,14 @@
 
 namespace formation {
 
+namespace {
+// A law of the user's may throw anything (`throw 42;`); the seam turns it into the run's error
+// rather than letting it end the process.
+constexpr const char* kNotAnException =
+    "it threw something that is not a std::exception (the law's own type or a value)";
+}  // namespace
+
+
 FormationController::FormationController(const Scene& scene,
                                          const std::map<std::string, LawFactory>& given)
     : targets_(scene) {
@@ -36,6 +44,7 @@ FormationController::FormationController(const Scene& scene,
     }
     if (const auto passed = given.find(use.name); passed != given.end()) {
       use.built_in = false;
+      use.origin = "Python";
       use.law = passed->second(scene, robots);
     } else {
       const Law law = FindLaw(use.name, scene.source_path + ": controller.law");
@@ -46,6 +55,7 @@ FormationController::FormationController(const Scene& scene,
                          "with laws={\"" + use.name + "\": ...})");
       }
       use.built_in = law.schema.built_in;
+      use.origin = law.origin;
       use.law = law.build(scene, robots);
     }
     if (!use.law) throw InputError("law " + use.name + ": its factory built no law");
@@ -74,6 +84,8 @@ ControllerMemory FormationController::InitialMemory() const {
       }
     } catch (const std::exception& error) {
       throw LawError("law " + use.name + " failed to start: " + error.what());
+    } catch (...) {
+      throw LawError("law " + use.name + " failed to start: " + kNotAnException);
     }
     memory.laws.push_back(std::move(values));
   }
@@ -123,6 +135,9 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
       throw;
     } catch (const std::exception& error) {
       throw LawError("law " + use.name + " failed at t = " + FormatTime(t) + " s: " + error.what());
+    } catch (...) {
+      throw LawError("law " + use.name + " failed at t = " + FormatTime(t) + " s: " +
+                     kNotAnException);
     }
     // A law of the user's that gives a non-finite command has a bug; the built-in ones going
     // non-finite is numerical (status unstable, from the step loop's check).

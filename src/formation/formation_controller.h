@@ -48,6 +48,13 @@ class FormationController {
   const std::string& law_name(int robot) const { return laws_[law_of_[robot]].name; }
   /// False when a law must be called on one thread, once per level (Python laws).
   bool thread_safe() const { return thread_safe_; }
+  /// Each law the formation runs and where it came from ("built in", "--plugin PATH",
+  /// "Python"), in the order robots first name them: what summary.json and scene.yaml record.
+  std::vector<std::pair<std::string, std::string>> LawOrigins() const {
+    std::vector<std::pair<std::string, std::string>> origins;
+    for (const LawInUse& use : laws_) origins.emplace_back(use.name, use.origin);
+    return origins;
+  }
 
   /// Resets every law (Controller::Reset) and returns the memory at t = 0: once per run.
   ControllerMemory InitialMemory() const;
@@ -69,6 +76,7 @@ class FormationController {
  private:
   struct LawInUse {
     std::string name;
+    std::string origin;  // "built in", "--plugin PATH" or "Python"
     bool built_in = true;
     std::unique_ptr<Controller> law;
     int width = 0;

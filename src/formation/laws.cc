@@ -111,7 +111,14 @@ void AddLaw(const LawDefinition& definition, const std::string& origin) {
                        const std::vector<int>& robots) -> std::unique_ptr<Controller> {
     std::vector<LawRobot> described;
     for (const int i : robots) described.push_back(DescribeLawRobot(scene, i));
-    std::unique_ptr<Controller> law = make(described);
+    std::unique_ptr<Controller> law;
+    try {
+      law = make(described);
+    } catch (const std::exception&) {
+      throw;
+    } catch (...) {
+      throw InputError("a law's factory threw something that is not a std::exception");
+    }
     if (!law) throw InputError("a law's factory returned no law");
     return law;
   };
@@ -161,8 +168,24 @@ std::string LoadLawPlugin(const std::string& path) {
                      "FORMATION_REGISTER_LAW defines): " +
                      (error ? std::string(error) : std::string("")));
   }
-  const LawDefinition* definition = reinterpret_cast<Entry>(symbol)();
+  const LawDefinition* definition = nullptr;
+  try {
+    definition = reinterpret_cast<Entry>(symbol)();
+  } catch (...) {
+    throw InputError("--plugin " + path + ": its entry point threw");
+  }
   if (!definition) throw InputError("--plugin " + path + ": its entry point returned no law");
+  {
+    // Two libraries with one law's name: which would run is nobody's choice.
+    const std::lock_guard<std::mutex> lock(registry.mutex);
+    for (const auto& [loaded_path, name] : registry.plugins) {
+      if (name == definition->name) {
+        throw InputError("--plugin " + path + ": law " + Quoted(definition->name) +
+                         " is already defined by --plugin " + loaded_path +
+                         "; two plug-ins cannot give one law (rename one of them)");
+      }
+    }
+  }
   AddLaw(*definition, "--plugin " + path);
   const std::lock_guard<std::mutex> lock(registry.mutex);
   registry.plugins[path] = definition->name;

@@ -103,6 +103,23 @@ struct ExecuteOptions {
 
 }  // namespace
 
+namespace {
+
+// The resolved scene with a comment under its first line for each law that is not built in,
+// naming where it came from: a plug-in's library, or Python. The scene runs again only with
+// the same law given, so the file says which.
+std::string WithLawOrigins(std::string resolved, const FormationController& controller) {
+  std::string lines;
+  for (const auto& [name, origin] : controller.LawOrigins()) {
+    if (origin != "built in") lines += "\n# Law " + name + " from " + origin;
+  }
+  const size_t end_of_first = resolved.find('\n');
+  resolved.insert(end_of_first == std::string::npos ? resolved.size() : end_of_first, lines);
+  return resolved;
+}
+
+}  // namespace
+
 // A prepared run into `out` ("" = nowhere) and the sinks, a pass of the step loop at a time.
 struct SteppedRun::Impl {
   const Scene& scene;
@@ -131,8 +148,9 @@ struct SteppedRun::Impl {
       claim = ClaimForNewResult(out.string(), DirectoryKind::kRun, options.existing);
       std::string error = BeginResult(out.string(), DirectoryKind::kRun, options.existing);
       if (error.empty()) {
-        const std::string resolved = ResolvedSceneYaml(
-            prepared.backend->physics_engine ? WithModelValues(scene) : scene);
+        const std::string resolved = WithLawOrigins(
+            ResolvedSceneYaml(prepared.backend->physics_engine ? WithModelValues(scene) : scene),
+            *prepared.controller);
         error = WriteFileAtomically((out / "scene.yaml").string(), resolved);
       }
       if (error.empty() && options.outputs == RunOutputs::kLogs) {

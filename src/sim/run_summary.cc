@@ -55,6 +55,12 @@ std::string SummaryJson(const RunSummary& summary) {
     warnings += (i ? ", " : "") + JsonString(summary.warnings[i]);
   }
   field("warnings", warnings + "]");
+  std::string laws = "{";
+  for (size_t i = 0; i < summary.laws.size(); ++i) {
+    laws += (i ? ", " : "") + JsonString(summary.laws[i].first) + ": " +
+            JsonString(summary.laws[i].second);
+  }
+  field("laws", laws + "}");
   std::string robots = "[";
   for (size_t i = 0; i < summary.robots.size(); ++i) {
     const RobotMetrics& m = summary.robots[i];

@@ -70,6 +70,8 @@ struct RunSummary {
   RunStatus status = RunStatus::kOk;
   std::string message;  ///< why it stopped, when status != ok
   std::vector<std::string> warnings;
+  /// Each law the run used and where it came from: "built in", "--plugin PATH", "Python".
+  std::vector<std::pair<std::string, std::string>> laws;
   std::vector<RobotMetrics> robots;
   /// Per link that is not ideal: messages sent, delivered and lost, the largest age used.
   std::vector<LinkReport> links;

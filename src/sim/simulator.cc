@@ -179,6 +179,7 @@ struct Simulator::Impl {
     summary.dt = dt;
     summary.duration = scene.time.duration;
     summary.warnings = scene.warnings;
+    summary.laws = controller.LawOrigins();
     for (std::string& warning : plant.StartWarnings()) {
       summary.warnings.push_back(std::move(warning));
     }

@@ -132,6 +132,51 @@ TEST(Plugin, APluginThatThrowsEndsItsRunWithStatusErrorAndTheLogSoFar) {
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 4 * 50);
 }
 
+TEST(Plugin, APluginThatThrowsSomethingNotAnExceptionIsTheRunsErrorNotACrash) {
+  const fs::path dir = Fresh("throwing_anything");
+  const auto run = RunFormation("run " + kSource + "/scenes/baseline_square.yaml --duration 2 -q"
+                                " --out " + (dir / "b").string() + " --plugin " +
+                                FORMATION_THROWING_ANYTHING_PLUGIN +
+                                " --set followers[1].controller.law=throws_an_int");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  const std::string summary = ReadFile(dir / "b" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"error\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("law throws_an_int failed at t = 0.5 s: it threw something that is "
+                         "not a std::exception"),
+            std::string::npos)
+      << summary;
+  EXPECT_FALSE(fs::exists(dir / "b" / "unfinished.json"));
+  const std::string log = ReadFile(dir / "b" / "trajectory.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 4 * 50);
+}
+
+TEST(Plugin, TwoPluginsWithOneLawNameAreRefusedAndEachRunNamesItsLibrary) {
+  const fs::path dir = Fresh("provenance");
+  const std::string first = FORMATION_THROWING_PLUGIN, second = FORMATION_THROWING_AGAIN_PLUGIN;
+  const auto both = RunFormation("run " + kSource + "/scenes/baseline_square.yaml -q --out " +
+                                 (dir / "both").string() + " --plugin " + first + " --plugin " +
+                                 second);
+  EXPECT_EQ(both.exit_code, 1) << both.output;
+  EXPECT_NE(both.output.find("--plugin " + second + ": law \"throwing\" is already defined by "
+                             "--plugin " + first),
+            std::string::npos)
+      << both.output;
+  EXPECT_FALSE(fs::exists(dir / "both"));
+  // One of them: the run's summary and resolved scene say which library the law came from.
+  const auto one = RunFormation("run " + kSource + "/scenes/baseline_square.yaml --duration 0.2"
+                                " -q --out " + (dir / "one").string() + " --plugin " + second +
+                                " --set followers[1].controller.law=throwing");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const std::string summary = ReadFile(dir / "one" / "summary.json");
+  EXPECT_NE(summary.find("\"laws\": {\"kanayama\": \"built in\", \"throwing\": \"--plugin " +
+                         second + "\"}"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(ReadFile(dir / "one" / "scene.yaml").find("\n# Law throwing from --plugin " + second +
+                                                      "\n"),
+            std::string::npos);
+}
+
 TEST(Plugin, ASweepRunsAPluginLawBesideTheBuiltInOne) {
   const fs::path dir = Fresh("sweep");
   std::ofstream(dir / "laws.yaml") << "scene: " << kSource

@@ -145,6 +145,28 @@ def test_a_failing_law_ends_the_run_with_status_error_and_the_logs_kept(tmp_path
     assert len(run.trajectory) == 4 * 50  # every sample before t = 0.5 s
 
 
+def test_ctrl_c_inside_a_python_law_interrupts_the_run_not_fails_the_law(tmp_path):
+    # The law sends the SIGINT itself, from inside compute at t = 0.5 s: the signal arrives
+    # while Python code of the law runs, for certain, as a Ctrl-C usually does with a slow law.
+    import signal
+
+    class Interrupted:
+        def compute(self, t, level):
+            if t >= 0.5:
+                os.kill(os.getpid(), signal.SIGINT)
+                sum(range(1000))  # Python raises KeyboardInterrupt in here
+            return level.v, level.theta
+
+    yaml = mixed_scene("interrupted")
+    out = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        formation.run(yaml, out=out, laws={"interrupted": Interrupted()})
+    summary = json.load(open(out / "summary.json"))
+    assert summary["status"] == "interrupted", summary["message"]
+    assert "failed" not in summary["message"]
+    assert not (out / "unfinished.json").exists()
+
+
 def test_a_law_that_raises_in_reset_is_an_error_before_any_step():
     class Broken:
         def reset(self, robots):
