@@ -157,10 +157,16 @@ std::unique_ptr<FrameRecorder> RecordFrames(const Scene& scene, const FramesOpti
                                             bool progress, const std::string& label,
                                             DirectoryLock* claim) {
   *claim = ClaimForNewResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
+  if (!claim->held()) {
+    // The directory could not be made: say why, before the recorder's check of free space.
+    const std::string error =
+        BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
+    throw OutputError(error.empty() ? frames.directory + ": cannot write into it" : error);
+  }
   auto recorder = std::make_unique<FrameRecorder>(scene, SequenceOptions(frames, progress), label);
   const std::string error =
       BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
-  if (!error.empty()) throw InputError(error);
+  if (!error.empty()) throw OutputError(error);
   return recorder;
 }
 

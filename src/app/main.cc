@@ -405,6 +405,9 @@ int main(int argc, char** argv) {
   } catch (const formation::InputError& error) {
     std::fprintf(stderr, "formation: error: %s\n", error.what());
     return formation::kExitBadInput;
+  } catch (const formation::OutputError& error) {
+    std::fprintf(stderr, "formation: error: %s\n", error.what());
+    return formation::kExitWriteFailed;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "formation: error: %s\n", error.what());
     return formation::kExitBadInput;

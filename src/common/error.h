@@ -1,7 +1,8 @@
 #pragma once
-// The project's two error tools (see ../shared/STYLE.md "Errors"):
+// The project's error tools (see ../shared/STYLE.md "Errors"):
 //  - InputError: bad user input (a scene, a model file, a command-line value). Thrown once,
 //    caught only by main(), which prints it and exits non-zero.
+//  - OutputError: an output place that cannot be written; main() exits 4.
 //  - FORMATION_DEMAND: a broken invariant of our own code. Aborts in every build.
 // Numerical trouble during a run is neither: it ends the run with a status (sim/run_status.h).
 
@@ -15,6 +16,14 @@ namespace formation {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// An output that cannot be written: a directory that cannot be made or written into. Like
+/// InputError caught only by main(), which exits 4 (the exit code of a run whose logs could
+/// not be written), whichever command it was.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& message) : std::runtime_error(message) {}
 };
 
 /// `value` in double quotes for a message, cut to its first 60 characters (and its length)

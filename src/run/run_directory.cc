@@ -294,7 +294,7 @@ int OpenAndLock(const fs::path& dir, bool shared, std::string* holder) {
   const fs::path path = dir / kLockName;
   const int descriptor = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (descriptor < 0) {
-    throw InputError(dir.string() + ": cannot write into the directory: " + std::strerror(errno));
+    throw OutputError(dir.string() + ": cannot write into the directory: " + std::strerror(errno));
   }
   if (::flock(descriptor, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int error = errno;

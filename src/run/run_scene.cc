@@ -335,7 +335,7 @@ CompareResult CompareScene(const CompareRequest& request) {
   if (!out.empty()) {
     claim = ClaimForNewResult(out.string(), DirectoryKind::kComparison, existing);
     const std::string error = BeginResult(out.string(), DirectoryKind::kComparison, existing);
-    if (!error.empty()) throw InputError(error);
+    if (!error.empty()) throw OutputError(error);
   }
 
   CompareResult result;

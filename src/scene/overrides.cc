@@ -142,6 +142,17 @@ SceneOverride ParseSetOption(const std::string& text) {
   if (equals == std::string::npos) {
     throw InputError("--set " + Quoted(text) + ": expected KEY=VALUE, e.g. controller.k=6");
   }
+  // The resolved scene.yaml lists each --set on a comment line of its own, and a raw line
+  // break would end the comment there; inside a YAML value a newline is written "\n" anyway.
+  for (size_t at = 0; at < text.size(); ++at) {
+    const unsigned char c = static_cast<unsigned char>(text[at]);
+    if (c < 0x20 || c == 0x7f) {
+      throw InputError("--set " + Quoted(text) + ": holds a control character (byte " +
+                       std::to_string(c) + " at offset " + std::to_string(at) +
+                       "); a --set is one line: write a newline in a value as \"\\n\" in "
+                       "double quotes");
+    }
+  }
   SceneOverride change;
   change.key_path = text.substr(0, equals);
   change.value = text.substr(equals + 1);

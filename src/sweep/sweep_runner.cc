@@ -341,7 +341,7 @@ std::string ReadText(const fs::path& path) {
 
 std::string WriteOrThrow(const fs::path& path, const std::string& text) {
   const std::string error = WriteFileAtomically(path.string(), text);
-  if (!error.empty()) throw InputError(error);
+  if (!error.empty()) throw OutputError(error);
   return path.string();
 }
 
@@ -428,12 +428,12 @@ void PrepareSweepDirectory(const Sweep& sweep, const std::string& out_dir, bool 
       }
       // Its cases, tables, figures and Slurm scripts: the directory then holds one sweep.
       const std::string error = BeginResult(out_dir, DirectoryKind::kSweep, Existing::kReplace);
-      if (!error.empty()) throw InputError(error);
+      if (!error.empty()) throw OutputError(error);
     }
   }
   std::error_code error;
   fs::create_directories(dir / "cases", error);
-  if (error) throw InputError(out_dir + ": cannot create the sweep directory: " + error.message());
+  if (error) throw OutputError(out_dir + ": cannot create the sweep directory: " + error.message());
   // Cases a killed process was writing: run again, from the start.
   RemoveAbandonedCases((dir / "cases").string());
   WriteOrThrow(dir / "sweep.yaml", resolved);

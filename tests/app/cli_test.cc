@@ -83,6 +83,24 @@ TEST(Cli, ABadSetIsBadInputNamingItAndWritesNothing) {
             std::string::npos)
       << result.output;
   EXPECT_FALSE(fs::exists(out));
+  // A raw newline would break the resolved scene's comment line that lists the --set.
+  const CliResult newline =
+      RunCli("run " + kPaperScene + " --set \"$(printf 'name=\"a\\nb: 1\"')\" --out " +
+             out.string());
+  EXPECT_EQ(newline.exit_code, 1) << newline.output;
+  EXPECT_NE(newline.output.find("holds a control character (byte 10 at offset 7)"),
+            std::string::npos)
+      << newline.output;
+  EXPECT_FALSE(fs::exists(out));
+  // Written as YAML's escape, the same value is one line, and the resolved scene runs again.
+  const CliResult escaped = RunCli("run " + kPaperScene + " --duration 1 -q --set 'name=\"a\\nb: 1\"'"
+                                   " --out " + out.string());
+  ASSERT_EQ(escaped.exit_code, 0) << escaped.output;
+  const CliResult again = RunCli("run " + (out / "scene.yaml").string() + " -q --out " +
+                                 (out.string() + "_again"));
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(out / "trajectory.csv"), ReadFile(out.string() + "_again/trajectory.csv"));
+  fs::remove_all(out.string() + "_again");
 }
 
 TEST(Cli, TheDelayedLinkSceneHoldsItsFormationAndReportsItsLinks) {
@@ -923,6 +941,22 @@ TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
   EXPECT_NE(proc.output.find("/proc/self/run: cannot create the directory"), std::string::npos)
       << proc.output;
   EXPECT_EQ(proc.output.find("free"), std::string::npos) << proc.output;
+  // Every command gives the same exit code for it.
+  const fs::path run_dir = testing::FreshTempDirectory("cli_unwritable_outputs");
+  ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + run_dir.string()).exit_code,
+            0);
+  for (const std::string& command :
+       {"compare " + kPaperScene + " --duration 1 -q --out /proc/self/run",
+        "sweep " + std::string(FORMATION_SOURCE_DIR) +
+            "/sweeps/disturbance_robustness.yaml -q --out /proc/self/run",
+        "run " + kPaperScene + " --duration 1 -q --force --out " + run_dir.string() +
+            " --frames /proc/self/run --size 64x36",
+        "render " + run_dir.string() + " -q --size 64x36 --out /proc/self/run"}) {
+    const CliResult result = RunCli(command);
+    EXPECT_EQ(result.exit_code, 4) << command << "\n" << result.output;
+    EXPECT_NE(result.output.find("/proc/self/run: cannot create"), std::string::npos)
+        << command << "\n" << result.output;
+  }
 }
 
 TEST(Cli, TheResultLineOfALargeFormationNamesAFewRobotsAndTheWorst) {
