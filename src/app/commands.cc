@@ -314,11 +314,12 @@ void PrintResult(const Scene& scene, const RunSummary& summary, const fs::path& 
   // An unstable run's last logged state is the last finite one, before the step that failed.
   const bool unstable = summary.status == RunStatus::kUnstable;
   std::fprintf(stderr,
-               "%s [%s]: %s%s at t = %g s; %s|e|%s: %s; wall %.3f s (%.0fx real time); "
+               "%s [%s]: %s%s at t = %g s; %s; %s|e|%s: %s; wall %.3f s (%.0fx real time); "
                "wrote %s\n",
                scene.name.c_str(), summary.backend.c_str(), RunStatusName(summary.status),
                unstable ? "; last finite state" : "", summary.simulated_time,
-               unstable ? "" : "final ", unstable ? " there" : "", errors.c_str(),
+               SettledText(summary).c_str(), unstable ? "" : "final ", unstable ? " there" : "",
+               errors.c_str(),
                summary.wall_time, summary.real_time_factor, out.c_str());
   if (const std::string laws = LawsLine(scene); !laws.empty()) {
     std::fprintf(stderr, "  %s\n", laws.c_str());

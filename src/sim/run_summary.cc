@@ -34,6 +34,27 @@ const char* RunStatusName(RunStatus status) {
   return "unknown";
 }
 
+std::string SettledText(const RunSummary& summary) {
+  constexpr size_t kNamed = 8;
+  std::vector<std::string> unsettled;
+  for (const RobotMetrics& robot : summary.robots) {
+    if (robot.settling_time < 0.0) unsettled.push_back(robot.name);
+  }
+  const size_t count = summary.robots.size();
+  const std::string within = " settled within " + FormatNumber(kSettledError * 100) + " cm";
+  if (unsettled.empty()) {
+    return (count == 1 ? std::string("the robot") : "all " + std::to_string(count) + " robots") +
+           within;
+  }
+  std::string text = std::to_string(count - unsettled.size()) + " of " + std::to_string(count) +
+                     (count == 1 ? " robot" : " robots") + within + " (not ";
+  for (size_t i = 0; i < std::min(unsettled.size(), kNamed); ++i) {
+    text += (i ? ", " : "") + unsettled[i];
+  }
+  if (unsettled.size() > kNamed) text += " and " + std::to_string(unsettled.size() - kNamed) + " more";
+  return text + ")";
+}
+
 std::string SummaryJson(const RunSummary& summary) {
   std::string out = "{\n";
   const auto field = [&](const char* key, const std::string& value, bool last = false) {

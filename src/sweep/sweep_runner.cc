@@ -110,7 +110,11 @@ RunRowValues RunRow(const RunSummary& summary) {
   RunRowValues row;
   row.status = RunStatusName(summary.status);
   row.steps = summary.steps;
-  row.message = summary.message;
+  // A case that ran to the end but whose formation did not hold says so where a reader of
+  // the table looks for why.
+  const bool unsettled = std::any_of(summary.robots.begin(), summary.robots.end(),
+                                     [](const RobotMetrics& r) { return r.settling_time < 0; });
+  row.message = summary.message.empty() && unsettled ? SettledText(summary) : summary.message;
   std::fill(std::begin(row.metrics), std::end(row.metrics), NAN);
   double max_final = 0, max_rms = 0, max_settling = 0, max_backwards = 0, saturated = NAN;
   long collisions = 0;

@@ -959,6 +959,21 @@ TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
   }
 }
 
+TEST(Cli, TheResultLineSaysWhichRobotsDidNotSettleBesideOk) {
+  const fs::path out = testing::FreshTempDirectory("cli_chain8");
+  const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
+                                  "/tests/app/scenes/chain8.yaml --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("chain8 [ideal]: ok at t = 60 s; 7 of 9 robots settled within "
+                               "5 cm (not r7, r8); final |e|"),
+            std::string::npos)
+      << result.output;
+  const CliResult paper = RunCli("run " + kPaperScene + " --out " + out.string() + " --force");
+  EXPECT_NE(paper.output.find(": ok at t = 60 s; all 4 robots settled within 5 cm;"),
+            std::string::npos)
+      << paper.output;
+}
+
 TEST(Cli, TheResultLineOfALargeFormationNamesAFewRobotsAndTheWorst) {
   std::string yaml =
       "name: wide\ntime: {duration: 0.1, dt: 0.01, log_every: 0.01}\n"

@@ -363,3 +363,12 @@ def test_wrong_argument_types_are_type_errors_and_bad_counts_value_errors():
         formation.run(PAPER, out="")
     with pytest.raises(ValueError, match="jobs = 100000"):
         formation.sweep(os.path.join(SOURCE, "sweeps", "disturbance_robustness.yaml"), jobs=100000)
+
+
+def test_a_run_says_how_many_robots_settled_not_only_that_it_completed():
+    chain = formation.run(os.path.join(SOURCE, "tests", "app", "scenes", "chain8.yaml"))
+    assert chain.status == "ok"
+    assert chain.settled == "7 of 9 robots settled within 5 cm (not r7, r8)"
+    assert repr(chain) == ("<formation.Run 'chain8' [ideal]: ok, 7 of 9 robots settled within "
+                           "5 cm (not r7, r8)>")
+    assert formation.run(PAPER).settled == "all 4 robots settled within 5 cm"

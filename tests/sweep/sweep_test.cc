@@ -306,6 +306,28 @@ TEST(Sweep, OnTheIdealModelTheLawHoldsTheFormationWhenTheGainExceedsTheDisturban
     ++rows;
   }
   EXPECT_EQ(rows, 20);
+  // A case that ran to the end with robots off their slots says which, in its row's message;
+  // one whose formation held says nothing there.
+  // (The message is the last field, quoted: the fields before it hold no comma.)
+  std::istringstream results(ReadFile(dir / "out" / "results.csv"));
+  std::getline(results, line);
+  std::vector<std::string> header;
+  for (std::stringstream names(line); std::getline(names, header.emplace_back(), ',');) {
+  }
+  const size_t final_error =
+      std::find(header.begin(), header.end(), "max_final_error") - header.begin();
+  ASSERT_LT(final_error, header.size());
+  int unsettled_rows = 0;
+  while (std::getline(results, line)) {
+    std::stringstream fields(line);
+    std::string field;
+    for (size_t i = 0; i <= final_error; ++i) std::getline(fields, field, ',');
+    const bool held = std::stod(field) < 0.05;
+    EXPECT_EQ(line.find(" of 4 robots settled within 5 cm (not ") == std::string::npos, held)
+        << line;
+    unsettled_rows += !held;
+  }
+  EXPECT_GT(unsettled_rows, 0);
 }
 
 TEST(Sweep, OnTheIdealModelThePapersLawHoldsWhereTheBaselineDoesNot) {
