@@ -1,5 +1,7 @@
 #include "input/yaml_merge.h"
 
+#include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "common/error.h"
@@ -40,7 +42,12 @@ long NodeCount(const yaml::Node& node, long limit) {
 struct Merging {
   const std::string& source;
   std::map<std::string, std::string>* origins;
+  const std::string& bases_prefix;
   long merged = 0;  // nodes copied so far
+  // Mappings and lists resolved already: an alias names its anchor's node, which is resolved
+  // once, so that a chain of bases each merging the one before costs its output, not its
+  // output times its length.
+  std::unordered_set<const void*> resolved;
 };
 
 std::string Child(const std::string& path, const std::string& key) {
@@ -52,6 +59,9 @@ void Resolve(yaml::Node node, const std::string& path, int depth, Merging* mergi
   if (depth > kMaxDepth) {
     throw InputError(Where(source, node) + ": nested more than " + std::to_string(kMaxDepth) +
                      " levels deep");
+  }
+  if ((node.IsSequence() || node.IsMap()) && !merging->resolved.insert(node.identity()).second) {
+    return;
   }
   if (node.IsSequence()) {
     size_t index = 0;
@@ -87,18 +97,24 @@ void Resolve(yaml::Node node, const std::string& path, int depth, Merging* mergi
                      ": <<: a merge key takes a mapping or a list of mappings (e.g. <<: *base "
                      "with base: &base {...})");
   }
+  std::unordered_set<std::string> keys;
+  for (const auto& entry : node) {
+    if (entry.first.IsScalar()) keys.insert(entry.first.Scalar());
+  }
   for (const yaml::Node& base : bases) {
     for (const auto& entry : base) {
-      const std::string key = entry.first.Scalar();
-      if (key == "<<" || node[key]) continue;
+      const std::string& key = entry.first.Scalar();
+      if (key == "<<" || !keys.insert(key).second) continue;
       merging->merged += NodeCount(entry.second, kMaxMergedNodes);
       if (merging->merged > kMaxMergedNodes) {
         throw InputError(Where(source, merge_key) + ": merge keys expand to more than " +
                          std::to_string(kMaxMergedNodes) + " values");
       }
-      node.Set(key, entry.second.Clone());
-      (*merging->origins)[Child(path, key)] =
-          Where(source, entry.second) + ", merged at " + LineAndColumn(merge_key);
+      node.Append(entry.first, entry.second.Clone());
+      if (path.rfind(merging->bases_prefix, 0) != 0) {
+        (*merging->origins)[Child(path, key)] =
+            Where(source, entry.second) + ", merged at " + LineAndColumn(merge_key);
+      }
     }
   }
   node.Remove("<<");
@@ -107,8 +123,10 @@ void Resolve(yaml::Node node, const std::string& path, int depth, Merging* mergi
 }  // namespace
 
 void ResolveMergeKeys(yaml::Node root, const std::string& source,
-                      std::map<std::string, std::string>* origins) {
-  Merging merging{source, origins};
+                      std::map<std::string, std::string>* origins,
+                      const std::string& bases_prefix) {
+  FORMATION_DEMAND(!bases_prefix.empty());
+  Merging merging{source, origins, bases_prefix, 0, {}};
   Resolve(root, "", 0, &merging);
 }
 

@@ -16,7 +16,12 @@ namespace formation {
 /// ("scene.yaml:2:24, merged at 5:5"), as YamlReader takes them. Throws InputError naming
 /// `source` and the line for a merge key whose value is not a mapping or a list of mappings,
 /// and for merges that would expand beyond a sane size (a "billion laughs" document).
+/// Under top-level keys that start with `bases_prefix` (non-empty; "x-" in a scene, as in
+/// Docker Compose files), which hold the bases and which the caller drops, no origins are
+/// recorded: a chain of N bases each merging the one before would otherwise record N²/2.
+/// Time and memory grow with the merged document's size.
 void ResolveMergeKeys(yaml::Node root, const std::string& source,
-                      std::map<std::string, std::string>* origins);
+                      std::map<std::string, std::string>* origins,
+                      const std::string& bases_prefix);
 
 }  // namespace formation

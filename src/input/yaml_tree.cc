@@ -117,8 +117,14 @@ void Node::Remove(const std::string& key) {
   entries = std::move(kept);
 }
 
+void Node::Append(Node key, Node value) {
+  if (!data_ || data_->type != Type::kMap) return;
+  data_->entries.push_back({std::move(key), std::move(value)});
+}
+
 Node Node::Clone() const {
   if (!data_) return Node();
+  if (data_->type != Type::kMap && data_->type != Type::kSequence) return *this;
   auto data = std::make_shared<Data>(*data_);
   for (Entry& entry : data->entries) {
     entry.first = entry.first.Clone();

@@ -64,13 +64,18 @@ class Node {
   void Set(const std::string& key, Node value);
   /// Sets item `index` (< size()) of this list.
   void SetItem(size_t index, Node value);
+  /// Appends the entry (key, value) to this mapping, whose keys the caller knows lack `key`.
+  void Append(Node key, Node value);
   /// Removes every entry of this mapping whose key is `key`.
   void Remove(const std::string& key);
-  /// A deep copy that shares nothing with this node.
+  /// A copy whose mappings and lists are its own, so that setting a key in it changes nothing
+  /// else. Scalars, which nothing changes in place, are shared.
   Node Clone() const;
 
   /// True when both are the same node (an alias and its anchor).
   bool Is(const Node& other) const { return data_ == other.data_; }
+  /// What Is() compares, for sets of nodes seen.
+  const void* identity() const { return data_.get(); }
 
  private:
   struct Data;

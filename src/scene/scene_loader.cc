@@ -894,6 +894,9 @@ const std::vector<std::string>& SceneTopLevelKeys() {
 
 namespace {
 
+// Top-level keys starting with this hold what merge keys refer to (below).
+const std::string kBasesPrefix = "x-";
+
 // The document with its merge keys resolved; `origins` gets where merged values are written.
 yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_name,
                         std::map<std::string, std::string>* origins) {
@@ -905,13 +908,15 @@ yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_
   limits.max_nodes = static_cast<long>(kMaxFollowers) * 80;
   yaml::Node root = LoadYaml(yaml_text, source_name, &limits);
   // Merging walks every node; a document without "<<" has nothing to merge.
-  if (yaml_text.find("<<") != std::string::npos) ResolveMergeKeys(root, source_name, origins);
+  if (yaml_text.find("<<") != std::string::npos) {
+    ResolveMergeKeys(root, source_name, origins, kBasesPrefix);
+  }
   // Top-level keys starting with "x-" hold what merge keys refer to (x-follower: &follower
   // {...}), as in Docker Compose files; they are not scene keys.
   if (root.IsMap()) {
     std::vector<std::string> extensions;
     for (const auto& entry : root) {
-      if (entry.first.IsScalar() && entry.first.Scalar().rfind("x-", 0) == 0) {
+      if (entry.first.IsScalar() && entry.first.Scalar().rfind(kBasesPrefix, 0) == 0) {
         extensions.push_back(entry.first.Scalar());
       }
     }

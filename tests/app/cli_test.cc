@@ -959,6 +959,49 @@ TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
   }
 }
 
+// 2000 bases, each merging the one before (74 KB): the merged document holds 2 million
+// entries. Merging costs what it makes: it validates within 300 MB of address space (it took
+// 823 MB, and 12 s, when each merge looked its keys up one by one and resolved every alias
+// again).
+TEST(Cli, AChainOfMergeKeysCostsItsOutputNotItsCube) {
+  const fs::path dir = testing::FreshTempDirectory("cli_merge_chain");
+  fs::create_directories(dir);
+  std::ofstream yaml(dir / "chain.yaml");
+  yaml << "name: merge-chain\nx-m0: &m0 {distance: -1}\n";
+  for (int i = 1; i < 2000; ++i) {
+    yaml << "x-m" << i << ": &m" << i << " {<<: *m" << i - 1 << ", k" << i << ": 1}\n";
+  }
+  yaml << "time: {duration: 1.0, dt: 0.01, log_every: 0.01}\n"
+          "leader: {name: l, start: {x: 0, y: 0}, path: {x: t, y: '0'}}\n"
+          "followers:\n  - {name: f, distance: 1, angle: 0, start: {x: -1, y: 0}}\n"
+          "x-last: {<<: *m1999}\n";  // the whole chain merged once more
+  yaml.close();
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string limit = "";  // AddressSanitizer reserves terabytes of address space
+#else
+  const std::string limit = "ulimit -v 300000;";
+#endif
+  const CliResult valid = testing::RunFormation("validate " + (dir / "chain.yaml").string(), limit);
+  EXPECT_EQ(valid.exit_code, 0) << valid.output.substr(0, 2000);
+  // A chain whose keys a follower takes: angle comes down 1999 merges from the first base, and
+  // each base's own distance wins over the one it merges.
+  std::ofstream follower(dir / "follower.yaml");
+  follower << "name: merge-chain\nx-m0: &m0 {angle: 0.25, distance: 1}\n";
+  for (int i = 1; i < 2000; ++i) {
+    follower << "x-m" << i << ": &m" << i << " {<<: *m" << i - 1 << ", distance: " << i << "}\n";
+  }
+  follower << "time: {duration: 0.02, dt: 0.01, log_every: 0.01}\n"
+              "leader: {name: l, start: {x: 0, y: 0}, path: {x: t, y: '0'}}\n"
+              "followers:\n  - {<<: *m1999, name: f, start: {x: -1, y: 0}}\n";
+  follower.close();
+  const CliResult run = testing::RunFormation(
+      "run " + (dir / "follower.yaml").string() + " -q --out " + (dir / "run").string(), limit);
+  ASSERT_EQ(run.exit_code, 0) << run.output.substr(0, 2000);
+  const std::string resolved = ReadFile(dir / "run" / "scene.yaml");
+  EXPECT_NE(resolved.find("distance: 1999"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("angle: 0.25"), std::string::npos) << resolved;
+}
+
 TEST(Cli, TheResultLineSaysWhichRobotsDidNotSettleBesideOk) {
   const fs::path out = testing::FreshTempDirectory("cli_chain8");
   const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
