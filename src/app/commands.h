@@ -95,8 +95,10 @@ int RenderCommand(const RenderCommandOptions& options);
 struct IdentifyCommandOptions {
   std::string model;                ///< a model file (YAML or URDF)
   std::string backend = "bullet";
-  double lambda_v = 0.0;            ///< the lags to drive it with; 0 = a ladder of lags
+  double lambda_v = 0.0;            ///< the lags to drive it with, when given
   double lambda_theta = 0.0;
+  bool lambda_v_given = false;      ///< neither given: a ladder of lags
+  bool lambda_theta_given = false;
   std::string out_dir;              ///< "" = runs/identify_<model file stem>
   bool force = false;
   bool quiet = false;

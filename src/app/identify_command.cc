@@ -136,11 +136,15 @@ int IdentifyCommand(const IdentifyCommandOptions& options) {
   IdentifyRequest request;
   request.model = fs::absolute(options.model).lexically_normal().string();
   request.backend = options.backend;
-  request.lambda_v = options.lambda_v;
-  request.lambda_theta = options.lambda_theta;
-  if ((options.lambda_v > 0) != (options.lambda_theta > 0)) {
+  if (options.lambda_v_given) CheckIdentifyLag("--lambda-v", options.lambda_v, request.dt);
+  if (options.lambda_theta_given) {
+    CheckIdentifyLag("--lambda-theta", options.lambda_theta, request.dt);
+  }
+  if (options.lambda_v_given != options.lambda_theta_given) {
     throw InputError("--lambda-v and --lambda-theta go together (or neither: a ladder of lags)");
   }
+  request.lambda_v = options.lambda_v_given ? options.lambda_v : 0.0;
+  request.lambda_theta = options.lambda_theta_given ? options.lambda_theta : 0.0;
   const std::string out =
       options.out_dir.empty() ? "runs/identify_" + fs::path(options.model).stem().string()
                               : options.out_dir;

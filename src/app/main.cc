@@ -336,10 +336,8 @@ int main(int argc, char** argv) {
   identify_app
       ->add_option("--lambda-v", identify.lambda_v,
                    "Drive it with this speed lag [1/s] (the ideal backend: the robot's own); "
-                   "without it, lags climb from 1/s until the robot no longer follows")
-      ->check(CLI::PositiveNumber);
-  identify_app->add_option("--lambda-theta", identify.lambda_theta, "The heading lag, likewise")
-      ->check(CLI::PositiveNumber);
+                   "without it, lags climb from 1/s until the robot no longer follows");
+  identify_app->add_option("--lambda-theta", identify.lambda_theta, "The heading lag, likewise");
   identify_app->add_option("--out", identify.out_dir,
                            "Output directory (default: runs/identify_<model file stem>)");
   identify_app->add_flag("--force", identify.force, "Replace an identification already in --out");
@@ -392,6 +390,9 @@ int main(int argc, char** argv) {
   report.stop_requested = &g_stop_requested;
   sweep.stop_requested = &g_stop_requested;
   identify.stop_requested = &g_stop_requested;
+  // A given lag is checked by identify itself, with the bounds of a scene's lags.
+  identify.lambda_v_given = identify_app->count("--lambda-v") > 0;
+  identify.lambda_theta_given = identify_app->count("--lambda-theta") > 0;
   try {
     if (*run_app) return formation::RunCommand(run);
     if (*compare_app) return formation::CompareCommand(compare);

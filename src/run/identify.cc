@@ -74,10 +74,13 @@ double FitError(const StepResponse& response, double lambda) {
   return sum;
 }
 
+// The lags FitLag searches: log10 of the slowest and fastest [1/s].
+constexpr double kSlowestFitLog = -2.0, kFastestFitLog = 3.5;
+
 // The λ of least squared departure: a logarithmic scan, then golden sections around the best.
 double FitLag(const StepResponse& response) {
   double best = 1.0, best_departure = 1e300;
-  for (double log_lambda = -2.0; log_lambda <= 3.5; log_lambda += 0.05) {
+  for (double log_lambda = kSlowestFitLog; log_lambda <= kFastestFitLog; log_lambda += 0.05) {
     const double departure = FitError(response, std::pow(10.0, log_lambda));
     if (departure < best_departure) best_departure = departure, best = log_lambda;
   }
@@ -123,6 +126,12 @@ class Identifier {
       }
       response.t.push_back(static_cast<double>(k + 1) * request_.dt);
       response.body.push_back(heading ? plant.states().theta[0] : plant.states().v[0]);
+      if (!std::isfinite(response.body.back())) {
+        throw InputError(request_.model + ": under " + backend_.name + " the robot's " +
+                         (heading ? "heading" : "speed") + " went non-finite at t = " +
+                         N(response.t.back()) + " s in a step of " + N(size) + " at lag " +
+                         N(lambda) + "/s; nothing was fitted");
+      }
     }
     response.lambda_fit = FitLag(response);
     response.rms_fit = Departure(response, response.lambda_fit);
@@ -165,8 +174,56 @@ double Settling(double lambda, double low, double high) {
 
 }  // namespace
 
+void CheckIdentifyLag(const std::string& what, double lambda, double dt) {
+  if (!(lambda > 0.0 && lambda <= 1e6)) {
+    throw InputError(what + " = " + N(lambda) +
+                     ": a lag is a number in (0, 1e6] 1/s, as robot.lambda_v and "
+                     "robot.lambda_theta are in a scene");
+  }
+  const double fastest = std::min(1.0 / (kSamplesPerTimeConstant * dt),
+                                  std::pow(10.0, kFastestFitLog));
+  if (lambda > fastest) {
+    throw InputError(what + " = " + N(lambda) + "/s: faster than identify resolves at its " +
+                     "control period of " + N(dt * 1000) + " ms (a time constant of at least " +
+                     N(kSamplesPerTimeConstant) + " steps): at most " + N(fastest) + "/s");
+  }
+}
+
+namespace {
+
+// Refuses to fit a response the body did not show: a step it did not move in, or one whose
+// closest first-order lag is at an end of the lags searched.
+void CheckFittable(const std::string& model, const std::string& backend,
+                   const StepResponse& response) {
+  double reached = 0.0;
+  for (const double value : response.body) reached = std::max(reached, std::abs(value));
+  const char* kind = response.heading ? "heading" : "speed";
+  const char* unit = response.heading ? " rad" : " m/s";
+  if (reached < 0.05 * std::abs(response.size)) {
+    throw InputError(model + ": under " + backend + " the robot did not move: a " + kind +
+                     " step of " + N(response.size) + unit + " reached at most " + N(reached) +
+                     unit + " in " + N(response.t.empty() ? 0.0 : response.t.back()) +
+                     " s (are its wheels' torque and speed limits, and its mass, what you "
+                     "meant?); nothing was fitted");
+  }
+  const double log_fit = std::log10(response.lambda_fit);
+  if (log_fit < kSlowestFitLog + 0.01 || log_fit > kFastestFitLog - 0.01) {
+    throw InputError(model + ": under " + backend + " the " + kind + " step of " +
+                     N(response.size) + unit + " is no first-order lag between " +
+                     N(std::pow(10.0, kSlowestFitLog)) + " and " +
+                     N(std::pow(10.0, kFastestFitLog)) + "/s (the closest is at the end of "
+                     "that range); nothing was fitted");
+  }
+}
+
+}  // namespace
+
 Identification IdentifyRobot(const IdentifyRequest& request,
                              const std::function<void(const std::string&)>& progress) {
+  if (request.lambda_v != 0.0) CheckIdentifyLag("lambda_v", request.lambda_v, request.dt);
+  if (request.lambda_theta != 0.0) {
+    CheckIdentifyLag("lambda_theta", request.lambda_theta, request.dt);
+  }
   const Backend& backend = FindBackend(request.backend, "--backend");
   const SharedRobotModel model = CachedRobotModel(request.model, request.model_settings);
   Identification out;
@@ -191,6 +248,7 @@ Identification IdentifyRobot(const IdentifyRequest& request,
                .emplace(std::pair{heading, lambda},
                         identifier.Respond(heading, size, lambda, request.step_seconds))
                .first;
+      CheckFittable(request.model, backend.name, it->second);
     }
     return it->second;
   };

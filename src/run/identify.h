@@ -69,8 +69,17 @@ struct Identification {
   std::vector<StepResponse> steps;    ///< speed, then heading steps of each size
 };
 
+/// Refuses (InputError naming `what`, e.g. "--lambda-v") a lag to drive a robot with that is
+/// not a number in (0, 1e6] 1/s, as a scene's lags are, or that is faster than a control
+/// period of `dt` resolves (a time constant shorter than kSamplesPerTimeConstant steps).
+void CheckIdentifyLag(const std::string& what, double lambda, double dt);
+/// The fewest control steps in a time constant whose lag identify fits.
+constexpr double kSamplesPerTimeConstant = 5.0;
+
 /// Drives the robot and fits. `progress` (may be null) gets each response's name as it starts.
-/// Throws InputError for a model that does not load or an unknown backend.
+/// Throws InputError for a model that does not load or an unknown backend, for given lags
+/// CheckIdentifyLag refuses, and for a body that did not move or whose response is no
+/// first-order lag within the lags searched: nothing is fitted that the body did not show.
 Identification IdentifyRobot(const IdentifyRequest& request,
                              const std::function<void(const std::string&)>& progress = nullptr);
 

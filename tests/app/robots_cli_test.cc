@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "test_util.h"
 
@@ -109,6 +110,53 @@ TEST(RobotsCli, IdentifyWritesTheFitAndABlockForAScene) {
   const auto half = RunFormation("identify " + kSource + "/models/diffbot.yaml --lambda-v 6 -q");
   EXPECT_EQ(half.exit_code, 1);
   EXPECT_NE(half.output.find("--lambda-v and --lambda-theta go together"), std::string::npos);
+}
+
+// Lags identify cannot drive a robot with, and a robot that cannot move, are refused (exit 1)
+// saying why: nothing is fitted that the body did not show, nothing reaches the figure that
+// it cannot draw, and no directory is written.
+TEST(RobotsCli, IdentifyRefusesWhatItCannotFit) {
+  const fs::path out = testing::FreshTempDirectory("robots_cli_identify_refused");
+  const std::string diffbot = "identify " + kSource + "/models/diffbot.yaml --backend ideal -q";
+  struct Case {
+    std::string options, says;
+  };
+  const std::vector<Case> cases = {
+      {"--lambda-v 1e9 --lambda-theta 1e9",
+       "--lambda-v = 1e+09: a lag is a number in (0, 1e6] 1/s"},
+      {"--lambda-v 1e4 --lambda-theta 1e4",
+       "--lambda-v = 1e+04/s: faster than identify resolves at its control period of 1 ms"},
+      {"--lambda-v nan", "--lambda-v = nan: a lag is a number in (0, 1e6] 1/s"},
+      {"--lambda-v -1 --lambda-theta 3", "--lambda-v = -1: a lag is a number in (0, 1e6] 1/s"},
+      {"--lambda-v 6 --lambda-theta 0", "--lambda-theta = 0: a lag is a number in (0, 1e6] 1/s"},
+  };
+  for (const Case& each : cases) {
+    const auto result = RunFormation(diffbot + " " + each.options + " --out " + out.string());
+    EXPECT_EQ(result.exit_code, 1) << each.options << "\n" << result.output;
+    EXPECT_NE(result.output.find(each.says), std::string::npos) << result.output;
+    EXPECT_LT(result.output.size(), 400u) << result.output;  // no 310-digit number
+    EXPECT_FALSE(fs::exists(out)) << each.options;
+  }
+  // A TurtleBot3 Burger whose wheels have no torque does not move: no fitted lag, no block.
+  const fs::path dir = testing::FreshTempDirectory("robots_cli_identify_stuck");
+  fs::create_directories(dir);
+  const fs::path burger = fs::path(kSource) / "models" / "turtlebot3_burger";
+  fs::copy(burger, dir / "turtlebot3_burger", fs::copy_options::recursive);
+  const fs::path urdf = dir / "turtlebot3_burger" / "turtlebot3_burger.urdf";
+  std::string text = ReadFile(urdf);
+  for (size_t at = text.find("effort=\"1.5\""); at != std::string::npos;
+       at = text.find("effort=\"1.5\"", at)) {
+    text.replace(at, 12, "effort=\"1e-9\"");
+  }
+  std::ofstream(urdf, std::ios::trunc) << text;
+  const auto stuck = RunFormation("identify " + urdf.string() + " --backend bullet -q --out " +
+                                  (dir / "out").string());
+  EXPECT_EQ(stuck.exit_code, 1) << stuck.output;
+  EXPECT_NE(stuck.output.find("under bullet the robot did not move: a speed step of"),
+            std::string::npos)
+      << stuck.output;
+  EXPECT_EQ(stuck.output.find("For a scene"), std::string::npos) << stuck.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "identify.json"));
 }
 
 // Mixed formations converge on both engines, and the TurtleBot3 square holds its formation:
