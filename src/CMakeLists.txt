@@ -43,7 +43,7 @@ formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
 add_library(formation_model model/mesh.cc model/robot_model.cc model/model_cache.cc
-            model/urdf_model.cc)
+            model/urdf_model.cc model/urdf_checks.cc)
 # URDF robots: Debian's liburdfdom (urdf_parser), and TinyXML for the <gazebo> tags it skips.
 find_package(urdfdom REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)

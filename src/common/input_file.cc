@@ -13,6 +13,9 @@ namespace formation {
 void CheckInputFile(const std::string& path, const char* what) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error && error != std::errc::no_such_file_or_directory) {
+    throw InputError(path + ": cannot open the " + what + ": " + error.message());
+  }
   if (error || !std::filesystem::exists(status)) {
     throw InputError(path + ": cannot open the " + what + ": no such file");
   }

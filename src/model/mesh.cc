@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -171,8 +172,29 @@ Mesh SphereMesh(float radius, int bands) {
   return mesh;
 }
 
+// tinyobjloader reads a coordinate it cannot parse ("nan", "inf") as 0: each vertex line's
+// numbers are checked here first.
+static void CheckObjVertices(const std::string& path, const std::string& text) {
+  std::istringstream lines(text);
+  long number = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++number;
+    if (line.rfind("v ", 0) != 0 && line.rfind("v\t", 0) != 0) continue;
+    std::istringstream fields(line.substr(2));
+    for (std::string field; fields >> field;) {
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(value) || std::abs(value) > kMaxCoordinate) {
+        throw InputError(path + ":" + std::to_string(number) + ": vertex coordinate " +
+                         Quoted(field) + " is not a finite number within ±100 m");
+      }
+    }
+  }
+}
+
 Mesh LoadObjMesh(const std::string& path) {
   const std::string text = ReadInputFile(path, "mesh file", kMaxMeshBytes);
+  CheckObjVertices(path, text);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;

@@ -14,12 +14,14 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "common/error.h"
 #include "common/input_file.h"
 #include "common/number_format.h"
 #include "input/yaml_reader.h"
+#include "model/urdf_checks.h"
 
 namespace formation {
 namespace {
@@ -36,6 +38,8 @@ constexpr double kLengthTolerance = 1e-3;  // [m]
 constexpr double kTouchTolerance = 5e-3;  // [m]
 // The robot part sizes a model file allows (robot_model.cc), here for the combined values.
 constexpr double kMaxSize = 10.0;
+// A mesh vertex beyond this is a unit error, as mesh.cc holds the file's own vertices.
+constexpr float kMaxMeshCoordinate = 100.0f;  // [m]
 // What URDF does not carry, when neither a <gazebo> tag nor the sidecar gives it.
 constexpr double kDefaultFriction = 0.9;      // dry rubber on a hard floor (models/README.md)
 constexpr double kDefaultHeadingGain = 20.0;  // [1/s], as the shipped diffbot
@@ -148,6 +152,14 @@ class UrdfReader {
 
   urdf::ModelInterfaceSharedPtr Parse() {
     const std::string text = ReadInputFile(path_, "URDF file", kMaxUrdfBytes);
+    // Before TinyXML sees the text (it reads past the end of one that ends inside a UTF-8
+    // sequence) and before liburdfdom drops what it cannot read.
+    CheckUrdfText(path_, text);
+    {
+      TiXmlDocument document;
+      document.Parse(text.c_str());
+      CheckUrdfNumbers(path_, document);
+    }
     xml_ = text;
     static std::mutex mutex;  // console_bridge's handler is one per process
     const std::lock_guard<std::mutex> lock(mutex);
@@ -173,6 +185,16 @@ class UrdfReader {
          link = link->NextSiblingElement("link")) {
       if (const char* name = link->Attribute("name")) {
         link_order_.emplace(name, static_cast<int>(link_order_.size()));
+      }
+    }
+    // liburdfdom reads a missing <limit effort> as 0, as it reads effort="0".
+    for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
+         joint = joint->NextSiblingElement("joint")) {
+      const char* name = joint->Attribute("name");
+      const TiXmlElement* limit = joint->FirstChildElement("limit");
+      if (!name || !limit) continue;
+      for (const char* attribute : {"effort", "velocity"}) {
+        if (limit->Attribute(attribute)) limit_attributes_.insert({name, attribute});
       }
     }
     for (const TiXmlElement* gazebo = robot->FirstChildElement("gazebo"); gazebo;
@@ -220,8 +242,11 @@ class UrdfReader {
     read("tracker", "heading_gain", &sidecar.heading_gain, non_negative, ">= 0");
     read("tracker", "speed_gain", &sidecar.speed_gain, non_negative, ">= 0");
     read("wheels", "friction", &sidecar.friction, positive, "> 0");
-    read("wheels", "max_torque", &sidecar.max_torque, positive, "> 0");
-    read("wheels", "max_speed", &sidecar.max_speed, positive, "> 0");
+    // The bounds of a URDF's <limit effort> and <limit velocity> (urdf_checks.cc).
+    read("wheels", "max_torque", &sidecar.max_torque,
+         [](double v) { return v > 0.0 && v <= 1e4; }, "in (0, 1e4] N m");
+    read("wheels", "max_speed", &sidecar.max_speed,
+         [](double v) { return v > 0.0 && v <= 1e4; }, "in (0, 1e4] rad/s");
     read("casters", "clearance", &sidecar.clearance, non_negative, ">= 0");
     return sidecar;
   }
@@ -370,6 +395,13 @@ class UrdfReader {
         const Eigen::Vector3d scale = ToEigen(mesh.scale);
         for (size_t i = 0; i < shape.mesh.positions.size(); ++i) {
           shape.mesh.positions[i] *= static_cast<float>(scale[static_cast<Eigen::Index>(i % 3)]);
+          // The mesh's own bound, on what the robot is made of: after the scale.
+          if (!(std::abs(shape.mesh.positions[i]) <= kMaxMeshCoordinate)) {
+            Fail(owner + ": mesh " + Quote(mesh.filename) + " scaled by (" +
+                 FormatNumber(scale.x()) + ", " + FormatNumber(scale.y()) + ", " +
+                 FormatNumber(scale.z()) + "): vertex " + std::to_string(i / 3 + 1) +
+                 " reaches " + FormatNumber(shape.mesh.positions[i]) + " m (limit ±100 m)");
+          }
         }
         break;
       }
@@ -387,6 +419,10 @@ class UrdfReader {
       const std::string rest = uri.substr(package_prefix.size());
       const size_t slash = rest.find('/');
       const std::string package = rest.substr(0, slash);
+      if (package.empty()) {
+        Fail(owner + ": mesh " + Quote(uri) + ": package:// names no package (package://NAME/" +
+             "PATH); for an absolute path write file:///PATH");
+      }
       const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
       for (fs::path up = folder; !up.empty(); up = up.parent_path()) {
         if (up.filename() == package) tried.push_back(up / inside);
@@ -495,6 +531,11 @@ class UrdfReader {
       for (const PlacedLink* wheel : {&left, &right}) {
         const urdf::JointSharedPtr& joint = joints_.at(wheel->joint);
         const double given = joint->limits ? (*joint->limits).*field : 0.0;
+        if (joint->limits && given == 0.0 && !fallback && HasLimitAttribute(joint->name, what)) {
+          Fail("joint " + Quote(joint->name) + ": <limit " + what + "=\"0\">: a wheel's " +
+               what + " limit must be > 0 (or give wheels." + key + " in " +
+               UrdfSidecarPath(path_) + " or under the scene's model:)");
+        }
         if (given > 0.0 && (value == 0.0 || given < value)) {
           value = given;
           from = "joint " + Quote(joint->name) + " <limit " + what + ">";
@@ -661,9 +702,11 @@ class UrdfReader {
       model->chassis_com[static_cast<size_t>(k)] = total.centre[k];
       model->chassis_inertia[static_cast<size_t>(k)] = total.tensor(k, k);
       if (!(total.tensor(k, k) > 0.0 && total.tensor(k, k) <= kMaxSize)) {
-        Fail("link " + Quote(links_[0].link->name) + " (the chassis): zero or missing inertia: " +
+        Fail("link " + Quote(links_[0].link->name) + " (the chassis, with every link fixed to " +
+             "it): " + (total.tensor(k, k) > 0.0 ? "its " : "zero or missing inertia: ") +
              "xyz"[k] + std::string(" moment ") + FormatNumber(total.tensor(k, k)) +
-             " kg m² (0 < moment <= 10 kg m²)");
+             " kg m² is " + (total.tensor(k, k) > 0.0 ? "above 10 kg m²" : "not > 0") +
+             " (0 < moment <= 10 kg m²)");
       }
     }
     const double products = std::max({std::abs(total.tensor(0, 1)), std::abs(total.tensor(0, 2)),
@@ -737,6 +780,11 @@ class UrdfReader {
   const ModelSettings settings_;
   std::string xml_;
   std::map<std::string, double> gazebo_mu_;
+  std::set<std::pair<std::string, std::string>> limit_attributes_;  // (joint, attribute) given
+
+  bool HasLimitAttribute(const std::string& joint, const std::string& attribute) const {
+    return limit_attributes_.count({joint, attribute}) > 0;
+  }
   std::map<std::string, int> link_order_;  // <link> elements in the file's order
   std::vector<PlacedLink> links_;  // the root first
   std::map<std::string, urdf::JointSharedPtr> joints_;
