@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "model/mesh.h"
 #include "model/model_cache.h"
 #include "run/run_scene.h"
 #include "scene/scene_loader.h"
@@ -245,6 +246,127 @@ TEST(UrdfModel, EveryUnusableUrdfIsNamedWithItsPartAndWhy) {
               {"not_xml.urdf", "not a URDF liburdfdom can read"});
   ExpectLoadError(WriteUrdf("bad_sidecar", good, "tracker: {heading_gain: -1, speed_gain: 3}\n"),
               {"bad_sidecar.formation.yaml:1", "tracker.heading_gain", ">= 0"});
+}
+
+// What a hostile probe found passing silently or refused with the wrong reason: each is now
+// refused naming the link or joint, the element and the value.
+TEST(UrdfModel, NonFiniteOrMeaninglessNumbersAreRefusedNamingWhere) {
+  const std::string good = DiffbotUrdf();
+  const std::string chassis_mass = R"(<mass value="8"/>)";
+  const std::string wheel_cylinder = R"(<cylinder radius="0.1" length="0.04"/>)";
+  const std::string left_axis = R"(<origin xyz="0 0.15 0"/><axis xyz="0 1 0"/>)";
+  const std::string chassis_mesh = R"(<collision><geometry><mesh filename="file://)";
+  struct Case {
+    std::string name, from, to;
+    std::vector<std::string> says;
+  };
+  const std::vector<Case> cases = {
+      {"mass_nan", chassis_mass, R"(<mass value="nan"/>)",
+       {"link 'chassis'", "<mass value=\"nan\">", "not a finite number"}},
+      {"mass_word", chassis_mass, R"(<mass value="heavy"/>)",
+       {"link 'chassis'", "<mass value=\"heavy\">", "expected a number"}},
+      {"mass_huge", chassis_mass, R"(<mass value="1e300"/>)",
+       {"link 'chassis'", "1e+300: must be in [0, 10000] kg"}},
+      {"inertia_nan", R"(iyy="0.08")", R"(iyy="nan")",
+       {"link 'chassis'", "<inertia iyy=\"nan\">", "not a finite number"}},
+      {"origin_nan", R"(<origin xyz="0 0 -0.03"/>)", R"(<origin xyz="0 nan -0.03"/>)",
+       {"link 'chassis' <inertial>", "<origin xyz=\"0 nan -0.03\">"}},
+      {"scale_nan", chassis_mesh, R"(<collision><geometry><mesh scale="nan 1 1" filename="file://)",
+       {"link 'chassis' <collision>", "<mesh scale=\"nan 1 1\">", "not a finite number"}},
+      {"scale_zero", chassis_mesh, R"(<collision><geometry><mesh scale="0 0 0" filename="file://)",
+       {"<mesh scale=\"0 0 0\">", "0: must be in (0, 100]"}},
+      {"scale_huge", chassis_mesh,
+       R"(<collision><geometry><mesh scale="1e10 1 1" filename="file://)",
+       {"<mesh scale=\"1e10 1 1\">", "1e+10: must be in (0, 100]"}},
+      {"radius_negative", wheel_cylinder, R"(<cylinder radius="-0.1" length="0.04"/>)",
+       {"link 'left_wheel' <collision>", "<cylinder radius=\"-0.1\">", "must be in (0, 100] m"}},
+      {"radius_zero", wheel_cylinder, R"(<cylinder radius="0" length="0.04"/>)",
+       {"link 'left_wheel' <collision>", "<cylinder radius=\"0\">", "must be in (0, 100] m"}},
+      {"radius_nan", wheel_cylinder, R"(<cylinder radius="nan" length="0.04"/>)",
+       {"link 'left_wheel' <collision>", "<cylinder radius=\"nan\">", "not a finite number"}},
+      {"axis_zero", left_axis, R"(<origin xyz="0 0.15 0"/><axis xyz="0 0 0"/>)",
+       {"joint 'left_wheel_joint'", "<axis xyz=\"0 0 0\">", "a zero axis has no direction"}},
+      {"effort_zero", R"(<limit effort="8" velocity="35"/>)", R"(<limit effort="0" velocity="35"/>)",
+       {"joint 'left_wheel_joint'", "<limit effort=\"0\">", "must be > 0"}},
+      {"effort_huge", R"(<limit effort="8" velocity="35"/>)",
+       R"(<limit effort="1e300" velocity="1e300"/>)",
+       {"joint 'left_wheel_joint'", "<limit effort=\"1e300\">", "must be in [0, 10000] N m"}},
+      {"wheel_inertia_huge", R"(iyy="0.0025000000000000005")", R"(iyy="1e300")",
+       {"link 'left_wheel'", "<inertia iyy=\"1e300\">", "must be in [0, 1000] kg m²"}},
+      {"chassis_moment", R"(izz="0.08")", R"(izz="100")",
+       {"link 'chassis'", "its z moment 100", "above 10 kg m²"}},
+      {"control_name", R"(<robot name="diffbot_urdf">)", "<robot name=\"diff\x1b[31mbot\">",
+       {"<robot name=...>", "control character (byte 27)"}},
+      {"no_package", "file://" + kModels + "diffbot_chassis.obj", "package:///etc/passwd",
+       {"link 'chassis'", "package:// names no package"}},
+  };
+  for (const Case& each : cases) {
+    SCOPED_TRACE(each.name);
+    ExpectLoadError(WriteUrdf(each.name, Replace(good, each.from, each.to)), each.says);
+  }
+  // A mesh within ±100 m whose scale takes it beyond.
+  const fs::path far = fs::path(::testing::TempDir()) / "urdf_far_mesh.obj";
+  std::ofstream(far) << "v 0 0 0\nv 60 0 0\nv 0 0.1 0\nf 1 2 3\n";
+  ExpectLoadError(WriteUrdf("scale_reach", Replace(Replace(good, chassis_mesh,
+                                                           R"(<collision><geometry><mesh scale="2 1 1" filename="file://)"),
+                                                   kModels + "diffbot_chassis.obj", far.string())),
+                  {"link 'chassis'", "scaled by (2, 1, 1)", "reaches 120 m (limit ±100 m)"});
+  // The sidecar's limits have the bounds of the URDF's.
+  const std::string no_limits =
+      Replace(Replace(good, R"(<limit effort="8" velocity="35"/>)", ""),
+              R"(<limit effort="8" velocity="35"/>)", "");
+  ExpectLoadError(WriteUrdf("sidecar_torque", no_limits,
+                            "tracker: {heading_gain: 20, speed_gain: 3}\n"
+                            "wheels: {max_torque: 1e300, max_speed: 35}\n"),
+                  {"sidecar_torque.formation.yaml", "max_torque", "in (0, 1e4] N m"});
+}
+
+// TinyXML 2.6.2, which liburdfdom parses with, reads past the end of a text that ends inside a
+// UTF-8 sequence (found by tools/fuzz.sh's urdf_fuzz and valgrind): such text never reaches it.
+TEST(UrdfModel, TextThatIsNotUtf8OrHoldsNulIsRefusedWithItsOffset) {
+  const std::string good = DiffbotUrdf();
+  ExpectLoadError(WriteUrdf("cut_sequence", good + "\xd0"),
+                  {"cut_sequence.urdf", "byte " + std::to_string(good.size()),
+                   "not well-formed UTF-8"});
+  ExpectLoadError(WriteUrdf("overlong", Replace(good, "diffbot_urdf", "diff\xc0\xaf" "bot")),
+                  {"overlong.urdf", "not well-formed UTF-8"});
+  ExpectLoadError(WriteUrdf("surrogate", Replace(good, "diffbot_urdf", "diff\xed\xa0\x80" "bot")),
+                  {"surrogate.urdf", "not well-formed UTF-8"});
+  ExpectLoadError(WriteUrdf("nul", Replace(good, "diffbot_urdf", std::string("diff\0bot", 7))),
+                  {"nul.urdf", "is a NUL"});
+  // Well-formed multi-byte text is a URDF like any other.
+  EXPECT_NO_THROW(LoadRobotModel(WriteUrdf("utf8", Replace(good, "diffbot_urdf", "diffbot_ü_漢"))));
+}
+
+// tinyobjloader reads "nan" and "inf" as 0 (1e30 it keeps, and the bound refuses it); a
+// symlink loop is no missing file.
+TEST(UrdfModel, MeshVerticesThatAreNoNumbersAndLoopingLinksAreNamed) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "mesh_probe";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const std::string value : {"nan", "inf", "-inf", "1e30", "0x"}) {
+    const fs::path obj = dir / ("v_" + value + ".obj");
+    std::ofstream(obj) << "# a triangle\nv 0 0 0\nv " << value << " 0 0\nv 0 1 0\nf 1 2 3\n";
+    try {
+      LoadMesh(obj.string());
+      ADD_FAILURE() << "no error for " << value;
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(obj.string() + ":3: vertex coordinate \"" + value +
+                                               "\" is not a finite number within ±100 m"),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  fs::create_symlink(dir / "b.obj", dir / "a.obj");
+  fs::create_symlink(dir / "a.obj", dir / "b.obj");
+  try {
+    LoadMesh((dir / "a.obj").string());
+    ADD_FAILURE() << "no error for a symlink loop";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("Too many levels of symbolic links"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(UrdfModel, TheSidecarGivesWhatUrdfDoesNotCarry) {
