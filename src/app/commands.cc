@@ -12,11 +12,12 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <set>
 
 #include "common/error.h"
-#include "common/test_hold.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/test_hold.h"
 #include "formation/formation_controller.h"
 #include "formation/laws.h"
 #include "formation_version.h"
@@ -638,6 +639,25 @@ int ValidateCommand(const SceneOptions& options) {
     std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
                 options.scene_path.c_str(), model->name.c_str());
     for (const std::string& fact : ModelFacts(*model)) std::printf("  %s\n", fact.c_str());
+    // What a run would refuse, validate refuses: the robot as each physics backend takes it.
+    int refused = 0, engines = 0;
+    for (const auto& [backend, why] : ModelRefusals(options.scene_path, {})) {
+      ++engines;
+      if (why.empty()) {
+        std::printf("  %s backend: takes it\n", backend.c_str());
+      } else {
+        ++refused;
+        std::fprintf(stderr, "warning: --backend %s would refuse it: %s\n", backend.c_str(),
+                     why.c_str());
+      }
+    }
+    if (engines > 0 && refused == engines) {
+      std::fprintf(stderr,
+                   "formation: error: %s: no physics backend can run this robot (above); a "
+                   "run on it would be refused\n",
+                   options.scene_path.c_str());
+      return kExitBadInput;
+    }
     return kExitOk;
   }
   const Scene scene = LoadSceneWithOverrides(options);
@@ -681,7 +701,13 @@ int ValidateCommand(const SceneOptions& options) {
   PrintWarnings(scene);
   PrintModels(scene);
   // The physics backend needs more than the ideal one: robot models and room for the bodies.
+  // A model that no physics backend can use is an error; a backend that refuses for another
+  // reason (bodies that would overlap) a warning.
+  std::set<std::string> model_paths;
+  for (const RobotSpec& robot : scene.robots) model_paths.insert(robot.model);
+  int physics = 0, refused_for_a_model = 0;
   for (const Backend& backend : Backends()) {
+    physics += backend.physics_engine ? 1 : 0;
     try {
       backend.check(scene);
       std::printf("  %s backend: ready, %s\n", backend.name.c_str(),
@@ -697,7 +723,21 @@ int ValidateCommand(const SceneOptions& options) {
     } catch (const InputError& error) {
       std::fprintf(stderr, "warning: --backend %s would refuse this scene: %s\n",
                    backend.name.c_str(), error.what());
+      const std::string why = error.what();
+      for (const std::string& path : model_paths) {
+        if (!path.empty() && why.find(path + ":") != std::string::npos) {
+          ++refused_for_a_model;
+          break;
+        }
+      }
     }
+  }
+  if (physics > 0 && refused_for_a_model == physics) {
+    std::fprintf(stderr,
+                 "formation: error: %s: a robot model of the scene cannot be used by any physics "
+                 "backend (above)\n",
+                 scene.source_path.c_str());
+    return kExitBadInput;
   }
   return kExitOk;
 }

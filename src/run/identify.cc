@@ -174,6 +174,24 @@ double Settling(double lambda, double low, double high) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> ModelRefusals(const std::string& model,
+                                                               const ModelSettings& settings) {
+  const Scene scene = OneRobot(model, settings, 0.001, PhysicsConfig{}, 10.0, 10.0);
+  std::vector<std::pair<std::string, std::string>> refusals;
+  for (const Backend& backend : Backends()) {
+    if (!backend.physics_engine) continue;
+    std::string why;
+    try {
+      backend.check(scene);
+      RealisedLagWarnings(scene, backend);
+    } catch (const InputError& error) {
+      why = error.what();
+    }
+    refusals.emplace_back(backend.name, why);
+  }
+  return refusals;
+}
+
 void CheckIdentifyLag(const std::string& what, double lambda, double dt) {
   if (!(lambda > 0.0 && lambda <= 1e6)) {
     throw InputError(what + " = " + N(lambda) +

@@ -69,6 +69,13 @@ struct Identification {
   std::vector<StepResponse> steps;    ///< speed, then heading steps of each size
 };
 
+/// What each physics backend says of a robot on `model` alone, at rest at the origin under
+/// the paper's lags (10/s), as a run's start checks and the scene warnings' step responses
+/// say it: "" where the backend takes it, else why it refuses (a body that goes non-finite,
+/// that flips). `validate` of a URDF alone and of a scene refuse a model no backend takes.
+std::vector<std::pair<std::string, std::string>> ModelRefusals(const std::string& model,
+                                                               const ModelSettings& settings);
+
 /// Refuses (InputError naming `what`, e.g. "--lambda-v") a lag to drive a robot with that is
 /// not a number in (0, 1e6] 1/s, as a scene's lags are, or that is faster than a control
 /// period of `dt` resolves (a time constant shorter than kSamplesPerTimeConstant steps).

@@ -47,6 +47,62 @@ TEST(RobotsCli, ValidateTakesAUrdfAlone) {
   EXPECT_EQ(broken.exit_code, 1);
   EXPECT_NE(broken.output.find("three_wheels.urdf: 3 candidate wheels"), std::string::npos)
       << broken.output;
+  EXPECT_NE(result.output.find("bullet backend: takes it"), std::string::npos) << result.output;
+}
+
+// A copy of the shipped Burger with `replacements` (from, to, from, to, ...) made in its URDF.
+fs::path AlteredBurger(const std::string& name, const std::vector<std::string>& replacements) {
+  const fs::path dir = testing::FreshTempDirectory("robots_cli_" + name);
+  fs::create_directories(dir);
+  fs::copy(fs::path(kSource) / "models" / "turtlebot3_burger", dir / "burger",
+           fs::copy_options::recursive);
+  const fs::path urdf = dir / "burger" / "turtlebot3_burger.urdf";
+  std::string text = ReadFile(urdf);
+  for (size_t k = 0; k + 1 < replacements.size(); k += 2) {
+    for (size_t at = text.find(replacements[k]); at != std::string::npos;
+         at = text.find(replacements[k], at + replacements[k + 1].size())) {
+      text.replace(at, replacements[k].size(), replacements[k + 1]);
+    }
+  }
+  std::ofstream(urdf, std::ios::trunc) << text;
+  return urdf;
+}
+
+// validate refuses what a run refuses: a robot no physics backend can run is an error, one that
+// some backend refuses a warning naming it.
+TEST(RobotsCli, ValidateRefusesARobotNoPhysicsBackendCanRun) {
+  const std::string limits = R"(effort="1.5" velocity="6.66666666667")";
+  // 9000 N m on 28 g wheels: Bullet's chassis flips, ODE's does not.
+  const fs::path strong = AlteredBurger("strong", {limits, R"(effort="9000" velocity="9000")"});
+  const auto some = RunFormation("validate " + strong.string());
+  EXPECT_EQ(some.exit_code, 0) << some.output;
+  EXPECT_NE(some.output.find("warning: --backend bullet would refuse it: " + strong.string() +
+                             ": under bullet the robot failed"),
+            std::string::npos)
+      << some.output;
+  EXPECT_NE(some.output.find("ode backend: takes it"), std::string::npos) << some.output;
+  // And on a 10 g chassis, both flip.
+  const fs::path light = AlteredBurger(
+      "light", {limits, R"(effort="9000" velocity="9000")", R"(<mass value="0.83"/>)",
+                R"(<mass value="0.01"/>)"});
+  const auto none = RunFormation("validate " + light.string());
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find(light.string() + ": no physics backend can run this robot"),
+            std::string::npos)
+      << none.output;
+  // A scene whose model cannot be read: the ideal run needs none, but every physics backend
+  // refuses it, so validate does.
+  const fs::path dir = light.parent_path().parent_path();
+  std::ofstream(dir / "scene.yaml")
+      << "name: missing-model\nmodel: no_such_robot.yaml\n"
+         "time: {duration: 1.0, dt: 0.01, log_every: 0.01}\n"
+         "leader: {name: l, start: {x: 0, y: 0}, path: {x: t, y: '0'}}\n"
+         "followers:\n  - {name: f, distance: 1, angle: 0, start: {x: -1, y: 0}}\n";
+  const auto scene = RunFormation("validate " + (dir / "scene.yaml").string());
+  EXPECT_EQ(scene.exit_code, 1) << scene.output;
+  EXPECT_NE(scene.output.find("a robot model of the scene cannot be used by any physics backend"),
+            std::string::npos)
+      << scene.output;
 }
 
 // A TurtleBot3-like package laid out as ROS has it, its meshes named package://, found only
