@@ -380,6 +380,19 @@ class PythonLaw final : public Controller {
     for (int c = 0; c < 2; ++c) {
       py::array_t<double, py::array::forcecast> array;
       try {
+        // Real numbers only: a cast would drop a complex command's imaginary part with no more
+        // than NumPy's ComplexWarning.
+        const py::array raw = py::array::ensure(result[py::int_(c)]);
+        if (raw && raw.dtype().kind() == 'c') {
+          throw std::runtime_error(which() + ": compute returned a " + names[c] +
+                                   " of complex numbers; expected real numbers");
+        }
+        if (raw && raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' &&
+            raw.dtype().kind() != 'u') {
+          PyErr_Clear();
+          throw std::runtime_error(which() + ": compute returned a " + names[c] +
+                                   " that is not numbers");
+        }
         array = py::array_t<double, py::array::forcecast>::ensure(result[py::int_(c)]);
       } catch (py::error_already_set&) {
       }

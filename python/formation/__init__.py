@@ -111,9 +111,13 @@ def _declare_laws(laws):
                             f"method")
         keys = []
         for key, spec in dict(getattr(law, "keys", {}) or {}).items():
-            default, low, high = (spec if isinstance(spec, (tuple, list))
-                                  else (spec, -_KEY_BOUND, _KEY_BOUND))
-            keys.append((str(key), float(default), float(low), float(high)))
+            given = spec if isinstance(spec, (tuple, list)) else (spec, -_KEY_BOUND, _KEY_BOUND)
+            try:
+                default, low, high = (float(number) for number in given)
+            except (TypeError, ValueError):
+                raise ValueError(f"laws[{name!r}].keys[{key!r}] = {spec!r}: expected a default "
+                                 f"number, or (default, low, high) numbers") from None
+            keys.append((str(key), default, low, high))
         doc = (type(law).__doc__ or "").strip().splitlines()
         _core.declare_law(name, doc[0] if doc else "a Python law", keys)
     return dict(laws)

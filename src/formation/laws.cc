@@ -149,6 +149,7 @@ std::string LoadLawPlugin(const std::string& path) {
       return loaded->second;
     }
   }
+  if (path.empty()) throw InputError("--plugin \"\": no file named; give a plug-in's .so path");
   // A path without a slash would make dlopen search the library path; a plug-in is a file.
   const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
   // Kept loaded for the life of the process: its law's code may run in any later run.

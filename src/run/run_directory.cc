@@ -425,6 +425,10 @@ DirectoryLock LockForWriting(const std::string& dir, bool shared, bool adopt) {
   if (existed && !fs::is_directory(dir, error)) {
     throw InputError(dir + ": exists and is not a directory; choose another --out");
   }
+  if (!existed && fs::is_symlink(fs::symlink_status(dir, error))) {
+    throw InputError(dir + ": a symbolic link to " + fs::read_symlink(dir, error).string() +
+                     ", which does not exist; remove the link or choose another --out");
+  }
   fs::create_directories(dir, error);
   // Not bad input but an output that cannot be written: BeginResult says so.
   if (error) return lock;

@@ -941,6 +941,15 @@ TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
   EXPECT_NE(proc.output.find("/proc/self/run: cannot create the directory"), std::string::npos)
       << proc.output;
   EXPECT_EQ(proc.output.find("free"), std::string::npos) << proc.output;
+  // A dangling symbolic link where the directory should be is named as one.
+  const fs::path link = testing::FreshTempDirectory("cli_out_dangling_link");
+  fs::create_symlink(link.string() + "_target_that_does_not_exist", link);
+  const CliResult dangling = RunCli("run " + kPaperScene + " --duration 1 -q --out " + link.string());
+  EXPECT_EQ(dangling.exit_code, 1) << dangling.output;
+  EXPECT_NE(dangling.output.find(link.string() + ": a symbolic link to "), std::string::npos)
+      << dangling.output;
+  EXPECT_EQ(dangling.output.find("File exists"), std::string::npos) << dangling.output;
+  fs::remove(link);
   // Every command gives the same exit code for it.
   const fs::path run_dir = testing::FreshTempDirectory("cli_unwritable_outputs");
   ASSERT_EQ(RunCli("run " + kPaperScene + " --duration 1 -q --out " + run_dir.string()).exit_code,

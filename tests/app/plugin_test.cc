@@ -215,6 +215,10 @@ TEST(Plugin, WhatIsNotAPluginIsRefusedWithThePathAndDlerror) {
                                 ": cannot open shared object file: No such file or directory"),
             std::string::npos)
       << missing.output;
+  const auto empty = RunFormation("validate " + scene + " --plugin ''");
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.output.find("--plugin \"\": no file named"), std::string::npos) << empty.output;
+  EXPECT_EQ(empty.output.find("Is a directory"), std::string::npos) << empty.output;
   std::ofstream(dir / "text.so") << std::string(4096, 'x');
   const auto text = RunFormation("validate " + scene + " --plugin " + (dir / "text.so").string());
   EXPECT_EQ(text.exit_code, 1);

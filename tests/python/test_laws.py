@@ -122,6 +122,7 @@ def test_a_law_sees_the_seams_inputs_by_name():
     ("return level.v", "expected a pair (v_cmd, theta_cmd)"),
     ("return level.v[:1], level.theta", "v_cmd of shape (1,); expected (2,), one per robot"),
     ("return level.v, 'fast'", "theta_cmd that is not numbers"),
+    ("return level.v + 0j, level.theta", "v_cmd of complex numbers; expected real numbers"),
     ("return level.v * numpy.nan, level.theta", "gave robot f1 a non-finite command"),
 ])
 def test_a_failing_law_ends_the_run_with_status_error_and_the_logs_kept(tmp_path, body, expected):
@@ -165,6 +166,18 @@ def test_ctrl_c_inside_a_python_law_interrupts_the_run_not_fails_the_law(tmp_pat
     assert summary["status"] == "interrupted", summary["message"]
     assert "failed" not in summary["message"]
     assert not (out / "unfinished.json").exists()
+
+
+def test_a_law_whose_keys_are_not_numbers_is_named_with_its_key():
+    class Words:
+        keys = {"gain": "abc"}
+
+        def compute(self, t, level):
+            return level.v, level.theta
+
+    with pytest.raises(ValueError, match=r"laws\['words'\]\.keys\['gain'\] = 'abc': expected a "
+                                         r"default number, or \(default, low, high\) numbers"):
+        formation.run(mixed_scene("words"), laws={"words": Words()})
 
 
 def test_a_law_that_raises_in_reset_is_an_error_before_any_step():
