@@ -18,10 +18,11 @@ fi
 tools/setup.sh >/dev/null  # the other build dependencies
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFORMATION_FUZZ=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)" --target scene_fuzz expression_fuzz model_fuzz trajectory_fuzz >/dev/null
+cmake --build build-fuzz -j "$(nproc)" --target scene_fuzz expression_fuzz model_fuzz trajectory_fuzz \
+  urdf_fuzz >/dev/null
 export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp
 status=0
-for target in scene_fuzz expression_fuzz model_fuzz trajectory_fuzz; do
+for target in scene_fuzz expression_fuzz model_fuzz trajectory_fuzz urdf_fuzz; do
   corpus=build-fuzz/corpus/$target
   mkdir -p "$corpus" "tests/fuzz_regressions/$target"
   case $target in
@@ -32,6 +33,13 @@ for target in scene_fuzz expression_fuzz model_fuzz trajectory_fuzz; do
                 { printf '\x00'; cat models/diffbot_chassis.obj; } > "$corpus/chassis"
                 { printf '\x00'; cat models/diffbot_wheel.obj; } > "$corpus/wheel" ;;
     trajectory_fuzz) cp tools/fuzz/seeds/trajectory.csv "$corpus/" ;;
+    # The shipped robots' URDFs (kind 0) and sidecars (1), and STL meshes (2), binary and
+    # ASCII, made from the Burger's wheel.
+    urdf_fuzz) for robot in models/*/*.urdf; do
+                 { printf '\x00'; cat "$robot"; } > "$corpus/urdf_$(basename "$robot" .urdf)"
+                 { printf '\x01'; cat "${robot%.urdf}.formation.yaml"; } > "$corpus/sidecar_$(basename "$robot" .urdf)"
+               done
+               cp tools/fuzz/seeds/stl_* "$corpus/" ;;
   esac
   log=build-fuzz/$target.log
   if ! build-fuzz/$target "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \

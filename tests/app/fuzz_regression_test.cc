@@ -79,6 +79,40 @@ TEST(FuzzRegressions, MeshAndModelInputsEndInInputErrorOrLoad) {
   }
 }
 
+// As tools/fuzz/urdf_fuzz.cc reads them: the first byte modulo 3 picks a URDF beside the
+// Burger's meshes, a sidecar beside the Burger's URDF, or an STL mesh. (Under AddressSanitizer
+// and valgrind, a text cut inside a UTF-8 sequence read past its end in TinyXML.)
+TEST(FuzzRegressions, UrdfSidecarAndStlInputsEndInInputErrorOrLoad) {
+  const auto inputs = Inputs("urdf_fuzz");
+  EXPECT_FALSE(inputs.empty());
+  const fs::path burger = fs::path(FORMATION_SOURCE_DIR) / "models" / "turtlebot3_burger";
+  const fs::path dir = testing::FreshTempDirectory("urdf_fuzz_replay");
+  fs::create_directories(dir);
+  fs::create_directory_symlink(burger / "meshes", dir / "meshes");
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    const std::string bytes = ReadFile(input);
+    if (bytes.empty()) continue;
+    const int kind = static_cast<unsigned char>(bytes[0]) % 3;
+    fs::remove(dir / "robot.formation.yaml");
+    const fs::path file = dir / (kind == 2 ? "mesh.stl" : kind == 1 ? "robot.formation.yaml"
+                                                                    : "robot.urdf");
+    if (kind == 1) {
+      fs::copy_file(burger / "turtlebot3_burger.urdf", dir / "robot.urdf",
+                    fs::copy_options::overwrite_existing);
+    }
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes.substr(1);
+    try {
+      if (kind == 2) {
+        LoadMesh(file.string());
+      } else {
+        LoadRobotModel((dir / "robot.urdf").string());
+      }
+    } catch (const InputError&) {
+    }
+  }
+}
+
 TEST(FuzzRegressions, TrajectoryInputsEndInInputErrorOrLoad) {
   const Scene scene =
       ParseScene(ReadFile(fs::path(FORMATION_SOURCE_DIR) / "scenes" / "paper_square.yaml"),

@@ -179,7 +179,12 @@ TEST(Sweep, AnInterruptedSweepResumesWithNoCaseLostOrRunTwice) {
     while (done() < 5 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    // Stopped before the signal, and seen unfinished, so that the signal lands mid-sweep for
+    // certain however fast the machine.
+    ASSERT_TRUE(sweep.Pause()) << "the sweep ended before the signal";
+    ASSERT_FALSE(fs::exists(out / "results.csv"));
     sweep.Signal(SIGINT);
+    sweep.Resume();
     const int status = sweep.Wait();
     ASSERT_TRUE(WIFEXITED(status));
     ASSERT_EQ(WEXITSTATUS(status), 130) << "the sweep was not interrupted in the middle";
