@@ -168,3 +168,6 @@ for b in json.load(sys.stdin)["benchmarks"]:
 echo
 # A Python law against the same law as a C++ plug-in (issue 25).
 PYTHONPATH=build/python /usr/bin/python3 tools/bench/python_law_bench.py build
+echo
+# Merge keys on a hostile probe's input (issue 33): the cost grows with the merged document.
+/usr/bin/python3 tools/bench/merge_chain.py build
