@@ -1,6 +1,7 @@
 // The `formation` command end to end, as a user runs it.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -969,9 +970,8 @@ TEST(Cli, OptionsAUserGetsWrongAreRefusedWithWhatTheyMeant) {
 }
 
 // 2000 bases, each merging the one before (74 KB): the merged document holds 2 million
-// entries. Merging costs what it makes: it validates within 300 MB of address space (it took
-// 823 MB, and 12 s, when each merge looked its keys up one by one and resolved every alias
-// again).
+// entries. Merging costs what it makes: it validates within 300 MB resident (it took 854 MB,
+// and 12 s, when each merge looked its keys up one by one and resolved every alias again).
 TEST(Cli, AChainOfMergeKeysCostsItsOutputNotItsCube) {
   const fs::path dir = testing::FreshTempDirectory("cli_merge_chain");
   fs::create_directories(dir);
@@ -985,13 +985,16 @@ TEST(Cli, AChainOfMergeKeysCostsItsOutputNotItsCube) {
           "followers:\n  - {name: f, distance: 1, angle: 0, start: {x: -1, y: 0}}\n"
           "x-last: {<<: *m1999}\n";  // the whole chain merged once more
   yaml.close();
-#if defined(__SANITIZE_ADDRESS__)
-  const std::string limit = "";  // AddressSanitizer reserves terabytes of address space
-#else
-  const std::string limit = "ulimit -v 300000;";
-#endif
-  const CliResult valid = testing::RunFormation("validate " + (dir / "chain.yaml").string(), limit);
+  const CliResult valid = testing::RunFormation("validate " + (dir / "chain.yaml").string());
   EXPECT_EQ(valid.exit_code, 0) << valid.output.substr(0, 2000);
+  // The largest resident set of any process this test has waited for: the validate (this
+  // test runs alone in its process under CTest). Pages touched, not address space reserved,
+  // so it does not grow with the machine's cores or thread stacks.
+  struct rusage usage {};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+#if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's shadow memory is resident too
+  EXPECT_LT(usage.ru_maxrss, 300 * 1000) << "kB resident";
+#endif
   // A chain whose keys a follower takes: angle comes down 1999 merges from the first base, and
   // each base's own distance wins over the one it merges.
   std::ofstream follower(dir / "follower.yaml");
@@ -1004,7 +1007,7 @@ TEST(Cli, AChainOfMergeKeysCostsItsOutputNotItsCube) {
               "followers:\n  - {<<: *m1999, name: f, start: {x: -1, y: 0}}\n";
   follower.close();
   const CliResult run = testing::RunFormation(
-      "run " + (dir / "follower.yaml").string() + " -q --out " + (dir / "run").string(), limit);
+      "run " + (dir / "follower.yaml").string() + " -q --out " + (dir / "run").string());
   ASSERT_EQ(run.exit_code, 0) << run.output.substr(0, 2000);
   const std::string resolved = ReadFile(dir / "run" / "scene.yaml");
   EXPECT_NE(resolved.find("distance: 1999"), std::string::npos) << resolved;
