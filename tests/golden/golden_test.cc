@@ -168,7 +168,9 @@ struct PhysicsTolerance {
 void CheckRunGolden(const std::string& engine, const std::string& name, const std::string& run,
                     const std::vector<std::string>& files, PhysicsTolerance tolerance,
                     const std::string& environment) {
-  const fs::path out = testing::FreshTempDirectory("golden_" + engine);
+  // Its own directory: the same run under another libm runs beside it under ctest -j.
+  const fs::path out =
+      testing::FreshTempDirectory("golden_" + engine + (environment.empty() ? "" : "_other_libm"));
   ASSERT_EQ(Formation(run + " -q --out " + out.string(), environment), 0);
   const fs::path positions = fs::path(FORMATION_SOURCE_DIR) / "tests" / "golden" /
                              (name + "positions.csv");
