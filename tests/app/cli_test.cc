@@ -1019,8 +1019,29 @@ TEST(Cli, TheResultLineSaysWhichRobotsDidNotSettleBesideOk) {
   const CliResult result = RunCli("run " + std::string(FORMATION_SOURCE_DIR) +
                                   "/tests/app/scenes/chain8.yaml --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("chain8 [ideal]: ok at t = 60 s; 7 of 9 robots settled within "
-                               "5 cm (not r7, r8); final |e|"),
+  // r7 and r8 end metres from their slots, r0-r5 settle within 5 s; r6 gets under 5 cm only
+  // near the end (59.5 s here), so which side of the line it falls is left to the summary,
+  // which the line must agree with.
+  const std::string summary = ReadFile(out / "summary.json");
+  int settled = 0;
+  std::string unsettled;
+  for (int r = 0; r <= 8; ++r) {
+    const size_t at = summary.find("\"name\": \"r" + std::to_string(r) + "\"");
+    ASSERT_NE(at, std::string::npos) << summary;
+    const size_t time = summary.find("\"settling_time\": ", at);
+    const bool held = summary.compare(time + 17, 4, "null") != 0;
+    settled += held;
+    if (!held) unsettled += (unsettled.empty() ? "r" : ", r") + std::to_string(r);
+    if (r <= 5) {
+      EXPECT_TRUE(held) << "r" << r;
+    }
+    if (r >= 7) {
+      EXPECT_FALSE(held) << "r" << r;
+    }
+  }
+  EXPECT_NE(result.output.find("chain8 [ideal]: ok at t = 60 s; " + std::to_string(settled) +
+                               " of 9 robots settled within 5 cm (not " + unsettled +
+                               "); final |e|"),
             std::string::npos)
       << result.output;
   const CliResult paper = RunCli("run " + kPaperScene + " --out " + out.string() + " --force");
