@@ -4,9 +4,11 @@
 // vectorising, and its vector variants need -ffast-math and differ between CPUs).
 //
 // Why not std::: the step loop spends most of its time in five sincos and two tanh per robot.
-// These versions give the same result on every x86-64 machine (no FMA, no CPU dispatch), so
-// runs are reproducible across machines, and they stay within a few units in the last place
-// of the correctly rounded value (absolute error < 4e-16; tests/common/fast_math_test.cc).
+// These versions give the same result on every x86-64 machine (no FMA, no CPU dispatch), and
+// they stay within a few units in the last place of the correctly rounded value (absolute
+// error < 4e-16; tests/common/fast_math_test.cc). What still comes from libm, whose variant
+// depends on the CPU, is the expressions' sin and cos (muParser) and the engines' own calls:
+// docs/testing.md says what that does to a run's last bits.
 //
 // Range: SinCos is accurate for |x| < 6e6 (the simulator stops a run long before a heading
 // gets there); NaN and ±inf give NaN.
