@@ -247,15 +247,14 @@ class Run:
 
     @property
     def tracker(self):
-        """tracker.csv's columns of a bullet run (the tracker's lag model, wheel targets and
-        speeds; same numbers as the file), as a DataFrame."""
-        if self.backend != "bullet":
-            raise ValueError("only bullet runs have a tracker log")
+        """tracker.csv's columns of a run on a physics backend (the tracker's lag model, wheel
+        targets and speeds; same numbers as the file), as a DataFrame."""
         if "tracker" in self._logs:
             return _table(self._logs["tracker"], self.scene.robots)
-        if self.out is None:
-            raise ValueError("this run kept no tracker log (logs=False)")
-        return _read_csv(os.path.join(self.out, "tracker.csv"))
+        if self.out is not None and os.path.exists(os.path.join(self.out, "tracker.csv")):
+            return _read_csv(os.path.join(self.out, "tracker.csv"))
+        raise ValueError(f"this {self.backend} run has no tracker log (a run on a physics "
+                         f"backend keeps one, unless logs=False)")
 
     def frames(self, camera="top", size=(640, 360), times=None, gl="auto"):
         """Frames of the run as the renderer draws them (``formation render``): a list of

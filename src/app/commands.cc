@@ -764,8 +764,8 @@ int RunPythonScript(const char* name, const char* source_path,
 int PlotCommand(const std::string& run_dir, bool quiet) {
   const DirectoryLock claim = ClaimToAddTo(run_dir);
   const bool is_sweep = fs::exists(fs::path(run_dir) / "sweep.yaml");
-  const bool is_comparison = fs::exists(fs::path(run_dir) / "ideal" / "trajectory.csv") &&
-                             fs::exists(fs::path(run_dir) / "bullet" / "trajectory.csv");
+  // A comparison of any backends: comparison.json names them.
+  const bool is_comparison = !ComparisonBackends(run_dir).empty();
   if (!is_sweep && !is_comparison && !fs::exists(fs::path(run_dir) / "trajectory.csv")) {
     throw InputError(run_dir +
                      ": not a run, comparison or sweep directory (no trajectory.csv or "

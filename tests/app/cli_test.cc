@@ -441,6 +441,25 @@ TEST(Cli, PlotWritesTheFigures) {
   }
 }
 
+// plot and report take a comparison of any backends: the directory's comparison.json names
+// them (they looked for ideal/ and bullet/, and refused ideal + ode as "not a comparison").
+TEST(Cli, PlotAndReportTakeAComparisonOfAnyBackends) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path out = testing::FreshTempDirectory("cli_plot_ideal_ode");
+  ASSERT_EQ(RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+                   "/scenes/paper_square_limited.yaml --backends ideal,ode --duration 2 -q --out " +
+                   out.string())
+                .exit_code,
+            0);
+  const CliResult plot = RunCli("plot " + out.string());
+  ASSERT_EQ(plot.exit_code, 0) << plot.output;
+  EXPECT_GT(fs::file_size(out / "deviation.png"), 10000u);
+  const CliResult report = RunCli("report " + out.string());
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string html = ReadFile(out / "report.html");
+  EXPECT_NE(html.find("ode against ideal"), std::string::npos) << html.substr(0, 2000);
+}
+
 }  // namespace
 }  // namespace formation
 

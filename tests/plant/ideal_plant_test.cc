@@ -1,6 +1,5 @@
 #include "plant/ideal_plant.h"
 
-#include "physics/bullet_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +7,10 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
+#include "run/backends.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -89,13 +91,23 @@ TEST(IdealPlant, MeasuredHeadingRateIsTheTrueRateUnderTheCommand) {
   EXPECT_EQ(rates[1], 0.0);  // not asked for
 }
 
-// The contract every backend keeps, whatever realises the commands.
-using PlantFactory = std::function<std::unique_ptr<Plant>(const Scene&)>;
+// The contract every backend keeps, whatever realises the commands: each registered backend
+// (run/backends.h), so that a new one is held to it without a line here.
+std::vector<std::string> BackendNames() {
+  std::vector<std::string> names;
+  for (const Backend& backend : Backends()) names.push_back(backend.name);
+  return names;
+}
 
-class PlantContract : public ::testing::TestWithParam<PlantFactory> {};
+class PlantContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  static std::unique_ptr<Plant> Build(const Scene& scene) {
+    return FindBackend(GetParam(), "backend").build(scene).plant;
+  }
+};
 
 TEST_P(PlantContract, HeldCommandsDriveForward) {
-  const std::unique_ptr<Plant> plant = GetParam()(OneRobotScene());
+  const std::unique_ptr<Plant> plant = Build(OneRobotScene());
   Drive(*plant, Hold(1.0, 0.0), 1.0, 0.001);
   EXPECT_GT(plant->states().x[0], 0.5);
   EXPECT_NEAR(plant->states().y[0], 0.0, 1e-3);
@@ -103,7 +115,7 @@ TEST_P(PlantContract, HeldCommandsDriveForward) {
 }
 
 TEST_P(PlantContract, HeadingIsContinuousAcrossPlusMinusPi) {
-  const std::unique_ptr<Plant> plant = GetParam()(OneRobotScene());
+  const std::unique_ptr<Plant> plant = Build(OneRobotScene());
   Commands commands = Hold(0.5, 0.0);
   double previous = plant->states().theta[0];
   for (int k = 0; k < 3000; ++k) {
@@ -117,7 +129,7 @@ TEST_P(PlantContract, HeadingIsContinuousAcrossPlusMinusPi) {
 }
 
 TEST_P(PlantContract, ResetIsReproducible) {
-  const std::unique_ptr<Plant> plant = GetParam()(OneRobotScene("sin(t)", "cos(t)"));
+  const std::unique_ptr<Plant> plant = Build(OneRobotScene("sin(t)", "cos(t)"));
   Drive(*plant, Hold(1.0, 0.5), 0.5, 0.001);
   const RobotStates first = plant->states();
   plant->Reset();
@@ -127,13 +139,10 @@ TEST_P(PlantContract, ResetIsReproducible) {
   EXPECT_EQ(plant->states().theta, first.theta);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, PlantContract,
-                         ::testing::Values(PlantFactory([](const Scene& scene) {
-                                             return std::unique_ptr<Plant>(new IdealPlant(scene));
-                                           }),
-                                           PlantFactory([](const Scene& scene) {
-                                             return std::unique_ptr<Plant>(new BulletPlant(scene));
-                                           })));
+INSTANTIATE_TEST_SUITE_P(Backends, PlantContract, ::testing::ValuesIn(BackendNames()),
+                         [](const ::testing::TestParamInfo<std::string>& backend) {
+                           return backend.param;
+                         });
 
 }  // namespace
 }  // namespace formation

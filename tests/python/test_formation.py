@@ -376,3 +376,14 @@ def test_a_run_says_how_many_robots_settled_not_only_that_it_completed():
     assert chain.settled == words
     assert repr(chain) == f"<formation.Run 'chain8' [ideal]: ok, {words}>"
     assert formation.run(PAPER).settled == "all 4 robots settled within 5 cm"
+
+
+def test_the_tracker_log_of_any_physics_backend(tmp_path):
+    # Run.tracker took only bullet runs ("only bullet runs have a tracker log").
+    scene = formation.load_scene(PAPER).with_set({"time.duration": 1})
+    written = formation.run(scene, backend="ode", out=tmp_path / "ode")
+    assert_trajectory_equals_csv(written.tracker, tmp_path / "ode" / "tracker.csv")
+    in_memory = formation.run(scene, backend="ode")
+    pandas.testing.assert_frame_equal(in_memory.tracker, written.tracker)
+    with pytest.raises(ValueError, match="this ideal run has no tracker log"):
+        formation.run(scene).tracker
