@@ -536,10 +536,15 @@ class Simulation {
         if (scene_.robots[i].name == name) index = static_cast<int>(i);
       }
       if (index < 0) throw InputError("commands: no robot " + Quoted(name) + " in the scene");
-      const auto pair = value.cast<std::vector<double>>();
+      std::vector<double> pair;
+      try {
+        pair = value.cast<std::vector<double>>();
+      } catch (const py::cast_error&) {  // a number, a string: no pair; said as below
+      }
       if (pair.size() != 2 || !std::isfinite(pair[0]) || !std::isfinite(pair[1])) {
-        throw InputError("commands[" + Quoted(name) +
-                         "]: expected (v_cmd, theta_cmd), two finite numbers");
+        throw InputError("commands[" + Quoted(name) + "] = " +
+                         py::repr(value).cast<std::string>() +
+                         ": expected (v_cmd, theta_cmd), two finite numbers");
       }
       given.emplace_back(index, pair[0], pair[1]);
     }
@@ -657,6 +662,11 @@ PYBIND11_MODULE(_core, m) {
   m.def("law_names", [] {
     std::vector<std::string> names;
     for (const LawSchema& schema : LawSchemas()) names.push_back(schema.name);
+    return names;
+  });
+  m.def("backend_names", [] {
+    std::vector<std::string> names;
+    for (const Backend& backend : Backends()) names.push_back(backend.name);
     return names;
   });
 

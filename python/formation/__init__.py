@@ -317,7 +317,7 @@ def _run_arguments(backend, out, logs, overwrite, threads, laws, plugins):
 
 def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1, laws=None,
         plugins=None):
-    """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` ("ideal" or "bullet").
+    """Runs ``scene`` (a Scene, path, dict or YAML text) on ``backend`` (BACKENDS).
     ``out=None`` keeps everything in memory; ``out=DIR`` also writes the run directory as
     ``formation run --out DIR`` does. ``logs=False`` keeps no trajectory (and writes only the
     summary), for long runs whose log would not fit in memory. ``threads`` spreads a large
@@ -491,3 +491,11 @@ class Simulation:
     def __repr__(self):
         return (f"<formation.Simulation {self.scene.name!r} [{self.backend}] at t = {self.t:g} s"
                 f"{', done' if self.done else ''}>")
+
+
+# The backends every docstring names, from the registry the command line takes them from.
+_BACKEND_NAMES = ", ".join(f'"{name}"' for name in _core.backend_names()[:-1]) + \
+    f' or "{_core.backend_names()[-1]}"'
+for _function in (run, Simulation):
+    if _function.__doc__:
+        _function.__doc__ = _function.__doc__.replace("BACKENDS", _BACKEND_NAMES)

@@ -45,7 +45,7 @@ struct FramesOptions {
 struct RunCommandOptions {
   FramesOptions frames;
   SceneOptions scene;
-  std::string backend = "ideal";  ///< ideal | bullet
+  std::string backend = "ideal";  ///< a registered backend's name (run/backends.h)
   std::string out_dir;            ///< "" = runs/<scene file stem>
   bool force = false;             ///< overwrite a directory that holds a run
   int threads = 0;                ///< for a large formation's per-robot work; 0 = the cores

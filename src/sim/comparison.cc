@@ -329,7 +329,16 @@ EngineComparison CompareEngines(const std::vector<std::string>& engines,
     }
     return text;
   };
-  const auto capitalised = [](std::string text) {
+  // A sentence that begins with a robot's name keeps its case: robot f2 is "f2", not "F2".
+  std::vector<std::string> names;
+  for (const RobotDeviation& robot : against_reference[0]->robots) names.push_back(robot.name);
+  const auto capitalised = [&names](std::string text) {
+    for (const std::string& name : names) {
+      if (text.compare(0, name.size(), name) == 0 &&
+          (text.size() == name.size() || text[name.size()] == ' ' || text[name.size()] == '\'')) {
+        return text;
+      }
+    }
     if (!text.empty() && text[0] >= 'a' && text[0] <= 'z')
       text[0] = static_cast<char>(text[0] - 'a' + 'A');
     return text;

@@ -3,7 +3,7 @@
 //
 //   DIR/sweep.yaml                       the resolved sweep (a changed one is refused)
 //   DIR/cases/<case>/<backend>/          summary.json, scene.yaml (+ CSVs with outputs: logs)
-//   DIR/cases/<case>/comparison.json     when the sweep lists both backends
+//   DIR/cases/<case>/comparison.json     when the sweep lists two or more backends
 //   DIR/cases/<case>/row.csv             the case's rows of results.csv
 //   DIR/cases/<case>/timing.csv          its wall times (kept out of the tables)
 //   DIR/results.csv, DIR/points.csv      when every case is done (collect)

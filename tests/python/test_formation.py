@@ -241,6 +241,7 @@ def test_memory_stays_flat_over_a_thousand_runs():
 
 def test_help_describes_run():
     assert "in memory" in formation.run.__doc__
+    assert '("ideal", "bullet" or "ode")' in formation.run.__doc__  # the registry's backends
     assert "InputError" in formation.load_scene.__doc__
 
 

@@ -272,6 +272,16 @@ def test_commands_from_outside_replace_a_robots_law_for_that_step():
     assert run.status == "interrupted" and "before the end" in run.message
 
 
+def test_commands_that_are_no_pair_are_named_not_a_cast_error():
+    sim = formation.Simulation(short(BASELINE, seconds=1))
+    for given in (0.5, "fast", (1.0,), (1.0, float("nan"))):
+        with pytest.raises(formation.InputError,
+                           match=r'commands\["f2"\] = .*: expected \(v_cmd, theta_cmd\), two '
+                                 r'finite numbers'):
+            sim.step(1, commands={"f2": given})
+    sim.close()
+
+
 def test_a_simulation_closed_early_leaves_a_finished_directory(tmp_path):
     sim = formation.Simulation(short(PAPER, 2), out=tmp_path / "sim")
     sim.step(100)

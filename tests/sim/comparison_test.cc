@@ -123,6 +123,7 @@ TEST(Comparison, AFaultIsNamedFirst) {
 // engine shows is the physics', one that only some show names them and is the engine's.
 TEST(CompareEngines, SaysWhichDeparturesEveryEngineShowsAndWhichOnlySome) {
   Comparison bullet, ode, mujoco;
+  bullet.robots = {RobotDeviation{"f2"}};
   bullet.kinds = {"f2 reverses", "", "robots collide"};
   ode.kinds = {"robots collide"};
   mujoco.kinds = {"robots collide", "f2 reverses"};
@@ -130,8 +131,8 @@ TEST(CompareEngines, SaysWhichDeparturesEveryEngineShowsAndWhichOnlySome) {
       CompareEngines({"bullet", "ode", "mujoco"}, {&bullet, &ode, &mujoco}, {});
   ASSERT_EQ(verdict.sentences.size(), 2u);
   EXPECT_EQ(verdict.sentences[0],
-            "F2 reverses under bullet and mujoco but not under ode: this departure depends on "
-            "the engine.");
+            "f2 reverses under bullet and mujoco but not under ode: this departure depends on "
+            "the engine.");  // a robot's name keeps its case
   EXPECT_EQ(verdict.sentences[1],
             "Robots collide under bullet, ode and mujoco: a departure of "
             "the physics, not of one engine.");
