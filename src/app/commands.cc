@@ -495,13 +495,13 @@ std::string JsonStringField(const fs::path& path, const std::string& key) {
   return end == std::string::npos ? "" : text.substr(at + quoted.size(), end - at - quoted.size());
 }
 
-}  // namespace
-
 // The backend a run directory's summary.json names (its frames are labelled with it); "" when
 // it has none yet.
 std::string RunBackend(const fs::path& run_dir) {
   return JsonStringField(run_dir / "summary.json", "backend");
 }
+
+}  // namespace
 
 std::vector<std::string> ComparisonBackends(const fs::path& dir) {
   const fs::path comparison = dir / "comparison.json";

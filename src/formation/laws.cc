@@ -134,13 +134,6 @@ void DeclareLaw(const LawSchema& schema) {
   registry.added.erase(schema.name);
 }
 
-void RemoveLaw(const std::string& name) {
-  Registry& registry = TheRegistry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  registry.added.erase(name);
-  RemoveLawSchema(name);
-}
-
 std::string LoadLawPlugin(const std::string& path) {
   Registry& registry = TheRegistry();
   {

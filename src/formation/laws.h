@@ -38,8 +38,6 @@ void AddLaw(const LawDefinition& definition, const std::string& origin);
 /// Declares a law whose factory comes with each run (FormationController's `given`): scenes
 /// may then name it. Throws InputError like AddLaw.
 void DeclareLaw(const LawSchema& schema);
-/// Removes a law added with AddLaw.
-void RemoveLaw(const std::string& name);
 
 /// Loads a plug-in law (a shared library made with FORMATION_REGISTER_LAW) and adds its law;
 /// returns its name. Loading the same path again is a no-op. Throws InputError naming the path

@@ -797,7 +797,6 @@ class UrdfReader {
 
 void SetModelSearchPath(std::vector<std::string> folders) { SearchPath() = std::move(folders); }
 
-const std::vector<std::string>& ModelSearchPath() { return SearchPath(); }
 
 std::string UrdfSidecarPath(const std::string& urdf_path) {
   fs::path path(urdf_path);

@@ -13,7 +13,6 @@ namespace formation {
 /// URDF's own package (an ancestor folder called NAME). Set from --model-path and
 /// FORMATION_MODEL_PATH (colon-separated) before models are read.
 void SetModelSearchPath(std::vector<std::string> folders);
-const std::vector<std::string>& ModelSearchPath();
 
 /// Reads `path` (a .urdf) and its sidecar `<stem>.formation.yaml` if there is one, into a
 /// model in the chassis frame of robot_model.h. Throws InputError naming the file, the link or

@@ -144,13 +144,4 @@ void AddLawSchema(const LawSchema& schema) {
   registry.schemas.push_back(std::make_shared<const LawSchema>(std::move(added)));
 }
 
-void RemoveLawSchema(const std::string& name) {
-  Registry& registry = TheRegistry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  auto& schemas = registry.schemas;
-  schemas.erase(std::remove_if(schemas.begin(), schemas.end(),
-                               [&](const auto& s) { return !s->built_in && s->name == name; }),
-                schemas.end());
-}
-
 }  // namespace formation

@@ -41,8 +41,6 @@ std::string LawNames();
 /// Adds (or replaces) a law added at run time. Throws InputError when `name` is a built-in
 /// law's or is not a plain identifier, or when a key's default is outside its bounds.
 void AddLawSchema(const LawSchema& schema);
-/// Removes a law added at run time (no-op for an unknown or built-in name).
-void RemoveLawSchema(const std::string& name);
 
 /// "in (0, 1e6] 1/s" for `key`, as messages state a bound.
 std::string LawKeyBounds(const LawKey& key);

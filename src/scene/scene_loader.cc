@@ -237,14 +237,14 @@ std::vector<std::string> OwnKeys(const LawSchema& schema) {
   return keys;
 }
 
+// Set while LoadRunSceneFile reads a run directory's scene.yaml.
+thread_local bool tolerate_unknown_laws = false;
+
 // Reads a controller block over *controller (the scene-wide one, for a robot's own block).
 // Flat keys are the chosen law's (`law`, else the inherited one) and every law's shared ones;
 // a mapping under a law's name (`kanayama: {k_x: 3}`) gives that law's keys whichever law is
 // chosen, for the robots that run it. Every law's values are inherited, so a robot that
 // switches law gets the scene-wide values of the law it switches to.
-// Set while LoadRunSceneFile reads a run directory's scene.yaml.
-thread_local bool tolerate_unknown_laws = false;
-
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
                     ControllerParams* controller) {
   reader.RequireMap(node, path);
@@ -588,10 +588,7 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
 // domain error (sqrt(t-5)) would otherwise end the run as unstable at that instant. Runs of
 // more than kMaxScannedInstants steps are checked at that many evenly spaced instants, so a
 // long scene still loads in well under a second.
-// The first instant at which `text` is not finite over a run of `steps` control steps of
-// `dt` (checking every `stride`-th), or nothing. Remembered per text and timing: a sweep
-// loads the same scene's expressions thousands of times, and scanning them costs ~1 ms per
-// 10 s of run.
+
 // What an expression's values must be at every control instant.
 enum class Range { kFinite, kWithinCoordinates, kPositiveDistance };
 
@@ -619,6 +616,10 @@ const char* RangeText(Range range) {
   return "";
 }
 
+// The first instant (t, value) at which `expression` is not in `range` over a run of `steps`
+// control steps of `dt` (checking every `stride`-th), or nothing. Remembered per text and
+// timing: a sweep loads the same scene's expressions thousands of times, and scanning them
+// costs ~1 ms per 10 s of run.
 std::optional<std::pair<double, double>> FirstOutOfRange(const Expression& expression, double dt,
                                                          long steps, long stride, Range range) {
   static std::mutex mutex;
