@@ -79,7 +79,8 @@ endforeach()
 add_library(test_throwing_law MODULE app/plugins/throwing_law.cc)
 add_library(test_no_entry MODULE app/plugins/no_entry.cc)
 add_library(test_throwing_anything MODULE app/plugins/throwing_anything.cc)
-add_library(test_throwing_again MODULE app/plugins/throwing_again.cc)
+# The same law again in another library: two plug-ins that give one law's name.
+add_library(test_throwing_again MODULE app/plugins/throwing_law.cc)
 foreach(plugin test_kanayama_plugin test_pure_pursuit test_throwing_law test_no_entry
                test_throwing_anything test_throwing_again)
   target_link_libraries(${plugin} PRIVATE formation_law_api)

@@ -278,16 +278,9 @@ class Run:
     @property
     def settled(self):
         """How many robots settled within 5 cm of their slot, naming the first few that did
-        not (the result line's words): a run that completed is not a formation that held."""
-        robots = self.summary.get("robots", [])
-        unsettled = [r["name"] for r in robots if r["settling_time"] is None]
-        within = " settled within 5 cm"
-        if not unsettled:
-            return ("the robot" if len(robots) == 1 else f"all {len(robots)} robots") + within
-        named = ", ".join(unsettled[:8]) + (f" and {len(unsettled) - 8} more"
-                                            if len(unsettled) > 8 else "")
-        return (f"{len(robots) - len(unsettled)} of {len(robots)} "
-                f"{'robot' if len(robots) == 1 else 'robots'}{within} (not {named})")
+        not (summary.json's ``settled``, the result line's words): a run that completed is not
+        a formation that held."""
+        return self.summary.get("settled", "")
 
     def __repr__(self):
         return f"<formation.Run {self.scene.name!r} [{self.backend}]: {self.status}, {self.settled}>"

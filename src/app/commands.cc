@@ -160,9 +160,10 @@ std::unique_ptr<FrameRecorder> RecordFrames(const Scene& scene, const FramesOpti
   *claim = ClaimForNewResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
   if (!claim->held()) {
     // The directory could not be made: say why, before the recorder's check of free space.
-    const std::string error =
-        BeginResult(frames.directory, DirectoryKind::kFrames, Existing::kReplace);
-    throw OutputError(error.empty() ? frames.directory + ": cannot write into it" : error);
+    std::error_code error;
+    fs::create_directories(frames.directory, error);
+    throw OutputError(frames.directory + ": cannot create the directory: " +
+                      (error ? error.message() : std::string("it could not be locked")));
   }
   auto recorder = std::make_unique<FrameRecorder>(scene, SequenceOptions(frames, progress), label);
   const std::string error =

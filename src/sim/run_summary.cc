@@ -41,6 +41,7 @@ std::string SettledText(const RunSummary& summary) {
     if (robot.settling_time < 0.0) unsettled.push_back(robot.name);
   }
   const size_t count = summary.robots.size();
+  if (count == 0) return "";  // it never started
   const std::string within = " settled within " + FormatNumber(kSettledError * 100) + " cm";
   if (unsettled.empty()) {
     return (count == 1 ? std::string("the robot") : "all " + std::to_string(count) + " robots") +
@@ -82,6 +83,7 @@ std::string SummaryJson(const RunSummary& summary) {
             JsonString(summary.laws[i].second);
   }
   field("laws", laws + "}");
+  field("settled", JsonString(SettledText(summary)));
   std::string robots = "[";
   for (size_t i = 0; i < summary.robots.size(); ++i) {
     const RobotMetrics& m = summary.robots[i];

@@ -87,7 +87,7 @@ std::string SummaryJson(const RunSummary& summary);
 /// How many robots settled within kSettledError, naming the first few that did not: "4 of 9
 /// robots settled within 5 cm (not r4, r5, r6, r7, r8)", "all 4 robots settled within 5 cm".
 /// A run that completed is not a formation that held: the result line, the sweep's rows and
-/// Python's Run say this beside the status.
+/// Python's Run say this beside the status. "" for a run that never started.
 std::string SettledText(const RunSummary& summary);
 /// timing.json: wall time, real-time factor and the backend's wall time split.
 std::string TimingJson(const RunSummary& summary);

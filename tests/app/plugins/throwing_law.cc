@@ -1,5 +1,6 @@
 // A plug-in law that holds every robot's command until t = 0.5 s and then throws: the run must
-// end with status error, its message and the log so far (tests/app/plugin_test.cc).
+// end with status error, its message and the log so far (tests/app/plugin_test.cc). Built twice,
+// as two libraries that give one law name, which must be refused.
 
 #include <formation/law_api.h>
 
