@@ -2,6 +2,7 @@
 
 #include <yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -246,6 +247,15 @@ bool Parse(const std::string& text, Node* root, ParseError* error, const Limits*
         if (found == anchors.end()) {
           error->mark = MarkOf(event.start_mark);
           error->problem = "unknown anchor *" + anchor_of(event.data.alias.anchor);
+          ok = false;
+          done = true;
+        } else if (std::any_of(open.begin(), open.end(), [&](const Open& each) {
+                     return each.node.Is(found->second);
+                   })) {
+          // A node that holds itself: no finite document, and a tree that never frees itself.
+          error->mark = MarkOf(event.start_mark);
+          error->problem = "*" + anchor_of(event.data.alias.anchor) +
+                           " refers to a mapping or list it is inside of (a recursive alias)";
           ok = false;
           done = true;
         } else {
