@@ -236,6 +236,7 @@ class PythonLaw final : public Controller {
     for (const int i : robots) described_.push_back(DescribeLawRobot(scene, i));
     py::gil_scoped_acquire gil;
     const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
+    turn_rate_ = schema && schema->output == LawOutput::kTurnRate;
     std::map<int, std::vector<size_t>> by_level;  // level -> positions in described_
     for (size_t r = 0; r < robots.size(); ++r) {
       by_level[scene.robots[static_cast<size_t>(robots[r])].level].push_back(r);
@@ -247,6 +248,7 @@ class PythonLaw final : public Controller {
       py::dict attributes;
       attributes["index"] = level;
       py::array_t<long> indices(n);
+      py::array_t<long> follows(n);
       py::list names;
       std::vector<std::pair<const char*, std::vector<double>>> constants = {
           {"lambda_v", {}}, {"lambda_theta", {}}, {"v_min", {}},
@@ -255,6 +257,7 @@ class PythonLaw final : public Controller {
         const LawRobot& robot = described_[positions[j]];
         out.robots.push_back(robot.index);
         indices.mutable_data()[j] = robot.index;
+        follows.mutable_data()[j] = scene.robots[static_cast<size_t>(robot.index)].follows_index;
         names.append(robot.name);
         const double values[] = {robot.lambda_v,  robot.lambda_theta,
                                  robot.v_min,     robot.v_max,
@@ -262,6 +265,7 @@ class PythonLaw final : public Controller {
         for (size_t c = 0; c < constants.size(); ++c) constants[c].second.push_back(values[c]);
       }
       attributes["robots"] = indices;
+      attributes["follows"] = follows;
       attributes["names"] = names;
       for (auto& [key, values] : constants) attributes[key] = ToNumpy(std::move(values));
       py::dict params;
@@ -345,7 +349,11 @@ class PythonLaw final : public Controller {
                               in.target_vx,
                               in.target_vy,
                               in.target_ax,
-                              in.target_ay};
+                              in.target_ay,
+                              in.slot_distance,
+                              in.slot_angle,
+                              in.slot_distance_rate,
+                              in.slot_angle_rate};
     static_assert(sizeof(inputs) / sizeof(inputs[0]) == kInputFieldCount);
     for (size_t f = 0; f < kInputFieldCount; ++f) {
       double* data = level.data[f];
@@ -364,6 +372,7 @@ class PythonLaw final : public Controller {
         for (int r = 0; r < count; ++r) {
           out.v_cmd[robots[r]] = in.v[robots[r]];
           out.theta_cmd[robots[r]] = in.theta[robots[r]];
+          out.turn_rate_cmd[robots[r]] = 0.0;
         }
         return;
       }
@@ -373,10 +382,11 @@ class PythonLaw final : public Controller {
         py::isinstance<py::array>(result) || py::len(result) != 2) {
       throw std::runtime_error(which() + ": compute returned " +
                                py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
-                               "; expected a pair (v_cmd, theta_cmd) of arrays");
+                               "; expected a pair (v_cmd, " + (turn_rate_ ? "omega_cmd" : "theta_cmd") +
+                               ") of arrays");
     }
-    const char* names[2] = {"v_cmd", "theta_cmd"};
-    double* targets[2] = {out.v_cmd, out.theta_cmd};
+    const char* names[2] = {"v_cmd", turn_rate_ ? "omega_cmd" : "theta_cmd"};
+    double* targets[2] = {out.v_cmd, turn_rate_ ? out.turn_rate_cmd : out.theta_cmd};
     for (int c = 0; c < 2; ++c) {
       py::array_t<double, py::array::forcecast> array;
       try {
@@ -436,7 +446,11 @@ class PythonLaw final : public Controller {
                                                  "target_vx",
                                                  "target_vy",
                                                  "target_ax",
-                                                 "target_ay"};
+                                                 "target_ay",
+                                                 "slot_distance",
+                                                 "slot_angle",
+                                                 "slot_distance_rate",
+                                                 "slot_angle_rate"};
   static constexpr size_t kInputFieldCount = sizeof(kInputFields) / sizeof(kInputFields[0]);
 
   struct Level {
@@ -460,6 +474,7 @@ class PythonLaw final : public Controller {
 
   SharedObject law_;
   std::string name_;
+  bool turn_rate_ = false;  // output = "turn_rate": compute returns (v_cmd, omega_cmd)
   Interrupt* interrupt_;  // the run's, when its caller watches for Ctrl-C; else null
   std::vector<LawRobot> described_;
   std::map<int, Level> levels_;
@@ -645,10 +660,12 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "declare_law",
       [](const std::string& name, const std::string& description,
-         const std::vector<std::tuple<std::string, double, double, double>>& keys) {
+         const std::vector<std::tuple<std::string, double, double, double>>& keys,
+         bool turn_rate) {
         LawSchema schema;
         schema.name = name;
         schema.description = description;
+        schema.output = turn_rate ? LawOutput::kTurnRate : LawOutput::kHeading;
         for (const auto& [key, value, low, high] : keys) {
           LawKey law_key;
           law_key.name = key, law_key.default_value = value;
@@ -657,7 +674,7 @@ PYBIND11_MODULE(_core, m) {
         }
         DeclareLaw(schema);
       },
-      py::arg("name"), py::arg("description"), py::arg("keys"));
+      py::arg("name"), py::arg("description"), py::arg("keys"), py::arg("turn_rate"));
   m.def("load_plugin", &LoadLawPlugin, py::arg("path"));
   m.def("law_names", [] {
     std::vector<std::string> names;

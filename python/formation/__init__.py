@@ -118,8 +118,13 @@ def _declare_laws(laws):
                 raise ValueError(f"laws[{name!r}].keys[{key!r}] = {spec!r}: expected a default "
                                  f"number, or (default, low, high) numbers") from None
             keys.append((str(key), default, low, high))
+        output = getattr(law, "output", "heading")
+        if output not in ("heading", "turn_rate"):
+            raise ValueError(f"laws[{name!r}].output = {output!r}: expected \"heading\" "
+                             f"(compute returns v_cmd, theta_cmd) or \"turn_rate\" (v_cmd, "
+                             f"omega_cmd)")
         doc = (type(law).__doc__ or "").strip().splitlines()
-        _core.declare_law(name, doc[0] if doc else "a Python law", keys)
+        _core.declare_law(name, doc[0] if doc else "a Python law", keys, output == "turn_rate")
     return dict(laws)
 
 

@@ -25,6 +25,8 @@ FormationController::FormationController(const Scene& scene,
   for (int i = 0; i < count; ++i) {
     const std::string& name = scene.robots[i].controller.law;
     names_.push_back(scene.robots[i].name);
+    follows_.push_back(targets_.follows(i));
+    lambda_theta_.push_back(scene.robots[i].lag.lambda_theta);
     auto it = std::find_if(laws_.begin(), laws_.end(),
                            [&](const LawInUse& law) { return law.name == name; });
     if (it == laws_.end()) {
@@ -45,9 +47,12 @@ FormationController::FormationController(const Scene& scene,
     if (const auto passed = given.find(use.name); passed != given.end()) {
       use.built_in = false;
       use.origin = "Python";
+      const std::shared_ptr<const LawSchema> schema = FindLawSchema(use.name);
+      use.turn_rate = schema && schema->output == LawOutput::kTurnRate;
       use.law = passed->second(scene, robots);
     } else {
       const Law law = FindLaw(use.name, scene.source_path + ": controller.law");
+      use.turn_rate = law.schema.output == LawOutput::kTurnRate;
       if (!law.build) {
         throw InputError("robot " + scene.robots[static_cast<size_t>(robots[0])].name +
                          ": law " + use.name +
@@ -110,9 +115,14 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
   in.target_x = out->x_ref.data(), in.target_y = out->y_ref.data();
   in.target_vx = targets.vx.data(), in.target_vy = targets.vy.data();
   in.target_ax = targets.ax.data(), in.target_ay = targets.ay.data();
+  in.follows = follows_.data();
+  in.slot_distance = targets.distance.data(), in.slot_angle = targets.angle.data();
+  in.slot_distance_rate = targets.distance_rate.data();
+  in.slot_angle_rate = targets.angle_rate.data();
   LawOutputs law_out;
   law_out.v_cmd = out->commands.v_cmd.data();
   law_out.theta_cmd = out->commands.theta_cmd.data();
+  law_out.turn_rate_cmd = out->turn_rate_cmd.data();
   law_out.vbar_sign = out->vbar_sign.data();
   for (size_t l = 0; l < laws_.size(); ++l) {
     const LawInUse& use = laws_[l];
@@ -124,8 +134,17 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
     const int* part = &*first;
     const int part_count = static_cast<int>(last - first);
     double* law_memory = memory->laws[l].data();
+    // θc = θ + ω_c/λθ, with θ the heading the law was given.
+    const auto to_heading = [&] {
+      if (!use.turn_rate) return;
+      for (int r = 0; r < part_count; ++r) {
+        const int i = part[r];
+        law_out.theta_cmd[i] = in.theta[i] + law_out.turn_rate_cmd[i] / lambda_theta_[i];
+      }
+    };
     if (use.built_in) {
       use.law->Compute(in, part, part_count, law_memory, law_out);
+      to_heading();
       continue;
     }
     for (int r = 0; r < part_count; ++r) law_out.vbar_sign[part[r]] = 1.0;
@@ -139,15 +158,19 @@ void FormationController::ComputeRobots(int level, int begin, int end, double t,
       throw LawError("law " + use.name + " failed at t = " + FormatTime(t) + " s: " +
                      kNotAnException);
     }
+    to_heading();
     // A law of the user's that gives a non-finite command has a bug; the built-in ones going
     // non-finite is numerical (status unstable, from the step loop's check).
     for (int r = 0; r < part_count; ++r) {
       const int i = part[r];
       const double v = law_out.v_cmd[i], theta = law_out.theta_cmd[i];
       if (!std::isfinite(v) || !std::isfinite(theta)) {
+        const std::string second =
+            use.turn_rate ? "turn_rate_cmd = " + FormatNumber(law_out.turn_rate_cmd[i])
+                          : "theta_cmd = " + FormatNumber(theta);
         throw LawError("law " + use.name + " gave robot " + names_[static_cast<size_t>(i)] +
                        " a non-finite command at t = " + FormatTime(t) +
-                       " s: v_cmd = " + FormatNumber(v) + ", theta_cmd = " + FormatNumber(theta));
+                       " s: v_cmd = " + FormatNumber(v) + ", " + second);
       }
     }
   }

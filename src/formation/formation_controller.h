@@ -56,6 +56,9 @@ class FormationController {
     return origins;
   }
 
+  /// Writes what stays the same over a run into *out (sized for the scene): once per run.
+  void Start(ControlOutput* out) const { targets_.Start(out); }
+
   /// Resets every law (Controller::Reset) and returns the memory at t = 0: once per run.
   ControllerMemory InitialMemory() const;
 
@@ -78,6 +81,7 @@ class FormationController {
     std::string name;
     std::string origin;  // "built in", "--plugin PATH" or "Python"
     bool built_in = true;
+    bool turn_rate = false;  // LawOutput::kTurnRate: θc is made from its ω_c
     std::unique_ptr<Controller> law;
     int width = 0;
     std::vector<std::vector<int>> robots_of_level;  // ascending robot indices, per level
@@ -86,6 +90,8 @@ class FormationController {
   std::vector<LawInUse> laws_;
   std::vector<int> law_of_;  // per robot: its index in laws_
   std::vector<std::string> names_;
+  std::vector<int> follows_;          // per robot, LawInputs::follows
+  std::vector<double> lambda_theta_;  // per robot, for a turn rate's θc
   bool thread_safe_ = true;
 };
 

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/error.h"
-#include "scene/law_schema.h"
+#include <memory>
 
 namespace formation {
 
@@ -38,42 +37,75 @@ KanayamaCommand KanayamaStep(double x, double y, double theta, const TrackingTar
   return command;
 }
 
-KanayamaLaw::KanayamaLaw(const Scene& scene, const std::vector<int>& robots)
-    : gains_(scene.robots.size()), start_theta_(scene.robots.size(), 0.0) {
-  const std::shared_ptr<const LawSchema> schema = FindLawSchema("kanayama");
-  FORMATION_DEMAND(schema && schema->keys.size() == 3);
-  for (const int i : robots) {
-    const RobotSpec& robot = scene.robots[static_cast<size_t>(i)];
-    const ControllerParams& c = robot.controller;
-    FORMATION_DEMAND(c.law == "kanayama" && c.params().size() == 3);
-    KanayamaGains& gains = gains_[static_cast<size_t>(i)];
-    gains.k_x = c.params()[0], gains.k_y = c.params()[1], gains.k_theta = c.params()[2];
-    gains.v_min = c.v_min, gains.v_max = c.v_max, gains.omega_max = c.omega_max;
-    gains.forward_only = c.direction == Direction::kForward;
-    gains.lambda_theta = robot.lag.lambda_theta;
-    start_theta_[static_cast<size_t>(i)] = robot.start.theta;
+namespace {
+
+class KanayamaLaw final : public Controller {
+ public:
+  explicit KanayamaLaw(const std::vector<LawRobot>& robots) {
+    for (const LawRobot& robot : robots) {
+      const size_t i = static_cast<size_t>(robot.index);
+      if (i >= gains_.size()) gains_.resize(i + 1), start_theta_.resize(i + 1, 0.0);
+      KanayamaGains& gains = gains_[i];
+      gains.k_x = robot.params.at(0), gains.k_y = robot.params.at(1);
+      gains.k_theta = robot.params.at(2);
+      gains.v_min = robot.v_min, gains.v_max = robot.v_max, gains.omega_max = robot.omega_max;
+      gains.forward_only = robot.forward_only;
+      gains.lambda_theta = robot.lambda_theta;
+      start_theta_[i] = robot.start_theta;
+    }
   }
+  int memory_width() const override { return 1; }
+  void InitialMemory(int robot, double* memory) const override {
+    memory[0] = start_theta_[static_cast<size_t>(robot)];
+  }
+  void Compute(const LawInputs& in, const int* robots, int count, double* memory,
+               const LawOutputs& out) const override {
+    for (int r = 0; r < count; ++r) {
+      const int i = robots[r];
+      TrackingTarget target;
+      target.x = in.target_x[i], target.y = in.target_y[i];
+      target.vx = in.target_vx[i], target.vy = in.target_vy[i];
+      target.ax = in.target_ax[i], target.ay = in.target_ay[i];
+      const KanayamaCommand command =
+          KanayamaStep(in.x[i], in.y[i], in.theta[i], target, gains_[static_cast<size_t>(i)],
+                       memory[i]);
+      out.v_cmd[i] = command.v_cmd;
+      out.theta_cmd[i] = command.theta_cmd;
+      memory[i] = command.theta_r;
+    }
+  }
+
+ private:
+  std::vector<KanayamaGains> gains_;  // indexed by robot index
+  std::vector<double> start_theta_;
+};
+
+}  // namespace
+
+LawDefinition KanayamaDefinition() {
+  LawDefinition definition;
+  definition.name = "kanayama";
+  definition.description =
+      "Kanayama et al. (1990) tracking law, a classic baseline that knows nothing of the lags "
+      "or disturbances";
+  definition.keys = {
+      {"k_x", 2.0, 0.0, 1e6, false, "1/s", "gain on the along-track error e_x"},
+      {"k_y", 4.0, 0.0, 1e6, false, "1/m²", "gain on the cross-track error e_y"},
+      {"k_theta", 4.0, 0.0, 1e6, false, "1/m", "gain on sin of the heading error e_θ"},
+  };
+  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Controller> {
+    return std::make_unique<KanayamaLaw>(robots);
+  };
+  return definition;
 }
 
-void KanayamaLaw::InitialMemory(int robot, double* memory) const {
-  memory[0] = start_theta_[static_cast<size_t>(robot)];
-}
-
-void KanayamaLaw::Compute(const LawInputs& in, const int* robots, int count, double* memory,
-                          const LawOutputs& out) const {
-  for (int r = 0; r < count; ++r) {
-    const int i = robots[r];
-    TrackingTarget target;
-    target.x = in.target_x[i], target.y = in.target_y[i];
-    target.vx = in.target_vx[i], target.vy = in.target_vy[i];
-    target.ax = in.target_ax[i], target.ay = in.target_ay[i];
-    const KanayamaCommand command =
-        KanayamaStep(in.x[i], in.y[i], in.theta[i], target, gains_[static_cast<size_t>(i)],
-                     memory[i]);
-    out.v_cmd[i] = command.v_cmd;
-    out.theta_cmd[i] = command.theta_cmd;
-    memory[i] = command.theta_r;
-  }
+KanayamaGains DefaultKanayamaGains() {
+  const LawDefinition definition = KanayamaDefinition();
+  KanayamaGains gains;
+  gains.k_x = definition.keys.at(0).default_value;
+  gains.k_y = definition.keys.at(1).default_value;
+  gains.k_theta = definition.keys.at(2).default_value;
+  return gains;
 }
 
 }  // namespace formation

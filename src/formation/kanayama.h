@@ -19,15 +19,15 @@
 
 #include "core/reference_path.h"
 #include "formation/law_api.h"
-#include "scene/scene.h"
 
 namespace formation {
 
-/// Gains and limits of one robot's kanayama law.
+/// Gains and limits of one robot's kanayama law (the gains' defaults are the keys' in
+/// KanayamaDefinition, DefaultKanayamaGains()).
 struct KanayamaGains {
-  double k_x = 2.0;      ///< [1/s]
-  double k_y = 4.0;      ///< [1/m²]
-  double k_theta = 4.0;  ///< [1/m]
+  double k_x = 0.0;      ///< [1/s]
+  double k_y = 0.0;      ///< [1/m²]
+  double k_theta = 0.0;  ///< [1/m]
   double v_min = 0.05;   ///< below this |ṗ_d| the reference heading is held [m/s]
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |ω| limit [rad/s]; inf = none
@@ -47,18 +47,10 @@ struct KanayamaCommand {
 KanayamaCommand KanayamaStep(double x, double y, double theta, const TrackingTarget& target,
                              const KanayamaGains& gains, double kept_theta_r);
 
-/// The kanayama law for the robots of a scene that use it.
-class KanayamaLaw : public Controller {
- public:
-  KanayamaLaw(const Scene& scene, const std::vector<int>& robots);
-  int memory_width() const override { return 1; }
-  void InitialMemory(int robot, double* memory) const override;
-  void Compute(const LawInputs& in, const int* robots, int count, double* memory,
-               const LawOutputs& out) const override;
+/// The law's entry: name, keys (k_x, k_y, k_theta), its factory. Its memory is θ_r.
+LawDefinition KanayamaDefinition();
 
- private:
-  std::vector<KanayamaGains> gains_;  // indexed by robot index
-  std::vector<double> start_theta_;
-};
+/// The gains of a robot that gives none of kanayama's keys (a scene's v_min and no limits).
+KanayamaGains DefaultKanayamaGains();
 
 }  // namespace formation

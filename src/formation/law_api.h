@@ -10,8 +10,9 @@
 //   1. delivers to each follower what the robot it follows broadcast (over its link),
 //   2. computes every robot's slot target p_d, ṗ_d, p̈_d (the leader's from its path, a
 //      follower's from what it received; the same for every law),
-//   3. calls Compute of each law for that law's robots of the level,
-// and holds the commands (Vc, θc) a law wrote over [t_k, t_k + dt]. A law sees only these
+//   3. calls Compute of each law for that law's robots of the level (a turn-rate law's ω_c
+//      becomes θc = θ + ω_c/λθ),
+// and holds the commands (Vc, θc) over [t_k, t_k + dt]. A law sees only these
 // inputs: never the plant, never the true state.
 //
 // A plug-in law:
@@ -38,7 +39,15 @@
 namespace formation {
 
 /// Version of this interface; a plug-in built against another is refused.
-constexpr int kLawApiVersion = 1;
+/// Version of this interface; a plug-in built against another is refused. 2: laws are told
+/// their formation (follows, slot_*), the leader's received_* are NaN, turn-rate laws.
+constexpr int kLawApiVersion = 2;
+
+/// What a law's Compute writes as its second command (LawDefinition::output).
+enum class LawOutput {
+  kHeading,   ///< θc [rad], absolute: LawOutputs::theta_cmd
+  kTurnRate,  ///< ω_c [rad/s]: LawOutputs::turn_rate_cmd; the seam sets θc = θ + ω_c/λθ
+};
 
 /// What a law is given at one control instant for the robots of one dependency level. Every
 /// array is indexed by robot index (the scene's robots in dependency order: the leader is 0);
@@ -53,8 +62,8 @@ struct LawInputs {
   const double* v = nullptr;      ///< forward speed V [m/s]
   const double* theta = nullptr;  ///< heading θ [rad], continuous
 
-  /// What each follower received from the robot it follows (undefined for the leader): that
-  /// robot's measured state, its command, its nominal V̇ = λv (Vc − V) and measured θ̇.
+  /// What each follower received from the robot it follows (NaN for the leader): that robot's
+  /// measured state, its command, its nominal V̇ = λv (Vc − V) and measured θ̇.
   const double* received_x = nullptr;             ///< [m]
   const double* received_y = nullptr;             ///< [m]
   const double* received_v = nullptr;             ///< [m/s]
@@ -71,12 +80,25 @@ struct LawInputs {
   const double* target_vy = nullptr;  ///< [m/s]
   const double* target_ax = nullptr;  ///< [m/s²]
   const double* target_ay = nullptr;  ///< [m/s²]
+
+  /// Each robot's place in the formation. `follows` is the index of the robot it follows (−1
+  /// for the leader). Its slot is q = −d (cos φ, sin φ) in the frame of that robot (x ahead, y
+  /// to the left), with d and φ now, from the scene's expressions when the formation changes
+  /// shape, and their rates ḋ, φ̇ (0 for a fixed shape). NaN for the leader.
+  const int* follows = nullptr;
+  const double* slot_distance = nullptr;       ///< d [m]
+  const double* slot_angle = nullptr;          ///< φ [rad]
+  const double* slot_distance_rate = nullptr;  ///< ḋ [m/s]
+  const double* slot_angle_rate = nullptr;     ///< φ̇ [rad/s]
 };
 
 /// Where a law writes its robots' commands (indexed like LawInputs).
 struct LawOutputs {
   double* v_cmd = nullptr;      ///< Vc [m/s]
-  double* theta_cmd = nullptr;  ///< θc [rad], absolute
+  double* theta_cmd = nullptr;  ///< θc [rad], absolute (a heading law's)
+  /// ω_c [rad/s] (a turn-rate law's, LawOutput::kTurnRate): the seam then sets
+  /// θc = θ + ω_c/λθ with θ the heading in LawInputs, so that θ̇ = ω_c without disturbance.
+  double* turn_rate_cmd = nullptr;
   /// The sign (±1) of the speed the heading command divides by, for the chatter metrics of
   /// laws that have one (sliding_mode's V̄); 1 before Compute, and a law without one leaves it.
   double* vbar_sign = nullptr;
@@ -144,14 +166,30 @@ struct LawDefinition {
   std::vector<LawKey> keys;
   /// Builds the law for its robots (LawRobot::params in the order of `keys`).
   std::function<std::unique_ptr<Controller>(const std::vector<LawRobot>& robots)> make;
+  LawOutput output = LawOutput::kHeading;  ///< what Compute writes beside Vc
+  /// True for a law that only follows (it needs a robot to follow): a scene whose leader
+  /// would run it is refused.
+  bool follower_only = false;
 };
 
 }  // namespace formation
 
 /// Defines the entry point of a plug-in law (one per shared library): `Class` has a
 /// constructor from `const std::vector<formation::LawRobot>&`; the keys are a braced list of
-/// formation::LawKey.
+/// formation::LawKey. The law writes θc (LawOutputs::theta_cmd).
 #define FORMATION_REGISTER_LAW(Class, law_name, law_description, ...)                       \
+  FORMATION_REGISTER_LAW_WITH_OUTPUT(Class, law_name, law_description,                      \
+                                     formation::LawOutput::kHeading, __VA_ARGS__)
+
+/// The same for a law that writes a turn rate ω_c (LawOutputs::turn_rate_cmd).
+#define FORMATION_REGISTER_TURN_RATE_LAW(Class, law_name, law_description, ...)             \
+  FORMATION_REGISTER_LAW_WITH_OUTPUT(Class, law_name, law_description,                      \
+                                     formation::LawOutput::kTurnRate, __VA_ARGS__)
+
+// The entry's name stays formation_law_plugin_v1 in every API version: it returns a
+// LawDefinition whose first member is api_version, so a plug-in built against an older
+// version is found and told to rebuild, not taken for a library without a law.
+#define FORMATION_REGISTER_LAW_WITH_OUTPUT(Class, law_name, law_description, law_output, ...) \
   extern "C" __attribute__((visibility("default"))) formation::LawDefinition*               \
   formation_law_plugin_v1() {                                                                \
     static formation::LawDefinition definition{                                              \
@@ -159,6 +197,7 @@ struct LawDefinition {
         std::vector<formation::LawKey> __VA_ARGS__,                                          \
         [](const std::vector<formation::LawRobot>& robots) -> std::unique_ptr<formation::Controller> { \
           return std::make_unique<Class>(robots);                                            \
-        }};                                                                                  \
+        },                                                                                   \
+        law_output, false};                                                                  \
     return &definition;                                                                      \
   }

@@ -6,7 +6,7 @@
 #include <mutex>
 
 #include "common/error.h"
-#include "formation/kanayama.h"
+#include "formation/built_in_laws.h"
 #include "formation/sliding_mode.h"
 
 namespace formation {
@@ -17,11 +17,53 @@ struct AddedLaw {
   std::string origin;
 };
 
-// Laws added at run time, by name, and the plug-ins loaded (by path: their law's name).
+// A law's factory from its entry: its robots get LawRobot descriptions.
+LawFactory FactoryOf(const LawDefinition& definition) {
+  const auto make = definition.make;
+  return [make](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+    std::vector<LawRobot> described;
+    for (const int i : robots) described.push_back(DescribeLawRobot(scene, i));
+    std::unique_ptr<Controller> law;
+    try {
+      law = make(described);
+    } catch (const std::exception&) {
+      throw;
+    } catch (...) {
+      throw InputError("a law's factory threw something that is not a std::exception");
+    }
+    if (!law) throw InputError("a law's factory returned no law");
+    return law;
+  };
+}
+
+LawSchema SchemaOf(const LawDefinition& definition) {
+  LawSchema schema;
+  schema.name = definition.name;
+  schema.description = definition.description;
+  schema.keys = definition.keys;
+  schema.output = definition.output;
+  schema.follower_only = definition.follower_only;
+  return schema;
+}
+
+// The built-in laws' factories by name, laws added at run time, and the plug-ins loaded (by
+// path: their law's name).
 struct Registry {
   std::mutex mutex;
+  std::map<std::string, LawFactory> built_in;
   std::map<std::string, AddedLaw> added;
   std::map<std::string, std::string> plugins;
+
+  Registry() {
+    built_in[kSlidingModeLaw] = [](const Scene& scene,
+                                   const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      return std::make_unique<SlidingModeLaw>(scene, robots);
+    };
+    for (const LawDefinition& definition : BuiltInLawDefinitions()) {
+      AddBuiltInLawSchema(SchemaOf(definition));
+      built_in[definition.name] = FactoryOf(definition);
+    }
+  }
 };
 
 Registry& TheRegistry() {
@@ -29,19 +71,8 @@ Registry& TheRegistry() {
   return registry;
 }
 
-LawFactory BuiltInFactory(const std::string& name) {
-  if (name == kSlidingModeLaw) {
-    return [](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      return std::make_unique<SlidingModeLaw>(scene, robots);
-    };
-  }
-  if (name == "kanayama") {
-    return [](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      return std::make_unique<KanayamaLaw>(scene, robots);
-    };
-  }
-  return nullptr;
-}
+// The built-in laws' schemas join the scene's before any scene is read.
+[[maybe_unused]] const bool kBuiltInLawsKnown = (TheRegistry(), true);
 
 }  // namespace
 
@@ -69,7 +100,7 @@ std::vector<Law> Laws() {
     Law law;
     law.schema = schema;
     if (schema.built_in) {
-      law.build = BuiltInFactory(schema.name);
+      law.build = registry.built_in.at(schema.name);
       law.origin = "built in";
     } else if (const auto added = registry.added.find(schema.name);
                added != registry.added.end()) {
@@ -92,36 +123,18 @@ void AddLaw(const LawDefinition& definition, const std::string& origin) {
   if (definition.api_version != kLawApiVersion) {
     throw InputError(origin + ": law " + Quoted(definition.name) + " was built for law API " +
                      std::to_string(definition.api_version) + "; this formation has " +
-                     std::to_string(kLawApiVersion));
+                     std::to_string(kLawApiVersion) +
+                     ": rebuild it against this formation's formation/law_api.h");
   }
   if (!definition.make) throw InputError(origin + ": law " + Quoted(definition.name) + " has no factory");
-  LawSchema schema;
-  schema.name = definition.name;
-  schema.description = definition.description;
-  schema.keys = definition.keys;
   try {
-    AddLawSchema(schema);
+    AddLawSchema(SchemaOf(definition));
   } catch (const InputError& error) {
     throw InputError(origin + ": " + error.what());
   }
-  const auto make = definition.make;
   AddedLaw added;
   added.origin = origin;
-  added.build = [make](const Scene& scene,
-                       const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-    std::vector<LawRobot> described;
-    for (const int i : robots) described.push_back(DescribeLawRobot(scene, i));
-    std::unique_ptr<Controller> law;
-    try {
-      law = make(described);
-    } catch (const std::exception&) {
-      throw;
-    } catch (...) {
-      throw InputError("a law's factory threw something that is not a std::exception");
-    }
-    if (!law) throw InputError("a law's factory returned no law");
-    return law;
-  };
+  added.build = FactoryOf(definition);
   Registry& registry = TheRegistry();
   const std::lock_guard<std::mutex> lock(registry.mutex);
   registry.added[definition.name] = std::move(added);

@@ -1,6 +1,7 @@
 #include "formation/targets.h"
 
 #include <cmath>
+#include <limits>
 
 #include "common/error.h"
 #include "common/fast_math.h"
@@ -87,12 +88,19 @@ void SlotShape::Position(double t, double* qx, double* qy) const {
   *qy = -d * std::sin(phi);
 }
 
-SlotMotion SlotShape::At(double t) const {
+SlotMotion SlotShape::At(double t, SlotValues* values) const {
   const double h = kSlotDifferenceStep;
-  double x0, y0, xm, ym, xp, yp;
-  Position(t, &x0, &y0);
-  Position(t - h, &xm, &ym);
-  Position(t + h, &xp, &yp);
+  const auto d = [&](double time) { return distance_ ? distance_->Evaluate(time) : d0_; };
+  const auto phi = [&](double time) { return angle_ ? angle_->Evaluate(time) : phi0_; };
+  const double d0 = d(t), dm = d(t - h), dp = d(t + h);
+  const double phi0 = phi(t), phim = phi(t - h), phip = phi(t + h);
+  const double x0 = -d0 * std::cos(phi0), y0 = -d0 * std::sin(phi0);
+  const double xm = -dm * std::cos(phim), ym = -dm * std::sin(phim);
+  const double xp = -dp * std::cos(phip), yp = -dp * std::sin(phip);
+  if (values != nullptr) {
+    values->distance = d0, values->angle = phi0;
+    values->distance_rate = (dp - dm) / (2.0 * h), values->angle_rate = (phip - phim) / (2.0 * h);
+  }
   SlotMotion slot;
   slot.x = x0, slot.y = y0;
   slot.vx = (xp - xm) / (2.0 * h), slot.vy = (yp - ym) / (2.0 * h);
@@ -109,6 +117,8 @@ FormationTargets::FormationTargets(const Scene& scene) : path_(scene) {
   follows_.assign(count, -1);
   slot_x_.assign(count, 0.0);
   slot_y_.assign(count, 0.0);
+  distance_.assign(count, std::numeric_limits<double>::quiet_NaN());
+  angle_.assign(count, std::numeric_limits<double>::quiet_NaN());
   for (int i = 0; i < count; ++i) {
     const RobotSpec& robot = scene.robots[i];
     // Scene keeps robots in dependency order, so a level starts where the level number grows.
@@ -118,6 +128,7 @@ FormationTargets::FormationTargets(const Scene& scene) : path_(scene) {
     if (i == 0) continue;
     follows_[i] = robot.follows_index;
     FORMATION_DEMAND(follows_[i] < levels_.back().begin);
+    distance_[i] = robot.distance, angle_[i] = robot.angle;
     slot_x_[i] = -robot.distance * std::cos(robot.angle);
     slot_y_[i] = -robot.distance * std::sin(robot.angle);
     if (!robot.distance_expression.empty() || !robot.angle_expression.empty()) {
@@ -170,6 +181,21 @@ void FormationTargets::TrueReferences(double t, const RobotStates& truth,
   x_ref[0] = leader.x, y_ref[0] = leader.y;
 }
 
+void FormationTargets::Start(ControlOutput* out) const {
+  SlotTargets& targets = out->targets;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < follows_.size(); ++i) {
+    targets.distance[i] = distance_[i], targets.angle[i] = angle_[i];
+    targets.distance_rate[i] = i == 0 ? nan : 0.0, targets.angle_rate[i] = i == 0 ? nan : 0.0;
+  }
+  // The leader follows no one: a law that reads what it "received" gets NaN, not the origin.
+  FollowedStates& f = out->followed;
+  for (std::vector<double>* field :
+       {&f.x, &f.y, &f.v, &f.theta, &f.v_cmd, &f.theta_cmd, &f.v_dot, &f.heading_rate}) {
+    (*field)[0] = nan;
+  }
+}
+
 void FormationTargets::Compute(int level, int begin, int end, double t,
                                ControlOutput* out) const {
   if (level == 0) {
@@ -186,7 +212,11 @@ void FormationTargets::Compute(int level, int begin, int end, double t,
   for (size_t m = moving_of_level_[level].first; m < moving_of_level_[level].second; ++m) {
     const int i = moving_[m].first;
     if (i < begin || i >= end) continue;
-    Store(i, MovingSlot(Received(f, i), moving_[m].second.At(t)), out);
+    SlotValues values;
+    Store(i, MovingSlot(Received(f, i), moving_[m].second.At(t, &values)), out);
+    SlotTargets& targets = out->targets;
+    targets.distance[i] = values.distance, targets.angle[i] = values.angle;
+    targets.distance_rate[i] = values.distance_rate, targets.angle_rate[i] = values.angle_rate;
   }
 }
 

@@ -47,6 +47,12 @@ struct SlotMotion {
 /// The target of a follower whose slot moves as `slot` in `followed`'s frame.
 TrackingTarget SlotTarget(const FollowedRobot& followed, const SlotMotion& slot);
 
+/// A follower's slot as the scene gives it: d, φ and their rates ḋ, φ̇ (LawInputs::slot_*).
+struct SlotValues {
+  double distance = 0.0, angle = 0.0;            ///< d [m], φ [rad]
+  double distance_rate = 0.0, angle_rate = 0.0;  ///< ḋ [m/s], φ̇ [rad/s]
+};
+
 /// q(t) = −d(t) (cos φ(t), sin φ(t)) and its derivatives for a follower whose distance and
 /// angle may be expressions in t.
 class SlotShape {
@@ -57,8 +63,9 @@ class SlotShape {
   bool fixed() const { return !distance_ && !angle_; }
   /// q only (the true slot the logs compare against).
   void Position(double t, double* qx, double* qy) const;
-  /// q, q̇ and q̈ at t [s].
-  SlotMotion At(double t) const;
+  /// q, q̇ and q̈ at t [s]; and d, φ, ḋ, φ̇ into *values when given (the rates by the same
+  /// central differences).
+  SlotMotion At(double t, SlotValues* values = nullptr) const;
 
  private:
   double d0_, phi0_;
@@ -82,10 +89,14 @@ class FormationTargets {
   /// Index of the robot that `robot` follows; −1 for the leader.
   int follows(int robot) const { return follows_[robot]; }
 
+  /// Writes what does not change over a run into *out (sized for the scene): every follower's
+  /// d and φ of a fixed shape (rates 0), NaN for the leader's slot and what it received.
+  void Start(ControlOutput* out) const;
+
   /// Computes the targets of the robots [begin, end) of `levels()[level]` at t [s] into
-  /// out->x_ref, y_ref (p_d) and out->targets (ṗ_d, p̈_d), followers' from what they received
-  /// (out->followed). Writes only their elements, so parts of a level may be computed on
-  /// different threads.
+  /// out->x_ref, y_ref (p_d) and out->targets (ṗ_d, p̈_d; d, φ and their rates of followers
+  /// whose shape changes), followers' from what they received (out->followed). Writes only
+  /// their elements, so parts of a level may be computed on different threads.
   void Compute(int level, int begin, int end, double t, ControlOutput* out) const;
 
   /// Sets every robot's desired position at t in *out to its true slot: the leader's path, a
@@ -99,6 +110,7 @@ class FormationTargets {
   std::vector<int> follows_;
   std::vector<double> slot_x_;  // q in the followed robot's frame [m] (at t = 0 if it moves)
   std::vector<double> slot_y_;
+  std::vector<double> distance_, angle_;  // d, φ (at t = 0 if it moves); NaN for the leader
   // The followers whose shape changes over time, by robot index, and per level the range of
   // them in `moving_`: the vectorised loop takes them as fixed, then they are redone.
   std::vector<std::pair<int, SlotShape>> moving_;

@@ -10,24 +10,15 @@
 namespace formation {
 namespace {
 
+// The paper's law, whose keys are ControllerParams' typed fields; the other built-in laws
+// join with AddBuiltInLawSchema from their own files (formation/laws.cc).
 std::vector<std::shared_ptr<const LawSchema>> BuiltInSchemas() {
   LawSchema sliding_mode;
   sliding_mode.name = kSlidingModeLaw;
   sliding_mode.description =
       "the paper's robust sliding-mode law (NOTES.md): lambda, k, switch, switch_slope, "
       "low_speed";
-  LawSchema kanayama;
-  kanayama.name = "kanayama";
-  kanayama.description =
-      "Kanayama et al. (1990) tracking law, a classic baseline that knows nothing of the lags "
-      "or disturbances";
-  kanayama.keys = {
-      {"k_x", 2.0, 0.0, 1e6, false, "1/s", "gain on the along-track error e_x"},
-      {"k_y", 4.0, 0.0, 1e6, false, "1/m²", "gain on the cross-track error e_y"},
-      {"k_theta", 4.0, 0.0, 1e6, false, "1/m", "gain on sin of the heading error e_θ"},
-  };
-  return {std::make_shared<const LawSchema>(sliding_mode),
-          std::make_shared<const LawSchema>(kanayama)};
+  return {std::make_shared<const LawSchema>(sliding_mode)};
 }
 
 struct Registry {
@@ -48,6 +39,8 @@ bool IsIdentifier(const std::string& name) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
 }
+
+void AddSchema(const LawSchema& schema, bool built_in);
 
 }  // namespace
 
@@ -105,7 +98,13 @@ bool WithinBounds(const LawKey& key, double value) {
   return (key.min_inclusive ? value >= key.min : value > key.min) && value <= key.max;
 }
 
-void AddLawSchema(const LawSchema& schema) {
+void AddLawSchema(const LawSchema& schema) { AddSchema(schema, false); }
+
+void AddBuiltInLawSchema(const LawSchema& schema) { AddSchema(schema, true); }
+
+namespace {
+
+void AddSchema(const LawSchema& schema, bool built_in) {
   const std::string what = "law " + Quoted(schema.name);
   if (!IsIdentifier(schema.name)) {
     throw InputError(what + ": a law's name is a plain identifier (letters, digits, _; at most "
@@ -134,14 +133,17 @@ void AddLawSchema(const LawSchema& schema) {
   for (auto& existing : registry.schemas) {
     if (existing->name != schema.name) continue;
     if (existing->built_in) throw InputError(what + ": a built-in law has that name");
+    if (built_in) throw InputError(what + ": a law added at run time has that name");
     LawSchema added = schema;
     added.built_in = false;
     existing = std::make_shared<const LawSchema>(std::move(added));
     return;
   }
   LawSchema added = schema;
-  added.built_in = false;
+  added.built_in = built_in;
   registry.schemas.push_back(std::make_shared<const LawSchema>(std::move(added)));
 }
+
+}  // namespace
 
 }  // namespace formation

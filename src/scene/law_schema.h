@@ -20,6 +20,8 @@ struct LawSchema {
   std::string name;         ///< the value of controller.law
   std::string description;  ///< one line for --help
   std::vector<LawKey> keys;  ///< its own keys (empty for sliding_mode, whose keys are typed)
+  LawOutput output = LawOutput::kHeading;  ///< θc, or a turn rate the seam converts
+  bool follower_only = false;  ///< refused for the leader (a law that needs a robot to follow)
   bool built_in = true;      ///< false for laws added at run time (Python laws, plug-ins)
 };
 
@@ -41,6 +43,9 @@ std::string LawNames();
 /// Adds (or replaces) a law added at run time. Throws InputError when `name` is a built-in
 /// law's or is not a plain identifier, or when a key's default is outside its bounds.
 void AddLawSchema(const LawSchema& schema);
+
+/// Adds a built-in law's schema (formation/laws.cc does, for each built-in law's entry).
+void AddBuiltInLawSchema(const LawSchema& schema);
 
 /// "in (0, 1e6] 1/s" for `key`, as messages state a bound.
 std::string LawKeyBounds(const LawKey& key);

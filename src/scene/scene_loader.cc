@@ -782,6 +782,19 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
       {"name", "start", "path", "model", "robot", "controller", "disturbance", "sensing"});
   RobotSpec leader_spec = defaults;
   ReadRobotCommon(reader, leader, "leader", &leader_spec);
+  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(leader_spec.controller.law);
+      law && law->follower_only) {
+    const yaml::Node own = leader["controller"];
+    const bool scene_wide = !(own && own["law"]);
+    reader.Fail(scene_wide ? (root["controller"] ? root["controller"]["law"] : leader)
+                           : own["law"],
+                scene_wide ? "controller.law" : "leader.controller.law",
+                "= " + law->name + " would run on the leader " + Quoted(leader_spec.name) +
+                    ", but " + law->name +
+                    " is a follower law: it keeps a slot behind the robot followed, and the "
+                    "leader follows its path. Give the leader its own law (leader: "
+                    "{controller: {law: sliding_mode}} or kanayama)");
+  }
   const yaml::Node path = reader.Require(leader, "leader", "path");
   reader.CheckKeys(path, "leader.path", {"x", "y"});
   reader.Require(path, "leader.path", "x");

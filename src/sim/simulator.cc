@@ -184,6 +184,7 @@ struct Simulator::Impl {
       summary.warnings.push_back(std::move(warning));
     }
     state.control.Resize(count);
+    controller.Start(&state.control);
     try {
       state.memory = controller.InitialMemory();
     } catch (const LawError& error) {

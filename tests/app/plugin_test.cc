@@ -79,7 +79,7 @@ TEST(Plugin, TheBaselineWrittenAsAPluginIsTheBuiltInLawToTheBit) {
   const auto again = RunFormation("run " + (dir / "b" / "scene.yaml").string() + " -q --out " +
                                   (dir / "c").string());
   EXPECT_EQ(again.exit_code, 1);
-  EXPECT_NE(again.output.find("unknown law; available: sliding_mode, kanayama (a Python law is "
+  EXPECT_NE(again.output.find("unknown law; available: sliding_mode, kanayama, lpsi (a Python law is "
                               "given with laws={...}, a C++ plug-in with --plugin)"),
             std::string::npos)
       << again.output;

@@ -27,7 +27,7 @@ TEST(Kanayama, StraightLineWithACrossTrackError) {
   // p_d = (t, 0) at t = 0; the robot 0.1 m to its left, heading along it: e_x = 0,
   // e_y = −0.1, e_θ = 0, so V = v_r = 1 and ω = v_r k_y e_y = −0.4.
   const KanayamaCommand command =
-      KanayamaStep(0.0, 0.1, 0.0, Target(0, 0, 1, 0, 0, 0), KanayamaGains(), 0.0);
+      KanayamaStep(0.0, 0.1, 0.0, Target(0, 0, 1, 0, 0, 0), DefaultKanayamaGains(), 0.0);
   EXPECT_DOUBLE_EQ(command.v_cmd, 1.0);
   EXPECT_DOUBLE_EQ(command.theta_cmd, -0.4 / 10.0);
   EXPECT_DOUBLE_EQ(command.theta_r, 0.0);
@@ -39,7 +39,7 @@ TEST(Kanayama, AlongTrackErrorAndHeadingError) {
   const double theta = 0.2, theta_r = 0.5;
   const TrackingTarget target = Target(0.5 * std::cos(theta), 0.5 * std::sin(theta),
                                        2 * std::cos(theta_r), 2 * std::sin(theta_r), 0, 0);
-  const KanayamaCommand command = KanayamaStep(0.0, 0.0, theta, target, KanayamaGains(), 0.0);
+  const KanayamaCommand command = KanayamaStep(0.0, 0.0, theta, target, DefaultKanayamaGains(), 0.0);
   EXPECT_NEAR(command.v_cmd, 2.0 * std::cos(0.3) + 2.0 * 0.5, 1e-12);
   EXPECT_NEAR(command.theta_cmd, theta + 2.0 * (4.0 * std::sin(0.3)) / 10.0, 1e-12);
   EXPECT_NEAR(command.theta_r, theta_r, 1e-12);
@@ -48,7 +48,7 @@ TEST(Kanayama, AlongTrackErrorAndHeadingError) {
 TEST(Kanayama, CircleFeedsForwardItsTurnRate) {
   // A target on a circle of radius 2 at 1 m/s, at (2, 0) heading +y: p̈_d = (−0.5, 0) and
   // ω_r = (ẋ ÿ − ẏ ẍ)/v_r² = 0.5 rad/s. A robot on it turns at exactly that.
-  KanayamaGains gains;
+  KanayamaGains gains = DefaultKanayamaGains();
   gains.lambda_theta = 4.0;
   const KanayamaCommand command =
       KanayamaStep(2.0, 0.0, kPi / 2, Target(2, 0, 0, 1, -0.5, 0), gains, 0.0);
@@ -59,13 +59,13 @@ TEST(Kanayama, CircleFeedsForwardItsTurnRate) {
 TEST(Kanayama, BelowVMinTheReferenceHeadingIsHeld) {
   // |ṗ_d| = 0.01 < v_min = 0.05: θ_r is the kept 0.3 and ω_r = 0 whatever p̈_d says.
   const KanayamaCommand command =
-      KanayamaStep(0.0, 0.0, 0.0, Target(0, 0, 0.01, 0, 0, 7), KanayamaGains(), 0.3);
+      KanayamaStep(0.0, 0.0, 0.0, Target(0, 0, 0.01, 0, 0, 7), DefaultKanayamaGains(), 0.3);
   EXPECT_DOUBLE_EQ(command.theta_r, 0.3);
   EXPECT_NEAR(command.v_cmd, 0.01 * std::cos(0.3), 1e-15);
   EXPECT_NEAR(command.theta_cmd, 0.01 * 4.0 * std::sin(0.3) / 10.0, 1e-15);
   // At v_min it takes the target's heading.
   const KanayamaCommand moving =
-      KanayamaStep(0.0, 0.0, 0.0, Target(0, 0, 0, 0.05, 0, 0), KanayamaGains(), 0.3);
+      KanayamaStep(0.0, 0.0, 0.0, Target(0, 0, 0, 0.05, 0, 0), DefaultKanayamaGains(), 0.3);
   EXPECT_NEAR(moving.theta_r, kPi / 2, 1e-15);
 }
 
@@ -74,17 +74,17 @@ TEST(Kanayama, HeadingErrorWrapsAcrossPi) {
   // 2π − 0.002.
   const double theta = -kPi + 0.001;
   const TrackingTarget target = Target(0, 0, std::cos(kPi - 0.001), std::sin(kPi - 0.001), 0, 0);
-  const KanayamaCommand command = KanayamaStep(0.0, 0.0, theta, target, KanayamaGains(), 0.0);
+  const KanayamaCommand command = KanayamaStep(0.0, 0.0, theta, target, DefaultKanayamaGains(), 0.0);
   EXPECT_NEAR(command.v_cmd, std::cos(0.002), 1e-12);
   EXPECT_NEAR(command.theta_cmd - theta, 4.0 * std::sin(-0.002) / 10.0, 1e-12);
   // And a heading that went round twice is the same heading.
   const KanayamaCommand wound =
-      KanayamaStep(0.0, 0.0, theta + 4 * kPi, target, KanayamaGains(), 0.0);
+      KanayamaStep(0.0, 0.0, theta + 4 * kPi, target, DefaultKanayamaGains(), 0.0);
   EXPECT_NEAR(wound.theta_cmd - (theta + 4 * kPi), 4.0 * std::sin(-0.002) / 10.0, 1e-9);
 }
 
 TEST(Kanayama, LimitsAreTheSlidingModeLaws) {
-  KanayamaGains gains;
+  KanayamaGains gains = DefaultKanayamaGains();
   gains.v_max = 0.5;
   gains.omega_max = 1.0;
   // Far ahead: V = 1 + 2·10 clamps to 0.5; far to the left: ω clamps to 1.0 (θc − θ = 0.1).
