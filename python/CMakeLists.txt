@@ -14,9 +14,9 @@ pybind11_add_module(formation_python MODULE NO_EXTRAS module.cc)
 set_target_properties(formation_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/formation)
-target_link_libraries(formation_python PRIVATE formation_sweep formation_render)
+target_link_libraries(formation_python PRIVATE formation_app)
 formation_set_warnings(formation_python)
 
-foreach(file __init__.py __init__.pyi py.typed)
+foreach(file __init__.py __init__.pyi py.typed _cli.py)
   configure_file(formation/${file} ${CMAKE_BINARY_DIR}/python/formation/${file} COPYONLY)
 endforeach()

@@ -19,6 +19,7 @@
 #include <tuple>
 #include <vector>
 
+#include "app/command_line.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
@@ -495,6 +496,29 @@ std::map<std::string, LawFactory> PythonLaws(const py::dict& laws, Interrupt* in
   return factories;
 }
 
+// Laws given to the runs of a sweep from Python: each run gets its own copy.deepcopy of the
+// law, since cases run at once must not share memory.
+std::map<std::string, LawFactory> CopiedPythonLaws(const py::dict& laws) {
+  std::map<std::string, LawFactory> factories;
+  const py::object deepcopy = py::module_::import("copy").attr("deepcopy");
+  for (const auto& [key, value] : laws) {
+    const std::string name = key.cast<std::string>();
+    const SharedObject prototype = Share(py::reinterpret_borrow<py::object>(value));
+    const SharedObject copier = Share(deepcopy);
+    factories[name] = [prototype, copier, name](
+                          const Scene& scene,
+                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+      SharedObject copy;
+      {
+        py::gil_scoped_acquire gil;
+        copy = Share((*copier)(*prototype));
+      }
+      return std::make_unique<PythonLaw>(copy, name, scene, robots, nullptr);
+    };
+  }
+  return factories;
+}
+
 // The request of a run from Python: logged columns into *columns (when `logs`), Python laws.
 RunRequest PythonRunRequest(const Scene& scene, const std::string& backend, const std::string& out,
                             bool logs, bool overwrite, int threads, const py::dict& laws,
@@ -675,6 +699,22 @@ PYBIND11_MODULE(_core, m) {
         DeclareLaw(schema);
       },
       py::arg("name"), py::arg("description"), py::arg("keys"), py::arg("turn_rate"));
+  // The command line given --python-law (formation/_cli.py): `arguments` as main's argv, the
+  // laws made from the options. The command runs without the GIL, which the laws take.
+  m.def(
+      "command_line",
+      [](const std::vector<std::string>& arguments, const py::dict& laws) {
+        CommandLineLaws given;
+        given.laws = PythonLaws(laws, nullptr);
+        given.per_run = CopiedPythonLaws(laws);
+        std::vector<std::string> copies = arguments;
+        std::vector<char*> argv;
+        for (std::string& argument : copies) argv.push_back(argument.data());
+        argv.push_back(nullptr);
+        py::gil_scoped_release release;
+        return CommandLine(static_cast<int>(copies.size()), argv.data(), &given);
+      },
+      py::arg("arguments"), py::arg("laws"));
   m.def("load_plugin", &LoadLawPlugin, py::arg("path"));
   m.def("law_names", [] {
     std::vector<std::string> names;
@@ -834,23 +874,7 @@ PYBIND11_MODULE(_core, m) {
         options.jobs = jobs;
         options.force = force;
         options.progress = false;
-        // Each run gets its own copy of a Python law: cases run at once must not share memory.
-        const py::object deepcopy = py::module_::import("copy").attr("deepcopy");
-        for (const auto& [key, value] : laws) {
-          const std::string name = key.cast<std::string>();
-          const SharedObject prototype = Share(py::reinterpret_borrow<py::object>(value));
-          const SharedObject copier = Share(deepcopy);
-          options.laws[name] = [prototype, copier, name](
-                                   const Scene& scene,
-                                   const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-            SharedObject copy;
-            {
-              py::gil_scoped_acquire gil;
-              copy = Share((*copier)(*prototype));
-            }
-            return std::make_unique<PythonLaw>(copy, name, scene, robots, nullptr);
-          };
-        }
+        options.laws = CopiedPythonLaws(laws);
         // The sweep runs on its own thread; this one watches for Ctrl-C meanwhile.
         Interrupt interrupt;
         options.stop_requested = &interrupt.stop;

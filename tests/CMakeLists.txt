@@ -79,17 +79,20 @@ endforeach()
 add_library(test_throwing_law MODULE app/plugins/throwing_law.cc)
 add_library(test_no_entry MODULE app/plugins/no_entry.cc)
 add_library(test_throwing_anything MODULE app/plugins/throwing_anything.cc)
+add_library(test_old_api MODULE app/plugins/old_api.cc)
+add_library(test_turn_rate MODULE app/plugins/turn_rate_law.cc)
 # The same law again in another library: two plug-ins that give one law's name.
 add_library(test_throwing_again MODULE app/plugins/throwing_law.cc)
 foreach(plugin test_kanayama_plugin test_pure_pursuit test_throwing_law test_no_entry
-               test_throwing_anything test_throwing_again)
+               test_throwing_anything test_throwing_again test_old_api test_turn_rate)
   target_link_libraries(${plugin} PRIVATE formation_law_api)
   set_target_properties(${plugin} PROPERTIES CXX_VISIBILITY_PRESET hidden)
   formation_set_warnings(${plugin})
 endforeach()
 formation_add_test(plugin_test app/plugin_test.cc)
 add_dependencies(plugin_test formation test_kanayama_plugin test_pure_pursuit test_throwing_law
-                 test_no_entry test_throwing_anything test_throwing_again)
+                 test_no_entry test_throwing_anything test_throwing_again test_old_api
+                 test_turn_rate)
 add_dependencies(slurm_test test_kanayama_plugin)
 target_compile_definitions(slurm_test PRIVATE
   FORMATION_KANAYAMA_PLUGIN="$<TARGET_FILE:test_kanayama_plugin>")
@@ -98,6 +101,8 @@ target_compile_definitions(plugin_test PRIVATE
   FORMATION_PURE_PURSUIT_PLUGIN="$<TARGET_FILE:test_pure_pursuit>"
   FORMATION_THROWING_PLUGIN="$<TARGET_FILE:test_throwing_law>"
   FORMATION_THROWING_ANYTHING_PLUGIN="$<TARGET_FILE:test_throwing_anything>"
+  FORMATION_OLD_API_PLUGIN="$<TARGET_FILE:test_old_api>"
+  FORMATION_TURN_RATE_PLUGIN="$<TARGET_FILE:test_turn_rate>"
   FORMATION_THROWING_AGAIN_PLUGIN="$<TARGET_FILE:test_throwing_again>"
   FORMATION_NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>")
 # The SDK as a user gets it: installed, then the examples built out of tree against it.

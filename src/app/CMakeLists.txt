@@ -1,10 +1,20 @@
 # The `formation` command line: every library below it, wired together.
-add_library(formation_app commands.cc sweep_commands.cc report_command.cc identify_command.cc)
-target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render)
+add_library(formation_app command_line.cc commands.cc sweep_commands.cc report_command.cc
+                          identify_command.cc)
+target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render
+                      PRIVATE CLI11::CLI11)
+# --python-law runs the command again under the interpreter the Python package is built for.
+if(EXISTS /usr/bin/python3)
+  set(formation_python_interpreter /usr/bin/python3)
+else()
+  set(formation_python_interpreter python3)
+endif()
+target_compile_definitions(formation_app PRIVATE
+                           FORMATION_PYTHON="${formation_python_interpreter}")
 formation_set_warnings(formation_app)
 
 add_executable(formation main.cc)
-target_link_libraries(formation PRIVATE formation_app CLI11::CLI11)
+target_link_libraries(formation PRIVATE formation_app)
 formation_set_warnings(formation)
 # build/formation, the path the README uses.
 set_target_properties(formation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

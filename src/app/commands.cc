@@ -364,6 +364,7 @@ int RunCommand(const RunCommandOptions& options) {
   request.progress = [&progress](double fraction) { progress.Update(fraction); };
   request.stop_requested = options.stop_requested;
   request.threads = ThreadsFor(options.threads);
+  request.laws = options.scene.laws;
   const auto start = std::chrono::steady_clock::now();
   const RunResult result = RunScene(request);
   progress.Finish();
@@ -413,6 +414,7 @@ int CompareCommand(const CompareCommandOptions& options) {
   };
   request.stop_requested = options.stop_requested;
   request.threads = ThreadsFor(options.threads);
+  request.laws = options.scene.laws;
   const CompareResult result = CompareScene(request);
   if (!options.quiet) {
     const RunSummary& reference = result.runs[0].summary;
@@ -664,7 +666,7 @@ int ValidateCommand(const SceneOptions& options) {
   const Scene scene = LoadSceneWithOverrides(options);
   const std::string& scene_path = options.scene_path;
   // Build what a run would build, so expression and graph errors surface here too.
-  const FormationController controller(scene);
+  const FormationController controller(scene, options.laws);
   std::printf(
       "%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
       "logged every %g s\n",
@@ -751,8 +753,7 @@ int RunPythonScript(const char* name, const char* source_path,
                      " needs /usr/bin/python3 with matplotlib: apt-get install python3-matplotlib");
   }
   // The script sits next to the executable (copied there by the build), else in the sources.
-  std::error_code ignored;
-  fs::path script = fs::read_symlink("/proc/self/exe", ignored).parent_path() / name;
+  fs::path script = FormationExecutable().parent_path() / name;
   if (!fs::exists(script)) script = source_path;
   if (!fs::exists(script)) throw InputError(script.string() + ": script not found");
   std::vector<std::string> argv = {python.string(), script.string()};
@@ -777,6 +778,12 @@ int PlotCommand(const std::string& run_dir, bool quiet) {
       is_sweep ? RunPythonScript("plot_sweep.py", kFormationSweepPlotScript, {run_dir}, quiet)
                : RunPythonScript("plot_run.py", kFormationPlotScript, {run_dir}, quiet);
   return status == 0 ? kExitOk : kExitBadInput;
+}
+
+fs::path FormationExecutable() {
+  if (const char* given = std::getenv("FORMATION_EXECUTABLE"); given && *given) return given;
+  std::error_code ignored;
+  return fs::read_symlink("/proc/self/exe", ignored);
 }
 
 void LoadPlugins(const std::vector<std::string>& plugins) {

@@ -4,9 +4,12 @@
 
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "formation/laws.h"
 
 namespace formation {
 
@@ -27,6 +30,8 @@ struct SceneOptions {
   std::optional<double> log_every;   ///< overrides time.log_every [s]
   std::vector<std::string> set;      ///< --set KEY=VALUE, applied in order
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the scene is read
+  std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
+  std::map<std::string, LawFactory> laws;  ///< their laws, from the Python front end
 };
 
 /// Frame image sequences (`--frames` of run, and `render`).
@@ -130,6 +135,8 @@ struct SweepCommandOptions {
   int cpus_per_task = 0;             ///< 0 = the --jobs value, else 1
   bool report = false;               ///< also write DIR/report.html once the tables are written
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the sweep is read
+  std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
+  std::map<std::string, LawFactory> laws;  ///< their laws (a copy per case), from Python
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -139,6 +146,10 @@ int SweepCommand(const SweepCommandOptions& options);
 
 /// `formation collect`: rebuilds a sweep's tables from the cases done so far.
 int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins);
+
+/// The `formation` executable: this process's, or FORMATION_EXECUTABLE's when the command line
+/// runs in Python for --python-law (which sets it), for the scripts beside it and Slurm's tasks.
+std::filesystem::path FormationExecutable();
 
 /// Loads each --plugin law (formation/laws.h). Throws InputError naming the file.
 void LoadPlugins(const std::vector<std::string>& plugins);

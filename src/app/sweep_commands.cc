@@ -58,11 +58,6 @@ void PrintDryRun(const Sweep& sweep, const std::string& out_dir) {
   if (sweep.cases > shown) std::printf("  ... and %ld more\n", sweep.cases - shown);
 }
 
-std::string SelfPath() {
-  std::error_code ignored;
-  return fs::read_symlink("/proc/self/exe", ignored).string();
-}
-
 // Runs `command` through /bin/sh and returns what it printed, or throws.
 std::string Capture(const std::string& command) {
   std::FILE* pipe = popen((command + " 2>&1").c_str(), "r");
@@ -91,11 +86,23 @@ int SubmitToSlurm(const Sweep& sweep, const SweepCommandOptions& options, const 
   const int cpus = options.cpus_per_task > 0 ? options.cpus_per_task
                    : options.jobs > 0        ? options.jobs
                                              : 1;
-  const std::string self = SelfPath();
+  const std::string self = FormationExecutable().string();
   // The tasks load the same plug-in laws, from wherever they run.
   std::string plugins;
   for (const std::string& plugin : options.plugins) {
     plugins += " --plugin " + ShellQuoted(fs::absolute(plugin).string());
+  }
+  // And the same Python laws (NAME=FILE.py:CLASS, the file made absolute).
+  for (const std::string& law : options.python_laws) {
+    const size_t equals = law.find('='), colon = law.rfind(':');
+    const bool well_formed = equals != std::string::npos && colon != std::string::npos &&
+                             colon > equals + 1;
+    const std::string given =
+        well_formed ? law.substr(0, equals + 1) +
+                          fs::absolute(law.substr(equals + 1, colon - equals - 1)).string() +
+                          law.substr(colon)
+                    : law;
+    plugins += " --python-law " + ShellQuoted(given);
   }
   const fs::path slurm = dir / "slurm";
   std::error_code error;
@@ -186,6 +193,7 @@ int SweepCommand(const SweepCommandOptions& options) {
   run.shards = shards;
   run.progress = !options.quiet;
   run.stop_requested = options.stop_requested;
+  run.laws = options.laws;
   const auto start = std::chrono::steady_clock::now();
   const SweepOutcome outcome = RunSweep(sweep, run);
   const double wall =

@@ -97,7 +97,8 @@ struct LawOutputs {
   double* v_cmd = nullptr;      ///< Vc [m/s]
   double* theta_cmd = nullptr;  ///< θc [rad], absolute (a heading law's)
   /// ω_c [rad/s] (a turn-rate law's, LawOutput::kTurnRate): the seam then sets
-  /// θc = θ + ω_c/λθ with θ the heading in LawInputs, so that θ̇ = ω_c without disturbance.
+  /// θc = θ + ω_c/λθ with θ the heading in LawInputs, so that θ̇ = ω_c at t_k without
+  /// disturbance.
   double* turn_rate_cmd = nullptr;
   /// The sign (±1) of the speed the heading command divides by, for the chatter metrics of
   /// laws that have one (sliding_mode's V̄); 1 before Compute, and a law without one leaves it.

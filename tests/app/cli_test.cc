@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -529,6 +530,54 @@ TEST(Cli, ChangingShapesMatchAnIndependentImplementation) {
                             std::string("--duration 40 ") + options);
     EXPECT_EQ(status, 0) << options << ":\n" << output;
   }
+}
+
+// lpsi (Desai et al.'s l-ψ control, issue 34's equations) against the reference's own
+// implementation of those equations: a straight path and curves, chains, moving slots, delayed
+// and periodic links, limits, and mixed with the other laws (the leader runs sliding_mode).
+TEST(Cli, LpsiMatchesItsEquationsInAnIndependentImplementation) {
+  if (testing::SkipWithoutPython()) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path dir = testing::FreshTempDirectory("cli_reference_lpsi");
+  fs::create_directories(dir);
+  const fs::path straight = dir / "straight.yaml";
+  std::ofstream(straight) << "name: straight\ntime: {duration: 30, dt: 0.001, log_every: 0.01}\n"
+                             "leader: {name: l, start: {x: 0, y: 0, v: 0, theta: 0},"
+                             " path: {x: \"0.5*t\", y: \"0\"}}\nfollowers:\n"
+                             "  - {name: a, distance: 1, angle: 0.5, start: {x: -1.5, y: 0.3, v: 0,"
+                             " theta: 0.4}}\n"
+                             "  - {name: b, follows: a, distance: 1, angle: 0, start: {x: -2, y: "
+                             "0.5, v: 0, theta: 0}}\n";
+  const std::string scenes = std::string(FORMATION_SOURCE_DIR) + "/scenes/";
+  const std::string lpsi = "--set 'followers[*].controller.law=lpsi' ";
+  const std::pair<std::string, std::string> cases[] = {
+      {straight.string(), ""},
+      {scenes + "circle.yaml", ""},
+      {scenes + "chain.yaml", ""},
+      {scenes + "reshape.yaml", "--duration 40"},
+      {scenes + "reshape.yaml", "--duration 40 --set 'communication={period: 0.02, delay: 0.05}'"},
+      {scenes + "delay.yaml", "--duration 20 --set 'communication={period: 0.005, delay: 0.0125}'"},
+      {scenes + "chain.yaml",
+       "--set controller.v_max=0.6 --set controller.omega_max=1.5 --set controller.direction=forward"},
+      {scenes + "paper_square.yaml", "--set 'followers[0].controller.law=kanayama'"},
+  };
+  for (const auto& [scene, options] : cases) {
+    const auto [status, output] =
+        RunAgainstReference(scene, dir / "run", lpsi + options + " --force");
+    EXPECT_EQ(status, 0) << scene << " " << options << ":\n" << output;
+  }
+  // On the straight path without disturbances every follower, the chain's included, converges
+  // exactly.
+  const CliResult run = RunCli("run " + straight.string() + " " + lpsi + "-q --force --out " +
+                               (dir / "straight").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = testing::ReadFile(dir / "straight" / "summary.json");
+  const std::regex final_error("\"final_error\": ([^,}]+)");
+  int robots = 0;
+  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), final_error);
+       it != std::sregex_iterator(); ++it, ++robots) {
+    EXPECT_LT(std::stod((*it)[1].str()), 1e-9) << summary;
+  }
+  EXPECT_EQ(robots, 3) << summary;
 }
 
 // The same for the low-speed variants, on scenes written for them: robots from rest, and

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -231,6 +232,58 @@ TEST(Plugin, WhatIsNotAPluginIsRefusedWithThePathAndDlerror) {
                               "FORMATION_REGISTER_LAW defines)"),
             std::string::npos)
       << other.output;
+}
+
+// A plug-in built against an older law API is refused, saying to rebuild it.
+TEST(Plugin, APluginOfAnOlderLawApiIsToldToRebuild) {
+  const auto old = RunFormation("validate " + kSource + "/scenes/paper_square.yaml --plugin " +
+                                std::string(FORMATION_OLD_API_PLUGIN));
+  EXPECT_EQ(old.exit_code, 1);
+  EXPECT_NE(old.output.find("law \"old_law\" was built for law API 1; this formation has 2: "
+                            "rebuild it against this formation's formation/law_api.h"),
+            std::string::npos)
+      << old.output;
+}
+
+// FORMATION_REGISTER_TURN_RATE_LAW: the seam makes θc = θ + ω_c/λθ of the plug-in's ω_c, so
+// a robot standing still turns (ω_c/λθ)(1 − e^(−λθ dt)) per step without disturbance.
+TEST(Plugin, ATurnRatePluginTurnsAtItsRate) {
+  const fs::path dir = Fresh("turn_rate");
+  const fs::path scene = dir / "spin.yaml";
+  std::ofstream(scene) << "name: spin\ntime: {duration: 2, dt: 0.001, log_every: 0.5}\n"
+                          "controller: {law: spin, rate: 0.8}\n"
+                          "leader: {name: l, start: {x: 0, y: 0, v: 0, theta: 0.1},"
+                          " path: {x: \"t\", y: \"0\"}}\n"
+                          "followers: [{name: a, distance: 1, angle: 0, start: {x: -1, y: 0, v: "
+                          "0, theta: -0.3}}]\n";
+  const auto run = RunFormation("run " + scene.string() + " -q --out " + (dir / "run").string() +
+                                " --plugin " + std::string(FORMATION_TURN_RATE_PLUGIN));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::istringstream lines(ReadFile(dir / "run" / "trajectory.csv"));
+  std::string line, header;
+  std::getline(lines, header);
+  const size_t theta_column = [&] {
+    std::istringstream fields(header);
+    std::string field;
+    for (size_t c = 0; std::getline(fields, field, ','); ++c) {
+      if (field == "theta") return c;
+    }
+    return std::string::npos;
+  }();
+  ASSERT_NE(theta_column, std::string::npos) << header;
+  std::vector<double> last_theta;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    std::string field;
+    std::vector<std::string> row;
+    while (std::getline(fields, field, ',')) row.push_back(field);
+    if (row.size() > theta_column && row[0] == "2") last_theta.push_back(std::stod(row[theta_column]));
+  }
+  ASSERT_EQ(last_theta.size(), 2u);
+  const double lambda = 10.0, dt = 0.001;
+  const double turned = 2000 * 0.8 / lambda * (1 - std::exp(-lambda * dt));
+  EXPECT_NEAR(last_theta[0], 0.1 + turned, 1e-9);
+  EXPECT_NEAR(last_theta[1], -0.3 + turned, 1e-9);
 }
 
 }  // namespace

@@ -313,3 +313,174 @@ def test_a_plugin_law_from_python():
     assert mine.trajectory.equals(built_in.trajectory)
     with pytest.raises(formation.InputError, match="cannot load it"):
         formation.load_plugin(os.path.join(os.path.dirname(plugin), "missing.so"))
+
+
+def example_lpsi():
+    spec = importlib.util.spec_from_file_location(
+        "lpsi_law", os.path.join(SOURCE, "examples", "python_law", "lpsi_law.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.LpsiLaw
+
+
+@pytest.mark.parametrize("scene,settings", [
+    ("chain.yaml", {}),
+    ("reshape.yaml", {"time.duration": 20}),
+    ("delay.yaml", {"time.duration": 10, "communication.loss": 0}),
+    ("paper_square_limited.yaml", {"time.duration": 20, "followers[0].controller.law": "kanayama"}),
+])
+def test_lpsi_written_in_python_from_its_equations_is_the_built_in_law(scene, settings):
+    """A turn-rate law written from the equations and the formation inputs alone."""
+    path = os.path.join(SOURCE, "scenes", scene)
+    law = example_lpsi()()
+    lpsi = {"followers[*].controller.law": "lpsi", **settings}
+    mine_settings = {**lpsi, "followers[*].controller.law": "py_lpsi"}
+    if "followers[0].controller.law" in settings:
+        mine_settings["followers[0].controller.law"] = settings["followers[0].controller.law"]
+    built_in = formation.run(formation.load_scene(path, {**lpsi, **settings}))
+    mine = formation.run(formation.load_scene(path, mine_settings, laws={"py_lpsi": law}),
+                         laws={"py_lpsi": law})
+    assert built_in.status == mine.status == "ok", mine.message
+    assert "lpsi" in [r["law"] for r in built_in.summary["robots"]]
+    gap = numpy.hypot(built_in.trajectory["x"] - mine.trajectory["x"],
+                      built_in.trajectory["y"] - mine.trajectory["y"])
+    assert len(gap) == len(built_in.trajectory) and gap.max() < 1e-9
+
+
+class Recorder:
+    """Holds speed and heading, and keeps what each level was told of its formation."""
+
+    def __init__(self):
+        self.seen = {}
+
+    def compute(self, t, level):
+        if abs(t - 1.0) < 1e-9:
+            self.seen[level.index] = {name: numpy.array(getattr(level, name)) for name in (
+                "follows", "robots", "slot_distance", "slot_angle", "slot_distance_rate",
+                "slot_angle_rate", "received_x", "received_v", "received_heading_rate",
+                "received_theta_cmd")}
+        return level.v, level.theta
+
+
+def test_a_law_is_told_its_formation_and_the_leader_gets_nan():
+    scene = {
+        "name": "told", "time": {"duration": 2, "dt": 0.001, "log_every": 0.01},
+        "controller": {"law": "recorder"},
+        "leader": {"name": "l", "start": {"x": 0, "y": 0, "v": 0.5, "theta": 0},
+                   "path": {"x": "t/2", "y": "0"}},
+        "followers": [
+            {"name": "a", "distance": 1.5, "angle": 0.5, "start": {"x": -1, "y": 0, "v": 0, "theta": 0}},
+            {"name": "b", "follows": "a", "distance": "1 + 0.2*sin(t)", "angle": "0.3*t",
+             "start": {"x": -2, "y": 0, "v": 0, "theta": 0}}]}
+    law = Recorder()
+    run = formation.run(scene, laws={"recorder": law})
+    assert run.status == "ok", run.message
+    leader, first, second = law.seen[0], law.seen[1], law.seen[2]
+    assert list(leader["follows"]) == [-1]
+    for name in ("slot_distance", "slot_angle", "slot_distance_rate", "slot_angle_rate",
+                 "received_x", "received_v", "received_heading_rate", "received_theta_cmd"):
+        assert numpy.isnan(leader[name]).all(), name
+    assert list(first["follows"]) == [0] and list(second["follows"]) == [1]
+    assert first["slot_distance"][0] == 1.5 and first["slot_angle"][0] == 0.5
+    assert first["slot_distance_rate"][0] == 0.0 and first["slot_angle_rate"][0] == 0.0
+    # d(t) = 1 + 0.2 sin t, φ(t) = 0.3 t at t = 1: the values and their rates (central
+    # differences, h = 5e-4 s: error ~ h²/6 |d'''|).
+    assert abs(second["slot_distance"][0] - (1 + 0.2 * numpy.sin(1.0))) < 1e-15
+    assert abs(second["slot_angle"][0] - 0.3) < 1e-15
+    assert abs(second["slot_distance_rate"][0] - 0.2 * numpy.cos(1.0)) < 1e-7
+    assert abs(second["slot_angle_rate"][0] - 0.3) < 1e-9
+    assert numpy.isfinite(first["received_x"]).all() and numpy.isfinite(second["received_v"]).all()
+
+
+class BadOutput(Hold):
+    output = "omega"
+
+
+def test_a_law_declares_heading_or_turn_rate():
+    with pytest.raises(ValueError, match=r"output = 'omega': expected \"heading\""):
+        formation.run(mixed_scene("bad"), laws={"bad": BadOutput()})
+
+
+class Spin(Hold):
+    """A turn-rate law: its omega_cmd becomes theta + omega/lambda_theta."""
+    output = "turn_rate"
+
+    def compute(self, t, level):
+        return numpy.zeros_like(level.v), numpy.full_like(level.v, 0.5)
+
+
+def test_a_turn_rate_law_turns_at_its_rate():
+    scene = short(BASELINE, 2, laws={"spin": Spin()}, **{"controller.law": "spin",
+                                                        "disturbance": {"v": "0", "theta": "0"}})
+    run = formation.run(scene, laws={"spin": Spin()})
+    assert run.status == "ok", run.message
+    last = run.trajectory[run.trajectory["t"] == run.trajectory["t"].max()]
+    first = run.trajectory[run.trajectory["t"] == 0]
+    # θ̇ = λθ (θc − θ) is ω_c at each control instant, and θ then closes on the held θc:
+    # each step turns (ω_c/λθ)(1 − e^(−λθ dt)), 0.995 of ω_c dt here.
+    lam, dt = 10.0, 0.001
+    expected = 2000 * 0.5 / lam * (1 - numpy.exp(-lam * dt))
+    turned = last["theta"].to_numpy() - first["theta"].to_numpy()
+    assert numpy.allclose(turned, expected, atol=1e-9), (turned, expected)
+
+
+LPSI_FILE = os.path.join(SOURCE, "examples", "python_law", "lpsi_law.py")
+
+
+def cli(*arguments):
+    return subprocess.run([BINARY, *arguments], capture_output=True, text=True)
+
+
+def test_python_law_on_the_command_line_is_the_python_call_byte_for_byte(tmp_path):
+    chain = os.path.join(SOURCE, "scenes", "chain.yaml")
+    settings = {"followers[*].controller.law": "py_lpsi", "time.duration": 10}
+    done = cli("run", chain, "--set", "followers[*].controller.law=py_lpsi", "--set", "time.duration=10",
+               "--python-law", f"py_lpsi={LPSI_FILE}:LpsiLaw", "-q", "--out", str(tmp_path / "cli"))
+    assert done.returncode == 0, done.stderr
+    law = example_lpsi()()
+    mine = formation.run(formation.load_scene(chain, settings, laws={"py_lpsi": law}),
+                         laws={"py_lpsi": law}, out=str(tmp_path / "python"))
+    assert mine.status == "ok", mine.message
+    for name in ("trajectory.csv", "scene.yaml"):
+        assert (tmp_path / "cli" / name).read_bytes() == (tmp_path / "python" / name).read_bytes()
+    summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert [r["law"] for r in summary["robots"]] == ["sliding_mode"] + ["py_lpsi"] * 4
+    assert summary["laws"]["py_lpsi"] == "Python"
+
+
+def test_python_law_options_that_are_wrong_say_what_is_wrong(tmp_path):
+    chain = os.path.join(SOURCE, "scenes", "chain.yaml")
+    for spec, message in [
+            ("bad", "expected NAME=FILE.py:CLASS"),
+            (f"x={tmp_path}/none.py:C", "none.py: no such file"),
+            (f"x={LPSI_FILE}:Nope", "has no class Nope"),
+    ]:
+        done = cli("validate", chain, "--python-law", spec)
+        assert done.returncode == 1 and message in done.stderr, done.stderr
+    # Validated with the law given, and a scene naming it without the option is refused.
+    given = cli("validate", chain, "--set", "followers[*].controller.law=x",
+                "--python-law", f"x={LPSI_FILE}:LpsiLaw")
+    assert given.returncode == 0, given.stderr
+    missing = cli("validate", chain, "--set", "followers[*].controller.law=x")
+    assert missing.returncode == 1 and "unknown law" in missing.stderr
+
+
+def test_python_law_runs_in_compare_and_in_a_sweep(tmp_path):
+    chain = os.path.join(SOURCE, "scenes", "chain.yaml")
+    spec = f"py_lpsi={LPSI_FILE}:LpsiLaw"
+    compared = cli("compare", chain, "--duration", "2", "--backends", "ideal,ode", "--set",
+                   "followers[*].controller.law=py_lpsi", "--python-law", spec, "-q",
+                   "--out", str(tmp_path / "compare"))
+    assert compared.returncode == 0, compared.stderr
+    for backend in ("ideal", "ode"):
+        summary = json.loads((tmp_path / "compare" / backend / "summary.json").read_text())
+        assert summary["status"] == "ok" and summary["robots"][1]["law"] == "py_lpsi"
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"name: py\nscene: {chain}\nbackends: [ideal]\nset:\n  time.duration: 2\n"
+                     f"grid:\n  k: [0.5, 2]\ntemplate:\n  followers[*].controller.law: py_lpsi\n"
+                     f"  followers[*].controller.k_l: \"{{k}}\"\noutputs: summary\n")
+    swept = cli("sweep", str(sweep), "--python-law", spec, "-q", "--out", str(tmp_path / "swept"))
+    assert swept.returncode == 0, swept.stderr
+    results = (tmp_path / "swept" / "results.csv").read_text()
+    assert results.count("\n") == 3 and "py_lpsi" in results, results
+    assert "ok" in results

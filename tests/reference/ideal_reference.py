@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """An independent implementation of NOTES.md and the ideal backend's discrete scheme, in plain
-Python with the standard library's math, used to cross-check the C++ testbed.
+Python with the standard library's math, used to cross-check the C++ testbed: the paper's law,
+kanayama and lpsi (from their equations: formation/kanayama.h, issue 34's l-psi).
 
 Usage: ideal_reference.py RUN_DIR [TOLERANCE_M]
 
@@ -40,7 +41,12 @@ def parse_resolved_scene(text):
         lag = re.search(r'robot: \{[^}]*\}', block).group(0)
         robot["lambda_v"], robot["lambda_theta"] = number("lambda_v", lag), number("lambda_theta", lag)
         ctrl = re.search(r'controller: \{[^}]*\}', block).group(0)
-        for key in ("lambda", "k", "switch_slope", "v_min"):
+        robot["law"] = re.search(r'law: (\w+)', ctrl).group(1)
+        own = {"sliding_mode": ("lambda", "k", "switch_slope"), "kanayama": ("k_x", "k_y", "k_theta"),
+               "lpsi": ("k_l", "k_psi", "offset")}
+        if robot["law"] not in own:
+            sys.exit(f"the reference does not model law {robot['law']}")
+        for key in own[robot["law"]] + ("v_min",):
             robot[key] = number(key, ctrl)
         robot["v_max"] = number("v_max", ctrl) if "v_max" in ctrl else math.inf
         robot["omega_max"] = number("omega_max", ctrl) if "omega_max" in ctrl else math.inf
@@ -113,6 +119,67 @@ def command(state, target, robot, direction):
     return vc, tc, direction
 
 
+def wrap(angle):
+    """Into (-pi, pi]."""
+    wrapped = math.remainder(angle, 2 * math.pi)
+    return wrapped + 2 * math.pi if wrapped <= -math.pi else wrapped
+
+
+def clamp_v(v, robot):
+    v = min(max(v, -robot["v_max"]), robot["v_max"])
+    return max(v, 0.0) if robot["forward"] else v
+
+
+def kanayama(state, target, robot, theta_r):
+    """(Vc, θc, θ_r): Kanayama et al. (1990) on the slot target (formation/kanayama.h)."""
+    x, y, _, th = state
+    px, py, vx, vy, ax, ay = target
+    v_r = math.hypot(vx, vy)
+    omega_r = 0.0
+    if v_r >= robot["v_min"]:
+        theta_r = math.atan2(vy, vx)
+        omega_r = (vx * ay - vy * ax) / v_r ** 2
+    c, s = math.cos(th), math.sin(th)
+    e_x, e_y = c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
+    e_th = math.atan2(math.sin(theta_r - th), math.cos(theta_r - th))
+    v = clamp_v(v_r * math.cos(e_th) + robot["k_x"] * e_x, robot)
+    omega = omega_r + v_r * (robot["k_y"] * e_y + robot["k_theta"] * math.sin(e_th))
+    omega = min(max(omega, -robot["omega_max"]), robot["omega_max"])
+    return v, th + omega / robot["lambda_theta"], theta_r
+
+
+def lpsi(state, received, slot, robot):
+    """(Vc, θc): Desai, Ostrowski and Kumar's l-psi control, written from issue 34's equations:
+    the control point c = p + δ e(θ) seen from the robot followed, r = R(θ_L)^T (c - p_L)."""
+    x, y, _, th = state
+    (lx, ly, lv, lth), w = received
+    d, phi, d_rate, phi_rate = slot
+    delta = robot["offset"]
+    e = lambda a: (math.cos(a), math.sin(a))
+    J = lambda v: (-v[1], v[0])
+    dot = lambda a, b: a[0] * b[0] + a[1] * b[1]
+    cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
+    c = (x + delta * math.cos(th) - lx, y + delta * math.sin(th) - ly)
+    r = (dot(e(lth), c), dot(J(e(lth)), c))  # R(θ_L)^T c: its rows are e(θ_L) and J e(θ_L)
+    l, psi = math.hypot(*r), math.atan2(-r[1], -r[0])
+    q = (-d * math.cos(phi), -d * math.sin(phi))
+    q_rate = (-d_rate * math.cos(phi) + d * phi_rate * math.sin(phi),
+              -d_rate * math.sin(phi) - d * phi_rate * math.cos(phi))
+    u = (q[0] + delta, q[1])
+    l_star, psi_star = math.hypot(*u), math.atan2(-u[1], -u[0])
+    l_star_rate, psi_star_rate = dot(u, q_rate) / l_star, cross(u, q_rate) / l_star ** 2
+    l_rate = l_star_rate + robot["k_l"] * (l_star - l)
+    psi_rate = psi_star_rate + robot["k_psi"] * wrap(psi_star - psi)
+    alpha = lth + psi
+    ea, Jea = e(alpha), J(e(alpha))
+    c_rate = tuple(lv * e(lth)[n] - w * l * Jea[n] - l_rate * ea[n] - l * psi_rate * Jea[n]
+                   for n in range(2))
+    v = clamp_v(dot(e(th), c_rate), robot)
+    omega = dot(J(e(th)), c_rate) / delta
+    omega = min(max(omega, -robot["omega_max"]), robot["omega_max"])
+    return v, th + omega / robot["lambda_theta"]
+
+
 def simulate(scene):
     robots = scene["robots"]
     index = {r["name"]: i for i, r in enumerate(robots)}
@@ -135,6 +202,8 @@ def simulate(scene):
     slot = [slot_of(r) if r["follows"] is not None else None for r in robots]
     states = [list(r["start"]) for r in robots]
     directions = [1.0 if r["start"][2] >= 0 else -1.0 for r in robots]
+    # kanayama's kept reference heading, from the start heading.
+    theta_refs = [r["start"][3] for r in robots]
     dt, steps = scene["dt"], round(scene["duration"] / scene["dt"])
     stride = round(scene["log_every"] / dt)
     h = 5e-4
@@ -176,7 +245,15 @@ def simulate(scene):
                           lv * c - w * rqy + rqdx, lv * s + w * rqx + rqdy,
                           c * vdot - s * lv * w - w * w * rqx - 2 * w * rqdy + rqddx,
                           s * vdot + c * lv * w - w * w * rqy + 2 * w * rqdx + rqddy)
-            vc, tc, directions[i] = command(states[i], target, r, directions[i])
+            if r["law"] == "sliding_mode":
+                vc, tc, directions[i] = command(states[i], target, r, directions[i])
+            elif r["law"] == "kanayama":
+                vc, tc, theta_refs[i] = kanayama(states[i], target, r, theta_refs[i])
+            else:
+                d_of, phi_of = shape_of(r["d"]), shape_of(r["phi"])
+                slot_now = (d_of(t), phi_of(t), (d_of(t + h) - d_of(t - h)) / (2 * h),
+                            (phi_of(t + h) - phi_of(t - h)) / (2 * h))
+                vc, tc = lpsi(states[i], ((lx, ly, lv, lth), w), slot_now, r)
             cmds[i] = (vc, tc)
             rates[i] = r["lambda_theta"] * (cmds[i][1] - states[i][3]) + wt[i](t)
             sent[i].append((tuple(states[i]), cmds[i], rates[i]))
