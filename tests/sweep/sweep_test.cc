@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -279,7 +280,8 @@ fs::path IdealHalfOfShippedSweep(const std::string& name) {
   std::stringstream text;
   text << in.rdbuf();
   std::string body = text.str();
-  body.replace(body.find("backends: [ideal, bullet]"), 25, "backends: [ideal]");
+  const size_t backends = body.find("backends: [");
+  body.replace(backends, body.find(']', backends) + 1 - backends, "backends: [ideal]");
   body.replace(body.find("../scenes/"), 10, std::string(FORMATION_SOURCE_DIR) + "/scenes/");
   const fs::path dir = testing::FreshTempDirectory("sweep_" + name);
   fs::create_directories(dir);
@@ -360,6 +362,81 @@ TEST(Sweep, OnTheIdealModelThePapersLawHoldsWhereTheBaselineDoesNot) {
     ++rows;
   }
   EXPECT_EQ(rows, 24);
+}
+
+// The rows of DIR/out/results.csv as maps from column name to text.
+std::vector<std::map<std::string, std::string>> ResultRows(const fs::path& dir) {
+  std::istringstream results(ReadFile(dir / "out" / "results.csv"));
+  std::string line;
+  std::getline(results, line);
+  std::vector<std::string> header;
+  for (std::stringstream names(line); std::getline(names, header.emplace_back(), ',');) {
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(results, line)) {
+    std::stringstream fields(line);
+    auto& row = rows.emplace_back();
+    for (const std::string& name : header) std::getline(fields, row[name], ',');
+  }
+  return rows;
+}
+
+TEST(Sweep, OnTheIdealModelTheThreeLawsHoldTheSquareUpToTheirOwnAmplitudes) {
+  // The shipped three-law study on the ideal backend (docs/studies.md, "Three laws"): the
+  // followers within 5 cm of their slots at the end up to amp = 2 under the paper's law, 0.5
+  // under lpsi and 0.25 under kanayama; the errors of the two laws that know nothing of the
+  // disturbance grow with it.
+  const fs::path dir = IdealHalfOfShippedSweep("three_laws_robustness");
+  const auto result = RunFormation("sweep " + (dir / "three_laws_robustness.yaml").string() +
+                                   " -q --out " + (dir / "out").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto rows = ResultRows(dir);
+  ASSERT_EQ(rows.size(), 15u);
+  const std::map<std::string, double> holds_up_to = {
+      {"sliding_mode", 2.0}, {"lpsi", 0.5}, {"kanayama", 0.25}};
+  for (const auto& row : rows) {
+    const std::string& law = row.at("follower_law");
+    const double amp = std::stod(row.at("amp")), error = std::stod(row.at("max_final_error"));
+    EXPECT_EQ(row.at("status"), "ok");
+    EXPECT_EQ(error < 0.05, amp <= holds_up_to.at(law)) << law << ", amp " << amp << ": " << error;
+  }
+}
+
+TEST(Sweep, AStringOfFollowersHoldsToDepthThreeUnderThePapersLawAndItsLeverArmBreaksIt) {
+  // The shipped string study on the ideal backend (docs/studies.md, "Strings"): RMS error per
+  // depth of followers of followers, 1 m apart.
+  const fs::path dir = IdealHalfOfShippedSweep("strings");
+  const auto result = RunFormation("sweep " + (dir / "strings.yaml").string() + " -q --out " +
+                                   (dir / "out").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto rows = ResultRows(dir);
+  ASSERT_EQ(rows.size(), 3u);
+  const auto rms = [](const std::map<std::string, std::string>& row, int depth) {
+    return std::stod(row.at("r" + std::to_string(depth) + ".rms_error_last25"));
+  };
+  for (const auto& row : rows) {
+    const std::string& law = row.at("follower_law");
+    if (law == "sliding_mode") {
+      for (int depth = 0; depth <= 3; ++depth) EXPECT_LT(rms(row, depth), 0.05) << depth;
+      EXPECT_GT(std::max(rms(row, 4), rms(row, 5)), 1.0);
+    } else if (law == "kanayama") {
+      // Gradually: every depth worse than the one before it to depth 6, none beyond 1 m.
+      for (int depth = 1; depth <= 6; ++depth) EXPECT_GT(rms(row, depth), rms(row, depth - 1));
+      for (int depth = 0; depth <= 8; ++depth) EXPECT_LT(rms(row, depth), 1.0) << depth;
+    } else {
+      EXPECT_EQ(law, "lpsi");
+      for (int depth = 0; depth <= 2; ++depth) EXPECT_LT(rms(row, depth), 0.05) << depth;
+      EXPECT_GT(rms(row, 5), 1.0);
+    }
+  }
+  // The lever arm: a quarter of the distance holds the whole string under the paper's law.
+  const auto short_arm =
+      RunFormation("run " + std::string(FORMATION_SOURCE_DIR) + "/scenes/string_8.yaml " +
+                   "--set 'followers[*].distance=0.25' -q --out " + (dir / "short").string());
+  ASSERT_EQ(short_arm.exit_code, 0) << short_arm.output;
+  const std::string summary = ReadFile(dir / "short" / "summary.json");
+  EXPECT_NE(summary.find("\"settled\": \"all 9 robots settled within 5 cm\""), std::string::npos)
+      << summary;
 }
 
 struct BadSweep {
