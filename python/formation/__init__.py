@@ -432,10 +432,14 @@ class Simulation:
     loop): ``Simulation(scene, backend="ideal", out=None, laws=None, ...)``.
 
     ``step(n=1, commands=None)`` takes n control steps; ``commands={"f2": (v_cmd, theta_cmd)}``
-    replaces those robots' commands for them (the robots following f2 see it, as they would
-    see f2's law's). ``t`` is the time of the next step, ``state`` a DataFrame of
-    trajectory.csv's columns now: the pose and speed at ``t``, the commands held since the last
-    step (NaN before the first) and each robot's true slot at ``t``. The run is over when
+    replaces those robots' commands at every one of the n steps (the robots following f2 see
+    it, as they would see f2's law's). ``t`` is the time of the next step, ``state`` a
+    DataFrame of trajectory.csv's columns now: the pose and speed at ``t``, the commands held
+    since the last step (NaN before the first) and each robot's true slot at ``t``. Its
+    ``v_cmd`` and ``theta_cmd`` are therefore those computed at ``t - dt``, where
+    trajectory.csv's row for ``t`` has the commands computed at ``t`` (held over the next dt).
+    Compare logs read with pandas using ``float_precision="round_trip"`` (as ``Run`` does):
+    the default parser can be off in the last bit. The run is over when
     ``done`` (duration/dt + 1 steps: the last computes and logs t = duration). ``close()``
     writes the run directory (when ``out`` is given) and returns the Run; closed before
     ``done``, its status is "interrupted". Stepped to the end it is ``run()`` to the bit."""
