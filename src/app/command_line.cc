@@ -21,6 +21,7 @@
 #include "model/urdf_model.h"
 #include "run/backends.h"
 #include "run/run_scene.h"
+#include "scene/law_schema.h"
 
 namespace formation {
 namespace {
@@ -72,13 +73,17 @@ std::string LawHelp() {
     help += "\n  " + law.schema.name + ": " + law.schema.description;
     std::string keys;
     for (const LawKey& key : law.schema.keys) {
-      keys += (keys.empty() ? "" : ", ") + key.name + " (" +
-              FormatNumber(key.default_value) +
-              (key.unit.empty() ? "" : " " + key.unit) + ")";
+      const std::string value =
+          key.choices.empty()
+              ? FormatNumber(key.default_value) + (key.unit.empty() ? "" : " " + key.unit)
+              : LawKeyBounds(key) + ", default " + LawKeyText(key, key.default_value);
+      keys += (keys.empty() ? "" : ", ") + key.name + " (" + value + ")";
     }
     if (!keys.empty()) help += "; keys " + keys;
   }
-  return help + "\n  ... and laws loaded with --plugin LIB.so (the SDK: formation/law_api.h)";
+  return help +
+         "\n  ... and laws loaded with --plugin LIB.so (the SDK: formation/law_api.h) or "
+         "--python-law NAME=FILE.py:CLASS";
 }
 
 // --python-law given to the command line itself: the same command line again, in Python with

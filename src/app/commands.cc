@@ -266,7 +266,7 @@ std::string LawsLine(const Scene& scene) {
   std::vector<std::pair<std::string, std::vector<std::string>>> laws;
   bool only_default = true;
   for (const RobotSpec& robot : scene.robots) {
-    only_default = only_default && robot.controller.law == kSlidingModeLaw;
+    only_default = only_default && robot.controller.law == kDefaultLaw;
     auto it = std::find_if(laws.begin(), laws.end(),
                            [&](const auto& law) { return law.first == robot.controller.law; });
     if (it == laws.end()) it = laws.insert(laws.end(), {robot.controller.law, {}});

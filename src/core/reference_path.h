@@ -2,20 +2,11 @@
 // The leader's reference path p_d(t), shared by the formation layer (which tracks it) and the
 // renderer (which draws it).
 
+#include "formation/law_api.h"  // TrackingTarget
 #include "input/expression.h"
 #include "scene/scene.h"
 
 namespace formation {
-
-/// A desired position and its first two time derivatives (world frame).
-struct TrackingTarget {
-  double x = 0.0;   ///< [m]
-  double y = 0.0;   ///< [m]
-  double vx = 0.0;  ///< [m/s]
-  double vy = 0.0;  ///< [m/s]
-  double ax = 0.0;  ///< [m/s²]
-  double ay = 0.0;  ///< [m/s²]
-};
 
 /// The leader's desired path p_d(t) with derivatives by central differences.
 class LeaderPath {

@@ -34,6 +34,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace formation {
@@ -47,6 +48,17 @@ constexpr int kLawApiVersion = 2;
 enum class LawOutput {
   kHeading,   ///< θc [rad], absolute: LawOutputs::theta_cmd
   kTurnRate,  ///< ω_c [rad/s]: LawOutputs::turn_rate_cmd; the seam sets θc = θ + ω_c/λθ
+};
+
+/// A tracking target: p_d, ṗ_d, p̈_d (world frame), as a slot target or the leader's path gives
+/// them at one instant.
+struct TrackingTarget {
+  double x = 0.0;   ///< [m]
+  double y = 0.0;   ///< [m]
+  double vx = 0.0;  ///< [m/s]
+  double vy = 0.0;  ///< [m/s]
+  double ax = 0.0;  ///< [m/s²]
+  double ay = 0.0;  ///< [m/s²]
 };
 
 /// What a law is given at one control instant for the robots of one dependency level. Every
@@ -109,6 +121,9 @@ struct LawOutputs {
 struct LawRobot {
   int index = 0;  ///< its robot index
   std::string name;
+  std::string key_path;  ///< "leader" or "followers[2]": where the scene gives it, for messages
+  int follows = -1;      ///< the index of the robot it follows; −1 for the leader
+  bool followed = false;  ///< some robot follows it
   double start_x = 0.0, start_y = 0.0, start_v = 0.0, start_theta = 0.0;  ///< at t = 0
   double lambda_v = 10.0, lambda_theta = 10.0;  ///< the lag rates of its model (1) [1/s]
   /// The limits every law has (controller.v_min, v_max, omega_max, direction); v_max and
@@ -147,9 +162,33 @@ class Controller {
                        const LawOutputs& out) const = 0;
 };
 
-/// One numeric scene key of a law: controller.<name>, default and bounds
-/// (min < value ≤ max, or min ≤ value with min_inclusive).
+/// One scene key of a law: controller.<name>, default and bounds (min < value ≤ max, or
+/// min ≤ value with min_inclusive). A key with `choices` takes one of those words instead
+/// (`switch: tanh`): its value in LawRobot::params is the word's index, `default_value` the
+/// default's index, and min and max are unused.
 struct LawKey {
+  LawKey() = default;
+  /// A number key (what a braced list {"gain", 1.0, 0.0, 10.0, true, "1/s", "..."} makes).
+  LawKey(std::string key_name, double default_number, double low, double high, bool low_inclusive,
+         std::string key_unit, std::string help)
+      : name(std::move(key_name)),
+        default_value(default_number),
+        min(low),
+        max(high),
+        min_inclusive(low_inclusive),
+        unit(std::move(key_unit)),
+        description(std::move(help)) {}
+  /// A choice key: one of `words`, words[default_index] by default.
+  static LawKey Choice(std::string key_name, std::vector<std::string> words, int default_index,
+                       std::string help) {
+    LawKey key;
+    key.name = std::move(key_name);
+    key.default_value = default_index;
+    key.description = std::move(help);
+    key.choices = std::move(words);
+    return key;
+  }
+
   std::string name;
   double default_value = 0.0;
   double min = 0.0;
@@ -157,6 +196,15 @@ struct LawKey {
   bool min_inclusive = false;
   std::string unit;         ///< e.g. "1/s"; "" = none
   std::string description;  ///< one line for --help
+  std::vector<std::string> choices;  ///< the words of a choice key; empty for a number
+};
+
+/// What a law's `warnings` are asked about.
+struct LawContext {
+  double dt = 0.001;          ///< the control period [s]
+  /// False: the scene as such (validate, every run). True: the extra risks of running it on a
+  /// rigid-body engine, whose bodies at rest measure speeds of about ±1e-4 m/s.
+  bool rigid_bodies = false;
 };
 
 /// A law as a plug-in registers it.
@@ -171,6 +219,13 @@ struct LawDefinition {
   /// True for a law that only follows (it needs a robot to follow): a scene whose leader
   /// would run it is refused.
   bool follower_only = false;
+  /// Optional: warnings about the settings of its robots (valid but suspicious), one line each.
+  std::function<std::vector<std::string>(const std::vector<LawRobot>& robots,
+                                         const LawContext& context)>
+      warnings;
+  /// Optional, for a law that reports vbar_sign: what to add when robot's heading command
+  /// chatters (a setting that avoids it, e.g. " (controller.low_speed: hysteresis ...)"), or "".
+  std::function<std::string(const LawRobot& robot)> chatter_hint;
 };
 
 }  // namespace formation
@@ -199,6 +254,6 @@ struct LawDefinition {
         [](const std::vector<formation::LawRobot>& robots) -> std::unique_ptr<formation::Controller> { \
           return std::make_unique<Class>(robots);                                            \
         },                                                                                   \
-        law_output, false};                                                                  \
+        law_output, false, {}, {}};                                                          \
     return &definition;                                                                      \
   }

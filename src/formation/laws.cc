@@ -7,7 +7,6 @@
 
 #include "common/error.h"
 #include "formation/built_in_laws.h"
-#include "formation/sliding_mode.h"
 
 namespace formation {
 namespace {
@@ -36,16 +35,6 @@ LawFactory FactoryOf(const LawDefinition& definition) {
   };
 }
 
-LawSchema SchemaOf(const LawDefinition& definition) {
-  LawSchema schema;
-  schema.name = definition.name;
-  schema.description = definition.description;
-  schema.keys = definition.keys;
-  schema.output = definition.output;
-  schema.follower_only = definition.follower_only;
-  return schema;
-}
-
 // The built-in laws' factories by name, laws added at run time, and the plug-ins loaded (by
 // path: their law's name).
 struct Registry {
@@ -55,12 +44,7 @@ struct Registry {
   std::map<std::string, std::string> plugins;
 
   Registry() {
-    built_in[kSlidingModeLaw] = [](const Scene& scene,
-                                   const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      return std::make_unique<SlidingModeLaw>(scene, robots);
-    };
     for (const LawDefinition& definition : BuiltInLawDefinitions()) {
-      AddBuiltInLawSchema(SchemaOf(definition));
       built_in[definition.name] = FactoryOf(definition);
     }
   }
@@ -71,26 +55,7 @@ Registry& TheRegistry() {
   return registry;
 }
 
-// The built-in laws' schemas join the scene's before any scene is read.
-[[maybe_unused]] const bool kBuiltInLawsKnown = (TheRegistry(), true);
-
 }  // namespace
-
-LawRobot DescribeLawRobot(const Scene& scene, int robot) {
-  const RobotSpec& spec = scene.robots[static_cast<size_t>(robot)];
-  LawRobot described;
-  described.index = robot;
-  described.name = spec.name;
-  described.start_x = spec.start.x, described.start_y = spec.start.y;
-  described.start_v = spec.start.v, described.start_theta = spec.start.theta;
-  described.lambda_v = spec.lag.lambda_v, described.lambda_theta = spec.lag.lambda_theta;
-  described.v_min = spec.controller.v_min;
-  described.v_max = spec.controller.v_max;
-  described.omega_max = spec.controller.omega_max;
-  described.forward_only = spec.controller.direction == Direction::kForward;
-  described.params = spec.controller.params();
-  return described;
-}
 
 std::vector<Law> Laws() {
   std::vector<Law> laws;
@@ -128,7 +93,7 @@ void AddLaw(const LawDefinition& definition, const std::string& origin) {
   }
   if (!definition.make) throw InputError(origin + ": law " + Quoted(definition.name) + " has no factory");
   try {
-    AddLawSchema(SchemaOf(definition));
+    AddLawSchema(LawSchemaOf(definition));
   } catch (const InputError& error) {
     throw InputError(origin + ": " + error.what());
   }

@@ -44,7 +44,4 @@ void DeclareLaw(const LawSchema& schema);
 /// and dlerror's text when it cannot be loaded or has no law.
 std::string LoadLawPlugin(const std::string& path);
 
-/// What law `robot` of `scene` is told of itself (LawRobot).
-LawRobot DescribeLawRobot(const Scene& scene, int robot);
-
 }  // namespace formation

@@ -10,6 +10,7 @@
 #include "core/disturbance.h"
 #include "core/obstacles.h"
 #include "physics/partition.h"
+#include "scene/law_schema.h"
 #include "scene/scene_loader.h"
 
 namespace formation {
@@ -496,19 +497,11 @@ std::vector<std::string> RigidBodyPlant::StartWarnings() const {
 }
 
 std::vector<std::string> RigidBodyStartWarnings(const Scene& scene) {
-  std::vector<std::string> at_rest;
-  for (const RobotSpec& robot : scene.robots) {
-    if (robot.controller.low_speed == LowSpeed::kPaper &&
-        robot.controller.direction == Direction::kBoth &&
-        std::abs(robot.start.v) < robot.controller.v_min) {
-      at_rest.push_back(robot.key_path + " (" + robot.name + ")");
-    }
-  }
-  if (at_rest.empty()) return {};
-  return {NameList(at_rest) +
-          ": starts with |V| below controller.v_min under low_speed: paper; a body at "
-          "rest measures V of about ±1e-4 m/s, so the sign of V̄ and the heading command "
-          "can flip every control step (set controller.low_speed: hysteresis)"};
+  // What each law says of its robots on bodies whose speed at rest is not 0.
+  LawContext context;
+  context.dt = scene.time.dt;
+  context.rigid_bodies = true;
+  return LawWarnings(scene, context);
 }
 
 std::vector<std::string> RigidBodyPlant::RunWarnings() const {

@@ -1,29 +1,41 @@
 #include "scene/law_schema.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <mutex>
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "formation/built_in_laws.h"
 
 namespace formation {
 namespace {
 
-// The paper's law, whose keys are ControllerParams' typed fields; the other built-in laws
-// join with AddBuiltInLawSchema from their own files (formation/laws.cc).
-std::vector<std::shared_ptr<const LawSchema>> BuiltInSchemas() {
-  LawSchema sliding_mode;
-  sliding_mode.name = kSlidingModeLaw;
-  sliding_mode.description =
-      "the paper's robust sliding-mode law (NOTES.md): lambda, k, switch, switch_slope, "
-      "low_speed";
-  return {std::make_shared<const LawSchema>(sliding_mode)};
+// The schema of a law's entry (the entry but its factory).
+LawSchema SchemaOf(const LawDefinition& definition, bool built_in) {
+  LawSchema schema;
+  schema.name = definition.name;
+  schema.description = definition.description;
+  schema.keys = definition.keys;
+  schema.output = definition.output;
+  schema.follower_only = definition.follower_only;
+  schema.built_in = built_in;
+  schema.warnings = definition.warnings;
+  schema.chatter_hint = definition.chatter_hint;
+  return schema;
 }
 
+// The built-in laws, from their entries (laws/, listed in src/CMakeLists.txt), then the laws
+// added at run time.
 struct Registry {
   std::mutex mutex;
-  std::vector<std::shared_ptr<const LawSchema>> schemas = BuiltInSchemas();
+  std::vector<std::shared_ptr<const LawSchema>> schemas;
+  Registry() {
+    for (const LawDefinition& definition : BuiltInLawDefinitions()) {
+      schemas.push_back(std::make_shared<const LawSchema>(SchemaOf(definition, true)));
+    }
+  }
 };
 
 Registry& TheRegistry() {
@@ -40,18 +52,10 @@ bool IsIdentifier(const std::string& name) {
   });
 }
 
-void AddSchema(const LawSchema& schema, bool built_in);
-
 }  // namespace
 
 const std::vector<std::string>& SharedLawKeys() {
   static const std::vector<std::string> keys = {"v_min", "v_max", "omega_max", "direction"};
-  return keys;
-}
-
-const std::vector<std::string>& SlidingModeKeys() {
-  static const std::vector<std::string> keys = {"lambda", "k", "switch", "switch_slope",
-                                                "low_speed"};
   return keys;
 }
 
@@ -78,7 +82,77 @@ std::string LawNames() {
   return names;
 }
 
+LawRobot DescribeLawRobot(const Scene& scene, int robot) {
+  const RobotSpec& spec = scene.robots[static_cast<size_t>(robot)];
+  LawRobot described;
+  described.index = robot;
+  described.name = spec.name;
+  described.key_path = spec.key_path;
+  described.follows = spec.follows_index;
+  for (const RobotSpec& other : scene.robots) {
+    described.followed = described.followed || other.follows_index == robot;
+  }
+  described.start_x = spec.start.x, described.start_y = spec.start.y;
+  described.start_v = spec.start.v, described.start_theta = spec.start.theta;
+  described.lambda_v = spec.lag.lambda_v, described.lambda_theta = spec.lag.lambda_theta;
+  described.v_min = spec.controller.v_min;
+  described.v_max = spec.controller.v_max;
+  described.omega_max = spec.controller.omega_max;
+  described.forward_only = spec.controller.direction == Direction::kForward;
+  described.params = spec.controller.params();
+  // A scene made in code (identify's, a test's) may not have read the law's keys: its
+  // defaults then.
+  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(spec.controller.law);
+      law && described.params.size() != law->keys.size()) {
+    described.params.clear();
+    for (const LawKey& key : law->keys) described.params.push_back(key.default_value);
+  }
+  return described;
+}
+
+std::vector<std::string> LawWarnings(const Scene& scene, const LawContext& context) {
+  // Each law once, with its robots, in the order robots first name it.
+  std::vector<std::pair<std::string, std::vector<LawRobot>>> laws;
+  for (size_t i = 0; i < scene.robots.size(); ++i) {
+    const std::string& law = scene.robots[i].controller.law;
+    auto it = std::find_if(laws.begin(), laws.end(), [&](const auto& l) { return l.first == law; });
+    if (it == laws.end()) it = laws.insert(laws.end(), {law, {}});
+    it->second.push_back(DescribeLawRobot(scene, static_cast<int>(i)));
+  }
+  std::vector<std::string> warnings;
+  for (const auto& [law, robots] : laws) {
+    const std::shared_ptr<const LawSchema> schema = FindLawSchema(law);
+    if (!schema || !schema->warnings) continue;
+    for (std::string& warning : schema->warnings(robots, context)) {
+      warnings.push_back(std::move(warning));
+    }
+  }
+  return warnings;
+}
+
+std::string ChatterHint(const Scene& scene, int robot) {
+  const std::shared_ptr<const LawSchema> schema =
+      FindLawSchema(scene.robots[static_cast<size_t>(robot)].controller.law);
+  if (!schema || !schema->chatter_hint) return "";
+  return schema->chatter_hint(DescribeLawRobot(scene, robot));
+}
+
+std::string LawKeyText(const LawKey& key, double value) {
+  if (key.choices.empty()) return FormatNumber(value);
+  const long index = std::lround(value);
+  return index >= 0 && static_cast<size_t>(index) < key.choices.size()
+             ? key.choices[static_cast<size_t>(index)]
+             : FormatNumber(value);
+}
+
 std::string LawKeyBounds(const LawKey& key) {
+  if (!key.choices.empty()) {
+    std::string words;
+    for (size_t i = 0; i < key.choices.size(); ++i) {
+      words += (i == 0 ? "" : i + 1 == key.choices.size() ? " or " : ", ") + key.choices[i];
+    }
+    return words;
+  }
   // 1e6 as the scene's other bounds write it, not 1e+06.
   const auto number = [](double value) {
     std::string text = FormatNumber(value);
@@ -95,16 +169,16 @@ std::string LawKeyBounds(const LawKey& key) {
 }
 
 bool WithinBounds(const LawKey& key, double value) {
+  if (!key.choices.empty()) {
+    return value >= 0.0 && value < static_cast<double>(key.choices.size()) &&
+           value == std::floor(value);
+  }
   return (key.min_inclusive ? value >= key.min : value > key.min) && value <= key.max;
 }
 
-void AddLawSchema(const LawSchema& schema) { AddSchema(schema, false); }
+LawSchema LawSchemaOf(const LawDefinition& definition) { return SchemaOf(definition, false); }
 
-void AddBuiltInLawSchema(const LawSchema& schema) { AddSchema(schema, true); }
-
-namespace {
-
-void AddSchema(const LawSchema& schema, bool built_in) {
+void AddLawSchema(const LawSchema& schema) {
   const std::string what = "law " + Quoted(schema.name);
   if (!IsIdentifier(schema.name)) {
     throw InputError(what + ": a law's name is a plain identifier (letters, digits, _; at most "
@@ -122,6 +196,12 @@ void AddSchema(const LawSchema& schema, bool built_in) {
                        " is given twice (law, v_min, v_max, omega_max and direction are every "
                        "law's)");
     }
+    for (const std::string& word : key.choices) {
+      if (!IsIdentifier(word)) {
+        throw InputError(what + ": key " + key.name + "'s choice " + Quoted(word) +
+                         " is not a plain identifier");
+      }
+    }
     if (!(key.min <= key.max) || !WithinBounds(key, key.default_value)) {
       throw InputError(what + ": key " + key.name + "'s default " +
                        FormatNumber(key.default_value) + " is not " + LawKeyBounds(key));
@@ -133,17 +213,14 @@ void AddSchema(const LawSchema& schema, bool built_in) {
   for (auto& existing : registry.schemas) {
     if (existing->name != schema.name) continue;
     if (existing->built_in) throw InputError(what + ": a built-in law has that name");
-    if (built_in) throw InputError(what + ": a law added at run time has that name");
     LawSchema added = schema;
     added.built_in = false;
     existing = std::make_shared<const LawSchema>(std::move(added));
     return;
   }
   LawSchema added = schema;
-  added.built_in = built_in;
+  added.built_in = false;
   registry.schemas.push_back(std::make_shared<const LawSchema>(std::move(added)));
 }
-
-}  // namespace
 
 }  // namespace formation

@@ -25,49 +25,36 @@ struct LagParams {
   double lambda_theta = 10.0;  ///< heading lag rate λθ [1/s], > 0
 };
 
-/// σ of the sliding-mode law: sign(s) or tanh(β s) (paper Remark 2).
-enum class SwitchFunction { kTanh, kSign };
-
-/// How V̄ picks a direction while |V| < ε (controller.low_speed; docs/controller.md).
-enum class LowSpeed {
-  kPaper,       ///< V̄ = ε·sgn(V), sgn(0) = +1: Remark 1 as published
-  kHysteresis,  ///< V̄ = ε·s, s kept until V reaches ±ε: no chatter at rest
-};
-
 /// Which way a robot may drive (controller.direction; docs/controller.md).
 enum class Direction {
   kBoth,     ///< the law as published: Vc of either sign
   kForward,  ///< Vc ≥ 0 and V̄ = max(V, ε): a robot that must not reverse
 };
 
-/// The formation law of a robot and its gains ("controller:" in a scene). `law` picks the law
-/// (scene/law_schema.h); the typed fields below `law` are the sliding-mode law's, v_min to
-/// direction every law's, and `params` any other law's own keys.
+/// The formation law of a robot and its keys ("controller:" in a scene). `law` picks the law
+/// (scene/law_schema.h); v_min to direction are every law's, and `law_params` each law's own
+/// keys (the paper's law's λ, k, switch, ... like any other's).
 struct ControllerParams {
   std::string law = "sliding_mode";  ///< controller.law: a name in LawSchemas()
-  double lambda = 5.0;  ///< sliding-surface slope λ = λx = λy [1/s], > 0
-  double k = 4.0;       ///< switching gain k = kx = ky [m/s²], >= 0
-  SwitchFunction switch_function = SwitchFunction::kTanh;  ///< σ
-  double switch_slope = 5.0;                               ///< β in tanh(β s) [s/m], > 0
   double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
-  LowSpeed low_speed = LowSpeed::kPaper;                       ///< direction of V̄ while |V| < ε
   Direction direction = Direction::kBoth;                      ///< may the robot reverse
-  /// The values of each law's own keys (but sliding_mode's, the typed fields above), in the
-  /// order of its LawSchema::keys: the chosen law's and any given for another law (a robot
-  /// that switches to it inherits them).
+  /// The values of each law's own keys, in the order of its LawSchema::keys (a choice key's
+  /// value is its word's index): the chosen law's and any given for another law (a robot that
+  /// switches to it inherits them).
   std::map<std::string, std::vector<double>> law_params;
-  /// The chosen law's own key values (empty for sliding_mode).
+  /// The chosen law's own key values.
   const std::vector<double>& params() const {
     static const std::vector<double> none;
     const auto found = law_params.find(law);
     return found == law_params.end() ? none : found->second;
   }
+  /// The chosen law's key `name` (a choice key's word's index), or law `of`'s when given.
+  /// Throws std::out_of_range when the law has no such key or none was read for it.
+  double param(const std::string& name, const std::string& of = "") const;
 };
 
-/// "paper" or "hysteresis".
-const char* LowSpeedName(LowSpeed low_speed);
 /// "both" or "forward".
 const char* DirectionName(Direction direction);
 

@@ -209,29 +209,22 @@ void ReadLawKeys(const YamlReader& reader, const yaml::Node& node, const std::st
   }
   for (size_t i = 0; i < schema.keys.size(); ++i) {
     const LawKey& key = schema.keys[i];
+    if (!key.choices.empty()) {
+      std::vector<std::pair<std::string, double>> words;
+      for (size_t w = 0; w < key.choices.size(); ++w) {
+        words.emplace_back(key.choices[w], static_cast<double>(w));
+      }
+      reader.OptionalChoice(node, path, key.name, words, &(*values)[i]);
+      continue;
+    }
     reader.OptionalNumber(
         node, path, key.name, &(*values)[i], [&key](double v) { return WithinBounds(key, v); },
         LawKeyBounds(key));
   }
 }
 
-void ReadSlidingModeKeys(const YamlReader& reader, const yaml::Node& node, const std::string& path,
-                         ControllerParams* controller) {
-  reader.OptionalNumber(node, path, "lambda", &controller->lambda, kRate, "in (0, 1e6] 1/s");
-  reader.OptionalNumber(node, path, "k", &controller->k, kGain, "in [0, 1e6] m/s²");
-  reader.OptionalChoice(node, path, "switch",
-                        {{"tanh", SwitchFunction::kTanh}, {"sign", SwitchFunction::kSign}},
-                        &controller->switch_function);
-  reader.OptionalNumber(node, path, "switch_slope", &controller->switch_slope, kRate,
-                        "in (0, 1e6] s/m");
-  reader.OptionalChoice(node, path, "low_speed",
-                        {{"paper", LowSpeed::kPaper}, {"hysteresis", LowSpeed::kHysteresis}},
-                        &controller->low_speed);
-}
-
-// A law's own key names (sliding_mode's typed ones, or its schema's).
+// A law's own key names.
 std::vector<std::string> OwnKeys(const LawSchema& schema) {
-  if (schema.name == kSlidingModeLaw) return SlidingModeKeys();
   std::vector<std::string> keys;
   for (const LawKey& key : schema.keys) keys.push_back(key.name);
   return keys;
@@ -304,17 +297,9 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
     if (!block) continue;
     const std::string block_path = YamlReader::Join(path, each.name);
     reader.CheckKeys(block, block_path, OwnKeys(each));
-    if (each.name == kSlidingModeLaw) {
-      ReadSlidingModeKeys(reader, block, block_path, controller);
-    } else {
-      ReadLawKeys(reader, block, block_path, each, &controller->law_params[each.name]);
-    }
+    ReadLawKeys(reader, block, block_path, each, &controller->law_params[each.name]);
   }
-  if (schema->name == kSlidingModeLaw) {
-    ReadSlidingModeKeys(reader, node, path, controller);
-  } else {
-    ReadLawKeys(reader, node, path, *schema, &controller->law_params[schema->name]);
-  }
+  ReadLawKeys(reader, node, path, *schema, &controller->law_params[schema->name]);
   reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
   reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
   reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kRate,
@@ -480,6 +465,14 @@ void ReadRobotCommon(const YamlReader& reader, const yaml::Node& node, const std
   if (const yaml::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
   if (const yaml::Node controller = node["controller"]) {
     ReadController(reader, controller, path + ".controller", &robot->controller);
+  }
+  // The chosen law's keys, its defaults where no controller block gave them.
+  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(robot->controller.law)) {
+    std::vector<double>& values = robot->controller.law_params[law->name];
+    if (values.size() != law->keys.size()) {
+      values.clear();
+      for (const LawKey& key : law->keys) values.push_back(key.default_value);
+    }
   }
   if (const yaml::Node disturbance = node["disturbance"]) {
     ReadDisturbance(reader, disturbance, path + ".disturbance", &robot->disturbance);
@@ -693,16 +686,9 @@ void AddWarnings(Scene* scene) {
         " s is longer than the run (duration = " + FormatNumber(time.duration) +
         " s): the log holds t = 0 only. Log at most every duration.");
   }
-  std::set<std::string> followed;
-  for (const RobotSpec& robot : scene->robots) followed.insert(robot.follows);
-  std::vector<std::string> chattering;
-  std::map<double, std::vector<std::string>> coarse;  // robots by their fastest rate
+  std::map<double, std::vector<std::string>> coarse;  // robots by their fastest lag
   for (const RobotSpec& robot : scene->robots) {
-    if (followed.count(robot.name) && robot.controller.switch_function == SwitchFunction::kSign) {
-      chattering.push_back(robot.key_path + " (" + robot.name + ")");
-    }
-    const double fastest =
-        std::max({robot.lag.lambda_v, robot.lag.lambda_theta, robot.controller.lambda});
+    const double fastest = std::max(robot.lag.lambda_v, robot.lag.lambda_theta);
     if (fastest * time.dt > 0.2)
       coarse[fastest].push_back(robot.key_path + " (" + robot.name + ")");
   }
@@ -721,17 +707,17 @@ void AddWarnings(Scene* scene) {
           "shape without the jump.");
     }
   }
-  if (!chattering.empty()) {
-    scene->warnings.push_back(NameList(chattering) +
-                              ": switch: sign on a robot that others follow; its heading rate "
-                              "chatters and its followers will likely diverge (NOTES.md). "
-                              "Use switch: tanh on followed robots.");
-  }
   for (auto rate = coarse.rbegin(); rate != coarse.rend(); ++rate) {
     scene->warnings.push_back(NameList(rate->second) + ": dt = " + FormatNumber(time.dt) +
                               " is coarse for a max rate of " + FormatNumber(rate->first) +
                               " 1/s; the sampled loop may go unstable. Try dt <= " +
                               FormatNumber(0.05 / rate->first) + ".");
+  }
+  // And what each law says of its robots' keys.
+  LawContext context;
+  context.dt = time.dt;
+  for (std::string& warning : LawWarnings(*scene, context)) {
+    scene->warnings.push_back(std::move(warning));
   }
 }
 
@@ -870,6 +856,18 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
 
 }  // namespace
 
+double ControllerParams::param(const std::string& name, const std::string& of) const {
+  const std::string& which = of.empty() ? law : of;
+  const std::shared_ptr<const LawSchema> schema = FindLawSchema(which);
+  const auto values = law_params.find(which);
+  for (size_t i = 0; schema && values != law_params.end() && i < schema->keys.size() &&
+                     i < values->second.size();
+       ++i) {
+    if (schema->keys[i].name == name) return values->second[i];
+  }
+  throw std::out_of_range("law " + which + " has no key " + name + " here");
+}
+
 const char* OdeSolverName(OdeSolver solver) {
   return solver == OdeSolver::kQuick ? "quick" : "step";
 }
@@ -886,9 +884,6 @@ const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
   return "model";
 }
 
-const char* LowSpeedName(LowSpeed low_speed) {
-  return low_speed == LowSpeed::kPaper ? "paper" : "hysteresis";
-}
 
 const char* DirectionName(Direction direction) {
   return direction == Direction::kBoth ? "both" : "forward";
@@ -1232,20 +1227,19 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out.Key(indent, "controller");
     out.Open();
     out.PlainField("law", c.law);
-    if (c.law == kSlidingModeLaw) {
-      out.Field("lambda", c.lambda);
-      out.Field("k", c.k);
-      out.PlainField("switch", c.switch_function == SwitchFunction::kTanh ? "tanh" : "sign");
-      out.Field("switch_slope", c.switch_slope);
-    } else if (const std::shared_ptr<const LawSchema> schema = FindLawSchema(c.law)) {
+    if (const std::shared_ptr<const LawSchema> schema = FindLawSchema(c.law)) {
       for (size_t i = 0; i < schema->keys.size() && i < c.params().size(); ++i) {
-        out.Field(schema->keys[i].name.c_str(), c.params()[i]);
+        const LawKey& key = schema->keys[i];
+        if (key.choices.empty()) {
+          out.Field(key.name.c_str(), c.params()[i]);
+        } else {
+          out.PlainField(key.name.c_str(), LawKeyText(key, c.params()[i]));
+        }
       }
     }
     out.Field("v_min", c.v_min);
     if (std::isfinite(c.v_max)) out.Field("v_max", c.v_max);
     if (std::isfinite(c.omega_max)) out.Field("omega_max", c.omega_max);
-    if (c.law == kSlidingModeLaw) out.PlainField("low_speed", LowSpeedName(c.low_speed));
     out.PlainField("direction", DirectionName(c.direction));
     out.Close();
     out.Key(indent, "disturbance");

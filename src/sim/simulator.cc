@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/number_format.h"
 #include "formation_version.h"
+#include "scene/law_schema.h"
 #include "sim/links.h"
 
 namespace formation {
@@ -323,10 +324,7 @@ RunSummary Simulator::Impl::Finish() {
         "robot " + scene.robots[i].name + ": the sign of V̄ flipped more than " +
         std::to_string(kChatterFlipsPerSecond) + " times within a second (first at t = " +
         FormatTime(time) + " s; " + std::to_string(metrics.vbar_sign_flips[i]) +
-        " flips in all): its heading command chatters near V = 0" +
-        (scene.robots[i].controller.low_speed == LowSpeed::kPaper
-             ? " (controller.low_speed: hysteresis keeps a direction instead)"
-             : ""));
+        " flips in all): its heading command chatters near V = 0" + ChatterHint(scene, i));
   }
 
   // Metrics over the steps completed.

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -571,11 +570,11 @@ TEST(Cli, LpsiMatchesItsEquationsInAnIndependentImplementation) {
                                (dir / "straight").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string summary = testing::ReadFile(dir / "straight" / "summary.json");
-  const std::regex final_error("\"final_error\": ([^,}]+)");
   int robots = 0;
-  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), final_error);
-       it != std::sregex_iterator(); ++it, ++robots) {
-    EXPECT_LT(std::stod((*it)[1].str()), 1e-9) << summary;
+  const std::string key = "\"final_error\": ";
+  for (size_t at = summary.find(key); at != std::string::npos; at = summary.find(key, at + 1)) {
+    EXPECT_LT(std::stod(summary.substr(at + key.size())), 1e-9) << summary;
+    ++robots;
   }
   EXPECT_EQ(robots, 3) << summary;
 }
@@ -977,6 +976,11 @@ TEST(Cli, StartsFromRestUnderThePaperLowSpeedRuleAreWarnedAboutAndTheirFlipsCoun
     flips += std::stol(summary.substr(at + 19));
   }
   EXPECT_GT(flips, 0) << summary;
+  // The warning is the paper's law's (its V̄): robots at rest on another law are not named.
+  const CliResult other_law = RunCli("validate " + (dir / "scene_in.yaml").string() +
+                                     " --set 'followers[*].controller.law=lpsi'");
+  ASSERT_EQ(other_law.exit_code, 0) << other_law.output;
+  EXPECT_EQ(other_law.output.find("followers["), std::string::npos) << other_law.output;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The kanayama law against cases computed by hand, and mixed laws in one formation.
 
-#include "formation/kanayama.h"
+#include "laws/kanayama.h"
 
 #include <gtest/gtest.h>
 
@@ -202,9 +202,9 @@ TEST(Kanayama, ATopLevelLawAppliesToEveryRobotAndARobotMaySwitchBack) {
   EXPECT_EQ(scene.robots[0].controller.law, "kanayama");
   EXPECT_EQ(scene.robots[0].controller.params()[0], 1.5);
   EXPECT_EQ(scene.robots[1].controller.law, "sliding_mode");
-  EXPECT_EQ(scene.robots[1].controller.k, 3.0);
+  EXPECT_EQ(scene.robots[1].controller.param("k"), 3.0);
   EXPECT_EQ(scene.robots[1].controller.v_max, 2.0);  // the shared keys are inherited
-  EXPECT_TRUE(scene.robots[1].controller.params().empty());
+  EXPECT_EQ(scene.robots[1].controller.params().size(), 5u);  // the paper's law's own keys
 }
 
 TEST(Kanayama, ALawsKeysMayBeGivenUnderItsNameWhicheverLawIsChosen) {
@@ -215,10 +215,11 @@ TEST(Kanayama, ALawsKeysMayBeGivenUnderItsNameWhicheverLawIsChosen) {
       MixedYaml("controller: {law: kanayama, k_theta: 7, sliding_mode: {k: 9}}").substr(1);
   const Scene scene = ParseScene(yaml, "namespaced.yaml");
   EXPECT_EQ(scene.robots[0].controller.law, "sliding_mode");
-  EXPECT_EQ(scene.robots[0].controller.lambda, 3.0);
+  EXPECT_EQ(scene.robots[0].controller.param("lambda"), 3.0);
   EXPECT_EQ(scene.robots[1].controller.law, "kanayama");
   EXPECT_EQ(scene.robots[1].controller.params(), (std::vector<double>{1.5, 2.0, 7.0}));
-  EXPECT_EQ(scene.robots[1].controller.k, 9.0);  // kept for the paper's law, unused here
+  // Kept for the paper's law, unused here.
+  EXPECT_EQ(scene.robots[1].controller.param("k", "sliding_mode"), 9.0);
   // The message for a flat key of another law says how to give it.
   EXPECT_NE(LoadError(MixedYaml("controller: {law: kanayama, k: 3}"))
                 .find("write it as followers[0].controller.sliding_mode.k"),

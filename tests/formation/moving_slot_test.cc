@@ -7,11 +7,20 @@
 #include <cmath>
 #include <functional>
 
-#include "formation/sliding_mode.h"
+#include "laws/sliding_mode.h"
 #include "formation/targets.h"
+#include "scene/scene.h"
 
 namespace formation {
 namespace {
+
+// The law's command with the lags `lag` (SlidingModeGains holds them beside the gains).
+RobotCommand CommandWithLag(double x, double y, double v, double theta, const TrackingTarget& target,
+                            SlidingModeGains gains, const LagParams& lag, double direction = 1.0) {
+  gains.lambda_v = lag.lambda_v, gains.lambda_theta = lag.lambda_theta;
+  return SlidingModeCommand(x, y, v, theta, target, gains, direction);
+}
+
 
 // The followed robot drives a circle: speed V, heading rate w, from the origin heading +x.
 constexpr double kV = 1.0, kW = 0.5;
@@ -76,7 +85,7 @@ TEST(MovingSlot, ShapeExpressionsGiveTheSlotAndItsDerivatives) {
 // tracks it for 20 s under `target_of` (the target at t), integrated by RK4 over 1 ms steps
 // with the commands held; returns the largest distance from the slot.
 double LargestTrackingError(const std::function<TrackingTarget(double)>& target_of) {
-  ControllerParams gains;
+  SlidingModeGains gains;
   gains.lambda = 5.0, gains.k = 0.3, gains.switch_slope = 5.0;
   const LagParams lag{10.0, 10.0};
   const double dt = 1e-3;
@@ -88,7 +97,7 @@ double LargestTrackingError(const std::function<TrackingTarget(double)>& target_
     const double t = k * dt;
     const TrackingTarget target = target_of(t);
     worst = std::max(worst, std::hypot(x - target.x, y - target.y));
-    const RobotCommand command = SlidingModeCommand(x, y, v, theta, target, gains, lag);
+    const RobotCommand command = CommandWithLag(x, y, v, theta, target, gains, lag);
     const auto f = [&](const double* s, double* d) {
       d[0] = s[2] * std::cos(s[3]), d[1] = s[2] * std::sin(s[3]);
       d[2] = lag.lambda_v * (command.v_cmd - s[2]);

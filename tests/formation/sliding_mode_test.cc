@@ -1,5 +1,6 @@
-#include "formation/sliding_mode.h"
+#include "laws/sliding_mode.h"
 #include "formation/targets.h"
+#include "scene/scene.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +9,18 @@
 namespace formation {
 namespace {
 
+// The law's command with the lags `lag` (SlidingModeGains holds them beside the gains).
+RobotCommand CommandWithLag(double x, double y, double v, double theta, const TrackingTarget& target,
+                            SlidingModeGains gains, const LagParams& lag, double direction = 1.0) {
+  gains.lambda_v = lag.lambda_v, gains.lambda_theta = lag.lambda_theta;
+  return SlidingModeCommand(x, y, v, theta, target, gains, direction);
+}
+
+
 // Every check here is algebra on doubles; this covers rounding of a few dozen operations.
 constexpr double kAlgebraTolerance = 1e-9;
 
-ControllerParams PaperGains() { return ControllerParams{}; }
+SlidingModeGains PaperGains() { return DefaultSlidingModeGains(); }
 LagParams PaperLag() { return LagParams{}; }
 
 // The plant's position acceleration under a command, no disturbance (NOTES.md):
@@ -29,17 +38,17 @@ TEST(SlidingModeController, ZeroErrorGivesFeedforwardOnly) {
   TrackingTarget target;
   target.vx = 1.0;
   const RobotCommand command =
-      SlidingModeCommand(0.0, 0.0, 1.0, 0.0, target, PaperGains(), PaperLag());
+      CommandWithLag(0.0, 0.0, 1.0, 0.0, target, PaperGains(), PaperLag());
   EXPECT_NEAR(command.v_cmd, 1.0, kAlgebraTolerance);
   EXPECT_NEAR(command.theta_cmd, 0.0, kAlgebraTolerance);
 }
 
 TEST(SlidingModeController, PlantAccelerationEqualsCommandedAcceleration) {
-  const ControllerParams gains = PaperGains();
+  const SlidingModeGains gains = PaperGains();
   const LagParams lag{7.0, 13.0};
   const double x = 0.3, y = -0.2, v = 0.8, theta = 2.5;
   TrackingTarget target{0.1, 0.4, -0.5, 0.7, 0.9, -1.1};
-  const RobotCommand command = SlidingModeCommand(x, y, v, theta, target, gains, lag);
+  const RobotCommand command = CommandWithLag(x, y, v, theta, target, gains, lag);
   // a* = p̈_d − λ ė − k tanh(β s), computed here from its definition.
   const double ex_dot = v * std::cos(theta) - target.vx;
   const double ey_dot = v * std::sin(theta) - target.vy;
@@ -56,43 +65,43 @@ TEST(SlidingModeController, PlantAccelerationEqualsCommandedAcceleration) {
 }
 
 TEST(SlidingModeController, SpeedFloorOfRemarkOneAppliesBelowEpsilon) {
-  const ControllerParams gains = PaperGains();
+  const SlidingModeGains gains = PaperGains();
   const LagParams lag = PaperLag();
   TrackingTarget target;
   target.ay = 1.0;  // a sideways demand: a_n = 1 at θ = 0 when on target and at rest
   for (const double v : {0.0, 0.01, -0.01}) {
-    const RobotCommand command = SlidingModeCommand(0.0, 0.0, v, 0.0, target, gains, lag);
+    const RobotCommand command = CommandWithLag(0.0, 0.0, v, 0.0, target, gains, lag);
     const double floor = v < 0.0 ? -gains.v_min : gains.v_min;  // sgn(0) = +1
     // ė = (v, 0), s = (v, 0): a*_y = 1 exactly, so a_n = 1.
     EXPECT_NEAR(command.theta_cmd, 1.0 / (lag.lambda_theta * floor), kAlgebraTolerance) << v;
   }
   // Above the floor the true speed divides.
-  const RobotCommand fast = SlidingModeCommand(0.0, 0.0, 0.5, 0.0, target, gains, lag);
+  const RobotCommand fast = CommandWithLag(0.0, 0.0, 0.5, 0.0, target, gains, lag);
   const double a_n = 1.0;  // ė_y = 0, s_y = 0
   EXPECT_NEAR(fast.theta_cmd, a_n / (lag.lambda_theta * 0.5), kAlgebraTolerance);
 }
 
 TEST(SlidingModeController, CommandLimitsClampSpeedAndYawRate) {
-  ControllerParams gains = PaperGains();
+  SlidingModeGains gains = PaperGains();
   gains.v_max = 3.0;
   gains.omega_max = 20.0;
   const LagParams lag = PaperLag();
   TrackingTarget far_ahead{100.0, 100.0, 0.0, 0.0, 0.0, 0.0};
-  const RobotCommand command = SlidingModeCommand(0.0, 0.0, 0.06, -2.0, far_ahead, gains, lag);
+  const RobotCommand command = CommandWithLag(0.0, 0.0, 0.06, -2.0, far_ahead, gains, lag);
   EXPECT_LE(std::abs(command.v_cmd), 3.0);
   EXPECT_NEAR(std::abs(lag.lambda_theta * (command.theta_cmd + 2.0)), 20.0, kAlgebraTolerance);
   // Reversing fast on target: the law asks for a speed beyond the limit, which clamps.
-  const RobotCommand back = SlidingModeCommand(0.0, 0.0, -10.0, 0.0, TrackingTarget{}, gains, lag);
+  const RobotCommand back = CommandWithLag(0.0, 0.0, -10.0, 0.0, TrackingTarget{}, gains, lag);
   EXPECT_DOUBLE_EQ(back.v_cmd, -3.0);
 }
 
 TEST(SlidingModeController, SignSwitchingSaturatesAtK) {
-  ControllerParams gains = PaperGains();
-  gains.switch_function = SwitchFunction::kSign;
+  SlidingModeGains gains = PaperGains();
+  gains.use_sign = true;
   const LagParams lag = PaperLag();
   // At rest at θ = 0, 1 mm behind the target in x: s = (λ e, 0), a*_x = −k exactly.
   TrackingTarget target{0.001, 0.0, 0.0, 0.0, 0.0, 0.0};
-  const RobotCommand command = SlidingModeCommand(0.0, 0.0, 0.0, 0.0, target, gains, lag);
+  const RobotCommand command = CommandWithLag(0.0, 0.0, 0.0, 0.0, target, gains, lag);
   EXPECT_NEAR(command.v_cmd, gains.k / lag.lambda_v, kAlgebraTolerance);
 }
 
@@ -139,48 +148,48 @@ TrackingTarget TargetToTheLeft() {
 TEST(SlidingModeController, PaperLowSpeedRuleTurnsWithTheSignOfV) {
   // V = −0.01, inside ±ε: V̄ = −ε, so the heading increment has the sign opposite to a_n.
   const RobotCommand command =
-      SlidingModeCommand(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
+      CommandWithLag(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
   EXPECT_LT(command.theta_cmd, 0.0);
   EXPECT_EQ(command.vbar_sign, -1.0);
   // sgn(0) = +1.
   EXPECT_EQ(
-      SlidingModeCommand(0.0, 0.0, 0.0, 0.0, TargetToTheLeft(), PaperGains(), PaperLag()).vbar_sign,
+      CommandWithLag(0.0, 0.0, 0.0, 0.0, TargetToTheLeft(), PaperGains(), PaperLag()).vbar_sign,
       1.0);
 }
 
 TEST(SlidingModeController, HysteresisKeepsItsDirectionInsideTheFloor) {
-  ControllerParams gains = PaperGains();
-  gains.low_speed = LowSpeed::kHysteresis;
+  SlidingModeGains gains = PaperGains();
+  gains.hysteresis = true;
   // Kept +1 at V = −0.01 (inside ±ε): V̄ = +ε, the turn follows a_n.
   const RobotCommand kept =
-      SlidingModeCommand(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
+      CommandWithLag(0.0, 0.0, -0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
   EXPECT_GT(kept.theta_cmd, 0.0);
   EXPECT_EQ(kept.vbar_sign, 1.0);
   // Kept −1 at V = +0.01: V̄ = −ε.
   EXPECT_EQ(
-      SlidingModeCommand(0.0, 0.0, 0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0).vbar_sign,
+      CommandWithLag(0.0, 0.0, 0.01, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0).vbar_sign,
       -1.0);
   // Beyond the floor the direction follows V whatever was kept, and V̄ = V.
   const RobotCommand reversing =
-      SlidingModeCommand(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
+      CommandWithLag(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), gains, PaperLag(), 1.0);
   EXPECT_EQ(reversing.vbar_sign, -1.0);
   const RobotCommand paper =
-      SlidingModeCommand(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
+      CommandWithLag(0.0, 0.0, -0.2, 0.0, TargetToTheLeft(), PaperGains(), PaperLag());
   EXPECT_NEAR(reversing.theta_cmd, paper.theta_cmd, kAlgebraTolerance);
   EXPECT_NEAR(reversing.v_cmd, paper.v_cmd, kAlgebraTolerance);
 }
 
 TEST(SlidingModeController, ForwardNeverCommandsReverseAndSteersForward) {
-  ControllerParams gains = PaperGains();
-  gains.direction = Direction::kForward;
+  SlidingModeGains gains = PaperGains();
+  gains.forward = true;
   // Target straight behind: the law as published commands Vc < 0; forward holds Vc at 0.
   TrackingTarget behind;
   behind.x = -2.0;
-  EXPECT_LT(SlidingModeCommand(0.0, 0.0, 0.0, 0.0, behind, PaperGains(), PaperLag()).v_cmd, 0.0);
-  EXPECT_EQ(SlidingModeCommand(0.0, 0.0, 0.0, 0.0, behind, gains, PaperLag()).v_cmd, 0.0);
+  EXPECT_LT(CommandWithLag(0.0, 0.0, 0.0, 0.0, behind, PaperGains(), PaperLag()).v_cmd, 0.0);
+  EXPECT_EQ(CommandWithLag(0.0, 0.0, 0.0, 0.0, behind, gains, PaperLag()).v_cmd, 0.0);
   // Driving backwards at −0.5 m/s (beyond ε), V̄ is still +ε: it steers as if going forwards.
   const RobotCommand command =
-      SlidingModeCommand(0.0, 0.0, -0.5, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0);
+      CommandWithLag(0.0, 0.0, -0.5, 0.0, TargetToTheLeft(), gains, PaperLag(), -1.0);
   EXPECT_EQ(command.vbar_sign, 1.0);
   EXPECT_GT(command.theta_cmd, 0.0);
   EXPECT_GE(command.v_cmd, 0.0);

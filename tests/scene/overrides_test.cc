@@ -46,7 +46,7 @@ TEST(SetOption, ChangesTheSceneAsTheFileWould) {
   const Scene scene = WithSets({"controller.k=6", "followers[*].start.v=0",
                                 "followers[1].distance=2", "disturbance.v=2*sin(t)"});
   for (const RobotSpec& robot : scene.robots) {
-    EXPECT_EQ(robot.controller.k, 6.0);
+    EXPECT_EQ(robot.controller.param("k"), 6.0);
     EXPECT_EQ(robot.disturbance.v, "2*sin(t)");
   }
   EXPECT_EQ(scene.robots[0].start.v, 0.5);  // the leader is not a follower
@@ -57,7 +57,7 @@ TEST(SetOption, ChangesTheSceneAsTheFileWould) {
 }
 
 TEST(SetOption, ALaterOneWinsAndAMappingValueReplacesTheWholeEntry) {
-  EXPECT_EQ(WithSets({"controller.k=6", "controller.k=7"}).robots[0].controller.k, 7.0);
+  EXPECT_EQ(WithSets({"controller.k=6", "controller.k=7"}).robots[0].controller.param("k"), 7.0);
   const Scene scene = WithSets({"followers[0].start={x: 9, y: 8}"});
   EXPECT_EQ(scene.robots[1].start.x, 9.0);
   EXPECT_EQ(scene.robots[1].start.v, 0.0);  // the file's v went with the old mapping

@@ -45,7 +45,7 @@ TEST(SceneLoader, ReadsThePaperScene) {
   EXPECT_DOUBLE_EQ(scene.robots[3].start.theta, -0.3);
   EXPECT_EQ(scene.path.x, "-5*sin(t/5)");
   EXPECT_EQ(scene.robots[1].disturbance.theta, "sin(t)");
-  EXPECT_EQ(scene.robots[1].controller.switch_function, SwitchFunction::kTanh);
+  EXPECT_EQ(scene.robots[1].controller.param("switch"), 0.0);  // tanh
   EXPECT_TRUE(std::isinf(scene.robots[1].controller.v_max));
   EXPECT_TRUE(scene.warnings.empty());
 }
@@ -57,19 +57,18 @@ TEST(SceneLoader, RobotOverridesOnlyTheKeysItGives) {
                            "     controller: {k: 6.0, v_max: 2.0}, robot: {lambda_v: 3.0}}"),
                  "override.yaml");
   const RobotSpec& f3 = scene.robots[3];
-  EXPECT_DOUBLE_EQ(f3.controller.k, 6.0);
+  EXPECT_DOUBLE_EQ(f3.controller.param("k"), 6.0);
   EXPECT_DOUBLE_EQ(f3.controller.v_max, 2.0);
-  EXPECT_DOUBLE_EQ(f3.controller.lambda, 5.0);  // inherited
+  EXPECT_DOUBLE_EQ(f3.controller.param("lambda"), 5.0);  // inherited
   EXPECT_DOUBLE_EQ(f3.lag.lambda_v, 3.0);
   EXPECT_DOUBLE_EQ(f3.lag.lambda_theta, 10.0);          // inherited
-  EXPECT_DOUBLE_EQ(scene.robots[2].controller.k, 4.0);  // others untouched
+  EXPECT_DOUBLE_EQ(scene.robots[2].controller.param("k"), 4.0);  // others untouched
 }
 
 TEST(SceneLoader, DefaultsApplyWhenSectionsAreAbsent) {
   const Scene scene = ParseScene(testing::kStraightLineYaml, "straight.yaml");
   const RobotSpec& f1 = scene.robots[1];
-  const ControllerParams defaults;
-  EXPECT_DOUBLE_EQ(f1.controller.lambda, defaults.lambda);
+  EXPECT_DOUBLE_EQ(f1.controller.param("lambda"), 5.0);  // SlidingModeDefinition's default
   EXPECT_DOUBLE_EQ(f1.lag.lambda_v, LagParams{}.lambda_v);
   EXPECT_EQ(f1.disturbance.v, "0");
 }
@@ -329,7 +328,7 @@ TEST(SceneLoader, MergeKeysCopyABaseAndTheEntryWins) {
   ASSERT_EQ(scene.robots.size(), 3u);
   EXPECT_DOUBLE_EQ(scene.robots[1].distance, 1.5);
   EXPECT_DOUBLE_EQ(scene.robots[2].distance, 2.0);  // its own key, not the base's
-  EXPECT_DOUBLE_EQ(scene.robots[1].controller.k, 6.0);
+  EXPECT_DOUBLE_EQ(scene.robots[1].controller.param("k"), 6.0);
   EXPECT_DOUBLE_EQ(scene.robots[2].start.x, -1.0);
   // Copies: changing one robot's merged key leaves the other's alone.
   const Scene changed = ParseScene(kMergedScene, "merged.yaml",

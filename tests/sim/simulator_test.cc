@@ -85,14 +85,14 @@ TEST(Simulator, EveryShippedSceneConverges) {
     Scene scene = LoadSceneFile(entry.path().string());
     // A scene of the baseline law (which does not reject the disturbance: docs/studies.md)
     // runs as shipped within 0.2 m, and with the paper's law converges like the others.
-    if (scene.robots[0].controller.law != kSlidingModeLaw) {
+    if (scene.robots[0].controller.law != kDefaultLaw) {
       const RunSummary baseline = RunIdeal(scene, nullptr);
       ASSERT_EQ(baseline.status, RunStatus::kOk) << entry.path() << ": " << baseline.message;
       for (const RobotMetrics& robot : baseline.robots) {
         EXPECT_LT(robot.final_error, 0.2) << entry.path() << " " << robot.name;
       }
       scene = LoadSceneFile(entry.path().string(),
-                            {ParseSetOption("controller.law=" + std::string(kSlidingModeLaw))});
+                            {ParseSetOption("controller.law=" + std::string(kDefaultLaw))});
     }
     const RunSummary summary = RunIdeal(scene, nullptr);
     ASSERT_EQ(summary.status, RunStatus::kOk) << entry.path() << ": " << summary.message;
@@ -102,6 +102,9 @@ TEST(Simulator, EveryShippedSceneConverges) {
         std::any_of(scene.robots.begin(), scene.robots.end(),
                     [](const RobotSpec& r) { return !r.link.ideal() || !r.sensing.exact(); });
     if (degraded) continue;
+    // The string of followers of followers is shipped to show where a chain breaks (depth 4
+    // under the paper's law); its study's test checks that (sweep_test.cc).
+    if (entry.path().filename() == "string_8.yaml") continue;
     for (const RobotMetrics& robot : summary.robots) {
       EXPECT_LT(robot.final_error, 0.05) << entry.path() << " " << robot.name;
       EXPECT_GE(robot.settling_time, 0.0) << entry.path() << " " << robot.name;

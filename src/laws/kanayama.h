@@ -17,7 +17,6 @@
 #include <limits>
 #include <vector>
 
-#include "core/reference_path.h"
 #include "formation/law_api.h"
 
 namespace formation {

@@ -1,4 +1,4 @@
-#include "formation/lpsi.h"
+#include "laws/lpsi.h"
 
 #include <algorithm>
 #include <cmath>

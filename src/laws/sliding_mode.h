@@ -20,13 +20,27 @@
 //   direction: forward     Vc = max(Vc, 0) after the v_max clamp, V̄ = V if V ≥ ε else ε
 // The sign of V̄ is the direction the robot steers for; ControlOutput::vbar_sign reports it.
 
+#include <limits>
 #include <vector>
 
-#include "core/reference_path.h"
 #include "formation/law_api.h"
-#include "scene/scene.h"
 
 namespace formation {
+
+/// One robot's gains, limits and lags (the defaults are the keys' in SlidingModeDefinition,
+/// DefaultSlidingModeGains()).
+struct SlidingModeGains {
+  double lambda = 0.0;        ///< sliding-surface slope λ [1/s]
+  double k = 0.0;             ///< switching gain [m/s²]
+  bool use_sign = false;      ///< switch: sign (else tanh)
+  double switch_slope = 0.0;  ///< β of tanh(β s) [s/m]
+  double v_min = 0.05;        ///< ε, the |V| floor [m/s]
+  double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]
+  double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
+  bool hysteresis = false;    ///< low_speed: hysteresis (else paper)
+  bool forward = false;       ///< direction: forward
+  double lambda_v = 10.0, lambda_theta = 10.0;  ///< the lags it inverts [1/s]
+};
 
 /// One robot's command.
 struct RobotCommand {
@@ -38,30 +52,15 @@ struct RobotCommand {
 /// The sliding-mode command for a robot at (x, y, V, θ) tracking `target` (NOTES.md), with
 /// `direction` the robot's kept direction s (±1; used by low_speed: hysteresis only).
 RobotCommand SlidingModeCommand(double x, double y, double v, double theta,
-                                const TrackingTarget& target, const ControllerParams& gains,
-                                const LagParams& lag, double direction = 1.0);
+                                const TrackingTarget& target, const SlidingModeGains& gains,
+                                double direction = 1.0);
 
-/// The sliding-mode law for the robots of a scene that use it (formation/law_api.h). Its memory
-/// is each robot's direction s of low_speed: hysteresis (±1), initially the sign of its start
-/// speed (+1 for 0).
-class SlidingModeLaw : public Controller {
- public:
-  SlidingModeLaw(const Scene& scene, const std::vector<int>& robots);
-  int memory_width() const override { return 1; }
-  void InitialMemory(int robot, double* memory) const override;
-  void Compute(const LawInputs& in, const int* robots, int count, double* memory,
-               const LawOutputs& out) const override;
+/// The law's entry: keys lambda, k, switch (tanh | sign), switch_slope, low_speed (paper |
+/// hysteresis); its factory; its warnings. Its memory is each robot's direction s of
+/// low_speed: hysteresis (±1), initially the sign of its start speed (+1 for 0).
+LawDefinition SlidingModeDefinition();
 
- private:
-  // Per-robot gains (indexed by robot index), one array per field so the loop vectorises.
-  std::vector<double> lambda_, k_, switch_slope_, v_min_, v_max_, omega_max_;
-  std::vector<double> use_sign_;    // 1 for switch: sign, 0 for tanh
-  std::vector<double> hysteresis_;  // 1 for low_speed: hysteresis, 0 for paper
-  std::vector<double> forward_;     // 1 for direction: forward, 0 for both
-  std::vector<double> start_v_;     // start speed [m/s], for the initial direction
-  std::vector<double> lambda_v_, lambda_theta_;
-  ControllerParams Gains(int i) const;
-  LagParams Lag(int i) const { return {lambda_v_[i], lambda_theta_[i]}; }
-};
+/// The gains of a robot that gives none of its keys (no limits, lags 10/s).
+SlidingModeGains DefaultSlidingModeGains();
 
 }  // namespace formation

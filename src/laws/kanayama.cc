@@ -1,4 +1,4 @@
-#include "formation/kanayama.h"
+#include "laws/kanayama.h"
 
 #include <algorithm>
 #include <cmath>
