@@ -438,7 +438,8 @@ int CompareCommand(const CompareCommandOptions& options) {
                     b.c_str());
       } else {
         // Two backends, the ideal model first: the comparison as it has always read.
-        if (result.backends.size() == 2 && a == "ideal") {
+        if (result.backends.size() == 2 && !FindBackend(a, "--backends").physics_engine &&
+            FindBackend(b, "--backends").physics_engine) {
           std::printf("Where physics departs from the ideal model:\n");
         } else {
           std::printf("Where %s departs from %s:\n", b.c_str(), a.c_str());
@@ -579,7 +580,13 @@ int RenderCommand(const RenderCommandOptions& options) {
     for (size_t g = 0; g < ghost_runs.size(); ++g) {
       if (ghost_runs[g].empty()) continue;
       ghost_states.push_back(to_state(ghost_runs[g][std::min(k, ghost_runs[g].size() - 1)]));
-      const std::string name = ghost_names[g] == "ideal" ? "ideal model" : ghost_names[g];
+      // A backend that is not an engine is a model: "ideal model".
+      const auto& registered = Backends();
+      const bool model =
+          std::any_of(registered.begin(), registered.end(), [&](const Backend& each) {
+            return each.name == ghost_names[g] && !each.physics_engine;
+          });
+      const std::string name = model ? ghost_names[g] + " model" : ghost_names[g];
       // With more than one ghost, which is which: the reference faintest.
       ghosts.push_back({&ghost_states.back(),
                         ghost_runs.size() == 1 ? name : name + (g == 0 ? " faint" : " half"),
