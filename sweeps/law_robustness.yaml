@@ -9,11 +9,11 @@ backends: [ideal, bullet]
 set:
   time.duration: 30
 grid:
-  law: [sliding_mode, kanayama]
+  which_law: [sliding_mode, kanayama]
   scale: [0.5, 1, 2]
   amp: [0.0, 0.5, 1.0, 2.0]
 template:
-  controller.law: "{law}"
+  controller.law: "{which_law}"
   controller.sliding_mode.k: "4*{scale}"
   controller.kanayama.k_x: "2*{scale}"
   controller.kanayama.k_y: "4*{scale}"

@@ -349,6 +349,15 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
     reader.Fail(root, "", "nothing to sweep: give a grid, a random section, or both");
   }
   for (const GridKey& key : sweep.grid) {
+    // results.csv has columns of these names already: a variable of one would be a second
+    // column of the same name.
+    for (const char* column : {"case", "backend", "law", "status", "steps", "message"}) {
+      if (key.name == column) {
+        throw InputError(key.origin + ": the variable " + key.name +
+                         " has the name of a column results.csv always has; call it "
+                         "otherwise (e.g. follower_law or which_" + key.name + ")");
+      }
+    }
     const bool used =
         key.is_scene_key ||
         std::any_of(sweep.templates.begin(), sweep.templates.end(), [&](const TemplateKey& t) {

@@ -348,7 +348,8 @@ TEST(Sweep, OnTheIdealModelThePapersLawHoldsWhereTheBaselineDoesNot) {
   std::ifstream points(dir / "out" / "points.csv");
   std::string line;
   std::getline(points, line);
-  ASSERT_EQ(line.rfind("point,backend,law,scale,amp,samples,success_fraction,", 0), 0u) << line;
+  ASSERT_EQ(line.rfind("point,backend,which_law,scale,amp,samples,success_fraction,", 0), 0u)
+      << line;
   int rows = 0;
   while (std::getline(points, line)) {
     std::stringstream fields(line);
