@@ -55,7 +55,6 @@ constexpr double kMaxRate = 1e6;
 const auto kPositive = [](double v) { return v > 0.0; };
 const auto kCoordinate = [](double v) { return std::abs(v) <= kMaxAbsoluteCoordinate; };
 const auto kRate = [](double v) { return v > 0.0 && v <= kMaxRate; };
-const auto kGain = [](double v) { return v >= 0.0 && v <= kMaxRate; };
 const auto kDistance = [](double v) { return v > 0.0 && v <= kMaxAbsoluteCoordinate; };
 
 void ReadTime(const YamlReader& reader, const yaml::Node& node, TimeConfig* time) {
