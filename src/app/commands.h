@@ -147,10 +147,6 @@ int SweepCommand(const SweepCommandOptions& options);
 /// `formation collect`: rebuilds a sweep's tables from the cases done so far.
 int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins);
 
-/// The `formation` executable: this process's, or FORMATION_EXECUTABLE's when the command line
-/// runs in Python for --python-law (which sets it), for the scripts beside it and Slurm's tasks.
-std::filesystem::path FormationExecutable();
-
 /// Loads each --plugin law (formation/laws.h). Throws InputError naming the file.
 void LoadPlugins(const std::vector<std::string>& plugins);
 
@@ -176,13 +172,5 @@ int ReportCommand(const ReportCommandOptions& options);
 /// the command left results (ok or unstable); returns the exit code to end with.
 int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet);
 
-/// Runs argv[0] with argv and waits; returns its exit status (or -1). `quiet` sends its
-/// standard output (not its errors) to /dev/null.
-int Spawn(std::vector<std::string> arguments, bool quiet = false);
-
-/// Runs the Python script `name` (next to the executable, else `source_path`) with
-/// /usr/bin/python3; returns its exit status. Throws InputError when it cannot be started.
-int RunPythonScript(const char* name, const char* source_path,
-                    const std::vector<std::string>& arguments, bool quiet = false);
 
 }  // namespace formation

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/processes.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"

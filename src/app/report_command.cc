@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "app/processes.h"
 #include "common/error.h"
 #include "formation_version.h"
 #include "run/run_directory.h"

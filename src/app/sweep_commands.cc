@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/processes.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
