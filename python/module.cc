@@ -234,7 +234,7 @@ class PythonLaw final : public Controller {
   PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots,
             Interrupt* interrupt)
       : law_(std::move(law)), name_(std::move(name)), interrupt_(interrupt) {
-    for (const int i : robots) described_.push_back(DescribeLawRobot(scene, i));
+    described_ = DescribeLawRobots(scene, robots);
     py::gil_scoped_acquire gil;
     const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
     turn_rate_ = schema && schema->output == LawOutput::kTurnRate;

@@ -20,8 +20,7 @@ struct AddedLaw {
 LawFactory FactoryOf(const LawDefinition& definition) {
   const auto make = definition.make;
   return [make](const Scene& scene, const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-    std::vector<LawRobot> described;
-    for (const int i : robots) described.push_back(DescribeLawRobot(scene, i));
+    const std::vector<LawRobot> described = DescribeLawRobots(scene, robots);
     std::unique_ptr<Controller> law;
     try {
       law = make(described);

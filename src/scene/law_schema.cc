@@ -82,16 +82,17 @@ std::string LawNames() {
   return names;
 }
 
-LawRobot DescribeLawRobot(const Scene& scene, int robot) {
+namespace {
+
+// Robot `robot` described, `followed` saying whether some robot follows it.
+LawRobot Describe(const Scene& scene, int robot, bool followed) {
   const RobotSpec& spec = scene.robots[static_cast<size_t>(robot)];
   LawRobot described;
   described.index = robot;
   described.name = spec.name;
   described.key_path = spec.key_path;
   described.follows = spec.follows_index;
-  for (const RobotSpec& other : scene.robots) {
-    described.followed = described.followed || other.follows_index == robot;
-  }
+  described.followed = followed;
   described.start_x = spec.start.x, described.start_y = spec.start.y;
   described.start_v = spec.start.v, described.start_theta = spec.start.theta;
   described.lambda_v = spec.lag.lambda_v, described.lambda_theta = spec.lag.lambda_theta;
@@ -110,20 +111,40 @@ LawRobot DescribeLawRobot(const Scene& scene, int robot) {
   return described;
 }
 
+}  // namespace
+
+std::vector<LawRobot> DescribeLawRobots(const Scene& scene, const std::vector<int>& robots) {
+  // Which robots are followed, in one pass (not one per robot described: 10⁴ robots).
+  std::vector<bool> followed(scene.robots.size(), false);
+  for (const RobotSpec& spec : scene.robots) {
+    if (spec.follows_index >= 0) followed[static_cast<size_t>(spec.follows_index)] = true;
+  }
+  std::vector<LawRobot> described;
+  described.reserve(robots.size());
+  for (const int i : robots) {
+    described.push_back(Describe(scene, i, followed[static_cast<size_t>(i)]));
+  }
+  return described;
+}
+
+LawRobot DescribeLawRobot(const Scene& scene, int robot) {
+  return DescribeLawRobots(scene, {robot}).front();
+}
+
 std::vector<std::string> LawWarnings(const Scene& scene, const LawContext& context) {
   // Each law once, with its robots, in the order robots first name it.
-  std::vector<std::pair<std::string, std::vector<LawRobot>>> laws;
+  std::vector<std::pair<std::string, std::vector<int>>> laws;
   for (size_t i = 0; i < scene.robots.size(); ++i) {
     const std::string& law = scene.robots[i].controller.law;
     auto it = std::find_if(laws.begin(), laws.end(), [&](const auto& l) { return l.first == law; });
     if (it == laws.end()) it = laws.insert(laws.end(), {law, {}});
-    it->second.push_back(DescribeLawRobot(scene, static_cast<int>(i)));
+    it->second.push_back(static_cast<int>(i));
   }
   std::vector<std::string> warnings;
   for (const auto& [law, robots] : laws) {
     const std::shared_ptr<const LawSchema> schema = FindLawSchema(law);
     if (!schema || !schema->warnings) continue;
-    for (std::string& warning : schema->warnings(robots, context)) {
+    for (std::string& warning : schema->warnings(DescribeLawRobots(scene, robots), context)) {
       warnings.push_back(std::move(warning));
     }
   }

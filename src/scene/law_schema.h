@@ -53,6 +53,8 @@ LawSchema LawSchemaOf(const LawDefinition& definition);
 
 /// What law `robot` of `scene` is told of itself (LawRobot).
 LawRobot DescribeLawRobot(const Scene& scene, int robot);
+/// The same for each of `robots`, in their order.
+std::vector<LawRobot> DescribeLawRobots(const Scene& scene, const std::vector<int>& robots);
 
 /// The warnings of every law of `scene` about its robots (LawSchema::warnings), law by law.
 std::vector<std::string> LawWarnings(const Scene& scene, const LawContext& context);

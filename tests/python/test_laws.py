@@ -18,12 +18,17 @@ BASELINE = os.path.join(SOURCE, "scenes", "baseline_square.yaml")
 PAPER = os.path.join(SOURCE, "scenes", "paper_square_limited.yaml")
 
 
-def example_law():
+def example_class(file_name, class_name):
+    """A law class from examples/python_law/FILE_NAME.py."""
     spec = importlib.util.spec_from_file_location(
-        "kanayama_law", os.path.join(SOURCE, "examples", "python_law", "kanayama_law.py"))
+        file_name, os.path.join(SOURCE, "examples", "python_law", file_name + ".py"))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return module.KanayamaLaw
+    return getattr(module, class_name)
+
+
+def example_law():
+    return example_class("kanayama_law", "KanayamaLaw")
 
 
 def short(path, seconds=10, laws=None, **settings):
@@ -316,11 +321,7 @@ def test_a_plugin_law_from_python():
 
 
 def example_lpsi():
-    spec = importlib.util.spec_from_file_location(
-        "lpsi_law", os.path.join(SOURCE, "examples", "python_law", "lpsi_law.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.LpsiLaw
+    return example_class("lpsi_law", "LpsiLaw")
 
 
 @pytest.mark.parametrize("scene,settings", [
@@ -333,11 +334,10 @@ def test_lpsi_written_in_python_from_its_equations_is_the_built_in_law(scene, se
     """A turn-rate law written from the equations and the formation inputs alone."""
     path = os.path.join(SOURCE, "scenes", scene)
     law = example_lpsi()()
+    # Every follower on the law, then the scene's own settings (a follower on another law).
     lpsi = {"followers[*].controller.law": "lpsi", **settings}
-    mine_settings = {**lpsi, "followers[*].controller.law": "py_lpsi"}
-    if "followers[0].controller.law" in settings:
-        mine_settings["followers[0].controller.law"] = settings["followers[0].controller.law"]
-    built_in = formation.run(formation.load_scene(path, {**lpsi, **settings}))
+    mine_settings = {"followers[*].controller.law": "py_lpsi", **settings}
+    built_in = formation.run(formation.load_scene(path, lpsi))
     mine = formation.run(formation.load_scene(path, mine_settings, laws={"py_lpsi": law}),
                          laws={"py_lpsi": law})
     assert built_in.status == mine.status == "ok", mine.message
