@@ -236,7 +236,8 @@ class PythonLaw final : public Controller {
       : law_(std::move(law)), name_(std::move(name)), interrupt_(interrupt) {
     described_ = DescribeLawRobots(scene, robots);
     py::gil_scoped_acquire gil;
-    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
+    schema_ = scene.laws->Find(name_);
+    const std::shared_ptr<const LawSchema>& schema = schema_;
     turn_rate_ = schema && schema->output == LawOutput::kTurnRate;
     std::map<int, std::vector<size_t>> by_level;  // level -> positions in described_
     for (size_t r = 0; r < robots.size(); ++r) {
@@ -299,7 +300,7 @@ class PythonLaw final : public Controller {
     py::gil_scoped_acquire gil;
     if (!py::hasattr(*law_, "reset")) return;
     py::list robots;
-    const std::shared_ptr<const LawSchema> schema = FindLawSchema(name_);
+    const std::shared_ptr<const LawSchema>& schema = schema_;
     for (const LawRobot& robot : described_) {
       py::dict entry;
       entry["index"] = robot.index;
@@ -475,11 +476,39 @@ class PythonLaw final : public Controller {
 
   SharedObject law_;
   std::string name_;
+  std::shared_ptr<const LawSchema> schema_;  // its entry in the scene's catalog
   bool turn_rate_ = false;  // output = "turn_rate": compute returns (v_cmd, omega_cmd)
   Interrupt* interrupt_;  // the run's, when its caller watches for Ctrl-C; else null
   std::vector<LawRobot> described_;
   std::map<int, Level> levels_;
 };
+
+// The laws a Python call may use (formation/__init__.py's _laws): its request's catalog.
+struct Laws {
+  std::shared_ptr<const LawCatalog> laws;
+};
+
+// A Python law's entry as formation/__init__.py's _law_entries gives it: name, description,
+// keys (name, default, low, high; bounds inclusive) and whether it returns a turn rate.
+using DeclaredLaw =
+    std::tuple<std::string, std::string, std::vector<std::tuple<std::string, double, double, double>>,
+               bool>;
+
+LawSchema PythonLawEntry(const DeclaredLaw& declared) {
+  const auto& [name, description, keys, turn_rate] = declared;
+  LawSchema schema;
+  schema.name = name;
+  schema.description = description;
+  schema.origin = "Python";
+  schema.output = turn_rate ? LawOutput::kTurnRate : LawOutput::kHeading;
+  for (const auto& [key, value, low, high] : keys) {
+    LawKey law_key;
+    law_key.name = key, law_key.default_value = value;
+    law_key.min = low, law_key.max = high, law_key.min_inclusive = true;
+    schema.keys.push_back(law_key);
+  }
+  return schema;
+}
 
 // Laws given to a run from Python: {"name": object with compute(t, level)}.
 std::map<std::string, LawFactory> PythonLaws(const py::dict& laws, Interrupt* interrupt) {
@@ -655,6 +684,11 @@ PYBIND11_MODULE(_core, m) {
   m.attr("max_jobs") = kMaxSweepJobs;
   m.attr("max_followers") = kMaxFollowers;
 
+  py::class_<Laws>(m, "Laws").def_property_readonly("names", [](const Laws& laws) {
+    std::vector<std::string> names;
+    for (const auto& law : laws.laws->laws()) names.push_back(law->name);
+    return names;
+  });
   py::class_<Scene>(m, "Scene")
       .def_property_readonly("name", [](const Scene& s) { return s.name; })
       .def_property_readonly("source", [](const Scene& s) { return s.source_path; })
@@ -665,48 +699,41 @@ PYBIND11_MODULE(_core, m) {
                                return names;
                              })
       .def_property_readonly("warnings", [](const Scene& s) { return s.warnings; })
+      .def_property_readonly("laws", [](const Scene& s) { return Laws{s.laws}; })
       .def("resolved_yaml", [](const Scene& s) { return ResolvedSceneYaml(s); });
 
   m.def(
       "parse_scene",
       [](const std::string& text, const std::string& source,
-         const std::vector<std::string>& settings) {
-        return ParseScene(text, source, Overrides(settings));
+         const std::vector<std::string>& settings, const Laws& laws) {
+        return ParseScene(text, source, Overrides(settings), {}, laws.laws);
       },
-      py::arg("text"), py::arg("source"), py::arg("settings"));
+      py::arg("text"), py::arg("source"), py::arg("settings"), py::arg("laws"));
   m.def(
       "load_scene_file",
-      [](const std::string& path, const std::vector<std::string>& settings) {
-        return LoadSceneFile(path, Overrides(settings));
+      [](const std::string& path, const std::vector<std::string>& settings, const Laws& laws) {
+        return LoadSceneFile(path, Overrides(settings), {}, laws.laws);
       },
-      py::arg("path"), py::arg("settings"));
+      py::arg("path"), py::arg("settings"), py::arg("laws"));
 
   m.def(
-      "declare_law",
-      [](const std::string& name, const std::string& description,
-         const std::vector<std::tuple<std::string, double, double, double>>& keys,
-         bool turn_rate) {
-        LawSchema schema;
-        schema.name = name;
-        schema.description = description;
-        schema.output = turn_rate ? LawOutput::kTurnRate : LawOutput::kHeading;
-        for (const auto& [key, value, low, high] : keys) {
-          LawKey law_key;
-          law_key.name = key, law_key.default_value = value;
-          law_key.min = low, law_key.max = high, law_key.min_inclusive = true;
-          schema.keys.push_back(law_key);
-        }
-        DeclareLaw(schema);
+      "law_catalog",
+      [](const std::vector<std::string>& plugins, const std::vector<DeclaredLaw>& declared) {
+        auto catalog = std::make_shared<LawCatalog>(*LawCatalogWith(plugins));
+        for (const DeclaredLaw& law : declared) catalog->Add(PythonLawEntry(law));
+        return Laws{catalog};
       },
-      py::arg("name"), py::arg("description"), py::arg("keys"), py::arg("turn_rate"));
+      py::arg("plugins"), py::arg("declared"));
   // The command line given --python-law (formation/_cli.py): `arguments` as main's argv, the
   // laws made from the options. The command runs without the GIL, which the laws take.
   m.def(
       "command_line",
-      [](const std::vector<std::string>& arguments, const py::dict& laws) {
+      [](const std::vector<std::string>& arguments, const py::dict& laws,
+         const std::vector<DeclaredLaw>& declared) {
         CommandLineLaws given;
         given.laws = PythonLaws(laws, nullptr);
         given.per_run = CopiedPythonLaws(laws);
+        for (const DeclaredLaw& law : declared) given.entries.push_back(PythonLawEntry(law));
         std::vector<std::string> copies = arguments;
         std::vector<char*> argv;
         for (std::string& argument : copies) argv.push_back(argument.data());
@@ -714,13 +741,14 @@ PYBIND11_MODULE(_core, m) {
         py::gil_scoped_release release;
         return CommandLine(static_cast<int>(copies.size()), argv.data(), &given);
       },
-      py::arg("arguments"), py::arg("laws"));
-  m.def("load_plugin", &LoadLawPlugin, py::arg("path"));
-  m.def("law_names", [] {
-    std::vector<std::string> names;
-    for (const LawSchema& schema : LawSchemas()) names.push_back(schema.name);
-    return names;
-  });
+      py::arg("arguments"), py::arg("laws"), py::arg("declared"));
+  m.def(
+      "load_plugin",
+      [](const std::string& path) {
+        LawCatalog scratch = *BuiltInLaws();  // loaded, and added to no request's laws
+        return AddLawPlugin(path, &scratch);
+      },
+      py::arg("path"));
   m.def("backend_names", [] {
     std::vector<std::string> names;
     for (const Backend& backend : Backends()) names.push_back(backend.name);
@@ -866,8 +894,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "sweep",
       [](const std::string& path, const std::string& out, int jobs, bool force,
-         const std::vector<std::string>& settings, const py::dict& laws) {
-        const Sweep sweep = LoadSweepFile(path, Overrides(settings));
+         const std::vector<std::string>& settings, const py::dict& laws, const Laws& catalog) {
+        const Sweep sweep = LoadSweepFile(path, Overrides(settings), catalog.laws);
         PrepareSweepDirectory(sweep, out, force);
         SweepOptions options;
         options.out_dir = out;
@@ -907,5 +935,5 @@ PYBIND11_MODULE(_core, m) {
         return result;
       },
       py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"),
-      py::arg("laws"));
+      py::arg("laws"), py::arg("catalog"));
 }

@@ -79,7 +79,7 @@ class Scene:
         """A new Scene with keys changed, e.g. ``{"controller.k": 6, "followers[*].start.v": 0}``:
         the key paths and meaning of ``--set`` (values as YAML). Raises InputError."""
         settings = self._settings + [f"{key}={_yaml_value(value)}" for key, value in changes.items()]
-        return _parse(self._text, self._source, settings)
+        return _parse(self._text, self._source, settings, self._core.laws)
 
     def to_yaml(self):
         """The resolved scene (every default written out), as a run writes scene.yaml."""
@@ -89,21 +89,23 @@ class Scene:
         return f"<formation.Scene {self.name!r}: {len(self.robots)} robots from {self._source}>"
 
 
-def _parse(text, source, settings):
+def _parse(text, source, settings, laws):
     if source and os.path.isfile(source) and text is None:
-        return Scene(_core.load_scene_file(source, settings), None, source, settings)
-    return Scene(_core.parse_scene(text, source, settings), text, source, settings)
+        return Scene(_core.load_scene_file(source, settings, laws), None, source, settings)
+    return Scene(_core.parse_scene(text, source, settings, laws), text, source, settings)
 
 
 _KEY_BOUND = 1e6  # a Python law's keys are within ±this unless it says otherwise
 
 
-def _declare_laws(laws):
-    """Checks ``laws`` ({name: law object}) and declares each to the scene reader, with the
-    keys its class lists (``keys = {"gain": 1.0}`` or ``{"gain": (1.0, low, high)}``)."""
+def _law_entries(laws):
+    """Checks ``laws`` ({name: law object}) and returns each one's entry for the request's
+    catalog: (name, description, keys, turn_rate), with the keys its class lists
+    (``keys = {"gain": 1.0}`` or ``{"gain": (1.0, low, high)}``)."""
     if laws is None:
-        return {}
+        return []
     _check_type("laws", laws, (dict,), "a dict of law name to law object")
+    entries = []
     for name, law in laws.items():
         _check_type("laws key", name, (str,), "a law name")
         if not callable(getattr(law, "compute", None)):
@@ -124,8 +126,19 @@ def _declare_laws(laws):
                              f"(compute returns v_cmd, theta_cmd) or \"turn_rate\" (v_cmd, "
                              f"omega_cmd)")
         doc = (type(law).__doc__ or "").strip().splitlines()
-        _core.declare_law(name, doc[0] if doc else "a Python law", keys, output == "turn_rate")
-    return dict(laws)
+        entries.append((name, doc[0] if doc else "a Python law", keys, output == "turn_rate"))
+    return entries
+
+
+def _laws(laws, plugins):
+    """The request's laws: the built-in ones, those of ``plugins`` (paths) and ``laws``."""
+    if plugins is None:
+        plugins = []
+    elif isinstance(plugins, (str, os.PathLike)):
+        plugins = [plugins]
+    for path in plugins:
+        _check_type("plugins", path, (str, os.PathLike), "a shared library path")
+    return _core.law_catalog([os.fspath(path) for path in plugins], _law_entries(laws))
 
 
 def identify(model, backend="bullet", lambda_v=None, lambda_theta=None):
@@ -148,33 +161,27 @@ def identify(model, backend="bullet", lambda_v=None, lambda_theta=None):
                           float(lambda_theta or 0.0))
 
 
-def law_names():
-    """Every law a scene may name in ``controller.law``: built in, loaded, declared."""
-    return list(_core.law_names())
+def law_names(laws=None, plugins=None):
+    """Every law a scene may name in ``controller.law`` given these ``laws`` and ``plugins``
+    (as run's): the built-in ones, then those."""
+    return list(_laws(laws, plugins).names)
 
 
 def load_plugin(path):
     """Loads a C++ plug-in law (a shared library made with FORMATION_REGISTER_LAW, the
-    ``--plugin`` of the command line) and returns its law's name."""
+    ``--plugin`` of the command line) and returns its law's name. Loading adds it to no call:
+    pass ``plugins=[path]`` to the calls that use it."""
     _check_type("path", path, (str, os.PathLike), "a shared library path")
     return _core.load_plugin(os.fspath(path))
-
-
-def _load_plugins(plugins):
-    if plugins is None:
-        return
-    if isinstance(plugins, (str, os.PathLike)):
-        plugins = [plugins]
-    for path in plugins:
-        load_plugin(path)
 
 
 def load_scene(scene, settings=None, laws=None, plugins=None):
     """A Scene from a file path, a dict (a scene as YAML would give it) or YAML text. Raises
     InputError naming the file, line, key path and constraint, as the command line does.
-    ``laws`` and ``plugins`` make the laws a scene names known (as run's)."""
-    _declare_laws(laws)
-    _load_plugins(plugins)
+    ``laws`` and ``plugins`` make the laws a scene names known (as run's); the Scene keeps
+    them, and no other call knows them. A Scene given is returned as it is (with
+    ``settings`` applied)."""
+    catalog = _laws(laws, plugins)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
     if isinstance(scene, Scene):
         return scene.with_set(dict(s.split("=", 1) for s in settings)) if settings else scene
@@ -184,11 +191,11 @@ def load_scene(scene, settings=None, laws=None, plugins=None):
         if hasattr(followers, "__len__") and len(followers) > _core.max_followers:
             raise InputError(f"<dict>: followers: lists {len(followers)} robots; at most "
                              f"{_core.max_followers} are supported")
-        return _parse(json.dumps(scene, indent=1), "<dict>", settings)
+        return _parse(json.dumps(scene, indent=1), "<dict>", settings, catalog)
     if isinstance(scene, (str, os.PathLike)) and os.path.isfile(scene):
-        return _parse(None, os.fspath(scene), settings)
+        return _parse(None, os.fspath(scene), settings, catalog)
     if isinstance(scene, str) and ("\n" in scene or ":" in scene):
-        return _parse(scene, "<text>", settings)
+        return _parse(scene, "<text>", settings, catalog)
     if not isinstance(scene, (str, os.PathLike)):
         raise TypeError(f"scene: expected a Scene, a file path, a dict or YAML text, not "
                         f"{type(scene).__name__}")
@@ -308,9 +315,8 @@ def _run_arguments(backend, out, logs, overwrite, threads, laws, plugins):
     _check_type("overwrite", overwrite, (bool,), "True or False")
     _check_count("threads", threads, 1, _core.max_threads)
     out = _check_out(out)
-    laws = _declare_laws(laws)
-    _load_plugins(plugins)
-    return out, laws
+    _law_entries(laws)
+    return out, dict(laws or {})
 
 
 def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1, laws=None,
@@ -324,9 +330,9 @@ def run(scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
     ``plugins``: C++ plug-in laws to load (paths). Raises InputError for bad input; an unstable
     run comes back with ``status == "unstable"``, one whose Python law raised or returned a bad
     command with ``status == "error"`` and the traceback in ``message``."""
-    out, laws = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
-    scene = load_scene(scene)
-    result = _core.run(scene._core, backend, out, logs, overwrite, int(threads), laws)
+    out, given = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
+    scene = load_scene(scene, laws=laws, plugins=plugins)
+    result = _core.run(scene._core, backend, out, logs, overwrite, int(threads), given)
     return Run(scene, backend, result, out or None)
 
 
@@ -395,10 +401,8 @@ def compare(scene, out=None, logs=True, overwrite=False, laws=None, plugins=None
     if isinstance(backends, str) or not all(isinstance(b, str) for b in backends):
         raise TypeError(f"backends = {backends!r}: expected a list of backend names")
     out = _check_out(out)
-    laws = _declare_laws(laws)
-    _load_plugins(plugins)
-    scene = load_scene(scene)
-    result = _core.compare(scene._core, list(backends), out, logs, overwrite, laws)
+    scene = load_scene(scene, laws=laws, plugins=plugins)
+    result = _core.compare(scene._core, list(backends), out, logs, overwrite, dict(laws or {}))
     return Comparison(scene, result, out or None)
 
 
@@ -417,9 +421,9 @@ def sweep(path, out=None, jobs=0, force=False, settings=None, laws=None, plugins
         out = os.path.join(tempfile.mkdtemp(prefix="formation_sweep_"), stem)
     out = os.fspath(out)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
-    laws = _declare_laws(laws)
-    _load_plugins(plugins)
-    outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings, laws)
+    catalog = _laws(laws, plugins)
+    outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings, dict(laws or {}),
+                          catalog)
     results = _read_csv(os.path.join(outcome["out"], "results.csv"))
     if _pandas is not None:
         results.attrs["out"] = outcome["out"]
@@ -446,10 +450,11 @@ class Simulation:
 
     def __init__(self, scene, backend="ideal", out=None, logs=True, overwrite=False, threads=1,
                  laws=None, plugins=None):
-        out, laws = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
-        self.scene, self.backend, self.out = load_scene(scene), backend, out or None
+        out, given = _run_arguments(backend, out, logs, overwrite, threads, laws, plugins)
+        self.scene = load_scene(scene, laws=laws, plugins=plugins)
+        self.backend, self.out = backend, out or None
         self._sim = _core.Simulation(self.scene._core, backend, out, logs, overwrite,
-                                     int(threads), laws)
+                                     int(threads), given)
         self._run = None
 
     @property

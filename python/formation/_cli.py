@@ -8,7 +8,7 @@ import importlib.util
 import os
 import sys
 
-from . import _core, _declare_laws
+from . import _core, _law_entries
 
 
 def _fail(message):
@@ -65,9 +65,9 @@ def main(arguments):
             if name in laws:
                 return _fail(f"--python-law {spec}: law {name!r} is given twice")
             laws[name] = law
-        _declare_laws(laws)
+        entries = _law_entries(laws)
     except (ValueError, TypeError) as error:
         return _fail(str(error))
     except _core.InputError as error:
         return _fail(str(error))
-    return _core.command_line(["formation"] + list(arguments), laws)
+    return _core.command_line(["formation"] + list(arguments), laws, entries)

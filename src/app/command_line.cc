@@ -69,10 +69,10 @@ std::string BackendHelp() {
 // The laws a scene may name in controller.law, for the footers of the commands that run scenes.
 std::string LawHelp() {
   std::string help = "Laws (controller.law; docs/laws.md):";
-  for (const Law& law : Laws()) {
-    help += "\n  " + law.schema.name + ": " + law.schema.description;
+  for (const auto& law : BuiltInLaws()->laws()) {
+    help += "\n  " + law->name + ": " + law->description;
     std::string keys;
-    for (const LawKey& key : law.schema.keys) {
+    for (const LawKey& key : law->keys) {
       const std::string value =
           key.choices.empty()
               ? FormatNumber(key.default_value) + (key.unit.empty() ? "" : " " + key.unit)
@@ -419,7 +419,10 @@ int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
   if (python_laws_given && python == nullptr) return RunUnderPython(argc, argv);
   if (python != nullptr) {
     run.scene.laws = compare.scene.laws = validate_scene.laws = python->laws;
+    run.scene.python_law_entries = compare.scene.python_law_entries =
+        validate_scene.python_law_entries = python->entries;
     sweep.laws = python->per_run;
+    sweep.python_law_entries = python->entries;
   }
 
   // Commands that write results stop cleanly at their next check; validate and plot write
@@ -461,7 +464,11 @@ int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
     if (*render_app) return RenderCommand(render);
     if (*validate_app) return ValidateCommand(validate_scene);
     if (*sweep_app) return SweepCommand(sweep);
-    if (*collect_app) return CollectCommand(collect_dir, collect_plugins);
+    if (*collect_app) {
+      return CollectCommand(collect_dir,
+                            RequestLaws(collect_plugins, python ? python->entries
+                                                                : std::vector<LawSchema>()));
+    }
     if (*plot_app) return PlotCommand(plot_dir);
     if (*report_app) return ReportCommand(report);
     if (*identify_app) return IdentifyCommand(identify);

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "formation/laws.h"
 
@@ -13,6 +14,7 @@ namespace formation {
 struct CommandLineLaws {
   std::map<std::string, LawFactory> laws;     ///< one object for every run (run, compare)
   std::map<std::string, LawFactory> per_run;  ///< a copy of it for each run (sweep cases)
+  std::vector<LawSchema> entries;  ///< their catalog entries (keys, output), factories aside
 };
 
 /// Parses the command line and runs its command; returns the exit code. Without `python`, a

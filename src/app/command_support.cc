@@ -122,7 +122,8 @@ void PrintFrames(const FrameRecorder& recorder, const std::string& directory, do
 }
 
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
-  LoadPlugins(options.plugins);
+  const std::shared_ptr<const LawCatalog> laws =
+      RequestLaws(options.plugins, options.python_law_entries);
   std::vector<SceneOverride> overrides;
   for (const std::string& text : options.set) overrides.push_back(ParseSetOption(text));
   TimeOverride time;
@@ -130,7 +131,7 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
   time.dt = options.dt;
   time.log_every = options.log_every;
   time.origin = "command line (--duration/--dt/--log-every)";
-  Scene scene = LoadSceneFile(options.scene_path, overrides, time);
+  Scene scene = LoadSceneFile(options.scene_path, overrides, time, laws);
   // Recorded with the --set overrides, so that the resolved scene.yaml says what changed.
   if (options.duration) scene.overrides.push_back("--duration " + FormatNumber(*options.duration));
   if (options.dt) scene.overrides.push_back("--dt " + FormatNumber(*options.dt));
@@ -237,8 +238,12 @@ std::vector<std::string> ComparisonBackends(const fs::path& dir) {
   return backends;
 }
 
-void LoadPlugins(const std::vector<std::string>& plugins) {
-  for (const std::string& plugin : plugins) LoadLawPlugin(plugin);
+std::shared_ptr<const LawCatalog> RequestLaws(const std::vector<std::string>& plugins,
+                                              const std::vector<LawSchema>& python_laws) {
+  if (python_laws.empty()) return LawCatalogWith(plugins);
+  auto laws = std::make_shared<LawCatalog>(*LawCatalogWith(plugins));
+  for (const LawSchema& law : python_laws) laws->Add(law);
+  return laws;
 }
 
 }  // namespace formation

@@ -32,6 +32,7 @@ struct SceneOptions {
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the scene is read
   std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
   std::map<std::string, LawFactory> laws;  ///< their laws, from the Python front end
+  std::vector<LawSchema> python_law_entries;  ///< and their catalog entries
 };
 
 /// Frame image sequences (`--frames` of run, and `render`).
@@ -137,6 +138,7 @@ struct SweepCommandOptions {
   std::vector<std::string> plugins;  ///< --plugin LIB.so, loaded before the sweep is read
   std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
   std::map<std::string, LawFactory> laws;  ///< their laws (a copy per case), from Python
+  std::vector<LawSchema> python_law_entries;  ///< and their catalog entries
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -145,10 +147,12 @@ struct SweepCommandOptions {
 int SweepCommand(const SweepCommandOptions& options);
 
 /// `formation collect`: rebuilds a sweep's tables from the cases done so far.
-int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins);
+int CollectCommand(const std::string& sweep_dir, const std::shared_ptr<const LawCatalog>& laws);
 
-/// Loads each --plugin law (formation/laws.h). Throws InputError naming the file.
-void LoadPlugins(const std::vector<std::string>& plugins);
+/// The request's laws: the built-in ones, each --plugin's (loaded) and the Python laws'
+/// entries. Throws InputError naming the plug-in.
+std::shared_ptr<const LawCatalog> RequestLaws(const std::vector<std::string>& plugins,
+                                              const std::vector<LawSchema>& python_laws);
 
 /// `formation plot`: draws the figures of a run directory (PNG) with matplotlib; `quiet`
 /// leaves out the list of files written.

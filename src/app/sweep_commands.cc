@@ -165,8 +165,8 @@ int SweepCommand(const SweepCommandOptions& options) {
   for (const std::string& text : options.set) set.push_back(ParseSetOption(text));
   int shard = 1, shards = 1;
   if (!options.shard.empty()) ParseShard(options.shard, &shard, &shards);
-  LoadPlugins(options.plugins);
-  const Sweep sweep = LoadSweepFile(options.sweep_path, set);
+  const Sweep sweep = LoadSweepFile(options.sweep_path, set,
+                                    RequestLaws(options.plugins, options.python_law_entries));
   const std::string out =
       options.out_dir.empty() ? DefaultSweepDirectory(options.sweep_path) : options.out_dir;
   if (options.dry_run && !options.slurm) {
@@ -230,10 +230,9 @@ int SweepCommand(const SweepCommandOptions& options) {
   return kExitOk;
 }
 
-int CollectCommand(const std::string& sweep_dir, const std::vector<std::string>& plugins) {
-  LoadPlugins(plugins);
+int CollectCommand(const std::string& sweep_dir, const std::shared_ptr<const LawCatalog>& laws) {
   const DirectoryLock claim = ClaimToAddTo(sweep_dir);
-  const CollectOutcome outcome = CollectSweep(sweep_dir);
+  const CollectOutcome outcome = CollectSweep(sweep_dir, laws);
   std::fprintf(stderr,
                "%s: %ld of %ld cases collected (%ld missing, %ld failed); wrote "
                "results.csv, points.csv and timings.csv\n",

@@ -14,6 +14,21 @@ namespace {
 // rather than letting it end the process.
 constexpr const char* kNotAnException =
     "it threw something that is not a std::exception (the law's own type or a value)";
+
+// Law `schema` built by its factory for `robots`.
+std::unique_ptr<Controller> Make(const LawSchema& schema, const std::vector<LawRobot>& robots) {
+  std::unique_ptr<Controller> law;
+  try {
+    law = schema.make(robots);
+  } catch (const std::exception&) {
+    throw;
+  } catch (...) {
+    throw InputError("law " + schema.name + ": its factory threw something that is not a "
+                     "std::exception");
+  }
+  return law;
+}
+
 }  // namespace
 
 
@@ -44,24 +59,25 @@ FormationController::FormationController(const Scene& scene,
     for (const std::vector<int>& level : use.robots_of_level) {
       robots.insert(robots.end(), level.begin(), level.end());
     }
+    const std::shared_ptr<const LawSchema> schema = scene.laws->Find(use.name);
+    if (!schema) {
+      throw InputError(scene.source_path + ": controller.law = " + Quoted(use.name) +
+                       ": unknown law; available: " + scene.laws->Names());
+    }
+    use.turn_rate = schema->output == LawOutput::kTurnRate;
+    use.built_in = schema->built_in;
+    use.origin = schema->origin;
     if (const auto passed = given.find(use.name); passed != given.end()) {
       use.built_in = false;
       use.origin = "Python";
-      const std::shared_ptr<const LawSchema> schema = FindLawSchema(use.name);
-      use.turn_rate = schema && schema->output == LawOutput::kTurnRate;
       use.law = passed->second(scene, robots);
+    } else if (schema->make) {
+      use.law = Make(*schema, DescribeLawRobots(scene, robots));
     } else {
-      const Law law = FindLaw(use.name, scene.source_path + ": controller.law");
-      use.turn_rate = law.schema.output == LawOutput::kTurnRate;
-      if (!law.build) {
-        throw InputError("robot " + scene.robots[static_cast<size_t>(robots[0])].name +
-                         ": law " + use.name +
-                         " was declared but not given to this run (a Python law: pass it "
-                         "with laws={\"" + use.name + "\": ...})");
-      }
-      use.built_in = law.schema.built_in;
-      use.origin = law.origin;
-      use.law = law.build(scene, robots);
+      throw InputError("robot " + scene.robots[static_cast<size_t>(robots[0])].name +
+                       ": law " + use.name +
+                       " was declared but not given to this run (a Python law: pass it "
+                       "with laws={\"" + use.name + "\": ...})");
     }
     if (!use.law) throw InputError("law " + use.name + ": its factory built no law");
     use.width = use.law->memory_width();

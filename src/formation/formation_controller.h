@@ -35,7 +35,7 @@ class LawError : public std::runtime_error {
 class FormationController {
  public:
   /// Builds every law the scene's robots use: from `given` (laws passed with this run, by
-  /// name, e.g. Python laws) first, then from the registry (formation/laws.h). Throws
+  /// name, e.g. Python laws) first, then from the scene's catalog (Scene::laws). Throws
   /// InputError for a law that is in neither or cannot be built.
   explicit FormationController(const Scene& scene,
                                const std::map<std::string, LawFactory>& given = {});

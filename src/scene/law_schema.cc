@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
-#include <mutex>
 
 #include "common/error.h"
 #include "common/number_format.h"
@@ -12,8 +11,8 @@
 namespace formation {
 namespace {
 
-// The schema of a law's entry (the entry but its factory).
-LawSchema SchemaOf(const LawDefinition& definition, bool built_in) {
+// The entry of a law's definition.
+LawSchema SchemaOf(const LawDefinition& definition, bool built_in, const std::string& origin) {
   LawSchema schema;
   schema.name = definition.name;
   schema.description = definition.description;
@@ -21,26 +20,11 @@ LawSchema SchemaOf(const LawDefinition& definition, bool built_in) {
   schema.output = definition.output;
   schema.follower_only = definition.follower_only;
   schema.built_in = built_in;
+  schema.origin = origin;
   schema.warnings = definition.warnings;
   schema.chatter_hint = definition.chatter_hint;
+  schema.make = definition.make;
   return schema;
-}
-
-// The built-in laws, from their entries (laws/, listed in src/CMakeLists.txt), then the laws
-// added at run time.
-struct Registry {
-  std::mutex mutex;
-  std::vector<std::shared_ptr<const LawSchema>> schemas;
-  Registry() {
-    for (const LawDefinition& definition : BuiltInLawDefinitions()) {
-      schemas.push_back(std::make_shared<const LawSchema>(SchemaOf(definition, true)));
-    }
-  }
-};
-
-Registry& TheRegistry() {
-  static Registry registry;
-  return registry;
 }
 
 bool IsIdentifier(const std::string& name) {
@@ -59,26 +43,28 @@ const std::vector<std::string>& SharedLawKeys() {
   return keys;
 }
 
-std::vector<LawSchema> LawSchemas() {
-  Registry& registry = TheRegistry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  std::vector<LawSchema> schemas;
-  for (const auto& schema : registry.schemas) schemas.push_back(*schema);
-  return schemas;
+std::shared_ptr<const LawCatalog> BuiltInLaws() {
+  static const std::shared_ptr<const LawCatalog> catalog = [] {
+    auto built_in = std::make_shared<LawCatalog>();
+    for (const LawDefinition& definition : BuiltInLawDefinitions()) {
+      built_in->laws_.push_back(
+          std::make_shared<const LawSchema>(SchemaOf(definition, true, "built in")));
+    }
+    return built_in;
+  }();
+  return catalog;
 }
 
-std::shared_ptr<const LawSchema> FindLawSchema(const std::string& name) {
-  Registry& registry = TheRegistry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  for (const auto& schema : registry.schemas) {
+std::shared_ptr<const LawSchema> LawCatalog::Find(const std::string& name) const {
+  for (const auto& schema : laws_) {
     if (schema->name == name) return schema;
   }
   return nullptr;
 }
 
-std::string LawNames() {
+std::string LawCatalog::Names() const {
   std::string names;
-  for (const LawSchema& schema : LawSchemas()) names += (names.empty() ? "" : ", ") + schema.name;
+  for (const auto& schema : laws_) names += (names.empty() ? "" : ", ") + schema->name;
   return names;
 }
 
@@ -103,7 +89,7 @@ LawRobot Describe(const Scene& scene, int robot, bool followed) {
   described.params = spec.controller.params();
   // A scene made in code (identify's, a test's) may not have read the law's keys: its
   // defaults then.
-  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(spec.controller.law);
+  if (const std::shared_ptr<const LawSchema> law = scene.laws->Find(spec.controller.law);
       law && described.params.size() != law->keys.size()) {
     described.params.clear();
     for (const LawKey& key : law->keys) described.params.push_back(key.default_value);
@@ -142,7 +128,7 @@ std::vector<std::string> LawWarnings(const Scene& scene, const LawContext& conte
   }
   std::vector<std::string> warnings;
   for (const auto& [law, robots] : laws) {
-    const std::shared_ptr<const LawSchema> schema = FindLawSchema(law);
+    const std::shared_ptr<const LawSchema> schema = scene.laws->Find(law);
     if (!schema || !schema->warnings) continue;
     for (std::string& warning : schema->warnings(DescribeLawRobots(scene, robots), context)) {
       warnings.push_back(std::move(warning));
@@ -153,7 +139,7 @@ std::vector<std::string> LawWarnings(const Scene& scene, const LawContext& conte
 
 std::string ChatterHint(const Scene& scene, int robot) {
   const std::shared_ptr<const LawSchema> schema =
-      FindLawSchema(scene.robots[static_cast<size_t>(robot)].controller.law);
+      scene.laws->Find(scene.robots[static_cast<size_t>(robot)].controller.law);
   if (!schema || !schema->chatter_hint) return "";
   return schema->chatter_hint(DescribeLawRobot(scene, robot));
 }
@@ -197,9 +183,11 @@ bool WithinBounds(const LawKey& key, double value) {
   return (key.min_inclusive ? value >= key.min : value > key.min) && value <= key.max;
 }
 
-LawSchema LawSchemaOf(const LawDefinition& definition) { return SchemaOf(definition, false); }
+LawSchema LawSchemaOf(const LawDefinition& definition, const std::string& origin) {
+  return SchemaOf(definition, false, origin);
+}
 
-void AddLawSchema(const LawSchema& schema) {
+void LawCatalog::Add(LawSchema schema) {
   const std::string what = "law " + Quoted(schema.name);
   if (!IsIdentifier(schema.name)) {
     throw InputError(what + ": a law's name is a plain identifier (letters, digits, _; at most "
@@ -229,19 +217,14 @@ void AddLawSchema(const LawSchema& schema) {
     }
     names.push_back(key.name);
   }
-  Registry& registry = TheRegistry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  for (auto& existing : registry.schemas) {
+  schema.built_in = false;
+  for (auto& existing : laws_) {
     if (existing->name != schema.name) continue;
     if (existing->built_in) throw InputError(what + ": a built-in law has that name");
-    LawSchema added = schema;
-    added.built_in = false;
-    existing = std::make_shared<const LawSchema>(std::move(added));
+    existing = std::make_shared<const LawSchema>(std::move(schema));
     return;
   }
-  LawSchema added = schema;
-  added.built_in = false;
-  registry.schemas.push_back(std::make_shared<const LawSchema>(std::move(added)));
+  laws_.push_back(std::make_shared<const LawSchema>(std::move(schema)));
 }
 
 }  // namespace formation

@@ -6,6 +6,7 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,7 +36,7 @@ enum class Direction {
 /// (scene/law_schema.h); v_min to direction are every law's, and `law_params` each law's own
 /// keys (the paper's law's λ, k, switch, ... like any other's).
 struct ControllerParams {
-  std::string law = "sliding_mode";  ///< controller.law: a name in LawSchemas()
+  std::string law = "sliding_mode";  ///< controller.law: a name in the scene's LawCatalog
   double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
   double omega_max = std::numeric_limits<double>::infinity();  ///< |λθ(θc−θ)| limit [rad/s]
@@ -50,7 +51,8 @@ struct ControllerParams {
     const auto found = law_params.find(law);
     return found == law_params.end() ? none : found->second;
   }
-  /// The chosen law's key `name` (a choice key's word's index), or law `of`'s when given.
+  /// The chosen law's key `name` (a choice key's word's index), or law `of`'s when given: a
+  /// built-in law's (robot.controller.params() holds any law's, in the order of its keys).
   /// Throws std::out_of_range when the law has no such key or none was read for it.
   double param(const std::string& name, const std::string& of = "") const;
 };
@@ -205,6 +207,10 @@ struct Obstacle {
   std::string origin;                 ///< "FILE:LINE:COL: world.obstacles[2]", for messages
 };
 
+class LawCatalog;
+/// The built-in laws (scene/law_schema.h), the catalog of a scene read without added laws.
+std::shared_ptr<const LawCatalog> BuiltInLaws();
+
 /// A parsed, validated scene. Robots are in dependency order: the leader, then the robots of
 /// level 1, level 2, ..., each level in file order (the same as file order unless a follower
 /// is listed before the robot it follows). Robot indices everywhere refer to this order.
@@ -224,6 +230,8 @@ struct Scene {
   std::string time_origin;            ///< "FILE:LINE:COL: time" of the time section, for messages
   /// "FILE:LINE:COL: KEY" where each expression text first appears in the file, for messages.
   std::map<std::string, std::string> expression_origins;
+  /// The laws it was read with (its request's catalog): what its robots' controller.law names.
+  std::shared_ptr<const LawCatalog> laws = BuiltInLaws();
 };
 
 }  // namespace formation

@@ -229,8 +229,12 @@ std::vector<std::string> OwnKeys(const LawSchema& schema) {
   return keys;
 }
 
-// Set while LoadRunSceneFile reads a run directory's scene.yaml.
-thread_local bool tolerate_unknown_laws = false;
+// The laws a scene is read with: its request's catalog, and whether a law it lacks is kept by
+// name (a run directory's scene.yaml, whose Python or plug-in law this process may not have).
+struct LawsRead {
+  const LawCatalog& catalog;
+  bool tolerate_unknown = false;
+};
 
 // Reads a controller block over *controller (the scene-wide one, for a robot's own block).
 // Flat keys are the chosen law's (`law`, else the inherited one) and every law's shared ones;
@@ -238,21 +242,21 @@ thread_local bool tolerate_unknown_laws = false;
 // chosen, for the robots that run it. Every law's values are inherited, so a robot that
 // switches law gets the scene-wide values of the law it switches to.
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
-                    ControllerParams* controller) {
+                    const LawsRead& laws, ControllerParams* controller) {
   reader.RequireMap(node, path);
   if (const yaml::Node law = node["law"]) {
     const std::string name = reader.String(law, path + ".law");
-    if (!FindLawSchema(name) && tolerate_unknown_laws) {
+    if (!laws.catalog.Find(name) && laws.tolerate_unknown) {
       controller->law = name;  // its keys are the law's business; the shared ones are read
-    } else if (!FindLawSchema(name)) {
+    } else if (!laws.catalog.Find(name)) {
       reader.Fail(law, path + ".law",
-                  "= " + Quoted(name) + ": unknown law; available: " + LawNames() +
+                  "= " + Quoted(name) + ": unknown law; available: " + laws.catalog.Names() +
                       " (a Python law is given with laws={...}, a C++ plug-in with --plugin)");
     }
     controller->law = name;
   }
-  const std::shared_ptr<const LawSchema> schema = FindLawSchema(controller->law);
-  if (!schema && tolerate_unknown_laws) {
+  const std::shared_ptr<const LawSchema> schema = laws.catalog.Find(controller->law);
+  if (!schema && laws.tolerate_unknown) {
     reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
     reader.OptionalNumber(node, path, "v_max", &controller->v_max, kRate, "in (0, 1e6] m/s");
     reader.OptionalNumber(node, path, "omega_max", &controller->omega_max, kRate,
@@ -260,22 +264,22 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
     return;
   }
   if (!schema) reader.Fail(node, path, "law " + Quoted(controller->law) + " is not registered");
-  const std::vector<LawSchema> schemas = LawSchemas();
+  const std::vector<std::shared_ptr<const LawSchema>>& schemas = laws.catalog.laws();
   const std::vector<std::string> own = OwnKeys(*schema);
   std::vector<std::string> allowed = {"law"};
   allowed.insert(allowed.end(), own.begin(), own.end());
   allowed.insert(allowed.end(), SharedLawKeys().begin(), SharedLawKeys().end());
-  for (const LawSchema& each : schemas) allowed.push_back(each.name);
+  for (const auto& each : schemas) allowed.push_back(each->name);
   // A flat key of another law is a mistake about which law the robot runs, not a typo.
   for (const yaml::Entry& entry : node.entries()) {
     if (!entry.first.IsScalar()) continue;
     const std::string& key = entry.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string other;
-    for (const LawSchema& each : schemas) {
-      const std::vector<std::string> keys = OwnKeys(each);
+    for (const auto& each : schemas) {
+      const std::vector<std::string> keys = OwnKeys(*each);
       if (other.empty() && std::find(keys.begin(), keys.end(), key) != keys.end()) {
-        other = each.name;
+        other = each->name;
       }
     }
     if (other.empty()) continue;
@@ -291,12 +295,12 @@ void ReadController(const YamlReader& reader, const yaml::Node& node, const std:
   }
   reader.CheckKeys(node, path, allowed);
   // Other laws' blocks first, so that a flat key of the chosen law has the last word.
-  for (const LawSchema& each : schemas) {
-    const yaml::Node block = node[each.name];
+  for (const auto& each : schemas) {
+    const yaml::Node block = node[each->name];
     if (!block) continue;
-    const std::string block_path = YamlReader::Join(path, each.name);
-    reader.CheckKeys(block, block_path, OwnKeys(each));
-    ReadLawKeys(reader, block, block_path, each, &controller->law_params[each.name]);
+    const std::string block_path = YamlReader::Join(path, each->name);
+    reader.CheckKeys(block, block_path, OwnKeys(*each));
+    ReadLawKeys(reader, block, block_path, *each, &controller->law_params[each->name]);
   }
   ReadLawKeys(reader, node, path, *schema, &controller->law_params[schema->name]);
   reader.OptionalNumber(node, path, "v_min", &controller->v_min, kRate, "in (0, 1e6] m/s");
@@ -452,7 +456,7 @@ std::string NameProblem(const std::string& name) {
 
 // The keys a robot entry shares between leader and followers: its name, start and overrides.
 void ReadRobotCommon(const YamlReader& reader, const yaml::Node& node, const std::string& path,
-                     RobotSpec* robot) {
+                     const LawsRead& laws, RobotSpec* robot) {
   robot->key_path = path;
   robot->line = node.mark().line + 1;
   const yaml::Node name = reader.Require(node, path, "name");
@@ -463,10 +467,10 @@ void ReadRobotCommon(const YamlReader& reader, const yaml::Node& node, const std
   ReadStart(reader, reader.Require(node, path, "start"), path + ".start", &robot->start);
   if (const yaml::Node lag = node["robot"]) ReadLag(reader, lag, path + ".robot", &robot->lag);
   if (const yaml::Node controller = node["controller"]) {
-    ReadController(reader, controller, path + ".controller", &robot->controller);
+    ReadController(reader, controller, path + ".controller", laws, &robot->controller);
   }
   // The chosen law's keys, its defaults where no controller block gave them.
-  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(robot->controller.law)) {
+  if (const std::shared_ptr<const LawSchema> law = laws.catalog.Find(robot->controller.law)) {
     std::vector<double>& values = robot->controller.law_params[law->name];
     if (values.size() != law->keys.size()) {
       values.clear();
@@ -721,10 +725,12 @@ void AddWarnings(Scene* scene) {
 }
 
 Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
-                const TimeOverride& time_override) {
+                const TimeOverride& time_override, const LawsRead& laws,
+                const std::shared_ptr<const LawCatalog>& catalog) {
   if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
   reader.CheckKeys(root, "", SceneTopLevelKeys());
   Scene scene;
+  scene.laws = catalog;  // before anything is read: its checks and warnings ask its laws
   scene.name = reader.String(reader.Require(root, "", "name"), "name");
   if (const yaml::Node time = root["time"]) ReadTime(reader, time, &scene.time);
   if (const yaml::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
@@ -748,7 +754,7 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
   ReadModelPath(reader, root, "", &defaults);
   if (const yaml::Node lag = root["robot"]) ReadLag(reader, lag, "robot", &defaults.lag);
   if (const yaml::Node controller = root["controller"]) {
-    ReadController(reader, controller, "controller", &defaults.controller);
+    ReadController(reader, controller, "controller", laws, &defaults.controller);
   }
   if (const yaml::Node disturbance = root["disturbance"]) {
     ReadDisturbance(reader, disturbance, "disturbance", &defaults.disturbance);
@@ -766,8 +772,8 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
       leader, "leader",
       {"name", "start", "path", "model", "robot", "controller", "disturbance", "sensing"});
   RobotSpec leader_spec = defaults;
-  ReadRobotCommon(reader, leader, "leader", &leader_spec);
-  if (const std::shared_ptr<const LawSchema> law = FindLawSchema(leader_spec.controller.law);
+  ReadRobotCommon(reader, leader, "leader", laws, &leader_spec);
+  if (const std::shared_ptr<const LawSchema> law = laws.catalog.Find(leader_spec.controller.law);
       law && law->follower_only) {
     const yaml::Node own = leader["controller"];
     const bool scene_wide = !(own && own["law"]);
@@ -807,7 +813,7 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
                      {"name", "distance", "angle", "follows", "start", "model", "robot",
                       "controller", "disturbance", "sensing", "communication"});
     RobotSpec follower = defaults;
-    ReadRobotCommon(reader, entry, entry_path, &follower);
+    ReadRobotCommon(reader, entry, entry_path, laws, &follower);
     if (const yaml::Node link = entry["communication"]) {
       ReadLink(reader, link, entry_path + ".communication", &follower.link);
       follower.link_origin = reader.Where(link, entry_path + ".communication");
@@ -857,7 +863,8 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
 
 double ControllerParams::param(const std::string& name, const std::string& of) const {
   const std::string& which = of.empty() ? law : of;
-  const std::shared_ptr<const LawSchema> schema = FindLawSchema(which);
+  // A built-in law's: a ControllerParams does not know the catalog its scene was read with.
+  const std::shared_ptr<const LawSchema> schema = BuiltInLaws()->Find(which);
   const auto values = law_params.find(which);
   for (size_t i = 0; schema && values != law_params.end() && i < schema->keys.size() &&
                      i < values->second.size();
@@ -935,13 +942,17 @@ yaml::Node LoadDocument(const std::string& yaml_text, const std::string& source_
 
 }  // namespace
 
-Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
-                 const std::vector<SceneOverride>& overrides, const TimeOverride& time) {
+namespace {
+
+Scene Parse(const std::string& yaml_text, const std::string& source_name,
+            const std::vector<SceneOverride>& overrides, const TimeOverride& time,
+            const std::shared_ptr<const LawCatalog>& catalog, bool tolerate_unknown_laws) {
+  if (!catalog) throw std::invalid_argument("ParseScene: no law catalog");
   std::map<std::string, std::string> origins;
   yaml::Node root = LoadDocument(yaml_text, source_name, &origins);
   ApplyOverrides(overrides, &root, &origins);
   const YamlReader reader(source_name, std::move(origins));
-  Scene scene = ReadScene(reader, root, time);
+  Scene scene = ReadScene(reader, root, time, LawsRead{*catalog, tolerate_unknown_laws}, catalog);
   // The hash stands for what was run: the file's bytes and every change made to them.
   std::string hashed = yaml_text;
   for (const SceneOverride& change : overrides) {
@@ -952,20 +963,27 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
   return scene;
 }
 
+}  // namespace
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
+                 const std::vector<SceneOverride>& overrides, const TimeOverride& time,
+                 const std::shared_ptr<const LawCatalog>& laws) {
+  return Parse(yaml_text, source_name, overrides, time, laws, false);
+}
+
 Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides,
-                    const TimeOverride& time) {
-  Scene scene =
-      ParseScene(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time);
+                    const TimeOverride& time, const std::shared_ptr<const LawCatalog>& laws) {
+  Scene scene = Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time,
+                      laws, false);
   scene.source_path = path;
   return scene;
 }
 
 Scene LoadRunSceneFile(const std::string& path) {
-  struct Tolerate {
-    Tolerate() { tolerate_unknown_laws = true; }
-    ~Tolerate() { tolerate_unknown_laws = false; }
-  } tolerate;
-  return LoadSceneFile(path);
+  Scene scene = Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, {}, {},
+                      BuiltInLaws(), true);
+  scene.source_path = path;
+  return scene;
 }
 
 std::vector<std::string> ExpandSceneKeyPath(const std::string& yaml_text,
@@ -1226,7 +1244,7 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out.Key(indent, "controller");
     out.Open();
     out.PlainField("law", c.law);
-    if (const std::shared_ptr<const LawSchema> schema = FindLawSchema(c.law)) {
+    if (const std::shared_ptr<const LawSchema> schema = scene.laws->Find(c.law)) {
       for (size_t i = 0; i < schema->keys.size() && i < c.params().size(); ++i) {
         const LawKey& key = schema->keys[i];
         if (key.choices.empty()) {

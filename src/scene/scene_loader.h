@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing scene files (YAML). The format is documented in scenes/README.md.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,18 +30,21 @@ struct TimeOverride {
 /// key path, value and violated constraint.
 /// `overrides` are applied in order to the file's keys first and validated as if the file had
 /// said so (messages about them name their origin, e.g. "--set controller.k=-1"); `time`
-/// then replaces the time settings.
+/// then replaces the time settings. `laws` is the request's catalog (scene/law_schema.h): the
+/// laws its robots may name, which the scene keeps.
 Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides = {},
-                    const TimeOverride& time = {});
+                    const TimeOverride& time = {},
+                    const std::shared_ptr<const LawCatalog>& laws = BuiltInLaws());
 
 /// Reads a run directory's scene.yaml for drawing and reporting the run: as LoadSceneFile, but
-/// a law this process does not know (the run's Python or plug-in law) is kept by name with its
-/// own keys unchecked. Such a scene cannot be run again without the law.
+/// a law the built-in catalog does not have (the run's Python or plug-in law) is kept by name
+/// with its own keys unchecked. Such a scene cannot be run again without the law.
 Scene LoadRunSceneFile(const std::string& path);
 
 /// Parses and validates scene text; `source_name` stands for the file name in messages.
 Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
-                 const std::vector<SceneOverride>& overrides = {}, const TimeOverride& time = {});
+                 const std::vector<SceneOverride>& overrides = {}, const TimeOverride& time = {},
+                 const std::shared_ptr<const LawCatalog>& laws = BuiltInLaws());
 
 /// The concrete key paths `pattern` (with [*]) matches in the scene text after `overrides`
 /// ("followers[*].start.theta" -> followers[0].start.theta, followers[1].start.theta, ...),

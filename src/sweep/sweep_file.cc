@@ -280,7 +280,8 @@ SweepCase ResolveCase(const Sweep& sweep, long index) {
   return result;
 }
 
-Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& extra_set) {
+Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& extra_set,
+                    const std::shared_ptr<const LawCatalog>& laws) {
   const std::string text = ReadInputFile(path, "sweep file", kMaxSweepBytes);
   const yaml::Node root = LoadYaml(text, path);
   const YamlReader reader(path);
@@ -289,6 +290,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
       root, "",
       {"name", "scene", "scene_hash", "backends", "set", "grid", "template", "random", "outputs"});
   Sweep sweep;
+  sweep.laws = laws;
   sweep.source_path = path;
   sweep.name = root["name"] ? reader.String(root["name"], "name") : fs::path(path).stem().string();
 
@@ -395,11 +397,11 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
   }
   // Every key path and the values of the first grid points, checked before anything runs.
   const Scene first =
-      ParseScene(sweep.scene_text, sweep.scene_path, ResolveCase(sweep, 0).overrides);
+      ParseScene(sweep.scene_text, sweep.scene_path, ResolveCase(sweep, 0).overrides, {}, sweep.laws);
   for (const RobotSpec& robot : first.robots) sweep.robots.push_back(robot.name);
   for (long point = 1; point < std::min(sweep.grid_points, kPointsCheckedUpFront); ++point) {
     ParseScene(sweep.scene_text, sweep.scene_path,
-               ResolveCase(sweep, point * sweep.samples).overrides);
+               ResolveCase(sweep, point * sweep.samples).overrides, {}, sweep.laws);
   }
   return sweep;
 }

@@ -9,10 +9,12 @@
 // whichever shard, job or machine runs it.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "scene/overrides.h"
+#include "scene/scene.h"
 
 namespace formation {
 
@@ -59,6 +61,9 @@ struct Sweep {
   std::vector<std::string> robots;  ///< the scene's robot names, in its order
   long grid_points = 1;
   long cases = 1;
+  /// The laws its scene may name (its request's catalog: the built-in laws and its plug-ins
+  /// and Python laws), with which every case's scene is read.
+  std::shared_ptr<const LawCatalog> laws = BuiltInLaws();
 
   /// Two backends or more are listed: each case's runs are compared with the first's too.
   bool compares() const;
@@ -73,8 +78,9 @@ struct Sweep {
 /// Reads, checks and resolves a sweep file; `extra_set` (--set) applies after its `set`.
 /// Throws InputError naming the file, line and key for anything wrong, and for any key path
 /// or value the scene rejects (the first case and the first sample of every grid point are
-/// resolved here).
-Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& extra_set = {});
+/// resolved here). `laws`: the request's catalog, which the sweep keeps.
+Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& extra_set = {},
+                    const std::shared_ptr<const LawCatalog>& laws = BuiltInLaws());
 
 /// The resolved sweep as YAML (DIR/sweep.yaml): every default written, the scene absolute
 /// and its hash; LoadSweepFile reads it back to the same sweep.

@@ -189,7 +189,7 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
   const RunOutputs outputs = sweep.write_logs ? RunOutputs::kLogs : RunOutputs::kSummary;
   Scene scene;
   try {
-    scene = ParseScene(sweep.scene_text, sweep.scene_path, c.overrides);
+    scene = ParseScene(sweep.scene_text, sweep.scene_path, c.overrides, {}, sweep.laws);
     scene.source_path = sweep.scene_path;
   } catch (const InputError& error) {
     for (const std::string& backend : sweep.backends) {
@@ -326,14 +326,14 @@ class StreamedTable {
   bool committed_ = false;
 };
 
-Sweep LoadResolvedSweep(const fs::path& dir) {
+Sweep LoadResolvedSweep(const fs::path& dir, const std::shared_ptr<const LawCatalog>& laws) {
   if (!fs::exists(dir / "sweep.yaml")) {
     throw InputError(dir.string() +
                      ": not a sweep directory (no sweep.yaml); `formation sweep SWEEP.yaml "
                      "--out " +
                      dir.string() + "` makes one");
   }
-  return LoadSweepFile((dir / "sweep.yaml").string());
+  return LoadSweepFile((dir / "sweep.yaml").string(), {}, laws);
 }
 
 std::string ReadText(const fs::path& path) {
@@ -527,15 +527,16 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
     if (!CaseIsDone(cases_dir, CaseDirectoryName(sweep, c))) ++outcome.missing;
   }
   if (outcome.missing == 0 && !outcome.interrupted) {
-    CollectSweep(options.out_dir);
+    CollectSweep(options.out_dir, sweep.laws);
     outcome.tables_written = true;
   }
   return outcome;
 }
 
-CollectOutcome CollectSweep(const std::string& dir_text) {
+CollectOutcome CollectSweep(const std::string& dir_text,
+                            const std::shared_ptr<const LawCatalog>& laws) {
   const fs::path dir = dir_text;
-  const Sweep sweep = LoadResolvedSweep(dir);
+  const Sweep sweep = LoadResolvedSweep(dir, laws);
   CollectOutcome outcome;
   outcome.cases = sweep.cases;
   const std::vector<std::string>& metrics = MetricNames();

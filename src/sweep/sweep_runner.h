@@ -78,8 +78,10 @@ struct CollectOutcome {
 };
 
 /// Writes results.csv, points.csv and timings.csv of the sweep in `dir` from the cases there
-/// (those missing are left out and counted). Throws InputError when dir holds no sweep.
-CollectOutcome CollectSweep(const std::string& dir);
+/// (those missing are left out and counted), its scene read with `laws` (the sweep's plug-ins).
+/// Throws InputError when dir holds no sweep.
+CollectOutcome CollectSweep(const std::string& dir,
+                            const std::shared_ptr<const LawCatalog>& laws = BuiltInLaws());
 
 /// The case's directory name under DIR/cases (zero-padded, so that names sort by number).
 std::string CaseDirectoryName(const Sweep& sweep, long index);

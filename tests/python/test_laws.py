@@ -31,8 +31,9 @@ def example_law():
     return example_class("kanayama_law", "KanayamaLaw")
 
 
-def short(path, seconds=10, laws=None, **settings):
-    return formation.load_scene(path, {"time.duration": seconds, **settings}, laws=laws)
+def short(path, seconds=10, laws=None, plugins=None, **settings):
+    return formation.load_scene(path, {"time.duration": seconds, **settings}, laws=laws,
+                                plugins=plugins)
 
 
 class Hold:
@@ -205,9 +206,9 @@ def test_laws_are_checked_before_running():
         formation.run(mixed_scene("x"), laws=[Hold()])
     with pytest.raises(formation.InputError, match="unknown law; available: sliding_mode, kanayama"):
         formation.run(mixed_scene("never_declared"))
-    formation.load_scene(mixed_scene("declared_only"), laws={"declared_only": Hold()})
+    declared = formation.load_scene(mixed_scene("declared_only"), laws={"declared_only": Hold()})
     with pytest.raises(formation.InputError, match="was declared but not given to this run"):
-        formation.run(mixed_scene("declared_only"))
+        formation.run(declared)
     with pytest.raises(formation.InputError, match="a built-in law has that name"):
         formation.run(mixed_scene("kanayama"), laws={"kanayama": Hold()})
 
@@ -307,12 +308,31 @@ def test_a_simulation_with_a_python_law_is_its_run():
     assert run.trajectory.equals(reference.trajectory)
 
 
+def test_a_law_given_to_one_call_is_unknown_to_the_next():
+    # Each call has its own laws: a Python law or plug-in given to one is not left behind.
+    plugin = os.environ["FORMATION_TEST_PLUGIN"]
+    scene = mixed_scene("mine")
+    assert formation.load_scene(scene, laws={"mine": Hold()}).robots
+    assert "mine" in formation.law_names(laws={"mine": Hold()})
+    assert "mine" not in formation.law_names()
+    with pytest.raises(formation.InputError, match="unknown law"):
+        formation.load_scene(scene)
+    assert formation.run(scene, laws={"mine": Hold()}).status == "ok"
+    with pytest.raises(formation.InputError, match="unknown law"):
+        formation.run(scene)
+    text = short(BASELINE, 3, **{"controller.law": "kanayama_plugin"}, plugins=[plugin]).to_yaml()
+    assert formation.run(text, plugins=[plugin]).status == "ok"
+    assert "kanayama_plugin" not in formation.law_names()
+    with pytest.raises(formation.InputError, match="unknown law"):
+        formation.run(text)
+
+
 def test_a_plugin_law_from_python():
     plugin = os.environ["FORMATION_TEST_PLUGIN"]  # built and set by CTest (tests/CMakeLists.txt)
     assert formation.load_plugin(plugin) == "kanayama_plugin"
-    assert "kanayama_plugin" in formation.law_names()
+    assert "kanayama_plugin" in formation.law_names(plugins=[plugin])
     built_in = formation.run(short(BASELINE, 3))
-    scene = short(BASELINE, 3, **{"controller.law": "kanayama_plugin"})
+    scene = short(BASELINE, 3, **{"controller.law": "kanayama_plugin"}, plugins=[plugin])
     mine = formation.run(scene, plugins=[plugin])
     assert mine.status == "ok", mine.message
     assert mine.trajectory.equals(built_in.trajectory)

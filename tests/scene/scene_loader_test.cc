@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "scene/law_schema.h"
 #include "test_scenes.h"
 
 namespace formation {
@@ -32,6 +33,42 @@ std::string PaperWith(const std::string& from, const std::string& to) {
   const size_t at = yaml.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   return yaml.replace(at, from.size(), to);
+}
+
+// A request's laws are its own: a scene read with a catalog that adds a law keeps it (its
+// keys read, checked and written back), while the built-in catalog, and so the next request,
+// still refuses the name.
+TEST(SceneLoader, ALawAddedToOneRequestIsUnknownToTheNext) {
+  LawSchema hold;
+  hold.name = "hold";
+  hold.description = "holds speed and heading";
+  hold.origin = "test";
+  hold.keys = {{"gain", 1.0, 0.0, 10.0, false, "1/s", "a gain"}};
+  auto mine = std::make_shared<LawCatalog>(*BuiltInLaws());
+  mine->Add(hold);
+  const std::string yaml = PaperWith("{name: f1,", "{name: f1, controller: {law: hold, gain: 2},");
+  const Scene scene = ParseScene(yaml, "mine.yaml", {}, {}, mine);
+  EXPECT_EQ(scene.laws, mine);
+  EXPECT_EQ(scene.robots[1].controller.law, "hold");
+  EXPECT_EQ(scene.robots[1].controller.params(), std::vector<double>{2.0});
+  EXPECT_NE(ResolvedSceneYaml(scene).find("law: hold, gain: 2"), std::string::npos)
+      << ResolvedSceneYaml(scene);
+  const Scene again = ParseScene(ResolvedSceneYaml(scene), "again.yaml", {}, {}, mine);
+  EXPECT_EQ(again.robots[1].controller.params(), std::vector<double>{2.0});
+  ExpectError(yaml, {"bad.yaml:", "controller.law", "\"hold\": unknown law; available: "
+                                                    "sliding_mode, kanayama, lpsi"});
+  EXPECT_EQ(BuiltInLaws()->Find("hold"), nullptr);
+  EXPECT_EQ(BuiltInLaws()->Names(), "sliding_mode, kanayama, lpsi");
+  // The bounds of the added law are its own, checked like a built-in law's.
+  EXPECT_THROW(ParseScene(PaperWith("{name: f1,", "{name: f1, controller: {law: hold, gain: 11},"),
+                          "mine.yaml", {}, {}, mine),
+               InputError);
+  EXPECT_THROW(mine->Add([] {
+                 LawSchema clash;
+                 clash.name = "kanayama";
+                 return clash;
+               }()),
+               InputError);
 }
 
 TEST(SceneLoader, ReadsThePaperScene) {
