@@ -24,12 +24,16 @@ METRICS = [
     ("differences", "differences physics vs ideal"),
     ("mode_differences", "formation-mode differences (reversing, sides, settling)"),
 ]
-STYLE = {"ideal": "--", "bullet": "-", "ode": "-."}
+STYLES = ["--", "-", "-.", (0, (5, 1, 1, 1))]  # the sweep's backends in their order
 
 
-def style(backend):
-    """The line style of a backend's rows (a comparison's dotted)."""
-    return ":" if backend.startswith("compare") else STYLE.get(backend, (0, (5, 1, 1, 1)))
+def style(backend, backends):
+    """The line style of a backend's rows (a comparison's dotted), by its place among the
+    sweep's `backends` (results.csv's order): the reference dashed, the next solid, ..."""
+    if backend.startswith("compare"):
+        return ":"
+    runs = [b for b in backends if not b.startswith("compare")]
+    return STYLES[runs.index(backend) % len(STYLES)]
 
 
 def is_compare(backend):
@@ -95,7 +99,7 @@ def plot_metric(directory, rows, keys, metric, label, key):
     dashes = {}
     for (backend, *other_values), group in sorted(groups.items()):
         colour = colours[backend]
-        line_style = (style(backend) if not others else
+        line_style = (style(backend, row_backends(rows)) if not others else
                       dashes.setdefault(tuple(other_values),
                                         ["-", "--", ":", "-.", (0, (5, 1, 1, 1))][len(dashes) % 5]))
         compare_metric = metric in ("differences", "mode_differences")

@@ -280,7 +280,9 @@ def compare_page(directory, strip_dir):
     scene = summaries[first]["scene"]
     title = f"{scene}: {second} against {first}"
     differences = comparison.get("differences", [])
-    heading = ("Where physics departs from the ideal model" if first == "ideal"
+    model_against_engine = (summaries[first].get("physics_engine") is False and
+                            summaries[second].get("physics_engine") is True)
+    heading = (f"Where physics departs from the {first} model" if model_against_engine
                else f"Where {second} departs from {first}")
     if differences:
         top = (f"<h2>{escape(heading)}</h2><ul class=\"differences\">" +

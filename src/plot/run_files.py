@@ -67,10 +67,7 @@ def comparison_backends(out_dir):
     comparison.json), then the further ones; [] for a run directory."""
     path = os.path.join(out_dir, "comparison.json")
     if not os.path.exists(path):
-        # A comparison written before comparison.json existed, or a run.
-        legacy = ["ideal", "bullet"]
-        return legacy if all(os.path.exists(os.path.join(out_dir, b, "trajectory.csv"))
-                             for b in legacy) else []
+        return []
     comparison = read_json(path)
     backends = [comparison["first"], comparison["second"]]
     backends += further_backends(out_dir)

@@ -168,6 +168,7 @@ struct SteppedRun::Impl {
       }
       if (!error.empty()) {
         result.summary = FailedBeforeRunning(scene, backend, error);
+        result.summary.physics_engine = prepared.backend->physics_engine;
         failed_before_running = true;
         return;
       }
@@ -201,6 +202,7 @@ struct SteppedRun::Impl {
     finished = true;
     if (failed_before_running) return std::move(result);
     result.summary = simulator->Finish();
+    result.summary.physics_engine = prepared.backend->physics_engine;
     result.summary.threads = threads;
     HoldForTest("finishing");
     for (TrajectorySink* each : sinks) {

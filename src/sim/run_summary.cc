@@ -62,6 +62,7 @@ std::string SummaryJson(const RunSummary& summary) {
     out += std::string("  ") + JsonString(key) + ": " + value + (last ? "\n" : ",\n");
   };
   field("backend", JsonString(summary.backend));
+  field("physics_engine", summary.physics_engine ? "true" : "false");
   field("scene", JsonString(summary.scene_name));
   field("scene_file", JsonString(summary.scene_source));
   field("scene_hash", JsonString(summary.scene_hash));

@@ -57,6 +57,7 @@ struct RobotMetrics {
 /// when the run is repeated; the wall-clock measurements go to timing.json.
 struct RunSummary {
   std::string backend;
+  bool physics_engine = false;  ///< a rigid-body engine's run (Backend::physics_engine)
   std::string scene_name;
   std::string scene_source;
   std::string scene_hash;

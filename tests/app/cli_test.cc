@@ -458,6 +458,27 @@ TEST(Cli, PlotAndReportTakeAComparisonOfAnyBackends) {
   ASSERT_EQ(report.exit_code, 0) << report.output;
   const std::string html = ReadFile(out / "report.html");
   EXPECT_NE(html.find("ode against ideal"), std::string::npos) << html.substr(0, 2000);
+  // Which backend is a model and which an engine comes from the runs (summary.json's
+  // physics_engine, from the registry), not from the names.
+  EXPECT_NE(ReadFile(out / "ideal" / "summary.json").find("\"physics_engine\": false"),
+            std::string::npos);
+  EXPECT_NE(ReadFile(out / "ode" / "summary.json").find("\"physics_engine\": true"),
+            std::string::npos);
+  ASSERT_EQ(ReadFile(out / "comparison.json").find("\"differences\": []"), std::string::npos)
+      << "the limited scene's first 2 s depart on ode";
+  EXPECT_NE(html.find("Where physics departs from the ideal model"), std::string::npos);
+  const fs::path engines = testing::FreshTempDirectory("cli_report_bullet_ode");
+  ASSERT_EQ(RunCli("compare " + std::string(FORMATION_SOURCE_DIR) +
+                   "/scenes/paper_square_limited.yaml --backends bullet,ode --duration 2 -q "
+                   "--report --out " +
+                   engines.string())
+                .exit_code,
+            0);
+  const std::string between = ReadFile(engines / "report.html");
+  EXPECT_EQ(between.find("Where physics departs"), std::string::npos);
+  if (ReadFile(engines / "comparison.json").find("\"differences\": []") == std::string::npos) {
+    EXPECT_NE(between.find("Where ode departs from bullet"), std::string::npos);
+  }
 }
 
 }  // namespace
