@@ -61,7 +61,15 @@ const CLI::Validator kNotEmpty(
 std::string BackendHelp() {
   std::string help = "Plant backend:";
   for (const Backend& backend : Backends()) {
-    help += " " + backend.name + " (" + backend.description + ")";
+    std::string keys;
+    for (const BackendKey& key : backend.keys) {
+      keys += std::string(keys.empty() ? "; physics keys " : ", ") + key.name + " (" +
+              (key.choices.empty()
+                   ? FormatNumber(key.default_value)
+                   : key.choices.at(static_cast<size_t>(key.default_value))) +
+              ")";
+    }
+    help += " " + backend.name + " (" + backend.description + keys + ")";
   }
   return help;
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/number_format.h"
 #include "physics/caster_contact.h"
 #include "physics/indexed_island_world.h"
 
@@ -287,7 +288,8 @@ struct BulletPlant::Impl {
     cell->world->SetManifoldHook(KeepWheelContactPoint);
     btMultiBodyDynamicsWorld& world = *cell->world;
     world.setGravity(btVector3(0, 0, -kGravity));
-    world.getSolverInfo().m_numIterations = scene.physics.solver_iterations;
+    world.getSolverInfo().m_numIterations =
+        static_cast<int>(scene.physics.param("bullet", "solver_iterations"));
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, floor_shape);
     cell->ground = std::make_unique<btRigidBody>(info);
     cell->ground->setFriction(scene.physics.ground_friction);
@@ -435,7 +437,8 @@ BodyReading BulletPlant::ReadBody(int index, double h) const {
 }
 
 std::string BulletPlant::EngineJson() const {
-  return "\"solver_iterations\": " + std::to_string(impl_->scene.physics.solver_iterations);
+  return "\"solver_iterations\": " +
+         FormatNumber(impl_->scene.physics.param("bullet", "solver_iterations"));
 }
 
 }  // namespace formation

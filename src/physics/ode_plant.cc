@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "backends/ode.h"
 #include "physics/ode_robot.h"
 
 namespace formation {
@@ -59,11 +60,17 @@ struct OdeWorld {
 
 struct OdePlant::Impl {
   const Scene& scene;  // the plant's copy
+  // physics.ode_solver and physics.ode_iterations (backends/ode.h)
+  const OdeSolver solver;
+  const int iterations;
   std::vector<OdeRobotSlot> robots;
   std::vector<std::unique_ptr<OdeWorld>> worlds;
   std::vector<OdeGeomTag> obstacle_tags;
 
-  explicit Impl(const Scene& s) : scene(s) {}
+  explicit Impl(const Scene& s)
+      : scene(s),
+        solver(static_cast<OdeSolver>(s.physics.param("ode", "ode_solver"))),
+        iterations(static_cast<int>(s.physics.param("ode", "ode_iterations"))) {}
 
   // `world_of`: the world each robot is in (RigidBodyPlant::cells()).
   void Clear(const std::vector<int>& world_of) {
@@ -88,7 +95,7 @@ struct OdePlant::Impl {
     dWorldSetStepThreadingImplementation(
         world->world, dThreadingImplementationGetFunctions(world->threading), world->threading);
     dWorldSetGravity(world->world, 0, 0, -kGravity);
-    dWorldSetQuickStepNumIterations(world->world, scene.physics.ode_iterations);
+    dWorldSetQuickStepNumIterations(world->world, iterations);
     // A world of a few robots tests every pair of its geoms (ODE's simple space); a larger one
     // hashes them into a grid first.
     const size_t per_world = scene.robots.size() / static_cast<size_t>(world_count);
@@ -201,7 +208,7 @@ void OdePlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touc
   if (world.error.empty()) {
     try {
       dSpaceCollide(world.space, &world, &Impl::Near);
-      if (impl.scene.physics.ode_solver == OdeSolver::kQuick) {
+      if (impl.solver == OdeSolver::kQuick) {
         dWorldQuickStep(world.world, h);
       } else {
         dWorldStep(world.world, h);
@@ -238,13 +245,11 @@ BodyReading OdePlant::ReadBody(int index, double h) const {
 }
 
 std::string OdePlant::EngineJson() const {
-  const PhysicsConfig& physics = impl_->scene.physics;
   long messages = 0;
   for (const std::unique_ptr<OdeWorld>& world : impl_->worlds) messages += world->messages;
-  return std::string("\"ode_solver\": \"") + OdeSolverName(physics.ode_solver) + "\"" +
-         (physics.ode_solver == OdeSolver::kQuick
-              ? ", \"ode_iterations\": " + std::to_string(physics.ode_iterations)
-              : std::string()) +
+  const bool quick = impl_->solver == OdeSolver::kQuick;
+  return std::string("\"ode_solver\": \"") + (quick ? "quick" : "step") + "\"" +
+         (quick ? ", \"ode_iterations\": " + std::to_string(impl_->iterations) : std::string()) +
          ", \"ode_lcp_warnings\": " + std::to_string(messages);
 }
 

@@ -2,6 +2,8 @@
 
 #include <map>
 
+#include "backends/bullet.h"
+#include "backends/ode.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "model/model_cache.h"
@@ -50,10 +52,12 @@ Backend IdealBackend() {
 // A rigid-body backend of engine `Engine` (a RigidBodyPlant): tracker.csv beside the trajectory.
 template <typename Engine>
 Backend RigidBodyBackend(const std::string& name, const std::string& description,
+                         const BackendKeys& keys,
                          const std::function<std::string(const PhysicsConfig&)>& solver) {
   Backend backend;
   backend.name = name;
   backend.description = description;
+  backend.keys = keys.keys;
   backend.physics_engine = true;
   backend.log_bytes_per_row = 450.0;  // trajectory.csv ~190 + tracker.csv ~210
   backend.log_files = {"tracker.csv"};
@@ -93,17 +97,18 @@ Backend RigidBodyBackend(const std::string& name, const std::string& description
 Backend BulletBackend() {
   return RigidBodyBackend<BulletPlant>(
       "bullet", "Bullet rigid-body robots driven by the lag-model tracker (the reference)",
-      [](const PhysicsConfig& physics) {
-        return std::to_string(physics.solver_iterations) + " solver iterations";
+      BulletKeys(), [](const PhysicsConfig& physics) {
+        return FormatNumber(physics.param("bullet", "solver_iterations")) + " solver iterations";
       });
 }
 
 Backend OdeBackend() {
   return RigidBodyBackend<OdePlant>(
       "ode", "the same robots in the Open Dynamics Engine, driven by the same tracker",
-      [](const PhysicsConfig& physics) {
-        return physics.ode_solver == OdeSolver::kQuick
-                   ? "dWorldQuickStep, " + std::to_string(physics.ode_iterations) + " iterations"
+      OdeKeys(), [](const PhysicsConfig& physics) {
+        return static_cast<OdeSolver>(physics.param("ode", "ode_solver")) == OdeSolver::kQuick
+                   ? "dWorldQuickStep, " + FormatNumber(physics.param("ode", "ode_iterations")) +
+                         " iterations"
                    : std::string("dWorldStep");
       });
 }

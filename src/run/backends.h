@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/backend_key.h"
 #include "plant/plant.h"
 #include "scene/scene.h"
 #include "sim/simulator.h"
@@ -28,6 +29,8 @@ struct BuiltPlant {
 struct Backend {
   std::string name;         ///< "ideal", "bullet": the --backend value and summary.json's backend
   std::string description;  ///< one line for --help
+  /// Its own keys in a scene's physics: section (backends/<name>.h; the scene reads them).
+  std::vector<BackendKey> keys;
   /// A rigid-body physics engine: comparisons say which departures all engines show.
   bool physics_engine = false;
   /// Bytes of logs per robot and logged sample (trajectory.csv and its own logs), measured on

@@ -374,7 +374,7 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
   if (!backend.physics_engine) return {};
   // The model (file and settings: one shared object), backend, lags, speed limit, physics.
   using Key = std::tuple<const RobotModel*, std::string, double, double, double, double, double,
-                         int, double, int, int>;
+                         double, std::vector<double>>;
   static std::mutex mutex;
   static std::map<Key, RealisedLagCheck> checked;
   std::map<std::string, std::vector<std::string>> robots_of;  // warning -> robots
@@ -384,6 +384,8 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
     const RobotSpec& robot = scene.robots[i];
     const RobotModel& model = *models[i];
     const PhysicsConfig& physics = scene.physics;
+    std::vector<double> own;  // the backend's own keys (backends/)
+    for (const BackendKey& each : backend.keys) own.push_back(physics.param(backend.name, each.name));
     const Key key{&model,
                   backend.name,
                   robot.lag.lambda_v,
@@ -391,10 +393,8 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
                   robot.controller.v_max,
                   scene.time.dt,
                   physics.rate,
-                  physics.solver_iterations,
                   physics.ground_friction,
-                  static_cast<int>(physics.ode_solver),
-                  physics.ode_iterations};
+                  own};
     RealisedLagCheck check;
     {
       const std::lock_guard<std::mutex> lock(mutex);

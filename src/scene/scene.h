@@ -91,40 +91,31 @@ struct DisturbanceSpec {
   std::string theta = "0";  ///< w_θ(t) [rad/s]
 };
 
-/// Settings of the physics backend ("physics:" in a scene); the ideal backend ignores them.
 /// Where the scene's disturbances w_v, w_θ act on a physics body.
-/// ODE's stepper (physics.ode_solver).
-enum class OdeSolver {
-  kStep,   ///< dWorldStep: a direct LCP solve per island
-  kQuick,  ///< dWorldQuickStep: iterative SOR, physics.ode_iterations sweeps
-};
-
 enum class PhysicsDisturbance {
   kModel,  ///< in the tracker's lag model, as the paper defines them (the default)
   kForce,  ///< as a force and yaw torque on the chassis, which the wheel servos then fight
   kBoth,   ///< both
 };
 
+/// Settings of the physics backends ("physics:" in a scene); the ideal backend ignores them.
 struct PhysicsConfig {
   /// Physics steps per second [Hz]. 0 = automatic: the smallest rate of at least 100 Hz that
   /// puts a whole number of physics steps in the control period dt.
   double rate = 0.0;
-  /// Constraint solver iterations per physics step, >= 1. 10: the fewest of the measured rate
-  /// table (`physics_envelope --rate-table`, tools/BENCHMARKS.md) that keep the step responses
-  /// and the wheel-target replay within their tests' tolerances at every automatic rate (5
-  /// drift 0.44 %/m at 100 Hz); 1.6x the speed of 20 on the paper scene.
-  int solver_iterations = 10;
   double ground_friction = 1.0;  ///< Coulomb coefficient of the floor (Bullet multiplies it by
                                  ///< the wheel's), > 0
   PhysicsDisturbance disturbance = PhysicsDisturbance::kModel;
-  /// ODE's stepper under --backend ode: dWorldStep (exact LCP) or dWorldQuickStep.
-  OdeSolver ode_solver = OdeSolver::kStep;
-  /// dWorldQuickStep's SOR iterations per physics step, >= 1 (ode_solver: quick only).
-  int ode_iterations = 20;
+  /// Each backend's own keys (backends/: Bullet's solver_iterations, ODE's ode_solver...), by
+  /// backend, in the order it declares them; a choice key holds its word's index. A backend
+  /// missing here (a scene made in code) has its defaults.
+  std::map<std::string, std::vector<double>> backend_params;
+  /// Backend `backend`'s key `name`, or its default when the scene did not read it. Throws
+  /// std::out_of_range for a key the backend does not declare.
+  double param(const std::string& backend, const std::string& name) const;
+  /// Sets it (a scene made or changed in code: benchmarks, identify). Throws like param.
+  void set_param(const std::string& backend, const std::string& name, double value);
 };
-
-/// "step" or "quick".
-const char* OdeSolverName(OdeSolver solver);
 
 /// "model", "force" or "both".
 const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance);

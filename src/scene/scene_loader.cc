@@ -17,6 +17,7 @@
 #include "common/hash.h"
 #include "common/input_file.h"
 #include "common/number_format.h"
+#include "formation/built_in_backend_keys.h"
 #include "formation_version.h"
 #include "input/expression.h"
 #include "input/yaml_merge.h"
@@ -64,23 +65,28 @@ void ReadTime(const YamlReader& reader, const yaml::Node& node, TimeConfig* time
   reader.OptionalNumber(node, "time", "log_every", &time->log_every, kPositive, "> 0");
 }
 
+// The bounds of backend key `key` as messages state them.
+std::string BackendKeyBounds(const BackendKey& key) {
+  if (!key.choices.empty()) {
+    std::string words;
+    for (size_t i = 0; i < key.choices.size(); ++i) {
+      words += (i == 0 ? "" : i + 1 == key.choices.size() ? " or " : ", ") + key.choices[i];
+    }
+    return words;
+  }
+  return std::string(key.whole ? "a whole number in [" : "in [") + FormatNumber(key.min) + ", " +
+         FormatNumber(key.max) + "]" + (key.unit.empty() ? "" : " " + key.unit);
+}
+
 void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig* physics) {
-  reader.CheckKeys(node, "physics",
-                   {"rate", "solver_iterations", "ground_friction", "disturbance", "ode_solver",
-                    "ode_iterations"});
+  std::vector<std::string> allowed = {"rate", "ground_friction", "disturbance"};
+  for (const BackendKeys& backend : BuiltInBackendKeys()) {
+    for (const BackendKey& key : backend.keys) allowed.push_back(key.name);
+  }
+  reader.CheckKeys(node, "physics", allowed);
   reader.OptionalNumber(
       node, "physics", "rate", &physics->rate, [](double v) { return v >= 0.0 && v <= 1e6; },
       "in [0, 1e6] Hz (0 = automatic)");
-  // A solver's iterations per physics step: Bullet's, or dWorldQuickStep's.
-  const auto read_iterations = [&](const char* key, int* value) {
-    double iterations = *value;
-    reader.OptionalNumber(
-        node, "physics", key, &iterations,
-        [](double v) { return v >= 1.0 && v <= 1000.0 && v == std::floor(v); },
-        "a whole number in [1, 1000]");
-    *value = static_cast<int>(iterations);
-  };
-  read_iterations("solver_iterations", &physics->solver_iterations);
   reader.OptionalNumber(node, "physics", "ground_friction", &physics->ground_friction, kPositive,
                         "> 0");
   reader.OptionalChoice(node, "physics", "disturbance",
@@ -88,10 +94,30 @@ void ReadPhysics(const YamlReader& reader, const yaml::Node& node, PhysicsConfig
                          {"force", PhysicsDisturbance::kForce},
                          {"both", PhysicsDisturbance::kBoth}},
                         &physics->disturbance);
-  reader.OptionalChoice(node, "physics", "ode_solver",
-                        {{"step", OdeSolver::kStep}, {"quick", OdeSolver::kQuick}},
-                        &physics->ode_solver);
-  read_iterations("ode_iterations", &physics->ode_iterations);
+  for (const BackendKeys& backend : BuiltInBackendKeys()) {
+    std::vector<double>& values = physics->backend_params[backend.backend];
+    if (values.size() != backend.keys.size()) {
+      values.clear();
+      for (const BackendKey& key : backend.keys) values.push_back(key.default_value);
+    }
+    for (size_t i = 0; i < backend.keys.size(); ++i) {
+      const BackendKey& key = backend.keys[i];
+      if (!key.choices.empty()) {
+        std::vector<std::pair<std::string, double>> words;
+        for (size_t w = 0; w < key.choices.size(); ++w) {
+          words.emplace_back(key.choices[w], static_cast<double>(w));
+        }
+        reader.OptionalChoice(node, "physics", key.name, words, &values[i]);
+        continue;
+      }
+      reader.OptionalNumber(
+          node, "physics", key.name, &values[i],
+          [&key](double v) {
+            return v >= key.min && v <= key.max && (!key.whole || v == std::floor(v));
+          },
+          BackendKeyBounds(key));
+    }
+  }
 }
 
 void ReadRender(const YamlReader& reader, const yaml::Node& node, RenderCameraConfig* camera) {
@@ -874,8 +900,40 @@ double ControllerParams::param(const std::string& name, const std::string& of) c
   throw std::out_of_range("law " + which + " has no key " + name + " here");
 }
 
-const char* OdeSolverName(OdeSolver solver) {
-  return solver == OdeSolver::kQuick ? "quick" : "step";
+namespace {
+
+// Backend `backend`'s declaration of key `name`, and its place among the backend's keys.
+std::pair<const BackendKeys*, size_t> FindBackendKey(const std::string& backend,
+                                                     const std::string& name) {
+  static const std::vector<BackendKeys> declared = BuiltInBackendKeys();
+  for (const BackendKeys& keys : declared) {
+    if (keys.backend != backend) continue;
+    for (size_t i = 0; i < keys.keys.size(); ++i) {
+      if (keys.keys[i].name == name) return {&keys, i};
+    }
+  }
+  throw std::out_of_range("backend " + backend + " has no key " + name);
+}
+
+}  // namespace
+
+double PhysicsConfig::param(const std::string& backend, const std::string& name) const {
+  const auto [keys, i] = FindBackendKey(backend, name);
+  const auto values = backend_params.find(backend);
+  if (values == backend_params.end() || values->second.size() != keys->keys.size()) {
+    return keys->keys[i].default_value;
+  }
+  return values->second[i];
+}
+
+void PhysicsConfig::set_param(const std::string& backend, const std::string& name, double value) {
+  const auto [keys, i] = FindBackendKey(backend, name);
+  std::vector<double>& values = backend_params[backend];
+  if (values.size() != keys->keys.size()) {
+    values.clear();
+    for (const BackendKey& key : keys->keys) values.push_back(key.default_value);
+  }
+  values[i] = value;
 }
 
 const char* PhysicsDisturbanceName(PhysicsDisturbance disturbance) {
@@ -1138,11 +1196,18 @@ std::string ResolvedSceneYaml(const Scene& scene) {
   out.Key(0, "physics");
   out.Open();
   out.Field("rate", scene.physics.rate);
-  out.PlainField("solver_iterations", std::to_string(scene.physics.solver_iterations));
   out.Field("ground_friction", scene.physics.ground_friction);
   out.PlainField("disturbance", PhysicsDisturbanceName(scene.physics.disturbance));
-  out.PlainField("ode_solver", OdeSolverName(scene.physics.ode_solver));
-  out.PlainField("ode_iterations", std::to_string(scene.physics.ode_iterations));
+  for (const BackendKeys& backend : BuiltInBackendKeys()) {
+    for (const BackendKey& key : backend.keys) {
+      const double value = scene.physics.param(backend.backend, key.name);
+      if (key.choices.empty()) {
+        out.Field(key.name.c_str(), value);
+      } else {
+        out.PlainField(key.name.c_str(), key.choices.at(static_cast<size_t>(value)));
+      }
+    }
+  }
   out.Close();
   if (scene.render_camera.given) {
     const RenderCameraConfig& camera = scene.render_camera;

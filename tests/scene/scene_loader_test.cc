@@ -71,6 +71,36 @@ TEST(SceneLoader, ALawAddedToOneRequestIsUnknownToTheNext) {
                InputError);
 }
 
+// Each backend's own physics keys come from its declaration (src/backends/): read with their
+// defaults, checked against their bounds, and written back by the resolved scene.
+TEST(SceneLoader, ReadsEachBackendsOwnPhysicsKeysFromItsDeclaration) {
+  const Scene defaults = ParseScene(kPaperSquareYaml, "paper.yaml");
+  EXPECT_EQ(defaults.physics.param("bullet", "solver_iterations"), 10.0);
+  EXPECT_EQ(defaults.physics.param("ode", "ode_solver"), 0.0);  // step
+  EXPECT_EQ(defaults.physics.param("ode", "ode_iterations"), 20.0);
+  EXPECT_EQ(PhysicsConfig{}.param("ode", "ode_iterations"), 20.0);  // a scene made in code
+  EXPECT_THROW((void)defaults.physics.param("ideal", "solver_iterations"), std::out_of_range);
+  EXPECT_THROW((void)defaults.physics.param("ode", "solver_iterations"), std::out_of_range);
+  const std::string yaml =
+      std::string(kPaperSquareYaml) +
+      "physics: {solver_iterations: 7, ode_solver: quick, ode_iterations: 33}\n";
+  const Scene scene = ParseScene(yaml, "physics.yaml");
+  EXPECT_EQ(scene.physics.param("bullet", "solver_iterations"), 7.0);
+  EXPECT_EQ(scene.physics.param("ode", "ode_solver"), 1.0);
+  EXPECT_EQ(scene.physics.param("ode", "ode_iterations"), 33.0);
+  const std::string resolved = ResolvedSceneYaml(scene);
+  EXPECT_NE(resolved.find("solver_iterations: 7, ode_solver: quick, ode_iterations: 33"),
+            std::string::npos)
+      << resolved;
+  EXPECT_EQ(ParseScene(resolved, "again.yaml").physics.backend_params, scene.physics.backend_params);
+  ExpectError(std::string(kPaperSquareYaml) + "physics: {ode_iterations: 1001}\n",
+              {"bad.yaml:", "physics.ode_iterations", "a whole number in [1, 1000]"});
+  ExpectError(std::string(kPaperSquareYaml) + "physics: {ode_solver: fast}\n",
+              {"physics.ode_solver", "step", "quick"});
+  ExpectError(std::string(kPaperSquareYaml) + "physics: {mujoco_iterations: 3}\n",
+              {"physics.mujoco_iterations"});
+}
+
 TEST(SceneLoader, ReadsThePaperScene) {
   const Scene scene = ParseScene(kPaperSquareYaml, "paper.yaml");
   EXPECT_EQ(scene.name, "paper-square");

@@ -109,10 +109,10 @@ void BM_BulletLatticeRate(benchmark::State& state) {
   Scene scene =
       ParseScene(LatticeYaml(followers, followers >= 999 ? 0.5 : 2.0, 0.01), "lattice.yaml");
   scene.physics.rate = static_cast<double>(state.range(1));
-  scene.physics.solver_iterations = static_cast<int>(state.range(2));
+  scene.physics.set_param("bullet", "solver_iterations", static_cast<double>(state.range(2)));
   const int threads = static_cast<int>(state.range(3));
   Run(state, 0, scene, threads, threads == 1 ? 1 : 0);
-  state.counters["solver_iterations"] = scene.physics.solver_iterations;
+  state.counters["solver_iterations"] = scene.physics.param("bullet", "solver_iterations");
 }
 BENCHMARK(BM_BulletLatticeRate)
     ->ArgsProduct({{99}, {100, 300}, {10, 20}, {1}})

@@ -185,7 +185,7 @@ void SolverTable(const std::string& model) {
     Scene scene =
         LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
     for (RobotSpec& robot : scene.robots) robot.model = model;
-    scene.physics.solver_iterations = iterations;
+    scene.physics.set_param("bullet", "solver_iterations", iterations);
     TimeConfig time = scene.time;
     time.duration = 10.0;
     OverrideTime(time, "physics_envelope", &scene);
@@ -228,7 +228,7 @@ double LatticeRealTimeFactor(const std::string& model, int iterations, double dt
   Scene scene = ParseScene(LatticeYaml(99, 2.0, dt), "lattice.yaml");
   for (RobotSpec& robot : scene.robots) robot.model = model;
   scene.physics.rate = 1.0 / dt;
-  scene.physics.solver_iterations = iterations;
+  scene.physics.set_param("bullet", "solver_iterations", iterations);
   const FormationController controller(scene);
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, 1);
   RigidBodyPlant& plant = *plant_owned;
@@ -297,7 +297,7 @@ void RateTable(const std::string& model) {
 
 int main(int argc, char** argv) {
   std::string model = std::string(FORMATION_SOURCE_DIR) + "/models/diffbot.yaml";
-  int iterations = formation::PhysicsConfig{}.solver_iterations;
+  int iterations = static_cast<int>(formation::PhysicsConfig{}.param("bullet", "solver_iterations"));
   bool solver_table = false, rate_table = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
