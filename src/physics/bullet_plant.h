@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "physics/rigid_plant.h"
+#include "plant/backend.h"
 
 namespace formation {
 
@@ -40,5 +41,8 @@ class BulletPlant final : public RigidBodyPlant {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Bullet's registry entry (physics/bullet_backend.cc; listed in src/CMakeLists.txt).
+Backend BulletBackend();
 
 }  // namespace formation

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "physics/rigid_plant.h"
+#include "plant/backend.h"
 
 namespace formation {
 
@@ -42,5 +43,8 @@ class OdePlant final : public RigidBodyPlant {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// ODE's registry entry (physics/ode_backend.cc; listed in src/CMakeLists.txt).
+Backend OdeBackend();
 
 }  // namespace formation
