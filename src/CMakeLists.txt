@@ -1,19 +1,24 @@
-# One small library per folder; dependencies point one way:
-#   common <- laws (the built-in laws, written against the SDK formation/law_api.h alone)
-#   common <- backends (each backend's own scene keys, plain data)
-#   common <- input (expressions, YAML reading); input + laws + backends <- scene (the
-#          read-only Scene)
-#          <- core (states, commands, reference path, disturbances, log sinks)
-#          <- formation (the seam law_api.h, slot targets, the law registry;
-#             plug-ins are dlopen'ed here), plant (Plant interface, ideal backend)
-#          <- sim (step loop, metrics, logs, comparison)
-#   input <- model (robot files, meshes);  model + plant <- physics (what every rigid-body
-#          engine shares: physics/rigid_plant.h; the Bullet engine)
-#   physics <- ode (the ODE engine, and its replay of Bullet's wheel targets)
-#   model + core <- render (frames)
-#   sim + physics + ode <- run
-#   run (the run API: backends by name, run and compare a scene, write the run directory)
-#     <- sweep (studies of many runs) <- app (CLI)
+# One small library per folder; dependencies point one way. The layers, each a folder (of src/,
+# but render/ and python/ at the top), and the layers each builds on directly; a file may
+# include its own layer and everything below it. tools/check_layers.sh checks every
+# #include "..." against these lines, and CI runs it.
+#   layer sdk:                    (formation/law_api.h alone, the law SDK: standard library only)
+#   layer common:                 (errors, numbers, files, threads)
+#   layer backends:               (each backend's own scene keys: plain data)
+#   layer laws: common sdk        (the built-in laws, written against the SDK alone)
+#   layer input: common           (expressions, YAML reading)
+#   layer scene: input laws backends sdk  (the read-only Scene, the law catalog)
+#   layer model: scene            (robot files, meshes)
+#   layer core: scene             (states, commands, reference path, disturbances, log sinks)
+#   layer formation: core         (slot targets, plug-in loading, the formation controller)
+#   layer plant: core backends    (the Plant interface, a backend's entry, the ideal plant)
+#   layer sim: formation plant    (step loop, metrics, logs, comparison)
+#   layer physics: model plant    (what every rigid-body engine shares; Bullet; ODE)
+#   layer render: model core      (frames)
+#   layer run: sim physics        (backends by name, run and compare a scene, run directories)
+#   layer sweep: run              (studies of many runs)
+#   layer app: sweep render       (the command line)
+#   layer python: app             (the Python package's bindings)
 # The YAML parser is private to the libraries that read files (scene, model, sweep), muParser
 # to input's Expression. formation/law_api.h (standard library only) is also the installed SDK
 # of plug-in laws; scene reads each law's keys from scene/law_schema.h, which it includes.

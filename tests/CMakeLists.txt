@@ -115,6 +115,12 @@ set_tests_properties(plugin_sdk_out_of_tree PROPERTIES TIMEOUT 300)
 formation_add_test(report_test report/report_test.cc)
 add_dependencies(report_test formation)
 
+# The layering check (tools/check_layers.sh, which CI also runs on the tree) against copies of
+# the tree made to break it.
+add_test(NAME check_layers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_layers PROPERTIES TIMEOUT 120)
+
 # The Python package (python/) under pytest, against the command line.
 if(TARGET formation_python)
   add_test(NAME python_package
