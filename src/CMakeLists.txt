@@ -129,20 +129,28 @@ add_library(formation_sim sim/simulator.cc sim/links.cc sim/sensors.cc sim/run_s
 target_link_libraries(formation_sim PUBLIC formation_control formation_plant)
 formation_set_warnings(formation_sim)
 
-# Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works).
+# What every rigid-body engine shares: the robots' models, the low-level tracker, the partition
+# into worlds stepped on threads, faults, saturation, collisions, tracker.csv, the replay of
+# logged wheel targets on exact kinematics. No engine of its own.
+add_library(formation_rigid physics/tracker.cc physics/rigid_plant.cc physics/partition.cc
+                            physics/tracker_csv.cc physics/wheel_replay.cc)
+target_link_libraries(formation_rigid PUBLIC formation_model formation_plant)
+formation_set_warnings(formation_rigid)
+
+# Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works): the
+# reference engine. Only its own sources see Bullet's headers.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-add_library(formation_physics physics/tracker.cc physics/rigid_plant.cc physics/bullet_plant.cc physics/partition.cc
-                              physics/tracker_csv.cc physics/wheel_replay.cc
-                              physics/bullet_backend.cc)
-target_link_libraries(formation_physics PUBLIC formation_model formation_plant PRIVATE PkgConfig::BULLET)
-formation_set_warnings(formation_physics)
+add_library(formation_bullet physics/bullet_plant.cc physics/bullet_backend.cc)
+target_link_libraries(formation_bullet PUBLIC formation_rigid PRIVATE PkgConfig::BULLET)
+formation_set_warnings(formation_bullet)
 
 # The Open Dynamics Engine (double precision in Debian): the second physics backend, and the
-# replay of Bullet's wheel targets on the same ODE robot (a check of the Bullet backend).
+# replay of Bullet's wheel targets on the same ODE robot (a check of the Bullet backend). ODE's
+# headers are included by its own sources only (physics/ode_robot.h is private to it).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_library(formation_ode physics/ode_robot.cc physics/ode_plant.cc physics/ode_replay.cc
                           physics/ode_backend.cc)
-target_link_libraries(formation_ode PUBLIC formation_physics PkgConfig::ODE)
+target_link_libraries(formation_ode PUBLIC formation_rigid PRIVATE PkgConfig::ODE)
 formation_set_warnings(formation_ode)
 
 # `formation plot` and `formation report` look for their scripts next to the executable.
@@ -169,7 +177,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/formation/built_in_b
      @ONLY)
 
 add_library(formation_run run/backends.cc run/ideal_backend.cc run/identify.cc run/run_directory.cc run/run_scene.cc)
-target_link_libraries(formation_run PUBLIC formation_sim formation_physics formation_ode)
+target_link_libraries(formation_run PUBLIC formation_sim formation_bullet formation_ode)
 formation_set_warnings(formation_run)
 
 add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)
