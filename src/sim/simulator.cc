@@ -202,25 +202,50 @@ struct Simulator::Impl {
   }
 
   // One pass of the loop of simulator.h at step state.step; sets `done` when the run is over.
+  // Its stages, in order; each returns false when it ended the run.
   void Step();
+  const RobotStates& Sense();
+  bool CommunicateAndCompute(long k, double t, const RobotStates& measured);
+  bool Log(long k, double t);
+  bool GoesOn(long k, double t);
+  void Advance(double t);
+  // Ends the run with `status` and `message`, keeping what was logged.
+  void Stop(RunStatus status, std::string message);
   RunSummary Finish();
 };
 
 void Simulator::Impl::Step() {
-  ControlOutput& control = state.control;
-  std::mutex law_error_mutex;
-  std::string law_error;
   const long k = state.step;
   const double t = state.t = static_cast<double>(k) * dt;
-  // Sense: what each robot measures of itself at t_k (the true state with exact sensors).
+  const RobotStates& measured = Sense();
+  if (!CommunicateAndCompute(k, t, measured) || !Log(k, t) || !GoesOn(k, t)) return;
+  Advance(t);
+}
+
+void Simulator::Impl::Stop(RunStatus status, std::string message) {
+  summary.status = status;
+  summary.message = std::move(message);
+  done = true;
+}
+
+// What each robot measures of itself at t_k (the true state with exact sensors).
+const RobotStates& Simulator::Impl::Sense() {
   const RobotStates& truth = plant.states();
-  RobotStates& measured_states = control.perceived.measured;
-  if (!sensors.exact()) sensors.Measure(truth, &state.noise, &measured_states);
-  const RobotStates& measured = sensors.exact() ? truth : measured_states;
-  // Communicate and compute, level by level: a follower receives what the robot it follows
-  // broadcast after computing its command at this instant, with its measured heading rate.
-  // Each robot reads what the robots of earlier levels computed and writes only its own
-  // elements, so the robots of one level may be computed in parts on several threads.
+  if (sensors.exact()) return truth;
+  RobotStates& measured = state.control.perceived.measured;
+  sensors.Measure(truth, &state.noise, &measured);
+  return measured;
+}
+
+// Level by level: a follower receives what the robot it follows broadcast after computing its
+// command at this instant, with its measured heading rate. Each robot reads what the robots of
+// earlier levels computed and writes only its own elements, so the robots of one level may be
+// computed in parts on several threads. A law that fails, or numbers that diverge, end the run.
+bool Simulator::Impl::CommunicateAndCompute(long k, double t, const RobotStates& measured) {
+  ControlOutput& control = state.control;
+  const RobotStates& truth = plant.states();
+  std::mutex law_error_mutex;
+  std::string law_error;
   std::atomic<bool> diverged{false};
   std::atomic<bool> law_failed{false};
   plant.BeginInstant(t);
@@ -248,27 +273,29 @@ void Simulator::Impl::Step() {
     });
   }
   if (law_failed) {
-    summary.status = RunStatus::kError;
-    summary.message = law_error;
-    done = true;
-    return;
+    Stop(RunStatus::kError, law_error);
+    return false;
   }
-  // Stop on numerical trouble, keeping what was logged. Which robot and variable is found
-  // again on one thread, so the message does not depend on the parts.
+  // Which robot and variable is found again on one thread, so the message does not depend on
+  // the parts.
   if (diverged) {
-    summary.status = RunStatus::kUnstable;
-    summary.message =
-        "unstable at t = " + FormatTime(t) + " s: " + FindBadValue(scene, truth, control);
-    done = true;
-    return;
+    Stop(RunStatus::kUnstable,
+         "unstable at t = " + FormatTime(t) + " s: " + FindBadValue(scene, truth, control));
+    return false;
   }
-  // Log: ground truth and what the controllers used. With noisy sensors or late links the
-  // slots a follower steered for are not its true slots; errors are measured from the true.
+  return true;
+}
+
+// Ground truth and what the controllers used. With noisy sensors or late links the slots a
+// follower steered for are not its true slots; errors are measured from the true.
+bool Simulator::Impl::Log(long k, double t) {
+  ControlOutput& control = state.control;
+  const RobotStates& truth = plant.states();
   if (perceiving) {
     // What the controllers used goes only to the logged instants' sinks; with exact sensors
     // the measurement is the truth itself.
     if (k % log_stride == 0) {
-      if (sensors.exact()) measured_states = truth;
+      if (sensors.exact()) control.perceived.measured = truth;
       control.perceived.x_ref = control.x_ref;
       control.perceived.y_ref = control.y_ref;
     }
@@ -282,30 +309,33 @@ void Simulator::Impl::Step() {
   summary.steps = k;
   summary.simulated_time = t;
   if (options.sink && k % log_stride == 0 && !options.sink->Record(t, truth, control)) {
-    summary.status = RunStatus::kWriteFailed;
-    summary.message = options.sink->error();
-    done = true;
-    return;
+    Stop(RunStatus::kWriteFailed, options.sink->error());
+    return false;
   }
+  return true;
+}
+
+// Whether the run goes on past t_k: not after the last step, nor once a stop is requested.
+bool Simulator::Impl::GoesOn(long k, double t) {
   if (k == steps) {
     done = true;
-    return;
+    return false;
   }
   if (options.stop_requested && options.stop_requested->load(std::memory_order_relaxed)) {
-    summary.status = RunStatus::kInterrupted;
-    summary.message = "interrupted at t = " + FormatTime(t) + " s";
-    done = true;
-    return;
+    Stop(RunStatus::kInterrupted, "interrupted at t = " + FormatTime(t) + " s");
+    return false;
   }
   if (options.progress && k % progress_stride == 0) {
     options.progress(static_cast<double>(k) / static_cast<double>(steps));
   }
-  // Advance: the plant holds the commands over [t_k, t_k + dt].
-  plant.Advance(control.commands, t, dt);
+  return true;
+}
+
+// The plant holds the commands over [t_k, t_k + dt]; a fault it finds ends the run.
+void Simulator::Impl::Advance(double t) {
+  plant.Advance(state.control.commands, t, dt);
   if (const std::string fault = plant.fault(); !fault.empty()) {
-    summary.status = RunStatus::kUnstable;
-    summary.message = "unstable after t = " + FormatTime(t) + " s: " + fault;
-    done = true;
+    Stop(RunStatus::kUnstable, "unstable after t = " + FormatTime(t) + " s: " + fault);
     return;
   }
   ++state.step;
