@@ -129,123 +129,115 @@ std::vector<std::string> BackendNameList() {
   return names;
 }
 
-}  // namespace
+// `formation collect`'s options.
+struct CollectOptions {
+  std::string dir;
+  std::vector<std::string> plugins;
+  std::vector<std::string> python_laws;
+};
 
-int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
-  CLI::App app{
-      "formation: leader-follower formation control testbed (sliding-mode law of "
-      "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
-      "Mobile Robots\") on the paper's ideal model and on rigid-body physics (Bullet, or ODE)."};
-  app.set_version_flag("--version", kFormationVersion);
-  app.require_subcommand(1);
-  // URDF meshes named package://NAME/...: folders holding NAME/, given anywhere on the line.
-  std::vector<std::string> model_path;
-  app.add_option("--model-path", model_path,
-                 "Folders searched for a URDF's package://NAME/ meshes (each holds NAME/; "
-                 "repeatable, or colon-separated), after FORMATION_MODEL_PATH")
-      ->delimiter(':')
+// The options every command that reads scenes has for the laws they may name.
+void AddPluginOption(CLI::App* command, std::vector<std::string>* plugins) {
+  command
+      ->add_option("--plugin", *plugins,
+                   "Load a formation law from a shared library built with the law SDK "
+                   "(formation/law_api.h, FORMATION_REGISTER_LAW; repeatable); scenes then "
+                   "name it in controller.law")
       ->allow_extra_args(false);
-  app.fallthrough();
-  app.footer(
-      "Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
-      "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
-      "formation plot runs/paper_square\n  formation compare "
-      "scenes/paper_square_limited.yaml --report   # then open its report.html\n"
-      "  formation render runs/paper_square --camera chase");
+}
 
-  RunCommandOptions run;
-  CLI::App* run_app = app.add_subcommand(
+void AddPythonLawOption(CLI::App* command, std::vector<std::string>* laws) {
+  command
+      ->add_option("--python-law", *laws,
+                   "A formation law written in Python, NAME=FILE.py:CLASS (repeatable): the "
+                   "class is made once per run, as formation.run(..., laws={NAME: CLASS()}), "
+                   "and scenes name it in controller.law. Needs python3 with the formation "
+                   "package, only when given")
+      ->allow_extra_args(false);
+}
+
+// A scene file and what the command line changes in it.
+void AddSceneOptions(CLI::App* command, SceneOptions* scene) {
+  command
+      ->add_option("scene", scene->scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--duration", scene->duration, "Override time.duration [s]");
+  command->add_option("--dt", scene->dt, "Override time.dt, the control period [s]");
+  command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
+  command
+      ->add_option("--set", scene->set,
+                   "Override a scene key, KEY=VALUE (repeatable, applied in order): a dotted "
+                   "key path with list indices or [*] for every entry, the value as YAML, "
+                   "e.g. --set controller.k=6 --set 'followers[*].start.v=0' --set "
+                   "'disturbance.v=2*sin(t)'")
+      ->allow_extra_args(false)
+      ->take_all();
+  AddPluginOption(command, &scene->plugins);
+  AddPythonLawOption(command, &scene->python_laws);
+  command->footer(LawHelp());
+}
+
+// Frame image sequences: run --frames and render.
+void AddFrameOptions(CLI::App* command, FramesOptions* frames) {
+  command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
+  command->add_option("--size", frames->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  command
+      ->add_option("--camera", frames->camera,
+                   "top (orthographic, whole formation), chase (behind the leader) or "
+                   "fixed (the scene's render.camera)")
+      ->capture_default_str();
+  command->add_flag("--small-png", frames->small_png,
+                    "Default PNG compression (smaller files, ~5x slower to write)");
+  command
+      ->add_option("--encoder-threads", frames->encoder_threads,
+                   "PNG encoder threads (0 = one less than the cores); frames do not "
+                   "depend on it")
+      ->check(CLI::Range(0, 64));
+  command
+      ->add_option("--gl", frames->gl,
+                   "OpenGL context: auto (OSMesa when installed, else EGL), osmesa, or egl "
+                   "(Mesa's surfaceless platform; no display or GPU needed)")
+      ->capture_default_str();
+  command->add_option("--video", frames->video,
+                      "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
+}
+
+CLI::App* AddRunCommand(CLI::App* app, RunCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "run",
       "Simulate a scene; writes trajectory.csv, summary.json and scene.yaml (resolved) "
       "into the run directory.");
-  const auto add_plugin_option = [](CLI::App* command, std::vector<std::string>* plugins) {
-    command
-        ->add_option("--plugin", *plugins,
-                     "Load a formation law from a shared library built with the law SDK "
-                     "(formation/law_api.h, FORMATION_REGISTER_LAW; repeatable); scenes then "
-                     "name it in controller.law")
-        ->allow_extra_args(false);
-  };
-  const auto add_python_law_option = [](CLI::App* command, std::vector<std::string>* laws) {
-    command
-        ->add_option("--python-law", *laws,
-                     "A formation law written in Python, NAME=FILE.py:CLASS (repeatable): the "
-                     "class is made once per run, as formation.run(..., laws={NAME: CLASS()}), "
-                     "and scenes name it in controller.law. Needs python3 with the formation "
-                     "package, only when given")
-        ->allow_extra_args(false);
-  };
-  const auto add_scene_options = [&add_plugin_option, &add_python_law_option](
-                                     CLI::App* command, SceneOptions* scene) {
-    command
-        ->add_option("scene", scene->scene_path, "Scene file (YAML), e.g. scenes/paper_square.yaml")
-        ->required()
-        ->check(CLI::ExistingFile);
-    command->add_option("--duration", scene->duration, "Override time.duration [s]");
-    command->add_option("--dt", scene->dt, "Override time.dt, the control period [s]");
-    command->add_option("--log-every", scene->log_every, "Override time.log_every [s]");
-    command
-        ->add_option("--set", scene->set,
-                     "Override a scene key, KEY=VALUE (repeatable, applied in order): a dotted "
-                     "key path with list indices or [*] for every entry, the value as YAML, "
-                     "e.g. --set controller.k=6 --set 'followers[*].start.v=0' --set "
-                     "'disturbance.v=2*sin(t)'")
-        ->allow_extra_args(false)
-        ->take_all();
-    add_plugin_option(command, &scene->plugins);
-    add_python_law_option(command, &scene->python_laws);
-  };
-  add_scene_options(run_app, &run.scene);
-  run_app->footer(LawHelp());
-  run_app->add_option("--backend", run.backend, BackendHelp())
+  AddSceneOptions(command, &options->scene);
+  command->add_option("--backend", options->backend, BackendHelp())
       ->capture_default_str()
       ->check(CLI::IsMember(BackendNameList()));
-  run_app->add_option("--out", run.out_dir, "Run directory (default: runs/<scene file stem>)")
+  command->add_option("--out", options->out_dir, "Run directory (default: runs/<scene file stem>)")
       ->check(kNotEmpty);
-  run_app->add_flag("--force", run.force,
+  command->add_flag("--force", options->force,
                     "Replace the run (or the unfinished run of a killed process) the directory "
                     "holds: exactly the files formation wrote there; any other file is refused");
-  run_app
-      ->add_option("--threads", run.threads,
+  command
+      ->add_option("--threads", options->threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
                    "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
                    "are the same bytes for any count")
       ->check(CLI::Range(0, kMaxThreads))
       ->capture_default_str();
-  run_app->add_flag("--report", run.report,
+  command->add_flag("--report", options->report,
                     "Also write DIR/report.html at the end (as `formation report DIR`)");
-  run_app->add_flag("-q,--quiet", run.quiet, "No progress bar, warnings or result line");
-  const auto add_frame_options = [](CLI::App* command, FramesOptions* frames) {
-    command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
-    command->add_option("--size", frames->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
-    command
-        ->add_option("--camera", frames->camera,
-                     "top (orthographic, whole formation), chase (behind the leader) or "
-                     "fixed (the scene's render.camera)")
-        ->capture_default_str();
-    command->add_flag("--small-png", frames->small_png,
-                      "Default PNG compression (smaller files, ~5x slower to write)");
-    command
-        ->add_option("--encoder-threads", frames->encoder_threads,
-                     "PNG encoder threads (0 = one less than the cores); frames do not "
-                     "depend on it")
-        ->check(CLI::Range(0, 64));
-    command
-        ->add_option("--gl", frames->gl,
-                     "OpenGL context: auto (OSMesa when installed, else EGL), osmesa, or egl "
-                     "(Mesa's surfaceless platform; no display or GPU needed)")
-        ->capture_default_str();
-    command->add_option("--video", frames->video,
-                        "Also assemble the frames into this .mp4 with ffmpeg (if installed)");
-  };
-  run_app
-      ->add_option("--frames", run.frames.directory,
+  command->add_flag("-q,--quiet", options->quiet, "No progress bar, warnings or result line");
+  command
+      ->add_option("--frames", options->frames.directory,
                    "Render frame images (frame_00000.png, ...) into this directory while "
                    "the run goes")
       ->check(kNotEmpty);
-  add_frame_options(run_app, &run.frames);
-  CompareCommandOptions compare;
-  CLI::App* compare_app = app.add_subcommand(
+  AddFrameOptions(command, &options->frames);
+  return command;
+}
+
+CLI::App* AddCompareCommand(CLI::App* app, CompareCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "compare",
       "Run a scene on two or more backends (by default ideal and bullet) and compare each with "
       "the first: writes DIR/<backend> for each, comparison.csv and comparison.json (the "
@@ -255,192 +247,179 @@ int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
       "chatter). With two physics engines or more (--backends ideal,bullet,ode) it also says "
       "which departures every engine shows (physics) and which only some do (the engine), "
       "and writes engines.json.");
-  add_scene_options(compare_app, &compare.scene);
-  compare_app->footer(LawHelp());
-  compare_app
-      ->add_option("--backends", compare.backends,
+  AddSceneOptions(command, &options->scene);
+  command
+      ->add_option("--backends", options->backends,
                    "Backends to run, comma-separated, the first the reference (" +
                        BackendNames() + ")")
       ->delimiter(',')
       ->capture_default_str();
-  compare_app
-      ->add_option("--out", compare.out_dir,
+  command
+      ->add_option("--out", options->out_dir,
                    "Comparison directory (default: runs/<scene file stem>_compare)")
       ->check(kNotEmpty);
-  compare_app->add_flag("--force", compare.force,
+  command->add_flag("--force", options->force,
                         "Replace the comparison the directory holds (only the files formation "
                         "wrote there)");
-  compare_app
-      ->add_option("--threads", compare.threads,
+  command
+      ->add_option("--threads", options->threads,
                    "Threads for a large formation's robots (0 = one per core): the ideal "
                    "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
                    "are the same bytes for any count")
       ->check(CLI::Range(0, kMaxThreads))
       ->capture_default_str();
-  compare_app->add_flag("--report", compare.report,
+  command->add_flag("--report", options->report,
                         "Also write DIR/report.html at the end (as `formation report DIR`)");
-  compare_app->add_flag("-q,--quiet", compare.quiet, "No progress bars or table");
+  command->add_flag("-q,--quiet", options->quiet, "No progress bars or table");
+  return command;
+}
 
-  RenderCommandOptions render;
-  CLI::App* render_app = app.add_subcommand(
+CLI::App* AddRenderCommand(CLI::App* app, RenderCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "render",
       "Render the frames of a run (or of a comparison: its second backend solid, the reference "
       "faint, any further backend half translucent) from its directory, without running it "
       "again.");
-  render_app->add_option("run_dir", render.run_dir, "Run or comparison directory")
+  command->add_option("run_dir", options->run_dir, "Run or comparison directory")
       ->required()
       ->check(CLI::ExistingDirectory);
-  render_app
-      ->add_option("--out", render.frames.directory, "Frames directory (default: RUN_DIR/frames)")
+  command
+      ->add_option("--out", options->frames.directory, "Frames directory (default: RUN_DIR/frames)")
       ->check(kNotEmpty);
-  add_frame_options(render_app, &render.frames);
-  render_app->add_flag("-q,--quiet", render.quiet, "No progress or result line");
+  AddFrameOptions(command, &options->frames);
+  command->add_flag("-q,--quiet", options->quiet, "No progress or result line");
+  return command;
+}
 
-  ReportCommandOptions report;
-  CLI::App* report_app = app.add_subcommand(
+CLI::App* AddReportCommand(CLI::App* app, ReportCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "report",
       "Write one self-contained HTML page (images embedded, nothing fetched) of a run, a "
       "comparison or a sweep directory: results, tables, figures and a strip of frames. "
       "Draws the figures it needs with matplotlib.");
-  report_app->add_option("dir", report.dir, "Run, comparison or sweep directory")
+  command->add_option("dir", options->dir, "Run, comparison or sweep directory")
       ->required()
       ->check(CLI::ExistingDirectory);
-  report_app->add_option("--out", report.out, "The page (default: DIR/report.html)")
+  command->add_option("--out", options->out, "The page (default: DIR/report.html)")
       ->check(kNotEmpty);
-  report_app->add_option("--gl", report.gl, "OpenGL context for the frames: auto, osmesa or egl")
+  command->add_option("--gl", options->gl, "OpenGL context for the frames: auto, osmesa or egl")
       ->capture_default_str();
-  report_app->add_flag("-q,--quiet", report.quiet, "No result line");
+  command->add_flag("-q,--quiet", options->quiet, "No result line");
+  return command;
+}
 
-  SceneOptions validate_scene;
-  CLI::App* validate_app =
-      app.add_subcommand("validate",
+CLI::App* AddValidateCommand(CLI::App* app, SceneOptions* options) {
+  CLI::App* command = app->add_subcommand("validate",
                          "Check a scene file and print the formation it describes and the robot "
                          "models it uses (or a .urdf alone: the robot it describes).");
-  add_scene_options(validate_app, &validate_scene);
-  validate_app->footer(LawHelp());
+  AddSceneOptions(command, options);
+  return command;
+}
 
-  SweepCommandOptions sweep;
-  CLI::App* sweep_app = app.add_subcommand(
+CLI::App* AddSweepCommand(CLI::App* app, SweepCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "sweep",
       "Run every case of a sweep file (a grid of scene keys and variables, random draws per "
       "grid point, on one backend or more, each compared with the first) on all cores, or "
       "submit it to Slurm; writes DIR/cases/, results.csv (one row per case and backend, and "
       "per comparison) and points.csv (per grid "
       "point: success fraction and statistics). Stopped sweeps resume where they stopped.");
-  sweep_app
-      ->add_option("sweep", sweep.sweep_path,
+  command
+      ->add_option("sweep", options->sweep_path,
                    "Sweep file (YAML), e.g. sweeps/disturbance_robustness.yaml")
       ->required()
       ->check(CLI::ExistingFile);
-  sweep_app->add_option("--out", sweep.out_dir, "Sweep directory (default: runs/<sweep file stem>)")
+  command->add_option("--out", options->out_dir, "Sweep directory (default: runs/<sweep file stem>)")
       ->check(kNotEmpty);
-  sweep_app->add_option("--jobs,-j", sweep.jobs, "Cases at once (default: one per core)")
+  command->add_option("--jobs,-j", options->jobs, "Cases at once (default: one per core)")
       ->check(CLI::Range(1, kMaxSweepJobs));
-  sweep_app->add_option("--shard", sweep.shard,
+  command->add_option("--shard", options->shard,
                         "Run only shard I of N (cases c with c % N == I - 1), e.g. 2/8");
-  sweep_app->add_flag("--dry-run", sweep.dry_run,
+  command->add_flag("--dry-run", options->dry_run,
                       "Print the number of cases and the first resolved ones (with --slurm: "
                       "write the batch scripts without submitting)");
-  sweep_app->add_flag("--force", sweep.force, "Replace a different sweep already in the directory");
-  sweep_app->add_flag("--report", sweep.report,
+  command->add_flag("--force", options->force, "Replace a different sweep already in the directory");
+  command->add_flag("--report", options->report,
                       "Also write DIR/report.html at the end (as `formation report DIR`)");
-  sweep_app->add_flag("-q,--quiet", sweep.quiet, "No progress line or result line");
-  sweep_app
-      ->add_option("--set", sweep.set,
+  command->add_flag("-q,--quiet", options->quiet, "No progress line or result line");
+  command
+      ->add_option("--set", options->set,
                    "Override a scene key for every case, KEY=VALUE (repeatable; after the "
                    "sweep file's set)")
       ->allow_extra_args(false)
       ->take_all();
-  add_plugin_option(sweep_app, &sweep.plugins);
-  add_python_law_option(sweep_app, &sweep.python_laws);
-  sweep_app->add_flag("--slurm", sweep.slurm,
+  AddPluginOption(command, &options->plugins);
+  AddPythonLawOption(command, &options->python_laws);
+  command->add_flag("--slurm", options->slurm,
                       "Write DIR/slurm/sweep.sbatch (a job array, one shard per task) and "
                       "collect.sbatch (after the array) and submit both with sbatch");
-  sweep_app->add_option("--shards", sweep.shards, "--slurm: array tasks (default: min(cases, 16))")
+  command->add_option("--shards", options->shards, "--slurm: array tasks (default: min(cases, 16))")
       ->check(CLI::Range(1, 100000));
-  sweep_app->add_option("--partition", sweep.partition, "--slurm: the partition to submit to");
-  sweep_app->add_option("--time", sweep.time_limit, "--slurm: time limit per task, e.g. 01:00:00");
-  sweep_app
-      ->add_option("--array-parallelism", sweep.array_parallelism,
+  command->add_option("--partition", options->partition, "--slurm: the partition to submit to");
+  command->add_option("--time", options->time_limit, "--slurm: time limit per task, e.g. 01:00:00");
+  command
+      ->add_option("--array-parallelism", options->array_parallelism,
                    "--slurm: at most this many tasks at once")
       ->check(CLI::Range(1, 100000));
-  sweep_app
-      ->add_option("--cpus-per-task", sweep.cpus_per_task,
+  command
+      ->add_option("--cpus-per-task", options->cpus_per_task,
                    "--slurm: CPUs (and jobs) per task (default: --jobs, else 1)")
       ->check(CLI::Range(1, kMaxSweepJobs));
+  return command;
+}
 
-  std::string collect_dir;
-  CLI::App* collect_app = app.add_subcommand(
+CLI::App* AddCollectCommand(CLI::App* app, CollectOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "collect",
       "Rebuild a sweep's results.csv, points.csv and timings.csv from the cases done so far "
       "(says how many are missing).");
-  collect_app->add_option("sweep_dir", collect_dir, "Sweep directory written by `formation sweep`")
+  command->add_option("sweep_dir", options->dir, "Sweep directory written by `formation sweep`")
       ->required()
       ->check(CLI::ExistingDirectory);
-  std::vector<std::string> collect_plugins;
-  add_plugin_option(collect_app, &collect_plugins);
-  std::vector<std::string> collect_python_laws;
-  add_python_law_option(collect_app, &collect_python_laws);
+  AddPluginOption(command, &options->plugins);
+  AddPythonLawOption(command, &options->python_laws);
+  return command;
+}
 
-  IdentifyCommandOptions identify;
-  CLI::App* identify_app = app.add_subcommand(
+CLI::App* AddIdentifyCommand(CLI::App* app, IdentifyCommandOptions* options) {
+  CLI::App* command = app->add_subcommand(
       "identify",
       "Drive one robot alone through speed and heading steps on a backend and fit the paper's "
       "first-order lags (lambda_v, lambda_theta) and limits to what its body does; prints a "
       "robot:/controller: block for a scene and writes identify.{json,csv}, identified.yaml "
       "and identify.png.");
-  identify_app->add_option("model", identify.model, "Robot model: a model file or a URDF")
+  command->add_option("model", options->model, "Robot model: a model file or a URDF")
       ->required()
       ->check(CLI::ExistingFile);
-  identify_app->add_option("--backend", identify.backend, "bullet, ode, or ideal")
+  command->add_option("--backend", options->backend, "The backend (" + BackendNames() + ")")
       ->capture_default_str();
-  identify_app
-      ->add_option("--lambda-v", identify.lambda_v,
+  command
+      ->add_option("--lambda-v", options->lambda_v,
                    "Drive it with this speed lag [1/s] (the ideal backend: the robot's own); "
                    "without it, lags climb from 1/s until the robot no longer follows");
-  identify_app->add_option("--lambda-theta", identify.lambda_theta, "The heading lag, likewise");
-  identify_app->add_option("--out", identify.out_dir,
+  command->add_option("--lambda-theta", options->lambda_theta, "The heading lag, likewise");
+  command->add_option("--out", options->out_dir,
                            "Output directory (default: runs/identify_<model file stem>)");
-  identify_app->add_flag("--force", identify.force, "Replace an identification already in --out");
-  identify_app->add_flag("-q,--quiet", identify.quiet, "No progress lines");
+  command->add_flag("--force", options->force, "Replace an identification already in --out");
+  command->add_flag("-q,--quiet", options->quiet, "No progress lines");
+  return command;
+}
 
-  std::string plot_dir;
-  CLI::App* plot_app = app.add_subcommand(
+CLI::App* AddPlotCommand(CLI::App* app, std::string* run_dir) {
+  CLI::App* command = app->add_subcommand(
       "plot",
       "Draw a run's figures (trajectories, formation distances and angles, speed and "
       "heading commands, errors) as PNG files in the run directory; of a sweep directory, each "
       "metric against each grid key and the success heat map.");
-  plot_app->add_option("run_dir", plot_dir, "Run, comparison or sweep directory")
+  command->add_option("run_dir", *run_dir, "Run, comparison or sweep directory")
       ->required()
       ->check(CLI::ExistingDirectory);
+  return command;
+}
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    // CLI11 prints the message (or --help); its own exit codes (105, ...) are not ours.
-    return app.exit(error) == 0 ? kExitOk : kExitBadInput;
-  }
-  const bool python_laws_given =
-      !run.scene.python_laws.empty() || !compare.scene.python_laws.empty() ||
-      !validate_scene.python_laws.empty() || !sweep.python_laws.empty() ||
-      !collect_python_laws.empty();
-  if (python_laws_given && python == nullptr) return RunUnderPython(argc, argv);
-  if (python != nullptr) {
-    run.scene.laws = compare.scene.laws = validate_scene.laws = python->laws;
-    run.scene.python_law_entries = compare.scene.python_law_entries =
-        validate_scene.python_law_entries = python->entries;
-    sweep.laws = python->per_run;
-    sweep.python_law_entries = python->entries;
-  }
-
-  // Commands that write results stop cleanly at their next check; validate and plot write
-  // nothing of their own, so a signal ends them at once (the default action).
-  if (*run_app || *compare_app || *render_app || *sweep_app || *report_app || *identify_app) {
-    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) StopOn(signal);
-  }
-  // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
-  // disk, instead of the process being killed with a core dump.
-  std::signal(SIGXFSZ, SIG_IGN);
+// The folders a URDF's package://NAME/ meshes are looked for in: FORMATION_MODEL_PATH's, then
+// --model-path's, which the processes a sweep starts (its Slurm tasks) inherit.
+void UseModelSearchPath(const std::vector<std::string>& model_path) {
   std::vector<std::string> search;
   if (const char* from_environment = std::getenv("FORMATION_MODEL_PATH")) {
     std::string folders = from_environment;
@@ -457,40 +436,141 @@ int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
     for (const std::string& folder : search) joined += (joined.empty() ? "" : ":") + folder;
     setenv("FORMATION_MODEL_PATH", joined.c_str(), 1);
   }
-  run.stop_requested = &g_stop_requested;
-  compare.stop_requested = &g_stop_requested;
-  render.stop_requested = &g_stop_requested;
-  report.stop_requested = &g_stop_requested;
-  sweep.stop_requested = &g_stop_requested;
-  identify.stop_requested = &g_stop_requested;
-  // A given lag is checked by identify itself, with the bounds of a scene's lags.
-  identify.lambda_v_given = identify_app->count("--lambda-v") > 0;
-  identify.lambda_theta_given = identify_app->count("--lambda-theta") > 0;
-  try {
-    if (*run_app) return RunCommand(run);
-    if (*compare_app) return CompareCommand(compare);
-    if (*render_app) return RenderCommand(render);
-    if (*validate_app) return ValidateCommand(validate_scene);
-    if (*sweep_app) return SweepCommand(sweep);
-    if (*collect_app) {
-      return CollectCommand(collect_dir,
-                            RequestLaws(collect_plugins, python ? python->entries
-                                                                : std::vector<LawSchema>()));
+}
+
+
+// Every command's options, and the subcommand that parses them.
+struct Subcommands {
+  RunCommandOptions run;
+  CompareCommandOptions compare;
+  RenderCommandOptions render;
+  ReportCommandOptions report;
+  SceneOptions validate;
+  SweepCommandOptions sweep;
+  CollectOptions collect;
+  IdentifyCommandOptions identify;
+  std::string plot_dir;
+  CLI::App *run_app, *compare_app, *render_app, *report_app, *validate_app, *sweep_app,
+      *collect_app, *identify_app, *plot_app;
+
+  explicit Subcommands(CLI::App* app)
+      : run_app(AddRunCommand(app, &run)),
+        compare_app(AddCompareCommand(app, &compare)),
+        render_app(AddRenderCommand(app, &render)),
+        report_app(AddReportCommand(app, &report)),
+        validate_app(AddValidateCommand(app, &validate)),
+        sweep_app(AddSweepCommand(app, &sweep)),
+        collect_app(AddCollectCommand(app, &collect)),
+        identify_app(AddIdentifyCommand(app, &identify)),
+        plot_app(AddPlotCommand(app, &plot_dir)) {}
+
+  bool python_laws_given() const {
+    return !run.scene.python_laws.empty() || !compare.scene.python_laws.empty() ||
+           !validate.python_laws.empty() || !sweep.python_laws.empty() ||
+           !collect.python_laws.empty();
+  }
+
+  // The Python front end's laws for the commands that take them.
+  void UsePythonLaws(const CommandLineLaws& python) {
+    run.scene.laws = compare.scene.laws = validate.laws = python.laws;
+    run.scene.python_law_entries = compare.scene.python_law_entries =
+        validate.python_law_entries = python.entries;
+    sweep.laws = python.per_run;
+    sweep.python_law_entries = python.entries;
+  }
+
+  // Commands that write results stop cleanly at their next check; validate and plot write
+  // nothing of their own, so a signal ends them at once (the default action).
+  void StopOnSignals() {
+    if (*run_app || *compare_app || *render_app || *sweep_app || *report_app || *identify_app) {
+      for (const int signal : {SIGINT, SIGTERM, SIGHUP}) StopOn(signal);
     }
-    if (*plot_app) return PlotCommand(plot_dir);
-    if (*report_app) return ReportCommand(report);
-    if (*identify_app) return IdentifyCommand(identify);
-  } catch (const InputError& error) {
-    std::fprintf(stderr, "formation: error: %s\n", error.what());
-    return kExitBadInput;
-  } catch (const OutputError& error) {
-    std::fprintf(stderr, "formation: error: %s\n", error.what());
-    return kExitWriteFailed;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "formation: error: %s\n", error.what());
+    run.stop_requested = compare.stop_requested = render.stop_requested =
+        report.stop_requested = sweep.stop_requested = identify.stop_requested =
+            &g_stop_requested;
+  }
+
+  // The chosen command, its errors as messages and exit codes.
+  int Run(const CommandLineLaws* python) {
+    // A given lag is checked by identify itself, with the bounds of a scene's lags.
+    identify.lambda_v_given = identify_app->count("--lambda-v") > 0;
+    identify.lambda_theta_given = identify_app->count("--lambda-theta") > 0;
+    try {
+      if (*run_app) return RunCommand(run);
+      if (*compare_app) return CompareCommand(compare);
+      if (*render_app) return RenderCommand(render);
+      if (*validate_app) return ValidateCommand(validate);
+      if (*sweep_app) return SweepCommand(sweep);
+      if (*collect_app) {
+        return CollectCommand(collect.dir,
+                              RequestLaws(collect.plugins, python ? python->entries
+                                                                  : std::vector<LawSchema>()));
+      }
+      if (*plot_app) return PlotCommand(plot_dir);
+      if (*report_app) return ReportCommand(report);
+      if (*identify_app) return IdentifyCommand(identify);
+    } catch (const InputError& error) {
+      std::fprintf(stderr, "formation: error: %s\n", error.what());
+      return kExitBadInput;
+    } catch (const OutputError& error) {
+      std::fprintf(stderr, "formation: error: %s\n", error.what());
+      return kExitWriteFailed;
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "formation: error: %s\n", error.what());
+      return kExitBadInput;
+    }
     return kExitBadInput;
   }
-  return kExitBadInput;
+};
+
+// The rigid-body engines' names, for the program's description.
+std::string EngineNames() {
+  std::string names;
+  for (const Backend& backend : Backends()) {
+    if (backend.physics_engine) names += (names.empty() ? "" : ", ") + backend.name;
+  }
+  return names;
+}
+
+}  // namespace
+
+int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
+  CLI::App app{
+      "formation: leader-follower formation control testbed (sliding-mode law of "
+      "\"Robust Distance-Angle Leader-Follower Formation Control of Non-Holonomic "
+      "Mobile Robots\") on the paper's ideal model and on rigid-body physics (" +
+      EngineNames() + ")."};
+  app.set_version_flag("--version", kFormationVersion);
+  app.require_subcommand(1);
+  // URDF meshes named package://NAME/...: folders holding NAME/, given anywhere on the line.
+  std::vector<std::string> model_path;
+  app.add_option("--model-path", model_path,
+                 "Folders searched for a URDF's package://NAME/ meshes (each holds NAME/; "
+                 "repeatable, or colon-separated), after FORMATION_MODEL_PATH")
+      ->delimiter(':')
+      ->allow_extra_args(false);
+  app.fallthrough();
+  app.footer(
+      "Exit codes: 0 ok, 1 bad input, 3 unstable run, 4 output not written, "
+      "130 interrupted.\nExamples:\n  formation run scenes/paper_square.yaml && "
+      "formation plot runs/paper_square\n  formation compare "
+      "scenes/paper_square_limited.yaml --report   # then open its report.html\n"
+      "  formation render runs/paper_square --camera chase");
+  Subcommands commands(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // CLI11 prints the message (or --help); its own exit codes (105, ...) are not ours.
+    return app.exit(error) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (commands.python_laws_given() && python == nullptr) return RunUnderPython(argc, argv);
+  if (python != nullptr) commands.UsePythonLaws(*python);
+  commands.StopOnSignals();
+  // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
+  // disk, instead of the process being killed with a core dump.
+  std::signal(SIGXFSZ, SIG_IGN);
+  UseModelSearchPath(model_path);
+  return commands.Run(python);
 }
 
 }  // namespace formation
