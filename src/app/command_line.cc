@@ -178,6 +178,17 @@ void AddSceneOptions(CLI::App* command, SceneOptions* scene) {
   command->footer(LawHelp());
 }
 
+// The threads of one run (run, compare).
+void AddThreadsOption(CLI::App* command, int* threads) {
+  command
+      ->add_option("--threads", *threads,
+                   "Threads for a large formation's robots (0 = one per core): the ideal "
+                   "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
+                   "are the same bytes for any count")
+      ->check(CLI::Range(0, kMaxThreads))
+      ->capture_default_str();
+}
+
 // Frame image sequences: run --frames and render.
 void AddFrameOptions(CLI::App* command, FramesOptions* frames) {
   command->add_option("--fps", frames->fps, "Frames per simulated second")->capture_default_str();
@@ -217,13 +228,7 @@ CLI::App* AddRunCommand(CLI::App* app, RunCommandOptions* options) {
   command->add_flag("--force", options->force,
                     "Replace the run (or the unfinished run of a killed process) the directory "
                     "holds: exactly the files formation wrote there; any other file is refused");
-  command
-      ->add_option("--threads", options->threads,
-                   "Threads for a large formation's robots (0 = one per core): the ideal "
-                   "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
-                   "are the same bytes for any count")
-      ->check(CLI::Range(0, kMaxThreads))
-      ->capture_default_str();
+  AddThreadsOption(command, &options->threads);
   command->add_flag("--report", options->report,
                     "Also write DIR/report.html at the end (as `formation report DIR`)");
   command->add_flag("-q,--quiet", options->quiet, "No progress bar, warnings or result line");
@@ -261,13 +266,7 @@ CLI::App* AddCompareCommand(CLI::App* app, CompareCommandOptions* options) {
   command->add_flag("--force", options->force,
                         "Replace the comparison the directory holds (only the files formation "
                         "wrote there)");
-  command
-      ->add_option("--threads", options->threads,
-                   "Threads for a large formation's robots (0 = one per core): the ideal "
-                   "backend's law and plant, Bullet's worlds (one per 8 robots); the results "
-                   "are the same bytes for any count")
-      ->check(CLI::Range(0, kMaxThreads))
-      ->capture_default_str();
+  AddThreadsOption(command, &options->threads);
   command->add_flag("--report", options->report,
                         "Also write DIR/report.html at the end (as `formation report DIR`)");
   command->add_flag("-q,--quiet", options->quiet, "No progress bars or table");
