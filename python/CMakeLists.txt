@@ -10,7 +10,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
 # NO_EXTRAS: no link-time optimisation, so the module runs the same code as the command line.
-pybind11_add_module(formation_python MODULE NO_EXTRAS module.cc)
+pybind11_add_module(formation_python MODULE NO_EXTRAS module.cc python_law.cc)
 set_target_properties(formation_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/formation)

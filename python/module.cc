@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "app/command_line.h"
+#include "arrays.h"
+#include "python_law.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
@@ -38,19 +40,8 @@
 #include "sweep/sweep_file.h"
 #include "sweep/sweep_runner.h"
 
-namespace py = pybind11;
-
 namespace formation {
 namespace {
-
-// A std::vector handed to NumPy: the array owns the vector through a capsule, so nothing is
-// copied.
-template <typename T>
-py::array_t<T> ToNumpy(std::vector<T>&& values) {
-  auto* owned = new std::vector<T>(std::move(values));
-  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({owned->size()}, {sizeof(T)}, owned->data(), free_it);
-}
 
 std::vector<SceneOverride> Overrides(const std::vector<std::string>& settings) {
   std::vector<SceneOverride> overrides;
@@ -58,37 +49,6 @@ std::vector<SceneOverride> Overrides(const std::vector<std::string>& settings) {
   for (const std::string& setting : settings) overrides.push_back(ParseSetOption(setting));
   return overrides;
 }
-
-// Checks for Ctrl-C while a run has released the GIL: the progress callback takes the GIL for
-// a moment and asks Python whether a signal arrived (only the main thread ever sees one).
-struct Interrupt {
-  std::atomic<bool> stop{false};
-  bool interrupted = false;
-
-  void Check() {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      interrupted = true;
-      stop = true;
-    }
-  }
-  // A KeyboardInterrupt raised inside a Python law's compute (the signal arrived while Python
-  // code ran): the run stops at its next step, as for one seen between steps. With the GIL.
-  void RaisedInLaw(py::error_already_set&& error) {
-    if (!interrupted) raised_in_law = std::make_unique<py::error_already_set>(std::move(error));
-    interrupted = true;
-    stop = true;
-  }
-  // After the run, with the GIL held: re-raises the KeyboardInterrupt Python recorded.
-  void RaiseIfInterrupted() const {
-    if (!interrupted) return;
-    if (raised_in_law) raised_in_law->restore();
-    throw py::error_already_set();
-  }
-
- private:
-  std::unique_ptr<py::error_already_set> raised_in_law;
-};
 
 py::dict Columns(TrajectoryColumns&& columns) {
   py::dict out;
@@ -198,354 +158,6 @@ std::vector<py::array_t<std::uint8_t>> RenderFrames(const Scene& scene, const st
         {static_cast<size_t>(width) * 3, size_t{3}, size_t{1}}, owned->data(), free_it));
   }
   return arrays;
-}
-
-// A Python object, released with the GIL held wherever its last owner lets go (runs drop
-// their laws with the GIL released).
-using SharedObject = std::shared_ptr<py::object>;
-
-SharedObject Share(py::object object) {
-  return SharedObject(new py::object(std::move(object)), [](py::object* owned) {
-    py::gil_scoped_acquire gil;
-    delete owned;
-  });
-}
-
-// The Python traceback of the error being handled, as text.
-std::string Traceback(py::error_already_set& error) {
-  try {
-    const py::object lines =
-        py::module_::import("traceback")
-            .attr("format_exception")(error.type(), error.value(), error.trace());
-    std::string text;
-    for (const py::handle line : lines) text += line.cast<std::string>();
-    while (!text.empty() && text.back() == '\n') text.pop_back();
-    return text;
-  } catch (...) {
-    return error.what();
-  }
-}
-
-// A law written in Python (formation/__init__.py: run(..., laws=...)): its compute(t, level)
-// is called once per dependency level and control step, with NumPy arrays of the level's
-// robots (LawInputs by name), filled again before each call.
-class PythonLaw final : public Controller {
- public:
-  PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots,
-            Interrupt* interrupt)
-      : law_(std::move(law)), name_(std::move(name)), interrupt_(interrupt) {
-    described_ = DescribeLawRobots(scene, robots);
-    py::gil_scoped_acquire gil;
-    schema_ = scene.laws->Find(name_);
-    const std::shared_ptr<const LawSchema>& schema = schema_;
-    turn_rate_ = schema && schema->output == LawOutput::kTurnRate;
-    std::map<int, std::vector<size_t>> by_level;  // level -> positions in described_
-    for (size_t r = 0; r < robots.size(); ++r) {
-      by_level[scene.robots[static_cast<size_t>(robots[r])].level].push_back(r);
-    }
-    const py::module_ types = py::module_::import("types");
-    for (const auto& [level, positions] : by_level) {
-      Level& out = levels_[level];
-      const size_t n = positions.size();
-      py::dict attributes;
-      attributes["index"] = level;
-      py::array_t<long> indices(n);
-      py::array_t<long> follows(n);
-      py::list names;
-      std::vector<std::pair<const char*, std::vector<double>>> constants = {
-          {"lambda_v", {}}, {"lambda_theta", {}}, {"v_min", {}},
-          {"v_max", {}},    {"omega_max", {}},    {"forward_only", {}}};
-      for (size_t j = 0; j < n; ++j) {
-        const LawRobot& robot = described_[positions[j]];
-        out.robots.push_back(robot.index);
-        indices.mutable_data()[j] = robot.index;
-        follows.mutable_data()[j] = scene.robots[static_cast<size_t>(robot.index)].follows_index;
-        names.append(robot.name);
-        const double values[] = {robot.lambda_v,  robot.lambda_theta,
-                                 robot.v_min,     robot.v_max,
-                                 robot.omega_max, robot.forward_only ? 1.0 : 0.0};
-        for (size_t c = 0; c < constants.size(); ++c) constants[c].second.push_back(values[c]);
-      }
-      attributes["robots"] = indices;
-      attributes["follows"] = follows;
-      attributes["names"] = names;
-      for (auto& [key, values] : constants) attributes[key] = ToNumpy(std::move(values));
-      py::dict params;
-      if (schema) {
-        for (size_t k = 0; k < schema->keys.size(); ++k) {
-          std::vector<double> values;
-          for (const size_t position : positions) values.push_back(described_[position].params[k]);
-          params[py::str(schema->keys[k].name)] = ToNumpy(std::move(values));
-        }
-      }
-      attributes["params"] = params;
-      for (const char* field : kInputFields) {
-        py::array_t<double> array(n);
-        out.data.push_back(array.mutable_data());
-        out.arrays.push_back(array);
-        attributes[field] = array;
-      }
-      out.level = types.attr("SimpleNamespace")(**attributes);
-    }
-  }
-
-  ~PythonLaw() override {
-    py::gil_scoped_acquire gil;
-    levels_.clear();
-  }
-
-  bool thread_safe() const override { return false; }
-
-  void Reset() override {
-    py::gil_scoped_acquire gil;
-    if (!py::hasattr(*law_, "reset")) return;
-    py::list robots;
-    const std::shared_ptr<const LawSchema>& schema = schema_;
-    for (const LawRobot& robot : described_) {
-      py::dict entry;
-      entry["index"] = robot.index;
-      entry["name"] = robot.name;
-      entry["start"] =
-          py::make_tuple(robot.start_x, robot.start_y, robot.start_v, robot.start_theta);
-      entry["lambda_v"] = robot.lambda_v;
-      entry["lambda_theta"] = robot.lambda_theta;
-      entry["v_min"] = robot.v_min;
-      entry["v_max"] = robot.v_max;
-      entry["omega_max"] = robot.omega_max;
-      entry["forward_only"] = robot.forward_only;
-      py::dict params;
-      for (size_t k = 0; schema && k < schema->keys.size(); ++k) {
-        params[py::str(schema->keys[k].name)] = robot.params[k];
-      }
-      entry["params"] = params;
-      robots.append(entry);
-    }
-    try {
-      law_->attr("reset")(robots);
-    } catch (py::error_already_set& error) {
-      throw std::runtime_error("reset(robots) raised:\n" + Traceback(error));
-    }
-  }
-
-  void Compute(const LawInputs& in, const int* robots, int count, double*,
-               const LawOutputs& out) const override {
-    py::gil_scoped_acquire gil;
-    const auto found = levels_.find(in.level);
-    FORMATION_DEMAND(found != levels_.end());
-    const Level& level = found->second;
-    FORMATION_DEMAND(static_cast<size_t>(count) == level.robots.size());
-    const double* inputs[] = {in.x,
-                              in.y,
-                              in.v,
-                              in.theta,
-                              in.received_x,
-                              in.received_y,
-                              in.received_v,
-                              in.received_theta,
-                              in.received_v_cmd,
-                              in.received_theta_cmd,
-                              in.received_v_dot,
-                              in.received_heading_rate,
-                              in.target_x,
-                              in.target_y,
-                              in.target_vx,
-                              in.target_vy,
-                              in.target_ax,
-                              in.target_ay,
-                              in.slot_distance,
-                              in.slot_angle,
-                              in.slot_distance_rate,
-                              in.slot_angle_rate};
-    static_assert(sizeof(inputs) / sizeof(inputs[0]) == kInputFieldCount);
-    for (size_t f = 0; f < kInputFieldCount; ++f) {
-      double* data = level.data[f];
-      for (int r = 0; r < count; ++r) data[r] = inputs[f][robots[r]];
-    }
-    // Which robots, for a message: only built when there is one.
-    const auto which = [&] { return Robots(level, in.level); };
-    py::object result;
-    try {
-      result = law_->attr("compute")(in.t, level.level);
-    } catch (py::error_already_set& error) {
-      // Ctrl-C is the user stopping the run, not the law failing: this step's commands hold
-      // each robot's speed and heading, and the run ends as interrupted before the next.
-      if (interrupt_ != nullptr && error.matches(PyExc_KeyboardInterrupt)) {
-        interrupt_->RaisedInLaw(std::move(error));
-        for (int r = 0; r < count; ++r) {
-          out.v_cmd[robots[r]] = in.v[robots[r]];
-          out.theta_cmd[robots[r]] = in.theta[robots[r]];
-          out.turn_rate_cmd[robots[r]] = 0.0;
-        }
-        return;
-      }
-      throw std::runtime_error(which() + ": compute raised:\n" + Traceback(error));
-    }
-    if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result) ||
-        py::isinstance<py::array>(result) || py::len(result) != 2) {
-      throw std::runtime_error(which() + ": compute returned " +
-                               py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
-                               "; expected a pair (v_cmd, " + (turn_rate_ ? "omega_cmd" : "theta_cmd") +
-                               ") of arrays");
-    }
-    const char* names[2] = {"v_cmd", turn_rate_ ? "omega_cmd" : "theta_cmd"};
-    double* targets[2] = {out.v_cmd, turn_rate_ ? out.turn_rate_cmd : out.theta_cmd};
-    for (int c = 0; c < 2; ++c) {
-      py::array_t<double, py::array::forcecast> array;
-      try {
-        // Real numbers only: a cast would drop a complex command's imaginary part with no more
-        // than NumPy's ComplexWarning.
-        const py::array raw = py::array::ensure(result[py::int_(c)]);
-        if (raw && raw.dtype().kind() == 'c') {
-          throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                   " of complex numbers; expected real numbers");
-        }
-        if (raw && raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' &&
-            raw.dtype().kind() != 'u') {
-          PyErr_Clear();
-          throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                   " that is not numbers");
-        }
-        array = py::array_t<double, py::array::forcecast>::ensure(result[py::int_(c)]);
-      } catch (py::error_already_set&) {
-      }
-      if (!array) {
-        PyErr_Clear();
-        throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                 " that is not numbers");
-      }
-      const bool scalar_for_one = array.ndim() == 0 && count == 1;
-      if (!scalar_for_one && (array.ndim() != 1 || array.shape(0) != count)) {
-        std::string shape = "(";
-        for (py::ssize_t d = 0; d < array.ndim(); ++d) {
-          shape += (d ? ", " : "") + std::to_string(array.shape(d));
-        }
-        shape += array.ndim() == 1 ? ",)" : ")";
-        throw std::runtime_error(which() + ": compute returned " + names[c] + " of shape " + shape +
-                                 "; expected (" + std::to_string(count) + ",), one per robot");
-      }
-      const auto view = array.unchecked();
-      for (int r = 0; r < count; ++r) {
-        targets[c][robots[r]] = scalar_for_one ? *array.data() : view(r);
-      }
-    }
-  }
-
- private:
-  static constexpr const char* kInputFields[] = {"x",
-                                                 "y",
-                                                 "v",
-                                                 "theta",
-                                                 "received_x",
-                                                 "received_y",
-                                                 "received_v",
-                                                 "received_theta",
-                                                 "received_v_cmd",
-                                                 "received_theta_cmd",
-                                                 "received_v_dot",
-                                                 "received_heading_rate",
-                                                 "target_x",
-                                                 "target_y",
-                                                 "target_vx",
-                                                 "target_vy",
-                                                 "target_ax",
-                                                 "target_ay",
-                                                 "slot_distance",
-                                                 "slot_angle",
-                                                 "slot_distance_rate",
-                                                 "slot_angle_rate"};
-  static constexpr size_t kInputFieldCount = sizeof(kInputFields) / sizeof(kInputFields[0]);
-
-  struct Level {
-    std::vector<int> robots;
-    py::object level;
-    std::vector<py::array_t<double>> arrays;  // kInputFields, in order (filled in Compute)
-    std::vector<double*> data;                // their buffers
-  };
-
-  // "robots f1, f2 (level 1)" for messages.
-  static std::string Robots(const Level& level, int index) {
-    py::list names = level.level.attr("names");
-    std::string text = py::len(names) == 1 ? "robot " : "robots ";
-    constexpr size_t kListed = 8;
-    for (size_t i = 0; i < std::min(py::len(names), kListed); ++i) {
-      text += (i ? ", " : "") + names[i].cast<std::string>();
-    }
-    if (py::len(names) > kListed) text += ", ...";
-    return text + " (level " + std::to_string(index) + ")";
-  }
-
-  SharedObject law_;
-  std::string name_;
-  std::shared_ptr<const LawSchema> schema_;  // its entry in the scene's catalog
-  bool turn_rate_ = false;  // output = "turn_rate": compute returns (v_cmd, omega_cmd)
-  Interrupt* interrupt_;  // the run's, when its caller watches for Ctrl-C; else null
-  std::vector<LawRobot> described_;
-  std::map<int, Level> levels_;
-};
-
-// The laws a Python call may use (formation/__init__.py's _laws): its request's catalog.
-struct Laws {
-  std::shared_ptr<const LawCatalog> laws;
-};
-
-// A Python law's entry as formation/__init__.py's _law_entries gives it: name, description,
-// keys (name, default, low, high; bounds inclusive) and whether it returns a turn rate.
-using DeclaredLaw =
-    std::tuple<std::string, std::string, std::vector<std::tuple<std::string, double, double, double>>,
-               bool>;
-
-LawSchema PythonLawEntry(const DeclaredLaw& declared) {
-  const auto& [name, description, keys, turn_rate] = declared;
-  LawSchema schema;
-  schema.name = name;
-  schema.description = description;
-  schema.origin = "Python";
-  schema.output = turn_rate ? LawOutput::kTurnRate : LawOutput::kHeading;
-  for (const auto& [key, value, low, high] : keys) {
-    LawKey law_key;
-    law_key.name = key, law_key.default_value = value;
-    law_key.min = low, law_key.max = high, law_key.min_inclusive = true;
-    schema.keys.push_back(law_key);
-  }
-  return schema;
-}
-
-// Laws given to a run from Python: {"name": object with compute(t, level)}.
-std::map<std::string, LawFactory> PythonLaws(const py::dict& laws, Interrupt* interrupt) {
-  std::map<std::string, LawFactory> factories;
-  for (const auto& [key, value] : laws) {
-    const std::string name = key.cast<std::string>();
-    const SharedObject law = Share(py::reinterpret_borrow<py::object>(value));
-    factories[name] = [law, name, interrupt](
-                          const Scene& scene,
-                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      return std::make_unique<PythonLaw>(law, name, scene, robots, interrupt);
-    };
-  }
-  return factories;
-}
-
-// Laws given to the runs of a sweep from Python: each run gets its own copy.deepcopy of the
-// law, since cases run at once must not share memory.
-std::map<std::string, LawFactory> CopiedPythonLaws(const py::dict& laws) {
-  std::map<std::string, LawFactory> factories;
-  const py::object deepcopy = py::module_::import("copy").attr("deepcopy");
-  for (const auto& [key, value] : laws) {
-    const std::string name = key.cast<std::string>();
-    const SharedObject prototype = Share(py::reinterpret_borrow<py::object>(value));
-    const SharedObject copier = Share(deepcopy);
-    factories[name] = [prototype, copier, name](
-                          const Scene& scene,
-                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
-      SharedObject copy;
-      {
-        py::gil_scoped_acquire gil;
-        copy = Share((*copier)(*prototype));
-      }
-      return std::make_unique<PythonLaw>(copy, name, scene, robots, nullptr);
-    };
-  }
-  return factories;
 }
 
 // The request of a run from Python: logged columns into *columns (when `logs`), Python laws.
@@ -672,18 +284,8 @@ class Simulation {
   long steps_taken_ = 0;
 };
 
-}  // namespace
-}  // namespace formation
-
-PYBIND11_MODULE(_core, m) {
-  using namespace formation;
-  m.doc() = "The formation testbed's C++ core (use the formation package, not this module).";
-  // Bad input: the command line's message, as a ValueError subclass.
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
-  m.attr("max_threads") = kMaxThreads;
-  m.attr("max_jobs") = kMaxSweepJobs;
-  m.attr("max_followers") = kMaxFollowers;
-
+// Scenes, the laws a call may use, the command line and the registry's names.
+void BindScenesAndLaws(py::module_& m) {
   py::class_<Laws>(m, "Laws").def_property_readonly("names", [](const Laws& laws) {
     std::vector<std::string> names;
     for (const auto& law : laws.laws->laws()) names.push_back(law->name);
@@ -754,7 +356,10 @@ PYBIND11_MODULE(_core, m) {
     for (const Backend& backend : Backends()) names.push_back(backend.name);
     return names;
   });
+}
 
+// Runs, comparisons and stepped simulations.
+void BindRuns(py::module_& m) {
   py::class_<Simulation>(m, "Simulation")
       .def(py::init<const Scene&, const std::string&, const std::string&, bool, bool, int,
                     const py::dict&>(),
@@ -840,7 +445,10 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
       py::arg("laws"));
+}
 
+// identify, and frames of a logged run.
+void BindIdentifyAndFrames(py::module_& m) {
   m.def(
       "identify",
       [](const std::string& model, const std::string& backend, double lambda_v,
@@ -890,7 +498,10 @@ PYBIND11_MODULE(_core, m) {
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),
         py::arg("gl"));
+}
 
+// Sweeps, on their own thread while this one watches for Ctrl-C.
+void BindSweep(py::module_& m) {
   m.def(
       "sweep",
       [](const std::string& path, const std::string& out, int jobs, bool force,
@@ -936,4 +547,22 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"),
       py::arg("laws"), py::arg("catalog"));
+}
+
+}  // namespace
+}  // namespace formation
+
+PYBIND11_MODULE(_core, m) {
+  using namespace formation;
+  m.doc() = "The formation testbed's C++ core (use the formation package, not this module).";
+  // Bad input: the command line's message, as a ValueError subclass.
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  m.attr("max_threads") = kMaxThreads;
+  m.attr("max_jobs") = kMaxSweepJobs;
+  m.attr("max_followers") = kMaxFollowers;
+
+  BindScenesAndLaws(m);
+  BindRuns(m);
+  BindIdentifyAndFrames(m);
+  BindSweep(m);
 }
