@@ -7,7 +7,7 @@ namespace formation {
 
 inline BackendKeys BulletKeys() {
   // 10: the fewest of the measured rate table (`physics_envelope --rate-table`,
-  // tools/BENCHMARKS.md) that keep the step responses and the wheel-target replay within their
+  // docs/benchmarks-history.md) that keep the step responses and the wheel-target replay within their
   // tests' tolerances at every automatic rate (5 drifts 0.44 %/m at 100 Hz); 1.6x the speed of
   // 20 on the paper scene.
   return {"bullet",

@@ -26,7 +26,7 @@ constexpr double kChassisFriction = 0.5;
 // default, 1, closes it all, and with a converged solve (20 iterations or more) that drives the
 // robot into a period-2 oscillation: the chassis pitches back and forth every physics step
 // under the wheels' reaction torque, and the body drifts off what its wheels were told (the
-// wheel-target replay's S-curve, tools/BENCHMARKS.md: 1.9 %/m at 1000 Hz, 17 %/m at 100 Hz;
+// wheel-target replay's S-curve, docs/benchmarks-history.md: 1.9 %/m at 1000 Hz, 17 %/m at 100 Hz;
 // still 1.5 %/m at 0.9). At 0.8 and below every rate from 100 Hz and every iteration count
 // keep within 0.4 %/m, converging as the iterations grow; 0.7 leaves a margin.
 constexpr double kMotorVelocityGain = 0.7;

@@ -78,7 +78,7 @@ const char* DirectionName(Direction direction) {
 
 long PhysicsStepsPerControl(const TimeConfig& time, const PhysicsConfig& physics) {
   // The automatic rate: the fewest steps per control period with a step of at most 10 ms, the
-  // lowest rate of the measured table (`physics_envelope --rate-table`, tools/BENCHMARKS.md) at
+  // lowest rate of the measured table (`physics_envelope --rate-table`, docs/benchmarks-history.md) at
   // which step responses, kinematics and the wheel-target replay keep their tolerances.
   constexpr double kMinimumAutomaticRate = 100.0;  // [Hz]
   if (physics.rate > 0.0) return std::max(1L, std::lround(time.dt * physics.rate));
