@@ -144,12 +144,10 @@ add_library(formation_bullet physics/bullet_plant.cc physics/bullet_backend.cc)
 target_link_libraries(formation_bullet PUBLIC formation_rigid PRIVATE PkgConfig::BULLET)
 formation_set_warnings(formation_bullet)
 
-# The Open Dynamics Engine (double precision in Debian): the second physics backend, and the
-# replay of Bullet's wheel targets on the same ODE robot (a check of the Bullet backend). ODE's
+# The Open Dynamics Engine (double precision in Debian): the second physics backend. ODE's
 # headers are included by its own sources only (physics/ode_robot.h is private to it).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-add_library(formation_ode physics/ode_robot.cc physics/ode_plant.cc physics/ode_replay.cc
-                          physics/ode_backend.cc)
+add_library(formation_ode physics/ode_robot.cc physics/ode_plant.cc physics/ode_backend.cc)
 target_link_libraries(formation_ode PUBLIC formation_rigid PRIVATE PkgConfig::ODE)
 formation_set_warnings(formation_ode)
 

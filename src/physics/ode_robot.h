@@ -8,8 +8,8 @@
 // normal force, dContactApprox1) with the product of the two surfaces' frictions, as Bullet
 // combines them.
 //
-// Used by the ODE backend (physics/ode_plant.h) and by the replay of Bullet's wheel targets
-// (physics/ode_replay.h), so that both are the same robot.
+// Used by the ODE backend (physics/ode_plant.h), whose worlds also replay another engine's
+// wheel targets (RigidBodyPlant::ReplayWheelTargets) on the same robot.
 
 #include <ode/ode.h>
 

@@ -2,8 +2,7 @@
 // What one robot was told and where it went: the wheel speed targets a physics robot's tracker
 // gave at each physics step, with its start and end. What replays the targets
 // (physics/wheel_replay.h on exact kinematics, RigidBodyPlant::ReplayWheelTargets on any
-// engine's body, physics/ode_replay.h on the ODE robot alone) reads it; no engine's types are
-// in it.
+// engine's body) reads it; no engine's types are in it.
 
 #include <array>
 #include <vector>

@@ -82,6 +82,21 @@ ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta) 
   return gap;
 }
 
+ReplayGap BodyAgainstReplay(RigidBodyPlant& replayer, const RecordedDrive& drive,
+                            const RobotModel& model) {
+  double x = 0.0, y = 0.0, theta = 0.0;
+  std::string fault;
+  replayer.ReplayWheelTargets(drive, &x, &y, &theta, &fault);
+  // The distance and the turn of the kinematic replay; the ends are the two bodies'.
+  WheelReplay reference = ReplayOnKinematics(drive, model);
+  reference.x = x;
+  reference.y = y;
+  reference.theta = theta;
+  ReplayGap gap = GapTo(reference, drive.x, drive.y, drive.theta);
+  gap.fault = fault;
+  return gap;
+}
+
 ReplayGap DriveAndReplay(RigidBodyPlant& plant, const RobotModel& model, double v_cmd,
                          const std::function<double(double)>& heading, double dt, long steps) {
   std::string fault;

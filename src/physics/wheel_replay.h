@@ -3,8 +3,8 @@
 // was given, replayed on exact differential-drive kinematics (wheels exactly at their targets
 // over each physics step, rolling without slip). Where the body ends against the replay, per
 // metre driven, is what slip, servo error and solver artefacts added; a body that does what its
-// wheels were told keeps within a fraction of a percent. physics/ode_replay.h replays the same
-// record in a second rigid-body engine.
+// wheels were told keeps within a fraction of a percent. BodyAgainstReplay replays the same
+// record on another engine's body (RigidBodyPlant::ReplayWheelTargets).
 
 #include <array>
 #include <functional>
@@ -63,6 +63,13 @@ WheelReplay ReplayOnKinematics(const RecordedDrive& drive, const RobotModel& mod
 /// How far the pose (x, y, theta) is from where `reference` ended, per metre it travelled and
 /// per radian it turned through.
 ReplayGap GapTo(const WheelReplay& reference, double x, double y, double theta);
+
+/// Where `replayer`'s robot 0 ends given `drive`'s wheel targets (another engine's, through
+/// RigidBodyPlant::ReplayWheelTargets) against where the recorded body ended, per metre driven
+/// and radian turned by the kinematic replay of `model`. `replayer` must be just built from a
+/// scene whose robot 0 starts where the drive did; `fault` is the replay's.
+ReplayGap BodyAgainstReplay(RigidBodyPlant& replayer, const RecordedDrive& drive,
+                            const RobotModel& model);
 
 /// DriveAndRecord, then the body's end against ReplayOnKinematics. Robot 0 uses `model`.
 ReplayGap DriveAndReplay(RigidBodyPlant& plant, const RobotModel& model, double v_cmd,

@@ -18,7 +18,6 @@
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
 #include "physics/ode_plant.h"
-#include "physics/ode_replay.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
@@ -124,7 +123,8 @@ BENCHMARK(BM_BulletLatticeRate)
 // What a robot's physics step costs in each engine: two robots, one driven on the replay's
 // S-curve for 12 s at 1000 Hz and one parked, with the tracker and no formation layer, in
 // Bullet and in ODE (engine 0, 1), and in ODE replaying Bullet's record of both robots' wheel
-// targets without a tracker (engine 2, physics/ode_replay.h).
+// targets without a tracker (engine 2, RigidBodyPlant::ReplayWheelTargets: the parked robot's
+// wheels are held still).
 void BM_EngineRobotStep(benchmark::State& state) {
   const int engine = static_cast<int>(state.range(0));
   const bool replay = engine == 2;
@@ -134,24 +134,20 @@ void BM_EngineRobotStep(benchmark::State& state) {
       "leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: \"t\", y: \"0\"}}\n"
       "followers:\n  - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10, v: 0, theta: 0}}\n",
       "two.yaml");
-  const RobotModel model = LoadRobotModel(scene.robots[0].model);
   const long steps = std::lround(kDuration / kDt);
   std::string fault;
   BulletPlant recorder(scene);
   const RecordedDrive driven =
       DriveAndRecord(recorder, 1.0, ReplayDrives()[2].heading, kDt, steps, &fault);
-  RecordedDrive parked;
-  parked.x0 = -10;
-  parked.y0 = 10;
-  parked.h = kDt;
-  parked.targets.assign(static_cast<size_t>(steps), {0.0, 0.0});
   double wall = 0.0;
   long runs = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     if (replay) {
-      benchmark::DoNotOptimize(ReplayInOde(driven, model, scene.physics.ground_friction));
-      benchmark::DoNotOptimize(ReplayInOde(parked, model, scene.physics.ground_friction));
+      OdePlant replayer(scene);
+      double x = 0.0, y = 0.0, theta = 0.0;
+      replayer.ReplayWheelTargets(driven, &x, &y, &theta, &fault);
+      benchmark::DoNotOptimize(x + y + theta);
     } else {
       const std::unique_ptr<RigidBodyPlant> plant = MakePlant(engine, scene);
       benchmark::DoNotOptimize(

@@ -26,7 +26,6 @@
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
 #include "physics/ode_plant.h"
-#include "physics/ode_replay.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
 #include "sim/simulator.h"
@@ -201,7 +200,7 @@ void SolverTable(const std::string& model) {
 
 // One robot driven at 1 m/s for 12 s on `drive`, one physics step per control step of dt,
 // against the replays of its wheel targets on exact kinematics (physics/wheel_replay.h) and in
-// ODE (physics/ode_replay.h).
+// ODE (RigidBodyPlant::ReplayWheelTargets on the same robot in ODE).
 struct Replays {
   ReplayGap kinematic, ode;
 };
@@ -217,7 +216,8 @@ Replays Replay(const std::string& model_file, int iterations, double dt, const R
   Replays replays;
   replays.kinematic = GapTo(ReplayOnKinematics(record, model), record.x, record.y, record.theta);
   replays.kinematic.fault = fault;
-  replays.ode = BodyAgainstOde(record, model, scene.physics.ground_friction);
+  OdePlant replayer(scene);
+  replays.ode = BodyAgainstReplay(replayer, record, model);
   if (!fault.empty()) replays.ode.fault = fault;
   return replays;
 }

@@ -1,5 +1,3 @@
-#include "physics/ode_replay.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,12 +16,13 @@ namespace {
 
 RobotModel Diffbot() { return LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml"); }
 
-// Robot a, alone in its corner: the driven one. Control period dt, one physics step each.
-Scene OneDrivenRobot(double dt) {
+// Robot a, alone in its corner: the driven one, starting at `v0` along x. Control period dt, one
+// physics step each.
+Scene OneDrivenRobot(double dt, double v0 = 1.0) {
   return ParseScene("name: two\ntime: {duration: 20.0, dt: " + FormatNumber(dt) +
                         ", log_every: 0.01}\n"
-                        "leader: {name: a, start: {x: 0, y: 0, v: 1, theta: 0}, path: {x: \"t\","
-                        " y: \"0\"}}\nfollowers:\n"
+                        "leader: {name: a, start: {x: 0, y: 0, v: " + FormatNumber(v0) +
+                        ", theta: 0}, path: {x: \"t\", y: \"0\"}}\nfollowers:\n"
                         "  - {name: b, distance: 1, angle: 0, start: {x: -10, y: 10, v: 0,"
                         " theta: 0}}\n",
                     "two.yaml");
@@ -38,6 +37,20 @@ RecordedDrive Held(double left, double right, double v0, double seconds, double 
   return drive;
 }
 
+// Where the ODE robot ends given `drive`'s targets, no tracker (RigidBodyPlant's replay).
+struct OdeEnd {
+  double x = 0.0, y = 0.0, theta = 0.0;
+  double max_tilt = 0.0;  // [deg]
+  std::string fault;
+};
+OdeEnd ReplayInOde(const RecordedDrive& drive) {
+  OdePlant plant(OneDrivenRobot(drive.h, drive.v0));
+  OdeEnd end;
+  plant.ReplayWheelTargets(drive, &end.x, &end.y, &end.theta, &end.fault);
+  end.max_tilt = plant.RobotFacts()[0].max_tilt_deg;
+  return end;
+}
+
 TEST(OdeReplay, HeldWheelTargetsDriveTheOdeRobotAlongTheirArc) {
   const RobotModel model = Diffbot();
   for (const double h : {0.001, 0.01}) {
@@ -45,7 +58,7 @@ TEST(OdeReplay, HeldWheelTargetsDriveTheOdeRobotAlongTheirArc) {
     for (const double turn : {0.0, 0.5}) {
       const double v = 1.0, r = model.wheel_radius, half = 0.5 * model.track;
       const RecordedDrive drive = Held((v - turn * half) / r, (v + turn * half) / r, v, 12.0, h);
-      const OdeReplayEnd end = ReplayInOde(drive, model, 1.0);
+      const OdeEnd end = ReplayInOde(drive);
       ASSERT_EQ(end.fault, "");
       const ReplayGap gap = GapTo(ReplayOnKinematics(drive, model), end.x, end.y, end.theta);
       std::cerr << "h " << h << " turn " << turn << ": ODE against kinematics "
@@ -68,9 +81,9 @@ TEST(OdeReplay, WheelTargetsBeyondTractionLeaveTheOdeRobotBehind) {
   const RobotModel model = Diffbot();
   const double h = 0.001, wheel = 3.0 / model.wheel_radius;
   RecordedDrive drive = Held(wheel, wheel, 0.0, 1.5, h);
-  const OdeReplayEnd at_1_5 = ReplayInOde(drive, model, 1.0);
+  const OdeEnd at_1_5 = ReplayInOde(drive);
   drive.targets.resize(static_cast<size_t>(std::lround(2.0 / h)), drive.targets[0]);
-  const OdeReplayEnd at_2 = ReplayInOde(drive, model, 1.0);
+  const OdeEnd at_2 = ReplayInOde(drive);
   ASSERT_EQ(at_2.fault, "");
   const double lost = 3.0 * 2.0 - at_2.x;  // behind the kinematic replay [m]
   std::cerr << "lost " << lost << " m, last half second " << at_2.x - at_1_5.x << " m\n";
@@ -82,29 +95,6 @@ TEST(OdeReplay, WheelTargetsBeyondTractionLeaveTheOdeRobotBehind) {
   EXPECT_NEAR(at_2.theta, 0.0, 0.01);
 }
 
-TEST(OdeReplay, ASecondEngineReplayingTheWheelTargetsPutsTheRobotWhereBulletDid) {
-  const RobotModel model = Diffbot();
-  for (const double dt : {0.001, 0.01}) {
-    for (const ReplayDrive& drive : ReplayDrives()) {
-      const Scene scene = OneDrivenRobot(dt);
-      BulletPlant plant(scene);
-      std::string fault;
-      const RecordedDrive record =
-          DriveAndRecord(plant, 1.0, drive.heading, dt, std::lround(12.0 / dt), &fault);
-      ASSERT_EQ(fault, "") << drive.name;
-      const ReplayGap gap = BodyAgainstOde(record, model, scene.physics.ground_friction);
-      ASSERT_EQ(gap.fault, "") << drive.name;
-      std::cerr << drive.name << " dt " << dt << ": Bullet against ODE "
-                << gap.drift_per_metre * 100 << " %/m, turn " << gap.turn_error * 100 << " %\n";
-      EXPECT_GT(gap.travelled, 11.9) << drive.name;
-      EXPECT_LT(gap.drift_per_metre, kReplayDriftBound) << drive.name << " at dt " << dt;
-      if (std::string(drive.name) != "straight") {  // NaN fails: a curve must have turned
-        EXPECT_LT(gap.turn_error, kReplayTurnBound) << drive.name << " at dt " << dt;
-      }
-    }
-  }
-}
-
 // Both ways between the two backends: one engine's tracker drives the robot and its wheel
 // targets are recorded, the other engine's body is given the same targets without a tracker
 // (RigidBodyPlant::ReplayWheelTargets); the two bodies end within 0.3 %/m and 0.6 % of the
@@ -112,7 +102,7 @@ TEST(OdeReplay, ASecondEngineReplayingTheWheelTargetsPutsTheRobotWhereBulletDid)
 // short: ODE's targets of the straight drive at 100 Hz put Bullet's body 0.317 %/m from ODE's
 // (issue 26's bound is 0.3). It is Bullet's own lag at 100 Hz in a straight line (Bullet's
 // targets put ODE's body 0.164 %/m from Bullet's), the same 0.317 %/m whatever ODE's motor
-// gain (0.6, 0.7, 0.8); tools/BENCHMARKS.md. That case is held to 0.35 %/m.
+// gain (0.6, 0.7, 0.8); docs/benchmarks-history.md. That case is held to 0.35 %/m.
 TEST(EngineReplay, EachEngineGivenTheOthersWheelTargetsPutsTheRobotWhereTheOtherDid) {
   const RobotModel model = Diffbot();
   const auto make = [](const std::string& engine, const Scene& scene) {
@@ -128,15 +118,8 @@ TEST(EngineReplay, EachEngineGivenTheOthersWheelTargetsPutsTheRobotWhereTheOther
         const RecordedDrive record = DriveAndRecord(*make(recorder, scene), 1.0, drive.heading, dt,
                                                     std::lround(12.0 / dt), &fault);
         ASSERT_EQ(fault, "") << recorder << " " << drive.name;
-        double x = 0, y = 0, theta = 0;
-        make(replayer, scene)->ReplayWheelTargets(record, &x, &y, &theta, &fault);
-        ASSERT_EQ(fault, "") << replayer << " " << drive.name;
-        // The distance and the turn of the kinematic replay; the ends are the two bodies'.
-        WheelReplay reference = ReplayOnKinematics(record, model);
-        reference.x = x;
-        reference.y = y;
-        reference.theta = theta;
-        const ReplayGap gap = GapTo(reference, record.x, record.y, record.theta);
+        const ReplayGap gap = BodyAgainstReplay(*make(replayer, scene), record, model);
+        ASSERT_EQ(gap.fault, "") << replayer << " " << drive.name;
         std::cerr << recorder << "'s targets on " << replayer << ", " << drive.name << " dt " << dt
                   << ": " << gap.drift_per_metre * 100 << " %/m, turn " << gap.turn_error * 100
                   << " %\n";
