@@ -131,11 +131,17 @@ formation_set_warnings(formation_sim)
 
 # What every rigid-body engine shares: the robots' models, the low-level tracker, the partition
 # into worlds stepped on threads, faults, saturation, collisions, tracker.csv, the replay of
-# logged wheel targets on exact kinematics. No engine of its own.
+# logged wheel targets on an engine's body. No engine of its own.
 add_library(formation_rigid physics/tracker.cc physics/rigid_plant.cc physics/partition.cc
-                            physics/tracker_csv.cc physics/wheel_replay.cc)
+                            physics/tracker_csv.cc)
 target_link_libraries(formation_rigid PUBLIC formation_model formation_plant)
 formation_set_warnings(formation_rigid)
+
+# Checks of the engines, for tests and benchmarks only (the formation executable links none):
+# logged wheel targets replayed on exact kinematics and on another engine's body.
+add_library(formation_physics_checks physics/wheel_replay.cc)
+target_link_libraries(formation_physics_checks PUBLIC formation_rigid)
+formation_set_warnings(formation_physics_checks)
 
 # Bullet in double precision (Debian's BulletConfig.cmake is broken; pkg-config works): the
 # reference engine. Only its own sources see Bullet's headers.

@@ -37,9 +37,10 @@ formation_add_test(ideal_plant_test plant/ideal_plant_test.cc LINKS formation_ru
 formation_add_test(robot_model_test model/robot_model_test.cc LINKS formation_model)
 formation_add_test(urdf_model_test model/urdf_model_test.cc LINKS formation_run)
 formation_add_test(tracker_test physics/tracker_test.cc LINKS formation_rigid)
-formation_add_test(rigid_plant_test physics/rigid_plant_test.cc LINKS formation_run)
+formation_add_test(rigid_plant_test physics/rigid_plant_test.cc LINKS formation_run formation_physics_checks)
 formation_add_test(partition_test physics/partition_test.cc LINKS formation_rigid)
-formation_add_test(engine_replay_test physics/engine_replay_test.cc LINKS formation_ode formation_bullet)
+formation_add_test(engine_replay_test physics/engine_replay_test.cc LINKS formation_ode formation_bullet
+                   formation_physics_checks)
 formation_add_test(simulator_test sim/simulator_test.cc LINKS formation_run)
 formation_add_test(links_test sim/links_test.cc LINKS formation_sim)
 formation_add_test(sensors_test sim/sensors_test.cc LINKS formation_sim)

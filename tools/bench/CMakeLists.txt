@@ -7,7 +7,7 @@ formation_set_warnings(ideal_bench)
 set_target_properties(ideal_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(bullet_bench bullet_bench.cc)
-target_link_libraries(bullet_bench PRIVATE formation_app formation_ode benchmark::benchmark)
+target_link_libraries(bullet_bench PRIVATE formation_app formation_physics_checks benchmark::benchmark)
 target_compile_definitions(bullet_bench PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(bullet_bench)
 set_target_properties(bullet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -15,7 +15,7 @@ set_target_properties(bullet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 # Accuracy tables, not timings: step responses against the lag model, solver iterations, the
 # wheel-target replays on kinematics and in ODE.
 add_executable(physics_envelope physics_envelope.cc)
-target_link_libraries(physics_envelope PRIVATE formation_app formation_ode)
+target_link_libraries(physics_envelope PRIVATE formation_app formation_physics_checks)
 target_compile_definitions(physics_envelope PRIVATE FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 formation_set_warnings(physics_envelope)
 set_target_properties(physics_envelope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
