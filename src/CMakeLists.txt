@@ -115,10 +115,11 @@ add_library(formation_core core/reference_path.cc core/disturbance.cc core/obsta
 target_link_libraries(formation_core PUBLIC formation_scene)
 formation_set_warnings(formation_core)
 
-add_library(formation_control formation/targets.cc formation/laws.cc
-                              formation/formation_controller.cc)
-target_link_libraries(formation_control PUBLIC formation_core PRIVATE formation_laws ${CMAKE_DL_LIBS})
-formation_set_warnings(formation_control)
+# The formation layer (formation/): like every library, named formation_<folder>.
+add_library(formation_formation formation/targets.cc formation/laws.cc
+                                formation/formation_controller.cc)
+target_link_libraries(formation_formation PUBLIC formation_core PRIVATE formation_laws ${CMAKE_DL_LIBS})
+formation_set_warnings(formation_formation)
 
 add_library(formation_plant plant/ideal_plant.cc)
 target_link_libraries(formation_plant PUBLIC formation_core)
@@ -126,7 +127,7 @@ formation_set_warnings(formation_plant)
 
 add_library(formation_sim sim/simulator.cc sim/links.cc sim/sensors.cc sim/run_summary.cc sim/trajectory_csv.cc
                           sim/comparison.cc sim/trajectory_reader.cc)
-target_link_libraries(formation_sim PUBLIC formation_control formation_plant)
+target_link_libraries(formation_sim PUBLIC formation_formation formation_plant)
 formation_set_warnings(formation_sim)
 
 # What every rigid-body engine shares: the robots' models, the low-level tracker, the partition
