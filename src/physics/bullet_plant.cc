@@ -40,7 +40,7 @@ constexpr double kTorqueSaturation = 0.999;
 constexpr int kWheelGroup = 64;  // a bit Bullet's predefined filters leave free
 constexpr int kBodyMask = btBroadphaseProxy::AllFilter ^ kWheelGroup;
 
-// Manifolds and collision algorithms pooled per robot a world holds (MakeCell).
+// Manifolds and collision algorithms pooled per robot a world holds (MakeWorld).
 constexpr int kPoolPerRobot = 8;
 
 // Link indices of a robot's multibody.
@@ -66,26 +66,26 @@ struct BulletRobot {
 };
 
 // One Bullet world with its floor and obstacles, holding the robots of some contact groups.
-struct Cell {
+struct BulletWorld {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<IndexedIslandWorld> world;
+  std::unique_ptr<IndexedIslandWorld> dynamics;
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<btRigidBody>> obstacles;  // static, user index −2 − k
 
-  ~Cell() {
+  ~BulletWorld() {
     // The world first, without removing its objects one by one: each removal searches
     // Bullet's arrays, which made tearing down n robots O(n²) (5.8 s at 10 000 robots). The
     // world's destructor releases each broadphase proxy, searching the overlapping pairs for
     // it: those are dropped first, in one pass. The objects are freed after the world.
-    if (!world) return;
+    if (!dynamics) return;
     struct DropEveryPair : btOverlapCallback {
       bool processOverlap(btBroadphasePair&) override { return true; }
     } drop;
     broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&drop, dispatcher.get());
-    world.reset();
+    dynamics.reset();
   }
 };
 
@@ -96,7 +96,7 @@ struct BulletPlant::Impl {
 
   // The worlds and what lives in them; rebuilt by BuildWorlds(). Shapes are shared by the
   // worlds (collision only reads them); bodies move between worlds when the partition changes.
-  std::vector<std::unique_ptr<Cell>> cells;
+  std::vector<std::unique_ptr<BulletWorld>> worlds;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   btCollisionShape* floor_shape = nullptr;
   std::vector<btCollisionShape*> obstacle_shapes;
@@ -109,7 +109,7 @@ struct BulletPlant::Impl {
   explicit Impl(const Scene& s) : scene(s) {}
 
   void Clear() {
-    cells.clear();  // the worlds before the objects in them
+    worlds.clear();  // the worlds before the objects in them
     motors.clear();
     caster_contacts.clear();
     colliders.clear();
@@ -265,41 +265,41 @@ struct BulletPlant::Impl {
     }
   }
 
-  // An empty world with the floor and every obstacle, one of `cell_count`.
-  std::unique_ptr<Cell> MakeCell(int cell_count) {
-    auto cell = std::make_unique<Cell>();
+  // An empty world with the floor and every obstacle, one of `world_count`.
+  std::unique_ptr<BulletWorld> MakeWorld(int world_count) {
+    auto world = std::make_unique<BulletWorld>();
     // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms, and building
     // their free lists touches every page: 6 MB per world, which cost 14-94 ms for the 12
     // worlds of 100 robots, more than a tenth of a 2 s run. A world needs a few per robot it
     // holds (wheels and chassis against the floor, obstacles, neighbours); when a pool runs
     // out Bullet allocates from the heap, so the size only moves cost, never results.
     btDefaultCollisionConstructionInfo pools;
-    const int per_world = static_cast<int>(scene.robots.size()) / cell_count + 1;
+    const int per_world = static_cast<int>(scene.robots.size()) / world_count + 1;
     pools.m_defaultMaxPersistentManifoldPoolSize =
         std::min(4096, kPoolPerRobot * per_world + static_cast<int>(scene.obstacles.size()) + 16);
     pools.m_defaultMaxCollisionAlgorithmPoolSize = pools.m_defaultMaxPersistentManifoldPoolSize;
-    cell->collision_configuration = std::make_unique<btDefaultCollisionConfiguration>(pools);
-    cell->dispatcher = std::make_unique<btCollisionDispatcher>(cell->collision_configuration.get());
-    cell->broadphase = std::make_unique<btDbvtBroadphase>();
-    cell->solver = std::make_unique<btMultiBodyConstraintSolver>();
-    cell->world = std::make_unique<IndexedIslandWorld>(cell->dispatcher.get(),
-                                                       cell->broadphase.get(), cell->solver.get(),
-                                                       cell->collision_configuration.get());
-    cell->world->SetManifoldHook(KeepWheelContactPoint);
-    btMultiBodyDynamicsWorld& world = *cell->world;
-    world.setGravity(btVector3(0, 0, -kGravity));
-    world.getSolverInfo().m_numIterations =
+    world->collision_configuration = std::make_unique<btDefaultCollisionConfiguration>(pools);
+    world->dispatcher = std::make_unique<btCollisionDispatcher>(world->collision_configuration.get());
+    world->broadphase = std::make_unique<btDbvtBroadphase>();
+    world->solver = std::make_unique<btMultiBodyConstraintSolver>();
+    world->dynamics = std::make_unique<IndexedIslandWorld>(
+        world->dispatcher.get(), world->broadphase.get(), world->solver.get(),
+        world->collision_configuration.get());
+    world->dynamics->SetManifoldHook(KeepWheelContactPoint);
+    btMultiBodyDynamicsWorld& dynamics = *world->dynamics;
+    dynamics.setGravity(btVector3(0, 0, -kGravity));
+    dynamics.getSolverInfo().m_numIterations =
         static_cast<int>(scene.physics.param("bullet", "solver_iterations"));
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, floor_shape);
-    cell->ground = std::make_unique<btRigidBody>(info);
-    cell->ground->setFriction(scene.physics.ground_friction);
-    cell->ground->setUserIndex(-1);
-    world.addRigidBody(cell->ground.get());
+    world->ground = std::make_unique<btRigidBody>(info);
+    world->ground->setFriction(scene.physics.ground_friction);
+    world->ground->setUserIndex(-1);
+    dynamics.addRigidBody(world->ground.get());
     for (size_t k = 0; k < scene.obstacles.size(); ++k) {
-      cell->obstacles.push_back(MakeObstacle(static_cast<int>(k)));
-      world.addRigidBody(cell->obstacles.back().get());
+      world->obstacles.push_back(MakeObstacle(static_cast<int>(k)));
+      dynamics.addRigidBody(world->obstacles.back().get());
     }
-    return cell;
+    return world;
   }
 
   // A static collider resting on the floor, with the ground's friction.
@@ -315,12 +315,12 @@ struct BulletPlant::Impl {
     return body;
   }
 
-  // The pairs in contact in a cell after its step: robot with robot, robot with obstacle.
-  static void FindTouching(const Cell& cell, std::vector<std::pair<int, int>>* touching) {
+  // The pairs in contact in a world after its step: robot with robot, robot with obstacle.
+  static void FindTouching(const BulletWorld& world, std::vector<std::pair<int, int>>* touching) {
     touching->clear();
-    const int manifolds = cell.dispatcher->getNumManifolds();
+    const int manifolds = world.dispatcher->getNumManifolds();
     for (int m = 0; m < manifolds; ++m) {
-      const btPersistentManifold* manifold = cell.dispatcher->getManifoldByIndexInternal(m);
+      const btPersistentManifold* manifold = world.dispatcher->getManifoldByIndexInternal(m);
       const int a = manifold->getBody0()->getUserIndex();
       const int b = manifold->getBody1()->getUserIndex();
       // Robots are 0, 1, ...; the ground −1; obstacle k is −2 − k.
@@ -335,8 +335,8 @@ struct BulletPlant::Impl {
   }
 };
 
-BulletPlant::BulletPlant(const Scene& scene, int cells)
-    : RigidBodyPlant(scene, "bullet", cells), impl_(std::make_unique<Impl>(this->scene())) {
+BulletPlant::BulletPlant(const Scene& scene, int worlds)
+    : RigidBodyPlant(scene, "bullet", worlds), impl_(std::make_unique<Impl>(this->scene())) {
   Build();
 }
 
@@ -363,29 +363,29 @@ void BulletPlant::BuildWorlds() {
     impl.BuildRobot(static_cast<int>(i), scene.robots[i], model_of(static_cast<int>(i)),
                     physics_step());
   }
-  for (int c = 0; c < world_count(); ++c) impl.cells.push_back(impl.MakeCell(world_count()));
+  for (int c = 0; c < world_count(); ++c) impl.worlds.push_back(impl.MakeWorld(world_count()));
 }
 
 void BulletPlant::AddToWorld(int index, int c) {
   const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
-  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
-  cell.world->addMultiBody(robot.body);
+  BulletWorld& world = *impl_->worlds[static_cast<size_t>(c)];
+  world.dynamics->addMultiBody(robot.body);
   for (const RobotCollider& collider : robot.colliders) {
-    cell.world->addCollisionObject(collider.object, collider.group, collider.mask);
+    world.dynamics->addCollisionObject(collider.object, collider.group, collider.mask);
   }
-  for (btMultiBodyJointMotor* motor : robot.motors) cell.world->addMultiBodyConstraint(motor);
-  for (CasterContact* caster : robot.casters) cell.world->addMultiBodyConstraint(caster);
+  for (btMultiBodyJointMotor* motor : robot.motors) world.dynamics->addMultiBodyConstraint(motor);
+  for (CasterContact* caster : robot.casters) world.dynamics->addMultiBodyConstraint(caster);
 }
 
 void BulletPlant::RemoveFromWorld(int index, int c) {
   const BulletRobot& robot = impl_->robots[static_cast<size_t>(index)];
-  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
-  for (btMultiBodyJointMotor* motor : robot.motors) cell.world->removeMultiBodyConstraint(motor);
-  for (CasterContact* caster : robot.casters) cell.world->removeMultiBodyConstraint(caster);
+  BulletWorld& world = *impl_->worlds[static_cast<size_t>(c)];
+  for (btMultiBodyJointMotor* motor : robot.motors) world.dynamics->removeMultiBodyConstraint(motor);
+  for (CasterContact* caster : robot.casters) world.dynamics->removeMultiBodyConstraint(caster);
   for (const RobotCollider& collider : robot.colliders) {
-    cell.world->removeCollisionObject(collider.object);
+    world.dynamics->removeCollisionObject(collider.object);
   }
-  cell.world->removeMultiBody(robot.body);
+  world.dynamics->removeMultiBody(robot.body);
 }
 
 void BulletPlant::DriveWheels(int index, const WheelTargets& targets, const ChassisPush* push) {
@@ -400,9 +400,9 @@ void BulletPlant::DriveWheels(int index, const WheelTargets& targets, const Chas
 }
 
 void BulletPlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* touching) {
-  Cell& cell = *impl_->cells[static_cast<size_t>(c)];
-  cell.world->stepSimulation(h, 0);
-  Impl::FindTouching(cell, touching);
+  BulletWorld& world = *impl_->worlds[static_cast<size_t>(c)];
+  world.dynamics->stepSimulation(h, 0);
+  Impl::FindTouching(world, touching);
 }
 
 BodyReading BulletPlant::ReadBody(int index, double h) const {

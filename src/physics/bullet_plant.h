@@ -18,10 +18,10 @@ namespace formation {
 
 class BulletPlant final : public RigidBodyPlant {
  public:
-  /// Loads the robots' models and builds the worlds: `cells` of them, or by default one per 8
+  /// Loads the robots' models and builds the worlds: `worlds` of them, or by default one per 8
   /// robots, at least 1 and at most 16. Throws InputError for a bad model file or mesh, or robots
   /// whose start footprints overlap.
-  explicit BulletPlant(const Scene& scene, int cells = 0);
+  explicit BulletPlant(const Scene& scene, int worlds = 0);
   ~BulletPlant() override;
   /// What the constructor checks (models, meshes, overlapping starts), without building the
   /// world: for `validate`, so that a 50 000-robot scene is checked in seconds. Throws

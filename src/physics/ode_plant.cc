@@ -72,7 +72,7 @@ struct OdePlant::Impl {
         solver(static_cast<OdeSolver>(s.physics.param("ode", "ode_solver"))),
         iterations(static_cast<int>(s.physics.param("ode", "ode_iterations"))) {}
 
-  // `world_of`: the world each robot is in (RigidBodyPlant::cells()).
+  // `world_of`: the world each robot is in (RigidBodyPlant::robot_worlds()).
   void Clear(const std::vector<int>& world_of) {
     for (size_t i = 0; i < robots.size(); ++i) {  // before their worlds
       const bool broken = world_of[i] >= 0 && worlds[static_cast<size_t>(world_of[i])]->threw;
@@ -134,17 +134,17 @@ struct OdePlant::Impl {
   }
 };
 
-OdePlant::OdePlant(const Scene& scene, int cells)
-    : RigidBodyPlant(scene, "ode", cells), impl_(std::make_unique<Impl>(this->scene())) {
+OdePlant::OdePlant(const Scene& scene, int worlds)
+    : RigidBodyPlant(scene, "ode", worlds), impl_(std::make_unique<Impl>(this->scene())) {
   PrepareOdeThread();
   Build();
 }
 
-OdePlant::~OdePlant() { impl_->Clear(cells()); }
+OdePlant::~OdePlant() { impl_->Clear(robot_worlds()); }
 
 void OdePlant::CheckScene(const Scene& scene) { LoadAndCheckModels(scene, "ode"); }
 
-void OdePlant::ClearWorlds() { impl_->Clear(cells()); }
+void OdePlant::ClearWorlds() { impl_->Clear(robot_worlds()); }
 
 void OdePlant::BuildWorlds() {
   Impl& impl = *impl_;
@@ -187,7 +187,7 @@ void OdePlant::DriveWheels(int index, const WheelTargets& targets, const Chassis
   // is then non-finite without asking ODE.
   if (!std::isfinite(targets.left + targets.right +
                      (push ? push->forward_force + push->yaw_torque : 0.0))) {
-    impl_->worlds[static_cast<size_t>(cells()[static_cast<size_t>(index)])]->error =
+    impl_->worlds[static_cast<size_t>(robot_worlds()[static_cast<size_t>(index)])]->error =
         "a non-finite force or wheel target";
     return;
   }
@@ -228,7 +228,7 @@ BodyReading OdePlant::ReadBody(int index, double h) const {
   // Before the robot is in a world: its start.
   if (!slot.bodies) return OdeRobot::ReadingOf(model_of(index), slot.state);
   const OdeRobot& robot = *slot.bodies;
-  if (!impl_->worlds[static_cast<size_t>(cells()[static_cast<size_t>(index)])]->error.empty()) {
+  if (!impl_->worlds[static_cast<size_t>(robot_worlds()[static_cast<size_t>(index)])]->error.empty()) {
     // ODE gave up on the step: the bodies' state is not to be trusted.
     BodyReading reading;
     reading.com_height = std::numeric_limits<double>::quiet_NaN();

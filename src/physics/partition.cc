@@ -82,9 +82,9 @@ std::vector<int> ContactGroups(const std::vector<double>& x, const std::vector<d
   return group;
 }
 
-std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
+std::vector<int> AssignWorlds(const std::vector<int>& group_of, int worlds,
                              const std::vector<int>& previous) {
-  FORMATION_DEMAND(cells >= 1 && previous.size() == group_of.size());
+  FORMATION_DEMAND(worlds >= 1 && previous.size() == group_of.size());
   const int n = static_cast<int>(group_of.size());
   // Members of each group, groups in the order of their smallest index.
   std::vector<std::vector<int>> members(static_cast<size_t>(n));
@@ -94,30 +94,30 @@ std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
     if (group_of[i] == i) groups.push_back(i);
     members[group_of[i]].push_back(i);
   }
-  std::vector<int> cell_of_group(static_cast<size_t>(n), -1);
-  std::vector<long> load(static_cast<size_t>(cells), 0);
-  std::vector<long> votes(static_cast<size_t>(cells), 0);
+  std::vector<int> world_of_group(static_cast<size_t>(n), -1);
+  std::vector<long> load(static_cast<size_t>(worlds), 0);
+  std::vector<long> votes(static_cast<size_t>(worlds), 0);
   for (const int g : groups) {
     std::fill(votes.begin(), votes.end(), 0);
     for (const int i : members[g]) {
-      if (previous[i] >= 0 && previous[i] < cells) ++votes[previous[i]];
+      if (previous[i] >= 0 && previous[i] < worlds) ++votes[previous[i]];
     }
     const int best = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
     if (votes[best] == 0) continue;
-    cell_of_group[g] = best;
+    world_of_group[g] = best;
     load[best] += static_cast<long>(members[g].size());
   }
   const auto emptiest = [&load]() {
     return static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
   };
   for (const int g : groups) {
-    if (cell_of_group[g] >= 0) continue;
-    cell_of_group[g] = emptiest();
-    load[cell_of_group[g]] += static_cast<long>(members[g].size());
+    if (world_of_group[g] >= 0) continue;
+    world_of_group[g] = emptiest();
+    load[world_of_group[g]] += static_cast<long>(members[g].size());
   }
-  // Each move takes s < gap robots from the fullest cell to the emptiest, which lowers the sum
+  // Each move takes s < gap robots from the fullest world to the emptiest, which lowers the sum
   // of squared loads: the loop ends.
-  const long tolerance = std::max(1L, static_cast<long>(n) / (8L * cells));
+  const long tolerance = std::max(1L, static_cast<long>(n) / (8L * worlds));
   for (;;) {
     const int full = static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
     const int empty = emptiest();
@@ -127,7 +127,7 @@ std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
     long chosen_miss = 0;
     for (const int g : groups) {  // the group that best halves the gap
       const long size = static_cast<long>(members[g].size());
-      if (cell_of_group[g] != full || size >= gap) continue;
+      if (world_of_group[g] != full || size >= gap) continue;
       const long miss = std::abs(2 * size - gap);
       if (chosen < 0 || miss < chosen_miss) chosen = g, chosen_miss = miss;
     }
@@ -135,11 +135,11 @@ std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
     const long size = static_cast<long>(members[chosen].size());
     load[full] -= size;
     load[empty] += size;
-    cell_of_group[chosen] = empty;
+    world_of_group[chosen] = empty;
   }
-  std::vector<int> cell(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) cell[i] = cell_of_group[group_of[i]];
-  return cell;
+  std::vector<int> world(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) world[i] = world_of_group[group_of[i]];
+  return world;
 }
 
 }  // namespace formation

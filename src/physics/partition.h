@@ -1,12 +1,12 @@
 #pragma once
-// Which robots the physics may step in separate engine worlds ("cells"), one control period
+// Which robots the physics may step in separate engine worlds, one control period
 // at a time.
 //
 // Two robots can only touch within a period if the discs that bound their bodies, grown by
 // the distance each can travel in that period, overlap. Robots linked by such overlaps,
 // transitively, form a contact group and must share a world; robots of different groups
-// cannot touch, so their worlds can be stepped on different threads. A group's cell depends
-// only on the robots' states and the previous cells, never on the thread count, so results
+// cannot touch, so their worlds can be stepped on different threads. A group's world depends
+// only on the robots' states and the previous worlds, never on the thread count, so results
 // are the same bytes on any number of threads.
 //
 // Plain functions over plain data, so that the rules can be tested without an engine.
@@ -22,13 +22,13 @@ namespace formation {
 std::vector<int> ContactGroups(const std::vector<double>& x, const std::vector<double>& y,
                                const std::vector<double>& reach);
 
-/// A cell in [0, cells) per robot such that every contact group (`group_of`, as
-/// ContactGroups gives it) is in one cell. Moves as few robots as it can from `previous` (a
-/// cell per robot, or −1 where it has none yet): a group keeps the cell most of its robots
-/// were in (the lowest such cell on a tie), groups without one go to the least loaded cell,
-/// then groups move from the fullest cell to the emptiest while that narrows a gap of more
-/// than max(1, robots / (8 · cells)).
-std::vector<int> AssignCells(const std::vector<int>& group_of, int cells,
+/// A world in [0, worlds) per robot such that every contact group (`group_of`, as
+/// ContactGroups gives it) is in one world. Moves as few robots as it can from `previous` (a
+/// world per robot, or −1 where it has none yet): a group keeps the world most of its robots
+/// were in (the lowest such world on a tie), groups without one go to the least loaded world,
+/// then groups move from the fullest world to the emptiest while that narrows a gap of more
+/// than max(1, robots / (8 · worlds)).
+std::vector<int> AssignWorlds(const std::vector<int>& group_of, int worlds,
                              const std::vector<int>& previous);
 
 }  // namespace formation

@@ -34,14 +34,14 @@ constexpr double kBodyMargin = 0.005;  // [m]
 // discs bounding their bodies, grown by twice the distance each covers at its top or current
 // speed, and by this much (Bullet's contact threshold is 0.02 m), overlap.
 constexpr double kContactSlack = 0.05;  // [m]
-// Worlds ("cells") stepped on threads: one per this many robots, at most kMaxCells, whatever
-// the thread count, so that results do not depend on it. More cells than threads balance the
+// Worlds ("worlds") stepped on threads: one per this many robots, at most kMaxWorlds, whatever
+// the thread count, so that results do not depend on it. More worlds than threads balance the
 // threads' loads when groups are uneven. A small formation stays in one world: its results
 // are those of earlier versions, which they would not be bit for bit in several (robots that
 // meet join a world whose contact order is then another), and two threads gain little on a
 // few robots.
-constexpr int kRobotsPerCell = 8;
-constexpr int kMaxCells = 16;
+constexpr int kRobotsPerWorld = 8;
+constexpr int kMaxWorlds = 16;
 
 double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
@@ -167,14 +167,14 @@ struct RigidBodyPlant::Impl {
   DisturbanceTable disturbances;
   double physics_step = 0.0;  // [s]
   long steps_per_control = 1;
-  int cell_count = 1;  // worlds, fixed for the scene
+  int world_count = 1;  // worlds, fixed for the scene
   WorkerPool* workers = nullptr;
 
-  std::vector<std::vector<int>> cell_robots;  // per world, ascending
+  std::vector<std::vector<int>> world_robots;  // per world, ascending
   // Per world, the pairs in contact after its last step (StepWorld).
   std::vector<std::vector<std::pair<int, int>>> touching;
-  std::vector<int> cell_of;  // per robot
-  long cell_moves = 0;       // robots moved between worlds so far
+  std::vector<int> world_of;  // per robot
+  long world_moves = 0;       // robots moved between worlds so far
 
   std::vector<RobotBody> robots;
   RobotStates states;
@@ -314,7 +314,7 @@ struct RigidBodyPlant::Impl {
   }
 };
 
-RigidBodyPlant::RigidBodyPlant(const Scene& scene, std::string engine, int cells)
+RigidBodyPlant::RigidBodyPlant(const Scene& scene, std::string engine, int worlds)
     : impl_(std::make_unique<Impl>(scene, std::move(engine))) {
   Impl& impl = *impl_;
   impl.models = LoadAndCheckModels(impl.scene, impl.engine);
@@ -324,7 +324,7 @@ RigidBodyPlant::RigidBodyPlant(const Scene& scene, std::string engine, int cells
   impl.states.Resize(count);
   impl.yaw_rates.assign(count, 0.0);
   impl.tracker.assign(count, TrackerSample{});
-  impl.cell_count = cells > 0 ? cells : std::clamp(count / kRobotsPerCell, 1, kMaxCells);
+  impl.world_count = worlds > 0 ? worlds : std::clamp(count / kRobotsPerWorld, 1, kMaxWorlds);
 }
 
 RigidBodyPlant::~RigidBodyPlant() = default;
@@ -334,9 +334,9 @@ const RobotModel& RigidBodyPlant::model_of(int robot) const {
   return *impl_->models[static_cast<size_t>(robot)];
 }
 double RigidBodyPlant::physics_step() const { return impl_->physics_step; }
-int RigidBodyPlant::world_count() const { return impl_->cell_count; }
+int RigidBodyPlant::world_count() const { return impl_->world_count; }
 const std::vector<int>& RigidBodyPlant::robots_in(int world) const {
-  return impl_->cell_robots[static_cast<size_t>(world)];
+  return impl_->world_robots[static_cast<size_t>(world)];
 }
 
 void RigidBodyPlant::Build() {
@@ -348,10 +348,10 @@ void RigidBodyPlant::Build() {
     impl.robots.push_back(StartBody(impl.scene.robots[i], *impl.models[i]));
   }
   BuildWorlds();
-  impl.cell_robots.assign(static_cast<size_t>(impl.cell_count), {});
-  impl.touching.assign(static_cast<size_t>(impl.cell_count), {});
-  impl.cell_of.assign(n, -1);
-  impl.cell_moves = 0;
+  impl.world_robots.assign(static_cast<size_t>(impl.world_count), {});
+  impl.touching.assign(static_cast<size_t>(impl.world_count), {});
+  impl.world_of.assign(n, -1);
+  impl.world_moves = 0;
   impl.time = 0.0;
   impl.wall_physics = impl.wall_tracker = 0.0;
   impl.collision_count = 0;
@@ -368,34 +368,34 @@ void RigidBodyPlant::Partition(double dt) {
   Impl& impl = *impl_;
   const size_t n = impl.robots.size();
   std::vector<int> next(n, 0);
-  if (impl.cell_count > 1) {
+  if (impl.world_count > 1) {
     std::vector<double> reach(n);
     for (size_t i = 0; i < n; ++i) {
       const RobotBody& robot = impl.robots[i];
       const double speed = std::max(robot.speed, robot.model->top_speed());
       reach[i] = robot.bound_radius + 2.0 * speed * dt + kContactSlack;
     }
-    next = AssignCells(ContactGroups(impl.states.x, impl.states.y, reach), impl.cell_count,
-                       impl.cell_of);
+    next = AssignWorlds(ContactGroups(impl.states.x, impl.states.y, reach), impl.world_count,
+                       impl.world_of);
   }
   // All removals first, then the additions, in robot order.
   for (size_t i = 0; i < n; ++i) {
-    const int from = impl.cell_of[i];
+    const int from = impl.world_of[i];
     if (from >= 0 && next[i] != from) {
       RemoveFromWorld(static_cast<int>(i), from);
-      std::vector<int>& members = impl.cell_robots[static_cast<size_t>(from)];
+      std::vector<int>& members = impl.world_robots[static_cast<size_t>(from)];
       members.erase(std::lower_bound(members.begin(), members.end(), static_cast<int>(i)));
-      impl.cell_of[i] = -1;
-      ++impl.cell_moves;
+      impl.world_of[i] = -1;
+      ++impl.world_moves;
     }
   }
   for (size_t i = 0; i < n; ++i) {
-    if (impl.cell_of[i] == next[i]) continue;
+    if (impl.world_of[i] == next[i]) continue;
     AddToWorld(static_cast<int>(i), next[i]);
-    std::vector<int>& members = impl.cell_robots[static_cast<size_t>(next[i])];
+    std::vector<int>& members = impl.world_robots[static_cast<size_t>(next[i])];
     members.insert(std::upper_bound(members.begin(), members.end(), static_cast<int>(i)),
                    static_cast<int>(i));
-    impl.cell_of[i] = next[i];
+    impl.world_of[i] = next[i];
   }
 }
 
@@ -403,7 +403,7 @@ template <typename Drive>
 void RigidBodyPlant::StepWorldAndRobots(int c, double t, const Drive& drive) {
   Impl& impl = *impl_;
   const double h = impl.physics_step;
-  const std::vector<int>& members = impl.cell_robots[static_cast<size_t>(c)];
+  const std::vector<int>& members = impl.world_robots[static_cast<size_t>(c)];
   for (const int index : members) drive(index);
   StepWorld(c, h, &impl.touching[static_cast<size_t>(c)]);
   for (const int index : members) {
@@ -419,7 +419,7 @@ void RigidBodyPlant::ReplayWheelTargets(const RecordedDrive& drive, double* x, d
   FORMATION_DEMAND(std::abs(drive.h - impl.physics_step) <= 1e-12 * drive.h);
   for (const auto& [left, right] : drive.targets) {
     if (!impl.fault.empty()) break;
-    for (int c = 0; c < impl.cell_count; ++c) {
+    for (int c = 0; c < impl.world_count; ++c) {
       StepWorldAndRobots(c, impl.time, [&](int i) {
         RobotBody& robot = impl.robots[static_cast<size_t>(i)];
         robot.targets = i == 0 ? WheelTargets{left, right, false} : WheelTargets{};
@@ -452,7 +452,7 @@ void RigidBodyPlant::Advance(const Commands& commands, double t, double dt) {
   Impl& impl = *impl_;
   FORMATION_DEMAND(std::abs(dt - impl.physics_step * static_cast<double>(impl.steps_per_control)) <=
                    1e-12 * dt);
-  if (impl.fault.empty() && impl.cell_count > 1) {
+  if (impl.fault.empty() && impl.world_count > 1) {
     const Clock::time_point start = Clock::now();
     Partition(dt);
     impl.wall_tracker += seconds(Clock::now() - start);
@@ -468,10 +468,10 @@ void RigidBodyPlant::Advance(const Commands& commands, double t, double dt) {
       const bool as_force = impl.Track(static_cast<size_t>(i), commands, w, &push);
       DriveWheels(i, impl.robots[static_cast<size_t>(i)].targets, as_force ? &push : nullptr);
     };
-    if (impl.workers && impl.workers->threads() > 1 && impl.cell_count > 1) {
-      impl.workers->Run(impl.cell_count, [&](int c) { StepWorldAndRobots(c, step_t, track); });
+    if (impl.workers && impl.workers->threads() > 1 && impl.world_count > 1) {
+      impl.workers->Run(impl.world_count, [&](int c) { StepWorldAndRobots(c, step_t, track); });
     } else {
-      for (int c = 0; c < impl.cell_count; ++c) StepWorldAndRobots(c, step_t, track);
+      for (int c = 0; c < impl.world_count; ++c) StepWorldAndRobots(c, step_t, track);
     }
     const Clock::time_point physics_end = Clock::now();
     impl.wall_physics += seconds(physics_end - physics_start);
@@ -484,7 +484,7 @@ void RigidBodyPlant::Advance(const Commands& commands, double t, double dt) {
 
 void RigidBodyPlant::UseWorkers(WorkerPool* workers) { impl_->workers = workers; }
 
-const std::vector<int>& RigidBodyPlant::cells() const { return impl_->cell_of; }
+const std::vector<int>& RigidBodyPlant::robot_worlds() const { return impl_->world_of; }
 
 std::string RigidBodyPlant::fault() const { return impl_->fault; }
 
@@ -600,8 +600,8 @@ std::string RigidBodyPlant::ReportJson() const {
   const auto quote = [](const std::string& text) { return "\"" + text + "\""; };
   std::string json = "{\"physics_rate\": " + FormatNumber(1.0 / impl.physics_step) +
                      ", \"physics_steps_per_control\": " + std::to_string(impl.steps_per_control) +
-                     ", " + EngineJson() + ", \"worlds\": " + std::to_string(impl.cell_count) +
-                     ", \"world_moves\": " + std::to_string(impl.cell_moves) +
+                     ", " + EngineJson() + ", \"worlds\": " + std::to_string(impl.world_count) +
+                     ", \"world_moves\": " + std::to_string(impl.world_moves) +
                      ",\n    \"robots\": [";
   const double steps = std::max(1.0, impl.time / impl.physics_step);
   for (size_t i = 0; i < impl.robots.size(); ++i) {

@@ -103,7 +103,7 @@ class RigidBodyPlant : public Plant {
   double physics_rate() const;
   /// The world each robot is in for the current control period. Robots in different worlds
   /// cannot touch before the next one.
-  const std::vector<int>& cells() const;
+  const std::vector<int>& robot_worlds() const;
 
   /// Where robot 0 ends when its wheels are given `drive`'s targets at each physics step (of
   /// drive.h, which must be the plant's), the other robots' wheels held still: the wheel
@@ -114,10 +114,10 @@ class RigidBodyPlant : public Plant {
                           std::string* fault);
 
  protected:
-  /// Loads and checks the models (LoadAndCheckModels) and sizes the worlds: `cells` of them,
+  /// Loads and checks the models (LoadAndCheckModels) and sizes the worlds: `worlds` of them,
   /// or by default one per 8 robots, at least 1 and at most 16. The engine's constructor then
   /// calls Build().
-  RigidBodyPlant(const Scene& scene, std::string engine, int cells);
+  RigidBodyPlant(const Scene& scene, std::string engine, int worlds);
 
   /// Builds every robot at its start, the worlds, and puts each robot in its world.
   void Build();

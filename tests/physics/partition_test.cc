@@ -68,55 +68,55 @@ TEST(ContactGroups, MatchesEveryPairOnRandomCrowdsOfMixedSizes) {
   }
 }
 
-// Checks that no group is split over cells and returns the robots per cell.
-std::vector<int> Loads(const std::vector<int>& group_of, const std::vector<int>& cell, int cells) {
-  std::map<int, int> cell_of_group;
-  std::vector<int> load(static_cast<size_t>(cells), 0);
-  for (size_t i = 0; i < cell.size(); ++i) {
-    EXPECT_GE(cell[i], 0);
-    EXPECT_LT(cell[i], cells);
-    const auto [it, added] = cell_of_group.emplace(group_of[i], cell[i]);
-    EXPECT_EQ(it->second, cell[i]) << "group " << group_of[i] << " split";
-    ++load[cell[i]];
+// Checks that no group is split over worlds and returns the robots per world.
+std::vector<int> Loads(const std::vector<int>& group_of, const std::vector<int>& world, int worlds) {
+  std::map<int, int> world_of_group;
+  std::vector<int> load(static_cast<size_t>(worlds), 0);
+  for (size_t i = 0; i < world.size(); ++i) {
+    EXPECT_GE(world[i], 0);
+    EXPECT_LT(world[i], worlds);
+    const auto [it, added] = world_of_group.emplace(group_of[i], world[i]);
+    EXPECT_EQ(it->second, world[i]) << "group " << group_of[i] << " split";
+    ++load[world[i]];
   }
   return load;
 }
 
-TEST(AssignCells, FirstAssignmentSpreadsGroupsEvenly) {
+TEST(AssignWorlds, FirstAssignmentSpreadsGroupsEvenly) {
   const std::vector<int> none(4, -1);
-  EXPECT_EQ(AssignCells({0, 1, 2, 3}, 2, none), (std::vector<int>{0, 1, 0, 1}));
-  EXPECT_EQ(AssignCells({0, 1, 2, 3}, 1, none), (std::vector<int>{0, 0, 0, 0}));
-  EXPECT_EQ(AssignCells({0, 0, 2, 3}, 2, none), (std::vector<int>{0, 0, 1, 1}));
-  // More cells than robots: some stay empty.
-  EXPECT_EQ(AssignCells({0, 1}, 4, {-1, -1}), (std::vector<int>{0, 1}));
+  EXPECT_EQ(AssignWorlds({0, 1, 2, 3}, 2, none), (std::vector<int>{0, 1, 0, 1}));
+  EXPECT_EQ(AssignWorlds({0, 1, 2, 3}, 1, none), (std::vector<int>{0, 0, 0, 0}));
+  EXPECT_EQ(AssignWorlds({0, 0, 2, 3}, 2, none), (std::vector<int>{0, 0, 1, 1}));
+  // More worlds than robots: some stay empty.
+  EXPECT_EQ(AssignWorlds({0, 1}, 4, {-1, -1}), (std::vector<int>{0, 1}));
 }
 
-TEST(AssignCells, UnchangedGroupsStayWhereTheyAre) {
+TEST(AssignWorlds, UnchangedGroupsStayWhereTheyAre) {
   const std::vector<int> previous = {1, 0, 1, 0, 1, 0};
-  EXPECT_EQ(AssignCells({0, 1, 2, 3, 4, 5}, 2, previous), previous);
+  EXPECT_EQ(AssignWorlds({0, 1, 2, 3, 4, 5}, 2, previous), previous);
 }
 
-TEST(AssignCells, AMergedGroupJoinsTheCellMostOfItsRobotsWereIn) {
-  // 0, 1 and 2 meet: two of them were in cell 1.
-  const std::vector<int> cell = AssignCells({0, 0, 0, 3, 4, 5}, 2, {1, 0, 1, 0, 1, 0});
-  EXPECT_EQ(cell[0], 1);
-  EXPECT_EQ(cell[1], 1);
-  EXPECT_EQ(cell[2], 1);
-  // Cell 1 now holds 3 + robot 4, cell 0 robots 3 and 5: a gap of 2 > 1, so one singleton moves.
-  const std::vector<int> load = Loads({0, 0, 0, 3, 4, 5}, cell, 2);
+TEST(AssignWorlds, AMergedGroupJoinsTheWorldMostOfItsRobotsWereIn) {
+  // 0, 1 and 2 meet: two of them were in world 1.
+  const std::vector<int> world = AssignWorlds({0, 0, 0, 3, 4, 5}, 2, {1, 0, 1, 0, 1, 0});
+  EXPECT_EQ(world[0], 1);
+  EXPECT_EQ(world[1], 1);
+  EXPECT_EQ(world[2], 1);
+  // World 1 now holds 3 + robot 4, world 0 robots 3 and 5: a gap of 2 > 1, so one singleton moves.
+  const std::vector<int> load = Loads({0, 0, 0, 3, 4, 5}, world, 2);
   EXPECT_EQ(load, (std::vector<int>{3, 3}));
-  EXPECT_EQ(cell[4], 0);
+  EXPECT_EQ(world[4], 0);
 }
 
-TEST(AssignCells, AGroupTooLargeToBalanceStaysWhole) {
+TEST(AssignWorlds, AGroupTooLargeToBalanceStaysWhole) {
   const std::vector<int> group = {0, 0, 0, 0, 0, 5};
-  const std::vector<int> cell = AssignCells(group, 2, std::vector<int>(6, -1));
-  EXPECT_EQ(Loads(group, cell, 2), (std::vector<int>{5, 1}));
+  const std::vector<int> world = AssignWorlds(group, 2, std::vector<int>(6, -1));
+  EXPECT_EQ(Loads(group, world, 2), (std::vector<int>{5, 1}));
 }
 
-TEST(AssignCells, RandomMergesAndSplitsKeepGroupsWholeAndCellsBalanced) {
+TEST(AssignWorlds, RandomMergesAndSplitsKeepGroupsWholeAndWorldsBalanced) {
   std::mt19937 random(11);
-  const int n = 300, cells = 8;
+  const int n = 300, worlds = 8;
   std::vector<int> previous(n, -1);
   for (int round = 0; round < 50; ++round) {
     // Groups of 1 to 4 consecutive robots, shuffled by a random relabelling of positions.
@@ -126,13 +126,13 @@ TEST(AssignCells, RandomMergesAndSplitsKeepGroupsWholeAndCellsBalanced) {
       for (int k = i; k < std::min(n, i + size); ++k) group[k] = i;
       i += size;
     }
-    const std::vector<int> cell = AssignCells(group, cells, previous);
-    const std::vector<int> load = Loads(group, cell, cells);
+    const std::vector<int> world = AssignWorlds(group, worlds, previous);
+    const std::vector<int> load = Loads(group, world, worlds);
     const auto [low, high] = std::minmax_element(load.begin(), load.end());
     // Within the tolerance, 300 / 64 = 4: a wider gap would have a group smaller than it to move.
     EXPECT_LE(*high - *low, 4) << "round " << round;
-    EXPECT_EQ(AssignCells(group, cells, previous), cell) << "not deterministic";
-    previous = cell;
+    EXPECT_EQ(AssignWorlds(group, worlds, previous), world) << "not deterministic";
+    previous = world;
   }
 }
 

@@ -54,9 +54,9 @@ followers:
 }
 
 std::unique_ptr<RigidBodyPlant> MakePlant(const std::string& engine, const Scene& scene,
-                                          int cells = 0) {
-  if (engine == "ode") return std::make_unique<OdePlant>(scene, cells);
-  return std::make_unique<BulletPlant>(scene, cells);
+                                          int worlds = 0) {
+  if (engine == "ode") return std::make_unique<OdePlant>(scene, worlds);
+  return std::make_unique<BulletPlant>(scene, worlds);
 }
 
 Commands Hold(double v_cmd, double theta_cmd) {
@@ -95,8 +95,8 @@ StepResponse Respond(RigidBodyPlant& plant, const Commands& commands, bool headi
 // and the bookkeeping every engine shares (physics/rigid_plant.h), not about one engine.
 class PhysicsEngine : public ::testing::TestWithParam<std::string> {
  protected:
-  std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int cells = 0) const {
-    return formation::MakePlant(GetParam(), scene, cells);
+  std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int worlds = 0) const {
+    return formation::MakePlant(GetParam(), scene, worlds);
   }
 };
 
@@ -290,11 +290,11 @@ void ExpectWorldsApart(const RigidBodyPlant& plant, const std::vector<double>& f
   const RobotStates& states = plant.states();
   for (size_t i = 0; i < footprint.size(); ++i) {
     for (size_t j = i + 1; j < footprint.size(); ++j) {
-      if (plant.cells()[i] == plant.cells()[j]) continue;
+      if (plant.robot_worlds()[i] == plant.robot_worlds()[j]) continue;
       ASSERT_GT(std::hypot(states.x[i] - states.x[j], states.y[i] - states.y[j]),
                 footprint[i] + footprint[j])
-          << "robots " << i << " and " << j << " in worlds " << plant.cells()[i] << " and "
-          << plant.cells()[j] << " at t = " << t;
+          << "robots " << i << " and " << j << " in worlds " << plant.robot_worlds()[i] << " and "
+          << plant.robot_worlds()[j] << " at t = " << t;
     }
   }
 }
@@ -305,7 +305,7 @@ TEST_P(PhysicsEngine, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheC
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, 2);
   RigidBodyPlant& plant = *plant_owned;  // two robots are one world by default
   const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
-  ASSERT_NE(plant.cells()[0], plant.cells()[1]) << "3 m apart at rest";
+  ASSERT_NE(plant.robot_worlds()[0], plant.robot_worlds()[1]) << "3 m apart at rest";
   Commands commands;
   commands.theta_cmd = {0.0, M_PI};
   bool shared = false, split_again = false;
@@ -317,7 +317,7 @@ TEST_P(PhysicsEngine, RobotsDrivenTogetherShareAWorldAndDrivenApartSplitWithTheC
     plant.Advance(commands, t, 0.001);
     ExpectWorldsApart(plant, {footprint, footprint}, t + 0.001);
     if (HasFailure()) return;
-    const bool together = plant.cells()[0] == plant.cells()[1];
+    const bool together = plant.robot_worlds()[0] == plant.robot_worlds()[1];
     shared |= together;
     split_again |= shared && !together;
   }
@@ -375,8 +375,8 @@ TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
   const double footprint = LoadRobotModel(scene.robots[0].model).footprint_radius();
   std::vector<long> collisions, robots_hit;
   std::vector<double> first;
-  for (const int cells : {1, 0}) {
-    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, cells);
+  for (const int worlds : {1, 0}) {
+    const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, worlds);
     RigidBodyPlant& plant = *plant_owned;
     WorldsApartCheck check(plant, std::vector<double>(40, footprint));
     RunOptions options;
@@ -394,7 +394,7 @@ TEST_P(PhysicsEngine, ACrowdInManyWorldsCollidesAsInOneWorld) {
     collisions.push_back(count);
     robots_hit.push_back(hit);
     first.push_back(earliest);
-    if (cells == 0) {
+    if (worlds == 0) {
       EXPECT_NE(plant.ReportJson().find("\"worlds\": 5"), std::string::npos);
       EXPECT_EQ(plant.ReportJson().find("\"world_moves\": 0,"), std::string::npos);
     }

@@ -26,16 +26,16 @@ namespace formation {
 namespace {
 
 // Engine 0 is Bullet, 1 ODE.
-std::unique_ptr<RigidBodyPlant> MakePlant(int engine, const Scene& scene, int cells = 0) {
-  if (engine == 1) return std::make_unique<OdePlant>(scene, cells);
-  return std::make_unique<BulletPlant>(scene, cells);
+std::unique_ptr<RigidBodyPlant> MakePlant(int engine, const Scene& scene, int worlds = 0) {
+  if (engine == 1) return std::make_unique<OdePlant>(scene, worlds);
+  return std::make_unique<BulletPlant>(scene, worlds);
 }
 
 // The whole step loop of `engine` on `threads` (the formation layer's and the worlds'), with
-// `cells` worlds (0: the plant's default).
-void Run(benchmark::State& state, int engine, const Scene& scene, int threads, int cells = 0) {
+// `worlds` worlds (0: the plant's default).
+void Run(benchmark::State& state, int engine, const Scene& scene, int threads, int worlds = 0) {
   const FormationController controller(scene);
-  const std::unique_ptr<RigidBodyPlant> built = MakePlant(engine, scene, cells);
+  const std::unique_ptr<RigidBodyPlant> built = MakePlant(engine, scene, worlds);
   RigidBodyPlant& plant = *built;
   WorkerPool workers(threads);
   RunOptions options;
@@ -52,7 +52,7 @@ void Run(benchmark::State& state, int engine, const Scene& scene, int threads, i
   state.counters["physics_hz"] = plant.physics_rate();
   state.counters["threads"] = threads;
   state.counters["engine"] = engine;
-  state.counters["worlds"] = *std::max_element(plant.cells().begin(), plant.cells().end()) + 1;
+  state.counters["worlds"] = *std::max_element(plant.robot_worlds().begin(), plant.robot_worlds().end()) + 1;
 }
 
 void BM_BulletPaperSceneLimited(benchmark::State& state) {

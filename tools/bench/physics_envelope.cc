@@ -47,9 +47,9 @@ std::string EngineName(int iterations) {
              : std::string("ode, dWorldStep");
 }
 
-std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int cells = 0) {
-  if (g_engine == "ode") return std::make_unique<OdePlant>(scene, cells);
-  return std::make_unique<BulletPlant>(scene, cells);
+std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int worlds = 0) {
+  if (g_engine == "ode") return std::make_unique<OdePlant>(scene, worlds);
+  return std::make_unique<BulletPlant>(scene, worlds);
 }
 
 // One robot under test at the origin (the leader) and one parked far away (a scene needs a
