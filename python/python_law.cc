@@ -43,7 +43,7 @@ std::string Traceback(py::error_already_set& error) {
 // A law written in Python (formation/__init__.py: run(..., laws=...)): its compute(t, level)
 // is called once per dependency level and control step, with NumPy arrays of the level's
 // robots (LawInputs by name), filled again before each call.
-class PythonLaw final : public Controller {
+class PythonLaw final : public Law {
  public:
   PythonLaw(SharedObject law, std::string name, const Scene& scene, const std::vector<int>& robots,
             Interrupt* interrupt)
@@ -322,7 +322,7 @@ std::map<std::string, LawFactory> PythonLaws(const py::dict& laws, Interrupt* in
     const SharedObject law = Share(py::reinterpret_borrow<py::object>(value));
     factories[name] = [law, name, interrupt](
                           const Scene& scene,
-                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+                          const std::vector<int>& robots) -> std::unique_ptr<Law> {
       return std::make_unique<PythonLaw>(law, name, scene, robots, interrupt);
     };
   }
@@ -338,7 +338,7 @@ std::map<std::string, LawFactory> CopiedPythonLaws(const py::dict& laws) {
     const SharedObject copier = Share(deepcopy);
     factories[name] = [prototype, copier, name](
                           const Scene& scene,
-                          const std::vector<int>& robots) -> std::unique_ptr<Controller> {
+                          const std::vector<int>& robots) -> std::unique_ptr<Law> {
       SharedObject copy;
       {
         py::gil_scoped_acquire gil;

@@ -1,6 +1,6 @@
 #pragma once
 // Laws written in Python (formation/__init__.py: run(..., laws=...)): the adapter that makes a
-// Python object with compute(t, level) a formation::Controller, the laws' catalog entries, and
+// Python object with compute(t, level) a formation::Law, the laws' catalog entries, and
 // their factories for one run or for each of a sweep's runs.
 
 #include <pybind11/pybind11.h>

@@ -189,7 +189,7 @@ add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)
 target_link_libraries(formation_sweep PUBLIC formation_run PRIVATE yaml-cpp Threads::Threads)
 formation_set_warnings(formation_sweep)
 
-# The law SDK (formation/law_api.h, the seam's types, the Controller base and
+# The law SDK (formation/law_api.h, the seam's types, the Law base and
 # FORMATION_REGISTER_LAW): header-only, installed by `cmake --install` with a CMake package
 # config, for plug-in laws built out of tree with find_package(formation) (examples/plugin_law).
 add_library(formation_law_api INTERFACE)

@@ -10,7 +10,7 @@
 
 namespace {
 
-class KanayamaPlugin : public formation::Controller {
+class KanayamaPlugin : public formation::Law {
  public:
   explicit KanayamaPlugin(const std::vector<formation::LawRobot>& robots) {
     for (const formation::LawRobot& robot : robots) {

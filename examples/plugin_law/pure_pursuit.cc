@@ -21,7 +21,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-class PurePursuit : public formation::Controller {
+class PurePursuit : public formation::Law {
  public:
   explicit PurePursuit(const std::vector<formation::LawRobot>& robots) {
     for (const formation::LawRobot& robot : robots) {

@@ -16,8 +16,8 @@ constexpr const char* kNotAnException =
     "it threw something that is not a std::exception (the law's own type or a value)";
 
 // Law `schema` built by its factory for `robots`.
-std::unique_ptr<Controller> Make(const LawSchema& schema, const std::vector<LawRobot>& robots) {
-  std::unique_ptr<Controller> law;
+std::unique_ptr<Law> Make(const LawSchema& schema, const std::vector<LawRobot>& robots) {
+  std::unique_ptr<Law> law;
   try {
     law = schema.make(robots);
   } catch (const std::exception&) {

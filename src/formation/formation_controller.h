@@ -59,7 +59,7 @@ class FormationController {
   /// Writes what stays the same over a run into *out (sized for the scene): once per run.
   void Start(ControlOutput* out) const { targets_.Start(out); }
 
-  /// Resets every law (Controller::Reset) and returns the memory at t = 0: once per run.
+  /// Resets every law (Law::Reset) and returns the memory at t = 0: once per run.
   ControllerMemory InitialMemory() const;
 
   /// Computes the targets and commands of the robots [begin, end) of `levels()[level]` at t
@@ -82,7 +82,7 @@ class FormationController {
     std::string origin;  // "built in", "--plugin PATH" or "Python"
     bool built_in = true;
     bool turn_rate = false;  // LawOutput::kTurnRate: θc is made from its ω_c
-    std::unique_ptr<Controller> law;
+    std::unique_ptr<Law> law;
     int width = 0;
     std::vector<std::vector<int>> robots_of_level;  // ascending robot indices, per level
   };

@@ -18,7 +18,7 @@
 // A plug-in law:
 //
 //   #include <formation/law_api.h>
-//   class PurePursuit : public formation::Controller {
+//   class PurePursuit : public formation::Law {
 //    public:
 //     explicit PurePursuit(const std::vector<formation::LawRobot>& robots) { ... }
 //     void Compute(const formation::LawInputs& in, const int* robots, int count,
@@ -137,9 +137,9 @@ struct LawRobot {
 };
 
 /// One law, for the robots of a scene that use it.
-class Controller {
+class Law {
  public:
-  virtual ~Controller() = default;
+  virtual ~Law() = default;
 
   /// Called at the start of each run that uses the law, before InitialMemory and the first
   /// Compute (one law object may serve several runs in turn, e.g. both of a comparison).
@@ -161,6 +161,10 @@ class Controller {
   virtual void Compute(const LawInputs& in, const int* robots, int count, double* memory,
                        const LawOutputs& out) const = 0;
 };
+
+/// The name Law had before (law API 1 and 2's first plug-ins): plug-ins written against it
+/// still build.
+using Controller = Law;
 
 /// One scene key of a law: controller.<name>, default and bounds (min < value ≤ max, or
 /// min ≤ value with min_inclusive). A key with `choices` takes one of those words instead
@@ -214,7 +218,7 @@ struct LawDefinition {
   std::string description;  ///< one line for --help
   std::vector<LawKey> keys;
   /// Builds the law for its robots (LawRobot::params in the order of `keys`).
-  std::function<std::unique_ptr<Controller>(const std::vector<LawRobot>& robots)> make;
+  std::function<std::unique_ptr<Law>(const std::vector<LawRobot>& robots)> make;
   LawOutput output = LawOutput::kHeading;  ///< what Compute writes beside Vc
   /// True for a law that only follows (it needs a robot to follow): a scene whose leader
   /// would run it is refused.
@@ -251,7 +255,7 @@ struct LawDefinition {
     static formation::LawDefinition definition{                                              \
         formation::kLawApiVersion, law_name, law_description,                                \
         std::vector<formation::LawKey> __VA_ARGS__,                                          \
-        [](const std::vector<formation::LawRobot>& robots) -> std::unique_ptr<formation::Controller> { \
+        [](const std::vector<formation::LawRobot>& robots) -> std::unique_ptr<formation::Law> { \
           return std::make_unique<Class>(robots);                                            \
         },                                                                                   \
         law_output, false, {}, {}};                                                          \

@@ -16,7 +16,7 @@ namespace formation {
 /// Builds a law for `robots` (robot indices of `scene` whose controller.law is its name): the
 /// factory of a law given with a run (RunRequest::laws), whose catalog entry has no `make`.
 using LawFactory =
-    std::function<std::unique_ptr<Controller>(const Scene& scene, const std::vector<int>& robots)>;
+    std::function<std::unique_ptr<Law>(const Scene& scene, const std::vector<int>& robots)>;
 
 /// Loads the plug-in law at `path` (a shared library made with FORMATION_REGISTER_LAW) and adds
 /// its law to *catalog; returns the law's name. Adding the same path again is a no-op. Throws

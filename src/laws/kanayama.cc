@@ -39,7 +39,7 @@ KanayamaCommand KanayamaStep(double x, double y, double theta, const TrackingTar
 
 namespace {
 
-class KanayamaLaw final : public Controller {
+class KanayamaLaw final : public Law {
  public:
   explicit KanayamaLaw(const std::vector<LawRobot>& robots) {
     for (const LawRobot& robot : robots) {
@@ -93,7 +93,7 @@ LawDefinition KanayamaDefinition() {
       {"k_y", 4.0, 0.0, 1e6, false, "1/m²", "gain on the cross-track error e_y"},
       {"k_theta", 4.0, 0.0, 1e6, false, "1/m", "gain on sin of the heading error e_θ"},
   };
-  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Controller> {
+  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Law> {
     return std::make_unique<KanayamaLaw>(robots);
   };
   return definition;

@@ -16,7 +16,7 @@ double Wrap(double angle) {
   return wrapped;
 }
 
-class LpsiLaw final : public Controller {
+class LpsiLaw final : public Law {
  public:
   explicit LpsiLaw(const std::vector<LawRobot>& robots) {
     for (const LawRobot& robot : robots) {
@@ -103,7 +103,7 @@ LawDefinition LpsiDefinition() {
       {"k_psi", 1.0, 0.0, 1e6, false, "1/s", "gain on the bearing error ψ* − ψ"},
       {"offset", 0.1, 0.0, 10.0, false, "m", "δ, the control point ahead of the axle"},
   };
-  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Controller> {
+  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Law> {
     return std::make_unique<LpsiLaw>(robots);
   };
   definition.output = LawOutput::kTurnRate;

@@ -82,7 +82,7 @@ constexpr size_t kLambda = 0, kK = 1, kSwitch = 2, kSwitchSlope = 3, kLowSpeed =
 
 // The law for its robots, one array per gain (indexed by robot index) so that the loop over a
 // level vectorises.
-class SlidingModeLaw final : public Controller {
+class SlidingModeLaw final : public Law {
  public:
   explicit SlidingModeLaw(const std::vector<LawRobot>& robots) {
     int count = 0;
@@ -231,7 +231,7 @@ LawDefinition SlidingModeDefinition() {
       LawKey::Choice("low_speed", {"paper", "hysteresis"}, 0,
                      "the direction of V̄ while |V| < ε (docs/controller.md)"),
   };
-  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Controller> {
+  definition.make = [](const std::vector<LawRobot>& robots) -> std::unique_ptr<Law> {
     return std::make_unique<SlidingModeLaw>(robots);
   };
   definition.warnings = Warnings;

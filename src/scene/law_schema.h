@@ -6,8 +6,8 @@
 // its own copy, which the scenes it reads keep (Scene::laws), so a law given to one request is
 // unknown to the next.
 //
-// Every law has the shared keys of ControllerParams (law, v_min, v_max, omega_max,
-// direction); its own keys are its schema's `keys`, read into ControllerParams::params in
+// Every law has the shared keys of LawSettings (law, v_min, v_max, omega_max,
+// direction); its own keys are its schema's `keys`, read into LawSettings::params in
 // that order (the paper's law's like any other's).
 
 #include <functional>
@@ -31,7 +31,7 @@ struct LawSchema {
   std::string origin = "built in";  ///< or "--plugin PATH", "Python": for --help and messages
   /// Builds the law for its robots; null for a law whose factory comes with each run (a
   /// Python law: RunRequest::laws).
-  std::function<std::unique_ptr<Controller>(const std::vector<LawRobot>& robots)> make;
+  std::function<std::unique_ptr<Law>(const std::vector<LawRobot>& robots)> make;
   /// LawDefinition's optional warnings and chatter_hint (null when the law has none).
   std::function<std::vector<std::string>(const std::vector<LawRobot>&, const LawContext&)>
       warnings;

@@ -10,9 +10,9 @@
 
 namespace formation {
 
-double ControllerParams::param(const std::string& name, const std::string& of) const {
+double LawSettings::param(const std::string& name, const std::string& of) const {
   const std::string& which = of.empty() ? law : of;
-  // A built-in law's: a ControllerParams does not know the catalog its scene was read with.
+  // A built-in law's: a LawSettings does not know the catalog its scene was read with.
   const std::shared_ptr<const LawSchema> schema = BuiltInLaws()->Find(which);
   const auto values = law_params.find(which);
   for (size_t i = 0; schema && values != law_params.end() && i < schema->keys.size() &&

@@ -35,7 +35,7 @@ enum class Direction {
 /// The formation law of a robot and its keys ("controller:" in a scene). `law` picks the law
 /// (scene/law_schema.h); v_min to direction are every law's, and `law_params` each law's own
 /// keys (the paper's law's λ, k, switch, ... like any other's).
-struct ControllerParams {
+struct LawSettings {
   std::string law = "sliding_mode";  ///< controller.law: a name in the scene's LawCatalog
   double v_min = 0.05;  ///< ε, the |V| floor of Remark 1 [m/s], > 0
   double v_max = std::numeric_limits<double>::infinity();      ///< |Vc| limit [m/s]; inf = none
@@ -165,7 +165,7 @@ struct RobotSpec {
   std::string key_path;  ///< "leader" or "followers[2]", for messages
   StartState start;
   LagParams lag;
-  ControllerParams controller;
+  LawSettings controller;
   DisturbanceSpec disturbance;
   SensingParams sensing;
   std::string model;         ///< robot model file for the physics backend (absolute path)

@@ -258,7 +258,7 @@ struct LawsRead {
 // chosen, for the robots that run it. Every law's values are inherited, so a robot that
 // switches law gets the scene-wide values of the law it switches to.
 void ReadController(const YamlReader& reader, const yaml::Node& node, const std::string& path,
-                    const LawsRead& laws, ControllerParams* controller) {
+                    const LawsRead& laws, LawSettings* controller) {
   reader.RequireMap(node, path);
   if (const yaml::Node law = node["law"]) {
     const std::string name = reader.String(law, path + ".law");

@@ -242,7 +242,7 @@ std::string ResolvedSceneYaml(const Scene& scene) {
     out.Field("lambda_v", spec.lag.lambda_v);
     out.Field("lambda_theta", spec.lag.lambda_theta);
     out.Close();
-    const ControllerParams& c = spec.controller;
+    const LawSettings& c = spec.controller;
     out.Key(indent, "controller");
     out.Open();
     out.PlainField("law", c.law);

@@ -8,7 +8,7 @@
 
 namespace {
 
-class HoldLaw : public formation::Controller {
+class HoldLaw : public formation::Law {
  public:
   explicit HoldLaw(const std::vector<formation::LawRobot>&) {}
   void Compute(const formation::LawInputs& in, const int* robots, int count, double*,

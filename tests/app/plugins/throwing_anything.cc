@@ -8,7 +8,7 @@
 
 namespace {
 
-class ThrowsAnInt : public formation::Controller {
+class ThrowsAnInt : public formation::Law {
  public:
   explicit ThrowsAnInt(const std::vector<formation::LawRobot>&) {}
   void Compute(const formation::LawInputs& in, const int* robots, int count, double*,

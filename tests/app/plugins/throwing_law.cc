@@ -9,7 +9,7 @@
 
 namespace {
 
-class Throwing : public formation::Controller {
+class Throwing : public formation::Law {
  public:
   explicit Throwing(const std::vector<formation::LawRobot>&) {}
   void Compute(const formation::LawInputs& in, const int* robots, int count, double*,

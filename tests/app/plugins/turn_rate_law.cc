@@ -4,7 +4,7 @@
 
 namespace {
 
-class Spin : public formation::Controller {
+class Spin : public formation::Law {
  public:
   explicit Spin(const std::vector<formation::LawRobot>& robots) {
     for (const formation::LawRobot& robot : robots) {
