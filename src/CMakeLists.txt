@@ -29,7 +29,7 @@ add_library(formation_common common/error.cc common/hash.cc common/number_format
                              common/output_file.cc common/input_file.cc
                              common/background_csv.cc common/random.cc
                              common/worker_pool.cc common/lanes.cc
-                             common/test_hold.cc)
+                             common/test_hold.cc common/csv.cc)
 target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
@@ -185,7 +185,8 @@ add_library(formation_run run/backends.cc run/ideal_backend.cc run/identify.cc r
 target_link_libraries(formation_run PUBLIC formation_sim formation_bullet formation_ode)
 formation_set_warnings(formation_run)
 
-add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_runner.cc)
+add_library(formation_sweep sweep/sweep_file.cc sweep/sweep_rows.cc sweep/sweep_runner.cc
+                            sweep/sweep_tables.cc)
 target_link_libraries(formation_sweep PUBLIC formation_run PRIVATE yaml-cpp Threads::Threads)
 formation_set_warnings(formation_sweep)
 
