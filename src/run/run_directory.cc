@@ -601,4 +601,20 @@ DirectoryLock LockCaseDirectory(const std::string& case_dir) {
   return LockForWriting(case_dir, false, true);
 }
 
+std::string MoveLockedDirectory(DirectoryLock* lock, const std::string& to) {
+  if (!lock->held()) return to + ": the directory to move was not locked";
+  const std::lock_guard<std::mutex> guard(HeldMutex());
+  const auto held = Held().find(lock->key_);
+  if (held == Held().end()) return to + ": the directory to move was not locked";
+  std::error_code error;
+  fs::rename(lock->key_, to, error);
+  if (error) return to + ": cannot rename " + lock->key_ + " to it: " + error.message();
+  const std::string key = KeyOf(to);
+  const HeldLock moved = held->second;
+  Held().erase(held);
+  Held()[key] = moved;
+  lock->key_ = key;
+  return "";
+}
+
 }  // namespace formation

@@ -50,6 +50,7 @@ class DirectoryLock {
 
  private:
   friend DirectoryLock LockForWriting(const std::string& dir, bool shared, bool adopt);
+  friend std::string MoveLockedDirectory(DirectoryLock* lock, const std::string& to);
   std::string key_;  // the directory's absolute, normal path
 };
 
@@ -84,5 +85,9 @@ int RemoveAbandonedCases(const std::string& cases_dir);
 /// Locks `case_dir`, a sweep case's temporary directory, so that RemoveAbandonedCases keeps
 /// it while the case runs.
 DirectoryLock LockCaseDirectory(const std::string& case_dir);
+
+/// Renames the directory *lock holds to `to`; the lock (a file inside) moves with it, and this
+/// process then holds `to` as it held the old name. Returns "" or what went wrong.
+std::string MoveLockedDirectory(DirectoryLock* lock, const std::string& to);
 
 }  // namespace formation

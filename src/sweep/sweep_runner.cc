@@ -118,17 +118,27 @@ CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& case
                          const std::map<std::string, LawFactory>& laws) {
   const fs::path cases_dir = cases_dir_text;
   const std::string name = CaseDirectoryName(sweep, index);
-  const fs::path temporary = cases_dir / ("." + name + ".tmp." + std::to_string(::getpid()) + "." +
-                                          std::to_string(worker));
+  const std::string writer = std::to_string(::getpid()) + "." + std::to_string(worker);
+  const fs::path temporary = cases_dir / ("." + name + ".tmp." + writer);
+  // Made and locked under a staging name first, then renamed: a NAME.tmp.* directory is locked
+  // from the moment it appears, so a resuming shard tells a killed writer's (unlocked) from a
+  // live one's at once. A writer killed while staging leaves NAME.PID.N.tmp, without a lock
+  // file, removed once it is older than any live writer's staging (RemoveAbandonedCases).
+  const fs::path staging = cases_dir / ("." + name + "." + writer + ".tmp");
   std::error_code ignored;
-  if (!fs::create_directory(temporary, ignored)) {
-    // What a process killed mid-case left under this worker's name.
-    fs::remove_all(temporary, ignored);
-    fs::create_directories(temporary, ignored);
+  for (const fs::path& left : {staging, temporary}) {
+    fs::remove_all(left, ignored);  // what a process killed mid-case left under this name
   }
-  // Held through the rename (the lock is on a file inside, which moves with it), so that a
+  fs::create_directories(staging, ignored);
+  // Held through the renames (the lock is on a file inside, which moves with it), so that a
   // resuming shard never takes a live case for an abandoned one.
-  const DirectoryLock lock = LockCaseDirectory(temporary.string());
+  DirectoryLock lock = LockCaseDirectory(staging.string());
+  if (const std::string error = MoveLockedDirectory(&lock, temporary.string()); !error.empty()) {
+    CaseOutcome outcome;
+    outcome.error = error;
+    fs::remove_all(staging, ignored);
+    return outcome;
+  }
   const CaseOutput output =
       RunCase(sweep, ResolveCase(sweep, index), temporary, stop_requested, laws);
   CaseOutcome outcome;
