@@ -152,14 +152,16 @@ std::string LawKeyText(const LawKey& key, double value) {
              : FormatNumber(value);
 }
 
-std::string LawKeyBounds(const LawKey& key) {
-  if (!key.choices.empty()) {
-    std::string words;
-    for (size_t i = 0; i < key.choices.size(); ++i) {
-      words += (i == 0 ? "" : i + 1 == key.choices.size() ? " or " : ", ") + key.choices[i];
-    }
-    return words;
+std::string ChoiceList(const std::vector<std::string>& words) {
+  std::string list;
+  for (size_t i = 0; i < words.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
   }
+  return list;
+}
+
+std::string LawKeyBounds(const LawKey& key) {
+  if (!key.choices.empty()) return ChoiceList(key.choices);
   // 1e6 as the scene's other bounds write it, not 1e+06.
   const auto number = [](double value) {
     std::string text = FormatNumber(value);

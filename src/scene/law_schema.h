@@ -86,6 +86,9 @@ std::string ChatterHint(const Scene& scene, int robot);
 /// and the resolved scene; "" when its law has no such key.
 std::string LawKeyText(const LawKey& key, double value);
 
+/// "tanh, sign or x": a choice key's words as messages list them.
+std::string ChoiceList(const std::vector<std::string>& words);
+
 /// "in (0, 1e6] 1/s" for `key`, as messages state a bound ("tanh or sign" for a choice).
 std::string LawKeyBounds(const LawKey& key);
 /// True when `value` is within `key`'s bounds.

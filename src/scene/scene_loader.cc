@@ -57,13 +57,7 @@ void ReadTime(const YamlReader& reader, const yaml::Node& node, TimeConfig* time
 
 // The bounds of backend key `key` as messages state them.
 std::string BackendKeyBounds(const BackendKey& key) {
-  if (!key.choices.empty()) {
-    std::string words;
-    for (size_t i = 0; i < key.choices.size(); ++i) {
-      words += (i == 0 ? "" : i + 1 == key.choices.size() ? " or " : ", ") + key.choices[i];
-    }
-    return words;
-  }
+  if (!key.choices.empty()) return ChoiceList(key.choices);
   return std::string(key.whole ? "a whole number in [" : "in [") + FormatNumber(key.min) + ", " +
          FormatNumber(key.max) + "]" + (key.unit.empty() ? "" : " " + key.unit);
 }
