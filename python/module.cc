@@ -302,21 +302,29 @@ void BindScenesAndLaws(py::module_& m) {
                              })
       .def_property_readonly("warnings", [](const Scene& s) { return s.warnings; })
       .def_property_readonly("laws", [](const Scene& s) { return Laws{s.laws}; })
+      .def_property_readonly("model_path", [](const Scene& s) { return s.model_path; })
       .def("resolved_yaml", [](const Scene& s) { return ResolvedSceneYaml(s); });
 
   m.def(
       "parse_scene",
       [](const std::string& text, const std::string& source,
-         const std::vector<std::string>& settings, const Laws& laws) {
-        return ParseScene(text, source, Overrides(settings), {}, laws.laws);
+         const std::vector<std::string>& settings, const Laws& laws,
+         const std::vector<std::string>& model_path) {
+        Scene scene = ParseScene(text, source, Overrides(settings), {}, laws.laws);
+        scene.model_path = model_path;
+        return scene;
       },
-      py::arg("text"), py::arg("source"), py::arg("settings"), py::arg("laws"));
+      py::arg("text"), py::arg("source"), py::arg("settings"), py::arg("laws"),
+      py::arg("model_path"));
   m.def(
       "load_scene_file",
-      [](const std::string& path, const std::vector<std::string>& settings, const Laws& laws) {
-        return LoadSceneFile(path, Overrides(settings), {}, laws.laws);
+      [](const std::string& path, const std::vector<std::string>& settings, const Laws& laws,
+         const std::vector<std::string>& model_path) {
+        Scene scene = LoadSceneFile(path, Overrides(settings), {}, laws.laws);
+        scene.model_path = model_path;
+        return scene;
       },
-      py::arg("path"), py::arg("settings"), py::arg("laws"));
+      py::arg("path"), py::arg("settings"), py::arg("laws"), py::arg("model_path"));
 
   m.def(
       "law_catalog",
@@ -452,9 +460,10 @@ void BindIdentifyAndFrames(py::module_& m) {
   m.def(
       "identify",
       [](const std::string& model, const std::string& backend, double lambda_v,
-         double lambda_theta) {
+         double lambda_theta, const std::vector<std::string>& model_path) {
         IdentifyRequest request;
         request.model = model;
+        request.model_path = model_path;
         request.backend = backend;
         request.lambda_v = lambda_v;
         request.lambda_theta = lambda_theta;
@@ -493,7 +502,8 @@ void BindIdentifyAndFrames(py::module_& m) {
         out["steps"] = steps;
         return out;
       },
-      py::arg("model"), py::arg("backend"), py::arg("lambda_v"), py::arg("lambda_theta"));
+      py::arg("model"), py::arg("backend"), py::arg("lambda_v"), py::arg("lambda_theta"),
+      py::arg("model_path"));
 
   m.def("render_frames", &RenderFrames, py::arg("scene"), py::arg("label"), py::arg("t"),
         py::arg("pose"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("times"),
@@ -505,8 +515,10 @@ void BindSweep(py::module_& m) {
   m.def(
       "sweep",
       [](const std::string& path, const std::string& out, int jobs, bool force,
-         const std::vector<std::string>& settings, const py::dict& laws, const Laws& catalog) {
-        const Sweep sweep = LoadSweepFile(path, Overrides(settings), catalog.laws);
+         const std::vector<std::string>& settings, const py::dict& laws, const Laws& catalog,
+         const std::vector<std::string>& model_path) {
+        Sweep sweep = LoadSweepFile(path, Overrides(settings), catalog.laws);
+        sweep.model_path = model_path;
         PrepareSweepDirectory(sweep, out, force);
         SweepOptions options;
         options.out_dir = out;
@@ -546,7 +558,7 @@ void BindSweep(py::module_& m) {
         return result;
       },
       py::arg("path"), py::arg("out"), py::arg("jobs"), py::arg("force"), py::arg("settings"),
-      py::arg("laws"), py::arg("catalog"));
+      py::arg("laws"), py::arg("catalog"), py::arg("model_path"));
 }
 
 }  // namespace

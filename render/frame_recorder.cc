@@ -1,6 +1,5 @@
 #include "render/frame_recorder.h"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -34,7 +33,8 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
     : options_(options),
       label_(std::move(label)),
       duration_(scene.time.duration),
-      encoder_(EncoderThreads(options.encoder_threads), options.fast_png) {
+      encoder_(EncoderThreads(options.encoder_threads), options.fast_png),
+      progress_(options.progress) {
   if (!(options.fps > 0.0 && options.fps <= 1000.0)) {
     throw InputError("--fps " + FormatNumber(options.fps) + ": must be in (0, 1000]");
   }
@@ -61,7 +61,7 @@ FrameRecorder::FrameRecorder(const Scene& scene, const FrameSequenceOptions& opt
   frame_scene_ = std::make_unique<FrameScene>(scene, SceneRobotModels(scene), options.render);
   rasterizer_ = std::make_unique<GlRasterizer>(options.render.width, options.render.height,
                                                frame_scene_->meshes(), options.gl);
-  start_ = last_progress_ = std::chrono::steady_clock::now();
+  start_ = std::chrono::steady_clock::now();
 }
 
 FrameRecorder::~FrameRecorder() { encoder_.Finish(); }
@@ -110,15 +110,13 @@ bool FrameRecorder::RecordState(const FrameState& state, const std::vector<Ghost
       return false;
     }
     ++next_frame_;
-    if (options_.progress && isatty(STDERR_FILENO)) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_progress_).count() > 0.25) {
-        const double elapsed = std::chrono::duration<double>(now - start_).count();
-        std::fprintf(stderr, "\rframes %d / %d  (%.1f frames/s) ", next_frame_, total_frames_,
-                     next_frame_ / std::max(elapsed, 1e-9));
-        last_progress_ = now;
-        progress_shown_ = true;
-      }
+    if (progress_.Due()) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      char detail[80];
+      std::snprintf(detail, sizeof(detail), "frames %d / %d, %.1f frames/s", next_frame_,
+                    total_frames_, next_frame_ / std::max(elapsed, 1e-9));
+      progress_.Update(static_cast<double>(next_frame_) / std::max(1, total_frames_), detail);
     }
   }
   return true;
@@ -126,8 +124,7 @@ bool FrameRecorder::RecordState(const FrameState& state, const std::vector<Ghost
 
 bool FrameRecorder::Finish() {
   const bool ok = encoder_.Finish();
-  if (progress_shown_) std::fprintf(stderr, "\r\033[K");
-  progress_shown_ = false;
+  progress_.Finish();
   if (!ok && error_.empty()) error_ = encoder_.error();
   if (ok && error_.empty() && !timing_written_) {
     timing_written_ = true;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "common/progress_bar.h"
 #include "core/trajectory_sink.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
@@ -67,8 +68,7 @@ class FrameRecorder final : public TrajectorySink {
   double render_seconds_ = 0.0;
   std::string error_;
   std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point last_progress_;
-  bool progress_shown_ = false;
+  ProgressBar progress_;
   bool timing_written_ = false;
 };
 

@@ -29,7 +29,7 @@ add_library(formation_common common/error.cc common/hash.cc common/number_format
                              common/output_file.cc common/input_file.cc
                              common/background_csv.cc common/random.cc
                              common/worker_pool.cc common/lanes.cc
-                             common/test_hold.cc common/csv.cc)
+                             common/test_hold.cc common/csv.cc common/progress_bar.cc)
 target_include_directories(formation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
@@ -98,7 +98,8 @@ formation_set_warnings(formation_scene)
 
 find_package(tinyobjloader REQUIRED)
 add_library(formation_model model/mesh.cc model/robot_model.cc model/model_cache.cc
-            model/urdf_model.cc model/urdf_checks.cc)
+            model/urdf_model.cc model/urdf_checks.cc model/urdf_meshes.cc
+            model/urdf_sidecar.cc model/urdf_tree.cc model/urdf_wheels.cc)
 # URDF robots: Debian's liburdfdom (urdf_parser), and TinyXML for the <gazebo> tags it skips.
 find_package(urdfdom REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)

@@ -71,6 +71,11 @@ class Scene:
         return list(self._core.warnings)
 
     @property
+    def model_path(self):
+        """The folders its URDF robots' package://NAME/ meshes are looked for in."""
+        return list(self._core.model_path)
+
+    @property
     def settings(self):
         """The key changes made to the file, as ``KEY=VALUE`` strings."""
         return list(self._settings)
@@ -79,7 +84,7 @@ class Scene:
         """A new Scene with keys changed, e.g. ``{"controller.k": 6, "followers[*].start.v": 0}``:
         the key paths and meaning of ``--set`` (values as YAML). Raises InputError."""
         settings = self._settings + [f"{key}={_yaml_value(value)}" for key, value in changes.items()]
-        return _parse(self._text, self._source, settings, self._core.laws)
+        return _parse(self._text, self._source, settings, self._core.laws, self.model_path)
 
     def to_yaml(self):
         """The resolved scene (every default written out), as a run writes scene.yaml."""
@@ -89,10 +94,26 @@ class Scene:
         return f"<formation.Scene {self.name!r}: {len(self.robots)} robots from {self._source}>"
 
 
-def _parse(text, source, settings, laws):
+def _parse(text, source, settings, laws, model_path):
     if source and os.path.isfile(source) and text is None:
-        return Scene(_core.load_scene_file(source, settings, laws), None, source, settings)
-    return Scene(_core.parse_scene(text, source, settings, laws), text, source, settings)
+        return Scene(_core.load_scene_file(source, settings, laws, model_path), None, source,
+                     settings)
+    return Scene(_core.parse_scene(text, source, settings, laws, model_path), text, source,
+                 settings)
+
+
+def _model_path(model_path):
+    """The folders a URDF's package://NAME/ meshes are looked for in: ``model_path`` (a folder
+    or a list of them), else FORMATION_MODEL_PATH's (colon-separated), as the command line's
+    --model-path."""
+    if model_path is None:
+        return [folder for folder in os.environ.get("FORMATION_MODEL_PATH", "").split(":")
+                if folder]
+    if isinstance(model_path, (str, os.PathLike)):
+        model_path = [model_path]
+    for folder in model_path:
+        _check_type("model_path", folder, (str, os.PathLike), "a folder path")
+    return [os.fspath(folder) for folder in model_path]
 
 
 _KEY_BOUND = 1e6  # a Python law's keys are within ±this unless it says otherwise
@@ -141,7 +162,7 @@ def _laws(laws, plugins):
     return _core.law_catalog([os.fspath(path) for path in plugins], _law_entries(laws))
 
 
-def identify(model, backend="bullet", lambda_v=None, lambda_theta=None):
+def identify(model, backend="bullet", lambda_v=None, lambda_theta=None, model_path=None):
     """The paper's lag model as a robot realises it (`formation identify`): drives the robot of
     `model` (a model file or a URDF) alone through speed and heading steps on `backend` and fits
     first-order lags. Without lags, a physics robot is driven with lags climbing from 1/s until
@@ -158,7 +179,7 @@ def identify(model, backend="bullet", lambda_v=None, lambda_theta=None):
         if value is not None and not value > 0:
             raise InputError(f"{name} = {value}: must be > 0")
     return _core.identify(os.fspath(model), backend, float(lambda_v or 0.0),
-                          float(lambda_theta or 0.0))
+                          float(lambda_theta or 0.0), _model_path(model_path))
 
 
 def law_names(laws=None, plugins=None):
@@ -175,13 +196,15 @@ def load_plugin(path):
     return _core.load_plugin(os.fspath(path))
 
 
-def load_scene(scene, settings=None, laws=None, plugins=None):
+def load_scene(scene, settings=None, laws=None, plugins=None, model_path=None):
     """A Scene from a file path, a dict (a scene as YAML would give it) or YAML text. Raises
     InputError naming the file, line, key path and constraint, as the command line does.
     ``laws`` and ``plugins`` make the laws a scene names known (as run's); the Scene keeps
-    them, and no other call knows them. A Scene given is returned as it is (with
-    ``settings`` applied)."""
+    them, and no other call knows them. ``model_path``: the folders a URDF robot's
+    package://NAME/ meshes are looked for in (default: FORMATION_MODEL_PATH's). A Scene given
+    is returned as it is (with ``settings`` applied)."""
     catalog = _laws(laws, plugins)
+    model_path = _model_path(model_path)
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
     if isinstance(scene, Scene):
         return scene.with_set(dict(s.split("=", 1) for s in settings)) if settings else scene
@@ -191,11 +214,11 @@ def load_scene(scene, settings=None, laws=None, plugins=None):
         if hasattr(followers, "__len__") and len(followers) > _core.max_followers:
             raise InputError(f"<dict>: followers: lists {len(followers)} robots; at most "
                              f"{_core.max_followers} are supported")
-        return _parse(json.dumps(scene, indent=1), "<dict>", settings, catalog)
+        return _parse(json.dumps(scene, indent=1), "<dict>", settings, catalog, model_path)
     if isinstance(scene, (str, os.PathLike)) and os.path.isfile(scene):
-        return _parse(None, os.fspath(scene), settings, catalog)
+        return _parse(None, os.fspath(scene), settings, catalog, model_path)
     if isinstance(scene, str) and ("\n" in scene or ":" in scene):
-        return _parse(scene, "<text>", settings, catalog)
+        return _parse(scene, "<text>", settings, catalog, model_path)
     if not isinstance(scene, (str, os.PathLike)):
         raise TypeError(f"scene: expected a Scene, a file path, a dict or YAML text, not "
                         f"{type(scene).__name__}")
@@ -406,7 +429,8 @@ def compare(scene, out=None, logs=True, overwrite=False, laws=None, plugins=None
     return Comparison(scene, result, out or None)
 
 
-def sweep(path, out=None, jobs=0, force=False, settings=None, laws=None, plugins=None):
+def sweep(path, out=None, jobs=0, force=False, settings=None, laws=None, plugins=None,
+          model_path=None):
     """Runs the sweep file ``path`` (``formation sweep``) into ``out`` (default: a new temporary
     directory), on ``jobs`` threads (0: one per core), and returns its results.csv as a
     DataFrame; the directory is ``results.attrs["out"]``. ``laws`` and ``plugins`` as run's;
@@ -423,7 +447,7 @@ def sweep(path, out=None, jobs=0, force=False, settings=None, laws=None, plugins
     settings = [f"{k}={_yaml_value(v)}" for k, v in (settings or {}).items()]
     catalog = _laws(laws, plugins)
     outcome = _core.sweep(os.fspath(path), out, int(jobs), force, settings, dict(laws or {}),
-                          catalog)
+                          catalog, _model_path(model_path))
     results = _read_csv(os.path.join(outcome["out"], "results.csv"))
     if _pandas is not None:
         results.attrs["out"] = outcome["out"]

@@ -18,7 +18,6 @@
 #include "common/number_format.h"
 #include "formation/laws.h"
 #include "formation_version.h"
-#include "model/urdf_model.h"
 #include "run/backends.h"
 #include "run/run_scene.h"
 #include "scene/law_schema.h"
@@ -418,7 +417,7 @@ CLI::App* AddPlotCommand(CLI::App* app, std::string* run_dir) {
 
 // The folders a URDF's package://NAME/ meshes are looked for in: FORMATION_MODEL_PATH's, then
 // --model-path's, which the processes a sweep starts (its Slurm tasks) inherit.
-void UseModelSearchPath(const std::vector<std::string>& model_path) {
+std::vector<std::string> ModelSearchPath(const std::vector<std::string>& model_path) {
   std::vector<std::string> search;
   if (const char* from_environment = std::getenv("FORMATION_MODEL_PATH")) {
     std::string folders = from_environment;
@@ -429,12 +428,12 @@ void UseModelSearchPath(const std::vector<std::string>& model_path) {
     }
   }
   search.insert(search.end(), model_path.begin(), model_path.end());
-  SetModelSearchPath(search);
   if (!model_path.empty()) {  // and for the processes a sweep starts (its Slurm tasks)
     std::string joined;
     for (const std::string& folder : search) joined += (joined.empty() ? "" : ":") + folder;
     setenv("FORMATION_MODEL_PATH", joined.c_str(), 1);
   }
+  return search;
 }
 
 
@@ -476,6 +475,12 @@ struct Subcommands {
         validate.python_law_entries = python.entries;
     sweep.laws = python.per_run;
     sweep.python_law_entries = python.entries;
+  }
+
+  // The request's package:// folders, for every command that reads robot models.
+  void UseModelPath(const std::vector<std::string>& search) {
+    run.scene.model_path = compare.scene.model_path = validate.model_path = search;
+    render.model_path = report.model_path = sweep.model_path = identify.model_path = search;
   }
 
   // Commands that write results stop cleanly at their next check; validate and plot write
@@ -568,7 +573,7 @@ int CommandLine(int argc, char** argv, const CommandLineLaws* python) {
   // Under `ulimit -f` a log that reaches the limit then fails with EFBIG, reported like a full
   // disk, instead of the process being killed with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);
-  UseModelSearchPath(model_path);
+  commands.UseModelPath(ModelSearchPath(model_path));
   return commands.Run(python);
 }
 

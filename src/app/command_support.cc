@@ -121,6 +121,13 @@ void PrintFrames(const FrameRecorder& recorder, const std::string& directory, do
                recorder.gl_description().c_str());
 }
 
+void ShowRunProgress(ProgressBar* bar, double fraction, double duration) {
+  if (!bar->Due()) return;
+  char detail[64];
+  std::snprintf(detail, sizeof(detail), "t = %.1f / %.1f s", fraction * duration, duration);
+  bar->Update(fraction, detail);
+}
+
 Scene LoadSceneWithOverrides(const SceneOptions& options) {
   const std::shared_ptr<const LawCatalog> laws =
       RequestLaws(options.plugins, options.python_law_entries);
@@ -132,6 +139,7 @@ Scene LoadSceneWithOverrides(const SceneOptions& options) {
   time.log_every = options.log_every;
   time.origin = "command line (--duration/--dt/--log-every)";
   Scene scene = LoadSceneFile(options.scene_path, overrides, time, laws);
+  scene.model_path = options.model_path;
   // Recorded with the --set overrides, so that the resolved scene.yaml says what changed.
   if (options.duration) scene.overrides.push_back("--duration " + FormatNumber(*options.duration));
   if (options.dt) scene.overrides.push_back("--dt " + FormatNumber(*options.dt));

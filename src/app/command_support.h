@@ -1,5 +1,5 @@
 #pragma once
-// What several `formation` commands share: the progress bar, the scene with the command
+// What several `formation` commands share: a run's progress, the scene with the command
 // line's overrides, exit codes, frame sequences, the result line, and reading a run or
 // comparison directory's own JSON. Private to src/app/.
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "common/progress_bar.h"
 #include "render/frame_recorder.h"
 #include "run/run_directory.h"
 #include "scene/scene.h"
@@ -20,50 +21,8 @@
 
 namespace formation {
 
-// Runs shorter than this (wall time) finish before a progress bar would help.
-constexpr double kProgressDelay = 0.5;  // [s]
-// And then redrawn at most this often.
-constexpr double kProgressInterval = 0.1;  // [s]
-
-// A one-line progress bar on stderr, shown only on a terminal and once the run is slow
-// enough to need one.
-class ProgressBar {
- public:
-  ProgressBar(bool enabled, double duration)
-      : enabled_(enabled && isatty(STDERR_FILENO)),
-        duration_(duration),
-        start_(std::chrono::steady_clock::now()) {}
-  ~ProgressBar() { Finish(); }
-
-  void Update(double fraction) {
-    if (!enabled_) return;
-    const double elapsed = Elapsed();
-    if (elapsed < kProgressDelay || elapsed < last_shown_ + kProgressInterval) return;
-    last_shown_ = elapsed;
-    const int width = 30;
-    const int filled = static_cast<int>(fraction * width);
-    const double remaining = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  t = %.1f / %.1f s  eta %.1f s ", filled,
-                 "##############################", width - filled, "",
-                 static_cast<int>(fraction * 100.0), fraction * duration_, duration_, remaining);
-    shown_ = true;
-  }
-
-  void Finish() {
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-    shown_ = false;
-  }
-
- private:
-  double Elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-  bool enabled_;
-  bool shown_ = false;
-  double last_shown_ = 0.0;  // [s] since the start
-  double duration_;
-  std::chrono::steady_clock::time_point start_;
-};
+/// Shows a run's progress on `bar`: the simulated time, of `duration` [s].
+void ShowRunProgress(ProgressBar* bar, double fraction, double duration);
 
 /// Prints the scene's warnings (validate and run show them before anything runs).
 void PrintWarnings(const Scene& scene);

@@ -33,6 +33,7 @@ struct SceneOptions {
   std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
   std::map<std::string, LawFactory> laws;  ///< their laws, from the Python front end
   std::vector<LawSchema> python_law_entries;  ///< and their catalog entries
+  std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
 };
 
 /// Frame image sequences (`--frames` of run, and `render`).
@@ -89,6 +90,7 @@ std::vector<std::string> ComparisonBackends(const std::filesystem::path& dir);
 struct RenderCommandOptions {
   std::string run_dir;  ///< a run or a comparison directory
   FramesOptions frames;
+  std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;
 };
@@ -106,6 +108,7 @@ struct IdentifyCommandOptions {
   bool lambda_v_given = false;      ///< neither given: a ladder of lags
   bool lambda_theta_given = false;
   std::string out_dir;              ///< "" = runs/identify_<model file stem>
+  std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
   bool force = false;
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;
@@ -139,6 +142,7 @@ struct SweepCommandOptions {
   std::vector<std::string> python_laws;    ///< --python-law NAME=FILE.py:CLASS, as given
   std::map<std::string, LawFactory> laws;  ///< their laws (a copy per case), from Python
   std::vector<LawSchema> python_law_entries;  ///< and their catalog entries
+  std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
@@ -163,6 +167,7 @@ struct ReportCommandOptions {
   std::string dir;          ///< a run, comparison or sweep directory
   std::string out;          ///< "" = DIR/report.html
   std::string gl = "auto";  ///< the GL context for the strip of frames
+  std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
 };
@@ -174,7 +179,9 @@ int ReportCommand(const ReportCommandOptions& options);
 
 /// For --report: after a command that ended with `exit_code`, writes DIR/report.html when
 /// the command left results (ok or unstable); returns the exit code to end with.
-int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet);
+/// `model_path`: the request's package:// folders, for the strip of frames.
+int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet,
+                const std::vector<std::string>& model_path);
 
 
 }  // namespace formation

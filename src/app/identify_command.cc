@@ -137,6 +137,7 @@ int IdentifyCommand(const IdentifyCommandOptions& options) {
   IdentifyRequest request;
   request.model = fs::absolute(options.model).lexically_normal().string();
   request.backend = options.backend;
+  request.model_path = options.model_path;
   if (options.lambda_v_given) CheckIdentifyLag("--lambda-v", options.lambda_v, request.dt);
   if (options.lambda_theta_given) {
     CheckIdentifyLag("--lambda-theta", options.lambda_theta, request.dt);

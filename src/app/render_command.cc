@@ -35,7 +35,8 @@ int RenderCommand(const RenderCommandOptions& options) {
                      ": not a run or comparison directory (needs scene.yaml and "
                      "trajectory.csv, as `formation run` writes them)");
   }
-  const Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
+  Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
+  scene.model_path = options.model_path;
   const std::vector<LoggedSample> samples =
       ReadTrajectoryCsv((main_dir / "trajectory.csv").string(), scene);
   std::vector<std::vector<LoggedSample>> ghost_runs;

@@ -42,18 +42,19 @@ void PlotIfStale(const fs::path& dir, const fs::path& figure, const fs::path& lo
 // Renders kStripFrames evenly spaced frames of a run or comparison into `strip`.
 // Returns kExitOk or kExitInterrupted.
 int RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& strip,
-                const std::string& gl, const std::atomic<bool>* stop_requested) {
+                const ReportCommandOptions& options) {
   const Scene scene = LoadRunSceneFile((main_dir / "scene.yaml").string());
   RenderCommandOptions render;
+  render.model_path = options.model_path;
   render.run_dir = dir.string();
   render.frames.directory = strip.string();
   // Frame j is the first sample at or after j / fps: a hair above (n − 1) / T puts the
   // last frame on the last sample, t = T.
   render.frames.fps = std::min(1000.0, (kStripFrames - 1) / scene.time.duration * (1.0 + 1e-12));
   render.frames.size = kStripSize;
-  render.frames.gl = gl;
+  render.frames.gl = options.gl;
   render.quiet = true;
-  render.stop_requested = stop_requested;
+  render.stop_requested = options.stop_requested;
   const int status = RenderCommand(render);
   if (status == kExitInterrupted) return status;
   if (status != kExitOk) {
@@ -141,8 +142,7 @@ int ReportCommand(const ReportCommandOptions& options) {
                         dir / backend / "trajectory.csv");
           }
         }
-        if (RenderStrip(dir, main_dir, strip.path() / "frames", options.gl,
-                        options.stop_requested) == kExitInterrupted) {
+        if (RenderStrip(dir, main_dir, strip.path() / "frames", options) == kExitInterrupted) {
           return interrupted();
         }
         arguments.insert(arguments.end(), {"--strip", (strip.path() / "frames").string()});
@@ -166,9 +166,11 @@ int ReportCommand(const ReportCommandOptions& options) {
   return kExitOk;
 }
 
-int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet) {
+int ReportAfter(const std::string& dir, int exit_code, const std::string& gl, bool quiet,
+                const std::vector<std::string>& model_path) {
   if (exit_code != kExitOk && exit_code != kExitUnstable) return exit_code;
   ReportCommandOptions report;
+  report.model_path = model_path;
   report.dir = dir;
   report.gl = gl;
   report.quiet = quiet;

@@ -38,7 +38,7 @@ int RunCommand(const RunCommandOptions& options) {
     FindBackend(options.backend, "--backend").check(scene);
     frames = RecordFrames(scene, options.frames, false, options.backend, &frames_claim);
   }
-  ProgressBar progress(!options.quiet, scene.time.duration);
+  ProgressBar progress(!options.quiet);
   RunRequest request;
   request.scene = &scene;
   request.backend = options.backend;
@@ -52,7 +52,9 @@ int RunCommand(const RunCommandOptions& options) {
       std::fprintf(stderr, "warning: %s\n", warning.c_str());
     }
   };
-  request.progress = [&progress](double fraction) { progress.Update(fraction); };
+  request.progress = [&](double fraction) {
+    ShowRunProgress(&progress, fraction, scene.time.duration);
+  };
   request.stop_requested = options.stop_requested;
   request.threads = ThreadsFor(options.threads);
   request.laws = options.scene.laws;
@@ -74,7 +76,8 @@ int RunCommand(const RunCommandOptions& options) {
                   : frames                         ? MakeVideo(options.frames)
                                                    : kExitOk;
   if (options.report)
-    exit_code = ReportAfter(out.string(), exit_code, options.frames.gl, options.quiet);
+    exit_code = ReportAfter(out.string(), exit_code, options.frames.gl, options.quiet,
+                            options.scene.model_path);
   return exit_code;
 }
 
@@ -94,9 +97,11 @@ int CompareCommand(const CompareCommandOptions& options) {
   request.overwrite = options.force;
   request.started = [&](const std::string& backend, const std::vector<std::string>&) {
     if (!options.quiet && backend == options.backends.front()) PrintWarnings(scene);
-    progress = std::make_unique<ProgressBar>(!options.quiet, scene.time.duration);
+    progress = std::make_unique<ProgressBar>(!options.quiet);
   };
-  request.progress = [&](const std::string&, double fraction) { progress->Update(fraction); };
+  request.progress = [&](const std::string&, double fraction) {
+    ShowRunProgress(progress.get(), fraction, scene.time.duration);
+  };
   request.finished = [&](const std::string& backend, const RunResult& run) {
     if (progress) progress->Finish();
     if (!options.quiet || run.summary.status != RunStatus::kOk) {
@@ -173,7 +178,9 @@ int CompareCommand(const CompareCommandOptions& options) {
     std::fprintf(stderr, "formation: %s\n", result.message.c_str());
   }
   const int exit_code = result.status != RunStatus::kOk ? ExitCodeOf(result.status) : kExitOk;
-  return options.report ? ReportAfter(out.string(), exit_code, "auto", options.quiet) : exit_code;
+  return options.report ? ReportAfter(out.string(), exit_code, "auto", options.quiet,
+                                      options.scene.model_path)
+                        : exit_code;
 }
 
 }  // namespace formation

@@ -165,8 +165,9 @@ int SweepCommand(const SweepCommandOptions& options) {
   for (const std::string& text : options.set) set.push_back(ParseSetOption(text));
   int shard = 1, shards = 1;
   if (!options.shard.empty()) ParseShard(options.shard, &shard, &shards);
-  const Sweep sweep = LoadSweepFile(options.sweep_path, set,
-                                    RequestLaws(options.plugins, options.python_law_entries));
+  Sweep sweep = LoadSweepFile(options.sweep_path, set,
+                              RequestLaws(options.plugins, options.python_law_entries));
+  sweep.model_path = options.model_path;
   const std::string out =
       options.out_dir.empty() ? DefaultSweepDirectory(options.sweep_path) : options.out_dir;
   if (options.dry_run && !options.slurm) {
@@ -225,7 +226,7 @@ int SweepCommand(const SweepCommandOptions& options) {
     }
   }
   if (options.report && outcome.tables_written) {
-    return ReportAfter(out, kExitOk, "auto", options.quiet);
+    return ReportAfter(out, kExitOk, "auto", options.quiet, options.model_path);
   }
   return kExitOk;
 }

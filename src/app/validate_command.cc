@@ -54,13 +54,13 @@ int ValidateCommand(const SceneOptions& options) {
   HoldForTest("validating");
   // A URDF alone: what the physics backends would make of the robot.
   if (IsUrdfPath(options.scene_path)) {
-    const SharedRobotModel model = CachedRobotModel(options.scene_path);
+    const SharedRobotModel model = CachedRobotModel(options.scene_path, {}, options.model_path);
     std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
                 options.scene_path.c_str(), model->name.c_str());
     for (const std::string& fact : ModelFacts(*model)) std::printf("  %s\n", fact.c_str());
     // What a run would refuse, validate refuses: the robot as each physics backend takes it.
     int refused = 0, engines = 0;
-    for (const auto& [backend, why] : ModelRefusals(options.scene_path, {})) {
+    for (const auto& [backend, why] : ModelRefusals(options.scene_path, {}, options.model_path)) {
       ++engines;
       if (why.empty()) {
         std::printf("  %s backend: takes it\n", backend.c_str());

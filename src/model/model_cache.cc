@@ -28,23 +28,31 @@ std::string SettingsKey(const ModelSettings& settings) {
   return key;
 }
 
+// The search path as part of the cache's key: another path may find other meshes.
+std::string SearchPathKey(const std::vector<std::string>& search_path) {
+  std::string key;
+  for (const std::string& folder : search_path) key += "|" + std::to_string(folder.size()) + ":" + folder;
+  return key;
+}
+
 }  // namespace
 
-SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings) {
+SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings,
+                                  const std::vector<std::string>& search_path) {
   static std::mutex mutex;
   static std::map<std::string, CachedFile> cache;
   std::error_code error;
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   const auto written = std::filesystem::last_write_time(path, error);
-  if (error) return std::make_shared<const RobotModel>(LoadRobotModel(path, settings));  // why
-  const std::string key = path + SettingsKey(settings);
+  if (error) return std::make_shared<const RobotModel>(LoadRobotModel(path, settings, search_path));  // why
+  const std::string key = path + SettingsKey(settings) + SearchPathKey(search_path);
   const std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it != cache.end() && it->second.size == size && it->second.written == written) {
     return it->second.model;
   }
   CachedFile file{size, written,
-                  std::make_shared<const RobotModel>(LoadRobotModel(path, settings))};
+                  std::make_shared<const RobotModel>(LoadRobotModel(path, settings, search_path))};
   cache[key] = file;
   return file.model;
 }
@@ -59,7 +67,7 @@ std::vector<SharedRobotModel> SceneRobotModels(const Scene& scene) {
     auto it = seen.find(key);
     if (it == seen.end()) {
       try {
-        it = seen.emplace(key, CachedRobotModel(robot.model, robot.model_settings)).first;
+        it = seen.emplace(key, CachedRobotModel(robot.model, robot.model_settings, scene.model_path)).first;
       } catch (const InputError& error) {
         throw InputError(ModelOrigin(scene, robot) + ": " + error.what());
       }

@@ -13,10 +13,11 @@ namespace formation {
 
 using SharedRobotModel = std::shared_ptr<const RobotModel>;
 
-/// The model in `path` (with a scene's `settings`), read on first use and kept for the process.
-/// A file changed on disk since (size or modification time) is read again. Thread-safe. Throws
-/// as LoadRobotModel.
-SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings = {});
+/// The model in `path` (with a scene's `settings` and `search_path`), read on first use and
+/// kept for the process. A file changed on disk since (size or modification time) is read
+/// again. Thread-safe. Throws as LoadRobotModel.
+SharedRobotModel CachedRobotModel(const std::string& path, const ModelSettings& settings = {},
+                                  const std::vector<std::string>& search_path = {});
 
 /// Each robot's model of `scene`, in robot order (robots with the same file share one). Throws
 /// InputError prefixed with where the scene chose the model.

@@ -106,8 +106,9 @@ std::vector<std::string> ModelFacts(const RobotModel& model) {
   return facts;
 }
 
-RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings) {
-  if (IsUrdfPath(path)) return LoadUrdfModel(path, settings);
+RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings,
+                          const std::vector<std::string>& search_path) {
+  if (IsUrdfPath(path)) return LoadUrdfModel(path, settings, search_path);
   if (!settings.empty()) {
     throw InputError(path + ": tracker, wheels and casters under a scene's model: are for URDF "
                             "robots; a model file states them itself (edit it, or copy it)");

@@ -72,7 +72,9 @@ std::vector<std::string> ModelFacts(const RobotModel& model);
 /// Reads and checks a model file and its meshes (paths relative to the model file), or a URDF
 /// (a .urdf file, urdf_model.h). Throws InputError naming the file, key, value and violated
 /// constraint. `settings` (a scene's keys under `model:`) are for URDF robots only; a model
-/// file states every value itself, and is refused with them.
-RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings = {});
+/// file states every value itself, and is refused with them. `search_path`: a URDF's
+/// package:// folders (Scene::model_path).
+RobotModel LoadRobotModel(const std::string& path, const ModelSettings& settings = {},
+                          const std::vector<std::string>& search_path = {});
 
 }  // namespace formation

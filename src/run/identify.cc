@@ -32,8 +32,9 @@ std::string N(double value) {
 
 // The robot under test at the origin at rest and one parked far away (a scene needs a
 // follower), both on `model`, with lags (lambda_v, lambda_theta).
-Scene OneRobot(const std::string& model, const ModelSettings& settings, double dt,
-               const PhysicsConfig& physics, double lambda_v, double lambda_theta) {
+Scene OneRobot(const std::string& model, const ModelSettings& settings,
+               const std::vector<std::string>& model_path, double dt, const PhysicsConfig& physics,
+               double lambda_v, double lambda_theta) {
   Scene scene = ParseScene("name: identify\ntime: {duration: 1000, dt: " + FormatNumber(dt) +
                                ", log_every: " + FormatNumber(dt) + "}\nmodel: " + Quoted(model) +
                                "\nleader: {name: robot, start: {x: 0, y: 0, v: 0, theta: 0}, "
@@ -41,6 +42,7 @@ Scene OneRobot(const std::string& model, const ModelSettings& settings, double d
                                "distance: 1, angle: 0, start: {x: -50, y: 50}}\n",
                            "identify.yaml");
   scene.physics = physics;
+  scene.model_path = model_path;
   for (RobotSpec& robot : scene.robots) {
     robot.lag = {lambda_v, lambda_theta};
     robot.model_settings = settings;
@@ -104,7 +106,7 @@ class Identifier {
 
   // Holds a speed (or heading) command of `size` from rest for `seconds`.
   StepResponse Respond(bool heading, double size, double lambda, double seconds) const {
-    const Scene scene = OneRobot(request_.model, request_.model_settings, request_.dt,
+    const Scene scene = OneRobot(request_.model, request_.model_settings, request_.model_path, request_.dt,
                                  request_.physics,
                                  heading ? 10.0 : lambda, heading ? lambda : 10.0);
     BuiltPlant built = backend_.build(scene);
@@ -174,9 +176,10 @@ double Settling(double lambda, double low, double high) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> ModelRefusals(const std::string& model,
-                                                               const ModelSettings& settings) {
-  const Scene scene = OneRobot(model, settings, 0.001, PhysicsConfig{}, 10.0, 10.0);
+std::vector<std::pair<std::string, std::string>> ModelRefusals(
+    const std::string& model, const ModelSettings& settings,
+    const std::vector<std::string>& model_path) {
+  const Scene scene = OneRobot(model, settings, model_path, 0.001, PhysicsConfig{}, 10.0, 10.0);
   std::vector<std::pair<std::string, std::string>> refusals;
   for (const Backend& backend : Backends()) {
     if (!backend.physics_engine) continue;
@@ -243,7 +246,7 @@ Identification IdentifyRobot(const IdentifyRequest& request,
     CheckIdentifyLag("lambda_theta", request.lambda_theta, request.dt);
   }
   const Backend& backend = FindBackend(request.backend, "--backend");
-  const SharedRobotModel model = CachedRobotModel(request.model, request.model_settings);
+  const SharedRobotModel model = CachedRobotModel(request.model, request.model_settings, request.model_path);
   Identification out;
   out.model = request.model;
   out.model_name = model->name;
@@ -348,6 +351,7 @@ RealisedLagCheck CheckRealisedLags(const RobotSpec& robot, const RobotModel& mod
   IdentifyRequest request;
   request.model = robot.model;
   request.model_settings = robot.model_settings;
+  request.model_path = scene.model_path;
   request.backend = backend.name;
   request.dt = scene.time.dt;
   request.physics = scene.physics;

@@ -42,6 +42,7 @@ struct LadderRung {
 struct IdentifyRequest {
   std::string model;             ///< model file (YAML or URDF)
   ModelSettings model_settings;  ///< a scene's keys under model: (URDF robots)
+  std::vector<std::string> model_path;  ///< a URDF's package:// folders (Scene::model_path)
   std::string backend = "bullet";
   /// The lags to drive the robot with (the ideal backend: the robot's own lags); 0 = climb a
   /// ladder of lags and keep the fastest the robot follows (a physics backend).
@@ -73,8 +74,9 @@ struct Identification {
 /// the paper's lags (10/s), as a run's start checks and the scene warnings' step responses
 /// say it: "" where the backend takes it, else why it refuses (a body that goes non-finite,
 /// that flips). `validate` of a URDF alone and of a scene refuse a model no backend takes.
-std::vector<std::pair<std::string, std::string>> ModelRefusals(const std::string& model,
-                                                               const ModelSettings& settings);
+std::vector<std::pair<std::string, std::string>> ModelRefusals(
+    const std::string& model, const ModelSettings& settings,
+    const std::vector<std::string>& model_path = {});
 
 /// Refuses (InputError naming `what`, e.g. "--lambda-v") a lag to drive a robot with that is
 /// not a number in (0, 1e6] 1/s, as a scene's lags are, or that is faster than a control

@@ -223,6 +223,10 @@ struct Scene {
   std::map<std::string, std::string> expression_origins;
   /// The laws it was read with (its request's catalog): what its robots' controller.law names.
   std::shared_ptr<const LawCatalog> laws = BuiltInLaws();
+  /// Folders its URDF robots' package://NAME/ meshes are looked for in (each holds NAME/),
+  /// after the URDF's own package: from its request (--model-path, FORMATION_MODEL_PATH, a
+  /// Python call's model_path), never from the file.
+  std::vector<std::string> model_path;
 };
 
 }  // namespace formation

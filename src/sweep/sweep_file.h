@@ -64,6 +64,8 @@ struct Sweep {
   /// The laws its scene may name (its request's catalog: the built-in laws and its plug-ins
   /// and Python laws), with which every case's scene is read.
   std::shared_ptr<const LawCatalog> laws = BuiltInLaws();
+  /// Every case's Scene::model_path (its request's package:// folders).
+  std::vector<std::string> model_path;
 
   /// Two backends or more are listed: each case's runs are compared with the first's too.
   bool compares() const;

@@ -16,6 +16,7 @@
 #include "common/input_file.h"
 #include "common/number_format.h"
 #include "common/output_file.h"
+#include "common/progress_bar.h"
 #include "common/worker_pool.h"
 #include "run/run_directory.h"
 #include "run/run_scene.h"
@@ -44,6 +45,7 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
   try {
     scene = ParseScene(sweep.scene_text, sweep.scene_path, c.overrides, {}, sweep.laws);
     scene.source_path = sweep.scene_path;
+    scene.model_path = sweep.model_path;
   } catch (const InputError& error) {
     for (const std::string& backend : sweep.backends) {
       output.rows += RowText(sweep, c, backend, "", BadInputRow(error.what()));
@@ -242,31 +244,25 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
     run_cases(worker_index);
     --running;
   };
-  const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker, j);
-  const bool terminal = options.progress && isatty(STDERR_FILENO);
-  double last_report = 0.0;
+  // Away from a terminal (a Slurm task's output) a line every 10 s.
+  ProgressBar progress(options.progress, /*log_every=*/10.0);
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const long done = ran.load();
     const bool finished = running.load() == 0;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress && (terminal || elapsed - last_report >= 10.0)) {
-      last_report = elapsed;
+    if (progress.Due()) {
       const double fraction =
           to_run == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(to_run);
-      const double remaining = done > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-      const int width = 30, filled = static_cast<int>(fraction * width);
-      std::fprintf(stderr, "%s[%.*s%*s] %ld/%ld cases, %ld failed, %.0f s, eta %.0f s %s",
-                   terminal ? "\r" : "", filled, "##############################", width - filled,
-                   "", done, to_run, failed.load(), elapsed, remaining, terminal ? "" : "\n");
+      progress.Update(fraction, std::to_string(done) + "/" + std::to_string(to_run) + " cases, " +
+                                    std::to_string(failed.load()) + " failed, " +
+                                    std::to_string(static_cast<long>(progress.Elapsed())) + " s");
     }
     if (finished) break;
   }
   for (std::thread& thread : threads) thread.join();
-  if (terminal) std::fprintf(stderr, "\r\033[K");
+  progress.Finish();
   if (!write_error.empty()) throw InputError(write_error);
   outcome.ran = ran.load();
   outcome.failed = failed.load();

@@ -438,13 +438,16 @@ TEST(UrdfModel, PackageMeshesAreFoundAboveTheUrdfOrOnTheSearchPath) {
                                    "package://parts/meshes/c.obj");
   std::ofstream(root / "my_robot" / "urdf" / "my_robot.urdf") << text;
   const std::string path = (root / "my_robot" / "urdf" / "my_robot.urdf").string();
-  SetModelSearchPath({});
   ExpectLoadError(path, {"my_robot.urdf", "package://parts/meshes/c.obj", "package 'parts'",
                      "--model-path"});
-  SetModelSearchPath({(root / "shared").string()});
-  EXPECT_EQ(LoadRobotModel(path).chassis_mesh.vertex_count(),
+  const std::vector<std::string> search = {(root / "shared").string()};
+  EXPECT_EQ(LoadRobotModel(path, {}, search).chassis_mesh.vertex_count(),
             LoadRobotModel(kModels + "diffbot.yaml").chassis_mesh.vertex_count());
-  SetModelSearchPath({});
+  // The search path is the request's, not the process's: a model found through one request's
+  // path is not found (from the cache or otherwise) by a request without it.
+  EXPECT_NO_THROW(CachedRobotModel(path, {}, search));
+  EXPECT_THROW(CachedRobotModel(path, {}, {}), InputError);
+  ExpectLoadError(path, {"package 'parts'"});
   // The URDF's own package, an ancestor folder of its name, needs no search path.
   fs::create_directories(root / "parts" / "urdf");
   fs::create_directories(root / "parts" / "meshes");

@@ -388,3 +388,40 @@ def test_the_tracker_log_of_any_physics_backend(tmp_path):
     pandas.testing.assert_frame_equal(in_memory.tracker, written.tracker)
     with pytest.raises(ValueError, match="this ideal run has no tracker log"):
         formation.run(scene).tracker
+
+
+def test_package_meshes_come_from_the_calls_model_path(tmp_path, monkeypatch):
+    # A TurtleBot3 burger whose meshes are package://tb3_description/..., found only through
+    # the call's model_path (or FORMATION_MODEL_PATH), never from an earlier call's.
+    shipped = os.path.join(SOURCE, "models", "turtlebot3_burger")
+    meshes = tmp_path / "share" / "tb3_description" / "meshes"
+    meshes.mkdir(parents=True)
+    for mesh in ("turtlebot3_burger_base.obj", "turtlebot3_burger_wheel.obj"):
+        (meshes / mesh).write_bytes(open(os.path.join(shipped, "meshes", mesh), "rb").read())
+    robot = tmp_path / "robot"
+    robot.mkdir()
+    urdf = open(os.path.join(shipped, "turtlebot3_burger.urdf")).read()
+    (robot / "burger.urdf").write_text(urdf.replace('"meshes/', '"package://tb3_description/meshes/'))
+    (robot / "scene.yaml").write_text(textwrap.dedent("""\
+        name: package-burger
+        time: {duration: 0.2, dt: 0.001}
+        model: burger.urdf
+        controller: {v_max: 0.2, omega_max: 2.0}
+        robot: {lambda_v: 5, lambda_theta: 2}
+        leader: {name: a, start: {x: 0, y: 0, v: 0.1}, path: {x: "0.1*t", y: "0"}}
+        followers:
+          - {name: b, distance: 0.5, angle: 0, start: {x: -0.5, y: 0, v: 0.1}}
+        """))
+    monkeypatch.delenv("FORMATION_MODEL_PATH", raising=False)
+    share = str(tmp_path / "share")
+    found = formation.load_scene(str(robot / "scene.yaml"), model_path=[share])
+    assert found.model_path == [share]
+    assert formation.run(found, backend="bullet").summary["status"] == "ok"
+    # The path stays with its scene: a scene changed with with_set keeps it.
+    assert found.with_set({"time.duration": 0.1}).model_path == [share]
+    bare = formation.load_scene(str(robot / "scene.yaml"))
+    assert bare.model_path == []
+    with pytest.raises(formation.InputError, match="package 'tb3_description'"):
+        formation.run(bare, backend="bullet")
+    monkeypatch.setenv("FORMATION_MODEL_PATH", share)
+    assert formation.load_scene(str(robot / "scene.yaml")).model_path == [share]
