@@ -10,7 +10,15 @@ namespace fs = std::filesystem;
 namespace {
 
 enum class EntryKind {
-  kFile, kRun, kComparison, kCase, kSweep, kFrames, kCases, kSlurm, kIdentification
+  kFile,
+  kRun,
+  kComparison,
+  kCase,
+  kSweep,
+  kFrames,
+  kCases,
+  kSlurm,
+  kIdentification
 };
 
 bool StartsWith(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }

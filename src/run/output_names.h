@@ -9,10 +9,10 @@ namespace formation {
 
 /// What a directory holds, which decides the names the project writes into it.
 enum class DirectoryKind {
-  kRun,         ///< one backend's run: scene.yaml, summary.json, logs, figures, frames/
-  kComparison,  ///< a comparison: a directory per backend, comparison.csv/json, figures
-  kSweep,       ///< a sweep: sweep.yaml, cases/, the tables, slurm/, its figures
-  kFrames,      ///< frame_NNNNN.png and the sequence's timing.json
+  kRun,             ///< one backend's run: scene.yaml, summary.json, logs, figures, frames/
+  kComparison,      ///< a comparison: a directory per backend, comparison.csv/json, figures
+  kSweep,           ///< a sweep: sweep.yaml, cases/, the tables, slurm/, its figures
+  kFrames,          ///< frame_NNNNN.png and the sequence's timing.json
   kIdentification,  ///< `formation identify`: identify.json, identify.csv, its figure, the block
 };
 

@@ -534,31 +534,24 @@ void CheckFormationGraph(const YamlReader& reader, const Scene& scene,
   }
 }
 
-Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
-                const TimeOverride& time_override, const LawsRead& laws,
-                const std::shared_ptr<const LawCatalog>& catalog) {
-  if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
-  reader.CheckKeys(root, "", SceneTopLevelKeys());
-  Scene scene;
-  scene.laws = catalog;  // before anything is read: its checks and warnings ask its laws
-  scene.name = reader.String(reader.Require(root, "", "name"), "name");
-  if (const yaml::Node time = root["time"]) ReadTime(reader, time, &scene.time);
-  if (const yaml::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
-  if (const yaml::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
-  if (const yaml::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
-  scene.time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
+// The time section's origin, and the command line's --duration/--dt/--log-every over it.
+void OverrideTime(const YamlReader& reader, const yaml::Node& root,
+                  const TimeOverride& time_override, Scene* scene) {
+  scene->time_origin = reader.Where(root["time"] ? root["time"] : root, "time");
   if (!time_override.empty()) {
-    if (time_override.duration) scene.time.duration = *time_override.duration;
-    if (time_override.dt) scene.time.dt = *time_override.dt;
-    if (time_override.log_every) scene.time.log_every = *time_override.log_every;
-    if (time_override.dt && !time_override.log_every && scene.time.log_every < scene.time.dt) {
-      scene.time.log_every = scene.time.dt;
+    if (time_override.duration) scene->time.duration = *time_override.duration;
+    if (time_override.dt) scene->time.dt = *time_override.dt;
+    if (time_override.log_every) scene->time.log_every = *time_override.log_every;
+    if (time_override.dt && !time_override.log_every && scene->time.log_every < scene->time.dt) {
+      scene->time.log_every = scene->time.dt;
     }
-    scene.time_origin = time_override.origin;
+    scene->time_origin = time_override.origin;
   }
-  CheckTime(scene.time, scene.physics, scene.time_origin);
+}
 
-  // Scene-wide defaults, which each robot entry then copies and overrides.
+// The scene-wide defaults, which each robot entry then copies and overrides.
+RobotSpec ReadRobotDefaults(const YamlReader& reader, const yaml::Node& root,
+                            const LawsRead& laws) {
   RobotSpec defaults;
   defaults.model = kFormationDefaultModel;
   ReadModelPath(reader, root, "", &defaults);
@@ -576,7 +569,12 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
     ReadLink(reader, link, "communication", &defaults.link);
     defaults.link_origin = reader.Where(link, "communication");
   }
+  return defaults;
+}
 
+// The leader and its path; a follower-only law on it is refused.
+void ReadLeader(const YamlReader& reader, const yaml::Node& root, const RobotSpec& defaults,
+                const LawsRead& laws, Scene* scene) {
   const yaml::Node leader = reader.Require(root, "", "leader");
   reader.CheckKeys(
       leader, "leader",
@@ -587,8 +585,7 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
       law && law->follower_only) {
     const yaml::Node own = leader["controller"];
     const bool scene_wide = !(own && own["law"]);
-    reader.Fail(scene_wide ? (root["controller"] ? root["controller"]["law"] : leader)
-                           : own["law"],
+    reader.Fail(scene_wide ? (root["controller"] ? root["controller"]["law"] : leader) : own["law"],
                 scene_wide ? "controller.law" : "leader.controller.law",
                 "= " + law->name + " would run on the leader " + Quoted(leader_spec.name) +
                     ", but " + law->name +
@@ -600,10 +597,17 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
   reader.CheckKeys(path, "leader.path", {"x", "y"});
   reader.Require(path, "leader.path", "x");
   reader.Require(path, "leader.path", "y");
-  reader.OptionalExpression(path, "leader.path", "x", &scene.path.x);
-  reader.OptionalExpression(path, "leader.path", "y", &scene.path.y);
-  scene.robots.push_back(leader_spec);
+  reader.OptionalExpression(path, "leader.path", "x", &scene->path.x);
+  reader.OptionalExpression(path, "leader.path", "y", &scene->path.y);
+  scene->robots.push_back(leader_spec);
+}
 
+// The followers, in file order after the leader. Returns each robot's `follows` node (or its
+// entry), for the messages of the formation graph's checks.
+std::vector<yaml::Node> ReadFollowers(const YamlReader& reader, const yaml::Node& root,
+                                      const RobotSpec& defaults, const LawsRead& laws,
+                                      Scene* scene) {
+  std::vector<yaml::Node> follows_nodes(1);
   const yaml::Node followers = reader.Require(root, "", "followers");
   if (!followers.IsSequence()) reader.Fail(followers, "followers", "expected a list of robots");
   if (followers.size() == 0) {
@@ -613,8 +617,7 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
     reader.Fail(followers, "followers",
                 "lists " + std::to_string(followers.size()) + " " + kTooManyFollowers);
   }
-  std::vector<yaml::Node> follows_nodes(1);
-  scene.robots.reserve(followers.size() + 1);
+  scene->robots.reserve(followers.size() + 1);
   follows_nodes.reserve(followers.size() + 1);
   for (size_t i = 0; i < followers.size(); ++i) {
     const yaml::Node entry = followers[i];
@@ -634,34 +637,59 @@ Scene ReadScene(const YamlReader& reader, const yaml::Node& root,
                                       &follower.distance_expression, kDistance, "in (0, 1e7] m");
     reader.OptionalNumberOrExpression(entry, entry_path, "angle", &follower.angle,
                                       &follower.angle_expression, kCoordinate, "within ±1e7");
-    follower.follows = leader_spec.name;
+    follower.follows = scene->robots.front().name;
     follows_nodes.push_back(entry["follows"] ? entry["follows"] : entry);
     if (const yaml::Node follows = entry["follows"]) {
       follower.follows = reader.String(follows, entry_path + ".follows");
     }
-    scene.robots.push_back(std::move(follower));
+    scene->robots.push_back(std::move(follower));
   }
-  CheckFormationGraph(reader, scene, follows_nodes);
-  // Dependency order, so that each level of the formation is one contiguous range. Robots
-  // are visited so that the robot followed always has its level already.
-  std::map<std::string, int> level_of{{scene.robots[0].name, 0}};
-  for (size_t settled = 1; settled < scene.robots.size();) {
-    for (RobotSpec& robot : scene.robots) {
+  return follows_nodes;
+}
+
+// Dependency order, so that each level of the formation is one contiguous range; each
+// robot's level and the index of the robot it follows.
+void OrderByLevel(Scene* scene) {
+  // Robots are visited so that the robot followed always has its level already.
+  std::map<std::string, int> level_of{{scene->robots[0].name, 0}};
+  for (size_t settled = 1; settled < scene->robots.size();) {
+    for (RobotSpec& robot : scene->robots) {
       if (level_of.count(robot.name) || !level_of.count(robot.follows)) continue;
       robot.level = level_of[robot.follows] + 1;
       level_of[robot.name] = robot.level;
       ++settled;
     }
   }
-  std::stable_sort(scene.robots.begin(), scene.robots.end(),
+  std::stable_sort(scene->robots.begin(), scene->robots.end(),
                    [](const RobotSpec& a, const RobotSpec& b) { return a.level < b.level; });
   std::map<std::string, int> index_of;
-  for (size_t i = 0; i < scene.robots.size(); ++i) {
-    index_of[scene.robots[i].name] = static_cast<int>(i);
+  for (size_t i = 0; i < scene->robots.size(); ++i) {
+    index_of[scene->robots[i].name] = static_cast<int>(i);
   }
-  for (RobotSpec& robot : scene.robots) {
+  for (RobotSpec& robot : scene->robots) {
     if (!robot.follows.empty()) robot.follows_index = index_of.at(robot.follows);
   }
+}
+
+Scene ReadScene(const YamlReader& reader, const yaml::Node& root, const TimeOverride& time_override,
+                const LawsRead& laws, const std::shared_ptr<const LawCatalog>& catalog) {
+  if (!root || root.IsNull()) throw InputError(reader.source() + ": the scene file is empty");
+  reader.CheckKeys(root, "", SceneTopLevelKeys());
+  Scene scene;
+  scene.laws = catalog;  // before anything is read: its checks and warnings ask its laws
+  scene.name = reader.String(reader.Require(root, "", "name"), "name");
+  if (const yaml::Node time = root["time"]) ReadTime(reader, time, &scene.time);
+  if (const yaml::Node physics = root["physics"]) ReadPhysics(reader, physics, &scene.physics);
+  if (const yaml::Node render = root["render"]) ReadRender(reader, render, &scene.render_camera);
+  if (const yaml::Node world = root["world"]) ReadWorld(reader, world, &scene.obstacles);
+  OverrideTime(reader, root, time_override, &scene);
+  CheckTime(scene.time, scene.physics, scene.time_origin);
+
+  const RobotSpec defaults = ReadRobotDefaults(reader, root, laws);
+  ReadLeader(reader, root, defaults, laws, &scene);
+  const std::vector<yaml::Node> follows_nodes = ReadFollowers(reader, root, defaults, laws, &scene);
+  CheckFormationGraph(reader, scene, follows_nodes);
+  OrderByLevel(&scene);
   scene.expression_origins = reader.expression_origins();
   CheckExpressionsOverTheRun(reader.source(), scene);
   CheckLinks(scene);
@@ -749,15 +777,15 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source_name,
 
 Scene LoadSceneFile(const std::string& path, const std::vector<SceneOverride>& overrides,
                     const TimeOverride& time, const std::shared_ptr<const LawCatalog>& laws) {
-  Scene scene = Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time,
-                      laws, false);
+  Scene scene =
+      Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, overrides, time, laws, false);
   scene.source_path = path;
   return scene;
 }
 
 Scene LoadRunSceneFile(const std::string& path) {
-  Scene scene = Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, {}, {},
-                      BuiltInLaws(), true);
+  Scene scene =
+      Parse(ReadInputFile(path, "scene file", kMaxSceneBytes), path, {}, {}, BuiltInLaws(), true);
   scene.source_path = path;
   return scene;
 }

@@ -51,81 +51,109 @@ Side SideOf(const RobotStates& states, int follower, int followed) {
 bool Opposite(Side a, Side b) { return a.ahead * b.ahead < 0 || a.left * b.left < 0; }
 
 std::string Describe(Side side) {
-  return std::string(side.ahead > 0 ? "ahead of it" : side.ahead < 0 ? "behind it" : "level with it") +
+  return std::string(side.ahead > 0   ? "ahead of it"
+                     : side.ahead < 0 ? "behind it"
+                                      : "level with it") +
          " and " +
-         (side.left > 0 ? "to its left" : side.left < 0 ? "to its right" : "in line with it");
+         (side.left > 0   ? "to its left"
+          : side.left < 0 ? "to its right"
+                          : "in line with it");
 }
 
-// `*mode_differences` counts the sentences that say the formation ended in another mode
-// (reversing on one backend only, another side of the robot followed, settling on one only).
-// `*kinds` gets, per sentence, what run b does that run a does not, without backend names
-// ("f2 reverses"), or "" for a sentence about run a alone: the key CompareEngines matches.
-std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
-                                     const RecordingSink& b, const RunSummary& sa,
-                                     const RunSummary& sb, long* mode_differences,
-                                     std::vector<std::string>* kinds) {
-  std::vector<std::string> sentences;
-  // Every push_back below is followed by its kind; a sentence without one is about run a.
-  const auto kind = [&](const std::string& what) {
-    kinds->resize(sentences.size() - 1);
-    kinds->push_back(what);
-  };
-  const std::string& na = sa.backend;
-  const std::string& nb = sb.backend;
-  // A fault first: it explains everything after it.
-  for (const RunSummary* s : {&sa, &sb}) {
-    if (s->status != RunStatus::kOk) {
-      sentences.push_back("The " + s->backend + " run ended " + RunStatusName(s->status) +
-                          " at t = " + Seconds(s->simulated_time) + ": " + s->message);
-      if (s == &sb) kind(std::string("the run ends ") + RunStatusName(s->status));
-    }
+// The sentences of a comparison, each with its kind: what run b does that run a does not,
+// without backend names ("f2 reverses"), or "" for a sentence about run a alone (the key
+// CompareEngines matches). `mode_differences` counts the sentences that say the formation
+// ended in another mode (reversing on one backend only, another side of the robot followed,
+// settling on one only).
+struct Sentences {
+  std::vector<std::string> text;
+  std::vector<std::string> kinds;
+  long mode_differences = 0;
+
+  void Say(std::string sentence, std::string kind = "") {
+    text.push_back(std::move(sentence));
+    kinds.push_back(std::move(kind));
   }
-  const size_t robots = std::min(sa.robots.size(), sb.robots.size());
-  for (size_t i = 0; i < robots; ++i) {
-    const RobotMetrics& ra = sa.robots[i];
-    const RobotMetrics& rb = sb.robots[i];
-    if ((ra.backwards_fraction > kMostly) != (rb.backwards_fraction > kMostly)) {
-      ++*mode_differences;
-      sentences.push_back(ra.name + " drives backwards " + Percent(rb.backwards_fraction) +
-                          " of the run under " + nb + ", " + Percent(ra.backwards_fraction) +
-                          " under " + na + ".");
-      kind(ra.name + (rb.backwards_fraction > kMostly ? " reverses" : " does not reverse"));
-    }
+};
+
+// The two runs compared, and their backends' names.
+struct ComparedRuns {
+  const Scene& scene;
+  const RecordingSink& a;
+  const RecordingSink& b;
+  const RunSummary& sa;
+  const RunSummary& sb;
+  size_t robots() const { return std::min(sa.robots.size(), sb.robots.size()); }
+};
+
+// A fault first: it explains everything after it.
+void SayFaults(const ComparedRuns& runs, Sentences* out) {
+  for (const RunSummary* s : {&runs.sa, &runs.sb}) {
+    if (s->status == RunStatus::kOk) continue;
+    out->Say("The " + s->backend + " run ended " + RunStatusName(s->status) +
+                 " at t = " + Seconds(s->simulated_time) + ": " + s->message,
+             s == &runs.sb ? std::string("the run ends ") + RunStatusName(s->status) : "");
   }
-  // Mirrored slots: at the last sample both runs reached.
-  const size_t last = std::min(a.samples.size(), b.samples.size());
-  if (last > 0) {
-    const RobotStates& end_a = a.samples[last - 1];
-    const RobotStates& end_b = b.samples[last - 1];
-    for (size_t i = 1; i < scene.robots.size(); ++i) {
-      const int l = scene.robots[i].follows_index;
-      const Side side_a = SideOf(end_a, static_cast<int>(i), l);
-      const Side side_b = SideOf(end_b, static_cast<int>(i), l);
-      if (!Opposite(side_a, side_b)) continue;
-      // In its slot on both backends, the follower is in the mirrored slot; otherwise it is
-      // merely elsewhere, and the sentence says how far from its slot.
-      const bool settled = i < robots && sa.robots[i].final_error < kSettledError &&
-                           sb.robots[i].final_error < kSettledError;
-      std::string unsettled;
-      if (!settled && i < robots) {
-        char text[160];
-        std::snprintf(text, sizeof(text),
-                      "; it ends %.3g m from its slot under %s, %.3g m under %s",
-                      sb.robots[i].final_error, nb.c_str(), sa.robots[i].final_error, na.c_str());
-        unsettled = text;
-      }
-      ++*mode_differences;
-      sentences.push_back(
-          scene.robots[i].name +
-          (settled ? " ends on the mirrored side of " : " ends on another side of ") +
-          scene.robots[l].name + " (" + Describe(side_b) + " in its direction of travel under " +
-          nb + ", " + Describe(side_a) + " under " + na + unsettled + ").");
-      kind(scene.robots[i].name + " ends on another side of " + scene.robots[l].name);
-    }
+}
+
+void SayReversing(const ComparedRuns& runs, Sentences* out) {
+  const std::string& na = runs.sa.backend;
+  const std::string& nb = runs.sb.backend;
+  for (size_t i = 0; i < runs.robots(); ++i) {
+    const RobotMetrics& ra = runs.sa.robots[i];
+    const RobotMetrics& rb = runs.sb.robots[i];
+    if ((ra.backwards_fraction > kMostly) == (rb.backwards_fraction > kMostly)) continue;
+    ++out->mode_differences;
+    out->Say(ra.name + " drives backwards " + Percent(rb.backwards_fraction) +
+                 " of the run under " + nb + ", " + Percent(ra.backwards_fraction) + " under " +
+                 na + ".",
+             ra.name + (rb.backwards_fraction > kMostly ? " reverses" : " does not reverse"));
   }
-  for (size_t i = 0; i < robots; ++i) {
-    const RobotMetrics& ra = sa.robots[i];
-    const RobotMetrics& rb = sb.robots[i];
+}
+
+// Mirrored slots: at the last sample both runs reached.
+void SayMirroredSlots(const ComparedRuns& runs, Sentences* out) {
+  const std::string& na = runs.sa.backend;
+  const std::string& nb = runs.sb.backend;
+  const size_t last = std::min(runs.a.samples.size(), runs.b.samples.size());
+  if (last == 0) return;
+  const RobotStates& end_a = runs.a.samples[last - 1];
+  const RobotStates& end_b = runs.b.samples[last - 1];
+  const size_t robots = runs.robots();
+  const std::vector<RobotSpec>& specs = runs.scene.robots;
+  for (size_t i = 1; i < specs.size(); ++i) {
+    const int l = specs[i].follows_index;
+    const Side side_a = SideOf(end_a, static_cast<int>(i), l);
+    const Side side_b = SideOf(end_b, static_cast<int>(i), l);
+    if (!Opposite(side_a, side_b)) continue;
+    // In its slot on both backends, the follower is in the mirrored slot; otherwise it is
+    // merely elsewhere, and the sentence says how far from its slot.
+    const bool settled = i < robots && runs.sa.robots[i].final_error < kSettledError &&
+                         runs.sb.robots[i].final_error < kSettledError;
+    std::string unsettled;
+    if (!settled && i < robots) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "; it ends %.3g m from its slot under %s, %.3g m under %s",
+                    runs.sb.robots[i].final_error, nb.c_str(), runs.sa.robots[i].final_error,
+                    na.c_str());
+      unsettled = text;
+    }
+    ++out->mode_differences;
+    out->Say(specs[i].name +
+                 (settled ? " ends on the mirrored side of " : " ends on another side of ") +
+                 specs[l].name + " (" + Describe(side_b) + " in its direction of travel under " +
+                 nb + ", " + Describe(side_a) + " under " + na + unsettled + ").",
+             specs[i].name + " ends on another side of " + specs[l].name);
+  }
+}
+
+// Settling on one backend only, motors at their limits, a direction that chatters.
+void SayRobotModes(const ComparedRuns& runs, Sentences* out) {
+  const std::string& na = runs.sa.backend;
+  const std::string& nb = runs.sb.backend;
+  for (size_t i = 0; i < runs.robots(); ++i) {
+    const RobotMetrics& ra = runs.sa.robots[i];
+    const RobotMetrics& rb = runs.sb.robots[i];
     if ((ra.settling_time < 0) != (rb.settling_time < 0)) {
       const RobotMetrics& settled = ra.settling_time < 0 ? rb : ra;
       const std::string& yes = ra.settling_time < 0 ? nb : na;
@@ -133,36 +161,37 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       const RobotMetrics& unsettled = ra.settling_time < 0 ? ra : rb;
       char error[32];
       std::snprintf(error, sizeof(error), "%.3g", unsettled.final_error);
-      ++*mode_differences;
-      sentences.push_back(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
-                          Seconds(settled.settling_time) + ") but not under " + no + " (" + error +
-                          " m from it at the end).");
-      kind(ra.name + (ra.settling_time < 0 ? " settles" : " does not settle"));
+      ++out->mode_differences;
+      out->Say(ra.name + " settles within 5 cm of its slot under " + yes + " (from " +
+                   Seconds(settled.settling_time) + ") but not under " + no + " (" + error +
+                   " m from it at the end).",
+               ra.name + (ra.settling_time < 0 ? " settles" : " does not settle"));
     }
     for (const RobotMetrics* r : {&ra, &rb}) {
-      const std::string& name = r == &ra ? na : nb;
-      if (r->plant.saturated_fraction > kSustainedSaturation) {
-        sentences.push_back(r->name + "'s wheel motors are at their speed or torque limit " +
-                            Percent(r->plant.saturated_fraction) + " of the run under " + name +
-                            ": the robot, not the law, shapes its motion then.");
-        if (r == &rb) kind(r->name + "'s wheel motors saturate");
-      }
+      if (!(r->plant.saturated_fraction > kSustainedSaturation)) continue;  // NaN: no motors
+      out->Say(r->name + "'s wheel motors are at their speed or torque limit " +
+                   Percent(r->plant.saturated_fraction) + " of the run under " +
+                   (r == &ra ? na : nb) + ": the robot, not the law, shapes its motion then.",
+               r == &rb ? r->name + "'s wheel motors saturate" : "");
     }
     if (ra.vbar_chatter != rb.vbar_chatter) {
       const RobotMetrics& chattering = ra.vbar_chatter ? ra : rb;
       const RobotMetrics& calm = ra.vbar_chatter ? rb : ra;
-      sentences.push_back(ra.name + "'s direction chatters under " + (ra.vbar_chatter ? na : nb) +
-                          ": the sign of V̄ flips " + std::to_string(chattering.vbar_sign_flips) +
-                          " times, more than " + std::to_string(kChatterFlipsPerSecond) +
-                          " within a second (" + std::to_string(calm.vbar_sign_flips) +
-                          " flips under " + (ra.vbar_chatter ? nb : na) + ").");
-      if (rb.vbar_chatter) kind(ra.name + "'s direction chatters");
+      out->Say(ra.name + "'s direction chatters under " + (ra.vbar_chatter ? na : nb) +
+                   ": the sign of V̄ flips " + std::to_string(chattering.vbar_sign_flips) +
+                   " times, more than " + std::to_string(kChatterFlipsPerSecond) +
+                   " within a second (" + std::to_string(calm.vbar_sign_flips) + " flips under " +
+                   (ra.vbar_chatter ? nb : na) + ").",
+               rb.vbar_chatter ? ra.name + "'s direction chatters" : "");
     }
   }
-  // Obstacles: bodies hit them under physics; the ideal model's footprints pass through.
-  for (size_t i = 0; i < robots; ++i) {
+}
+
+// Obstacles: bodies hit them under physics; the ideal model's footprints pass through.
+void SayObstacles(const ComparedRuns& runs, Sentences* out) {
+  for (size_t i = 0; i < runs.robots(); ++i) {
     std::vector<std::string> parts;
-    for (const RunSummary* s : {&sa, &sb}) {
+    for (const RunSummary* s : {&runs.sa, &runs.sb}) {
       const PlantRobotFacts& facts = s->robots[i].plant;
       if (facts.obstacle_collisions > 0) {
         parts.push_back("hits obstacles " + Times(facts.obstacle_collisions) + " under " +
@@ -175,13 +204,17 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
       }
     }
     if (parts.empty()) continue;
-    std::string sentence = sa.robots[i].name;
+    const std::string& name = runs.sa.robots[i].name;
+    std::string sentence = name;
     for (size_t p = 0; p < parts.size(); ++p) sentence += (p ? "; " : " ") + parts[p];
-    sentences.push_back(sentence + ".");
-    if (sb.robots[i].plant.obstacle_collisions > 0) kind(sa.robots[i].name + " hits obstacles");
+    out->Say(sentence + ".",
+             runs.sb.robots[i].plant.obstacle_collisions > 0 ? name + " hits obstacles" : "");
   }
-  // Collisions: the ideal model has no contact at all.
-  for (const RunSummary* s : {&sa, &sb}) {
+}
+
+// Collisions: the ideal model has no contact at all.
+void SayCollisions(const ComparedRuns& runs, Sentences* out) {
+  for (const RunSummary* s : {&runs.sa, &runs.sb}) {
     std::vector<std::string> involved;
     long count = 0;
     double first = -1.0;
@@ -193,13 +226,21 @@ std::vector<std::string> Differences(const Scene& scene, const RecordingSink& a,
     }
     if (involved.empty()) continue;
     // Each collision involves two robots.
-    sentences.push_back("Robots collide " + Times(count / 2) + " under " + s->backend +
-                        " (first at t = " + Seconds(first) +
-                        "; robots involved: " + NameList(involved, 6) + ").");
-    if (s == &sb) kind("robots collide");
+    out->Say("Robots collide " + Times(count / 2) + " under " + s->backend + " (first at t = " +
+                 Seconds(first) + "; robots involved: " + NameList(involved, 6) + ").",
+             s == &runs.sb ? "robots collide" : "");
   }
-  kinds->resize(sentences.size());
-  return sentences;
+}
+
+Sentences Differences(const ComparedRuns& runs) {
+  Sentences out;
+  SayFaults(runs, &out);
+  SayReversing(runs, &out);
+  SayMirroredSlots(runs, &out);
+  SayRobotModes(runs, &out);
+  SayObstacles(runs, &out);
+  SayCollisions(runs, &out);
+  return out;
 }
 
 }  // namespace
@@ -245,8 +286,10 @@ Comparison CompareRuns(const Scene& scene, const RecordingSink& a, const Recordi
     comparison.robots[i].rms_position =
         samples ? std::sqrt(squared[i] / static_cast<double>(samples)) : 0.0;
   }
-  comparison.differences = Differences(scene, a, b, summary_a, summary_b,
-                                       &comparison.mode_differences, &comparison.kinds);
+  Sentences differences = Differences(ComparedRuns{scene, a, b, summary_a, summary_b});
+  comparison.differences = std::move(differences.text);
+  comparison.kinds = std::move(differences.kinds);
+  comparison.mode_differences = differences.mode_differences;
   return comparison;
 }
 

@@ -213,6 +213,108 @@ std::string Substitute(const TemplateKey& key, const Sweep& sweep,
   return text;
 }
 
+// scene: the file (relative to the sweep's), its text, and the hash a resolved sweep checks.
+void ReadSweepScene(const YamlReader& reader, const yaml::Node& root, const std::string& path,
+                    Sweep* sweep) {
+  const yaml::Node scene = reader.Require(root, "", "scene");
+  fs::path scene_path = reader.String(scene, "scene");
+  if (scene_path.is_relative()) scene_path = fs::path(path).parent_path() / scene_path;
+  sweep->scene_path = fs::absolute(scene_path).lexically_normal().string();
+  try {
+    sweep->scene_text = ReadInputFile(sweep->scene_path, "scene file", 64u << 20);
+  } catch (const InputError& error) {
+    reader.Fail(scene, "scene", error.what());
+  }
+  sweep->scene_hash = Fnv1a64(sweep->scene_text);
+  if (const yaml::Node hash = root["scene_hash"]) {
+    // A resolved sweep (DIR/sweep->yaml) records the scene it was made for.
+    if (reader.String(hash, "scene_hash") != sweep->scene_hash) {
+      reader.Fail(hash, "scene_hash",
+                  sweep->scene_path + " has changed since this sweep was made (now " +
+                      sweep->scene_hash + "); its cases would not be comparable");
+    }
+  }
+}
+
+// backends: known names, each once.
+void ReadSweepBackends(const YamlReader& reader, const yaml::Node& backends, Sweep* sweep) {
+  if (!backends.IsSequence() || backends.size() == 0) {
+    reader.Fail(backends, "backends", "expected a non-empty list, e.g. [ideal, bullet]");
+  }
+  sweep->backends.clear();
+  for (size_t i = 0; i < backends.size(); ++i) {
+    const std::string item_path = "backends[" + std::to_string(i) + "]";
+    const std::string name = reader.String(backends[i], item_path);
+    const std::vector<Backend>& known = Backends();
+    if (std::none_of(known.begin(), known.end(),
+                     [&](const Backend& backend) { return backend.name == name; })) {
+      reader.Fail(backends[i], item_path,
+                  "= " + Quoted(name) + ": unknown backend; available: " + BackendNames());
+    }
+    if (std::find(sweep->backends.begin(), sweep->backends.end(), name) != sweep->backends.end()) {
+      reader.Fail(backends[i], item_path, "is listed twice");
+    }
+    sweep->backends.push_back(name);
+  }
+}
+
+// Every grid variable changes something (a scene key, or a template that names it), and none
+// takes the name of a column results.csv always has.
+void CheckGridVariables(const Sweep& sweep) {
+  for (const GridKey& key : sweep.grid) {
+    // results.csv has columns of these names already: a variable of one would be a second
+    // column of the same name.
+    for (const char* column : {"case", "backend", "law", "status", "steps", "message"}) {
+      if (key.name == column) {
+        throw InputError(key.origin + ": the variable " + key.name +
+                         " has the name of a column results.csv always has; call it "
+                         "otherwise (e.g. follower_law or which_" +
+                         key.name + ")");
+      }
+    }
+    const bool used =
+        key.is_scene_key ||
+        std::any_of(sweep.templates.begin(), sweep.templates.end(), [&](const TemplateKey& t) {
+          return t.text.find("{" + key.name + "}") != std::string::npos;
+        });
+    if (!used) {
+      throw InputError(key.origin + ": the variable " + key.name +
+                       " is no scene key and no template uses it, so it would change nothing");
+    }
+  }
+}
+
+// The number of grid points and cases, within the bound.
+void CountCases(const YamlReader& reader, const yaml::Node& root, Sweep* sweep) {
+  double points = 1.0;
+  for (const GridKey& key : sweep->grid) points *= static_cast<double>(key.values.size());
+  const double cases = points * static_cast<double>(sweep->samples);
+  if (cases > kMaxCases) {
+    reader.Fail(root["grid"] ? root["grid"] : root, root["grid"] ? "grid" : "random",
+                "makes " + FormatNumber(cases) + " cases (" + FormatNumber(points) +
+                    " grid points × " + std::to_string(sweep->samples) +
+                    " samples); at most 1e6 are supported");
+  }
+  sweep->grid_points = static_cast<long>(points);
+  sweep->cases = static_cast<long>(cases);
+}
+
+// Every key path and the values of the first grid points, checked before anything runs.
+void CheckCasesUpFront(Sweep* sweep) {
+  // Draws with [*] stand for one key per list entry of the scene (after `set`).
+  for (DrawKey& key : sweep->draws) {
+    key.paths = ExpandSceneKeyPath(sweep->scene_text, sweep->scene_path, sweep->set, key.pattern,
+                                   key.origin);
+  }
+  const Scene first = ParseScene(sweep->scene_text, sweep->scene_path,
+                                 ResolveCase(*sweep, 0).overrides, {}, sweep->laws);
+  for (const RobotSpec& robot : first.robots) sweep->robots.push_back(robot.name);
+  for (long point = 1; point < std::min(sweep->grid_points, kPointsCheckedUpFront); ++point) {
+    ParseScene(sweep->scene_text, sweep->scene_path,
+               ResolveCase(*sweep, point * sweep->samples).overrides, {}, sweep->laws);
+  }
+}
+
 }  // namespace
 
 bool Sweep::compares() const { return backends.size() >= 2; }
@@ -294,45 +396,9 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
   sweep.source_path = path;
   sweep.name = root["name"] ? reader.String(root["name"], "name") : fs::path(path).stem().string();
 
-  const yaml::Node scene = reader.Require(root, "", "scene");
-  fs::path scene_path = reader.String(scene, "scene");
-  if (scene_path.is_relative()) scene_path = fs::path(path).parent_path() / scene_path;
-  sweep.scene_path = fs::absolute(scene_path).lexically_normal().string();
-  try {
-    sweep.scene_text = ReadInputFile(sweep.scene_path, "scene file", 64u << 20);
-  } catch (const InputError& error) {
-    reader.Fail(scene, "scene", error.what());
-  }
-  sweep.scene_hash = Fnv1a64(sweep.scene_text);
-  if (const yaml::Node hash = root["scene_hash"]) {
-    // A resolved sweep (DIR/sweep.yaml) records the scene it was made for.
-    if (reader.String(hash, "scene_hash") != sweep.scene_hash) {
-      reader.Fail(hash, "scene_hash",
-                  sweep.scene_path + " has changed since this sweep was made (now " +
-                      sweep.scene_hash + "); its cases would not be comparable");
-    }
-  }
+  ReadSweepScene(reader, root, path, &sweep);
 
-  if (const yaml::Node backends = root["backends"]) {
-    if (!backends.IsSequence() || backends.size() == 0) {
-      reader.Fail(backends, "backends", "expected a non-empty list, e.g. [ideal, bullet]");
-    }
-    sweep.backends.clear();
-    for (size_t i = 0; i < backends.size(); ++i) {
-      const std::string item_path = "backends[" + std::to_string(i) + "]";
-      const std::string name = reader.String(backends[i], item_path);
-      const std::vector<Backend>& known = Backends();
-      if (std::none_of(known.begin(), known.end(),
-                       [&](const Backend& backend) { return backend.name == name; })) {
-        reader.Fail(backends[i], item_path,
-                    "= " + Quoted(name) + ": unknown backend; available: " + BackendNames());
-      }
-      if (std::find(sweep.backends.begin(), sweep.backends.end(), name) != sweep.backends.end()) {
-        reader.Fail(backends[i], item_path, "is listed twice");
-      }
-      sweep.backends.push_back(name);
-    }
-  }
+  if (const yaml::Node backends = root["backends"]) ReadSweepBackends(reader, backends, &sweep);
   if (const yaml::Node set = root["set"]) ReadSet(reader, set, &sweep.set);
   for (const SceneOverride& change : extra_set) {
     // A later setting of the same key replaces the earlier one, at the end of the order.
@@ -350,26 +416,7 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
   if (!root["grid"] && !root["random"]) {
     reader.Fail(root, "", "nothing to sweep: give a grid, a random section, or both");
   }
-  for (const GridKey& key : sweep.grid) {
-    // results.csv has columns of these names already: a variable of one would be a second
-    // column of the same name.
-    for (const char* column : {"case", "backend", "law", "status", "steps", "message"}) {
-      if (key.name == column) {
-        throw InputError(key.origin + ": the variable " + key.name +
-                         " has the name of a column results.csv always has; call it "
-                         "otherwise (e.g. follower_law or which_" + key.name + ")");
-      }
-    }
-    const bool used =
-        key.is_scene_key ||
-        std::any_of(sweep.templates.begin(), sweep.templates.end(), [&](const TemplateKey& t) {
-          return t.text.find("{" + key.name + "}") != std::string::npos;
-        });
-    if (!used) {
-      throw InputError(key.origin + ": the variable " + key.name +
-                       " is no scene key and no template uses it, so it would change nothing");
-    }
-  }
+  CheckGridVariables(sweep);
   if (const yaml::Node outputs = root["outputs"]) {
     const std::string value = reader.String(outputs, "outputs");
     if (value != "summary" && value != "logs") {
@@ -378,31 +425,8 @@ Sweep LoadSweepFile(const std::string& path, const std::vector<SceneOverride>& e
     sweep.write_logs = value == "logs";
   }
 
-  double points = 1.0;
-  for (const GridKey& key : sweep.grid) points *= static_cast<double>(key.values.size());
-  const double cases = points * static_cast<double>(sweep.samples);
-  if (cases > kMaxCases) {
-    reader.Fail(root["grid"] ? root["grid"] : root, root["grid"] ? "grid" : "random",
-                "makes " + FormatNumber(cases) + " cases (" + FormatNumber(points) +
-                    " grid points × " + std::to_string(sweep.samples) +
-                    " samples); at most 1e6 are supported");
-  }
-  sweep.grid_points = static_cast<long>(points);
-  sweep.cases = static_cast<long>(cases);
-
-  // Draws with [*] stand for one key per list entry of the scene (after `set`).
-  for (DrawKey& key : sweep.draws) {
-    key.paths =
-        ExpandSceneKeyPath(sweep.scene_text, sweep.scene_path, sweep.set, key.pattern, key.origin);
-  }
-  // Every key path and the values of the first grid points, checked before anything runs.
-  const Scene first =
-      ParseScene(sweep.scene_text, sweep.scene_path, ResolveCase(sweep, 0).overrides, {}, sweep.laws);
-  for (const RobotSpec& robot : first.robots) sweep.robots.push_back(robot.name);
-  for (long point = 1; point < std::min(sweep.grid_points, kPointsCheckedUpFront); ++point) {
-    ParseScene(sweep.scene_text, sweep.scene_path,
-               ResolveCase(sweep, point * sweep.samples).overrides, {}, sweep.laws);
-  }
+  CountCases(reader, root, &sweep);
+  CheckCasesUpFront(&sweep);
   return sweep;
 }
 
