@@ -1,6 +1,7 @@
 # The `formation` command line: every library below it, wired together.
 # One file per command, beside what they share (command_support, processes).
 add_library(formation_app command_line.cc command_support.cc processes.cc run_command.cc
+                          compare_command.cc
                           render_command.cc validate_command.cc plot_command.cc
                           sweep_commands.cc report_command.cc identify_command.cc)
 target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render

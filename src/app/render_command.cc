@@ -1,6 +1,4 @@
 // `formation render`: frames of a run or comparison directory.
-#include "app/commands.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "app/command_support.h"
+#include "app/commands.h"
 #include "app/processes.h"
 #include "common/error.h"
 #include "render/frame_recorder.h"
@@ -21,6 +20,65 @@
 
 namespace formation {
 namespace fs = std::filesystem;
+
+namespace {
+
+FrameState ToFrameState(const LoggedSample& sample) {
+  FrameState state;
+  state.t = sample.t;
+  for (int i = 0; i < sample.states.size(); ++i) {
+    state.robots.push_back({sample.states.x[i], sample.states.y[i], sample.states.theta[i],
+                            sample.x_ref[i], sample.y_ref[i]});
+  }
+  return state;
+}
+
+// The backends drawn translucent beside the solid one, each with its logged samples.
+struct GhostRun {
+  std::vector<LoggedSample> samples;
+  std::string label;  // "ideal model", "ode half": which is which in the frames
+  float opacity = 0.35f;
+};
+
+// Every backend of a comparison but the second (drawn solid): the reference faintest.
+std::vector<GhostRun> ReadGhostRuns(const fs::path& dir, const std::vector<std::string>& backends,
+                                    const Scene& scene) {
+  std::vector<GhostRun> ghosts;
+  for (size_t b = 0; b < backends.size(); ++b) {
+    if (b == 1) continue;
+    GhostRun ghost;
+    ghost.samples = ReadTrajectoryCsv((dir / backends[b] / "trajectory.csv").string(), scene);
+    // A backend that is not an engine is a model: "ideal model".
+    const std::vector<Backend>& registered = Backends();
+    const bool model = std::any_of(registered.begin(), registered.end(), [&](const Backend& each) {
+      return each.name == backends[b] && !each.physics_engine;
+    });
+    ghost.label = model ? backends[b] + " model" : backends[b];
+    ghost.opacity = b == 0 ? 0.35f : 0.6f;
+    ghosts.push_back(std::move(ghost));
+  }
+  // With more than one ghost, which is which.
+  if (ghosts.size() > 1) {
+    for (size_t g = 0; g < ghosts.size(); ++g) ghosts[g].label += g == 0 ? " faint" : " half";
+  }
+  return ghosts;
+}
+
+// The ghosts at sample k; a ghost run that ended earlier (a fault) stays where it stopped.
+std::vector<GhostState> GhostsAt(size_t k, const std::vector<GhostRun>& runs,
+                                 std::vector<FrameState>* states) {
+  states->clear();
+  states->reserve(runs.size());
+  std::vector<GhostState> ghosts;
+  for (const GhostRun& run : runs) {
+    if (run.samples.empty()) continue;
+    states->push_back(ToFrameState(run.samples[std::min(k, run.samples.size() - 1)]));
+    ghosts.push_back({&states->back(), run.label, run.opacity});
+  }
+  return ghosts;
+}
+
+}  // namespace
 
 int RenderCommand(const RenderCommandOptions& options) {
   const fs::path dir = options.run_dir;
@@ -39,13 +97,7 @@ int RenderCommand(const RenderCommandOptions& options) {
   scene.model_path = options.model_path;
   const std::vector<LoggedSample> samples =
       ReadTrajectoryCsv((main_dir / "trajectory.csv").string(), scene);
-  std::vector<std::vector<LoggedSample>> ghost_runs;
-  std::vector<std::string> ghost_names;
-  for (size_t b = 0; b < backends.size(); ++b) {
-    if (b == 1) continue;
-    ghost_runs.push_back(ReadTrajectoryCsv((dir / backends[b] / "trajectory.csv").string(), scene));
-    ghost_names.push_back(backends[b]);
-  }
+  const std::vector<GhostRun> ghost_runs = ReadGhostRuns(dir, backends, scene);
   FramesOptions frames = options.frames;
   if (frames.directory.empty()) frames.directory = (dir / "frames").string();
   RefuseFramesInRunDirectory(frames.directory, dir);
@@ -56,44 +108,16 @@ int RenderCommand(const RenderCommandOptions& options) {
   const std::unique_ptr<FrameRecorder> recording =
       RecordFrames(scene, frames, !options.quiet, RunBackend(main_dir), &frames_claim);
   FrameRecorder& recorder = *recording;
-  const auto to_state = [](const LoggedSample& sample) {
-    FrameState state;
-    state.t = sample.t;
-    for (int i = 0; i < sample.states.size(); ++i) {
-      state.robots.push_back({sample.states.x[i], sample.states.y[i], sample.states.theta[i],
-                              sample.x_ref[i], sample.y_ref[i]});
-    }
-    return state;
-  };
   const auto start = std::chrono::steady_clock::now();
   bool ok = true;
   bool interrupted = false;
+  std::vector<FrameState> ghost_states;
   for (size_t k = 0; k < samples.size() && ok; ++k) {
     if (options.stop_requested && options.stop_requested->load()) {
       interrupted = true;
       break;
     }
-    const FrameState state = to_state(samples[k]);
-    // A ghost run that ended earlier (a fault) stays where it stopped.
-    std::vector<FrameState> ghost_states;
-    std::vector<GhostState> ghosts;
-    ghost_states.reserve(ghost_runs.size());
-    for (size_t g = 0; g < ghost_runs.size(); ++g) {
-      if (ghost_runs[g].empty()) continue;
-      ghost_states.push_back(to_state(ghost_runs[g][std::min(k, ghost_runs[g].size() - 1)]));
-      // A backend that is not an engine is a model: "ideal model".
-      const auto& registered = Backends();
-      const bool model =
-          std::any_of(registered.begin(), registered.end(), [&](const Backend& each) {
-            return each.name == ghost_names[g] && !each.physics_engine;
-          });
-      const std::string name = model ? ghost_names[g] + " model" : ghost_names[g];
-      // With more than one ghost, which is which: the reference faintest.
-      ghosts.push_back({&ghost_states.back(),
-                        ghost_runs.size() == 1 ? name : name + (g == 0 ? " faint" : " half"),
-                        g == 0 ? 0.35f : 0.6f});
-    }
-    ok = recorder.RecordState(state, ghosts);
+    ok = recorder.RecordState(ToFrameState(samples[k]), GhostsAt(k, ghost_runs, &ghost_states));
   }
   ok = recorder.Finish() && ok;
   if (!ok) {

@@ -1,6 +1,4 @@
 // `formation validate`: a scene checked, and what it holds.
-#include "app/commands.h"
-
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "app/command_support.h"
+#include "app/commands.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "common/test_hold.h"
@@ -48,46 +47,36 @@ void PrintModels(const Scene& scene) {
   }
 }
 
-}  // namespace
-
-int ValidateCommand(const SceneOptions& options) {
-  HoldForTest("validating");
-  // A URDF alone: what the physics backends would make of the robot.
-  if (IsUrdfPath(options.scene_path)) {
-    const SharedRobotModel model = CachedRobotModel(options.scene_path, {}, options.model_path);
-    std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
-                options.scene_path.c_str(), model->name.c_str());
-    for (const std::string& fact : ModelFacts(*model)) std::printf("  %s\n", fact.c_str());
-    // What a run would refuse, validate refuses: the robot as each physics backend takes it.
-    int refused = 0, engines = 0;
-    for (const auto& [backend, why] : ModelRefusals(options.scene_path, {}, options.model_path)) {
-      ++engines;
-      if (why.empty()) {
-        std::printf("  %s backend: takes it\n", backend.c_str());
-      } else {
-        ++refused;
-        std::fprintf(stderr, "warning: --backend %s would refuse it: %s\n", backend.c_str(),
-                     why.c_str());
-      }
+// A URDF alone: what the physics backends would make of the robot.
+int ValidateRobotModel(const SceneOptions& options) {
+  const SharedRobotModel model = CachedRobotModel(options.scene_path, {}, options.model_path);
+  std::printf("%s: robot model \"%s\" is valid (name it with model: in a scene):\n",
+              options.scene_path.c_str(), model->name.c_str());
+  for (const std::string& fact : ModelFacts(*model)) std::printf("  %s\n", fact.c_str());
+  // What a run would refuse, validate refuses: the robot as each physics backend takes it.
+  int refused = 0, engines = 0;
+  for (const auto& [backend, why] : ModelRefusals(options.scene_path, {}, options.model_path)) {
+    ++engines;
+    if (why.empty()) {
+      std::printf("  %s backend: takes it\n", backend.c_str());
+    } else {
+      ++refused;
+      std::fprintf(stderr, "warning: --backend %s would refuse it: %s\n", backend.c_str(),
+                   why.c_str());
     }
-    if (engines > 0 && refused == engines) {
-      std::fprintf(stderr,
-                   "formation: error: %s: no physics backend can run this robot (above); a "
-                   "run on it would be refused\n",
-                   options.scene_path.c_str());
-      return kExitBadInput;
-    }
-    return kExitOk;
   }
-  const Scene scene = LoadSceneWithOverrides(options);
-  const std::string& scene_path = options.scene_path;
-  // Build what a run would build, so expression and graph errors surface here too.
-  const FormationController controller(scene, options.laws);
-  std::printf(
-      "%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
-      "logged every %g s\n",
-      scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
-      scene.time.dt, StepCount(scene.time), scene.time.log_every);
+  if (engines > 0 && refused == engines) {
+    std::fprintf(stderr,
+                 "formation: error: %s: no physics backend can run this robot (above); a "
+                 "run on it would be refused\n",
+                 options.scene_path.c_str());
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+// Each level of the formation, its robots and their slots.
+void PrintLevels(const Scene& scene, const FormationController& controller) {
   for (size_t level = 0; level < controller.levels().size(); ++level) {
     // A level of thousands of robots is summarised: its first few, then a count.
     constexpr int kListedPerLevel = 12;
@@ -115,13 +104,12 @@ int ValidateCommand(const SceneOptions& options) {
     }
     std::printf("\n");
   }
-  const std::string laws = LawsLine(scene);
-  std::printf("  %s\n", laws.empty() ? "laws: sliding_mode (every robot)" : laws.c_str());
-  PrintWarnings(scene);
-  PrintModels(scene);
-  // The physics backend needs more than the ideal one: robot models and room for the bodies.
-  // A model that no physics backend can use is an error; a backend that refuses for another
-  // reason (bodies that would overlap) a warning.
+}
+
+// The physics backend needs more than the ideal one: robot models and room for the bodies.
+// A model that no physics backend can use is an error; a backend that refuses for another
+// reason (bodies that would overlap) a warning.
+int CheckBackends(const Scene& scene) {
   std::set<std::string> model_paths;
   for (const RobotSpec& robot : scene.robots) model_paths.insert(robot.model);
   int physics = 0, refused_for_a_model = 0;
@@ -159,6 +147,29 @@ int ValidateCommand(const SceneOptions& options) {
     return kExitBadInput;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int ValidateCommand(const SceneOptions& options) {
+  HoldForTest("validating");
+  // A URDF alone: what the physics backends would make of the robot.
+  if (IsUrdfPath(options.scene_path)) return ValidateRobotModel(options);
+  const Scene scene = LoadSceneWithOverrides(options);
+  const std::string& scene_path = options.scene_path;
+  // Build what a run would build, so expression and graph errors surface here too.
+  const FormationController controller(scene, options.laws);
+  std::printf(
+      "%s: scene \"%s\" is valid: %zu robots, %g s at dt = %g s (%ld steps), "
+      "logged every %g s\n",
+      scene_path.c_str(), scene.name.c_str(), scene.robots.size(), scene.time.duration,
+      scene.time.dt, StepCount(scene.time), scene.time.log_every);
+  PrintLevels(scene, controller);
+  const std::string laws = LawsLine(scene);
+  std::printf("  %s\n", laws.empty() ? "laws: sliding_mode (every robot)" : laws.c_str());
+  PrintWarnings(scene);
+  PrintModels(scene);
+  return CheckBackends(scene);
 }
 
 }  // namespace formation

@@ -307,11 +307,10 @@ RunResult RunScene(const RunRequest& request) {
   return run.Finish();
 }
 
-CompareResult CompareScene(const CompareRequest& request) {
-  FORMATION_DEMAND(request.scene != nullptr);
-  const Scene& scene = *request.scene;
-  const fs::path out = request.out_dir;
-  const std::vector<std::string>& names = request.backends;
+namespace {
+
+// Refuses fewer than two backends, an unknown one, one listed twice.
+void CheckComparedBackends(const std::vector<std::string>& names) {
   if (names.size() < 2) {
     throw InputError(
         "--backends: a comparison needs two backends or more (the first is the "
@@ -325,6 +324,105 @@ CompareResult CompareScene(const CompareRequest& request) {
       throw InputError("--backends: " + Quoted(names[b]) + " is listed twice");
     }
   }
+}
+
+// Runs each prepared backend in turn into out/<backend>, recording its trajectory.
+void RunEachBackend(const CompareRequest& request, std::vector<Prepared> prepared,
+                    std::vector<RecordingSink>* records, CompareResult* result) {
+  const Scene& scene = *request.scene;
+  const fs::path out = request.out_dir;
+  for (size_t b = 0; b < prepared.size(); ++b) {
+    const std::string backend = request.backends[b];
+    std::vector<TrajectorySink*> sinks = {&(*records)[b]};
+    if (const auto extra = request.sinks.find(backend); extra != request.sinks.end()) {
+      sinks.insert(sinks.end(), extra->second.begin(), extra->second.end());
+    }
+    ExecuteOptions options;
+    options.outputs = request.outputs;
+    options.sinks = sinks;
+    options.keep_logs_in_memory = request.keep_logs_in_memory;
+    options.started = [&](const std::vector<std::string>& warnings) {
+      if (request.started) request.started(backend, warnings);
+    };
+    options.progress = [&](double fraction) {
+      if (request.progress) request.progress(backend, fraction);
+    };
+    options.stop_requested = request.stop_requested;
+    options.threads = request.threads;
+    result->runs[b] =
+        Execute(scene, std::move(prepared[b]), out.empty() ? out : out / backend, options);
+    if (request.finished) request.finished(backend, result->runs[b]);
+  }
+}
+
+// Each backend against the first; with two engines or more, the engines' verdict (each
+// engine's departures from the reference, and the engines against the first of them).
+void CompareTheRuns(const Scene& scene, const std::vector<RecordingSink>& records,
+                    CompareResult* result) {
+  const std::vector<std::string>& names = result->backends;
+  std::vector<std::string> engines;
+  std::vector<size_t> engine_runs;
+  for (size_t b = 1; b < names.size(); ++b) {
+    result->comparisons.push_back(CompareRuns(scene, records[0], records[b],
+                                              result->runs[0].summary, result->runs[b].summary));
+    if (FindBackend(names[b], "--backends").physics_engine) {
+      engines.push_back(names[b]);
+      engine_runs.push_back(b);
+    }
+  }
+  if (engines.size() < 2) return;
+  std::vector<const Comparison*> against;
+  std::vector<Comparison> between;
+  for (size_t e = 0; e < engines.size(); ++e) {
+    against.push_back(&result->comparisons[engine_runs[e] - 1]);
+    if (e == 0) continue;
+    between.push_back(CompareRuns(scene, records[engine_runs[0]], records[engine_runs[e]],
+                                  result->runs[engine_runs[0]].summary,
+                                  result->runs[engine_runs[e]].summary));
+  }
+  result->engines = CompareEngines(engines, against, std::move(between));
+}
+
+// The first failure as the result's status, unless one is there already.
+void FailWith(RunStatus status, const std::string& message, CompareResult* result) {
+  if (result->status != RunStatus::kOk || status == RunStatus::kOk) return;
+  result->status = status;
+  result->message = message;
+}
+
+// comparison.json (and comparison_<backend>.json for a third backend and beyond), their
+// .csv logs, engines.json; then the directory is marked finished.
+void WriteComparisonFiles(const fs::path& out, RunOutputs outputs, CompareResult* result) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (size_t b = 1; b < result->backends.size(); ++b) {
+    const Comparison& comparison = result->comparisons[b - 1];
+    const std::string stem = b == 1 ? "comparison" : "comparison_" + result->backends[b];
+    files.emplace_back(stem + ".json", ComparisonJson(comparison, result->runs[0].summary,
+                                                      result->runs[b].summary));
+    // comparison.csv is a log (a row per robot and sample), written with the other logs.
+    if (outputs == RunOutputs::kLogs) files.emplace_back(stem + ".csv", comparison.csv);
+  }
+  if (!result->engines.engines.empty()) {
+    files.emplace_back("engines.json", EnginesJson(result->engines));
+  }
+  bool written = true;
+  for (const auto& [name, text] : files) {
+    const std::string error = WriteFileAtomically((out / name).string(), text);
+    written = written && error.empty();
+    if (!error.empty()) FailWith(RunStatus::kWriteFailed, error, result);
+  }
+  const std::string finished = written ? MarkFinished(out.string()) : "";
+  if (!finished.empty()) FailWith(RunStatus::kWriteFailed, finished, result);
+}
+
+}  // namespace
+
+CompareResult CompareScene(const CompareRequest& request) {
+  FORMATION_DEMAND(request.scene != nullptr);
+  const Scene& scene = *request.scene;
+  const fs::path out = request.out_dir;
+  const std::vector<std::string>& names = request.backends;
+  CheckComparedBackends(names);
   const size_t count = names.size();
   // Every plant first: a bad model or overlapping starts fail before anything runs.
   std::vector<Prepared> prepared(count);
@@ -344,83 +442,11 @@ CompareResult CompareScene(const CompareRequest& request) {
   result.backends = names;
   result.runs.resize(count);
   std::vector<RecordingSink> records(count);
-  for (size_t b = 0; b < count; ++b) {
-    const std::string backend = names[b];
-    std::vector<TrajectorySink*> sinks = {&records[b]};
-    if (const auto extra = request.sinks.find(backend); extra != request.sinks.end()) {
-      sinks.insert(sinks.end(), extra->second.begin(), extra->second.end());
-    }
-    ExecuteOptions options;
-    options.outputs = request.outputs;
-    options.sinks = sinks;
-    options.keep_logs_in_memory = request.keep_logs_in_memory;
-    options.started = [&](const std::vector<std::string>& warnings) {
-      if (request.started) request.started(backend, warnings);
-    };
-    options.progress = [&](double fraction) {
-      if (request.progress) request.progress(backend, fraction);
-    };
-    options.stop_requested = request.stop_requested;
-    options.threads = request.threads;
-    result.runs[b] =
-        Execute(scene, std::move(prepared[b]), out.empty() ? out : out / backend, options);
-    if (request.finished) request.finished(backend, result.runs[b]);
-  }
-  std::vector<std::string> engines;
-  std::vector<size_t> engine_runs;
-  for (size_t b = 1; b < count; ++b) {
-    result.comparisons.push_back(
-        CompareRuns(scene, records[0], records[b], result.runs[0].summary, result.runs[b].summary));
-    if (FindBackend(names[b], "--backends").physics_engine) {
-      engines.push_back(names[b]);
-      engine_runs.push_back(b);
-    }
-  }
-  if (engines.size() >= 2) {
-    std::vector<const Comparison*> against;
-    std::vector<Comparison> between;
-    for (size_t e = 0; e < engines.size(); ++e) {
-      against.push_back(&result.comparisons[engine_runs[e] - 1]);
-      if (e == 0) continue;
-      between.push_back(CompareRuns(scene, records[engine_runs[0]], records[engine_runs[e]],
-                                    result.runs[engine_runs[0]].summary,
-                                    result.runs[engine_runs[e]].summary));
-    }
-    result.engines = CompareEngines(engines, against, std::move(between));
-  }
-  for (const RunResult& run : result.runs) {
-    if (result.status == RunStatus::kOk && run.summary.status != RunStatus::kOk) {
-      result.status = run.summary.status;
-      result.message = run.summary.message;
-    }
-  }
-  if (!out.empty()) {
-    std::vector<std::pair<std::string, std::string>> files;
-    for (size_t b = 1; b < count; ++b) {
-      const Comparison& comparison = result.comparisons[b - 1];
-      const std::string stem = b == 1 ? "comparison" : "comparison_" + names[b];
-      files.emplace_back(stem + ".json", ComparisonJson(comparison, result.runs[0].summary,
-                                                        result.runs[b].summary));
-      // comparison.csv is a log (a row per robot and sample), written with the other logs.
-      if (request.outputs == RunOutputs::kLogs) files.emplace_back(stem + ".csv", comparison.csv);
-    }
-    if (!result.engines.engines.empty())
-      files.emplace_back("engines.json", EnginesJson(result.engines));
-    bool written = true;
-    for (const auto& [name, text] : files) {
-      const std::string error = WriteFileAtomically((out / name).string(), text);
-      written = written && error.empty();
-      if (!error.empty() && result.status == RunStatus::kOk) {
-        result.status = RunStatus::kWriteFailed;
-        result.message = error;
-      }
-    }
-    const std::string finished = written ? MarkFinished(out.string()) : "";
-    if (!finished.empty() && result.status == RunStatus::kOk) {
-      result.status = RunStatus::kWriteFailed;
-      result.message = finished;
-    }
-  }
+  RunEachBackend(request, std::move(prepared), &records, &result);
+  CompareTheRuns(scene, records, &result);
+  for (const RunResult& run : result.runs)
+    FailWith(run.summary.status, run.summary.message, &result);
+  if (!out.empty()) WriteComparisonFiles(out, request.outputs, &result);
   return result;
 }
 

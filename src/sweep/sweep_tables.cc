@@ -95,6 +95,59 @@ Sweep LoadResolvedSweep(const fs::path& dir, const std::shared_ptr<const LawCata
   return LoadSweepFile((dir / "sweep.yaml").string(), {}, laws);
 }
 
+// Per grid point and row backend: each metric's values, successes and count.
+struct PointStatistics {
+  std::vector<std::vector<double>> metric_values;
+  long cases = 0;
+  long successes = 0;
+};
+
+// Whether a row that ran succeeded: a comparison row with the same formation mode under both
+// backends, a backend's row with every robot settled in its slot.
+bool RowSucceeded(const Sweep& sweep, const std::vector<std::string>& fields,
+                  const std::string& backend, const std::vector<double>& numbers,
+                  size_t first_metric) {
+  if (backend.rfind("compare", 0) == 0) return numbers[9] == 0.0;  // mode_differences
+  for (size_t r = 0; r < sweep.robots.size(); ++r) {
+    const std::string& text = fields[first_metric + kMetricsBeforeRobots + r * kRobotColumns];
+    if (text.empty() || !(std::strtod(text.c_str(), nullptr) < kSettledError)) return false;
+  }
+  return true;
+}
+
+// points.csv: per grid point and row backend, the success fraction and each metric's
+// statistics.
+std::string PointsTable(const Sweep& sweep, const std::vector<std::string>& row_backends,
+                        const std::vector<PointStatistics>& points) {
+  const std::vector<std::string>& metrics = MetricNames();
+  std::string table = "point,backend";
+  for (const GridKey& key : sweep.grid) table += "," + CsvField(key.name);
+  table += ",samples,success_fraction";
+  for (const std::string& metric : metrics) {
+    for (const char* statistic : {"mean", "std", "q05", "q50", "q95"}) {
+      table += "," + metric + "." + statistic;
+    }
+  }
+  table += "\n";
+  for (long p = 0; p < sweep.grid_points; ++p) {
+    const std::vector<std::string> grid_values = GridPointValues(sweep, p);
+    for (size_t b = 0; b < row_backends.size(); ++b) {
+      const PointStatistics& point = points[static_cast<size_t>(p) * row_backends.size() + b];
+      table += std::to_string(p) + "," + row_backends[b];
+      for (const std::string& value : grid_values) table += "," + CsvField(value);
+      table += "," + std::to_string(point.cases) + "," +
+               (point.cases > 0 ? FormatNumber(static_cast<double>(point.successes) /
+                                               static_cast<double>(point.cases))
+                                : std::string());
+      for (const std::vector<double>& metric_values : point.metric_values) {
+        AppendStatistics(metric_values, &table);
+      }
+      table += "\n";
+    }
+  }
+  return table;
+}
+
 }  // namespace
 
 CollectOutcome CollectSweep(const std::string& dir_text,
@@ -117,12 +170,6 @@ CollectOutcome CollectSweep(const std::string& dir_text,
   StreamedTable timings(dir / "timings.csv");
   results.Write(ResultsHeader(sweep));
   timings.Write("case,backend,wall_time\n");
-  // Per grid point and row backend: each metric's values, successes and count.
-  struct PointStatistics {
-    std::vector<std::vector<double>> metric_values;
-    long cases = 0;
-    long successes = 0;
-  };
   std::vector<PointStatistics> points(static_cast<size_t>(sweep.grid_points) * row_backends.size());
   for (PointStatistics& point : points) point.metric_values.resize(metrics.size());
   const fs::path cases_dir = dir / "cases";
@@ -155,16 +202,7 @@ CollectOutcome CollectSweep(const std::string& dir_text,
             fields[m < kMetricsBeforeRobots ? first_metric + m : first_metric + robot_columns + m];
         if (!text.empty()) numbers[m] = std::strtod(text.c_str(), nullptr);
       }
-      bool success = ok;
-      if (backend.rfind("compare", 0) == 0) {
-        // The same formation mode under both backends.
-        success = success && numbers[9] == 0.0;
-      } else {
-        for (size_t r = 0; r < sweep.robots.size(); ++r) {
-          const std::string& text = fields[first_metric + kMetricsBeforeRobots + r * kRobotColumns];
-          success = success && !text.empty() && std::strtod(text.c_str(), nullptr) < kSettledError;
-        }
-      }
+      const bool success = ok && RowSucceeded(sweep, fields, backend, numbers, first_metric);
       PointStatistics& point = points[static_cast<size_t>(c / sweep.samples) * row_backends.size() +
                                       static_cast<size_t>(found - row_backends.begin())];
       ++point.cases;
@@ -174,33 +212,8 @@ CollectOutcome CollectSweep(const std::string& dir_text,
     if (failed) ++outcome.failed;
   }
 
-  std::string table = "point,backend";
-  for (const GridKey& key : sweep.grid) table += "," + CsvField(key.name);
-  table += ",samples,success_fraction";
-  for (const std::string& metric : metrics) {
-    for (const char* statistic : {"mean", "std", "q05", "q50", "q95"}) {
-      table += "," + metric + "." + statistic;
-    }
-  }
-  table += "\n";
-  for (long p = 0; p < sweep.grid_points; ++p) {
-    const std::vector<std::string> grid_values = GridPointValues(sweep, p);
-    for (size_t b = 0; b < row_backends.size(); ++b) {
-      const PointStatistics& point = points[static_cast<size_t>(p) * row_backends.size() + b];
-      table += std::to_string(p) + "," + row_backends[b];
-      for (const std::string& value : grid_values) table += "," + CsvField(value);
-      table += "," + std::to_string(point.cases) + "," +
-               (point.cases > 0 ? FormatNumber(static_cast<double>(point.successes) /
-                                               static_cast<double>(point.cases))
-                                : std::string());
-      for (const std::vector<double>& metric_values : point.metric_values) {
-        AppendStatistics(metric_values, &table);
-      }
-      table += "\n";
-    }
-  }
   results.Commit();
-  WriteOrThrow(dir / "points.csv", table);
+  WriteOrThrow(dir / "points.csv", PointsTable(sweep, row_backends, points));
   timings.Commit();
   return outcome;
 }
