@@ -28,6 +28,7 @@ formation_add_test(worker_pool_test common/worker_pool_test.cc LINKS formation_c
 formation_add_test(random_test common/random_test.cc LINKS formation_common)
 formation_add_test(scene_loader_test scene/scene_loader_test.cc LINKS formation_scene)
 formation_add_test(expression_test input/expression_test.cc LINKS formation_input)
+formation_add_test(yaml_tree_test input/yaml_tree_test.cc LINKS formation_input)
 formation_add_test(overrides_test scene/overrides_test.cc LINKS formation_scene)
 formation_add_test(sliding_mode_test formation/sliding_mode_test.cc LINKS formation_formation formation_laws)
 formation_add_test(kanayama_test formation/kanayama_test.cc LINKS formation_run formation_laws)

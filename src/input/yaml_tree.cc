@@ -148,64 +148,166 @@ class TreeBuilder {
   static bool IsMapNode(const Node& node) { return node.data_->type == Node::Type::kMap; }
 };
 
-bool Parse(const std::string& text, Node* root, ParseError* error, const Limits* limits) {
-  yaml_parser_t parser;
-  yaml_parser_initialize(&parser);
-  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
-                               text.size());
+// libyaml's events of one document, as a tree. Each handler returns false to stop, with
+// `error` set.
+class EventReader {
+ public:
+  EventReader(Node* root, ParseError* error, const Limits* limits)
+      : root_(root), error_(error), limits_(limits) {
+    *root_ = Node();
+  }
+
+  // The event's node added; false (with the error set) to stop.
+  bool Read(const yaml_event_t& event) {
+    switch (event.type) {
+      case YAML_SCALAR_EVENT:
+        return WithinLimits(event.start_mark) && OnScalar(event);
+      case YAML_ALIAS_EVENT:
+        return WithinLimits(event.start_mark) && OnAlias(event);
+      case YAML_SEQUENCE_START_EVENT:
+      case YAML_MAPPING_START_EVENT:
+        return WithinLimits(event.start_mark) && OnCollectionStart(event);
+      case YAML_SEQUENCE_END_EVENT:
+      case YAML_MAPPING_END_EVENT: {
+        Node node = std::move(open_.back().node);
+        open_.pop_back();
+        Add(std::move(node));
+        return true;
+      }
+      default:
+        return true;
+    }
+  }
+
+  // An empty document is a null.
+  void Finish() {
+    if (!*root_) *root_ = TreeBuilder::Wrap(TreeBuilder::Make(Node::Type::kNull, {}));
+  }
+
+ private:
   struct Open {
     Node node;
     bool key_next = true;  // a mapping's next node is a key
     bool counted = false;  // limits->list_key's value: its entries are counted
   };
-  long counted_entries = 0, nodes = 0;
-  const auto refuse = [&](const yaml_mark_t& mark, const std::string& problem) {
-    error->mark = MarkOf(mark);
-    error->problem = problem;
-    error->limit = true;
+
+  static std::string AnchorOf(const yaml_char_t* anchor) {
+    return anchor ? std::string(reinterpret_cast<const char*>(anchor)) : std::string();
+  }
+
+  bool Fail(const yaml_mark_t& mark, const std::string& problem) {
+    error_->mark = MarkOf(mark);
+    error_->problem = problem;
     return false;
-  };
-  std::vector<Open> open;
-  std::map<std::string, Node> anchors;
-  std::vector<Node> pending_keys;  // keys whose values come next, innermost last
-  bool done = false, ok = true;
-  *root = Node();
+  }
+
+  bool Refuse(const yaml_mark_t& mark, const std::string& problem) {
+    error_->limit = true;
+    return Fail(mark, problem);
+  }
+
   // Checks the limits for a node about to start at `mark`: false when one is passed.
-  const auto within_limits = [&](const yaml_mark_t& mark) {
-    if (!limits) return true;
-    if (++nodes > limits->max_nodes) {
-      return refuse(mark, "the document holds more than " + std::to_string(limits->max_nodes) +
+  bool WithinLimits(const yaml_mark_t& mark) {
+    if (!limits_) return true;
+    if (++nodes_ > limits_->max_nodes) {
+      return Refuse(mark, "the document holds more than " + std::to_string(limits_->max_nodes) +
                               " values; no scene is this large");
     }
-    if (open.empty()) return true;
-    const Open& parent = open.back();
+    if (open_.empty()) return true;
+    const Open& parent = open_.back();
     const bool is_value = !TreeBuilder::IsMapNode(parent.node) || !parent.key_next;
-    if (parent.counted && is_value && ++counted_entries > limits->max_entries) {
-      return refuse(mark, limits->list_key + ": lists more than " +
-                              std::to_string(limits->max_entries) + " " + limits->entries_text);
+    if (parent.counted && is_value && ++counted_entries_ > limits_->max_entries) {
+      return Refuse(mark, limits_->list_key + ": lists more than " +
+                              std::to_string(limits_->max_entries) + " " + limits_->entries_text);
     }
     return true;
-  };
+  }
+
   // Adds a finished node to the collection it is in, or makes it the document.
-  const auto add = [&](Node node) {
-    if (open.empty()) {
-      if (!*root) *root = node;
+  void Add(Node node) {
+    if (open_.empty()) {
+      if (!*root_) *root_ = node;
       return;
     }
-    Open& parent = open.back();
+    Open& parent = open_.back();
     std::vector<Entry>& entries = TreeBuilder::EntriesOf(parent.node);
     if (!TreeBuilder::IsMapNode(parent.node)) {
       entries.push_back({std::move(node), Node()});
     } else if (parent.key_next) {
-      pending_keys.push_back(std::move(node));
+      pending_keys_.push_back(std::move(node));
       parent.key_next = false;
     } else {
-      entries.push_back({std::move(pending_keys.back()), std::move(node)});
-      pending_keys.pop_back();
+      entries.push_back({std::move(pending_keys_.back()), std::move(node)});
+      pending_keys_.pop_back();
       parent.key_next = true;
     }
-  };
-  while (!done) {
+  }
+
+  bool OnScalar(const yaml_event_t& event) {
+    std::string value(reinterpret_cast<const char*>(event.data.scalar.value),
+                      event.data.scalar.length);
+    const bool plain = event.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+    const bool null = plain && IsNullText(value) && !event.data.scalar.tag;
+    auto data = TreeBuilder::Make(null ? Node::Type::kNull : Node::Type::kScalar, event.start_mark);
+    if (!null) data->scalar = std::move(value);
+    Node node = TreeBuilder::Wrap(std::move(data));
+    const std::string anchor = AnchorOf(event.data.scalar.anchor);
+    if (!anchor.empty()) anchors_[anchor] = node;
+    Add(std::move(node));
+    return true;
+  }
+
+  bool OnAlias(const yaml_event_t& event) {
+    const std::string anchor = AnchorOf(event.data.alias.anchor);
+    const auto found = anchors_.find(anchor);
+    if (found == anchors_.end()) return Fail(event.start_mark, "unknown anchor *" + anchor);
+    if (std::any_of(open_.begin(), open_.end(),
+                    [&](const Open& each) { return each.node.Is(found->second); })) {
+      // A node that holds itself: no finite document, and a tree that never frees itself.
+      return Fail(
+          event.start_mark,
+          "*" + anchor + " refers to a mapping or list it is inside of (a recursive alias)");
+    }
+    Add(found->second);
+    return true;
+  }
+
+  bool OnCollectionStart(const yaml_event_t& event) {
+    const bool map = event.type == YAML_MAPPING_START_EVENT;
+    if (open_.size() >= kMaxDepth) {
+      return Fail(event.start_mark,
+                  "nested more than " + std::to_string(kMaxDepth) + " levels deep");
+    }
+    Node node = TreeBuilder::Wrap(
+        TreeBuilder::Make(map ? Node::Type::kMap : Node::Type::kSequence, event.start_mark));
+    const std::string anchor =
+        AnchorOf(map ? event.data.mapping_start.anchor : event.data.sequence_start.anchor);
+    if (!anchor.empty()) anchors_[anchor] = node;
+    // The value of the top-level key limits->list_key.
+    const bool counted = limits_ && open_.size() == 1 && TreeBuilder::IsMapNode(open_[0].node) &&
+                         !open_[0].key_next && !pending_keys_.empty() &&
+                         pending_keys_.back().Scalar() == limits_->list_key;
+    open_.push_back({std::move(node), true, counted});
+    return true;
+  }
+
+  Node* root_;
+  ParseError* error_;
+  const Limits* limits_;
+  std::vector<Open> open_;
+  std::map<std::string, Node> anchors_;
+  std::vector<Node> pending_keys_;  // keys whose values come next, innermost last
+  long counted_entries_ = 0, nodes_ = 0;
+};
+
+bool Parse(const std::string& text, Node* root, ParseError* error, const Limits* limits) {
+  yaml_parser_t parser;
+  yaml_parser_initialize(&parser);
+  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
+                               text.size());
+  EventReader reader(root, error, limits);
+  bool ok = true;
+  for (bool done = false; !done;) {
     yaml_event_t event;
     if (!yaml_parser_parse(&parser, &event)) {
       error->mark = MarkOf(parser.problem_mark);
@@ -214,100 +316,13 @@ bool Parse(const std::string& text, Node* root, ParseError* error, const Limits*
       ok = false;
       break;
     }
-    const auto anchor_of = [](const yaml_char_t* anchor) {
-      return anchor ? std::string(reinterpret_cast<const char*>(anchor)) : std::string();
-    };
-    switch (event.type) {
-      case YAML_SCALAR_EVENT: {
-        if (!within_limits(event.start_mark)) {
-          ok = false;
-          done = true;
-          break;
-        }
-        std::string value(reinterpret_cast<const char*>(event.data.scalar.value),
-                          event.data.scalar.length);
-        const bool plain = event.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
-        const bool null = plain && IsNullText(value) && !event.data.scalar.tag;
-        auto data = TreeBuilder::Make(null ? Node::Type::kNull : Node::Type::kScalar,
-                                      event.start_mark);
-        if (!null) data->scalar = std::move(value);
-        Node node = TreeBuilder::Wrap(std::move(data));
-        const std::string anchor = anchor_of(event.data.scalar.anchor);
-        if (!anchor.empty()) anchors[anchor] = node;
-        add(std::move(node));
-        break;
-      }
-      case YAML_ALIAS_EVENT: {
-        if (!within_limits(event.start_mark)) {
-          ok = false;
-          done = true;
-          break;
-        }
-        const auto found = anchors.find(anchor_of(event.data.alias.anchor));
-        if (found == anchors.end()) {
-          error->mark = MarkOf(event.start_mark);
-          error->problem = "unknown anchor *" + anchor_of(event.data.alias.anchor);
-          ok = false;
-          done = true;
-        } else if (std::any_of(open.begin(), open.end(), [&](const Open& each) {
-                     return each.node.Is(found->second);
-                   })) {
-          // A node that holds itself: no finite document, and a tree that never frees itself.
-          error->mark = MarkOf(event.start_mark);
-          error->problem = "*" + anchor_of(event.data.alias.anchor) +
-                           " refers to a mapping or list it is inside of (a recursive alias)";
-          ok = false;
-          done = true;
-        } else {
-          add(found->second);
-        }
-        break;
-      }
-      case YAML_SEQUENCE_START_EVENT:
-      case YAML_MAPPING_START_EVENT: {
-        const bool map = event.type == YAML_MAPPING_START_EVENT;
-        if (!within_limits(event.start_mark)) {
-          ok = false;
-          done = true;
-          break;
-        }
-        if (open.size() >= kMaxDepth) {
-          error->mark = MarkOf(event.start_mark);
-          error->problem = "nested more than " + std::to_string(kMaxDepth) + " levels deep";
-          ok = false;
-          done = true;
-          break;
-        }
-        Node node = TreeBuilder::Wrap(
-            TreeBuilder::Make(map ? Node::Type::kMap : Node::Type::kSequence, event.start_mark));
-        const std::string anchor =
-            anchor_of(map ? event.data.mapping_start.anchor : event.data.sequence_start.anchor);
-        if (!anchor.empty()) anchors[anchor] = node;
-        // The value of the top-level key limits->list_key.
-        const bool counted = limits && open.size() == 1 && TreeBuilder::IsMapNode(open[0].node) &&
-                             !open[0].key_next && !pending_keys.empty() &&
-                             pending_keys.back().Scalar() == limits->list_key;
-        open.push_back({std::move(node), true, counted});
-        break;
-      }
-      case YAML_SEQUENCE_END_EVENT:
-      case YAML_MAPPING_END_EVENT: {
-        Node node = std::move(open.back().node);
-        open.pop_back();
-        add(std::move(node));
-        break;
-      }
-      case YAML_DOCUMENT_END_EVENT:
-      case YAML_STREAM_END_EVENT:
-        done = true;  // the first document only
-        break;
-      default:
-        break;
-    }
+    ok = reader.Read(event);
+    // The first document only.
+    done = !ok || event.type == YAML_DOCUMENT_END_EVENT || event.type == YAML_STREAM_END_EVENT;
     yaml_event_delete(&event);
   }
   yaml_parser_delete(&parser);
-  if (ok && !*root) *root = TreeBuilder::Wrap(TreeBuilder::Make(Node::Type::kNull, {}));  // empty
+  if (ok) reader.Finish();
   return ok;
 }
 
@@ -405,8 +420,8 @@ bool DecodeNumber(const std::string& text, double* value) {
   const char* end = text.data() + text.size();
   if (begin != end && *begin == '+') ++begin;
   // Digits, a point or a sign first: from_chars also reads "inf" and "nan", which YAML does not.
-  if (begin == end || !(std::isdigit(static_cast<unsigned char>(*begin)) || *begin == '-' ||
-                        *begin == '.')) {
+  if (begin == end ||
+      !(std::isdigit(static_cast<unsigned char>(*begin)) || *begin == '-' || *begin == '.')) {
     return false;
   }
   double parsed = 0.0;
