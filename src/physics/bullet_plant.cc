@@ -46,6 +46,7 @@ constexpr int kPoolPerRobot = 8;
 // Link indices of a robot's multibody.
 constexpr int kLeftWheel = 0;
 constexpr int kRightWheel = 1;
+constexpr int kWheelLinks = 2;  // the multibody's links: the two wheels
 
 btVector3 ToBt(const std::array<double, 3>& v) { return btVector3(v[0], v[1], v[2]); }
 
@@ -144,59 +145,62 @@ struct BulletPlant::Impl {
   }
 
   // One robot at its start pose and speed, wheels already turning, in no world yet.
-  void BuildRobot(int index, const RobotSpec& spec, const RobotModel& model, double physics_step) {
-    const int links = 2;  // the wheels
+  // The chassis (with the casters' balls as point masses carried by it: parallel axes about
+  // its centre of mass; they are 1 % of the robot) and two wheels, discs on revolute joints
+  // about the chassis y axis (forward rolling = +y spin). `caster_centres`: in the base frame,
+  // about the centre of mass.
+  static std::unique_ptr<btMultiBody> MakeBody(const RobotModel& model,
+                                               std::vector<btVector3>* caster_centres) {
     const btVector3 com = ToBt(model.chassis_com);
     const double r = model.wheel_radius;
-    // The casters' balls are point masses carried by the chassis (parallel axes about its
-    // centre of mass; they are 1 % of the robot).
     double mass = model.chassis_mass;
     btVector3 inertia = ToBt(model.chassis_inertia);
-    std::vector<btVector3> caster_centres;  // in the base frame, about the centre of mass
     for (const CasterSpec& caster : model.casters) {
       const btVector3 centre =
           btVector3(caster.x, caster.y, -r + caster.radius + caster.clearance) - com;
       const btVector3 squared = centre * centre;
       mass += model.caster_mass;
       inertia += model.caster_mass * btVector3(squared.y() + squared.z(), squared.x() + squared.z(),
-                                         squared.x() + squared.y());
-      caster_centres.push_back(centre);
+                                               squared.x() + squared.y());
+      caster_centres->push_back(centre);
     }
-    auto owned = std::make_unique<btMultiBody>(links, mass, inertia, false, false);
-    btMultiBody* body = owned.get();
-    // Wheels: discs on revolute joints about the chassis y axis (forward rolling = +y spin).
+    auto body = std::make_unique<btMultiBody>(kWheelLinks, mass, inertia, false, false);
     const double wheel_axial = model.wheel_axial_inertia;
     const double wheel_radial = model.wheel_radial_inertia;
     for (const int link : {kLeftWheel, kRightWheel}) {
       const double side = link == kLeftWheel ? 1.0 : -1.0;
-      body->setupRevolute(
-          link, model.wheel_mass, btVector3(wheel_radial, wheel_axial, wheel_radial), -1,
-          btQuaternion::getIdentity(), btVector3(0, 1, 0),
-          btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0), true);
+      body->setupRevolute(link, model.wheel_mass, btVector3(wheel_radial, wheel_axial, wheel_radial),
+                          -1, btQuaternion::getIdentity(), btVector3(0, 1, 0),
+                          btVector3(0, side * 0.5 * model.track, 0) - com, btVector3(0, 0, 0),
+                          true);
     }
     body->finalizeMultiDof();
     body->setLinearDamping(0.0);
     body->setAngularDamping(0.0);
     body->setCanSleep(false);
     body->setHasSelfCollision(false);
+    return body;
+  }
 
-    // Pose: the axle midpoint at the scene's (x, y) at wheel-centre height.
+  // The start pose: the axle midpoint at the scene's (x, y) at wheel-centre height, rolling at
+  // the start speed.
+  static void PlaceBody(const RobotSpec& spec, const RobotModel& model, btMultiBody* body) {
+    const double r = model.wheel_radius;
     const double theta = spec.start.theta;
     const btQuaternion orientation(btVector3(0, 0, 1), theta);
     const btVector3 axle(spec.start.x, spec.start.y, r);
     const btMatrix3x3 rotation(orientation);
-    body->setBasePos(axle + rotation * com);
+    body->setBasePos(axle + rotation * ToBt(model.chassis_com));
     body->setWorldToBaseRot(orientation.inverse());
     body->setBaseVel(btVector3(std::cos(theta), std::sin(theta), 0) * spec.start.v);
     body->setBaseOmega(btVector3(0, 0, 0));
     body->setJointVel(kLeftWheel, spec.start.v / r);
     body->setJointVel(kRightWheel, spec.start.v / r);
-    BulletRobot& robot = robots[static_cast<size_t>(index)];
-    robot = BulletRobot{};
-    robot.model = &model;
-    robot.body = body;
+  }
 
-    // Collision shapes: the chassis hull, exact spheres to roll on, caster balls.
+  // Collision shapes: the chassis hull, exact spheres to roll on.
+  void AddColliders(int index, const RobotSpec& spec, const RobotModel& model, btMultiBody* body) {
+    const btVector3 com = ToBt(model.chassis_com);
     auto* hull = new btConvexHullShape();
     const Mesh& mesh = model.chassis_mesh;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
@@ -213,11 +217,11 @@ struct BulletPlant::Impl {
     body->forwardKinematics(world_to_local, local_origin);
     btTransform base_pose;
     base_pose.setOrigin(body->getBasePos());
-    base_pose.setRotation(orientation);
+    base_pose.setRotation(btQuaternion(btVector3(0, 0, 1), spec.start.theta));
     AddCollider(body, -1, hull, kChassisFriction, index, base_pose,
                 btBroadphaseProxy::DefaultFilter, kBodyMask);
-    btCollisionShape* wheel_shape = Keep(new btSphereShape(r));
-    for (int link = 0; link < links; ++link) {
+    btCollisionShape* wheel_shape = Keep(new btSphereShape(model.wheel_radius));
+    for (int link = 0; link < kWheelLinks; ++link) {
       btTransform pose;
       pose.setOrigin(local_origin[link + 1]);
       pose.setRotation(world_to_local[link + 1].inverse());
@@ -225,8 +229,20 @@ struct BulletPlant::Impl {
                   btBroadphaseProxy::StaticFilter);
     }
     body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
 
+  void BuildRobot(int index, const RobotSpec& spec, const RobotModel& model, double physics_step) {
+    std::vector<btVector3> caster_centres;
+    std::unique_ptr<btMultiBody> owned = MakeBody(model, &caster_centres);
+    btMultiBody* body = owned.get();
+    PlaceBody(spec, model, body);
+    BulletRobot& robot = robots[static_cast<size_t>(index)];
+    robot = BulletRobot{};
+    robot.model = &model;
+    robot.body = body;
+    AddColliders(index, spec, model, body);
     // Wheel motors: velocity servos whose per-step impulse is the torque limit times the step.
+    const double r = model.wheel_radius;
     for (const int link : {kLeftWheel, kRightWheel}) {
       auto motor = std::make_unique<btMultiBodyJointMotor>(body, link, 0, spec.start.v / r,
                                                            model.max_torque * physics_step);
