@@ -21,12 +21,12 @@
 
 #include "app/command_line.h"
 #include "arrays.h"
-#include "python_law.h"
 #include "common/error.h"
 #include "common/number_format.h"
 #include "formation/formation_controller.h"
 #include "formation/laws.h"
 #include "model/model_cache.h"
+#include "python_law.h"
 #include "render/frame_scene.h"
 #include "render/gl_rasterizer.h"
 #include "run/identify.h"
@@ -222,8 +222,7 @@ class Simulation {
       } catch (const py::cast_error&) {  // a number, a string: no pair; said as below
       }
       if (pair.size() != 2 || !std::isfinite(pair[0]) || !std::isfinite(pair[1])) {
-        throw InputError("commands[" + Quoted(name) + "] = " +
-                         py::repr(value).cast<std::string>() +
+        throw InputError("commands[" + Quoted(name) + "] = " + py::repr(value).cast<std::string>() +
                          ": expected (v_cmd, theta_cmd), two finite numbers");
       }
       given.emplace_back(index, pair[0], pair[1]);
@@ -366,6 +365,34 @@ void BindScenesAndLaws(py::module_& m) {
   });
 }
 
+// A comparison's outcome for Python: status, each comparison's JSON, CSV and differences, the
+// engines' verdict, and each run (with its logs when `columns` holds them).
+py::dict CompareDict(CompareResult result,
+                     const std::vector<std::unique_ptr<TrajectoryColumns>>* columns) {
+  py::dict outcome;
+  outcome["status"] = RunStatusName(result.status);
+  outcome["message"] = result.message;
+  outcome["backends"] = result.backends;
+  py::list comparisons;
+  for (size_t k = 1; k < result.runs.size(); ++k) {
+    const Comparison& comparison = result.comparisons[k - 1];
+    py::dict one;
+    one["json"] = ComparisonJson(comparison, result.runs[0].summary, result.runs[k].summary);
+    one["csv"] = comparison.csv;
+    one["differences"] = comparison.differences;
+    comparisons.append(one);
+  }
+  outcome["comparisons"] = comparisons;
+  outcome["engines_json"] =
+      result.engines.engines.empty() ? std::string() : EnginesJson(result.engines);
+  py::list runs;
+  for (size_t k = 0; k < result.runs.size(); ++k) {
+    runs.append(RunDict(std::move(result.runs[k]), columns ? (*columns)[k].get() : nullptr));
+  }
+  outcome["runs"] = runs;
+  return outcome;
+}
+
 // Runs, comparisons and stepped simulations.
 void BindRuns(py::module_& m) {
   py::class_<Simulation>(m, "Simulation")
@@ -386,9 +413,8 @@ void BindRuns(py::module_& m) {
          bool overwrite, int threads, const py::dict& laws) {
         Interrupt interrupt;
         TrajectoryColumns columns(scene);
-        RunRequest request =
-            PythonRunRequest(scene, backend, out, logs, overwrite, threads, laws, &columns,
-                             &interrupt);
+        RunRequest request = PythonRunRequest(scene, backend, out, logs, overwrite, threads, laws,
+                                              &columns, &interrupt);
         request.progress = [&](double) { interrupt.Check(); };
         request.stop_requested = &interrupt.stop;
         RunResult result;
@@ -428,28 +454,7 @@ void BindRuns(py::module_& m) {
           result = CompareScene(request);
         }
         interrupt.RaiseIfInterrupted();
-        py::dict outcome;
-        outcome["status"] = RunStatusName(result.status);
-        outcome["message"] = result.message;
-        outcome["backends"] = result.backends;
-        py::list comparisons;
-        for (size_t k = 1; k < result.runs.size(); ++k) {
-          const Comparison& comparison = result.comparisons[k - 1];
-          py::dict one;
-          one["json"] = ComparisonJson(comparison, result.runs[0].summary, result.runs[k].summary);
-          one["csv"] = comparison.csv;
-          one["differences"] = comparison.differences;
-          comparisons.append(one);
-        }
-        outcome["comparisons"] = comparisons;
-        outcome["engines_json"] =
-            result.engines.engines.empty() ? std::string() : EnginesJson(result.engines);
-        py::list runs;
-        for (size_t k = 0; k < result.runs.size(); ++k) {
-          runs.append(RunDict(std::move(result.runs[k]), logs ? columns[k].get() : nullptr));
-        }
-        outcome["runs"] = runs;
-        return outcome;
+        return CompareDict(std::move(result), logs ? &columns : nullptr);
       },
       py::arg("scene"), py::arg("backends"), py::arg("out"), py::arg("logs"), py::arg("overwrite"),
       py::arg("laws"));
@@ -459,8 +464,8 @@ void BindRuns(py::module_& m) {
 void BindIdentifyAndFrames(py::module_& m) {
   m.def(
       "identify",
-      [](const std::string& model, const std::string& backend, double lambda_v,
-         double lambda_theta, const std::vector<std::string>& model_path) {
+      [](const std::string& model, const std::string& backend, double lambda_v, double lambda_theta,
+         const std::vector<std::string>& model_path) {
         IdentifyRequest request;
         request.model = model;
         request.model_path = model_path;

@@ -148,33 +148,7 @@ class PythonLaw final : public Law {
     FORMATION_DEMAND(found != levels_.end());
     const Level& level = found->second;
     FORMATION_DEMAND(static_cast<size_t>(count) == level.robots.size());
-    const double* inputs[] = {in.x,
-                              in.y,
-                              in.v,
-                              in.theta,
-                              in.received_x,
-                              in.received_y,
-                              in.received_v,
-                              in.received_theta,
-                              in.received_v_cmd,
-                              in.received_theta_cmd,
-                              in.received_v_dot,
-                              in.received_heading_rate,
-                              in.target_x,
-                              in.target_y,
-                              in.target_vx,
-                              in.target_vy,
-                              in.target_ax,
-                              in.target_ay,
-                              in.slot_distance,
-                              in.slot_angle,
-                              in.slot_distance_rate,
-                              in.slot_angle_rate};
-    static_assert(sizeof(inputs) / sizeof(inputs[0]) == kInputFieldCount);
-    for (size_t f = 0; f < kInputFieldCount; ++f) {
-      double* data = level.data[f];
-      for (int r = 0; r < count; ++r) data[r] = inputs[f][robots[r]];
-    }
+    CopyInputs(in, robots, count, level);
     // Which robots, for a message: only built when there is one.
     const auto which = [&] { return Robots(level, in.level); };
     py::object result;
@@ -198,45 +172,15 @@ class PythonLaw final : public Law {
         py::isinstance<py::array>(result) || py::len(result) != 2) {
       throw std::runtime_error(which() + ": compute returned " +
                                py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
-                               "; expected a pair (v_cmd, " + (turn_rate_ ? "omega_cmd" : "theta_cmd") +
-                               ") of arrays");
+                               "; expected a pair (v_cmd, " +
+                               (turn_rate_ ? "omega_cmd" : "theta_cmd") + ") of arrays");
     }
     const char* names[2] = {"v_cmd", turn_rate_ ? "omega_cmd" : "theta_cmd"};
     double* targets[2] = {out.v_cmd, turn_rate_ ? out.turn_rate_cmd : out.theta_cmd};
     for (int c = 0; c < 2; ++c) {
-      py::array_t<double, py::array::forcecast> array;
-      try {
-        // Real numbers only: a cast would drop a complex command's imaginary part with no more
-        // than NumPy's ComplexWarning.
-        const py::array raw = py::array::ensure(result[py::int_(c)]);
-        if (raw && raw.dtype().kind() == 'c') {
-          throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                   " of complex numbers; expected real numbers");
-        }
-        if (raw && raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' &&
-            raw.dtype().kind() != 'u') {
-          PyErr_Clear();
-          throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                   " that is not numbers");
-        }
-        array = py::array_t<double, py::array::forcecast>::ensure(result[py::int_(c)]);
-      } catch (py::error_already_set&) {
-      }
-      if (!array) {
-        PyErr_Clear();
-        throw std::runtime_error(which() + ": compute returned a " + names[c] +
-                                 " that is not numbers");
-      }
+      const py::array_t<double, py::array::forcecast> array =
+          CommandArray(result, c, names[c], count, which);
       const bool scalar_for_one = array.ndim() == 0 && count == 1;
-      if (!scalar_for_one && (array.ndim() != 1 || array.shape(0) != count)) {
-        std::string shape = "(";
-        for (py::ssize_t d = 0; d < array.ndim(); ++d) {
-          shape += (d ? ", " : "") + std::to_string(array.shape(d));
-        }
-        shape += array.ndim() == 1 ? ",)" : ")";
-        throw std::runtime_error(which() + ": compute returned " + names[c] + " of shape " + shape +
-                                 "; expected (" + std::to_string(count) + ",), one per robot");
-      }
       const auto view = array.unchecked();
       for (int r = 0; r < count; ++r) {
         targets[c][robots[r]] = scalar_for_one ? *array.data() : view(r);
@@ -276,6 +220,78 @@ class PythonLaw final : public Law {
     std::vector<double*> data;                // their buffers
   };
 
+  // The level's robots' inputs into the arrays the law reads.
+  static void CopyInputs(const LawInputs& in, const int* robots, int count, const Level& level) {
+    const double* inputs[] = {in.x,
+                              in.y,
+                              in.v,
+                              in.theta,
+                              in.received_x,
+                              in.received_y,
+                              in.received_v,
+                              in.received_theta,
+                              in.received_v_cmd,
+                              in.received_theta_cmd,
+                              in.received_v_dot,
+                              in.received_heading_rate,
+                              in.target_x,
+                              in.target_y,
+                              in.target_vx,
+                              in.target_vy,
+                              in.target_ax,
+                              in.target_ay,
+                              in.slot_distance,
+                              in.slot_angle,
+                              in.slot_distance_rate,
+                              in.slot_angle_rate};
+    static_assert(sizeof(inputs) / sizeof(inputs[0]) == kInputFieldCount);
+    for (size_t f = 0; f < kInputFieldCount; ++f) {
+      double* data = level.data[f];
+      for (int r = 0; r < count; ++r) data[r] = inputs[f][robots[r]];
+    }
+  }
+
+  // compute's command `c` (0: v_cmd, 1: the heading or turn rate) as real numbers, one per
+  // robot (or one number for a level of one). Throws naming the robots, the command and what
+  // was wrong.
+  template <typename Which>
+  static py::array_t<double, py::array::forcecast> CommandArray(const py::object& result, int c,
+                                                                const char* name, int count,
+                                                                const Which& which) {
+    py::array_t<double, py::array::forcecast> array;
+    try {
+      // Real numbers only: a cast would drop a complex command's imaginary part with no more
+      // than NumPy's ComplexWarning.
+      const py::array raw = py::array::ensure(result[py::int_(c)]);
+      if (raw && raw.dtype().kind() == 'c') {
+        throw std::runtime_error(which() + ": compute returned a " + name +
+                                 " of complex numbers; expected real numbers");
+      }
+      if (raw && raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' &&
+          raw.dtype().kind() != 'u') {
+        PyErr_Clear();
+        throw std::runtime_error(which() + ": compute returned a " + name + " that is not numbers");
+      }
+      array = py::array_t<double, py::array::forcecast>::ensure(result[py::int_(c)]);
+    } catch (py::error_already_set&) {
+    }
+    if (!array) {
+      PyErr_Clear();
+      throw std::runtime_error(which() + ": compute returned a " + name + " that is not numbers");
+    }
+    const bool scalar_for_one = array.ndim() == 0 && count == 1;
+    if (!scalar_for_one && (array.ndim() != 1 || array.shape(0) != count)) {
+      std::string shape = "(";
+      for (py::ssize_t d = 0; d < array.ndim(); ++d) {
+        shape += (d ? ", " : "") + std::to_string(array.shape(d));
+      }
+      shape += array.ndim() == 1 ? ",)" : ")";
+      throw std::runtime_error(which() + ": compute returned " + name + " of shape " + shape +
+                               "; expected (" + std::to_string(count) + ",), one per robot");
+    }
+    return array;
+  }
+
   // "robots f1, f2 (level 1)" for messages.
   static std::string Robots(const Level& level, int index) {
     py::list names = level.level.attr("names");
@@ -292,7 +308,7 @@ class PythonLaw final : public Law {
   std::string name_;
   std::shared_ptr<const LawSchema> schema_;  // its entry in the scene's catalog
   bool turn_rate_ = false;  // output = "turn_rate": compute returns (v_cmd, omega_cmd)
-  Interrupt* interrupt_;  // the run's, when its caller watches for Ctrl-C; else null
+  Interrupt* interrupt_;    // the run's, when its caller watches for Ctrl-C; else null
   std::vector<LawRobot> described_;
   std::map<int, Level> levels_;
 };

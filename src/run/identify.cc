@@ -62,8 +62,7 @@ double Departure(const StepResponse& response, double lambda) {
     sum += (response.body[k] - model) * (response.body[k] - model);
     ++count;
   }
-  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, count))) /
-         std::abs(response.size);
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, count))) / std::abs(response.size);
 }
 
 // The λ of least squared departure over the whole response.
@@ -106,9 +105,9 @@ class Identifier {
 
   // Holds a speed (or heading) command of `size` from rest for `seconds`.
   StepResponse Respond(bool heading, double size, double lambda, double seconds) const {
-    const Scene scene = OneRobot(request_.model, request_.model_settings, request_.model_path, request_.dt,
-                                 request_.physics,
-                                 heading ? 10.0 : lambda, heading ? lambda : 10.0);
+    const Scene scene =
+        OneRobot(request_.model, request_.model_settings, request_.model_path, request_.dt,
+                 request_.physics, heading ? 10.0 : lambda, heading ? lambda : 10.0);
     BuiltPlant built = backend_.build(scene);
     Plant& plant = *built.plant;
     Commands commands;
@@ -130,9 +129,9 @@ class Identifier {
       response.body.push_back(heading ? plant.states().theta[0] : plant.states().v[0]);
       if (!std::isfinite(response.body.back())) {
         throw InputError(request_.model + ": under " + backend_.name + " the robot's " +
-                         (heading ? "heading" : "speed") + " went non-finite at t = " +
-                         N(response.t.back()) + " s in a step of " + N(size) + " at lag " +
-                         N(lambda) + "/s; nothing was fitted");
+                         (heading ? "heading" : "speed") +
+                         " went non-finite at t = " + N(response.t.back()) + " s in a step of " +
+                         N(size) + " at lag " + N(lambda) + "/s; nothing was fitted");
       }
     }
     response.lambda_fit = FitLag(response);
@@ -160,8 +159,8 @@ void MeasureLimits(const Identifier& identifier, double top_speed, double reques
   for (size_t k = from; k < run.body.size(); ++k) sum += run.body[k];
   out->v_max = sum / static_cast<double>(run.body.size() - from);
   const StepResponse spin = identifier.Respond(true, kSpinStep, request_theta, spin_seconds);
-  const auto window = static_cast<size_t>(std::max(1L, std::lround(kRateWindow /
-                                                                    identifier.request().dt)));
+  const auto window =
+      static_cast<size_t>(std::max(1L, std::lround(kRateWindow / identifier.request().dt)));
   out->omega_max = 0.0;
   for (size_t k = 0; k + window < spin.body.size(); ++k) {
     out->omega_max = std::max(out->omega_max, std::abs(spin.body[k + window] - spin.body[k]) /
@@ -201,8 +200,8 @@ void CheckIdentifyLag(const std::string& what, double lambda, double dt) {
                      ": a lag is a number in (0, 1e6] 1/s, as robot.lambda_v and "
                      "robot.lambda_theta are in a scene");
   }
-  const double fastest = std::min(1.0 / (kSamplesPerTimeConstant * dt),
-                                  std::pow(10.0, kFastestFitLog));
+  const double fastest =
+      std::min(1.0 / (kSamplesPerTimeConstant * dt), std::pow(10.0, kFastestFitLog));
   if (lambda > fastest) {
     throw InputError(what + " = " + N(lambda) + "/s: faster than identify resolves at its " +
                      "control period of " + N(dt * 1000) + " ms (a time constant of at least " +
@@ -232,8 +231,93 @@ void CheckFittable(const std::string& model, const std::string& backend,
     throw InputError(model + ": under " + backend + " the " + kind + " step of " +
                      N(response.size) + unit + " is no first-order lag between " +
                      N(std::pow(10.0, kSlowestFitLog)) + " and " +
-                     N(std::pow(10.0, kFastestFitLog)) + "/s (the closest is at the end of "
+                     N(std::pow(10.0, kFastestFitLog)) +
+                     "/s (the closest is at the end of "
                      "that range); nothing was fitted");
+  }
+}
+
+// The reference steps' responses by (heading, lag), each run once: the ladder's are kept for
+// the step set.
+class ReferenceSteps {
+ public:
+  ReferenceSteps(const Identifier& identifier, const IdentifyRequest& request,
+                 const std::string& backend, const Identification& out)
+      : identifier_(identifier), request_(request), backend_(backend), out_(out) {}
+
+  const StepResponse& At(bool heading, double lambda) {
+    auto it = responses_.find({heading, lambda});
+    if (it == responses_.end()) {
+      const double size = heading ? out_.reference_heading : out_.reference_speed;
+      it = responses_
+               .emplace(std::pair{heading, lambda},
+                        identifier_.Respond(heading, size, lambda, request_.step_seconds))
+               .first;
+      CheckFittable(request_.model, backend_, it->second);
+    }
+    return it->second;
+  }
+
+ private:
+  const Identifier& identifier_;
+  const IdentifyRequest& request_;
+  const std::string backend_;
+  const Identification& out_;
+  std::map<std::pair<bool, double>, StepResponse> responses_;
+};
+
+// The lags to judge the robot at: given, or the fastest rung of the ladder it follows.
+void ClimbLadder(const IdentifyRequest& request, ReferenceSteps* reference,
+                 const std::function<void(const std::string&)>& say, Identification* out) {
+  out->request_v = request.lambda_v;
+  out->request_theta = request.lambda_theta;
+  bool speed_climbing = request.lambda_v <= 0.0, heading_climbing = request.lambda_theta <= 0.0;
+  for (const double lambda : kLadder) {
+    if (!speed_climbing && !heading_climbing) break;
+    say("lags " + N(lambda) + "/s");
+    LadderRung rung;
+    rung.lambda_request = lambda;
+    if (speed_climbing) {
+      rung.speed_share = reference->At(false, lambda).rms_request;
+      if (rung.speed_share <= kFollowedShare || out->request_v <= 0.0) out->request_v = lambda;
+      speed_climbing = rung.speed_share <= kFollowedShare;
+    }
+    if (heading_climbing) {
+      rung.heading_share = reference->At(true, lambda).rms_request;
+      if (rung.heading_share <= kFollowedShare || out->request_theta <= 0.0) {
+        out->request_theta = lambda;
+      }
+      heading_climbing = rung.heading_share <= kFollowedShare;
+    }
+    out->ladder.push_back(rung);
+  }
+}
+
+// Every step size at those lags; the reference steps' fits are the lags identified (the
+// closest first-order lag, followed within 5 % or not).
+void RespondToEveryStep(const Identifier& identifier, const IdentifyRequest& request,
+                        ReferenceSteps* reference,
+                        const std::function<void(const std::string&)>& say, Identification* out) {
+  for (const double share : kSpeedShares) {
+    say("speed step " + N(share * out->top_speed) + " m/s");
+    out->steps.push_back(share * out->top_speed == out->reference_speed
+                             ? reference->At(false, out->request_v)
+                             : identifier.Respond(false, share * out->top_speed, out->request_v,
+                                                  request.step_seconds));
+  }
+  for (const double size : kHeadingSteps) {
+    say("heading step " + N(size) + " rad");
+    out->steps.push_back(
+        size == out->reference_heading
+            ? reference->At(true, out->request_theta)
+            : identifier.Respond(true, size, out->request_theta, request.step_seconds));
+  }
+  out->lambda_v = reference->At(false, out->request_v).lambda_fit;
+  out->lambda_theta = reference->At(true, out->request_theta).lambda_fit;
+  for (const StepResponse& step : out->steps) {
+    if (step.rms_request > kFollowedShare) continue;
+    double& largest = step.heading ? out->largest_heading_step : out->largest_speed_step;
+    largest = std::max(largest, step.size);
   }
 }
 
@@ -246,7 +330,8 @@ Identification IdentifyRobot(const IdentifyRequest& request,
     CheckIdentifyLag("lambda_theta", request.lambda_theta, request.dt);
   }
   const Backend& backend = FindBackend(request.backend, "--backend");
-  const SharedRobotModel model = CachedRobotModel(request.model, request.model_settings, request.model_path);
+  const SharedRobotModel model =
+      CachedRobotModel(request.model, request.model_settings, request.model_path);
   Identification out;
   out.model = request.model;
   out.model_name = model->name;
@@ -258,75 +343,13 @@ Identification IdentifyRobot(const IdentifyRequest& request,
   const auto say = [&progress](const std::string& what) {
     if (progress) progress(what);
   };
-
-  // The reference steps' responses by (heading, lag): the ladder's are kept for the step set.
-  std::map<std::pair<bool, double>, StepResponse> references;
-  const auto reference = [&](bool heading, double lambda) -> const StepResponse& {
-    auto it = references.find({heading, lambda});
-    if (it == references.end()) {
-      const double size = heading ? out.reference_heading : out.reference_speed;
-      it = references
-               .emplace(std::pair{heading, lambda},
-                        identifier.Respond(heading, size, lambda, request.step_seconds))
-               .first;
-      CheckFittable(request.model, backend.name, it->second);
-    }
-    return it->second;
-  };
-
-  // The lags to judge the robot at: given, or the fastest rung of the ladder it follows.
-  out.request_v = request.lambda_v;
-  out.request_theta = request.lambda_theta;
-  if (request.lambda_v <= 0.0 || request.lambda_theta <= 0.0) {
-    bool speed_climbing = request.lambda_v <= 0.0, heading_climbing = request.lambda_theta <= 0.0;
-    for (const double lambda : kLadder) {
-      if (!speed_climbing && !heading_climbing) break;
-      say("lags " + N(lambda) + "/s");
-      LadderRung rung;
-      rung.lambda_request = lambda;
-      if (speed_climbing) {
-        rung.speed_share = reference(false, lambda).rms_request;
-        if (rung.speed_share <= kFollowedShare || out.request_v <= 0.0) out.request_v = lambda;
-        speed_climbing = rung.speed_share <= kFollowedShare;
-      }
-      if (heading_climbing) {
-        rung.heading_share = reference(true, lambda).rms_request;
-        if (rung.heading_share <= kFollowedShare || out.request_theta <= 0.0) {
-          out.request_theta = lambda;
-        }
-        heading_climbing = rung.heading_share <= kFollowedShare;
-      }
-      out.ladder.push_back(rung);
-    }
-  }
-
-  // Every step size at those lags; the reference steps' fits are the lags identified (the
-  // closest first-order lag, followed within 5 % or not).
-  for (const double share : kSpeedShares) {
-    say("speed step " + N(share * out.top_speed) + " m/s");
-    out.steps.push_back(share * out.top_speed == out.reference_speed
-                            ? reference(false, out.request_v)
-                            : identifier.Respond(false, share * out.top_speed, out.request_v,
-                                                 request.step_seconds));
-  }
-  for (const double size : kHeadingSteps) {
-    say("heading step " + N(size) + " rad");
-    out.steps.push_back(size == out.reference_heading
-                            ? reference(true, out.request_theta)
-                            : identifier.Respond(true, size, out.request_theta,
-                                                 request.step_seconds));
-  }
-  out.lambda_v = reference(false, out.request_v).lambda_fit;
-  out.lambda_theta = reference(true, out.request_theta).lambda_fit;
-  for (const StepResponse& step : out.steps) {
-    if (step.rms_request > kFollowedShare) continue;
-    double& largest = step.heading ? out.largest_heading_step : out.largest_speed_step;
-    largest = std::max(largest, step.size);
-  }
+  ReferenceSteps reference(identifier, request, backend.name, out);
+  ClimbLadder(request, &reference, say, &out);
+  RespondToEveryStep(identifier, request, &reference, say, &out);
   if (backend.physics_engine) {
     say("limits");
-    MeasureLimits(identifier, out.top_speed, out.request_v, out.request_theta,
-                  request.step_seconds, request.step_seconds, &out);
+    MeasureLimits(identifier, out.top_speed, out.request_v, out.request_theta, request.step_seconds,
+                  request.step_seconds, &out);
   } else {  // the paper's model follows any command
     out.v_max = out.omega_max = std::numeric_limits<double>::infinity();
   }
@@ -336,9 +359,11 @@ Identification IdentifyRobot(const IdentifyRequest& request,
 std::string IdentifiedSceneBlock(const Identification& id) {
   std::string block = "# " + id.model_name + " under " + id.backend +
                       " (formation identify): follows the lag model within 5 % on speed steps "
-                      "up to " + N(id.largest_speed_step) + " m/s and heading steps up to " +
-                      N(id.largest_heading_step) + " rad\n" + "robot: {lambda_v: " +
-                      N(id.lambda_v) + ", lambda_theta: " + N(id.lambda_theta) + "}\n";
+                      "up to " +
+                      N(id.largest_speed_step) + " m/s and heading steps up to " +
+                      N(id.largest_heading_step) + " rad\n" +
+                      "robot: {lambda_v: " + N(id.lambda_v) +
+                      ", lambda_theta: " + N(id.lambda_theta) + "}\n";
   if (std::isfinite(id.v_max)) {
     block += "controller: {v_max: " + N(id.v_max) + ", omega_max: " + N(id.omega_max) +
              "}   # the top speed and yaw rate in place it reached\n";
@@ -361,10 +386,10 @@ RealisedLagCheck CheckRealisedLags(const RobotSpec& robot, const RobotModel& mod
   const double v_seconds = Settling(robot.lag.lambda_v, 0.5, 2.0);
   check.speed_share =
       identifier.Respond(false, check.speed_step, robot.lag.lambda_v, v_seconds).rms_request;
-  check.heading_share = identifier
-                            .Respond(true, 1.0, robot.lag.lambda_theta,
-                                     Settling(robot.lag.lambda_theta, 0.5, 2.0))
-                            .rms_request;
+  check.heading_share =
+      identifier
+          .Respond(true, 1.0, robot.lag.lambda_theta, Settling(robot.lag.lambda_theta, 0.5, 2.0))
+          .rms_request;
   // The top speed needs the body to get there; the spin's top rate comes early.
   Identification limits;
   MeasureLimits(identifier, model.top_speed(), robot.lag.lambda_v, robot.lag.lambda_theta,
@@ -389,7 +414,8 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
     const RobotModel& model = *models[i];
     const PhysicsConfig& physics = scene.physics;
     std::vector<double> own;  // the backend's own keys (backends/)
-    for (const BackendKey& each : backend.keys) own.push_back(physics.param(backend.name, each.name));
+    for (const BackendKey& each : backend.keys)
+      own.push_back(physics.param(backend.name, each.name));
     const Key key{&model,
                   backend.name,
                   robot.lag.lambda_v,
@@ -419,10 +445,9 @@ std::vector<std::string> RealisedLagWarnings(const Scene& scene, const Backend& 
     }
     if (check.heading_share > kFollowedShare) {
       warnings.push_back("robot.lambda_theta = " + N(robot.lag.lambda_theta) +
-                         "/s is more than model " + model.name + " realises under " +
-                         backend.name + ": its heading step of 1 rad departs " +
-                         N(100 * check.heading_share) + " % RMS from the lag (5 % allowed); " +
-                         identify);
+                         "/s is more than model " + model.name + " realises under " + backend.name +
+                         ": its heading step of 1 rad departs " + N(100 * check.heading_share) +
+                         " % RMS from the lag (5 % allowed); " + identify);
     }
     if (robot.controller.v_max > 1.001 * check.v_max) {
       warnings.push_back("controller.v_max = " + N(robot.controller.v_max) +

@@ -113,6 +113,26 @@ CaseOutput RunCase(const Sweep& sweep, const SweepCase& c, const fs::path& dir,
   return output;
 }
 
+// Watches the workers until every one has stopped: `ran` of `to_run` cases done, `failed` of
+// them failed. Away from a terminal (a Slurm task's output) a line every 10 s.
+void ShowProgressUntilDone(bool enabled, long to_run, const std::atomic<int>& running,
+                           const std::atomic<long>& ran, const std::atomic<long>& failed) {
+  ProgressBar progress(enabled, /*log_every=*/10.0);
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const long done = ran.load();
+    const bool finished = running.load() == 0;
+    if (progress.Due()) {
+      const double fraction =
+          to_run == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(to_run);
+      progress.Update(fraction, std::to_string(done) + "/" + std::to_string(to_run) + " cases, " +
+                                    std::to_string(failed.load()) + " failed, " +
+                                    std::to_string(static_cast<long>(progress.Elapsed())) + " s");
+    }
+    if (finished) break;
+  }
+}
+
 }  // namespace
 
 CaseOutcome RunSweepCase(const Sweep& sweep, long index, const std::string& cases_dir_text,
@@ -246,23 +266,8 @@ SweepOutcome RunSweep(const Sweep& sweep, const SweepOptions& options) {
   };
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker, j);
-  // Away from a terminal (a Slurm task's output) a line every 10 s.
-  ProgressBar progress(options.progress, /*log_every=*/10.0);
-  for (;;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const long done = ran.load();
-    const bool finished = running.load() == 0;
-    if (progress.Due()) {
-      const double fraction =
-          to_run == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(to_run);
-      progress.Update(fraction, std::to_string(done) + "/" + std::to_string(to_run) + " cases, " +
-                                    std::to_string(failed.load()) + " failed, " +
-                                    std::to_string(static_cast<long>(progress.Elapsed())) + " s");
-    }
-    if (finished) break;
-  }
+  ShowProgressUntilDone(options.progress, to_run, running, ran, failed);
   for (std::thread& thread : threads) thread.join();
-  progress.Finish();
   if (!write_error.empty()) throw InputError(write_error);
   outcome.ran = ran.load();
   outcome.failed = failed.load();
