@@ -32,3 +32,26 @@ add_compile_options(-ffp-contract=off)
 # loops with divisions in conditional expressions. Results are unchanged: no reassociation,
 # NaN and infinities keep their IEEE meaning.
 add_compile_options(-fno-trapping-math)
+
+# Each library sees the headers of the layers it links, and no others: its folder (or, for the
+# law SDK, its one header) is linked into an include root of its own,
+# build/include_roots/<library>/, which it exports. An #include of a layer a library does not
+# link fails to compile (tools/check_layers.sh also checks the direction between layers).
+function(formation_include_root target path)
+  set(root ${CMAKE_BINARY_DIR}/include_roots/${target})
+  get_filename_component(name ${path} NAME)
+  if(ARGC GREATER 2)
+    set(link ${root}/${ARGV2}/${name})  # a header under a folder name: formation/law_api.h
+  else()
+    set(link ${root}/${name})
+  endif()
+  get_filename_component(parent ${link} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${path} ${link} SYMBOLIC)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${root}>)
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()

@@ -16,7 +16,7 @@ endif()
 
 add_library(formation_render frame_scene.cc gl_context.cc osmesa_context.cc egl_context.cc
   gl_rasterizer.cc png_writer.cc frame_recorder.cc)
-target_include_directories(formation_render PUBLIC ${PROJECT_SOURCE_DIR})
+formation_include_root(formation_render ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_render
   PUBLIC formation_core formation_model Eigen3::Eigen
   PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})

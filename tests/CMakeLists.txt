@@ -123,6 +123,11 @@ add_dependencies(report_test formation)
 add_test(NAME check_layers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_layers PROPERTIES TIMEOUT 120)
+# No circle between files (tools/check_circles.sh): the libraries as built, and a made-up ring.
+add_test(NAME check_circles
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_circles_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(check_circles PROPERTIES TIMEOUT 120)
 
 # The Python package (python/) under pytest, against the command line.
 if(TARGET formation_python)

@@ -49,9 +49,11 @@ def layer_of(path):
     return parts[1] if parts[0] == "src" else parts[0]
 
 
-def header_path(include):
-    """Where an include's file is in the repository, or None (generated, or a system one)."""
-    for candidate in ("src/" + include, include):
+def header_path(include, including):
+    """Where an include's file is in the repository, or None (generated, or a system one):
+    beside the including file first, as the compiler looks."""
+    beside = os.path.normpath(os.path.join(os.path.dirname(including), include))
+    for candidate in (beside, "src/" + include, include):
         if os.path.isfile(os.path.join(root, candidate)):
             return candidate
     return None
@@ -74,7 +76,7 @@ for top in ("src", "render", "python"):
                     match = include.match(line)
                     if not match:
                         continue
-                    target = header_path(match.group(1))
+                    target = header_path(match.group(1), path)
                     if target is None:
                         continue  # generated (build/src/generated) or not ours
                     other = layer_of(target)

@@ -4,6 +4,7 @@ add_library(formation_app command_line.cc command_support.cc processes.cc run_co
                           compare_command.cc
                           render_command.cc validate_command.cc plot_command.cc
                           sweep_commands.cc report_command.cc identify_command.cc)
+formation_include_root(formation_app ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render
                       PRIVATE CLI11::CLI11)
 # --python-law runs the command again under the interpreter the Python package is built for.
