@@ -1,6 +1,7 @@
 #pragma once
 // The programs `formation` starts: ffmpeg for videos, /usr/bin/python3 for the plotting and
-// report scripts, and itself (Slurm's tasks, --python-law). Private to src/app/.
+// report scripts, Slurm's sbatch, and itself (Slurm's tasks, --python-law). Private to
+// src/app/.
 
 #include <filesystem>
 #include <string>
@@ -24,6 +25,13 @@ int MakeVideo(const FramesOptions& frames);
 /// /usr/bin/python3; returns its exit status. Throws InputError when it cannot be started.
 int RunPythonScript(const char* name, const char* source_path,
                     const std::vector<std::string>& arguments, bool quiet = false);
+
+/// Runs `command` through /bin/sh and returns what it printed (standard output and errors,
+/// without the last line break). Throws InputError when it cannot start or exits non-zero.
+std::string Capture(const std::string& command);
+
+/// `text` quoted for /bin/sh, whatever it holds.
+std::string ShellQuoted(const std::string& text);
 
 /// The `formation` executable: this process's, or FORMATION_EXECUTABLE's when the command line
 /// runs in Python for --python-law (which sets it), for the scripts beside it and Slurm's tasks.

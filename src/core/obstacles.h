@@ -1,7 +1,7 @@
 #pragma once
 // Where a robot's footprint meets the scene's obstacles, in the floor plane: what the ideal
-// model reports (it has no bodies) and what both backends check at the start. A footprint is
-// the circle of the robot model's footprint radius around the axle midpoint.
+// model reports (it has no bodies) and what the physics backends check at the start. A
+// footprint is the circle of the robot model's footprint radius around the axle midpoint.
 
 #include <string>
 #include <vector>
