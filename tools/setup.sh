@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake pkg-config libyaml-cpp-dev libyaml-dev libmuparser-dev libcli11-dev
-          libgtest-dev libbenchmark-dev libbullet-dev libode-dev libtinyobjloader-dev libeigen3-dev
+          libgtest-dev libbenchmark-dev libbullet-dev libode-dev libmujoco-dev libtinyobjloader-dev libeigen3-dev
           liburdfdom-dev libtinyxml-dev
           libgl-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
           libstb-dev libpng-dev python3-matplotlib

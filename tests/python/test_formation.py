@@ -241,7 +241,8 @@ def test_memory_stays_flat_over_a_thousand_runs():
 
 def test_help_describes_run():
     assert "in memory" in formation.run.__doc__
-    assert '("ideal", "bullet" or "ode")' in formation.run.__doc__  # the registry's backends
+    # the registry's backends, each named
+    assert '("ideal", "bullet", "ode" or "mujoco")' in formation.run.__doc__
     assert "InputError" in formation.load_scene.__doc__
 
 
@@ -305,7 +306,7 @@ def test_identify_recovers_the_lags_of_the_ideal_robot_and_refuses_half_a_pair()
     with pytest.raises(formation.InputError, match="go together"):
         formation.identify(diffbot, lambda_v=6.0)
     with pytest.raises(formation.InputError, match="unknown backend"):
-        formation.identify(diffbot, backend="mujoco", lambda_v=1.0, lambda_theta=1.0)
+        formation.identify(diffbot, backend="chrono", lambda_v=1.0, lambda_theta=1.0)
 
 
 def test_without_pandas_tables_are_dicts_of_numpy_arrays():

@@ -99,12 +99,12 @@ TEST(RunScene, AnUnknownBackendIsBadInputNamingTheOnesThereAre) {
   const Scene scene = ShortPaperScene(0.5);
   RunRequest request;
   request.scene = &scene;
-  request.backend = "mujoco";
+  request.backend = "chrono";
   try {
     RunScene(request);
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("ideal, bullet"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("ideal, bullet, ode, mujoco"), std::string::npos) << error.what();
   }
 }
 
@@ -181,7 +181,7 @@ followers:
 TEST(CompareScene, ABackendsListOfOneOrWithARepeatIsRefusedBeforeAnyRun) {
   const Scene scene = ShortPaperScene(1.0);
   for (const std::vector<std::string>& backends :
-       {std::vector<std::string>{"bullet"}, {"ideal", "ideal"}, {"ideal", "mujoco"}}) {
+       {std::vector<std::string>{"bullet"}, {"ideal", "ideal"}, {"ideal", "chrono"}}) {
     CompareRequest request;
     request.scene = &scene;
     request.backends = backends;
@@ -190,8 +190,8 @@ TEST(CompareScene, ABackendsListOfOneOrWithARepeatIsRefusedBeforeAnyRun) {
 }
 
 TEST(Backends, TheTableNamesEachBackendOnce) {
-  EXPECT_EQ(BackendNames(), "ideal, bullet, ode");
-  for (const char* physics : {"bullet", "ode"}) {
+  EXPECT_EQ(BackendNames(), "ideal, bullet, ode, mujoco");
+  for (const char* physics : {"bullet", "ode", "mujoco"}) {
     EXPECT_EQ(FindBackend(physics, "test").log_files, std::vector<std::string>{"tracker.csv"});
   }
 }

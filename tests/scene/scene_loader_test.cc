@@ -97,8 +97,19 @@ TEST(SceneLoader, ReadsEachBackendsOwnPhysicsKeysFromItsDeclaration) {
               {"bad.yaml:", "physics.ode_iterations", "a whole number in [1, 1000]"});
   ExpectError(std::string(kPaperSquareYaml) + "physics: {ode_solver: fast}\n",
               {"physics.ode_solver", "step", "quick"});
-  ExpectError(std::string(kPaperSquareYaml) + "physics: {mujoco_iterations: 3}\n",
-              {"physics.mujoco_iterations"});
+  ExpectError(std::string(kPaperSquareYaml) + "physics: {chrono_iterations: 3}\n",
+              {"physics.chrono_iterations"});
+  // MuJoCo's keys, as declared in backends/mujoco.h.
+  EXPECT_EQ(defaults.physics.param("mujoco", "mujoco_solver"), 0.0);  // newton
+  EXPECT_EQ(defaults.physics.param("mujoco", "mujoco_iterations"), 100.0);
+  EXPECT_EQ(defaults.physics.param("mujoco", "mujoco_cone"), 0.0);  // pyramidal
+  const Scene mujoco = ParseScene(std::string(kPaperSquareYaml) +
+                                      "physics: {mujoco_solver: pgs, mujoco_cone: elliptic}\n",
+                                  "mujoco.yaml");
+  EXPECT_EQ(mujoco.physics.param("mujoco", "mujoco_solver"), 2.0);
+  EXPECT_EQ(mujoco.physics.param("mujoco", "mujoco_cone"), 1.0);
+  ExpectError(std::string(kPaperSquareYaml) + "physics: {mujoco_cone: round}\n",
+              {"physics.mujoco_cone", "pyramidal", "elliptic"});
 }
 
 TEST(SceneLoader, ReadsThePaperScene) {

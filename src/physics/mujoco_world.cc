@@ -1,0 +1,228 @@
+#include "physics/mujoco_world.h"
+
+#include <cstring>
+#include <mutex>
+
+#include "backends/mujoco.h"
+#include "common/error.h"
+#include "common/number_format.h"
+
+namespace formation {
+namespace {
+
+constexpr double kGravity = 9.81;         // [m/s²]
+constexpr double kChassisFriction = 0.5;  // as Bullet's and ODE's chassis
+// Contacts a world holds at most, per slot (two wheels, the casters, the hull on the floor and
+// on its neighbours) and per obstacle.
+constexpr int kContactsPerSlot = 32;
+constexpr int kContactsPerObstacle = 16;
+
+const char* const kSolverNames[] = {"Newton", "CG", "PGS"};
+const char* const kConeNames[] = {"pyramidal", "elliptic"};
+
+std::string N(double value) { return FormatNumber(value); }
+
+std::string Vector(double x, double y, double z) { return N(x) + " " + N(y) + " " + N(z); }
+
+// Coulomb friction μ for a contact pair of condim 3 (no torsional or rolling friction).
+std::string Friction(double mu) { return N(mu) + " " + N(mu) + " 0 0 0"; }
+
+// The chassis: its frame at the chassis's centre of mass, the caster balls carried by it as
+// point masses (parallel axes about that centre, as Bullet's body carries them).
+void AppendChassisInertia(const RobotModel& model, std::string* xml) {
+  const std::array<double, 3>& com = model.chassis_com;
+  double mass = model.chassis_mass;
+  std::array<double, 3> inertia = model.chassis_inertia;
+  for (const CasterSpec& caster : model.casters) {
+    const double d[3] = {caster.x - com[0], caster.y - com[1],
+                         -model.wheel_radius + caster.radius + caster.clearance - com[2]};
+    mass += model.caster_mass;
+    inertia[0] += model.caster_mass * (d[1] * d[1] + d[2] * d[2]);
+    inertia[1] += model.caster_mass * (d[0] * d[0] + d[2] * d[2]);
+    inertia[2] += model.caster_mass * (d[0] * d[0] + d[1] * d[1]);
+  }
+  *xml += "<inertial pos=\"0 0 0\" mass=\"" + N(mass) + "\" diaginertia=\"" +
+          Vector(inertia[0], inertia[1], inertia[2]) + "\"/>";
+}
+
+void AppendRobot(const RobotModel& model, int slot, int mesh, std::string* xml) {
+  const std::string s = std::to_string(slot);
+  const std::array<double, 3>& com = model.chassis_com;
+  const double r = model.wheel_radius;
+  *xml += "<body name=\"chassis" + s + "\"><freejoint name=\"free" + s + "\"/>";
+  AppendChassisInertia(model, xml);
+  *xml += "<geom name=\"hull" + s + "\" type=\"mesh\" mesh=\"chassis" + std::to_string(mesh) +
+          "\" pos=\"" + Vector(-com[0], -com[1], -com[2]) +
+          "\" contype=\"1\" conaffinity=\"1\" friction=\"" + N(kChassisFriction) + " 0 0\"/>";
+  for (size_t k = 0; k < model.casters.size(); ++k) {
+    const CasterSpec& caster = model.casters[k];
+    *xml += "<geom name=\"caster" + s + "_" + std::to_string(k) + "\" type=\"sphere\" size=\"" +
+            N(caster.radius) + "\" pos=\"" +
+            Vector(caster.x - com[0], caster.y - com[1],
+                   caster.radius + caster.clearance - r - com[2]) +
+            "\"/>";
+  }
+  // Wheels: the model's disc inertia rolling on exact spheres (as Bullet's and ODE's), on
+  // hinges about the chassis y axis: forward rolling is a positive rate.
+  for (const char* side : {"left", "right"}) {
+    const double y = (std::strcmp(side, "left") == 0 ? 0.5 : -0.5) * model.track;
+    *xml +=
+        std::string("<body name=\"") + side + s + "\" pos=\"" +
+        Vector(-com[0], y - com[1], -com[2]) + "\"><joint name=\"" + side + s +
+        "\" type=\"hinge\" axis=\"0 1 0\"/><inertial pos=\"0 0 0\" mass=\"" + N(model.wheel_mass) +
+        "\" diaginertia=\"" +
+        Vector(model.wheel_radial_inertia, model.wheel_axial_inertia, model.wheel_radial_inertia) +
+        "\"/><geom name=\"" + side + "wheel" + s + "\" type=\"sphere\" size=\"" + N(r) +
+        "\"/></body>";
+  }
+  *xml += "</body>";
+}
+
+// The explicit contact pairs of a slot: with the floor, and with each obstacle.
+void AppendPairs(const Scene& scene, const RobotModel& model, int slot, std::string* xml) {
+  const std::string s = std::to_string(slot);
+  const double ground = scene.physics.ground_friction;
+  std::vector<std::string> others = {"floor"};
+  for (size_t k = 0; k < scene.obstacles.size(); ++k) {
+    others.push_back("obstacle" + std::to_string(k));
+  }
+  for (const std::string& other : others) {
+    for (const char* side : {"left", "right"}) {
+      *xml += "<pair geom1=\"" + std::string(side) + "wheel" + s + "\" geom2=\"" + other +
+              "\" friction=\"" + Friction(model.wheel_friction * ground) + "\"/>";
+    }
+    *xml += "<pair geom1=\"hull" + s + "\" geom2=\"" + other + "\" friction=\"" +
+            Friction(kChassisFriction * ground) + "\"/>";
+  }
+  for (size_t k = 0; k < model.casters.size(); ++k) {
+    *xml +=
+        "<pair geom1=\"caster" + s + "_" + std::to_string(k) + "\" geom2=\"floor\" condim=\"1\"/>";
+  }
+}
+
+void AppendMesh(const RobotModel& model, int index, std::string* xml) {
+  *xml += "<mesh name=\"chassis" + std::to_string(index) + "\" vertex=\"";
+  const Mesh& mesh = model.chassis_mesh;
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    *xml += (i ? " " : "") + N(static_cast<double>(mesh.positions[i]));
+  }
+  *xml += "\"/>";
+}
+
+int MeshIndex(const std::vector<const RobotModel*>& meshes, const RobotModel* model) {
+  for (size_t j = 0; j < meshes.size(); ++j) {
+    if (meshes[j] == model) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotModel*>& slot_models,
+                           const std::vector<const RobotModel*>& meshes,
+                           const MujocoOptions& options) {
+  const int slots = static_cast<int>(slot_models.size());
+  const int obstacles = static_cast<int>(scene.obstacles.size());
+  const int contacts = kContactsPerSlot * std::max(1, slots) + kContactsPerObstacle * obstacles;
+  std::string xml =
+      "<mujoco model=\"formation\"><compiler angle=\"radian\" "
+      "inertiafromgeom=\"false\"/>";
+  xml += "<option timestep=\"" + N(options.timestep) + "\" solver=\"" +
+         kSolverNames[options.solver] + "\" iterations=\"" + std::to_string(options.iterations) +
+         "\" cone=\"" + kConeNames[options.cone] + "\" gravity=\"0 0 " + N(-kGravity) + "\"/>";
+  // Constraint rows: 2 (condim - 1) per contact of a pyramidal cone, at most 4.
+  xml += "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" +
+         std::to_string(6 * contacts) + "\"/>";
+  // Every geom collides only as a pair below, but the chassis hulls with each other.
+  xml += "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\"/></default><asset>";
+  for (size_t j = 0; j < meshes.size(); ++j) AppendMesh(*meshes[j], static_cast<int>(j), &xml);
+  xml += "</asset><worldbody><geom name=\"floor\" type=\"plane\" size=\"0 0 1\"/>";
+  for (int k = 0; k < obstacles; ++k) {
+    const Obstacle& o = scene.obstacles[static_cast<size_t>(k)];
+    const bool box = o.shape == Obstacle::Shape::kBox;
+    xml += "<geom name=\"obstacle" + std::to_string(k) + "\" type=\"" +
+           (box ? "box\" size=\"" + Vector(0.5 * o.size_x, 0.5 * o.size_y, 0.5 * o.height)
+                : "cylinder\" size=\"" + N(o.radius) + " " + N(0.5 * o.height)) +
+           "\" pos=\"" + Vector(o.x, o.y, 0.5 * o.height) + "\" euler=\"0 0 " + N(o.yaw) + "\"/>";
+  }
+  for (int slot = 0; slot < slots; ++slot) {
+    const RobotModel* model = slot_models[static_cast<size_t>(slot)];
+    AppendRobot(*model, slot, MeshIndex(meshes, model), &xml);
+  }
+  xml += "</worldbody><contact>";
+  for (int slot = 0; slot < slots; ++slot) {
+    AppendPairs(scene, *slot_models[static_cast<size_t>(slot)], slot, &xml);
+  }
+  xml += "</contact><actuator>";
+  for (int slot = 0; slot < slots; ++slot) {
+    for (const char* side : {"left", "right"}) {
+      xml += std::string("<motor name=\"") + side + std::to_string(slot) + "\" joint=\"" + side +
+             std::to_string(slot) + "\"/>";
+    }
+  }
+  xml += "</actuator></mujoco>";
+  return xml;
+}
+
+MujocoModel CompileMujocoWorld(const Scene& scene,
+                               const std::vector<const RobotModel*>& slot_models,
+                               const MujocoOptions& options) {
+  std::vector<const RobotModel*> meshes;
+  for (const RobotModel* model : slot_models) {
+    if (MeshIndex(meshes, model) < 0) meshes.push_back(model);
+  }
+  const std::string xml = MujocoWorldXml(scene, slot_models, meshes, options);
+  // mjVFS holds 2000 names of 1000 bytes: too large for a thread's stack.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* const name = "world.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
+    throw InputError("MuJoCo: the world's model could not be put into its file system");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* model = nullptr;
+  {
+    // MuJoCo 2.2.2's XML reader and compiler are not documented as thread-safe.
+    static std::mutex compiling;
+    const std::lock_guard<std::mutex> lock(compiling);
+    model = mj_loadXML(name, vfs.get(), error, sizeof(error));
+  }
+  mj_deleteVFS(vfs.get());
+  if (model == nullptr) throw InputError(std::string("MuJoCo refused the robots' model: ") + error);
+  return MujocoModel(model);
+}
+
+MujocoSlot MujocoSlotOf(const mjModel& model, int slot) {
+  // Bodies: the world, then each slot's chassis, left wheel, right wheel; joints likewise.
+  MujocoSlot where;
+  where.chassis_body = 1 + 3 * slot;
+  const int free = 3 * slot;
+  where.qpos = model.jnt_qposadr[free];
+  where.qvel = model.jnt_dofadr[free];
+  for (int side = 0; side < 2; ++side) {
+    where.wheel_qpos[side] = model.jnt_qposadr[free + 1 + side];
+    where.wheel_qvel[side] = model.jnt_dofadr[free + 1 + side];
+    where.actuator[side] = 2 * slot + side;
+  }
+  return where;
+}
+
+std::vector<int> MujocoGeomOwners(const mjModel& model, int obstacles) {
+  std::vector<int> owners(static_cast<size_t>(model.ngeom), -1);
+  for (int g = 0; g < model.ngeom; ++g) {
+    const int body = model.geom_bodyid[g];
+    if (body > 0) {
+      owners[static_cast<size_t>(g)] = (body - 1) / 3;
+    } else if (g >= 1 && g <= obstacles) {
+      owners[static_cast<size_t>(g)] = -2 - (g - 1);  // after the floor, in scene order
+    }
+  }
+  return owners;
+}
+
+double MujocoWheelGain(const RobotModel& model, double timestep) {
+  return model.wheel_axial_inertia / timestep;
+}
+
+}  // namespace formation
