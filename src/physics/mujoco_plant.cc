@@ -19,9 +19,10 @@ struct MujocoRobotState {
   std::array<double, 7> free_qpos{};  // centre of mass, then the quaternion w x y z
   std::array<double, 6> free_qvel{};  // linear (world frame), angular (body frame)
   std::array<double, 2> wheel_qpos{}, wheel_qvel{};
-  std::array<double, 2> torques{};  // the wheel servos' torques [N m]
-  std::array<double, 6> push{};     // force and torque on the chassis, world frame
-  bool saturated = false;           // a servo was at the torque limit at the last step
+  std::array<double, 2> torques{};           // the wheel servos' torques [N m]
+  std::array<double, 6> push{};              // force and torque on the chassis, world frame
+  bool saturated = false;                    // a servo was at the torque limit at the last step
+  std::array<bool, 2> touching{true, true};  // each wheel touched something in the last step
 };
 
 // A compiled world of some robots, kept for every world that holds the same models in order.
@@ -87,7 +88,7 @@ struct MujocoPlant::Impl {
   std::vector<std::unique_ptr<MujocoWorld>> worlds;
   std::vector<int> model_id;              // each robot's model, numbered in robot order
   std::vector<const RobotModel*> models;  // each robot's model
-  std::vector<double> gain;               // each robot's MujocoWheelGain [N m s/rad]
+  std::vector<MujocoWheelGains> gains;    // each robot's
   std::mutex cache_mutex;
   std::map<std::string, std::unique_ptr<CompiledWorld>> cache;  // by its models, in slot order
 
@@ -217,13 +218,13 @@ void MujocoPlant::BuildWorlds() {
   impl.slot_of.assign(n, -1);
   impl.model_id.assign(n, 0);
   impl.models.assign(n, nullptr);
-  impl.gain.assign(n, 0.0);
+  impl.gains.assign(n, {});
   std::vector<const RobotModel*> distinct;
   for (size_t i = 0; i < n; ++i) {
     const RobotModel& model = model_of(static_cast<int>(i));
     impl.robots[i] = StateAtStart(model, impl.scene.robots[i].start);
     impl.models[i] = &model;
-    impl.gain[i] = MujocoWheelGain(model, physics_step());
+    impl.gains[i] = MujocoWheelGain(model, physics_step());
     const auto found = std::find(distinct.begin(), distinct.end(), &model);
     impl.model_id[i] = static_cast<int>(found - distinct.begin());
     if (found == distinct.end()) distinct.push_back(&model);
@@ -259,13 +260,15 @@ void MujocoPlant::DriveWheels(int robot, const WheelTargets& targets, const Chas
           ? &world.compiled->slots[static_cast<size_t>(impl.slot_of[static_cast<size_t>(robot)])]
           : nullptr;
   // Each servo's torque from the wheel's rate now, within the torque limit.
-  const double gain = impl.gain[static_cast<size_t>(robot)];
+  const MujocoWheelGains& gains = impl.gains[static_cast<size_t>(robot)];
   const double limit = impl.models[static_cast<size_t>(robot)]->max_torque;
   const double wanted[2] = {targets.left, targets.right};
   state.saturated = false;
   for (int side = 0; side < 2; ++side) {
     const double rate = slot ? world.data->qvel[slot->wheel_qvel[side]]
                              : state.wheel_qvel[static_cast<size_t>(side)];
+    const double gain =
+        state.touching[static_cast<size_t>(side)] ? gains.on_the_floor : gains.in_the_air;
     const double torque = gain * (wanted[side] - rate);
     state.saturated = state.saturated || std::abs(torque) > limit;
     state.torques[static_cast<size_t>(side)] = std::clamp(torque, -limit, limit);
@@ -310,8 +313,22 @@ void MujocoPlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* t
       world.error = "MuJoCo's contact list overflowed (more contacts than it was sized for)";
     }
   }
+  for (size_t k = 0; k < world.members.size(); ++k) {
+    impl.robots[static_cast<size_t>(world.members[k])].touching = {false, false};
+  }
   const std::vector<int>& owners = world.compiled->geom_owners;
   for (int k = 0; k < d.ncon; ++k) {
+    for (const int geom : {d.contact[k].geom1, d.contact[k].geom2}) {
+      const int owner = owners[static_cast<size_t>(geom)];
+      if (owner < 0) continue;
+      const MujocoSlot& slot = world.compiled->slots[static_cast<size_t>(owner)];
+      for (int side = 0; side < 2; ++side) {
+        if (slot.wheel_geom[side] == geom) {
+          impl.robots[static_cast<size_t>(world.members[static_cast<size_t>(owner)])]
+              .touching[static_cast<size_t>(side)] = true;
+        }
+      }
+    }
     int a = owners[static_cast<size_t>(d.contact[k].geom1)];
     int b = owners[static_cast<size_t>(d.contact[k].geom2)];
     if (a == -1 || b == -1 || a == b) continue;  // the floor, or a robot's own parts

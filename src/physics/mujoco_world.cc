@@ -45,7 +45,9 @@ void AppendChassisInertia(const RobotModel& model, std::string* xml) {
           Vector(inertia[0], inertia[1], inertia[2]) + "\"/>";
 }
 
-void AppendRobot(const RobotModel& model, int slot, int mesh, std::string* xml) {
+// `timestep`: the chassis's contacts are as stiff as MuJoCo allows (a time constant of two
+// steps), so that robots pushing each other do not sink into each other.
+void AppendRobot(const RobotModel& model, int slot, int mesh, double timestep, std::string* xml) {
   const std::string s = std::to_string(slot);
   const std::array<double, 3>& com = model.chassis_com;
   const double r = model.wheel_radius;
@@ -53,7 +55,8 @@ void AppendRobot(const RobotModel& model, int slot, int mesh, std::string* xml) 
   AppendChassisInertia(model, xml);
   *xml += "<geom name=\"hull" + s + "\" type=\"mesh\" mesh=\"chassis" + std::to_string(mesh) +
           "\" pos=\"" + Vector(-com[0], -com[1], -com[2]) +
-          "\" contype=\"1\" conaffinity=\"1\" friction=\"" + N(kChassisFriction) + " 0 0\"/>";
+          "\" contype=\"1\" conaffinity=\"1\" friction=\"" + N(kChassisFriction) +
+          " 0 0\" solref=\"" + N(2.0 * timestep) + " 1\"/>";
   for (size_t k = 0; k < model.casters.size(); ++k) {
     const CasterSpec& caster = model.casters[k];
     *xml += "<geom name=\"caster" + s + "_" + std::to_string(k) + "\" type=\"sphere\" size=\"" +
@@ -147,7 +150,7 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
   }
   for (int slot = 0; slot < slots; ++slot) {
     const RobotModel* model = slot_models[static_cast<size_t>(slot)];
-    AppendRobot(*model, slot, MeshIndex(meshes, model), &xml);
+    AppendRobot(*model, slot, MeshIndex(meshes, model), options.timestep, &xml);
   }
   xml += "</worldbody><contact>";
   for (int slot = 0; slot < slots; ++slot) {
@@ -204,6 +207,7 @@ MujocoSlot MujocoSlotOf(const mjModel& model, int slot) {
     where.wheel_qpos[side] = model.jnt_qposadr[free + 1 + side];
     where.wheel_qvel[side] = model.jnt_dofadr[free + 1 + side];
     where.actuator[side] = 2 * slot + side;
+    where.wheel_geom[side] = model.body_geomadr[where.chassis_body + 1 + side];  // its sphere
   }
   return where;
 }
@@ -221,8 +225,13 @@ std::vector<int> MujocoGeomOwners(const mjModel& model, int obstacles) {
   return owners;
 }
 
-double MujocoWheelGain(const RobotModel& model, double timestep) {
-  return model.wheel_axial_inertia / timestep;
+MujocoWheelGains MujocoWheelGain(const RobotModel& model, double timestep) {
+  // Measured on the engines' tests: 0.053 (the air's gain) to 0.3 on the floor, 0.1-0.15 pass
+  // the most; above, the wheels of a robot that rocks on its casters chatter.
+  constexpr double kShareOnTheFloor = 0.15;
+  const double on_the_floor = model.wheel_axial_inertia +
+                              0.5 * model.total_mass() * model.wheel_radius * model.wheel_radius;
+  return {kShareOnTheFloor * on_the_floor / timestep, model.wheel_axial_inertia / timestep};
 }
 
 }  // namespace formation

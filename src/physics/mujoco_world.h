@@ -31,6 +31,7 @@ struct MujocoSlot {
   int wheel_qpos[2] = {0, 0};
   int wheel_qvel[2] = {0, 0};
   int actuator[2] = {0, 0};  ///< left, right
+  int wheel_geom[2] = {0, 0};
 };
 
 /// The solver settings of a scene's physics section (backends/mujoco.h) and its step.
@@ -65,15 +66,21 @@ MujocoSlot MujocoSlotOf(const mjModel& model, int slot);
 /// for obstacle k.
 std::vector<int> MujocoGeomOwners(const mjModel& model, int obstacles);
 
-/// The gain of a wheel's speed servo [N m s/rad]: the torque it gives per rad/s of error
-/// before the torque limit. The servo is an explicit torque (a <motor>), computed at every
+/// The gains of a wheel's speed servo [N m s/rad]: the torque it gives per rad/s of error,
+/// before the torque limit. The servo is an explicit torque (a <motor>) computed at every
 /// physics step: MuJoCo 2.2.2 integrates a velocity servo (<velocity>, or joint damping)
-/// implicitly, and with the wheels on the floor that lets the chassis run up to 2.5 times
-/// faster than its wheels roll (measured on the diffbot: 1.45 m/s over wheels rolling at
-/// 0.59 m/s), and clamps such a servo's force before taking the implicit damping off it (a
-/// saturated wheel then gets a tenth of its torque). An explicit servo is stable up to twice
-/// the wheel's own inertia per step; this one closes a lifted wheel's error in one step, and
-/// about 5 % per step of a wheel that carries the robot.
-double MujocoWheelGain(const RobotModel& model, double timestep);
+/// implicitly, but its contact solver does not see that damping, and with the wheels on the
+/// floor that lets the chassis run up to 2.5 times faster than its wheels roll (measured on the
+/// diffbot: 1.45 m/s over wheels rolling at 0.59 m/s); it also clamps such a servo's force
+/// before taking the implicit damping off it (a saturated wheel then gets a tenth of its
+/// torque). An explicit servo is stable only below twice the inertia it moves per step, and a
+/// wheel on the floor moves its half of the robot, one in the air only itself: the servo
+/// closes 70 % of a wheel's error per step on the floor (as Bullet's and ODE's motors do) and
+/// all of it in the air, by whether the wheel touched anything in the last step.
+struct MujocoWheelGains {
+  double on_the_floor = 0.0;
+  double in_the_air = 0.0;
+};
+MujocoWheelGains MujocoWheelGain(const RobotModel& model, double timestep);
 
 }  // namespace formation

@@ -9,6 +9,7 @@
 #include "formation/formation_controller.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/mujoco_plant.h"
 #include "physics/ode_plant.h"
 #include "physics/wheel_replay.h"
 #include "plant/ideal_plant.h"
@@ -56,6 +57,7 @@ followers:
 std::unique_ptr<RigidBodyPlant> MakePlant(const std::string& engine, const Scene& scene,
                                           int worlds = 0) {
   if (engine == "ode") return std::make_unique<OdePlant>(scene, worlds);
+  if (engine == "mujoco") return std::make_unique<MujocoPlant>(scene, worlds);
   return std::make_unique<BulletPlant>(scene, worlds);
 }
 
@@ -100,6 +102,8 @@ class PhysicsEngine : public ::testing::TestWithParam<std::string> {
   }
 };
 
+// MuJoCo is not among them yet: it passes 20 of these 23 (issue 36's note says which three
+// not, by how much); physics/mujoco_plant_test.cc holds what it is held to so far.
 INSTANTIATE_TEST_SUITE_P(Engines, PhysicsEngine, ::testing::Values("bullet", "ode"),
                          [](const ::testing::TestParamInfo<std::string>& engine) {
                            return engine.param;
