@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/number_format.h"
+#include "input/yaml_tree.h"
 #include "model/model_cache.h"
 #include "scene/scene_loader.h"
 
@@ -36,7 +37,7 @@ Scene OneRobot(const std::string& model, const ModelSettings& settings,
                const std::vector<std::string>& model_path, double dt, const PhysicsConfig& physics,
                double lambda_v, double lambda_theta) {
   Scene scene = ParseScene("name: identify\ntime: {duration: 1000, dt: " + FormatNumber(dt) +
-                               ", log_every: " + FormatNumber(dt) + "}\nmodel: " + Quoted(model) +
+                               ", log_every: " + FormatNumber(dt) + "}\nmodel: " + yaml::DoubleQuoted(model) +
                                "\nleader: {name: robot, start: {x: 0, y: 0, v: 0, theta: 0}, "
                                "path: {x: \"t\", y: \"0\"}}\nfollowers:\n  - {name: parked, "
                                "distance: 1, angle: 0, start: {x: -50, y: 50}}\n",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "common/error.h"
 #include "scene/scene_loader.h"
@@ -121,6 +122,34 @@ followers:
   EXPECT_TRUE(RealisedLagWarnings(scene, FindBackend("bullet", "test")).empty());
   scene.robots[0].lag.lambda_theta = 50.0;
   EXPECT_TRUE(RealisedLagWarnings(scene, FindBackend("ideal", "test")).empty());
+}
+
+}  // namespace
+}  // namespace formation
+
+namespace formation {
+namespace {
+
+// A model file deep in folders (a path of 200 characters and more, with a quote and a
+// backslash in a folder's name) is identified as any other: the path reaches the robot's
+// scene whole.
+TEST(Identify, AModelFileOfALongPathIsIdentified) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(::testing::TempDir()) / "identify_long_path";
+  fs::remove_all(dir);
+  for (int i = 0; i < 8; ++i) dir /= "a folder with a long name, \"quoted\" \\ " + std::to_string(i);
+  fs::create_directories(dir);
+  for (const char* file : {"diffbot.yaml", "diffbot_chassis.obj", "diffbot_wheel.obj"}) {
+    fs::copy_file(kModels + file, dir / file);
+  }
+  ASSERT_GT((dir / "diffbot.yaml").string().size(), 200u);
+  IdentifyRequest request;
+  request.model = (dir / "diffbot.yaml").string();
+  request.backend = "ideal";
+  request.lambda_v = 5.0;
+  request.lambda_theta = 5.0;
+  const Identification id = IdentifyRobot(request);
+  EXPECT_NEAR(id.lambda_v, 5.0, 0.25);
 }
 
 }  // namespace
