@@ -152,7 +152,7 @@ formation_set_warnings(formation_sim)
 # into worlds stepped on threads, faults, saturation, collisions, tracker.csv, the replay of
 # logged wheel targets on an engine's body. No engine of its own.
 add_library(formation_rigid physics/tracker.cc physics/rigid_plant.cc physics/partition.cc
-                            physics/tracker_csv.cc)
+                            physics/tracker_csv.cc physics/body_reading.cc)
 formation_include_root(formation_rigid ${CMAKE_CURRENT_SOURCE_DIR}/physics)
 target_link_libraries(formation_rigid PUBLIC formation_model formation_plant)
 formation_set_warnings(formation_rigid)

@@ -45,7 +45,7 @@ formation_add_test(tracker_test physics/tracker_test.cc LINKS formation_rigid)
 formation_add_test(rigid_plant_test physics/rigid_plant_test.cc LINKS formation_run formation_physics_checks)
 formation_add_test(mujoco_plant_test physics/mujoco_plant_test.cc LINKS formation_run formation_physics_checks)
 formation_add_test(partition_test physics/partition_test.cc LINKS formation_rigid)
-formation_add_test(engine_replay_test physics/engine_replay_test.cc LINKS formation_ode formation_bullet
+formation_add_test(engine_replay_test physics/engine_replay_test.cc LINKS formation_ode formation_bullet formation_mujoco
                    formation_physics_checks)
 formation_add_test(simulator_test sim/simulator_test.cc LINKS formation_run)
 formation_add_test(links_test sim/links_test.cc LINKS formation_sim)

@@ -1,6 +1,9 @@
 #pragma once
 // MuJoCo's own scene keys (physics/mujoco_plant.h reads them).
 
+#include <stdexcept>
+#include <string>
+
 #include "backends/backend_key.h"
 
 namespace formation {
@@ -24,12 +27,16 @@ inline BackendKeys MujocoKeys() {
 }
 
 /// The word of choice key `key` (mujoco_solver, mujoco_cone) for its value.
-inline const std::string& MujocoWord(const char* key, double value) {
+inline const std::string& MujocoWord(const std::string& key, double value) {
   static const BackendKeys keys = MujocoKeys();
+  const BackendKey* found = nullptr;
   for (const BackendKey& each : keys.keys) {
-    if (each.name == key) return each.choices.at(static_cast<size_t>(value));
+    if (each.name == key) found = &each;
   }
-  return keys.keys.front().name;  // not a choice key: its name, which a test would see
+  if (found == nullptr || found->choices.empty()) {
+    throw std::logic_error("MujocoWord: " + key + " is not one of MuJoCo's choice keys");
+  }
+  return found->choices.at(static_cast<size_t>(value));
 }
 
 }  // namespace formation

@@ -19,10 +19,9 @@ struct MujocoRobotState {
   std::array<double, 7> free_qpos{};  // centre of mass, then the quaternion w x y z
   std::array<double, 6> free_qvel{};  // linear (world frame), angular (body frame)
   std::array<double, 2> wheel_qpos{}, wheel_qvel{};
-  std::array<double, 2> torques{};           // the wheel servos' torques [N m]
-  std::array<double, 6> push{};              // force and torque on the chassis, world frame
-  bool saturated = false;                    // a servo was at the torque limit at the last step
-  std::array<bool, 2> touching{true, true};  // each wheel touched something in the last step
+  std::array<double, 2> targets{};  // the wheel servos' rates [rad/s]
+  std::array<double, 6> push{};     // force and torque on the chassis, world frame
+  bool saturated = false;           // a servo was at the torque limit at the last step
 };
 
 // A compiled world of some robots, kept for every world that holds the same models in order.
@@ -38,6 +37,8 @@ struct MujocoWorld {
   mjData* data = nullptr;
   std::string error;  // why it cannot be stepped on
   long warnings = 0;  // MuJoCo's warnings in its steps
+  std::vector<double> wheel_targets;  // by dof, for StepMujocoWorld
+  std::vector<char> saturated;        // by dof
 
   MujocoWorld() = default;
   MujocoWorld(const MujocoWorld&) = delete;
@@ -88,7 +89,6 @@ struct MujocoPlant::Impl {
   std::vector<std::unique_ptr<MujocoWorld>> worlds;
   std::vector<int> model_id;              // each robot's model, numbered in robot order
   std::vector<const RobotModel*> models;  // each robot's model
-  std::vector<MujocoWheelGains> gains;    // each robot's
   std::mutex cache_mutex;
   std::map<std::string, std::unique_ptr<CompiledWorld>> cache;  // by its models, in slot order
 
@@ -146,7 +146,6 @@ struct MujocoPlant::Impl {
       for (int side = 0; side < 2; ++side) {
         world->data->qpos[slot.wheel_qpos[side]] = state.wheel_qpos[static_cast<size_t>(side)];
         world->data->qvel[slot.wheel_qvel[side]] = state.wheel_qvel[static_cast<size_t>(side)];
-        world->data->ctrl[slot.actuator[side]] = state.torques[static_cast<size_t>(side)];
       }
       std::copy(state.push.begin(), state.push.end(),
                 world->data->xfrc_applied + 6 * slot.chassis_body);
@@ -165,7 +164,6 @@ struct MujocoPlant::Impl {
       for (int side = 0; side < 2; ++side) {
         state.wheel_qpos[static_cast<size_t>(side)] = d.qpos[slot.wheel_qpos[side]];
         state.wheel_qvel[static_cast<size_t>(side)] = d.qvel[slot.wheel_qvel[side]];
-        state.torques[static_cast<size_t>(side)] = d.ctrl[slot.actuator[side]];
       }
       std::copy_n(d.xfrc_applied + 6 * slot.chassis_body, 6, state.push.begin());
     }
@@ -218,13 +216,11 @@ void MujocoPlant::BuildWorlds() {
   impl.slot_of.assign(n, -1);
   impl.model_id.assign(n, 0);
   impl.models.assign(n, nullptr);
-  impl.gains.assign(n, {});
   std::vector<const RobotModel*> distinct;
   for (size_t i = 0; i < n; ++i) {
     const RobotModel& model = model_of(static_cast<int>(i));
     impl.robots[i] = StateAtStart(model, impl.scene.robots[i].start);
     impl.models[i] = &model;
-    impl.gains[i] = MujocoWheelGain(model, physics_step());
     const auto found = std::find(distinct.begin(), distinct.end(), &model);
     impl.model_id[i] = static_cast<int>(found - distinct.begin());
     if (found == distinct.end()) distinct.push_back(&model);
@@ -259,20 +255,7 @@ void MujocoPlant::DriveWheels(int robot, const WheelTargets& targets, const Chas
       world.data
           ? &world.compiled->slots[static_cast<size_t>(impl.slot_of[static_cast<size_t>(robot)])]
           : nullptr;
-  // Each servo's torque from the wheel's rate now, within the torque limit.
-  const MujocoWheelGains& gains = impl.gains[static_cast<size_t>(robot)];
-  const double limit = impl.models[static_cast<size_t>(robot)]->max_torque;
-  const double wanted[2] = {targets.left, targets.right};
-  state.saturated = false;
-  for (int side = 0; side < 2; ++side) {
-    const double rate = slot ? world.data->qvel[slot->wheel_qvel[side]]
-                             : state.wheel_qvel[static_cast<size_t>(side)];
-    const double gain =
-        state.touching[static_cast<size_t>(side)] ? gains.on_the_floor : gains.in_the_air;
-    const double torque = gain * (wanted[side] - rate);
-    state.saturated = state.saturated || std::abs(torque) > limit;
-    state.torques[static_cast<size_t>(side)] = std::clamp(torque, -limit, limit);
-  }
+  state.targets = {targets.left, targets.right};
   state.push = {};
   if (push) {
     // Along the chassis x axis, from the quaternion the world holds (or the kept state).
@@ -286,8 +269,6 @@ void MujocoPlant::DriveWheels(int robot, const WheelTargets& targets, const Chas
                   push->yaw_torque};
   }
   if (!slot) return;  // taken across when the world is built, at its step
-  world.data->ctrl[slot->actuator[0]] = state.torques[0];
-  world.data->ctrl[slot->actuator[1]] = state.torques[1];
   std::copy(state.push.begin(), state.push.end(),
             world.data->xfrc_applied + 6 * slot->chassis_body);
 }
@@ -302,7 +283,16 @@ void MujocoPlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* t
   const mjModel& m = *world.compiled->model;
   FORMATION_DEMAND(std::abs(h - m.opt.timestep) <= 1e-12 * h);
   mjData& d = *world.data;
-  mj_step(&m, &d);
+  world.wheel_targets.assign(static_cast<size_t>(m.nv), 0.0);
+  for (size_t k = 0; k < world.members.size(); ++k) {
+    const MujocoSlot& slot = world.compiled->slots[k];
+    const MujocoRobotState& state = impl.robots[static_cast<size_t>(world.members[k])];
+    for (int side = 0; side < 2; ++side) {
+      world.wheel_targets[static_cast<size_t>(slot.wheel_qvel[side])] =
+          state.targets[static_cast<size_t>(side)];
+    }
+  }
+  StepMujocoWorld(m, &d, world.wheel_targets, &world.saturated);
   for (int w = 0; w < mjNWARNING; ++w) {
     if (d.warning[w].number == 0) continue;
     world.warnings += d.warning[w].number;
@@ -314,21 +304,13 @@ void MujocoPlant::StepWorld(int c, double h, std::vector<std::pair<int, int>>* t
     }
   }
   for (size_t k = 0; k < world.members.size(); ++k) {
-    impl.robots[static_cast<size_t>(world.members[k])].touching = {false, false};
+    const MujocoSlot& slot = world.compiled->slots[k];
+    impl.robots[static_cast<size_t>(world.members[k])].saturated =
+        world.saturated[static_cast<size_t>(slot.wheel_qvel[0])] ||
+        world.saturated[static_cast<size_t>(slot.wheel_qvel[1])];
   }
   const std::vector<int>& owners = world.compiled->geom_owners;
   for (int k = 0; k < d.ncon; ++k) {
-    for (const int geom : {d.contact[k].geom1, d.contact[k].geom2}) {
-      const int owner = owners[static_cast<size_t>(geom)];
-      if (owner < 0) continue;
-      const MujocoSlot& slot = world.compiled->slots[static_cast<size_t>(owner)];
-      for (int side = 0; side < 2; ++side) {
-        if (slot.wheel_geom[side] == geom) {
-          impl.robots[static_cast<size_t>(world.members[static_cast<size_t>(owner)])]
-              .touching[static_cast<size_t>(side)] = true;
-        }
-      }
-    }
     int a = owners[static_cast<size_t>(d.contact[k].geom1)];
     int b = owners[static_cast<size_t>(d.contact[k].geom2)];
     if (a == -1 || b == -1 || a == b) continue;  // the floor, or a robot's own parts
@@ -364,24 +346,11 @@ BodyReading MujocoPlant::ReadBody(int robot, double h) const {
     }
   }
   const std::array<double, 9> m = Rotation(qpos + 3);
-  const std::array<double, 3>& com = model.chassis_com;
-  // From the centre of mass to the axle midpoint, and the angular velocity, in the world frame.
-  const double to_axle[3] = {-(m[0] * com[0] + m[1] * com[1] + m[2] * com[2]),
-                             -(m[3] * com[0] + m[4] * com[1] + m[5] * com[2]),
-                             -(m[6] * com[0] + m[7] * com[1] + m[8] * com[2])};
+  // MuJoCo's angular velocity of a free joint is in the body's frame.
   const double w[3] = {m[0] * qvel[3] + m[1] * qvel[4] + m[2] * qvel[5],
                        m[3] * qvel[3] + m[4] * qvel[4] + m[5] * qvel[5],
                        m[6] * qvel[3] + m[7] * qvel[4] + m[8] * qvel[5]};
-  BodyReading reading;
-  reading.x = qpos[0] + to_axle[0];
-  reading.y = qpos[1] + to_axle[1];
-  reading.vx = qvel[0] + (w[1] * to_axle[2] - w[2] * to_axle[1]);
-  reading.vy = qvel[1] + (w[2] * to_axle[0] - w[0] * to_axle[2]);
-  reading.vz = qvel[2] + (w[0] * to_axle[1] - w[1] * to_axle[0]);
-  reading.yaw = std::atan2(m[3], m[0]);
-  reading.yaw_rate = w[2];
-  reading.up_z = m[8];
-  reading.com_height = qpos[2];
+  BodyReading reading = ReadingAtCentreOfMass(model.chassis_com, qpos, m, qvel, w);
   reading.wheel_left = wheel[0];
   reading.wheel_right = wheel[1];
   reading.torque_saturated = h > 0.0 && kept.saturated;

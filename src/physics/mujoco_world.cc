@@ -1,5 +1,7 @@
 #include "physics/mujoco_world.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 
@@ -16,9 +18,12 @@ constexpr double kChassisFriction = 0.5;  // as Bullet's and ODE's chassis
 // on its neighbours) and per obstacle.
 constexpr int kContactsPerSlot = 32;
 constexpr int kContactsPerObstacle = 16;
-
-const char* const kSolverNames[] = {"Newton", "CG", "PGS"};
-const char* const kConeNames[] = {"pyramidal", "elliptic"};
+// The wheel servos (mujoco_world.h): a time constant of steps and an impedance at which each
+// closes about 70 % of its error per step, as Bullet's and ODE's motors do.
+constexpr double kServoSteps = 2.86;
+constexpr double kServoImpedance = 0.95;
+constexpr double kFloorTimeConstant = 0.004;  // [s] (MujocoWorldXml)
+constexpr double kFloorImpedance = 0.99;
 
 std::string N(double value) { return FormatNumber(value); }
 
@@ -72,7 +77,9 @@ void AppendRobot(const RobotModel& model, int slot, int mesh, double timestep, s
     *xml +=
         std::string("<body name=\"") + side + s + "\" pos=\"" +
         Vector(-com[0], y - com[1], -com[2]) + "\"><joint name=\"" + side + s +
-        "\" type=\"hinge\" axis=\"0 1 0\"/><inertial pos=\"0 0 0\" mass=\"" + N(model.wheel_mass) +
+        "\" type=\"hinge\" axis=\"0 1 0\" frictionloss=\"" + N(model.max_torque) +
+        "\" solreffriction=\"" + N(kServoSteps * timestep) + " 1\" solimpfriction=\"" +
+        N(kServoImpedance) + " " + N(kServoImpedance) + " 0.001\"/><inertial pos=\"0 0 0\" mass=\"" + N(model.wheel_mass) +
         "\" diaginertia=\"" +
         Vector(model.wheel_radial_inertia, model.wheel_axial_inertia, model.wheel_radial_inertia) +
         "\"/><geom name=\"" + side + "wheel" + s + "\" type=\"sphere\" size=\"" + N(r) +
@@ -130,14 +137,20 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
   std::string xml =
       "<mujoco model=\"formation\"><compiler angle=\"radian\" "
       "inertiafromgeom=\"false\"/>";
-  xml += "<option timestep=\"" + N(options.timestep) + "\" solver=\"" +
-         kSolverNames[options.solver] + "\" iterations=\"" + std::to_string(options.iterations) +
-         "\" cone=\"" + kConeNames[options.cone] + "\" gravity=\"0 0 " + N(-kGravity) + "\"/>";
+  // The solver, its iterations and the cone are set on the compiled model (CompileMujocoWorld).
+  xml += "<option timestep=\"" + N(options.timestep) + "\" gravity=\"0 0 " + N(-kGravity) + "\"/>";
   // Constraint rows: 2 (condim - 1) per contact of a pyramidal cone, at most 4.
   xml += "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" +
          std::to_string(6 * contacts) + "\"/>";
   // Every geom collides only as a pair below, but the chassis hulls with each other.
-  xml += "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\"/></default><asset>";
+  // Floor and obstacle contacts (the pairs): a time constant of 4 ms (or two steps, MuJoCo's
+  // least) and an impedance of 0.99, where MuJoCo's defaults (20 ms, 0.9-0.95) let a wheel
+  // sink 0.2 mm into the floor under its load, rolling 0.18 % short of the other engines on
+  // the same wheel targets; 2 ms made the diffbot bounce up to 17° of tilt in a hard turn.
+  const double pair_time = std::max(kFloorTimeConstant, 2.0 * options.timestep);
+  xml += "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\"/><pair solref=\"" +
+         N(pair_time) + " 1\" solimp=\"" + N(kFloorImpedance) + " " + N(kFloorImpedance) +
+         " 0.001\"/></default><asset>";
   for (size_t j = 0; j < meshes.size(); ++j) AppendMesh(*meshes[j], static_cast<int>(j), &xml);
   xml += "</asset><worldbody><geom name=\"floor\" type=\"plane\" size=\"0 0 1\"/>";
   for (int k = 0; k < obstacles; ++k) {
@@ -156,14 +169,7 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
   for (int slot = 0; slot < slots; ++slot) {
     AppendPairs(scene, *slot_models[static_cast<size_t>(slot)], slot, &xml);
   }
-  xml += "</contact><actuator>";
-  for (int slot = 0; slot < slots; ++slot) {
-    for (const char* side : {"left", "right"}) {
-      xml += std::string("<motor name=\"") + side + std::to_string(slot) + "\" joint=\"" + side +
-             std::to_string(slot) + "\"/>";
-    }
-  }
-  xml += "</actuator></mujoco>";
+  xml += "</contact></mujoco>";
   return xml;
 }
 
@@ -193,6 +199,11 @@ MujocoModel CompileMujocoWorld(const Scene& scene,
   }
   mj_deleteVFS(vfs.get());
   if (model == nullptr) throw InputError(std::string("MuJoCo refused the robots' model: ") + error);
+  const mjtSolver solvers[] = {mjSOL_NEWTON, mjSOL_CG, mjSOL_PGS};  // MujocoSolver's order
+  const mjtCone cones[] = {mjCONE_PYRAMIDAL, mjCONE_ELLIPTIC};        // MujocoCone's
+  model->opt.solver = solvers[options.solver];
+  model->opt.iterations = options.iterations;
+  model->opt.cone = cones[options.cone];
   return MujocoModel(model);
 }
 
@@ -206,8 +217,6 @@ MujocoSlot MujocoSlotOf(const mjModel& model, int slot) {
   for (int side = 0; side < 2; ++side) {
     where.wheel_qpos[side] = model.jnt_qposadr[free + 1 + side];
     where.wheel_qvel[side] = model.jnt_dofadr[free + 1 + side];
-    where.actuator[side] = 2 * slot + side;
-    where.wheel_geom[side] = model.body_geomadr[where.chassis_body + 1 + side];  // its sphere
   }
   return where;
 }
@@ -225,13 +234,33 @@ std::vector<int> MujocoGeomOwners(const mjModel& model, int obstacles) {
   return owners;
 }
 
-MujocoWheelGains MujocoWheelGain(const RobotModel& model, double timestep) {
-  // Measured on the engines' tests: 0.053 (the air's gain) to 0.3 on the floor, 0.1-0.15 pass
-  // the most; above, the wheels of a robot that rocks on its casters chatter.
-  constexpr double kShareOnTheFloor = 0.15;
-  const double on_the_floor = model.wheel_axial_inertia +
-                              0.5 * model.total_mass() * model.wheel_radius * model.wheel_radius;
-  return {kShareOnTheFloor * on_the_floor / timestep, model.wheel_axial_inertia / timestep};
+void StepMujocoWorld(const mjModel& model, mjData* data, const std::vector<double>& wheel_targets,
+                     std::vector<char>* saturated) {
+  // mj_step's stages (no sensors, no energy), the servos' references moved in between.
+  mj_checkPos(&model, data);
+  mj_checkVel(&model, data);
+  mj_fwdPosition(&model, data);
+  mj_fwdVelocity(&model, data);
+  // The joints' friction rows come first (no equality constraints), one per wheel hinge: the
+  // reference −B v becomes −B (v − target).
+  int rows = 0;
+  while (rows < data->nefc && data->efc_type[rows] == mjCNSTR_FRICTION_DOF) {
+    data->efc_aref[rows] += data->efc_KBIP[4 * rows + 1] *
+                            wheel_targets[static_cast<size_t>(data->efc_id[rows])];
+    ++rows;
+  }
+  mj_fwdActuation(&model, data);
+  mj_fwdAcceleration(&model, data);
+  mj_fwdConstraint(&model, data);
+  mj_checkAcc(&model, data);
+  mj_Euler(&model, data);
+  saturated->assign(static_cast<size_t>(model.nv), 0);
+  for (int row = 0; row < rows; ++row) {
+    const int dof = data->efc_id[row];
+    (*saturated)[static_cast<size_t>(dof)] =
+        std::abs(data->efc_force[row]) >= (1.0 - 1e-6) * model.dof_frictionloss[dof];
+  }
 }
+
 
 }  // namespace formation

@@ -3,14 +3,15 @@
 // system (2.2.2 has no API to make a model in code). A world holds the floor, every obstacle
 // and its robots in slots, each slot three bodies: the chassis on a free joint (its frame at
 // the chassis's centre of mass, chassis axes), and two wheels on hinges about its y axis,
-// driven by speed servos within the model's torque limit (MujocoWheelGain). Private to the
+// driven by speed servos within the model's torque limit (StepMujocoWorld). Private to the
 // MuJoCo backend.
 //
 // Contacts: the wheels, casters and chassis meet the floor and the obstacles through explicit
 // contact pairs, whose friction is the product of the two surfaces' (as Bullet and ODE combine
 // them; MuJoCo's own rule would take the larger); the casters' contacts are frictionless
-// (condim 1). Chassis meet chassis by MuJoCo's default collision rule (the same friction on
-// both sides).
+// (condim 1). The pairs are stiffer than MuJoCo's default contacts (MujocoWorldXml says why).
+// Chassis meet chassis by MuJoCo's default collision rule (the same friction on both sides),
+// as stiff as MuJoCo allows.
 
 #include <mujoco/mujoco.h>
 
@@ -23,15 +24,13 @@
 
 namespace formation {
 
-/// Where a slot's state is in a world's mjData: its joints' qpos and qvel, its actuators.
+/// Where a slot's state is in a world's mjData: its joints' qpos and qvel.
 struct MujocoSlot {
   int chassis_body = 0;
   int qpos = 0;  ///< the free joint's 7 (position, quaternion w x y z), then the 2 wheels
   int qvel = 0;  ///< the free joint's 6 (linear in the world frame, angular in the body's)
   int wheel_qpos[2] = {0, 0};
   int wheel_qvel[2] = {0, 0};
-  int actuator[2] = {0, 0};  ///< left, right
-  int wheel_geom[2] = {0, 0};
 };
 
 /// The solver settings of a scene's physics section (backends/mujoco.h) and its step.
@@ -66,21 +65,20 @@ MujocoSlot MujocoSlotOf(const mjModel& model, int slot);
 /// for obstacle k.
 std::vector<int> MujocoGeomOwners(const mjModel& model, int obstacles);
 
-/// The gains of a wheel's speed servo [N m s/rad]: the torque it gives per rad/s of error,
-/// before the torque limit. The servo is an explicit torque (a <motor>) computed at every
-/// physics step: MuJoCo 2.2.2 integrates a velocity servo (<velocity>, or joint damping)
-/// implicitly, but its contact solver does not see that damping, and with the wheels on the
-/// floor that lets the chassis run up to 2.5 times faster than its wheels roll (measured on the
-/// diffbot: 1.45 m/s over wheels rolling at 0.59 m/s); it also clamps such a servo's force
-/// before taking the implicit damping off it (a saturated wheel then gets a tenth of its
-/// torque). An explicit servo is stable only below twice the inertia it moves per step, and a
-/// wheel on the floor moves its half of the robot, one in the air only itself: the servo
-/// closes 70 % of a wheel's error per step on the floor (as Bullet's and ODE's motors do) and
-/// all of it in the air, by whether the wheel touched anything in the last step.
-struct MujocoWheelGains {
-  double on_the_floor = 0.0;
-  double in_the_air = 0.0;
-};
-MujocoWheelGains MujocoWheelGain(const RobotModel& model, double timestep);
+/// One physics step of a world (mj_step's stages, Euler's integrator), with each wheel's speed
+/// servo driving its hinge's rate to `wheel_targets[dof]` [rad/s] (indexed by the hinge's dof;
+/// other entries unread). Marks `saturated[dof]` for a servo that gave its whole torque.
+///
+/// A servo is the hinge's dry friction (frictionloss, at the torque limit) with its reference
+/// moved from rest to the target rate: MuJoCo's constraint solver then solves it with the
+/// contacts, as Bullet's and ODE's solvers solve their motors, and a saturated servo gives its
+/// whole torque. MuJoCo 2.2.2's own velocity servos (<velocity>, or joint damping) are
+/// integrated implicitly after the solver, which does not see them: with the wheels on the
+/// floor the diffbot's chassis ran at 1.45 m/s over wheels rolling at 0.59 m/s, and a
+/// forcelimited one is clamped before that damping is taken off (a tenth of its torque). An
+/// explicit torque servo (a <motor> set every step) is stable only well below what the wheel
+/// and the half robot it moves need per step: at 100 Hz it lagged 5.7 % on a speed step.
+void StepMujocoWorld(const mjModel& model, mjData* data, const std::vector<double>& wheel_targets,
+                     std::vector<char>* saturated);
 
 }  // namespace formation

@@ -272,25 +272,13 @@ BodyReading OdeRobot::ReadingOf(const RobotModel& model, const OdeRobotState& st
   return reading;
 }
 
-BodyReading OdeRobot::ReadingOf(const RobotModel& model, const double* p, const double* m,
-                                const double* v, const double* w) {
-  // m is row-major 3x4.
-  const std::array<double, 3>& com = model.chassis_com;
-  // From the centre of mass to the axle midpoint, in the world frame.
-  const double to_axle[3] = {-(m[0] * com[0] + m[1] * com[1] + m[2] * com[2]),
-                             -(m[4] * com[0] + m[5] * com[1] + m[6] * com[2]),
-                             -(m[8] * com[0] + m[9] * com[1] + m[10] * com[2])};
-  BodyReading reading;
-  reading.x = p[0] + to_axle[0];
-  reading.y = p[1] + to_axle[1];
-  reading.vx = v[0] + (w[1] * to_axle[2] - w[2] * to_axle[1]);
-  reading.vy = v[1] + (w[2] * to_axle[0] - w[0] * to_axle[2]);
-  reading.vz = v[2] + (w[0] * to_axle[1] - w[1] * to_axle[0]);
-  reading.yaw = std::atan2(m[4], m[0]);
-  reading.yaw_rate = w[2];
-  reading.up_z = m[10];
-  reading.com_height = p[2];
-  return reading;
+BodyReading OdeRobot::ReadingOf(const RobotModel& model, const double* position,
+                                const double* rotation, const double* linear,
+                                const double* angular) {
+  const double* m = rotation;  // ODE's is row-major 3x4
+  return ReadingAtCentreOfMass(model.chassis_com, position,
+                               {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}, linear,
+                               angular);
 }
 
 double OdeRobot::motor_torque(int side) const {

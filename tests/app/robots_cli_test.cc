@@ -215,23 +215,23 @@ TEST(RobotsCli, IdentifyRefusesWhatItCannotFit) {
   EXPECT_FALSE(fs::exists(dir / "out" / "identify.json"));
 }
 
-// Mixed formations converge on both engines, and the TurtleBot3 square holds its formation:
+// Mixed formations converge on every engine, and the TurtleBot3 square holds its formation:
 // within 1 cm of every slot after 40 s (the scenes run on to 90 and 120 s).
 TEST(RobotsCli, TheRealRobotScenesConvergeOnEveryBackend) {
   for (const char* scene : {"turtlebot3_square", "mixed_pioneer_turtlebots"}) {
     const fs::path out = testing::FreshTempDirectory(std::string("robots_cli_") + scene);
     const auto result = RunFormation("compare " + kSource + "/scenes/" + scene +
-                                     ".yaml --backends ideal,bullet,ode --duration 40 --out " +
+                                     ".yaml --backends ideal,bullet,ode,mujoco --duration 40 --out " +
                                      out.string());
     ASSERT_EQ(result.exit_code, 0) << result.output;
-    for (const char* backend : {"ideal", "bullet", "ode"}) {
+    for (const char* backend : {"ideal", "bullet", "ode", "mujoco"}) {
       const std::string summary = ReadFile(out / backend / "summary.json");
       EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << scene << backend;
     }
     EXPECT_NE(result.output.find("No engine departs in kind from ideal."), std::string::npos)
         << result.output;
     // Every robot ends within 1 cm of its slot under each engine.
-    for (const char* backend : {"bullet", "ode"}) {
+    for (const char* backend : {"bullet", "ode", "mujoco"}) {
       const std::string summary = ReadFile(out / backend / "summary.json");
       for (size_t at = summary.find("\"final_error\": "); at != std::string::npos;
            at = summary.find("\"final_error\": ", at + 1)) {

@@ -182,7 +182,7 @@ std::vector<double> Poses(const std::string& model, const std::string& backend, 
 
 TEST(UrdfModel, AUrdfAndAModelFileOfOneRobotGiveOneTrajectory) {
   const std::string urdf = WriteUrdf("diffbot_run", DiffbotUrdf());
-  for (const char* backend : {"bullet", "ode"}) {
+  for (const char* backend : {"bullet", "ode", "mujoco"}) {
     SCOPED_TRACE(backend);
     const std::vector<double> from_yaml = Poses(kModels + "diffbot.yaml", backend, 10.0, "paper_square_limited.yaml");
     const std::vector<double> from_urdf = Poses(urdf, backend, 10.0, "paper_square_limited.yaml");

@@ -3,10 +3,13 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/number_format.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/mujoco_plant.h"
 #include "physics/ode_plant.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
@@ -95,22 +98,27 @@ TEST(OdeReplay, WheelTargetsBeyondTractionLeaveTheOdeRobotBehind) {
   EXPECT_NEAR(at_2.theta, 0.0, 0.01);
 }
 
-// Both ways between the two backends: one engine's tracker drives the robot and its wheel
+// Both ways between each two engines: one engine's tracker drives the robot and its wheel
 // targets are recorded, the other engine's body is given the same targets without a tracker
 // (RigidBodyPlant::ReplayWheelTargets); the two bodies end within 0.3 %/m and 0.6 % of the
-// turn of each other, at 1000 Hz (measured 0.024 %/m at most) and at 100 Hz, with one case
-// short: ODE's targets of the straight drive at 100 Hz put Bullet's body 0.317 %/m from ODE's
-// (issue 26's bound is 0.3). It is Bullet's own lag at 100 Hz in a straight line (Bullet's
-// targets put ODE's body 0.164 %/m from Bullet's), the same 0.317 %/m whatever ODE's motor
-// gain (0.6, 0.7, 0.8); docs/benchmarks-history.md. That case is held to 0.35 %/m.
+// turn of each other, at 1000 Hz (measured 0.03 %/m at most) and at 100 Hz, with one case
+// short: the straight drive at 100 Hz replayed on Bullet ends 0.317 %/m (ODE's targets) and
+// 0.318 %/m (MuJoCo's) from the recording engine's body (issue 26's bound is 0.3). It is
+// Bullet's own lag at 100 Hz in a straight line (Bullet's targets put ODE's body 0.164 %/m and
+// MuJoCo's 0.185 %/m from Bullet's), the same 0.317 %/m whatever ODE's motor gain (0.6, 0.7,
+// 0.8); docs/benchmarks-history.md. That case is held to 0.35 %/m. MuJoCo and ODE agree within
+// 0.001 %/m straight at 1000 Hz, 0.06 %/m on the circle at 100 Hz.
 TEST(EngineReplay, EachEngineGivenTheOthersWheelTargetsPutsTheRobotWhereTheOtherDid) {
   const RobotModel model = Diffbot();
   const auto make = [](const std::string& engine, const Scene& scene) {
-    return engine == "ode" ? std::unique_ptr<RigidBodyPlant>(new OdePlant(scene))
-                           : std::unique_ptr<RigidBodyPlant>(new BulletPlant(scene));
+    if (engine == "ode") return std::unique_ptr<RigidBodyPlant>(new OdePlant(scene));
+    if (engine == "mujoco") return std::unique_ptr<RigidBodyPlant>(new MujocoPlant(scene));
+    return std::unique_ptr<RigidBodyPlant>(new BulletPlant(scene));
   };
-  for (const auto& [recorder, replayer] :
-       {std::pair<std::string, std::string>{"bullet", "ode"}, {"ode", "bullet"}}) {
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"bullet", "ode"}, {"ode", "bullet"},    {"bullet", "mujoco"},
+      {"mujoco", "bullet"}, {"ode", "mujoco"}, {"mujoco", "ode"}};
+  for (const auto& [recorder, replayer] : pairs) {
     for (const double dt : {0.001, 0.01}) {
       for (const ReplayDrive& drive : ReplayDrives()) {
         const Scene scene = OneDrivenRobot(dt);
@@ -125,7 +133,7 @@ TEST(EngineReplay, EachEngineGivenTheOthersWheelTargetsPutsTheRobotWhereTheOther
                   << " %\n";
         EXPECT_GT(gap.travelled, 11.9) << drive.name;
         const bool short_case =
-            recorder == "ode" && dt == 0.01 && std::string(drive.name) == "straight";
+            replayer == "bullet" && dt == 0.01 && std::string(drive.name) == "straight";
         EXPECT_LT(gap.drift_per_metre, short_case ? 0.0035 : kReplayDriftBound)
             << recorder << " on " << replayer << ", " << drive.name << " at dt " << dt;
         if (std::string(drive.name) != "straight") {  // NaN fails: a curve must have turned

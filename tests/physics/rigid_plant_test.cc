@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -102,9 +104,7 @@ class PhysicsEngine : public ::testing::TestWithParam<std::string> {
   }
 };
 
-// MuJoCo is not among them yet: it passes 20 of these 23 (issue 36's note says which three
-// not, by how much); physics/mujoco_plant_test.cc holds what it is held to so far.
-INSTANTIATE_TEST_SUITE_P(Engines, PhysicsEngine, ::testing::Values("bullet", "ode"),
+INSTANTIATE_TEST_SUITE_P(Engines, PhysicsEngine, ::testing::Values("bullet", "ode", "mujoco"),
                          [](const ::testing::TestParamInfo<std::string>& engine) {
                            return engine.param;
                          });
@@ -270,20 +270,89 @@ TEST(WheelReplay, UnequalWheelsFollowTheArcExactly) {
   EXPECT_NEAR(stepped.y, replay.y, 1e-12);
 }
 
+// The outline of a chassis seen from above, at pose (x, y, θ) of its axle midpoint: the convex
+// hull of its collision mesh's vertices on the floor (monotone chain), counter-clockwise.
+std::vector<std::array<double, 2>> Footprint(const RobotModel& model, double x, double y,
+                                             double theta) {
+  std::vector<std::array<double, 2>> points;
+  const std::vector<float>& p = model.chassis_mesh.positions;
+  for (size_t k = 0; k + 2 < p.size(); k += 3) points.push_back({p[k], p[k + 1]});
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  const auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a,
+                       const std::array<double, 2>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<std::array<double, 2>> hull(2 * points.size());
+  size_t n = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t start = n;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const std::array<double, 2>& q = points[pass == 0 ? k : points.size() - 1 - k];
+      while (n >= start + 2 && turn(hull[n - 2], hull[n - 1], q) <= 0) --n;
+      hull[n++] = q;
+    }
+    --n;  // the last point is the first of the other chain
+  }
+  hull.resize(n);
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (std::array<double, 2>& q : hull) q = {x + c * q[0] - s * q[1], y + s * q[0] + c * q[1]};
+  return hull;
+}
+
+// How deep two convex outlines overlap [m]: the least overlap of their shadows on the normals
+// of their edges (separating axes); zero or less when they are apart.
+double Overlap(const std::vector<std::array<double, 2>>& a,
+               const std::vector<std::array<double, 2>>& b) {
+  double least = 1e9;
+  for (const auto* outline : {&a, &b}) {
+    for (size_t k = 0; k < outline->size(); ++k) {
+      const std::array<double, 2>& p = (*outline)[k];
+      const std::array<double, 2>& q = (*outline)[(k + 1) % outline->size()];
+      const double length = std::hypot(q[0] - p[0], q[1] - p[1]);
+      const double nx = (q[1] - p[1]) / length, ny = -(q[0] - p[0]) / length;
+      double a_min = 1e9, a_max = -1e9, b_min = 1e9, b_max = -1e9;
+      for (const std::array<double, 2>& v : a) {
+        a_min = std::min(a_min, nx * v[0] + ny * v[1]);
+        a_max = std::max(a_max, nx * v[0] + ny * v[1]);
+      }
+      for (const std::array<double, 2>& v : b) {
+        b_min = std::min(b_min, nx * v[0] + ny * v[1]);
+        b_max = std::max(b_max, nx * v[0] + ny * v[1]);
+      }
+      least = std::min(least, std::min(a_max, b_max) - std::max(a_min, b_min));
+    }
+  }
+  return least;
+}
+
+TEST(Footprints, OverlapIsTheDepthOfTheShallowestWayOut) {
+  const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
+  // The diffbot's chassis reaches 0.17 m ahead of its axle and 0.29 m behind, 0.12 m aside.
+  EXPECT_NEAR(Overlap(Footprint(model, 0, 0, 0), Footprint(model, 0.30, 0, M_PI)), 0.04, 1e-6);
+  EXPECT_NEAR(Overlap(Footprint(model, 0, 0, 0), Footprint(model, 0.40, 0, M_PI)), -0.06, 1e-6);
+  EXPECT_NEAR(Overlap(Footprint(model, 0, 0, 0), Footprint(model, 0, 0.20, 0)), 0.04, 1e-6);
+}
+
 TEST_P(PhysicsEngine, RobotsDrivenAtEachOtherDoNotPassThrough) {
+  const RobotModel model = LoadRobotModel(FORMATION_SOURCE_DIR "/models/diffbot.yaml");
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(
       TwoRobots("{x: 2, y: 0, v: 1, theta: 3.141592653589793}", "{x: 0, y: 0, v: 1, theta: 0}"));
   RigidBodyPlant& plant = *plant_owned;
   Commands commands;
   commands.v_cmd = {1.0, 1.0};
   commands.theta_cmd = {0.0, M_PI};
-  double closest = 10.0;
+  double deepest = -1.0;
   for (long k = 0; k < 3000 && plant.fault().empty(); ++k) {
     plant.Advance(commands, static_cast<double>(k) * 0.001, 0.001);
-    closest = std::min(closest, plant.states().x[1] - plant.states().x[0]);
+    const RobotStates& at = plant.states();
+    deepest = std::max(deepest, Overlap(Footprint(model, at.x[0], at.y[0], at.theta[0]),
+                                        Footprint(model, at.x[1], at.y[1], at.theta[1])));
   }
-  // Noses are 0.17 m ahead of the axles: two chassis cannot bring the axles closer than 0.34 m.
-  EXPECT_GT(closest, 0.3);
+  // Pushing nose to nose with all their torque, the two may twist and slide past each other
+  // (an engine that breaks the symmetry does), but their chassis go no deeper into each other
+  // than a soft contact does: a centimetre, where passing through is tens.
+  EXPECT_LT(deepest, 0.01) << "the chassis overlapped by " << deepest << " m";
   EXPECT_NE(plant.ReportJson().find("\"collisions\": {\"count\": 1"), std::string::npos)
       << plant.ReportJson();
 }
@@ -690,6 +759,9 @@ void ExpectFaultWithLogKept(const RunSummary& summary, const std::string& csv,
   EXPECT_NEAR(LastLoggedTime(csv), summary.simulated_time, 0.011);
 }
 
+// The follower starts at 3 m/s facing 86° away from its slot: the hard turn at speed rolls the
+// tippy robot over on every engine. (Started straight ahead, it rolled on Bullet and ODE and
+// tilted to 7° on MuJoCo: the catching up alone is too near the edge to be the engines' test.)
 TEST_P(PhysicsEngine, ARobotThatRollsOverEndsTheRunAsUnstableAndKeepsTheLog) {
   const std::string model = std::string(FORMATION_SOURCE_DIR) + "/tests/physics/models/tippy.yaml";
   const auto [summary, csv] = FaultyRun(GetParam(), R"yaml(
@@ -698,7 +770,7 @@ time: {duration: 5.0, dt: 0.001, log_every: 0.01}
 model: ")yaml" + model + R"yaml("
 leader: {name: a, start: {x: 0, y: 0, v: 3, theta: 0}, path: {x: "3*t", y: "-3*cos(t)"}}
 followers:
-  - {name: b, distance: 1, angle: 0, start: {x: -3, y: 0, v: 3, theta: 0}}
+  - {name: b, distance: 1, angle: 0, start: {x: -3, y: 0, v: 3, theta: 1.5}}
 )yaml",
                                         "tipping");
   ExpectFaultWithLogKept(summary, csv, "the chassis flipped (tilt");

@@ -82,8 +82,8 @@ TEST(Identify, ThePaperScenesYawLimitIsAboveWhatTheDiffbotTurnsInPlaceUnderBulle
     EXPECT_LT(identified, 18.5) << warning;
   }
   EXPECT_TRUE(said);
-  // And its lags of 10/s are more than a 1 rad heading step follows within 5 %, on either engine.
-  for (const char* engine : {"bullet", "ode"}) {
+  // And its lags of 10/s are more than a 1 rad heading step follows within 5 %, on every engine.
+  for (const char* engine : {"bullet", "ode", "mujoco"}) {
     bool lag_said = false;
     for (const std::string& warning : RealisedLagWarnings(scene, FindBackend(engine, "test"))) {
       lag_said = lag_said || warning.find("robot.lambda_theta = 10/s is more than model diffbot "

@@ -1,7 +1,7 @@
 // How closely a physics robot follows the paper's lag model, and what it costs: the tables of
 // the physics notes (README "What the physics shows", tools/BENCHMARKS.md), measured.
 //
-//   physics_envelope [--engine bullet|ode] [--ode-solver step|quick] ...   (default bullet)
+//   physics_envelope [--engine bullet|ode|mujoco] [--ode-solver step|quick] ...   (default bullet)
 //   physics_envelope [--model FILE] [--iterations N]   step responses of one robot
 //   physics_envelope --solver-table [--model FILE]     solver iterations -> wheel error, cost
 //   physics_envelope --rate-table [--model FILE]       physics rate x iterations -> accuracy,
@@ -25,6 +25,7 @@
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/mujoco_plant.h"
 #include "physics/ode_plant.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
@@ -39,8 +40,9 @@ constexpr double kDt = 0.001;  // [s]
 std::string g_engine = "bullet";
 std::string g_ode_solver = "step";
 
-// "bullet, 10 solver iterations", "ode, dWorldStep".
+// "bullet, 10 solver iterations", "ode, dWorldStep", "mujoco, Newton 10 iterations".
 std::string EngineName(int iterations) {
+  if (g_engine == "mujoco") return "mujoco, Newton " + std::to_string(iterations) + " iterations";
   if (g_engine != "ode") return "bullet, " + std::to_string(iterations) + " solver iterations";
   return g_ode_solver == "quick"
              ? "ode, dWorldQuickStep " + std::to_string(iterations) + " iterations"
@@ -49,7 +51,15 @@ std::string EngineName(int iterations) {
 
 std::unique_ptr<RigidBodyPlant> MakePlant(const Scene& scene, int worlds = 0) {
   if (g_engine == "ode") return std::make_unique<OdePlant>(scene, worlds);
+  if (g_engine == "mujoco") return std::make_unique<MujocoPlant>(scene, worlds);
   return std::make_unique<BulletPlant>(scene, worlds);
+}
+
+// The engine's solver iterations in `scene` (dWorldStep has none).
+void SetIterations(int iterations, Scene* scene) {
+  scene->physics.set_param("bullet", "solver_iterations", iterations);
+  scene->physics.set_param("ode", "ode_iterations", iterations);
+  scene->physics.set_param("mujoco", "mujoco_iterations", iterations);
 }
 
 // One robot under test at the origin (the leader) and one parked far away (a scene needs a
@@ -60,6 +70,7 @@ Scene OneRobot(const std::string& model, int iterations, double v0, double durat
                            ", dt: " + FormatNumber(dt) + ", log_every: " + FormatNumber(dt) +
                            "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
                            ", ode_iterations: " + std::to_string(iterations) +
+                           ", mujoco_iterations: " + std::to_string(iterations) +
                            ", ode_solver: " + g_ode_solver + ", rate: " + FormatNumber(1.0 / dt) +
                            "}\nmodel: \"" + model +
                            "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
@@ -184,7 +195,7 @@ void SolverTable(const std::string& model) {
     Scene scene =
         LoadSceneFile(std::string(FORMATION_SOURCE_DIR) + "/scenes/paper_square_limited.yaml");
     for (RobotSpec& robot : scene.robots) robot.model = model;
-    scene.physics.set_param("bullet", "solver_iterations", iterations);
+    SetIterations(iterations, &scene);
     TimeConfig time = scene.time;
     time.duration = 10.0;
     OverrideTime(time, "physics_envelope", &scene);
@@ -228,7 +239,7 @@ double LatticeRealTimeFactor(const std::string& model, int iterations, double dt
   Scene scene = ParseScene(LatticeYaml(99, 2.0, dt), "lattice.yaml");
   for (RobotSpec& robot : scene.robots) robot.model = model;
   scene.physics.rate = 1.0 / dt;
-  scene.physics.set_param("bullet", "solver_iterations", iterations);
+  SetIterations(iterations, &scene);
   const FormationController controller(scene);
   const std::unique_ptr<RigidBodyPlant> plant_owned = MakePlant(scene, 1);
   RigidBodyPlant& plant = *plant_owned;
@@ -297,7 +308,7 @@ void RateTable(const std::string& model) {
 
 int main(int argc, char** argv) {
   std::string model = std::string(FORMATION_SOURCE_DIR) + "/models/diffbot.yaml";
-  int iterations = static_cast<int>(formation::PhysicsConfig{}.param("bullet", "solver_iterations"));
+  int iterations = -1;  // the engine's default
   bool solver_table = false, rate_table = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -315,10 +326,21 @@ int main(int argc, char** argv) {
       rate_table = true;
     } else {
       std::fprintf(stderr,
-                   "usage: physics_envelope [--engine bullet|ode] [--ode-solver step|quick] "
+                   "usage: physics_envelope [--engine bullet|ode|mujoco] [--ode-solver step|quick] "
                    "[--model FILE] [--iterations N] [--solver-table | --rate-table]\n");
       return arg == "--help" || arg == "-h" ? 0 : 1;
     }
+  }
+  const std::string& engine = formation::g_engine;
+  if (engine != "bullet" && engine != "ode" && engine != "mujoco") {
+    std::fprintf(stderr, "physics_envelope: no engine %s (bullet, ode or mujoco)\n",
+                 engine.c_str());
+    return 1;
+  }
+  if (iterations < 0) {
+    iterations = static_cast<int>(formation::PhysicsConfig{}.param(
+        engine, engine == "ode" ? "ode_iterations"
+                                : engine == "mujoco" ? "mujoco_iterations" : "solver_iterations"));
   }
   try {
     if (rate_table) {
