@@ -242,6 +242,8 @@ TEST(Golden, BulletPaperSceneTrajectory) { CheckPhysicsPaperScene("bullet"); }
 
 TEST(Golden, OdePaperSceneTrajectory) { CheckPhysicsPaperScene("ode"); }
 
+TEST(Golden, MujocoPaperSceneTrajectory) { CheckPhysicsPaperScene("mujoco"); }
+
 // Another host's libm, made here: glibc told to ignore AVX and FMA picks the variants an
 // older CPU runs. Where it changes nothing (a CPU without FMA) the bytes are checked again.
 const char* const kLibmWithoutFma = "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F,-AVX";
@@ -259,6 +261,11 @@ TEST(Golden, BulletPaperSceneOnAnotherLibmStaysWithinTolerance) {
 TEST(Golden, OdePaperSceneOnAnotherLibmStaysWithinTolerance) {
   if (std::getenv("FORMATION_UPDATE_GOLDENS")) GTEST_SKIP() << "records the host's own libm only";
   CheckPhysicsPaperScene("ode", kLibmWithoutFma);
+}
+
+TEST(Golden, MujocoPaperSceneOnAnotherLibmStaysWithinTolerance) {
+  if (std::getenv("FORMATION_UPDATE_GOLDENS")) GTEST_SKIP() << "records the host's own libm only";
+  CheckPhysicsPaperScene("mujoco", kLibmWithoutFma);
 }
 
 TEST(Golden, RepeatedRunsWriteTheSameFilesExceptTheirTiming) {
