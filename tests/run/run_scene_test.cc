@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -136,10 +137,11 @@ TEST(CompareScene, InMemoryComparesBothBackends) {
   EXPECT_GT(result.comparisons[0].robots[0].max_position, 0.0);
 }
 
-// Three backends: each compared against the first, and the engines' verdict. A gentle
+// Four backends: each compared against the first, and the engines' verdict. A gentle
 // formation (a leader at 0.5 m/s, followers starting in their slots) departs from the ideal
-// model in no kind under either engine: no sentence, but the engines' distance from each other.
-TEST(CompareScene, ThreeBackendsCompareEachWithTheFirstAndTheEnginesWithEachOther) {
+// model in no kind under any of the three engines: no sentence, but the engines' distance from
+// each other.
+TEST(CompareScene, FourBackendsCompareEachWithTheFirstAndTheEnginesWithEachOther) {
   const Scene scene = ParseScene(R"yaml(
 name: gentle
 time: {duration: 4.0, dt: 0.001, log_every: 0.01}
@@ -153,29 +155,66 @@ followers:
   const fs::path dir = FreshTempDirectory("compare_three");
   CompareRequest request;
   request.scene = &scene;
-  request.backends = {"ideal", "bullet", "ode"};
+  request.backends = {"ideal", "bullet", "ode", "mujoco"};
   request.out_dir = (dir / "cmp").string();
   const CompareResult result = CompareScene(request);
   ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
-  ASSERT_EQ(result.runs.size(), 3u);
-  ASSERT_EQ(result.comparisons.size(), 2u);
+  ASSERT_EQ(result.runs.size(), 4u);
+  ASSERT_EQ(result.comparisons.size(), 3u);
   EXPECT_EQ(result.runs[2].summary.backend, "ode");
-  EXPECT_EQ(result.engines.engines, (std::vector<std::string>{"bullet", "ode"}));
+  EXPECT_EQ(result.runs[3].summary.backend, "mujoco");
+  EXPECT_EQ(result.engines.engines, (std::vector<std::string>{"bullet", "ode", "mujoco"}));
+  for (const Comparison& comparison : result.comparisons) {
+    EXPECT_TRUE(comparison.kinds.empty()) << comparison.differences[0];
+  }
   EXPECT_TRUE(result.engines.sentences.empty()) << result.engines.sentences[0];
-  ASSERT_EQ(result.engines.between.size(), 1u);
-  // The two engines drive the same robot: close, but not the same bytes.
-  for (const RobotDeviation& d : result.engines.between[0].robots) {
-    EXPECT_GT(d.max_position, 0.0) << d.name;
-    EXPECT_LT(d.max_position, 0.05) << d.name;
+  ASSERT_EQ(result.engines.between.size(), 2u);
+  // The engines drive the same robot: close, but not the same bytes.
+  for (const Comparison& between : result.engines.between) {
+    for (const RobotDeviation& d : between.robots) {
+      EXPECT_GT(d.max_position, 0.0) << d.name;
+      EXPECT_LT(d.max_position, 0.05) << d.name;
+    }
   }
   for (const char* file :
-       {"ideal/trajectory.csv", "bullet/trajectory.csv", "ode/tracker.csv", "comparison.json",
-        "comparison.csv", "comparison_ode.json", "comparison_ode.csv", "engines.json"}) {
+       {"ideal/trajectory.csv", "bullet/trajectory.csv", "ode/tracker.csv", "mujoco/tracker.csv",
+        "comparison.json", "comparison.csv", "comparison_ode.json", "comparison_ode.csv",
+        "comparison_mujoco.json", "engines.json"}) {
     EXPECT_TRUE(fs::exists(dir / "cmp" / file)) << file;
   }
   std::ifstream in(dir / "cmp" / "comparison_ode.json");
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"first\": \"ideal\", \"second\": \"ode\""), std::string::npos) << json;
+}
+
+// The three engines' verdict on the first 10 s of the limited paper scene (each engine's run
+// of it is a golden: tests/golden/): one departure all three show, which is the physics', and
+// departures that one engine alone shows, named. Each engine's own start differs (the start
+// under `low_speed: paper` is chaotic), so a change to any engine's physics moves these.
+TEST(CompareScene, ThreeEnginesSayWhatAllShowAndWhatOneAloneShows) {
+  Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square_limited.yaml");
+  TimeConfig time = scene.time;
+  time.duration = 10.0;
+  OverrideTime(time, "test", &scene);
+  CompareRequest request;
+  request.scene = &scene;
+  request.backends = {"ideal", "bullet", "ode", "mujoco"};
+  const CompareResult result = CompareScene(request);
+  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
+  const std::vector<std::string>& said = result.engines.sentences;
+  const auto says = [&said](const std::string& sentence) {
+    return std::find(said.begin(), said.end(), sentence) != said.end();
+  };
+  EXPECT_TRUE(says("f1's wheel motors saturate under bullet, ode and mujoco: a departure of the "
+                   "physics, not of one engine."))
+      << ::testing::PrintToString(said);
+  EXPECT_TRUE(says("f2 reverses under bullet but not under ode and mujoco: this departure "
+                   "depends on the engine."))
+      << ::testing::PrintToString(said);
+  EXPECT_TRUE(says("f1 ends on another side of leader under mujoco but not under bullet and ode: "
+                   "this departure depends on the engine."))
+      << ::testing::PrintToString(said);
+  EXPECT_EQ(result.engines.engine_dependent, static_cast<long>(said.size()) - 1);
 }
 
 TEST(CompareScene, ABackendsListOfOneOrWithARepeatIsRefusedBeforeAnyRun) {
