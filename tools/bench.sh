@@ -88,7 +88,7 @@ medians = [b for b in medians if not b["name"].startswith(("BM_BulletLatticeRate
 one_world, on_bullet = {}, {}
 for b in medians:
     what = "paper_square_limited (first 10 s)" if "Paper" in b["name"] else "lattice formation, straight path"
-    engine = "ode" if "engine:1/" in b["name"] else "bullet"
+    engine = {"engine:0/": "bullet", "engine:1/": "ode", "engine:2/": "mujoco"}[b["name"].split("/")[1] + "/"]
     key = (what, engine, int(b["robots"]))
     if "worlds:1/" in b["name"]:
         one_world[key] = b["real_time_factor"]
@@ -110,7 +110,8 @@ print("| one robot's physics step, 1000 Hz, S-curve (median of 3) | per robot-st
 print("|---|---:|")
 for b in engines:
     engine = {"engine:0": "Bullet multibody and tracker", "engine:1": "ODE `dWorldStep` and tracker",
-              "engine:2": "ODE, `dWorldStep`, replaying Bullet's wheel targets"}[b["name"].split("/")[1]]
+              "engine:2": "MuJoCo, Newton, and tracker",
+              "engine:3": "ODE, `dWorldStep`, replaying Bullet's wheel targets"}[b["name"].split("/")[1]]
     print(f"| {engine} | {b['us_per_robot_step']:.1f} µs |")
 # Where a Bullet run's time goes, from the summary of the whole limited paper scene.
 subprocess.run(["build/formation", "run", "scenes/paper_square_limited.yaml", "--backend", "bullet",

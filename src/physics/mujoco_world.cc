@@ -14,10 +14,12 @@ namespace {
 
 constexpr double kGravity = 9.81;         // [m/s²]
 constexpr double kChassisFriction = 0.5;  // as Bullet's and ODE's chassis
-// Contacts a world holds at most, per slot (two wheels, the casters, the hull on the floor and
-// on its neighbours) and per obstacle.
-constexpr int kContactsPerSlot = 32;
-constexpr int kContactsPerObstacle = 16;
+// Contacts a world holds at most: per slot its wheels and casters on the floor, and this many
+// more (the hull on the floor, on its neighbours and on obstacles, the wheels on obstacles).
+// MuJoCo 2.2.2 keeps a dense matrix of constraint rows by constraint rows (efc_AR), so a
+// world's memory grows with the square of what it is sized for: a 100-robot world is about
+// 250 MB, and generous sizes (32 contacts a slot) made it 3 GB, which MuJoCo refused.
+constexpr int kOtherContactsPerSlot = 8;
 // The wheel servos (mujoco_world.h): a time constant of steps and an impedance at which each
 // closes about 70 % of its error per step, as Bullet's and ODE's motors do.
 constexpr double kServoSteps = 2.86;
@@ -133,15 +135,25 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
                            const MujocoOptions& options) {
   const int slots = static_cast<int>(slot_models.size());
   const int obstacles = static_cast<int>(scene.obstacles.size());
-  const int contacts = kContactsPerSlot * std::max(1, slots) + kContactsPerObstacle * obstacles;
+  // Constraint rows: 4 per contact of condim 3 (a pyramid's 2 (condim - 1), an elliptic cone's
+  // 3), 1 per caster, and each wheel servo's.
+  int contacts = 0, rows = 0;
+  for (const RobotModel* model : slot_models) {
+    const int casters = static_cast<int>(model->casters.size());
+    contacts += 2 + casters + kOtherContactsPerSlot;
+    rows += 4 * (2 + kOtherContactsPerSlot) + casters + 2;
+  }
   std::string xml =
       "<mujoco model=\"formation\"><compiler angle=\"radian\" "
       "inertiafromgeom=\"false\"/>";
   // The solver, its iterations and the cone are set on the compiled model (CompileMujocoWorld).
-  xml += "<option timestep=\"" + N(options.timestep) + "\" gravity=\"0 0 " + N(-kGravity) + "\"/>";
+  // Sparse Jacobians: a world's robots are independent bodies, and the dense ones (MuJoCo's
+  // choice below 60 degrees of freedom) made the limited paper scene's 4 robots 20 % slower.
+  xml += "<option timestep=\"" + N(options.timestep) + "\" gravity=\"0 0 " + N(-kGravity) +
+         "\" jacobian=\"sparse\"/>";
   // Constraint rows: 2 (condim - 1) per contact of a pyramidal cone, at most 4.
-  xml += "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" +
-         std::to_string(6 * contacts) + "\"/>";
+  xml += "<size nconmax=\"" + std::to_string(std::max(1, contacts)) + "\" njmax=\"" +
+         std::to_string(std::max(1, rows)) + "\"/>";
   // Every geom collides only as a pair below, but the chassis hulls with each other.
   // Floor and obstacle contacts (the pairs): a time constant of 4 ms (or two steps, MuJoCo's
   // least) and an impedance of 0.99, where MuJoCo's defaults (20 ms, 0.9-0.95) let a wheel
@@ -198,7 +210,15 @@ MujocoModel CompileMujocoWorld(const Scene& scene,
     model = mj_loadXML(name, vfs.get(), error, sizeof(error));
   }
   mj_deleteVFS(vfs.get());
-  if (model == nullptr) throw InputError(std::string("MuJoCo refused the robots' model: ") + error);
+  if (model == nullptr) {
+    if (std::strstr(error, "mjData") != nullptr) {
+      throw InputError("MuJoCo could not make the data of a world of " +
+                       std::to_string(slot_models.size()) +
+                       " robots (MuJoCo 2.2.2's constraint matrices grow with the square of a "
+                       "world's robots, and robots that may touch share a world): " + error);
+    }
+    throw InputError(std::string("MuJoCo refused the robots' model: ") + error);
+  }
   const mjtSolver solvers[] = {mjSOL_NEWTON, mjSOL_CG, mjSOL_PGS};  // MujocoSolver's order
   const mjtCone cones[] = {mjCONE_PYRAMIDAL, mjCONE_ELLIPTIC};        // MujocoCone's
   model->opt.solver = solvers[options.solver];

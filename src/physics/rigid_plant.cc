@@ -40,8 +40,11 @@ constexpr double kContactSlack = 0.05;  // [m]
 // are those of earlier versions, which they would not be bit for bit in several (robots that
 // meet join a world whose contact order is then another), and two threads gain little on a
 // few robots.
+// At most 128 worlds (16 before MuJoCo): MuJoCo 2.2.2's constraint matrices grow with the
+// square of a world's robots, and the 1000-robot lattice ran 15 times faster on 2 threads in
+// 125 worlds than in 16 (Bullet 0.9x, ODE 1.0x their speed in 16: docs/benchmarks-history.md).
 constexpr int kRobotsPerWorld = 8;
-constexpr int kMaxWorlds = 16;
+constexpr int kMaxWorlds = 128;
 
 double WrapToPi(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 

@@ -523,7 +523,7 @@ TEST_P(PhysicsEngine, ACollidingCrowdOf200GivesTheSameBytesOnAnyNumberOfThreads)
       ExpectTheSameBytesOnEveryThreadCount(GetParam(), scene, "crowd_threads", {1, 2, 4}, 1000000u);
   // The crowd collides, and robots change worlds as they meet and part.
   EXPECT_EQ(summary.find("\"collisions\": {\"count\": 0"), std::string::npos);
-  EXPECT_NE(summary.find("\"worlds\": 16"), std::string::npos);
+  EXPECT_NE(summary.find("\"worlds\": 25"), std::string::npos);
   EXPECT_EQ(summary.find("\"world_moves\": 0,"), std::string::npos);
 }
 

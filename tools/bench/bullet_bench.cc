@@ -17,6 +17,7 @@
 #include "lattice_scene.h"
 #include "model/robot_model.h"
 #include "physics/bullet_plant.h"
+#include "physics/mujoco_plant.h"
 #include "physics/ode_plant.h"
 #include "physics/wheel_replay.h"
 #include "scene/scene_loader.h"
@@ -25,9 +26,10 @@
 namespace formation {
 namespace {
 
-// Engine 0 is Bullet, 1 ODE.
+// Engine 0 is Bullet, 1 ODE, 2 MuJoCo.
 std::unique_ptr<RigidBodyPlant> MakePlant(int engine, const Scene& scene, int worlds = 0) {
   if (engine == 1) return std::make_unique<OdePlant>(scene, worlds);
+  if (engine == 2) return std::make_unique<MujocoPlant>(scene, worlds);
   return std::make_unique<BulletPlant>(scene, worlds);
 }
 
@@ -76,7 +78,7 @@ void WorldRows(benchmark::internal::Benchmark* benchmark, std::vector<int64_t> b
 
 BENCHMARK(BM_BulletPaperSceneLimited)
     ->Apply([](benchmark::internal::Benchmark* b) {
-      for (const int engine : {0, 1}) WorldRows(b, {engine});
+      for (const int engine : {0, 1, 2}) WorldRows(b, {engine});
     })
     ->ArgNames({"engine", "threads", "worlds"})
     ->Unit(benchmark::kMillisecond)
@@ -91,7 +93,7 @@ void BM_BulletLattice(benchmark::State& state) {
 }
 BENCHMARK(BM_BulletLattice)
     ->Apply([](benchmark::internal::Benchmark* b) {
-      for (const int engine : {0, 1}) {
+      for (const int engine : {0, 1, 2}) {
         for (const int followers : {3, 99, 999}) WorldRows(b, {engine, followers});
       }
     })
@@ -122,12 +124,12 @@ BENCHMARK(BM_BulletLatticeRate)
 
 // What a robot's physics step costs in each engine: two robots, one driven on the replay's
 // S-curve for 12 s at 1000 Hz and one parked, with the tracker and no formation layer, in
-// Bullet and in ODE (engine 0, 1), and in ODE replaying Bullet's record of both robots' wheel
-// targets without a tracker (engine 2, RigidBodyPlant::ReplayWheelTargets: the parked robot's
-// wheels are held still).
+// Bullet, ODE and MuJoCo (engine 0, 1, 2), and in ODE replaying Bullet's record of both robots'
+// wheel targets without a tracker (engine 3, RigidBodyPlant::ReplayWheelTargets: the parked
+// robot's wheels are held still).
 void BM_EngineRobotStep(benchmark::State& state) {
   const int engine = static_cast<int>(state.range(0));
-  const bool replay = engine == 2;
+  const bool replay = engine == 3;
   constexpr double kDt = 0.001, kDuration = 12.0;
   const Scene scene = ParseScene(
       "name: two\ntime: {duration: 20.0, dt: 0.001, log_every: 0.01}\n"
@@ -161,7 +163,7 @@ void BM_EngineRobotStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EngineRobotStep)
     ->ArgNames({"engine"})
-    ->DenseRange(0, 2)
+    ->DenseRange(0, 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

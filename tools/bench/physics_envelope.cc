@@ -1,7 +1,8 @@
 // How closely a physics robot follows the paper's lag model, and what it costs: the tables of
 // the physics notes (README "What the physics shows", tools/BENCHMARKS.md), measured.
 //
-//   physics_envelope [--engine bullet|ode|mujoco] [--ode-solver step|quick] ...   (default bullet)
+//   physics_envelope [--engine bullet|ode|mujoco] [--ode-solver step|quick]
+//                    [--mujoco-cone pyramidal|elliptic] ...   (default bullet)
 //   physics_envelope [--model FILE] [--iterations N]   step responses of one robot
 //   physics_envelope --solver-table [--model FILE]     solver iterations -> wheel error, cost
 //   physics_envelope --rate-table [--model FILE]       physics rate x iterations -> accuracy,
@@ -39,10 +40,14 @@ constexpr double kDt = 0.001;  // [s]
 // The engine under test (--engine, --ode-solver); --iterations sets its solver's iterations.
 std::string g_engine = "bullet";
 std::string g_ode_solver = "step";
+std::string g_mujoco_cone = "pyramidal";
 
 // "bullet, 10 solver iterations", "ode, dWorldStep", "mujoco, Newton 10 iterations".
 std::string EngineName(int iterations) {
-  if (g_engine == "mujoco") return "mujoco, Newton " + std::to_string(iterations) + " iterations";
+  if (g_engine == "mujoco") {
+    return "mujoco, Newton " + std::to_string(iterations) + " iterations, " + g_mujoco_cone +
+           " cone";
+  }
   if (g_engine != "ode") return "bullet, " + std::to_string(iterations) + " solver iterations";
   return g_ode_solver == "quick"
              ? "ode, dWorldQuickStep " + std::to_string(iterations) + " iterations"
@@ -71,6 +76,7 @@ Scene OneRobot(const std::string& model, int iterations, double v0, double durat
                            "}\nphysics: {solver_iterations: " + std::to_string(iterations) +
                            ", ode_iterations: " + std::to_string(iterations) +
                            ", mujoco_iterations: " + std::to_string(iterations) +
+                           ", mujoco_cone: " + g_mujoco_cone +
                            ", ode_solver: " + g_ode_solver + ", rate: " + FormatNumber(1.0 / dt) +
                            "}\nmodel: \"" + model +
                            "\"\nleader: {name: a, start: {x: 0, y: 0, v: " + std::to_string(v0) +
@@ -320,6 +326,8 @@ int main(int argc, char** argv) {
       formation::g_engine = argv[++i];
     } else if (arg == "--ode-solver" && i + 1 < argc) {
       formation::g_ode_solver = argv[++i];
+    } else if (arg == "--mujoco-cone" && i + 1 < argc) {
+      formation::g_mujoco_cone = argv[++i];
     } else if (arg == "--solver-table") {
       solver_table = true;
     } else if (arg == "--rate-table") {
@@ -327,6 +335,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: physics_envelope [--engine bullet|ode|mujoco] [--ode-solver step|quick] "
+                   "[--mujoco-cone pyramidal|elliptic] "
                    "[--model FILE] [--iterations N] [--solver-table | --rate-table]\n");
       return arg == "--help" || arg == "-h" ? 0 : 1;
     }
