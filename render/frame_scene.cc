@@ -264,11 +264,13 @@ void FrameScene::Observe(const FrameState& state, const std::vector<GhostState>&
   ghosts_.resize(ghosts.size());
   ghost_labels_.resize(ghosts.size());
   ghost_alphas_.resize(ghosts.size());
+  ghost_lightness_.resize(ghosts.size());
   ghost_tracks_.resize(ghosts.size(), std::vector<Track>(tracks_.size()));
   for (size_t g = 0; g < ghosts.size(); ++g) {
     ghosts_[g] = *ghosts[g].state;
     ghost_labels_[g] = ghosts[g].label;
     ghost_alphas_[g] = ghosts[g].alpha;
+    ghost_lightness_[g] = ghosts[g].lightness;
     Advance(ghosts_[g], &ghost_tracks_[g]);
   }
   // Once per step of the camera clock passed (log intervals may hold several).
@@ -352,7 +354,7 @@ Eigen::Matrix4f FrameScene::Camera(const FrameState& state) const {
 }
 
 void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
-                           DrawList* list) const {
+                           float lightness, DrawList* list) const {
   const Eigen::Matrix4f shadow = ShadowProjection(list->light_direction);
   for (size_t i = 0; i < state.robots.size(); ++i) {
     const RobotModel& model = *models_[i];
@@ -360,6 +362,11 @@ void FrameScene::AddRobots(const FrameState& state, const std::vector<Track>& tr
     const int chassis = chassis_mesh_[i], wheel = chassis + 1;
     const RobotPose& pose = state.robots[i];
     Rgba color = RobotColor(static_cast<int>(i));
+    const float towards = lightness > 0.0f ? 1.0f : 0.0f,
+                share = std::min(std::abs(lightness), 1.0f);
+    color.r += share * (towards - color.r);
+    color.g += share * (towards - color.g);
+    color.b += share * (towards - color.b);
     color.a = alpha;
     // The chassis frame is at the axle midpoint at wheel-centre height.
     const Eigen::Matrix4f body = PlanarPose(pose.x, pose.y, r, pose.theta);
@@ -436,8 +443,10 @@ DrawList FrameScene::Build(const std::string& label) {
     scale(1, 1) = static_cast<float>(box ? obstacle.size_y : obstacle.radius);
     scale(2, 2) = static_cast<float>(obstacle.height);
     const Eigen::Matrix4f pose = PlanarPose(obstacle.x, obstacle.y, 0.0, obstacle.yaw) * scale;
-    list.meshes.push_back({box ? kUnitBoxMesh : kUnitCylinderMesh, pose, {0.62f, 0.58f, 0.52f, 1}, true});
-    list.meshes.push_back({box ? kUnitBoxMesh : kUnitCylinderMesh, shadow * pose, {0, 0, 0, 0.28f}, false});
+    list.meshes.push_back(
+        {box ? kUnitBoxMesh : kUnitCylinderMesh, pose, {0.62f, 0.58f, 0.52f, 1}, true});
+    list.meshes.push_back(
+        {box ? kUnitBoxMesh : kUnitCylinderMesh, shadow * pose, {0, 0, 0, 0.28f}, false});
   }
   // The leader's desired path.
   for (size_t k = 1; k < path_.size(); ++k) {
@@ -445,9 +454,9 @@ DrawList FrameScene::Build(const std::string& label) {
             {path_[k].x(), path_[k].y(), kGroundLift}, {0.1f, 0.1f, 0.1f, 0.8f});
   }
   for (size_t g = 0; g < ghosts_.size(); ++g) {
-    AddRobots(ghosts_[g], ghost_tracks_[g], ghost_alphas_[g], &list);
+    AddRobots(ghosts_[g], ghost_tracks_[g], ghost_alphas_[g], ghost_lightness_[g], &list);
   }
-  AddRobots(current_, tracks_, 1.0f, &list);
+  AddRobots(current_, tracks_, 1.0f, 0.0f, &list);
 
   char text[160];
   std::snprintf(text, sizeof(text), "t = %6.2f s   %s   %s", current_.t, label.c_str(),

@@ -85,6 +85,8 @@ struct GhostState {
   const FrameState* state = nullptr;
   std::string label;    ///< "ideal model", "ode"
   float alpha = 0.35f;  ///< the reference 0.35; further backends more opaque
+  /// Towards white (> 0) or black (< 0), up to 1: which of several engines' ghosts is which.
+  float lightness = 0.0f;
 };
 
 /// Builds DrawLists for a sequence of instants of one scene. It remembers what a sequence
@@ -118,7 +120,7 @@ class FrameScene {
   };
   void Advance(const FrameState& state, std::vector<Track>* tracks);
   void AddRobots(const FrameState& state, const std::vector<Track>& tracks, float alpha,
-                 DrawList* list) const;
+                 float lightness, DrawList* list) const;
   // One step of the camera clock: moves the smoothed view towards `state`.
   void AdvanceCamera(const FrameState& state);
   // World to clip space for `state` from the smoothed view.
@@ -140,6 +142,7 @@ class FrameScene {
   std::vector<FrameState> ghosts_;
   std::vector<std::string> ghost_labels_;
   std::vector<float> ghost_alphas_;
+  std::vector<float> ghost_lightness_;
   std::vector<Track> tracks_;
   std::vector<std::vector<Track>> ghost_tracks_;  // per ghost run
   // Camera smoothing state.

@@ -276,8 +276,8 @@ CLI::App* AddRenderCommand(CLI::App* app, RenderCommandOptions* options) {
   CLI::App* command = app->add_subcommand(
       "render",
       "Render the frames of a run (or of a comparison: its second backend solid, the reference "
-      "faint, any further backend half translucent) from its directory, without running it "
-      "again.");
+      "faint, any further backend half translucent, the second of them darker, as the legend "
+      "says) from its directory, without running it again.");
   command->add_option("run_dir", options->run_dir, "Run or comparison directory")
       ->required()
       ->check(CLI::ExistingDirectory);

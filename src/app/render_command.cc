@@ -38,6 +38,7 @@ struct GhostRun {
   std::vector<LoggedSample> samples;
   std::string label;  // "ideal model", "ode half": which is which in the frames
   float opacity = 0.35f;
+  float lightness = 0.0f;  // below 0: darker, which of several engines' ghosts is which
 };
 
 // Every backend of a comparison but the second (drawn solid): the reference faintest.
@@ -57,9 +58,14 @@ std::vector<GhostRun> ReadGhostRuns(const fs::path& dir, const std::vector<std::
     ghost.opacity = b == 0 ? 0.35f : 0.6f;
     ghosts.push_back(std::move(ghost));
   }
-  // With more than one ghost, which is which.
+  // With more than one ghost, which is which: the reference faint, the further backends half
+  // translucent, the second of them darker, any third darker still.
   if (ghosts.size() > 1) {
-    for (size_t g = 0; g < ghosts.size(); ++g) ghosts[g].label += g == 0 ? " faint" : " half";
+    const char* const words[] = {" faint", " half", " dark", " darker"};
+    for (size_t g = 0; g < ghosts.size(); ++g) {
+      ghosts[g].label += words[std::min<size_t>(g, 3)];
+      if (g >= 2) ghosts[g].lightness = g == 2 ? -0.45f : -0.75f;
+    }
   }
   return ghosts;
 }
@@ -73,7 +79,7 @@ std::vector<GhostState> GhostsAt(size_t k, const std::vector<GhostRun>& runs,
   for (const GhostRun& run : runs) {
     if (run.samples.empty()) continue;
     states->push_back(ToFrameState(run.samples[std::min(k, run.samples.size() - 1)]));
-    ghosts.push_back({&states->back(), run.label, run.opacity});
+    ghosts.push_back({&states->back(), run.label, run.opacity, run.lightness});
   }
   return ghosts;
 }

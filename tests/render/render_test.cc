@@ -117,6 +117,29 @@ TEST(FrameScene, EveryGhostRunIsDrawnAtItsOwnTranslucency) {
   }
 }
 
+// Four backends: two engines' ghosts at one translucency, told apart by the second's darker
+// colours (render says "ode half, mujoco dark").
+TEST(FrameScene, ASecondEnginesGhostIsDrawnDarker) {
+  const Scene scene = TwoRobotScene();
+  FrameScene frames(scene, SceneRobotModels(scene), SmallTop());
+  FrameState reference = KnownState(), half = KnownState(), dark = KnownState();
+  frames.Observe(KnownState(), {{&reference, "ideal model faint", 0.35f},
+                                {&half, "ode half", 0.6f},
+                                {&dark, "mujoco dark", 0.6f, -0.45f}});
+  const DrawList list = frames.Build("bullet");
+  // The ghosts first, in order: per robot a chassis and two wheels; then the main run.
+  ASSERT_EQ(list.meshes.size(), 3u * 2u * 3u + 2u * 4u);
+  for (size_t robot = 0; robot < 2; ++robot) {
+    const Rgba& of_half = list.meshes[6 + 3 * robot].color;
+    const Rgba& of_dark = list.meshes[12 + 3 * robot].color;
+    EXPECT_EQ(of_half.a, of_dark.a);
+    EXPECT_NEAR(of_dark.r, 0.55f * of_half.r, 1e-6f);
+    EXPECT_NEAR(of_dark.g, 0.55f * of_half.g, 1e-6f);
+    EXPECT_NEAR(of_dark.b, 0.55f * of_half.b, 1e-6f);
+    EXPECT_GT(of_half.r + of_half.g + of_half.b, 0.1f);  // a colour that can be darker
+  }
+}
+
 TEST(FrameScene, ObstaclesAreDrawnWhereTheyStandAtTheirSize) {
   Scene scene = TwoRobotScene();
   Obstacle wall;

@@ -94,7 +94,16 @@ void BM_BulletLattice(benchmark::State& state) {
 BENCHMARK(BM_BulletLattice)
     ->Apply([](benchmark::internal::Benchmark* b) {
       for (const int engine : {0, 1, 2}) {
-        for (const int followers : {3, 99, 999}) WorldRows(b, {engine, followers});
+        for (const int followers : {3, 99, 999}) {
+          // MuJoCo cannot hold 1000 robots in one world: 2.2.2's constraint matrices would
+          // take 15 GB (physics/mujoco_world.cc).
+          if (engine == 2 && followers == 999) {
+            b->Args({engine, followers, 1, 0});
+            b->Args({engine, followers, 2, 0});
+            continue;
+          }
+          WorldRows(b, {engine, followers});
+        }
       }
     })
     ->ArgNames({"engine", "followers", "threads", "worlds"})
