@@ -29,11 +29,41 @@ struct CompiledWorld {
   MujocoModel model;
   std::vector<MujocoSlot> slots;
   std::vector<int> geom_owners;  // slot, −1 the floor, −2 − k obstacle k
+  // mjData of worlds that held these robots and changed since, kept for the next world that
+  // holds them: making one zeroes megabytes of fresh memory (its stack), which cost the
+  // 1000-robot lattice, its robots regrouping, more than stepping.
+  std::mutex spare_mutex;
+  std::vector<mjData*> spare;
+
+  CompiledWorld() = default;
+  CompiledWorld(const CompiledWorld&) = delete;
+  CompiledWorld& operator=(const CompiledWorld&) = delete;
+  ~CompiledWorld() {
+    for (mjData* data : spare) mj_deleteData(data);
+  }
+
+  // A data of this model as mj_makeData makes it: a spare one reset, or a new one.
+  mjData* TakeData() {
+    {
+      const std::lock_guard<std::mutex> lock(spare_mutex);
+      if (!spare.empty()) {
+        mjData* data = spare.back();
+        spare.pop_back();
+        mj_resetData(model.get(), data);
+        return data;
+      }
+    }
+    return mj_makeData(model.get());
+  }
+  void GiveBack(mjData* data) {
+    const std::lock_guard<std::mutex> lock(spare_mutex);
+    spare.push_back(data);
+  }
 };
 
 struct MujocoWorld {
   std::vector<int> members;                 // robots, ascending: slot k holds members[k]
-  const CompiledWorld* compiled = nullptr;  // null until built for its members
+  CompiledWorld* compiled = nullptr;  // null until built for its members
   mjData* data = nullptr;
   std::string error;  // why it cannot be stepped on
   long warnings = 0;  // MuJoCo's warnings in its steps
@@ -99,7 +129,7 @@ struct MujocoPlant::Impl {
   }
 
   // The compiled world for `members`, compiled on first use. Called from the worlds' threads.
-  const CompiledWorld& Compiled(const std::vector<int>& members,
+  CompiledWorld& Compiled(const std::vector<int>& members,
                                 const std::vector<const RobotModel*>& slot_models) {
     std::string key;
     for (const int robot : members)
@@ -134,8 +164,7 @@ struct MujocoPlant::Impl {
       world->error = error.what();
       return;
     }
-    const mjModel& m = *world->compiled->model;
-    world->data = mj_makeData(&m);
+    world->data = world->compiled->TakeData();
     for (size_t k = 0; k < world->members.size(); ++k) {
       const int robot = world->members[k];
       slot_of[static_cast<size_t>(robot)] = static_cast<int>(k);
@@ -167,7 +196,7 @@ struct MujocoPlant::Impl {
       }
       std::copy_n(d.xfrc_applied + 6 * slot.chassis_body, 6, state.push.begin());
     }
-    mj_deleteData(world->data);
+    world->compiled->GiveBack(world->data);
     world->data = nullptr;
     world->compiled = nullptr;
   }

@@ -16,10 +16,11 @@ constexpr double kGravity = 9.81;         // [m/s²]
 constexpr double kChassisFriction = 0.5;  // as Bullet's and ODE's chassis
 // Contacts a world holds at most: per slot its wheels and casters on the floor, and this many
 // more (the hull on the floor, on its neighbours and on obstacles, the wheels on obstacles).
-// MuJoCo 2.2.2 keeps a dense matrix of constraint rows by constraint rows (efc_AR), so a
-// world's memory grows with the square of what it is sized for: a 100-robot world is about
-// 250 MB, and generous sizes (32 contacts a slot) made it 3 GB, which MuJoCo refused.
-constexpr int kOtherContactsPerSlot = 8;
+// MuJoCo 2.2.2 sizes a world's memory by the square of the constraint rows it may hold (a
+// dense matrix of rows by rows, and its stack), and its speed follows: sized for 12 contacts a
+// diffbot, one world of 100 robots ran at 2.4x real time; for 8, at 4.1x, in 170 MB. A world
+// whose robots touch more than that ends the run with a fault that says so.
+constexpr int kOtherContactsPerSlot = 4;
 // The wheel servos (mujoco_world.h): a time constant of steps and an impedance at which each
 // closes about 70 % of its error per step, as Bullet's and ODE's motors do.
 constexpr double kServoSteps = 2.86;

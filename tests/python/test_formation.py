@@ -141,12 +141,12 @@ def test_compare_gives_both_runs_their_deviation_and_the_differences(tmp_path):
     assert_trajectory_equals_csv(result.bullet.tracker, out / "bullet" / "tracker.csv")
 
 
-def test_compare_on_three_backends_matches_the_cli_and_names_the_engines(tmp_path):
+def test_compare_on_four_backends_matches_the_cli_and_names_the_engines(tmp_path):
     scene = formation.load_scene(PAPER).with_set({"time.duration": 2})
-    result = formation.compare(scene, backends=["ideal", "bullet", "ode"])
-    assert result.backends == ["ideal", "bullet", "ode"]
+    result = formation.compare(scene, backends=["ideal", "bullet", "ode", "mujoco"])
+    assert result.backends == ["ideal", "bullet", "ode", "mujoco"]
     out = tmp_path / "cli"
-    assert cli("compare", PAPER, "-q", "--duration", "2", "--backends", "ideal,bullet,ode",
+    assert cli("compare", PAPER, "-q", "--duration", "2", "--backends", "ideal,bullet,ode,mujoco",
                "--out", str(out)).returncode == 0
     differences, summary, deviation = result.against("ode")
     cli_ode = json.load(open(out / "comparison_ode.json"))
@@ -155,9 +155,12 @@ def test_compare_on_three_backends_matches_the_cli_and_names_the_engines(tmp_pat
     csv = pandas.read_csv(out / "comparison_ode.csv", float_precision="round_trip")
     numpy.testing.assert_array_equal(deviation["dpos"].to_numpy(), csv["dpos"].to_numpy())
     assert result.engines == json.load(open(out / "engines.json"))
-    assert result.engines["engines"] == ["bullet", "ode"]
+    assert result.engines["engines"] == ["bullet", "ode", "mujoco"]
     assert_trajectory_equals_csv(result.ode.trajectory, out / "ode" / "trajectory.csv")
-    with pytest.raises(ValueError, match="compared backends are bullet, ode"):
+    assert_trajectory_equals_csv(result.mujoco.trajectory, out / "mujoco" / "trajectory.csv")
+    assert_trajectory_equals_csv(result.mujoco.tracker, out / "mujoco" / "tracker.csv")
+    assert result.mujoco.summary["plant"]["mujoco_solver"] == "newton"
+    with pytest.raises(ValueError, match="compared backends are bullet, ode, mujoco"):
         result.against("ideal")
     with pytest.raises(formation.InputError, match="listed twice"):
         formation.compare(scene, backends=["ideal", "ideal"])
@@ -383,10 +386,11 @@ def test_a_run_says_how_many_robots_settled_not_only_that_it_completed():
 def test_the_tracker_log_of_any_physics_backend(tmp_path):
     # Run.tracker took only bullet runs ("only bullet runs have a tracker log").
     scene = formation.load_scene(PAPER).with_set({"time.duration": 1})
-    written = formation.run(scene, backend="ode", out=tmp_path / "ode")
-    assert_trajectory_equals_csv(written.tracker, tmp_path / "ode" / "tracker.csv")
-    in_memory = formation.run(scene, backend="ode")
-    pandas.testing.assert_frame_equal(in_memory.tracker, written.tracker)
+    for engine in ("ode", "mujoco"):
+        written = formation.run(scene, backend=engine, out=tmp_path / engine)
+        assert_trajectory_equals_csv(written.tracker, tmp_path / engine / "tracker.csv")
+        in_memory = formation.run(scene, backend=engine)
+        pandas.testing.assert_frame_equal(in_memory.tracker, written.tracker)
     with pytest.raises(ValueError, match="this ideal run has no tracker log"):
         formation.run(scene).tracker
 

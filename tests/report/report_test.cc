@@ -133,13 +133,13 @@ TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
   EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
 }
 
-// Three backends: each further backend's differences and the engines' verdict on the page, in
-// words, before the tables; every backend side by side; the page opens in a browser.
-TEST(Report, AThreeBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
-  const fs::path out = testing::FreshTempDirectory("report_compare_three");
+// Four backends: each further backend's differences and the three engines' verdict on the page,
+// in words, before the tables; every backend side by side; the page opens in a browser.
+TEST(Report, AFourBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
+  const fs::path out = testing::FreshTempDirectory("report_compare_four");
   const CommandResult compare =
       testing::RunFormation("compare " + kScenes +
-                            "paper_square_limited.yaml --duration 3 --backends ideal,bullet,ode "
+                            "paper_square_limited.yaml --duration 3 --backends ideal,bullet,ode,mujoco "
                             "-q --out " +
                             out.string());
   ASSERT_EQ(compare.exit_code, 0) << compare.output;
@@ -149,8 +149,11 @@ TEST(Report, AThreeBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
   ExpectSelfContained(html);
   const size_t tables = html.find("Deviation between the backends");
   const size_t further = html.find("<h2>Where ode departs from ideal</h2>");
-  const size_t verdict = html.find("<h2>Physics or the engine? (bullet, ode)</h2>");
+  const size_t third = html.find("<h2>Where mujoco departs from ideal</h2>");
+  const size_t verdict = html.find("<h2>Physics or the engine? (bullet, ode, mujoco)</h2>");
   ASSERT_NE(further, std::string::npos);
+  ASSERT_NE(third, std::string::npos);
+  EXPECT_LT(third, tables);
   ASSERT_NE(verdict, std::string::npos);
   EXPECT_LT(further, tables);
   EXPECT_LT(verdict, tables);
@@ -160,7 +163,7 @@ TEST(Report, AThreeBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
     for (const char c : sentence) escaped += c == '\'' ? std::string("&#x27;") : std::string(1, c);
     EXPECT_NE(html.find(escaped), std::string::npos) << sentence;
   }
-  for (const char* side : {"<h3>ideal ", "<h3>bullet ", "<h3>ode "}) {
+  for (const char* side : {"<h3>ideal ", "<h3>bullet ", "<h3>ode ", "<h3>mujoco "}) {
     EXPECT_NE(html.find(side), std::string::npos) << side;
   }
   EXPECT_TRUE(OpenInBrowser(out / "report.html").ok);

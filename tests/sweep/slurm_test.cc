@@ -106,6 +106,27 @@ TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
             std::string::npos);
 }
 
+// The three engines beside the ideal model, through Slurm: the tables a local run gives.
+TEST_F(LocalSlurm, ASweepOnTheThreeEnginesGivesTheLocalTables) {
+  const fs::path file = WriteSweep("slurm_engines", "backends: [ideal, bullet, ode, mujoco]\n"
+                                                    "set: {time.duration: 1}\n"
+                                                    "grid:\n  controller.k: [1, 4]\n");
+  const fs::path local = file.parent_path() / "local";
+  const fs::path cluster = file.parent_path() / "cluster";
+  ASSERT_EQ(
+      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + local.string()).exit_code, 0);
+  const auto submitted = RunFormation(
+      "sweep " + file.string() + " --slurm --shards 2 --out " + cluster.string(), environment_);
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  const std::string log = CollectLog(cluster);
+  ASSERT_NE(log.find("2 of 2 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
+  const std::string results = ReadFile(cluster / "results.csv");
+  EXPECT_EQ(results, ReadFile(local / "results.csv"));
+  for (const char* row : {",mujoco,", ",compare_mujoco,", ",compare_ode,"}) {
+    EXPECT_NE(results.find(row), std::string::npos) << row << "\n" << results;
+  }
+}
+
 TEST_F(LocalSlurm, ATaskLoadsThePluginLawTheSweepWasGiven) {
   // Two shards, one case each: the built-in kanayama and the plug-in written again from the
   // SDK; the array's tasks and the collect job load the plug-in from the scripts' --plugin.

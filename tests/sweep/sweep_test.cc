@@ -127,11 +127,11 @@ TEST(Sweep, TablesAreTheSameBytesWhateverTheJobsAndShards) {
   EXPECT_EQ(ReadFile(root / "two" / "results.csv"), results);
 }
 
-// Three backends: a row per backend and a comparison row per backend after the first, the same
+// Four backends: a row per backend and a comparison row per backend after the first, the same
 // bytes on any number of jobs and shards. 2 grid points x 2 samples of 1 s.
-TEST(Sweep, ThreeBackendsGiveARowEachAndACompareRowPerBackendTheSameBytesOnAnyJobsAndShards) {
+TEST(Sweep, FourBackendsGiveARowEachAndACompareRowPerBackendTheSameBytesOnAnyJobsAndShards) {
   const fs::path file =
-      WriteSweep("three", std::string("backends: [ideal, bullet, ode]\n") +
+      WriteSweep("three", std::string("backends: [ideal, bullet, ode, mujoco]\n") +
                               "set: {time.duration: 1}\ngrid:\n  controller.k: [1, 4]\n"
                               "random:\n  samples: 2\n  seed: 3\n  draw:\n"
                               "    followers[*].start.theta: {uniform: [-1, 1]}\n");
@@ -145,11 +145,13 @@ TEST(Sweep, ThreeBackendsGiveARowEachAndACompareRowPerBackendTheSameBytesOnAnyJo
     EXPECT_EQ(result.exit_code, 0) << result.output;
   }
   const std::string results = ReadFile(root / "one" / "results.csv");
-  EXPECT_EQ(Lines(results), 1 + 4 * 5);  // 4 cases x (ideal, bullet, ode, compare, compare_ode)
-  for (const char* row : {",ideal,", ",bullet,", ",ode,", ",compare,", ",compare_ode,"}) {
+  // 4 cases x (ideal, bullet, ode, mujoco, compare, compare_ode, compare_mujoco)
+  EXPECT_EQ(Lines(results), 1 + 4 * 7);
+  for (const char* row : {",ideal,", ",bullet,", ",ode,", ",mujoco,", ",compare,", ",compare_ode,",
+                          ",compare_mujoco,"}) {
     EXPECT_NE(results.find(row), std::string::npos) << row;
   }
-  EXPECT_EQ(Lines(ReadFile(root / "one" / "points.csv")), 1 + 2 * 5);
+  EXPECT_EQ(Lines(ReadFile(root / "one" / "points.csv")), 1 + 2 * 7);
   for (const char* dir : {"two", "shards"}) {
     EXPECT_EQ(ReadFile(root / dir / "results.csv"), results) << dir;
     EXPECT_EQ(ReadFile(root / dir / "points.csv"), ReadFile(root / "one" / "points.csv")) << dir;

@@ -96,7 +96,7 @@ BENCHMARK(BM_BulletLattice)
       for (const int engine : {0, 1, 2}) {
         for (const int followers : {3, 99, 999}) {
           // MuJoCo cannot hold 1000 robots in one world: 2.2.2's constraint matrices would
-          // take 15 GB (physics/mujoco_world.cc).
+          // take some 10 GB (physics/mujoco_world.cc).
           if (engine == 2 && followers == 999) {
             b->Args({engine, followers, 1, 0});
             b->Args({engine, followers, 2, 0});

@@ -272,9 +272,11 @@ void RateTable(const std::string& model) {
       "straight / circle / S-curve [per m] | against ODE: turn error circle / S-curve | 100-robot "
       "lattice, real-time factor |\n|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|\n");
   for (const double rate : {1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0}) {
-    for (const int iterations : {5, 10, 20}) {
-      // dWorldStep has no iterations: one row per rate.
+    for (const int iterations : {5, 10, 20, 100}) {
+      // dWorldStep has no iterations: one row per rate. MuJoCo's Newton converges in a few:
+      // one row per rate, at its default 100.
       if (g_engine == "ode" && g_ode_solver == "step" && iterations != 10) continue;
+      if ((g_engine == "mujoco") != (iterations == 100)) continue;
       const double dt = 1.0 / rate;
       const StepResult speed = Step(model, iterations, 0.0, 1.0, 0.0, false, 2.0, dt);
       const StepResult at_rest = Step(model, iterations, 0.0, 0.0, 0.5, true, 2.0, dt);
