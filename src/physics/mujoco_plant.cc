@@ -1,8 +1,12 @@
 #include "physics/mujoco_plant.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -62,11 +66,11 @@ struct CompiledWorld {
 };
 
 struct MujocoWorld {
-  std::vector<int> members;                 // robots, ascending: slot k holds members[k]
+  std::vector<int> members;           // robots, ascending: slot k holds members[k]
   CompiledWorld* compiled = nullptr;  // null until built for its members
   mjData* data = nullptr;
-  std::string error;  // why it cannot be stepped on
-  long warnings = 0;  // MuJoCo's warnings in its steps
+  std::string error;                  // why it cannot be stepped on
+  long warnings = 0;                  // MuJoCo's warnings in its steps
   std::vector<double> wheel_targets;  // by dof, for StepMujocoWorld
   std::vector<char> saturated;        // by dof
 
@@ -102,11 +106,84 @@ std::array<double, 9> Rotation(const double* q) {
   return m;
 }
 
-// MuJoCo prints its warnings (a full contact list, a non-finite acceleration) unless told
-// otherwise; each world counts them from its mjData instead.
-void SilenceMujocoWarnings() {
+// MuJoCo's memory, in huge pages: a world's data is a megabyte or more, every world's is
+// touched at every physics step, and on 4 KB pages scattered over a heap the other engines
+// had used, the 1000-robot lattice in 125 worlds ran at 1.4x real time against 2.7x from
+// here (2 threads). Blocks come from 64 MB chunks advised as huge pages, and a freed block
+// waits for the next of its size (worlds of the same robots free and make data of the same
+// sizes); chunks live until the process ends. Blocks of over 16 MB (a world of some 60
+// robots or more) are the C library's, advised alike.
+class MujocoArena {
+ public:
+  void* Allocate(size_t size) {
+    const size_t rounded = (size + kAlign - 1) / kAlign * kAlign + kAlign;  // + its size
+    char* block = nullptr;
+    if (rounded > kLarge) {
+      block = static_cast<char*>(std::aligned_alloc(kAlign, rounded));
+      if (block == nullptr) return nullptr;
+      Advise(block, rounded);
+    } else {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      std::vector<char*>& spare = free_[rounded];
+      if (!spare.empty()) {
+        block = spare.back();
+        spare.pop_back();
+      } else {
+        if (chunks_.empty() || used_ + rounded > kChunk) {
+          char* chunk = static_cast<char*>(std::aligned_alloc(kHugePage, kChunk));
+          if (chunk == nullptr) return nullptr;
+          Advise(chunk, kChunk);
+          chunks_.push_back(chunk);
+          used_ = 0;
+        }
+        block = chunks_.back() + used_;
+        used_ += rounded;
+      }
+    }
+    *reinterpret_cast<size_t*>(block) = rounded;
+    return block + kAlign;
+  }
+
+  void Free(void* memory) {
+    if (memory == nullptr) return;
+    char* block = static_cast<char*>(memory) - kAlign;
+    const size_t rounded = *reinterpret_cast<size_t*>(block);
+    if (rounded > kLarge) {
+      std::free(block);
+      return;
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    free_[rounded].push_back(block);
+  }
+
+ private:
+  static constexpr size_t kAlign = 64, kHugePage = size_t{2} << 20, kChunk = size_t{64} << 20,
+                          kLarge = kChunk / 4;
+  // A hint, ignored where transparent huge pages are off: the aligned interior of [at, +size).
+  static void Advise(char* at, size_t size) {
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(at) + kHugePage - 1) & ~(kHugePage - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(at) + size) & ~(kHugePage - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+
+  std::mutex mutex_;
+  std::map<size_t, std::vector<char*>> free_;
+  std::vector<char*> chunks_;
+  size_t used_ = 0;  // of the last chunk
+};
+
+MujocoArena& Arena() {
+  static MujocoArena* arena = new MujocoArena;  // never destroyed: MuJoCo may free at exit
+  return *arena;
+}
+
+void ConfigureMujoco() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_warning = [](const char*) {}; });
+  std::call_once(once, [] {
+    mju_user_warning = [](const char*) {};
+    mju_user_malloc = [](size_t size) { return Arena().Allocate(size); };
+    mju_user_free = [](void* memory) { Arena().Free(memory); };
+  });
 }
 
 }  // namespace
@@ -130,7 +207,7 @@ struct MujocoPlant::Impl {
 
   // The compiled world for `members`, compiled on first use. Called from the worlds' threads.
   CompiledWorld& Compiled(const std::vector<int>& members,
-                                const std::vector<const RobotModel*>& slot_models) {
+                          const std::vector<const RobotModel*>& slot_models) {
     std::string key;
     for (const int robot : members)
       key += std::to_string(model_id[static_cast<size_t>(robot)]) + ",";
@@ -204,7 +281,7 @@ struct MujocoPlant::Impl {
 
 MujocoPlant::MujocoPlant(const Scene& scene, int worlds)
     : RigidBodyPlant(scene, "mujoco", worlds), impl_(std::make_unique<Impl>(this->scene())) {
-  SilenceMujocoWarnings();
+  ConfigureMujoco();
   Build();
   // Every world compiled now, so that a model MuJoCo refuses is bad input, not a fault.
   for (const std::unique_ptr<MujocoWorld>& world : impl_->worlds) {
@@ -217,7 +294,7 @@ MujocoPlant::~MujocoPlant() = default;
 
 void MujocoPlant::CheckScene(const Scene& scene) {
   const std::vector<SharedRobotModel> models = LoadAndCheckModels(scene, "mujoco");
-  SilenceMujocoWarnings();
+  ConfigureMujoco();
   MujocoOptions options;
   std::vector<const RobotModel*> checked;
   for (const SharedRobotModel& model : models) {
