@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -112,6 +114,31 @@ TEST(MujocoPlant, EveryShippedRobotCompiles) {
     MujocoPlant plant(scene);
     EXPECT_EQ(plant.fault(), "") << model;
   }
+}
+
+// Every shipped scene runs on MuJoCo: its first 5 s end ok (no fault, no refusal), in full, and
+// the plant says it was MuJoCo's.
+TEST(MujocoPlant, EveryShippedSceneRuns) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    Scene scene = LoadSceneFile(entry.path().string());
+    TimeConfig time = scene.time;
+    time.duration = std::min(time.duration, 5.0);
+    OverrideTime(time, "test", &scene);
+    RunRequest request;
+    request.scene = &scene;
+    request.backend = "mujoco";
+    const RunResult result = RunScene(request);
+    ASSERT_EQ(result.summary.status, RunStatus::kOk)
+        << entry.path() << ": " << result.summary.message;
+    EXPECT_NE(result.summary.plant_report.find("\"mujoco_solver\": \"newton\""),
+              std::string::npos)
+        << entry.path();
+    EXPECT_NEAR(result.summary.simulated_time, time.duration, 1e-9) << entry.path();
+  }
+  EXPECT_GE(scenes, 15);
 }
 
 }  // namespace
