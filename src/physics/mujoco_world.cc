@@ -26,7 +26,7 @@ constexpr int kOtherContactsPerSlot = 4;
 constexpr double kServoSteps = 2.86;
 constexpr double kServoImpedance = 0.95;
 constexpr double kFloorTimeConstant = 0.004;  // [s] (MujocoWorldXml)
-constexpr double kFloorImpedance = 0.99;
+constexpr double kFloorImpedance = 0.9975;
 
 std::string N(double value) { return FormatNumber(value); }
 
@@ -156,11 +156,12 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
   xml += "<size nconmax=\"" + std::to_string(std::max(1, contacts)) + "\" njmax=\"" +
          std::to_string(std::max(1, rows)) + "\"/>";
   // Every geom collides only as a pair below, but the chassis hulls with each other.
-  // Floor and obstacle contacts (the pairs): a time constant of 4 ms (or two steps, MuJoCo's
-  // least) and an impedance of 0.99, where MuJoCo's defaults (20 ms, 0.9-0.95) let a wheel
-  // sink 0.2 mm into the floor under its load, rolling 0.18 % short of the other engines on
-  // the same wheel targets; 2 ms made the diffbot bounce up to 17° of tilt in a hard turn.
-  const double pair_time = std::max(kFloorTimeConstant, 2.0 * options.timestep);
+  // Floor and obstacle contacts (the pairs): a time constant of 4 ms, or four steps, and an
+  // impedance of 0.9975, where MuJoCo's defaults (20 ms, 0.9-0.95) let a wheel sink 0.2 mm
+  // into the floor under its load, rolling 0.18 % short of the other engines on the same
+  // wheel targets. Two steps (MuJoCo's stiffest) bounced the diffbot to 17-23° of tilt in a
+  // hard turn at 3 m/s, at any rate; four keep it at 2-4° (physics_envelope --rate-table).
+  const double pair_time = std::max(kFloorTimeConstant, 4.0 * options.timestep);
   xml += "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\"/><pair solref=\"" +
          N(pair_time) + " 1\" solimp=\"" + N(kFloorImpedance) + " " + N(kFloorImpedance) +
          " 0.001\"/></default><asset>";

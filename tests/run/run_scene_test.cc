@@ -189,8 +189,9 @@ followers:
 
 // The three engines' verdict on the first 10 s of the limited paper scene (each engine's run
 // of it is a golden: tests/golden/): one departure all three show, which is the physics', and
-// departures that one engine alone shows, named. Each engine's own start differs (the start
-// under `low_speed: paper` is chaotic), so a change to any engine's physics moves these.
+// departures that only some engines show, named. Each engine's own start differs (the start
+// under `low_speed: paper` is chaotic), so a change to any engine's physics moves these. One
+// departure all three show, one two show, one MuJoCo alone shows.
 TEST(CompareScene, ThreeEnginesSayWhatAllShowAndWhatOneAloneShows) {
   Scene scene = LoadSceneFile(FORMATION_SOURCE_DIR "/scenes/paper_square_limited.yaml");
   TimeConfig time = scene.time;
@@ -208,7 +209,7 @@ TEST(CompareScene, ThreeEnginesSayWhatAllShowAndWhatOneAloneShows) {
   EXPECT_TRUE(says("f1's wheel motors saturate under bullet, ode and mujoco: a departure of the "
                    "physics, not of one engine."))
       << ::testing::PrintToString(said);
-  EXPECT_TRUE(says("f2 reverses under bullet but not under ode and mujoco: this departure "
+  EXPECT_TRUE(says("f2 reverses under bullet and mujoco but not under ode: this departure "
                    "depends on the engine."))
       << ::testing::PrintToString(said);
   EXPECT_TRUE(says("f1 ends on another side of leader under mujoco but not under bullet and ode: "
