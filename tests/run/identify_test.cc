@@ -67,6 +67,20 @@ TEST(Identify, FindsAPhysicsRobotsLimitsAndTheStepsItCannotFollow) {
   }
 }
 
+// The same Burger under the other two engines: the wheels' limits reached, and the same
+// largest heading step followed (its body is the same; what differs is the engines' contacts).
+TEST(Identify, TheOtherEnginesFindTheBurgersLimitsToo) {
+  for (const char* engine : {"ode", "mujoco"}) {
+    IdentifyRequest request;
+    request.model = kModels + "turtlebot3_burger/turtlebot3_burger.urdf";
+    request.backend = engine;
+    const Identification id = IdentifyRobot(request);
+    EXPECT_NEAR(id.v_max, 0.22, 0.05 * 0.22) << engine;
+    EXPECT_NEAR(id.omega_max, 2.75, 0.05 * 2.75) << engine;
+    EXPECT_DOUBLE_EQ(id.largest_heading_step, 1.0) << engine;
+  }
+}
+
 // The paper's limited square asks 20 rad/s of the diffbot, which under Bullet turns in place at
 // about 17 rad/s (its wheels slip: 23 rad/s at the wheels).
 TEST(Identify, ThePaperScenesYawLimitIsAboveWhatTheDiffbotTurnsInPlaceUnderBullet) {
