@@ -4,12 +4,12 @@
 // in memory (physics/mujoco_world.h) for the robots it holds: 2.2.2 cannot add a body to a
 // compiled model, so a world whose robots change is compiled again for its new robots (the
 // compiled models are kept by what they hold: a world of k robots of one model is compiled
-// once) and takes its robots' states (positions, velocities, wheel rates and servo torques)
+// once) and takes its robots' states (positions, velocities, wheel rates, servo targets)
 // across. Worlds step on the run's threads, each mjData alone.
 //
-// The wheels' speed servos are explicit torques computed here at every physics step (MuJoCo's
-// own velocity servos misbehave in 2.2.2: physics/mujoco_world.h, MujocoWheelGain), within
-// the model's torque limit. physics.mujoco_solver, mujoco_iterations
+// The wheels' speed servos are rows of MuJoCo's own solver, within the model's torque limit
+// (physics/mujoco_world.h, StepMujocoWorld, says why not MuJoCo's velocity servos).
+// physics.mujoco_solver, mujoco_iterations
 // and mujoco_cone (backends/mujoco.h) set MuJoCo's solver, its iterations and its friction
 // cone. A step MuJoCo finds non-finite (it would reset the world and go on) ends the run as a
 // fault, as does a contact list that overflows.
