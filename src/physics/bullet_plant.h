@@ -19,7 +19,7 @@ namespace formation {
 class BulletPlant final : public RigidBodyPlant {
  public:
   /// Loads the robots' models and builds the worlds: `worlds` of them, or by default one per 8
-  /// robots, at least 1 and at most 16. Throws InputError for a bad model file or mesh, or robots
+  /// robots, at least 1 and at most 128. Throws InputError for a bad model file or mesh, or robots
   /// whose start footprints overlap.
   explicit BulletPlant(const Scene& scene, int worlds = 0);
   ~BulletPlant() override;

@@ -27,7 +27,7 @@ namespace formation {
 class MujocoPlant final : public RigidBodyPlant {
  public:
   /// As BulletPlant: loads the models, checks the starts, builds `worlds` worlds (0: one per
-  /// 8 robots, 1 to 16). Throws InputError, also when MuJoCo refuses a robot's model.
+  /// 8 robots, 1 to 128). Throws InputError, also when MuJoCo refuses a robot's model.
   explicit MujocoPlant(const Scene& scene, int worlds = 0);
   ~MujocoPlant() override;
   /// What the constructor checks, without building a world (for `validate`): also that

@@ -82,8 +82,8 @@ void AppendRobot(const RobotModel& model, int slot, int mesh, double timestep, s
         Vector(-com[0], y - com[1], -com[2]) + "\"><joint name=\"" + side + s +
         "\" type=\"hinge\" axis=\"0 1 0\" frictionloss=\"" + N(model.max_torque) +
         "\" solreffriction=\"" + N(kServoSteps * timestep) + " 1\" solimpfriction=\"" +
-        N(kServoImpedance) + " " + N(kServoImpedance) + " 0.001\"/><inertial pos=\"0 0 0\" mass=\"" + N(model.wheel_mass) +
-        "\" diaginertia=\"" +
+        N(kServoImpedance) + " " + N(kServoImpedance) +
+        " 0.001\"/><inertial pos=\"0 0 0\" mass=\"" + N(model.wheel_mass) + "\" diaginertia=\"" +
         Vector(model.wheel_radial_inertia, model.wheel_axial_inertia, model.wheel_radial_inertia) +
         "\"/><geom name=\"" + side + "wheel" + s + "\" type=\"sphere\" size=\"" + N(r) +
         "\"/></body>";
@@ -152,11 +152,10 @@ std::string MujocoWorldXml(const Scene& scene, const std::vector<const RobotMode
   // choice below 60 degrees of freedom) made the limited paper scene's 4 robots 20 % slower.
   xml += "<option timestep=\"" + N(options.timestep) + "\" gravity=\"0 0 " + N(-kGravity) +
          "\" jacobian=\"sparse\"/>";
-  // Constraint rows: 2 (condim - 1) per contact of a pyramidal cone, at most 4.
   xml += "<size nconmax=\"" + std::to_string(std::max(1, contacts)) + "\" njmax=\"" +
          std::to_string(std::max(1, rows)) + "\"/>";
-  // Every geom collides only as a pair below, but the chassis hulls with each other.
-  // Floor and obstacle contacts (the pairs): a time constant of 4 ms, or four steps, and an
+  // Every geom collides only as a pair below, but the chassis hulls with each other. Floor and
+  // obstacle contacts (the pairs): a time constant of 4 ms, or four steps, and an
   // impedance of 0.9975, where MuJoCo's defaults (20 ms, 0.9-0.95) let a wheel sink 0.2 mm
   // into the floor under its load, rolling 0.18 % short of the other engines on the same
   // wheel targets. Two steps (MuJoCo's stiffest) bounced the diffbot to 17-23° of tilt in a
@@ -217,12 +216,13 @@ MujocoModel CompileMujocoWorld(const Scene& scene,
       throw InputError("MuJoCo could not make the data of a world of " +
                        std::to_string(slot_models.size()) +
                        " robots (MuJoCo 2.2.2's constraint matrices grow with the square of a "
-                       "world's robots, and robots that may touch share a world): " + error);
+                       "world's robots, and robots that may touch share a world): " +
+                       error);
     }
     throw InputError(std::string("MuJoCo refused the robots' model: ") + error);
   }
   const mjtSolver solvers[] = {mjSOL_NEWTON, mjSOL_CG, mjSOL_PGS};  // MujocoSolver's order
-  const mjtCone cones[] = {mjCONE_PYRAMIDAL, mjCONE_ELLIPTIC};        // MujocoCone's
+  const mjtCone cones[] = {mjCONE_PYRAMIDAL, mjCONE_ELLIPTIC};      // MujocoCone's
   model->opt.solver = solvers[options.solver];
   model->opt.iterations = options.iterations;
   model->opt.cone = cones[options.cone];
@@ -267,8 +267,8 @@ void StepMujocoWorld(const mjModel& model, mjData* data, const std::vector<doubl
   // reference −B v becomes −B (v − target).
   int rows = 0;
   while (rows < data->nefc && data->efc_type[rows] == mjCNSTR_FRICTION_DOF) {
-    data->efc_aref[rows] += data->efc_KBIP[4 * rows + 1] *
-                            wheel_targets[static_cast<size_t>(data->efc_id[rows])];
+    data->efc_aref[rows] +=
+        data->efc_KBIP[4 * rows + 1] * wheel_targets[static_cast<size_t>(data->efc_id[rows])];
     ++rows;
   }
   mj_fwdActuation(&model, data);
@@ -283,6 +283,5 @@ void StepMujocoWorld(const mjModel& model, mjData* data, const std::vector<doubl
         std::abs(data->efc_force[row]) >= (1.0 - 1e-6) * model.dof_frictionloss[dof];
   }
 }
-
 
 }  // namespace formation

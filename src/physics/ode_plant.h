@@ -24,7 +24,7 @@ namespace formation {
 class OdePlant final : public RigidBodyPlant {
  public:
   /// As BulletPlant: loads the models, checks the starts, builds `worlds` worlds (0: one per
-  /// 8 robots, 1 to 16). Throws InputError.
+  /// 8 robots, 1 to 128). Throws InputError.
   explicit OdePlant(const Scene& scene, int worlds = 0);
   ~OdePlant() override;
   /// What the constructor checks, without building a world (for `validate`).

@@ -115,7 +115,7 @@ class RigidBodyPlant : public Plant {
 
  protected:
   /// Loads and checks the models (LoadAndCheckModels) and sizes the worlds: `worlds` of them,
-  /// or by default one per 8 robots, at least 1 and at most 16. The engine's constructor then
+  /// or by default one per 8 robots, at least 1 and at most 128. The engine's constructor then
   /// calls Build().
   RigidBodyPlant(const Scene& scene, std::string engine, int worlds);
 

@@ -80,22 +80,38 @@ class LocalSlurm : public ::testing::Test {
   }
   static std::string Tool() { return std::string(FORMATION_SOURCE_DIR) + "/tools/slurm_local.sh"; }
 
+  // The sweep `file` run here on 2 jobs into local/ beside it, and submitted to Slurm in
+  // `shards` array tasks into cluster/: sbatch's submission, and the collect job's log.
+  struct BothWays {
+    fs::path local, cluster;
+    testing::CommandResult submitted;
+    std::string log;
+  };
+  BothWays SweepHereAndOnSlurm(const fs::path& file, int shards) const {
+    BothWays runs;
+    runs.local = file.parent_path() / "local";
+    runs.cluster = file.parent_path() / "cluster";
+    EXPECT_EQ(RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + runs.local.string())
+                  .exit_code,
+              0);
+    runs.submitted = RunFormation("sweep " + file.string() + " --slurm --shards " +
+                                      std::to_string(shards) + " --out " + runs.cluster.string(),
+                                  environment_);
+    EXPECT_EQ(runs.submitted.exit_code, 0) << runs.submitted.output;
+    runs.log = CollectLog(runs.cluster);
+    return runs;
+  }
+
   fs::path state_;
   std::string environment_;
   bool started_ = false;
 };
 
 TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
-  const fs::path file = WriteSweep("slurm", kSmallSweep);
-  const fs::path local = file.parent_path() / "local";
-  const fs::path cluster = file.parent_path() / "cluster";
-  ASSERT_EQ(
-      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + local.string()).exit_code, 0);
-  const auto submitted = RunFormation(
-      "sweep " + file.string() + " --slurm --shards 3 --out " + cluster.string(), environment_);
+  const auto [local, cluster, submitted, log] =
+      SweepHereAndOnSlurm(WriteSweep("slurm", kSmallSweep), 3);
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
   EXPECT_NE(submitted.output.find("submitted job array"), std::string::npos) << submitted.output;
-  const std::string log = CollectLog(cluster);
   ASSERT_NE(log.find("20 of 20 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
   for (int shard = 0; shard < 3; ++shard) {
     EXPECT_TRUE(fs::exists(cluster / "slurm" / ("shard-" + std::to_string(shard) + ".out")));
@@ -108,17 +124,13 @@ TEST_F(LocalSlurm, ASweepThroughSlurmGivesTheSameTablesAsALocalRun) {
 
 // The three engines beside the ideal model, through Slurm: the tables a local run gives.
 TEST_F(LocalSlurm, ASweepOnTheThreeEnginesGivesTheLocalTables) {
-  const fs::path file = WriteSweep("slurm_engines", "backends: [ideal, bullet, ode, mujoco]\n"
-                                                    "set: {time.duration: 1}\n"
-                                                    "grid:\n  controller.k: [1, 4]\n");
-  const fs::path local = file.parent_path() / "local";
-  const fs::path cluster = file.parent_path() / "cluster";
-  ASSERT_EQ(
-      RunFormation("sweep " + file.string() + " -q --jobs 2 --out " + local.string()).exit_code, 0);
-  const auto submitted = RunFormation(
-      "sweep " + file.string() + " --slurm --shards 2 --out " + cluster.string(), environment_);
+  const auto [local, cluster, submitted, log] =
+      SweepHereAndOnSlurm(WriteSweep("slurm_engines",
+                                     "backends: [ideal, bullet, ode, mujoco]\n"
+                                     "set: {time.duration: 1}\n"
+                                     "grid:\n  controller.k: [1, 4]\n"),
+                          2);
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
-  const std::string log = CollectLog(cluster);
   ASSERT_NE(log.find("2 of 2 cases collected (0 missing, 0 failed)"), std::string::npos) << log;
   const std::string results = ReadFile(cluster / "results.csv");
   EXPECT_EQ(results, ReadFile(local / "results.csv"));
