@@ -279,11 +279,14 @@ def main():
     backends = comparison_backends(out_dir)
     comparison = bool(backends)
     if comparison:
-        # The second backend solid, the reference dashed, further backends dash-dotted.
+        # The second backend solid, the reference dashed, further backends dash-dotted, dotted,
+        # then alike (further backends come in name order: mujoco dash-dotted, then ode dotted).
         runs = [read_run(os.path.join(out_dir, backends[1]), backends[1], {"ls": "-", "alpha": 1.0}),
                 read_run(os.path.join(out_dir, backends[0]), backends[0], {"ls": "--", "alpha": 0.6})]
-        runs += [read_run(os.path.join(out_dir, b), b, {"ls": "-.", "alpha": 0.8})
-                 for b in backends[2:]]
+        further_styles = ["-.", ":"]
+        runs += [read_run(os.path.join(out_dir, b), b,
+                          {"ls": further_styles[min(k, len(further_styles) - 1)], "alpha": 0.8})
+                 for k, b in enumerate(backends[2:])]
     else:
         runs = [read_run(out_dir, "run", {"ls": "-", "alpha": 1.0})]
     if not runs[0]["robots"]:
