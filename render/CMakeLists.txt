@@ -15,7 +15,7 @@ if(NOT GLCOREARB_INCLUDE_DIR OR NOT EGL_INCLUDE_DIR)
 endif()
 
 add_library(formation_render frame_scene.cc gl_context.cc osmesa_context.cc egl_context.cc
-  gl_rasterizer.cc png_writer.cc frame_recorder.cc)
+  gl_rasterizer.cc png_writer.cc frame_recorder.cc replay_scene.cc)
 formation_include_root(formation_render ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_render
   PUBLIC formation_core formation_model Eigen3::Eigen

@@ -2,7 +2,7 @@
 # One file per command, beside what they share (command_support, processes).
 add_library(formation_app command_line.cc command_support.cc processes.cc run_command.cc
                           compare_command.cc
-                          render_command.cc validate_command.cc plot_command.cc
+                          render_command.cc logged_runs.cc validate_command.cc plot_command.cc
                           sweep_commands.cc report_command.cc identify_command.cc)
 formation_include_root(formation_app ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_app PUBLIC formation_run formation_sweep formation_render
