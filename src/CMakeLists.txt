@@ -195,6 +195,7 @@ configure_file(plot/plot_sweep.py ${CMAKE_BINARY_DIR}/plot_sweep.py COPYONLY)
 configure_file(plot/report.py ${CMAKE_BINARY_DIR}/report.py COPYONLY)
 configure_file(plot/plot_identify.py ${CMAKE_BINARY_DIR}/plot_identify.py COPYONLY)
 configure_file(plot/run_files.py ${CMAKE_BINARY_DIR}/run_files.py COPYONLY)
+configure_file(plot/replay.js ${CMAKE_BINARY_DIR}/replay.js COPYONLY)
 
 # The backends, in the order --help lists them, one line each: HEADER declares `Backend
 # ENTRY()`, the backend's whole registry entry (plant/backend.h: name, description, its own

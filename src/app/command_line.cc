@@ -293,8 +293,8 @@ CLI::App* AddReportCommand(CLI::App* app, ReportCommandOptions* options) {
   CLI::App* command = app->add_subcommand(
       "report",
       "Write one self-contained HTML page (images embedded, nothing fetched) of a run, a "
-      "comparison or a sweep directory: results, tables, figures and a strip of frames. "
-      "Draws the figures it needs with matplotlib.");
+      "comparison or a sweep directory: an interactive 3-D replay (three.js), results, tables, "
+      "figures and a strip of frames. Draws the figures it needs with matplotlib.");
   command->add_option("dir", options->dir, "Run, comparison or sweep directory")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -302,6 +302,12 @@ CLI::App* AddReportCommand(CLI::App* app, ReportCommandOptions* options) {
       ->check(kNotEmpty);
   command->add_option("--gl", options->gl, "OpenGL context for the frames: auto, osmesa or egl")
       ->capture_default_str();
+  command->add_flag("--open", options->open,
+                    "Print the page's file:// URL and open it in the desktop's browser (xdg-open) "
+                    "when there is one");
+  command->add_option("--at", options->at,
+                      "With --open: the moment to open the replay at [s] (the URL's #t=)")
+      ->check(CLI::NonNegativeNumber);
   command->add_flag("-q,--quiet", options->quiet, "No result line");
   return command;
 }

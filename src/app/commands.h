@@ -168,6 +168,8 @@ struct ReportCommandOptions {
   std::string out;          ///< "" = DIR/report.html
   std::string gl = "auto";  ///< the GL context for the strip of frames
   std::vector<std::string> model_path;  ///< package:// folders (Scene::model_path)
+  bool open = false;  ///< print the page's URL and open it in the desktop's browser
+  double at = -1.0;   ///< with open: the replay's moment in the URL (#t=) [s]; < 0 for none
   bool quiet = false;
   const std::atomic<bool>* stop_requested = nullptr;  ///< set (by a signal) to stop early
 };

@@ -4,14 +4,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
 
 #include "app/commands.h"
+#include "app/logged_runs.h"
 #include "app/processes.h"
 #include "common/error.h"
+#include "common/number_format.h"
+#include "common/output_file.h"
 #include "formation_version.h"
+#include "model/model_cache.h"
+#include "render/replay_scene.h"
 #include "run/run_directory.h"
 #include "scene/scene_loader.h"
 
@@ -61,6 +68,56 @@ int RenderStrip(const fs::path& dir, const fs::path& main_dir, const fs::path& s
     throw InputError(dir.string() + ": the strip of frames could not be rendered");
   }
   return kExitOk;
+}
+
+// What the page's 3-D replay draws (render/replay_scene.h), written to `path`.
+void WriteReplay(const fs::path& dir, const ReportCommandOptions& options, const fs::path& path) {
+  const LoggedRuns logged = ReadLoggedRuns(dir, options.model_path);
+  std::vector<ReplayRun> runs;
+  for (const LoggedRun& run : logged.runs) {
+    ReplayRun replay{run.backend, run.label, run.opacity, run.lightness, {}};
+    replay.samples.reserve(run.samples.size());
+    for (const LoggedSample& sample : run.samples) replay.samples.push_back(ToFrameState(sample));
+    runs.push_back(std::move(replay));
+  }
+  const std::string error =
+      WriteFileAtomically(path.string(), ReplayJson(logged.scene, SceneRobotModels(logged.scene), runs));
+  if (!error.empty()) throw InputError(error);
+}
+
+// The page as a file:// URL, every byte but the unreserved ones and '/' percent-encoded.
+std::string FileUrl(const fs::path& page, double at) {
+  std::string url = "file://";
+  for (const unsigned char c : fs::absolute(page).lexically_normal().string()) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      url += static_cast<char>(c);
+    } else {
+      char escaped[4];
+      std::snprintf(escaped, sizeof(escaped), "%%%02X", c);
+      url += escaped;
+    }
+  }
+  if (at >= 0.0) url += "#t=" + FormatNumber(at);
+  return url;
+}
+
+// Prints the page's URL; opens it with xdg-open where there is a desktop to show it on.
+void OpenPage(const fs::path& page, double at) {
+  const std::string url = FileUrl(page, at);
+  std::printf("%s\n", url.c_str());
+  std::fflush(stdout);
+  const bool desktop = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+  const std::string opener = FindProgram("xdg-open");
+  if (!desktop || opener.empty()) {
+    std::fprintf(stderr, "formation: report --open: %s; open the URL above in a browser\n",
+                 !desktop ? "no desktop here (neither DISPLAY nor WAYLAND_DISPLAY is set)"
+                          : "xdg-open is not installed (apt-get install xdg-utils)");
+    return;
+  }
+  if (Spawn({opener, url}, /*quiet=*/true) != 0) {
+    std::fprintf(stderr, "formation: report --open: xdg-open could not open the page; open the "
+                         "URL above in a browser\n");
+  }
 }
 
 bool Stopped(const std::atomic<bool>* stop_requested) {
@@ -146,6 +203,8 @@ int ReportCommand(const ReportCommandOptions& options) {
           return interrupted();
         }
         arguments.insert(arguments.end(), {"--strip", (strip.path() / "frames").string()});
+        WriteReplay(dir, options, strip.path() / "replay.json");
+        arguments.insert(arguments.end(), {"--replay", (strip.path() / "replay.json").string()});
       }
     }
   } catch (const InputError&) {
@@ -163,6 +222,7 @@ int ReportCommand(const ReportCommandOptions& options) {
     return kExitWriteFailed;
   }
   if (!options.quiet) std::fprintf(stderr, "wrote %s\n", out.c_str());
+  if (options.open) OpenPage(out, options.at);
   return kExitOk;
 }
 

@@ -16,13 +16,15 @@ Writes into DIR:
   tracking_errors.png      |e| = |p - p_ref| on a log scale, with the 0.05 m settling band
   deviation.png            (comparison only) |p_bullet - p_ideal| per robot
 """
+import json
 import math
 import os
 import sys
 
 import matplotlib
 
-from run_files import BadRunFile, comparison_backends, guarded, number, read_csv, read_json
+from run_files import (TIME_AXIS_KEY, BadRunFile, comparison_backends, guarded, number, read_csv,
+                       read_json)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -81,10 +83,20 @@ def title(runs, text):
     return f"{text}\n{scene} [{backends}]" if scene else text
 
 
-def save(figure, out_dir, name):
+def save(figure, out_dir, name, time_axes=None):
+    """Writes the figure; a figure over time carries where its time axis is (the axes' box in
+    fractions of the image, from the top left, and its x limits in seconds) in a PNG text
+    chunk, so that the report's time cursor and click-to-seek never disagree with the
+    picture."""
     path = os.path.join(out_dir, name)
     figure.tight_layout()
-    figure.savefig(path + ".tmp.png", dpi=120)
+    metadata = {}
+    if time_axes is not None:
+        box = time_axes.get_position()
+        low, high = time_axes.get_xlim()
+        metadata[TIME_AXIS_KEY] = json.dumps({"left": box.x0, "right": box.x1, "top": 1 - box.y1,
+                                              "bottom": 1 - box.y0, "t0": low, "t1": high})
+    figure.savefig(path + ".tmp.png", dpi=120, metadata=metadata)
     os.replace(path + ".tmp.png", path)
     plt.close(figure)
     print(path)
@@ -194,7 +206,7 @@ def plot_formation(out_dir, runs, key, unit, filename, text):
     axes.grid(True, lw=0.3)
     axes.legend(loc="best", fontsize=7)
     axes.set_title(title(runs, f"Formation {text} to the followed robot (desired dotted)"))
-    save(figure, out_dir, filename)
+    save(figure, out_dir, filename, time_axes=axes)
 
 
 def robust_limits(series):
@@ -229,7 +241,7 @@ def plot_commands(out_dir, runs, key, unit, filename, text):
     axes.grid(True, lw=0.3)
     axes.legend(loc="best", fontsize=7)
     axes.set_title(title(runs, heading))
-    save(figure, out_dir, filename)
+    save(figure, out_dir, filename, time_axes=axes)
 
 
 def plot_errors(out_dir, runs):
@@ -246,7 +258,7 @@ def plot_errors(out_dir, runs):
     axes.grid(True, which="both", lw=0.3)
     axes.legend(loc="best", fontsize=7)
     axes.set_title(title(runs, "Tracking error |p - p_ref|"))
-    save(figure, out_dir, "tracking_errors.png")
+    save(figure, out_dir, "tracking_errors.png", time_axes=axes)
 
 
 def plot_deviation(out_dir, runs):
@@ -269,7 +281,7 @@ def plot_deviation(out_dir, runs):
     axes.grid(True, lw=0.3)
     axes.legend(loc="best", fontsize=8)
     axes.set_title(title(runs, f"Position deviation, {runs[0]['label']} against {runs[1]['label']}"))
-    save(figure, out_dir, "deviation.png")
+    save(figure, out_dir, "deviation.png", time_axes=axes)
 
 
 def main():

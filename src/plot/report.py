@@ -1,26 +1,37 @@
 #!/usr/bin/python3
 """One self-contained HTML page for a run, a comparison or a sweep directory.
 
-Usage: report.py DIR OUT [--strip STRIP_DIR]   (normally through `formation report DIR`)
-       report.py --check DIR                    (are DIR's logs and summaries whole?)
+Usage: report.py DIR OUT [--strip STRIP_DIR] [--replay REPLAY_JSON]
+                                     (normally through `formation report DIR`)
+       report.py --check DIR         (are DIR's logs and summaries whole?)
 
-The page embeds every image (data: URIs), fetches nothing, and needs no framework: one small
-inline script sorts tables and drives the frame preview. `formation report` draws the figures
-(plot_run.py, plot_sweep.py) and renders the strip of frames before calling this script; this
-script only reads what is in DIR and lays it out.
+The page embeds every image (data: URIs) and every script, and fetches nothing. At its top, an
+interactive 3-D replay: three.js (Debian's libjs-three, r111) inlined with replay.js, which
+draws REPLAY_JSON (render/replay_scene.h). A small script sorts tables and drives the frame
+preview. `formation report` draws the figures (plot_run.py, plot_sweep.py), renders the strip
+of frames and writes the replay's JSON before calling this script; this script only reads what
+is in DIR and lays it out.
 """
 import base64
 import html
 import io
+import json
 import math
 import os
 import sys
 
-from run_files import check_log_end, further_backends, guarded, read_csv, read_json
+from run_files import (TIME_AXIS_KEY, check_log_end, further_backends, guarded, read_csv,
+                       read_json)
 
 STRIP_WIDTH = 480     # [px] frames of the strip and the preview, downscaled when larger
 PREVIEW_FRAMES = 90   # at most this many frames in the scrubbable preview
 MAX_VIDEO_BYTES = 25e6
+# three.js and its orbit controls, as Debian's libjs-three installs them (r111: one UMD file
+# that defines the global THREE, so the page inlines it as a plain script; npm's builds are ES
+# modules only and would need a bundler).
+THREE_DIR = os.environ.get("FORMATION_THREE_DIR", "/usr/share/javascript/three")
+THREE_FILES = ["three.min.js", "examples/js/controls/OrbitControls.js"]
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -78,12 +89,25 @@ def data_uri(path, mime):
         return f"data:{mime};base64," + base64.b64encode(handle.read()).decode("ascii")
 
 
+def time_axis(path):
+    """Where a figure over time has its time axis (plot_run.py's PNG text chunk), or None."""
+    from PIL import Image
+    with Image.open(path) as image:
+        text = image.info.get(TIME_AXIS_KEY)
+    return json.loads(text) if text else None
+
+
 def figure(path, caption, wide=False):
     if not os.path.exists(path):
         return ""
     kind = ' class="wide"' if wide else ""
-    return (f'<figure{kind}><img src="{data_uri(path, "image/png")}" alt="{escape(caption)}">'
-            f"<figcaption>{escape(caption)}</figcaption></figure>")
+    image = f'<img src="{data_uri(path, "image/png")}" alt="{escape(caption)}">'
+    axis = time_axis(path)
+    if axis:
+        # The replay's time cursor runs over it, and a click seeks the replay.
+        image = (f'<div class="timed" title="click to see this moment in the replay" '
+                 f"data-time-axis='{escape(json.dumps(axis))}'>{image}</div>")
+    return f"<figure{kind}>{image}<figcaption>{escape(caption)}</figcaption></figure>"
 
 
 def small_jpeg_uri(path):
@@ -170,6 +194,65 @@ def preview(directory, duration):
             f' <span class="note">({len(chosen)} of the {len(frames)} frames in frames/)</span></div>')
 
 
+def replay_section(replay_path, why_none):
+    """The 3-D replay of REPLAY_JSON with its controls, or a line that says why there is none."""
+    if not replay_path:
+        return (f'<section id="replay-none"><h2>Replay</h2><p class="note">No replay: '
+                f"{escape(why_none)}</p></section>")
+    with open(replay_path, encoding="utf-8") as handle:
+        replay = json.load(handle)
+    # In a <script> element, "</" would end it early: JSON may write it as "<\/".
+    text = json.dumps(replay, separators=(",", ":")).replace("</", "<\\/")
+    runs = replay["runs"]
+    stored = len(base64.b64decode(runs[0]["t"])) // 4
+    logged = runs[0]["logged_samples"]
+    thinned = ("every logged sample" if replay["stride"] == 1 else
+               f"every {replay['stride']}th logged sample ({stored} of {logged}), "
+               "interpolated between them")
+    speeds = "".join(f'<option value="{v}"{" selected" if v == 1 else ""}>{label}×</option>'
+                     for v, label in ((0.25, "¼"), (0.5, "½"), (1, "1"), (2, "2"), (4, "4"), (8, "8")))
+    return f"""<section id="replay" class="replay">
+<div class="replay-view"><canvas id="replay-canvas" hidden></canvas><div id="replay-labels"></div>
+<p id="replay-fallback" class="fallback" hidden></p><div id="replay-legend"></div></div>
+<div class="replay-controls">
+<button id="replay-play" type="button" aria-pressed="false">▶ play</button>
+<button id="replay-back" type="button" title="one stored sample back (←)">◀ step</button>
+<button id="replay-forward" type="button" title="one stored sample on (→)">step ▶</button>
+<input id="replay-slider" type="range" min="0" max="0" step="0.01" value="0" aria-label="replay time">
+<span class="clock">t = <span id="replay-time">0.00</span> s</span>
+<label>speed <select id="replay-speed">{speeds}</select></label>
+<label>camera <select id="replay-camera"><option value="top">top</option><option value="chase">chase</option><option value="orbit">orbit</option></select></label>
+<label>robot <select id="replay-robot"></select></label>
+<a id="replay-link" href="#t=0.00">link to this moment</a>
+</div>
+<p class="note">Keys: space plays and pauses, ← → step, ↑ ↓ change the speed, 1 2 3 the cameras
+(top, chase, orbit: drag to turn, wheel or pinch to zoom). Click a figure to see that moment.
+The replay holds {escape(thinned)}. Links: <code>#t=SECONDS&amp;camera=chase&amp;robot=NAME</code>.</p>
+<script type="application/json" id="replay-data">{text}</script>
+</section>"""
+
+
+def replay_scripts():
+    """three.js, its orbit controls and replay.js, inlined; three.js left out (and the replay
+    saying why) when it is not installed."""
+    scripts = []
+    paths = [os.path.join(THREE_DIR, name) for name in THREE_FILES]
+    if all(os.path.exists(path) for path in paths):
+        for path in paths:
+            with open(path, encoding="utf-8") as handle:
+                scripts.append(handle.read())
+    with open(os.path.join(HERE, "replay.js"), encoding="utf-8") as handle:
+        scripts.append(handle.read())
+    return "".join(f"<script>{script}</script>" for script in scripts)
+
+
+def why_no_replay(run_dir):
+    if not os.path.exists(os.path.join(run_dir, "trajectory.csv")):
+        return ("the run logged no trajectory (trajectory.csv), only its summary; run it again "
+                "with its trajectory logged (the default outputs) to watch it.")
+    return "no replay data was made for this page (report.py run without --replay)."
+
+
 def warnings_section(warnings, level=2):
     if not warnings:
         return ""
@@ -232,11 +315,12 @@ def run_figures(directory, prefix=""):
     ]) + "</div>"
 
 
-def run_page(directory, strip_dir):
+def run_page(directory, strip_dir, replay):
     summary = read_json(os.path.join(directory, "summary.json"))
     title = f"{summary['scene']} [{summary['backend']}]"
     body = [f"<h1>{escape(title)} {status_badge(summary['status'])}</h1>",
             f'<p class="result">{escape(run_result_line(summary))}</p>',
+            replay_section(replay, why_no_replay(directory)),
             f'<p class="meta">scene file {escape(summary.get("scene_file", "?"))}, '
             f'{escape(summary.get("scene_hash", ""))}; dt {significant(summary["dt"])} s, '
             f'{summary["steps"]} steps; formation {escape(summary.get("version", "?"))}</p>',
@@ -271,7 +355,7 @@ def deviation_table(comparison):
     return table(headers, rows, keys)
 
 
-def compare_page(directory, strip_dir):
+def compare_page(directory, strip_dir, replay):
     comparison = read_json(os.path.join(directory, "comparison.json"))
     first, second = comparison["first"], comparison["second"]
     further = further_backends(directory)
@@ -317,7 +401,8 @@ def compare_page(directory, strip_dir):
         + warnings_section(summaries[b].get("warnings", []), level=4) + "</div>"
         for b in backends)
     body = [f"<h1>{escape(title)}</h1>",
-            f'<p class="meta">{comparison["samples_compared"]} logged samples compared</p>', top,
+            f'<p class="meta">{comparison["samples_compared"]} logged samples compared</p>',
+            replay_section(replay, why_no_replay(os.path.join(directory, second))), top,
             "<h2>Deviation between the backends</h2>",
             figure(os.path.join(directory, "deviation.png"), f"|p_{second} − p_{first}| per robot"),
             (f"<h3>{escape(second)} against {escape(first)}</h3>" if further else ""),
@@ -436,6 +521,22 @@ figcaption { color: #555; font-size: .85em; }
 .side figure img { max-width: 100%; }
 .preview img { width: 640px; max-width: 100%; } .preview input { width: 640px; max-width: 100%; }
 video { width: 640px; max-width: 100%; }
+.timed { position: relative; display: block; max-width: 620px; cursor: crosshair; }
+.timed img { display: block; }
+.time-cursor { position: absolute; width: 2px; margin-left: -1px; background: rgba(200, 30, 30, .75);
+  pointer-events: none; }
+.replay-view { position: relative; background: #f2f2ee; border: 1px solid #ddd; min-height: 3em; }
+.replay-view canvas { display: block; width: 100%; }
+#replay-labels { position: absolute; inset: 0; pointer-events: none; overflow: hidden; }
+#replay-labels span { position: absolute; font-size: 12px; color: #333; background: rgba(255,255,255,.6);
+  padding: 0 .25em; border-radius: .2em; }
+#replay-legend { position: absolute; top: .5em; right: .5em; background: rgba(255,255,255,.85);
+  padding: .3em .6em; border-radius: .3em; font-size: .85em; display: flex; flex-direction: column; }
+#replay-legend label { cursor: pointer; } .swatch { display: inline-block; width: .9em; height: .9em;
+  margin: 0 .35em 0 .2em; vertical-align: -.1em; border-radius: .2em; }
+.fallback { margin: 1em; color: #8a5300; }
+.replay-controls { display: flex; flex-wrap: wrap; gap: .6em; align-items: center; margin: .5em 0; }
+#replay-slider { flex: 1; min-width: 12em; } .clock { font-variant-numeric: tabular-nums; min-width: 7em; }
 """
 
 SCRIPT = """
@@ -468,11 +569,12 @@ document.querySelectorAll('.preview').forEach(function (preview) {
 """
 
 
-def page(title, body):
+def page(title, body, replay=False):
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{escape(title)}</title><style>{STYLE}</style></head><body>"
             + "\n".join(part for part in body if part) +
-            f"<script>{SCRIPT}</script></body></html>\n")
+            f"<script>{SCRIPT}</script>" + (replay_scripts() if replay else "") +
+            "</body></html>\n")
 
 
 def check_directory(directory):
@@ -498,22 +600,25 @@ def main(argv):
     if len(argv) == 3 and argv[1] == "--check":
         check_directory(argv[2])
         return
-    if len(argv) not in (3, 5) or (len(argv) == 5 and argv[3] != "--strip"):
+    if len(argv) < 3 or len(argv) % 2 == 0:
         sys.exit(__doc__)
     directory, out = argv[1], argv[2]
-    strip_dir = argv[4] if len(argv) == 5 else ""
+    options = dict(zip(argv[3::2], argv[4::2]))
+    if set(options) - {"--strip", "--replay"}:
+        sys.exit(__doc__)
+    strip_dir, replay = options.get("--strip", ""), options.get("--replay", "")
     check_directory(directory)
     if os.path.exists(os.path.join(directory, "comparison.json")):
-        title, body = compare_page(directory, strip_dir)
+        title, body = compare_page(directory, strip_dir, replay)
     elif os.path.exists(os.path.join(directory, "summary.json")):
-        title, body = run_page(directory, strip_dir)
+        title, body = run_page(directory, strip_dir, replay)
     elif os.path.exists(os.path.join(directory, "results.csv")):
         title, body = sweep_page(directory, out)
     else:
         sys.exit(f"{directory}: not a run, comparison or sweep directory")
     temporary = out + ".tmp"
     with open(temporary, "w", encoding="utf-8") as handle:
-        handle.write(page(title, body))
+        handle.write(page(title, body, replay=bool(replay)))
     os.replace(temporary, out)
 
 

@@ -11,6 +11,9 @@ import math
 import os
 import sys
 
+# The PNG text chunk in which plot_run.py says where a figure's time axis is (report.py reads it).
+TIME_AXIS_KEY = "formation:time-axis"
+
 EXIT_BAD_INPUT = 1
 EXIT_WRITE_FAILED = 4
 
