@@ -10,7 +10,7 @@ packages=(g++ make cmake pkg-config libyaml-cpp-dev libyaml-dev libmuparser-dev 
           libgtest-dev libbenchmark-dev libbullet-dev libode-dev libmujoco-dev libtinyobjloader-dev libeigen3-dev
           liburdfdom-dev libtinyxml-dev
           libgl-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
-          libstb-dev libpng-dev python3-matplotlib
+          libstb-dev libpng-dev python3-matplotlib libjs-three
           python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-venv
           python3-wheel)
 # tools/test.sh also needs a browser: the report tests open pages in headless Chromium.

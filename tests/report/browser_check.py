@@ -25,7 +25,7 @@ TIMEOUT = 60.0  # [s] for the whole check
 
 
 class DevTools:
-    def __init__(self, chromium, user_dir):
+    def __init__(self, chromium, user_dir, extra_flags=()):
         commands_read, self.commands = os.pipe()
         self.replies, replies_write = os.pipe()
         # Chromium reads commands on fd 3 and writes replies on fd 4.
@@ -34,7 +34,7 @@ class DevTools:
              "--disable-extensions", "--disable-background-networking", "--disable-sync",
              "--disable-component-update", "--disable-default-apps", "--mute-audio",
              "--hide-scrollbars", f"--user-data-dir={user_dir}", "--remote-debugging-pipe",
-             "about:blank"],
+             *extra_flags, "about:blank"],
             pass_fds=(3, 4), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
             preexec_fn=lambda: (os.dup2(commands_read, 3), os.dup2(replies_write, 4)))
         os.close(commands_read)

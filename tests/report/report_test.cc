@@ -48,6 +48,32 @@ BrowserVerdict OpenInBrowser(const fs::path& page) {
   return verdict;
 }
 
+// What tests/report/replay_check.py saw using a page's 3-D replay: `checks` each "name": true
+// or false, and the facts beside them, in `json`. Its pictures go next to the page.
+struct ReplayVerdict {
+  bool ok = false;
+  std::string json;
+  bool Check(const std::string& name) const {
+    return json.find("\"" + name + "\": true") != std::string::npos;
+  }
+};
+
+ReplayVerdict UseReplay(const fs::path& page, const std::string& flags = "") {
+  const fs::path prefix = page.parent_path() / (page.stem().string() + "_replay");
+  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
+                              "/tests/report/replay_check.py '" + page.string() + "' '" +
+                              prefix.string() + "' " + flags + " 2>&1";
+  ReplayVerdict verdict;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) verdict.json.append(buffer, n);
+  const int status = pclose(pipe);
+  verdict.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+               verdict.json.find("\"ok\": true") != std::string::npos;
+  std::printf("replay pictures: %s_*.png\n", prefix.c_str());
+  return verdict;
+}
+
 // The string literals of a piece of JSON, unescaped (sentences hold no \u escapes).
 std::vector<std::string> JsonStrings(const std::string& json) {
   std::vector<std::string> strings;
@@ -62,9 +88,11 @@ std::vector<std::string> JsonStrings(const std::string& json) {
   return strings;
 }
 
-// Everything the page points at is inside it: no URL but data: URIs and relative links.
+// Everything the page points at is inside it: no URL but data: URIs and relative links. (The
+// inlined three.js names XML namespaces by URL; the browser checks see that nothing is fetched.)
 void ExpectSelfContained(const std::string& html) {
-  for (const char* remote : {"http://", "https://", "src=\"/", "src=\"file:", "<link"}) {
+  for (const char* remote : {"src=\"http", "href=\"http", "url(http", "src=\"/", "src=\"file:",
+                             "<link", "<script src"}) {
     EXPECT_EQ(html.find(remote), std::string::npos) << remote;
   }
   EXPECT_NE(html.find("src=\"data:image/png;base64,"), std::string::npos);
@@ -94,6 +122,76 @@ TEST(Report, ARunPageShowsItsResultTablesFiguresFramesAndPreview) {
   EXPECT_EQ(verdict.images, 4 + 6 + 41) << verdict.json;
   EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
   EXPECT_NE(verdict.json.find("\"slider\": true"), std::string::npos) << verdict.json;
+}
+
+// The paper scene's whole minute: the page opens with its replay, which shows the moment a link
+// names (#t=2, then #t=40: other pictures), chases a robot a link names, steps and plays from
+// the keyboard, is sought by a click on a figure, and fetches nothing; without WebGL it says
+// so in its place while its clock, slider and the figures' cursors still work.
+TEST(Report, ThePaperScenesPageOpensWithAReplayOfAnyMoment) {
+  const fs::path out = testing::FreshTempDirectory("report_replay");
+  const CommandResult run = testing::RunFormation("run " + kScenes + "paper_square.yaml -q --out " +
+                                                  out.string() + " --report");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string html = ReadFile(out / "report.html");
+  ExpectSelfContained(html);
+  EXPECT_LT(fs::file_size(out / "report.html"), 8u << 20);  // the issue's bound: 8 MB
+  EXPECT_LT(html.find("id=\"replay\""), html.find("<h2>Robots</h2>"));
+  EXPECT_NE(html.find("data-time-axis="), std::string::npos);
+  EXPECT_NE(html.find("The replay holds every logged sample"), std::string::npos);
+  const ReplayVerdict verdict = UseReplay(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  for (const char* check :
+       {"time_from_fragment", "time_from_new_fragment", "slider_follows", "moments_differ",
+        "pictures_show_things", "legend_toggles_each_backend", "camera_from_fragment",
+        "arrow_steps_one_sample", "space_plays_and_pauses", "figure_click_seeks",
+        "nothing_fetched", "no_errors"}) {
+    EXPECT_TRUE(verdict.Check(check)) << check << ": " << verdict.json;
+  }
+  EXPECT_NE(verdict.json.find("\"replay_time_later\": \"40.00\""), std::string::npos)
+      << verdict.json;
+  EXPECT_TRUE(fs::exists(out / "report_replay_t2.png"));
+  EXPECT_TRUE(fs::exists(out / "report_replay_t40.png"));
+
+  const ReplayVerdict blind = UseReplay(out / "report.html", "--no-webgl");
+  EXPECT_TRUE(blind.ok) << blind.json;
+  for (const char* check : {"says_why_no_replay", "time_from_fragment", "time_from_new_fragment",
+                            "slider_follows", "space_plays_and_pauses", "figure_click_seeks",
+                            "no_errors"}) {
+    EXPECT_TRUE(blind.Check(check)) << check << ": " << blind.json;
+  }
+}
+
+// A mixed formation: each robot drawn with its own model's meshes.
+TEST(Report, AMixedFormationsReplayDrawsEachRobotAsItself) {
+  const fs::path out = testing::FreshTempDirectory("report_replay_mixed");
+  const CommandResult run = testing::RunFormation(
+      "run " + kScenes + "mixed_pioneer_turtlebots.yaml --duration 6 -q --out " + out.string() +
+      " --report");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const ReplayVerdict verdict = UseReplay(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  // describe(): each robot's model and the vertices its chassis is drawn with.
+  const auto drawn = [&](const std::string& robot) {
+    const size_t at = verdict.json.find("{\"name\": \"" + robot + "\", \"model\": \"");
+    if (at == std::string::npos) return std::string("not drawn");
+    return verdict.json.substr(at, verdict.json.find('}', at) - at);
+  };
+  const std::string pioneer = drawn("pioneer"), waffle = drawn("waffle"),
+                    left = drawn("burger_left"), right = drawn("burger_right");
+  EXPECT_NE(pioneer.find("pioneer"), std::string::npos) << pioneer;
+  EXPECT_NE(waffle.find("waffle"), std::string::npos) << waffle;
+  EXPECT_NE(left.find("burger"), std::string::npos) << left;
+  // The same model, the same mesh; other models, other meshes.
+  const auto vertices = [](const std::string& entry) {
+    const size_t at = entry.find("\"vertices\": ");
+    return at == std::string::npos ? -1 : std::atoi(entry.c_str() + at + 12);
+  };
+  EXPECT_EQ(vertices(left), vertices(right)) << left << right;
+  EXPECT_NE(vertices(pioneer), vertices(waffle));
+  EXPECT_NE(vertices(pioneer), vertices(left));
+  EXPECT_NE(vertices(waffle), vertices(left));
+  EXPECT_GT(vertices(left), 0);
 }
 
 TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
@@ -167,6 +265,23 @@ TEST(Report, AFourBackendComparisonPageSaysWhichDeparturesAreTheEngines) {
     EXPECT_NE(html.find(side), std::string::npos) << side;
   }
   EXPECT_TRUE(OpenInBrowser(out / "report.html").ok);
+  // One replay of all four, bullet solid, the others as ghosts in the order and shades of
+  // `formation render`: each drawn, and each hidden by its legend switch.
+  const ReplayVerdict replay = UseReplay(out / "report.html");
+  EXPECT_TRUE(replay.ok) << replay.json;
+  EXPECT_TRUE(replay.Check("legend_toggles_each_backend")) << replay.json;
+  size_t last = 0;
+  for (const char* run : {"\"name\": \"bullet\", \"label\": \"bullet\"",
+                          "\"name\": \"ideal\", \"label\": \"ideal model faint\"",
+                          "\"name\": \"ode\", \"label\": \"ode half\"",
+                          "\"name\": \"mujoco\", \"label\": \"mujoco dark\""}) {
+    const size_t at = replay.json.find(run);
+    EXPECT_NE(at, std::string::npos) << run << ": " << replay.json;
+    EXPECT_GT(at, last) << run;
+    last = at;
+    const std::string name = std::string(run).substr(9, std::string(run).find('"', 9) - 9);
+    EXPECT_NE(replay.json.find("\"" + name + "\": {\"changed\": "), std::string::npos) << name;
+  }
 }
 
 TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
