@@ -106,7 +106,11 @@ void OpenPage(const fs::path& page, double at) {
   const std::string url = FileUrl(page, at);
   std::printf("%s\n", url.c_str());
   std::fflush(stdout);
-  const bool desktop = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+  const auto set = [](const char* name) {
+    const char* value = std::getenv(name);
+    return value && *value;
+  };
+  const bool desktop = set("DISPLAY") || set("WAYLAND_DISPLAY");
   const std::string opener = FindProgram("xdg-open");
   if (!desktop || opener.empty()) {
     std::fprintf(stderr, "formation: report --open: %s; open the URL above in a browser\n",

@@ -319,10 +319,50 @@ TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
     ++links;
   }
   EXPECT_EQ(links, 4);
+  // A case of a sweep that kept summaries only has no trajectory to replay: its page says so.
+  const CommandResult case_page = testing::RunFormation("report -q " + (out / "sweep" / "cases" / "0" / "ideal").string());
+  ASSERT_EQ(case_page.exit_code, 0) << case_page.output;
+  const std::string case_html = ReadFile(out / "sweep" / "cases" / "0" / "ideal" / "report.html");
+  EXPECT_NE(case_html.find("No replay: the run logged no trajectory"), std::string::npos);
+  EXPECT_EQ(case_html.find("id=\"replay-data\""), std::string::npos);
   const BrowserVerdict verdict = OpenInBrowser(out / "sweep" / "report.html");
   EXPECT_TRUE(verdict.ok) << verdict.json;
   EXPECT_GE(verdict.images, 2) << verdict.json;  // the success map and one curve at least
   EXPECT_NE(verdict.json.find("\"sorted\": true"), std::string::npos) << verdict.json;
+}
+
+// --open prints the page's URL (with #t= from --at) and hands it to xdg-open where there is a
+// desktop; here a stand-in xdg-open on PATH writes down what it was given.
+TEST(Report, OpenPrintsThePagesUrlAndOpensItOnADesktop) {
+  const fs::path out = testing::FreshTempDirectory("report_open");
+  const fs::path run = out / "a run";  // a space, percent-encoded in the URL
+  ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml --duration 2 -q --out '" +
+                                  run.string() + "'")
+                .exit_code,
+            0);
+  const std::string url =
+      "file://" + (out / "a%20run" / "report.html").lexically_normal().string() + "#t=1.5";
+  const CommandResult headless =
+      testing::RunFormation("report -q '" + run.string() + "' --open --at 1.5",
+                            "env -u DISPLAY -u WAYLAND_DISPLAY");
+  ASSERT_EQ(headless.exit_code, 0) << headless.output;
+  EXPECT_NE(headless.output.find(url + "\n"), std::string::npos) << headless.output;
+  EXPECT_NE(headless.output.find("no desktop here"), std::string::npos) << headless.output;
+  const fs::path bin = out / "bin";
+  fs::create_directories(bin);
+  {
+    std::FILE* opener = std::fopen((bin / "xdg-open").c_str(), "w");
+    ASSERT_NE(opener, nullptr);
+    std::fprintf(opener, "#!/bin/sh\necho \"$@\" > '%s'\n", (out / "opened").c_str());
+    std::fclose(opener);
+    fs::permissions(bin / "xdg-open", fs::perms::owner_all);
+  }
+  const CommandResult desktop = testing::RunFormation(
+      "report -q '" + run.string() + "' --open --at 1.5",
+      "DISPLAY=:7 PATH='" + bin.string() + "':\"$PATH\"");
+  ASSERT_EQ(desktop.exit_code, 0) << desktop.output;
+  EXPECT_EQ(ReadFile(out / "opened"), url + "\n");
+  EXPECT_EQ(desktop.output.find("no desktop"), std::string::npos) << desktop.output;
 }
 
 TEST(Report, FiguresAreRedrawnWhenTheRunIsNewer) {
