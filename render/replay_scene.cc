@@ -176,6 +176,9 @@ std::string ReplayJson(const Scene& scene, const std::vector<SharedRobotModel>& 
     AppendNumberField("footprint_radius", model.footprint_radius(), &out);
     AppendKey("chassis", &out);
     out += MeshJson(model.chassis_visual, budget.mesh_triangles) + ",";
+    // For crowds, where a software renderer's time goes into the triangles.
+    AppendKey("crowd_chassis", &out);
+    out += MeshJson(model.chassis_visual, budget.crowd_mesh_triangles) + ",";
     AppendKey("wheel", &out);
     out += MeshJson(model.wheel_mesh, budget.mesh_triangles) + "}";
   }

@@ -31,6 +31,8 @@ struct ReplayBudget {
   long robot_samples = 500000;
   /// A mesh with more triangles is decimated (vertex clustering) to at most this many.
   int mesh_triangles = 20000;
+  /// The chassis drawn for a crowd (the replay's choice) has at most this many.
+  int crowd_mesh_triangles = 64;
 };
 
 /// What the replay shows of `runs` (the first drawn solid) of `scene`, whose robots have

@@ -227,8 +227,10 @@
   function makeView() {
     var canvas = $('replay-canvas');
     canvas.hidden = false;
-    var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
-                                            preserveDrawingBuffer: true});
+    // Multisampling costs a software renderer (Chromium's SwiftShader, where there is no GPU)
+    // most of its time with many robots: a few robots are drawn smooth, a crowd fast.
+    var drawnRobots = robotCount * runs.length;
+    var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: drawnRobots <= 64});
     renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     renderer.setClearColor(0xf2f2ee);
     var scene = new THREE.Scene();
@@ -254,7 +256,7 @@
     data.obstacles.forEach(function (o) { extend(o.x, o.y); });
     if (!isFinite(low[0])) { low = [-5, -5]; high = [5, 5]; }
     // Reaching well beyond, as the orbit and chase cameras look towards the horizon.
-    var span = 2 * Math.ceil(Math.max(high[0] - low[0], high[1] - low[1]) + 10);
+    var span = 4 * Math.ceil(Math.max(high[0] - low[0], high[1] - low[1]) + 10);
     var grid = new THREE.GridHelper(span, span, 0xb8b8b0, 0xd8d8d0);
     grid.rotation.x = Math.PI / 2;
     grid.position.set(Math.round((low[0] + high[0]) / 2), Math.round((low[1] + high[1]) / 2), 0);
@@ -292,6 +294,7 @@
     });
 
     // Each model's chassis and wheel, flat-shaded as the frames draw them.
+    var crowd = drawnRobots > 64;
     var models = data.models.map(function (model) {
       function geometry(mesh) {
         var g = new THREE.BufferGeometry();
@@ -301,9 +304,19 @@
         flat.computeVertexNormals();
         return flat;
       }
+      if (!crowd) {
+        return {name: model.name, radius: model.wheel_radius, track: model.track,
+                ring: model.ring_scale, chassis: geometry(model.chassis),
+                wheel: geometry(model.wheel)};
+      }
+      // A crowd: the chassis decimated (replay_scene.h), the wheel an 8-sided cylinder of the
+      // wheel mesh's size (three's cylinders lie along y, as the wheel's axle).
+      var wheel = floats(model.wheel.positions), width = 0;
+      for (var v = 1; v < wheel.length; v += 3) width = Math.max(width, Math.abs(wheel[v]));
       return {name: model.name, radius: model.wheel_radius, track: model.track,
-              ring: model.ring_scale, chassis: geometry(model.chassis), wheel: geometry(model.wheel),
-              triangles: model.chassis.triangles};
+              ring: model.ring_scale, chassis: geometry(model.crowd_chassis),
+              wheel: new THREE.CylinderBufferGeometry(model.wheel_radius, model.wheel_radius,
+                                                      2 * width, 8).toNonIndexed()};
     });
 
     function shade(rgb, lightness) {
@@ -315,44 +328,59 @@
       return new THREE.MeshLambertMaterial({color: color, transparent: opacity < 1,
                                             opacity: opacity, depthWrite: opacity >= 1});
     }
-    // Instanced meshes of one geometry, one per colour: robot i's instance is slot[i].
+    // Colours per instance, multiplied into the material's (white): one draw call for all the
+    // robots of a model in a run, however many colours they have.
+    function coloured(material) {
+      material.onBeforeCompile = function (shader) {
+        shader.vertexShader = 'attribute vec3 instanceColor;\nvarying vec3 vInstanceColor;\n' +
+            shader.vertexShader.replace('void main() {',
+                                        'void main() {\n\tvInstanceColor = instanceColor;');
+        shader.fragmentShader = 'varying vec3 vInstanceColor;\n' + shader.fragmentShader.replace(
+            'vec4 diffuseColor = vec4( diffuse, opacity );',
+            'vec4 diffuseColor = vec4( diffuse * vInstanceColor, opacity );');
+      };
+      return material;
+    }
+    // One instanced mesh of a geometry for the given robots (slot[i]: robot i's instance),
+    // each in colourOf(i).
     function Instances(group, geometry, colorOf, opacity, robots) {
-      var byColor = {};
+      var mine = geometry.clone();  // three r111 uploads one instance buffer per geometry
+      var colors = new Float32Array(robots.length * 3);
       this.slot = [];
-      var self = this;
-      robots.forEach(function (i) {
-        var color = colorOf(i), key = color.getHexString();
-        if (!byColor[key]) byColor[key] = {color: color, robots: []};
-        self.slot[i] = {key: key, index: byColor[key].robots.length};
-        byColor[key].robots.push(i);
-      });
-      this.meshes = {};
-      Object.keys(byColor).forEach(function (key) {
-        // Each its own copy of the geometry: three r111 uploads one instance buffer per
-        // geometry a frame, so instanced meshes sharing one would all draw the first's poses.
-        var mesh = new THREE.InstancedMesh(geometry.clone(), material(byColor[key].color, opacity),
-                                           byColor[key].robots.length);
-        mesh.frustumCulled = false;
-        mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
-        self.meshes[key] = mesh;
-        group.add(mesh);
-      });
+      for (var n = 0; n < robots.length; ++n) {
+        var color = colorOf(robots[n]);
+        colors[3 * n] = color.r; colors[3 * n + 1] = color.g; colors[3 * n + 2] = color.b;
+        this.slot[robots[n]] = n;
+      }
+      mine.setAttribute('instanceColor', new THREE.InstancedBufferAttribute(colors, 3));
+      this.mesh = new THREE.InstancedMesh(mine, coloured(material(0xffffff, opacity)),
+                                          robots.length);
+      this.mesh.frustumCulled = false;
+      this.mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      this.colors = colors;
+      group.add(this.mesh);
     }
     Instances.prototype.set = function (i, matrix) {
-      var slot = this.slot[i];
-      this.meshes[slot.key].setMatrixAt(slot.index, matrix);
+      this.mesh.setMatrixAt(this.slot[i], matrix);
+    };
+    Instances.prototype.colorOf = function (i) {
+      var n = this.slot[i];
+      return new THREE.Color(this.colors[3 * n], this.colors[3 * n + 1], this.colors[3 * n + 2]);
     };
     Instances.prototype.done = function () {
-      for (var key in this.meshes) this.meshes[key].instanceMatrix.needsUpdate = true;
+      this.mesh.instanceMatrix.needsUpdate = true;
     };
 
-    var trailBudget = 300000;  // segments over all runs: a thousand robots' trails thinned
+    // Trail segments stored over all runs (every logged sample of a few robots' minute, a
+    // hundred robots' every fifth of a second), and drawn at once: where more are stored, the
+    // trails show the last seconds only, as many as the drawn budget allows (5 s at least).
+    var trailBudget = 60000, drawnTrailBudget = 8000;
     var trailMaterialShader = {
       vertexShader: 'attribute float aTime; attribute vec3 aColor; varying float vTime; ' +
           'varying vec3 vColor; void main() { vTime = aTime; vColor = aColor; ' +
           'gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }',
       fragmentShader: 'uniform float uTime; uniform float uOpacity; varying float vTime; ' +
-          'varying vec3 vColor; void main() { if (vTime > uTime) discard; ' +
+          'varying vec3 vColor; void main() { ' +
           'float recent = vTime > uTime - 10.0 ? 0.75 : 0.3; ' +
           'gl_FragColor = vec4(vColor, recent * uOpacity); }'
     };
@@ -361,6 +389,7 @@
     // its slot targets, formation links and the leader's ring.
     var unit = new THREE.Matrix4(), offset = new THREE.Matrix4(), spin = new THREE.Matrix4();
     var segmentsPerRun = Math.floor(trailBudget / runs.length);
+    var storedSegments = 0;
     runs.forEach(function (run) {
       run.group = new THREE.Group();
       scene.add(run.group);
@@ -397,29 +426,42 @@
           run.roll[(k * robotCount + i) * 2 + 1] = right;
         }
       }
-      // Trails: one line-segment buffer per run, each segment shown once its later end is past.
+      // Trails: one line-segment buffer per run, ordered by time, so that the segments up to
+      // a moment are a prefix of it (its draw range). Thinned to the budget: what a screen of
+      // robots can show, not every logged sample.
       var every = Math.max(1, Math.ceil((n - 1) * robotCount / segmentsPerRun));
       run.trailEvery = every;
-      var segments = [];
-      for (var r = 0; r < robotCount; ++r) {
-        for (var k2 = every; k2 < n; k2 += every) segments.push(r, k2);
-      }
-      var count = segments.length / 2;
+      var laterEnds = [];
+      for (var k2 = every; k2 < n; k2 += every) laterEnds.push(k2);
+      var count = laterEnds.length * robotCount;
       var positions = new Float32Array(count * 6), times = new Float32Array(count * 2),
           colors = new Float32Array(count * 6);
-      for (var s = 0; s < count; ++s) {
-        var robotIndex = segments[2 * s], later = segments[2 * s + 1];
-        var from = ((later - every) * robotCount + robotIndex) * 3, to = (later * robotCount + robotIndex) * 3;
-        positions.set([run.pose[from], run.pose[from + 1], 0.003, run.pose[to], run.pose[to + 1], 0.003],
-                      6 * s);
-        times[2 * s] = times[2 * s + 1] = run.t[later];
-        var color = shade(data.robots[robotIndex].color, run.lightness);
-        colors.set([color.r, color.g, color.b, color.r, color.g, color.b], 6 * s);
+      run.trailTimes = new Float32Array(laterEnds.length);
+      var robotColors = data.robots.map(function (robot) { return shade(robot.color, run.lightness); });
+      for (var e = 0; e < laterEnds.length; ++e) {
+        var later = laterEnds[e];
+        run.trailTimes[e] = run.t[later];
+        for (var robotIndex = 0; robotIndex < robotCount; ++robotIndex) {
+          var s = e * robotCount + robotIndex;
+          var from = ((later - every) * robotCount + robotIndex) * 3,
+              to = (later * robotCount + robotIndex) * 3;
+          positions[6 * s] = run.pose[from]; positions[6 * s + 1] = run.pose[from + 1];
+          positions[6 * s + 2] = 0.003;
+          positions[6 * s + 3] = run.pose[to]; positions[6 * s + 4] = run.pose[to + 1];
+          positions[6 * s + 5] = 0.003;
+          times[2 * s] = times[2 * s + 1] = run.t[later];
+          var color = robotColors[robotIndex];
+          colors[6 * s] = colors[6 * s + 3] = color.r;
+          colors[6 * s + 1] = colors[6 * s + 4] = color.g;
+          colors[6 * s + 2] = colors[6 * s + 5] = color.b;
+        }
       }
       var trailGeometry = new THREE.BufferGeometry();
       trailGeometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
       trailGeometry.setAttribute('aTime', new THREE.BufferAttribute(times, 1));
       trailGeometry.setAttribute('aColor', new THREE.BufferAttribute(colors, 3));
+      run.trailGeometry = trailGeometry;
+      storedSegments += count;
       run.trailUniforms = {uTime: {value: 0}, uOpacity: {value: run.solid ? 1 : run.opacity}};
       var trails = new THREE.LineSegments(trailGeometry, new THREE.ShaderMaterial({
         uniforms: run.trailUniforms, vertexShader: trailMaterialShader.vertexShader,
@@ -428,6 +470,9 @@
       run.group.add(trails);
     });
 
+    var trailSeconds = storedSegments <= drawnTrailBudget ? Infinity
+        : Math.max(5, end * drawnTrailBudget / storedSegments);
+
     // The solid run's slot targets (rings), formation links and the leader's gold ring.
     var followers = [];
     data.robots.forEach(function (robot, i) { if (robot.follows >= 0) followers.push(i); });
@@ -435,7 +480,7 @@
     models.forEach(function (model, m) {
       var mine = followers.filter(function (i) { return data.robots[i].model === m; });
       rings.push(mine.length ? new Instances(main.group, new THREE.RingBufferGeometry(
-          0.14 * model.ring, 0.2 * model.ring, 24), function (i) {
+          0.14 * model.ring, 0.2 * model.ring, crowd ? 12 : 24), function (i) {
         return shade(data.robots[i].color, 0);
       }, 0.8, mine) : null);
     });
@@ -490,10 +535,23 @@
       invalidate();
     }
 
+    // How many of the ascending `times` are at or before `time`.
+    function countUpTo(times, time) {
+      var low = 0, high = times.length;
+      while (low < high) {
+        var middle = (low + high) >> 1;
+        if (times[middle] <= time) low = middle + 1; else high = middle;
+      }
+      return low;
+    }
     var body = new THREE.Matrix4();
     function place(time) {
       runs.forEach(function (run) {
         run.trailUniforms.uTime.value = time;
+        // The segments that ended by now: a prefix, as they are ordered by time.
+        var first = countUpTo(run.trailTimes, time - trailSeconds);
+        var ended = countUpTo(run.trailTimes, time);
+        run.trailGeometry.setDrawRange(first * robotCount * 2, (ended - first) * robotCount * 2);
         var at = locate(run, time);
         if (!at) { run.group.visible = false; return; }
         for (var i = 0; i < robotCount; ++i) {
@@ -650,10 +708,9 @@
                         robots: data.robots.map(function (robot, i) {
                           var model = models[robot.model];
                           var chassis = run.chassis[robot.model];
-                          var mesh = chassis.meshes[chassis.slot[i].key];
                           return {name: robot.name, model: model.name,
-                                  vertices: mesh.geometry.attributes.position.count,
-                                  color: '#' + mesh.material.color.getHexString()};
+                                  vertices: chassis.mesh.geometry.attributes.position.count,
+                                  color: '#' + chassis.colorOf(i).getHexString()};
                         })};
               });
             }};

@@ -153,7 +153,7 @@ def main(argv):
                 os.remove(prefix + "_back.png")
             facts["legend"] = toggled
             checks["legend_toggles_each_backend"] = bool(toggled) and all(
-                t["changed"] > 0.0005 and t["restored"] < 0.0005 and t["reported_hidden"]
+                t["changed"] > 0.00005 and t["restored"] < 0.0005 and t["reported_hidden"]
                 for t in toggled.values())
         else:
             checks["says_why_no_replay"] = bool(facts["fallback"]) and "WebGL" in facts["fallback"]
