@@ -102,6 +102,20 @@ def save(figure, out_dir, name, time_axes=None):
     print(path)
 
 
+LEGEND_ENTRIES = 30  # more robots than this read better without a legend, and draw faster
+
+
+def legend(axes, **options):
+    """The legend, unless it would list more entries than a reader can match to lines (a
+    lattice of a thousand robots): then a note saying why there is none."""
+    entries = len(axes.get_legend_handles_labels()[1])
+    if entries <= LEGEND_ENTRIES:
+        axes.legend(loc="best", **options)
+    else:
+        axes.text(0.99, 0.01, f"{entries} lines: no legend (colours cycle over robots)",
+                  transform=axes.transAxes, ha="right", va="bottom", fontsize=7, color="0.4")
+
+
 def label(run, name, runs):
     return name if len(runs) == 1 else f"{name} ({run['label']})"
 
@@ -152,7 +166,7 @@ def plot_trajectories(out_dir, runs):
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=7)
+    legend(axes, fontsize=7)
     axes.set_title(title(runs, "Trajectories; formation (grey) at evenly spaced instants"))
     save(figure, out_dir, "trajectories.png")
 
@@ -204,7 +218,7 @@ def plot_formation(out_dir, runs, key, unit, filename, text):
     axes.set_xlabel("t [s]")
     axes.set_ylabel(f"{text} [{unit}]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=7)
+    legend(axes, fontsize=7)
     axes.set_title(title(runs, f"Formation {text} to the followed robot (desired dotted)"))
     save(figure, out_dir, filename, time_axes=axes)
 
@@ -239,7 +253,7 @@ def plot_commands(out_dir, runs, key, unit, filename, text):
     axes.set_xlabel("t [s]")
     axes.set_ylabel(f"{text} [{unit}]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=7)
+    legend(axes, fontsize=7)
     axes.set_title(title(runs, heading))
     save(figure, out_dir, filename, time_axes=axes)
 
@@ -256,7 +270,7 @@ def plot_errors(out_dir, runs):
     axes.set_xlabel("t [s]")
     axes.set_ylabel("|e| [m]")
     axes.grid(True, which="both", lw=0.3)
-    axes.legend(loc="best", fontsize=7)
+    legend(axes, fontsize=7)
     axes.set_title(title(runs, "Tracking error |p - p_ref|"))
     save(figure, out_dir, "tracking_errors.png", time_axes=axes)
 
@@ -279,7 +293,7 @@ def plot_deviation(out_dir, runs):
     axes.set_xlabel("t [s]")
     axes.set_ylabel(f"|p_{runs[0]['label']} - p_{runs[1]['label']}| [m]")
     axes.grid(True, lw=0.3)
-    axes.legend(loc="best", fontsize=8)
+    legend(axes, fontsize=8)
     axes.set_title(title(runs, f"Position deviation, {runs[0]['label']} against {runs[1]['label']}"))
     save(figure, out_dir, "deviation.png", time_axes=axes)
 

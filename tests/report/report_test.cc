@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -192,6 +193,40 @@ TEST(Report, AMixedFormationsReplayDrawsEachRobotAsItself) {
   EXPECT_NE(vertices(pioneer), vertices(left));
   EXPECT_NE(vertices(waffle), vertices(left));
   EXPECT_GT(vertices(left), 0);
+}
+
+// A thousand robots: the page still opens and its replay works, drawn as a crowd (instanced,
+// trails thinned). How fast it plays is a benchmark's number (tools/bench_replay.sh).
+TEST(Report, AThousandRobotReplayStillOpens) {
+  const fs::path out = testing::FreshTempDirectory("report_replay_crowd");
+  fs::create_directories(out);
+  {
+    // The benchmarks' lattice: a leader on a straight line, 999 followers behind it.
+    std::FILE* file = std::fopen((out / "crowd.yaml").c_str(), "w");
+    ASSERT_NE(file, nullptr);
+    std::fprintf(file,
+                 "name: crowd\ntime: {duration: 4, dt: 0.01, log_every: 0.01}\n"
+                 "leader: {name: leader, start: {x: 0, y: 0, v: 0.5, theta: 0}, "
+                 "path: {x: \"0.5*t\", y: \"0\"}}\nfollowers:\n");
+    for (int i = 0; i < 999; ++i) {
+      const double back = 1.2 * (1 + i / 32), side = 1.2 * (i % 32 - 16);
+      std::fprintf(file,
+                   "  - {name: f%d, distance: %.9g, angle: %.9g, start: {x: %.9g, y: %.9g, v: 0.5, "
+                   "theta: 0}}\n",
+                   i, std::hypot(back, side), std::atan2(-side, back), -back, side);
+    }
+    std::fclose(file);
+  }
+  const CommandResult run = testing::RunFormation("run " + (out / "crowd.yaml").string() +
+                                                  " -q --out " + (out / "run").string() +
+                                                  " --report");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const ReplayVerdict verdict = UseReplay(out / "run" / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json.substr(0, 4000);
+  // 1000 chassis, 2000 wheels and 999 slot rings: instances, not meshes of their own.
+  EXPECT_NE(verdict.json.find("\"instances\": 3999,"), std::string::npos)
+      << verdict.json.substr(0, 2000);
+  EXPECT_EQ(verdict.json.find("\"trailEvery\": 1,"), std::string::npos) << "trails not thinned";
 }
 
 TEST(Report, AComparisonPageLeadsWithTheDifferencesInWords) {
