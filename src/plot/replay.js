@@ -135,13 +135,14 @@
       var at = pair.indexOf('=');
       if (at > 0) fields[pair.slice(0, at)] = decodeURIComponent(pair.slice(at + 1));
     });
-    if (fields.camera !== undefined || fields.robot !== undefined) {
-      setCamera(fields.camera || state.camera,
-                fields.robot !== undefined ? robotNamed(fields.robot) : undefined);
-    }
+    // The moment first: the orbit camera starts from where the formation is then.
     if (fields.t !== undefined) {
       setPlaying(false);
       seek(parseFloat(fields.t));
+    }
+    if (fields.camera !== undefined || fields.robot !== undefined) {
+      setCamera(fields.camera || state.camera,
+                fields.robot !== undefined ? robotNamed(fields.robot) : undefined);
     }
   }
 
@@ -234,7 +235,9 @@
     renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     renderer.setClearColor(0xf2f2ee);
     var scene = new THREE.Scene();
-    var camera = new THREE.PerspectiveCamera(45, 16 / 9, 0.05, 5000);
+    // The grid fades into the distance, where its lines would crowd into a moiré.
+    scene.fog = new THREE.Fog(0xf2f2ee, 1e4, 2e4);
+    var camera = new THREE.PerspectiveCamera(45, 16 / 9, 0.05, 5000);  // near: a chase close up
     camera.up.set(0, 0, 1);
     scene.add(new THREE.HemisphereLight(0xffffff, 0x808080, 0.75));
     var sun = new THREE.DirectionalLight(0xffffff, 0.55);
@@ -257,10 +260,26 @@
     if (!isFinite(low[0])) { low = [-5, -5]; high = [5, 5]; }
     // Reaching well beyond, as the orbit and chase cameras look towards the horizon.
     var span = 4 * Math.ceil(Math.max(high[0] - low[0], high[1] - low[1]) + 10);
-    var grid = new THREE.GridHelper(span, span, 0xb8b8b0, 0xd8d8d0);
-    grid.rotation.x = Math.PI / 2;
-    grid.position.set(Math.round((low[0] + high[0]) / 2), Math.round((low[1] + high[1]) / 2), 0);
-    scene.add(grid);
+    // The grid is a texture on one floor quad, not lines: a line running behind the camera is
+    // dropped whole by some software renderers, and a texture's mipmaps do not shimmer far off.
+    // Drawn first and writing no depth, so nothing on the floor fights it.
+    var tile = document.createElement('canvas');
+    tile.width = tile.height = 256;  // a metre: lines 1 cm wide
+    var pen = tile.getContext('2d');
+    pen.fillStyle = '#f2f2ee';
+    pen.fillRect(0, 0, 256, 256);
+    pen.fillStyle = '#cfcfc5';
+    pen.fillRect(0, 0, 256, 3);
+    pen.fillRect(0, 0, 3, 256);
+    var texture = new THREE.CanvasTexture(tile);
+    texture.wrapS = texture.wrapT = THREE.RepeatWrapping;
+    texture.repeat.set(span, span);
+    texture.anisotropy = renderer.capabilities.getMaxAnisotropy();
+    var floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(span, span),
+                               new THREE.MeshBasicMaterial({map: texture, depthWrite: false}));
+    floor.renderOrder = -1;
+    floor.position.set(Math.round((low[0] + high[0]) / 2), Math.round((low[1] + high[1]) / 2), 0);
+    scene.add(floor);
     var axes = new THREE.AxesHelper(1);
     axes.position.z = 0.003;
     scene.add(axes);
@@ -296,6 +315,10 @@
     // Each model's chassis and wheel, flat-shaded as the frames draw them.
     var crowd = drawnRobots > 64;
     var models = data.models.map(function (model) {
+      // How high the robot stands: its name is written just above.
+      var chassisPoints = floats(model.chassis.positions), top = 0;
+      for (var z = 2; z < chassisPoints.length; z += 3) top = Math.max(top, chassisPoints[z]);
+      top += model.wheel_radius;
       function geometry(mesh) {
         var g = new THREE.BufferGeometry();
         g.setAttribute('position', new THREE.BufferAttribute(floats(mesh.positions), 3));
@@ -305,7 +328,7 @@
         return flat;
       }
       if (!crowd) {
-        return {name: model.name, radius: model.wheel_radius, track: model.track,
+        return {name: model.name, radius: model.wheel_radius, track: model.track, top: top,
                 ring: model.ring_scale, chassis: geometry(model.chassis),
                 wheel: geometry(model.wheel)};
       }
@@ -313,7 +336,7 @@
       // wheel mesh's size (three's cylinders lie along y, as the wheel's axle).
       var wheel = floats(model.wheel.positions), width = 0;
       for (var v = 1; v < wheel.length; v += 3) width = Math.max(width, Math.abs(wheel[v]));
-      return {name: model.name, radius: model.wheel_radius, track: model.track,
+      return {name: model.name, radius: model.wheel_radius, track: model.track, top: top,
               ring: model.ring_scale, chassis: geometry(model.crowd_chassis),
               wheel: new THREE.CylinderBufferGeometry(model.wheel_radius, model.wheel_radius,
                                                       2 * width, 8).toNonIndexed()};
@@ -592,25 +615,37 @@
     controls.enabled = false;
     controls.addEventListener('change', function () { invalidate(); });
     var orbitCentre = null;
-    function centre(time) {
-      var at = locate(main, time), x = 0, y = 0, lowX = Infinity, lowY = Infinity,
-          highX = -Infinity, highY = -Infinity;
-      for (var i = 0; i < robotCount; ++i) {
-        var pose = poseAt(main, at, i);
-        x += pose.x; y += pose.y;
-        lowX = Math.min(lowX, pose.x); highX = Math.max(highX, pose.x);
-        lowY = Math.min(lowY, pose.y); highY = Math.max(highY, pose.y);
-      }
+    // Where the formation is: the solid run's robots, or (everyRun) those of every run shown,
+    // so that the top view keeps a ghost that wandered off in the picture.
+    function centre(time, everyRun) {
+      var x = 0, y = 0, lowX = Infinity, lowY = Infinity, highX = -Infinity, highY = -Infinity;
+      (everyRun ? runs : [main]).forEach(function (run) {
+        if (run !== main && !run.visible) return;
+        var at = locate(run, time);
+        if (!at) return;
+        for (var i = 0; i < robotCount; ++i) {
+          var pose = poseAt(run, at, i);
+          if (run === main) { x += pose.x; y += pose.y; }
+          lowX = Math.min(lowX, pose.x); highX = Math.max(highX, pose.x);
+          lowY = Math.min(lowY, pose.y); highY = Math.max(highY, pose.y);
+        }
+      });
       return {x: x / robotCount, y: y / robotCount, width: highX - lowX, height: highY - lowY,
               midX: (lowX + highX) / 2, midY: (lowY + highY) / 2};
+    }
+    var lookedAt = new THREE.Vector3();
+    function fogFor(target) {
+      var distance = camera.position.distanceTo(target);
+      scene.fog.near = 2.5 * distance;
+      scene.fog.far = 7 * distance;
     }
     function aim(time) {
       var aspect = camera.aspect, tan = Math.tan(camera.fov * Math.PI / 360);
       if (state.camera === 'top') {
         // The formation's extent over the seconds around the moment, so the view breathes slowly.
-        var wide = 0, tall = 0, middle = centre(time);
+        var wide = 0, tall = 0, middle = centre(time, true);
         for (var d = -2; d <= 2; d += 0.5) {
-          var around = centre(Math.min(end, Math.max(0, time + d)));
+          var around = centre(Math.min(end, Math.max(0, time + d)), true);
           wide = Math.max(wide, around.width);
           tall = Math.max(tall, around.height);
         }
@@ -618,6 +653,7 @@
         camera.up.set(0, 1, 0);
         camera.position.set(middle.midX, middle.midY, half / tan);
         camera.lookAt(middle.midX, middle.midY, 0);
+        fogFor(lookedAt.set(middle.midX, middle.midY, 0));
       } else if (state.camera === 'chase') {
         // Behind the chosen robot, its heading averaged over the last second (chatter shakes).
         var at = locate(main, time), pose = poseAt(main, at, state.robot);
@@ -632,6 +668,7 @@
         camera.position.set(pose.x - size * Math.cos(heading), pose.y - size * Math.sin(heading),
                             0.45 * size);
         camera.lookAt(pose.x + 0.5 * Math.cos(heading), pose.y + 0.5 * Math.sin(heading), 0);
+        fogFor(lookedAt.set(pose.x, pose.y, 0));
       } else {
         // Orbit: the reader turns and zooms; the view travels with the formation.
         var now = centre(time);
@@ -642,13 +679,14 @@
         controls.target.set(now.x, now.y, 0);
         orbitCentre = now;
         controls.update();
+        fogFor(controls.target);
       }
     }
     function cameraChanged() {
       controls.enabled = state.camera === 'orbit';
       if (state.camera === 'orbit') {
         // From the south-west, above, looking at the formation.
-        var now = centre(state.time), reach = Math.max(6, 1.5 * Math.max(now.width, now.height));
+        var now = centre(state.time), reach = Math.max(2.5, 1.2 * Math.max(now.width, now.height) + 1.5);
         camera.up.set(0, 0, 1);
         camera.position.set(now.x - 0.6 * reach, now.y - 0.9 * reach, 0.8 * reach);
         orbitCentre = null;
@@ -676,10 +714,10 @@
         var rect = canvas.getBoundingClientRect();
         labels.forEach(function (label, i) {
           var pose = poseAt(main, at, i);
-          projected.set(pose.x, pose.y, 0.5).project(camera);
+          projected.set(pose.x, pose.y, models[data.robots[i].model].top + 0.05).project(camera);
           label.hidden = !main.visible || projected.z > 1;
-          label.style.left = ((projected.x + 1) / 2 * rect.width + 8) + 'px';
-          label.style.top = ((1 - projected.y) / 2 * rect.height - 8) + 'px';
+          label.style.left = ((projected.x + 1) / 2 * rect.width + 4) + 'px';
+          label.style.top = ((1 - projected.y) / 2 * rect.height - 18) + 'px';
         });
       }
       ++frames;

@@ -207,7 +207,7 @@ def replay_section(replay_path, why_none):
     stored = len(base64.b64decode(runs[0]["t"])) // 4
     logged = runs[0]["logged_samples"]
     thinned = ("every logged sample" if replay["stride"] == 1 else
-               f"every {replay['stride']}th logged sample ({stored} of {logged}), "
+               f"one logged sample in {replay['stride']} ({stored} of {logged}), "
                "interpolated between them")
     speeds = "".join(f'<option value="{v}"{" selected" if v == 1 else ""}>{label}×</option>'
                      for v, label in ((0.25, "¼"), (0.5, "½"), (1, "1"), (2, "2"), (4, "4"), (8, "8")))

@@ -25,7 +25,7 @@ TIMEOUT = 60.0  # [s] for the whole check
 
 
 class DevTools:
-    def __init__(self, chromium, user_dir, extra_flags=()):
+    def __init__(self, chromium, user_dir, extra_flags=(), timeout=TIMEOUT):
         commands_read, self.commands = os.pipe()
         self.replies, replies_write = os.pipe()
         # Chromium reads commands on fd 3 and writes replies on fd 4.
@@ -42,7 +42,7 @@ class DevTools:
         self.buffer = b""
         self.next_id = 0
         self.events = []
-        self.deadline = time.monotonic() + TIMEOUT
+        self.deadline = time.monotonic() + timeout
 
     def _read_message(self):
         while b"\0" not in self.buffer:

@@ -32,6 +32,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from browser_check import DevTools  # noqa: E402
 
 WIDTH, HEIGHT = 1400, 1000
+TIMEOUT = 300.0  # [s] for the whole check: a slow machine is slow, not wrong
 
 
 def evaluate(tools, session, expression):
@@ -94,7 +95,8 @@ def main(argv):
         return 1
     url = "file://" + page
     user_dir = tempfile.mkdtemp(prefix="replay_chromium_")
-    tools = DevTools(chromium, user_dir, ["--disable-3d-apis", "--disable-webgl"] if no_webgl else [])
+    tools = DevTools(chromium, user_dir, ["--disable-3d-apis", "--disable-webgl"] if no_webgl else [],
+                     timeout=TIMEOUT)
     checks, facts = {}, {"page_bytes": os.path.getsize(page)}
     try:
         target = tools.call("Target.createTarget", url="about:blank")["targetId"]
@@ -105,7 +107,7 @@ def main(argv):
                    deviceScaleFactor=1, mobile=False)
         started = time.monotonic()
         tools.call("Page.navigate", session, url=url + "#t=2")
-        tools.wait_for("Page.loadEventFired", 60)
+        tools.wait_for("Page.loadEventFired", TIMEOUT)
         evaluate(tools, session, SETTLE)
         facts["open_seconds"] = round(time.monotonic() - started, 3)
         replay = evaluate(tools, session, "typeof formationReplay === 'object'")
@@ -185,7 +187,14 @@ def main(argv):
         checks["arrow_steps_one_sample"] = stepped > before and stepped - before < 2.0
         press(" ", "Space", " ")
         playing = evaluate(tools, session, "formationReplay.playing()")
-        evaluate(tools, session, "new Promise(r => setTimeout(() => r(true), 400))")
+        # Until the clock has moved (certain, however slow the machine), then space again.
+        evaluate(tools, session, f"""new Promise(resolve => {{
+          const start = performance.now();
+          (function wait() {{
+            if (formationReplay.time() > {stepped!r} || performance.now() - start > 20000) resolve(true);
+            else setTimeout(wait, 20);
+          }})();
+        }})""")
         press(" ", "Space", " ")
         paused_at = evaluate(tools, session, "[formationReplay.playing(), formationReplay.time()]")
         checks["space_plays_and_pauses"] = playing is True and paused_at[0] is False and \
