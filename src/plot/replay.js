@@ -258,28 +258,25 @@
     for (var a = 0; a + 1 < path.length; a += 2) extend(path[a], path[a + 1]);
     data.obstacles.forEach(function (o) { extend(o.x, o.y); });
     if (!isFinite(low[0])) { low = [-5, -5]; high = [5, 5]; }
-    // Reaching well beyond, as the orbit and chase cameras look towards the horizon.
-    var span = 4 * Math.ceil(Math.max(high[0] - low[0], high[1] - low[1]) + 10);
-    // The grid is a texture on one floor quad, not lines: a line running behind the camera is
-    // dropped whole by some software renderers, and a texture's mipmaps do not shimmer far off.
-    // Drawn first and writing no depth, so nothing on the floor fights it.
-    var tile = document.createElement('canvas');
-    tile.width = tile.height = 256;  // a metre: lines 1 cm wide
-    var pen = tile.getContext('2d');
-    pen.fillStyle = '#f2f2ee';
-    pen.fillRect(0, 0, 256, 256);
-    pen.fillStyle = '#cfcfc5';
-    pen.fillRect(0, 0, 256, 3);
-    pen.fillRect(0, 0, 3, 256);
-    var texture = new THREE.CanvasTexture(tile);
-    texture.wrapS = texture.wrapT = THREE.RepeatWrapping;
-    texture.repeat.set(span, span);
-    texture.anisotropy = renderer.capabilities.getMaxAnisotropy();
-    var floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(span, span),
-                               new THREE.MeshBasicMaterial({map: texture, depthWrite: false}));
-    floor.renderOrder = -1;
-    floor.position.set(Math.round((low[0] + high[0]) / 2), Math.round((low[1] + high[1]) / 2), 0);
-    scene.add(floor);
+    // Reaching beyond, as the orbit and chase cameras look towards the horizon (an even number
+    // of metres).
+    var span = 10 * Math.ceil((Math.max(high[0] - low[0], high[1] - low[1]) + 20) / 10);
+    // The grid: lines 1 m apart, each cut into 2 m pieces, as a line running behind the
+    // camera is dropped whole by some software renderers (Chromium's SwiftShader). Lines, not a
+    // texture: a texture on the whole floor costs a software renderer a third of its frame.
+    var gridPoints = [], half = span / 2;
+    var gridX = Math.round((low[0] + high[0]) / 2), gridY = Math.round((low[1] + high[1]) / 2);
+    for (var line = -half; line <= half; ++line) {
+      for (var piece = -half; piece < half; piece += 5) {
+        gridPoints.push(gridX + line, gridY + piece, 0, gridX + line, gridY + piece + 5, 0,
+                        gridX + piece, gridY + line, 0, gridX + piece + 5, gridY + line, 0);
+      }
+    }
+    var gridGeometry = new THREE.BufferGeometry();
+    gridGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(gridPoints), 3));
+    var grid = new THREE.LineSegments(gridGeometry, new THREE.LineBasicMaterial({color: 0xd2d2c8}));
+    grid.renderOrder = -1;
+    scene.add(grid);
     var axes = new THREE.AxesHelper(1);
     axes.position.z = 0.003;
     scene.add(axes);
@@ -332,14 +329,14 @@
                 ring: model.ring_scale, chassis: geometry(model.chassis),
                 wheel: geometry(model.wheel)};
       }
-      // A crowd: the chassis decimated (replay_scene.h), the wheel an 8-sided cylinder of the
+      // A crowd: the chassis decimated (replay_scene.h), the wheel a 6-sided cylinder of the
       // wheel mesh's size (three's cylinders lie along y, as the wheel's axle).
       var wheel = floats(model.wheel.positions), width = 0;
       for (var v = 1; v < wheel.length; v += 3) width = Math.max(width, Math.abs(wheel[v]));
       return {name: model.name, radius: model.wheel_radius, track: model.track, top: top,
               ring: model.ring_scale, chassis: geometry(model.crowd_chassis),
               wheel: new THREE.CylinderBufferGeometry(model.wheel_radius, model.wheel_radius,
-                                                      2 * width, 8).toNonIndexed()};
+                                                      2 * width, 6).toNonIndexed()};
     });
 
     function shade(rgb, lightness) {
