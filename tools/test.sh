@@ -17,8 +17,9 @@ export FORMATION_SETUP_TESTS=1  # tools/setup.sh installs what only the tests ne
 # What --stress runs: every test whose outcome could hang on timing (processes started and
 # signalled, writers racing for a directory, kills at drawn moments, sweeps interrupted and
 # resumed, Slurm jobs polled) or on the host (the goldens), and the Python package, whose
-# Ctrl-C test signals a running interpreter.
-stress_tests='^(RunDirectory|Fault|Signals/StopSignal|Golden)\.|^Sweep\.AnInterrupted|^LocalSlurm\.|^python_package$'
+# Ctrl-C test signals a running interpreter; and a report's 3-D replay used in a browser, whose clock
+# runs on the browser's frames.
+stress_tests='^(RunDirectory|Fault|Signals/StopSignal|Golden)\.|^Sweep\.AnInterrupted|^LocalSlurm\.|^python_package$|^Report\.ThePaperScenesPageOpensWithAReplayOfAnyMoment$'
 
 stress_pass() {
   local name=$1

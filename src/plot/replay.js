@@ -723,7 +723,8 @@
     var last = null;
     function tick(now) {
       if (state.playing && last !== null) {
-        var time = state.time + (now - last) / 1000 * state.speed;
+        // A stalled frame (a busy machine, a hidden tab) continues the replay, not skips it.
+        var time = state.time + Math.min(0.25, (now - last) / 1000) * state.speed;
         if (time >= end) { time = end; setPlaying(false); }
         seek(time);
       }
@@ -756,7 +757,8 @@
     var last = null;
     (function tick(now) {
       if (state.playing && last !== null) {
-        var time = state.time + (now - last) / 1000 * state.speed;
+        // A stalled frame (a busy machine, a hidden tab) continues the replay, not skips it.
+        var time = state.time + Math.min(0.25, (now - last) / 1000) * state.speed;
         if (time >= end) { time = end; setPlaying(false); }
         seek(time);
       }

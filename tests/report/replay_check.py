@@ -47,6 +47,20 @@ def evaluate(tools, session, expression):
 SETTLE = "new Promise(r => requestAnimationFrame(() => requestAnimationFrame(() => r(true))))"
 
 
+def follow_link(tools, session, fragment, reached):
+    """Sets the page's fragment, as a link on the page would, and waits until the replay has
+    read it (`reached`, a JS condition; hashchange comes as a task of its own) and drawn it."""
+    evaluate(tools, session, f"""new Promise(resolve => {{
+      location.hash = {json.dumps(fragment)};
+      const start = performance.now();
+      (function wait() {{
+        if ({reached} || performance.now() - start > 60000) resolve(true);
+        else setTimeout(wait, 10);
+      }})();
+    }})""")
+    evaluate(tools, session, SETTLE)
+
+
 def canvas_picture(tools, session, path):
     """A screenshot of the replay's canvas, saved to `path`; returns its pixels (Pillow)."""
     from PIL import Image
@@ -126,8 +140,8 @@ def main(argv):
         facts["replay_time_at_2"] = first_time
         if facts["webgl"]:
             first = canvas_picture(tools, session, prefix + "_t2.png")
-        evaluate(tools, session, f"location.hash = 't={later:g}'; true")
-        evaluate(tools, session, SETTLE)
+        follow_link(tools, session, f"t={later:g}",
+                    f"document.getElementById('replay-time').textContent == '{later:.2f}'")
         second_time = evaluate(tools, session, "document.getElementById('replay-time').textContent")
         checks["time_from_new_fragment"] = second_time == f"{later:.2f}"
         facts["replay_time_later"] = second_time
@@ -162,15 +176,14 @@ def main(argv):
         # The chase camera of the last robot, from a link.
         last = evaluate(tools, session, "document.getElementById('replay-robot').lastChild.textContent")
         middle = round(min(10.0, end / 2), 2)  # with room to step and play on
-        evaluate(tools, session, f"location.hash = 't={middle:g}&camera=chase&robot={last}'; true")
-        evaluate(tools, session, SETTLE)
+        follow_link(tools, session, f"t={middle:g}&camera=chase&robot={last}",
+                    "formationReplay.camera() == 'chase'")
         chase = evaluate(tools, session, "[formationReplay.camera(), formationReplay.robot(), "
                                          "document.getElementById('replay-time').textContent]")
         checks["camera_from_fragment"] = chase == ["chase", last, f"{middle:.2f}"]
         if facts["webgl"]:
             canvas_picture(tools, session, prefix + "_chase.png")
-        evaluate(tools, session, f"location.hash = 't={middle:g}&camera=top'; true")
-        evaluate(tools, session, SETTLE)
+        follow_link(tools, session, f"t={middle:g}&camera=top", "formationReplay.camera() == 'top'")
 
         # The keyboard, as a reader presses the keys.
         def press(key, code, text=None):
@@ -185,20 +198,24 @@ def main(argv):
         stepped = evaluate(tools, session, "formationReplay.time()")
         facts["step"] = [before, stepped]
         checks["arrow_steps_one_sample"] = stepped > before and stepped - before < 2.0
+        # Space plays and space pauses (the handler runs before the key event returns), and
+        # playing moves the clock: waited for until it has, however slow the machine.
         press(" ", "Space", " ")
         playing = evaluate(tools, session, "formationReplay.playing()")
-        # Until the clock has moved (certain, however slow the machine), then space again.
-        evaluate(tools, session, f"""new Promise(resolve => {{
+        press(" ", "Space", " ")
+        paused = evaluate(tools, session, "formationReplay.playing()")
+        press(" ", "Space", " ")
+        moved = evaluate(tools, session, f"""new Promise(resolve => {{
           const start = performance.now();
           (function wait() {{
-            if (formationReplay.time() > {stepped!r} || performance.now() - start > 20000) resolve(true);
+            if (formationReplay.time() > {stepped!r}) resolve(true);
+            else if (performance.now() - start > 60000) resolve(false);
             else setTimeout(wait, 20);
           }})();
         }})""")
-        press(" ", "Space", " ")
-        paused_at = evaluate(tools, session, "[formationReplay.playing(), formationReplay.time()]")
-        checks["space_plays_and_pauses"] = playing is True and paused_at[0] is False and \
-            paused_at[1] > stepped
+        evaluate(tools, session, "formationReplay.pause(); true")
+        facts["space"] = [playing, paused, moved]
+        checks["space_plays_and_pauses"] = playing is True and paused is False and moved is True
         # A click on the middle of a figure's time axis.
         target_click = evaluate(tools, session, """(() => {
           const box = document.querySelector('[data-time-axis]');
