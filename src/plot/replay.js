@@ -258,10 +258,10 @@
     for (var a = 0; a + 1 < path.length; a += 2) extend(path[a], path[a + 1]);
     data.obstacles.forEach(function (o) { extend(o.x, o.y); });
     if (!isFinite(low[0])) { low = [-5, -5]; high = [5, 5]; }
-    // Reaching beyond, as the orbit and chase cameras look towards the horizon (an even number
-    // of metres).
+    // Reaching 10 m beyond, as the orbit and chase cameras look towards the horizon (whole
+    // tens of metres, so the pieces below tile it).
     var span = 10 * Math.ceil((Math.max(high[0] - low[0], high[1] - low[1]) + 20) / 10);
-    // The grid: lines 1 m apart, each cut into 2 m pieces, as a line running behind the
+    // The grid: lines 1 m apart, each cut into 5 m pieces, as a line running behind the
     // camera is dropped whole by some software renderers (Chromium's SwiftShader). Lines, not a
     // texture: a texture on the whole floor costs a software renderer a third of its frame.
     var gridPoints = [], half = span / 2;

@@ -484,7 +484,10 @@ def sweep_page(directory, out):
         case = f"cases/{case_names.get(r['case'], r['case'])}/{r['backend']}"
         # Relative to where the page is, so that the sweep directory can move with it.
         href = os.path.relpath(os.path.join(directory, case), os.path.dirname(os.path.abspath(out)))
-        link = (f'<a href="{escape(href)}/">{escape(r["case"])}</a>'
+        # The case's own page (with its replay) once `formation report` has written one.
+        page_there = os.path.exists(os.path.join(directory, case, "report.html"))
+        target = f"{href}/report.html" if page_there else f"{href}/"
+        link = (f'<a href="{escape(target)}">{escape(r["case"])}</a>'
                 if os.path.isdir(os.path.join(directory, case)) else escape(r["case"]))
         rows.append([link, escape(r["backend"])] + [escape(r[k]) for k in keys] +
                     [status_badge(r["status"]), length(number(r.get("max_final_error"))),
@@ -493,7 +496,9 @@ def sweep_page(directory, out):
                     [None, number(r.get("max_final_error")), number(r.get("max_settling_time")), None])
     body += ["<h2>Worst cases</h2>",
              '<p class="note">Runs that did not end ok first, then by the largest final error; '
-             "each links to its directory.</p>", table(headers, rows, sort)]
+             "each links to its directory, or to its page once written. A case's page, with its "
+             "3-D replay when the sweep kept its logs (<code>outputs: logs</code>): "
+             "<code>formation report DIR/cases/N/BACKEND</code>.</p>", table(headers, rows, sort)]
     return title, body
 
 

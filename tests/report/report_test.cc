@@ -360,6 +360,10 @@ TEST(Report, ASweepPageHasItsFiguresPointsAndWorstCasesLinked) {
   const std::string case_html = ReadFile(out / "sweep" / "cases" / "0" / "ideal" / "report.html");
   EXPECT_NE(case_html.find("No replay: the run logged no trajectory"), std::string::npos);
   EXPECT_EQ(case_html.find("id=\"replay-data\""), std::string::npos);
+  // The sweep's page links a case's own page once it exists.
+  ASSERT_EQ(testing::RunFormation("report -q " + (out / "sweep").string()).exit_code, 0);
+  EXPECT_NE(ReadFile(out / "sweep" / "report.html").find("href=\"cases/0/ideal/report.html\""),
+            std::string::npos);
   const BrowserVerdict verdict = OpenInBrowser(out / "sweep" / "report.html");
   EXPECT_TRUE(verdict.ok) << verdict.json;
   EXPECT_GE(verdict.images, 2) << verdict.json;  // the success map and one curve at least
