@@ -106,23 +106,25 @@ Mesh DecimatedMesh(const Mesh& mesh, int triangles) {
       std::uint64_t key = 0;
       for (int axis = 0; axis < 3; ++axis) {
         const float extent = std::max(high[axis] - low[axis], 1e-9f);
-        const auto cell = static_cast<std::uint64_t>(std::min(
-            static_cast<float>(cells - 1),
-            std::floor((mesh.positions[3 * v + static_cast<size_t>(axis)] - low[axis]) / extent *
-                       static_cast<float>(cells))));
+        const auto cell = static_cast<std::uint64_t>(
+            std::min(static_cast<float>(cells - 1),
+                     std::floor((mesh.positions[3 * v + static_cast<size_t>(axis)] - low[axis]) /
+                                extent * static_cast<float>(cells))));
         key = key * 1024 + cell;
       }
       const auto [it, fresh] = merged.emplace(key, static_cast<std::uint32_t>(sums.size() / 4));
       if (fresh) sums.insert(sums.end(), {0.0, 0.0, 0.0, 0.0});
       double* sum = &sums[4 * it->second];
-      for (int axis = 0; axis < 3; ++axis) sum[axis] += mesh.positions[3 * v + static_cast<size_t>(axis)];
+      for (int axis = 0; axis < 3; ++axis)
+        sum[axis] += mesh.positions[3 * v + static_cast<size_t>(axis)];
       sum[3] += 1.0;
       remap[v] = it->second;
     }
     Mesh out;
     for (size_t k = 0; k < sums.size(); k += 4) {
       for (int axis = 0; axis < 3; ++axis) {
-        out.positions.push_back(static_cast<float>(sums[k + static_cast<size_t>(axis)] / sums[k + 3]));
+        out.positions.push_back(
+            static_cast<float>(sums[k + static_cast<size_t>(axis)] / sums[k + 3]));
       }
     }
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -239,10 +241,11 @@ std::string ReplayJson(const Scene& scene, const std::vector<SharedRobotModel>& 
   size_t logged = 0;
   for (const ReplayRun& run : runs) logged += run.samples.size();
   const long robot_samples = static_cast<long>(logged * robots);
-  const size_t stride = budget.robot_samples > 0 && robot_samples > budget.robot_samples
-                            ? static_cast<size_t>(std::ceil(static_cast<double>(robot_samples) /
-                                                            static_cast<double>(budget.robot_samples)))
-                            : 1;
+  const size_t stride =
+      budget.robot_samples > 0 && robot_samples > budget.robot_samples
+          ? static_cast<size_t>(std::ceil(static_cast<double>(robot_samples) /
+                                          static_cast<double>(budget.robot_samples)))
+          : 1;
   AppendNumberField("stride", static_cast<double>(stride), &out);
   AppendKey("runs", &out);
   out += "[";
@@ -258,8 +261,8 @@ std::string ReplayJson(const Scene& scene, const std::vector<SharedRobotModel>& 
       for (const RobotPose& robot : state.robots) {
         pose.insert(pose.end(), {static_cast<float>(robot.x), static_cast<float>(robot.y),
                                  static_cast<float>(robot.theta)});
-        if (r == 0) ref.insert(ref.end(), {static_cast<float>(robot.x_ref),
-                                           static_cast<float>(robot.y_ref)});
+        if (r == 0)
+          ref.insert(ref.end(), {static_cast<float>(robot.x_ref), static_cast<float>(robot.y_ref)});
       }
     }
     out += r ? ",{" : "{";

@@ -17,13 +17,13 @@ namespace formation {
 struct LoggedRun {
   std::string backend;  ///< "bullet"
   std::vector<LoggedSample> samples;
-  std::string label;    ///< "ideal model faint", "ode half": which is which in a picture
+  std::string label;  ///< "ideal model faint", "ode half": which is which in a picture
   float opacity = 1.0f;
   float lightness = 0.0f;  ///< below 0: darker, which of several engines' ghosts is which
 };
 
 struct LoggedRuns {
-  Scene scene;                  ///< the main run's scene.yaml, with the model path given
+  Scene scene;                     ///< the main run's scene.yaml, with the model path given
   std::filesystem::path main_dir;  ///< the run directory of runs[0]
   /// A run directory's one run; a comparison's second backend (drawn solid), then the
   /// reference (faintest) and the further backends.

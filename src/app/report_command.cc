@@ -4,10 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdlib>
 #include <atomic>
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "app/commands.h"
@@ -80,8 +80,8 @@ void WriteReplay(const fs::path& dir, const ReportCommandOptions& options, const
     for (const LoggedSample& sample : run.samples) replay.samples.push_back(ToFrameState(sample));
     runs.push_back(std::move(replay));
   }
-  const std::string error =
-      WriteFileAtomically(path.string(), ReplayJson(logged.scene, SceneRobotModels(logged.scene), runs));
+  const std::string json = ReplayJson(logged.scene, SceneRobotModels(logged.scene), runs);
+  const std::string error = WriteFileAtomically(path.string(), json);
   if (!error.empty()) throw InputError(error);
 }
 

@@ -53,7 +53,8 @@ std::vector<float> FloatsOf(const std::string& json, const std::string& key, siz
   EXPECT_NE(at, std::string::npos) << key;
   if (at == std::string::npos) return {};
   const size_t begin = at + marker.size();
-  const std::vector<unsigned char> bytes = FromBase64(json.substr(begin, json.find('"', begin) - begin));
+  const std::vector<unsigned char> bytes =
+      FromBase64(json.substr(begin, json.find('"', begin) - begin));
   std::vector<float> values(bytes.size() / 4);
   std::memcpy(values.data(), bytes.data(), values.size() * 4);
   return values;
@@ -63,16 +64,21 @@ ReplayRun Straight(const std::string& name, int samples, double speed) {
   ReplayRun run{name, name, 1.0f, 0.0f, {}};
   for (int k = 0; k < samples; ++k) {
     const double t = 0.01 * k;
-    run.samples.push_back({t, {{speed * t, 0.0, 0.1, speed * t, 0.0},
-                              {speed * t - 3.0, 0.5, -0.2, speed * t - 3.0, 0.0}}});
+    run.samples.push_back({t,
+                           {{speed * t, 0.0, 0.1, speed * t, 0.0},
+                            {speed * t - 3.0, 0.5, -0.2, speed * t - 3.0, 0.0}}});
   }
   return run;
 }
 
 TEST(Base64, EncodesTheStandardsExamples) {
-  const std::pair<const char*, const char*> examples[] = {
-      {"", ""}, {"f", "Zg=="}, {"fo", "Zm8="}, {"foo", "Zm9v"}, {"foob", "Zm9vYg=="},
-      {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}};
+  const std::pair<const char*, const char*> examples[] = {{"", ""},
+                                                          {"f", "Zg=="},
+                                                          {"fo", "Zm8="},
+                                                          {"foo", "Zm9v"},
+                                                          {"foob", "Zm9vYg=="},
+                                                          {"fooba", "Zm9vYmE="},
+                                                          {"foobar", "Zm9vYmFy"}};
   for (const auto& [plain, encoded] : examples) {
     EXPECT_EQ(Base64(plain, std::strlen(plain)), encoded) << plain;
   }
@@ -103,9 +109,8 @@ TEST(ReplayJson, HoldsEachRunsPosesThinnedToTheBudgetWithTheLastSampleKept) {
   const std::vector<SharedRobotModel> models = SceneRobotModels(scene);
   ReplayBudget budget;
   budget.robot_samples = 1001;  // 2 runs x 2 robots x 1001 samples: every 4th
-  const std::string json =
-      ReplayJson(scene, models, {Straight("bullet", 1001, 1.0), Straight("ideal", 1001, 0.5)},
-                 budget);
+  const std::string json = ReplayJson(
+      scene, models, {Straight("bullet", 1001, 1.0), Straight("ideal", 1001, 0.5)}, budget);
   EXPECT_NE(json.find("\"stride\":4,"), std::string::npos);
   const size_t second = json.find("\"name\":\"ideal\"");
   ASSERT_NE(second, std::string::npos);
@@ -115,9 +120,9 @@ TEST(ReplayJson, HoldsEachRunsPosesThinnedToTheBudgetWithTheLastSampleKept) {
   EXPECT_FLOAT_EQ(t.back(), 10.0f);
   const std::vector<float> pose = FloatsOf(json, "pose", json.find("\"runs\""));
   ASSERT_EQ(pose.size(), 251u * 2 * 3);
-  EXPECT_FLOAT_EQ(pose[6 * 250], 10.0f);          // a at t = 10 s
-  EXPECT_FLOAT_EQ(pose[6 * 250 + 3], 7.0f);       // b, 3 m behind
-  EXPECT_FLOAT_EQ(pose[6 * 250 + 5], -0.2f);      // b's heading
+  EXPECT_FLOAT_EQ(pose[6 * 250], 10.0f);      // a at t = 10 s
+  EXPECT_FLOAT_EQ(pose[6 * 250 + 3], 7.0f);   // b, 3 m behind
+  EXPECT_FLOAT_EQ(pose[6 * 250 + 5], -0.2f);  // b's heading
   const std::vector<float> ref = FloatsOf(json, "ref", json.find("\"runs\""));
   EXPECT_EQ(ref.size(), 251u * 2 * 2);  // the solid run's desired positions
   // The second run: its own poses, and no desired positions.
@@ -125,7 +130,8 @@ TEST(ReplayJson, HoldsEachRunsPosesThinnedToTheBudgetWithTheLastSampleKept) {
   ASSERT_EQ(ghost.size(), pose.size());
   EXPECT_FLOAT_EQ(ghost[6 * 250], 5.0f);
   const size_t next_run = json.find("\"pose\"", second);
-  EXPECT_EQ(json.find("\"ref\"", second), std::string::npos) << json.substr(second, next_run - second);
+  EXPECT_EQ(json.find("\"ref\"", second), std::string::npos)
+      << json.substr(second, next_run - second);
   // The scene: robots with their models and who they follow, the obstacle, the path.
   EXPECT_NE(json.find("\"name\":\"b\",\"model\":0,\"follows\":0,"), std::string::npos);
   EXPECT_NE(json.find("\"shape\":\"box\",\"x\":5,\"y\":2,\"yaw\":0,\"size_x\":1,\"size_y\":2,"),
