@@ -3,8 +3,8 @@
 //   - the clock: play, pause, speed, the time slider, one stored sample back or on, the URL
 //     fragment (#t=SECONDS&camera=top|chase|orbit&robot=NAME) and #replay-time;
 //   - the figures' time cursors (figures with data-time-axis) and click-to-seek;
-//   - the 3-D view, when the browser has WebGL: robots as their models' meshes (instanced per
-//     model and colour, so a thousand robots stay a few draw calls), trails, slot targets,
+//   - the 3-D view, when the browser has WebGL: robots as their models' meshes (instanced, one
+//     draw call per model and backend, so a thousand robots stay a few), trails, slot targets,
 //     formation links, the leader's desired path, obstacles, and the three cameras.
 // The clock works without WebGL, so the rest of the page does too.
 // window.formationReplay lets a test (or a curious reader's console) ask what is drawn.
@@ -405,7 +405,7 @@
           'gl_FragColor = vec4(vColor, recent * uOpacity); }'
     };
 
-    // Per run: its robots (instanced per model and colour), wheels, trails; the solid run also
+    // Per run: its robots (instanced per model), wheels, trails; the solid run also
     // its slot targets, formation links and the leader's ring.
     var unit = new THREE.Matrix4(), offset = new THREE.Matrix4(), spin = new THREE.Matrix4();
     var segmentsPerRun = Math.floor(trailBudget / runs.length);
