@@ -16,7 +16,8 @@ and checks, printing one JSON verdict (exit 1 when a check fails):
   - no console error, no exception, nothing fetched but the page and data: URIs.
 Facts for the caller: the drawn robots' models and colours (describe()), the page's size, how
 long it took to open. --no-webgl starts Chromium without WebGL: then the replay must say so in
-its place while the slider, replay-time and cursors still work. --measure plays the replay at
+its place while the slider, replay-time and cursors still work (as on a page written where
+three.js was not installed). --measure plays the replay at
 1× for SECONDS and reports the frames drawn per second (a benchmark's number, never a test's).
 """
 import base64
@@ -172,7 +173,8 @@ def main(argv):
                 t["changed"] > 0.00005 and t["restored"] < 0.0005 and t["reported_hidden"]
                 for t in toggled.values())
         else:
-            checks["says_why_no_replay"] = bool(facts["fallback"]) and "WebGL" in facts["fallback"]
+            checks["says_why_no_replay"] = bool(facts["fallback"]) and (
+                "WebGL" in facts["fallback"] or "three.js was not installed" in facts["fallback"])
         # The chase camera of the last robot, from a link.
         last = evaluate(tools, session, "document.getElementById('replay-robot').lastChild.textContent")
         middle = round(min(10.0, end / 2), 2)  # with room to step and play on

@@ -163,6 +163,24 @@ TEST(Report, ThePaperScenesPageOpensWithAReplayOfAnyMoment) {
   }
 }
 
+// Written where three.js is not installed, the page says so in the replay's place, and its
+// clock, slider and cursors work as without WebGL.
+TEST(Report, APageWrittenWithoutThreeJsSaysSoAndKeepsItsClock) {
+  const fs::path out = testing::FreshTempDirectory("report_replay_no_three");
+  ASSERT_EQ(testing::RunFormation("run " + kScenes + "paper_square.yaml --duration 12 -q --out " +
+                                  out.string())
+                .exit_code,
+            0);
+  const CommandResult report =
+      testing::RunFormation("report -q " + out.string(), "FORMATION_THREE_DIR=/nonexistent");
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const ReplayVerdict verdict = UseReplay(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
+  EXPECT_TRUE(verdict.Check("says_why_no_replay")) << verdict.json;
+  EXPECT_NE(verdict.json.find("three.js was not installed"), std::string::npos) << verdict.json;
+  EXPECT_NE(verdict.json.find("\"webgl\": false"), std::string::npos) << verdict.json;
+}
+
 // A mixed formation: each robot drawn with its own model's meshes.
 TEST(Report, AMixedFormationsReplayDrawsEachRobotAsItself) {
   const fs::path out = testing::FreshTempDirectory("report_replay_mixed");
