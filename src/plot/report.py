@@ -212,7 +212,7 @@ def replay_section(replay_path, why_none):
     speeds = "".join(f'<option value="{v}"{" selected" if v == 1 else ""}>{label}×</option>'
                      for v, label in ((0.25, "¼"), (0.5, "½"), (1, "1"), (2, "2"), (4, "4"), (8, "8")))
     return f"""<section id="replay" class="replay">
-<div class="replay-view"><canvas id="replay-canvas" hidden></canvas><div id="replay-labels"></div>
+<div class="replay-view"><canvas id="replay-canvas" hidden role="img" aria-label="3-D replay of the run: robots, trails, slot targets and links at the time shown below"></canvas><div id="replay-labels"></div>
 <p id="replay-fallback" class="fallback" hidden></p><div id="replay-legend"></div></div>
 <div class="replay-controls">
 <button id="replay-play" type="button" aria-pressed="false">▶ play</button>
