@@ -302,12 +302,14 @@ CLI::App* AddReportCommand(CLI::App* app, ReportCommandOptions* options) {
       ->check(kNotEmpty);
   command->add_option("--gl", options->gl, "OpenGL context for the frames: auto, osmesa or egl")
       ->capture_default_str();
-  command->add_flag("--open", options->open,
-                    "Print the page's file:// URL and open it in the desktop's browser (xdg-open) "
-                    "when there is one");
+  CLI::Option* open =
+      command->add_flag("--open", options->open,
+                        "Print the page's file:// URL and open it in the desktop's browser "
+                        "(xdg-open) when there is one");
   command->add_option("--at", options->at,
                       "With --open: the moment to open the replay at [s] (the URL's #t=)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->needs(open);
   command->add_flag("-q,--quiet", options->quiet, "No result line");
   return command;
 }

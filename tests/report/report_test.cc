@@ -420,6 +420,10 @@ TEST(Report, OpenPrintsThePagesUrlAndOpensItOnADesktop) {
   ASSERT_EQ(desktop.exit_code, 0) << desktop.output;
   EXPECT_EQ(ReadFile(out / "opened"), url + "\n");
   EXPECT_EQ(desktop.output.find("no desktop"), std::string::npos) << desktop.output;
+  // --at alone would be ignored: it is refused instead.
+  const CommandResult alone = testing::RunFormation("report -q '" + run.string() + "' --at 1.5");
+  EXPECT_EQ(alone.exit_code, 1);
+  EXPECT_NE(alone.output.find("--at requires --open"), std::string::npos) << alone.output;
 }
 
 TEST(Report, FiguresAreRedrawnWhenTheRunIsNewer) {
