@@ -261,11 +261,24 @@
     // Reaching 10 m beyond, as the orbit and chase cameras look towards the horizon (whole
     // tens of metres, so the pieces below tile it).
     var span = 10 * Math.ceil((Math.max(high[0] - low[0], high[1] - low[1]) + 20) / 10);
+    var gridX = Math.round((low[0] + high[0]) / 2), gridY = Math.round((low[1] + high[1]) / 2);
+    if (span > 400) {
+      // A run that flew far (one that went unstable reaches kilometres): 400 m of grid around
+      // where the formation started, not a grid of millions of lines.
+      span = 400;
+      var startX = 0, startY = 0, counted = 0;
+      for (var i0 = 0; i0 < robotCount; ++i0) {
+        if (isFinite(main.pose[3 * i0]) && isFinite(main.pose[3 * i0 + 1])) {
+          startX += main.pose[3 * i0]; startY += main.pose[3 * i0 + 1]; ++counted;
+        }
+      }
+      gridX = counted ? Math.round(startX / counted) : 0;
+      gridY = counted ? Math.round(startY / counted) : 0;
+    }
     // The grid: lines 1 m apart, each cut into 5 m pieces, as a line running behind the
     // camera is dropped whole by some software renderers (Chromium's SwiftShader). Lines, not a
     // texture: a texture on the whole floor costs a software renderer a third of its frame.
     var gridPoints = [], half = span / 2;
-    var gridX = Math.round((low[0] + high[0]) / 2), gridY = Math.round((low[1] + high[1]) / 2);
     for (var line = -half; line <= half; ++line) {
       for (var piece = -half; piece < half; piece += 5) {
         gridPoints.push(gridX + line, gridY + piece, 0, gridX + line, gridY + piece + 5, 0,
@@ -636,6 +649,15 @@
       scene.fog.near = 2.5 * distance;
       scene.fog.far = 7 * distance;
     }
+    // Near and far planes for a camera `distance` from what it looks at: 5 km at least, and far
+    // enough for a formation spread over kilometres (a run gone unstable).
+    function depthFor(distance) {
+      var far = Math.max(5000, 4 * distance);
+      if (camera.far === far) return;
+      camera.far = far;
+      camera.near = Math.max(0.05, far / 1e5);
+      camera.updateProjectionMatrix();
+    }
     function aim(time) {
       var aspect = camera.aspect, tan = Math.tan(camera.fov * Math.PI / 360);
       if (state.camera === 'top') {
@@ -649,6 +671,7 @@
         var half = Math.max(3, 0.625 * Math.max(tall, wide / aspect) + 1);
         camera.up.set(0, 1, 0);
         camera.position.set(middle.midX, middle.midY, half / tan);
+        depthFor(half / tan);
         camera.lookAt(middle.midX, middle.midY, 0);
         fogFor(lookedAt.set(middle.midX, middle.midY, 0));
       } else if (state.camera === 'chase') {
@@ -661,6 +684,7 @@
         }
         var heading = Math.atan2(s, c);
         var size = 3 * models[data.robots[state.robot].model].track + 2;
+        depthFor(size);
         camera.up.set(0, 0, 1);
         camera.position.set(pose.x - size * Math.cos(heading), pose.y - size * Math.sin(heading),
                             0.45 * size);
@@ -676,6 +700,7 @@
         controls.target.set(now.x, now.y, 0);
         orbitCentre = now;
         controls.update();
+        depthFor(camera.position.distanceTo(controls.target));
         fogFor(controls.target);
       }
     }

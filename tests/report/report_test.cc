@@ -447,6 +447,10 @@ TEST(Report, AnUnstableRunStillGetsItsPageAndKeepsItsExitCode) {
   ASSERT_EQ(run.exit_code, 3) << run.output;
   const std::string html = ReadFile(out / "report.html");
   EXPECT_NE(html.find("badge bad\">unstable"), std::string::npos) << html.substr(0, 2000);
+  // Its robots flew kilometres: the replay still opens, draws them and works (the grid stays
+  // 400 m around the start, the camera's far plane reaches them).
+  const ReplayVerdict verdict = UseReplay(out / "report.html");
+  EXPECT_TRUE(verdict.ok) << verdict.json;
 }
 
 TEST(Report, SomethingThatIsNoRunIsRefusedClearly) {
