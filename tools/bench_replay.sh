@@ -8,7 +8,7 @@
 # Each row: the page's size, how long Chromium took to open it (navigation to the replay's
 # first picture, DevTools' clock), and the frames per second it draws while playing at 1x for
 # 5 s, median of 3 openings (tests/report/replay_check.py --measure). Chromium draws WebGL with
-# SwiftShader here (no GPU): a desktop with one draws faster.
+# SwiftShader here (no GPU; not measured with one).
 #   tools/bench_replay.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
