@@ -92,6 +92,39 @@ class DevTools:
             self.process.kill()
 
 
+def open_session(tools, width, height):
+    """A new tab with the domains the checks listen to, at a fixed viewport; its session id."""
+    target = tools.call("Target.createTarget", url="about:blank")["targetId"]
+    session = tools.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
+    for domain in ("Page", "Runtime", "Log", "Network"):
+        tools.call(domain + ".enable", session)
+    tools.call("Emulation.setDeviceMetricsOverride", session, width=width, height=height,
+               deviceScaleFactor=1, mobile=False)
+    return session
+
+
+def requests_and_errors(events, url):
+    """What the page fetched besides itself (any #fragment) and data: URIs, and every console
+    error, uncaught exception and error the browser logged, from the DevTools events."""
+    requests, errors = [], []
+    for event in events:
+        method, params = event.get("method"), event.get("params", {})
+        if method == "Network.requestWillBeSent":
+            requested = params["request"]["url"]
+            if requested.split("#")[0] != url and not requested.startswith("data:"):
+                requests.append(requested)
+        elif method == "Runtime.consoleAPICalled" and params["type"] in ("error", "assert"):
+            errors.append(" ".join(str(a.get("value", a.get("description", "")))
+                                   for a in params["args"]))
+        elif method == "Runtime.exceptionThrown":
+            details = params["exceptionDetails"]
+            errors.append(details.get("text", "exception") + " " +
+                          str(details.get("exception", {}).get("description", "")))
+        elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
+            errors.append(params["entry"]["text"])
+    return requests, errors
+
+
 IMAGE_CHECK = """(() => {
   const images = Array.from(document.images);
   return JSON.stringify({
@@ -148,12 +181,7 @@ def main(argv):
     user_dir = tempfile.mkdtemp(prefix="report_chromium_")
     tools = DevTools(chromium, user_dir)
     try:
-        target = tools.call("Target.createTarget", url="about:blank")["targetId"]
-        session = tools.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
-        for domain in ("Page", "Runtime", "Log", "Network"):
-            tools.call(domain + ".enable", session)
-        tools.call("Emulation.setDeviceMetricsOverride", session, width=1400, height=900,
-                   deviceScaleFactor=1, mobile=False)
+        session = open_session(tools, 1400, 900)
         tools.call("Page.navigate", session, url=url)
         tools.wait_for("Page.loadEventFired", TIMEOUT)
         facts = json.loads(tools.call("Runtime.evaluate", session, expression=IMAGE_CHECK,
@@ -166,20 +194,7 @@ def main(argv):
             handle.write(base64.b64decode(shot))
         used = json.loads(tools.call("Runtime.evaluate", session, expression=INTERACTION_CHECK,
                                      returnByValue=True)["result"]["value"])
-        requests, errors = [], []
-        for event in tools.events:
-            method, params = event.get("method"), event.get("params", {})
-            if method == "Network.requestWillBeSent":
-                requested = params["request"]["url"]
-                if requested != url and not requested.startswith("data:"):
-                    requests.append(requested)
-            elif method == "Runtime.consoleAPICalled" and params["type"] in ("error", "assert"):
-                errors.append(" ".join(str(a.get("value", a.get("description", "")))
-                                       for a in params["args"]))
-            elif method == "Runtime.exceptionThrown":
-                errors.append(params["exceptionDetails"].get("text", "exception"))
-            elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
-                errors.append(params["entry"]["text"])
+        requests, errors = requests_and_errors(tools.events, url)
     finally:
         tools.close()
         shutil.rmtree(user_dir, ignore_errors=True)

@@ -30,7 +30,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser_check import DevTools  # noqa: E402
+from browser_check import DevTools, open_session, requests_and_errors  # noqa: E402
 
 WIDTH, HEIGHT = 1400, 1000
 TIMEOUT = 300.0  # [s] for the whole check: a slow machine is slow, not wrong
@@ -114,12 +114,7 @@ def main(argv):
                      timeout=TIMEOUT)
     checks, facts = {}, {"page_bytes": os.path.getsize(page)}
     try:
-        target = tools.call("Target.createTarget", url="about:blank")["targetId"]
-        session = tools.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
-        for domain in ("Page", "Runtime", "Log", "Network"):
-            tools.call(domain + ".enable", session)
-        tools.call("Emulation.setDeviceMetricsOverride", session, width=WIDTH, height=HEIGHT,
-                   deviceScaleFactor=1, mobile=False)
+        session = open_session(tools, WIDTH, HEIGHT)
         started = time.monotonic()
         tools.call("Page.navigate", session, url=url + "#t=2")
         tools.wait_for("Page.loadEventFired", TIMEOUT)
@@ -246,21 +241,7 @@ def main(argv):
                 resolve((formationReplay.frames() - frames) * 1000 / (performance.now() - start));
               }}, {measure * 1000:.0f});
             }})""")
-        requests, errors = [], []
-        for event in tools.events:
-            method, params = event.get("method"), event.get("params", {})
-            if method == "Network.requestWillBeSent":
-                requested = params["request"]["url"]
-                if requested.split("#")[0] != url and not requested.startswith("data:"):
-                    requests.append(requested)
-            elif method == "Runtime.consoleAPICalled" and params["type"] in ("error", "assert"):
-                errors.append(" ".join(str(a.get("value", a.get("description", "")))
-                                       for a in params["args"]))
-            elif method == "Runtime.exceptionThrown":
-                errors.append(params["exceptionDetails"].get("text", "exception") + " " +
-                              str(params["exceptionDetails"].get("exception", {}).get("description", "")))
-            elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
-                errors.append(params["entry"]["text"])
+        requests, errors = requests_and_errors(tools.events, url)
         facts["requests"], facts["errors"] = requests, errors
         checks["nothing_fetched"] = not requests
         checks["no_errors"] = not errors

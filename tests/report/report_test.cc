@@ -29,21 +29,36 @@ struct BrowserVerdict {
   std::string json;  // the checker's whole verdict, for failure messages
 };
 
+// Runs one of tests/report's browser checkers on `page` with `arguments`; its JSON verdict in
+// `json`, and whether it exited 0 with "ok": true.
+struct CheckerRun {
+  bool ok = false;
+  std::string json;
+};
+
+CheckerRun RunChecker(const char* script, const fs::path& page, const std::string& arguments) {
+  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
+                              "/tests/report/" + script + " '" + page.string() + "' " +
+                              arguments + " 2>&1";
+  CheckerRun run;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) run.json.append(buffer, n);
+  const int status = pclose(pipe);
+  run.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+           run.json.find("\"ok\": true") != std::string::npos;
+  return run;
+}
+
 // Opens `page` in Chromium; the screenshot goes next to it (look at them: the path is printed).
 BrowserVerdict OpenInBrowser(const fs::path& page) {
   const fs::path screenshot = page.parent_path() / (page.stem().string() + "_screenshot.png");
-  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
-                              "/tests/report/browser_check.py '" + page.string() + "' '" +
-                              screenshot.string() + "' 2>&1";
+  const CheckerRun run = RunChecker("browser_check.py", page, "'" + screenshot.string() + "'");
   BrowserVerdict verdict;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) verdict.json.append(buffer, n);
-  const int status = pclose(pipe);
+  verdict.ok = run.ok;
+  verdict.json = run.json;
   const size_t images = verdict.json.find("\"images\": ");
   if (images != std::string::npos) verdict.images = std::atoi(verdict.json.c_str() + images + 10);
-  verdict.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-               verdict.json.find("\"ok\": true") != std::string::npos;
   std::printf("screenshot: %s\n", screenshot.c_str());
   EXPECT_TRUE(fs::exists(screenshot)) << verdict.json;
   return verdict;
@@ -61,18 +76,9 @@ struct ReplayVerdict {
 
 ReplayVerdict UseReplay(const fs::path& page, const std::string& flags = "") {
   const fs::path prefix = page.parent_path() / (page.stem().string() + "_replay");
-  const std::string command = "/usr/bin/python3 " + std::string(FORMATION_SOURCE_DIR) +
-                              "/tests/report/replay_check.py '" + page.string() + "' '" +
-                              prefix.string() + "' " + flags + " 2>&1";
-  ReplayVerdict verdict;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) verdict.json.append(buffer, n);
-  const int status = pclose(pipe);
-  verdict.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-               verdict.json.find("\"ok\": true") != std::string::npos;
+  const CheckerRun run = RunChecker("replay_check.py", page, "'" + prefix.string() + "' " + flags);
   std::printf("replay pictures: %s_*.png\n", prefix.c_str());
-  return verdict;
+  return {run.ok, run.json};
 }
 
 // The string literals of a piece of JSON, unescaped (sentences hold no \u escapes).
